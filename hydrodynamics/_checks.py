@@ -1,0 +1,87 @@
+"""Small validators shared by the parameter dataclasses (private)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hydrodynamics.errors import HydrodynamicsError
+
+
+def positive(name: str, value: float, where: str = "") -> float:
+    """Return ``value`` as float if finite and > 0, else raise naming it."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError) as exc:
+        raise HydrodynamicsError(f"{where}{name} must be a number, got {value!r}") from exc
+    if not math.isfinite(x) or x <= 0.0:
+        raise HydrodynamicsError(f"{where}{name} must be finite and > 0, got {value!r}")
+    return x
+
+
+def non_negative(name: str, value: float, where: str = "") -> float:
+    """Return ``value`` as float if finite and >= 0, else raise naming it."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError) as exc:
+        raise HydrodynamicsError(f"{where}{name} must be a number, got {value!r}") from exc
+    if not math.isfinite(x) or x < 0.0:
+        raise HydrodynamicsError(f"{where}{name} must be finite and >= 0, got {value!r}")
+    return x
+
+
+def finite_vector(
+    name: str, value: ArrayLike | Sequence[float], size: int, where: str = ""
+) -> NDArray[np.float64]:
+    """Return ``value`` as a read-only float array of ``size`` finite entries."""
+    try:
+        arr = np.array(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError) as exc:
+        raise HydrodynamicsError(f"{where}{name} must be {size} numbers, got {value!r}") from exc
+    if arr.size != size:
+        raise HydrodynamicsError(f"{where}{name} must have {size} entries, got {arr.size}")
+    if not np.all(np.isfinite(arr)):
+        raise HydrodynamicsError(f"{where}{name} must be finite, got {arr.tolist()}")
+    arr.setflags(write=False)
+    return arr
+
+
+def rotation_matrix(name: str, value: ArrayLike, where: str = "") -> NDArray[np.float64]:
+    """Return ``value`` as a read-only proper rotation matrix (3, 3)."""
+    arr = np.array(value, dtype=np.float64)
+    if arr.shape != (3, 3) or not np.all(np.isfinite(arr)):
+        raise HydrodynamicsError(f"{where}{name} must be a finite 3x3 matrix")
+    if not np.allclose(arr.T @ arr, np.eye(3), atol=1e-9) or np.linalg.det(arr) < 0.0:
+        raise HydrodynamicsError(f"{where}{name} is not a proper rotation matrix")
+    arr.setflags(write=False)
+    return arr
+
+
+def symmetric_psd(name: str, value: ArrayLike, where: str = "") -> NDArray[np.float64]:
+    """Return ``value`` as a read-only symmetric positive semi-definite (6, 6) matrix.
+
+    Symmetry and definiteness are checked to a tolerance of 1e-9 times the largest
+    entry, so round-off from a transform does not trip the check.
+    """
+    arr = np.array(value, dtype=np.float64)
+    if arr.shape != (6, 6):
+        raise HydrodynamicsError(f"{where}{name} must be a 6x6 matrix, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise HydrodynamicsError(f"{where}{name} must be finite")
+    scale = max(float(np.max(np.abs(arr))), 1e-300)
+    asym = float(np.max(np.abs(arr - arr.T)))
+    if asym > 1e-9 * scale:
+        raise HydrodynamicsError(
+            f"{where}{name} must be symmetric; largest |M - M^T| entry is {asym:.3g}"
+        )
+    sym = 0.5 * (arr + arr.T)
+    lam_min = float(np.linalg.eigvalsh(sym)[0])
+    if lam_min < -1e-9 * scale:
+        raise HydrodynamicsError(
+            f"{where}{name} must be positive semi-definite; smallest eigenvalue is {lam_min:.6g}"
+        )
+    sym.setflags(write=False)
+    return sym

@@ -1,0 +1,68 @@
+"""The fluid the bodies move in: density, gravity and a constant current.
+
+Paper section 40.3.1 assumes a constant flow velocity without vortices; here the
+current is a constant, irrotational velocity field, uniform in the world frame W
+(z up).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hydrodynamics._checks import finite_vector, non_negative, positive
+
+__all__ = ["Fluid", "SEAWATER_DENSITY", "STANDARD_GRAVITY_PAPER"]
+
+SEAWATER_DENSITY = 1025.0
+"""Density of seawater [kg/m^3], paper Table 40.2."""
+
+STANDARD_GRAVITY_PAPER = 9.8
+"""Gravitational acceleration [m/s^2], paper Table 40.2."""
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """Fluid properties.
+
+    Attributes:
+        rho: Density in [kg/m^3], > 0. Default: seawater, Table 40.2.
+        g: Magnitude of gravity in [m/s^2], >= 0, acting along -z of W. Default 9.8
+            (Table 40.2).
+        current: Current velocity v_c_W, shape (3,), in [m/s], world frame. Constant
+            and irrotational (section 40.3.1).
+    """
+
+    rho: float = SEAWATER_DENSITY
+    g: float = STANDARD_GRAVITY_PAPER
+    current: NDArray[np.float64] | ArrayLike = field(default=(0.0, 0.0, 0.0))
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "rho", positive("rho (fluid density)", self.rho, "Fluid: "))
+        object.__setattr__(self, "g", non_negative("g (gravity)", self.g, "Fluid: "))
+        object.__setattr__(
+            self, "current", finite_vector("current (v_c_W)", self.current, 3, "Fluid: ")
+        )
+
+    @property
+    def gravity_W(self) -> NDArray[np.float64]:
+        """Gravity vector in W, shape (3,), [m/s^2]: (0, 0, -g)."""
+        return np.array([0.0, 0.0, -self.g])
+
+    def with_current(self, current: ArrayLike) -> Fluid:
+        """Return a copy with another current [m/s] (world frame)."""
+        return Fluid(rho=self.rho, g=self.g, current=current)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Fluid):
+            return NotImplemented
+        return (
+            self.rho == other.rho
+            and self.g == other.g
+            and bool(np.array_equal(self.current, other.current))
+        )
+
+    def __hash__(self) -> int:
+        return hash((self.rho, self.g, tuple(np.asarray(self.current).tolist())))

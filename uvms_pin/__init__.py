@@ -1,0 +1,79 @@
+"""uvms-pin: dynamics of an underwater vehicle-manipulator system.
+
+>>> from uvms_pin import UVMS
+>>> uvms = UVMS.from_urdf()          # the bundled five-function UVMS
+>>> uvms.nq, uvms.nv
+(11, 10)
+
+Heavy modules (Pinocchio) are imported on first use of a name, so that
+``uvms_pin.kane`` and the URDF tools work without Pinocchio.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from hydrodynamics import Fluid, HydrodynamicsError
+from uvms_pin.errors import (
+    ExportError,
+    HydroModelError,
+    ModelMismatchError,
+    SimulationError,
+    StateError,
+    UnsafeXMLError,
+    URDFError,
+    URDFFileNotFoundError,
+    URDFStructureError,
+    UVMSError,
+)
+
+__version__ = "0.1.0"
+
+_LAZY = {
+    "UVMS": "uvms_pin.system",
+    "HybridSolution": "uvms_pin.system",
+    "HydroOptions": "uvms_pin.dynamics.options",
+    "TERMS": "uvms_pin.dynamics.options",
+    "UVMSPreset": "uvms_pin.description",
+    "PAPER_PRESET": "uvms_pin.description",
+    "preset_to_urdf": "uvms_pin.description",
+    "write_urdf": "uvms_pin.description",
+    "bundled_urdf_path": "uvms_pin.urdf",
+}
+
+__all__ = [
+    "ExportError",
+    "Fluid",
+    "HydroModelError",
+    "HydrodynamicsError",
+    "ModelMismatchError",
+    "SimulationError",
+    "StateError",
+    "URDFError",
+    "URDFFileNotFoundError",
+    "URDFStructureError",
+    "UVMSError",
+    "UnsafeXMLError",
+    "__version__",
+    *sorted(_LAZY),
+]
+
+if TYPE_CHECKING:  # pragma: no cover
+    from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf, write_urdf
+    from uvms_pin.dynamics.options import TERMS, HydroOptions
+    from uvms_pin.system import UVMS, HybridSolution
+    from uvms_pin.urdf import bundled_urdf_path
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'uvms_pin' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -1,0 +1,130 @@
+"""Command line: ``uvms info``, ``uvms urdf``, and the commands of later modules.
+
+Every command reports bad input as one line ``uvms: error: ...`` and exit status 2,
+never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from hydrodynamics import HydrodynamicsError
+from uvms_pin.errors import UVMSError
+
+__all__ = ["main", "build_parser"]
+
+Handler = Callable[[argparse.Namespace], int]
+
+
+def _format_range(lo: float, hi: float, kind: str) -> str:
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        return "unbounded"
+    if kind == "prismatic":
+        return f"[{lo:+.3f}, {hi:+.3f}] m (span {hi - lo:.3f} m)"
+    return (
+        f"[{math.degrees(lo):+.1f}, {math.degrees(hi):+.1f}] deg (span {math.degrees(hi - lo):.1f} deg)"
+    )
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    """Print the model summary."""
+    from uvms_pin.system import UVMS
+
+    uvms = UVMS.from_urdf(args.urdf, locked_joints=() if args.keep_claw else None)
+    rho = uvms.fluid.rho
+    desc = uvms.description
+    print(f"model      {desc.robot_name}  ({uvms.path})")
+    print(f"nq = {uvms.nq}, nv = {uvms.nv}   (q = [p_W(3), quat xyzw(4), joints]; "
+          f"v = [u v w p q r, joint rates])")
+    if uvms.locked_joints:
+        locked = ", ".join(f"{k} at {v:g}" for k, v in uvms.locked_joints.items())
+        print(f"locked     {locked}")
+    print(f"fluid      rho = {rho:g} kg/m^3, g = {uvms.fluid.g:g} m/s^2")
+    print("\njoints")
+    print(f"  {'name':<18}{'type':<12}{'range':<44}")
+    for name in uvms.joint_names:
+        j = desc.joints[name]
+        print(f"  {name:<18}{j.type:<12}{_format_range(j.lower, j.upper, j.type):<44}")
+    print("\nbodies")
+    print(f"  {'link':<16}{'joint':<18}{'shape':<28}{'mass kg':>10}{'volume m^3':>13}"
+          f"{'displaced kg':>14}{'C_D':>7}")
+    for row in uvms.bodies:
+        cds = sorted(set(row.hydro.drag_coefficients))
+        cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
+        print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
+              f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+    total_v = uvms.total_volume
+    print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
+          f"displaced {rho * total_v:.4g} kg, net buoyancy {(rho * total_v - uvms.total_mass):+.4g} kg")
+    root = uvms.bodies.rows[0] if len(uvms.bodies) else None
+    if root is not None and root.name == desc.root_link and total_v > root.volume:
+        ratio = (total_v - root.volume) / root.volume
+        print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
+    return 0
+
+
+def cmd_urdf(args: argparse.Namespace) -> int:
+    """Write a URDF from a preset."""
+    from uvms_pin.description import get_preset, preset_to_urdf, write_urdf
+
+    preset = get_preset(args.preset)
+    if args.output in (None, "-"):
+        sys.stdout.write(preset_to_urdf(preset))
+    else:
+        path = write_urdf(preset, args.output)
+        print(f"wrote {path} (preset '{preset.name}')", file=sys.stderr)
+    return 0
+
+
+_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = []
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``uvms``."""
+    parser = argparse.ArgumentParser(
+        prog="uvms",
+        description="Dynamics of an underwater vehicle-manipulator system (uvms-pin).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
+    p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
+    p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    p.set_defaults(handler=cmd_info)
+
+    p = sub.add_parser("urdf", help="write the URDF of a preset")
+    p.add_argument("--preset", default="paper", help="preset name (default: paper)")
+    p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
+    p.set_defaults(handler=cmd_urdf)
+
+    for add in _EXTRA_COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``uvms`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handler: Handler = args.handler
+    try:
+        return handler(args)
+    except (UVMSError, HydrodynamicsError) as exc:
+        print(f"uvms: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("uvms: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:  # e.g. `uvms info | head`
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

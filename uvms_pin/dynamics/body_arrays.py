@@ -1,0 +1,65 @@
+"""The body table packed into stacked arrays for vectorized evaluation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from hydrodynamics import StripSet
+from uvms_pin.model import BodyTable
+
+__all__ = ["BodyArrays"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class BodyArrays:
+    """Per-body parameters stacked over the n bodies of a table (link frames).
+
+    Attributes:
+        frame_ids: Pinocchio frame of each body, length n.
+        mass: Rigid mass [kg], shape (n,).
+        com_L: Center of gravity [m], shape (n, 3).
+        volume: Displaced volume [m^3], shape (n,).
+        cob_L: Center of buoyancy [m], shape (n, 3).
+        added_mass_L: Added mass at the link origin, shape (n, 6, 6).
+        strips: All drag strips, concatenated.
+        strip_body: Index of the body of each strip, shape (N,).
+    """
+
+    frame_ids: tuple[int, ...]
+    mass: FloatArray
+    com_L: FloatArray
+    volume: FloatArray
+    cob_L: FloatArray
+    added_mass_L: FloatArray
+    strips: StripSet
+    strip_body: NDArray[np.intp]
+
+    @staticmethod
+    def from_table(table: BodyTable, model: pin.Model) -> BodyArrays:
+        """Pack ``table``; ``model`` is the Pinocchio model the frame ids refer to."""
+        del model  # frame ids are already resolved in the table
+        rows = table.rows
+        return BodyArrays(
+            frame_ids=tuple(r.frame_id for r in rows),
+            mass=np.array([r.mass for r in rows]),
+            com_L=np.array([r.com_L for r in rows]).reshape(-1, 3),
+            volume=np.array([r.volume for r in rows]),
+            cob_L=np.array([r.center_of_buoyancy_L for r in rows]).reshape(-1, 3),
+            added_mass_L=np.array([r.added_mass_L for r in rows]).reshape(-1, 6, 6),
+            strips=StripSet.concatenate([r.hydro.strips for r in rows]),
+            strip_body=np.concatenate(
+                [np.full(len(r.hydro.strips), i, dtype=np.intp) for i, r in enumerate(rows)]
+                or [np.zeros(0, dtype=np.intp)]
+            ),
+        )
+
+    @property
+    def n(self) -> int:
+        """Number of bodies."""
+        return len(self.frame_ids)

@@ -1,0 +1,116 @@
+"""Build the floating-base Pinocchio model of a checked URDF.
+
+The root link hangs on a ``JointModelFreeFlyer`` (q: position, quaternion x y z
+w; v: body-frame twist, linear first: the paper's generalized speeds, eq. 40.1).
+Fixed joints are lumped by Pinocchio's parser (each becomes a frame and its
+link's inertia joins the parent body). Continuous joints are passed to Pinocchio
+as revolute joints with unbounded limits, so every actuated joint has one
+coordinate in q. Locked joints (by default the claw of the bundled model) are
+removed with ``pinocchio.buildReducedModel`` at a given position.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from uvms_pin.errors import URDFStructureError
+from uvms_pin.urdf import URDFDescription
+
+__all__ = ["ROOT_JOINT_NAME", "PinocchioBuild", "build_pinocchio_model"]
+
+ROOT_JOINT_NAME = "root_joint"
+_UNBOUNDED = 1.0e10
+
+
+@dataclass(frozen=True)
+class PinocchioBuild:
+    """The Pinocchio model and what it was built from.
+
+    Attributes:
+        model: Floating-base model, after locking joints.
+        full_model: The model before locking.
+        locked_joints: Names of the locked joints and their positions [rad or m].
+    """
+
+    model: pin.Model
+    full_model: pin.Model
+    locked_joints: dict[str, float]
+
+
+def _pinocchio_text(desc: URDFDescription) -> str:
+    root = copy.deepcopy(desc.source.root)
+    for joint in root.findall("joint"):
+        if joint.get("type") == "continuous":
+            joint.set("type", "revolute")
+            limit = joint.find("limit")
+            if limit is None:
+                limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
+            limit.set("lower", repr(-_UNBOUNDED))
+            limit.set("upper", repr(_UNBOUNDED))
+    return ET.tostring(root, encoding="unicode")
+
+
+def build_pinocchio_model(
+    desc: URDFDescription,
+    *,
+    gravity: float,
+    locked_joints: Sequence[str] = (),
+    lock_positions: Mapping[str, float] | None = None,
+) -> PinocchioBuild:
+    """Build the model.
+
+    Args:
+        desc: The validated URDF.
+        gravity: Gravity magnitude [m/s^2]; the model's gravity is (0, 0, -g) in W.
+        locked_joints: Names of joints to lock.
+        lock_positions: Position of each locked joint [rad or m]; default 0 clipped
+            into the joint's limits.
+
+    Raises:
+        URDFStructureError: for an unknown locked joint or a position out of limits,
+            or when Pinocchio refuses the file.
+    """
+    label = desc.source.label
+    try:
+        full = pin.buildModelFromXML(
+            _pinocchio_text(desc), pin.JointModelFreeFlyer(), ROOT_JOINT_NAME
+        )
+    except (RuntimeError, ValueError) as exc:
+        raise URDFStructureError(f"Pinocchio cannot build the model: {exc}", path=label) from exc
+    full.gravity = pin.Motion(np.array([0.0, 0.0, -gravity]), np.zeros(3))
+    lock_positions = dict(lock_positions or {})
+    unknown = set(lock_positions) - set(locked_joints)
+    if unknown:
+        raise URDFStructureError(f"lock positions given for joints not locked: {sorted(unknown)}",
+                                 path=label)
+    q_ref = pin.neutral(full)
+    ids, locked = [], {}
+    for name in locked_joints:
+        spec = desc.joints.get(name)
+        if spec is None or spec.type == "fixed" or not full.existJointName(name):
+            raise URDFStructureError(
+                "cannot lock it: no movable joint of that name in the model",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        jid = full.getJointId(name)
+        value = float(lock_positions.get(name, min(max(0.0, spec.lower), spec.upper)))
+        if not (math.isfinite(value) and spec.lower <= value <= spec.upper):
+            raise URDFStructureError(
+                f"lock position {value!r} is outside the limits [{spec.lower}, {spec.upper}]",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        q_ref[full.joints[jid].idx_q] = value
+        ids.append(jid)
+        locked[name] = value
+    model = pin.buildReducedModel(full, ids, q_ref) if ids else full.copy()
+    model.gravity = full.gravity
+    return PinocchioBuild(model=model, full_model=full, locked_joints=locked)

@@ -1,0 +1,491 @@
+"""The UVMS: a floating-base Pinocchio model with hydrodynamics, for controllers.
+
+Equation of motion (DESIGN.md conventions, SI units):
+
+    M(q) a + h(q, v) = tau
+
+* ``q = [p_W (3), quaternion x y z w (4), joint positions]``, the vehicle pose in
+  the world frame W (z up);
+* ``v = [u, v, w, p, q, r, joint rates]``, the vehicle twist in its body frame
+  {0} then the joint rates: the paper's generalized speeds (eq. 40.1);
+* ``tau = [R_C0 (3), T_C0 (3), joint torques]``: the thruster resultant in {0}
+  (eq. 40.11) and the joint torques (eq. 40.12);
+* ``M = M_RB + sum_i J_i^T M_A,i J_i`` includes the added mass;
+* ``h`` holds everything else: rigid Coriolis and centrifugal terms, the
+  added-mass velocity terms, drag, gravity and buoyancy.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+from numpy.typing import ArrayLike, NDArray
+
+from hydrodynamics import Fluid
+from uvms_pin._arrays import as_configuration, as_vector
+from uvms_pin.dynamics.body_arrays import BodyArrays
+from uvms_pin.dynamics.environment import environment_wrenches, project
+from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
+from uvms_pin.dynamics.options import TERMS, HydroOptions
+from uvms_pin.errors import UVMSError
+from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
+from uvms_pin.urdf import URDFDescription, parse_description, read_urdf
+
+__all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
+
+FloatArray = NDArray[np.float64]
+
+DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
+"""Joints locked when ``locked_joints`` is None and the URDF has them: the bundled
+model's claw (the paper's dynamics has 10 DOF, eq. 40.1)."""
+
+VEHICLE_DOF = 6
+
+
+@dataclass(frozen=True)
+class HybridSolution:
+    """Result of :meth:`UVMS.prescribed_joint_dynamics`.
+
+    Attributes:
+        a: Full generalized acceleration (nv,): vehicle body-frame acceleration
+            [m/s^2, rad/s^2] then the prescribed joint accelerations.
+        tau: Full generalized force (nv,): the given thrust then the joint
+            torques [N m or N] that realize the prescribed motion.
+    """
+
+    a: FloatArray
+    tau: FloatArray
+
+    @property
+    def vehicle_acceleration(self) -> FloatArray:
+        """a[:6]: vehicle body-frame acceleration [m/s^2, rad/s^2]."""
+        return self.a[:VEHICLE_DOF]
+
+    @property
+    def joint_torques(self) -> FloatArray:
+        """tau[6:]: joint torques [N m] (or forces [N] for prismatic joints)."""
+        return self.tau[VEHICLE_DOF:]
+
+
+class UVMS:
+    """Underwater vehicle-manipulator system: Pinocchio dynamics plus hydrodynamics.
+
+    Build it with :meth:`from_urdf`. All methods take and return SI arrays laid
+    out as in the module docstring; inputs are checked and bad ones raise
+    :class:`uvms_pin.StateError`.
+    """
+
+    def __init__(
+        self,
+        description: URDFDescription,
+        build: PinocchioBuild,
+        bodies: BodyTable,
+        fluid: Fluid,
+        hydro: HydroOptions,
+    ):
+        self._description = description
+        self._build = build
+        self._model = build.model
+        self._data = self._model.createData()
+        self._bodies = bodies
+        self._arrays = BodyArrays.from_table(bodies, self._model)
+        self._fluid = fluid
+        self._hydro = hydro
+        if self._model.joints[1].nv != VEHICLE_DOF:
+            raise UVMSError("internal: the first joint is not the free flyer")
+
+    # ------------------------------------------------------------------ building
+    @classmethod
+    def from_urdf(
+        cls,
+        path: str | Path | None = None,
+        *,
+        fluid: Fluid | None = None,
+        hydro: HydroOptions | None = None,
+        locked_joints: Sequence[str] | None = None,
+        lock_positions: Mapping[str, float] | None = None,
+    ) -> UVMS:
+        """Load a URDF as a floating-base UVMS.
+
+        Args:
+            path: URDF file; None for the bundled five-function UVMS
+                (``urdf/uvms_five_function.urdf``).
+            fluid: Fluid; default ``Fluid(rho=1025.0, g=9.8, current=(0, 0, 0))``.
+            hydro: Environment terms; default all on.
+            locked_joints: Joints to lock (Pinocchio reduced model). None locks
+                :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them (the claw of
+                the bundled model); pass ``()`` to keep every joint.
+            lock_positions: Positions of locked joints [rad or m]; default 0 clipped
+                into the limits.
+
+        Raises:
+            URDFError: (and subclasses) for a missing, unsafe or invalid file,
+                naming the file, link or joint.
+        """
+        fluid = Fluid() if fluid is None else fluid
+        hydro = HydroOptions() if hydro is None else hydro
+        if not isinstance(fluid, Fluid):
+            raise UVMSError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
+        if not isinstance(hydro, HydroOptions):
+            raise UVMSError(f"hydro must be a HydroOptions, got {hydro!r}")
+        description = parse_description(read_urdf(path))
+        if locked_joints is None:
+            locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
+        build = build_pinocchio_model(
+            description,
+            gravity=fluid.g if hydro.gravity else 0.0,
+            locked_joints=tuple(locked_joints),
+            lock_positions=lock_positions,
+        )
+        bodies = build_body_table(
+            description,
+            build.model,
+            fluid,
+            drag_order=hydro.drag_order,
+            cuboid_method=hydro.cuboid_drag,
+        )
+        return cls(description, build, bodies, fluid, hydro)
+
+    def with_options(self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None) -> UVMS:
+        """The same system with another fluid and/or other hydrodynamic options."""
+        fluid = self._fluid if fluid is None else fluid
+        hydro = self._hydro if hydro is None else hydro
+        build = build_pinocchio_model(
+            self._description,
+            gravity=fluid.g if hydro.gravity else 0.0,
+            locked_joints=tuple(self._build.locked_joints),
+            lock_positions=self._build.locked_joints,
+        )
+        bodies = build_body_table(
+            self._description, build.model, fluid, drag_order=hydro.drag_order,
+            cuboid_method=hydro.cuboid_drag,
+        )
+        return UVMS(self._description, build, bodies, fluid, hydro)
+
+    # ---------------------------------------------------------------- properties
+    @property
+    def model(self) -> pin.Model:
+        """The Pinocchio model (rigid bodies only; added mass is not in it)."""
+        return self._model
+
+    @property
+    def data(self) -> pin.Data:
+        """The Pinocchio data this object computes with (overwritten by every call)."""
+        return self._data
+
+    @property
+    def nq(self) -> int:
+        """Size of q: 7 + number of joints."""
+        return int(self._model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Size of v, a and tau: 6 + number of joints."""
+        return int(self._model.nv)
+
+    @property
+    def fluid(self) -> Fluid:
+        """The fluid."""
+        return self._fluid
+
+    @property
+    def hydro(self) -> HydroOptions:
+        """The hydrodynamic options."""
+        return self._hydro
+
+    @property
+    def bodies(self) -> BodyTable:
+        """The body table: shape, volume, center of buoyancy, added mass, C_D per link."""
+        return self._bodies
+
+    @property
+    def description(self) -> URDFDescription:
+        """The validated URDF."""
+        return self._description
+
+    @property
+    def path(self) -> Path | None:
+        """The URDF file."""
+        return self._description.source.path
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Movable joints in the order of q[7:] and v[6:]."""
+        return tuple(str(n) for n in self._model.names[2:])
+
+    @property
+    def locked_joints(self) -> dict[str, float]:
+        """Locked joints and their positions."""
+        return dict(self._build.locked_joints)
+
+    @property
+    def joint_lower_limits(self) -> FloatArray:
+        """Lower limits of q[7:] [rad or m] (-inf for continuous joints)."""
+        return np.array([self._description.joints[n].lower for n in self.joint_names])
+
+    @property
+    def joint_upper_limits(self) -> FloatArray:
+        """Upper limits of q[7:] [rad or m] (+inf for continuous joints)."""
+        return np.array([self._description.joints[n].upper for n in self.joint_names])
+
+    @property
+    def total_mass(self) -> float:
+        """Rigid mass of the whole system [kg]."""
+        return float(sum(inertia.mass for inertia in self._model.inertias))
+
+    @property
+    def total_volume(self) -> float:
+        """Displaced volume of the whole system [m^3]."""
+        return self._bodies.total_volume
+
+    # ------------------------------------------------------------- state helpers
+    def neutral(self) -> FloatArray:
+        """Configuration at the origin, level, all joints at 0 (clipped into limits)."""
+        q = pin.neutral(self._model)
+        q[7:] = np.clip(0.0, self.joint_lower_limits, self.joint_upper_limits)
+        return q
+
+    def check_configuration(self, q: ArrayLike) -> FloatArray:
+        """``q`` as a checked array (normalized quaternion); raises StateError."""
+        return as_configuration(q, self.nq)
+
+    def _q(self, q: ArrayLike) -> FloatArray:
+        return as_configuration(q, self.nq)
+
+    def _v(self, v: ArrayLike, name: str = "v") -> FloatArray:
+        return as_vector(name, v, self.nv)
+
+    def integrate(self, q: ArrayLike, dv: ArrayLike) -> FloatArray:
+        """``q (+) dv`` on the configuration manifold (Pinocchio's ``integrate``)."""
+        return pin.integrate(self._model, self._q(q), self._v(dv, "dv"))
+
+    def difference(self, q0: ArrayLike, q1: ArrayLike) -> FloatArray:
+        """Tangent vector dv with ``q0 (+) dv = q1`` (Pinocchio's ``difference``)."""
+        return pin.difference(self._model, self._q(q0), self._q(q1))
+
+    @staticmethod
+    def tau_from_thrust(
+        R_C0: ArrayLike, T_C0: ArrayLike, joint_torques: ArrayLike
+    ) -> FloatArray:
+        """Assemble tau from the thruster resultant and the joint torques.
+
+        Args:
+            R_C0: Thruster force resultant in the vehicle frame {0} [N], (3,), eq. 40.11.
+            T_C0: Thruster moment resultant about {0}'s origin, in {0} [N m], (3,), eq. 40.11.
+            joint_torques: Joint torques T_Ci [N m] (forces [N] for prismatic joints),
+                eq. 40.12.
+
+        Returns:
+            tau, shape (6 + n_joints,).
+        """
+        R = as_vector("R_C0", R_C0, 3)
+        T = as_vector("T_C0", T_C0, 3)
+        joints = np.asarray(joint_torques, dtype=np.float64).reshape(-1)
+        joints = as_vector("joint_torques", joints, joints.size)
+        return np.concatenate([R, T, joints])
+
+    # -------------------------------------------------------------- kinematics
+    def body_kinematics(self, q: ArrayLike, v: ArrayLike) -> BodyKinematics:
+        """Pose, LOCAL twist, J_dot v and LOCAL Jacobian of every body."""
+        return body_kinematics(self._model, self._data, self._arrays, self._q(q), self._v(v))
+
+    # ---------------------------------------------------------------- dynamics
+    def rigid_mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """Rigid-body mass matrix M_RB(q) (CRBA), shape (nv, nv)."""
+        M = pin.crba(self._model, self._data, self._q(q))
+        return np.triu(M) + np.triu(M, 1).T
+
+    def _added_mass_matrix(self, kin: BodyKinematics) -> FloatArray:
+        return np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
+
+    def mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).
+
+        Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block.
+        """
+        q = self._q(q)
+        M = self.rigid_mass_matrix(q)
+        if self._hydro.added_mass and self._arrays.n:
+            kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
+            M = M + self._added_mass_matrix(kin)
+        return M
+
+    def _rigid_bias(self, q: FloatArray, v: FloatArray) -> FloatArray:
+        """Rigid Coriolis and centrifugal terms C_RB(q, v) v (no gravity)."""
+        h = pin.nonLinearEffects(self._model, self._data, q, v)
+        return h - pin.computeGeneralizedGravity(self._model, self._data, q)
+
+    def _environment(
+        self, q: FloatArray, v: FloatArray, a: FloatArray | None
+    ) -> tuple[BodyKinematics, dict[str, FloatArray]]:
+        kin = body_kinematics(self._model, self._data, self._arrays, q, v)
+        return kin, environment_wrenches(self._arrays, kin, self._fluid, self._hydro, a)
+
+    def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
+
+        ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity``.
+        """
+        q, v = self._q(q), self._v(v)
+        kin, wrenches = self._environment(q, v, None)
+        total = project(kin, sum(wrenches.values()))
+        return self._rigid_bias(q, v) - total
+
+    def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
+        """Generalized acceleration ``a = M^-1 (tau - h)``, shape (nv,).
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,) [m/s, rad/s].
+            tau: Generalized force (nv,) [N, N m].
+        """
+        q, v, tau = self._q(q), self._v(v), self._v(tau, "tau")
+        M = self.mass_matrix(q)
+        h = self.nonlinear_effects(q, v)
+        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), tau - h)
+
+    def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
+        """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
+        q, v, a = self._q(q), self._v(v), self._v(a, "a")
+        kin, wrenches = self._environment(q, v, a)
+        M_rb_a = pin.rnea(self._model, self._data, q, v, a) - pin.computeGeneralizedGravity(
+            self._model, self._data, q
+        )
+        return M_rb_a - project(kin, sum(wrenches.values()))
+
+    def hydro_generalized_forces(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike
+    ) -> dict[str, FloatArray]:
+        """Generalized forces of the environment, as applied forces (paper's F_r sign).
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,).
+            a: Generalized acceleration (nv,) (the added-mass term depends on it).
+
+        Returns:
+            ``{"added_mass", "drag", "buoyancy", "gravity", "total"}`` -> (nv,)
+            arrays [N, N m]; ``M_RB a + C_RB v = tau + total``.
+        """
+        q, v, a = self._q(q), self._v(v), self._v(a, "a")
+        kin, wrenches = self._environment(q, v, a)
+        out = {term: project(kin, wrenches[term]) for term in TERMS}
+        out["total"] = sum((out[t] for t in TERMS), np.zeros(self.nv))
+        return out
+
+    def body_wrenches(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike | None = None
+    ) -> dict[str, FloatArray]:
+        """Environment wrench on each body, in its link frame about its origin.
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,).
+            a: Generalized acceleration (nv,); None gives the added-mass term's
+                velocity-dependent part only (as if a = 0).
+
+        Returns:
+            Term -> array (n_bodies, 6) [N, N m], rows in the order of
+            :attr:`bodies`; keys as :meth:`hydro_generalized_forces`.
+        """
+        q, v = self._q(q), self._v(v)
+        a = None if a is None else self._v(a, "a")
+        _, wrenches = self._environment(q, v, a)
+        wrenches["total"] = sum((wrenches[t] for t in TERMS), np.zeros((self._arrays.n, 6)))
+        return wrenches
+
+    def joint_external_forces(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike | None = None
+    ) -> list[pin.Force]:
+        """The environment wrenches as Pinocchio ``fext`` (one Force per joint, LOCAL).
+
+        Gravity is left out: the Pinocchio model's own gravity is (0, 0, -g) when
+        :attr:`HydroOptions.gravity` is on and zero otherwise, so
+        ``pin.rnea(uvms.model, data, q, v, a, fext)`` equals :meth:`inverse_dynamics`
+        and ``pin.aba`` with the same ``fext`` returns ``a``. Use it to feed the
+        wrenches to any Pinocchio algorithm.
+        """
+        q, v = self._q(q), self._v(v)
+        a = None if a is None else self._v(a, "a")
+        _, wrenches = self._environment(q, v, a)
+        total = sum((wrenches[t] for t in TERMS if t != "gravity"), np.zeros((self._arrays.n, 6)))
+        fext = [pin.Force.Zero() for _ in range(self._model.njoints)]
+        for row, wrench in zip(self._bodies, total):
+            jMf = self._model.frames[row.frame_id].placement
+            fext[row.joint_id] += jMf.act(pin.Force(wrench))
+        return fext
+
+    def prescribed_joint_dynamics(
+        self,
+        q: ArrayLike,
+        v: ArrayLike,
+        joint_accelerations: ArrayLike,
+        thrust: ArrayLike | None = None,
+    ) -> HybridSolution:
+        """Vehicle free, joints prescribed: the partial (hybrid) dynamics.
+
+        Solves the vehicle rows of ``M a + h = tau`` for the vehicle acceleration
+        given the joint accelerations and the thrust, then the joint rows for the
+        joint torques that realize the prescribed motion (paper section 40.4: the
+        arm moves, the vehicle floats).
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,).
+            joint_accelerations: Prescribed joint accelerations (nv - 6,) [rad/s^2].
+            thrust: Thruster resultant ``[R_C0; T_C0]`` in {0} (6,) [N, N m];
+                default zero.
+
+        Returns:
+            The full acceleration and the full generalized force.
+        """
+        q, v = self._q(q), self._v(v)
+        n = self.nv - VEHICLE_DOF
+        a_j = as_vector("joint_accelerations", joint_accelerations, n)
+        f_b = np.zeros(VEHICLE_DOF) if thrust is None else as_vector("thrust", thrust, 6)
+        M = self.mass_matrix(q)
+        h = self.nonlinear_effects(q, v)
+        b = slice(0, VEHICLE_DOF)
+        j = slice(VEHICLE_DOF, None)
+        a_b = scipy.linalg.cho_solve(
+            scipy.linalg.cho_factor(M[b, b]), f_b - h[b] - M[b, j] @ a_j
+        )
+        a = np.concatenate([a_b, a_j])
+        tau_j = M[j, :] @ a + h[j]
+        return HybridSolution(a=a, tau=np.concatenate([f_b, tau_j]))
+
+    # ------------------------------------------------------------------ energy
+    def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
+        """``1/2 v^T M(q) v`` [J], with added mass when it is on (relative to W)."""
+        v = self._v(v)
+        return 0.5 * float(v @ self.mass_matrix(q) @ v)
+
+    def potential_energy(self, q: ArrayLike) -> float:
+        """Gravity minus buoyancy potential [J]: ``sum_i g (m_i z_Gi - rho V_i z_Bi)``.
+
+        Terms that are off in :attr:`hydro` are left out; zero height is W's origin.
+        """
+        q = self._q(q)
+        kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
+        g = self._fluid.g
+        arr = self._arrays
+        energy = 0.0
+        if self._hydro.gravity:
+            z_G = kin.p_WL[:, 2] + np.einsum("bj,bj->b", kin.R_WL[:, 2, :], arr.com_L)
+            energy += g * float(arr.mass @ z_G)
+        if self._hydro.buoyancy:
+            z_B = kin.p_WL[:, 2] + np.einsum("bj,bj->b", kin.R_WL[:, 2, :], arr.cob_L)
+            energy -= g * self._fluid.rho * float(arr.volume @ z_B)
+        return energy
+
+    def __repr__(self) -> str:
+        name = self._description.robot_name or "uvms"
+        return (
+            f"UVMS({name!r}, nq={self.nq}, nv={self.nv}, bodies={len(self._bodies)}, "
+            f"terms={self._hydro.enabled_terms})"
+        )

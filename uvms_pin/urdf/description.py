@@ -1,0 +1,390 @@
+"""Validated description of the links and joints of a URDF (no Pinocchio).
+
+:func:`parse_description` walks the checked XML once and refuses, with a message
+naming the file, the link or joint and the value, everything the dynamics cannot
+use: unknown joint types, non-positive dimensions or masses, broken trees,
+malformed ``<hydrodynamics>`` elements (docs/urdf.md). The Pinocchio path takes
+each link's collision shapes from here; the Kane path reads the same file with
+yourdfpy and uses only :func:`parse_hydro_override` from this module.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrodynamics import Cuboid, Cylinder, HydrodynamicsError, HydroOverride, Shape, Sphere
+from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.urdf.safe_xml import URDFSource
+
+__all__ = [
+    "SUPPORTED_JOINT_TYPES",
+    "CollisionSpec",
+    "LinkSpec",
+    "JointSpec",
+    "URDFDescription",
+    "rpy_to_matrix",
+    "parse_description",
+    "parse_hydro_override",
+]
+
+FloatArray = NDArray[np.float64]
+
+SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+
+
+def rpy_to_matrix(rpy: FloatArray | tuple[float, float, float]) -> FloatArray:
+    """URDF roll-pitch-yaw to a rotation matrix, ``Rz(yaw) Ry(pitch) Rx(roll)``."""
+    r, p, y = (float(x) for x in rpy)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+@dataclass(frozen=True)
+class CollisionSpec:
+    """One ``<collision>`` of a link.
+
+    Attributes:
+        kind: 'box', 'cylinder', 'sphere' or 'mesh'.
+        shape: The hydrodynamic shape, or None for a mesh.
+        R_LS: Orientation of the geometry in the link frame, shape (3, 3).
+        p_LS: Origin of the geometry in the link frame [m], shape (3,).
+    """
+
+    kind: str
+    shape: Shape | None
+    R_LS: FloatArray
+    p_LS: FloatArray
+
+
+@dataclass(frozen=True)
+class LinkSpec:
+    """One ``<link>``.
+
+    Attributes:
+        name: Link name.
+        mass: Rigid mass [kg] (0 for a link without ``<inertial>``).
+        com_L: Center of gravity in the link frame [m], shape (3,).
+        collisions: Its collision geometries.
+        override: Its ``<hydrodynamics>`` values, or None.
+    """
+
+    name: str
+    mass: float
+    com_L: FloatArray
+    collisions: tuple[CollisionSpec, ...]
+    override: HydroOverride | None
+
+    @property
+    def needs_hydrodynamics(self) -> bool:
+        """True when the link is a body in the water (has mass, geometry or overrides)."""
+        return self.mass > 0.0 or bool(self.collisions) or self.override is not None
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    """One ``<joint>``.
+
+    Attributes:
+        name: Joint name.
+        type: One of :data:`SUPPORTED_JOINT_TYPES`.
+        parent: Parent link name.
+        child: Child link name.
+        xyz: Origin translation in the parent link frame [m], shape (3,).
+        rpy: Origin roll-pitch-yaw [rad], shape (3,).
+        axis: Unit joint axis in the joint frame, shape (3,).
+        lower: Lower limit [rad or m] (-inf when none).
+        upper: Upper limit [rad or m] (+inf when none).
+    """
+
+    name: str
+    type: str
+    parent: str
+    child: str
+    xyz: FloatArray
+    rpy: FloatArray
+    axis: FloatArray
+    lower: float
+    upper: float
+
+
+@dataclass(frozen=True)
+class URDFDescription:
+    """Links and joints of a checked URDF.
+
+    Attributes:
+        source: The checked document.
+        robot_name: The ``<robot name>``.
+        links: Links by name, in document order.
+        joints: Joints by name, in document order.
+        root_link: Name of the one link that is no joint's child.
+    """
+
+    source: URDFSource
+    robot_name: str
+    links: dict[str, LinkSpec]
+    joints: dict[str, JointSpec]
+    root_link: str
+
+
+class _Context:
+    """Error factory that knows the file."""
+
+    def __init__(self, source: URDFSource):
+        self.label = source.label
+
+    def error(self, element: str, message: str) -> URDFStructureError:
+        return URDFStructureError(message, path=self.label, element=element)
+
+    def hydro_error(self, element: str, message: str) -> HydroModelError:
+        return HydroModelError(message, path=self.label, element=element)
+
+
+def _numbers(ctx: _Context, where: str, what: str, text: str | None, count: int) -> FloatArray:
+    if text is None:
+        raise ctx.error(where, f"{what} is missing")
+    parts = text.split()
+    try:
+        values = np.array([float(x) for x in parts])
+    except ValueError:
+        raise ctx.error(where, f"{what} must be {count} numbers, got {text!r}") from None
+    if values.size != count:
+        raise ctx.error(where, f"{what} must have {count} numbers, got {values.size}: {text!r}")
+    if not np.all(np.isfinite(values)):
+        raise ctx.error(where, f"{what} must be finite, got {text!r}")
+    return values
+
+
+def _positive(ctx: _Context, where: str, what: str, text: str | None) -> float:
+    value = float(_numbers(ctx, where, what, text, 1)[0])
+    if value <= 0.0:
+        raise ctx.error(where, f"{what} must be > 0, got {value:g}")
+    return value
+
+
+def _origin(ctx: _Context, where: str, elem: ET.Element | None) -> tuple[FloatArray, FloatArray]:
+    if elem is None:
+        return np.zeros(3), np.zeros(3)
+    xyz = _numbers(ctx, where, "origin xyz", elem.get("xyz", "0 0 0"), 3)
+    rpy = _numbers(ctx, where, "origin rpy", elem.get("rpy", "0 0 0"), 3)
+    return xyz, rpy
+
+
+def _collision(ctx: _Context, where: str, elem: ET.Element) -> CollisionSpec:
+    xyz, rpy = _origin(ctx, where, elem.find("origin"))
+    geometry = elem.find("geometry")
+    if geometry is None or len(geometry) == 0:
+        raise ctx.error(where, "<collision> has no <geometry>")
+    geo = geometry[0]
+    shape: Shape | None
+    try:
+        if geo.tag == "box":
+            size = _numbers(ctx, where, "box size", geo.get("size"), 3)
+            if np.any(size <= 0.0):
+                raise ctx.error(where, f"box size must be > 0, got {size.tolist()}")
+            shape = Cuboid(tuple(size))
+        elif geo.tag == "cylinder":
+            shape = Cylinder(
+                _positive(ctx, where, "cylinder radius", geo.get("radius")),
+                _positive(ctx, where, "cylinder length", geo.get("length")),
+            )
+        elif geo.tag == "sphere":
+            shape = Sphere(_positive(ctx, where, "sphere radius", geo.get("radius")))
+        elif geo.tag == "mesh":
+            shape = None
+        else:
+            raise ctx.error(where, f"unknown geometry <{geo.tag}>")
+    except HydrodynamicsError as exc:
+        raise ctx.error(where, str(exc)) from exc
+    return CollisionSpec(geo.tag, shape, rpy_to_matrix(rpy), xyz)
+
+
+def parse_hydro_override(
+    elem: ET.Element | None, link: str, label: str | None = None
+) -> HydroOverride | None:
+    """Parse a link's ``<hydrodynamics>`` element (docs/urdf.md).
+
+    Args:
+        elem: The ``<hydrodynamics>`` element, or None.
+        link: Name of the link, for messages.
+        label: File name, for messages.
+
+    Returns:
+        The override, or None when there is no element.
+
+    Raises:
+        HydroModelError: naming the link for a malformed element: wrong number of
+            added-mass entries, non-numeric text, non-positive volume or drag
+            coefficient, non-symmetric or indefinite added mass, unknown child.
+    """
+    if elem is None:
+        return None
+    where = f"link '{link}' <hydrodynamics>"
+
+    def fail(message: str) -> HydroModelError:
+        return HydroModelError(message, path=label, element=where)
+
+    def numbers(what: str, text: str | None, count: int | None) -> list[float]:
+        if text is None or not text.split():
+            raise fail(f"{what} is missing")
+        try:
+            values = [float(x) for x in text.split()]
+        except ValueError:
+            raise fail(f"{what} must be numeric, got {text.strip()!r}") from None
+        if count is not None and len(values) != count:
+            raise fail(f"{what} needs {count} numbers, got {len(values)}")
+        if not all(math.isfinite(v) for v in values):
+            raise fail(f"{what} must be finite, got {text.strip()!r}")
+        return values
+
+    known = {"drag", "volume", "center_of_buoyancy", "added_mass"}
+    for child in elem:
+        if not isinstance(child.tag, str):  # comments
+            continue
+        if child.tag not in known:
+            raise fail(f"unknown child <{child.tag}>; expected one of {sorted(known)}")
+    kwargs: dict[str, object] = {}
+    if (drag := elem.find("drag")) is not None:
+        kwargs["drag_coefficient"] = numbers("<drag coefficient>", drag.get("coefficient"), 1)[0]
+    if (volume := elem.find("volume")) is not None:
+        kwargs["volume"] = numbers("<volume value>", volume.get("value"), 1)[0]
+    if (cob := elem.find("center_of_buoyancy")) is not None:
+        kwargs["center_of_buoyancy"] = numbers("<center_of_buoyancy xyz>", cob.get("xyz"), 3)
+    if (added := elem.find("added_mass")) is not None:
+        values = numbers("<added_mass>", added.text, 36)
+        kwargs["added_mass"] = np.array(values).reshape(6, 6)
+    try:
+        return HydroOverride(**kwargs)  # type: ignore[arg-type]
+    except HydrodynamicsError as exc:
+        raise fail(str(exc)) from exc
+
+
+def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
+    name = elem.get("name")
+    if not name:
+        raise ctx.error("<link>", "a link has no name")
+    where = f"link '{name}'"
+    mass, com = 0.0, np.zeros(3)
+    inertial = elem.find("inertial")
+    if inertial is not None:
+        mass_elem = inertial.find("mass")
+        if mass_elem is None:
+            raise ctx.error(where, "<inertial> has no <mass>")
+        mass = _positive(ctx, where, "mass", mass_elem.get("value"))
+        com, _ = _origin(ctx, where, inertial.find("origin"))
+        inertia = inertial.find("inertia")
+        if inertia is None:
+            raise ctx.error(where, "<inertial> has no <inertia>")
+        keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+        vals = {k: float(_numbers(ctx, where, f"inertia {k}", inertia.get(k, "0"), 1)[0])
+                for k in keys}
+        matrix = np.array(
+            [
+                [vals["ixx"], vals["ixy"], vals["ixz"]],
+                [vals["ixy"], vals["iyy"], vals["iyz"]],
+                [vals["ixz"], vals["iyz"], vals["izz"]],
+            ]
+        )
+        lam = np.linalg.eigvalsh(matrix)
+        if lam[0] < -1e-12 * max(1.0, abs(lam[-1])):
+            raise ctx.error(where, f"inertia is not positive semi-definite (eigenvalues {lam})")
+    collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
+    override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
+    return LinkSpec(name, mass, com, collisions, override)
+
+
+def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:
+    name = elem.get("name")
+    if not name:
+        raise ctx.error("<joint>", "a joint has no name")
+    where = f"joint '{name}'"
+    kind = elem.get("type")
+    if kind not in SUPPORTED_JOINT_TYPES:
+        raise ctx.error(
+            where, f"unknown or unsupported joint type {kind!r}; supported: {SUPPORTED_JOINT_TYPES}"
+        )
+    ends = {}
+    for tag in ("parent", "child"):
+        e = elem.find(tag)
+        link = e.get("link") if e is not None else None
+        if link is None:
+            raise ctx.error(where, f"<{tag} link=...> is missing")
+        if link not in links:
+            raise ctx.error(where, f"{tag} link '{link}' is not defined")
+        ends[tag] = link
+    xyz, rpy = _origin(ctx, where, elem.find("origin"))
+    axis_elem = elem.find("axis")
+    axis = _numbers(ctx, where, "axis", axis_elem.get("xyz"), 3) if axis_elem is not None else (
+        np.array([1.0, 0.0, 0.0]))
+    lower, upper = -math.inf, math.inf
+    if kind != "fixed":
+        norm = float(np.linalg.norm(axis))
+        if norm < 1e-9:
+            raise ctx.error(where, f"axis must be non-zero, got {axis.tolist()}")
+        axis = axis / norm
+    if kind in ("revolute", "prismatic"):
+        limit = elem.find("limit")
+        if limit is None:
+            raise ctx.error(where, f"a {kind} joint needs a <limit>")
+        lower = float(_numbers(ctx, where, "limit lower", limit.get("lower", "0"), 1)[0])
+        upper = float(_numbers(ctx, where, "limit upper", limit.get("upper", "0"), 1)[0])
+        if lower > upper:
+            raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
+    return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper)
+
+
+def parse_description(source: URDFSource) -> URDFDescription:
+    """Validate a checked URDF and describe its links and joints.
+
+    Raises:
+        URDFStructureError: for an invalid link, joint or tree, naming it.
+        HydroModelError: for a malformed ``<hydrodynamics>`` element.
+    """
+    ctx = _Context(source)
+    root = source.root
+    links: dict[str, LinkSpec] = {}
+    for elem in root.findall("link"):
+        link = _link(ctx, elem)
+        if link.name in links:
+            raise ctx.error(f"link '{link.name}'", "is defined twice")
+        links[link.name] = link
+    if not links:
+        raise ctx.error("<robot>", "the URDF has no link")
+    joints: dict[str, JointSpec] = {}
+    parent_of: dict[str, str] = {}
+    for elem in root.findall("joint"):
+        joint = _joint(ctx, elem, links)
+        if joint.name in joints:
+            raise ctx.error(f"joint '{joint.name}'", "is defined twice")
+        if joint.child in parent_of:
+            raise ctx.error(
+                f"joint '{joint.name}'",
+                f"link '{joint.child}' already has parent joint '{parent_of[joint.child]}'",
+            )
+        joints[joint.name] = joint
+        parent_of[joint.child] = joint.name
+    roots = [name for name in links if name not in parent_of]
+    if len(roots) != 1:
+        raise ctx.error("<robot>", f"the URDF must have exactly one root link, found {roots}")
+    # every link reachable from the root (no cycles)
+    children: dict[str, list[str]] = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j.child)
+    seen, stack = set(), [roots[0]]
+    while stack:
+        link = stack.pop()
+        seen.add(link)
+        stack.extend(c for c in children.get(link, []) if c not in seen)
+    if seen != set(links):
+        raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
+    return URDFDescription(source, root.get("name", ""), links, joints, roots[0])

@@ -1,0 +1,97 @@
+"""Read a URDF file safely: no entity expansion, no external references.
+
+The text is parsed once with :mod:`defusedxml`, which refuses any DTD (and so
+"billion laughs" entity bombs and external entities) before anything is expanded.
+Only text that passed this check is handed to Pinocchio's or yourdfpy's parser.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import defusedxml.ElementTree as SafeET
+from defusedxml import DefusedXmlException
+
+from uvms_pin.errors import URDFError, URDFFileNotFoundError, UnsafeXMLError
+
+__all__ = ["URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
+
+BUNDLED_URDF_NAME = "uvms_five_function.urdf"
+
+
+@dataclass(frozen=True)
+class URDFSource:
+    """A URDF document that passed the safety check.
+
+    Attributes:
+        path: File it was read from, or None for an in-memory string.
+        text: The document text.
+        root: The parsed ``<robot>`` element.
+    """
+
+    path: Path | None
+    text: str
+    root: ET.Element
+
+    @property
+    def label(self) -> str:
+        """The file name for messages, or '<string>'."""
+        return str(self.path) if self.path is not None else "<string>"
+
+
+def bundled_urdf_path() -> Path:
+    """Path of the bundled paper UVMS, ``urdf/uvms_five_function.urdf``."""
+    return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(BUNDLED_URDF_NAME)))
+
+
+def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
+    """Check and parse URDF text.
+
+    Args:
+        text: The XML document.
+        path: Where it came from, for messages.
+
+    Returns:
+        The checked source.
+
+    Raises:
+        UnsafeXMLError: when the document has a DTD, entities or external references.
+        URDFError: when it is not well-formed XML or its root is not ``<robot>``.
+    """
+    label = str(path) if path is not None else None
+    try:
+        root = SafeET.fromstring(
+            text, forbid_dtd=True, forbid_entities=True, forbid_external=True
+        )
+    except DefusedXmlException as exc:
+        raise UnsafeXMLError(
+            "the XML declares a DTD, entities or external references, which are refused "
+            f"(not expanded) for safety: {exc!r}",
+            path=label,
+        ) from exc
+    except ET.ParseError as exc:
+        raise URDFError(f"malformed XML: {exc}", path=label) from exc
+    if root.tag != "robot":
+        raise URDFError(f"the root element must be <robot>, got <{root.tag}>", path=label)
+    return URDFSource(path=path, text=text, root=root)
+
+
+def read_urdf(path: str | Path | None = None) -> URDFSource:
+    """Read and check a URDF file (None: the bundled model).
+
+    Raises:
+        URDFFileNotFoundError: when the path does not exist or is not a file.
+        UnsafeXMLError: for DTDs, entities or external references.
+        URDFError: for malformed XML or unreadable files.
+    """
+    file = bundled_urdf_path() if path is None else Path(path)
+    if not file.is_file():
+        raise URDFFileNotFoundError("no such URDF file", path=str(file))
+    try:
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise URDFError(f"cannot read the file: {exc}", path=str(file)) from exc
+    return parse_urdf_text(text, file)
