@@ -161,7 +161,8 @@ class HydroBody:
                     f"cuboid drag method must be one of {CUBOID_DRAG_METHODS}, "
                     f"got {cuboid_method!r}"
                 )
-            if has_unsupported_geometry and (override.volume is None or override.added_mass is None):
+            incomplete = override.volume is None or override.added_mass is None
+            if has_unsupported_geometry and incomplete:
                 raise HydrodynamicsError(
                     "its collision geometry is a mesh, whose hydrodynamic shape cannot be "
                     "inferred; use box/cylinder/sphere collision geometry, or give <volume> "

@@ -1,4 +1,4 @@
-"""Added mass of an ellipsoid in an ideal fluid (Lamb's coefficients).
+r"""Added mass of an ellipsoid in an ideal fluid (Lamb's coefficients).
 
 For an ellipsoid with semi-axes ``a, b, c`` along x, y, z, Lamb (Hydrodynamics,
 6th ed. 1932, sections 114 and 373) gives the added mass through the integrals

@@ -178,7 +178,7 @@ class Sphere(Shape):
 
     @property
     def projected_areas(self) -> FloatArray:
-        """pi r^2 along every axis [m^2]."""
+        """Pi r^2 along every axis [m^2]."""
         return np.full(3, math.pi * self.radius**2)
 
     def added_mass(self, rho: float) -> FloatArray:

@@ -56,7 +56,16 @@ __all__ = [
     "UVMSError",
     "UnsafeXMLError",
     "__version__",
-    *sorted(_LAZY),
+    # lazily imported (see _LAZY)
+    "HybridSolution",
+    "HydroOptions",
+    "PAPER_PRESET",
+    "TERMS",
+    "UVMS",
+    "UVMSPreset",
+    "bundled_urdf_path",
+    "preset_to_urdf",
+    "write_urdf",
 ]
 
 if TYPE_CHECKING:  # pragma: no cover

@@ -35,7 +35,7 @@ def atomic_writer(path: Path, mode: str = "w") -> Iterator[IO]:
             yield fh
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(tmp_path, path)
+        tmp_path.replace(path)
     except BaseException as exc:
         with contextlib.suppress(OSError):
             tmp_path.unlink()

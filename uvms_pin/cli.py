@@ -10,7 +10,6 @@ import argparse
 import math
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
 
 from hydrodynamics import HydrodynamicsError
 from uvms_pin.errors import UVMSError
@@ -25,9 +24,8 @@ def _format_range(lo: float, hi: float, kind: str) -> str:
         return "unbounded"
     if kind == "prismatic":
         return f"[{lo:+.3f}, {hi:+.3f}] m (span {hi - lo:.3f} m)"
-    return (
-        f"[{math.degrees(lo):+.1f}, {math.degrees(hi):+.1f}] deg (span {math.degrees(hi - lo):.1f} deg)"
-    )
+    lo_deg, hi_deg = math.degrees(lo), math.degrees(hi)
+    return f"[{lo_deg:+.1f}, {hi_deg:+.1f}] deg (span {hi_deg - lo_deg:.1f} deg)"
 
 
 def cmd_info(args: argparse.Namespace) -> int:
@@ -58,8 +56,9 @@ def cmd_info(args: argparse.Namespace) -> int:
         print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
               f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
     total_v = uvms.total_volume
+    net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
-          f"displaced {rho * total_v:.4g} kg, net buoyancy {(rho * total_v - uvms.total_mass):+.4g} kg")
+          f"displaced {rho * total_v:.4g} kg, net buoyancy {net:+.4g} kg")
     root = uvms.bodies.rows[0] if len(uvms.bodies) else None
     if root is not None and root.name == desc.root_link and total_v > root.volume:
         ratio = (total_v - root.volume) / root.volume

@@ -151,7 +151,9 @@ class UVMS:
         )
         return cls(description, build, bodies, fluid, hydro)
 
-    def with_options(self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None) -> UVMS:
+    def with_options(
+        self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None
+    ) -> UVMS:
         """The same system with another fluid and/or other hydrodynamic options."""
         fluid = self._fluid if fluid is None else fluid
         hydro = self._hydro if hydro is None else hydro
@@ -301,7 +303,9 @@ class UVMS:
         return np.triu(M) + np.triu(M, 1).T
 
     def _added_mass_matrix(self, kin: BodyKinematics) -> FloatArray:
-        return np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
+        """``sum_i J_i^T M_A,i J_i``, symmetrized against round-off."""
+        MA = np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
+        return 0.5 * (MA + MA.T)
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).

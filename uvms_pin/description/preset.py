@@ -76,7 +76,7 @@ class JointRange:
 
     @property
     def span(self) -> float:
-        """upper - lower [rad]."""
+        """Upper - lower [rad]."""
         return self.upper - self.lower
 
 
@@ -100,7 +100,7 @@ class CylinderLink:
 
     @property
     def volume(self) -> float:
-        """pi r^2 L [m^3]."""
+        """Pi r^2 L [m^3]."""
         return math.pi * self.radius**2 * self.length
 
 

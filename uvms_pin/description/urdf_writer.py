@@ -22,10 +22,11 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Callable
 from pathlib import Path
 
+from uvms_pin._files import atomic_write_text
 from uvms_pin.description.preset import CylinderLink, JointRange, UVMSPreset
-from uvms_pin.errors import ExportError
 
 __all__ = ["preset_to_urdf", "write_urdf"]
 
@@ -70,7 +71,13 @@ def _inertial(
     )
 
 
-def _geometry(link: ET.Element, tag: str, origin: tuple, make_shape, material: str | None) -> None:  # noqa: ANN001
+def _geometry(
+    link: ET.Element,
+    tag: str,
+    origin: tuple[tuple[float, ...], ...],
+    make_shape: Callable[[ET.Element], None],
+    material: str | None,
+) -> None:
     elem = ET.SubElement(link, tag)
     _origin(elem, *origin)
     geometry = ET.SubElement(elem, "geometry")
@@ -211,6 +218,4 @@ def write_urdf(preset: UVMSPreset, path: str | Path) -> Path:
     Raises:
         ExportError: when the file cannot be written.
     """
-    from uvms_pin._files import atomic_write_text
-
     return atomic_write_text(Path(path), preset_to_urdf(preset))

@@ -15,7 +15,7 @@ from pathlib import Path
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from uvms_pin.errors import URDFError, URDFFileNotFoundError, UnsafeXMLError
+from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError
 
 __all__ = ["URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
 

@@ -1,0 +1,1 @@
+"""Studies built on uvms-pin (installed as ``uvms_sims``)."""

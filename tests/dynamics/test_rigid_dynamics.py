@@ -1,0 +1,57 @@
+"""Forward and inverse dynamics agree with each other and with M, h."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import TEST_URDFS
+from helpers import random_state
+
+from uvms_pin import UVMS, Fluid, HydroOptions
+
+MODELS = [None, *sorted(TEST_URDFS)]
+
+
+def load(name, **kwargs):
+    return UVMS.from_urdf(None if name is None else TEST_URDFS[name], **kwargs)
+
+
+@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("hydro", [HydroOptions.rigid(), HydroOptions()], ids=["rigid", "hydro"])
+def test_forward_dynamics_is_inverse_mass_matrix_times_residual(name, hydro, rng):
+    uvms = load(name, hydro=hydro, fluid=Fluid(current=(0.4, -0.2, 0.1)))
+    for _ in range(5):
+        q, v, _ = random_state(uvms, rng)
+        tau = 10 * rng.normal(size=uvms.nv)
+        a = uvms.forward_dynamics(q, v, tau)
+        M = uvms.mass_matrix(q)
+        h = uvms.nonlinear_effects(q, v)
+        np.testing.assert_allclose(a, np.linalg.solve(M, tau - h), rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(uvms.inverse_dynamics(q, v, a), tau, rtol=1e-10, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_rigid_path_is_pinocchio(name, rng):
+    """With every environment term off the API is bare Pinocchio without gravity."""
+    uvms = load(name, hydro=HydroOptions.rigid())
+    data = uvms.model.createData()
+    assert np.all(uvms.model.gravity.linear == 0.0)
+    q, v, a = random_state(uvms, rng)
+    tau = rng.normal(size=uvms.nv)
+    np.testing.assert_allclose(uvms.forward_dynamics(q, v, tau),
+                               pin.aba(uvms.model, data, q, v, tau), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(uvms.inverse_dynamics(q, v, a),
+                               pin.rnea(uvms.model, data, q, v, a), rtol=1e-10, atol=1e-10)
+
+
+def test_gravity_matches_pinocchio_generalized_gravity(rng):
+    for name in MODELS:
+        uvms = load(name, hydro=HydroOptions.only("gravity"))
+        q, v, a = random_state(uvms, rng)
+        Q = uvms.hydro_generalized_forces(q, v, a)["gravity"]
+        g = pin.computeGeneralizedGravity(uvms.model, uvms.model.createData(), q)
+        np.testing.assert_allclose(Q, -g, rtol=1e-12, atol=1e-10)
+
+
+def test_tau_from_thrust_layout():
+    tau = UVMS.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+    np.testing.assert_array_equal(tau, np.arange(1, 11))

@@ -1,0 +1,70 @@
+"""Helpers shared by the tests: random states and small URDF builders."""
+
+from __future__ import annotations
+
+import numpy as np
+
+INERTIAL = (
+    '<inertial><origin xyz="{com}"/><mass value="{mass}"/>'
+    '<inertia ixx="{i}" ixy="0" ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial>'
+)
+
+
+def random_quaternion(rng: np.random.Generator) -> np.ndarray:
+    """Uniform random unit quaternion (x, y, z, w)."""
+    q = rng.normal(size=4)
+    return q / np.linalg.norm(q)
+
+
+def random_state(uvms, rng: np.random.Generator, speed: float = 1.0):
+    """(q, v, a) with joint angles inside the limits (or +-pi for unbounded joints)."""
+    q = uvms.neutral()
+    q[:3] = rng.uniform(-2.0, 2.0, 3)
+    q[3:7] = random_quaternion(rng)
+    lo = np.maximum(uvms.joint_lower_limits, -np.pi)
+    hi = np.minimum(uvms.joint_upper_limits, np.pi)
+    q[7:] = rng.uniform(lo, hi)
+    v = speed * rng.normal(size=uvms.nv)
+    a = rng.normal(size=uvms.nv)
+    return q, v, a
+
+
+def link(name: str, body: str = "", mass: float | None = 1.0, com: str = "0 0 0") -> str:
+    """A <link> with an optional inertial block and extra XML inside."""
+    inertial = "" if mass is None else INERTIAL.format(com=com, mass=mass, i=0.01)
+    return f'<link name="{name}">{inertial}{body}</link>'
+
+
+def box(size: str = "0.4 0.3 0.2", origin: str = "") -> str:
+    return f"<collision>{origin}<geometry><box size=\"{size}\"/></geometry></collision>"
+
+
+def cylinder(radius: float = 0.05, length: float = 0.3, origin: str = "") -> str:
+    return (
+        f"<collision>{origin}<geometry><cylinder radius=\"{radius}\" length=\"{length}\"/>"
+        "</geometry></collision>"
+    )
+
+
+def sphere(radius: float = 0.1, origin: str = "") -> str:
+    return f"<collision>{origin}<geometry><sphere radius=\"{radius}\"/></geometry></collision>"
+
+
+def joint(name: str, parent: str, child: str, kind: str = "revolute", xyz: str = "0 0 0",
+          rpy: str = "0 0 0", axis: str = "0 0 1", limits: str = "-1 1") -> str:
+    lo, hi = limits.split()
+    limit = (f'<limit lower="{lo}" upper="{hi}" effort="10" velocity="1"/>'
+             if kind in ("revolute", "prismatic") else "")
+    ax = f'<axis xyz="{axis}"/>' if kind != "fixed" else ""
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}" rpy="{rpy}"/>{ax}{limit}</joint>')
+
+
+def robot(*parts: str, name: str = "test") -> str:
+    return f'<?xml version="1.0"?>\n<robot name="{name}">' + "".join(parts) + "</robot>\n"
+
+
+def single_body_urdf(collision: str, mass: float = 1.0, com: str = "0 0 0",
+                     hydro: str = "") -> str:
+    """A URDF with one floating body (no joints)."""
+    return robot(link("body", collision + hydro, mass=mass, com=com))

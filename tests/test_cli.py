@@ -1,0 +1,52 @@
+"""The uvms command line."""
+
+import subprocess
+import sys
+
+import pytest
+
+from uvms_pin.cli import main
+from uvms_pin.description import PAPER_PRESET, preset_to_urdf
+
+
+def test_info_bundled(capsys):
+    assert main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "nq = 11, nv = 10" in out
+    for name in ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate"):
+        assert name in out
+    assert "span 120.0 deg" in out and "span 190.0 deg" in out
+    assert "span 135.0 deg" in out and "span 180.0 deg" in out
+    assert "179.4" in out  # displaced mass of the vehicle [kg]
+    assert "volume ratio" in out
+
+
+def test_info_other_urdf(capsys):
+    from conftest import TEST_URDFS
+
+    assert main(["info", str(TEST_URDFS["branched"])]) == 0
+    out = capsys.readouterr().out
+    assert "prismatic" in out and "unbounded" in out
+
+
+def test_urdf_to_stdout_and_file(capsys, tmp_path):
+    assert main(["urdf", "--preset", "paper"]) == 0
+    assert capsys.readouterr().out == preset_to_urdf(PAPER_PRESET)
+    out = tmp_path / "p.urdf"
+    assert main(["urdf", "--preset", "paper", "-o", str(out)]) == 0
+    assert out.read_text() == preset_to_urdf(PAPER_PRESET)
+
+
+def test_errors_are_one_line_without_traceback(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "uvms_pin.cli", "info",
+                             str(tmp_path / "missing.urdf")], capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.startswith("uvms: error: ")
+    assert "Traceback" not in result.stderr
+    assert "missing.urdf" in result.stderr
+
+
+@pytest.mark.parametrize("argv", [["urdf", "--preset", "nope"]])
+def test_bad_preset(argv, capsys):
+    assert main(argv) == 2
+    assert "unknown preset 'nope'" in capsys.readouterr().err
