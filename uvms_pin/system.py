@@ -34,7 +34,13 @@ from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
-from uvms_pin.urdf import URDFDescription, parse_description, read_urdf
+from uvms_pin.urdf import (
+    URDFDescription,
+    URDFSource,
+    parse_description,
+    parse_urdf_text,
+    read_urdf,
+)
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 
@@ -127,13 +133,38 @@ class UVMS:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
+        return cls._from_source(read_urdf(path), fluid, hydro, locked_joints, lock_positions)
+
+    @classmethod
+    def from_urdf_text(
+        cls,
+        text: str,
+        *,
+        fluid: Fluid | None = None,
+        hydro: HydroOptions | None = None,
+        locked_joints: Sequence[str] | None = None,
+        lock_positions: Mapping[str, float] | None = None,
+    ) -> UVMS:
+        """Like :meth:`from_urdf`, from URDF text instead of a file (same checks)."""
+        return cls._from_source(parse_urdf_text(text), fluid, hydro, locked_joints,
+                                lock_positions)
+
+    @classmethod
+    def _from_source(
+        cls,
+        source: URDFSource,
+        fluid: Fluid | None,
+        hydro: HydroOptions | None,
+        locked_joints: Sequence[str] | None,
+        lock_positions: Mapping[str, float] | None,
+    ) -> UVMS:
         fluid = Fluid() if fluid is None else fluid
         hydro = HydroOptions() if hydro is None else hydro
         if not isinstance(fluid, Fluid):
             raise UVMSError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
         if not isinstance(hydro, HydroOptions):
             raise UVMSError(f"hydro must be a HydroOptions, got {hydro!r}")
-        description = parse_description(read_urdf(path))
+        description = parse_description(source)
         if locked_joints is None:
             locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
         build = build_pinocchio_model(

@@ -1,0 +1,27 @@
+"""Simulation: integrators on the manifold, prescribed motions, trajectories."""
+
+from uvms_pin.sim.motion import JointMotion, MotionError, QuinticWaypoints
+from uvms_pin.sim.replay import model_for_trajectory
+from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
+from uvms_pin.sim.trajectory import (
+    Trajectory,
+    TrajectoryFileError,
+    euler_zyx,
+    quaternion_to_rotation,
+    tilt_angle,
+)
+
+__all__ = [
+    "METHODS",
+    "JointMotion",
+    "MotionError",
+    "QuinticWaypoints",
+    "SimulationInterrupted",
+    "Trajectory",
+    "TrajectoryFileError",
+    "euler_zyx",
+    "model_for_trajectory",
+    "quaternion_to_rotation",
+    "simulate",
+    "tilt_angle",
+]

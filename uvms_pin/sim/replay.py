@@ -1,0 +1,30 @@
+"""Rebuild the model a trajectory was computed with, from the trajectory's metadata."""
+
+from __future__ import annotations
+
+from hydrodynamics import Fluid
+from uvms_pin.dynamics.options import HydroOptions
+from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
+from uvms_pin.system import UVMS
+
+__all__ = ["model_for_trajectory"]
+
+
+def model_for_trajectory(trajectory: Trajectory) -> UVMS:
+    """The UVMS described by ``trajectory.meta`` (URDF text, fluid, options, locks).
+
+    Raises:
+        TrajectoryFileError: when the metadata lack the URDF text.
+        ModelMismatchError: when the rebuilt model does not fit the arrays.
+    """
+    meta = trajectory.meta
+    text = meta.get("urdf_text")
+    if not text:
+        raise TrajectoryFileError("the trajectory does not carry its URDF (meta['urdf_text'])")
+    fluid = Fluid(**meta["fluid"]) if "fluid" in meta else None
+    hydro = HydroOptions(**meta["hydro"]) if "hydro" in meta else None
+    locked = meta.get("locked_joints", {})
+    uvms = UVMS.from_urdf_text(text, fluid=fluid, hydro=hydro, locked_joints=tuple(locked),
+                               lock_positions=locked)
+    trajectory.check_model(uvms.nq, uvms.nv, uvms.joint_names)
+    return uvms

@@ -1,0 +1,287 @@
+"""Simulate a UVMS: free dynamics under a torque law, or a prescribed arm motion.
+
+``simulate(uvms, q0, v0, duration, ...)`` integrates ``M a + h = tau`` on the
+configuration manifold and returns a :class:`~uvms_pin.sim.trajectory.Trajectory`
+sampled every ``output_dt``. Two ways to drive the system:
+
+* ``controller(t, q, v) -> tau`` (nv,): the controller hook (torque law); and/or
+  ``thrust(t, q, v) -> [R_C0; T_C0]`` (6,) or a constant (6,), the thruster
+  resultant in the vehicle frame (eq. 40.11).
+* ``motion``: a prescribed joint trajectory (positions, velocities and
+  accelerations of time, see :mod:`uvms_pin.sim.motion`). The joints follow it
+  exactly; the vehicle floats free under the partial dynamics
+  (:meth:`uvms_pin.UVMS.prescribed_joint_dynamics`); ``tau`` records the joint
+  torques that realize the motion.
+
+A diverging run (non-finite state, or a speed above ``max_speed``) stops with a
+:class:`~uvms_pin.errors.SimulationError` that says when and in which state, and
+carries the trajectory computed so far (``error.trajectory``). Ctrl-C raises
+:class:`SimulationInterrupted`, which carries it too.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from tqdm import tqdm
+
+from uvms_pin.dynamics.options import TERMS
+from uvms_pin.errors import SimulationError, StateError, UVMSError
+from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
+from uvms_pin.sim.motion import JointMotion
+from uvms_pin.sim.trajectory import Trajectory
+from uvms_pin.system import UVMS
+
+__all__ = ["simulate", "SimulationInterrupted", "METHODS", "trajectory_meta"]
+
+FloatArray = NDArray[np.float64]
+TorqueLaw = Callable[[float, FloatArray, FloatArray], ArrayLike]
+METHODS = ("rk4", "adaptive")
+
+
+class SimulationInterrupted(SimulationError):
+    """The run was interrupted (Ctrl-C); ``trajectory`` holds what was computed."""
+
+
+def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
+    """The metadata a trajectory of ``uvms`` carries (model, fluid, options)."""
+    text = uvms.description.source.text
+    hydro = uvms.hydro
+    return {
+        "model": uvms.description.robot_name,
+        "urdf_path": str(uvms.path) if uvms.path is not None else None,
+        "urdf_sha256": hashlib.sha256(text.encode()).hexdigest(),
+        "urdf_text": text,
+        "joint_names": list(uvms.joint_names),
+        "locked_joints": uvms.locked_joints,
+        "nq": uvms.nq,
+        "nv": uvms.nv,
+        "fluid": {"rho": uvms.fluid.rho, "g": uvms.fluid.g,
+                  "current": [float(x) for x in uvms.fluid.current]},
+        "hydro": {"added_mass": hydro.added_mass, "drag": hydro.drag,
+                  "buoyancy": hydro.buoyancy, "gravity": hydro.gravity,
+                  "current": hydro.current, "cuboid_drag": hydro.cuboid_drag,
+                  "drag_order": hydro.drag_order},
+        **extra,
+    }
+
+
+def _check_positive(name: str, value: float) -> float:
+    x = float(value)
+    if not (math.isfinite(x) and x > 0.0):
+        raise SimulationError(f"{name} must be finite and > 0, got {value!r}")
+    return x
+
+
+class _Run:
+    """One simulation: the dynamics closure, sampling and bookkeeping."""
+
+    def __init__(
+        self,
+        uvms: UVMS,
+        controller: TorqueLaw | None,
+        thrust: TorqueLaw | ArrayLike | None,
+        motion: JointMotion | None,
+        max_speed: float,
+    ):
+        self.uvms = uvms
+        self.controller = controller
+        self.motion = motion
+        self.max_speed = max_speed
+        self.nv = uvms.nv
+        if thrust is None or callable(thrust):
+            self.thrust = thrust
+        else:
+            constant = np.asarray(thrust, dtype=np.float64)
+            if constant.shape != (6,):
+                raise StateError(f"thrust must be a callable or 6 numbers, got {constant.shape}")
+            self.thrust = lambda t, q, v: constant
+        if motion is not None and controller is not None:
+            raise SimulationError("give either a controller (torque law) or a prescribed "
+                                  "motion, not both; use thrust= to drive the vehicle")
+        self.samples: list[dict[str, Any]] = []
+
+    def _thrust(self, t: float, q: FloatArray, v: FloatArray) -> FloatArray:
+        if self.thrust is None:
+            return np.zeros(6)
+        out = np.asarray(self.thrust(t, q, v), dtype=np.float64)  # type: ignore[operator]
+        if out.shape != (6,):
+            raise StateError(f"thrust(t, q, v) must return 6 numbers, got shape {out.shape}")
+        return out
+
+    def constrain(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Overwrite the joint part of (q, v) with the prescription at t."""
+        if self.motion is None:
+            return q, v
+        q = q.copy()
+        v = v.copy()
+        q[7:] = self.motion.positions(t)
+        v[6:] = self.motion.velocities(t)
+        return q, v
+
+    def evaluate(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(a, tau) at a state already consistent with the prescription."""
+        uvms = self.uvms
+        if self.motion is not None:
+            sol = uvms.prescribed_joint_dynamics(q, v, self.motion.accelerations(t),
+                                                 self._thrust(t, q, v))
+            return sol.a, sol.tau
+        tau = np.zeros(self.nv)
+        if self.controller is not None:
+            tau = np.asarray(self.controller(t, q, v), dtype=np.float64)
+            if tau.shape != (self.nv,):
+                raise StateError(f"controller(t, q, v) must return {self.nv} numbers, "
+                                 f"got shape {tau.shape}")
+        tau = tau.copy()
+        tau[:6] += self._thrust(t, q, v)
+        return uvms.forward_dynamics(q, v, tau), tau
+
+    def f(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray,
+                                                                   FloatArray]:
+        q, v = self.constrain(t, q, v)
+        return q, v, self.evaluate(t, q, v)[0]
+
+    def check(self, t: float, q: FloatArray, v: FloatArray) -> None:
+        """Raise SimulationError when the state is not finite or too fast."""
+        finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(v)))
+        speed = float(np.max(np.abs(v))) if finite else math.inf
+        if not finite or speed > self.max_speed:
+            reason = "non-finite state" if not finite else (
+                f"speed {speed:.3g} above max_speed {self.max_speed:g}")
+            raise SimulationError(
+                f"the simulation diverged at t = {t:.6g} s ({reason}); "
+                f"q = {np.array2string(q, precision=4)}, v = {np.array2string(v, precision=4)}",
+                time=t,
+            )
+
+    def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
+        """Store a sample at (t, q, v): accelerations, forces per term, energies."""
+        q, v = self.constrain(t, q, v)
+        self.check(t, q, v)
+        a, tau = self.evaluate(t, q, v)
+        forces = self.uvms.hydro_generalized_forces(q, v, a)
+        self.samples.append({
+            "t": t, "q": q, "v": v, "a": a, "tau": tau, "forces": forces,
+            "kinetic_energy": self.uvms.kinetic_energy(q, v),
+            "potential_energy": self.uvms.potential_energy(q),
+        })
+
+
+def simulate(
+    uvms: UVMS,
+    q0: ArrayLike,
+    v0: ArrayLike | None,
+    duration: float,
+    *,
+    controller: TorqueLaw | None = None,
+    thrust: TorqueLaw | ArrayLike | None = None,
+    motion: JointMotion | None = None,
+    method: str = "rk4",
+    dt: float = 0.005,
+    output_dt: float | None = None,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    max_speed: float = 1.0e3,
+    progress: bool = False,
+    notes: dict[str, Any] | None = None,
+) -> Trajectory:
+    """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
+
+    Args:
+        uvms: The system.
+        q0: Initial configuration (nq,).
+        v0: Initial velocity (nv,); None for rest. With a motion, its joint part is
+            replaced by the prescription.
+        duration: Simulated time [s], > 0.
+        controller: Torque law ``tau(t, q, v)`` (nv,) [N, N m].
+        thrust: Thruster resultant ``[R_C0; T_C0]`` in {0} [N, N m]: a callable
+            ``(t, q, v) -> (6,)`` or a constant (6,); added to the vehicle part.
+        motion: Prescribed joint motion (see :mod:`uvms_pin.sim.motion`).
+        method: ``"rk4"`` (fixed step RKMK4, step ``dt``) or ``"adaptive"`` (scipy
+            DOP853 with ``rtol``/``atol``; ``dt`` is then its largest step).
+        dt: Step [s] of ``"rk4"``.
+        output_dt: Sampling interval of the trajectory [s]; default ``dt`` for
+            ``"rk4"`` (rounded to a multiple of ``dt``) and 0.01 s for ``"adaptive"``.
+        rtol: Relative tolerance of ``"adaptive"``.
+        atol: Absolute tolerance of ``"adaptive"``.
+        max_speed: Largest accepted |v| entry [m/s or rad/s] before the run counts
+            as diverged.
+        progress: Show a tqdm progress bar on stderr.
+        notes: Extra JSON-serializable metadata stored in the trajectory.
+
+    Returns:
+        The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
+
+    Raises:
+        SimulationError: on divergence (with ``.time`` and ``.trajectory``).
+        SimulationInterrupted: on Ctrl-C (with ``.trajectory``).
+        StateError: for bad initial states or controller outputs.
+    """
+    if method not in METHODS:
+        raise SimulationError(f"method must be one of {METHODS}, got {method!r}")
+    duration = _check_positive("duration", duration)
+    dt = _check_positive("dt", dt)
+    q = uvms.check_configuration(q0)
+    v = np.zeros(uvms.nv) if v0 is None else np.array(v0, dtype=np.float64)
+    if v.shape != (uvms.nv,) or not np.all(np.isfinite(v)):
+        raise StateError(f"v0 must be {uvms.nv} finite numbers, got {v0!r}")
+    run = _Run(uvms, controller, thrust, motion, max_speed)
+    if method == "rk4":
+        every = max(1, round((output_dt if output_dt is not None else dt) / dt))
+        n_steps = max(1, math.ceil(duration / dt - 1e-9))
+        h = duration / n_steps
+    else:
+        out = _check_positive("output_dt", output_dt if output_dt is not None else 0.01)
+        n_out = max(1, math.ceil(duration / out - 1e-9))
+        t_out = np.linspace(0.0, duration, n_out + 1)
+
+    meta = trajectory_meta(uvms, method=method, dt=dt, notes=notes or {})
+    bar = tqdm(total=duration, unit="s", desc="simulate", disable=not progress, leave=False,
+               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+    t = 0.0
+    try:
+        q, v = run.constrain(0.0, q, v)
+        run.record(0.0, q, v)
+        if method == "rk4":
+            for k in range(1, n_steps + 1):
+                q, v = rkmk4_step(uvms.model, run.f, t, q, v, h)
+                t = k * h
+                q, v = run.constrain(t, q, v)
+                run.check(t, q, v)
+                if k % every == 0 or k == n_steps:
+                    run.record(t, q, v)
+                    bar.update(t - bar.n)
+        else:
+            integrator = ChartIntegrator(uvms.model, run.f, rtol=rtol, atol=atol, max_step=dt)
+            pending = t_out[1:]
+            while pending.size:
+                t, q, v, samples = integrator.advance(t, q, v, pending)
+                for ts, qs, vs in samples:
+                    run.record(ts, qs, vs)
+                pending = pending[len(samples):]
+                q, v = run.constrain(t, q, v)
+                run.check(t, q, v)
+                bar.update(t - bar.n)
+    except KeyboardInterrupt as exc:
+        raise SimulationInterrupted(
+            f"interrupted at t = {t:.6g} s", time=t,
+            trajectory=Trajectory.from_samples(run.samples, meta, (*TERMS, "total")),
+        ) from exc
+    except (SimulationError, UVMSError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        partial = (Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
+                   if run.samples else None)
+        if isinstance(exc, SimulationError) and exc.time is not None:
+            raise SimulationError(str(exc), time=exc.time, trajectory=partial) from exc
+        raise SimulationError(
+            f"the simulation failed at t = {t:.6g} s: {exc}; "
+            f"q = {np.array2string(q, precision=4)}, v = {np.array2string(v, precision=4)}",
+            time=t, trajectory=partial,
+        ) from exc
+    finally:
+        bar.close()
+    return Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
