@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hydrodynamics.spatial import cross
+
 __all__ = ["gravity_wrench", "buoyancy_wrench"]
 
 FloatArray = NDArray[np.float64]
@@ -22,7 +24,7 @@ def _vertical_force_wrench(R_WL: ArrayLike, f_up: ArrayLike, r_L: ArrayLike) -> 
     """Wrench of a force ``f_up`` along W's +z applied at ``r_L``."""
     up_L = np.asarray(R_WL, dtype=np.float64)[..., 2, :]  # W's z axis in L
     f_L = np.asarray(f_up, dtype=np.float64)[..., None] * up_L
-    return np.concatenate([f_L, np.cross(np.asarray(r_L, dtype=np.float64), f_L)], axis=-1)
+    return np.concatenate([f_L, cross(np.asarray(r_L, dtype=np.float64), f_L)], axis=-1)
 
 
 def gravity_wrench(R_WL: ArrayLike, mass: ArrayLike, com_L: ArrayLike, g: float) -> FloatArray:

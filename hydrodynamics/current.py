@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hydrodynamics.spatial import cross
+
 __all__ = ["relative_twist", "relative_twist_rate_offset"]
 
 FloatArray = NDArray[np.float64]
@@ -45,5 +47,5 @@ def relative_twist_rate_offset(nu_L: ArrayLike, R_WL: ArrayLike, v_c_W: ArrayLik
     nu = np.asarray(nu_L, dtype=np.float64)
     v_c_L = np.einsum("...ji,j->...i", np.asarray(R_WL, dtype=np.float64), np.asarray(v_c_W))
     out = np.zeros(nu.shape)
-    out[..., :3] = np.cross(nu[..., 3:], v_c_L)
+    out[..., :3] = cross(nu[..., 3:], v_c_L)
     return out

@@ -55,6 +55,7 @@ from hydrodynamics._checks import positive
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.quadrature import gauss_legendre
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
+from hydrodynamics.spatial import cross
 
 __all__ = [
     "CuboidDragMethod",
@@ -258,7 +259,7 @@ def strip_resultant(strips: StripSet, dF_L: FloatArray) -> FloatArray:
         Wrench ``[sum s_k dF_k; sum r_k x dF_k]`` [N, N m], shape (6,), link frame.
     """
     force = strips.force_scale @ dF_L
-    moment = np.cross(strips.r_L, dF_L).sum(axis=0)
+    moment = cross(strips.r_L, dF_L).sum(axis=0)
     return np.concatenate([force, moment])
 
 
@@ -295,8 +296,9 @@ def drag_wrenches(
     out = np.zeros((nu_r_L.shape[0], 6))
     if len(strips) == 0:
         return out
-    v_points = nu_r_L[strip_body, :3] + np.cross(nu_r_L[strip_body, 3:], strips.r_L)
+    v_points = nu_r_L[strip_body, :3] + cross(nu_r_L[strip_body, 3:], strips.r_L)
     dF = strip_forces(strips, -v_points)
-    np.add.at(out[:, :3], strip_body, strips.force_scale[:, None] * dF)
-    np.add.at(out[:, 3:], strip_body, np.cross(strips.r_L, dF))
-    return out
+    # sum the strips of each body: one-hot (n, N) matrix times the (N, 6) contributions
+    owner = (strip_body[None, :] == np.arange(out.shape[0])[:, None]).astype(np.float64)
+    return owner @ np.concatenate([strips.force_scale[:, None] * dF, cross(strips.r_L, dF)],
+                                  axis=1)

@@ -11,6 +11,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "cross",
     "skew",
     "motion_cross",
     "force_cross",
@@ -20,6 +21,30 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+
+def cross(a: ArrayLike, b: ArrayLike) -> FloatArray:
+    """Cross product of 3-vectors over the last axis (broadcasting).
+
+    Same result as :func:`numpy.cross`, without its per-call axis handling, which
+    dominates for the small stacks used here.
+
+    Args:
+        a: Vector(s), shape (..., 3).
+        b: Vector(s), shape (..., 3).
+
+    Returns:
+        ``a x b``, shape (..., 3).
+    """
+    a = np.asarray(a, dtype=np.float64)
+    b = np.asarray(b, dtype=np.float64)
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a1 * b2 - a2 * b1
+    out[..., 1] = a2 * b0 - a0 * b2
+    out[..., 2] = a0 * b1 - a1 * b0
+    return out
 
 
 def skew(w: ArrayLike) -> FloatArray:
@@ -58,7 +83,7 @@ def motion_cross(nu: ArrayLike, m: ArrayLike) -> FloatArray:
     m = np.asarray(m, dtype=np.float64)
     v, w = nu[..., :3], nu[..., 3:]
     ml, ma = m[..., :3], m[..., 3:]
-    return np.concatenate([np.cross(w, ml) + np.cross(v, ma), np.cross(w, ma)], axis=-1)
+    return np.concatenate([cross(w, ml) + cross(v, ma), cross(w, ma)], axis=-1)
 
 
 def force_cross(nu: ArrayLike, f: ArrayLike) -> FloatArray:
@@ -78,7 +103,7 @@ def force_cross(nu: ArrayLike, f: ArrayLike) -> FloatArray:
     f = np.asarray(f, dtype=np.float64)
     v, w = nu[..., :3], nu[..., 3:]
     fl, fa = f[..., :3], f[..., 3:]
-    return np.concatenate([np.cross(w, fl), np.cross(v, fl) + np.cross(w, fa)], axis=-1)
+    return np.concatenate([cross(w, fl), cross(v, fl) + cross(w, fa)], axis=-1)
 
 
 def twist_transform(R_AB: ArrayLike, p_AB: ArrayLike) -> FloatArray:

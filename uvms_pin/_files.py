@@ -30,7 +30,10 @@ def atomic_writer(path: Path, mode: str = "w") -> Iterator[IO]:
     except OSError as exc:
         raise ExportError(f"cannot write '{path}': {exc.strerror or exc}") from exc
     tmp_path = Path(tmp)
+    umask = os.umask(0)
+    os.umask(umask)
     try:
+        os.fchmod(fd, 0o666 & ~umask)  # mkstemp creates 0600; give the usual permissions
         with os.fdopen(fd, mode) as fh:
             yield fh
             fh.flush()

@@ -79,7 +79,83 @@ def cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
-_EXTRA_COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = []
+def cmd_simulate(args: argparse.Namespace) -> int:
+    """Run one simulation and save its trajectory."""
+    import numpy as np
+
+    from hydrodynamics import Fluid
+    from uvms_pin.dynamics.options import HydroOptions
+    from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
+    from uvms_pin.system import UVMS
+
+    hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order)
+    uvms = UVMS.from_urdf(args.urdf, fluid=Fluid(current=tuple(args.current)), hydro=hydro)
+    q0 = uvms.neutral()
+    motion = None
+    if args.motion == "sweep":
+        lower, upper = uvms.joint_lower_limits, uvms.joint_upper_limits
+        finite = np.isfinite(lower) & np.isfinite(upper)
+        center = np.where(finite, 0.5 * (lower + upper), 0.0)
+        half = np.where(finite, 0.5 * (upper - lower), np.pi)
+        motion = QuinticWaypoints.back_and_forth(
+            args.motion_fraction * half, center=center, start=args.motion_start,
+            move_time=args.move_time, repeats=args.repeats)
+        q0[7:] = motion.positions(0.0)
+    try:
+        trajectory = simulate(uvms, q0, None, args.duration, motion=motion,
+                              thrust=np.array(args.thrust), method=args.method, dt=args.dt,
+                              output_dt=args.output_dt, progress=not args.quiet)
+    except SimulationInterrupted as exc:
+        if exc.trajectory is not None:
+            exc.trajectory.save(args.output)
+            print(f"uvms simulate: interrupted at t = {exc.time:.3g} s; saved what was "
+                  f"computed to {args.output}", file=sys.stderr)
+        return 130
+    path = trajectory.save(args.output)
+    print(f"wrote {path} ({len(trajectory)} samples, {trajectory.duration:g} s)")
+    if args.html:
+        from uvms_pin.viz import export_html
+
+        html = export_html(uvms, trajectory, args.html)
+        print(f"wrote {html}")
+    return 0
+
+
+def _add_simulate(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("simulate", help="run one simulation and save the trajectory (.npz)")
+    p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
+    p.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
+    p.add_argument("--motion", choices=("none", "sweep"), default="sweep",
+                   help="prescribed arm motion: none (arm joints free, zero torque) or sweep "
+                        "(back and forth through the joint ranges); default sweep")
+    p.add_argument("--motion-fraction", type=float, default=1.0,
+                   help="sweep excursion as a fraction of each half-range")
+    p.add_argument("--motion-start", type=float, default=1.0, help="sweep start time [s]")
+    p.add_argument("--move-time", type=float, default=2.5, help="sweep segment duration [s]")
+    p.add_argument("--repeats", type=int, default=1, help="sweep cycles")
+    p.add_argument("--current", type=float, nargs=3, default=[0.0, 0.0, 0.0],
+                   metavar=("X", "Y", "Z"), help="current in the world frame [m/s]")
+    p.add_argument("--thrust", type=float, nargs=6, default=[0.0] * 6,
+                   metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
+                   help="constant thruster resultant in the vehicle frame [N, N m]")
+    p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4")
+    p.add_argument("--dt", type=float, default=0.01, help="step [s] (adaptive: largest step)")
+    p.add_argument("--output-dt", type=float, default=0.02, help="sampling interval [s]")
+    p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis")
+    p.add_argument("--drag-order", type=int, default=8)
+    p.add_argument("-o", "--output", default="trajectory.npz", help="trajectory file (.npz)")
+    p.add_argument("--html", default=None, help="also write an HTML animation here")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(handler=cmd_simulate)
+
+
+def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
+    """Commands defined next to the code they run (imported when the parser is built)."""
+    from uvms_sims.volume_ratio import add_paper_command
+
+    commands: list[Callable[[argparse._SubParsersAction], None]] = [_add_simulate,
+                                                                     add_paper_command]
+    return commands
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -100,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
     p.set_defaults(handler=cmd_urdf)
 
-    for add in _EXTRA_COMMANDS:
+    for add in _registered_commands():
         add(sub)
     return parser
 

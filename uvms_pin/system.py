@@ -102,6 +102,7 @@ class UVMS:
         self._arrays = BodyArrays.from_table(bodies, self._model)
         self._fluid = fluid
         self._hydro = hydro
+        self._hydro_without_gravity = hydro.replace(gravity=False)
         if self._model.joints[1].nv != VEHICLE_DOF:
             raise UVMSError("internal: the first joint is not the free flyer")
 
@@ -344,32 +345,48 @@ class UVMS:
         Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block.
         """
         q = self._q(q)
+        if not (self._hydro.added_mass and self._arrays.n):
+            return self.rigid_mass_matrix(q)
+        kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
+        return self._mass_matrix(q, kin)
+
+    def _mass_matrix(self, q: FloatArray, kin: BodyKinematics) -> FloatArray:
         M = self.rigid_mass_matrix(q)
         if self._hydro.added_mass and self._arrays.n:
-            kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
             M = M + self._added_mass_matrix(kin)
         return M
 
-    def _rigid_bias(self, q: FloatArray, v: FloatArray) -> FloatArray:
-        """Rigid Coriolis and centrifugal terms C_RB(q, v) v (no gravity)."""
-        h = pin.nonLinearEffects(self._model, self._data, q, v)
-        return h - pin.computeGeneralizedGravity(self._model, self._data, q)
-
     def _environment(
-        self, q: FloatArray, v: FloatArray, a: FloatArray | None
+        self, q: FloatArray, v: FloatArray, a: FloatArray | None, *, with_gravity: bool = True
     ) -> tuple[BodyKinematics, dict[str, FloatArray]]:
         kin = body_kinematics(self._model, self._data, self._arrays, q, v)
-        return kin, environment_wrenches(self._arrays, kin, self._fluid, self._hydro, a)
+        hydro = self._hydro if with_gravity else self._hydro_without_gravity
+        return kin, environment_wrenches(self._arrays, kin, self._fluid, hydro, a)
+
+    def _bias(self, q: FloatArray, v: FloatArray) -> tuple[BodyKinematics, FloatArray]:
+        """Kinematics and h(q, v).
+
+        Gravity on the rigid mass comes from Pinocchio (``model.gravity`` is set
+        from the fluid when the gravity term is on and is zero otherwise); the
+        body-table gravity wrenches give the same generalized force (tested) and
+        are used for reporting only.
+        """
+        kin, wrenches = self._environment(q, v, None, with_gravity=False)
+        h = pin.nonLinearEffects(self._model, self._data, q, v)
+        return kin, h - project(kin, sum(wrenches.values()))
 
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
 
         ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity``.
         """
+        return self._bias(self._q(q), self._v(v))[1]
+
+    def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``(M(q), h(q, v))`` from one kinematics pass."""
         q, v = self._q(q), self._v(v)
-        kin, wrenches = self._environment(q, v, None)
-        total = project(kin, sum(wrenches.values()))
-        return self._rigid_bias(q, v) - total
+        kin, h = self._bias(q, v)
+        return self._mass_matrix(q, kin), h
 
     def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
         """Generalized acceleration ``a = M^-1 (tau - h)``, shape (nv,).
@@ -379,19 +396,15 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        q, v, tau = self._q(q), self._v(v), self._v(tau, "tau")
-        M = self.mass_matrix(q)
-        h = self.nonlinear_effects(q, v)
+        tau = self._v(tau, "tau")
+        M, h = self.mass_matrix_and_bias(q, v)
         return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), tau - h)
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
         q, v, a = self._q(q), self._v(v), self._v(a, "a")
-        kin, wrenches = self._environment(q, v, a)
-        M_rb_a = pin.rnea(self._model, self._data, q, v, a) - pin.computeGeneralizedGravity(
-            self._model, self._data, q
-        )
-        return M_rb_a - project(kin, sum(wrenches.values()))
+        kin, wrenches = self._environment(q, v, a, with_gravity=False)
+        return pin.rnea(self._model, self._data, q, v, a) - project(kin, sum(wrenches.values()))
 
     def hydro_generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
@@ -483,8 +496,7 @@ class UVMS:
         n = self.nv - VEHICLE_DOF
         a_j = as_vector("joint_accelerations", joint_accelerations, n)
         f_b = np.zeros(VEHICLE_DOF) if thrust is None else as_vector("thrust", thrust, 6)
-        M = self.mass_matrix(q)
-        h = self.nonlinear_effects(q, v)
+        M, h = self.mass_matrix_and_bias(q, v)
         b = slice(0, VEHICLE_DOF)
         j = slice(VEHICLE_DOF, None)
         a_b = scipy.linalg.cho_solve(

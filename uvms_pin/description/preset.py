@@ -229,13 +229,24 @@ class UVMSPreset:
         return replace(self, **changes)
 
     def with_vehicle_scale(self, scale: float) -> UVMSPreset:
-        """Scale the vehicle's three dimensions by ``scale`` (mass unchanged).
+        """Scale the vehicle geometrically by ``scale`` (its mass unchanged).
 
-        The volume ratio is divided by ``scale**3``; this is how the paper varies it
-        (section 40.4).
+        The box dimensions and the points on the vehicle (mount point d, center of
+        gravity, center of buoyancy) scale together, so the arm stays on the same
+        spot of the vehicle's surface. The volume ratio is divided by ``scale**3``;
+        this is how the paper varies it (section 40.4).
         """
         s = _positive(f"UVMSPreset '{self.name}'", "scale", scale)
-        return self.replace(vehicle_size=tuple(s * x for x in self.vehicle_size))
+
+        def scaled(v: tuple[float, ...] | None) -> tuple[float, ...] | None:
+            return None if v is None else tuple(s * x for x in v)
+
+        return self.replace(
+            vehicle_size=scaled(self.vehicle_size),
+            mount_point=scaled(self.mount_point),
+            vehicle_com=scaled(self.vehicle_com),
+            vehicle_cob=scaled(self.vehicle_cob),
+        )
 
     @staticmethod
     def field_names() -> tuple[str, ...]:
