@@ -38,7 +38,7 @@ Sphere: one point at the center, ``1/2 rho C_D pi r^2 |U| U``.
 
 The integrand ``|U_perp| U_perp`` has kinks where ``U_perp`` changes sign, so
 Gauss-Legendre converges algebraically there; the quadrature order is a parameter
-and ``tests/hydrodynamics/test_drag.py`` shows the convergence against
+and ``tests/hydro/test_drag.py`` shows the convergence against
 :func:`scipy.integrate.quad`.
 """
 

@@ -151,10 +151,16 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
 
 def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
     """Commands defined next to the code they run (imported when the parser is built)."""
+    from uvms_pin.kane.check import add_check_command
+    from uvms_pin.viz.cli import add_export_html_command
     from uvms_sims.volume_ratio import add_paper_command
 
-    commands: list[Callable[[argparse._SubParsersAction], None]] = [_add_simulate,
-                                                                     add_paper_command]
+    commands: list[Callable[[argparse._SubParsersAction], None]] = [
+        _add_simulate,
+        add_paper_command,
+        add_check_command,
+        add_export_html_command,
+    ]
     return commands
 
 

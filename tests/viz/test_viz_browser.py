@@ -1,0 +1,120 @@
+"""The exported page in a real browser: headless Chromium renders the motion.
+
+Chromium comes from Debian (``apt-get install -y chromium``; .ci/run installs it).
+Without it this test FAILS, unless UVMS_ALLOW_NO_BROWSER=1 is set (then it skips).
+The page is opened with the fragment ``#t=SECONDS``, which the exported page
+understands (seek and pause), at two times of the motion; the screenshots are
+kept in pytest's tmp folder (path printed on failure).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from viz_support import bundled_with_current, simulated_trajectory
+
+from uvms_pin.viz import export_html
+
+WIDTH, HEIGHT = 800, 600
+PANEL = 260  # meshcat's control panel (dat.GUI, 245 px wide) at the top right
+CAPTION = 40  # the caption line at the bottom left
+BROWSERS = ("chromium", "chromium-browser", "google-chrome")
+FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--no-first-run",
+    # WebGL without a GPU runs on SwiftShader; Chromium asks for this opt-in for
+    # trusted content (its automatic fallback is deprecated). Not --use-gl=swiftshader.
+    "--enable-unsafe-swiftshader",
+    "--hide-scrollbars",
+    "--mute-audio",
+    f"--window-size={WIDTH},{HEIGHT}",
+    "--virtual-time-budget=3000",
+)
+
+
+def find_browser() -> str:
+    for name in BROWSERS:
+        found = shutil.which(name)
+        if found:
+            return found
+    message = ("headless Chromium is not installed: .ci/run installs it with "
+               "'apt-get install -y chromium' (set UVMS_ALLOW_NO_BROWSER=1 to skip this test)")
+    if os.environ.get("UVMS_ALLOW_NO_BROWSER") == "1":
+        pytest.skip(message)
+    pytest.fail(message)
+
+
+def screenshot(browser: str, url: str, out: Path) -> np.ndarray:
+    with tempfile.TemporaryDirectory(prefix="uvms-chromium-") as profile:
+        result = subprocess.run(
+            [browser, *FLAGS, f"--user-data-dir={profile}", f"--screenshot={out}", url],
+            capture_output=True, text=True, timeout=60,
+        )
+    assert result.returncode == 0 and out.is_file(), (
+        f"chromium failed ({result.returncode}): {result.stderr[-2000:]}")
+    from PIL import Image
+
+    with Image.open(out) as image:
+        return np.asarray(image.convert("RGB"), dtype=np.int16)
+
+
+def scene_mask(pixels: np.ndarray) -> np.ndarray:
+    """Pixels that differ from the background, in the part of the view not covered
+    by the control panel or the caption. The background is a vertical gradient, so
+    each row's color is taken from the left edge of that row."""
+    view = pixels[:HEIGHT - CAPTION, : WIDTH - PANEL]
+    background = np.median(view[:, :12], axis=1, keepdims=True)
+    return np.abs(view - background).max(axis=2) > 40
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory):
+    browser = find_browser()
+    folder = tmp_path_factory.mktemp("browser")
+    page = export_html(bundled_with_current(), simulated_trajectory(), folder / "motion.html")
+    url = page.resolve().as_uri()
+    return {t: screenshot(browser, f"{url}#t={t}", folder / f"t{t}.png") for t in (0.2, 1.4)}
+
+
+def test_background_is_dark_blue(shots):
+    for pixels in shots.values():
+        corner = pixels[HEIGHT // 2, :12].mean(axis=0)
+        r, g, b = corner
+        assert b > g > r and b < 160, f"background {corner} is not dark blue"
+
+
+def test_vehicle_and_arm_are_drawn(shots):
+    for t, pixels in shots.items():
+        mask = scene_mask(pixels)
+        assert mask.sum() > 0.05 * mask.size, f"t={t}: hardly anything drawn (WebGL failed?)"
+        view = pixels[:HEIGHT - CAPTION, : WIDTH - PANEL]
+        r, g, b = view[..., 0], view[..., 1], view[..., 2]
+        yellow = (r > 140) & (g > 90) & (b < 80) & (r > b + 100)
+        grey = mask & (np.abs(r - g) < 20) & (np.abs(g - b) < 25) & (r > 70)
+        assert yellow.sum() > 20000, f"t={t}: the yellow vehicle is not visible"
+        assert grey.sum() > 500, f"t={t}: the grey arm is not visible"
+
+
+def test_two_times_show_different_poses(shots):
+    a, b = (shots[t][:HEIGHT - CAPTION, : WIDTH - PANEL] for t in (0.2, 1.4))
+    changed = np.abs(a - b).max(axis=2) > 40
+    assert changed.sum() > 2000, "the frames at 0.2 s and 1.4 s look the same"
+
+
+def test_missing_browser_fails_unless_allowed(monkeypatch):
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    monkeypatch.delenv("UVMS_ALLOW_NO_BROWSER", raising=False)
+    with pytest.raises(pytest.fail.Exception, match=r"\.ci/run installs it"):
+        find_browser()
+    monkeypatch.setenv("UVMS_ALLOW_NO_BROWSER", "1")
+    with pytest.raises(pytest.skip.Exception):
+        find_browser()

@@ -1,0 +1,81 @@
+"""The bodies in the water of the Kane tree, each with its :class:`hydrodynamics.HydroBody`.
+
+A link is a body in the water when it has mass, collision geometry or a
+``<hydrodynamics>`` element (:attr:`uvms_pin.kane.tree.TreeLink.in_water`, the rule
+of the Pinocchio path's body table). Its hydrodynamic description — volume,
+center of buoyancy, added mass about the link origin, drag strips, all in the
+link frame L — is built by :meth:`hydrodynamics.HydroBody.from_shapes` from the
+shapes that yourdfpy read (the one construction both paths share).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hydrodynamics import Fluid, HydroBody, HydrodynamicsError
+from uvms_pin.dynamics.options import HydroOptions
+from uvms_pin.errors import HydroModelError
+from uvms_pin.kane.tree import KinematicTree
+
+__all__ = ["WaterBody", "water_bodies"]
+
+
+@dataclass(frozen=True)
+class WaterBody:
+    """A link in the water.
+
+    Attributes:
+        link: Index of the link in :attr:`KinematicTree.links`.
+        name: Link name.
+        hydro: Its hydrodynamic description (link frame L).
+        added_mass_sizes: Spectral norms of the four 3x3 blocks of its added mass,
+            ``[[|M_vv|, |M_vw|], [|M_wv|, |M_ww|]]``, shape (2, 2) (for round-off
+            scales).
+    """
+
+    link: int
+    name: str
+    hydro: HydroBody
+    added_mass_sizes: NDArray[np.float64]
+
+
+def water_bodies(
+    tree: KinematicTree, fluid: Fluid, options: HydroOptions
+) -> tuple[WaterBody, ...]:
+    """Hydrodynamic descriptions of the tree's links that are in the water.
+
+    Args:
+        tree: The kinematic tree.
+        fluid: The fluid (its density scales added mass and drag).
+        options: Drag quadrature order and cuboid method.
+
+    Returns:
+        One :class:`WaterBody` per link in the water, in the order of ``tree.links``.
+
+    Raises:
+        HydroModelError: naming the file and the link when a description cannot be built.
+    """
+    bodies = []
+    for index, link in enumerate(tree.links):
+        if not link.in_water:
+            continue
+        try:
+            hydro = HydroBody.from_shapes(
+                link.name,
+                link.shapes,
+                rho=fluid.rho,
+                override=link.override,
+                drag_order=options.drag_order,
+                cuboid_method=options.cuboid_drag,
+                has_unsupported_geometry=link.has_mesh,
+            )
+        except HydrodynamicsError as exc:
+            raise HydroModelError(str(exc), path=tree.label) from exc
+        M_A = hydro.added_mass_L
+        sizes = np.array([[np.linalg.norm(M_A[i:i + 3, j:j + 3], 2) for j in (0, 3)]
+                          for i in (0, 3)])
+        bodies.append(WaterBody(index, link.name, hydro, sizes))
+    return tuple(bodies)

@@ -1,0 +1,71 @@
+"""The ``uvms export-html`` command: a trajectory file to an HTML animation.
+
+``add_export_html_command(subparsers)`` registers::
+
+    uvms export-html TRAJECTORY_FILE -o OUT.html [--fps 30] [--loop] [--paused]
+                     [--no-path] [--no-current] [--camera auto|fixed|follow]
+                     [--mesh-dir DIR ...]
+
+The model is rebuilt from the trajectory file's metadata
+(:func:`uvms_pin.sim.model_for_trajectory`). Errors are raised as
+:class:`uvms_pin.errors.UVMSError` subclasses, which ``uvms``'s ``main`` prints as
+one line. Heavy modules (Pinocchio, meshcat) are imported when the command runs,
+not when the parser is built.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+__all__ = ["add_export_html_command", "cmd_export_html"]
+
+
+def _format_size(size: int) -> str:
+    return f"{size / 1e6:.2f} MB = {size} bytes"
+
+
+def cmd_export_html(args: argparse.Namespace) -> int:
+    """Load the trajectory, rebuild its model, write the HTML and say where."""
+    from uvms_pin.sim import Trajectory, model_for_trajectory
+    from uvms_pin.viz.export import export_html
+    from uvms_pin.viz.sampling import frame_times
+
+    trajectory = Trajectory.load(args.trajectory)
+    uvms = model_for_trajectory(trajectory)
+    path = export_html(
+        uvms, trajectory, args.output, fps=args.fps, autoplay=not args.paused, loop=args.loop,
+        show_path=not args.no_path, show_current=not args.no_current, camera=args.camera,
+        mesh_dirs=args.mesh_dir,
+    )
+    frames = len(frame_times(trajectory.t, args.fps))
+    print(f"wrote {path} ({_format_size(path.stat().st_size)}, {frames} frames at "
+          f"{args.fps:g} fps, {trajectory.duration:g} s)")
+    return 0
+
+
+def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``export-html`` on the ``uvms`` sub-command parsers; return its parser."""
+    p = subparsers.add_parser(
+        "export-html",
+        help="write a self-contained HTML animation (meshcat) of a trajectory file",
+        description="Write one HTML file that plays the trajectory in a browser, with no "
+                    "Python, server or network (meshcat's viewer is inlined).",
+    )
+    p.add_argument("trajectory", type=Path, metavar="TRAJECTORY_FILE",
+                   help="trajectory file (.npz) written by uvms simulate / Trajectory.save")
+    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.html",
+                   help="HTML file to write")
+    p.add_argument("--fps", type=float, default=30.0,
+                   help="animation frame rate [1/s] (default: 30)")
+    p.add_argument("--loop", action="store_true", help="repeat the animation forever")
+    p.add_argument("--paused", action="store_true", help="do not start playing on opening")
+    p.add_argument("--no-path", action="store_true", help="do not draw the vehicle's path")
+    p.add_argument("--no-current", action="store_true", help="do not draw the current arrow")
+    p.add_argument("--camera", choices=("auto", "fixed", "follow"), default="auto",
+                   help="fixed view of the whole motion, or follow the vehicle; auto follows "
+                        "when the vehicle travels farther than the robot is wide")
+    p.add_argument("--mesh-dir", type=Path, action="append", default=[], metavar="DIR",
+                   help="folder where the URDF's mesh files are looked up (repeatable)")
+    p.set_defaults(handler=cmd_export_html)
+    return p

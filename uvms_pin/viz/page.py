@@ -1,0 +1,157 @@
+"""The self-contained HTML page: meshcat's viewer script and the recorded commands.
+
+Layout of the page, in order:
+
+1. an HTML comment with the viewer script's license notices (three.js and the
+   other bundled libraries are MIT/BSD licensed and ask for their notices);
+2. the viewer script ``meshcat/viewer/dist/main.min.js`` of the installed meshcat
+   package, inlined in a ``<script>`` element (about 0.85 MB);
+3. the recorded commands, a JSON array of base64 strings (one msgpack packet
+   each) in a ``<script type="application/json" id="uvms-commands">`` element;
+4. a short bootstrap script that creates ``MeshCat.Viewer``, decodes each packet
+   and hands it to ``viewer.handle_command_bytearray`` in order, synchronously.
+
+Nothing is fetched: no ``src``/``href`` to another file or host, no server
+(meshcat's ``static_html()`` needs its zmq server to collect the scene; this page
+is written from the recorded commands instead).
+
+The page understands one URL fragment: ``page.html#t=2.5`` opens the animation
+paused at 2.5 s (used by the browser test; handy to share a moment of a motion).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from collections.abc import Sequence
+from importlib import resources
+from pathlib import Path
+
+from uvms_pin.viz.errors import VisualizationError
+
+__all__ = ["COMMANDS_ELEMENT_ID", "build_page", "viewer_script", "viewer_script_path"]
+
+COMMANDS_ELEMENT_ID = "uvms-commands"
+"""Id of the ``<script type="application/json">`` element that holds the commands."""
+
+_BOOTSTRAP = """
+(function () {
+  "use strict";
+  var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+  var packets = JSON.parse(document.getElementById("%(commands_id)s").textContent);
+  packets.forEach(function (text) {
+    var raw = atob(text);
+    var bytes = new Uint8Array(raw.length);
+    for (var i = 0; i < raw.length; i++) { bytes[i] = raw.charCodeAt(i); }
+    viewer.handle_command_bytearray(bytes);
+  });
+  if (%(show_controls)s) {
+    viewer.gui.open();
+    var scene = viewer.gui.__folders && viewer.gui.__folders["Scene"];
+    if (scene) { scene.close(); }
+  }
+  function seekFromHash() {
+    var match = /(?:^#|&)t=([-+0-9.eE]+)/.exec(window.location.hash);
+    if (!match || !viewer.animator.actions.length) { return; }
+    var animator = viewer.animator;
+    var t = Math.max(0, Math.min(animator.duration, parseFloat(match[1])));
+    animator.play();
+    animator.pause();
+    animator.seek(t);
+    animator.display_progress(t);
+  }
+  seekFromHash();
+  window.addEventListener("hashchange", seekFromHash);
+  window.uvmsViewer = viewer;
+})();
+"""
+
+_STYLE = """
+body { margin: 0; background: rgb(%(bg)s); overflow: hidden; }
+#meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }
+#uvms-caption { position: absolute; left: 10px; bottom: 8px; color: #cfe8ff;
+  font: 13px/1.35 sans-serif; pointer-events: none; text-shadow: 0 0 3px #000; }
+"""
+
+
+def viewer_script_path() -> Path:
+    """Path of meshcat's bundled viewer script, ``meshcat/viewer/dist/main.min.js``."""
+    return Path(str(resources.files("meshcat").joinpath("viewer", "dist", "main.min.js")))
+
+
+def viewer_script() -> str:
+    """The viewer script's text.
+
+    Raises:
+        VisualizationError: when the installed meshcat has no viewer script, or one
+            that cannot be inlined (it would contain ``</script``).
+    """
+    path = viewer_script_path()
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise VisualizationError(f"meshcat's viewer script is missing ({path}): {exc}") from exc
+    if "</script" in text.lower():
+        raise VisualizationError(f"meshcat's viewer script {path} cannot be inlined")
+    return text
+
+
+def _license_notice() -> str:
+    path = viewer_script_path().with_name("main.min.js.LICENSE.txt")
+    try:
+        notice = path.read_text(encoding="utf-8")
+    except OSError:
+        notice = ""
+    notice = notice.replace("--", "- -")
+    return (
+        "<!-- The viewer below is meshcat's (github.com/meshcat-dev/meshcat, MIT license), "
+        "which bundles three.js (MIT) and other libraries; their notices:\n"
+        f"{notice}\n-->"
+    )
+
+
+def build_page(
+    packets: Sequence[bytes],
+    *,
+    title: str,
+    caption: str,
+    show_controls: bool = True,
+    background: tuple[int, int, int] = (2, 12, 30),
+) -> str:
+    """The HTML document that replays ``packets`` in meshcat's viewer.
+
+    Args:
+        packets: msgpack-packed meshcat commands, in order.
+        title: Page title (plain text).
+        caption: One line shown at the bottom left (plain text).
+        show_controls: Open meshcat's control panel (play, pause, reset, time
+            scrubber, speed) with the scene tree folded.
+        background: Page color behind the viewer (red, green, blue in 0..255).
+
+    Returns:
+        The page.
+    """
+    commands = json.dumps([base64.b64encode(p).decode("ascii") for p in packets])
+    bootstrap = _BOOTSTRAP % {"commands_id": COMMANDS_ELEMENT_ID,
+                              "show_controls": "true" if show_controls else "false"}
+    style = _STYLE % {"bg": ", ".join(str(int(c)) for c in background)}
+    return "\n".join([
+        "<!DOCTYPE html>",
+        _license_notice(),
+        '<html lang="en">',
+        "<head>",
+        '<meta charset="utf-8">',
+        f"<title>{html.escape(title)}</title>",
+        f"<style>{style}</style>",
+        "</head>",
+        "<body>",
+        '<div id="meshcat-pane"></div>',
+        f'<div id="uvms-caption">{html.escape(caption)}</div>',
+        f"<script>\n{viewer_script()}\n</script>",
+        f'<script type="application/json" id="{COMMANDS_ELEMENT_ID}">{commands}</script>',
+        f"<script>{bootstrap}</script>",
+        "</body>",
+        "</html>",
+        "",
+    ])
