@@ -5,10 +5,11 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import TEST_URDFS
-from helpers import box, cylinder, random_state, single_body_urdf, sphere
 
 from uvms_pin import UVMS, Fluid, HydroOptions
+
+from conftest import TEST_URDFS
+from helpers import box, cylinder, random_state, single_body_urdf, sphere
 
 MODELS = [None, *sorted(TEST_URDFS)]
 CURRENT = Fluid(current=(0.6, -0.4, 0.25))

@@ -3,10 +3,11 @@
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import TEST_URDFS
-from helpers import random_state
 
 from uvms_pin import UVMS, Fluid, HydroOptions
+
+from conftest import TEST_URDFS
+from helpers import random_state
 
 MODELS = [None, *sorted(TEST_URDFS)]
 

@@ -4,9 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yourdfpy
-from conftest import TEST_URDFS
 
 from uvms_pin import UVMS
+
+from conftest import TEST_URDFS
 
 
 @pytest.mark.parametrize("name", sorted(TEST_URDFS))

@@ -1,7 +1,6 @@
 """Each kind of bad URDF gets its own clear error naming the file, element and value."""
 
 import pytest
-from helpers import box, cylinder, joint, link, robot, single_body_urdf
 
 from uvms_pin import UVMS
 from uvms_pin.errors import (
@@ -11,6 +10,8 @@ from uvms_pin.errors import (
     URDFFileNotFoundError,
     URDFStructureError,
 )
+
+from helpers import box, cylinder, joint, link, robot, single_body_urdf
 
 
 def load(path):
