@@ -23,13 +23,14 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin._arrays import as_configuration, as_vector
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
+from uvms_pin.dynamics.fast import FastDynamics
+from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
@@ -102,7 +103,11 @@ class UVMS:
         self._arrays = BodyArrays.from_table(bodies, self._model)
         self._fluid = fluid
         self._hydro = hydro
-        self._hydro_without_gravity = hydro.replace(gravity=False)
+        self._fast = FastDynamics(self._model, self._arrays, fluid, hydro)
+        self._zero_v = np.zeros(self._model.nv)
+        self._zero_thrust = np.zeros(VEHICLE_DOF)
+        self._q_shape = (self._model.nq,)
+        self._v_shape = (self._model.nv,)
         if self._model.joints[1].nv != VEHICLE_DOF:
             raise UVMSError("internal: the first joint is not the free flyer")
 
@@ -334,59 +339,48 @@ class UVMS:
         M = pin.crba(self._model, self._data, self._q(q))
         return np.triu(M) + np.triu(M, 1).T
 
-    def _added_mass_matrix(self, kin: BodyKinematics) -> FloatArray:
-        """``sum_i J_i^T M_A,i J_i``, symmetrized against round-off."""
-        MA = np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
-        return 0.5 * (MA + MA.T)
+    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> FastDynamics:
+        """Run the hot path at (q, v) and return its buffers.
+
+        Float64 vectors of the right sizes go straight to Pinocchio and the kernel,
+        which checks finiteness and the quaternion norm; anything else, or a state
+        the kernel flags, goes through the full checks (which raise StateError, or
+        normalize a nearly-unit quaternion) and is evaluated again.
+        """
+        fast = self._fast
+        if (
+            type(q) is np.ndarray
+            and type(v) is np.ndarray
+            and q.dtype == np.float64
+            and v.dtype == np.float64
+            and q.shape == self._q_shape
+            and v.shape == self._v_shape
+            and fast.evaluate(q, v)
+        ):
+            return fast
+        q, v = self._q(q), self._v(v)
+        if not fast.evaluate(q, v):  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the kernel")
+        return fast
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).
 
         Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block.
         """
-        q = self._q(q)
-        if not (self._hydro.added_mass and self._arrays.n):
-            return self.rigid_mass_matrix(q)
-        kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
-        return self._mass_matrix(q, kin)
-
-    def _mass_matrix(self, q: FloatArray, kin: BodyKinematics) -> FloatArray:
-        M = self.rigid_mass_matrix(q)
-        if self._hydro.added_mass and self._arrays.n:
-            M = M + self._added_mass_matrix(kin)
-        return M
-
-    def _environment(
-        self, q: FloatArray, v: FloatArray, a: FloatArray | None, *, with_gravity: bool = True
-    ) -> tuple[BodyKinematics, dict[str, FloatArray]]:
-        kin = body_kinematics(self._model, self._data, self._arrays, q, v)
-        hydro = self._hydro if with_gravity else self._hydro_without_gravity
-        return kin, environment_wrenches(self._arrays, kin, self._fluid, hydro, a)
-
-    def _bias(self, q: FloatArray, v: FloatArray) -> tuple[BodyKinematics, FloatArray]:
-        """Kinematics and h(q, v).
-
-        Gravity on the rigid mass comes from Pinocchio (``model.gravity`` is set
-        from the fluid when the gravity term is on and is zero otherwise); the
-        body-table gravity wrenches give the same generalized force (tested) and
-        are used for reporting only.
-        """
-        kin, wrenches = self._environment(q, v, None, with_gravity=False)
-        h = pin.nonLinearEffects(self._model, self._data, q, v)
-        return kin, h - project(kin, sum(wrenches.values()))
+        return self._evaluate(q, self._zero_v).mass_matrix()
 
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
 
         ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity``.
         """
-        return self._bias(self._q(q), self._v(v))[1]
+        return self._evaluate(q, v).bias()
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """``(M(q), h(q, v))`` from one kinematics pass."""
-        q, v = self._q(q), self._v(v)
-        kin, h = self._bias(q, v)
-        return self._mass_matrix(q, kin), h
+        """``(M(q), h(q, v))`` from one pass."""
+        fast = self._evaluate(q, v)
+        return fast.mass_matrix(), fast.bias()
 
     def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
         """Generalized acceleration ``a = M^-1 (tau - h)``, shape (nv,).
@@ -396,15 +390,13 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        tau = self._v(tau, "tau")
-        M, h = self.mass_matrix_and_bias(q, v)
-        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), tau - h)
+        fast = self._evaluate(q, v)
+        return fast.solve(self._v(tau, "tau") - fast.h)
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        q, v, a = self._q(q), self._v(v), self._v(a, "a")
-        kin, wrenches = self._environment(q, v, a, with_gravity=False)
-        return pin.rnea(self._model, self._data, q, v, a) - project(kin, sum(wrenches.values()))
+        fast = self._evaluate(q, v)
+        return fast.data.M @ self._v(a, "a") + fast.h
 
     def hydro_generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
@@ -420,11 +412,47 @@ class UVMS:
             ``{"added_mass", "drag", "buoyancy", "gravity", "total"}`` -> (nv,)
             arrays [N, N m]; ``M_RB a + C_RB v = tau + total``.
         """
+        fast = self._evaluate(q, v)
+        a = self._v(a, "a")
+        Q = fast.Q
+        out = {
+            "added_mass": Q[0] - fast.M_add @ a,
+            "drag": Q[1].copy(),
+            "buoyancy": Q[2].copy(),
+            "gravity": Q[3].copy(),
+        }
+        out["total"] = out["added_mass"] + out["drag"] + out["buoyancy"] + out["gravity"]
+        return out
+
+    def reference_terms(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike
+    ) -> tuple[FloatArray, FloatArray, dict[str, FloatArray]]:
+        """``(M, h, forces)`` by the numpy reference path (for tests and checks).
+
+        The same quantities as :meth:`mass_matrix`, :meth:`nonlinear_effects` and
+        :meth:`hydro_generalized_forces`, computed from :meth:`body_kinematics`
+        (per-frame Pinocchio Jacobians), the laws of :mod:`hydrodynamics` and
+        :func:`~uvms_pin.dynamics.environment.project` instead of the compiled kernel.
+        """
         q, v, a = self._q(q), self._v(v), self._v(a, "a")
         kin, wrenches = self._environment(q, v, a)
-        out = {term: project(kin, wrenches[term]) for term in TERMS}
-        out["total"] = sum((out[t] for t in TERMS), np.zeros(self.nv))
-        return out
+        forces = {term: project(kin, wrenches[term]) for term in TERMS}
+        forces["total"] = sum((forces[t] for t in TERMS), np.zeros(self.nv))
+        M = self.rigid_mass_matrix(q)
+        if self._hydro.added_mass:
+            MA = np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
+            M = M + 0.5 * (MA + MA.T)
+        _, at_rest_acceleration = self._environment(q, v, None)
+        rigid_bias = pin.rnea(self._model, self._data, q, v, np.zeros(self.nv))
+        rigid_bias -= pin.computeGeneralizedGravity(self._model, self._data, q)  # 0 when off
+        h = rigid_bias - project(kin, sum(at_rest_acceleration.values()))
+        return M, h, forces
+
+    def _environment(
+        self, q: FloatArray, v: FloatArray, a: FloatArray | None
+    ) -> tuple[BodyKinematics, dict[str, FloatArray]]:
+        kin = body_kinematics(self._model, self._data, self._arrays, q, v)
+        return kin, environment_wrenches(self._arrays, kin, self._fluid, self._hydro, a)
 
     def body_wrenches(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike | None = None
@@ -492,19 +520,13 @@ class UVMS:
         Returns:
             The full acceleration and the full generalized force.
         """
-        q, v = self._q(q), self._v(v)
-        n = self.nv - VEHICLE_DOF
-        a_j = as_vector("joint_accelerations", joint_accelerations, n)
-        f_b = np.zeros(VEHICLE_DOF) if thrust is None else as_vector("thrust", thrust, 6)
-        M, h = self.mass_matrix_and_bias(q, v)
-        b = slice(0, VEHICLE_DOF)
-        j = slice(VEHICLE_DOF, None)
-        a_b = scipy.linalg.cho_solve(
-            scipy.linalg.cho_factor(M[b, b]), f_b - h[b] - M[b, j] @ a_j
-        )
-        a = np.concatenate([a_b, a_j])
-        tau_j = M[j, :] @ a + h[j]
-        return HybridSolution(a=a, tau=np.concatenate([f_b, tau_j]))
+        fast = self._evaluate(q, v)
+        a_j = as_vector("joint_accelerations", joint_accelerations, self.nv - VEHICLE_DOF)
+        f_b = self._zero_thrust if thrust is None else as_vector("thrust", thrust, 6)
+        a = np.empty(self.nv)
+        tau = np.empty(self.nv)
+        hybrid_solve(fast.data.M, fast.h, a_j, f_b, a, tau)
+        return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:

@@ -38,9 +38,16 @@ prescription at time t; free dynamics returns q and v unchanged.
 
 
 def _tangent(model: pin.Model, q0: FloatArray, theta: FloatArray, v: FloatArray) -> FloatArray:
-    """``d theta / dt`` that moves ``q0 (+) theta`` with generalized velocity v."""
-    J = pin.dIntegrate(model, q0, theta, pin.ArgumentPosition.ARG1)
-    return np.linalg.solve(J, v)
+    """``d theta / dt`` that moves ``q0 (+) theta`` with generalized velocity v.
+
+    ``v = dIntegrate/d(dv)(q0, theta) theta_dot``. For the free-flyer root that
+    Jacobian is the right Jacobian of the SE(3) exponential, ``Jexp6(theta_b)``,
+    whose inverse is ``Jlog6(exp6(theta_b))``; every other joint of a UVMS model
+    has one Euclidean coordinate (identity block).
+    """
+    out = v.copy()
+    out[:6] = pin.Jlog6(pin.exp6(theta[:6])) @ v[:6]
+    return out
 
 
 def rkmk4_step(
