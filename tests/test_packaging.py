@@ -5,7 +5,7 @@ from pathlib import Path
 import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
-MAPPED = {"urdf": "uvms_pin.bundled_urdf", "sims": "uvms_sims"}
+MAPPED = {"urdf": "uvms_pin.bundled_urdf", "sims": "uvms_sims", "benchmarks": "uvms_benchmarks"}
 
 
 def test_every_package_is_listed():
@@ -14,7 +14,7 @@ def test_every_package_is_listed():
     found = set()
     for init in ROOT.glob("**/__init__.py"):
         rel = init.parent.relative_to(ROOT)
-        if rel.parts[0] in ("tests", "build", ".venv", "benchmarks") or any(
+        if rel.parts[0] in ("tests", "build", ".venv") or any(
             p.startswith(".") for p in rel.parts
         ):
             continue

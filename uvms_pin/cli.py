@@ -151,6 +151,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
 
 def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
     """Commands defined next to the code they run (imported when the parser is built)."""
+    from uvms_benchmarks.suite import add_bench_command
     from uvms_pin.actuation.cli import add_actuation_command
     from uvms_pin.kane.check import add_check_command
     from uvms_pin.viz.cli import add_export_html_command
@@ -162,6 +163,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
         add_check_command,
         add_export_html_command,
         add_actuation_command,
+        add_bench_command,
     ]
     return commands
 

@@ -26,14 +26,14 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
-from uvms_pin._arrays import as_configuration, as_vector
+from uvms_pin._arrays import QUATERNION_TOLERANCE, as_configuration, as_vector
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
 from uvms_pin.dynamics.fast import FastDynamics
 from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions
-from uvms_pin.errors import UVMSError
+from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
 from uvms_pin.urdf import (
     URDFDescription,
@@ -422,6 +422,92 @@ class UVMS:
             "gravity": Q[3].copy(),
         }
         out["total"] = out["added_mass"] + out["drag"] + out["buoyancy"] + out["gravity"]
+        return out
+
+    # ------------------------------------------------------------------- batch
+    def _batch(self, name: str, value: ArrayLike, width: int) -> FloatArray:
+        """Stack of N states (N, width), checked as a whole."""
+        try:
+            arr = np.ascontiguousarray(value, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise StateError(f"{name} must be an (N, {width}) array of numbers: {exc}") from None
+        if arr.ndim != 2 or arr.shape[1] != width:
+            raise StateError(f"{name} must have shape (N, {width}), got {arr.shape}")
+        if not np.all(np.isfinite(arr)):
+            rows = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[:10].tolist()
+            raise StateError(f"{name} has non-finite entries in rows {rows}")
+        return arr
+
+    def _batch_configurations(self, Q: ArrayLike) -> FloatArray:
+        Q = self._batch("Q", Q, self.nq)
+        norms = np.linalg.norm(Q[:, 3:7], axis=1)
+        bad = np.abs(norms - 1.0) > QUATERNION_TOLERANCE
+        if np.any(bad):
+            rows = np.flatnonzero(bad)[:10].tolist()
+            raise StateError(f"Q[:, 3:7] (vehicle quaternions) must have unit norm; rows {rows} "
+                             f"have norms {norms[rows].tolist()}")
+        if np.any(np.abs(norms - 1.0) > 1e-12):
+            Q = Q.copy()
+            Q[:, 3:7] /= norms[:, None]
+        return Q
+
+    def _batch_pair(self, Q: ArrayLike, V: ArrayLike, name: str = "V") -> tuple[FloatArray,
+                                                                                  FloatArray]:
+        Q = self._batch_configurations(Q)
+        V = self._batch(name, V, self.nv)
+        if V.shape[0] != Q.shape[0]:
+            raise StateError(f"Q has {Q.shape[0]} rows but {name} has {V.shape[0]}")
+        return Q, V
+
+    def forward_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, TAU: ArrayLike) -> FloatArray:
+        """:meth:`forward_dynamics` for N states: rows of Q (N, nq), V, TAU (N, nv).
+
+        The inputs are checked once for the whole batch and the per-state work runs
+        without Python-level checks; returns A (N, nv).
+        """
+        Q, V = self._batch_pair(Q, V)
+        TAU = self._batch("TAU", TAU, self.nv)
+        if TAU.shape[0] != Q.shape[0]:
+            raise StateError(f"Q has {Q.shape[0]} rows but TAU has {TAU.shape[0]}")
+        out = np.empty_like(V)
+        fast = self._fast
+        for k in range(Q.shape[0]):
+            fast.evaluate(Q[k], V[k])
+            out[k] = fast.solve(TAU[k] - fast.h)
+        return out
+
+    def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike) -> FloatArray:
+        """:meth:`inverse_dynamics` for N states; returns TAU (N, nv)."""
+        Q, V = self._batch_pair(Q, V)
+        A = self._batch("A", A, self.nv)
+        if A.shape[0] != Q.shape[0]:
+            raise StateError(f"Q has {Q.shape[0]} rows but A has {A.shape[0]}")
+        out = np.empty_like(V)
+        fast = self._fast
+        M = fast.data.M
+        for k in range(Q.shape[0]):
+            fast.evaluate(Q[k], V[k])
+            out[k] = M @ A[k] + fast.h
+        return out
+
+    def mass_matrix_batch(self, Q: ArrayLike) -> FloatArray:
+        """:meth:`mass_matrix` for N configurations; returns (N, nv, nv)."""
+        Q = self._batch_configurations(Q)
+        out = np.empty((Q.shape[0], self.nv, self.nv))
+        fast = self._fast
+        for k in range(Q.shape[0]):
+            fast.evaluate(Q[k], self._zero_v)
+            out[k] = fast.data.M
+        return out
+
+    def nonlinear_effects_batch(self, Q: ArrayLike, V: ArrayLike) -> FloatArray:
+        """:meth:`nonlinear_effects` for N states; returns H (N, nv)."""
+        Q, V = self._batch_pair(Q, V)
+        out = np.empty_like(V)
+        fast = self._fast
+        for k in range(Q.shape[0]):
+            fast.evaluate(Q[k], V[k])
+            out[k] = fast.h
         return out
 
     def reference_terms(

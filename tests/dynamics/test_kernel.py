@@ -68,3 +68,35 @@ def test_outputs_are_fresh_arrays(bundled):
     bundled.nonlinear_effects(q2, 2 * v)
     np.testing.assert_array_equal(M1, M1_copy)
     np.testing.assert_array_equal(h1, h1_copy)
+
+
+def test_batch_api_equals_single_calls(rng):
+    uvms = UVMS.from_urdf(TEST_URDFS["branched"], fluid=Fluid(current=(0.2, 0.1, 0.0)))
+    states = [random_state(uvms, rng) for _ in range(7)]
+    Q = np.array([s[0] for s in states])
+    V = np.array([s[1] for s in states])
+    A = np.array([s[2] for s in states])
+    TAU = uvms.inverse_dynamics_batch(Q, V, A)
+    for k in range(len(Q)):
+        np.testing.assert_allclose(TAU[k], uvms.inverse_dynamics(Q[k], V[k], A[k]), rtol=1e-13)
+    np.testing.assert_allclose(uvms.forward_dynamics_batch(Q, V, TAU), A, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(uvms.mass_matrix_batch(Q)[3], uvms.mass_matrix(Q[3]))
+    np.testing.assert_allclose(uvms.nonlinear_effects_batch(Q, V)[5],
+                               uvms.nonlinear_effects(Q[5], V[5]))
+
+
+def test_batch_input_errors(bundled):
+    Q = np.tile(bundled.neutral(), (4, 1))
+    V = np.zeros((4, bundled.nv))
+    with pytest.raises(StateError, match=r"V must have shape \(N, 10\)"):
+        bundled.nonlinear_effects_batch(Q, V[:, :3])
+    with pytest.raises(StateError, match="has 4 rows but V has 3"):
+        bundled.nonlinear_effects_batch(Q, V[:3])
+    Q_bad = Q.copy()
+    Q_bad[2, 6] = 3.0
+    with pytest.raises(StateError, match=r"rows \[2\]"):
+        bundled.mass_matrix_batch(Q_bad)
+    V_bad = V.copy()
+    V_bad[1, 0] = np.nan
+    with pytest.raises(StateError, match=r"non-finite entries in rows \[1\]"):
+        bundled.forward_dynamics_batch(Q, V_bad, V)

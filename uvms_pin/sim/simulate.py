@@ -105,6 +105,7 @@ class _Run:
             raise SimulationError("give either a controller (torque law) or a prescribed "
                                   "motion, not both; use thrust= to drive the vehicle")
         self.samples: list[dict[str, Any]] = []
+        self._zero_tau = np.zeros(self.nv)
 
     def _thrust(self, t: float, q: FloatArray, v: FloatArray) -> FloatArray:
         if self.thrust is None:
@@ -131,6 +132,8 @@ class _Run:
             sol = uvms.prescribed_joint_dynamics(q, v, self.motion.accelerations(t),
                                                  self._thrust(t, q, v))
             return sol.a, sol.tau
+        if self.controller is None and self.thrust is None:
+            return uvms.forward_dynamics(q, v, self._zero_tau), self._zero_tau
         tau = np.zeros(self.nv)
         if self.controller is not None:
             tau = np.asarray(self.controller(t, q, v), dtype=np.float64)
@@ -148,8 +151,9 @@ class _Run:
 
     def check(self, t: float, q: FloatArray, v: FloatArray) -> None:
         """Raise SimulationError when the state is not finite or too fast."""
-        finite = bool(np.all(np.isfinite(q)) and np.all(np.isfinite(v)))
-        speed = float(np.max(np.abs(v))) if finite else math.inf
+        total = float(q.sum() + v.sum())
+        finite = total - total == 0.0 or bool(np.all(np.isfinite(q)) and np.all(np.isfinite(v)))
+        speed = float(np.abs(v).max()) if finite else math.inf
         if not finite or speed > self.max_speed:
             reason = "non-finite state" if not finite else (
                 f"speed {speed:.3g} above max_speed {self.max_speed:g}")

@@ -77,6 +77,8 @@ class LinkSpec:
         name: Link name.
         mass: Rigid mass [kg] (0 for a link without ``<inertial>``).
         com_L: Center of gravity in the link frame [m], shape (3,).
+        inertia_L: Rotational inertia about the center of gravity, in link axes
+            [kg m^2], shape (3, 3).
         collisions: Its collision geometries.
         override: Its ``<hydrodynamics>`` values, or None.
     """
@@ -84,6 +86,7 @@ class LinkSpec:
     name: str
     mass: float
     com_L: FloatArray
+    inertia_L: FloatArray
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
 
@@ -276,14 +279,14 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
     if not name:
         raise ctx.error("<link>", "a link has no name")
     where = f"link '{name}'"
-    mass, com = 0.0, np.zeros(3)
+    mass, com, inertia_L = 0.0, np.zeros(3), np.zeros((3, 3))
     inertial = elem.find("inertial")
     if inertial is not None:
         mass_elem = inertial.find("mass")
         if mass_elem is None:
             raise ctx.error(where, "<inertial> has no <mass>")
         mass = _positive(ctx, where, "mass", mass_elem.get("value"))
-        com, _ = _origin(ctx, where, inertial.find("origin"))
+        com, inertial_rpy = _origin(ctx, where, inertial.find("origin"))
         inertia = inertial.find("inertia")
         if inertia is None:
             raise ctx.error(where, "<inertial> has no <inertia>")
@@ -300,9 +303,11 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         lam = np.linalg.eigvalsh(matrix)
         if lam[0] < -1e-12 * max(1.0, abs(lam[-1])):
             raise ctx.error(where, f"inertia is not positive semi-definite (eigenvalues {lam})")
+        R = rpy_to_matrix(inertial_rpy)
+        inertia_L = R @ matrix @ R.T
     collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
     override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
-    return LinkSpec(name, mass, com, collisions, override)
+    return LinkSpec(name, mass, com, inertia_L, collisions, override)
 
 
 def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:

@@ -1,0 +1,291 @@
+"""The benchmark suite: every figure a ratio to a baseline measured in the same run.
+
+Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
+
+* ``forward_dynamics``, ``inverse_dynamics``, ``mass_matrix``, ``nonlinear_effects``
+  against bare ``pin.aba``, ``pin.rnea``, ``pin.crba``, ``pin.nonLinearEffects`` on the
+  same Pinocchio model;
+* ``forward_dynamics`` against MuJoCo's ``mj_forward`` with its ellipsoid fluid model
+  on an equivalent model (``benchmarks/mujoco_model.py``; needs the ``bench`` extra);
+* the Kane path against the Pinocchio path;
+* the batch API over N random states, per state, against the single call;
+* RK4 steps per second of ``simulate`` against ``mj_step`` with MuJoCo's RK4;
+* cost against the number of links (generated chains) and the quadrature order;
+* the wall time of ``uvms paper`` with its defaults.
+
+``python -m benchmarks [--quick] [-o FILE.json]`` or ``uvms bench``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+
+from hydrodynamics import Fluid
+from uvms_pin._files import atomic_write_text
+from uvms_pin.dynamics.options import HydroOptions
+from uvms_pin.sim import simulate
+from uvms_pin.system import UVMS
+
+from .chains import chain_urdf
+from .timing import Timing, time_call
+
+__all__ = ["run_suite", "format_table", "main", "add_bench_command"]
+
+CURRENT = (0.5, 0.0, 0.0)
+
+
+def _states(uvms: UVMS, n: int, seed: int = 7) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    Q = np.tile(uvms.neutral(), (n, 1))
+    Q[:, :3] = rng.uniform(-2, 2, (n, 3))
+    quat = rng.normal(size=(n, 4))
+    Q[:, 3:7] = quat / np.linalg.norm(quat, axis=1, keepdims=True)
+    lo = np.maximum(uvms.joint_lower_limits, -np.pi)
+    hi = np.minimum(uvms.joint_upper_limits, np.pi)
+    Q[:, 7:] = rng.uniform(lo, hi, (n, uvms.nv - 6))
+    V = rng.normal(size=(n, uvms.nv))
+    A = rng.normal(size=(n, uvms.nv))
+    TAU = 10 * rng.normal(size=(n, uvms.nv))
+    return Q, V, A, TAU
+
+
+def _row(name: str, ours: Timing, base: Timing | None, base_name: str, target: str = ""
+         ) -> dict[str, Any]:
+    row = {"name": name, "us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6]}
+    if base is not None:
+        row.update(baseline=base_name, baseline_us=base.us, ratio=ours.median / base.median)
+    row["target"] = target
+    return row
+
+
+def _mujoco() -> Any:
+    try:
+        import mujoco
+    except ImportError:
+        return None
+    return mujoco
+
+
+def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
+              quick: bool = False, paper: bool = True, progress: bool = True) -> dict[str, Any]:
+    """Run every measurement and return the results (JSON-serializable).
+
+    Args:
+        repeat: Timing batches per figure (the median is reported).
+        target: Seconds per timing batch.
+        batch: Number of states of the batch-API measurement.
+        quick: Fewer chain sizes and quadrature orders, short simulations (smoke runs).
+        paper: Also time ``uvms paper`` with its defaults (a minute or so).
+        progress: Print what is being measured on stderr.
+    """
+    def say(text: str) -> None:
+        if progress:
+            print(f"bench: {text}", file=sys.stderr, flush=True)
+
+    rows: list[dict[str, Any]] = []
+    uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    model = uvms.model
+    data = model.createData()
+    Q, V, A, TAU = _states(uvms, max(batch, 1))
+    q, v, a, tau = Q[0], V[0], A[0], TAU[0]
+
+    say("per call against bare Pinocchio")
+    pairs = [
+        ("forward_dynamics", lambda: uvms.forward_dynamics(q, v, tau),
+         lambda: pin.aba(model, data, q, v, tau), "pin.aba", "<= 5x"),
+        ("inverse_dynamics", lambda: uvms.inverse_dynamics(q, v, a),
+         lambda: pin.rnea(model, data, q, v, a), "pin.rnea", "<= 5x"),
+        ("mass_matrix", lambda: uvms.mass_matrix(q),
+         lambda: pin.crba(model, data, q), "pin.crba", ""),
+        ("nonlinear_effects", lambda: uvms.nonlinear_effects(q, v),
+         lambda: pin.nonLinearEffects(model, data, q, v), "pin.nonLinearEffects", ""),
+    ]
+    singles: dict[str, Timing] = {}
+    for name, ours, base, base_name, goal in pairs:
+        t_ours = time_call(ours, repeat=repeat, target=target)
+        t_base = time_call(base, repeat=repeat, target=target)
+        singles[name] = t_ours
+        rows.append(_row(name, t_ours, t_base, base_name, goal))
+
+    mujoco = _mujoco()
+    mj = None
+    if mujoco is not None:
+        say("MuJoCo peer")
+        from .mujoco_model import load_mujoco
+
+        mj_model, mj_data = load_mujoco(uvms)
+        mj_data.qpos[:] = np.concatenate([q[:3], [q[6], q[3], q[4], q[5]], q[7:]])
+        mj_data.qvel[:] = v
+        t_mj = time_call(lambda: mujoco.mj_forward(mj_model, mj_data), repeat=repeat,
+                         target=target)
+        rows.append(_row("forward_dynamics vs MuJoCo", singles["forward_dynamics"], t_mj,
+                         "mujoco.mj_forward (ellipsoid fluid model)", "<= 1x"))
+        mj = (mj_model, mj_data)
+    else:
+        say("MuJoCo not installed (pip install 'uvms-pin[bench]'): peer rows skipped")
+
+    say("Kane path")
+    from uvms_pin.kane import KaneUVMS
+
+    kane = KaneUVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    t_kane = time_call(lambda: kane.forward_dynamics(q, v, tau), repeat=max(3, repeat // 3),
+                       target=target)
+    rows.append(_row("Kane forward_dynamics", t_kane, singles["forward_dynamics"],
+                     "UVMS.forward_dynamics", "reference path"))
+
+    say(f"batch API over {len(Q)} states")
+    start = time.perf_counter()
+    uvms.forward_dynamics_batch(Q, V, TAU)
+    per_state = (time.perf_counter() - start) / len(Q)
+    t_batch = Timing(per_state, per_state, per_state, len(Q), 1)
+    rows.append(_row("forward_dynamics_batch (per state)", t_batch,
+                     singles["forward_dynamics"], "UVMS.forward_dynamics", "<= 0.2x"))
+
+    say("simulation throughput")
+    duration = 1.0 if quick else 5.0
+    dt = 0.005
+    q0 = uvms.neutral()
+    v0 = 0.2 * np.ones(uvms.nv)
+    simulate(uvms, q0, v0, 0.05, dt=dt)
+    start = time.perf_counter()
+    simulate(uvms, q0, v0, duration, dt=dt, output_dt=duration)
+    steps_per_s = duration / dt / (time.perf_counter() - start)
+    sim_row: dict[str, Any] = {"name": "simulate RK4 steps/s", "steps_per_s": steps_per_s,
+                               "target": ">= MuJoCo"}
+    if mj is not None:
+        mj_model, mj_data = mj
+        mj_model.opt.timestep = dt
+        mj_model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+        n_steps = int(duration / dt)
+        for _ in range(50):
+            mujoco.mj_step(mj_model, mj_data)
+        start = time.perf_counter()
+        for _ in range(n_steps):
+            mujoco.mj_step(mj_model, mj_data)
+        mj_rate = n_steps / (time.perf_counter() - start)
+        sim_row.update(baseline="mujoco.mj_step (RK4)", baseline_steps_per_s=mj_rate,
+                       ratio=steps_per_s / mj_rate)
+    rows.append(sim_row)
+
+    say("scaling with the number of links")
+    scaling = []
+    for n_links in (4, 8) if quick else (4, 8, 16, 32):
+        chain = UVMS.from_urdf_text(chain_urdf(n_links), fluid=Fluid(current=CURRENT))
+        Qc, Vc, _, TAUc = _states(chain, 1, seed=n_links)
+        dc = chain.model.createData()
+        t_c = time_call(lambda c=chain, x=Qc[0], y=Vc[0], z=TAUc[0]: c.forward_dynamics(x, y, z),
+                        repeat=repeat, target=target)
+        t_a = time_call(lambda c=chain, d=dc, x=Qc[0], y=Vc[0], z=TAUc[0]:
+                        pin.aba(c.model, d, x, y, z), repeat=repeat, target=target)
+        scaling.append({"links": n_links, "nv": chain.nv, "forward_dynamics_us": t_c.us,
+                        "aba_us": t_a.us, "ratio": t_c.median / t_a.median})
+
+    say("scaling with the quadrature order")
+    orders = []
+    for order in (2, 8, 32) if quick else (2, 4, 8, 16, 32, 64):
+        u = UVMS.from_urdf(fluid=Fluid(current=CURRENT), hydro=HydroOptions(drag_order=order))
+        t_o = time_call(lambda u=u: u.forward_dynamics(q, v, tau), repeat=repeat, target=target)
+        orders.append({"drag_order": order, "strips": int(len(u._arrays.strips)),
+                       "forward_dynamics_us": t_o.us,
+                       "ratio_to_aba": t_o.median / rows[0]["baseline_us"] * 1e6})
+
+    paper_s = None
+    if paper:
+        say("uvms paper with its defaults (about a minute)")
+        with tempfile.TemporaryDirectory() as tmp:
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "uvms_pin.cli", "paper", "--out", tmp,
+                            "--quiet"], check=True, stdout=subprocess.DEVNULL)
+            paper_s = time.perf_counter() - start
+
+    return {
+        "machine": {"platform": platform.platform(), "python": platform.python_version(),
+                    "processor": platform.processor() or platform.machine(),
+                    "cpus": os.cpu_count(), "pinocchio": pin.__version__,
+                    "mujoco": getattr(mujoco, "__version__", None) if mujoco else None},
+        "settings": {"repeat": repeat, "target_s": target, "batch": len(Q), "quick": quick,
+                     "model": "bundled UVMS, all terms on, current (0.5, 0, 0) m/s"},
+        "rows": rows,
+        "scaling_links": scaling,
+        "scaling_quadrature": orders,
+        "uvms_paper_wall_s": paper_s,
+    }
+
+
+def format_table(results: dict[str, Any]) -> str:
+    """The results as a plain-text table."""
+    lines = [f"{'measurement':<38}{'ours':>12}{'baseline':>12}{'ratio':>9}  baseline / target"]
+    for r in results["rows"]:
+        if "steps_per_s" in r:
+            base = r.get("baseline_steps_per_s")
+            lines.append(f"{r['name']:<38}{r['steps_per_s']:>10.0f}/s"
+                         + (f"{base:>10.0f}/s{r['ratio']:>9.3f}  {r['baseline']} / "
+                            f"{r['target']}" if base else f"{'':>12}{'':>9}  {r['target']}"))
+            continue
+        base = r.get("baseline_us")
+        lines.append(f"{r['name']:<38}{r['us']:>10.2f}us"
+                     + (f"{base:>10.2f}us{r['ratio']:>9.2f}  {r['baseline']} / {r['target']}"
+                        if base is not None else ""))
+    lines.append("")
+    lines.append("links  nv  forward_dynamics [us]  pin.aba [us]  ratio")
+    for s in results["scaling_links"]:
+        lines.append(f"{s['links']:>5} {s['nv']:>3} {s['forward_dynamics_us']:>22.2f} "
+                     f"{s['aba_us']:>13.2f} {s['ratio']:>6.2f}")
+    lines.append("")
+    lines.append("drag_order  strips  forward_dynamics [us]  ratio to pin.aba")
+    for s in results["scaling_quadrature"]:
+        lines.append(f"{s['drag_order']:>10} {s['strips']:>7} {s['forward_dynamics_us']:>22.2f} "
+                     f"{s['ratio_to_aba']:>17.2f}")
+    if results.get("uvms_paper_wall_s") is not None:
+        lines.append("")
+        lines.append(f"uvms paper (defaults): {results['uvms_paper_wall_s']:.1f} s wall")
+    return "\n".join(lines)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of the benchmark command."""
+    parser.add_argument("--repeat", type=int, default=15, help="timing batches per figure")
+    parser.add_argument("--target", type=float, default=0.02, help="seconds per timing batch")
+    parser.add_argument("--batch", type=int, default=10_000, help="states of the batch test")
+    parser.add_argument("--quick", action="store_true", help="smoke run: fewer sizes")
+    parser.add_argument("--no-paper", action="store_true", help="do not time `uvms paper`")
+    parser.add_argument("-o", "--output", type=Path, default=Path("benchmark-results.json"),
+                        help="JSON output (default: benchmark-results.json)")
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    """Run the suite, print the table, write the JSON."""
+    results = run_suite(repeat=args.repeat, target=args.target, batch=args.batch,
+                        quick=args.quick, paper=not args.no_paper)
+    print(format_table(results))
+    atomic_write_text(args.output, json.dumps(results, indent=2) + "\n")
+    print(f"\nwrote {args.output}")
+    return 0
+
+
+def add_bench_command(subparsers: Any) -> None:
+    """Register ``uvms bench``."""
+    parser = subparsers.add_parser("bench", help="run the benchmarks (ratios to Pinocchio, "
+                                                 "MuJoCo, Kane)")
+    add_arguments(parser)
+    parser.set_defaults(handler=run_from_args)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m benchmarks``."""
+    parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__)
+    add_arguments(parser)
+    return run_from_args(parser.parse_args(argv))
