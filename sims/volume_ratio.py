@@ -561,7 +561,7 @@ def write_report(results: Sequence[StudyResult], out: Path, wall_time: float,
             lines.append(
                 f"| {100 * ratio:.3f} % | {100 * (ratio / nominal - 1):+.0f} % | "
                 f"{s['max_abs_phi_deg']:.3g} | {s['max_abs_theta_deg']:.3g} | "
-                f"{s['max_tilt_deg']:.3g} | {s['net_buoyancy_kg']:+.3g} | "
+                f"{s['max_tilt_deg']:.3g} | {round(s['net_buoyancy_kg'], 6) + 0.0:+.3g} | "
                 f"{s['final_depth_change_m']:+.3g} |")
         peaks = [result.sweep[r]["max_tilt_deg"] for r in sorted(result.sweep)]
         monotone = all(b >= a for a, b in zip(peaks, peaks[1:]))
