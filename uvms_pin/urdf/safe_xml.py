@@ -43,8 +43,15 @@ class URDFSource:
 
 
 def bundled_urdf_path() -> Path:
-    """Path of the bundled paper UVMS, ``urdf/uvms_five_function.urdf``."""
-    return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(BUNDLED_URDF_NAME)))
+    """Path of the bundled paper UVMS, ``urdf/uvms_five_function.urdf``.
+
+    Installed, the file is the package data ``uvms_pin.bundled_urdf``; imported from a
+    source checkout without installing, it is the repository's ``urdf/`` folder.
+    """
+    try:
+        return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(BUNDLED_URDF_NAME)))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parents[2] / "urdf" / BUNDLED_URDF_NAME
 
 
 def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
