@@ -50,3 +50,37 @@ def test_errors_are_one_line_without_traceback(tmp_path):
 def test_bad_preset(argv, capsys):
     assert main(argv) == 2
     assert "unknown preset 'nope'" in capsys.readouterr().err
+
+
+def test_simulate_writes_a_trajectory_and_html(tmp_path, capsys):
+    from uvms_pin.sim import Trajectory
+
+    out = tmp_path / "run.npz"
+    html = tmp_path / "run.html"
+    argv = ["simulate", "--duration", "0.6", "--move-time", "0.2", "--motion-start", "0.1",
+            "--current", "0.2", "0", "0", "--dt", "0.01", "--output-dt", "0.05", "-o", str(out),
+            "--html", str(html), "--quiet"]
+    assert main(argv) == 0
+    printed = capsys.readouterr().out
+    assert str(out) in printed and str(html) in printed
+    tr = Trajectory.load(out)
+    assert tr.duration == pytest.approx(0.6)
+    assert tr.meta["fluid"]["current"] == [0.2, 0.0, 0.0]
+    assert abs(tr.q[-1, 7:]).max() > 0.01  # the arm swept
+    assert html.stat().st_size > 800_000  # the viewer script is inlined
+
+
+def test_simulate_free_arm_without_motion(tmp_path):
+    from uvms_pin.sim import Trajectory
+
+    out = tmp_path / "free.npz"
+    assert main(["simulate", "--motion", "none", "--duration", "0.2", "-o", str(out),
+                 "--quiet"]) == 0
+    tr = Trajectory.load(out)
+    assert tr.q[-1, 2] > tr.q[0, 2]  # the literal bundled vehicle is buoyant: it rises
+
+
+def test_simulate_bad_urdf_is_one_line(tmp_path, capsys):
+    assert main(["simulate", str(tmp_path / "none.urdf"), "-o", str(tmp_path / "x.npz")]) == 2
+    assert "no such URDF file" in capsys.readouterr().err
+    assert not (tmp_path / "x.npz").exists()
