@@ -32,24 +32,23 @@ from uvms_pin.dynamics.environment import environment_wrenches, project
 from uvms_pin.dynamics.fast import FastDynamics
 from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
-from uvms_pin.dynamics.options import TERMS, HydroOptions
+from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
 from uvms_pin.urdf import (
+    DEFAULT_LOCKED_JOINTS,
     URDFDescription,
     URDFSource,
     parse_description,
     parse_urdf_text,
     read_urdf,
+    resolve_locked_joints,
 )
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 
 FloatArray = NDArray[np.float64]
 
-DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
-"""Joints locked when ``locked_joints`` is None and the URDF has them: the bundled
-model's claw (the paper's dynamics has 10 DOF, eq. 40.1)."""
 
 VEHICLE_DOF = 6
 
@@ -164,20 +163,12 @@ class UVMS:
         locked_joints: Sequence[str] | None,
         lock_positions: Mapping[str, float] | None,
     ) -> UVMS:
-        fluid = Fluid() if fluid is None else fluid
-        hydro = HydroOptions() if hydro is None else hydro
-        if not isinstance(fluid, Fluid):
-            raise UVMSError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
-        if not isinstance(hydro, HydroOptions):
-            raise UVMSError(f"hydro must be a HydroOptions, got {hydro!r}")
+        fluid, hydro = resolve_environment(fluid, hydro)
         description = parse_description(source)
-        if locked_joints is None:
-            locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
         build = build_pinocchio_model(
             description,
             gravity=fluid.g if hydro.gravity else 0.0,
-            locked_joints=tuple(locked_joints),
-            lock_positions=lock_positions,
+            locked_joints=resolve_locked_joints(description, locked_joints, lock_positions),
         )
         bodies = build_body_table(
             description,
@@ -192,13 +183,13 @@ class UVMS:
         self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None
     ) -> UVMS:
         """The same system with another fluid and/or other hydrodynamic options."""
-        fluid = self._fluid if fluid is None else fluid
-        hydro = self._hydro if hydro is None else hydro
+        fluid, hydro = resolve_environment(
+            self._fluid if fluid is None else fluid, self._hydro if hydro is None else hydro
+        )
         build = build_pinocchio_model(
             self._description,
             gravity=fluid.g if hydro.gravity else 0.0,
-            locked_joints=tuple(self._build.locked_joints),
-            lock_positions=self._build.locked_joints,
+            locked_joints=self._build.locked_joints,
         )
         bodies = build_body_table(
             self._description, build.model, fluid, drag_order=hydro.drag_order,

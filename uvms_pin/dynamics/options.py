@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from hydrodynamics import CUBOID_DRAG_METHODS, DEFAULT_DRAG_ORDER
+from hydrodynamics import CUBOID_DRAG_METHODS, DEFAULT_DRAG_ORDER, Fluid
 from uvms_pin.errors import UVMSError
 
-__all__ = ["HydroOptions", "TERMS", "OptionsError"]
+__all__ = ["HydroOptions", "TERMS", "OptionsError", "resolve_environment"]
 
 TERMS: tuple[str, ...] = ("added_mass", "drag", "buoyancy", "gravity")
 """Names of the environment's generalized-force terms, in the order they are reported."""
@@ -76,3 +76,20 @@ class HydroOptions:
     def enabled_terms(self) -> tuple[str, ...]:
         """Names of the terms that are on."""
         return tuple(t for t in TERMS if getattr(self, t))
+
+
+def resolve_environment(
+    fluid: Fluid | None, hydro: HydroOptions | None
+) -> tuple[Fluid, HydroOptions]:
+    """The defaults (``Fluid()``, ``HydroOptions()``) for None, and type checks.
+
+    Raises:
+        OptionsError: when ``fluid`` is not a Fluid or ``hydro`` not a HydroOptions.
+    """
+    fluid = Fluid() if fluid is None else fluid
+    hydro = HydroOptions() if hydro is None else hydro
+    if not isinstance(fluid, Fluid):
+        raise OptionsError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
+    if not isinstance(hydro, HydroOptions):
+        raise OptionsError(f"hydro must be a HydroOptions, got {hydro!r}")
+    return fluid, hydro

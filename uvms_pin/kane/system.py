@@ -29,8 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin._arrays import as_configuration, as_vector
-from uvms_pin.dynamics.options import TERMS, HydroOptions
-from uvms_pin.errors import UVMSError
+from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -116,12 +115,7 @@ class KaneUVMS:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        fluid = Fluid() if fluid is None else fluid
-        hydro = HydroOptions() if hydro is None else hydro
-        if not isinstance(fluid, Fluid):
-            raise UVMSError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
-        if not isinstance(hydro, HydroOptions):
-            raise UVMSError(f"hydro must be a HydroOptions, got {hydro!r}")
+        fluid, hydro = resolve_environment(fluid, hydro)
         source = read_urdf(path)
         description = parse_description(source)
         tree = build_tree(
@@ -133,12 +127,9 @@ class KaneUVMS:
         self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None
     ) -> KaneUVMS:
         """The same system with another fluid and/or other hydrodynamic options."""
-        fluid = self._fluid if fluid is None else fluid
-        hydro = self._hydro if hydro is None else hydro
-        if not isinstance(fluid, Fluid):
-            raise UVMSError(f"fluid must be a hydrodynamics.Fluid, got {fluid!r}")
-        if not isinstance(hydro, HydroOptions):
-            raise UVMSError(f"hydro must be a HydroOptions, got {hydro!r}")
+        fluid, hydro = resolve_environment(
+            self._fluid if fluid is None else fluid, self._hydro if hydro is None else hydro
+        )
         return KaneUVMS(self._source, self._tree, fluid, hydro)
 
     # ---------------------------------------------------------------- properties

@@ -20,7 +20,6 @@ keyed by name), fixed joints included in the walk.
 from __future__ import annotations
 
 import io
-import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -32,16 +31,17 @@ from numpy.typing import NDArray
 from hydrodynamics import Cuboid, Cylinder, HydroOverride, PlacedShape, Sphere
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.kane.rotations import axis_angle_matrix
-from uvms_pin.urdf import URDFDescription, URDFSource, parse_hydro_override
+from uvms_pin.urdf import (
+    DEFAULT_LOCKED_JOINTS,
+    URDFDescription,
+    URDFSource,
+    parse_hydro_override,
+    resolve_locked_joints,
+)
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
 FloatArray = NDArray[np.float64]
-
-DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
-"""Joints locked when ``locked_joints`` is None and the URDF has them (the same
-value as ``uvms_pin.system.DEFAULT_LOCKED_JOINTS``; copied, not imported, so that
-this package never loads Pinocchio)."""
 
 MOVABLE_KINDS = ("revolute", "prismatic")
 
@@ -246,32 +246,7 @@ def build_tree(
         HydroModelError: for a malformed ``<hydrodynamics>`` element.
     """
     label = source.label
-    if locked_joints is None:
-        locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
-    locked_joints = tuple(locked_joints)
-    lock_positions = dict(lock_positions or {})
-    unknown = set(lock_positions) - set(locked_joints)
-    if unknown:
-        raise URDFStructureError(
-            f"lock positions given for joints not locked: {sorted(unknown)}", path=label
-        )
-    locked: dict[str, float] = {}
-    for name in locked_joints:
-        spec = description.joints.get(name)
-        if spec is None or spec.type == "fixed":
-            raise URDFStructureError(
-                "cannot lock it: no movable joint of that name in the model",
-                path=label,
-                element=f"joint '{name}'",
-            )
-        value = float(lock_positions.get(name, min(max(0.0, spec.lower), spec.upper)))
-        if not (math.isfinite(value) and spec.lower <= value <= spec.upper):
-            raise URDFStructureError(
-                f"lock position {value!r} is outside the limits [{spec.lower}, {spec.upper}]",
-                path=label,
-                element=f"joint '{name}'",
-            )
-        locked[name] = value
+    locked = resolve_locked_joints(description, locked_joints, lock_positions)
 
     urdf = _load(source)
     ylinks = {link.name: link for link in urdf.robot.links}

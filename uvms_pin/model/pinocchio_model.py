@@ -12,9 +12,8 @@ removed with ``pinocchio.buildReducedModel`` at a given position.
 from __future__ import annotations
 
 import copy
-import math
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,21 +60,18 @@ def build_pinocchio_model(
     desc: URDFDescription,
     *,
     gravity: float,
-    locked_joints: Sequence[str] = (),
-    lock_positions: Mapping[str, float] | None = None,
+    locked_joints: Mapping[str, float],
 ) -> PinocchioBuild:
     """Build the model.
 
     Args:
         desc: The validated URDF.
         gravity: Gravity magnitude [m/s^2]; the model's gravity is (0, 0, -g) in W.
-        locked_joints: Names of joints to lock.
-        lock_positions: Position of each locked joint [rad or m]; default 0 clipped
-            into the joint's limits.
+        locked_joints: Joints to lock and their positions [rad or m], as returned by
+            :func:`uvms_pin.urdf.resolve_locked_joints`.
 
     Raises:
-        URDFStructureError: for an unknown locked joint or a position out of limits,
-            or when Pinocchio refuses the file.
+        URDFStructureError: when Pinocchio refuses the file.
     """
     label = desc.source.label
     try:
@@ -85,32 +81,12 @@ def build_pinocchio_model(
     except (RuntimeError, ValueError) as exc:
         raise URDFStructureError(f"Pinocchio cannot build the model: {exc}", path=label) from exc
     full.gravity = pin.Motion(np.array([0.0, 0.0, -gravity]), np.zeros(3))
-    lock_positions = dict(lock_positions or {})
-    unknown = set(lock_positions) - set(locked_joints)
-    if unknown:
-        raise URDFStructureError(f"lock positions given for joints not locked: {sorted(unknown)}",
-                                 path=label)
     q_ref = pin.neutral(full)
-    ids, locked = [], {}
-    for name in locked_joints:
-        spec = desc.joints.get(name)
-        if spec is None or spec.type == "fixed" or not full.existJointName(name):
-            raise URDFStructureError(
-                "cannot lock it: no movable joint of that name in the model",
-                path=label,
-                element=f"joint '{name}'",
-            )
+    ids = []
+    for name, value in locked_joints.items():
         jid = full.getJointId(name)
-        value = float(lock_positions.get(name, min(max(0.0, spec.lower), spec.upper)))
-        if not (math.isfinite(value) and spec.lower <= value <= spec.upper):
-            raise URDFStructureError(
-                f"lock position {value!r} is outside the limits [{spec.lower}, {spec.upper}]",
-                path=label,
-                element=f"joint '{name}'",
-            )
         q_ref[full.joints[jid].idx_q] = value
         ids.append(jid)
-        locked[name] = value
     model = pin.buildReducedModel(full, ids, q_ref) if ids else full.copy()
     model.gravity = full.gravity
-    return PinocchioBuild(model=model, full_model=full, locked_joints=locked)
+    return PinocchioBuild(model=model, full_model=full, locked_joints=dict(locked_joints))

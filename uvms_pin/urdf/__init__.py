@@ -1,6 +1,7 @@
 """Reading URDF files safely and validating them (no Pinocchio here)."""
 
 from uvms_pin.urdf.description import (
+    DEFAULT_LOCKED_JOINTS,
     SUPPORTED_JOINT_TYPES,
     CollisionSpec,
     JointSpec,
@@ -8,11 +9,13 @@ from uvms_pin.urdf.description import (
     URDFDescription,
     parse_description,
     parse_hydro_override,
+    resolve_locked_joints,
     rpy_to_matrix,
 )
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
+    "DEFAULT_LOCKED_JOINTS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "JointSpec",
@@ -24,5 +27,6 @@ __all__ = [
     "parse_hydro_override",
     "parse_urdf_text",
     "read_urdf",
+    "resolve_locked_joints",
     "rpy_to_matrix",
 ]

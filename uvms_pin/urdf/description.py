@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,7 @@ from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.urdf.safe_xml import URDFSource
 
 __all__ = [
+    "DEFAULT_LOCKED_JOINTS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "LinkSpec",
@@ -30,11 +32,16 @@ __all__ = [
     "rpy_to_matrix",
     "parse_description",
     "parse_hydro_override",
+    "resolve_locked_joints",
 ]
 
 FloatArray = NDArray[np.float64]
 
 SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+
+DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
+"""Joints locked when ``locked_joints`` is None and the URDF has them: the bundled
+model's claw (the paper's dynamics has 10 DOF, eq. 40.1)."""
 
 
 def rpy_to_matrix(rpy: FloatArray | tuple[float, float, float]) -> FloatArray:
@@ -395,3 +402,53 @@ def parse_description(source: URDFSource) -> URDFDescription:
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0])
+
+
+def resolve_locked_joints(
+    description: URDFDescription,
+    locked_joints: Sequence[str] | None,
+    lock_positions: Mapping[str, float] | None,
+) -> dict[str, float]:
+    """The joints to lock and their positions, checked.
+
+    Args:
+        description: The validated URDF.
+        locked_joints: Joint names; None locks :data:`DEFAULT_LOCKED_JOINTS` where the
+            URDF has them; ``()`` keeps every joint.
+        lock_positions: Position of each locked joint [rad or m]; default 0 clipped
+            into the joint's limits.
+
+    Returns:
+        Joint name -> lock position, in the order given.
+
+    Raises:
+        URDFStructureError: for an unknown or fixed joint, a position outside the
+            limits, or a position given for a joint that is not locked.
+    """
+    label = description.source.label
+    if locked_joints is None:
+        locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
+    positions = dict(lock_positions or {})
+    unknown = set(positions) - set(locked_joints)
+    if unknown:
+        raise URDFStructureError(
+            f"lock positions given for joints not locked: {sorted(unknown)}", path=label
+        )
+    locked: dict[str, float] = {}
+    for name in locked_joints:
+        spec = description.joints.get(name)
+        if spec is None or spec.type == "fixed":
+            raise URDFStructureError(
+                "cannot lock it: no movable joint of that name in the model",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        value = float(positions.get(name, min(max(0.0, spec.lower), spec.upper)))
+        if not (math.isfinite(value) and spec.lower <= value <= spec.upper):
+            raise URDFStructureError(
+                f"lock position {value!r} is outside the limits [{spec.lower}, {spec.upper}]",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        locked[name] = value
+    return locked
