@@ -11,6 +11,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hydrodynamics.spatial import cross, skew  # vector algebra shared with the laws
+
 __all__ = [
     "quaternion_to_matrix",
     "euler_zyx_to_quaternion",
@@ -66,19 +68,6 @@ def euler_zyx_to_quaternion(roll: float, pitch: float, yaw: float) -> FloatArray
     )
 
 
-def skew(w: ArrayLike) -> FloatArray:
-    """Cross-product matrix ``[w]x`` with ``skew(w) @ r == cross(w, r)``.
-
-    Args:
-        w: Vector, shape (3,).
-
-    Returns:
-        Skew-symmetric matrix, shape (3, 3).
-    """
-    a, b, c = (float(x) for x in np.asarray(w, dtype=np.float64))
-    return np.array([[0.0, -c, b], [c, 0.0, -a], [-b, a, 0.0]])
-
-
 def axis_angle_matrix(axis: ArrayLike, angle: float) -> FloatArray:
     """Rotation by ``angle`` about a unit ``axis`` (Rodrigues' formula).
 
@@ -93,23 +82,3 @@ def axis_angle_matrix(axis: ArrayLike, angle: float) -> FloatArray:
     return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * (K @ K)
 
 
-def cross(a: ArrayLike, b: ArrayLike) -> FloatArray:
-    """Cross product of 3-vectors over the last axis, with broadcasting.
-
-    The same numbers as :func:`numpy.cross`, written out (numpy's axis handling
-    dominates the cost for the small stacks of the Kane sums).
-
-    Args:
-        a: Vector(s), shape (..., 3).
-        b: Vector(s), shape (..., 3).
-
-    Returns:
-        ``a x b``, shape (..., 3).
-    """
-    a = np.asarray(a, dtype=np.float64)
-    b = np.asarray(b, dtype=np.float64)
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
