@@ -386,8 +386,22 @@ class UVMS:
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        fast = self._evaluate(q, v)
-        return fast.data.M @ self._v(a, "a") + fast.h
+        a = self._v(a, "a")
+        tau = None
+        if (
+            type(q) is np.ndarray
+            and type(v) is np.ndarray
+            and q.dtype == np.float64
+            and v.dtype == np.float64
+            and q.shape == self._q_shape
+            and v.shape == self._v_shape
+        ):
+            tau = self._fast.inverse(q, v, a)
+        if tau is None:
+            tau = self._fast.inverse(self._q(q), self._v(v), a)
+        if tau is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the kernel")
+        return tau
 
     def hydro_generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
@@ -475,10 +489,8 @@ class UVMS:
             raise StateError(f"Q has {Q.shape[0]} rows but A has {A.shape[0]}")
         out = np.empty_like(V)
         fast = self._fast
-        M = fast.data.M
         for k in range(Q.shape[0]):
-            fast.evaluate(Q[k], V[k])
-            out[k] = M @ A[k] + fast.h
+            out[k] = fast.inverse(Q[k], V[k], A[k])
         return out
 
     def mass_matrix_batch(self, Q: ArrayLike) -> FloatArray:

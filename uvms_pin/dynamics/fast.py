@@ -75,6 +75,8 @@ class FastDynamics:
         self._R = tuple(data.oMi[j].rotation for j in joints)
         self._p = tuple(data.oMi[j].translation for j in joints)
         self._a = tuple(data.a[j].vector for j in joints)
+        self._a_gf = tuple(data.a_gf[j].vector for j in joints)
+        self._gravity_z = float(model.gravity.linear[2])
         self._J = data.J
         self._M = data.M
         self._nle = data.nle
@@ -96,7 +98,25 @@ class FastDynamics:
         pin.computeAllTerms(self.model, self.data, q, v)
         return evaluate_environment(
             self._R, self._p, self._a, self._J, self._M, self._nle, q, v, self._floats,
-            self._ints, self.M_add, self.Q, self.h) == 0
+            self._ints, self.M_add, self.Q, self.h, True, 0.0) == 0
+
+    def inverse(self, q: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray | None:
+        """``tau = M a + h`` through RNEA, without forming the mass matrix.
+
+        ``computeJointJacobians`` gives the placements and ``data.J``; ``rnea`` gives
+        ``M_RB a + C v + g`` and leaves the joints' accelerations minus gravity,
+        ``J a + J_dot v - g``, in ``data.a_gf``; with the gravity added back, the
+        kernel's added-mass force already contains ``-M_A J a``. Returns None when q
+        or v is not finite or the quaternion is not unit (the caller then checks the
+        inputs).
+        """
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, q)
+        tau_rigid = pin.rnea(model, data, q, v, a)
+        status = evaluate_environment(
+            self._R, self._p, self._a_gf, self._J, self._M, tau_rigid, q, v, self._floats,
+            self._ints, self.M_add, self.Q, self.h, False, self._gravity_z)
+        return None if status else self.h.copy()
 
     def mass_matrix(self) -> FloatArray:
         """``M_RB + M_add`` of the last evaluation (a new array)."""

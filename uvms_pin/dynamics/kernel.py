@@ -100,6 +100,8 @@ def evaluate_environment(  # noqa: C901
     M_add: np.ndarray,
     Q: np.ndarray,
     h: np.ndarray,
+    with_mass_matrix: bool,
+    gravity_z: float,
 ) -> int:
     """One state: fill ``M`` (in place), ``M_add``, ``Q`` and ``h``.
 
@@ -120,6 +122,14 @@ def evaluate_environment(  # noqa: C901
         Q: Output, generalized applied forces per term (4, nv); the added-mass row
             holds the part at zero acceleration.
         h: Output, ``nle - Q_added - Q_drag - Q_buoyancy`` (gravity is in ``nle``).
+        with_mass_matrix: True for the forward mode described above. False for the
+            inverse mode: ``a_bias_J`` then holds Pinocchio's ``data.a_gf`` after
+            ``rnea`` (the full accelerations ``J a + J_dot v`` minus gravity; it is
+            added back with ``gravity_z``), ``nle`` holds
+            ``rnea``'s ``M_RB a + C v + g``, the added-mass row of Q is the whole
+            added-mass force, ``h`` is the generalized force ``tau`` that produces
+            ``a``, and neither ``M`` nor ``M_add`` is touched.
+        gravity_z: z component of the model's gravity in W [m/s^2] (inverse mode).
 
     Returns:
         0 when q and v are finite and q's quaternion has unit norm to 1e-12;
@@ -197,12 +207,17 @@ def evaluate_environment(  # noqa: C901
         px = pj[0] + Rj[0, 0] * qx + Rj[0, 1] * qy + Rj[0, 2] * qz
         py = pj[1] + Rj[1, 0] * qx + Rj[1, 1] * qy + Rj[1, 2] * qz
         pz = pj[2] + Rj[2, 0] * qx + Rj[2, 1] * qy + Rj[2, 2] * qz
-        bx = aj[0] - (qy * aj[5] - qz * aj[4])
-        by = aj[1] - (qz * aj[3] - qx * aj[5])
-        bz = aj[2] - (qx * aj[4] - qy * aj[3])
+        a0, a1, a2, a3, a4, a5 = aj[0], aj[1], aj[2], aj[3], aj[4], aj[5]
+        if not with_mass_matrix:  # rnea's a_gf = a - gravity: add the gravity back
+            a0 += gravity_z * Rj[2, 0]
+            a1 += gravity_z * Rj[2, 1]
+            a2 += gravity_z * Rj[2, 2]
+        bx = a0 - (qy * a5 - qz * a4)
+        by = a1 - (qz * a3 - qx * a5)
+        bz = a2 - (qx * a4 - qy * a3)
         for r in range(3):
             a_L[r] = R_JL[i, 0, r] * bx + R_JL[i, 1, r] * by + R_JL[i, 2, r] * bz
-            a_L[3 + r] = R_JL[i, 0, r] * aj[3] + R_JL[i, 1, r] * aj[4] + R_JL[i, 2, r] * aj[5]
+            a_L[3 + r] = R_JL[i, 0, r] * a3 + R_JL[i, 1, r] * a4 + R_JL[i, 2, r] * a5
         # LOCAL Jacobian: J_L = [R^T (J_lin - p x J_ang); R^T J_ang] on the support
         for k in range(nv):
             if support[i, k] == 0:
@@ -254,13 +269,14 @@ def evaluate_environment(  # noqa: C901
             W[0, 3] -= (vy * fz - vz * fy) + (wy * tz - wz * ty)
             W[0, 4] -= (vz * fx - vx * fz) + (wz * tx - wx * tz)
             W[0, 5] -= (vx * fy - vy * fx) + (wx * ty - wy * tx)
-            for r in range(6):
-                for k in range(nv):
-                    acc = 0.0
-                    for c in range(6):
-                        acc += MA[r, c] * J[c, k]
-                    MJ[r, k] = acc
-            for ka in range(nv):
+            if with_mass_matrix:
+                for r in range(6):
+                    for k in range(nv):
+                        acc = 0.0
+                        for c in range(6):
+                            acc += MA[r, c] * J[c, k]
+                        MJ[r, k] = acc
+            for ka in range(nv if with_mass_matrix else 0):
                 if support[i, ka] == 0:
                     continue
                 for kb in range(ka, nv):
@@ -317,14 +333,16 @@ def evaluate_environment(  # noqa: C901
                 for r in range(6):
                     acc += J[r, k] * W[t, r]
                 Q[t, k] += acc
-    # symmetric totals: M_add from its upper triangle, M = sym(M_RB) + M_add
+    if with_mass_matrix:
+        # symmetric totals: M_add from its upper triangle, M = sym(M_RB) + M_add
+        for ka in range(nv):
+            for kb in range(ka + 1, nv):
+                M_add[kb, ka] = M_add[ka, kb]
+                M[kb, ka] = M[ka, kb]
+        for ka in range(nv):
+            for kb in range(nv):
+                M[ka, kb] += M_add[ka, kb]
     for ka in range(nv):
-        for kb in range(ka + 1, nv):
-            M_add[kb, ka] = M_add[ka, kb]
-            M[kb, ka] = M[ka, kb]
-    for ka in range(nv):
-        for kb in range(nv):
-            M[ka, kb] += M_add[ka, kb]
         h[ka] = nle[ka] - Q[0, ka] - Q[1, ka] - Q[2, ka]
     return 0
 
