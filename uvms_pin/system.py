@@ -330,6 +330,21 @@ class UVMS:
         M = pin.crba(self._model, self._data, self._q(q))
         return np.triu(M) + np.triu(M, 1).T
 
+    def _plain_state(self, q: ArrayLike, v: ArrayLike) -> bool:
+        """True for float64 arrays of the model's sizes: they may skip the Python checks.
+
+        The kernel still checks their values (finite, unit quaternion) and a flagged
+        state goes through the full checks.
+        """
+        return (
+            type(q) is np.ndarray
+            and type(v) is np.ndarray
+            and q.dtype == np.float64
+            and v.dtype == np.float64
+            and q.shape == self._q_shape
+            and v.shape == self._v_shape
+        )
+
     def _evaluate(self, q: ArrayLike, v: ArrayLike) -> FastDynamics:
         """Run the hot path at (q, v) and return its buffers.
 
@@ -339,15 +354,7 @@ class UVMS:
         normalize a nearly-unit quaternion) and is evaluated again.
         """
         fast = self._fast
-        if (
-            type(q) is np.ndarray
-            and type(v) is np.ndarray
-            and q.dtype == np.float64
-            and v.dtype == np.float64
-            and q.shape == self._q_shape
-            and v.shape == self._v_shape
-            and fast.evaluate(q, v)
-        ):
+        if self._plain_state(q, v) and fast.evaluate(q, v):
             return fast
         q, v = self._q(q), self._v(v)
         if not fast.evaluate(q, v):  # pragma: no cover - the checks above raise first
@@ -387,16 +394,7 @@ class UVMS:
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
         a = self._v(a, "a")
-        tau = None
-        if (
-            type(q) is np.ndarray
-            and type(v) is np.ndarray
-            and q.dtype == np.float64
-            and v.dtype == np.float64
-            and q.shape == self._q_shape
-            and v.shape == self._v_shape
-        ):
-            tau = self._fast.inverse(q, v, a)
+        tau = self._fast.inverse(q, v, a) if self._plain_state(q, v) else None
         if tau is None:
             tau = self._fast.inverse(self._q(q), self._v(v), a)
         if tau is None:  # pragma: no cover - the checks above raise first
