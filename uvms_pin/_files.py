@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
@@ -58,11 +58,4 @@ def atomic_write_bytes(path: Path, data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically and return ``path``."""
     with atomic_writer(path, "wb") as fh:
         fh.write(data)
-    return Path(path)
-
-
-def atomic_write_with(path: Path, write: Callable[[IO], None], mode: str = "wb") -> Path:
-    """Call ``write(fh)`` on a temporary file and move it to ``path`` on success."""
-    with atomic_writer(path, mode) as fh:
-        write(fh)
     return Path(path)

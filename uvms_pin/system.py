@@ -99,7 +99,7 @@ class UVMS:
         self._model = build.model
         self._data = self._model.createData()
         self._bodies = bodies
-        self._arrays = BodyArrays.from_table(bodies, self._model)
+        self._arrays = BodyArrays.from_table(bodies)
         self._fluid = fluid
         self._hydro = hydro
         self._fast = FastDynamics(self._model, self._arrays, fluid, hydro)
@@ -428,14 +428,17 @@ class UVMS:
         return out
 
     # ------------------------------------------------------------------- batch
-    def _batch(self, name: str, value: ArrayLike, width: int) -> FloatArray:
-        """Stack of N states (N, width), checked as a whole."""
+    def _batch(self, name: str, value: ArrayLike, width: int, rows: int | None = None
+               ) -> FloatArray:
+        """Stack of N states (N, width), checked as a whole (N == rows when given)."""
         try:
             arr = np.ascontiguousarray(value, dtype=np.float64)
         except (TypeError, ValueError) as exc:
             raise StateError(f"{name} must be an (N, {width}) array of numbers: {exc}") from None
         if arr.ndim != 2 or arr.shape[1] != width:
             raise StateError(f"{name} must have shape (N, {width}), got {arr.shape}")
+        if rows is not None and arr.shape[0] != rows:
+            raise StateError(f"Q has {rows} rows but {name} has {arr.shape[0]}")
         if not np.all(np.isfinite(arr)):
             rows = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[:10].tolist()
             raise StateError(f"{name} has non-finite entries in rows {rows}")
@@ -457,10 +460,7 @@ class UVMS:
     def _batch_pair(self, Q: ArrayLike, V: ArrayLike, name: str = "V") -> tuple[FloatArray,
                                                                                   FloatArray]:
         Q = self._batch_configurations(Q)
-        V = self._batch(name, V, self.nv)
-        if V.shape[0] != Q.shape[0]:
-            raise StateError(f"Q has {Q.shape[0]} rows but {name} has {V.shape[0]}")
-        return Q, V
+        return Q, self._batch(name, V, self.nv, rows=Q.shape[0])
 
     def forward_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, TAU: ArrayLike) -> FloatArray:
         """:meth:`forward_dynamics` for N states: rows of Q (N, nq), V, TAU (N, nv).
@@ -469,9 +469,7 @@ class UVMS:
         without Python-level checks; returns A (N, nv).
         """
         Q, V = self._batch_pair(Q, V)
-        TAU = self._batch("TAU", TAU, self.nv)
-        if TAU.shape[0] != Q.shape[0]:
-            raise StateError(f"Q has {Q.shape[0]} rows but TAU has {TAU.shape[0]}")
+        TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])
         out = np.empty_like(V)
         fast = self._fast
         for k in range(Q.shape[0]):
@@ -482,9 +480,7 @@ class UVMS:
     def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike) -> FloatArray:
         """:meth:`inverse_dynamics` for N states; returns TAU (N, nv)."""
         Q, V = self._batch_pair(Q, V)
-        A = self._batch("A", A, self.nv)
-        if A.shape[0] != Q.shape[0]:
-            raise StateError(f"Q has {Q.shape[0]} rows but A has {A.shape[0]}")
+        A = self._batch("A", A, self.nv, rows=Q.shape[0])
         out = np.empty_like(V)
         fast = self._fast
         for k in range(Q.shape[0]):

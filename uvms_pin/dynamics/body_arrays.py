@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import NDArray
 
 from hydrodynamics import StripSet
@@ -41,9 +40,8 @@ class BodyArrays:
     strip_body: NDArray[np.intp]
 
     @staticmethod
-    def from_table(table: BodyTable, model: pin.Model) -> BodyArrays:
-        """Pack ``table``; ``model`` is the Pinocchio model the frame ids refer to."""
-        del model  # frame ids are already resolved in the table
+    def from_table(table: BodyTable) -> BodyArrays:
+        """Pack ``table`` (its frame ids refer to the model it was built for)."""
         rows = table.rows
         return BodyArrays(
             frame_ids=tuple(r.frame_id for r in rows),
