@@ -388,8 +388,16 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        fast = self._evaluate(q, v)
-        return fast.solve(self._v(tau, "tau") - fast.h)
+        fast = self._fast
+        if self._plain_state(q, v) and type(tau) is np.ndarray and tau.shape == self._v_shape \
+                and tau.dtype == np.float64:
+            a = fast.forward(q, v, tau)
+            if a is not None:
+                return a
+        a = fast.forward(self._q(q), self._v(v), self._v(tau, "tau"))
+        if a is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the kernel")
+        return a
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
@@ -470,42 +478,39 @@ class UVMS:
         """
         Q, V = self._batch_pair(Q, V)
         TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])
-        out = np.empty_like(V)
-        fast = self._fast
-        for k in range(Q.shape[0]):
-            fast.evaluate(Q[k], V[k])
-            out[k] = fast.solve(TAU[k] - fast.h)
-        return out
+        A, status = self._fast.forward_batch(Q, V, TAU)
+        self._batch_status(status)
+        return A
 
     def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike) -> FloatArray:
         """:meth:`inverse_dynamics` for N states; returns TAU (N, nv)."""
         Q, V = self._batch_pair(Q, V)
         A = self._batch("A", A, self.nv, rows=Q.shape[0])
-        out = np.empty_like(V)
-        fast = self._fast
-        for k in range(Q.shape[0]):
-            out[k] = fast.inverse(Q[k], V[k], A[k])
-        return out
+        TAU, status = self._fast.inverse_batch(Q, V, A)
+        self._batch_status(status)
+        return TAU
 
     def mass_matrix_batch(self, Q: ArrayLike) -> FloatArray:
         """:meth:`mass_matrix` for N configurations; returns (N, nv, nv)."""
         Q = self._batch_configurations(Q)
-        out = np.empty((Q.shape[0], self.nv, self.nv))
-        fast = self._fast
-        for k in range(Q.shape[0]):
-            fast.evaluate(Q[k], self._zero_v)
-            out[k] = fast.data.M
-        return out
+        M, _, status = self._fast.terms_batch(Q, np.zeros((Q.shape[0], self.nv)))
+        self._batch_status(status)
+        return M
 
     def nonlinear_effects_batch(self, Q: ArrayLike, V: ArrayLike) -> FloatArray:
         """:meth:`nonlinear_effects` for N states; returns H (N, nv)."""
         Q, V = self._batch_pair(Q, V)
-        out = np.empty_like(V)
-        fast = self._fast
-        for k in range(Q.shape[0]):
-            fast.evaluate(Q[k], V[k])
-            out[k] = fast.h
-        return out
+        _, H, status = self._fast.terms_batch(Q, V)
+        self._batch_status(status)
+        return H
+
+    @staticmethod
+    def _batch_status(status: NDArray[np.int64]) -> None:
+        """Raise for the rows the compiled batch refused (none, after the checks)."""
+        bad = np.flatnonzero(status)
+        if bad.size:  # pragma: no cover - the batch checks above raise first
+            raise UVMSError(f"internal: the compiled batch refused rows {bad[:10].tolist()} "
+                            f"(status {status[bad[:10]].tolist()})")
 
     def reference_terms(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
@@ -608,7 +613,7 @@ class UVMS:
         f_b = self._zero_thrust if thrust is None else as_vector("thrust", thrust, 6)
         a = np.empty(self.nv)
         tau = np.empty(self.nv)
-        hybrid_solve(fast.data.M, fast.h, a_j, f_b, a, tau)
+        hybrid_solve(fast.M, fast.h, a_j, f_b, a, tau)
         return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy

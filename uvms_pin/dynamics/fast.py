@@ -1,26 +1,31 @@
-"""The hot path: one Pinocchio pass plus the compiled environment kernel.
+"""The hot path: the compiled core (Pinocchio) plus the environment kernel.
 
-Per call, :meth:`FastDynamics.evaluate` runs ``pinocchio.computeAllTerms`` (rigid
-mass matrix, ``C v + g``, the world-frame joint Jacobian, joint placements and the
-``J_dot v`` bias accelerations, in one pass) and then
-:func:`uvms_pin.dynamics.kernel.evaluate_environment`, which reads the joint
-placements and accelerations through numpy views of Pinocchio's own memory (made
-once, at construction) and writes the total mass matrix back into ``data.M``. The
-mass matrix with added mass has the sparsity of the rigid one (``J_i`` vanishes
-outside the support of body i), so Pinocchio's sparse Cholesky
-(``pinocchio.cholesky``) factors it.
+:class:`FastDynamics` holds, for one model, fluid and options, a native core
+(:class:`uvms_pin.native.NativeCore`: ``pinocchio::Model`` + ``Data``), the packed
+constants of the kernel and a workspace, and calls the compiled functions of
+:mod:`uvms_pin.dynamics.compiled`: one call per dynamics evaluation, with
+Pinocchio's ``crba`` + ``nonLinearEffects`` (or the Jacobians + ``rnea``), the
+hydrodynamic kernel and Pinocchio's sparse Cholesky all inside it. The mass
+matrix with added mass keeps the sparsity of the rigid one (``J_i`` vanishes
+outside the support of body i), which is what lets the sparse Cholesky factor it.
+
+The batch functions use one core and one workspace per numba thread.
 """
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
+from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
-from uvms_pin.dynamics.kernel import evaluate_environment, pack_constants
+from uvms_pin.dynamics.kernel import pack_constants
 from uvms_pin.dynamics.options import HydroOptions
+from uvms_pin.errors import UVMSError
+from uvms_pin.native import NativeCore
 
 __all__ = ["FastDynamics"]
 
@@ -28,23 +33,24 @@ FloatArray = NDArray[np.float64]
 
 
 class FastDynamics:
-    """Evaluation plan and buffers for one model, fluid and options.
+    """Evaluation plan, native core and buffers for one model, fluid and options.
 
     Attributes:
-        model: The Pinocchio model.
-        data: Its own Pinocchio data (overwritten by every call).
+        model: The Pinocchio model (the core holds a copy rebuilt from its arrays).
+        core: The native core of single calls.
+        M: Total mass matrix ``M_RB + M_add`` of the last evaluation (nv, nv) (a
+            view of the workspace, overwritten by the next call).
         M_add: ``sum_i J_i^T M_A,i J_i`` of the last evaluation (nv, nv).
         Q: Environment generalized forces of the last evaluation (4, nv): added mass
-            at zero acceleration, drag, buoyancy, gravity (applied-force sign).
+            at zero acceleration (the whole force after :meth:`inverse`), drag,
+            buoyancy, gravity (applied-force sign).
         h: ``h(q, v)`` of the last evaluation (nv,).
     """
 
     def __init__(self, model: pin.Model, bodies: BodyArrays, fluid: Fluid, hydro: HydroOptions):
         self.model = model
-        self.data = data = model.createData()
         nv, n = model.nv, bodies.n
         parents = [int(model.frames[f].parentJoint) for f in bodies.frame_ids]
-        joints = sorted(set(parents)) or [1]
         support = np.zeros((n, nv), dtype=np.int64)
         for i, j in enumerate(parents):
             for k in model.supports[j]:
@@ -55,7 +61,7 @@ class FastDynamics:
         counts = np.bincount(bodies.strip_body, minlength=n) if len(s) else np.zeros(n, int)
         placements = [model.frames[f].placement for f in bodies.frame_ids]
         self._floats, self._ints = pack_constants(
-            body_joint=np.array([joints.index(j) for j in parents], dtype=np.int64),
+            body_joint=np.array(parents, dtype=np.int64),
             R_JL=np.array([X.rotation for X in placements]).reshape(n, 3, 3),
             p_JL=np.array([X.translation for X in placements]).reshape(n, 3),
             support=support,
@@ -71,21 +77,42 @@ class FastDynamics:
             g=fluid.g,
             flags=(hydro.added_mass, hydro.drag, hydro.buoyancy, hydro.gravity),
         )
-        # live views of Pinocchio's memory: valid as long as `data` lives
-        self._R = tuple(data.oMi[j].rotation for j in joints)
-        self._p = tuple(data.oMi[j].translation for j in joints)
-        self._a = tuple(data.a[j].vector for j in joints)
-        self._a_gf = tuple(data.a_gf[j].vector for j in joints)
-        self._gravity_z = float(model.gravity.linear[2])
-        self._J = data.J
-        self._M = data.M
-        self._nle = data.nle
-        self.M_add = np.zeros((nv, nv))
-        self.Q = np.zeros((4, nv))
-        self.h = np.zeros(nv)
+        self.core = NativeCore(model)
+        self._size = compiled.workspace_size(nv, model.njoints)
+        self.ws = np.zeros(self._size)
+        (self.M, self._nle, self._J, _, _, _, self.M_add, self.Q, self.h, _) = compiled.views(
+            self.ws, nv, model.njoints)
+        self._batch_cores: list[NativeCore] = []
+        self._check_core()
 
+    def _check_core(self) -> None:
+        """The core's rigid dynamics equal Pinocchio's (Python) at a sample state.
+
+        The core's model has no gravity; it is compared with a copy of the Python
+        model without gravity.
+        """
+        model = self.model.copy()
+        model.gravity = pin.Motion.Zero()
+        data = model.createData()
+        q = pin.neutral(model)
+        q[:3] = (0.3, -0.2, 0.1)
+        q[3:7] = (0.2, -0.1, 0.3, 0.9) / np.linalg.norm((0.2, -0.1, 0.3, 0.9))
+        q[7:] = 0.3
+        v = np.linspace(-0.5, 0.7, model.nv)
+        zero = np.zeros(model.nv)
+        tau = np.empty(model.nv)
+        self.inverse_into(q, v, zero, tau)  # leaves rnea(q, v, 0) in _nle, the Jacobian in _J
+        rigid_nle = pin.nonLinearEffects(model, data, q, v)
+        J = pin.computeJointJacobians(model, data, q)
+        ok = (float(np.abs(self._nle - rigid_nle).max()) <= 1e-9 * (1.0 + np.abs(rigid_nle).max())
+              and float(np.abs(self._J - J).max()) <= 1e-9)
+        if not ok:
+            raise UVMSError("internal: the compiled core's model differs from Pinocchio's "
+                            "(rnea or Jacobian at a sample state)")
+
+    # --------------------------------------------------------------- one state
     def evaluate(self, q: FloatArray, v: FloatArray) -> bool:
-        """Fill ``data.M`` (total, symmetric), ``M_add``, ``Q`` and ``h`` at (q, v).
+        """Fill :attr:`M` (total, symmetric), ``M_add``, ``Q`` and ``h`` at (q, v).
 
         Args:
             q: Configuration, float64 (nq,).
@@ -95,38 +122,79 @@ class FastDynamics:
             False when q or v is not finite or the quaternion is not unit to 1e-12
             (the outputs are then meaningless and the caller must check the inputs).
         """
-        pin.computeAllTerms(self.model, self.data, q, v)
-        return evaluate_environment(
-            self._R, self._p, self._a, self._J, self._M, self._nle, q, v, self._floats,
-            self._ints, self.M_add, self.Q, self.h, True, 0.0) == 0
+        return compiled.terms(self.core.handle, q, v, self.ws, self._floats, self._ints) == compiled.OK
+
+    def forward(self, q: FloatArray, v: FloatArray, tau: FloatArray) -> FloatArray | None:
+        """``a = M^-1 (tau - h)``, or None when the state is refused (see :meth:`evaluate`)."""
+        a = np.empty(v.shape[0])
+        status = compiled.forward(self.core.handle, q, v, tau, self.ws, self._floats,
+                                  self._ints, a)
+        if status == compiled.NOT_POSITIVE_DEFINITE:
+            raise UVMSError("the mass matrix is not positive-definite at this state")
+        return a if status == compiled.OK else None
 
     def inverse(self, q: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray | None:
         """``tau = M a + h`` through RNEA, without forming the mass matrix.
 
-        ``computeJointJacobians`` gives the placements and ``data.J``; ``rnea`` gives
-        ``M_RB a + C v + g`` and leaves the joints' accelerations minus gravity,
-        ``J a + J_dot v - g``, in ``data.a_gf``; with the gravity added back, the
-        kernel's added-mass force already contains ``-M_A J a``. Returns None when q
-        or v is not finite or the quaternion is not unit (the caller then checks the
-        inputs).
+        ``computeJointJacobians`` gives the placements and the Jacobian; ``rnea``
+        gives ``M_RB a + C v + g`` and leaves ``J a + J_dot v - g`` in ``data.a_gf``,
+        so the kernel's added-mass force already contains ``-M_A J a``. Returns None
+        when the state is refused (see :meth:`evaluate`).
         """
-        model, data = self.model, self.data
-        pin.computeJointJacobians(model, data, q)
-        tau_rigid = pin.rnea(model, data, q, v, a)
-        status = evaluate_environment(
-            self._R, self._p, self._a_gf, self._J, self._M, tau_rigid, q, v, self._floats,
-            self._ints, self.M_add, self.Q, self.h, False, self._gravity_z)
-        return None if status else self.h.copy()
+        tau = np.empty(v.shape[0])
+        return tau if self.inverse_into(q, v, a, tau) else None
+
+    def inverse_into(self, q: FloatArray, v: FloatArray, a: FloatArray, tau: FloatArray
+                     ) -> bool:
+        """:meth:`inverse` into ``tau``; False when the state is refused."""
+        return compiled.inverse(self.core.handle, q, v, a, self.ws, self._floats, self._ints,
+                                tau) == compiled.OK
 
     def mass_matrix(self) -> FloatArray:
         """``M_RB + M_add`` of the last evaluation (a new array)."""
-        return self._M.copy()
+        return self.M.copy()
 
     def bias(self) -> FloatArray:
         """``h`` of the last evaluation (a new array)."""
         return self.h.copy()
 
-    def solve(self, rhs: FloatArray) -> FloatArray:
-        """``M^-1 rhs`` with Pinocchio's sparse Cholesky of the last mass matrix."""
-        pin.cholesky.decompose(self.model, self.data)
-        return pin.cholesky.solve(self.model, self.data, rhs)
+    # ------------------------------------------------------------------ batches
+    def _threads(self) -> tuple[NDArray[np.int64], FloatArray]:
+        """One core handle and one workspace per numba thread."""
+        n = numba.get_num_threads()
+        while len(self._batch_cores) < n:
+            self._batch_cores.append(NativeCore(self.model))
+        handles = np.array([c.handle for c in self._batch_cores[:n]], dtype=np.int64)
+        return handles, np.zeros((n, self._size))
+
+    def forward_batch(self, Q: FloatArray, V: FloatArray, TAU: FloatArray
+                      ) -> tuple[FloatArray, NDArray[np.int64]]:
+        """(A, status) for the rows of checked, contiguous Q, V, TAU."""
+        cores, wss = self._threads()
+        A = np.empty_like(V)
+        status = np.zeros(Q.shape[0], dtype=np.int64)
+        compiled.forward_batch(cores, Q, V, TAU, wss, self._floats, self._ints,
+                               A, status)
+        return A, status
+
+    def inverse_batch(self, Q: FloatArray, V: FloatArray, A: FloatArray
+                      ) -> tuple[FloatArray, NDArray[np.int64]]:
+        """(TAU, status) for the rows of checked, contiguous Q, V, A."""
+        cores, wss = self._threads()
+        TAU = np.empty_like(V)
+        status = np.zeros(Q.shape[0], dtype=np.int64)
+        compiled.inverse_batch(cores, Q, V, A, wss, self._floats, self._ints,
+                               TAU, status)
+        return TAU, status
+
+    def terms_batch(self, Q: FloatArray, V: FloatArray
+                    ) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
+        """(M, H, status) for the rows of checked, contiguous Q, V."""
+        cores, wss = self._threads()
+        nv = V.shape[1]
+        M = np.empty((Q.shape[0], nv, nv))
+        H = np.empty_like(V)
+        status = np.zeros(Q.shape[0], dtype=np.int64)
+        compiled.terms_batch(cores, Q, V, wss, self._floats, self._ints, M, H,
+                             status)
+        return M, H, status

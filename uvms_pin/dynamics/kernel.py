@@ -1,9 +1,9 @@
 """Compiled kernel: all environment terms and their projection in one pass (numba).
 
-This is the hot path of :class:`uvms_pin.UVMS`. From what one
-``pinocchio.computeAllTerms`` call leaves in ``data`` — the joint placements, the
-LOCAL bias accelerations ``J_dot v``, the world-frame joint Jacobian, the rigid mass
-matrix and ``C v + g`` — it forms each body's LOCAL Jacobian, twist and relative
+This is the hot path of :class:`uvms_pin.UVMS`. From what Pinocchio's ``crba`` and
+``nonLinearEffects`` leave in ``data`` — the joint placements, the LOCAL bias
+accelerations ``J_dot v``, the world-frame joint Jacobian, the rigid mass matrix
+and ``C v + g``, copied out by the compiled core (:mod:`uvms_pin.native`) — it forms each body's LOCAL Jacobian, twist and relative
 twist, evaluates the laws of :mod:`hydrodynamics` (added mass eq. 40.2, strip drag
 eqs. 40.3-40.8, buoyancy and gravity eq. 40.9), accumulates ``J_i^T F_i`` and
 ``J_i^T M_A,i J_i``, and writes the total mass matrix and ``h``.
@@ -14,8 +14,9 @@ arithmetic, is what costs. ``tests/dynamics/test_kernel.py`` checks the kernel
 against the reference (``UVMS.reference_terms``) term by term, and the
 cross-validation suite checks it against the Kane formulation.
 
-The model constants travel in two packed arrays (:func:`pack_constants`) so that
-a call passes few arguments: numba's dispatch cost grows with their number.
+The model constants travel in two packed arrays (:func:`pack_constants`); the
+functions that call Pinocchio and this kernel together, for one state, a batch or
+an RK4 run, are in :mod:`uvms_pin.dynamics.compiled`.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["TERM_INDEX", "pack_constants", "evaluate_environment", "hybrid_solve"]
+__all__ = ["TERM_INDEX", "pack_constants", "state_ok", "evaluate_environment", "hybrid_solve"]
 
 TERM_INDEX = {"added_mass": 0, "drag": 1, "buoyancy": 2, "gravity": 3}
 """Row of each term in the ``Q`` output (applied-force sign)."""
@@ -51,7 +52,7 @@ def pack_constants(
     """Pack the per-model constants for :func:`evaluate_environment`.
 
     Args:
-        body_joint: Index (into the joint views) of each body's joint, (n,).
+        body_joint: Pinocchio joint of each body, (n,).
         R_JL: Orientation of each link frame in its joint frame, (n, 3, 3).
         p_JL: Origin of each link frame in its joint frame [m], (n, 3).
         support: 1 where generalized speed k moves body i, (n, nv).
@@ -86,14 +87,25 @@ def pack_constants(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def state_ok(q: np.ndarray, v: np.ndarray) -> bool:
+    """True when q and v are finite and q's quaternion (q[3:7]) has unit norm to 1e-12."""
+    for k in range(q.shape[0]):
+        if not np.isfinite(q[k]):
+            return False
+    for k in range(v.shape[0]):
+        if not np.isfinite(v[k]):
+            return False
+    return abs(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6] - 1.0) <= 1e-12
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def evaluate_environment(  # noqa: C901
-    R_WJ: tuple,
-    p_WJ: tuple,
-    a_bias_J: tuple,
+    R_WJ: np.ndarray,
+    p_WJ: np.ndarray,
+    a_gf_J: np.ndarray,
     J_W: np.ndarray,
     M: np.ndarray,
     nle: np.ndarray,
-    q: np.ndarray,
     v: np.ndarray,
     floats: np.ndarray,
     ints: np.ndarray,
@@ -101,52 +113,37 @@ def evaluate_environment(  # noqa: C901
     Q: np.ndarray,
     h: np.ndarray,
     with_mass_matrix: bool,
-    gravity_z: float,
-) -> int:
+) -> None:
     """One state: fill ``M`` (in place), ``M_add``, ``Q`` and ``h``.
 
+    The per-joint inputs are what Pinocchio's ``crba`` (WORLD convention) and
+    ``nonLinearEffects`` leave in ``data`` (forward mode), or
+    ``computeJointJacobians`` and ``rnea`` (inverse mode), copied by the compiled
+    core (:mod:`uvms_pin.native`), whose model has NO gravity: gravity enters here,
+    per body (eq. 40.9), as the reference path does.
+
     Args:
-        R_WJ: Views of ``data.oMi[j].rotation`` of the joints that carry bodies.
-        p_WJ: Views of ``data.oMi[j].translation`` [m].
-        a_bias_J: Views of ``data.a[j].vector``: LOCAL spatial accelerations at zero
-            joint acceleration (the ``J_dot v`` terms).
+        R_WJ: ``data.oMi[j].rotation`` of every joint j, (njoints, 3, 3).
+        p_WJ: ``data.oMi[j].translation`` [m], (njoints, 3).
+        a_gf_J: ``data.a_gf[j]``: each joint's LOCAL spatial acceleration
+            ``J a + J_dot v`` (``a = 0`` in the forward mode: the ``J_dot v`` bias
+            terms; the core's gravity is zero).
         J_W: Pinocchio's ``data.J`` (6, nv): joint motion subspaces in W.
-        M: Pinocchio's ``data.M`` with the rigid mass matrix in its upper triangle;
-            overwritten with the full symmetric ``M_RB + M_add``.
-        nle: Pinocchio's ``data.nle``, ``C v + g`` (gravity per the model).
-        q: Configuration (nq,), only checked here (Pinocchio used it already).
+        M: ``data.M`` with the rigid mass matrix in its upper triangle; overwritten
+            with the full symmetric ``M_RB + M_add`` (forward mode).
+        nle: ``C v`` (forward mode) or ``rnea``'s ``M_RB a + C v`` (no gravity).
         v: Generalized velocity (nv,).
         floats: Packed float constants (:func:`pack_constants`).
         ints: Packed int constants.
         M_add: Output, ``sum_i J_i^T M_A,i J_i`` (nv, nv).
         Q: Output, generalized applied forces per term (4, nv); the added-mass row
-            holds the part at zero acceleration.
-        h: Output, ``nle - Q_added - Q_drag - Q_buoyancy`` (gravity is in ``nle``).
+            holds the part at zero acceleration (forward mode).
+        h: Output, ``nle - Q_added - Q_drag - Q_buoyancy - Q_gravity``.
         with_mass_matrix: True for the forward mode described above. False for the
-            inverse mode: ``a_bias_J`` then holds Pinocchio's ``data.a_gf`` after
-            ``rnea`` (the full accelerations ``J a + J_dot v`` minus gravity; it is
-            added back with ``gravity_z``), ``nle`` holds
-            ``rnea``'s ``M_RB a + C v + g``, the added-mass row of Q is the whole
-            added-mass force, ``h`` is the generalized force ``tau`` that produces
-            ``a``, and neither ``M`` nor ``M_add`` is touched.
-        gravity_z: z component of the model's gravity in W [m/s^2] (inverse mode).
-
-    Returns:
-        0 when q and v are finite and q's quaternion has unit norm to 1e-12;
-        otherwise 1 and the outputs are not meaningful (the caller then checks the
-        inputs properly and reports or normalizes).
+            inverse mode: the accelerations then include ``J a``, so the added-mass
+            row of Q is the whole added-mass force, ``h`` is the generalized force
+            ``tau`` that produces ``a``, and neither ``M`` nor ``M_add`` is touched.
     """
-    status = 0
-    for k in range(q.shape[0]):
-        if not np.isfinite(q[k]):
-            status = 1
-    for k in range(v.shape[0]):
-        if not np.isfinite(v[k]):
-            status = 1
-    if abs(q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6] - 1.0) > 1e-12:
-        status = 1
-    if status:
-        return status
     n, n_strips, nv = ints[0], ints[1], ints[2]
     flags = ints[3:7]
     body_joint = ints[7 : 7 + n]
@@ -198,7 +195,7 @@ def evaluate_environment(  # noqa: C901
         j = body_joint[i]
         Rj = R_WJ[j]
         pj = p_WJ[j]
-        aj = a_bias_J[j]
+        aj = a_gf_J[j]
         for r in range(3):
             for c in range(3):
                 R[r, c] = Rj[r, 0] * R_JL[i, 0, c] + Rj[r, 1] * R_JL[i, 1, c] + (
@@ -208,10 +205,6 @@ def evaluate_environment(  # noqa: C901
         py = pj[1] + Rj[1, 0] * qx + Rj[1, 1] * qy + Rj[1, 2] * qz
         pz = pj[2] + Rj[2, 0] * qx + Rj[2, 1] * qy + Rj[2, 2] * qz
         a0, a1, a2, a3, a4, a5 = aj[0], aj[1], aj[2], aj[3], aj[4], aj[5]
-        if not with_mass_matrix:  # rnea's a_gf = a - gravity: add the gravity back
-            a0 += gravity_z * Rj[2, 0]
-            a1 += gravity_z * Rj[2, 1]
-            a2 += gravity_z * Rj[2, 2]
         bx = a0 - (qy * a5 - qz * a4)
         by = a1 - (qz * a3 - qx * a5)
         bz = a2 - (qx * a4 - qy * a3)
@@ -343,8 +336,7 @@ def evaluate_environment(  # noqa: C901
             for kb in range(nv):
                 M[ka, kb] += M_add[ka, kb]
     for ka in range(nv):
-        h[ka] = nle[ka] - Q[0, ka] - Q[1, ka] - Q[2, ka]
-    return 0
+        h[ka] = nle[ka] - Q[0, ka] - Q[1, ka] - Q[2, ka] - Q[3, ka]
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

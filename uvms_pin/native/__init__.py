@@ -1,0 +1,131 @@
+"""The compiled rigid-body core: Pinocchio's algorithms behind a C interface.
+
+``core.cpp`` (built by ``setup.py`` into the extension ``uvms_pin.native._core``)
+holds, per :class:`NativeCore`, a ``pinocchio::Model`` rebuilt from the arrays of
+the Python model (joint types, axes, joint placements, lumped inertias) and its
+``pinocchio::Data``. Its gravity is zero: the hydrodynamic kernel applies gravity
+per body with buoyancy (eq. 40.9), as the numpy reference path does, so that a
+state at rest gives exactly zero bias accelerations, and exposes ``crba`` + ``nonLinearEffects``, the
+Jacobians + ``rnea``, the sparse Cholesky solve, ``integrate`` and the SE(3)
+tangent map as C functions writing into caller-owned arrays.
+
+They are called from numba-compiled code (:mod:`uvms_pin.dynamics.compiled`) as
+external functions resolved by symbol name, so the hot paths (a dynamics call, a
+batch, an RK4 run) run without Python between Pinocchio and the hydrodynamic
+kernel, and numba can cache them on disk. Importing this module makes the
+library's symbols visible to numba (``llvmlite.binding.load_library_permanently``).
+
+The rebuilt model is checked against the Python one when a core is made (sizes
+here; the mass matrix and bias at a sample state in
+:class:`uvms_pin.dynamics.fast.FastDynamics`), so that a difference in how the
+two were built cannot go unnoticed.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import weakref
+from pathlib import Path
+
+import llvmlite.binding as llvm
+import numpy as np
+import pinocchio as pin
+
+from uvms_pin.errors import URDFStructureError, UVMSError
+
+__all__ = ["JOINT_CODES", "NativeCore", "library_path"]
+
+JOINT_CODES = {
+    "JointModelFreeFlyer": 0,
+    "JointModelRX": 1,
+    "JointModelRY": 2,
+    "JointModelRZ": 3,
+    "JointModelRevoluteUnaligned": 4,
+    "JointModelPX": 5,
+    "JointModelPY": 6,
+    "JointModelPZ": 7,
+    "JointModelPrismaticUnaligned": 8,
+}
+"""Pinocchio joint types the core supports, with their codes in ``core.cpp``."""
+
+
+def library_path() -> Path:
+    """The compiled core's shared library."""
+    try:
+        from uvms_pin.native import _core
+    except ImportError as exc:  # pragma: no cover - a broken install
+        raise UVMSError(
+            "uvms-pin's compiled core (uvms_pin.native._core) is missing: reinstall the "
+            f"package with `pip install .` so that setup.py builds it ({exc})"
+        ) from exc
+    return Path(_core.__file__)
+
+
+_PATH = library_path()
+llvm.load_library_permanently(str(_PATH))
+_LIB = ctypes.CDLL(str(_PATH))
+_P = ctypes.c_void_p
+_LIB.uvms_core_new.restype = _P
+_LIB.uvms_core_new.argtypes = [ctypes.c_int, _P, _P, _P, _P, _P, _P]
+_LIB.uvms_core_free.restype = None
+_LIB.uvms_core_free.argtypes = [_P]
+for _name in ("uvms_core_nq", "uvms_core_nv", "uvms_core_njoints"):
+    getattr(_LIB, _name).restype = ctypes.c_int
+    getattr(_LIB, _name).argtypes = [_P]
+
+
+def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
+    """(parents, codes, axes, placements, inertias, gravity) of ``model``, gravity zero."""
+    nj = model.njoints
+    parents = np.array(list(model.parents), dtype=np.int32)
+    codes = np.zeros(nj, dtype=np.int32)
+    axes = np.zeros((nj, 3))
+    placements = np.zeros((nj, 12))
+    inertias = np.zeros((nj, 10))
+    for j in range(1, nj):
+        joint = model.joints[j]
+        kind = joint.shortname()
+        if kind not in JOINT_CODES:
+            raise URDFStructureError(f"joint {model.names[j]!r} is a {kind}; the compiled core supports "
+                             f"{sorted(JOINT_CODES)}")
+        if kind == "JointModelFreeFlyer" and j != 1:
+            raise URDFStructureError(f"joint {model.names[j]!r}: only the root may be a free flyer")
+        codes[j] = JOINT_CODES[kind]
+        if kind.endswith("Unaligned"):
+            axes[j] = np.asarray(joint.extract().axis).reshape(3)
+        X = model.jointPlacements[j]
+        placements[j, :9] = X.rotation.ravel()
+        placements[j, 9:] = X.translation
+        inertia = model.inertias[j]
+        Ic = inertia.inertia
+        inertias[j] = [inertia.mass, *inertia.lever, Ic[0, 0], Ic[0, 1], Ic[0, 2], Ic[1, 1],
+                       Ic[1, 2], Ic[2, 2]]
+    gravity = np.zeros(3)  # the kernel applies gravity per body (eq. 40.9)
+    return parents, codes, axes, placements, inertias, gravity
+
+
+class NativeCore:
+    """One ``pinocchio::Model`` + ``Data`` in the compiled core.
+
+    Attributes:
+        handle: The core's address, passed to the compiled functions.
+        nq: Configuration size.
+        nv: Velocity size.
+        njoints: Joints including the universe (rows of the per-joint outputs).
+    """
+
+    def __init__(self, model: pin.Model):
+        arrays = _model_arrays(model)
+        handle = _LIB.uvms_core_new(model.njoints, *(a.ctypes.data for a in arrays))
+        if not handle:
+            raise UVMSError("the compiled core refused the model (joint parents out of order)")
+        self.handle: int = int(handle)
+        self._finalizer = weakref.finalize(self, _LIB.uvms_core_free, self.handle)
+        self.nq = int(_LIB.uvms_core_nq(self.handle))
+        self.nv = int(_LIB.uvms_core_nv(self.handle))
+        self.njoints = int(_LIB.uvms_core_njoints(self.handle))
+        if (self.nq, self.nv, self.njoints) != (model.nq, model.nv, model.njoints):
+            raise UVMSError(
+                f"the compiled core rebuilt a model with nq, nv, njoints = {self.nq}, "
+                f"{self.nv}, {self.njoints}; Pinocchio's has {model.nq}, {model.nv}, "
+                f"{model.njoints}")
