@@ -147,10 +147,14 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
                      "UVMS.forward_dynamics", "reference path"))
 
     say(f"batch API over {len(Q)} states")
-    start = time.perf_counter()
-    uvms.forward_dynamics_batch(Q, V, TAU)
-    per_state = (time.perf_counter() - start) / len(Q)
-    t_batch = Timing(per_state, per_state, per_state, len(Q), 1)
+    uvms.forward_dynamics_batch(Q[:100], V[:100], TAU[:100])  # warm-up (threads, compile)
+    runs = []
+    for _ in range(3 if quick else 5):
+        start = time.perf_counter()
+        uvms.forward_dynamics_batch(Q, V, TAU)
+        runs.append((time.perf_counter() - start) / len(Q))
+    per_state = float(np.median(runs))
+    t_batch = Timing(per_state, min(runs), max(runs), len(Q), len(runs))
     rows.append(_row("forward_dynamics_batch (per state)", t_batch,
                      singles["forward_dynamics"], "UVMS.forward_dynamics", "<= 0.2x"))
 

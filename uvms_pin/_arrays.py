@@ -16,12 +16,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import StateError
 
-__all__ = ["as_vector", "as_configuration", "QUATERNION_TOLERANCE"]
+__all__ = ["as_vector", "as_configuration", "QUATERNION_TOLERANCE", "UNIT_EXACT"]
 
 QUATERNION_TOLERANCE = 1e-6
 """Largest accepted | |quat| - 1 |; smaller deviations are normalized away."""
 
-_UNIT_EXACT = 1e-12  # below this deviation the quaternion is used as given
+UNIT_EXACT = 1e-12  # below this deviation the quaternion is used as given
 _ndarray = np.ndarray
 _float64 = np.dtype(np.float64)
 
@@ -77,7 +77,7 @@ def as_configuration(value: ArrayLike, nq: int) -> NDArray[np.float64]:
     q = as_vector("q", value, nq)
     x, y, z, w = q[3], q[4], q[5], q[6]
     norm2 = x * x + y * y + z * z + w * w
-    if abs(norm2 - 1.0) <= _UNIT_EXACT:
+    if abs(norm2 - 1.0) <= UNIT_EXACT:
         return q
     norm = math.sqrt(norm2)
     if abs(norm - 1.0) > QUATERNION_TOLERANCE:

@@ -26,7 +26,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
-from uvms_pin._arrays import QUATERNION_TOLERANCE, as_configuration, as_vector
+from uvms_pin._arrays import QUATERNION_TOLERANCE, UNIT_EXACT, as_configuration, as_vector
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
 from uvms_pin.dynamics.fast import FastDynamics
@@ -453,16 +453,20 @@ class UVMS:
         return arr
 
     def _batch_configurations(self, Q: ArrayLike) -> FloatArray:
+        """Rows checked like :meth:`check_configuration`, each normalized as it would be."""
         Q = self._batch("Q", Q, self.nq)
-        norms = np.linalg.norm(Q[:, 3:7], axis=1)
+        x, y, z, w = Q[:, 3], Q[:, 4], Q[:, 5], Q[:, 6]
+        norm2 = x * x + y * y + z * z + w * w  # the single call's arithmetic, row by row
+        norms = np.sqrt(norm2)
         bad = np.abs(norms - 1.0) > QUATERNION_TOLERANCE
         if np.any(bad):
             rows = np.flatnonzero(bad)[:10].tolist()
             raise StateError(f"Q[:, 3:7] (vehicle quaternions) must have unit norm; rows {rows} "
                              f"have norms {norms[rows].tolist()}")
-        if np.any(np.abs(norms - 1.0) > 1e-12):
+        off = np.abs(norm2 - 1.0) > UNIT_EXACT
+        if np.any(off):
             Q = Q.copy()
-            Q[:, 3:7] /= norms[:, None]
+            Q[off, 3:7] /= norms[off, None]
         return Q
 
     def _batch_pair(self, Q: ArrayLike, V: ArrayLike, name: str = "V") -> tuple[FloatArray,

@@ -131,6 +131,9 @@ def inverse(core: int, q: np.ndarray, v: np.ndarray, a: np.ndarray, ws: np.ndarr
     """``tau = M a + h`` by RNEA (no mass matrix) into ``tau_out``; Q stays in ``ws``."""
     if not state_ok(q, v):
         return BAD_STATE
+    for k in range(a.shape[0]):
+        if not np.isfinite(a[k]):
+            return BAD_STATE
     nv = ints[2]
     M, nle, J, R, p, a_gf, M_add, Q, h, _ = views(ws, nv, _core_njoints(core))
     _inverse(core, q.ctypes, v.ctypes, a.ctypes, nle.ctypes, J.ctypes, R.ctypes, p.ctypes,
@@ -251,7 +254,7 @@ def _tangent(theta: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
 def rk4_run(core: int, q: np.ndarray, v: np.ndarray, step0: int, h: float, n_steps: int,
             tau: np.ndarray, thrust: np.ndarray, times: np.ndarray, points: np.ndarray,
             max_speed: float, ws: np.ndarray, floats: np.ndarray, ints: np.ndarray) -> tuple:
-    """n RKMK4 steps from (q, v) at ``t = step0 h``, in place.
+    """Run ``n_steps`` RKMK4 steps from (q, v) at ``t = step0 h``, in place.
 
     Free dynamics under the constant generalized force ``tau`` when ``times`` is
     empty; otherwise the joints follow the quintic waypoints ``(times, points)``

@@ -99,12 +99,12 @@ class FastDynamics:
         q[3:7] = (0.2, -0.1, 0.3, 0.9) / np.linalg.norm((0.2, -0.1, 0.3, 0.9))
         q[7:] = 0.3
         v = np.linspace(-0.5, 0.7, model.nv)
-        zero = np.zeros(model.nv)
+        a = np.linspace(0.9, -0.4, model.nv)
         tau = np.empty(model.nv)
-        self.inverse_into(q, v, zero, tau)  # leaves rnea(q, v, 0) in _nle, the Jacobian in _J
-        rigid_nle = pin.nonLinearEffects(model, data, q, v)
+        self.inverse_into(q, v, a, tau)  # leaves the rigid rnea in _nle, the Jacobian in _J
+        rigid = pin.rnea(model, data, q, v, a)
         J = pin.computeJointJacobians(model, data, q)
-        ok = (float(np.abs(self._nle - rigid_nle).max()) <= 1e-9 * (1.0 + np.abs(rigid_nle).max())
+        ok = (float(np.abs(self._nle - rigid).max()) <= 1e-9 * (1.0 + np.abs(rigid).max())
               and float(np.abs(self._J - J).max()) <= 1e-9)
         if not ok:
             raise UVMSError("internal: the compiled core's model differs from Pinocchio's "
@@ -122,7 +122,8 @@ class FastDynamics:
             False when q or v is not finite or the quaternion is not unit to 1e-12
             (the outputs are then meaningless and the caller must check the inputs).
         """
-        return compiled.terms(self.core.handle, q, v, self.ws, self._floats, self._ints) == compiled.OK
+        status = compiled.terms(self.core.handle, q, v, self.ws, self._floats, self._ints)
+        return status == compiled.OK
 
     def forward(self, q: FloatArray, v: FloatArray, tau: FloatArray) -> FloatArray | None:
         """``a = M^-1 (tau - h)``, or None when the state is refused (see :meth:`evaluate`)."""
@@ -198,3 +199,28 @@ class FastDynamics:
         compiled.terms_batch(cores, Q, V, wss, self._floats, self._ints, M, H,
                              status)
         return M, H, status
+
+    # -------------------------------------------------------------- simulation
+    def rk4_run(
+        self,
+        q: FloatArray,
+        v: FloatArray,
+        step0: int,
+        h: float,
+        n_steps: int,
+        tau: FloatArray,
+        thrust: FloatArray,
+        times: FloatArray,
+        points: FloatArray,
+        max_speed: float,
+    ) -> tuple[int, int]:
+        """``n_steps`` compiled RKMK4 steps in place (see :func:`compiled.rk4_run`).
+
+        Returns:
+            ``(status, steps_done)``; ``status`` is ``compiled.OK`` or the code of the
+            failure in the step after ``steps_done``.
+        """
+        status, done = compiled.rk4_run(self.core.handle, q, v, step0, h, n_steps, tau, thrust,
+                                        times, points, max_speed, self.ws, self._floats,
+                                        self._ints)
+        return int(status), int(done)

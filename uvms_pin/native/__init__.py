@@ -2,12 +2,13 @@
 
 ``core.cpp`` (built by ``setup.py`` into the extension ``uvms_pin.native._core``)
 holds, per :class:`NativeCore`, a ``pinocchio::Model`` rebuilt from the arrays of
-the Python model (joint types, axes, joint placements, lumped inertias) and its
-``pinocchio::Data``. Its gravity is zero: the hydrodynamic kernel applies gravity
-per body with buoyancy (eq. 40.9), as the numpy reference path does, so that a
-state at rest gives exactly zero bias accelerations, and exposes ``crba`` + ``nonLinearEffects``, the
+the Python model (joint types, axes, joint placements, lumped inertias, armature)
+and its ``pinocchio::Data``, and exposes ``crba`` + ``nonLinearEffects``, the
 Jacobians + ``rnea``, the sparse Cholesky solve, ``integrate`` and the SE(3)
-tangent map as C functions writing into caller-owned arrays.
+tangent map as C functions writing into caller-owned arrays. The core's gravity
+is zero: the hydrodynamic kernel applies gravity per body with buoyancy (eq.
+40.9), as the numpy reference path does, so that a state at rest gives exactly
+zero bias accelerations.
 
 They are called from numba-compiled code (:mod:`uvms_pin.dynamics.compiled`) as
 external functions resolved by symbol name, so the hot paths (a dynamics call, a
@@ -66,7 +67,7 @@ llvm.load_library_permanently(str(_PATH))
 _LIB = ctypes.CDLL(str(_PATH))
 _P = ctypes.c_void_p
 _LIB.uvms_core_new.restype = _P
-_LIB.uvms_core_new.argtypes = [ctypes.c_int, _P, _P, _P, _P, _P, _P]
+_LIB.uvms_core_new.argtypes = [ctypes.c_int, _P, _P, _P, _P, _P, _P, _P]
 _LIB.uvms_core_free.restype = None
 _LIB.uvms_core_free.argtypes = [_P]
 for _name in ("uvms_core_nq", "uvms_core_nv", "uvms_core_njoints"):
@@ -75,7 +76,10 @@ for _name in ("uvms_core_nq", "uvms_core_nv", "uvms_core_njoints"):
 
 
 def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
-    """(parents, codes, axes, placements, inertias, gravity) of ``model``, gravity zero."""
+    """(parents, codes, axes, placements, inertias, armature, gravity) of ``model``.
+
+    The gravity is zero: the kernel applies gravity per body (eq. 40.9).
+    """
     nj = model.njoints
     parents = np.array(list(model.parents), dtype=np.int32)
     codes = np.zeros(nj, dtype=np.int32)
@@ -86,10 +90,11 @@ def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
         joint = model.joints[j]
         kind = joint.shortname()
         if kind not in JOINT_CODES:
-            raise URDFStructureError(f"joint {model.names[j]!r} is a {kind}; the compiled core supports "
-                             f"{sorted(JOINT_CODES)}")
+            raise URDFStructureError(f"joint {model.names[j]!r} is a {kind}; the compiled core "
+                                     f"supports {sorted(JOINT_CODES)}")
         if kind == "JointModelFreeFlyer" and j != 1:
-            raise URDFStructureError(f"joint {model.names[j]!r}: only the root may be a free flyer")
+            raise URDFStructureError(
+                f"joint {model.names[j]!r}: only the root may be a free flyer")
         codes[j] = JOINT_CODES[kind]
         if kind.endswith("Unaligned"):
             axes[j] = np.asarray(joint.extract().axis).reshape(3)
@@ -100,8 +105,8 @@ def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
         Ic = inertia.inertia
         inertias[j] = [inertia.mass, *inertia.lever, Ic[0, 0], Ic[0, 1], Ic[0, 2], Ic[1, 1],
                        Ic[1, 2], Ic[2, 2]]
-    gravity = np.zeros(3)  # the kernel applies gravity per body (eq. 40.9)
-    return parents, codes, axes, placements, inertias, gravity
+    armature = np.array(model.armature, dtype=np.float64).reshape(model.nv)
+    return parents, codes, axes, placements, inertias, armature, np.zeros(3)
 
 
 class NativeCore:

@@ -2,10 +2,10 @@
 //
 // Python (uvms_pin/native/__init__.py) rebuilds here, from arrays, the same
 // floating-base pinocchio::Model it built from the URDF (joint types, axes, joint
-// placements, lumped inertias, gravity) and calls these functions through ctypes;
+// placements, lumped inertias, armature; gravity zero) and calls these functions;
 // the numba kernel (uvms_pin/dynamics/kernel.py) calls them too, from compiled
 // loops, with no Python in between. Nothing here knows about hydrodynamics: this
-// file only exposes computeAllTerms, rnea + computeJointJacobians, the sparse
+// file only exposes crba + nonLinearEffects, rnea + computeJointJacobians, the sparse
 // Cholesky of the mass matrix, integrate and the SE(3) tangent map, with their
 // outputs copied into caller-owned row-major arrays.
 //
@@ -20,7 +20,6 @@
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/spatial.hpp>
 #include <pinocchio/algorithm/cholesky.hpp>
-#include <pinocchio/algorithm/compute-all-terms.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/joint-configuration.hpp>
@@ -72,11 +71,16 @@ void copy_motions(const Core& c, const MotionVector& motions, double* out) {
 
 extern "C" {
 
-// A new core, or null if the description is invalid (a parent index out of order,
-// an unknown joint code, a non-positive-definite inertia is NOT checked here: the
-// Python side passes the arrays of a model Pinocchio already accepted).
+// A new core, or null if the description is invalid (a parent index out of order or
+// an unknown joint code). Per joint j (index 0, the universe, is skipped): its
+// parent, type code, axis (3, for the unaligned types), placement in the parent
+// (12: rotation row-major, translation) and lumped inertia (10: mass, center (3),
+// rotational inertia about the center Ixx Ixy Ixz Iyy Iyz Izz); then the armature
+// (nv) and the gravity (3). Inertias are not checked here: the Python side passes
+// the arrays of a model Pinocchio already accepted.
 void* uvms_core_new(int n_joints, const int* parents, const int* codes, const double* axes,
-                    const double* placements, const double* inertias, const double* gravity) {
+                    const double* placements, const double* inertias, const double* armature,
+                    const double* gravity) {
   try {
     pin::Model model;
     for (int j = 1; j < n_joints; ++j) {
@@ -113,6 +117,7 @@ void* uvms_core_new(int n_joints, const int* parents, const int* codes, const do
       model.appendBodyToJoint(id, pin::Inertia(I[0], Eigen::Vector3d(I[1], I[2], I[3]), Ic),
                               pin::SE3::Identity());
     }
+    for (int k = 0; k < model.nv; ++k) model.armature(k) = armature[k];
     model.gravity = pin::Motion(Eigen::Vector3d(gravity[0], gravity[1], gravity[2]),
                                 Eigen::Vector3d::Zero());
     return new Core(model);
@@ -127,23 +132,6 @@ int uvms_core_nq(const void* core) { return static_cast<const Core*>(core)->mode
 int uvms_core_nv(const void* core) { return static_cast<const Core*>(core)->model.nv; }
 int uvms_core_njoints(const void* core) {
   return static_cast<const Core*>(core)->model.njoints;
-}
-
-// computeAllTerms: M (upper triangle, row-major nv x nv), nle = C v + g, the
-// world-frame Jacobian J (6 x nv), placements R (njoints x 3 x 3), p (njoints x 3)
-// and the LOCAL bias accelerations J_dot v in a (njoints x 6).
-void uvms_core_all_terms(void* core, const double* q, const double* v, double* M, double* nle,
-                         double* J, double* R, double* p, double* a) {
-  Core& c = *static_cast<Core*>(core);
-  const int nq = c.model.nq, nv = c.model.nv;
-  pin::computeAllTerms(c.model, c.data, Eigen::Map<const Eigen::VectorXd>(q, nq),
-                       Eigen::Map<const Eigen::VectorXd>(v, nv));
-  for (int r = 0; r < nv; ++r) {
-    nle[r] = c.data.nle(r);
-    for (int s = r; s < nv; ++s) M[r * nv + s] = c.data.M(r, s);
-  }
-  copy_kinematics(c, J, R, p);
-  copy_motions(c, c.data.a, a);
 }
 
 // crba (WORLD convention: also the placements and the world-frame Jacobian) and

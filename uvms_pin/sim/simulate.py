@@ -33,7 +33,7 @@ from tqdm import tqdm
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
-from uvms_pin.sim.motion import JointMotion
+from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
 
@@ -42,6 +42,7 @@ __all__ = ["simulate", "SimulationInterrupted", "METHODS", "trajectory_meta"]
 FloatArray = NDArray[np.float64]
 TorqueLaw = Callable[[float, FloatArray, FloatArray], ArrayLike]
 METHODS = ("rk4", "adaptive")
+_CHUNK = 2000  # longest run of compiled steps between two returns to Python
 
 
 class SimulationInterrupted(SimulationError):
@@ -94,12 +95,14 @@ class _Run:
         self.motion = motion
         self.max_speed = max_speed
         self.nv = uvms.nv
+        self.constant_thrust: FloatArray | None = None
         if thrust is None or callable(thrust):
             self.thrust = thrust
         else:
             constant = np.asarray(thrust, dtype=np.float64)
             if constant.shape != (6,):
                 raise StateError(f"thrust must be a callable or 6 numbers, got {constant.shape}")
+            self.constant_thrust = constant
             self.thrust = lambda t, q, v: constant
         if motion is not None and controller is not None:
             raise SimulationError("give either a controller (torque law) or a prescribed "
@@ -162,6 +165,27 @@ class _Run:
                 f"q = {np.array2string(q, precision=4)}, v = {np.array2string(v, precision=4)}",
                 time=t,
             )
+
+    def compiled_plan(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+        """``(tau, thrust, times, points)`` for the compiled stepper, or None.
+
+        The compiled RKMK4 loop (:func:`uvms_pin.dynamics.compiled.rk4_run`) covers
+        free dynamics under a constant force and the prescribed quintic-waypoint
+        motion with a constant thrust; a controller, a thrust law or another motion
+        type runs the Python loop.
+        """
+        if self.controller is not None or (self.thrust is not None
+                                           and self.constant_thrust is None):
+            return None
+        if self.motion is not None and not (isinstance(self.motion, QuinticWaypoints)
+                                            and self.motion.n_joints == self.nv - 6):
+            return None
+        thrust = self.constant_thrust if self.constant_thrust is not None else np.zeros(6)
+        tau = np.zeros(self.nv)
+        tau[:6] = thrust
+        if self.motion is None:
+            return tau, thrust, np.zeros(0), np.zeros((0, self.nv - 6))
+        return tau, thrust, np.asarray(self.motion.times), np.asarray(self.motion.waypoints)
 
     def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
         """Store a sample at (t, q, v): accelerations, forces per term, energies."""
@@ -252,11 +276,25 @@ def simulate(
         q, v = run.constrain(0.0, q, v)
         run.record(0.0, q, v)
         if method == "rk4":
-            for k in range(1, n_steps + 1):
-                q, v = rkmk4_step(uvms.model, run.f, t, q, v, h)
-                t = k * h
-                q, v = run.constrain(t, q, v)
-                run.check(t, q, v)
+            plan = run.compiled_plan()
+            k = 0
+            while k < n_steps:
+                if plan is not None:
+                    # compiled steps up to the next sample (at most _CHUNK, so that
+                    # Ctrl-C and the progress bar are served)
+                    stop = min(n_steps, (k // every + 1) * every, k + _CHUNK)
+                    q, v = q.copy(), v.copy()
+                    status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed)
+                    k += done
+                    t = k * h
+                # the Python step: without a plan, and for a step the compiled loop
+                # refused (it then raises the same errors, or normalizes the state)
+                if plan is None or status != 0:
+                    q, v = rkmk4_step(uvms.model, run.f, t, q, v, h)
+                    k += 1
+                    t = k * h
+                    q, v = run.constrain(t, q, v)
+                    run.check(t, q, v)
                 if k % every == 0 or k == n_steps:
                     run.record(t, q, v)
                     bar.update(t - bar.n)
