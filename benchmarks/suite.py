@@ -199,10 +199,16 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
 
     say("scaling with the quadrature order")
     orders = []
-    for order in (2, 8, 32) if quick else (2, 4, 8, 16, 32, 64):
-        u = UVMS.from_urdf(fluid=Fluid(current=CURRENT), hydro=HydroOptions(drag_order=order))
+    # every strip by Gauss-Legendre (the vehicle's lines too), then the default: the
+    # two-axis lines in closed form and the cylinders at the default order
+    cases = [(order, False) for order in ((2, 8, 32) if quick else (2, 4, 8, 16, 32, 64))]
+    for order, exact in [*cases, (HydroOptions().drag_order, True)]:
+        u = UVMS.from_urdf(fluid=Fluid(current=CURRENT),
+                           hydro=HydroOptions(drag_order=order, exact_line_drag=exact))
         t_o = time_call(lambda u=u: u.forward_dynamics(q, v, tau), repeat=repeat, target=target)
-        orders.append({"drag_order": order, "strips": int(len(u._arrays.strips)),
+        orders.append({"drag_order": order, "exact_line_drag": exact,
+                       "strips": int(len(u._arrays.strips)),
+                       "segments": int(len(u._arrays.segments)),
                        "forward_dynamics_us": t_o.us,
                        "ratio_to_aba": t_o.median / rows[0]["baseline_us"] * 1e6})
 
@@ -249,10 +255,11 @@ def format_table(results: dict[str, Any]) -> str:
         lines.append(f"{s['links']:>5} {s['nv']:>3} {s['forward_dynamics_us']:>22.2f} "
                      f"{s['aba_us']:>13.2f} {s['ratio']:>6.2f}")
     lines.append("")
-    lines.append("drag_order  strips  forward_dynamics [us]  ratio to pin.aba")
+    lines.append("drag_order  lines     strips  forward_dynamics [us]  ratio to pin.aba")
     for s in results["scaling_quadrature"]:
-        lines.append(f"{s['drag_order']:>10} {s['strips']:>7} {s['forward_dynamics_us']:>22.2f} "
-                     f"{s['ratio_to_aba']:>17.2f}")
+        lines_kind = f"exact {s['segments']:>2}" if s["exact_line_drag"] else "strips  "
+        lines.append(f"{s['drag_order']:>10}  {lines_kind} {s['strips']:>7} "
+                     f"{s['forward_dynamics_us']:>22.2f} {s['ratio_to_aba']:>17.2f}")
     if results.get("uvms_paper_wall_s") is not None:
         lines.append("")
         lines.append(f"uvms paper (defaults): {results['uvms_paper_wall_s']:.1f} s wall")

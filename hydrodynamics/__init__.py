@@ -22,6 +22,12 @@ from hydrodynamics.drag import (
 )
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.fluid import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid
+from hydrodynamics.line_drag import (
+    SegmentSet,
+    cuboid_segments,
+    segment_wrenches,
+    signed_square_moments,
+)
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
@@ -37,12 +43,14 @@ __all__ = [
     "HydroOverride",
     "HydrodynamicsError",
     "PlacedShape",
+    "SegmentSet",
     "Shape",
     "Sphere",
     "StripSet",
     "added_mass_velocity_wrench",
     "added_mass_wrench",
     "buoyancy_wrench",
+    "cuboid_segments",
     "drag_wrench",
     "drag_wrenches",
     "force_cross",
@@ -50,7 +58,9 @@ __all__ = [
     "motion_cross",
     "relative_twist",
     "relative_twist_rate_offset",
+    "segment_wrenches",
     "shape_strips",
+    "signed_square_moments",
     "strip_forces",
     "strip_resultant",
 ]

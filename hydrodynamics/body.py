@@ -12,7 +12,7 @@ nothing of the kinematics.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -20,7 +20,8 @@ from numpy.typing import ArrayLike, NDArray
 from hydrodynamics._checks import finite_vector, positive, rotation_matrix, symmetric_psd
 from hydrodynamics.drag import CUBOID_DRAG_METHODS, StripSet, shape_strips
 from hydrodynamics.errors import HydrodynamicsError
-from hydrodynamics.shapes import Shape
+from hydrodynamics.line_drag import SegmentSet, cuboid_segments
+from hydrodynamics.shapes import Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
 __all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER"]
@@ -107,7 +108,9 @@ class HydroBody:
         added_mass_L: Added mass about L's origin in L axes, shape (6, 6), linear
             first [kg, kg m, kg m^2].
         drag_coefficients: C_D of each shape (dimensionless).
-        strips: Drag strips of all shapes, in L (eqs. 40.3-40.8).
+        strips: Drag strips of all shapes integrated numerically, in L (eqs. 40.3-40.8).
+        segments: Strip lines integrated in closed form (the two-axis cuboid scheme,
+            eqs. 40.5-40.7, see :mod:`hydrodynamics.line_drag`), in L.
     """
 
     name: str
@@ -117,6 +120,7 @@ class HydroBody:
     added_mass_L: FloatArray
     drag_coefficients: tuple[float, ...]
     strips: StripSet
+    segments: SegmentSet = field(default_factory=SegmentSet.empty)
 
     @staticmethod
     def from_shapes(
@@ -127,6 +131,7 @@ class HydroBody:
         override: HydroOverride | None = None,
         drag_order: int = DEFAULT_DRAG_ORDER,
         cuboid_method: str = "two_axis",
+        exact_lines: bool = True,
         has_unsupported_geometry: bool = False,
     ) -> HydroBody:
         """Combine a link's shapes and its overrides into one body.
@@ -142,6 +147,8 @@ class HydroBody:
             override: Values from the URDF ``<hydrodynamics>`` element, if any.
             drag_order: Gauss-Legendre points per strip direction.
             cuboid_method: ``"two_axis"`` or ``"face_integral"`` for boxes.
+            exact_lines: Integrate the two-axis lines of boxes in closed form
+                (:attr:`segments`); False makes them Gauss-Legendre strips.
             has_unsupported_geometry: The link also has geometry that is not a
                 primitive (a mesh); then the override must give both the volume
                 and the added mass, and the mesh gets no drag.
@@ -195,6 +202,8 @@ class HydroBody:
                 else s.shape.default_drag_coefficient
                 for s in shapes
             )
+            exact = [exact_lines and cuboid_method == "two_axis" and isinstance(s.shape, Cuboid)
+                     for s in shapes]
             strips = StripSet.concatenate(
                 [
                     shape_strips(
@@ -206,14 +215,21 @@ class HydroBody:
                         order=drag_order,
                         cuboid_method=cuboid_method,
                     )
-                    for s, cd in zip(shapes, cds)
+                    for s, cd, closed in zip(shapes, cds, exact) if not closed
+                ]
+            )
+            segments = SegmentSet.concatenate(
+                [
+                    cuboid_segments(s.shape, 0.5 * rho * positive("drag coefficient", cd),
+                                    s.R_LS, s.p_LS)
+                    for s, cd, closed in zip(shapes, cds, exact) if closed
                 ]
             )
         except HydrodynamicsError as exc:
             raise HydrodynamicsError(where + str(exc)) from exc
         cob.setflags(write=False)
         added.setflags(write=False)
-        return HydroBody(name, shapes, float(volume), cob, added, cds, strips)
+        return HydroBody(name, shapes, float(volume), cob, added, cds, strips, segments)
 
     def displaced_mass(self, rho: float) -> float:
         """Mass of the displaced fluid ``rho V`` [kg]."""

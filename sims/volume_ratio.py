@@ -82,7 +82,9 @@ class StudyConfig:
         move_time: Duration of each rest-to-rest quintic segment [s].
         repeats: Number of back-and-forth cycles.
         cuboid_drag: Vehicle drag scheme: ``"two_axis"`` (paper) or ``"face_integral"``.
-        drag_order: Gauss-Legendre points per strip direction.
+        drag_order: Gauss-Legendre points per strip direction (the cylinder links;
+            the vehicle's two-axis lines too when ``exact_line_drag`` is off).
+        exact_line_drag: The vehicle's two-axis strip lines in closed form.
         vehicle_drag_coefficient: C_D of the vehicle (not in the paper; 1.05).
         link_drag_coefficient: C_D of the links (not in the paper; 1.1).
         mount_point: Arm mount point d on the nominal vehicle, frame {0} [m] (not in
@@ -107,6 +109,7 @@ class StudyConfig:
     repeats: int = 2
     cuboid_drag: str = "two_axis"
     drag_order: int = 8
+    exact_line_drag: bool = True
     vehicle_drag_coefficient: float = PAPER_PRESET.vehicle_drag_coefficient
     link_drag_coefficient: float = PAPER_PRESET.link_drag_coefficient
     mount_point: tuple[float, float, float] = PAPER_PRESET.mount_point
@@ -188,7 +191,8 @@ def build_case_model(config: StudyConfig, ratio: float) -> tuple[UVMS, UVMSPrese
     if config.variant == "trimmed":
         preset = trim_preset(preset, bg=config.bg * scale).preset
     fluid = Fluid(rho=preset.fluid_density, g=preset.gravity)
-    hydro = HydroOptions(cuboid_drag=config.cuboid_drag, drag_order=config.drag_order)
+    hydro = HydroOptions(cuboid_drag=config.cuboid_drag, drag_order=config.drag_order,
+                         exact_line_drag=config.exact_line_drag)
     return UVMS.from_urdf_text(preset_to_urdf(preset), fluid=fluid, hydro=hydro), preset
 
 
@@ -524,9 +528,12 @@ def write_report(results: Sequence[StudyResult], out: Path, wall_time: float,
         f"* Horizon {cfg.duration:g} s, RK4 (RKMK4 on the manifold) with dt = {cfg.dt:g} s.",
         f"* Environment: still water, rho = {PAPER_PRESET.fluid_density:g} kg/m^3, g = "
         f"{PAPER_PRESET.gravity:g} m/s^2; added mass, drag, buoyancy and gravity on; vehicle "
-        f"drag by the {cfg.cuboid_drag.replace('_', '-')} scheme with {cfg.drag_order} "
-        f"points per strip; C_D = {cfg.vehicle_drag_coefficient:g} (vehicle), "
-        f"{cfg.link_drag_coefficient:g} (links) (not in the paper).",
+        f"drag by the {cfg.cuboid_drag.replace('_', '-')} scheme"
+        + (" integrated in closed form" if cfg.exact_line_drag and cfg.cuboid_drag == "two_axis"
+           else f" with {cfg.drag_order} points per strip")
+        + f", links with {cfg.drag_order} points per strip; C_D = "
+        f"{cfg.vehicle_drag_coefficient:g} (vehicle), {cfg.link_drag_coefficient:g} (links) "
+        "(not in the paper).",
         f"* Mount point d = ({', '.join(f'{x:g}' for x in cfg.mount_point)}) m in {{0}} on the "
         "nominal vehicle (not in the paper).",
         f"* Capsize criterion: the tilt of the vehicle's z axis from the vertical exceeds "
@@ -658,6 +665,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         default=d.cuboid_drag, help="vehicle drag scheme")
     parser.add_argument("--drag-order", type=int, default=d.drag_order,
                         help="quadrature points per strip")
+    parser.add_argument("--gauss-lines", action="store_true",
+                        help="two-axis vehicle lines by Gauss-Legendre strips, not in closed form")
     parser.add_argument("--vehicle-cd", type=float, default=d.vehicle_drag_coefficient)
     parser.add_argument("--link-cd", type=float, default=d.link_drag_coefficient)
     parser.add_argument("--mount-point", type=float, nargs=3, default=list(d.mount_point),
@@ -684,7 +693,8 @@ def config_from_args(args: argparse.Namespace, variant: str) -> StudyConfig:
         variant=variant, bg=args.bg, duration=args.duration, dt=args.dt,
         motion_fraction=args.motion_fraction, move_time=args.move_time,
         repeats=args.repeats, cuboid_drag=args.drag_method, drag_order=args.drag_order,
-        vehicle_drag_coefficient=args.vehicle_cd, link_drag_coefficient=args.link_cd,
+        exact_line_drag=not args.gauss_lines, vehicle_drag_coefficient=args.vehicle_cd,
+        link_drag_coefficient=args.link_cd,
         mount_point=tuple(args.mount_point), vehicle_mass=args.vehicle_mass,
         threshold_deg=args.threshold, tolerance=args.tolerance,
     )

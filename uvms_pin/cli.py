@@ -88,7 +88,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
     from uvms_pin.system import UVMS
 
-    hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order)
+    hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
+                         exact_line_drag=not args.gauss_lines)
     uvms = UVMS.from_urdf(args.urdf, fluid=Fluid(current=tuple(args.current)), hydro=hydro)
     q0 = uvms.neutral()
     motion = None
@@ -143,6 +144,8 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--output-dt", type=float, default=0.02, help="sampling interval [s]")
     p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis")
     p.add_argument("--drag-order", type=int, default=8)
+    p.add_argument("--gauss-lines", action="store_true",
+                   help="two-axis cuboid lines by Gauss-Legendre strips, not in closed form")
     p.add_argument("-o", "--output", default="trajectory.npz", help="trajectory file (.npz)")
     p.add_argument("--html", default=None, help="also write an HTML animation here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")

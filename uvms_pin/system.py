@@ -176,6 +176,7 @@ class UVMS:
             fluid,
             drag_order=hydro.drag_order,
             cuboid_method=hydro.cuboid_drag,
+            exact_lines=hydro.exact_line_drag,
         )
         return cls(description, build, bodies, fluid, hydro)
 
@@ -193,7 +194,7 @@ class UVMS:
         )
         bodies = build_body_table(
             self._description, build.model, fluid, drag_order=hydro.drag_order,
-            cuboid_method=hydro.cuboid_drag,
+            cuboid_method=hydro.cuboid_drag, exact_lines=hydro.exact_line_drag,
         )
         return UVMS(self._description, build, bodies, fluid, hydro)
 

@@ -25,12 +25,21 @@ joint locked; and all four with the face-integral cuboid drag.
 
 import pytest
 from hypothesis import HealthCheck, given, settings
-from xv_support import FACE_INTEGRAL, MODELS, OPTION_SETS, RTOL, compare, states_for
+from xv_support import (
+    FACE_INTEGRAL,
+    GAUSS_LINES,
+    MODELS,
+    OPTION_SETS,
+    RTOL,
+    compare,
+    states_for,
+)
 
 MAIN = ("bundled", "arm6", "branched", "shapes", "bundled_claw_kept")
 CASES = [(MODELS[m], o) for m in MAIN for o in OPTION_SETS]
 CASES += [(MODELS["bundled_claw_at_0.5"], "all"), (MODELS["branched_locked"], "all")]
 CASES += [(v, o) for v in FACE_INTEGRAL.values() for o in ("all", "drag")]
+CASES += [(v, o) for v in GAUSS_LINES.values() for o in ("all", "drag")]
 
 
 def _settings(options: str):

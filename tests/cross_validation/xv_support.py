@@ -45,6 +45,7 @@ class Variant:
     locked_joints: tuple[str, ...] | None = None
     lock_positions: tuple[tuple[str, float], ...] = ()
     cuboid_drag: str = "two_axis"
+    exact_line_drag: bool = True
 
     def load_kwargs(self) -> dict:
         out: dict = {"locked_joints": self.locked_joints}
@@ -69,6 +70,10 @@ FACE_INTEGRAL = {
     name: Variant(f"{name}_face_integral", MODELS[name].path, cuboid_drag="face_integral")
     for name in ("bundled", "arm6", "branched", "shapes")
 }
+GAUSS_LINES = {  # the two-axis lines by Gauss-Legendre strips instead of in closed form
+    name: Variant(f"{name}_gauss_lines", MODELS[name].path, exact_line_drag=False)
+    for name in ("bundled", "shapes")
+}
 
 OPTION_SETS = {
     "all": HydroOptions(),
@@ -80,7 +85,8 @@ OPTION_SETS = {
 @functools.cache
 def systems(variant: Variant, options: str) -> tuple[UVMS, KaneUVMS]:
     """Both paths for a model and an option set (still fluid; set the current per state)."""
-    hydro = OPTION_SETS[options].replace(cuboid_drag=variant.cuboid_drag)
+    hydro = OPTION_SETS[options].replace(cuboid_drag=variant.cuboid_drag,
+                                         exact_line_drag=variant.exact_line_drag)
     kwargs = variant.load_kwargs()
     return (UVMS.from_urdf(variant.path, hydro=hydro, **kwargs),
             KaneUVMS.from_urdf(variant.path, hydro=hydro, **kwargs))

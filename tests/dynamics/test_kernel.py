@@ -12,6 +12,7 @@ MODELS = [None, *sorted(TEST_URDFS)]
 OPTIONS = [
     HydroOptions(),
     HydroOptions(cuboid_drag="face_integral", drag_order=5),
+    HydroOptions(exact_line_drag=False, drag_order=3),
     HydroOptions.only("added_mass"),
     HydroOptions.only("drag"),
     HydroOptions.only("buoyancy", "gravity"),

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import StripSet
+from hydrodynamics.line_drag import SegmentSet
 from uvms_pin.model import BodyTable
 
 __all__ = ["BodyArrays"]
@@ -28,6 +29,8 @@ class BodyArrays:
         added_mass_L: Added mass at the link origin, shape (n, 6, 6).
         strips: All drag strips, concatenated.
         strip_body: Index of the body of each strip, shape (N,).
+        segments: All closed-form drag lines (two-axis cuboids), concatenated.
+        segment_body: Index of the body of each segment, shape (N_s,).
     """
 
     frame_ids: tuple[int, ...]
@@ -38,6 +41,8 @@ class BodyArrays:
     added_mass_L: FloatArray
     strips: StripSet
     strip_body: NDArray[np.intp]
+    segments: SegmentSet
+    segment_body: NDArray[np.intp]
 
     @staticmethod
     def from_table(table: BodyTable) -> BodyArrays:
@@ -53,6 +58,11 @@ class BodyArrays:
             strips=StripSet.concatenate([r.hydro.strips for r in rows]),
             strip_body=np.concatenate(
                 [np.full(len(r.hydro.strips), i, dtype=np.intp) for i, r in enumerate(rows)]
+                or [np.zeros(0, dtype=np.intp)]
+            ),
+            segments=SegmentSet.concatenate([r.hydro.segments for r in rows]),
+            segment_body=np.concatenate(
+                [np.full(len(r.hydro.segments), i, dtype=np.intp) for i, r in enumerate(rows)]
                 or [np.zeros(0, dtype=np.intp)]
             ),
         )

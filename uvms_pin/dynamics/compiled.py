@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit, prange, types
 
 import uvms_pin.native  # noqa: F401  (makes the core's symbols visible to numba)
-from uvms_pin.dynamics.kernel import evaluate_environment, hybrid_solve, state_ok
+from uvms_pin.dynamics.kernel import _mat, _mats, evaluate_environment, hybrid_solve, state_ok
 
 __all__ = [
     "OK",
@@ -70,21 +70,21 @@ def views(ws: np.ndarray, nv: int, nj: int) -> tuple:
     """``(M, nle, J, R, p, a, M_add, Q, h, x)``: the parts of a workspace."""
     nv, nj = np.int64(nv), np.int64(nj)
     o = 0
-    M = ws[o : o + nv * nv].reshape((nv, nv))
+    M = _mat(ws, o, nv, nv)
     o += nv * nv
     nle = ws[o : o + nv]
     o += nv
-    J = ws[o : o + 6 * nv].reshape((6, nv))
+    J = _mat(ws, o, 6, nv)
     o += 6 * nv
-    R = ws[o : o + 9 * nj].reshape((nj, 3, 3))
+    R = _mats(ws, o, nj, 3, 3)
     o += 9 * nj
-    p = ws[o : o + 3 * nj].reshape((nj, 3))
+    p = _mat(ws, o, nj, 3)
     o += 3 * nj
-    a = ws[o : o + 6 * nj].reshape((nj, 6))
+    a = _mat(ws, o, nj, 6)
     o += 6 * nj
-    M_add = ws[o : o + nv * nv].reshape((nv, nv))
+    M_add = _mat(ws, o, nv, nv)
     o += nv * nv
-    Q = ws[o : o + 4 * nv].reshape((4, nv))
+    Q = _mat(ws, o, 4, nv)
     o += 4 * nv
     h = ws[o : o + nv]
     o += nv
@@ -98,12 +98,19 @@ def terms(core: int, q: np.ndarray, v: np.ndarray, ws: np.ndarray, floats: np.nd
     """M (total, symmetric), M_add, Q and h at (q, v) into the workspace."""
     if not state_ok(q, v):
         return BAD_STATE
-    nv = ints[2]
-    M, nle, J, R, p, a, M_add, Q, h, _ = views(ws, nv, _core_njoints(core))
+    M, nle, J, R, p, a, M_add, Q, h, _ = views(ws, ints[2], _core_njoints(core))
+    _terms(core, q, v, M, nle, J, R, p, a, M_add, Q, h, floats, ints)
+    return OK
+
+
+@njit(cache=True, nogil=True)
+def _terms(core: int, q: np.ndarray, v: np.ndarray, M: np.ndarray, nle: np.ndarray,
+           J: np.ndarray, R: np.ndarray, p: np.ndarray, a: np.ndarray, M_add: np.ndarray,
+           Q: np.ndarray, h: np.ndarray, floats: np.ndarray, ints: np.ndarray) -> None:
+    """:func:`terms` on a workspace already cut into its views (state checked)."""
     _crba_nle(core, q.ctypes, v.ctypes, M.ctypes, nle.ctypes, J.ctypes, R.ctypes, p.ctypes,
               a.ctypes)
     evaluate_environment(R, p, a, J, M, nle, v, floats, ints, M_add, Q, h, True)
-    return OK
 
 
 @njit(cache=True, nogil=True)
@@ -113,11 +120,11 @@ def forward(core: int, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ws: np.nda
     for k in range(tau.shape[0]):
         if not np.isfinite(tau[k]):
             return BAD_STATE
-    status = terms(core, q, v, ws, floats, ints)
-    if status != OK:
-        return status
+    if not state_ok(q, v):
+        return BAD_STATE
     nv = ints[2]
-    M, _, _, _, _, _, _, _, h, x = views(ws, nv, _core_njoints(core))
+    M, nle, J, R, p, a, M_add, Q, h, x = views(ws, nv, _core_njoints(core))
+    _terms(core, q, v, M, nle, J, R, p, a, M_add, Q, h, floats, ints)
     for k in range(nv):
         x[k] = tau[k] - h[k]
     if _solve(core, M.ctypes, x.ctypes, a_out.ctypes):

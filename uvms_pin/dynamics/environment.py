@@ -24,6 +24,7 @@ from hydrodynamics import (
     relative_twist,
     relative_twist_rate_offset,
 )
+from hydrodynamics.line_drag import segment_wrenches
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.kinematics import BodyKinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions
@@ -71,7 +72,8 @@ def environment_wrenches(
             added_mass_velocity_wrench(bodies.added_mass_L, nu_r)
         )
     if options.drag:
-        out["drag"] = drag_wrenches(bodies.strips, bodies.strip_body, nu_r)
+        out["drag"] = drag_wrenches(bodies.strips, bodies.strip_body, nu_r) + (
+            segment_wrenches(bodies.segments, bodies.segment_body, nu_r))
     if options.buoyancy:
         out["buoyancy"] = buoyancy_wrench(kin.R_WL, bodies.volume, bodies.cob_L, fluid.rho, fluid.g)
     if options.gravity:

@@ -20,6 +20,8 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
+from hydrodynamics.line_drag import SegmentSet
+from hydrodynamics.spatial import cross
 from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.kernel import pack_constants
@@ -30,6 +32,14 @@ from uvms_pin.native import NativeCore
 __all__ = ["FastDynamics"]
 
 FloatArray = NDArray[np.float64]
+
+
+def _line_table(segments: SegmentSet) -> FloatArray:
+    """Rows ``n, c x n, a x n, h, k, force scale`` of the kernel's closed-form lines."""
+    return np.column_stack([
+        segments.n_L, cross(segments.c_L, segments.n_L), cross(segments.a_L, segments.n_L),
+        segments.half_length, segments.coef, segments.force_scale,
+    ]).reshape(len(segments), 12)
 
 
 class FastDynamics:
@@ -72,6 +82,9 @@ class FastDynamics:
             cob_L=bodies.cob_L,
             strips=(s.r_L, s.e_L, s.alpha, s.beta, s.coef, s.force_scale),
             strip_start=np.concatenate([[0], np.cumsum(counts)]).astype(np.int64),
+            segments=_line_table(bodies.segments),
+            segment_start=np.concatenate([[0], np.cumsum(
+                np.bincount(bodies.segment_body, minlength=n))]).astype(np.int64),
             v_c_W=np.asarray(fluid.current if hydro.current else np.zeros(3)),
             rho_g=fluid.rho * fluid.g,
             g=fluid.g,

@@ -28,7 +28,12 @@ class HydroOptions:
         gravity: Gravity on the rigid mass (eq. 40.9).
         current: Use the fluid's current (otherwise the water is still).
         cuboid_drag: ``"two_axis"`` (paper, eqs. 40.5-40.7) or ``"face_integral"``.
-        drag_order: Gauss-Legendre points per strip direction (>= 1).
+        drag_order: Gauss-Legendre points per strip direction (>= 1) of the strips
+            that are integrated numerically: cylinders (eq. 40.8), the face integral,
+            and the two-axis lines when ``exact_line_drag`` is off.
+        exact_line_drag: Integrate the straight strip lines of the two-axis cuboid
+            scheme in closed form (:mod:`hydrodynamics.line_drag`: exact, and
+            cheaper than the strips); False uses ``drag_order`` Gauss-Legendre points.
     """
 
     added_mass: bool = True
@@ -38,9 +43,10 @@ class HydroOptions:
     current: bool = True
     cuboid_drag: str = "two_axis"
     drag_order: int = DEFAULT_DRAG_ORDER
+    exact_line_drag: bool = True
 
     def __post_init__(self) -> None:
-        for name in ("added_mass", "drag", "buoyancy", "gravity", "current"):
+        for name in ("added_mass", "drag", "buoyancy", "gravity", "current", "exact_line_drag"):
             if not isinstance(getattr(self, name), bool):
                 raise OptionsError(f"HydroOptions.{name} must be True or False, got "
                                    f"{getattr(self, name)!r}")

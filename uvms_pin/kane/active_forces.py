@@ -11,7 +11,9 @@ it acts at (and a moment with the body's partial angular velocity):
   :func:`hydrodynamics.strip_resultant`, and are projected with O's partial
   velocities and the partial angular velocities (the resultant, not the strip
   forces, because the paper's two-axis cuboid scheme halves forces but not
-  moments, eq. 40.7);
+  moments, eq. 40.7); the two-axis lines integrated in closed form
+  (:mod:`hydrodynamics.line_drag`) give their resultant about O from O's twist
+  relative to the current, ``[R^T (v_O - v_c); R^T omega]``;
 * buoyancy ``rho V g`` up (+z of W) at the center of buoyancy, gravity ``-m g``
   at the center of mass (eq. 40.9), each with that point's partial velocity;
 * thrust ``R_C0, T_C0`` on the vehicle (eq. 40.11), in {0}, at {0}'s origin;
@@ -26,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid, strip_forces, strip_resultant
+from hydrodynamics.line_drag import segment_integrals, segment_wrenches
 from uvms_pin.kane.bodies import WaterBody
 from uvms_pin.kane.generalized import GeneralizedForce
 from uvms_pin.kane.partials import LinkMotion
@@ -60,10 +63,21 @@ def drag_force(
     value = np.zeros(nv)
     scale = np.zeros(nv)
     for body in bodies:
+        motion = motions[body.link]
+        segments = body.hydro.segments
+        if len(segments):  # the two-axis lines in closed form (hydrodynamics.line_drag)
+            R = motion.R_WL
+            nu_r_L = np.concatenate([R.T @ (motion.origin.v_W - v_c_W), R.T @ motion.omega_W])
+            owner = np.zeros(len(segments), dtype=np.intp)
+            value += motion.J_L.T @ segment_wrenches(segments, owner, nu_r_L[None])[0]
+            kK0, kK1 = segment_integrals(segments, owner, nu_r_L[None])
+            force_size = float(np.abs(segments.force_scale * kK0).sum())
+            moment_size = float(np.linalg.norm(segments.c_L, axis=1) @ np.abs(kK0)
+                                + np.abs(kK1).sum())
+            scale += motion.origin.V_size * force_size + motion.Omega_size * moment_size
         strips = body.hydro.strips
         if len(strips) == 0:
             continue
-        motion = motions[body.link]
         R = motion.R_WL
         r_W = strips.r_L @ R.T  # strip points relative to O, in W
         v_P_W = motion.origin.v_W + cross(motion.omega_W, r_W)

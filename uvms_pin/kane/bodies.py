@@ -70,6 +70,7 @@ def water_bodies(
                 override=link.override,
                 drag_order=options.drag_order,
                 cuboid_method=options.cuboid_drag,
+                exact_lines=options.exact_line_drag,
                 has_unsupported_geometry=link.has_mesh,
             )
         except HydrodynamicsError as exc:

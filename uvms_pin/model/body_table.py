@@ -123,6 +123,7 @@ def build_body_table(
     *,
     drag_order: int,
     cuboid_method: str,
+    exact_lines: bool = True,
 ) -> BodyTable:
     """Build the table for a Pinocchio model made from ``desc``.
 
@@ -145,6 +146,7 @@ def build_body_table(
                 override=link.override,
                 drag_order=drag_order,
                 cuboid_method=cuboid_method,
+                exact_lines=exact_lines,
                 has_unsupported_geometry=has_mesh,
             )
         except HydrodynamicsError as exc:

@@ -22,7 +22,9 @@ def model_for_trajectory(trajectory: Trajectory) -> UVMS:
     if not text:
         raise TrajectoryFileError("the trajectory does not carry its URDF (meta['urdf_text'])")
     fluid = Fluid(**meta["fluid"]) if "fluid" in meta else None
-    hydro = HydroOptions(**meta["hydro"]) if "hydro" in meta else None
+    # files written before the closed-form lines existed used Gauss-Legendre strips
+    hydro = (HydroOptions(**{"exact_line_drag": False, **meta["hydro"]}) if "hydro" in meta
+             else None)
     locked = meta.get("locked_joints", {})
     uvms = UVMS.from_urdf_text(text, fluid=fluid, hydro=hydro, locked_joints=tuple(locked),
                                lock_positions=locked)

@@ -67,7 +67,7 @@ def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
         "hydro": {"added_mass": hydro.added_mass, "drag": hydro.drag,
                   "buoyancy": hydro.buoyancy, "gravity": hydro.gravity,
                   "current": hydro.current, "cuboid_drag": hydro.cuboid_drag,
-                  "drag_order": hydro.drag_order},
+                  "drag_order": hydro.drag_order, "exact_line_drag": hydro.exact_line_drag},
         **extra,
     }
 
