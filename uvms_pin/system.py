@@ -346,6 +346,10 @@ class UVMS:
             and v.shape == self._v_shape
         )
 
+    def _plain_vector(self, x: ArrayLike) -> bool:
+        """True for a float64 array of nv entries (the kernel checks its values)."""
+        return type(x) is np.ndarray and x.dtype == np.float64 and x.shape == self._v_shape
+
     def _evaluate(self, q: ArrayLike, v: ArrayLike) -> FastDynamics:
         """Run the hot path at (q, v) and return its buffers.
 
@@ -390,8 +394,7 @@ class UVMS:
             tau: Generalized force (nv,) [N, N m].
         """
         fast = self._fast
-        if self._plain_state(q, v) and type(tau) is np.ndarray and tau.shape == self._v_shape \
-                and tau.dtype == np.float64:
+        if self._plain_state(q, v) and self._plain_vector(tau):
             a = fast.forward(q, v, tau)
             if a is not None:
                 return a
@@ -402,10 +405,12 @@ class UVMS:
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        a = self._v(a, "a")
-        tau = self._fast.inverse(q, v, a) if self._plain_state(q, v) else None
-        if tau is None:
-            tau = self._fast.inverse(self._q(q), self._v(v), a)
+        fast = self._fast
+        if self._plain_state(q, v) and self._plain_vector(a):
+            tau = fast.inverse(q, v, a)
+            if tau is not None:
+                return tau
+        tau = fast.inverse(self._q(q), self._v(v), self._v(a, "a"))
         if tau is None:  # pragma: no cover - the checks above raise first
             raise UVMSError("internal: a checked state was refused by the kernel")
         return tau

@@ -25,6 +25,8 @@ two were built cannot go unnoticed.
 from __future__ import annotations
 
 import ctypes
+import importlib.machinery
+import importlib.metadata
 import weakref
 from pathlib import Path
 
@@ -34,7 +36,10 @@ import pinocchio as pin
 
 from uvms_pin.errors import URDFStructureError, UVMSError
 
-__all__ = ["JOINT_CODES", "NativeCore", "library_path"]
+__all__ = ["ABI_VERSION", "JOINT_CODES", "NativeCore", "library_path"]
+
+ABI_VERSION = 1
+"""Version of the C interface of ``core.cpp`` this module is written for."""
 
 JOINT_CODES = {
     "JointModelFreeFlyer": 0,
@@ -51,20 +56,41 @@ JOINT_CODES = {
 
 
 def library_path() -> Path:
-    """The compiled core's shared library."""
+    """The compiled core's shared library.
+
+    Next to this file (an installed package, or a source tree built in place with
+    ``pip install -e .``); for a source tree imported as such (a script run from
+    the repository after ``pip install .``), the installed distribution's library.
+    """
+    here = Path(__file__).resolve().parent
+    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+        if (here / f"_core{suffix}").is_file():
+            return here / f"_core{suffix}"
     try:
-        from uvms_pin.native import _core
-    except ImportError as exc:  # pragma: no cover - a broken install
-        raise UVMSError(
-            "uvms-pin's compiled core (uvms_pin.native._core) is missing: reinstall the "
-            f"package with `pip install .` so that setup.py builds it ({exc})"
-        ) from exc
-    return Path(_core.__file__)
+        files = importlib.metadata.distribution("uvms-pin").files or []
+    except importlib.metadata.PackageNotFoundError:
+        files = []
+    for file in files:
+        if file.parent.as_posix() == "uvms_pin/native" and file.name.startswith("_core."):
+            path = Path(file.locate())
+            if path.is_file():
+                return path
+    raise UVMSError(
+        f"uvms-pin's compiled core (uvms_pin/native/_core*.so) is missing in {here} and no "
+        "installed uvms-pin has one: install the package with `pip install .` (or "
+        "`pip install -e .` to work on it), which builds it with setup.py"
+    )
 
 
 _PATH = library_path()
-llvm.load_library_permanently(str(_PATH))
 _LIB = ctypes.CDLL(str(_PATH))
+_LIB.uvms_core_abi.restype = ctypes.c_int
+if _LIB.uvms_core_abi() != ABI_VERSION:  # pragma: no cover - a stale build
+    raise UVMSError(
+        f"the compiled core {_PATH} has interface version {_LIB.uvms_core_abi()}, this "
+        f"uvms_pin expects {ABI_VERSION}: reinstall the package (`pip install .`)"
+    )
+llvm.load_library_permanently(str(_PATH))
 _P = ctypes.c_void_p
 _LIB.uvms_core_new.restype = _P
 _LIB.uvms_core_new.argtypes = [ctypes.c_int, _P, _P, _P, _P, _P, _P, _P]

@@ -71,6 +71,10 @@ void copy_motions(const Core& c, const MotionVector& motions, double* out) {
 
 extern "C" {
 
+// The version of this C interface; uvms_pin/native/__init__.py refuses a library
+// whose version differs from its own ABI_VERSION.
+int uvms_core_abi(void) { return 1; }
+
 // A new core, or null if the description is invalid (a parent index out of order or
 // an unknown joint code). Per joint j (index 0, the universe, is skipped): its
 // parent, type code, axis (3, for the unaligned types), placement in the parent
