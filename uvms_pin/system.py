@@ -483,8 +483,10 @@ class UVMS:
     def forward_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, TAU: ArrayLike) -> FloatArray:
         """:meth:`forward_dynamics` for N states: rows of Q (N, nq), V, TAU (N, nv).
 
-        The inputs are checked once for the whole batch and the per-state work runs
-        without Python-level checks; returns A (N, nv).
+        The inputs are checked once for the whole batch; the states are then split
+        over numba's threads (``numba.set_num_threads``), each running the compiled
+        dynamics with its own Pinocchio data. Returns A (N, nv), equal to the single
+        calls state by state.
         """
         Q, V = self._batch_pair(Q, V)
         TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])

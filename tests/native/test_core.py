@@ -650,3 +650,28 @@ def test_not_positive_definite_status():
         fast.forward(q, v, tau)
     _, status = fast.forward_batch(q[None], v[None], tau[None])
     assert status.tolist() == [compiled.NOT_POSITIVE_DEFINITE]
+
+
+def test_a_source_tree_without_the_library_finds_the_installed_one(tmp_path):
+    # `pip install .` then a script run from the repository imports uvms_pin from the
+    # source tree, which has no compiled core: the installed one is used
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import uvms_pin
+
+    source = tmp_path / "src"
+    shutil.copytree(Path(uvms_pin.__file__).parent, source / "uvms_pin",
+                    ignore=shutil.ignore_patterns("*.so", "__pycache__"))
+    installed = native.library_path().parents[2]
+    script = ("import uvms_pin, uvms_pin.native as n; "
+              "print(uvms_pin.__file__); print(n.library_path())")
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            cwd=source, env={"PYTHONPATH": f"{source}:{installed}"},
+                            check=False)
+    assert result.returncode == 0, result.stderr
+    module, library = result.stdout.split()
+    assert module.startswith(str(source))
+    assert Path(library) == native.library_path()

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import ctypes
 import importlib.machinery
-import importlib.metadata
+import sys
 import weakref
 from pathlib import Path
 
@@ -63,18 +63,11 @@ def library_path() -> Path:
     the repository after ``pip install .``), the installed distribution's library.
     """
     here = Path(__file__).resolve().parent
-    for suffix in importlib.machinery.EXTENSION_SUFFIXES:
-        if (here / f"_core{suffix}").is_file():
-            return here / f"_core{suffix}"
-    try:
-        files = importlib.metadata.distribution("uvms-pin").files or []
-    except importlib.metadata.PackageNotFoundError:
-        files = []
-    for file in files:
-        if file.parent.as_posix() == "uvms_pin/native" and file.name.startswith("_core."):
-            path = Path(file.locate())
-            if path.is_file():
-                return path
+    folders = [here] + [Path(entry or ".") / "uvms_pin" / "native" for entry in sys.path]
+    for folder in folders:
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            if (folder / f"_core{suffix}").is_file():
+                return (folder / f"_core{suffix}").resolve()
     raise UVMSError(
         f"uvms-pin's compiled core (uvms_pin/native/_core*.so) is missing in {here} and no "
         "installed uvms-pin has one: install the package with `pip install .` (or "
