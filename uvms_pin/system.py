@@ -17,7 +17,7 @@ Equation of motion (DESIGN.md conventions, SI units):
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -393,27 +393,28 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        fast = self._fast
-        if self._plain_state(q, v) and self._plain_vector(tau):
-            a = fast.forward(q, v, tau)
-            if a is not None:
-                return a
-        a = fast.forward(self._q(q), self._v(v), self._v(tau, "tau"))
-        if a is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the kernel")
-        return a
+        return self._compiled_call(self._fast.forward, q, v, tau, "tau")
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        fast = self._fast
-        if self._plain_state(q, v) and self._plain_vector(a):
-            tau = fast.inverse(q, v, a)
-            if tau is not None:
-                return tau
-        tau = fast.inverse(self._q(q), self._v(v), self._v(a, "a"))
-        if tau is None:  # pragma: no cover - the checks above raise first
+        return self._compiled_call(self._fast.inverse, q, v, a, "a")
+
+    def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],
+                                            FloatArray | None],
+                       q: ArrayLike, v: ArrayLike, x: ArrayLike, name: str) -> FloatArray:
+        """``call(q, v, x)`` on checked inputs.
+
+        Plain float64 arrays of the right sizes go directly (the compiled code checks
+        their values); anything else, or a state it refuses, after the full checks.
+        """
+        if self._plain_state(q, v) and self._plain_vector(x):
+            out = call(q, v, x)
+            if out is not None:
+                return out
+        out = call(self._q(q), self._v(v), self._v(x, name))
+        if out is None:  # pragma: no cover - the checks above raise first
             raise UVMSError("internal: a checked state was refused by the kernel")
-        return tau
+        return out
 
     def hydro_generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike

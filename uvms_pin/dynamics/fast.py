@@ -14,6 +14,8 @@ The batch functions use one core and one workspace per numba thread.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numba
 import numpy as np
 import pinocchio as pin
@@ -181,25 +183,24 @@ class FastDynamics:
         handles = np.array([c.handle for c in self._batch_cores[:n]], dtype=np.int64)
         return handles, np.zeros((n, self._size))
 
+    def _vector_batch(self, kernel: Callable[..., None], Q: FloatArray, V: FloatArray,
+                      X: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
+        """(out, status) of a compiled batch mapping rows (q, v, x) to a vector."""
+        cores, wss = self._threads()
+        out = np.empty_like(V)
+        status = np.zeros(Q.shape[0], dtype=np.int64)
+        kernel(cores, Q, V, X, wss, self._floats, self._ints, out, status)
+        return out, status
+
     def forward_batch(self, Q: FloatArray, V: FloatArray, TAU: FloatArray
                       ) -> tuple[FloatArray, NDArray[np.int64]]:
         """(A, status) for the rows of checked, contiguous Q, V, TAU."""
-        cores, wss = self._threads()
-        A = np.empty_like(V)
-        status = np.zeros(Q.shape[0], dtype=np.int64)
-        compiled.forward_batch(cores, Q, V, TAU, wss, self._floats, self._ints,
-                               A, status)
-        return A, status
+        return self._vector_batch(compiled.forward_batch, Q, V, TAU)
 
     def inverse_batch(self, Q: FloatArray, V: FloatArray, A: FloatArray
                       ) -> tuple[FloatArray, NDArray[np.int64]]:
         """(TAU, status) for the rows of checked, contiguous Q, V, A."""
-        cores, wss = self._threads()
-        TAU = np.empty_like(V)
-        status = np.zeros(Q.shape[0], dtype=np.int64)
-        compiled.inverse_batch(cores, Q, V, A, wss, self._floats, self._ints,
-                               TAU, status)
-        return TAU, status
+        return self._vector_batch(compiled.inverse_batch, Q, V, A)
 
     def terms_batch(self, Q: FloatArray, V: FloatArray
                     ) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
