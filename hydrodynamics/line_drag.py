@@ -44,6 +44,7 @@ __all__ = [
     "cuboid_segments",
     "signed_square_moments",
     "segment_integrals",
+    "segment_resultants",
     "segment_wrenches",
 ]
 
@@ -207,12 +208,24 @@ def segment_wrenches(
         Wrench ``[F; N]`` of each body [N, N m], shape (n, 6), link frame.
     """
     nu_r_L = np.asarray(nu_r_L, dtype=np.float64)
-    out = np.zeros((nu_r_L.shape[0], 6))
     if len(segments) == 0:
-        return out
+        return np.zeros((nu_r_L.shape[0], 6))
     K0, K1 = segment_integrals(segments, segment_body, nu_r_L)
-    force = (segments.force_scale * K0)[:, None] * segments.n_L
-    moment = (K0[:, None] * cross(segments.c_L, segments.n_L)
-              + K1[:, None] * cross(segments.a_L, segments.n_L))
+    return segment_resultants(segments, segment_body, K0, K1, nu_r_L.shape[0])
+
+
+def segment_resultants(
+    segments: SegmentSet, segment_body: NDArray[np.intp], kK0: FloatArray, kK1: FloatArray,
+    n_bodies: int,
+) -> FloatArray:
+    """Wrench ``[F; N]`` of each body (n_bodies, 6) from its segments' ``(k K0, k K1)``.
+
+    ``F = sigma k K0 n`` and ``N = k (K0 c x n + K1 a x n)`` summed per body (see the
+    module docstring), about each link origin, link frame.
+    """
+    out = np.zeros((n_bodies, 6))
+    force = (segments.force_scale * kK0)[:, None] * segments.n_L
+    moment = (kK0[:, None] * cross(segments.c_L, segments.n_L)
+              + kK1[:, None] * cross(segments.a_L, segments.n_L))
     np.add.at(out, segment_body, np.concatenate([force, moment], axis=1))
     return out

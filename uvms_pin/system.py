@@ -339,11 +339,9 @@ class UVMS:
         """
         return (
             type(q) is np.ndarray
-            and type(v) is np.ndarray
             and q.dtype == np.float64
-            and v.dtype == np.float64
             and q.shape == self._q_shape
-            and v.shape == self._v_shape
+            and self._plain_vector(v)
         )
 
     def _plain_vector(self, x: ArrayLike) -> bool:

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid, strip_forces, strip_resultant
-from hydrodynamics.line_drag import segment_integrals, segment_wrenches
+from hydrodynamics.line_drag import segment_integrals, segment_resultants
 from uvms_pin.kane.bodies import WaterBody
 from uvms_pin.kane.generalized import GeneralizedForce
 from uvms_pin.kane.partials import LinkMotion
@@ -69,8 +69,8 @@ def drag_force(
             R = motion.R_WL
             nu_r_L = np.concatenate([R.T @ (motion.origin.v_W - v_c_W), R.T @ motion.omega_W])
             owner = np.zeros(len(segments), dtype=np.intp)
-            value += motion.J_L.T @ segment_wrenches(segments, owner, nu_r_L[None])[0]
             kK0, kK1 = segment_integrals(segments, owner, nu_r_L[None])
+            value += motion.J_L.T @ segment_resultants(segments, owner, kK0, kK1, 1)[0]
             force_size = float(np.abs(segments.force_scale * kK0).sum())
             moment_size = float(np.linalg.norm(segments.c_L, axis=1) @ np.abs(kK0)
                                 + np.abs(kK1).sum())

@@ -283,7 +283,7 @@ def simulate(
                     # compiled steps up to the next sample (at most _CHUNK, so that
                     # Ctrl-C and the progress bar are served)
                     stop = min(n_steps, (k // every + 1) * every, k + _CHUNK)
-                    q, v = q.copy(), v.copy()
+                    q, v = q.copy(), v.copy()  # the loop works in place; samples keep theirs
                     status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed)
                     k += done
                     t = k * h
