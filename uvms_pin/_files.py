@@ -1,17 +1,30 @@
-"""Atomic file writing: a reader never sees a half-written file."""
+"""File handling rules: atomic writing, and where a file named in another file may be read.
+
+* Atomic writing: a reader never sees a half-written file.
+* :func:`resolve_inside`: a file named inside another file (a mesh in a URDF, a
+  URDF named in a trajectory's metadata) is read only when its resolved real path
+  (symbolic links followed) lies inside one of the folders the user gave: the
+  URDF's own folder, or a package root or mesh folder passed explicitly. Every
+  place in the library that opens such a file goes through this function.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import IO
 
 from uvms_pin.errors import ExportError
 
-__all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_writer"]
+__all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_writer", "resolve_inside",
+           "INSIDE_RULE"]
+
+INSIDE_RULE = ("a file named inside another file is read only from inside the URDF's own "
+               "folder or a package root / mesh folder passed explicitly")
+"""The rule :func:`resolve_inside` enforces, as error messages state it."""
 
 
 @contextlib.contextmanager
@@ -59,3 +72,34 @@ def atomic_write_bytes(path: Path, data: bytes) -> Path:
     with atomic_writer(path, "wb") as fh:
         fh.write(data)
     return Path(path)
+
+
+def resolve_inside(path: str | Path, roots: Sequence[str | Path], *, what: str) -> Path:
+    """The real path of ``path`` if it lies inside one of ``roots``; else refuse it.
+
+    Symbolic links are followed (in ``path`` and in the roots) before the
+    comparison, so a link inside a root that points outside it is refused.
+
+    Args:
+        path: The file named inside another file, absolute or relative to the
+            current folder (callers join relative names to their folder first).
+        roots: The folders it may be read from (the URDF's folder, package roots,
+            mesh folders the user passed). Empty: nothing may be read.
+        what: Where the name comes from, for the message (e.g. ``"file 'a.urdf',
+            link 'base': mesh 'x.stl'"``).
+
+    Returns:
+        The resolved real path (read that one, not ``path``).
+
+    Raises:
+        ExportError: when the real path lies outside every root, naming the file,
+            where it resolves to, the roots and the rule.
+    """
+    real = Path(os.path.realpath(path))
+    real_roots = [Path(os.path.realpath(root)) for root in roots]
+    for root in real_roots:
+        if real == root or root in real.parents:
+            return real
+    allowed = ", ".join(f"'{root}'" for root in real_roots) or "none given"
+    raise ExportError(f"{what}: '{path}' resolves to '{real}', outside the allowed folders "
+                      f"({allowed}); refused: {INSIDE_RULE}")

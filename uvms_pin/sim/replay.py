@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from hydrodynamics import Fluid
+from hydrodynamics import Fluid, HydrodynamicsError
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
 from uvms_pin.system import UVMS
@@ -21,10 +21,18 @@ def model_for_trajectory(trajectory: Trajectory) -> UVMS:
     text = meta.get("urdf_text")
     if not text:
         raise TrajectoryFileError("the trajectory does not carry its URDF (meta['urdf_text'])")
-    fluid = Fluid(**meta["fluid"]) if "fluid" in meta else None
+    try:
+        fluid = Fluid(**meta["fluid"]) if "fluid" in meta else None
+    except (HydrodynamicsError, TypeError) as exc:
+        raise TrajectoryFileError(f"the trajectory's meta['fluid'] = {meta['fluid']!r} is not "
+                                  f"a fluid: {exc}") from exc
     # files written before the closed-form lines existed used Gauss-Legendre strips
-    hydro = (HydroOptions(**{"exact_line_drag": False, **meta["hydro"]}) if "hydro" in meta
-             else None)
+    try:
+        hydro = (HydroOptions(**{"exact_line_drag": False, **meta["hydro"]}) if "hydro" in meta
+                 else None)
+    except TypeError as exc:
+        raise TrajectoryFileError(f"the trajectory's meta['hydro'] = {meta['hydro']!r} are "
+                                  f"not hydrodynamic options: {exc}") from exc
     locked = meta.get("locked_joints", {})
     uvms = UVMS.from_urdf_text(text, fluid=fluid, hydro=hydro, locked_joints=tuple(locked),
                                lock_positions=locked)

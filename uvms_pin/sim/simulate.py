@@ -32,6 +32,7 @@ from tqdm import tqdm
 
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
+from uvms_pin.limits import MAX_SAMPLES
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
 from uvms_pin.sim.trajectory import Trajectory
@@ -217,6 +218,7 @@ def simulate(
     max_speed: float = 1.0e3,
     progress: bool = False,
     notes: dict[str, Any] | None = None,
+    max_samples: int | None = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -241,12 +243,15 @@ def simulate(
             as diverged.
         progress: Show a tqdm progress bar on stderr.
         notes: Extra JSON-serializable metadata stored in the trajectory.
+        max_samples: Most output samples; default :data:`uvms_pin.limits.MAX_SAMPLES`
+            (``UVMS_MAX_SAMPLES``), checked before the run starts.
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
 
     Raises:
-        SimulationError: on divergence (with ``.time`` and ``.trajectory``).
+        SimulationError: on divergence (with ``.time`` and ``.trajectory``), or when
+            ``duration / output_dt`` asks for more samples than ``max_samples``.
         SimulationInterrupted: on Ctrl-C (with ``.trajectory``).
         StateError: for bad initial states or controller outputs.
     """
@@ -260,11 +265,18 @@ def simulate(
         raise StateError(f"v0 must be {uvms.nv} finite numbers, got {v0!r}")
     run = _Run(uvms, controller, thrust, motion, max_speed)
     if method == "rk4":
-        every = max(1, round((output_dt if output_dt is not None else dt) / dt))
+        spacing = _check_positive("output_dt", output_dt if output_dt is not None else dt)
+    else:
+        spacing = _check_positive("output_dt", output_dt if output_dt is not None else 0.01)
+    wanted = duration / max(spacing, dt if method == "rk4" else spacing) + 2.0
+    MAX_SAMPLES.check(math.ceil(wanted) if math.isfinite(wanted) else 2**63, SimulationError,
+                      f"a {duration:g} s run sampled every {spacing:g} s: ", max_samples)
+    if method == "rk4":
+        every = max(1, round(spacing / dt))
         n_steps = max(1, math.ceil(duration / dt - 1e-9))
         h = duration / n_steps
     else:
-        out = _check_positive("output_dt", output_dt if output_dt is not None else 0.01)
+        out = spacing
         n_out = max(1, math.ceil(duration / out - 1e-9))
         t_out = np.linspace(0.0, duration, n_out + 1)
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import io
 import json
+import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin._files import atomic_write_bytes
+from uvms_pin._npz import read_npz
 from uvms_pin.errors import ModelMismatchError, UVMSError
 
 __all__ = [
@@ -38,6 +41,15 @@ FloatArray = NDArray[np.float64]
 TRAJECTORY_FORMAT = "uvms-pin-trajectory"
 TRAJECTORY_VERSION = 1
 _ARRAYS = ("t", "q", "v", "a", "tau", "kinetic_energy", "potential_energy")
+_FORCE = re.compile(r"^force_[A-Za-z0-9_]+$")
+_META_TYPES: dict[str, tuple[type, ...]] = {
+    "format": (str,), "version": (int,), "model": (str, type(None)),
+    "urdf_path": (str, type(None)), "urdf_sha256": (str,), "urdf_text": (str,),
+    "joint_names": (list,), "locked_joints": (dict,), "nq": (int,), "nv": (int,),
+    "fluid": (dict,), "hydro": (dict,), "notes": (dict,), "method": (str,),
+    "dt": (int, float), "sweep": (dict,),
+}
+"""Types of the metadata entries the library reads (others are kept as they are)."""
 
 
 class TrajectoryFileError(UVMSError, ValueError):
@@ -76,6 +88,67 @@ def tilt_angle(R_WB: FloatArray) -> FloatArray:
     """
     R = np.asarray(R_WB, dtype=np.float64)
     return np.arccos(np.clip(R[..., 2, 2], -1.0, 1.0))
+
+
+def _no_constant(name: str) -> float:
+    raise ValueError(f"{name} is not a finite number")
+
+
+def _parse_meta(path: Path, member: np.ndarray) -> dict[str, Any]:
+    """The ``meta`` member as a dict, its known entries type-checked."""
+    label = f"'{path}', member 'meta'"
+    if member.dtype.kind != "U" or member.shape != ():
+        raise TrajectoryFileError(f"{label}: expected one text (JSON), got {member.dtype} of "
+                                  f"shape {member.shape}")
+    try:
+        meta = json.loads(str(member), parse_constant=_no_constant)
+    except (ValueError, RecursionError) as exc:
+        raise TrajectoryFileError(f"{label}: not valid JSON: {exc}") from exc
+    if not isinstance(meta, dict):
+        raise TrajectoryFileError(f"{label}: expected a JSON object, got "
+                                  f"{type(meta).__name__}")
+    if meta.get("format") != TRAJECTORY_FORMAT:
+        raise TrajectoryFileError(f"'{path}' is not a {TRAJECTORY_FORMAT} file (meta format "
+                                  f"{meta.get('format')!r})")
+    for key, types in _META_TYPES.items():
+        if key in meta and (not isinstance(meta[key], types)
+                            or (isinstance(meta[key], bool) and bool not in types)):
+            raise TrajectoryFileError(f"{label}: entry '{key}' is a "
+                                      f"{type(meta[key]).__name__}, expected "
+                                      f"{' or '.join(t.__name__ for t in types)}")
+    if meta.get("version", TRAJECTORY_VERSION) > TRAJECTORY_VERSION:
+        raise TrajectoryFileError(f"{label}: version {meta['version']} is newer than this "
+                                  f"library reads ({TRAJECTORY_VERSION})")
+    if not all(isinstance(name, str) for name in meta.get("joint_names", [])):
+        raise TrajectoryFileError(f"{label}: entry 'joint_names' must be a list of texts")
+    for name, value in meta.get("locked_joints", {}).items():
+        if not _is_number(value):
+            raise TrajectoryFileError(f"{label}: locked joint '{name}' has position {value!r}, "
+                                      "expected a finite number")
+    fluid = meta.get("fluid", {})
+    unknown = sorted(set(fluid) - {"rho", "g", "current"})
+    if unknown:
+        raise TrajectoryFileError(f"{label}: fluid entry '{unknown[0]}' is not one of rho, g, "
+                                  "current")
+    for key in ("rho", "g"):
+        if key in fluid and not _is_number(fluid[key]):
+            raise TrajectoryFileError(f"{label}: fluid '{key}' is {fluid[key]!r}, expected a "
+                                      "finite number")
+    current = fluid.get("current", [0.0, 0.0, 0.0])
+    if not (isinstance(current, list) and len(current) == 3 and all(map(_is_number, current))):
+        raise TrajectoryFileError(f"{label}: fluid 'current' is {current!r}, expected three "
+                                  "finite numbers [m/s]")
+    return meta
+
+
+def _is_number(value: object) -> bool:
+    """A JSON number (not a bool) that is finite as a float."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
 
 
 @dataclass
@@ -195,13 +268,18 @@ class Trajectory:
             )
 
     # ----------------------------------------------------------------- files
+    def stored_meta(self) -> dict[str, Any]:
+        """The metadata as the file stores it (format and version first, JSON types)."""
+        return json.loads(json.dumps({"format": TRAJECTORY_FORMAT, "version": TRAJECTORY_VERSION,
+                                      **self.meta}))
+
     def to_bytes(self) -> bytes:
         """The ``.npz`` file content."""
         buffer = io.BytesIO()
-        arrays = {name: getattr(self, name) for name in _ARRAYS}
-        arrays.update({f"force_{term}": arr for term, arr in self.forces.items()})
-        meta = {"format": TRAJECTORY_FORMAT, "version": TRAJECTORY_VERSION, **self.meta}
-        arrays["meta"] = np.array(json.dumps(meta))
+        arrays = {name: np.asarray(getattr(self, name), dtype=np.float64) for name in _ARRAYS}
+        arrays.update({f"force_{term}": np.asarray(arr, dtype=np.float64)
+                       for term, arr in self.forces.items()})
+        arrays["meta"] = np.array(json.dumps(self.stored_meta()))
         np.savez_compressed(buffer, **arrays)
         return buffer.getvalue()
 
@@ -214,34 +292,77 @@ class Trajectory:
         return atomic_write_bytes(Path(path), self.to_bytes())
 
     @classmethod
-    def load(cls, path: str | Path) -> Trajectory:
-        """Read a file written by :meth:`save`.
+    def load(cls, path: str | Path, *, max_bytes: int | None = None) -> Trajectory:
+        """Read a file written by :meth:`save`, checking every member first.
+
+        The zip directory and the ``.npy`` headers are read before anything is
+        decompressed (:func:`uvms_pin._npz.read_npz`: no pickles, at most
+        ``max_bytes``); then the members must be exactly the arrays of the format
+        (``t, q, v, a, tau, kinetic_energy, potential_energy``, ``force_<term>``
+        and ``meta``), each float64 with the shapes of the format (N samples,
+        ``nq`` and ``nv`` as the metadata say), all finite, with strictly
+        increasing times; ``meta`` must be a JSON object (no NaN or Infinity) of
+        this format and version whose known entries have the right types.
+
+        Args:
+            path: The ``.npz`` file.
+            max_bytes: Most decompressed bytes; default
+                :data:`uvms_pin.limits.MAX_NPZ_BYTES` (``UVMS_MAX_NPZ_BYTES``).
 
         Raises:
-            TrajectoryFileError: for a missing file, another format or inconsistent arrays.
+            TrajectoryFileError: naming the file, the member and the problem, for a
+                missing, damaged, oversized or inconsistent file.
         """
         path = Path(path)
         if not path.is_file():
             raise TrajectoryFileError(f"no trajectory file '{path}'")
-        try:
-            with np.load(path, allow_pickle=False) as npz:
-                data = {k: npz[k] for k in npz.files}
-        except (OSError, ValueError) as exc:
-            raise TrajectoryFileError(f"'{path}' is not a trajectory file (.npz): {exc}") from exc
-        try:
-            meta = json.loads(str(data.pop("meta")))
-        except (KeyError, json.JSONDecodeError) as exc:
-            raise TrajectoryFileError(f"'{path}' has no trajectory metadata") from exc
-        if meta.get("format") != TRAJECTORY_FORMAT:
-            raise TrajectoryFileError(f"'{path}' is not a {TRAJECTORY_FORMAT} file")
+        data = read_npz(path, TrajectoryFileError, max_bytes=max_bytes)
+        if "meta" not in data:
+            raise TrajectoryFileError(f"'{path}' has no trajectory metadata (no member 'meta')")
+        meta = _parse_meta(path, data.pop("meta"))
+        unknown = sorted(k for k in data if k not in _ARRAYS and not _FORCE.match(k))
+        if unknown:
+            raise TrajectoryFileError(f"'{path}', member '{unknown[0]}': not an array of the "
+                                      f"{TRAJECTORY_FORMAT} format")
         missing = [name for name in _ARRAYS if name not in data]
         if missing:
             raise TrajectoryFileError(f"'{path}' lacks the arrays {missing}")
-        forces = {k[len("force_"):]: v for k, v in data.items() if k.startswith("force_")}
-        try:
-            return cls(**{name: data[name] for name in _ARRAYS}, forces=forces, meta=meta)
-        except TrajectoryFileError as exc:
-            raise TrajectoryFileError(f"'{path}': {exc}") from exc
+        for name, array in data.items():
+            if array.dtype.kind != "f" or array.dtype.itemsize != 8:
+                raise TrajectoryFileError(f"'{path}', member '{name}': dtype {array.dtype}, "
+                                          "expected float64")
+            data[name] = array.astype(np.float64, copy=False)
+        t = data["t"]
+        if t.ndim != 1 or t.size == 0:
+            raise TrajectoryFileError(f"'{path}', member 't': shape {t.shape}, expected (N,) "
+                                      "with N >= 1")
+        n = t.size
+        nq = meta.get("nq", data["q"].shape[-1] if data["q"].ndim == 2 else 7)
+        nv = meta.get("nv", data["v"].shape[-1] if data["v"].ndim == 2 else 6)
+        if nq < 7 or nv < 6:
+            raise TrajectoryFileError(f"'{path}': nq = {nq}, nv = {nv}; a floating base needs "
+                                      "nq >= 7 and nv >= 6")
+        expected = {"q": (n, nq), "v": (n, nv), "a": (n, nv), "tau": (n, nv),
+                    "kinetic_energy": (n,), "potential_energy": (n,)}
+        expected.update({k: (n, nv) for k in data if _FORCE.match(k)})
+        for name, shape in expected.items():
+            if data[name].shape != shape:
+                raise TrajectoryFileError(f"'{path}', member '{name}': shape "
+                                          f"{data[name].shape}, expected {shape} (N = {n} "
+                                          f"samples, nq = {nq}, nv = {nv})")
+        for name, array in data.items():
+            bad = np.flatnonzero(~np.isfinite(array.reshape(n, -1)).all(axis=1))
+            if bad.size:
+                raise TrajectoryFileError(f"'{path}', member '{name}': not finite at sample "
+                                          f"{int(bad[0])}")
+        steps = np.diff(t)
+        if np.any(steps <= 0.0):
+            k = int(np.flatnonzero(steps <= 0.0)[0])
+            raise TrajectoryFileError(f"'{path}', member 't': times must increase strictly, "
+                                      f"but t[{k + 1}] = {t[k + 1]:g} s follows t[{k}] = "
+                                      f"{t[k]:g} s")
+        forces = {k[len("force_"):]: v for k, v in data.items() if _FORCE.match(k)}
+        return cls(**{name: data[name] for name in _ARRAYS}, forces=forces, meta=meta)
 
     # ------------------------------------------------------------- building
     @staticmethod

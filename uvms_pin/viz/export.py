@@ -18,7 +18,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -91,7 +91,10 @@ def record_animation(
     show_axes: bool = True,
     camera: str = "auto",
     mesh_dirs: Sequence[str | Path] = (),
+    package_paths: Mapping[str, str | Path] | None = None,
     collision_fallback: bool = True,
+    max_frames: int | None = None,
+    max_mesh_bytes: int | None = None,
 ) -> RecordedAnimation:
     """Record the meshcat scene and animation of ``trajectory`` (no server, no file).
 
@@ -100,11 +103,12 @@ def record_animation(
     fps = check_fps(fps)
     trajectory.check_model(uvms.nq, uvms.nv, uvms.joint_names)
     t, q = check_samples(trajectory.t, trajectory.q, uvms.nq)
-    times = frame_times(t, fps)
+    times = frame_times(t, fps, max_frames=max_frames)
     q_frames = sample_configurations(uvms.model, t, q, times)
 
-    visuals = link_visuals(uvms.description, mesh_dirs=mesh_dirs,
-                           collision_fallback=collision_fallback)
+    visuals = link_visuals(uvms.description, mesh_dirs=mesh_dirs, package_paths=package_paths,
+                           collision_fallback=collision_fallback,
+                           max_mesh_bytes=max_mesh_bytes)
     root = uvms.description.root_link
     links = [root] + [name for name in visuals if name != root]
     poses = link_poses(uvms.model, links, q_frames)
@@ -163,8 +167,11 @@ def export_html(
     camera: str = "auto",
     show_controls: bool = True,
     mesh_dirs: Sequence[str | Path] = (),
+    package_paths: Mapping[str, str | Path] | None = None,
     collision_fallback: bool = True,
     title: str | None = None,
+    max_frames: int | None = None,
+    max_mesh_bytes: int | None = None,
 ) -> Path:
     """Write an HTML file that plays ``trajectory`` in a browser, offline.
 
@@ -194,25 +201,34 @@ def export_html(
         show_controls: Open meshcat's control panel when the page opens.
         mesh_dirs: Folders where mesh files named by the URDF are looked up
             (see :mod:`uvms_pin.viz.visuals`).
+        package_paths: Package name -> root folder, for ``package://NAME/...``
+            meshes. A mesh is read only from inside the URDF's own folder,
+            ``mesh_dirs`` or these folders (docs/robustness.md).
         collision_fallback: Draw links without ``<visual>`` from their collisions.
         title: Page title; default the model's name.
+        max_frames: Most animation frames; default :data:`uvms_pin.limits.MAX_FRAMES`
+            (``UVMS_MAX_FRAMES``), checked before the frames are computed.
+        max_mesh_bytes: Largest mesh file embedded [bytes]; default
+            :data:`uvms_pin.limits.MAX_MESH_BYTES` (``UVMS_MAX_MESH_BYTES``).
 
     Returns:
         The path written.
 
     Raises:
-        ExportError: when the file cannot be written (nothing is left behind).
+        ExportError: when the file cannot be written (nothing is left behind), or
+            for a mesh outside the folders it may be read from.
         ModelMismatchError: when the trajectory does not fit the model.
         StateError: for non-finite or decreasing times or configurations.
-        VisualizationError: for a bad ``fps``, a malformed ``<visual>`` or a
-            missing or unreadable mesh file.
+        VisualizationError: for a bad ``fps``, more frames than ``max_frames``, a
+            malformed ``<visual>`` or a missing, too large or unreadable mesh file.
     """
     path = Path(path)
     _check_output(path)
     recorded = record_animation(
         uvms, trajectory, fps=fps, autoplay=autoplay, loop=loop, show_path=show_path,
         show_current=show_current, show_axes=show_axes, camera=camera, mesh_dirs=mesh_dirs,
-        collision_fallback=collision_fallback,
+        package_paths=package_paths, collision_fallback=collision_fallback,
+        max_frames=max_frames, max_mesh_bytes=max_mesh_bytes,
     )
     name = uvms.description.robot_name or "uvms"
     page = build_page(

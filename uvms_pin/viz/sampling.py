@@ -18,6 +18,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import ModelMismatchError, StateError
+from uvms_pin.limits import MAX_FRAMES
 from uvms_pin.viz.errors import VisualizationError
 
 __all__ = ["check_fps", "check_samples", "frame_times", "sample_configurations"]
@@ -78,21 +79,36 @@ def check_samples(t: ArrayLike, q: ArrayLike, nq: int) -> tuple[FloatArray, Floa
     return t, q
 
 
-def frame_times(t: ArrayLike, fps: float) -> FloatArray:
+def frame_times(t: ArrayLike, fps: float, *, max_frames: int | None = None) -> FloatArray:
     """Times of the animation frames [s]: ``t0 + k/fps`` and the end time.
+
+    The number of frames is checked against the limit before they are allocated.
 
     Args:
         t: Sample times [s], (N,), non-decreasing.
         fps: Frame rate [1/s].
+        max_frames: Most frames allowed; default :data:`uvms_pin.limits.MAX_FRAMES`
+            (environment variable ``UVMS_MAX_FRAMES``).
 
     Returns:
         Frame times [s], (F,), increasing, from ``t[0]`` to ``t[-1]`` inclusive;
         F = 1 for a trajectory of duration 0.
+
+    Raises:
+        VisualizationError: for a bad ``fps``, or when ``duration * fps`` asks for
+            more frames than the limit.
     """
     fps = check_fps(fps)
     t = np.asarray(t, dtype=np.float64).reshape(-1)
     t0, duration = float(t[0]), float(t[-1] - t[0])
-    count = math.floor(duration * fps * (1.0 + _SNAP))
+    wanted = duration * fps * (1.0 + _SNAP)
+    limit = MAX_FRAMES.value(max_frames)
+    if not (math.isfinite(wanted) and wanted + 2.0 <= limit):
+        amount = math.ceil(wanted) + 2 if math.isfinite(wanted) else limit + 1
+        raise VisualizationError(
+            f"a {duration:g} s trajectory at {fps:g} fps needs about {amount:,} frames: "
+            + MAX_FRAMES.exceeded(amount, limit))
+    count = math.floor(wanted)
     frames = t0 + np.arange(count + 1) / fps
     if duration - count / fps > _SNAP * max(1.0, duration):
         frames = np.append(frames, t0 + duration)

@@ -10,26 +10,40 @@ visual with a ``<color>``, or a reference by name to a top-level ``<material>``.
 A link without any ``<visual>`` is drawn from its ``<collision>`` shapes when
 ``collision_fallback`` is on (neutral grey), so collision-only URDFs still show.
 
-Mesh files (``<mesh filename=... scale=...>``) are located as follows: ``file://``
-URIs and absolute paths as they are; relative paths against the URDF file's
-folder, then against each of ``mesh_dirs``; ``package://NAME/REST`` URIs as
-``DIR/NAME/REST`` or ``DIR/REST`` for each ``DIR`` in ``mesh_dirs``. The viewer
-reads STL, OBJ and COLLADA (``.dae``) files; anything else, or a file that cannot
-be found, raises :class:`~uvms_pin.viz.errors.VisualizationError` naming the link
-and the file.
+Mesh files (``<mesh filename=... scale=...>``) are located as follows: relative
+paths against the URDF file's folder, then against each of ``mesh_dirs``;
+``package://NAME/REST`` URIs as ``package_paths[NAME]/REST`` when ``NAME`` is in
+``package_paths``, else as ``DIR/NAME/REST`` or ``DIR/REST`` for each ``DIR`` in
+``mesh_dirs``; ``file://`` URIs and absolute paths as they are. The first candidate
+that exists decides. The viewer reads STL, OBJ and COLLADA (``.dae``) files;
+anything else, or a file that cannot be found, raises
+:class:`~uvms_pin.viz.errors.VisualizationError` naming the link and the file.
+
+Where meshes may be read from (docs/robustness.md, "Files named inside other
+files"): a mesh is read only when its real path, symbolic links followed, lies
+inside the URDF file's own folder (a URDF given as text, e.g. from a trajectory
+file, has none), one of ``mesh_dirs`` or one of ``package_paths``' folders, all
+passed by the user; anything else (``file:///etc/passwd``, an absolute path
+elsewhere, a ``.stl`` symbolic link that points outside) is refused with
+:class:`~uvms_pin.errors.ExportError` by :func:`uvms_pin._files.resolve_inside`.
+A mesh larger than :data:`uvms_pin.limits.MAX_MESH_BYTES` is refused before it is
+read.
 """
 
 from __future__ import annotations
 
 import math
+import urllib.parse
 import xml.etree.ElementTree as ET
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
+from uvms_pin._files import resolve_inside
+from uvms_pin.limits import MAX_MESH_BYTES
 from uvms_pin.urdf import URDFDescription, rpy_to_matrix
 from uvms_pin.viz.errors import VisualizationError
 
@@ -142,11 +156,16 @@ def mesh_vertices(path: Path) -> FloatArray:
 class _Reader:
     """Parses one document; knows where it came from, for messages and mesh paths."""
 
-    def __init__(self, description: URDFDescription, mesh_dirs: Sequence[Path]):
+    def __init__(self, description: URDFDescription, mesh_dirs: Sequence[Path],
+                 package_paths: Mapping[str, Path], max_mesh_bytes: int):
         source = description.source
         self.label = source.label
         self.folder = source.path.parent if source.path is not None else None
         self.mesh_dirs = tuple(Path(d) for d in mesh_dirs)
+        self.package_paths = {str(k): Path(v) for k, v in package_paths.items()}
+        self.roots = ([self.folder] if self.folder is not None else []) + list(
+            self.mesh_dirs) + list(self.package_paths.values())
+        self.max_mesh_bytes = max_mesh_bytes
         self.materials: dict[str, tuple[float, float, float, float]] = {}
         for elem in source.root.findall("material"):
             name = elem.get("name")
@@ -192,24 +211,41 @@ class _Reader:
         if not filename:
             raise self.error(where, "<mesh> has no filename")
         candidates: list[Path] = []
+        roots = self.roots
         if filename.startswith("file://"):
-            candidates.append(Path(filename[len("file://"):]))
+            uri = urllib.parse.urlsplit(filename)
+            if uri.netloc not in ("", "localhost"):
+                raise self.error(where, f"mesh '{filename}': only local file:// URIs are read")
+            candidates.append(Path(urllib.parse.unquote(uri.path)))
         elif filename.startswith("package://"):
             rest = filename[len("package://"):]
             package, _, inner = rest.partition("/")
-            for folder in self.mesh_dirs:
-                candidates += [folder / package / inner, folder / inner]
+            if package in self.package_paths:
+                candidates.append(self.package_paths[package] / inner)
+                roots = [self.package_paths[package]]
+            else:
+                for folder in self.mesh_dirs:
+                    candidates += [folder / package / inner, folder / inner]
+                roots = list(self.mesh_dirs)
         elif Path(filename).is_absolute():
             candidates.append(Path(filename))
         else:
             folders = ([self.folder] if self.folder is not None else []) + list(self.mesh_dirs)
             candidates += [folder / filename for folder in folders]
         for candidate in candidates:
-            if candidate.is_file():
-                if candidate.suffix.lower() not in MESH_FORMATS:
-                    raise self.error(where, f"mesh '{filename}' is not one of the formats the "
-                                            f"viewer reads ({', '.join(MESH_FORMATS)})")
-                return candidate
+            if not (candidate.is_symlink() or candidate.exists()):
+                continue
+            real = resolve_inside(candidate, roots,
+                                  what=f"file '{self.label}', {where}: mesh '{filename}'")
+            if not real.is_file():
+                continue
+            if real.suffix.lower() not in MESH_FORMATS:
+                raise self.error(where, f"mesh '{filename}' is not one of the formats the "
+                                        f"viewer reads ({', '.join(MESH_FORMATS)})")
+            MAX_MESH_BYTES.check(real.stat().st_size, VisualizationError,
+                                 f"file '{self.label}', {where}: mesh '{filename}': ",
+                                 self.max_mesh_bytes)
+            return real
         tried = ", ".join(f"'{c}'" for c in candidates) or "nothing (no folder to look in)"
         hint = "" if self.mesh_dirs else "; pass mesh_dirs to say where meshes are"
         raise self.error(where, f"mesh '{filename}' not found (tried {tried}){hint}")
@@ -255,25 +291,35 @@ def link_visuals(
     description: URDFDescription,
     *,
     mesh_dirs: Sequence[str | Path] = (),
+    package_paths: Mapping[str, str | Path] | None = None,
     collision_fallback: bool = True,
+    max_mesh_bytes: int | None = None,
 ) -> dict[str, tuple[VisualSpec, ...]]:
     """The drawable geometry of every link that has some, in document order.
 
     Args:
         description: The validated URDF (``uvms.description``).
-        mesh_dirs: Folders where relative mesh paths and ``package://`` URIs are
-            looked up (after the URDF file's own folder).
+        mesh_dirs: Folders where relative mesh paths and ``package://`` URIs of
+            packages not in ``package_paths`` are looked up (after the URDF file's
+            own folder).
+        package_paths: Package name -> its root folder: ``package://NAME/REST`` is
+            ``package_paths[NAME]/REST`` and may be read from inside that folder only.
         collision_fallback: Draw a link that has no ``<visual>`` from its
             ``<collision>`` shapes.
+        max_mesh_bytes: Largest mesh file read [bytes]; default
+            :data:`uvms_pin.limits.MAX_MESH_BYTES` (``UVMS_MAX_MESH_BYTES``).
 
     Returns:
         Link name -> its geometries; links with nothing to draw are left out.
 
     Raises:
+        ExportError: for a mesh whose real path lies outside the URDF's folder,
+            ``mesh_dirs`` and ``package_paths`` (module docstring).
         VisualizationError: for a malformed ``<visual>``, an unknown geometry, or a
-            mesh file that is missing or in a format the viewer cannot read.
+            mesh file that is missing, too large or in a format the viewer cannot read.
     """
-    reader = _Reader(description, [Path(d) for d in mesh_dirs])
+    reader = _Reader(description, [Path(d) for d in mesh_dirs], dict(package_paths or {}),
+                     MAX_MESH_BYTES.value(max_mesh_bytes))
     out: dict[str, tuple[VisualSpec, ...]] = {}
     for elem in description.source.root.findall("link"):
         name = elem.get("name", "")
