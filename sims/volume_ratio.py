@@ -47,6 +47,7 @@ from uvms_pin.trim import trim_preset
 
 __all__ = [
     "VARIANTS",
+    "SUMMARY_KEYS",
     "StudyConfig",
     "StudyResult",
     "CriticalSearch",
@@ -60,6 +61,12 @@ __all__ = [
 VARIANTS = ("trimmed", "literal")
 PAPER_CRITICAL_RATIO = 0.025
 """The paper's statement: the vehicle dips over 90 degrees above a ratio of 2.5 %."""
+
+SUMMARY_KEYS = ("ratio", "capsized", "max_tilt_deg", "max_abs_phi_deg", "max_abs_theta_deg")
+"""Entries of a case summary the search and the plots read: a saved case whose
+summary lacks one is computed again (resuming checks every case file, see
+:mod:`uvms_pin.sweep`; the report, CSV files and summary.json are always rebuilt
+from the case files)."""
 
 
 @dataclass(frozen=True)
@@ -287,7 +294,7 @@ def _evaluate(config: StudyConfig, ratios: Sequence[float], folder: Path, execut
               progress: bool, desc: str) -> dict[float, dict[str, Any]]:
     cases = [config.case(r) for r in ratios]
     summaries = run_sweep(cases, run_case, folder, executor=executor, progress=progress,
-                          desc=desc)
+                          desc=desc, summary_keys=SUMMARY_KEYS)
     return {r: summaries[c.key] for r, c in zip(ratios, cases)}
 
 

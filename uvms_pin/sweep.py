@@ -7,22 +7,43 @@ that are not yet in the results folder to a :class:`concurrent.futures.Executor`
 same), shows a tqdm progress bar, and writes every finished case atomically as
 ``<folder>/<key>.npz`` (its trajectory, with the case parameters and summary in
 the metadata). An interrupted sweep loses nothing that finished; running it again
-computes only the missing cases (a file counts as done when its stored
-parameters equal the case's).
+computes only the missing cases.
+
+Resuming trusts nothing it did not check (docs/robustness.md, "Resuming a
+study"): a saved file counts as done only when it loads as a valid trajectory
+(:meth:`~uvms_pin.sim.Trajectory.load`), its stored parameters equal the case's,
+and the sha256 stored with it matches its content (every array, the metadata,
+the summary) and the case's parameters. A truncated, empty, corrupt, edited or
+foreign file is computed again, and the sweep says so on stderr; it is never
+fatal.
+
+Worker processes of :func:`default_executor` end when the process that started
+them dies, even by SIGKILL: on Linux ``prctl(PR_SET_PDEATHSIG, SIGKILL)`` in the
+worker initializer, and everywhere a watchdog thread that ends the worker once
+its parent process is gone (it polls ``os.getppid()`` every
+:data:`WATCHDOG_PERIOD` seconds).
 """
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import hashlib
 import json
 import os
 import re
-from collections.abc import Callable, Iterator, Sequence
+import signal
+import sys
+import threading
+import time
+from collections.abc import Callable, Collection, Iterator, Sequence
 from concurrent.futures import Executor, Future, ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from tqdm import tqdm
 
 from uvms_pin.errors import UVMSError
@@ -35,9 +56,17 @@ __all__ = [
     "InlineExecutor",
     "run_sweep",
     "load_case",
+    "check_case",
     "default_executor",
     "dask_executor",
+    "case_checksum",
+    "WATCHDOG_PERIOD",
 ]
+
+WATCHDOG_PERIOD = 0.5
+"""Interval [s] at which a worker checks that its parent process is alive."""
+
+_PR_SET_PDEATHSIG = 1
 
 _KEY = re.compile(r"^[A-Za-z0-9_.+-]+$")
 
@@ -96,10 +125,52 @@ class InlineExecutor(Executor):
         return future
 
 
+def _watch_parent(parent_pid: int) -> None:
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)  # the parent is gone: nobody will read what this worker computes
+        time.sleep(WATCHDOG_PERIOD)
+
+
+def _set_parent_death_signal() -> None:
+    """Linux: have the kernel send SIGKILL to this process when its parent dies."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        libc.prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    except (OSError, AttributeError):
+        pass  # the watchdog thread still ends the worker
+
+
+def _worker_init(parent_pid: int) -> None:
+    """Make this worker end when its parent dies (module docstring)."""
+    _set_parent_death_signal()
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), name="uvms-parent-watchdog",
+                     daemon=True).start()
+
+
 def default_executor(workers: int | None = None) -> Executor:
-    """Local processes (``workers`` default: CPU count); ``workers=1`` runs inline."""
+    """Local processes (``workers`` default: CPU count); ``workers=1`` runs inline.
+
+    The worker processes end when this process dies, even by SIGKILL (module
+    docstring). On Linux the death signal is tied to the thread that starts the
+    workers (the first ``submit``): submit from a thread that lives as long as
+    the pool, e.g. the main thread.
+
+    Raises:
+        SweepError: for ``workers`` < 1.
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise SweepError(f"workers must be an integer >= 1, got {workers!r}")
     workers = workers or os.cpu_count() or 1
-    return InlineExecutor() if workers == 1 else ProcessPoolExecutor(max_workers=workers)
+    if workers == 1:
+        return InlineExecutor()
+    return ProcessPoolExecutor(max_workers=workers, initializer=_worker_init,
+                               initargs=(os.getpid(),))
 
 
 @contextmanager
@@ -144,19 +215,68 @@ def case_path(folder: Path, case: Case) -> Path:
     return Path(folder) / f"{case.key}.npz"
 
 
-def load_case(folder: Path, case: Case) -> dict[str, Any] | None:
-    """The saved summary of ``case``, or None when absent or made with other parameters."""
+def case_checksum(trajectory: Trajectory, case: Case) -> str:
+    """sha256 of a case file's content and its case's parameters (hex).
+
+    Covers every array (name, shape and float64 bytes), the metadata as canonical
+    JSON (the summary included) without the checksum itself, and
+    :attr:`Case.fingerprint`.
+    """
+    digest = hashlib.sha256()
+    digest.update(case.fingerprint.encode())
+    arrays = {name: getattr(trajectory, name) for name in
+              ("t", "q", "v", "a", "tau", "kinetic_energy", "potential_energy")}
+    arrays.update({f"force_{term}": arr for term, arr in trajectory.forces.items()})
+    for name in sorted(arrays):
+        array = np.ascontiguousarray(arrays[name], dtype=np.float64)
+        digest.update(f"\n{name}{array.shape}\n".encode())
+        digest.update(array.tobytes())
+    meta = trajectory.stored_meta()
+    if isinstance(meta.get("sweep"), dict):
+        meta["sweep"].pop("sha256", None)
+    digest.update(json.dumps(meta, sort_keys=True).encode())
+    return digest.hexdigest()
+
+
+def check_case(folder: Path, case: Case,
+               summary_keys: Collection[str] = ()) -> tuple[dict[str, Any] | None, str]:
+    """The saved summary of ``case`` and "", or None and why it must be computed.
+
+    Args:
+        folder: The results folder.
+        case: The case.
+        summary_keys: Entries the saved summary must have.
+
+    Returns:
+        ``(summary, "")`` for a valid saved file; ``(None, "")`` when there is no
+        file; ``(None, reason)`` for a damaged, edited or foreign file.
+    """
     path = case_path(folder, case)
-    if not path.is_file():
-        return None
+    if not (path.is_file() or path.is_symlink()):
+        return None, ""
     try:
-        meta = Trajectory.load(path).meta
-    except TrajectoryFileError:
-        return None
-    sweep = meta.get("sweep", {})
+        trajectory = Trajectory.load(path)
+    except TrajectoryFileError as exc:
+        return None, f"damaged ({exc})"
+    sweep = trajectory.meta.get("sweep")
+    if not isinstance(sweep, dict):
+        return None, "not a case file (no meta['sweep'])"
     if sweep.get("fingerprint") != case.fingerprint:
-        return None
-    return sweep.get("summary")
+        return None, "made with other parameters"
+    if sweep.get("sha256") != case_checksum(trajectory, case):
+        return None, "its sha256 does not match its content (edited or damaged)"
+    summary = sweep.get("summary")
+    if not isinstance(summary, dict):
+        return None, "its summary is not a JSON object"
+    missing = [key for key in summary_keys if key not in summary]
+    if missing:
+        return None, f"its summary lacks {missing}"
+    return summary, ""
+
+
+def load_case(folder: Path, case: Case) -> dict[str, Any] | None:
+    """The saved summary of ``case``, or None when absent, damaged or made otherwise."""
+    return check_case(folder, case)[0]
 
 
 def _save(folder: Path, case: Case, result: CaseResult) -> None:
@@ -167,6 +287,7 @@ def _save(folder: Path, case: Case, result: CaseResult) -> None:
         "fingerprint": case.fingerprint,
         "summary": result.summary,
     }
+    trajectory.meta["sweep"]["sha256"] = case_checksum(trajectory, case)
     trajectory.save(case_path(folder, case))
 
 
@@ -178,6 +299,7 @@ def run_sweep(
     executor: Executor | None = None,
     progress: bool = True,
     desc: str = "cases",
+    summary_keys: Collection[str] = (),
 ) -> dict[str, dict[str, Any]]:
     """Compute every case not yet saved in ``folder`` and return all summaries.
 
@@ -189,6 +311,7 @@ def run_sweep(
             not shut down an executor it was given.
         progress: Show a tqdm bar (cases done, time left) on stderr.
         desc: Label of the bar.
+        summary_keys: Entries a saved summary must have to be reused.
 
     Returns:
         Case key -> summary, in the order of ``cases``.
@@ -200,16 +323,19 @@ def run_sweep(
             cases are saved.
     """
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
     keys = [c.key for c in cases]
     if len(set(keys)) != len(keys):
         raise SweepError(f"case keys must be unique, got {keys}")
+    folder.mkdir(parents=True, exist_ok=True)
     summaries: dict[str, dict[str, Any]] = {}
     todo = []
     for case in cases:
-        saved = load_case(folder, case)
+        saved, reason = check_case(folder, case, summary_keys)
         if saved is None:
             todo.append(case)
+            if reason:
+                tqdm.write(f"{desc}: case file '{case_path(folder, case)}': {reason}; "
+                           "computing it again", file=sys.stderr)
         else:
             summaries[case.key] = saved
     own = executor is None
