@@ -117,3 +117,16 @@ def test_resolve_inside_is_the_one_rule(tmp_path):
         resolve_inside(tmp_path / "root2" / "c.stl", [tmp_path / "root"], what="x")
     with pytest.raises(ExportError, match="none given"):
         resolve_inside(inside, [], what="x")
+
+
+def test_export_html_command_refuses_in_one_line(tmp_path, secret, capsys):
+    from uvms_pin.cli import main
+
+    uvms = UVMS.from_urdf_text(MESH_URDF.format(mesh="x.stl"))
+    trajectory = still_trajectory(uvms, meta={"urdf_text": MESH_URDF.format(
+        mesh=f"file://{secret}")})
+    file = trajectory.save(tmp_path / "crafted.npz")
+    assert main(["export-html", str(file), "-o", str(tmp_path / "page.html")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "passwd.stl" in err and "refused" in err
+    assert not (tmp_path / "page.html").exists()
