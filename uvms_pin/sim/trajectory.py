@@ -7,6 +7,11 @@ the format name and version, the model's joint names, nq, nv, the URDF text the
 trajectory was computed with (so that a trajectory file is self-contained, e.g.
 for ``uvms export-html``), the fluid, the hydrodynamic options, the locked joints
 and free-form notes.
+
+:meth:`Trajectory.load` trusts nothing in the file: sizes are read from the zip
+directory and the ``.npy`` headers before anything is decompressed, and every
+member's name, dtype, shape, values and the metadata's types are checked
+(docs/robustness.md, "Resource limits").
 """
 
 from __future__ import annotations
