@@ -22,6 +22,7 @@ from hydrodynamics.drag import (
 )
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.fluid import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid
+from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.line_drag import (
     SegmentSet,
     cuboid_segments,
@@ -42,6 +43,7 @@ __all__ = [
     "HydroBody",
     "HydroOverride",
     "HydrodynamicsError",
+    "LumpedLoad",
     "PlacedShape",
     "SegmentSet",
     "Shape",

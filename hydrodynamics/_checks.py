@@ -85,3 +85,69 @@ def symmetric_psd(name: str, value: ArrayLike, where: str = "") -> NDArray[np.fl
         )
     sym.setflags(write=False)
     return sym
+
+
+def damping_matrix(
+    name: str, value: ArrayLike, *, dissipative: bool, where: str = ""
+) -> NDArray[np.float64]:
+    """Return a read-only (6, 6) damping matrix from 6 (diagonal) or 36 (row-major) numbers.
+
+    With ``dissipative``, the symmetric part must be positive semi-definite (to
+    1e-9 times the largest entry), so that ``nu^T D nu >= 0`` for every nu.
+    """
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise HydrodynamicsError(f"{where}{name} must be 6 or 36 numbers, got {value!r}") from exc
+    if arr.size == 6 and arr.shape in {(6,), (1, 6), (6, 1)}:
+        arr = np.diag(arr.reshape(-1))
+    elif arr.size == 36 and arr.shape in {(36,), (6, 6)}:
+        arr = arr.reshape(6, 6)
+    else:
+        raise HydrodynamicsError(
+            f"{where}{name} must be 6 (diagonal) or 36 (row-major 6x6) numbers, "
+            f"got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise HydrodynamicsError(f"{where}{name} must be finite, got {arr.tolist()}")
+    if dissipative:
+        scale = max(float(np.max(np.abs(arr))), 1e-300)
+        lam_min = float(np.linalg.eigvalsh(0.5 * (arr + arr.T))[0])
+        if lam_min < -1e-9 * scale:
+            raise HydrodynamicsError(
+                f"{where}{name} must be dissipative (positive = dissipative): the "
+                f"smallest eigenvalue of its symmetric part is {lam_min:.6g}"
+            )
+    arr = np.ascontiguousarray(arr)
+    arr.setflags(write=False)
+    return arr
+
+
+def quadratic_damping_matrix(name: str, value: ArrayLike, where: str = "") -> NDArray[np.float64]:
+    """Return a read-only (6, 6) quadratic damping Q whose law never adds energy.
+
+    Checks a diagonal >= 0 and, for every k, ``Q[k, k] >= (1/3) sum_{j != k}
+    |Q[k, j]| + (2/3) sum_{i != k} |Q[i, k]|``: by Young's inequality
+    (``a b^2 <= a^3/3 + 2 b^3/3``) this makes ``sum_ij nu_i Q_ij |nu_j| nu_j >= 0``.
+    """
+    arr = np.array(damping_matrix(name, value, dissipative=False, where=where))
+    diag = np.diag(arr)
+    if np.any(diag < 0.0):
+        k = int(np.argmin(diag))
+        raise HydrodynamicsError(
+            f"{where}{name} diagonal must be >= 0 (positive = dissipative), "
+            f"got {diag[k]!r} at ({k}, {k})"
+        )
+    off = np.abs(arr - np.diag(diag))
+    bound = off.sum(axis=1) / 3.0 + 2.0 * off.sum(axis=0) / 3.0
+    scale = max(float(np.max(np.abs(arr))), 1e-300)
+    short = bound - diag
+    if np.any(short > 1e-9 * scale):
+        k = int(np.argmax(short))
+        raise HydrodynamicsError(
+            f"{where}{name} off-diagonal entries too large to be surely dissipative: "
+            f"Q[{k}, {k}] = {diag[k]:.6g} < (1/3) row + (2/3) column off-diagonal "
+            f"sum = {bound[k]:.6g}"
+        )
+    arr.setflags(write=False)
+    return arr

@@ -17,14 +17,22 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrodynamics._checks import finite_vector, positive, rotation_matrix, symmetric_psd
+from hydrodynamics._checks import (
+    damping_matrix,
+    finite_vector,
+    positive,
+    quadratic_damping_matrix,
+    rotation_matrix,
+    symmetric_psd,
+)
 from hydrodynamics.drag import CUBOID_DRAG_METHODS, StripSet, shape_strips
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.line_drag import SegmentSet, cuboid_segments
+from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.shapes import Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
-__all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER"]
+__all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER", "LumpedLoad"]
 
 FloatArray = NDArray[np.float64]
 
@@ -72,12 +80,34 @@ class HydroOverride:
         center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,).
         added_mass: 6x6 added mass about the link origin in link axes, linear first,
             symmetric positive semi-definite.
+        linear_damping: D_L [N s/m, N s, N m s], the linear part of the damping law
+            (:mod:`hydrodynamics.damping`), about the link origin in link axes
+            (FLU), linear first. A 6-vector is the diagonal; after validation a
+            (6, 6) array. Positive = dissipative: its symmetric part must be
+            positive semi-definite (then ``nu^T D_L nu >= 0``).
+        quadratic_damping: Q [N s^2/m^2, ...] of ``D_Q(|nu|)[i, j] = Q[i, j] |nu_j|``,
+            same frame and order. A 6-vector is the diagonal. Checked: finite, a
+            diagonal >= 0, and ``Q[k, k] >= (1/3) sum_{j != k} |Q[k, j]| + (2/3)
+            sum_{i != k} |Q[i, k]|`` for every k, which guarantees
+            ``nu^T D_Q(|nu|) nu >= 0`` for every nu (Young's inequality); a
+            diagonal Q >= 0 always passes.
+        linear_damping_forward_speed: D_LFS [N s^2/m^2, ...], multiplied by the
+            signed forward (surge) speed u_r (UUV Simulator's
+            ``linear_damping_forward_speed``), same frame and order. Only checked
+            finite: its power ``u_r nu^T D_LFS nu`` changes sign with u_r, so it is
+            not dissipative in general (it models speed-dependent lift).
+        lumped: Point masses and volumes fixed to the link (:class:`LumpedLoad`),
+            names unique.
     """
 
     drag_coefficient: float | None = None
     volume: float | None = None
     center_of_buoyancy: FloatArray | ArrayLike | None = None
     added_mass: FloatArray | ArrayLike | None = None
+    linear_damping: FloatArray | ArrayLike | None = None
+    quadratic_damping: FloatArray | ArrayLike | None = None
+    linear_damping_forward_speed: FloatArray | ArrayLike | None = None
+    lumped: tuple[LumpedLoad, ...] = ()
 
     def __post_init__(self) -> None:
         if self.drag_coefficient is not None:
@@ -94,6 +124,49 @@ class HydroOverride:
             )
         if self.added_mass is not None:
             object.__setattr__(self, "added_mass", symmetric_psd("added_mass", self.added_mass))
+        if self.linear_damping is not None:
+            object.__setattr__(
+                self,
+                "linear_damping",
+                damping_matrix("linear_damping", self.linear_damping, dissipative=True),
+            )
+        if self.quadratic_damping is not None:
+            object.__setattr__(
+                self,
+                "quadratic_damping",
+                quadratic_damping_matrix("quadratic_damping", self.quadratic_damping),
+            )
+        if self.linear_damping_forward_speed is not None:
+            object.__setattr__(
+                self,
+                "linear_damping_forward_speed",
+                damping_matrix(
+                    "linear_damping_forward_speed",
+                    self.linear_damping_forward_speed,
+                    dissipative=False,
+                ),
+            )
+        lumped = tuple(self.lumped)
+        for load in lumped:
+            if not isinstance(load, LumpedLoad):
+                raise HydrodynamicsError(f"lumped must hold LumpedLoad objects, got {load!r}")
+        names = [load.name for load in lumped]
+        for name in names:
+            if names.count(name) > 1:
+                raise HydrodynamicsError(f"lumped load name '{name}' is used twice")
+        object.__setattr__(self, "lumped", lumped)
+
+    @property
+    def has_damping_law(self) -> bool:
+        """True when any damping-law matrix is given (then strips need an explicit C_D)."""
+        return any(
+            m is not None
+            for m in (
+                self.linear_damping,
+                self.quadratic_damping,
+                self.linear_damping_forward_speed,
+            )
+        )
 
 
 @dataclass(frozen=True)
