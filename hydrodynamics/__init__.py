@@ -10,7 +10,9 @@ body's frame. Nothing here knows about kinematic trees or Pinocchio.
 from hydrodynamics.added_mass import added_mass_velocity_wrench, added_mass_wrench
 from hydrodynamics.body import DEFAULT_DRAG_ORDER, HydroBody, HydroOverride, PlacedShape
 from hydrodynamics.buoyancy import buoyancy_wrench, gravity_wrench
+from hydrodynamics.coriolis import coriolis_matrix, rigid_body_inertia
 from hydrodynamics.current import relative_twist, relative_twist_rate_offset
+from hydrodynamics.damping import damping_wrench, damping_wrench_jacobian, damping_wrenches
 from hydrodynamics.drag import (
     CUBOID_DRAG_METHODS,
     StripSet,
@@ -22,13 +24,13 @@ from hydrodynamics.drag import (
 )
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.fluid import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid
-from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.line_drag import (
     SegmentSet,
     cuboid_segments,
     segment_wrenches,
     signed_square_moments,
 )
+from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
@@ -65,4 +67,10 @@ __all__ = [
     "signed_square_moments",
     "strip_forces",
     "strip_resultant",
+    "merge_lumped_inertia",
+    "coriolis_matrix",
+    "rigid_body_inertia",
+    "damping_wrench",
+    "damping_wrenches",
+    "damping_wrench_jacobian",
 ]

@@ -39,6 +39,9 @@ FloatArray = NDArray[np.float64]
 DEFAULT_DRAG_ORDER = 8
 """Default Gauss-Legendre points per strip direction (see docs/hydrodynamics.md)."""
 
+_ZERO66 = np.zeros((6, 6))
+_ZERO66.setflags(write=False)
+
 
 @dataclass(frozen=True)
 class PlacedShape:
@@ -184,6 +187,15 @@ class HydroBody:
         strips: Drag strips of all shapes integrated numerically, in L (eqs. 40.3-40.8).
         segments: Strip lines integrated in closed form (the two-axis cuboid scheme,
             eqs. 40.5-40.7, see :mod:`hydrodynamics.line_drag`), in L.
+        linear_damping_L: D_L of the damping law (:mod:`hydrodynamics.damping`),
+            about L's origin in L axes, shape (6, 6) [N s/m, N s, N m s]; zeros
+            when not given.
+        quadratic_damping_L: Q of the damping law, shape (6, 6); zeros when not given.
+        forward_speed_damping_L: D_LFS of the damping law, shape (6, 6); zeros
+            when not given.
+        lumped: The link's lumped loads; their volumes are already in
+            :attr:`volume` and :attr:`center_of_buoyancy_L` (their masses belong
+            to the rigid inertia, see :func:`hydrodynamics.lumped.merge_lumped_inertia`).
     """
 
     name: str
@@ -194,6 +206,19 @@ class HydroBody:
     drag_coefficients: tuple[float, ...]
     strips: StripSet
     segments: SegmentSet = field(default_factory=SegmentSet.empty)
+    linear_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    quadratic_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    forward_speed_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    lumped: tuple[LumpedLoad, ...] = ()
+
+    @property
+    def has_damping_law(self) -> bool:
+        """True when any damping-law matrix is non-zero."""
+        return bool(
+            np.any(self.linear_damping_L)
+            or np.any(self.quadratic_damping_L)
+            or np.any(self.forward_speed_damping_L)
+        )
 
     @staticmethod
     def from_shapes(
@@ -211,7 +236,11 @@ class HydroBody:
 
         Volumes add; the center of buoyancy is the volume-weighted centroid; the
         added-mass matrices are moved to the link origin and add (each shape is
-        treated as if alone in the fluid: no interaction between shapes).
+        treated as if alone in the fluid: no interaction between shapes). The
+        volumes of the override's lumped loads add at their points (after the
+        override's volume and center of buoyancy, which describe the shapes). A
+        link whose override gives a damping law gets no strips unless the
+        override also gives a drag coefficient.
 
         Args:
             name: Link name, used in error messages.
@@ -248,7 +277,7 @@ class HydroBody:
                     "inferred; use box/cylinder/sphere collision geometry, or give <volume> "
                     "and <added_mass> in a <hydrodynamics> element"
                 )
-            if not shapes and override.volume is None:
+            if not shapes and override.volume is None and not override.lumped:
                 raise HydrodynamicsError(
                     "it has no collision geometry, so its hydrodynamic shape cannot be "
                     "inferred; add box/cylinder/sphere collision geometry or a "
@@ -265,18 +294,22 @@ class HydroBody:
                 cob = volumes @ centroids / shape_volume
             else:
                 cob = np.zeros(3)
+            volume, cob = _add_lumped_volumes(volume, cob, override.lumped)
             if override.added_mass is not None:
                 added = np.array(override.added_mass, dtype=np.float64)
             else:
                 added = sum((s.added_mass_L(rho) for s in shapes), np.zeros((6, 6)))
+            strip_shapes = shapes
+            if override.has_damping_law and override.drag_coefficient is None:
+                strip_shapes = ()
             cds = tuple(
                 override.drag_coefficient
                 if override.drag_coefficient is not None
                 else s.shape.default_drag_coefficient
-                for s in shapes
+                for s in strip_shapes
             )
             exact = [exact_lines and cuboid_method == "two_axis" and isinstance(s.shape, Cuboid)
-                     for s in shapes]
+                     for s in strip_shapes]
             strips = StripSet.concatenate(
                 [
                     shape_strips(
@@ -288,22 +321,52 @@ class HydroBody:
                         order=drag_order,
                         cuboid_method=cuboid_method,
                     )
-                    for s, cd, closed in zip(shapes, cds, exact) if not closed
+                    for s, cd, closed in zip(strip_shapes, cds, exact) if not closed
                 ]
             )
             segments = SegmentSet.concatenate(
                 [
                     cuboid_segments(s.shape, 0.5 * rho * positive("drag coefficient", cd),
                                     s.R_LS, s.p_LS)
-                    for s, cd, closed in zip(shapes, cds, exact) if closed
+                    for s, cd, closed in zip(strip_shapes, cds, exact) if closed
                 ]
             )
         except HydrodynamicsError as exc:
             raise HydrodynamicsError(where + str(exc)) from exc
         cob.setflags(write=False)
         added.setflags(write=False)
-        return HydroBody(name, shapes, float(volume), cob, added, cds, strips, segments)
+        return HydroBody(
+            name,
+            shapes,
+            float(volume),
+            cob,
+            added,
+            cds,
+            strips,
+            segments,
+            linear_damping_L=_or_zero(override.linear_damping),
+            quadratic_damping_L=_or_zero(override.quadratic_damping),
+            forward_speed_damping_L=_or_zero(override.linear_damping_forward_speed),
+            lumped=override.lumped,
+        )
 
     def displaced_mass(self, rho: float) -> float:
         """Mass of the displaced fluid ``rho V`` [kg]."""
         return rho * self.volume
+
+
+def _or_zero(matrix: FloatArray | ArrayLike | None) -> FloatArray:
+    return _ZERO66 if matrix is None else np.asarray(matrix, dtype=np.float64)
+
+
+def _add_lumped_volumes(
+    volume: float, cob_L: FloatArray, lumped: Sequence[LumpedLoad]
+) -> tuple[float, FloatArray]:
+    """Add the lumped volumes at their points: ``V = V0 + sum V_k``, volume-weighted CoB."""
+    total = volume + sum(load.volume for load in lumped)
+    if not lumped or total == 0.0:
+        return volume, cob_L
+    moment = volume * cob_L + sum(
+        (load.volume * np.asarray(load.position_L) for load in lumped), np.zeros(3)
+    )
+    return total, moment / total

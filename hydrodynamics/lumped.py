@@ -10,6 +10,7 @@ acts at ``p_L``, eq. 40.9 of the paper). It has no drag and no added mass.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -18,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrodynamics._checks import finite_vector, non_negative
 from hydrodynamics.errors import HydrodynamicsError
 
-__all__ = ["LumpedLoad"]
+__all__ = ["LumpedLoad", "merge_lumped_inertia"]
 
 FloatArray = NDArray[np.float64]
 
@@ -62,3 +63,44 @@ class LumpedLoad:
         """
         p = np.asarray(self.position_L)
         return self.mass * (float(p @ p) * np.eye(3) - np.outer(p, p))
+
+
+def merge_lumped_inertia(
+    mass: float,
+    com_L: FloatArray | ArrayLike,
+    inertia_com_L: FloatArray | ArrayLike,
+    lumped: Sequence[LumpedLoad],
+) -> tuple[float, FloatArray, FloatArray]:
+    """A link's rigid inertia with its lumped point masses added.
+
+    ``m = m0 + sum m_k``, ``c = (m0 c0 + sum m_k p_k) / m``, and the rotational
+    inertia about the new center ``I = I0 + m0 (|d0|^2 I - d0 d0^T) + sum m_k
+    (|d_k|^2 I - d_k d_k^T)`` with ``d = (point) - c`` (parallel-axis theorem).
+
+    Args:
+        mass: The link's own mass [kg] (URDF ``<inertial>``, 0 when none).
+        com_L: Its center of mass in L [m], shape (3,).
+        inertia_com_L: Its rotational inertia about ``com_L`` in L axes [kg m^2], (3, 3).
+        lumped: The loads.
+
+    Returns:
+        ``(mass [kg], com_L [m] (3,), inertia about com_L in L axes [kg m^2] (3, 3))``;
+        the inputs unchanged when no load has mass.
+    """
+    c0 = np.asarray(com_L, dtype=np.float64)
+    inertia0 = np.asarray(inertia_com_L, dtype=np.float64)
+    loads = [load for load in lumped if load.mass > 0.0]
+    if not loads:
+        return float(mass), c0, inertia0
+    total = float(mass) + sum(load.mass for load in loads)
+    moment = float(mass) * c0 + sum(load.mass * np.asarray(load.position_L) for load in loads)
+    com = moment / total
+
+    def shift(m: float, point: FloatArray) -> FloatArray:
+        d = point - com
+        return m * (float(d @ d) * np.eye(3) - np.outer(d, d))
+
+    inertia = inertia0 + shift(float(mass), c0)
+    for load in loads:
+        inertia = inertia + shift(load.mass, np.asarray(load.position_L))
+    return total, com, inertia

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 DATA = Path(__file__).parent / "data"
-TEST_URDFS = {name: DATA / f"{name}.urdf" for name in ("arm6", "branched", "shapes")}
+TEST_URDFS = {name: DATA / f"{name}.urdf" for name in ("arm6", "branched", "shapes", "damped")}
 
 
 @pytest.fixture

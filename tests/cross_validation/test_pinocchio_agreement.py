@@ -17,7 +17,8 @@ small arm entries are held to arm-sized numbers, not to the vehicle's (a global
 norm would hide them; tests/cross_validation/test_tolerance_rule.py shows that a
 1e-7 relative change of one arm link is caught).
 
-Models: the bundled UVMS, arm6, branched and shapes (tests/data), each with all
+Models: the bundled UVMS, arm6, branched, shapes and damped (tests/data; damped
+has the damping law and lumped loads), each with all
 terms on, each term alone and in still water; the bundled model with the claw kept
 (all option sets) and locked at 0.5 rad; branched with a prismatic and a continuous
 joint locked; and all four with the face-integral cuboid drag.
@@ -35,7 +36,7 @@ from xv_support import (
     states_for,
 )
 
-MAIN = ("bundled", "arm6", "branched", "shapes", "bundled_claw_kept")
+MAIN = ("bundled", "arm6", "branched", "shapes", "damped", "bundled_claw_kept")
 CASES = [(MODELS[m], o) for m in MAIN for o in OPTION_SETS]
 CASES += [(MODELS["bundled_claw_at_0.5"], "all"), (MODELS["branched_locked"], "all")]
 CASES += [(v, o) for v in FACE_INTEGRAL.values() for o in ("all", "drag")]

@@ -59,6 +59,7 @@ MODELS = {
     "arm6": Variant("arm6", TEST_URDFS["arm6"]),
     "branched": Variant("branched", TEST_URDFS["branched"]),
     "shapes": Variant("shapes", TEST_URDFS["shapes"]),
+    "damped": Variant("damped", TEST_URDFS["damped"]),
     "bundled_claw_kept": Variant("bundled_claw_kept", None, locked_joints=()),
     "bundled_claw_at_0.5": Variant("bundled_claw_at_0.5", None, locked_joints=("claw",),
                                    lock_positions=(("claw", 0.5),)),

@@ -31,6 +31,10 @@ class BodyArrays:
         strip_body: Index of the body of each strip, shape (N,).
         segments: All closed-form drag lines (two-axis cuboids), concatenated.
         segment_body: Index of the body of each segment, shape (N_s,).
+        linear_damping_L: D_L of the damping law per body, shape (n, 6, 6)
+            (:mod:`hydrodynamics.damping`; zeros for bodies without one).
+        quadratic_damping_L: Q of the damping law per body, shape (n, 6, 6).
+        forward_speed_damping_L: D_LFS of the damping law per body, shape (n, 6, 6).
     """
 
     frame_ids: tuple[int, ...]
@@ -43,6 +47,9 @@ class BodyArrays:
     strip_body: NDArray[np.intp]
     segments: SegmentSet
     segment_body: NDArray[np.intp]
+    linear_damping_L: FloatArray
+    quadratic_damping_L: FloatArray
+    forward_speed_damping_L: FloatArray
 
     @staticmethod
     def from_table(table: BodyTable) -> BodyArrays:
@@ -65,6 +72,22 @@ class BodyArrays:
                 [np.full(len(r.hydro.segments), i, dtype=np.intp) for i, r in enumerate(rows)]
                 or [np.zeros(0, dtype=np.intp)]
             ),
+            linear_damping_L=np.array([r.hydro.linear_damping_L for r in rows]).reshape(-1, 6, 6),
+            quadratic_damping_L=np.array(
+                [r.hydro.quadratic_damping_L for r in rows]
+            ).reshape(-1, 6, 6),
+            forward_speed_damping_L=np.array(
+                [r.hydro.forward_speed_damping_L for r in rows]
+            ).reshape(-1, 6, 6),
+        )
+
+    @property
+    def has_damping_law(self) -> bool:
+        """True when any body has a non-zero damping-law matrix."""
+        return bool(
+            np.any(self.linear_damping_L)
+            or np.any(self.quadratic_damping_L)
+            or np.any(self.forward_speed_damping_L)
         )
 
     @property

@@ -4,6 +4,9 @@ For body i with LOCAL Jacobian ``J_i`` the generalized force of a wrench ``F_i``
 (link frame, about the link origin) is ``J_i^T F_i``: Kane's
 ``sum_i (dv_i/du_r . R_i + dw_i/du_r . T_i)`` of eq. 40.13 in matrix form.
 
+The ``drag`` term is the strips' (eqs. 40.3-40.8) plus the per-body damping law
+``-D(nu_r) nu_r`` of :mod:`hydrodynamics.damping` (Fossen 2011, eqs. 6.57-6.62).
+
 Added mass (eq. 40.2) is split: ``-M_A,i J_i a`` goes into the mass matrix,
 ``M = M_RB + sum_i J_i^T M_A,i J_i``, never as a force from a previous step's
 acceleration; the rest, ``-M_A,i (J_dot_i v + [w x R^T v_c; 0]) - nu_r x* M_A,i
@@ -19,6 +22,7 @@ from hydrodynamics import (
     Fluid,
     added_mass_velocity_wrench,
     buoyancy_wrench,
+    damping_wrenches,
     drag_wrenches,
     gravity_wrench,
     relative_twist,
@@ -74,6 +78,13 @@ def environment_wrenches(
     if options.drag:
         out["drag"] = drag_wrenches(bodies.strips, bodies.strip_body, nu_r) + (
             segment_wrenches(bodies.segments, bodies.segment_body, nu_r))
+        if bodies.has_damping_law:
+            out["drag"] += damping_wrenches(
+                bodies.linear_damping_L,
+                bodies.quadratic_damping_L,
+                bodies.forward_speed_damping_L,
+                nu_r,
+            )
     if options.buoyancy:
         out["buoyancy"] = buoyancy_wrench(kin.R_WL, bodies.volume, bodies.cob_L, fluid.rho, fluid.g)
     if options.gravity:

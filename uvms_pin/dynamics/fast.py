@@ -91,6 +91,9 @@ class FastDynamics:
             rho_g=fluid.rho * fluid.g,
             g=fluid.g,
             flags=(hydro.added_mass, hydro.drag, hydro.buoyancy, hydro.gravity),
+            linear_damping_L=bodies.linear_damping_L,
+            quadratic_damping_L=bodies.quadratic_damping_L,
+            forward_speed_damping_L=bodies.forward_speed_damping_L,
         )
         self.core = NativeCore(model)
         self._size = compiled.workspace_size(nv, model.njoints)
@@ -173,6 +176,10 @@ class FastDynamics:
     def bias(self) -> FloatArray:
         """``h`` of the last evaluation (a new array)."""
         return self.h.copy()
+
+    def rigid_coriolis(self) -> FloatArray:
+        """``C_RB(v) v`` of the last :meth:`evaluate` (Pinocchio's, no gravity; a new array)."""
+        return self._nle.copy()
 
     # ------------------------------------------------------------------ batches
     def _threads(self) -> tuple[NDArray[np.int64], FloatArray]:

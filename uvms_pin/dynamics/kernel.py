@@ -5,9 +5,10 @@ This is the hot path of :class:`uvms_pin.UVMS`. From what Pinocchio's ``crba`` a
 accelerations ``J_dot v``, the world-frame joint Jacobian, the rigid mass matrix
 and ``C v + g``, copied out by the compiled core (:mod:`uvms_pin.native`) — it
 forms each body's LOCAL Jacobian, twist and relative twist, evaluates the laws of
-:mod:`hydrodynamics` (added mass eq. 40.2, strip drag eqs. 40.3-40.8, buoyancy and
-gravity eq. 40.9), accumulates ``J_i^T F_i`` and ``J_i^T M_A,i J_i``, and writes
-the total mass matrix and ``h``.
+:mod:`hydrodynamics` (added mass eq. 40.2, strip drag eqs. 40.3-40.8 and the
+damping law of :mod:`hydrodynamics.damping`, buoyancy and gravity eq. 40.9),
+accumulates ``J_i^T F_i`` and ``J_i^T M_A,i J_i``, and writes the total mass
+matrix and ``h``.
 
 The laws are the formulas of the numpy reference in :mod:`hydrodynamics`, fused
 into loops: on arrays this small the per-operation overhead of numpy, not the
@@ -76,6 +77,9 @@ def pack_constants(
     rho_g: float,
     g: float,
     flags: tuple[bool, bool, bool, bool],
+    linear_damping_L: NDArray[np.float64] | None = None,
+    quadratic_damping_L: NDArray[np.float64] | None = None,
+    forward_speed_damping_L: NDArray[np.float64] | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Pack the per-model constants for :func:`evaluate_environment`.
 
@@ -99,23 +103,37 @@ def pack_constants(
         rho_g: ``rho g`` [N/m^3].
         g: Gravity [m/s^2].
         flags: Added mass, drag, buoyancy, gravity on/off.
+        linear_damping_L: D_L of the damping law (:mod:`hydrodynamics.damping`) per
+            body, (n, 6, 6); None for zeros.
+        quadratic_damping_L: Q of the damping law per body, (n, 6, 6); None for zeros.
+        forward_speed_damping_L: D_LFS of the damping law per body, (n, 6, 6); None
+            for zeros.
 
     Returns:
         ``(floats, ints)``: the packed float64 and int64 arrays. The strip points
         and directions are stored by coordinate (all x, then all y, then all z), so
-        that the kernel's strip loop reads contiguous arrays.
+        that the kernel's strip loop reads contiguous arrays. The damping law's
+        three matrices of each body follow ``rho g, g`` (D_L, Q, D_LFS, body by
+        body, 108 numbers a body), and the ints end with one 0/1 per body: has a
+        damping law.
     """
     n, nv = support.shape
     r, e, alpha, beta, coef, scale = strips
+    zeros = np.zeros((n, 6, 6))
+    damping = np.stack([
+        zeros if m is None else np.asarray(m, dtype=np.float64).reshape(n, 6, 6)
+        for m in (linear_damping_L, quadratic_damping_L, forward_speed_damping_L)
+    ], axis=1)  # (n, 3, 6, 6)
+    has_damping = np.any(damping.reshape(n, -1) != 0.0, axis=1)
     floats = np.concatenate([
         np.ravel(R_JL), np.ravel(p_JL), np.ravel(added_mass_L), np.ravel(mass),
         np.ravel(com_L), np.ravel(volume), np.ravel(cob_L), _rows(r), _rows(e),
         np.ravel(alpha), np.ravel(beta), np.ravel(coef), np.ravel(scale), np.ravel(segments),
-        np.ravel(v_c_W), [rho_g, g],
+        np.ravel(v_c_W), [rho_g, g], np.ravel(damping),
     ]).astype(np.float64)
     ints = np.concatenate([
         [n, len(alpha), nv], np.asarray(flags, dtype=np.int64), body_joint, strip_start,
-        np.ravel(support), [len(segments)], segment_start,
+        np.ravel(support), [len(segments)], segment_start, has_damping.astype(np.int64),
     ]).astype(np.int64)
     return floats, ints
 
@@ -234,6 +252,7 @@ def evaluate_environment(  # noqa: C901
     support = _mat(ints, 8 + 2 * n, n, nv)
     n_segments = ints[8 + 2 * n + n * nv]
     segment_start = ints[9 + 2 * n + n * nv : 10 + 3 * n + n * nv]
+    has_damping = ints[10 + 3 * n + n * nv : 10 + 4 * n + n * nv]
     o = 0
     R_JL = _mats(floats, o, n, 3, 3)
     o += 9 * n
@@ -265,6 +284,8 @@ def evaluate_environment(  # noqa: C901
     o += 12 * n_segments
     vcx, vcy, vcz = floats[o], floats[o + 1], floats[o + 2]
     rho_g, g = floats[o + 3], floats[o + 4]
+    o += 5
+    damping = _mats(floats, o, 3 * n, 6, 6)  # D_L, Q, D_LFS of body i: rows 3 i .. 3 i + 2
     mass_matrix = with_mass_matrix and flags[0] != 0
 
     M_add[:, :] = 0.0
@@ -439,6 +460,28 @@ def evaluate_environment(  # noqa: C901
                 f3 += K0 * s[3] + K1 * s[6]
                 f4 += K0 * s[4] + K1 * s[7]
                 f5 += K0 * s[5] + K1 * s[8]
+            if has_damping[i]:
+                # the damping law (hydrodynamics.damping): -(D_L nu_r + u_r D_LFS nu_r
+                # + Q (|nu_r| nu_r)), Fossen (2011) eqs. 6.57-6.62
+                DL, DQ, DF = damping[3 * i], damping[3 * i + 1], damping[3 * i + 2]
+                nu_r[0], nu_r[1], nu_r[2], nu_r[3], nu_r[4], nu_r[5] = vx, vy, vz, wx, wy, wz
+                for c in range(6):
+                    rate[c] = abs(nu_r[c]) * nu_r[c]
+                for r in range(6):
+                    s1 = 0.0
+                    s2 = 0.0
+                    s3 = 0.0
+                    for c in range(6):
+                        s1 += DL[r, c] * nu_r[c]
+                        s2 += DF[r, c] * nu_r[c]
+                        s3 += DQ[r, c] * rate[c]
+                    mom[r] = -(s1 + vx * s2 + s3)
+                f0 += mom[0]
+                f1 += mom[1]
+                f2 += mom[2]
+                f3 += mom[3]
+                f4 += mom[4]
+                f5 += mom[5]
             W[1, 0], W[1, 1], W[1, 2], W[1, 3], W[1, 4], W[1, 5] = f0, f1, f2, f3, f4, f5
         zx, zy, zz = R20, R21, R22  # W's z axis in L
         if flags[2]:

@@ -23,7 +23,8 @@ class HydroOptions:
 
     Attributes:
         added_mass: Added mass in the mass matrix and its velocity terms (eq. 40.2).
-        drag: Strip-theory drag (eqs. 40.3-40.8).
+        drag: Strip-theory drag (eqs. 40.3-40.8) and the per-body damping law
+            (:mod:`hydrodynamics.damping`).
         buoyancy: Buoyancy at the center of buoyancy (eq. 40.9).
         gravity: Gravity on the rigid mass (eq. 40.9).
         current: Use the fluid's current (otherwise the water is still).

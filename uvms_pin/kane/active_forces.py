@@ -13,7 +13,9 @@ it acts at (and a moment with the body's partial angular velocity):
   forces, because the paper's two-axis cuboid scheme halves forces but not
   moments, eq. 40.7); the two-axis lines integrated in closed form
   (:mod:`hydrodynamics.line_drag`) give their resultant about O from O's twist
-  relative to the current, ``[R^T (v_O - v_c); R^T omega]``;
+  relative to the current, ``[R^T (v_O - v_c); R^T omega]``; the damping law
+  ``-D(nu_r) nu_r`` of :mod:`hydrodynamics.damping` (Fossen 2011, eqs.
+  6.57-6.62) is a wrench about O from the same relative twist, projected alike;
 * buoyancy ``rho V g`` up (+z of W) at the center of buoyancy, gravity ``-m g``
   at the center of mass (eq. 40.9), each with that point's partial velocity;
 * thrust ``R_C0, T_C0`` on the vehicle (eq. 40.11), in {0}, at {0}'s origin;
@@ -27,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrodynamics import Fluid, strip_forces, strip_resultant
+from hydrodynamics import Fluid, damping_wrench, strip_forces, strip_resultant
 from hydrodynamics.line_drag import segment_integrals, segment_resultants
 from uvms_pin.kane.bodies import WaterBody
 from uvms_pin.kane.generalized import GeneralizedForce
@@ -64,6 +66,18 @@ def drag_force(
     scale = np.zeros(nv)
     for body in bodies:
         motion = motions[body.link]
+        if body.hydro.has_damping_law:
+            R = motion.R_WL
+            nu_r_L = np.concatenate([R.T @ (motion.origin.v_W - v_c_W), R.T @ motion.omega_W])
+            wrench = damping_wrench(body.hydro.linear_damping_L, body.hydro.quadratic_damping_L,
+                                    body.hydro.forward_speed_damping_L, nu_r_L)
+            value += motion.J_L.T @ wrench
+            size_nu = np.abs(nu_r_L)
+            size = (np.abs(body.hydro.linear_damping_L) @ size_nu
+                    + size_nu[0] * (np.abs(body.hydro.forward_speed_damping_L) @ size_nu)
+                    + np.abs(body.hydro.quadratic_damping_L) @ size_nu**2)
+            scale += (motion.origin.V_size * float(np.linalg.norm(size[:3]))
+                      + motion.Omega_size * float(np.linalg.norm(size[3:])))
         segments = body.hydro.segments
         if len(segments):  # the two-axis lines in closed form (hydrodynamics.line_drag)
             R = motion.R_WL

@@ -28,7 +28,14 @@ import numpy as np
 import yourdfpy
 from numpy.typing import NDArray
 
-from hydrodynamics import Cuboid, Cylinder, HydroOverride, PlacedShape, Sphere
+from hydrodynamics import (
+    Cuboid,
+    Cylinder,
+    HydroOverride,
+    PlacedShape,
+    Sphere,
+    merge_lumped_inertia,
+)
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.kane.rotations import axis_angle_matrix
 from uvms_pin.urdf import (
@@ -83,8 +90,9 @@ class TreeLink:
         name: URDF link name.
         parent_joint: Index in :attr:`KinematicTree.joints` of the joint that moves
             it, None for the root (the vehicle, on the free flyer).
-        mass: Rigid mass [kg] (0 without ``<inertial>``).
-        com_L: Center of mass in L [m], shape (3,).
+        mass: Rigid mass [kg] (0 without ``<inertial>``), with the masses of the
+            ``<hydrodynamics>`` lumped loads added.
+        com_L: Center of mass in L [m], shape (3,) (lumped loads included).
         inertia_L: Rotational inertia about the center of mass in L's axes
             [kg m^2], shape (3, 3) (the URDF inertial's rpy applied).
         inertia_size: Its spectral norm [kg m^2] (for round-off scales).
@@ -209,6 +217,8 @@ def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) ->
             continue
         shapes.append(PlacedShape(shape, R_LS, p_LS))
     override = parse_hydro_override(_hydrodynamics_element(source, name), name, source.label)
+    if override is not None and override.lumped:  # point masses join the rigid inertia
+        mass, com, inertia = merge_lumped_inertia(mass, com, inertia, override.lumped)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
                     tuple(shapes), has_mesh, override)
 

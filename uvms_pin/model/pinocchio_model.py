@@ -43,8 +43,35 @@ class PinocchioBuild:
     locked_joints: dict[str, float]
 
 
+def _write_lumped_inertials(root: ET.Element, desc: URDFDescription) -> None:
+    """Replace the ``<inertial>`` of links with lumped loads by the merged one.
+
+    The merged mass, center of mass and inertia (link plus its lumped point
+    masses, :func:`hydrodynamics.merge_lumped_inertia`) are those of
+    :class:`uvms_pin.urdf.LinkSpec`, so Pinocchio sees the lumped masses.
+    """
+    for elem in root.findall("link"):
+        spec = desc.links.get(elem.get("name", ""))
+        if spec is None or spec.override is None or not spec.override.lumped:
+            continue
+        if not any(load.mass > 0.0 for load in spec.override.lumped):
+            continue
+        for old in elem.findall("inertial"):
+            elem.remove(old)
+        inertial = ET.SubElement(elem, "inertial")
+        ET.SubElement(inertial, "origin", xyz=" ".join(repr(float(x)) for x in spec.com_L),
+                      rpy="0 0 0")
+        ET.SubElement(inertial, "mass", value=repr(float(spec.mass)))
+        inertia = spec.inertia_L
+        ET.SubElement(inertial, "inertia",
+                      **{key: repr(float(inertia[i, j])) for key, (i, j) in (
+                          ("ixx", (0, 0)), ("ixy", (0, 1)), ("ixz", (0, 2)),
+                          ("iyy", (1, 1)), ("iyz", (1, 2)), ("izz", (2, 2)))})
+
+
 def _pinocchio_text(desc: URDFDescription) -> str:
     root = copy.deepcopy(desc.source.root)
+    _write_lumped_inertials(root, desc)
     for joint in root.findall("joint"):
         if joint.get("type") == "continuous":
             joint.set("type", "revolute")

@@ -12,13 +12,22 @@ from __future__ import annotations
 
 import math
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrodynamics import Cuboid, Cylinder, HydrodynamicsError, HydroOverride, Shape, Sphere
+from hydrodynamics import (
+    Cuboid,
+    Cylinder,
+    HydrodynamicsError,
+    HydroOverride,
+    LumpedLoad,
+    Shape,
+    Sphere,
+    merge_lumped_inertia,
+)
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.urdf.safe_xml import URDFSource
 
@@ -82,10 +91,12 @@ class LinkSpec:
 
     Attributes:
         name: Link name.
-        mass: Rigid mass [kg] (0 for a link without ``<inertial>``).
-        com_L: Center of gravity in the link frame [m], shape (3,).
+        mass: Rigid mass [kg] (0 for a link without ``<inertial>``), with the masses
+            of its ``<hydrodynamics><lumped>`` loads added.
+        com_L: Center of gravity in the link frame [m], shape (3,) (lumped loads
+            included).
         inertia_L: Rotational inertia about the center of gravity, in link axes
-            [kg m^2], shape (3, 3).
+            [kg m^2], shape (3, 3) (lumped point masses included).
         collisions: Its collision geometries.
         override: Its ``<hydrodynamics>`` values, or None.
     """
@@ -259,7 +270,7 @@ def parse_hydro_override(
             raise fail(f"{what} must be finite, got {text.strip()!r}")
         return values
 
-    known = {"drag", "volume", "center_of_buoyancy", "added_mass"}
+    known = {"drag", "volume", "center_of_buoyancy", "added_mass", *_INTEROP_CHILDREN}
     for child in elem:
         if not isinstance(child.tag, str):  # comments
             continue
@@ -275,10 +286,73 @@ def parse_hydro_override(
     if (added := elem.find("added_mass")) is not None:
         values = numbers("<added_mass>", added.text, 36)
         kwargs["added_mass"] = np.array(values).reshape(6, 6)
+    kwargs.update(_interop_children(elem, fail, numbers))
     try:
         return HydroOverride(**kwargs)  # type: ignore[arg-type]
     except HydrodynamicsError as exc:
         raise fail(str(exc)) from exc
+
+
+_INTEROP_CHILDREN = (
+    "linear_damping",
+    "quadratic_damping",
+    "linear_damping_forward_speed",
+    "lumped",
+)
+"""``<hydrodynamics>`` children of the damping law and the lumped loads (docs/urdf.md)."""
+
+_LUMPED_ATTRIBUTES = ("name", "mass", "volume", "xyz")
+
+
+def _interop_children(
+    elem: ET.Element,
+    fail: Callable[[str], HydroModelError],
+    numbers: Callable[[str, str | None, int | None], list[float]],
+) -> dict[str, object]:
+    """The damping-law matrices and lumped loads of a ``<hydrodynamics>`` element.
+
+    ``<linear_damping value="6 or 36 numbers"/>`` (and ``quadratic_damping``,
+    ``linear_damping_forward_speed``): link frame, about the link origin, linear
+    first, row-major when 36, positive = dissipative (:mod:`hydrodynamics.damping`).
+    ``<lumped name=".." mass="kg" volume="m^3" xyz="x y z"/>``, any number: mass and
+    volume default to 0 (not both), xyz to the link origin.
+    """
+    out: dict[str, object] = {}
+    for tag in _INTEROP_CHILDREN[:3]:
+        found = elem.findall(tag)
+        if len(found) > 1:
+            raise fail(f"<{tag}> is given {len(found)} times; give it once")
+        if found:
+            child = found[0]
+            extra = sorted(set(child.attrib) - {"value"})
+            if extra:
+                raise fail(f"<{tag}> has unknown attribute(s) {extra}; expected 'value'")
+            if child.text is not None and child.text.strip():
+                raise fail(f"<{tag}> takes its numbers in value=\"...\", not as text")
+            values = numbers(f"<{tag} value>", child.get("value"), None)
+            if len(values) not in (6, 36):
+                raise fail(f"<{tag} value> needs 6 (diagonal) or 36 (row-major) numbers, "
+                           f"got {len(values)}")
+            out[tag] = np.array(values)
+    loads = []
+    for child in elem.findall("lumped"):
+        name = child.get("name")
+        label = f"<lumped name={name!r}>" if name else "<lumped>"
+        if not name or not name.strip():
+            raise fail("<lumped> needs a non-empty name attribute")
+        extra = sorted(set(child.attrib) - set(_LUMPED_ATTRIBUTES))
+        if extra:
+            raise fail(f"{label} has unknown attribute(s) {extra}; expected {_LUMPED_ATTRIBUTES}")
+        mass = numbers(f"{label} mass", child.get("mass", "0"), 1)[0]
+        volume = numbers(f"{label} volume", child.get("volume", "0"), 1)[0]
+        xyz = numbers(f"{label} xyz", child.get("xyz", "0 0 0"), 3)
+        try:
+            loads.append(LumpedLoad(name, mass=mass, volume=volume, position_L=xyz))
+        except HydrodynamicsError as exc:
+            raise fail(str(exc)) from exc
+    if loads:
+        out["lumped"] = tuple(loads)
+    return out
 
 
 def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
@@ -314,6 +388,8 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         inertia_L = R @ matrix @ R.T
     collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
     override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
+    if override is not None and override.lumped:  # point masses join the rigid inertia
+        mass, com, inertia_L = merge_lumped_inertia(mass, com, inertia_L, override.lumped)
     return LinkSpec(name, mass, com, inertia_L, collisions, override)
 
 
