@@ -25,11 +25,18 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from hydrodynamics import Fluid
+from hydrodynamics import (
+    Fluid,
+    coriolis_matrix,
+    relative_twist,
+    relative_twist_rate_offset,
+    rigid_body_inertia,
+)
 from uvms_pin._arrays import QUATERNION_TOLERANCE, UNIT_EXACT, as_configuration, as_vector
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
 from uvms_pin.dynamics.fast import FastDynamics
+from uvms_pin.dynamics.fossen import FossenMatrices
 from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
@@ -439,6 +446,102 @@ class UVMS:
         }
         out["total"] = out["added_mass"] + out["drag"] + out["buoyancy"] + out["gravity"]
         return out
+
+    # ----------------------------------------------------------- Fossen split
+    def restoring_forces(self, q: ArrayLike) -> FloatArray:
+        """Fossen's restoring forces g(q): gravity and buoyancy, left-hand side, (nv,).
+
+        ``g(q) = -(Q_gravity + Q_buoyancy)`` [N, N m] of :meth:`hydro_generalized_forces`
+        (the analogue of Pinocchio's ``computeGeneralizedGravity``, with buoyancy).
+        Terms that are off are zero.
+        """
+        Q = self._evaluate(q, self._zero_v).Q
+        return -(Q[2] + Q[3])
+
+    def damping_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """Fossen's damping forces ``D(nu_r) v``, left-hand side, shape (nv,) [N, N m].
+
+        ``-Q_drag``: the strips' and lines' drag and the damping law of every body
+        (:mod:`hydrodynamics.damping`), with the current; zero when drag is off.
+        """
+        return -self._evaluate(q, v).Q[1]
+
+    def coriolis_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """Fossen's ``C(v) v``: rigid and added-mass velocity terms, (nv,) [N, N m].
+
+        ``C_RB(v) v - Q_added_mass(a = 0)`` (the added-mass Coriolis terms, eq.
+        40.2, with the current), so that ``coriolis_forces + damping_forces +
+        restoring_forces == nonlinear_effects`` to round-off (the same kernel pass
+        gives all three; the sums are grouped differently, so equality is to a few
+        ulp, not bitwise).
+        """
+        fast = self._evaluate(q, v)
+        return fast.rigid_coriolis() - fast.Q[0]
+
+    def fossen_split(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray,
+                                                                  FloatArray]:
+        """``(C(v) v, D v, g(q))`` of one kernel pass; their sum is ``h`` (see above)."""
+        fast = self._evaluate(q, v)
+        Q = fast.Q
+        return fast.rigid_coriolis() - Q[0], -Q[1], -(Q[2] + Q[3])
+
+    def added_mass_matrix(self, q: ArrayLike) -> FloatArray:
+        """``sum_i J_i^T M_A,i J_i``, shape (nv, nv): the added-mass part of M.
+
+        Zero when added mass is off; ``mass_matrix = rigid_mass_matrix + this``.
+        """
+        return self._evaluate(q, self._zero_v).M_add.copy()
+
+    def fossen_matrices(
+        self, q: ArrayLike, v: ArrayLike, body: str | None = None
+    ) -> FossenMatrices:
+        """Fossen's M_RB, M_A, C_RB(nu), C_A(nu_r), D(nu_r), g of one body.
+
+        All at the body's link origin in its link axes, linear first (Fossen 2011,
+        eqs. 3.44, 3.46, 6.43, 6.57-6.62, 4.6), from the numpy reference path. For
+        a body alone in the water ``FossenMatrices.residual(nu_dot, tau)`` is zero
+        for the acceleration of :meth:`forward_dynamics`; in a UVMS the joints'
+        reactions come on top.
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,).
+            body: Link name; None for the vehicle (the root link).
+
+        Raises:
+            StateError: for a bad state or an unknown body name.
+        """
+        q, v = self._q(q), self._v(v)
+        name = self._description.root_link if body is None else body
+        names = self._bodies.names
+        if name not in names:
+            raise StateError(f"fossen_matrices: no body named {name!r}; bodies: {list(names)}")
+        i = names.index(name)
+        kin, wrenches = self._environment(q, v, None)
+        arr = self._arrays
+        link = self._description.links[name]
+        v_c = (np.asarray(self._fluid.current) if self._hydro.current else np.zeros(3))
+        nu = kin.nu_L[i].copy()
+        nu_r = relative_twist(nu, kin.R_WL[i], v_c)
+        M_RB = rigid_body_inertia(link.mass, link.com_L, link.inertia_L)
+        M_A = arr.added_mass_L[i].copy() if self._hydro.added_mass else np.zeros((6, 6))
+        D = np.zeros((6, 6))
+        if self._hydro.drag:
+            D = (arr.linear_damping_L[i] + nu_r[0] * arr.forward_speed_damping_L[i]
+                 + arr.quadratic_damping_L[i] * np.abs(nu_r)[None, :])
+        return FossenMatrices(
+            body=name,
+            nu=nu,
+            nu_r=nu_r,
+            nu_r_rate_offset=relative_twist_rate_offset(nu, kin.R_WL[i], v_c),
+            M_RB=M_RB,
+            M_A=M_A,
+            C_RB=coriolis_matrix(M_RB, nu),
+            C_A=coriolis_matrix(M_A, nu_r),
+            D=D,
+            damping=-wrenches["drag"][i],
+            g=-(wrenches["gravity"][i] + wrenches["buoyancy"][i]),
+        )
 
     # ------------------------------------------------------------------- batch
     def _batch(self, name: str, value: ArrayLike, width: int, rows: int | None = None
