@@ -186,3 +186,47 @@ def test_damped_test_model_sees_its_fixed_lumped_link():
     assert uvms.total_mass == pytest.approx(11.5 + 0.85 + 0.9 + 0.6 + 0.4 + 0.3, rel=1e-14)
     data = uvms.model.createData()
     assert pin.computeTotalMass(uvms.model, data) == pytest.approx(uvms.total_mass, rel=1e-14)
+
+
+def test_generalized_damping_jacobian_against_finite_differences(rng):
+    """d(damping_forces)/dv = sum_i J_i^T (-dW_i/dnu_r) J_i for a law-only model (no strips)."""
+    from hydrodynamics import damping_wrench_jacobian
+
+    text = robot(
+        link("hull", box() + damping_block(linear_damping=" ".join(map(str, D_L)),
+                                           quadratic_damping=" ".join(map(str, D_Q)),
+                                           linear_damping_forward_speed="0 1.2 0.4 0 0.05 0"),
+             mass=20.0),
+        link("arm", cylinder(0.04, 0.3) + damping_block(quadratic_damping="2 3 3 0.1 0.2 0.2"),
+             mass=1.0),
+        joint("j", "hull", "arm", xyz="0.3 0 0", axis="0 1 0"),
+    )
+    uvms = UVMS.from_urdf_text(text, fluid=CURRENT)
+    for _ in range(3):
+        q, v, _ = random_state(uvms, rng, speed=1.5)
+        kin = uvms.body_kinematics(q, v)
+        analytic = np.zeros((uvms.nv, uvms.nv))
+        for i, row in enumerate(uvms.bodies):
+            R = kin.R_WL[i]
+            nu_r = kin.nu_L[i] - np.concatenate([R.T @ np.array(CURRENT.current), np.zeros(3)])
+            jac = damping_wrench_jacobian(row.hydro.linear_damping_L, row.hydro.quadratic_damping_L,
+                                          row.hydro.forward_speed_damping_L, nu_r)
+            analytic -= kin.J_L[i].T @ jac @ kin.J_L[i]
+        eps = 1e-6
+        fd = np.empty_like(analytic)
+        for k in range(uvms.nv):
+            dv = np.zeros(uvms.nv)
+            dv[k] = eps
+            fd[:, k] = (uvms.damping_forces(q, v + dv) - uvms.damping_forces(q, v - dv)) / (2 * eps)
+        # the law is quadratic in v: central differences are exact up to round-off / eps
+        np.testing.assert_allclose(fd, analytic, rtol=0, atol=1e-7 * (1 + np.abs(analytic).max()))
+
+
+def test_uvms_info_shows_the_lumped_masses(capsys):
+    from uvms_pin.cli import main
+
+    assert main(["info", str(TEST_URDFS["damped"])]) == 0
+    out = capsys.readouterr().out
+    vehicle = next(line for line in out.splitlines() if line.strip().startswith("vehicle"))
+    assert "12.35" in vehicle  # 11.5 kg + 0.8 kg ballast + 0.05 kg foam
+    assert "dvl" in out
