@@ -23,10 +23,24 @@ def damping_block(**children: str) -> str:
     return f"<hydrodynamics>{inner}</hydrodynamics>"
 
 
-def test_single_body_drag_is_minus_d_nu_r_by_hand():
+FULL_D_L = np.diag(D_L) + np.array([[0, 0.3, 0, 0, 0, 0.1], [0.3, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0.2, 0], [0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0.2, 0, 0, 0], [0.1, 0, 0, 0, 0, 0]]) / 10
+FULL_D_Q = np.diag(D_Q) + np.array([[0, 1.0, 0, 0, 0, 0], [-1.0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0, 0.1], [0, 0, 0, 0, 0, 0]])
+
+
+@pytest.mark.parametrize(("linear", "quadratic"), [(np.diag(D_L), np.diag(D_Q)),
+                                                   (FULL_D_L, FULL_D_Q)],
+                         ids=["diagonal", "full"])
+def test_single_body_drag_is_minus_d_nu_r_by_hand(linear, quadratic):
     """One box, no strips (the law replaces them): Q_drag = -(D_L nu_r + Q |nu_r| nu_r)."""
-    text = single_body_urdf(box(), hydro=damping_block(linear_damping=" ".join(map(str, D_L)),
-                                                       quadratic_damping=" ".join(map(str, D_Q))))
+    def numbers(m):
+        diag = np.diag(np.diag(m))
+        return " ".join(map(repr, (np.diag(m) if np.array_equal(m, diag) else m.ravel()).tolist()))
+    text = single_body_urdf(box(), hydro=damping_block(linear_damping=numbers(linear),
+                                                       quadratic_damping=numbers(quadratic)))
     uvms = UVMS.from_urdf_text(text, fluid=CURRENT)
     q = uvms.neutral()
     q[3:7] = [0.0, 0.0, np.sin(0.25), np.cos(0.25)]  # yaw 0.5 rad
@@ -34,7 +48,7 @@ def test_single_body_drag_is_minus_d_nu_r_by_hand():
     yaw = 0.5
     R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
     nu_r = v - np.concatenate([R.T @ np.array(CURRENT.current), np.zeros(3)])
-    expected = -(np.array(D_L) * nu_r + np.array(D_Q) * np.abs(nu_r) * nu_r)
+    expected = -(linear @ nu_r + quadratic @ (np.abs(nu_r) * nu_r))
     forces = uvms.hydro_generalized_forces(q, v, np.zeros(6))
     np.testing.assert_allclose(forces["drag"], expected, rtol=1e-13)
     np.testing.assert_allclose(uvms.damping_forces(q, v), -expected, rtol=1e-13)
@@ -103,6 +117,8 @@ def test_forward_speed_term_hand_value_and_sign():
         ('<lumped name="a" mass="1" xyz="0 0"/>', "needs 3 numbers"),
         ('<lumped name="a" mass="1" density="3"/>', "unknown attribute"),
         ('<lumped name="a"/>', "both 0"),
+        ('<lumped name="a" mass="1">2.0</lumped>', "attributes only"),
+        ('<quadratic_damping value="1 1 1 1 1 1"><x/></quadratic_damping>', "child elements"),
         ('<lumped name="a" mass="1"/><lumped name="a" volume="0.1"/>', "used twice"),
     ],
 )

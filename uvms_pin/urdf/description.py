@@ -327,8 +327,9 @@ def _interop_children(
             extra = sorted(set(child.attrib) - {"value"})
             if extra:
                 raise fail(f"<{tag}> has unknown attribute(s) {extra}; expected 'value'")
-            if child.text is not None and child.text.strip():
-                raise fail(f"<{tag}> takes its numbers in value=\"...\", not as text")
+            if (child.text is not None and child.text.strip()) or len(child):
+                raise fail(f"<{tag}> takes its numbers in value=\"...\", not as text or "
+                           "child elements")
             values = numbers(f"<{tag} value>", child.get("value"), None)
             if len(values) not in (6, 36):
                 raise fail(f"<{tag} value> needs 6 (diagonal) or 36 (row-major) numbers, "
@@ -343,6 +344,8 @@ def _interop_children(
         extra = sorted(set(child.attrib) - set(_LUMPED_ATTRIBUTES))
         if extra:
             raise fail(f"{label} has unknown attribute(s) {extra}; expected {_LUMPED_ATTRIBUTES}")
+        if (child.text is not None and child.text.strip()) or len(child):
+            raise fail(f"{label} takes attributes only, not text or child elements")
         mass = numbers(f"{label} mass", child.get("mass", "0"), 1)[0]
         volume = numbers(f"{label} volume", child.get("volume", "0"), 1)[0]
         xyz = numbers(f"{label} xyz", child.get("xyz", "0 0 0"), 3)
