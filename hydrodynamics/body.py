@@ -32,7 +32,7 @@ from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.shapes import Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
-__all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER", "LumpedLoad"]
+__all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER"]
 
 FloatArray = NDArray[np.float64]
 
@@ -148,6 +148,10 @@ class HydroOverride:
                     self.linear_damping_forward_speed,
                     dissipative=False,
                 ),
+            )
+        if isinstance(self.lumped, (LumpedLoad, str)) or not hasattr(self.lumped, "__iter__"):
+            raise HydrodynamicsError(
+                f"lumped must be a tuple of LumpedLoad objects, got {self.lumped!r}"
             )
         lumped = tuple(self.lumped)
         for load in lumped:

@@ -71,3 +71,6 @@ def test_lumped_load_validation_and_inertia():
         HydroOverride(lumped=(load, load))
     with pytest.raises(HydrodynamicsError, match="LumpedLoad"):
         HydroOverride(lumped=("dvl",))
+    for bad in (load, "dvl", 3):
+        with pytest.raises(HydrodynamicsError, match="tuple of LumpedLoad"):
+            HydroOverride(lumped=bad)
