@@ -22,13 +22,13 @@ from hydrodynamics.drag import (
 )
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.fluid import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid
-from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.line_drag import (
     SegmentSet,
     cuboid_segments,
     segment_wrenches,
     signed_square_moments,
 )
+from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 

@@ -24,6 +24,8 @@ __all__ = [
     "ModelMismatchError",
     "SimulationError",
     "ExportError",
+    "UVMSWarning",
+    "HydroModelWarning",
 ]
 
 
@@ -91,3 +93,15 @@ class SimulationError(UVMSError, RuntimeError):
 
 class ExportError(UVMSError, OSError):
     """An output file could not be written."""
+
+
+class UVMSWarning(UserWarning):
+    """Root of every warning issued by uvms-pin."""
+
+
+class HydroModelWarning(UVMSWarning):
+    """A link's hydrodynamic description is accepted but probably not what was meant.
+
+    For example a link with mass that gets no buoyancy and no added mass, or a
+    simulator's matrix that had to be symmetrized (the message says what was done).
+    """

@@ -34,6 +34,7 @@ from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError, UVMSError
+from uvms_pin.fluid_choice import choose_fluid
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
 from uvms_pin.urdf import (
     DEFAULT_LOCKED_JOINTS,
@@ -126,7 +127,9 @@ class UVMS:
         Args:
             path: URDF file; None for the bundled five-function UVMS
                 (``urdf/uvms_five_function.urdf``).
-            fluid: Fluid; default ``Fluid(rho=1025.0, g=9.8, current=(0, 0, 0))``.
+            fluid: Fluid; default: the density and current of the URDF's simulator
+                plugin blocks where it has them (:mod:`uvms_pin.fluid_choice`), else
+                ``Fluid(rho=1025.0, g=9.8, current=(0, 0, 0))``.
             hydro: Environment terms; default all on.
             locked_joints: Joints to lock (Pinocchio reduced model). None locks
                 :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them (the claw of
@@ -163,8 +166,10 @@ class UVMS:
         locked_joints: Sequence[str] | None,
         lock_positions: Mapping[str, float] | None,
     ) -> UVMS:
-        fluid, hydro = resolve_environment(fluid, hydro)
         description = parse_description(source)
+        if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
+            fluid = choose_fluid(description.hydro_parameters.fluid).fluid
+        fluid, hydro = resolve_environment(fluid, hydro)
         build = build_pinocchio_model(
             description,
             gravity=fluid.g if hydro.gravity else 0.0,

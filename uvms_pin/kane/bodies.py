@@ -19,6 +19,7 @@ from hydrodynamics import Fluid, HydroBody, HydrodynamicsError
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import HydroModelError
 from uvms_pin.kane.tree import KinematicTree
+from uvms_pin.urdf.hydro_sources import override_at_density
 
 __all__ = ["WaterBody", "water_bodies"]
 
@@ -67,7 +68,8 @@ def water_bodies(
                 link.name,
                 link.shapes,
                 rho=fluid.rho,
-                override=link.override,
+                override=override_at_density(link.override, link.neutrally_buoyant, link.mass,
+                                             fluid.rho, link=link.name, label=tree.label),
                 drag_order=options.drag_order,
                 cuboid_method=options.cuboid_drag,
                 exact_lines=options.exact_line_drag,

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrodynamics import Fluid
 from uvms_pin._arrays import as_configuration, as_vector
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
+from uvms_pin.fluid_choice import choose_fluid
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -104,7 +105,9 @@ class KaneUVMS:
 
         Args:
             path: URDF file; None for the bundled five-function UVMS.
-            fluid: Fluid; default ``Fluid()`` (rho 1025 kg/m^3, g 9.8 m/s^2, no current).
+            fluid: Fluid; default: the density and current of the URDF's simulator
+                plugin blocks where it has them (:mod:`uvms_pin.fluid_choice`), else
+                ``Fluid()`` (rho 1025 kg/m^3, g 9.8 m/s^2, no current).
             hydro: Environment terms; default all on.
             locked_joints: Joints to lock (made fixed at their lock position). None
                 locks ``("claw",)`` where the URDF has it; ``()`` keeps every joint.
@@ -115,9 +118,11 @@ class KaneUVMS:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        fluid, hydro = resolve_environment(fluid, hydro)
         source = read_urdf(path)
         description = parse_description(source)
+        if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
+            fluid = choose_fluid(description.hydro_parameters.fluid).fluid
+        fluid, hydro = resolve_environment(fluid, hydro)
         tree = build_tree(
             source, description, locked_joints=locked_joints, lock_positions=lock_positions
         )

@@ -20,7 +20,6 @@ keyed by name), fixed joints included in the walk.
 from __future__ import annotations
 
 import io
-import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -35,9 +34,9 @@ from uvms_pin.urdf import (
     DEFAULT_LOCKED_JOINTS,
     URDFDescription,
     URDFSource,
-    parse_hydro_override,
     resolve_locked_joints,
 )
+from uvms_pin.urdf.hydro_sources import HydroParameters, read_hydro_parameters
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -90,7 +89,10 @@ class TreeLink:
         inertia_size: Its spectral norm [kg m^2] (for round-off scales).
         shapes: Primitive collision shapes (box, cylinder, sphere) placed in L.
         has_mesh: The link also has mesh collision geometry.
-        override: Its ``<hydrodynamics>`` values, or None.
+        override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
+            simulator's plugin block, :func:`uvms_pin.urdf.read_hydro_parameters`),
+            or None.
+        neutrally_buoyant: Its volume is ``mass / rho`` at the density used.
     """
 
     name: str
@@ -102,6 +104,7 @@ class TreeLink:
     shapes: tuple[PlacedShape, ...]
     has_mesh: bool
     override: HydroOverride | None
+    neutrally_buoyant: bool = False
 
     @property
     def in_water(self) -> bool:
@@ -176,15 +179,9 @@ def _load(source: URDFSource) -> yourdfpy.URDF:
                                  path=source.label) from exc
 
 
-def _hydrodynamics_element(source: URDFSource, link: str) -> ET.Element | None:
-    """The ``<hydrodynamics>`` element of a link in the checked document, or None."""
-    for candidate in source.root.findall("link"):
-        if candidate.get("name") == link:
-            return candidate.find("hydrodynamics")
-    return None
-
-
-def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) -> TreeLink:
+def _link(
+    hydro: HydroParameters, ylink: yourdfpy.Link, parent_joint: int | None
+) -> TreeLink:
     name = ylink.name
     mass, com, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
     if ylink.inertial is not None and ylink.inertial.mass is not None:
@@ -208,9 +205,8 @@ def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) ->
             has_mesh = True
             continue
         shapes.append(PlacedShape(shape, R_LS, p_LS))
-    override = parse_hydro_override(_hydrodynamics_element(source, name), name, source.label)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
-                    tuple(shapes), has_mesh, override)
+                    tuple(shapes), has_mesh, hydro.override(name), hydro.neutrally_buoyant(name))
 
 
 def _unit(axis: FloatArray | None) -> FloatArray:
@@ -264,7 +260,8 @@ def build_tree(
     for siblings in children.values():
         siblings.sort(key=lambda j: j.name.encode("utf-8"))
 
-    links: list[TreeLink] = [_link(source, ylinks[description.root_link], None)]
+    hydro = read_hydro_parameters(source)  # the Kane path's own reading of the file
+    links: list[TreeLink] = [_link(hydro, ylinks[description.root_link], None)]
     joints: list[TreeJoint] = []
     names: list[str] = []
     lower: list[float] = []
@@ -296,7 +293,7 @@ def build_tree(
         joints.append(
             TreeJoint(yj.name, spec.type, kind, parent_index, child_index, R_PJ, p_PJ, axis, dof)
         )
-        links.append(_link(source, ylinks[yj.child], len(joints) - 1))
+        links.append(_link(hydro, ylinks[yj.child], len(joints) - 1))
         stack.extend((c, child_index) for c in reversed(children.get(yj.child, [])))
     return KinematicTree(
         label=label,

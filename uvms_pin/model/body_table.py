@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from hydrodynamics import Fluid, HydroBody, HydrodynamicsError, PlacedShape
 from uvms_pin.errors import HydroModelError
 from uvms_pin.urdf import URDFDescription
+from uvms_pin.urdf.hydro_sources import override_at_density
 
 __all__ = ["BodyRow", "BodyTable", "build_body_table"]
 
@@ -143,7 +144,9 @@ def build_body_table(
                 link.name,
                 shapes,
                 rho=fluid.rho,
-                override=link.override,
+                override=override_at_density(link.override, link.neutrally_buoyant, link.mass,
+                                             fluid.rho, link=link.name,
+                                             label=desc.source.label),
                 drag_order=drag_order,
                 cuboid_method=cuboid_method,
                 exact_lines=exact_lines,

@@ -12,12 +12,21 @@ from uvms_pin.urdf.description import (
     resolve_locked_joints,
     rpy_to_matrix,
 )
+from uvms_pin.urdf.hydro_sources import (
+    FileFluid,
+    HydroParameters,
+    LinkHydroParameters,
+    read_hydro_parameters,
+)
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
+    "FileFluid",
+    "HydroParameters",
+    "LinkHydroParameters",
     "JointSpec",
     "LinkSpec",
     "URDFDescription",
@@ -26,6 +35,7 @@ __all__ = [
     "parse_description",
     "parse_hydro_override",
     "parse_urdf_text",
+    "read_hydro_parameters",
     "read_urdf",
     "resolve_locked_joints",
     "rpy_to_matrix",

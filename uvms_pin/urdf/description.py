@@ -20,7 +20,9 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Cuboid, Cylinder, HydrodynamicsError, HydroOverride, Shape, Sphere
 from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.urdf.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
 from uvms_pin.urdf.safe_xml import URDFSource
+from uvms_pin.urdf.text_form import attribute_or_text
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
@@ -87,7 +89,10 @@ class LinkSpec:
         inertia_L: Rotational inertia about the center of gravity, in link axes
             [kg m^2], shape (3, 3).
         collisions: Its collision geometries.
-        override: Its ``<hydrodynamics>`` values, or None.
+        override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
+            simulator's plugin block, :mod:`uvms_pin.urdf.hydro_sources`), or None.
+        neutrally_buoyant: Its volume is ``mass / rho`` at the density used
+            (:func:`uvms_pin.urdf.hydro_sources.override_at_density`).
     """
 
     name: str
@@ -96,6 +101,7 @@ class LinkSpec:
     inertia_L: FloatArray
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
+    neutrally_buoyant: bool = False
 
     @property
     def needs_hydrodynamics(self) -> bool:
@@ -140,6 +146,8 @@ class URDFDescription:
         links: Links by name, in document order.
         joints: Joints by name, in document order.
         root_link: Name of the one link that is no joint's child.
+        hydro_parameters: Every link's explicit hydrodynamic parameters with their
+            sources, and the fluid the file's plugin blocks give.
     """
 
     source: URDFSource
@@ -147,6 +155,7 @@ class URDFDescription:
     links: dict[str, LinkSpec]
     joints: dict[str, JointSpec]
     root_link: str
+    hydro_parameters: HydroParameters = HydroParameters({}, FileFluid())
 
 
 class _Context:
@@ -269,9 +278,11 @@ def parse_hydro_override(
     if (drag := elem.find("drag")) is not None:
         kwargs["drag_coefficient"] = numbers("<drag coefficient>", drag.get("coefficient"), 1)[0]
     if (volume := elem.find("volume")) is not None:
-        kwargs["volume"] = numbers("<volume value>", volume.get("value"), 1)[0]
+        what, text = attribute_or_text(volume, "value", fail)
+        kwargs["volume"] = numbers(what, text, 1)[0]
     if (cob := elem.find("center_of_buoyancy")) is not None:
-        kwargs["center_of_buoyancy"] = numbers("<center_of_buoyancy xyz>", cob.get("xyz"), 3)
+        what, text = attribute_or_text(cob, "xyz", fail)
+        kwargs["center_of_buoyancy"] = numbers(what, text, 3)
     if (added := elem.find("added_mass")) is not None:
         values = numbers("<added_mass>", added.text, 36)
         kwargs["added_mass"] = np.array(values).reshape(6, 6)
@@ -281,7 +292,7 @@ def parse_hydro_override(
         raise fail(str(exc)) from exc
 
 
-def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
+def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
     name = elem.get("name")
     if not name:
         raise ctx.error("<link>", "a link has no name")
@@ -313,8 +324,8 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         R = rpy_to_matrix(inertial_rpy)
         inertia_L = R @ matrix @ R.T
     collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
-    override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
-    return LinkSpec(name, mass, com, inertia_L, collisions, override)
+    return LinkSpec(name, mass, com, inertia_L, collisions, hydro.override(name),
+                    hydro.neutrally_buoyant(name))
 
 
 def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:
@@ -362,13 +373,18 @@ def parse_description(source: URDFSource) -> URDFDescription:
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
-        HydroModelError: for a malformed ``<hydrodynamics>`` element.
+        HydroModelError: for a malformed ``<hydrodynamics>`` element or plugin block,
+            or a link given parameters in two places (docs/urdf.md).
     """
     ctx = _Context(source)
     root = source.root
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
-        link = _link(ctx, elem)
+        if not elem.get("name"):
+            raise ctx.error("<link>", "a link has no name")
+    hydro = read_hydro_parameters(source)
+    for elem in root.findall("link"):
+        link = _link(ctx, elem, hydro)
         if link.name in links:
             raise ctx.error(f"link '{link.name}'", "is defined twice")
         links[link.name] = link
@@ -401,7 +417,7 @@ def parse_description(source: URDFSource) -> URDFDescription:
         stack.extend(c for c in children.get(link, []) if c not in seen)
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
-    return URDFDescription(source, root.get("name", ""), links, joints, roots[0])
+    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro)
 
 
 def resolve_locked_joints(

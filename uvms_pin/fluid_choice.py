@@ -1,0 +1,102 @@
+"""Which fluid a model is simulated in, and where each of its values came from.
+
+Order of precedence, per value (density, gravity, current): what the user gives
+(the ``fluid`` argument, or ``--rho``/``--fresh-water``/``--g``/``--current`` on the
+command line), then what the URDF's simulator plugin blocks give (UUV Simulator's
+``<fluid_density>``, gz-sim's ``<uniform_fluid_density>``/``<water_density>`` and
+``<default_current>``, :mod:`uvms_pin.urdf.hydro_sources`), then this project's
+defaults (:class:`hydrodynamics.Fluid`: seawater 1025 kg/m^3 and g = 9.8 m/s^2 from
+the paper's Table 40.2, no current). Both the Pinocchio path and the Kane path use
+it, so they simulate the same fluid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from hydrodynamics import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid, HydrodynamicsError
+from uvms_pin.errors import UVMSError
+from uvms_pin.urdf.hydro_sources import FileFluid
+
+__all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid"]
+
+FRESH_WATER_DENSITY = 997.0
+"""Density of fresh water at 25 degC [kg/m^3] (997.05, CRC Handbook of Chemistry and
+Physics, "Density of water"), the value of ``--fresh-water``."""
+
+SOURCE_USER = "given"
+SOURCE_DEFAULT_RHO = "default (seawater, paper Table 40.2)"
+SOURCE_DEFAULT_G = "default (paper Table 40.2)"
+SOURCE_DEFAULT_CURRENT = "default (still water)"
+
+
+class FluidError(UVMSError, ValueError):
+    """A fluid value given by the user is invalid."""
+
+
+@dataclass(frozen=True)
+class FluidChoice:
+    """The fluid and the source of each of its values.
+
+    Attributes:
+        fluid: The fluid.
+        rho_source: Where the density came from.
+        g_source: Where gravity came from.
+        current_source: Where the current came from.
+    """
+
+    fluid: Fluid
+    rho_source: str
+    g_source: str
+    current_source: str
+
+
+def choose_fluid(
+    file_fluid: FileFluid | None,
+    *,
+    rho: float | None = None,
+    g: float | None = None,
+    current_W: ArrayLike | None = None,
+    rho_source: str = SOURCE_USER,
+    g_source: str = SOURCE_USER,
+    current_source: str = SOURCE_USER,
+) -> FluidChoice:
+    """The fluid from the user's values, else the file's, else the defaults.
+
+    Args:
+        file_fluid: What the URDF's plugin blocks give (None: nothing).
+        rho: Density given by the user [kg/m^3], or None.
+        g: Gravity given by the user [m/s^2], or None.
+        current_W: Current given by the user, world frame [m/s], shape (3,), or None.
+        rho_source: How the user gave the density (e.g. ``"--fresh-water"``).
+        g_source: How the user gave gravity.
+        current_source: How the user gave the current.
+
+    Returns:
+        The fluid and where each value came from.
+
+    Raises:
+        FluidError: for a non-positive or non-finite density, a negative gravity or
+            a current that is not 3 finite numbers.
+    """
+    file_fluid = file_fluid or FileFluid()
+    if rho is None:
+        if file_fluid.rho is not None:
+            rho, rho_source = file_fluid.rho, str(file_fluid.rho_source)
+        else:
+            rho, rho_source = SEAWATER_DENSITY, SOURCE_DEFAULT_RHO
+    if g is None:
+        g, g_source = STANDARD_GRAVITY_PAPER, SOURCE_DEFAULT_G
+    if current_W is None:
+        if file_fluid.current_W is not None:
+            current_W, current_source = file_fluid.current_W, str(file_fluid.current_source)
+        else:
+            current_W, current_source = np.zeros(3), SOURCE_DEFAULT_CURRENT
+    try:
+        fluid = Fluid(rho=rho, g=g, current=current_W)
+    except HydrodynamicsError as exc:
+        raise FluidError(str(exc)) from exc
+    return FluidChoice(fluid, rho_source, g_source, current_source)
