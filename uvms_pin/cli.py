@@ -9,9 +9,11 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 
 from hydrodynamics import HydrodynamicsError
+from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.errors import UVMSError
 
 __all__ = ["main", "build_parser"]
@@ -32,7 +34,9 @@ def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
     from uvms_pin.system import UVMS
 
-    uvms = UVMS.from_urdf(args.urdf, locked_joints=() if args.keep_claw else None)
+    choice = fluid_from_arguments(args, args.urdf)
+    uvms = UVMS.from_urdf(args.urdf, fluid=choice.fluid,
+                          locked_joints=() if args.keep_claw else None)
     rho = uvms.fluid.rho
     desc = uvms.description
     print(f"model      {desc.robot_name}  ({uvms.path})")
@@ -41,7 +45,9 @@ def cmd_info(args: argparse.Namespace) -> int:
     if uvms.locked_joints:
         locked = ", ".join(f"{k} at {v:g}" for k, v in uvms.locked_joints.items())
         print(f"locked     {locked}")
-    print(f"fluid      rho = {rho:g} kg/m^3, g = {uvms.fluid.g:g} m/s^2")
+    print(f"fluid      rho = {rho:g} kg/m^3 ({choice.rho_source}), g = {uvms.fluid.g:g} m/s^2 "
+          f"({choice.g_source}), current = {uvms.fluid.current.tolist()} m/s "
+          f"({choice.current_source})")
     print("\njoints")
     print(f"  {'name':<18}{'type':<12}{'range':<44}")
     for name in uvms.joint_names:
@@ -55,6 +61,20 @@ def cmd_info(args: argparse.Namespace) -> int:
         cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
         print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
               f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+    print("\nhydrodynamic parameters from")
+    width = max([16, *(len(row.name) + 2 for row in uvms.bodies)])
+    print(f"  {'link':<{width}}{'volume':<26}{'center of buoyancy':<20}{'added mass':<14}"
+          f"{'damping':<20}{'C_D':<14}")
+    params = desc.hydro_parameters
+    for row in uvms.bodies:
+        entry = params.links.get(row.name)
+        if entry is None:
+            continue
+        src = entry.parameter_sources(has_shapes=bool(row.hydro.shapes))
+        print(f"  {row.name:<{width}}{src['volume']:<26}{src['center_of_buoyancy']:<20}"
+              f"{src['added_mass']:<14}{src['damping']:<20}{src['drag_coefficient']:<14}")
+        for hint in entry.hints.values():
+            print(f"  {'':<{width}}read, no effect: {hint}")
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -83,14 +103,14 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     """Run one simulation and save its trajectory."""
     import numpy as np
 
-    from hydrodynamics import Fluid
     from uvms_pin.dynamics.options import HydroOptions
     from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
     from uvms_pin.system import UVMS
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
-    uvms = UVMS.from_urdf(args.urdf, fluid=Fluid(current=tuple(args.current)), hydro=hydro)
+    uvms = UVMS.from_urdf(args.urdf, fluid=fluid_from_arguments(args, args.urdf).fluid,
+                          hydro=hydro)
     q0 = uvms.neutral()
     motion = None
     if args.motion == "sweep":
@@ -134,8 +154,11 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--motion-start", type=float, default=1.0, help="sweep start time [s]")
     p.add_argument("--move-time", type=float, default=2.5, help="sweep segment duration [s]")
     p.add_argument("--repeats", type=int, default=1, help="sweep cycles")
-    p.add_argument("--current", type=float, nargs=3, default=[0.0, 0.0, 0.0],
-                   metavar=("X", "Y", "Z"), help="current in the world frame [m/s]")
+    p.add_argument("--current", type=float, nargs=3, default=None,
+                   metavar=("X", "Y", "Z"),
+                   help="current in the world frame [m/s] (default: the URDF's "
+                        "<default_current>, else none)")
+    add_fluid_arguments(p)
     p.add_argument("--thrust", type=float, nargs=6, default=[0.0] * 6,
                    metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
                    help="constant thruster resultant in the vehicle frame [N, N m]")
@@ -182,6 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
     p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    add_fluid_arguments(p)
     p.set_defaults(handler=cmd_info)
 
     p = sub.add_parser("urdf", help="write the URDF of a preset")
@@ -194,13 +218,21 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: object = None, line: str | None = None) -> None:
+    """Print a warning as one line ``uvms: warning: ...`` (no source line)."""
+    print(f"uvms: warning: {message}", file=sys.stderr)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``uvms`` console script."""
     parser = build_parser()
     args = parser.parse_args(argv)
     handler: Handler = args.handler
     try:
-        return handler(args)
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning
+            return handler(args)
     except (UVMSError, HydrodynamicsError) as exc:
         print(f"uvms: error: {exc}", file=sys.stderr)
         return 2

@@ -267,7 +267,8 @@ def run_check(
             :mod:`uvms_pin.kane.tolerance`.
         keep_claw: Do not lock the default locked joints (the claw).
         fluid: Density and gravity (its current is replaced by each state's);
-            default ``Fluid()``.
+            default: the URDF's plugin blocks' density, else ``Fluid()``
+            (:mod:`uvms_pin.fluid_choice`).
         hydro: Drag quadrature order and cuboid method (the term switches are set
             by the check); default ``HydroOptions()``.
 
@@ -286,11 +287,14 @@ def run_check(
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance)
             and tolerance >= 0.0):
         raise CheckError(f"the tolerance must be a finite number >= 0, got {tolerance!r}")
-    fluid = Fluid() if fluid is None else fluid
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
     kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
     pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
+    fluid = pin_base.fluid
+    if kane_base.fluid != fluid:
+        raise CheckError(f"the two paths chose different fluids: Pinocchio {fluid}, Kane "
+                         f"{kane_base.fluid}")
     if tuple(pin_base.joint_names) != kane_base.joint_names:
         raise CheckError(
             f"the two paths order the joints differently: Pinocchio {pin_base.joint_names}, "
@@ -333,8 +337,11 @@ def run_check(
 
 def _cmd_check(args: argparse.Namespace) -> int:
     """Handler of ``uvms check``: print the table; 1 above the tolerance, else 0."""
+    from uvms_pin.cli_fluid import fluid_from_arguments
+
     report = run_check(
-        args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw
+        args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
+        fluid=fluid_from_arguments(args, args.urdf).fluid,
     )
     print(report.format_table())
     return 0 if report.passed else 1
@@ -365,5 +372,8 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--tolerance", type=float, default=DEFAULT_RTOL, metavar="T",
                    help=f"largest relative difference (default: {DEFAULT_RTOL:g})")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    from uvms_pin.cli_fluid import add_fluid_arguments
+
+    add_fluid_arguments(p)
     handler: Callable[[argparse.Namespace], int] = _cmd_check
     p.set_defaults(handler=handler)

@@ -1,0 +1,86 @@
+"""The fluid on the command line: --rho, --fresh-water, --g, and the URDF's plugin values."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from uvms_pin.cli import main
+
+DATA = Path(__file__).parent / "data"
+REXROV = DATA / "rexrov_uuv.urdf"
+TETHYS = DATA / "tethys_gz.urdf"
+
+
+def fluid_line(capsys) -> str:
+    out = capsys.readouterr().out
+    return next(line for line in out.splitlines() if line.startswith("fluid"))
+
+
+def test_info_uses_the_block_density_and_says_so(capsys):
+    assert main(["info", str(REXROV)]) == 0
+    line = fluid_line(capsys)
+    assert "rho = 1028 kg/m^3 (UUV block <fluid_density>)" in line
+    assert "g = 9.8 m/s^2 (default (paper Table 40.2))" in line
+
+
+def test_info_user_density_wins(capsys):
+    assert main(["info", str(TETHYS), "--rho", "1030", "--g", "9.81"]) == 0
+    line = fluid_line(capsys)
+    assert "rho = 1030 kg/m^3 (--rho)" in line and "g = 9.81 m/s^2 (--g)" in line
+    assert main(["info", str(TETHYS), "--fresh-water"]) == 0
+    assert "rho = 997 kg/m^3 (--fresh-water)" in fluid_line(capsys)
+    assert main(["info", str(TETHYS)]) == 0
+    assert "rho = 1000 kg/m^3 (gz block <uniform_fluid_density>)" in fluid_line(capsys)
+
+
+def test_info_lists_the_source_of_each_parameter(capsys):
+    assert main(["info", str(TETHYS)]) == 0
+    out = capsys.readouterr().out
+    table = out.split("hydrodynamic parameters from")[1].splitlines()
+    assert table[1].split() == ["link", "volume", "center", "of", "buoyancy", "added", "mass",
+                                "damping", "C_D"]
+    assert table[2].split() == ["base_link", "shape", "shape", "gz", "block", "gz", "block", "-"]
+
+
+def test_info_bundled_says_default_density(capsys):
+    assert main(["info"]) == 0
+    assert "rho = 1025 kg/m^3 (default (seawater, paper Table 40.2))" in fluid_line(capsys)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["info", "--rho", "-1"], "argument --rho: must be > 0"),
+    (["info", "--rho", "nan"], "argument --rho: must be finite"),
+    (["info", "--g", "-9.8"], "argument --g: must be >= 0"),
+    (["info", "--rho", "1000", "--fresh-water"], "not allowed with argument"),
+    (["check", "--rho", "0"], "argument --rho: must be > 0"),
+    (["simulate", "--g", "x"], "argument --g: must be a number"),
+])
+def test_bad_fluid_options(argv, message, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(argv)
+    assert info.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_check_in_the_files_fluid_and_in_fresh_water(capsys):
+    assert main(["check", str(TETHYS), "--states", "2"]) == 0
+    assert main(["check", str(TETHYS), "--states", "2", "--fresh-water"]) == 0
+
+
+def test_simulate_takes_density_and_current_from_the_file(tmp_path, write_urdf):
+    from uvms_pin.sim import Trajectory
+
+    text = TETHYS.read_text().replace(
+        "<nR>0</nR>", "<nR>0</nR><default_current>0.1 0 0</default_current>")
+    urdf = write_urdf(text)
+    out = tmp_path / "run.npz"
+    assert main(["simulate", str(urdf), "--motion", "none", "--duration", "0.1", "-o",
+                 str(out), "--quiet"]) == 0
+    meta = Trajectory.load(out).meta["fluid"]
+    assert meta["rho"] == 1000.0 and meta["current"] == [0.1, 0.0, 0.0]
+    assert main(["simulate", str(urdf), "--motion", "none", "--duration", "0.1", "-o",
+                 str(out), "--quiet", "--fresh-water", "--current", "0", "0.2", "0"]) == 0
+    meta = Trajectory.load(out).meta["fluid"]
+    assert meta["rho"] == 997.0 and meta["current"] == [0.0, 0.2, 0.0]
