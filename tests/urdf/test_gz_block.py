@@ -181,3 +181,19 @@ def test_refused(case):
     with pytest.raises(HydroModelError, match=message) as info:
         UVMS.from_urdf_text(robot(link("body", box()), block))
     assert "\n" not in str(info.value)
+
+
+def test_tethys_damping_forces_equal_gz_formula(tethys, rng):
+    """The loaded Tethys's D v (all paths' drag term) is gz-sim's, by its formula."""
+    A = np.zeros((6, 6, 6))
+    for i in range(6):
+        A[i, i, i] = TETHYS_ABS[i]
+    q = tethys.neutral()
+    kane = KaneUVMS.from_urdf(TETHYS)
+    for _ in range(3):
+        v = rng.normal(size=6)
+        np.testing.assert_allclose(tethys.damping_forces(q, v),
+                                   -gz_damping_force(np.zeros((6, 6)), A, v), rtol=1e-12,
+                                   atol=1e-10)
+        np.testing.assert_allclose(kane.generalized_forces(q, v, np.zeros(6))["drag"],
+                                   -tethys.damping_forces(q, v), rtol=1e-12, atol=1e-10)

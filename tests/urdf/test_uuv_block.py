@@ -303,3 +303,19 @@ def test_mass_and_volume_without_shape_or_added_mass_warns():
         parse = parse_urdf_text(robot(link("body", mass=3.0),
                                       uuv_plugin("<volume>0.003</volume>")))
         read_hydro_parameters(parse)
+
+
+def test_rexrov_damping_forces_equal_uuv_formula(rexrov, rng):
+    """The loaded RexROV's D v (all paths' drag term) is UUV Simulator's, by its formula."""
+    uvms, _ = rexrov
+    q = uvms.neutral()
+    for _ in range(3):
+        v = rng.normal(size=6)
+        uuv_force = uuv_damping_force_flu(np.diag(REXROV_LINEAR), np.zeros((6, 6)),
+                                          REXROV_QUADRATIC, v)
+        np.testing.assert_allclose(uvms.damping_forces(q, v), -uuv_force, rtol=1e-12,
+                                   atol=1e-9)
+        fossen = uvms.fossen_matrices(q, v)
+        D_hand = np.diag(-REXROV_LINEAR) + np.diag(-REXROV_QUADRATIC * np.abs(v))
+        np.testing.assert_allclose(fossen.D, D_hand, rtol=1e-13, atol=1e-9)
+        np.testing.assert_allclose(fossen.M_A, uvms.bodies[0].added_mass_L, rtol=0, atol=0)
