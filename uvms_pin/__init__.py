@@ -18,6 +18,7 @@ from hydrodynamics import Fluid, HydrodynamicsError
 from uvms_pin.errors import (
     ExportError,
     HydroModelError,
+    HydroModelWarning,
     ModelMismatchError,
     SimulationError,
     StateError,
@@ -46,6 +47,7 @@ __all__ = [
     "ExportError",
     "Fluid",
     "HydroModelError",
+    "HydroModelWarning",
     "HydrodynamicsError",
     "ModelMismatchError",
     "SimulationError",

@@ -127,7 +127,7 @@ def gz_added_mass(sname_added_mass: FloatArray) -> FloatArray:
     Returns:
         M_A, positive, same frame, shape (6, 6) [kg, kg m, kg m^2].
     """
-    return -np.asarray(sname_added_mass, dtype=np.float64)
+    return -np.asarray(sname_added_mass, dtype=np.float64) + 0.0  # + 0.0: no -0.0 entries
 
 
 def gz_damping(linear: FloatArray, quadratic_abs: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -144,8 +144,8 @@ def gz_damping(linear: FloatArray, quadratic_abs: FloatArray) -> tuple[FloatArra
     Returns:
         ``(D_L, Q)``, link axes about the link origin, positive = dissipative.
     """
-    return (-np.asarray(linear, dtype=np.float64),
-            -np.asarray(quadratic_abs, dtype=np.float64))
+    return (-np.asarray(linear, dtype=np.float64) + 0.0,
+            -np.asarray(quadratic_abs, dtype=np.float64) + 0.0)
 
 
 def _coefficients(ctx: BlockContext, plugin: ET.Element) -> dict[str, FloatArray]:
