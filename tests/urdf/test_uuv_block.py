@@ -319,3 +319,15 @@ def test_rexrov_damping_forces_equal_uuv_formula(rexrov, rng):
         D_hand = np.diag(-REXROV_LINEAR) + np.diag(-REXROV_QUADRATIC * np.abs(v))
         np.testing.assert_allclose(fossen.D, D_hand, rtol=1e-13, atol=1e-9)
         np.testing.assert_allclose(fossen.M_A, uvms.bodies[0].added_mass_L, rtol=0, atol=0)
+
+
+def test_block_forces_on_a_link_with_an_offset_center_of_mass_warn():
+    text = robot(link("body", box(), mass=5.0, com="0.1 0 0"),
+                 uuv_plugin(fossen("<linear_damping>-1 -1 -1 -1 -1 -1</linear_damping>")))
+    with pytest.warns(HydroModelWarning, match=r"center of mass \[0.1, 0.0, 0.0\].*r_G x f"):
+        read_hydro_parameters(parse_urdf_text(text))
+    centered = robot(link("body", box(), mass=5.0),
+                     uuv_plugin(fossen("<linear_damping>-1 -1 -1 -1 -1 -1</linear_damping>")))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        read_hydro_parameters(parse_urdf_text(centered))

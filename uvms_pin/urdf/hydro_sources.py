@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.urdf._plugin_xml import plugin_label
-from uvms_pin.urdf.block_parameters import BlockLink, PluginBlock
+from uvms_pin.urdf.block_parameters import SOURCE_UUV, BlockLink, PluginBlock
 from uvms_pin.urdf.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
@@ -76,6 +76,7 @@ PARAMETERS = ("volume", "center_of_buoyancy", "added_mass", "damping", "drag_coe
 """The parameters whose source ``uvms info`` reports, in that order."""
 
 _DAMPING_FIELDS = ("linear_damping", "quadratic_damping", "linear_damping_forward_speed")
+_UUV_FORCE_KEYS = {"added_mass", *_DAMPING_FIELDS}
 _UUV_HYDRO_ELEMENTS = ("link", "fluid_density", "hydrodynamic_model", "volume",
                        "added_mass", "center_of_buoyancy")
 
@@ -255,6 +256,18 @@ def _link_mass(elem: ET.Element) -> float:
         return 0.0
 
 
+def _link_com(elem: ET.Element) -> FloatArray | None:
+    """The link's ``<inertial><origin xyz>`` if it is 3 numbers (validated elsewhere)."""
+    origin = elem.find("inertial/origin")
+    if origin is None:
+        return None
+    try:
+        xyz = np.array([float(x) for x in origin.get("xyz", "0 0 0").split()])
+    except ValueError:
+        return None
+    return xyz if xyz.shape == (3,) else None
+
+
 def read_hydro_parameters(source: URDFSource) -> HydroParameters:
     """Read every link's ``<hydrodynamics>`` and every hydrodynamic plugin block, merged.
 
@@ -272,7 +285,9 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
     Warns:
         HydroModelWarning: for a link with mass that gets no added mass and has no
             collision shape (only a given volume), and for what the dialect readers
-            report (an asymmetric added mass symmetrized, a gz-sim Coriolis detail).
+            report (an asymmetric added mass symmetrized, a gz-sim Coriolis detail),
+            and for a UUV Simulator block's forces on a link whose center of mass is
+            not at its origin (UUV Simulator applies them at the center of mass).
     """
     from uvms_pin.urdf.description import parse_hydro_override  # no import cycle
 
@@ -300,6 +315,17 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
                 f"file '{label}', link '{name}': it has mass and a volume but no collision "
                 "shape and no added mass, so it gets no added mass; give <added_mass>",
                 HydroModelWarning, stacklevel=2)
+        if any(b.source == SOURCE_UUV and set(b.values) & _UUV_FORCE_KEYS
+               for b in given.get(name, [])):
+            com = _link_com(elem)
+            if com is not None and np.any(com != 0.0):
+                warnings.warn(
+                    f"file '{label}', link '{name}': its center of mass {com.tolist()} m is "
+                    "not at the link origin; UUV Simulator applies the block's force at the "
+                    "center of mass (Gazebo's AddRelativeForce -> ODE dBodyAddRelForce), "
+                    "this project at the link origin, where the block's velocity is "
+                    "measured: the moments differ by r_G x f",
+                    HydroModelWarning, stacklevel=2)
         links[name] = merged
     return HydroParameters(links, _file_fluid(blocks, label), tuple(b.plugin for b in blocks))
 

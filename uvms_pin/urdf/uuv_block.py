@@ -50,10 +50,12 @@ commit bfb40cb1 (files under ``uuv_gazebo_plugins/uuv_gazebo_plugins/src/``;
   defaults 1 and 0 at HM:253-305); given in the block they are applied here exactly
   as those formulas apply them.
 
-UUV Simulator applies the hydrodynamic force with Gazebo's ``AddRelativeForce``,
-which acts at the link's center of mass; the coefficients are read here as about
-the link origin, where the velocity is measured (the two agree when the center
-of mass is at the origin, as for the RexROV).
+UUV Simulator applies the hydrodynamic force with Gazebo's ``AddRelativeForce``
+(HM:428), which ODE applies at the link's center of mass (gazebo-classic
+``gazebo/physics/ode/ODELink.cc``: ``dBodyAddRelForce``); the coefficients are read
+here as about the link origin, where the velocity is measured. The two agree when
+the center of mass is at the origin (as for the RexROV); otherwise
+:func:`uvms_pin.urdf.read_hydro_parameters` warns.
 """
 
 from __future__ import annotations
