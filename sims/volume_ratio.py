@@ -37,9 +37,11 @@ import numpy as np
 
 from hydrodynamics import Fluid
 from uvms_pin._files import atomic_write_text
+from uvms_pin.cli_fluid import add_fluid_arguments
 from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import SimulationError, UVMSError
+from uvms_pin.fluid_choice import FRESH_WATER_DENSITY
 from uvms_pin.sim import QuinticWaypoints, simulate
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 from uvms_pin.system import UVMS
@@ -95,6 +97,8 @@ class StudyConfig:
         tolerance: Relative width of the final critical-ratio bracket.
         max_ratio: Largest volume ratio the search tries.
         min_ratio: Smallest volume ratio the search tries.
+        fluid_density: Water density [kg/m^3] (Table 40.2: 1025; ``uvms paper --rho``).
+        gravity: Gravity [m/s^2] (Table 40.2: 9.8; ``uvms paper --g``).
     """
 
     variant: str = "trimmed"
@@ -119,15 +123,19 @@ class StudyConfig:
     max_ratio: float = 1.0
     min_ratio: float = 1e-4
     extra: dict[str, Any] = field(default_factory=dict)
+    fluid_density: float = PAPER_PRESET.fluid_density
+    gravity: float = PAPER_PRESET.gravity
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
             raise UVMSError(f"variant must be one of {VARIANTS}, got {self.variant!r}")
         for name in ("duration", "dt", "output_dt", "move_time", "tolerance", "max_ratio",
-                     "min_ratio", "vehicle_mass", "threshold_deg"):
+                     "min_ratio", "vehicle_mass", "threshold_deg", "fluid_density"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise UVMSError(f"{name} must be finite and > 0, got {value!r}")
+        if not (self.gravity >= 0 and math.isfinite(self.gravity)):
+            raise UVMSError(f"gravity must be finite and >= 0, got {self.gravity!r}")
         if not (self.bg >= 0 and math.isfinite(self.bg)):
             raise UVMSError(f"bg must be finite and >= 0, got {self.bg!r}")
         if not 0 < self.motion_fraction <= 1:
@@ -144,6 +152,8 @@ class StudyConfig:
             link_drag_coefficient=self.link_drag_coefficient,
             mount_point=self.mount_point,
             vehicle_mass=self.vehicle_mass,
+            fluid_density=self.fluid_density,
+            gravity=self.gravity,
         )
 
     @property
@@ -160,8 +170,16 @@ class StudyConfig:
         return [self.nominal_ratio * (1.0 + c) for c in self.ratio_changes]
 
     def params(self) -> dict[str, Any]:
-        """JSON form."""
-        return json.loads(json.dumps(asdict(self)))
+        """JSON form.
+
+        The fluid is included only when it is not the paper's, so that the case files
+        of earlier runs keep their names.
+        """
+        params = json.loads(json.dumps(asdict(self)))
+        for name in ("fluid_density", "gravity"):
+            if params[name] == getattr(PAPER_PRESET, name):
+                del params[name]
+        return params
 
     @staticmethod
     def from_params(params: dict[str, Any]) -> StudyConfig:
@@ -526,8 +544,8 @@ def write_report(results: Sequence[StudyResult], out: Path, wall_time: float,
         f"acceleration), {cfg.repeats} cycles starting at t = {cfg.motion_start:g} s; the "
         "joints follow it exactly, the vehicle floats free (partial dynamics).",
         f"* Horizon {cfg.duration:g} s, RK4 (RKMK4 on the manifold) with dt = {cfg.dt:g} s.",
-        f"* Environment: still water, rho = {PAPER_PRESET.fluid_density:g} kg/m^3, g = "
-        f"{PAPER_PRESET.gravity:g} m/s^2; added mass, drag, buoyancy and gravity on; vehicle "
+        f"* Environment: still water, rho = {cfg.fluid_density:g} kg/m^3, g = "
+        f"{cfg.gravity:g} m/s^2; added mass, drag, buoyancy and gravity on; vehicle "
         f"drag by the {cfg.cuboid_drag.replace('_', '-')} scheme"
         + (" integrated in closed form" if cfg.exact_line_drag and cfg.cuboid_drag == "two_axis"
            else f" with {cfg.drag_order} points per strip")
@@ -685,10 +703,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", default=None,
                         help="run the cases on a Dask cluster ('local' for a LocalCluster)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
+    add_fluid_arguments(parser)
 
 
 def config_from_args(args: argparse.Namespace, variant: str) -> StudyConfig:
     """The StudyConfig of one variant from parsed options."""
+    d = StudyConfig()
     return StudyConfig(
         variant=variant, bg=args.bg, duration=args.duration, dt=args.dt,
         motion_fraction=args.motion_fraction, move_time=args.move_time,
@@ -697,6 +717,9 @@ def config_from_args(args: argparse.Namespace, variant: str) -> StudyConfig:
         link_drag_coefficient=args.link_cd,
         mount_point=tuple(args.mount_point), vehicle_mass=args.vehicle_mass,
         threshold_deg=args.threshold, tolerance=args.tolerance,
+        fluid_density=(FRESH_WATER_DENSITY if args.fresh_water else
+                       args.rho if args.rho is not None else d.fluid_density),
+        gravity=args.g if args.g is not None else d.gravity,
     )
 
 

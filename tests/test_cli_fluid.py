@@ -84,3 +84,21 @@ def test_simulate_takes_density_and_current_from_the_file(tmp_path, write_urdf):
                  str(out), "--quiet", "--fresh-water", "--current", "0", "0.2", "0"]) == 0
     meta = Trajectory.load(out).meta["fluid"]
     assert meta["rho"] == 997.0 and meta["current"] == [0.0, 0.2, 0.0]
+
+
+def test_paper_fluid_options_reach_the_study_config():
+    import argparse
+
+    from uvms_sims.volume_ratio import PAPER_PRESET, StudyConfig, add_arguments, config_from_args
+
+    parser = argparse.ArgumentParser()
+    add_arguments(parser)
+    default = config_from_args(parser.parse_args([]), "trimmed")
+    assert default.fingerprint == StudyConfig().fingerprint  # earlier case files keep names
+    assert default.base_preset.fluid_density == PAPER_PRESET.fluid_density
+    fresh = config_from_args(parser.parse_args(["--fresh-water", "--g", "9.81"]), "literal")
+    assert fresh.base_preset.fluid_density == 997.0 and fresh.base_preset.gravity == 9.81
+    assert StudyConfig.from_params(fresh.params()) == fresh
+    assert fresh.fingerprint != config_from_args(parser.parse_args([]), "literal").fingerprint
+    rho = config_from_args(parser.parse_args(["--rho", "1030"]), "trimmed")
+    assert rho.base_preset.fluid_density == 1030.0
