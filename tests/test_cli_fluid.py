@@ -39,9 +39,11 @@ def test_info_lists_the_source_of_each_parameter(capsys):
     assert main(["info", str(TETHYS)]) == 0
     out = capsys.readouterr().out
     table = out.split("hydrodynamic parameters from")[1].splitlines()
-    assert table[1].split() == ["link", "volume", "center", "of", "buoyancy", "added", "mass",
+    assert table[1].startswith("  plugin block read: <gazebo><plugin filename='gz-sim-buoyancy")
+    assert table[2].startswith("  plugin block read: <gazebo><plugin filename='gz-sim-hydro")
+    assert table[3].split() == ["link", "volume", "center", "of", "buoyancy", "added", "mass",
                                 "damping", "C_D"]
-    assert table[2].split() == ["base_link", "shape", "shape", "gz", "block", "gz", "block", "-"]
+    assert table[4].split() == ["base_link", "shape", "shape", "gz", "block", "gz", "block", "-"]
 
 
 def test_info_bundled_says_default_density(capsys):

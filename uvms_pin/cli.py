@@ -62,6 +62,8 @@ def cmd_info(args: argparse.Namespace) -> int:
         print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
               f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
     print("\nhydrodynamic parameters from")
+    for block in desc.hydro_parameters.blocks:
+        print(f"  plugin block read: {block}")
     width = max([16, *(len(row.name) + 2 for row in uvms.bodies)])
     print(f"  {'link':<{width}}{'volume':<26}{'center of buoyancy':<20}{'added mass':<14}"
           f"{'damping':<20}{'C_D':<14}")

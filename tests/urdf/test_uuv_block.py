@@ -331,3 +331,17 @@ def test_block_forces_on_a_link_with_an_offset_center_of_mass_warn():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         read_hydro_parameters(parse_urdf_text(centered))
+
+
+def test_sources_of_hydrodynamics_element_and_shapes():
+    hydro = ('<hydrodynamics><drag coefficient="0.9"/><volume>0.01</volume>'
+             '<linear_damping value="1 1 1 1 1 1"/></hydrodynamics>')
+    params = read_hydro_parameters(parse_urdf_text(robot(link("a", box() + hydro),
+                                                         link("b", box()))))
+    assert params.links["a"].parameter_sources(has_shapes=True) == {
+        "volume": "<hydrodynamics>", "center_of_buoyancy": "shape", "added_mass": "shape",
+        "damping": "<hydrodynamics>", "drag_coefficient": "<hydrodynamics>"}
+    assert params.links["b"].parameter_sources(has_shapes=True) == {
+        "volume": "shape", "center_of_buoyancy": "shape", "added_mass": "shape",
+        "damping": "shape (strip drag)", "drag_coefficient": "default"}
+    assert params.blocks == () and params.fluid.rho is None
