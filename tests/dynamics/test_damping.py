@@ -23,10 +23,24 @@ def damping_block(**children: str) -> str:
     return f"<hydrodynamics>{inner}</hydrodynamics>"
 
 
-def test_single_body_drag_is_minus_d_nu_r_by_hand():
+FULL_D_L = np.diag(D_L) + np.array([[0, 0.3, 0, 0, 0, 0.1], [0.3, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0.2, 0], [0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0.2, 0, 0, 0], [0.1, 0, 0, 0, 0, 0]]) / 10
+FULL_D_Q = np.diag(D_Q) + np.array([[0, 1.0, 0, 0, 0, 0], [-1.0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0],
+                                     [0, 0, 0, 0, 0, 0.1], [0, 0, 0, 0, 0, 0]])
+
+
+@pytest.mark.parametrize(("linear", "quadratic"), [(np.diag(D_L), np.diag(D_Q)),
+                                                   (FULL_D_L, FULL_D_Q)],
+                         ids=["diagonal", "full"])
+def test_single_body_drag_is_minus_d_nu_r_by_hand(linear, quadratic):
     """One box, no strips (the law replaces them): Q_drag = -(D_L nu_r + Q |nu_r| nu_r)."""
-    text = single_body_urdf(box(), hydro=damping_block(linear_damping=" ".join(map(str, D_L)),
-                                                       quadratic_damping=" ".join(map(str, D_Q))))
+    def numbers(m):
+        diag = np.diag(np.diag(m))
+        return " ".join(map(repr, (np.diag(m) if np.array_equal(m, diag) else m.ravel()).tolist()))
+    text = single_body_urdf(box(), hydro=damping_block(linear_damping=numbers(linear),
+                                                       quadratic_damping=numbers(quadratic)))
     uvms = UVMS.from_urdf_text(text, fluid=CURRENT)
     q = uvms.neutral()
     q[3:7] = [0.0, 0.0, np.sin(0.25), np.cos(0.25)]  # yaw 0.5 rad
@@ -34,7 +48,7 @@ def test_single_body_drag_is_minus_d_nu_r_by_hand():
     yaw = 0.5
     R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
     nu_r = v - np.concatenate([R.T @ np.array(CURRENT.current), np.zeros(3)])
-    expected = -(np.array(D_L) * nu_r + np.array(D_Q) * np.abs(nu_r) * nu_r)
+    expected = -(linear @ nu_r + quadratic @ (np.abs(nu_r) * nu_r))
     forces = uvms.hydro_generalized_forces(q, v, np.zeros(6))
     np.testing.assert_allclose(forces["drag"], expected, rtol=1e-13)
     np.testing.assert_allclose(uvms.damping_forces(q, v), -expected, rtol=1e-13)
@@ -103,6 +117,8 @@ def test_forward_speed_term_hand_value_and_sign():
         ('<lumped name="a" mass="1" xyz="0 0"/>', "needs 3 numbers"),
         ('<lumped name="a" mass="1" density="3"/>', "unknown attribute"),
         ('<lumped name="a"/>', "both 0"),
+        ('<lumped name="a" mass="1">2.0</lumped>', "attributes only"),
+        ('<quadratic_damping value="1 1 1 1 1 1"><x/></quadratic_damping>', "child elements"),
         ('<lumped name="a" mass="1"/><lumped name="a" volume="0.1"/>', "used twice"),
     ],
 )
@@ -186,3 +202,47 @@ def test_damped_test_model_sees_its_fixed_lumped_link():
     assert uvms.total_mass == pytest.approx(11.5 + 0.85 + 0.9 + 0.6 + 0.4 + 0.3, rel=1e-14)
     data = uvms.model.createData()
     assert pin.computeTotalMass(uvms.model, data) == pytest.approx(uvms.total_mass, rel=1e-14)
+
+
+def test_generalized_damping_jacobian_against_finite_differences(rng):
+    """d(damping_forces)/dv = sum_i J_i^T (-dW_i/dnu_r) J_i for a law-only model (no strips)."""
+    from hydrodynamics import damping_wrench_jacobian
+
+    text = robot(
+        link("hull", box() + damping_block(linear_damping=" ".join(map(str, D_L)),
+                                           quadratic_damping=" ".join(map(str, D_Q)),
+                                           linear_damping_forward_speed="0 1.2 0.4 0 0.05 0"),
+             mass=20.0),
+        link("arm", cylinder(0.04, 0.3) + damping_block(quadratic_damping="2 3 3 0.1 0.2 0.2"),
+             mass=1.0),
+        joint("j", "hull", "arm", xyz="0.3 0 0", axis="0 1 0"),
+    )
+    uvms = UVMS.from_urdf_text(text, fluid=CURRENT)
+    for _ in range(3):
+        q, v, _ = random_state(uvms, rng, speed=1.5)
+        kin = uvms.body_kinematics(q, v)
+        analytic = np.zeros((uvms.nv, uvms.nv))
+        for i, row in enumerate(uvms.bodies):
+            R = kin.R_WL[i]
+            nu_r = kin.nu_L[i] - np.concatenate([R.T @ np.array(CURRENT.current), np.zeros(3)])
+            jac = damping_wrench_jacobian(row.hydro.linear_damping_L, row.hydro.quadratic_damping_L,
+                                          row.hydro.forward_speed_damping_L, nu_r)
+            analytic -= kin.J_L[i].T @ jac @ kin.J_L[i]
+        eps = 1e-6
+        fd = np.empty_like(analytic)
+        for k in range(uvms.nv):
+            dv = np.zeros(uvms.nv)
+            dv[k] = eps
+            fd[:, k] = (uvms.damping_forces(q, v + dv) - uvms.damping_forces(q, v - dv)) / (2 * eps)
+        # the law is quadratic in v: central differences are exact up to round-off / eps
+        np.testing.assert_allclose(fd, analytic, rtol=0, atol=1e-7 * (1 + np.abs(analytic).max()))
+
+
+def test_uvms_info_shows_the_lumped_masses(capsys):
+    from uvms_pin.cli import main
+
+    assert main(["info", str(TEST_URDFS["damped"])]) == 0
+    out = capsys.readouterr().out
+    vehicle = next(line for line in out.splitlines() if line.strip().startswith("vehicle"))
+    assert "12.35" in vehicle  # 11.5 kg + 0.8 kg ballast + 0.05 kg foam
+    assert "dvl" in out
