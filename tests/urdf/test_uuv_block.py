@@ -21,7 +21,7 @@ from uvms_pin.kane import KaneUVMS
 from uvms_pin.urdf import parse_urdf_text, read_hydro_parameters, read_urdf
 from uvms_pin.urdf.uuv_block import T_FLU_FRD, uuv_added_mass, uuv_damping, uuv_volume
 
-from helpers import box, link, robot
+from helpers import box, cylinder, joint, link, robot
 
 REXROV = Path(__file__).resolve().parents[1] / "data" / "rexrov_uuv.urdf"
 
@@ -345,3 +345,40 @@ def test_sources_of_hydrodynamics_element_and_shapes():
         "volume": "shape", "center_of_buoyancy": "shape", "added_mass": "shape",
         "damping": "shape (strip drag)", "drag_coefficient": "default"}
     assert params.blocks == () and params.fluid.rho is None
+
+
+def test_blocks_on_an_arm_link_agree_between_the_paths(write_urdf, rng):
+    """A UUV block on a moving link (full FRD matrices): Pinocchio and Kane agree."""
+    A = rng.normal(size=(6, 6))
+    Ma = A @ A.T + np.eye(6)
+    lin = -(np.eye(6) * 5.0 + 0.1 * rng.normal(size=(6, 6)))
+    numbers = " ".join(f"{x:.17g}" for x in Ma.ravel())
+    lin_numbers = " ".join(f"{x:.17g}" for x in lin.ravel())
+    block = ('<gazebo><plugin name="p" filename="libuuv_underwater_object_ros_plugin.so">'
+             '<link name="arm"><volume>0.002</volume><center_of_buoyancy>0.1 0 0'
+             "</center_of_buoyancy>" + fossen(
+                 f"<added_mass>{numbers}</added_mass><linear_damping>{lin_numbers}"
+                 "</linear_damping><quadratic_damping>-3 -3 -3 -0.2 -0.2 -0.2"
+                 "</quadratic_damping>") + "</link></plugin></gazebo>")
+    path = write_urdf(robot(
+        link("vehicle", box("0.6 0.4 0.3"), mass=20.0),
+        link("arm", cylinder(0.04, 0.2, '<origin xyz="0.1 0 0" rpy="0 1.5708 0"/>'), mass=1.0,
+             com="0.1 0 0"),
+        joint("j1", "vehicle", "arm", xyz="0.3 0 0.1", rpy="0.2 0 0.4", axis="0 1 0"),
+        block))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", HydroModelWarning)  # CoM off the arm's origin
+        pin_uvms = UVMS.from_urdf(path)
+        kane = KaneUVMS.from_urdf(path)
+    np.testing.assert_allclose(pin_uvms.bodies["arm"].added_mass_L,
+                               T_FLU_FRD @ Ma @ T_FLU_FRD, rtol=1e-13, atol=1e-13)
+    for _ in range(3):
+        q = pin_uvms.neutral()
+        q[3:7] = rng.normal(size=4)
+        q[3:7] /= np.linalg.norm(q[3:7])
+        q[7] = rng.uniform(-1, 1)
+        v = rng.normal(size=7)
+        np.testing.assert_allclose(kane.mass_matrix(q), pin_uvms.mass_matrix(q), rtol=1e-11,
+                                   atol=1e-11)
+        np.testing.assert_allclose(kane.generalized_forces(q, v, np.zeros(7))["drag"],
+                                   -pin_uvms.damping_forces(q, v), rtol=1e-11, atol=1e-11)
