@@ -11,10 +11,14 @@ import math
 import sys
 import warnings
 from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 
 from hydrodynamics import HydrodynamicsError
 from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.errors import UVMSError
+
+if TYPE_CHECKING:
+    from uvms_pin.system import UVMS
 
 __all__ = ["main", "build_parser"]
 
@@ -64,19 +68,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     print("\nhydrodynamic parameters from")
     for block in desc.hydro_parameters.blocks:
         print(f"  plugin block read: {block}")
-    width = max([16, *(len(row.name) + 2 for row in uvms.bodies)])
-    print(f"  {'link':<{width}}{'volume':<26}{'center of buoyancy':<20}{'added mass':<14}"
-          f"{'damping':<20}{'C_D':<14}")
-    params = desc.hydro_parameters
-    for row in uvms.bodies:
-        entry = params.links.get(row.name)
-        if entry is None:
-            continue
-        src = entry.parameter_sources(has_shapes=bool(row.hydro.shapes))
-        print(f"  {row.name:<{width}}{src['volume']:<26}{src['center_of_buoyancy']:<20}"
-              f"{src['added_mass']:<14}{src['damping']:<20}{src['drag_coefficient']:<14}")
-        for hint in entry.hints.values():
-            print(f"  {'':<{width}}read, no effect: {hint}")
+    _print_parameter_sources(uvms)
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -86,6 +78,26 @@ def cmd_info(args: argparse.Namespace) -> int:
         ratio = (total_v - root.volume) / root.volume
         print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
     return 0
+
+
+def _print_parameter_sources(uvms: UVMS) -> None:
+    """The table of where each body's hydrodynamic parameters came from."""
+    params = uvms.description.hydro_parameters
+    header = ("link", "volume", "center of buoyancy", "added mass", "damping", "C_D")
+    rows, hints = [], {}
+    for row in uvms.bodies:
+        entry = params.links.get(row.name)
+        if entry is None:
+            continue
+        src = entry.parameter_sources(has_shapes=bool(row.hydro.shapes))
+        rows.append((row.name, src["volume"], src["center_of_buoyancy"], src["added_mass"],
+                     src["damping"], src["drag_coefficient"]))
+        hints[row.name] = entry.hints
+    widths = [max(len(r[i]) for r in [header, *rows]) + 2 for i in range(len(header))]
+    for r in [header, *rows]:
+        print("  " + "".join(f"{cell:<{w}}" for cell, w in zip(r, widths)).rstrip())
+        for hint in hints.get(r[0], {}).values():
+            print(f"  {'':<{widths[0]}}read, no effect: {hint}")
 
 
 def cmd_urdf(args: argparse.Namespace) -> int:
