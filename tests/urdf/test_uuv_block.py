@@ -265,6 +265,10 @@ BAD_BLOCKS = {
                      r"names link 'nope', which the URDF does not have"),
     "non-dissipative": (uuv_plugin(fossen("<linear_damping>1 1 1 1 1 1</linear_damping>")),
                         r"link 'body'.*linear_damping"),
+    "other uuv plugin with fluid data": (
+        '<gazebo><plugin name="x" filename="libuuv_custom_plugin.so"><link name="body">'
+        "<volume>0.1</volume></link></plugin></gazebo>",
+        r"plugin filename='libuuv_custom_plugin.so'.*looks hydrodynamic"),
     "unknown hydrodynamic plugin": (
         '<gazebo><plugin name="h" filename="libfreefloating_hydrodynamics.so"/></gazebo>',
         r"plugin filename='libfreefloating_hydrodynamics.so'.*looks hydrodynamic"),
