@@ -197,3 +197,24 @@ def test_tethys_damping_forces_equal_gz_formula(tethys, rng):
                                    atol=1e-10)
         np.testing.assert_allclose(kane.generalized_forces(q, v, np.zeros(6))["drag"],
                                    -tethys.damping_forces(q, v), rtol=1e-12, atol=1e-10)
+
+
+def test_tethys_surge_decay_matches_the_closed_form(tethys):
+    """Coasting in surge: (m + M_A,uu) du/dt = -Q_uu u |u| (gz-sim's coefficients).
+
+    Neutral, CoB at the CoG, diagonal added mass: pure surge stays pure surge, so
+    ``u(t) = u0 / (1 + k u0 t)`` and ``x(t) = ln(1 + k u0 t) / k`` with
+    ``k = 6.2282 / (147.8671 + 4.876161)``.
+    """
+    from uvms_pin.sim import simulate
+
+    u0 = 2.0
+    v0 = np.zeros(6)
+    v0[0] = u0
+    trajectory = simulate(tethys, tethys.neutral(), v0, 10.0, dt=0.01, output_dt=0.5)
+    k = 6.2282 / (147.8671 + 4.876161)
+    t = trajectory.t
+    np.testing.assert_allclose(trajectory.v[:, 0], u0 / (1.0 + k * u0 * t), rtol=1e-8)
+    np.testing.assert_allclose(trajectory.q[:, 0], np.log1p(k * u0 * t) / k, rtol=1e-8,
+                               atol=1e-10)
+    np.testing.assert_allclose(trajectory.v[:, 1:], 0.0, atol=1e-9)
