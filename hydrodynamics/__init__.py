@@ -28,7 +28,7 @@ from hydrodynamics.line_drag import (
     segment_wrenches,
     signed_square_moments,
 )
-from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
+from hydrodynamics.shapes import MAX_DIMENSION, MIN_DIMENSION, Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
 __all__ = [
@@ -37,6 +37,8 @@ __all__ = [
     "SEAWATER_DENSITY",
     "STANDARD_GRAVITY_PAPER",
     "Cuboid",
+    "MAX_DIMENSION",
+    "MIN_DIMENSION",
     "Cylinder",
     "Fluid",
     "HydroBody",

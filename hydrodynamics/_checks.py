@@ -22,6 +22,22 @@ def positive(name: str, value: float, where: str = "") -> float:
     return x
 
 
+def bounded_positive(name: str, value: float, lower: float, upper: float,
+                     where: str = "", unit: str = "") -> float:
+    """Return ``value`` as float if finite and in ``[lower, upper]``, else raise naming it.
+
+    The bounds keep every derived quantity (volumes, added masses, drag areas)
+    finite and away from underflow; the callers document theirs.
+    """
+    x = positive(name, value, where)
+    if not lower <= x <= upper:
+        raise HydrodynamicsError(
+            f"{where}{name} must lie in [{lower:g}, {upper:g}]{' ' + unit if unit else ''}, "
+            f"got {value!r}"
+        )
+    return x
+
+
 def non_negative(name: str, value: float, where: str = "") -> float:
     """Return ``value`` as float if finite and >= 0, else raise naming it."""
     try:

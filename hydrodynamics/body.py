@@ -17,11 +17,17 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrodynamics._checks import finite_vector, positive, rotation_matrix, symmetric_psd
+from hydrodynamics._checks import (
+    bounded_positive,
+    finite_vector,
+    positive,
+    rotation_matrix,
+    symmetric_psd,
+)
 from hydrodynamics.drag import CUBOID_DRAG_METHODS, StripSet, shape_strips
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.line_drag import SegmentSet, cuboid_segments
-from hydrodynamics.shapes import Cuboid, Shape
+from hydrodynamics.shapes import MAX_DIMENSION, MIN_DIMENSION, Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
 __all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER"]
@@ -68,7 +74,8 @@ class HydroOverride:
 
     Attributes:
         drag_coefficient: C_D for all of the link's shapes (dimensionless, > 0).
-        volume: Displaced volume [m^3], > 0.
+        volume: Displaced volume [m^3], in [MIN_DIMENSION^3, MAX_DIMENSION^3]
+            (1e-18 to 1e18 m^3, :mod:`hydrodynamics.shapes`).
         center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,).
         added_mass: 6x6 added mass about the link origin in link axes, linear first,
             symmetric positive semi-definite.
@@ -85,7 +92,8 @@ class HydroOverride:
                 self, "drag_coefficient", positive("drag coefficient", self.drag_coefficient)
             )
         if self.volume is not None:
-            object.__setattr__(self, "volume", positive("volume", self.volume))
+            object.__setattr__(self, "volume", bounded_positive(
+                "volume", self.volume, MIN_DIMENSION**3, MAX_DIMENSION**3, unit="m^3"))
         if self.center_of_buoyancy is not None:
             object.__setattr__(
                 self,

@@ -39,10 +39,22 @@ from typing import ClassVar
 import numpy as np
 from numpy.typing import NDArray
 
-from hydrodynamics._checks import finite_vector, positive
+from hydrodynamics._checks import bounded_positive, finite_vector, positive
 from hydrodynamics.ellipsoid import ellipsoid_added_mass
 
-__all__ = ["Shape", "Cuboid", "Cylinder", "Sphere"]
+__all__ = ["MIN_DIMENSION", "MAX_DIMENSION", "Shape", "Cuboid", "Cylinder", "Sphere"]
+
+MIN_DIMENSION = 1.0e-6
+"""Smallest edge, radius or length of a shape [m] (1 micrometre): below it a volume
+(down to 1e-18 m^3) and the added-mass products would approach underflow."""
+
+MAX_DIMENSION = 1.0e6
+"""Largest edge, radius or length of a shape [m] (1000 km): the volume stays below
+1e18 m^3 and every added-mass entry (up to rho V L^2) finite."""
+
+
+def _dimension(name: str, value: float, where: str) -> float:
+    return bounded_positive(name, value, MIN_DIMENSION, MAX_DIMENSION, where, "m")
 
 FloatArray = NDArray[np.float64]
 
@@ -96,7 +108,7 @@ class Cuboid(Shape):
 
     def __post_init__(self) -> None:
         vec = finite_vector("size", self.size, 3, "Cuboid: ")
-        sizes = tuple(positive(n, x, "Cuboid: ") for n, x in zip(("lx", "ly", "lz"), vec))
+        sizes = tuple(_dimension(n, x, "Cuboid: ") for n, x in zip(("lx", "ly", "lz"), vec))
         object.__setattr__(self, "size", sizes)
 
     @property
@@ -132,8 +144,8 @@ class Cylinder(Shape):
     default_drag_coefficient: ClassVar[float] = 1.1
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "radius", positive("radius", self.radius, "Cylinder: "))
-        object.__setattr__(self, "length", positive("length", self.length, "Cylinder: "))
+        object.__setattr__(self, "radius", _dimension("radius", self.radius, "Cylinder: "))
+        object.__setattr__(self, "length", _dimension("length", self.length, "Cylinder: "))
 
     @property
     def volume(self) -> float:
@@ -169,7 +181,7 @@ class Sphere(Shape):
     default_drag_coefficient: ClassVar[float] = 0.47
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "radius", positive("radius", self.radius, "Sphere: "))
+        object.__setattr__(self, "radius", _dimension("radius", self.radius, "Sphere: "))
 
     @property
     def volume(self) -> float:

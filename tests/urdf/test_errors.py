@@ -78,7 +78,7 @@ def test_mesh_geometry_without_override(write_urdf):
         (cylinder(radius=-0.05), r"link 'body'.*cylinder radius must be > 0, got -0.05"),
         (cylinder(length=0), r"link 'body'.*cylinder length must be > 0, got 0"),
         ('<collision><geometry><sphere radius="abc"/></geometry></collision>',
-         r"link 'body'.*sphere radius must be 1 numbers, got 'abc'"),
+         r"link 'body'.*sphere radius must be a number, got 'abc'"),
     ],
 )
 def test_non_positive_or_bad_dimension(write_urdf, collision, message):

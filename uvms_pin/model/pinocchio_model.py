@@ -6,7 +6,8 @@ Fixed joints are lumped by Pinocchio's parser (each becomes a frame and its
 link's inertia joins the parent body). Continuous joints are passed to Pinocchio
 as revolute joints with unbounded limits, so every actuated joint has one
 coordinate in q. Locked joints (by default the claw of the bundled model) are
-removed with ``pinocchio.buildReducedModel`` at a given position.
+removed with ``pinocchio.buildReducedModel`` at a given position. The result is
+checked against the description (:mod:`uvms_pin.model.consistency`).
 """
 
 from __future__ import annotations
@@ -20,12 +21,12 @@ import numpy as np
 import pinocchio as pin
 
 from uvms_pin.errors import URDFStructureError
+from uvms_pin.model.consistency import UNBOUNDED, check_pinocchio_model
 from uvms_pin.urdf import URDFDescription
 
 __all__ = ["ROOT_JOINT_NAME", "PinocchioBuild", "build_pinocchio_model"]
 
 ROOT_JOINT_NAME = "root_joint"
-_UNBOUNDED = 1.0e10
 
 
 @dataclass(frozen=True)
@@ -51,8 +52,8 @@ def _pinocchio_text(desc: URDFDescription) -> str:
             limit = joint.find("limit")
             if limit is None:
                 limit = ET.SubElement(joint, "limit", effort="0", velocity="0")
-            limit.set("lower", repr(-_UNBOUNDED))
-            limit.set("upper", repr(_UNBOUNDED))
+            limit.set("lower", repr(-UNBOUNDED))
+            limit.set("upper", repr(UNBOUNDED))
     return ET.tostring(root, encoding="unicode")
 
 
@@ -71,7 +72,8 @@ def build_pinocchio_model(
             :func:`uvms_pin.urdf.resolve_locked_joints`.
 
     Raises:
-        URDFStructureError: when Pinocchio refuses the file.
+        URDFStructureError: when Pinocchio refuses the file, or when the model it
+            builds differs from the description (:mod:`uvms_pin.model.consistency`).
     """
     label = desc.source.label
     try:
@@ -89,4 +91,5 @@ def build_pinocchio_model(
         ids.append(jid)
     model = pin.buildReducedModel(full, ids, q_ref) if ids else full.copy()
     model.gravity = full.gravity
+    check_pinocchio_model(desc, model, locked_joints)
     return PinocchioBuild(model=model, full_model=full, locked_joints=dict(locked_joints))

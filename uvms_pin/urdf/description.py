@@ -20,10 +20,20 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Cuboid, Cylinder, HydrodynamicsError, HydroOverride, Shape, Sphere
 from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.urdf.numbers import (
+    NumberSyntaxError,
+    parse_double,
+    parse_number_list,
+    parse_vector,
+)
 from uvms_pin.urdf.safe_xml import URDFSource
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
+    "INERTIA_KEYS",
+    "MAX_INERTIA",
+    "MAX_LENGTH",
+    "MAX_MASS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "LinkSpec",
@@ -38,6 +48,16 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+
+MAX_LENGTH = 1.0e6
+"""Largest coordinate of an origin or center of mass accepted at load [m] (1000 km;
+the shapes' own dimension limit is :data:`hydrodynamics.MAX_DIMENSION`)."""
+
+MAX_MASS = 1.0e12
+"""Largest link mass accepted at load [kg]."""
+
+MAX_INERTIA = MAX_MASS * MAX_LENGTH**2
+"""Largest inertia entry accepted at load [kg m^2]."""
 
 DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
 """Joints locked when ``locked_joints`` is None and the URDF has them: the bundled
@@ -162,46 +182,79 @@ class _Context:
         return HydroModelError(message, path=self.label, element=element)
 
 
-def _numbers(ctx: _Context, where: str, what: str, text: str | None, count: int) -> FloatArray:
+def _vector(ctx: _Context, where: str, what: str, text: str | None) -> FloatArray:
+    """A 3-vector attribute in urdfdom's grammar (:func:`uvms_pin.urdf.numbers.parse_vector`)."""
     if text is None:
         raise ctx.error(where, f"{what} is missing")
-    parts = text.split()
     try:
-        values = np.array([float(x) for x in parts])
-    except ValueError:
-        raise ctx.error(where, f"{what} must be {count} numbers, got {text!r}") from None
-    if values.size != count:
-        raise ctx.error(where, f"{what} must have {count} numbers, got {values.size}: {text!r}")
-    if not np.all(np.isfinite(values)):
-        raise ctx.error(where, f"{what} must be finite, got {text!r}")
+        values = parse_vector(text, 3)
+    except NumberSyntaxError as exc:
+        raise ctx.error(where, f"{what} must be 3 numbers, got {text!r}: {exc.reason}") from None
     return values
 
 
+def _double(ctx: _Context, where: str, what: str, text: str | None) -> float:
+    """A scalar attribute in urdfdom's grammar (:func:`uvms_pin.urdf.numbers.parse_double`)."""
+    if text is None:
+        raise ctx.error(where, f"{what} is missing")
+    try:
+        return parse_double(text)
+    except NumberSyntaxError as exc:
+        raise ctx.error(where, f"{what} must be a number, got {text!r}: {exc.reason}") from None
+
+
+def _bounded(ctx: _Context, where: str, what: str, value: float | FloatArray, limit: float,
+             unit: str) -> None:
+    """Refuse a value whose size exceeds the load limit (docs/robustness.md)."""
+    size = float(np.max(np.abs(value)))
+    if size > limit:
+        raise ctx.error(where, f"{what} {np.asarray(value).tolist()} exceeds the limit of "
+                               f"{limit:g} {unit} (docs/robustness.md)")
+
+
 def _positive(ctx: _Context, where: str, what: str, text: str | None) -> float:
-    value = float(_numbers(ctx, where, what, text, 1)[0])
+    value = _double(ctx, where, what, text)
     if value <= 0.0:
         raise ctx.error(where, f"{what} must be > 0, got {value:g}")
     return value
 
 
+def _single(ctx: _Context, where: str, elem: ET.Element, tag: str) -> ET.Element | None:
+    """The one ``<tag>`` child of ``elem``, or None; two or more are refused.
+
+    urdfdom reads only the first of a repeated element and ignores the others;
+    nothing from a file is silently ignored here.
+    """
+    found = elem.findall(tag)
+    if len(found) > 1:
+        raise ctx.error(where, f"<{elem.tag}> has {len(found)} <{tag}> elements; "
+                               "urdfdom reads only the first, so only one is accepted")
+    return found[0] if found else None
+
+
 def _origin(ctx: _Context, where: str, elem: ET.Element | None) -> tuple[FloatArray, FloatArray]:
     if elem is None:
         return np.zeros(3), np.zeros(3)
-    xyz = _numbers(ctx, where, "origin xyz", elem.get("xyz", "0 0 0"), 3)
-    rpy = _numbers(ctx, where, "origin rpy", elem.get("rpy", "0 0 0"), 3)
+    xyz = _vector(ctx, where, "origin xyz", elem.get("xyz", "0 0 0"))
+    rpy = _vector(ctx, where, "origin rpy", elem.get("rpy", "0 0 0"))
+    _bounded(ctx, where, "origin xyz", xyz, MAX_LENGTH, "m")
     return xyz, rpy
 
 
-def _collision(ctx: _Context, where: str, elem: ET.Element) -> CollisionSpec:
-    xyz, rpy = _origin(ctx, where, elem.find("origin"))
-    geometry = elem.find("geometry")
+def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str) -> CollisionSpec:
+    """A ``<collision>`` or ``<visual>``: origin and geometry, numbers checked."""
+    xyz, rpy = _origin(ctx, where, _single(ctx, where, elem, "origin"))
+    geometry = _single(ctx, where, elem, "geometry")
     if geometry is None or len(geometry) == 0:
-        raise ctx.error(where, "<collision> has no <geometry>")
+        raise ctx.error(where, f"<{tag}> has no <geometry>")
+    if len(geometry) > 1:
+        raise ctx.error(where, f"<{tag}> <geometry> has {len(geometry)} shapes; urdfdom reads "
+                               "only the first, so only one is accepted")
     geo = geometry[0]
     shape: Shape | None
     try:
         if geo.tag == "box":
-            size = _numbers(ctx, where, "box size", geo.get("size"), 3)
+            size = _vector(ctx, where, "box size", geo.get("size"))
             if np.any(size <= 0.0):
                 raise ctx.error(where, f"box size must be > 0, got {size.tolist()}")
             shape = Cuboid(tuple(size))
@@ -213,6 +266,10 @@ def _collision(ctx: _Context, where: str, elem: ET.Element) -> CollisionSpec:
         elif geo.tag == "sphere":
             shape = Sphere(_positive(ctx, where, "sphere radius", geo.get("radius")))
         elif geo.tag == "mesh":
+            if geo.get("filename") is None:
+                raise ctx.error(where, "<mesh> has no filename")
+            if geo.get("scale") is not None:
+                _vector(ctx, where, "mesh scale", geo.get("scale"))
             shape = None
         else:
             raise ctx.error(where, f"unknown geometry <{geo.tag}>")
@@ -250,14 +307,12 @@ def parse_hydro_override(
         if text is None or not text.split():
             raise fail(f"{what} is missing")
         try:
-            values = [float(x) for x in text.split()]
-        except ValueError:
-            raise fail(f"{what} must be numeric, got {text.strip()!r}") from None
-        if count is not None and len(values) != count:
-            raise fail(f"{what} needs {count} numbers, got {len(values)}")
-        if not all(math.isfinite(v) for v in values):
-            raise fail(f"{what} must be finite, got {text.strip()!r}")
-        return values
+            values = parse_number_list(text)
+        except NumberSyntaxError as exc:
+            raise fail(f"{what} must be numeric, got {text.strip()!r}: {exc.reason}") from None
+        if count is not None and values.size != count:
+            raise fail(f"{what} needs {count} numbers, got {values.size}")
+        return [float(v) for v in values]
 
     known = {"drag", "volume", "center_of_buoyancy", "added_mass"}
     for child in elem:
@@ -281,40 +336,86 @@ def parse_hydro_override(
         raise fail(str(exc)) from exc
 
 
+INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+"""Attributes of ``<inertia>``: all six are required, as by urdfdom (which drops the
+whole inertial, silently to the model, when one is missing)."""
+
+
+def _inertial(ctx: _Context, where: str, inertial: ET.Element) -> tuple[float, FloatArray,
+                                                                         FloatArray]:
+    """Mass [kg], center of mass in the link frame [m] and inertia about it [kg m^2]."""
+    mass_elem = _single(ctx, where, inertial, "mass")
+    if mass_elem is None:
+        raise ctx.error(where, "<inertial> has no <mass>")
+    mass = _positive(ctx, where, "mass", mass_elem.get("value"))
+    _bounded(ctx, where, "mass", mass, MAX_MASS, "kg")
+    com, inertial_rpy = _origin(ctx, where, _single(ctx, where, inertial, "origin"))
+    inertia = _single(ctx, where, inertial, "inertia")
+    if inertia is None:
+        raise ctx.error(where, "<inertial> has no <inertia>")
+    missing = [k for k in INERTIA_KEYS if inertia.get(k) is None]
+    if missing:
+        raise ctx.error(where, f"<inertia> lacks {', '.join(missing)}: all of "
+                               f"{', '.join(INERTIA_KEYS)} are required (urdfdom would drop "
+                               "the inertial)")
+    vals = {k: _double(ctx, where, f"inertia {k}", inertia.get(k)) for k in INERTIA_KEYS}
+    _bounded(ctx, where, "inertia", np.array(list(vals.values())), MAX_INERTIA, "kg m^2")
+    matrix = np.array(
+        [
+            [vals["ixx"], vals["ixy"], vals["ixz"]],
+            [vals["ixy"], vals["iyy"], vals["iyz"]],
+            [vals["ixz"], vals["iyz"], vals["izz"]],
+        ]
+    )
+    lam = np.linalg.eigvalsh(matrix)
+    if lam[0] < -1e-12 * max(1.0, abs(lam[-1])):
+        raise ctx.error(where, f"inertia is not positive semi-definite (eigenvalues {lam})")
+    R = rpy_to_matrix(inertial_rpy)
+    return mass, com, R @ matrix @ R.T
+
+
 def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
     name = elem.get("name")
     if not name:
         raise ctx.error("<link>", "a link has no name")
     where = f"link '{name}'"
     mass, com, inertia_L = 0.0, np.zeros(3), np.zeros((3, 3))
-    inertial = elem.find("inertial")
+    inertial = _single(ctx, where, elem, "inertial")
     if inertial is not None:
-        mass_elem = inertial.find("mass")
-        if mass_elem is None:
-            raise ctx.error(where, "<inertial> has no <mass>")
-        mass = _positive(ctx, where, "mass", mass_elem.get("value"))
-        com, inertial_rpy = _origin(ctx, where, inertial.find("origin"))
-        inertia = inertial.find("inertia")
-        if inertia is None:
-            raise ctx.error(where, "<inertial> has no <inertia>")
-        keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
-        vals = {k: float(_numbers(ctx, where, f"inertia {k}", inertia.get(k, "0"), 1)[0])
-                for k in keys}
-        matrix = np.array(
-            [
-                [vals["ixx"], vals["ixy"], vals["ixz"]],
-                [vals["ixy"], vals["iyy"], vals["iyz"]],
-                [vals["ixz"], vals["iyz"], vals["izz"]],
-            ]
-        )
-        lam = np.linalg.eigvalsh(matrix)
-        if lam[0] < -1e-12 * max(1.0, abs(lam[-1])):
-            raise ctx.error(where, f"inertia is not positive semi-definite (eigenvalues {lam})")
-        R = rpy_to_matrix(inertial_rpy)
-        inertia_L = R @ matrix @ R.T
-    collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
-    override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
+        mass, com, inertia_L = _inertial(ctx, where, inertial)
+    collisions = tuple(_geometry(ctx, where, c, "collision") for c in elem.findall("collision"))
+    for visual in elem.findall("visual"):
+        _geometry(ctx, where + " <visual>", visual, "visual")
+    override = parse_hydro_override(
+        _single(ctx, where, elem, "hydrodynamics"), name, ctx.label
+    )
     return LinkSpec(name, mass, com, inertia_L, collisions, override)
+
+
+_OPTIONAL_JOINT_NUMBERS = {
+    "dynamics": ("damping", "friction"),
+    "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
+    "calibration": ("rising", "falling"),
+}
+"""Joint children whose numbers urdfdom converts (a bad one fails the whole file)."""
+
+
+def _joint_extras(ctx: _Context, where: str, elem: ET.Element) -> None:
+    """Check the joint children the dynamics does not use, as urdfdom does."""
+    if elem.find("mimic") is not None:
+        raise ctx.error(where, "<mimic> joints are not supported (the dynamics would ignore "
+                               "the coupling)")
+    for tag, keys in _OPTIONAL_JOINT_NUMBERS.items():
+        child = _single(ctx, where, elem, tag)
+        if child is None:
+            continue
+        for key in keys:
+            if child.get(key) is not None:
+                _double(ctx, where, f"{tag} {key}", child.get(key))
+        if tag == "dynamics" and child.get("damping") is None and child.get("friction") is None:
+            raise ctx.error(where, "<dynamics> has neither damping nor friction")
+        if tag == "safety_controller" and child.get("k_velocity") is None:
+            raise ctx.error(where, "<safety_controller> has no k_velocity")
 
 
 def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:
@@ -329,31 +430,37 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         )
     ends = {}
     for tag in ("parent", "child"):
-        e = elem.find(tag)
+        e = _single(ctx, where, elem, tag)
         link = e.get("link") if e is not None else None
         if link is None:
             raise ctx.error(where, f"<{tag} link=...> is missing")
         if link not in links:
             raise ctx.error(where, f"{tag} link '{link}' is not defined")
         ends[tag] = link
-    xyz, rpy = _origin(ctx, where, elem.find("origin"))
-    axis_elem = elem.find("axis")
-    axis = _numbers(ctx, where, "axis", axis_elem.get("xyz"), 3) if axis_elem is not None else (
+    xyz, rpy = _origin(ctx, where, _single(ctx, where, elem, "origin"))
+    axis_elem = _single(ctx, where, elem, "axis")
+    axis = _vector(ctx, where, "axis", axis_elem.get("xyz")) if axis_elem is not None else (
         np.array([1.0, 0.0, 0.0]))
     lower, upper = -math.inf, math.inf
     if kind != "fixed":
         norm = float(np.linalg.norm(axis))
-        if norm < 1e-9:
+        if not norm >= 1e-9:
             raise ctx.error(where, f"axis must be non-zero, got {axis.tolist()}")
         axis = axis / norm
-    if kind in ("revolute", "prismatic"):
-        limit = elem.find("limit")
-        if limit is None:
-            raise ctx.error(where, f"a {kind} joint needs a <limit>")
-        lower = float(_numbers(ctx, where, "limit lower", limit.get("lower", "0"), 1)[0])
-        upper = float(_numbers(ctx, where, "limit upper", limit.get("upper", "0"), 1)[0])
-        if lower > upper:
-            raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
+    limit = _single(ctx, where, elem, "limit")
+    if limit is None and kind in ("revolute", "prismatic"):
+        raise ctx.error(where, f"a {kind} joint needs a <limit>")
+    if limit is not None:
+        # urdfdom reads lower and upper (default 0) and requires effort and velocity
+        # on every joint that has a <limit>, whatever its type
+        limits = {key: _double(ctx, where, f"limit {key}", limit.get(key, default))
+                  for key, default in (("lower", "0"), ("upper", "0"), ("effort", None),
+                                       ("velocity", None))}
+        if kind in ("revolute", "prismatic"):
+            lower, upper = limits["lower"], limits["upper"]
+            if lower > upper:
+                raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
+    _joint_extras(ctx, where, elem)
     return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper)
 
 
