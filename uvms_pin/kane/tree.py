@@ -5,7 +5,9 @@ the clear error messages); the tree itself — joint origins, axes, types, paren
 and children, link inertials and collision geometry — is then taken from
 yourdfpy's parse of the same checked text, so that no kinematic data of the
 Pinocchio path (or its parser) is reused. From the validated description only the
-joint limits are used (for locked positions and for ``neutral``).
+joint limits are used (for locked positions and for ``neutral``); every value
+yourdfpy returns is compared with the description (:mod:`uvms_pin.kane.consistency`),
+so a file the two parsers read differently is refused, never simulated two ways.
 
 Conventions (docs/conventions.md): the root link is the vehicle {0} on a free
 flyer; continuous joints are revolute joints with one coordinate and no limits;
@@ -30,9 +32,11 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Cuboid, Cylinder, HydroOverride, PlacedShape, Sphere
 from uvms_pin.errors import URDFStructureError
+from uvms_pin.kane.consistency import check_joint, check_link
 from uvms_pin.kane.rotations import axis_angle_matrix
 from uvms_pin.urdf import (
     DEFAULT_LOCKED_JOINTS,
+    LinkSpec,
     URDFDescription,
     URDFSource,
     parse_hydro_override,
@@ -184,7 +188,9 @@ def _hydrodynamics_element(source: URDFSource, link: str) -> ET.Element | None:
     return None
 
 
-def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) -> TreeLink:
+def _link(
+    source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None, spec: LinkSpec
+) -> TreeLink:
     name = ylink.name
     mass, com, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
     if ylink.inertial is not None and ylink.inertial.mass is not None:
@@ -208,6 +214,7 @@ def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) ->
             has_mesh = True
             continue
         shapes.append(PlacedShape(shape, R_LS, p_LS))
+    check_link(source.label, spec, mass, com, inertia, tuple(shapes), has_mesh)
     override = parse_hydro_override(_hydrodynamics_element(source, name), name, source.label)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
                     tuple(shapes), has_mesh, override)
@@ -264,7 +271,9 @@ def build_tree(
     for siblings in children.values():
         siblings.sort(key=lambda j: j.name.encode("utf-8"))
 
-    links: list[TreeLink] = [_link(source, ylinks[description.root_link], None)]
+    links: list[TreeLink] = [
+        _link(source, ylinks[description.root_link], None, description.links[description.root_link])
+    ]
     joints: list[TreeJoint] = []
     names: list[str] = []
     lower: list[float] = []
@@ -279,6 +288,7 @@ def build_tree(
         spec = description.joints[yj.name]
         R_PJ, p_PJ = _transform(yj.origin)
         axis = _unit(yj.axis) if spec.type != "fixed" else np.array([1.0, 0.0, 0.0])
+        check_joint(label, spec, R_PJ, p_PJ, axis)
         kind = "revolute" if spec.type in ("revolute", "continuous") else spec.type
         dof = None
         if yj.name in locked:
@@ -296,7 +306,8 @@ def build_tree(
         joints.append(
             TreeJoint(yj.name, spec.type, kind, parent_index, child_index, R_PJ, p_PJ, axis, dof)
         )
-        links.append(_link(source, ylinks[yj.child], len(joints) - 1))
+        links.append(_link(source, ylinks[yj.child], len(joints) - 1,
+                           description.links[yj.child]))
         stack.extend((c, child_index) for c in reversed(children.get(yj.child, [])))
     return KinematicTree(
         label=label,
