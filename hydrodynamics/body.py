@@ -30,7 +30,9 @@ from hydrodynamics.line_drag import SegmentSet, cuboid_segments
 from hydrodynamics.shapes import MAX_DIMENSION, MIN_DIMENSION, Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
-__all__ = ["PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER"]
+__all__ = [
+    "MAX_ADDED_MASS_ENTRY", "PlacedShape", "HydroOverride", "HydroBody", "DEFAULT_DRAG_ORDER",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -68,6 +70,13 @@ class PlacedShape:
         return transform_inertia_to(self.shape.added_mass(rho), self.R_LS, self.p_LS)
 
 
+MAX_ADDED_MASS_ENTRY = 1.0e36
+"""Largest entry of an explicit added-mass matrix [kg, kg m, kg m^2]: above the
+largest a shape within :data:`hydrodynamics.shapes.MAX_DIMENSION` can have in water
+(rho V L^2 ~ 1e3 * 1e18 * 1e12), and far enough from overflow that the
+eigenvalue check and the dynamics stay finite."""
+
+
 @dataclass(frozen=True)
 class HydroOverride:
     """Explicit values from a URDF ``<hydrodynamics>`` element (all optional, SI).
@@ -76,7 +85,8 @@ class HydroOverride:
         drag_coefficient: C_D for all of the link's shapes (dimensionless, > 0).
         volume: Displaced volume [m^3], in [MIN_DIMENSION^3, MAX_DIMENSION^3]
             (1e-18 to 1e18 m^3, :mod:`hydrodynamics.shapes`).
-        center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,).
+        center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,),
+            entries at most MAX_DIMENSION.
         added_mass: 6x6 added mass about the link origin in link axes, linear first,
             symmetric positive semi-definite.
     """
@@ -95,12 +105,20 @@ class HydroOverride:
             object.__setattr__(self, "volume", bounded_positive(
                 "volume", self.volume, MIN_DIMENSION**3, MAX_DIMENSION**3, unit="m^3"))
         if self.center_of_buoyancy is not None:
-            object.__setattr__(
-                self,
-                "center_of_buoyancy",
-                finite_vector("center_of_buoyancy", self.center_of_buoyancy, 3),
-            )
+            cob = finite_vector("center_of_buoyancy", self.center_of_buoyancy, 3)
+            if float(np.max(np.abs(cob))) > MAX_DIMENSION:
+                raise HydrodynamicsError(
+                    f"center_of_buoyancy {cob.tolist()} exceeds the limit of "
+                    f"{MAX_DIMENSION:g} m"
+                )
+            object.__setattr__(self, "center_of_buoyancy", cob)
         if self.added_mass is not None:
+            added = np.array(self.added_mass, dtype=np.float64)
+            if added.size and float(np.max(np.abs(added))) > MAX_ADDED_MASS_ENTRY:
+                raise HydrodynamicsError(
+                    f"added_mass entries must not exceed {MAX_ADDED_MASS_ENTRY:g} "
+                    f"[kg, kg m, kg m^2], got {float(np.max(np.abs(added))):g}"
+                )
             object.__setattr__(self, "added_mass", symmetric_psd("added_mass", self.added_mass))
 
 

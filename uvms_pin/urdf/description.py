@@ -34,6 +34,7 @@ __all__ = [
     "MAX_INERTIA",
     "MAX_LENGTH",
     "MAX_MASS",
+    "MIN_MASS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "LinkSpec",
@@ -55,6 +56,10 @@ the shapes' own dimension limit is :data:`hydrodynamics.MAX_DIMENSION`)."""
 
 MAX_MASS = 1.0e12
 """Largest link mass accepted at load [kg]."""
+
+MIN_MASS = 1.0e-9
+"""Smallest link mass accepted at load [kg]: Pinocchio's inertia sum divides by
+``max(m, eps)`` (eps = 2.2e-16), so a smaller mass gets a wrong center of mass."""
 
 MAX_INERTIA = MAX_MASS * MAX_LENGTH**2
 """Largest inertia entry accepted at load [kg m^2]."""
@@ -349,6 +354,10 @@ def _inertial(ctx: _Context, where: str, inertial: ET.Element) -> tuple[float, F
         raise ctx.error(where, "<inertial> has no <mass>")
     mass = _positive(ctx, where, "mass", mass_elem.get("value"))
     _bounded(ctx, where, "mass", mass, MAX_MASS, "kg")
+    if mass < MIN_MASS:
+        raise ctx.error(where, f"mass {mass:g} kg is below the limit of {MIN_MASS:g} kg "
+                               "(Pinocchio's inertia sums lose the center of mass below it; "
+                               "omit <inertial> for a massless link)")
     com, inertial_rpy = _origin(ctx, where, _single(ctx, where, inertial, "origin"))
     inertia = _single(ctx, where, inertial, "inertia")
     if inertia is None:
@@ -456,12 +465,28 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         limits = {key: _double(ctx, where, f"limit {key}", limit.get(key, default))
                   for key, default in (("lower", "0"), ("upper", "0"), ("effort", None),
                                        ("velocity", None))}
+        for key in ("effort", "velocity"):
+            if limits[key] < 0.0:  # Pinocchio refuses a negative bound
+                raise ctx.error(where, f"limit {key} must be >= 0, got {limits[key]:g}")
         if kind in ("revolute", "prismatic"):
             lower, upper = limits["lower"], limits["upper"]
             if lower > upper:
                 raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
     _joint_extras(ctx, where, elem)
     return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper)
+
+
+def _materials(ctx: _Context, root: ET.Element) -> set[str]:
+    """Names of the top-level ``<material>`` elements, each named once (as urdfdom asks)."""
+    names: set[str] = set()
+    for material in root.findall("material"):
+        name = material.get("name")
+        if not name:
+            raise ctx.error("<material>", "a material has no name")
+        if name in names:
+            raise ctx.error(f"material '{name}'", "is defined twice (urdfdom refuses the file)")
+        names.add(name)
+    return names
 
 
 def parse_description(source: URDFSource) -> URDFDescription:
@@ -473,6 +498,17 @@ def parse_description(source: URDFSource) -> URDFDescription:
     """
     ctx = _Context(source)
     root = source.root
+    if not root.get("name"):
+        raise ctx.error("<robot>", "the robot has no name (urdfdom requires one)")
+    materials = _materials(ctx, root)
+    for elem in root.findall("link"):
+        for visual in elem.findall("visual"):
+            for material in visual.findall("material"):
+                defined = material.find("color") is not None or material.find(
+                    "texture") is not None
+                if not defined and material.get("name") not in materials:
+                    raise ctx.error(f"link '{elem.get('name')}' <visual>",
+                                    f"material {material.get('name')!r} is not defined")
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
         link = _link(ctx, elem)
