@@ -55,6 +55,13 @@ def cmd_info(args: argparse.Namespace) -> int:
         cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
         print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
               f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+    print("\nrigid bodies as simulated (Pinocchio, fixed and locked links lumped; checked "
+          "against the file)")
+    print(f"  {'joint':<18}{'mass kg':>10}  {'center of mass in the joint frame m':<36}")
+    for jid in range(1, uvms.model.njoints):
+        inertia = uvms.model.inertias[jid]
+        com = " ".join(f"{x:+.4g}" for x in inertia.lever)
+        print(f"  {uvms.model.names[jid]:<18}{inertia.mass:>10.4g}  {com:<36}")
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "

@@ -176,3 +176,14 @@ def test_kane_reading_that_differs_from_the_description_is_refused():
     spec = UVMS.from_urdf_text(ARM6).description.links["l2"]
     with pytest.raises(URDFStructureError, match=r"link 'l2'.*mass \[kg\] is 0 \(yourdfpy\)"):
         check_link("arm6.urdf", spec, 0.0, spec.com_L, spec.inertia_L, (), False)
+
+
+def test_info_prints_the_simulated_bodies(capsys):
+    from uvms_pin.cli import main
+
+    assert main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "rigid bodies as simulated" in out
+    model = UVMS.from_urdf().model
+    for jid in range(1, model.njoints):
+        assert f"{model.inertias[jid].mass:>10.4g}" in out
