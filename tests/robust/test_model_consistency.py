@@ -110,6 +110,8 @@ def test_mass_text_urdfdom_refuses_is_refused(tmp_path, mass):
          URDFStructureError, r"link 'l1'.*radius must lie in"),
         ('<center_of_buoyancy xyz="0 0 0.02"/>', '<center_of_buoyancy xyz="-1e308 0 0.02"/>',
          HydroModelError, r"link 'base'.*center_of_buoyancy .* exceeds the limit"),
+        ('<axis xyz="0 1 0"/>', '<axis xyz="0 -1e308 1"/>', URDFStructureError,
+         r"joint 'j2'.*axis .* is longer than the limit"),
     ],
 )
 def test_values_that_overflow_are_refused_at_load(tmp_path, old, new, error, match):

@@ -31,6 +31,7 @@ from uvms_pin.urdf.safe_xml import URDFSource
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
     "INERTIA_KEYS",
+    "MAX_AXIS_NORM",
     "MAX_INERTIA",
     "MAX_LENGTH",
     "MAX_MASS",
@@ -56,6 +57,9 @@ the shapes' own dimension limit is :data:`hydrodynamics.MAX_DIMENSION`)."""
 
 MAX_MASS = 1.0e12
 """Largest link mass accepted at load [kg]."""
+
+MAX_AXIS_NORM = 1.0e6
+"""Longest joint axis vector accepted before normalization (longer ones overflow)."""
 
 MIN_MASS = 1.0e-9
 """Smallest link mass accepted at load [kg]: Pinocchio's inertia sum divides by
@@ -283,6 +287,46 @@ def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str) -> Collisio
     return CollisionSpec(geo.tag, shape, rpy_to_matrix(rpy), xyz)
 
 
+_GEOMETRY_NUMBERS = {
+    "box": (("size", 3),),
+    "cylinder": (("radius", 1), ("length", 1)),
+    "sphere": (("radius", 1),),
+    "mesh": (("scale", 3),),
+}
+"""Numeric attributes of each geometry (count 3: a vector; 1: a scalar)."""
+
+
+def _visual_numbers(ctx: _Context, where: str, elem: ET.Element) -> None:
+    """Check that urdfdom and yourdfpy can read a ``<visual>`` (urdfdom drops it otherwise).
+
+    Its structure (one geometry with its attributes) and the grammar of its numbers
+    only: what the values mean (e.g. a positive size) is :mod:`uvms_pin.viz`'s business.
+    """
+    for origin in elem.findall("origin"):
+        for key in ("xyz", "rpy"):
+            if origin.get(key) is not None:
+                _vector(ctx, where, f"origin {key}", origin.get(key))
+    geometry = _single(ctx, where, elem, "geometry")
+    if geometry is None or len(geometry) == 0:
+        raise ctx.error(where, "<visual> has no <geometry> (urdfdom would drop the visual)")
+    if len(geometry) > 1:
+        raise ctx.error(where, f"<visual> <geometry> has {len(geometry)} shapes; urdfdom reads "
+                               "only the first, so only one is accepted")
+    for geo in geometry:
+        if geo.tag == "mesh" and geo.get("filename") is None:
+            raise ctx.error(where, "<mesh> has no filename")
+        for key, count in _GEOMETRY_NUMBERS.get(geo.tag, ()):
+            text = geo.get(key)
+            if text is None:
+                if geo.tag != "mesh":
+                    raise ctx.error(where, f"{geo.tag} {key} is missing")
+                continue
+            if count == 3:
+                _vector(ctx, where, f"{geo.tag} {key}", text)
+            else:
+                _double(ctx, where, f"{geo.tag} {key}", text)
+
+
 def parse_hydro_override(
     elem: ET.Element | None, link: str, label: str | None = None
 ) -> HydroOverride | None:
@@ -394,7 +438,7 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         mass, com, inertia_L = _inertial(ctx, where, inertial)
     collisions = tuple(_geometry(ctx, where, c, "collision") for c in elem.findall("collision"))
     for visual in elem.findall("visual"):
-        _geometry(ctx, where + " <visual>", visual, "visual")
+        _visual_numbers(ctx, where + " <visual>", visual)
     override = parse_hydro_override(
         _single(ctx, where, elem, "hydrodynamics"), name, ctx.label
     )
@@ -452,9 +496,13 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         np.array([1.0, 0.0, 0.0]))
     lower, upper = -math.inf, math.inf
     if kind != "fixed":
-        norm = float(np.linalg.norm(axis))
+        largest = float(np.max(np.abs(axis)))
+        norm = largest * float(np.linalg.norm(axis / largest)) if largest > 0.0 else 0.0
         if not norm >= 1e-9:
             raise ctx.error(where, f"axis must be non-zero, got {axis.tolist()}")
+        if not norm <= MAX_AXIS_NORM:  # its normalization would overflow in Pinocchio
+            raise ctx.error(where, f"axis {axis.tolist()} is longer than the limit of "
+                                   f"{MAX_AXIS_NORM:g}")
         axis = axis / norm
     limit = _single(ctx, where, elem, "limit")
     if limit is None and kind in ("revolute", "prismatic"):
