@@ -189,3 +189,18 @@ def test_info_prints_the_simulated_bodies(capsys):
     model = UVMS.from_urdf().model
     for jid in range(1, model.njoints):
         assert f"{model.inertias[jid].mass:>10.4g}" in out
+
+
+def test_visual_reader_uses_the_same_grammar():
+    # before: the viewer read rgba "0.5 0.5 0.5 \u0661" (an Arabic-Indic one) as alpha 1;
+    # urdfdom refuses the color
+    from uvms_pin.viz.errors import VisualizationError
+    from uvms_pin.viz.visuals import link_visuals
+
+    text = ARM6.replace(
+        "<robot name=\"arm6\">",
+        '<robot name="arm6"><material name="grey"><color rgba="0.5 0.5 0.5 \u0661"/></material>',
+    )
+    uvms = UVMS.from_urdf_text(text)
+    with pytest.raises(VisualizationError, match=r"color rgba must be 4 numbers"):
+        link_visuals(uvms.description)

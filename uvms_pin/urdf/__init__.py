@@ -12,6 +12,7 @@ from uvms_pin.urdf.description import (
     resolve_locked_joints,
     rpy_to_matrix,
 )
+from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
@@ -20,12 +21,16 @@ __all__ = [
     "CollisionSpec",
     "JointSpec",
     "LinkSpec",
+    "NumberSyntaxError",
     "URDFDescription",
     "URDFSource",
     "bundled_urdf_path",
     "parse_description",
+    "parse_double",
     "parse_hydro_override",
+    "parse_number_list",
     "parse_urdf_text",
+    "parse_vector",
     "read_urdf",
     "resolve_locked_joints",
     "rpy_to_matrix",

@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.urdf import URDFDescription, rpy_to_matrix
+from uvms_pin.urdf.numbers import NumberSyntaxError, parse_vector
 from uvms_pin.viz.errors import VisualizationError
 
 __all__ = [
@@ -160,13 +161,12 @@ class _Reader:
     def numbers(self, where: str, what: str, text: str | None, count: int) -> tuple[float, ...]:
         if text is None:
             raise self.error(where, f"{what} is missing")
-        try:
-            values = tuple(float(x) for x in text.split())
-        except ValueError:
-            raise self.error(where, f"{what} must be {count} numbers, got {text!r}") from None
-        if len(values) != count or not all(math.isfinite(v) for v in values):
-            raise self.error(where, f"{what} must be {count} finite numbers, got {text!r}")
-        return values
+        try:  # urdfdom's grammar, as every URDF reader of the project
+            return tuple(float(v) for v in parse_vector(text, count))
+        except NumberSyntaxError as exc:
+            raise self.error(
+                where, f"{what} must be {count} numbers, got {text!r}: {exc.reason}"
+            ) from None
 
     def positive(self, where: str, what: str, text: str | None, count: int) -> tuple[float, ...]:
         values = self.numbers(where, what, text, count)
