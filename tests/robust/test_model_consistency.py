@@ -204,3 +204,22 @@ def test_visual_reader_uses_the_same_grammar():
     uvms = UVMS.from_urdf_text(text)
     with pytest.raises(VisualizationError, match=r"color rgba must be 4 numbers"):
         link_visuals(uvms.description)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: __import__("hydrodynamics").Cuboid((1e120, 0.4, 0.3)),
+        lambda: __import__("hydrodynamics").Cuboid((1e-7, 0.4, 0.3)),
+        lambda: __import__("hydrodynamics").Cylinder(1e308, 0.1),
+        lambda: __import__("hydrodynamics").Sphere(2e6),
+        lambda: __import__("hydrodynamics").HydroOverride(volume=1e300),
+        lambda: __import__("hydrodynamics").HydroOverride(added_mass=np.eye(6) * 1e300),
+    ],
+)
+def test_hydrodynamic_parameters_that_overflow_are_refused(make):
+    # before: a 1e120 m box had volume inf, a 1e308 m cylinder raised OverflowError
+    from hydrodynamics import HydrodynamicsError
+
+    with pytest.raises(HydrodynamicsError, match="must lie in|must not exceed"):
+        make()

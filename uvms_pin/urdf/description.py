@@ -3,7 +3,10 @@
 :func:`parse_description` walks the checked XML once and refuses, with a message
 naming the file, the link or joint and the value, everything the dynamics cannot
 use: unknown joint types, non-positive dimensions or masses, broken trees,
-malformed ``<hydrodynamics>`` elements (docs/urdf.md). The Pinocchio path takes
+malformed ``<hydrodynamics>`` elements (docs/urdf.md). Every number is read in
+urdfdom's grammar (:mod:`uvms_pin.urdf.numbers`), and what urdfdom would drop or
+ignore (a missing inertia entry, a repeated element) is refused, as are values
+beyond the load limits (docs/robustness.md). The Pinocchio path takes
 each link's collision shapes from here; the Kane path reads the same file with
 yourdfpy and uses only :func:`parse_hydro_override` from this module.
 """
