@@ -18,6 +18,7 @@ from uvms_pin.urdf.hydro_sources import (
     LinkHydroParameters,
     read_hydro_parameters,
 )
+from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
@@ -29,13 +30,17 @@ __all__ = [
     "LinkHydroParameters",
     "JointSpec",
     "LinkSpec",
+    "NumberSyntaxError",
     "URDFDescription",
     "URDFSource",
     "bundled_urdf_path",
     "parse_description",
+    "parse_double",
     "parse_hydro_override",
+    "parse_number_list",
     "parse_urdf_text",
     "read_hydro_parameters",
+    "parse_vector",
     "read_urdf",
     "resolve_locked_joints",
     "rpy_to_matrix",
