@@ -1,10 +1,17 @@
 """Validation of state arrays passed to the public API (private).
 
-The common case — a float64 vector of the right size, finite, with a unit
-quaternion — is checked in a few hundred nanoseconds and passed through without
-a copy (the API never writes into its inputs); anything else takes the slow path,
-which converts, reports precisely what is wrong, or normalizes a quaternion that
-is close to unit norm (returning a copy).
+The common case — a C-contiguous, aligned float64 vector of the right size,
+finite, with a unit quaternion — is checked in a few hundred nanoseconds and
+passed through without a copy (the API never writes into its inputs); anything
+else takes the slow path, which converts into a new C-contiguous float64 array
+(strided and reversed views, other dtypes, lists and tuples), reports precisely
+what is wrong, or normalizes a quaternion that is close to unit norm (returning
+a copy). Every array this module returns may be handed to compiled code (its
+pointer is read as ``size`` consecutive doubles).
+
+Only exact conversions are accepted: booleans, integers and floats whose value
+float64 holds exactly. Complex numbers, strings, other objects and integers or
+long doubles that float64 would round raise :class:`~uvms_pin.errors.StateError`.
 """
 
 from __future__ import annotations
@@ -16,7 +23,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import StateError
 
-__all__ = ["as_vector", "as_configuration", "QUATERNION_TOLERANCE", "UNIT_EXACT"]
+__all__ = [
+    "as_vector",
+    "as_configuration",
+    "as_float_array",
+    "is_compiled_ready",
+    "QUATERNION_TOLERANCE",
+    "UNIT_EXACT",
+]
 
 QUATERNION_TOLERANCE = 1e-6
 """Largest accepted | |quat| - 1 |; smaller deviations are normalized away."""
@@ -33,11 +47,88 @@ def _is_finite_vector(arr: NDArray[np.float64]) -> bool:
     return bool(np.all(np.isfinite(arr)))  # overflowing sum of finite entries
 
 
+def is_compiled_ready(value: object, shape: tuple[int, ...]) -> bool:
+    """True for an ndarray compiled code may read as is: float64, C-contiguous, aligned.
+
+    The fast-path test of the API (a few hundred nanoseconds): exactly an
+    ``np.ndarray`` (no subclass), dtype float64, the given shape, and the flag
+    ``carray`` (C-contiguous, aligned and writeable), so that its data pointer
+    addresses ``prod(shape)`` consecutive doubles. Writeable because numba types
+    a read-only array differently (it would compile every kernel again for it);
+    the API never writes into its inputs. It does not check the values.
+    """
+    if type(value) is not _ndarray:
+        return False
+    arr: NDArray[np.float64] = value  # type: ignore[assignment]
+    if arr.dtype != _float64 or arr.shape != shape:
+        return False
+    return bool(arr.flags.carray)
+
+
+_EXACT_KINDS = "biuf"  # bool, signed and unsigned integers, floats
+
+
+def _exact_element(x: object) -> float:
+    """One element of an object array as a float, or ValueError when not exact."""
+    if isinstance(x, (bool, np.bool_, int, np.integer, float, np.floating)):
+        f = float(x)  # type: ignore[arg-type]
+        if math.isfinite(f) and isinstance(x, (int, np.integer)) and int(f) != int(x):
+            raise ValueError(f"the integer {x} has no exact float64 value")
+        return f
+    raise ValueError(f"{type(x).__name__} {x!r} is not a real number")
+
+
+def as_float_array(name: str, value: ArrayLike, what: str = "an array of real numbers"
+                   ) -> NDArray[np.float64]:
+    """``value`` as a new-or-same C-contiguous, aligned, writeable float64 array (any shape).
+
+    Conversions must be exact: complex, strings and other objects, and integers
+    or long doubles that float64 would round, are refused. Values are not
+    checked for finiteness here.
+
+    Args:
+        name: The argument's name, for messages.
+        value: Any array-like.
+        what: What the argument must be, for messages ("an array of 11 numbers").
+
+    Raises:
+        StateError: naming ``name`` for anything that is not exactly real numbers.
+    """
+    if type(value) is _ndarray:
+        src: np.ndarray = value  # type: ignore[assignment]
+    else:
+        try:
+            src = np.asarray(value)
+        except (TypeError, ValueError) as exc:
+            raise StateError(f"{name} must be {what}: {exc}") from None
+    kind = src.dtype.kind
+    if kind == "O":
+        try:
+            out = np.array([_exact_element(x) for x in src.reshape(-1)],
+                           dtype=np.float64).reshape(src.shape)
+        except ValueError as exc:
+            raise StateError(f"{name} must be {what}: {exc}") from None
+        return out
+    if kind not in _EXACT_KINDS:
+        raise StateError(f"{name} must be {what}, got dtype {src.dtype} "
+                         f"(converting it to float64 would not be exact)")
+    out = np.ascontiguousarray(src, dtype=np.float64)
+    if not out.flags.carray:  # read-only (or unaligned): an owned, writeable copy
+        out = out.copy()
+    if src.dtype != _float64 and src.dtype.itemsize >= 8 and kind != "b":
+        with np.errstate(invalid="ignore", over="ignore"):
+            finite = np.isfinite(out)
+            back = out.astype(src.dtype)
+        inexact = finite & (back != src)
+        if np.any(inexact):
+            k = int(np.flatnonzero(inexact.reshape(-1))[0])
+            raise StateError(f"{name} has entries float64 cannot hold exactly: "
+                             f"{name}.flat[{k}] = {src.reshape(-1)[k]!r} ({src.dtype})")
+    return out
+
+
 def _slow_vector(name: str, value: ArrayLike, size: int) -> NDArray[np.float64]:
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise StateError(f"{name} must be an array of {size} numbers: {exc}") from None
+    arr = as_float_array(name, value, f"an array of {size} numbers")
     if arr.shape != (size,):
         if arr.size == size and arr.ndim == 2 and 1 in arr.shape:
             arr = arr.reshape(size)
@@ -50,17 +141,16 @@ def _slow_vector(name: str, value: ArrayLike, size: int) -> NDArray[np.float64]:
 
 
 def as_vector(name: str, value: ArrayLike, size: int) -> NDArray[np.float64]:
-    """``value`` as a finite float vector of ``size`` entries (not to be written to).
+    """``value`` as a finite, C-contiguous float64 vector of ``size`` entries.
+
+    The result may be the caller's array (when it already is one) and must not be
+    written to; it may be handed to compiled code.
 
     Raises:
-        StateError: naming ``name`` for a wrong shape, a non-number or NaN/inf.
+        StateError: naming ``name`` for a wrong shape, a non-number, an inexact
+            conversion or NaN/inf.
     """
-    if (
-        type(value) is _ndarray
-        and value.dtype == _float64  # type: ignore[union-attr]
-        and value.shape == (size,)  # type: ignore[union-attr]
-        and _is_finite_vector(value)  # type: ignore[arg-type]
-    ):
+    if is_compiled_ready(value, (size,)) and _is_finite_vector(value):  # type: ignore[arg-type]
         return value  # type: ignore[return-value]
     return _slow_vector(name, value, size)
 

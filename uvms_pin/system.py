@@ -17,6 +17,7 @@ Equation of motion (DESIGN.md conventions, SI units):
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,10 +27,19 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
-from uvms_pin._arrays import QUATERNION_TOLERANCE, UNIT_EXACT, as_configuration, as_vector
+from uvms_pin._arrays import (
+    QUATERNION_TOLERANCE,
+    UNIT_EXACT,
+    as_configuration,
+    as_float_array,
+    as_vector,
+    is_compiled_ready,
+)
+from uvms_pin._finite import too_large_message
+from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
-from uvms_pin.dynamics.fast import FastDynamics
+from uvms_pin.dynamics.fast import FastDynamics, ThreadWorkspace
 from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
@@ -83,7 +93,17 @@ class UVMS:
 
     Build it with :meth:`from_urdf`. All methods take and return SI arrays laid
     out as in the module docstring; inputs are checked and bad ones raise
-    :class:`uvms_pin.StateError`.
+    :class:`uvms_pin.StateError`. Any array-like converts exactly (views of any
+    strides, float32, integers, lists, tuples give the result of a contiguous
+    float64 copy); a result that would not be finite raises StateError naming
+    the input that is too large.
+
+    Thread safety: one ``UVMS`` may be shared by several threads; every method,
+    the batch methods and :func:`uvms_pin.simulate` give the serial results.
+    Each thread computes in its own native core, workspace and Pinocchio data
+    (:attr:`data` is the calling thread's), made on its first call; the compiled
+    code releases the GIL, so single calls from several threads run in parallel.
+    The object is otherwise read-only after construction.
     """
 
     def __init__(
@@ -97,7 +117,7 @@ class UVMS:
         self._description = description
         self._build = build
         self._model = build.model
-        self._data = self._model.createData()
+        self._local = threading.local()  # per thread: the Pinocchio data
         self._bodies = bodies
         self._arrays = BodyArrays.from_table(bodies)
         self._fluid = fluid
@@ -206,8 +226,21 @@ class UVMS:
 
     @property
     def data(self) -> pin.Data:
-        """The Pinocchio data this object computes with (overwritten by every call)."""
-        return self._data
+        """The calling thread's Pinocchio data (overwritten by that thread's next call).
+
+        Each thread has its own (made on first use), so threads never see each
+        other's intermediate results. The compiled paths (dynamics, batches,
+        simulation) do not use it; the Pinocchio-based ones (kinematics, the
+        reference terms, energies) do.
+        """
+        return self._thread_data()
+
+    def _thread_data(self) -> pin.Data:
+        try:
+            return self._local.data  # type: ignore[no-any-return]
+        except AttributeError:
+            self._local.data = self._model.createData()
+            return self._local.data  # type: ignore[no-any-return]
 
     @property
     def nq(self) -> int:
@@ -293,11 +326,17 @@ class UVMS:
 
     def integrate(self, q: ArrayLike, dv: ArrayLike) -> FloatArray:
         """``q (+) dv`` on the configuration manifold (Pinocchio's ``integrate``)."""
-        return pin.integrate(self._model, self._q(q), self._v(dv, "dv"))
+        q, dv = self._q(q), self._v(dv, "dv")
+        out = pin.integrate(self._model, q, dv)
+        self._check_finite((out,), q=q, dv=dv)
+        return out
 
     def difference(self, q0: ArrayLike, q1: ArrayLike) -> FloatArray:
         """Tangent vector dv with ``q0 (+) dv = q1`` (Pinocchio's ``difference``)."""
-        return pin.difference(self._model, self._q(q0), self._q(q1))
+        q0, q1 = self._q(q0), self._q(q1)
+        out = pin.difference(self._model, q0, q1)
+        self._check_finite((out,), q0=q0, q1=q1)
+        return out
 
     @staticmethod
     def tau_from_thrust(
@@ -316,53 +355,66 @@ class UVMS:
         """
         R = as_vector("R_C0", R_C0, 3)
         T = as_vector("T_C0", T_C0, 3)
-        joints = np.asarray(joint_torques, dtype=np.float64).reshape(-1)
+        joints = as_float_array("joint_torques", joint_torques).reshape(-1)
         joints = as_vector("joint_torques", joints, joints.size)
         return np.concatenate([R, T, joints])
 
     # -------------------------------------------------------------- kinematics
     def body_kinematics(self, q: ArrayLike, v: ArrayLike) -> BodyKinematics:
         """Pose, LOCAL twist, J_dot v and LOCAL Jacobian of every body."""
-        return body_kinematics(self._model, self._data, self._arrays, self._q(q), self._v(v))
+        q, v = self._q(q), self._v(v)
+        kin = body_kinematics(self._model, self._thread_data(), self._arrays, q, v)
+        self._check_finite((kin.p_WL, kin.J_L, kin.nu_L, kin.a_bias_L), q=q, v=v)
+        return kin
 
     # ---------------------------------------------------------------- dynamics
     def rigid_mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Rigid-body mass matrix M_RB(q) (CRBA), shape (nv, nv)."""
-        M = pin.crba(self._model, self._data, self._q(q))
+        q = self._q(q)
+        M = pin.crba(self._model, self._thread_data(), q)
+        self._check_finite((M,), q=q)
         return np.triu(M) + np.triu(M, 1).T
 
     def _plain_state(self, q: ArrayLike, v: ArrayLike) -> bool:
-        """True for float64 arrays of the model's sizes: they may skip the Python checks.
+        """True for C-contiguous aligned float64 arrays of the model's sizes.
 
-        The kernel still checks their values (finite, unit quaternion) and a flagged
-        state goes through the full checks.
+        They may skip the Python checks: the kernel still checks their values
+        (finite, unit quaternion) and a flagged state goes through the full checks.
+        Anything else (a strided or reversed view, another dtype, a list) is
+        converted into a new contiguous float64 array by the full checks first.
         """
-        return (
-            type(q) is np.ndarray
-            and q.dtype == np.float64
-            and q.shape == self._q_shape
-            and self._plain_vector(v)
-        )
+        return is_compiled_ready(q, self._q_shape) and is_compiled_ready(v, self._v_shape)
 
     def _plain_vector(self, x: ArrayLike) -> bool:
-        """True for a float64 array of nv entries (the kernel checks its values)."""
-        return type(x) is np.ndarray and x.dtype == np.float64 and x.shape == self._v_shape
+        """True for a C-contiguous aligned float64 array of nv entries."""
+        return is_compiled_ready(x, self._v_shape)
 
-    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> FastDynamics:
-        """Run the hot path at (q, v) and return its buffers.
+    def _check_finite(self, results: Sequence[ArrayLike], **inputs: ArrayLike) -> None:
+        """Raise StateError naming the largest input when a result is not finite."""
+        for out in results:
+            arr = np.asarray(out)
+            total = float(arr.sum())
+            if total - total != 0.0 and not np.all(np.isfinite(arr)):
+                raise StateError(too_large_message(**inputs))
 
-        Float64 vectors of the right sizes go straight to Pinocchio and the kernel,
-        which checks finiteness and the quaternion norm; anything else, or a state
-        the kernel flags, goes through the full checks (which raise StateError, or
-        normalize a nearly-unit quaternion) and is evaluated again.
+    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> ThreadWorkspace:
+        """Run the hot path at (q, v) and return the calling thread's buffers.
+
+        Contiguous float64 vectors of the right sizes go straight to Pinocchio and
+        the kernel, which checks finiteness and the quaternion norm; anything else,
+        or a state the kernel flags, goes through the full checks (which raise
+        StateError, convert, or normalize a nearly-unit quaternion) and is
+        evaluated again.
         """
         fast = self._fast
-        if self._plain_state(q, v) and fast.evaluate(q, v):
-            return fast
-        q, v = self._q(q), self._v(v)
-        if not fast.evaluate(q, v):  # pragma: no cover - the checks above raise first
+        if self._plain_state(q, v):
+            work = fast.evaluate_unguarded(q, v)  # type: ignore[arg-type]
+            if work is not None:
+                return work
+        work = fast.evaluate_unguarded(self._q(q), self._v(v))
+        if work is None:  # pragma: no cover - the checks above raise first
             raise UVMSError("internal: a checked state was refused by the kernel")
-        return fast
+        return work
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).
@@ -380,8 +432,8 @@ class UVMS:
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """``(M(q), h(q, v))`` from one pass."""
-        fast = self._evaluate(q, v)
-        return fast.mass_matrix(), fast.bias()
+        work = self._evaluate(q, v)
+        return work.mass_matrix(), work.bias()
 
     def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
         """Generalized acceleration ``a = M^-1 (tau - h)``, shape (nv,).
@@ -391,21 +443,24 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        return self._compiled_call(self._fast.forward, q, v, tau, "tau")
+        return self._compiled_call(self._fast.forward_unguarded, q, v, tau, "tau")
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        return self._compiled_call(self._fast.inverse, q, v, a, "a")
+        return self._compiled_call(self._fast.inverse_unguarded, q, v, a, "a")
 
     def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],
                                             FloatArray | None],
                        q: ArrayLike, v: ArrayLike, x: ArrayLike, name: str) -> FloatArray:
         """``call(q, v, x)`` on checked inputs.
 
-        Plain float64 arrays of the right sizes go directly (the compiled code checks
-        their values); anything else, or a state it refuses, after the full checks.
+        C-contiguous float64 arrays of the right sizes go directly (the compiled code
+        checks their values); anything else, or a state it refuses, after the full
+        checks, which convert it into such arrays. ``call`` is an unguarded method of
+        :class:`FastDynamics`: this is the one check of the arrays it reads.
         """
-        if self._plain_state(q, v) and self._plain_vector(x):
+        if (is_compiled_ready(q, self._q_shape) and is_compiled_ready(v, self._v_shape)
+                and is_compiled_ready(x, self._v_shape)):
             out = call(q, v, x)
             if out is not None:
                 return out
@@ -428,26 +483,24 @@ class UVMS:
             ``{"added_mass", "drag", "buoyancy", "gravity", "total"}`` -> (nv,)
             arrays [N, N m]; ``M_RB a + C_RB v = tau + total``.
         """
-        fast = self._evaluate(q, v)
+        work = self._evaluate(q, v)
         a = self._v(a, "a")
-        Q = fast.Q
+        Q = work.Q
         out = {
-            "added_mass": Q[0] - fast.M_add @ a,
+            "added_mass": Q[0] - work.M_add @ a,
             "drag": Q[1].copy(),
             "buoyancy": Q[2].copy(),
             "gravity": Q[3].copy(),
         }
         out["total"] = out["added_mass"] + out["drag"] + out["buoyancy"] + out["gravity"]
+        self._check_finite((out["added_mass"], out["total"]), q=q, v=v, a=a)
         return out
 
     # ------------------------------------------------------------------- batch
     def _batch(self, name: str, value: ArrayLike, width: int, rows: int | None = None
                ) -> FloatArray:
         """Stack of N states (N, width), checked as a whole (N == rows when given)."""
-        try:
-            arr = np.ascontiguousarray(value, dtype=np.float64)
-        except (TypeError, ValueError) as exc:
-            raise StateError(f"{name} must be an (N, {width}) array of numbers: {exc}") from None
+        arr = as_float_array(name, value, f"an (N, {width}) array of numbers")  # C-contiguous
         if arr.ndim != 2 or arr.shape[1] != width:
             raise StateError(f"{name} must have shape (N, {width}), got {arr.shape}")
         if rows is not None and arr.shape[0] != rows:
@@ -490,7 +543,7 @@ class UVMS:
         Q, V = self._batch_pair(Q, V)
         TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])
         A, status = self._fast.forward_batch(Q, V, TAU)
-        self._batch_status(status)
+        self._batch_status(status, Q=Q, V=V, TAU=TAU)
         return A
 
     def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike) -> FloatArray:
@@ -498,27 +551,42 @@ class UVMS:
         Q, V = self._batch_pair(Q, V)
         A = self._batch("A", A, self.nv, rows=Q.shape[0])
         TAU, status = self._fast.inverse_batch(Q, V, A)
-        self._batch_status(status)
+        self._batch_status(status, Q=Q, V=V, A=A)
         return TAU
 
     def mass_matrix_batch(self, Q: ArrayLike) -> FloatArray:
         """:meth:`mass_matrix` for N configurations; returns (N, nv, nv)."""
         Q = self._batch_configurations(Q)
         M, _, status = self._fast.terms_batch(Q, np.zeros((Q.shape[0], self.nv)))
-        self._batch_status(status)
+        self._batch_status(status, Q=Q)
         return M
 
     def nonlinear_effects_batch(self, Q: ArrayLike, V: ArrayLike) -> FloatArray:
         """:meth:`nonlinear_effects` for N states; returns H (N, nv)."""
         Q, V = self._batch_pair(Q, V)
         _, H, status = self._fast.terms_batch(Q, V)
-        self._batch_status(status)
+        self._batch_status(status, Q=Q, V=V)
         return H
 
     @staticmethod
-    def _batch_status(status: NDArray[np.int64]) -> None:
-        """Raise for the rows the compiled batch refused (none, after the checks)."""
+    def _batch_status(status: NDArray[np.int64], **inputs: FloatArray) -> None:
+        """Raise for the rows the compiled batch refused.
+
+        Rows whose results overflow (status NOT_FINITE) raise StateError naming the
+        first such row and its largest input; other refusals cannot happen after
+        the checks.
+        """
         bad = np.flatnonzero(status)
+        if not bad.size:
+            return
+        if np.any(status[bad] == compiled.NOT_POSITIVE_DEFINITE):
+            rows = bad[status[bad] == compiled.NOT_POSITIVE_DEFINITE][:10].tolist()
+            raise UVMSError(f"the mass matrix is not positive-definite in rows {rows}")
+        overflow = bad[status[bad] == compiled.NOT_FINITE]
+        if overflow.size:
+            row = int(overflow[0])
+            message = too_large_message(**{name: x[row] for name, x in inputs.items()})
+            raise StateError(f"row {row} (of {overflow.size} such rows): {message}")
         if bad.size:  # pragma: no cover - the batch checks above raise first
             raise UVMSError(f"internal: the compiled batch refused rows {bad[:10].tolist()} "
                             f"(status {status[bad[:10]].tolist()})")
@@ -542,16 +610,21 @@ class UVMS:
             MA = np.einsum("bki,bkl,blj->ij", kin.J_L, self._arrays.added_mass_L, kin.J_L)
             M = M + 0.5 * (MA + MA.T)
         _, at_rest_acceleration = self._environment(q, v, None)
-        rigid_bias = pin.rnea(self._model, self._data, q, v, np.zeros(self.nv))
-        rigid_bias -= pin.computeGeneralizedGravity(self._model, self._data, q)  # 0 when off
+        rigid_bias = pin.rnea(self._model, self._thread_data(), q, v, np.zeros(self.nv))
+        rigid_bias -= pin.computeGeneralizedGravity(self._model, self._thread_data(), q)  # 0: off
         h = rigid_bias - project(kin, sum(at_rest_acceleration.values()))
+        self._check_finite((M, h, *forces.values()), q=q, v=v, a=a)
         return M, h, forces
 
     def _environment(
         self, q: FloatArray, v: FloatArray, a: FloatArray | None
     ) -> tuple[BodyKinematics, dict[str, FloatArray]]:
-        kin = body_kinematics(self._model, self._data, self._arrays, q, v)
-        return kin, environment_wrenches(self._arrays, kin, self._fluid, self._hydro, a)
+        kin = body_kinematics(self._model, self._thread_data(), self._arrays, q, v)
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow raises StateError below
+            wrenches = environment_wrenches(self._arrays, kin, self._fluid, self._hydro, a)
+        inputs = {"q": q, "v": v} if a is None else {"q": q, "v": v, "a": a}
+        self._check_finite((kin.J_L, kin.nu_L, *wrenches.values()), **inputs)
+        return kin, wrenches
 
     def body_wrenches(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike | None = None
@@ -619,19 +692,23 @@ class UVMS:
         Returns:
             The full acceleration and the full generalized force.
         """
-        fast = self._evaluate(q, v)
+        work = self._evaluate(q, v)
         a_j = as_vector("joint_accelerations", joint_accelerations, self.nv - VEHICLE_DOF)
         f_b = self._zero_thrust if thrust is None else as_vector("thrust", thrust, 6)
         a = np.empty(self.nv)
         tau = np.empty(self.nv)
-        hybrid_solve(fast.M, fast.h, a_j, f_b, a, tau)
+        hybrid_solve(work.M, work.h, a_j, f_b, a, tau)
+        self._check_finite((a, tau), q=q, v=v, joint_accelerations=a_j, thrust=f_b)
         return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
         """``1/2 v^T M(q) v`` [J], with added mass when it is on (relative to W)."""
         v = self._v(v)
-        return 0.5 * float(v @ self.mass_matrix(q) @ v)
+        with np.errstate(over="ignore", invalid="ignore"):
+            energy = 0.5 * float(v @ self.mass_matrix(q) @ v)
+        self._check_finite((np.array(energy),), q=q, v=v)
+        return energy
 
     def potential_energy(self, q: ArrayLike) -> float:
         """Gravity minus buoyancy potential [J]: ``sum_i g (m_i z_Gi - rho V_i z_Bi)``.
@@ -639,7 +716,8 @@ class UVMS:
         Terms that are off in :attr:`hydro` are left out; zero height is W's origin.
         """
         q = self._q(q)
-        kin = body_kinematics(self._model, self._data, self._arrays, q, np.zeros(self.nv))
+        kin = body_kinematics(self._model, self._thread_data(), self._arrays, q,
+                              np.zeros(self.nv))
         g = self._fluid.g
         arr = self._arrays
         energy = 0.0
@@ -649,6 +727,7 @@ class UVMS:
         if self._hydro.buoyancy:
             z_B = kin.p_WL[:, 2] + np.einsum("bj,bj->b", kin.R_WL[:, 2, :], arr.cob_L)
             energy -= g * self._fluid.rho * float(arr.volume @ z_B)
+        self._check_finite((np.array(energy),), q=q)
         return energy
 
     def __repr__(self) -> str:

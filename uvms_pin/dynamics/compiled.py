@@ -22,7 +22,13 @@ translations (njoints x 3) and accelerations (njoints x 6), ``M_add``, ``Q``
 
 Status codes returned: :data:`OK`, :data:`BAD_STATE` (q or v not finite, or the
 quaternion not unit to 1e-12: the caller checks the state properly and reports
-or normalizes), :data:`NOT_POSITIVE_DEFINITE`, :data:`DIVERGED` (rk4_run).
+or normalizes), :data:`NOT_POSITIVE_DEFINITE`, :data:`DIVERGED` (rk4_run),
+:data:`NOT_FINITE` (finite inputs whose results overflow: the mass matrix, h, Q,
+the acceleration or the force has a non-finite entry; the caller names the input).
+
+Every array argument must be C-contiguous float64 of the right length: the
+native core reads them through their data pointers (``.ctypes``). The callers in
+:mod:`uvms_pin.dynamics.fast` check that before every call.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ __all__ = [
     "BAD_STATE",
     "NOT_POSITIVE_DEFINITE",
     "DIVERGED",
+    "NOT_FINITE",
     "workspace_size",
     "views",
     "terms",
@@ -49,7 +56,7 @@ __all__ = [
     "rk4_run",
 ]
 
-OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED = 0, 1, 2, 3
+OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE = 0, 1, 2, 3, 4
 
 _vp = types.voidptr
 _core_njoints = types.ExternalFunction("uvms_core_njoints", types.intc(_vp))
@@ -100,7 +107,18 @@ def terms(core: int, q: np.ndarray, v: np.ndarray, ws: np.ndarray, floats: np.nd
         return BAD_STATE
     M, nle, J, R, p, a, M_add, Q, h, _ = views(ws, ints[2], _core_njoints(core))
     _terms(core, q, v, M, nle, J, R, p, a, M_add, Q, h, floats, ints)
+    if not (_finite(M) and _finite(h) and _finite(Q)):
+        return NOT_FINITE
     return OK
+
+
+@njit(cache=True, nogil=True)
+def _finite(x: np.ndarray) -> bool:
+    """True when every entry of x (any shape) is finite."""
+    total = 0.0
+    for value in x.flat:
+        total += value * 0.0  # NaN for an inf or NaN entry, else 0
+    return total == 0.0
 
 
 @njit(cache=True, nogil=True)
@@ -125,10 +143,14 @@ def forward(core: int, q: np.ndarray, v: np.ndarray, tau: np.ndarray, ws: np.nda
     nv = ints[2]
     M, nle, J, R, p, a, M_add, Q, h, x = views(ws, nv, _core_njoints(core))
     _terms(core, q, v, M, nle, J, R, p, a, M_add, Q, h, floats, ints)
+    if not (_finite(M) and _finite(h) and _finite(Q)):
+        return NOT_FINITE
     for k in range(nv):
         x[k] = tau[k] - h[k]
     if _solve(core, M.ctypes, x.ctypes, a_out.ctypes):
         return NOT_POSITIVE_DEFINITE
+    if not _finite(a_out):
+        return NOT_FINITE
     return OK
 
 
@@ -148,6 +170,8 @@ def inverse(core: int, q: np.ndarray, v: np.ndarray, a: np.ndarray, ws: np.ndarr
     evaluate_environment(R, p, a_gf, J, M, nle, v, floats, ints, M_add, Q, h, False)
     for k in range(nv):
         tau_out[k] = h[k]
+    if not (_finite(tau_out) and _finite(Q)):
+        return NOT_FINITE
     return OK
 
 
@@ -247,6 +271,8 @@ def _dynamics(core: int, t: float, q: np.ndarray, v: np.ndarray, tau: np.ndarray
         return status
     M, _, _, _, _, _, _, _, h, x = views(ws, nv, _core_njoints(core))
     hybrid_solve(M, h, acc, thrust, a_out, x[:nv])
+    if not _finite(a_out):
+        return NOT_FINITE
     return OK
 
 

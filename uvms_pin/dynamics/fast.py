@@ -9,11 +9,26 @@ hydrodynamic kernel and Pinocchio's sparse Cholesky all inside it. The mass
 matrix with added mass keeps the sparsity of the rigid one (``J_i`` vanishes
 outside the support of body i), which is what lets the sparse Cholesky factor it.
 
-The batch functions use one core and one workspace per numba thread.
+Threads: a native core (its ``pinocchio::Data``) and a workspace are written by
+every call, so each Python thread gets its own :class:`ThreadWorkspace`, made
+lazily on its first call and kept in a ``threading.local`` (about 50 ns to look
+up). The compiled functions release the GIL (``nogil``), so calls from several
+threads run in parallel. A batch splits its rows over numba's threads, each with
+one core and one workspace; those cores also belong to the calling Python thread,
+so two concurrent batches never share one. The packed model constants are only
+read. numba's default ``workqueue`` threading layer cannot run two parallel
+kernels at once (it aborts the process), so with that layer concurrent batches
+take turns on one lock; the ``omp`` and ``tbb`` layers run them concurrently.
+
+Every array handed to compiled code must be C-contiguous, aligned float64 of the
+right length (the compiled code reads it through its data pointer); the public
+methods here check that (:func:`_check_arrays`) and raise
+``UVMSError("internal: ...")`` otherwise: the API converts its inputs before.
 """
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 
 import numba
@@ -24,16 +39,85 @@ from numpy.typing import NDArray
 from hydrodynamics import Fluid
 from hydrodynamics.line_drag import SegmentSet
 from hydrodynamics.spatial import cross
+from uvms_pin._finite import too_large_message
 from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.kernel import pack_constants
 from uvms_pin.dynamics.options import HydroOptions
-from uvms_pin.errors import UVMSError
+from uvms_pin.errors import HydroModelError, StateError, URDFStructureError, UVMSError
 from uvms_pin.native import NativeCore
 
-__all__ = ["FastDynamics"]
+__all__ = ["FastDynamics", "ThreadWorkspace", "NOT_FINITE_MESSAGE"]
 
 FloatArray = NDArray[np.float64]
+
+NOT_FINITE_MESSAGE = "model values too large for finite dynamics"
+"""Start of the load-time error for a model whose sample evaluation overflows."""
+
+_ndarray = np.ndarray
+_float64 = np.dtype(np.float64)
+_WORKQUEUE_LOCK = threading.Lock()  # numba's workqueue layer: one parallel launch at a time
+
+
+def _check_arrays(**arrays: object) -> None:
+    """Raise ``UVMSError("internal: ...")`` unless each is a C-contiguous float64 array.
+
+    ``flags.carray``: C-contiguous, aligned and writeable (numba compiles read-only
+    arrays as another type).
+
+    It is the guard of the compiled calls (a few hundred nanoseconds): their data
+    pointers are read as consecutive doubles, so a strided view, another dtype or
+    a non-array would give wrong numbers or read outside the buffer.
+    """
+    for name, x in arrays.items():
+        if not (type(x) is _ndarray and x.dtype == _float64  # type: ignore[union-attr]
+                and x.flags.carray):  # type: ignore[union-attr]
+            raise UVMSError(
+                f"internal: {name} handed to compiled code must be a C-contiguous, aligned, "
+                f"writeable float64 array, got {type(x).__name__} "
+                f"{getattr(x, 'dtype', '')} strides {getattr(x, 'strides', '')}")
+
+
+def _check_vector(name: str, x: object, size: int) -> None:
+    """:func:`_check_arrays` for one vector, and its length."""
+    _check_arrays(**{name: x})
+    if x.shape != (size,):  # type: ignore[attr-defined]
+        raise UVMSError(f"internal: {name} handed to compiled code has shape "
+                        f"{x.shape}, expected ({size},)")  # type: ignore[attr-defined]
+
+
+class ThreadWorkspace:
+    """One thread's native core and workspace, and the views of the workspace.
+
+    Attributes:
+        core: The native core (``pinocchio::Model`` + ``Data``) of this thread.
+        handle: ``core.handle``.
+        ws: The workspace (see :func:`compiled.workspace_size`).
+        M: Total mass matrix ``M_RB + M_add`` of this thread's last evaluation
+            (nv, nv) [kg, kg m, kg m^2] (a view of ``ws``).
+        nle: Rigid nonlinear effects (or the rigid rnea after :meth:`FastDynamics.inverse`).
+        J: Vehicle-joint Jacobian of the last evaluation (6, nv).
+        M_add: ``sum_i J_i^T M_A,i J_i`` of the last evaluation (nv, nv).
+        Q: Environment generalized forces of the last evaluation (4, nv) [N, N m].
+        h: ``h(q, v)`` of the last evaluation (nv,) [N, N m].
+        batch_cores: Cores of this thread's batches, one per numba thread.
+    """
+
+    def __init__(self, model: pin.Model, size: int):
+        self.core = NativeCore(model)
+        self.handle = self.core.handle
+        self.ws = np.zeros(size)
+        (self.M, self.nle, self.J, _, _, _, self.M_add, self.Q, self.h, _) = compiled.views(
+            self.ws, model.nv, model.njoints)
+        self.batch_cores: list[NativeCore] = []
+
+    def mass_matrix(self) -> FloatArray:
+        """``M_RB + M_add`` of this thread's last evaluation (a new array)."""
+        return self.M.copy()
+
+    def bias(self) -> FloatArray:
+        """``h`` of this thread's last evaluation (a new array)."""
+        return self.h.copy()
 
 
 def _line_table(segments: SegmentSet) -> FloatArray:
@@ -92,19 +176,58 @@ class FastDynamics:
             g=fluid.g,
             flags=(hydro.added_mass, hydro.drag, hydro.buoyancy, hydro.gravity),
         )
-        self.core = NativeCore(model)
+        self._nq, self._nv = model.nq, nv
         self._size = compiled.workspace_size(nv, model.njoints)
-        self.ws = np.zeros(self._size)
-        (self.M, self._nle, self._J, _, _, _, self.M_add, self.Q, self.h, _) = compiled.views(
-            self.ws, nv, model.njoints)
-        self._batch_cores: list[NativeCore] = []
-        self._check_core()
+        self._local = threading.local()
+        self._check_core(bodies)
 
-    def _check_core(self) -> None:
+    # ------------------------------------------------------------ per thread
+    def workspace(self) -> ThreadWorkspace:
+        """The calling thread's core and workspace (made on its first call)."""
+        try:
+            return self._local.workspace  # type: ignore[no-any-return]
+        except AttributeError:
+            self._local.workspace = ThreadWorkspace(self.model, self._size)
+            return self._local.workspace  # type: ignore[no-any-return]
+
+    @property
+    def core(self) -> NativeCore:
+        """The calling thread's native core."""
+        return self.workspace().core
+
+    @property
+    def ws(self) -> FloatArray:
+        """The calling thread's workspace."""
+        return self.workspace().ws
+
+    @property
+    def M(self) -> FloatArray:  # noqa: N802 - the mass matrix
+        """``M_RB + M_add`` of the calling thread's last evaluation (a view)."""
+        return self.workspace().M
+
+    @property
+    def M_add(self) -> FloatArray:  # noqa: N802
+        """``sum_i J_i^T M_A,i J_i`` of the calling thread's last evaluation (a view)."""
+        return self.workspace().M_add
+
+    @property
+    def Q(self) -> FloatArray:  # noqa: N802
+        """Environment generalized forces of the calling thread's last evaluation (4, nv)."""
+        return self.workspace().Q
+
+    @property
+    def h(self) -> FloatArray:
+        """``h`` of the calling thread's last evaluation (a view)."""
+        return self.workspace().h
+
+    def _check_core(self, bodies: BodyArrays) -> None:
         """The core's rigid dynamics equal Pinocchio's (Python) at a sample state.
 
         The core's model has no gravity; it is compared with a copy of the Python
-        model without gravity.
+        model without gravity. A sample evaluation that is not finite means model
+        values whose products overflow (a mass of 1e308, a joint origin of 1e300):
+        :class:`URDFStructureError` for the rigid part, :class:`HydroModelError`
+        for the hydrodynamic one, both starting with :data:`NOT_FINITE_MESSAGE`.
         """
         model = self.model.copy()
         model.gravity = pin.Motion.Zero()
@@ -116,38 +239,90 @@ class FastDynamics:
         v = np.linspace(-0.5, 0.7, model.nv)
         a = np.linspace(0.9, -0.4, model.nv)
         tau = np.empty(model.nv)
-        self.inverse_into(q, v, a, tau)  # leaves the rigid rnea in _nle, the Jacobian in _J
-        rigid = pin.rnea(model, data, q, v, a)
-        J = pin.computeJointJacobians(model, data, q)
-        ok = (float(np.abs(self._nle - rigid).max()) <= 1e-9 * (1.0 + np.abs(rigid).max())
-              and float(np.abs(self._J - J).max()) <= 1e-9)
+        work = self.workspace()
+        status = self._inverse_status(work, q, v, a, tau)  # leaves the rigid rnea in nle
+        with np.errstate(all="ignore"):
+            rigid = pin.rnea(model, data, q, v, a)
+            J = pin.computeJointJacobians(model, data, q)
+        if not (np.all(np.isfinite(work.nle)) and np.all(np.isfinite(work.J))
+                and np.all(np.isfinite(rigid)) and np.all(np.isfinite(J))):
+            raise URDFStructureError(f"{NOT_FINITE_MESSAGE}: {_largest_rigid_value(self.model)[1]}"
+                                     " (the rigid-body dynamics at a sample state overflow)")
+        ok = (float(np.abs(work.nle - rigid).max()) <= 1e-9 * (1.0 + np.abs(rigid).max())
+              and float(np.abs(work.J - J).max()) <= 1e-9)
         if not ok:
             raise UVMSError("internal: the compiled core's model differs from Pinocchio's "
                             "(rnea or Jacobian at a sample state)")
+        terms = compiled.terms(work.handle, q, v, work.ws, self._floats, self._ints)
+        if status == compiled.NOT_FINITE or terms == compiled.NOT_FINITE:
+            # gravity and buoyancy, drag and added mass: name the largest value of either
+            rigid, hydro = _largest_rigid_value(self.model), _largest_hydro_value(self.model,
+                                                                                  bodies)
+            error = URDFStructureError if rigid[0] >= hydro[0] else HydroModelError
+            raise error(f"{NOT_FINITE_MESSAGE}: {max(rigid, hydro)[1]} (the dynamics with "
+                        "the fluid at a sample state overflow)")
 
     # --------------------------------------------------------------- one state
-    def evaluate(self, q: FloatArray, v: FloatArray) -> bool:
-        """Fill :attr:`M` (total, symmetric), ``M_add``, ``Q`` and ``h`` at (q, v).
+    def evaluate(self, q: FloatArray, v: FloatArray) -> ThreadWorkspace | None:
+        """Fill the calling thread's ``M`` (total, symmetric), ``M_add``, ``Q``, ``h`` at (q, v).
 
         Args:
-            q: Configuration, float64 (nq,).
-            v: Velocity, float64 (nv,).
+            q: Configuration, C-contiguous float64 (nq,).
+            v: Velocity, C-contiguous float64 (nv,).
 
         Returns:
-            False when q or v is not finite or the quaternion is not unit to 1e-12
-            (the outputs are then meaningless and the caller must check the inputs).
+            The calling thread's workspace holding the results; None when q or v
+            is not finite or the quaternion is not unit to 1e-12 (the caller must
+            then check the inputs).
+
+        Raises:
+            StateError: when the results are not finite (inputs too large).
+            UVMSError: ``internal: ...`` for an array compiled code cannot read.
         """
-        status = compiled.terms(self.core.handle, q, v, self.ws, self._floats, self._ints)
-        return status == compiled.OK
+        _check_vector("q", q, self._nq)
+        _check_vector("v", v, self._nv)
+        return self.evaluate_unguarded(q, v)
+
+    def evaluate_unguarded(self, q: FloatArray, v: FloatArray) -> ThreadWorkspace | None:
+        """:meth:`evaluate` for arrays the caller has checked (C-contiguous float64, sizes).
+
+        For the API's boundary (:class:`uvms_pin.UVMS` checks or converts every
+        input once); anything else must call :meth:`evaluate`.
+        """
+        try:
+            work = self._local.workspace
+        except AttributeError:
+            work = self.workspace()
+        status = compiled.terms(work.handle, q, v, work.ws, self._floats, self._ints)
+        if status == compiled.OK:
+            return work  # type: ignore[no-any-return]
+        if status == compiled.NOT_FINITE:
+            raise StateError(too_large_message(q=q, v=v))
+        return None
 
     def forward(self, q: FloatArray, v: FloatArray, tau: FloatArray) -> FloatArray | None:
         """``a = M^-1 (tau - h)``, or None when the state is refused (see :meth:`evaluate`)."""
-        a = np.empty(v.shape[0])
-        status = compiled.forward(self.core.handle, q, v, tau, self.ws, self._floats,
-                                  self._ints, a)
+        _check_vector("q", q, self._nq)
+        _check_vector("v", v, self._nv)
+        _check_vector("tau", tau, self._nv)
+        return self.forward_unguarded(q, v, tau)
+
+    def forward_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray
+                          ) -> FloatArray | None:
+        """:meth:`forward` for arrays the caller has checked (see :meth:`evaluate_unguarded`)."""
+        try:
+            work = self._local.workspace
+        except AttributeError:
+            work = self.workspace()
+        a = np.empty(self._nv)
+        status = compiled.forward(work.handle, q, v, tau, work.ws, self._floats, self._ints, a)
+        if status == compiled.OK:
+            return a
+        if status == compiled.NOT_FINITE:
+            raise StateError(too_large_message(q=q, v=v, tau=tau))
         if status == compiled.NOT_POSITIVE_DEFINITE:
             raise UVMSError("the mass matrix is not positive-definite at this state")
-        return a if status == compiled.OK else None
+        return None
 
     def inverse(self, q: FloatArray, v: FloatArray, a: FloatArray) -> FloatArray | None:
         """``tau = M a + h`` through RNEA, without forming the mass matrix.
@@ -157,39 +332,73 @@ class FastDynamics:
         so the kernel's added-mass force already contains ``-M_A J a``. Returns None
         when the state is refused (see :meth:`evaluate`).
         """
-        tau = np.empty(v.shape[0])
+        tau = np.empty(self._nv)
         return tau if self.inverse_into(q, v, a, tau) else None
+
+    def inverse_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
+                          ) -> FloatArray | None:
+        """:meth:`inverse` for arrays the caller has checked (see :meth:`evaluate_unguarded`)."""
+        try:
+            work = self._local.workspace
+        except AttributeError:
+            work = self.workspace()
+        tau = np.empty(self._nv)
+        status = self._inverse_status(work, q, v, a, tau)
+        if status == compiled.OK:
+            return tau
+        if status == compiled.NOT_FINITE:
+            raise StateError(too_large_message(q=q, v=v, a=a))
+        return None
 
     def inverse_into(self, q: FloatArray, v: FloatArray, a: FloatArray, tau: FloatArray
                      ) -> bool:
         """:meth:`inverse` into ``tau``; False when the state is refused."""
-        return compiled.inverse(self.core.handle, q, v, a, self.ws, self._floats, self._ints,
-                                tau) == compiled.OK
+        for name, x in (("q", q), ("v", v), ("a", a), ("tau", tau)):
+            _check_vector(name, x, self._nq if name == "q" else self._nv)
+        status = self._inverse_status(self.workspace(), q, v, a, tau)
+        if status == compiled.NOT_FINITE:
+            raise StateError(too_large_message(q=q, v=v, a=a))
+        return status == compiled.OK
+
+    def _inverse_status(self, work: ThreadWorkspace, q: FloatArray, v: FloatArray,
+                        a: FloatArray, tau: FloatArray) -> int:
+        return int(compiled.inverse(work.handle, q, v, a, work.ws, self._floats, self._ints,
+                                    tau))
 
     def mass_matrix(self) -> FloatArray:
-        """``M_RB + M_add`` of the last evaluation (a new array)."""
-        return self.M.copy()
+        """``M_RB + M_add`` of the calling thread's last evaluation (a new array)."""
+        return self.workspace().mass_matrix()
 
     def bias(self) -> FloatArray:
-        """``h`` of the last evaluation (a new array)."""
-        return self.h.copy()
+        """``h`` of the calling thread's last evaluation (a new array)."""
+        return self.workspace().bias()
 
     # ------------------------------------------------------------------ batches
     def _threads(self) -> tuple[NDArray[np.int64], FloatArray]:
-        """One core handle and one workspace per numba thread."""
+        """One core handle and one workspace per numba thread, the calling thread's own."""
         n = numba.get_num_threads()
-        while len(self._batch_cores) < n:
-            self._batch_cores.append(NativeCore(self.model))
-        handles = np.array([c.handle for c in self._batch_cores[:n]], dtype=np.int64)
+        cores = self.workspace().batch_cores
+        while len(cores) < n:
+            cores.append(NativeCore(self.model))
+        handles = np.array([c.handle for c in cores[:n]], dtype=np.int64)
         return handles, np.zeros((n, self._size))
+
+    def _check_batch(self, Q: FloatArray, *rows: FloatArray) -> None:
+        _check_arrays(Q=Q, **{f"rows{k}": x for k, x in enumerate(rows)})
+        if Q.ndim != 2 or Q.shape[1] != self._nq or any(
+                x.shape != (Q.shape[0], self._nv) for x in rows):
+            raise UVMSError(f"internal: batch arrays of shapes {Q.shape}, "
+                            f"{[x.shape for x in rows]} for nq, nv = {self._nq}, {self._nv}")
 
     def _vector_batch(self, kernel: Callable[..., None], Q: FloatArray, V: FloatArray,
                       X: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
         """(out, status) of a compiled batch mapping rows (q, v, x) to a vector."""
+        self._check_batch(Q, V, X)
         cores, wss = self._threads()
         out = np.empty_like(V)
         status = np.zeros(Q.shape[0], dtype=np.int64)
-        kernel(cores, Q, V, X, wss, self._floats, self._ints, out, status)
+        with _launch_guard():
+            kernel(cores, Q, V, X, wss, self._floats, self._ints, out, status)
         return out, status
 
     def forward_batch(self, Q: FloatArray, V: FloatArray, TAU: FloatArray
@@ -205,13 +414,14 @@ class FastDynamics:
     def terms_batch(self, Q: FloatArray, V: FloatArray
                     ) -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
         """(M, H, status) for the rows of checked, contiguous Q, V."""
+        self._check_batch(Q, V)
         cores, wss = self._threads()
         nv = V.shape[1]
         M = np.empty((Q.shape[0], nv, nv))
         H = np.empty_like(V)
         status = np.zeros(Q.shape[0], dtype=np.int64)
-        compiled.terms_batch(cores, Q, V, wss, self._floats, self._ints, M, H,
-                             status)
+        with _launch_guard():
+            compiled.terms_batch(cores, Q, V, wss, self._floats, self._ints, M, H, status)
         return M, H, status
 
     # -------------------------------------------------------------- simulation
@@ -230,11 +440,70 @@ class FastDynamics:
     ) -> tuple[int, int]:
         """``n_steps`` compiled RKMK4 steps in place (see :func:`compiled.rk4_run`).
 
+        Runs on the calling thread's core and workspace.
+
         Returns:
             ``(status, steps_done)``; ``status`` is ``compiled.OK`` or the code of the
             failure in the step after ``steps_done``.
         """
-        status, done = compiled.rk4_run(self.core.handle, q, v, step0, h, n_steps, tau, thrust,
-                                        times, points, max_speed, self.ws, self._floats,
+        _check_vector("q", q, self._nq)
+        _check_vector("v", v, self._nv)
+        _check_vector("tau", tau, self._nv)
+        _check_vector("thrust", thrust, 6)
+        _check_arrays(times=times, points=points)
+        if times.ndim != 1 or points.ndim != 2 or points.shape != (times.shape[0],
+                                                                     self._nv - 6):
+            raise UVMSError(f"internal: motion arrays of shapes {times.shape}, {points.shape}")
+        work = self.workspace()
+        status, done = compiled.rk4_run(work.handle, q, v, step0, h, n_steps, tau, thrust,
+                                        times, points, max_speed, work.ws, self._floats,
                                         self._ints)
         return int(status), int(done)
+
+
+class _launch_guard:  # noqa: N801 - used as a context manager
+    """Serializes parallel launches when numba's threading layer is ``workqueue``."""
+
+    __slots__ = ("_locked",)
+
+    def __enter__(self) -> None:
+        try:
+            layer = numba.threading_layer()
+        except ValueError:  # no parallel launch yet: the layer is not chosen
+            layer = None
+        self._locked = layer in (None, "workqueue")
+        if self._locked:
+            _WORKQUEUE_LOCK.acquire()
+
+    def __exit__(self, *exc: object) -> None:
+        if self._locked:
+            _WORKQUEUE_LOCK.release()
+
+
+def _largest_rigid_value(model: pin.Model) -> tuple[float, str]:
+    """The largest mass, inertia entry or joint-origin coordinate of ``model``, named."""
+    best, text = -1.0, "no value"
+    for j in range(1, model.njoints):
+        name = model.names[j]
+        inertia = model.inertias[j]
+        for label, values in (("mass", [inertia.mass]), ("center of mass", inertia.lever),
+                              ("inertia", np.asarray(inertia.inertia).ravel()),
+                              ("joint origin", model.jointPlacements[j].translation)):
+            m = float(np.max(np.abs(values)))
+            if m > best:
+                best, text = m, f"joint {name!r} has {label} of magnitude {m:.3g}"
+    return best, text
+
+
+def _largest_hydro_value(model: pin.Model, bodies: BodyArrays) -> tuple[float, str]:
+    """The largest volume, added-mass entry or center of buoyancy of ``bodies``, named."""
+    best, text = -1.0, "no value"
+    for i in range(bodies.n):
+        for label, values in (("volume", [bodies.volume[i]]),
+                              ("added mass", bodies.added_mass_L[i]),
+                              ("center of buoyancy", bodies.cob_L[i])):
+            m = float(np.max(np.abs(values)))
+            if m > best:
+                link = model.frames[bodies.frame_ids[i]].name
+                best, text = m, f"link {link!r} has {label} of magnitude {m:.3g}"
+    return best, text

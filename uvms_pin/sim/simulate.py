@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
+from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
@@ -99,9 +100,11 @@ class _Run:
         if thrust is None or callable(thrust):
             self.thrust = thrust
         else:
-            constant = np.asarray(thrust, dtype=np.float64)
-            if constant.shape != (6,):
-                raise StateError(f"thrust must be a callable or 6 numbers, got {constant.shape}")
+            try:
+                constant = as_vector("thrust", thrust, 6).copy()  # contiguous, owned
+            except StateError as exc:
+                raise StateError(f"thrust must be a callable or 6 finite numbers: {exc}"
+                                 ) from None
             self.constant_thrust = constant
             self.thrust = lambda t, q, v: constant
         if motion is not None and controller is not None:
@@ -113,7 +116,7 @@ class _Run:
     def _thrust(self, t: float, q: FloatArray, v: FloatArray) -> FloatArray:
         if self.thrust is None:
             return np.zeros(6)
-        out = np.asarray(self.thrust(t, q, v), dtype=np.float64)  # type: ignore[operator]
+        out = as_float_array("thrust(t, q, v)", self.thrust(t, q, v))  # type: ignore[operator]
         if out.shape != (6,):
             raise StateError(f"thrust(t, q, v) must return 6 numbers, got shape {out.shape}")
         return out
@@ -139,7 +142,7 @@ class _Run:
             return uvms.forward_dynamics(q, v, self._zero_tau), self._zero_tau
         tau = np.zeros(self.nv)
         if self.controller is not None:
-            tau = np.asarray(self.controller(t, q, v), dtype=np.float64)
+            tau = as_float_array("controller(t, q, v)", self.controller(t, q, v))
             if tau.shape != (self.nv,):
                 raise StateError(f"controller(t, q, v) must return {self.nv} numbers, "
                                  f"got shape {tau.shape}")
@@ -185,7 +188,8 @@ class _Run:
         tau[:6] = thrust
         if self.motion is None:
             return tau, thrust, np.zeros(0), np.zeros((0, self.nv - 6))
-        return tau, thrust, np.asarray(self.motion.times), np.asarray(self.motion.waypoints)
+        return (tau, thrust, as_float_array("motion.times", self.motion.times),
+                as_float_array("motion.waypoints", self.motion.waypoints))
 
     def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
         """Store a sample at (t, q, v): accelerations, forces per term, energies."""
@@ -255,9 +259,7 @@ def simulate(
     duration = _check_positive("duration", duration)
     dt = _check_positive("dt", dt)
     q = uvms.check_configuration(q0)
-    v = np.zeros(uvms.nv) if v0 is None else np.array(v0, dtype=np.float64)
-    if v.shape != (uvms.nv,) or not np.all(np.isfinite(v)):
-        raise StateError(f"v0 must be {uvms.nv} finite numbers, got {v0!r}")
+    v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
     run = _Run(uvms, controller, thrust, motion, max_speed)
     if method == "rk4":
         every = max(1, round((output_dt if output_dt is not None else dt) / dt))
