@@ -192,3 +192,24 @@ def test_hydrodynamic_values_that_overflow_are_refused_at_load(bundled):
     with pytest.raises(HydroModelError, match="model values too large for finite dynamics"):
         FastDynamics(bundled.model, dataclasses.replace(arrays, added_mass_L=huge),
                      bundled.fluid, bundled.hydro)
+
+
+# ------------------------------------------------------------------- the Kane path
+@pytest.fixture(scope="module")
+def kane():
+    from uvms_pin.kane import KaneUVMS
+
+    return KaneUVMS.from_urdf()
+
+
+@pytest.mark.parametrize("name", ["forward_dynamics", "inverse_dynamics", "nonlinear_effects",
+                                  "generalized_forces", "kane_forces"])
+def test_kane_a_huge_speed_names_v(kane, name):
+    # before: NaN returned, or scipy's "array must not contain infs or NaNs"
+    q = kane.neutral()
+    v = np.zeros(kane.nv)
+    v[0] = 1e200
+    call = getattr(kane, name)
+    with pytest.raises(StateError, match=re.escape("v has entries too large for finite "
+                                                   "dynamics: |v[0]| = 1e+200")):
+        call(q, v, np.zeros(kane.nv)) if name != "nonlinear_effects" else call(q, v)

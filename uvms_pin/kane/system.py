@@ -29,7 +29,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin._arrays import as_configuration, as_vector
+from uvms_pin._finite import too_large_message
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
+from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -221,6 +223,13 @@ class KaneUVMS:
     def _v(self, v: ArrayLike, name: str = "v") -> FloatArray:
         return as_vector(name, v, self.nv)
 
+    @staticmethod
+    def _check_finite(values: Sequence[ArrayLike], **inputs: ArrayLike) -> None:
+        """Raise StateError naming the largest input when a result is not finite."""
+        for value in values:
+            if not np.all(np.isfinite(value)):
+                raise StateError(too_large_message(**inputs))
+
     def _current(self) -> FloatArray:
         if self._hydro.current:
             return np.asarray(self._fluid.current, dtype=np.float64)
@@ -233,7 +242,13 @@ class KaneUVMS:
         In the order of ``tree.links``; W axes, positions relative to the vehicle
         origin ``q[:3]``.
         """
-        return link_motions(self._tree, self._q(q), self._v(v))
+        q, v = self._q(q), self._v(v)
+        with np.errstate(over="ignore", invalid="ignore"):
+            motions = link_motions(self._tree, q, v)
+        self._check_finite([x for m in motions for x in (m.R_WL, m.p_WL, m.Omega, m.Omega_dot,
+                                                          m.omega_W, m.alpha_bias_W)],
+                           q=q, v=v)
+        return motions
 
     def link_placements(self, q: ArrayLike) -> dict[str, tuple[FloatArray, FloatArray]]:
         """Pose of every link in W.
@@ -255,9 +270,14 @@ class KaneUVMS:
         self, motions: tuple[LinkMotion, ...], a: FloatArray | None
     ) -> KaneForces:
         nv = self.nv
-        hydro = self._hydro
         v_c = self._current()
         terms = {t: GeneralizedForce.zero(nv) for t in TERMS}
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow: StateError by the caller
+            return self._forces_of(motions, a, terms, v_c)
+
+    def _forces_of(self, motions: tuple[LinkMotion, ...], a: FloatArray | None,
+                   terms: dict[str, GeneralizedForce], v_c: FloatArray) -> KaneForces:
+        nv, hydro = self.nv, self._hydro
         if hydro.added_mass:
             terms["added_mass"] = added_mass_force(self._bodies, motions, v_c, nv, a)
         if hydro.drag:
@@ -278,7 +298,11 @@ class KaneUVMS:
         """
         q, v = self._q(q), self._v(v)
         a = None if a is None else self._v(a, "a")
-        return self._forces(link_motions(self._tree, q, v), a)
+        forces = self._forces(link_motions(self._tree, q, v), a)
+        inputs = {"q": q, "v": v} if a is None else {"q": q, "v": v, "a": a}
+        self._check_finite([forces.rigid_inertia.value, forces.total.value,
+                            *(t.value for t in forces.terms.values())], **inputs)
+        return forces
 
     def control_forces(self, q: ArrayLike, tau: ArrayLike) -> FloatArray:
         """``F_r`` of the thrust and joint torques ``tau`` through the partial velocities.
@@ -291,13 +315,19 @@ class KaneUVMS:
             tau: ``[R_C0, T_C0, joint torques]`` (nv,) [N, N m].
         """
         q, tau = self._q(q), self._v(tau, "tau")
-        return control_force(self._tree, link_motions(self._tree, q, np.zeros(self.nv)), tau)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = control_force(self._tree, link_motions(self._tree, q, np.zeros(self.nv)), tau)
+        self._check_finite([out], q=q, tau=tau)
+        return out
 
     # ---------------------------------------------------------------- dynamics
     def rigid_mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Rigid-body mass matrix M_RB(q), shape (nv, nv)."""
-        motions = link_motions(self._tree, self._q(q), np.zeros(self.nv))
-        return rigid_mass_matrix(self._tree, motions).value
+        q = self._q(q)
+        with np.errstate(over="ignore", invalid="ignore"):
+            M = rigid_mass_matrix(self._tree, link_motions(self._tree, q, np.zeros(self.nv)))
+        self._check_finite([M.value], q=q)
+        return M.value
 
     def _mass_matrix(self, motions: tuple[LinkMotion, ...]) -> MassMatrix:
         M = rigid_mass_matrix(self._tree, motions)
@@ -314,8 +344,11 @@ class KaneUVMS:
 
     def mass_matrix_with_scale(self, q: ArrayLike) -> MassMatrix:
         """The mass matrix and its round-off scale (see :mod:`uvms_pin.kane.generalized`)."""
-        motions = link_motions(self._tree, self._q(q), np.zeros(self.nv))
-        return self._mass_matrix(motions)
+        q = self._q(q)
+        with np.errstate(over="ignore", invalid="ignore"):
+            M = self._mass_matrix(link_motions(self._tree, q, np.zeros(self.nv)))
+        self._check_finite([M.value], q=q)
+        return M
 
     def _nonlinear(self, motions: tuple[LinkMotion, ...]) -> GeneralizedForce:
         forces = self._forces(motions, None)
@@ -331,13 +364,15 @@ class KaneUVMS:
         Returns:
             h, shape (nv,) [N, N m].
         """
-        q, v = self._q(q), self._v(v)
-        return self._nonlinear(link_motions(self._tree, q, v)).value
+        return self.nonlinear_effects_with_scale(q, v).value
 
     def nonlinear_effects_with_scale(self, q: ArrayLike, v: ArrayLike) -> GeneralizedForce:
         """``h(q, v)`` and its round-off scale (see :mod:`uvms_pin.kane.generalized`)."""
         q, v = self._q(q), self._v(v)
-        return self._nonlinear(link_motions(self._tree, q, v))
+        with np.errstate(over="ignore", invalid="ignore"):
+            h = self._nonlinear(link_motions(self._tree, q, v))
+        self._check_finite([h.value], q=q, v=v)
+        return h
 
     def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
         """Generalized acceleration solving ``F_r + F_r* = 0`` (eq. 40.14), shape (nv,).
@@ -351,16 +386,26 @@ class KaneUVMS:
             tau: Generalized force (nv,) [N, N m].
         """
         q, v, tau = self._q(q), self._v(v), self._v(tau, "tau")
-        motions = link_motions(self._tree, q, v)
-        M = self._mass_matrix(motions).value
-        rhs = control_force(self._tree, motions, tau) - self._nonlinear(motions).value
-        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), rhs)
+        with np.errstate(over="ignore", invalid="ignore"):
+            motions = link_motions(self._tree, q, v)
+            M = self._mass_matrix(motions).value
+            rhs = control_force(self._tree, motions, tau) - self._nonlinear(motions).value
+        self._check_finite([M, rhs], q=q, v=v, tau=tau)
+        try:
+            a = scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), rhs)
+        except np.linalg.LinAlgError:
+            raise UVMSError("the mass matrix is not positive-definite at this state") from None
+        self._check_finite([a], q=q, v=v, tau=tau)
+        return a
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = -(F*(a) + F_env)`` that produces acceleration a."""
         q, v, a = self._q(q), self._v(v), self._v(a, "a")
         forces = self._forces(link_motions(self._tree, q, v), a)
-        return -(forces.rigid_inertia.value + forces.total.value)
+        with np.errstate(over="ignore", invalid="ignore"):
+            tau = -(forces.rigid_inertia.value + forces.total.value)
+        self._check_finite([tau], q=q, v=v, a=a)
+        return tau
 
     def generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
