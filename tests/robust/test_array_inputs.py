@@ -365,3 +365,40 @@ def test_random_strides_offsets_and_dtypes(bundled, layout_q, layout_v, layout_t
                                   bundled.inverse_dynamics(*copies))
     np.testing.assert_array_equal(bundled.nonlinear_effects(q_in, v_in),
                                   bundled.nonlinear_effects(*copies[:2]))
+
+
+def test_native_core_refuses_model_arrays_it_cannot_read(bundled):
+    from uvms_pin.errors import UVMSError
+    from uvms_pin.native import _check_layout, _model_arrays
+
+    model = bundled.model
+    arrays = list(_model_arrays(model))
+    _check_layout(tuple(arrays), model.njoints, model.nv)  # the real ones pass
+    for k, bad in ((3, np.asfortranarray(arrays[3])), (0, arrays[0].astype(np.int64)),
+                   (5, np.repeat(arrays[5], 2)[::2]), (4, arrays[4][:-1])):
+        changed = list(arrays)
+        changed[k] = bad
+        with pytest.raises(UVMSError, match=f"internal: model array {k} for the compiled core"):
+            _check_layout(tuple(changed), model.njoints, model.nv)
+
+
+@settings(max_examples=25, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(order=st.sampled_from(["C", "F"]), step=st.integers(1, 3), backwards=st.booleans(),
+       dtype=st.sampled_from(["float64", "float32", ">f8"]), rows=st.integers(1, 6),
+       seed=st.integers(0, 2**16))
+def test_random_batch_layouts(bundled, order, step, backwards, dtype, rows, seed):
+    rng = np.random.default_rng(seed)
+    states = [_state(bundled, rng) for _ in range(rows)]
+    arrays = [np.array([s[k] for s in states]) for k in range(3)]
+    laid_out = []
+    for X in arrays:
+        big = np.zeros((rows * step, X.shape[1]), dtype=dtype, order=order)
+        big[::step] = X[::-1] if backwards else X
+        view = big[::step]
+        laid_out.append(view[::-1] if backwards else view)
+    copies = [np.array(X, dtype=np.float64) for X in laid_out]
+    np.testing.assert_array_equal(bundled.forward_dynamics_batch(*laid_out),
+                                  bundled.forward_dynamics_batch(*copies))
+    np.testing.assert_array_equal(bundled.mass_matrix_batch(laid_out[0]),
+                                  bundled.mass_matrix_batch(copies[0]))

@@ -128,6 +128,28 @@ def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
     return parents, codes, axes, placements, inertias, armature, np.zeros(3)
 
 
+_LAYOUT = (  # (dtype, rows per joint or per speed, columns) of each _model_arrays array
+    (np.int32, "njoints", 1), (np.int32, "njoints", 1), (np.float64, "njoints", 3),
+    (np.float64, "njoints", 12), (np.float64, "njoints", 10), (np.float64, "nv", 1),
+    (np.float64, None, 3),
+)
+
+
+def _check_layout(arrays: tuple[np.ndarray, ...], njoints: int, nv: int) -> None:
+    """Raise ``UVMSError("internal: ...")`` unless each array is what ``core.cpp`` reads.
+
+    ``uvms_core_new`` reads the arrays through their data pointers: each must be
+    C-contiguous (and aligned) of the dtype and size in :data:`_LAYOUT`.
+    """
+    sizes = {"njoints": njoints, "nv": nv, None: 1}
+    for k, (arr, (dtype, rows, cols)) in enumerate(zip(arrays, _LAYOUT, strict=True)):
+        if (arr.dtype != np.dtype(dtype) or not arr.flags.c_contiguous
+                or not arr.flags.aligned or arr.size != sizes[rows] * cols):
+            raise UVMSError(f"internal: model array {k} for the compiled core has dtype "
+                            f"{arr.dtype}, shape {arr.shape}, strides {arr.strides}; "
+                            f"core.cpp reads {sizes[rows] * cols} contiguous {np.dtype(dtype)}")
+
+
 class NativeCore:
     """One ``pinocchio::Model`` + ``Data`` in the compiled core.
 
@@ -140,6 +162,7 @@ class NativeCore:
 
     def __init__(self, model: pin.Model):
         arrays = _model_arrays(model)
+        _check_layout(arrays, model.njoints, model.nv)
         handle = _LIB.uvms_core_new(model.njoints, *(a.ctypes.data for a in arrays))
         if not handle:
             raise UVMSError("the compiled core refused the model (joint parents out of order)")
