@@ -99,7 +99,7 @@ class UVMS:
     the input that is too large.
 
     Thread safety: one ``UVMS`` may be shared by several threads; every method,
-    the batch methods and :func:`uvms_pin.simulate` give the serial results.
+    the batch methods and :func:`uvms_pin.sim.simulate` give the serial results.
     Each thread computes in its own native core, workspace and Pinocchio data
     (:attr:`data` is the calling thread's), made on its first call; the compiled
     code releases the GIL, so single calls from several threads run in parallel.
@@ -376,7 +376,7 @@ class UVMS:
         return np.triu(M) + np.triu(M, 1).T
 
     def _plain_state(self, q: ArrayLike, v: ArrayLike) -> bool:
-        """True for C-contiguous aligned float64 arrays of the model's sizes.
+        """True for C-contiguous, aligned, writeable float64 arrays of the model's sizes.
 
         They may skip the Python checks: the kernel still checks their values
         (finite, unit quaternion) and a flagged state goes through the full checks.
@@ -385,15 +385,12 @@ class UVMS:
         """
         return is_compiled_ready(q, self._q_shape) and is_compiled_ready(v, self._v_shape)
 
-    def _plain_vector(self, x: ArrayLike) -> bool:
-        """True for a C-contiguous aligned float64 array of nv entries."""
-        return is_compiled_ready(x, self._v_shape)
-
     def _check_finite(self, results: Sequence[ArrayLike], **inputs: ArrayLike) -> None:
         """Raise StateError naming the largest input when a result is not finite."""
         for out in results:
             arr = np.asarray(out)
-            total = float(arr.sum())
+            with np.errstate(over="ignore", invalid="ignore"):
+                total = float(arr.sum())  # finite sum: every entry is finite
             if total - total != 0.0 and not np.all(np.isfinite(arr)):
                 raise StateError(too_large_message(**inputs))
 
