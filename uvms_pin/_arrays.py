@@ -71,9 +71,16 @@ _EXACT_KINDS = "biuf"  # bool, signed and unsigned integers, floats
 def _exact_element(x: object) -> float:
     """One element of an object array as a float, or ValueError when not exact."""
     if isinstance(x, (bool, np.bool_, int, np.integer, float, np.floating)):
-        f = float(x)  # type: ignore[arg-type]
+        try:
+            f = float(x)  # type: ignore[arg-type]
+        except OverflowError:
+            bits = int(x).bit_length()  # type: ignore[call-overload]
+            raise ValueError(f"an integer of {bits} bits is beyond float64's range"
+                             ) from None
         if math.isfinite(f) and isinstance(x, (int, np.integer)) and int(f) != int(x):
             raise ValueError(f"the integer {x} has no exact float64 value")
+        if isinstance(x, np.floating) and math.isfinite(f) and x != f:
+            raise ValueError(f"the {type(x).__name__} {x!r} has no exact float64 value")
         return f
     raise ValueError(f"{type(x).__name__} {x!r} is not a real number")
 

@@ -294,6 +294,13 @@ def test_integers_beyond_float64_precision_are_refused(bundled):
         bundled.nonlinear_effects(bundled.neutral(), v)
     with pytest.raises(StateError, match=r"the integer \d+ has no exact float64 value"):
         bundled.nonlinear_effects(bundled.neutral(), [0] * 9 + [2**70 + 1])
+    with pytest.raises(StateError, match=r"beyond float64's range"):
+        bundled.nonlinear_effects(bundled.neutral(), [0] * 9 + [10**400])
+    v_long = np.zeros(bundled.nv, dtype=np.longdouble)
+    v_long[1] = np.longdouble(1) / 3  # long double: float64 would round it (on x86-64)
+    if np.finfo(np.longdouble).nmant > 52:
+        with pytest.raises(StateError, match="float64 cannot hold exactly"):
+            bundled.nonlinear_effects(bundled.neutral(), v_long)
 
 
 def test_fast_dynamics_refuses_arrays_compiled_code_cannot_read(bundled):
