@@ -103,6 +103,9 @@ def as_float_array(name: str, value: ArrayLike, what: str = "an array of real nu
     """
     if type(value) is _ndarray:
         src: np.ndarray = value  # type: ignore[assignment]
+    elif isinstance(value, np.ma.MaskedArray) and np.ma.is_masked(value):
+        raise StateError(f"{name} is a masked array with masked entries; numpy would drop "
+                         "the mask: pass the values to use (e.g. value.filled(...))")
     else:
         try:
             src = np.asarray(value)

@@ -409,3 +409,13 @@ def test_random_batch_layouts(bundled, order, step, backwards, dtype, rows, seed
                                   bundled.forward_dynamics_batch(*copies))
     np.testing.assert_array_equal(bundled.mass_matrix_batch(laid_out[0]),
                                   bundled.mass_matrix_batch(copies[0]))
+
+
+def test_a_masked_array_with_masked_entries_is_refused(bundled):
+    v = np.ma.masked_array(np.zeros(bundled.nv), mask=[False] * 9 + [True])
+    with pytest.raises(StateError, match="v is a masked array with masked entries"):
+        bundled.nonlinear_effects(bundled.neutral(), v)
+    unmasked = np.ma.masked_array(np.linspace(0, 1, bundled.nv))  # nothing masked: the values
+    np.testing.assert_array_equal(bundled.nonlinear_effects(bundled.neutral(), unmasked),
+                                  bundled.nonlinear_effects(bundled.neutral(),
+                                                            np.linspace(0, 1, bundled.nv)))

@@ -109,11 +109,14 @@ def test_single_calls_from_threads_equal_the_serial_ones(uvms, name):
 
 
 def test_pinocchio_data_paths_from_threads(uvms):
-    # body kinematics, the reference terms and the energies use the Pinocchio data
+    # kinematics, the reference terms, wrenches, fext, energies use the Pinocchio data
     def call(q, v, a):
         kin = uvms.body_kinematics(q, v)
+        M, h, forces = uvms.reference_terms(q, v, a)
+        fext = [f.vector for f in uvms.joint_external_forces(q, v, a)]
         return (kin.p_WL, kin.J_L, uvms.potential_energy(q), uvms.kinetic_energy(q, v),
-                uvms.rigid_mass_matrix(q))
+                uvms.rigid_mass_matrix(q), M, h, forces["total"],
+                uvms.body_wrenches(q, v, a)["total"], *fext, uvms.integrate(q, 0.01 * v))
 
     _compare_with_serial(call, _states(uvms, 300))
 
