@@ -213,3 +213,17 @@ def test_kane_a_huge_speed_names_v(kane, name):
     with pytest.raises(StateError, match=re.escape("v has entries too large for finite "
                                                    "dynamics: |v[0]| = 1e+200")):
         call(q, v, np.zeros(kane.nv)) if name != "nonlinear_effects" else call(q, v)
+
+
+def test_huge_forces_and_accelerations_name_tau_and_a(bundled):
+    q, v = bundled.neutral(), np.zeros(bundled.nv)
+    x = np.full(bundled.nv, 1.7e308)
+    x[1::2] *= -1.0  # M^-1 x and M x overflow
+    with pytest.raises(StateError, match=re.escape("tau has entries too large for finite "
+                                                   "dynamics: |tau[0]| = 1.7e+308")):
+        bundled.forward_dynamics(q, v, x)
+    with pytest.raises(StateError, match=re.escape("a has entries too large for finite "
+                                                   "dynamics: |a[0]| = 1.7e+308")):
+        bundled.inverse_dynamics(q, v, x)
+    with pytest.raises(StateError, match="joint_accelerations has entries too large"):
+        bundled.prescribed_joint_dynamics(q, v, x[6:], x[:6])
