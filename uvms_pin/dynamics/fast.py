@@ -129,13 +129,18 @@ def _line_table(segments: SegmentSet) -> FloatArray:
 
 
 class FastDynamics:
-    """Evaluation plan, native core and buffers for one model, fluid and options.
+    """Evaluation plan, native cores and buffers for one model, fluid and options.
+
+    Safe to share between threads: the packed constants are read-only, and the
+    native core and workspace of each call are the calling thread's
+    (:meth:`workspace`). The attributes below other than ``model`` are those of
+    the calling thread.
 
     Attributes:
-        model: The Pinocchio model (the core holds a copy rebuilt from its arrays).
-        core: The native core of single calls.
-        M: Total mass matrix ``M_RB + M_add`` of the last evaluation (nv, nv) (a
-            view of the workspace, overwritten by the next call).
+        model: The Pinocchio model (the cores hold a copy rebuilt from its arrays).
+        core: The calling thread's native core of single calls.
+        M: Total mass matrix ``M_RB + M_add`` of the thread's last evaluation
+            (nv, nv) (a view of its workspace, overwritten by its next call).
         M_add: ``sum_i J_i^T M_A,i J_i`` of the last evaluation (nv, nv).
         Q: Environment generalized forces of the last evaluation (4, nv): added mass
             at zero acceleration (the whole force after :meth:`inverse`), drag,
