@@ -27,7 +27,6 @@ import sys
 import tempfile
 import time
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -35,6 +34,7 @@ import pinocchio as pin
 
 from hydrodynamics import Fluid
 from uvms_pin._files import atomic_write_text
+from uvms_pin.cli_args import count, float_range, output_file
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim import simulate
 from uvms_pin.system import UVMS
@@ -268,12 +268,16 @@ def format_table(results: dict[str, Any]) -> str:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the benchmark command."""
-    parser.add_argument("--repeat", type=int, default=15, help="timing batches per figure")
-    parser.add_argument("--target", type=float, default=0.02, help="seconds per timing batch")
-    parser.add_argument("--batch", type=int, default=10_000, help="states of the batch test")
+    parser.add_argument("--repeat", type=count(1, 1000), default=15,
+                        help="timing batches per figure (1 to 1000)")
+    parser.add_argument("--target", type=float_range(0.0, 10.0, lo_open=True), default=0.02,
+                        help="seconds per timing batch, at most 10 [s]")
+    parser.add_argument("--batch", type=count(1, 10_000_000), default=10_000,
+                        help="states of the batch test")
     parser.add_argument("--quick", action="store_true", help="smoke run: fewer sizes")
     parser.add_argument("--no-paper", action="store_true", help="do not time `uvms paper`")
-    parser.add_argument("-o", "--output", type=Path, default=Path("benchmark-results.json"),
+    parser.add_argument("-o", "--output", type=output_file,
+                        default="benchmark-results.json",
                         help="JSON output (default: benchmark-results.json)")
 
 
@@ -296,7 +300,7 @@ def add_bench_command(subparsers: Any) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m benchmarks``."""
-    parser = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__)
-    add_arguments(parser)
-    return run_from_args(parser.parse_args(argv))
+    """``python -m benchmarks``: the same as ``uvms bench`` (same checks, exit codes)."""
+    from uvms_pin.cli import main as uvms_main
+
+    return uvms_main(["bench", *(argv if argv is not None else sys.argv[1:])])

@@ -41,6 +41,7 @@ from numpy.typing import NDArray
 
 from hydrodynamics._checks import finite_vector, positive
 from hydrodynamics.ellipsoid import ellipsoid_added_mass
+from hydrodynamics.errors import HydrodynamicsError
 
 __all__ = ["Shape", "Cuboid", "Cylinder", "Sphere"]
 
@@ -81,6 +82,16 @@ class Shape:
         """
         raise NotImplementedError
 
+    def _check_volume(self) -> None:
+        """Refuse dimensions whose volume overflows to inf or underflows to 0."""
+        try:
+            volume = self.volume
+        except OverflowError:  # math's ** raises instead of returning inf
+            volume = math.inf
+        if not (math.isfinite(volume) and volume > 0.0):
+            raise HydrodynamicsError(f"{type(self).__name__}: the dimensions {self} give a "
+                                     f"volume of {volume} m^3, not a finite number > 0")
+
 
 @dataclass(frozen=True)
 class Cuboid(Shape):
@@ -98,6 +109,7 @@ class Cuboid(Shape):
         vec = finite_vector("size", self.size, 3, "Cuboid: ")
         sizes = tuple(positive(n, x, "Cuboid: ") for n, x in zip(("lx", "ly", "lz"), vec))
         object.__setattr__(self, "size", sizes)
+        self._check_volume()
 
     @property
     def volume(self) -> float:
@@ -134,6 +146,7 @@ class Cylinder(Shape):
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", positive("radius", self.radius, "Cylinder: "))
         object.__setattr__(self, "length", positive("length", self.length, "Cylinder: "))
+        self._check_volume()
 
     @property
     def volume(self) -> float:
@@ -170,6 +183,7 @@ class Sphere(Shape):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", positive("radius", self.radius, "Sphere: "))
+        self._check_volume()
 
     @property
     def volume(self) -> float:

@@ -37,6 +37,14 @@ import numpy as np
 
 from hydrodynamics import Fluid
 from uvms_pin._files import atomic_write_text
+from uvms_pin.cli_args import (
+    count,
+    finite_float,
+    float_range,
+    nonnegative_float,
+    output_folder,
+    positive_float,
+)
 from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import SimulationError, UVMSError
@@ -648,40 +656,49 @@ def write_summary(results: Sequence[StudyResult], out: Path, wall_time: float) -
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The study's options (each assumption, with the paper's value where it has one)."""
     d = StudyConfig()
-    parser.add_argument("--out", type=Path, default=Path("uvms-results/paper"),
+    parser.add_argument("--out", type=output_folder("cases"), default="uvms-results/paper",
                         help="results folder (default: uvms-results/paper)")
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS),
                         help="variants to run; the first is the primary (default: trimmed "
                              "literal)")
-    parser.add_argument("--bg", type=float, default=d.bg, help="trimmed: BG at nominal size [m]")
-    parser.add_argument("--duration", type=float, default=d.duration, help="horizon [s]")
-    parser.add_argument("--dt", type=float, default=d.dt, help="RK4 step [s]")
-    parser.add_argument("--motion-fraction", type=float, default=d.motion_fraction,
+    parser.add_argument("--bg", type=nonnegative_float, default=d.bg,
+                        help="trimmed: BG at nominal size [m]")
+    parser.add_argument("--duration", type=positive_float, default=d.duration,
+                        help="horizon [s]")
+    parser.add_argument("--dt", type=positive_float, default=d.dt, help="RK4 step [s]")
+    parser.add_argument("--motion-fraction", type=float_range(0.0, 1.0, lo_open=True),
+                        default=d.motion_fraction,
                         help="joint excursion as a fraction of each half-range")
-    parser.add_argument("--move-time", type=float, default=d.move_time,
+    parser.add_argument("--move-time", type=positive_float, default=d.move_time,
                         help="duration of each quintic segment [s]")
-    parser.add_argument("--repeats", type=int, default=d.repeats, help="back-and-forth cycles")
+    parser.add_argument("--repeats", type=count(1, 10_000), default=d.repeats,
+                        help="back-and-forth cycles")
     parser.add_argument("--drag-method", choices=("two_axis", "face_integral"),
                         default=d.cuboid_drag, help="vehicle drag scheme")
-    parser.add_argument("--drag-order", type=int, default=d.drag_order,
+    parser.add_argument("--drag-order", type=count(1, 64), default=d.drag_order,
                         help="quadrature points per strip")
     parser.add_argument("--gauss-lines", action="store_true",
                         help="two-axis vehicle lines by Gauss-Legendre strips, not in closed form")
-    parser.add_argument("--vehicle-cd", type=float, default=d.vehicle_drag_coefficient)
-    parser.add_argument("--link-cd", type=float, default=d.link_drag_coefficient)
-    parser.add_argument("--mount-point", type=float, nargs=3, default=list(d.mount_point),
+    parser.add_argument("--vehicle-cd", type=nonnegative_float,
+                        default=d.vehicle_drag_coefficient, help="vehicle drag coefficient")
+    parser.add_argument("--link-cd", type=nonnegative_float, default=d.link_drag_coefficient,
+                        help="link drag coefficient")
+    parser.add_argument("--mount-point", type=finite_float, nargs=3, default=list(d.mount_point),
                         metavar=("X", "Y", "Z"), help="arm mount point d in {0} [m]")
-    parser.add_argument("--vehicle-mass", type=float, default=d.vehicle_mass,
+    parser.add_argument("--vehicle-mass", type=positive_float, default=d.vehicle_mass,
                         help="literal: vehicle mass [kg] (Table 40.2: 70)")
-    parser.add_argument("--threshold", type=float, default=d.threshold_deg,
+    parser.add_argument("--threshold", type=float_range(0.0, 180.0, lo_open=True),
+                        default=d.threshold_deg,
                         help="capsize tilt [deg] (paper: 90)")
-    parser.add_argument("--tolerance", type=float, default=d.tolerance,
+    parser.add_argument("--tolerance", type=float_range(0.0, 1.0, lo_open=True),
+                        default=d.tolerance,
                         help="relative width of the critical-ratio bracket")
     parser.add_argument("--no-critical", action="store_true", help="skip the critical search")
     parser.add_argument("--no-html", action="store_true",
                         help="do not write the HTML animation of the nominal case")
-    parser.add_argument("--workers", type=int, default=None,
-                        help="local worker processes (default: CPU count; 1: serial)")
+    parser.add_argument("--workers", type=count(1, 1024), default=None,
+                        help="local worker processes, 1 to 1024 (default: CPU count; "
+                             "1: serial)")
     parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", default=None,
                         help="run the cases on a Dask cluster ('local' for a LocalCluster)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")

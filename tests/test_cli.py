@@ -41,7 +41,7 @@ def test_errors_are_one_line_without_traceback(tmp_path):
     result = subprocess.run([sys.executable, "-m", "uvms_pin.cli", "info",
                              str(tmp_path / "missing.urdf")], capture_output=True, text=True)
     assert result.returncode == 2
-    assert result.stderr.startswith("uvms: error: ")
+    assert result.stderr.startswith("uvms info: error: ")
     assert "Traceback" not in result.stderr
     assert "missing.urdf" in result.stderr
 

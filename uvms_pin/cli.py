@@ -1,22 +1,71 @@
 """Command line: ``uvms info``, ``uvms urdf``, and the commands of later modules.
 
-Every command reports bad input as one line ``uvms: error: ...`` and exit status 2,
-never a traceback.
+Every command answers with one line, never a traceback. Exit status:
+
+* 0: done (``uvms check``: 1 when a difference exceeds the tolerance);
+* 2: bad input, one line ``uvms <command>: error: <argument or file>: <what is
+  wrong>``. Arguments are checked when parsed, before any work starts (the typed
+  arguments of :mod:`uvms_pin.cli_args`); a project error (:class:`UVMSError`,
+  :class:`HydrodynamicsError`) raised while the command runs ends the same way;
+* 3: an internal error (any other exception: a bug). One line names it and the file
+  where the full traceback was written (``$TMPDIR/uvms-crash-<time>-<pid>.txt``);
+* 130: interrupted (Ctrl-C), one line.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
+import tempfile
+import time
+import traceback
 from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import NoReturn
 
 from hydrodynamics import HydrodynamicsError
+from uvms_pin.cli_args import (
+    count,
+    finite_float,
+    fraction,
+    nonnegative_float,
+    output_file,
+    positive_float,
+    urdf_file,
+)
 from uvms_pin.errors import UVMSError
 
-__all__ = ["main", "build_parser"]
+__all__ = [
+    "EXIT_OK",
+    "EXIT_USAGE",
+    "EXIT_INTERNAL",
+    "EXIT_INTERRUPTED",
+    "CommandParser",
+    "UsageError",
+    "main",
+    "build_parser",
+]
+
+EXIT_OK = 0
+EXIT_USAGE = 2
+"""Bad input: an argument, a file, or a project error while the command ran."""
+EXIT_INTERNAL = 3
+"""An exception that is not a project error: a bug (the traceback goes to a file)."""
+EXIT_INTERRUPTED = 130
+"""Ctrl-C (128 + SIGINT, the shell's convention)."""
 
 Handler = Callable[[argparse.Namespace], int]
+
+MAX_STEPS = 10**8
+"""Largest number of integration steps ``uvms simulate`` accepts (duration / dt)."""
+MAX_SAMPLES = 10**6
+"""Largest number of trajectory samples ``uvms simulate`` accepts (duration / output dt)."""
+MAX_REPEATS = 10_000
+"""Largest ``--repeats`` of the sweep motion."""
+MAX_DRAG_ORDER = 64
+"""Largest ``--drag-order`` (Gauss-Legendre points per strip direction)."""
 
 
 def _format_range(lo: float, hi: float, kind: str) -> str:
@@ -79,14 +128,46 @@ def cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+class UsageError(UVMSError, ValueError):
+    """Command-line values that are each valid but do not fit together."""
+
+
+def _check_run_size(args: argparse.Namespace) -> None:
+    """Refuse a ``uvms simulate`` run of more than MAX_STEPS steps or MAX_SAMPLES samples."""
+    steps = math.ceil(args.duration / args.dt - 1e-9)
+    if steps > MAX_STEPS:
+        raise UsageError(f"argument --dt: --duration {args.duration:g} s at --dt {args.dt:g} s "
+                         f"is {steps:.3g} steps, above the limit of {MAX_STEPS:.0e}; use a "
+                         f"larger --dt or a shorter --duration")
+    samples = math.ceil(args.duration / max(args.dt, args.output_dt) - 1e-9)
+    if samples > MAX_SAMPLES:
+        raise UsageError(f"argument --output-dt: --duration {args.duration:g} s sampled every "
+                         f"{args.output_dt:g} s is {samples:.3g} samples, above the limit of "
+                         f"{MAX_SAMPLES:.0e}; use a larger --output-dt or a shorter --duration")
+
+
+def _save_partial(trajectory: object, path: Path) -> str:
+    """Save what a failed or interrupted run computed; say where (or why not)."""
+    if trajectory is None or not len(trajectory):  # type: ignore[arg-type]
+        return "nothing was computed, nothing saved"
+    try:
+        saved = trajectory.save(path)  # type: ignore[attr-defined]
+    except UVMSError as exc:
+        return f"the partial trajectory could not be saved: {exc}"
+    return f"saved the {len(trajectory)} samples computed to {saved}"  # type: ignore[arg-type]
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
-    """Run one simulation and save its trajectory."""
+    """Run one simulation and save its trajectory (a partial one when it fails)."""
     import numpy as np
 
     from hydrodynamics import Fluid
     from uvms_pin.dynamics.options import HydroOptions
+    from uvms_pin.errors import SimulationError
     from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
     from uvms_pin.system import UVMS
+
+    _check_run_size(args)
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
@@ -107,11 +188,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                               thrust=np.array(args.thrust), method=args.method, dt=args.dt,
                               output_dt=args.output_dt, progress=not args.quiet)
     except SimulationInterrupted as exc:
-        if exc.trajectory is not None:
-            exc.trajectory.save(args.output)
-            print(f"uvms simulate: interrupted at t = {exc.time:.3g} s; saved what was "
-                  f"computed to {args.output}", file=sys.stderr)
-        return 130
+        print(f"uvms simulate: interrupted at t = {exc.time:.3g} s; "
+              f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except SimulationError as exc:
+        print(f"uvms simulate: error: {_one_line(exc)}; "
+              f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
+        return EXIT_USAGE
     path = trajectory.save(args.output)
     print(f"wrote {path} ({len(trajectory)} samples, {trajectory.duration:g} s)")
     if args.html:
@@ -124,30 +207,38 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("simulate", help="run one simulation and save the trajectory (.npz)")
-    p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
-    p.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
+    p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
+                   help="URDF file (default: bundled model)")
+    p.add_argument("--duration", type=positive_float, default=10.0, help="simulated time [s]")
     p.add_argument("--motion", choices=("none", "sweep"), default="sweep",
                    help="prescribed arm motion: none (arm joints free, zero torque) or sweep "
                         "(back and forth through the joint ranges); default sweep")
-    p.add_argument("--motion-fraction", type=float, default=1.0,
-                   help="sweep excursion as a fraction of each half-range")
-    p.add_argument("--motion-start", type=float, default=1.0, help="sweep start time [s]")
-    p.add_argument("--move-time", type=float, default=2.5, help="sweep segment duration [s]")
-    p.add_argument("--repeats", type=int, default=1, help="sweep cycles")
-    p.add_argument("--current", type=float, nargs=3, default=[0.0, 0.0, 0.0],
+    p.add_argument("--motion-fraction", type=fraction, default=1.0,
+                   help="sweep excursion as a fraction of each half-range, in [0, 1]")
+    p.add_argument("--motion-start", type=nonnegative_float, default=1.0,
+                   help="sweep start time [s]")
+    p.add_argument("--move-time", type=positive_float, default=2.5,
+                   help="sweep segment duration [s]")
+    p.add_argument("--repeats", type=count(1, MAX_REPEATS), default=1, help="sweep cycles")
+    p.add_argument("--current", type=finite_float, nargs=3, default=[0.0, 0.0, 0.0],
                    metavar=("X", "Y", "Z"), help="current in the world frame [m/s]")
-    p.add_argument("--thrust", type=float, nargs=6, default=[0.0] * 6,
+    p.add_argument("--thrust", type=finite_float, nargs=6, default=[0.0] * 6,
                    metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
                    help="constant thruster resultant in the vehicle frame [N, N m]")
     p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4")
-    p.add_argument("--dt", type=float, default=0.01, help="step [s] (adaptive: largest step)")
-    p.add_argument("--output-dt", type=float, default=0.02, help="sampling interval [s]")
+    p.add_argument("--dt", type=positive_float, default=0.01,
+                   help="step [s] (adaptive: largest step)")
+    p.add_argument("--output-dt", type=positive_float, default=0.02,
+                   help="sampling interval [s]")
     p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis")
-    p.add_argument("--drag-order", type=int, default=8)
+    p.add_argument("--drag-order", type=count(1, MAX_DRAG_ORDER), default=8,
+                   help=f"Gauss-Legendre points per strip, 1 to {MAX_DRAG_ORDER}")
     p.add_argument("--gauss-lines", action="store_true",
                    help="two-axis cuboid lines by Gauss-Legendre strips, not in closed form")
-    p.add_argument("-o", "--output", default="trajectory.npz", help="trajectory file (.npz)")
-    p.add_argument("--html", default=None, help="also write an HTML animation here")
+    p.add_argument("-o", "--output", type=output_file, default="trajectory.npz",
+                   help="trajectory file (.npz)")
+    p.add_argument("--html", type=output_file, default=None,
+                   help="also write an HTML animation here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=cmd_simulate)
 
@@ -171,22 +262,36 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
     return commands
 
 
+class CommandParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line (no usage block) and exit status 2.
+
+    Sub-command parsers inherit the class, so a bad value of ``uvms paper`` prints
+    ``uvms paper: error: argument --workers: must be an integer in [1, 1024], got '-3'``.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``<prog>: error: <message>`` on one line and exit with status 2."""
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``uvms``."""
-    parser = argparse.ArgumentParser(
+    parser = CommandParser(
         prog="uvms",
         description="Dynamics of an underwater vehicle-manipulator system (uvms-pin).",
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
-    p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
+    p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
+                   help="URDF file (default: bundled model)")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
     p.set_defaults(handler=cmd_info)
 
     p = sub.add_parser("urdf", help="write the URDF of a preset")
     p.add_argument("--preset", default="paper", help="preset name (default: paper)")
-    p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
+    p.add_argument("-o", "--output", type=_output_file_or_stdout, default=None,
+                   help="output file (default: stdout; '-': stdout)")
     p.set_defaults(handler=cmd_urdf)
 
     for add in _registered_commands():
@@ -194,24 +299,75 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``uvms`` console script."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    handler: Handler = args.handler
+def _output_file_or_stdout(text: str) -> Path | str:
+    return text if text == "-" else output_file(text)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def _write_crash_file(command: str, argv: Sequence[str]) -> Path | None:
+    """Write the current exception's traceback to ``$TMPDIR/uvms-crash-<time>-<pid>.txt``."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    path = Path(tempfile.gettempdir()) / f"uvms-crash-{stamp}-{os.getpid()}.txt"
     try:
+        from importlib.metadata import version
+
+        try:
+            release = version("uvms-pin")
+        except Exception:  # noqa: BLE001 - an uninstalled source tree has no version
+            release = "unknown"
+        with path.open("w", encoding="utf-8") as fh:
+            fh.write(f"uvms {command}: internal error (uvms-pin {release}, Python "
+                     f"{sys.version.split()[0]})\nargv: {list(argv)!r}\n\n")
+            fh.write(traceback.format_exc())
+    except OSError:
+        return None
+    return path
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``uvms`` console script; returns the exit status.
+
+    Args:
+        argv: Arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns:
+        0 (done; ``uvms check``: 1 above the tolerance), 2 (bad input, one line on
+        stderr), 3 (internal error: one line and the crash file), 130 (Ctrl-C).
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    command = "uvms"
+    try:
+        parser = build_parser()
+        try:
+            args, extra = parser.parse_known_args(argv)
+        except SystemExit as exc:  # --help (0) or a bad argument (2, already printed)
+            return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+        command = f"uvms {args.command}"
+        if extra:  # reported by the command, not by the top-level parser
+            print(f"{command}: error: unrecognized arguments: {_one_line(' '.join(extra))}",
+                  file=sys.stderr)
+            return EXIT_USAGE
+        handler: Handler = args.handler
         return handler(args)
     except (UVMSError, HydrodynamicsError) as exc:
-        print(f"uvms: error: {exc}", file=sys.stderr)
-        return 2
+        print(f"{command}: error: {_one_line(exc)}", file=sys.stderr)
+        return EXIT_USAGE
     except KeyboardInterrupt:
-        print("uvms: interrupted", file=sys.stderr)
-        return 130
+        print(f"{command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     except BrokenPipeError:  # e.g. `uvms info | head`
-        import os
-
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+        return EXIT_OK
+    except Exception as exc:  # noqa: BLE001 - any other exception is a bug: say where it is
+        crash = _write_crash_file(command, argv)
+        where = (f"the traceback is in {crash}" if crash is not None
+                 else "the traceback could not be written")
+        print(f"{command}: internal error (a bug, please report it): {type(exc).__name__}: "
+              f"{_one_line(exc)[:300]}; {where}", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -101,7 +101,7 @@ def test_cli_hold_payload_task(uvms_main, tmp_path, capsys):
 def _one_line_error(capsys):
     captured = capsys.readouterr()
     err = captured.err.strip()
-    assert err.startswith("uvms: error: ") and "\n" not in err, err
+    assert err.startswith("uvms actuation: error: ") and "\n" not in err, err
     assert "Traceback" not in captured.err
     return err
 

@@ -116,6 +116,6 @@ def test_through_the_uvms_entry_point(monkeypatch, capsys):
     assert cli.main(["check", str(TEST_URDFS["arm6"]), "--states", "2"]) == 0
     assert "PASS" in capsys.readouterr().out
     assert cli.main(["check", str(TEST_URDFS["arm6"]), "--states", "0"]) == 2
-    assert capsys.readouterr().err.startswith("uvms: error: ")
+    assert capsys.readouterr().err.startswith("uvms check: error: ")
     assert cli.main(["check", "/nonexistent.urdf", "--states", "2"]) == 2
     assert "nonexistent.urdf" in capsys.readouterr().err

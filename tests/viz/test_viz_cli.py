@@ -38,7 +38,9 @@ def trajectory_file(tmp_path_factory):
     return path
 
 
-def test_parser_registration():
+def test_parser_registration(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "t.npz").write_bytes(b"")  # the parser checks that the input file exists
     parser = argparse.ArgumentParser()
     sub = parser.add_subparsers(dest="command")
     add_export_html_command(sub)
@@ -63,7 +65,7 @@ def test_export_html_command(uvms_main, trajectory_file, tmp_path, capsys):
 def one_line_error(capsys):
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("uvms: error: "), captured.err
+    assert len(lines) == 1 and lines[0].startswith("uvms export-html: error: "), captured.err
     assert "Traceback" not in captured.err
     return lines[0]
 

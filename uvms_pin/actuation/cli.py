@@ -15,6 +15,12 @@ from pathlib import Path
 from typing import Any
 
 from uvms_pin.actuation.errors import ActuationError
+from uvms_pin.cli_args import (
+    nonnegative_float,
+    output_folder,
+    positive_float,
+    trajectory_file,
+)
 from uvms_pin.description.preset import PAPER_PRESET
 from uvms_pin.errors import ExportError
 
@@ -114,7 +120,8 @@ def add_actuation_command(subparsers: Any) -> None:
             "Prints the peak table and writes <name>.csv, <name>_peaks.csv and <name>.png into "
             "OUT_DIR. See docs/actuation.md."),
     )
-    parser.add_argument("trajectory", nargs="?", default=None, metavar="TRAJECTORY_FILE",
+    parser.add_argument("trajectory", nargs="?", type=trajectory_file, default=None,
+                        metavar="TRAJECTORY_FILE",
                         help="trajectory file (.npz) written by 'uvms simulate'")
     parser.add_argument("--task", choices=TASKS, default=None,
                         help="analyze a task instead of a trajectory: hold-payload = hold the "
@@ -122,13 +129,14 @@ def add_actuation_command(subparsers: Any) -> None:
     parser.add_argument("--arm", choices=ARMS, default="bundled",
                         help="hold-payload: the bundled model (Table 40.2 links) or the 650 mm "
                              "design arm the actuators are sized for (default: bundled)")
-    parser.add_argument("--payload-mass", type=float, default=PAPER_PRESET.payload_mass,
+    parser.add_argument("--payload-mass", type=positive_float, default=PAPER_PRESET.payload_mass,
                         help="hold-payload: payload mass [kg] (Table 40.1: 10)")
-    parser.add_argument("--payload-density", type=float, default=STEEL_DENSITY,
+    parser.add_argument("--payload-density", type=positive_float, default=STEEL_DENSITY,
                         help="hold-payload: payload density [kg/m^3] (assumed steel: 7850)")
-    parser.add_argument("--grip-force", type=float, default=None,
+    parser.add_argument("--grip-force", type=nonnegative_float, default=None,
                         help="jaw normal force [N]; default: hold-payload: the friction grip "
                              "of the payload; trajectory: 0 (empty claw)")
-    parser.add_argument("-o", "--out", type=Path, default=DEFAULT_OUT, metavar="OUT_DIR",
+    parser.add_argument("-o", "--out", type=output_folder(), default=str(DEFAULT_OUT),
+                        metavar="OUT_DIR",
                         help=f"output folder (default: {DEFAULT_OUT})")
     parser.set_defaults(handler=run_actuation)

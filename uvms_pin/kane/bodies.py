@@ -76,6 +76,10 @@ def water_bodies(
         except HydrodynamicsError as exc:
             raise HydroModelError(str(exc), path=tree.label) from exc
         M_A = hydro.added_mass_L
+        if not np.all(np.isfinite(M_A)):
+            raise HydroModelError("the added mass of the link's shapes is not finite (it "
+                                  "overflows double precision): the shapes are too large",
+                                  path=tree.label, element=f"link '{link.name}'")
         sizes = np.array([[np.linalg.norm(M_A[i:i + 3, j:j + 3], 2) for j in (0, 3)]
                           for i in (0, 3)])
         bodies.append(WaterBody(index, link.name, hydro, sizes))

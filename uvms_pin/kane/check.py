@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
+from uvms_pin.cli_args import count, nonnegative_float, urdf_file
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion
@@ -52,6 +53,8 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 VEHICLE_SPEEDS = ("u", "v", "w", "p", "q", "r")
+MAX_STATES = 10_000
+"""Largest number of random states ``uvms check --states`` accepts."""
 MAX_CURRENT = 2.0
 """Largest current speed of the random states [m/s]."""
 
@@ -166,9 +169,10 @@ class CheckReport:
 
 def _joint_range(lower: float, upper: float) -> tuple[float, float]:
     """Sampling range of a joint: its limits widened by 1 (beyond the limits too)."""
-    if math.isfinite(lower) and math.isfinite(upper):
+    lower, upper = float(lower), float(upper)  # Python floats: inf, no overflow warning
+    if math.isfinite(lower) and math.isfinite(upper) and math.isfinite(upper - lower + 2.0):
         return lower - 1.0, upper + 1.0
-    return -4.0 * math.pi, 4.0 * math.pi
+    return -4.0 * math.pi, 4.0 * math.pi  # unbounded, or too wide to sample uniformly
 
 
 def random_states(kane: KaneUVMS, rng: np.random.Generator, n: int) -> tuple[CheckState, ...]:
@@ -358,11 +362,13 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
         "hydrodynamic term's generalized force between the Pinocchio path and the Kane "
         "path on random states (exit status 1 above the tolerance).",
     )
-    p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
-    p.add_argument("--states", type=int, default=50, metavar="N",
-                   help="number of random states (default: 50)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    p.add_argument("--tolerance", type=float, default=DEFAULT_RTOL, metavar="T",
+    p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
+                   help="URDF file (default: bundled model)")
+    p.add_argument("--states", type=count(1, MAX_STATES), default=50, metavar="N",
+                   help=f"number of random states, 1 to {MAX_STATES} (default: 50)")
+    p.add_argument("--seed", type=count(0, 2**63 - 1), default=0,
+                   help="random seed, >= 0 (default: 0)")
+    p.add_argument("--tolerance", type=nonnegative_float, default=DEFAULT_RTOL, metavar="T",
                    help=f"largest relative difference (default: {DEFAULT_RTOL:g})")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
     handler: Callable[[argparse.Namespace], int] = _cmd_check

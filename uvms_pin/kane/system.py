@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike, NDArray
 from hydrodynamics import Fluid
 from uvms_pin._arrays import as_configuration, as_vector
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
+from uvms_pin.errors import StateError
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -71,6 +72,26 @@ class KaneForces:
         for term in TERMS:
             out = out + self.terms[term]
         return out
+
+
+def _solve_mass_matrix(M: FloatArray, rhs: FloatArray) -> FloatArray:
+    """``M^-1 rhs`` by Cholesky; a project error when M or rhs is not finite or M not SPD.
+
+    Raises:
+        StateError: when M or rhs holds a non-finite entry (the model's or the state's
+            values overflow), or M is not positive-definite at this state.
+    """
+    if not (np.all(np.isfinite(M)) and np.all(np.isfinite(rhs))):
+        raise StateError("Kane path: the mass matrix or the generalized forces overflow at "
+                         f"this state (largest entries {np.max(np.abs(M)):.3g} and "
+                         f"{np.max(np.abs(rhs)):.3g}): the model's or the state's values "
+                         "are too large")
+    try:
+        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), rhs)
+    except np.linalg.LinAlgError as exc:
+        raise StateError(f"Kane path: the mass matrix is not positive-definite at this state "
+                         f"({exc}); a link without inertia on a free axis, or values too "
+                         "large for double precision") from exc
 
 
 class KaneUVMS:
@@ -354,7 +375,7 @@ class KaneUVMS:
         motions = link_motions(self._tree, q, v)
         M = self._mass_matrix(motions).value
         rhs = control_force(self._tree, motions, tau) - self._nonlinear(motions).value
-        return scipy.linalg.cho_solve(scipy.linalg.cho_factor(M), rhs)
+        return _solve_mass_matrix(M, rhs)
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = -(F*(a) + F_env)`` that produces acceleration a."""

@@ -215,6 +215,7 @@ def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) ->
 
 def _unit(axis: FloatArray | None) -> FloatArray:
     a = np.array([1.0, 0.0, 0.0]) if axis is None else np.asarray(axis, dtype=np.float64)
+    a = a / float(np.max(np.abs(a)))  # first by the largest entry: no overflow in the norm
     return a / float(np.linalg.norm(a))
 
 

@@ -18,7 +18,22 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-__all__ = ["add_export_html_command", "cmd_export_html"]
+from uvms_pin.cli_args import float_range, output_file, trajectory_file
+
+__all__ = ["MAX_FPS", "add_export_html_command", "cmd_export_html"]
+
+MAX_FPS = 240.0
+"""Largest ``--fps`` [1/s] (a browser shows at most a few hundred frames per second)."""
+
+
+def _folder(text: str) -> Path:
+    """An existing folder (``--mesh-dir``)."""
+    path = Path(text)
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path is not accepted")
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"no such folder: '{path}'")
+    return path
 
 
 def _format_size(size: int) -> str:
@@ -52,12 +67,12 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
         description="Write one HTML file that plays the trajectory in a browser, with no "
                     "Python, server or network (meshcat's viewer is inlined).",
     )
-    p.add_argument("trajectory", type=Path, metavar="TRAJECTORY_FILE",
+    p.add_argument("trajectory", type=trajectory_file, metavar="TRAJECTORY_FILE",
                    help="trajectory file (.npz) written by uvms simulate / Trajectory.save")
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT.html",
+    p.add_argument("-o", "--output", type=output_file, required=True, metavar="OUT.html",
                    help="HTML file to write")
-    p.add_argument("--fps", type=float, default=30.0,
-                   help="animation frame rate [1/s] (default: 30)")
+    p.add_argument("--fps", type=float_range(0.0, MAX_FPS, lo_open=True), default=30.0,
+                   help=f"animation frame rate [1/s], at most {MAX_FPS:g} (default: 30)")
     p.add_argument("--loop", action="store_true", help="repeat the animation forever")
     p.add_argument("--paused", action="store_true", help="do not start playing on opening")
     p.add_argument("--no-path", action="store_true", help="do not draw the vehicle's path")
@@ -65,7 +80,7 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
     p.add_argument("--camera", choices=("auto", "fixed", "follow"), default="auto",
                    help="fixed view of the whole motion, or follow the vehicle; auto follows "
                         "when the vehicle travels farther than the robot is wide")
-    p.add_argument("--mesh-dir", type=Path, action="append", default=[], metavar="DIR",
+    p.add_argument("--mesh-dir", type=_folder, action="append", default=[], metavar="DIR",
                    help="folder where the URDF's mesh files are looked up (repeatable)")
     p.set_defaults(handler=cmd_export_html)
     return p
