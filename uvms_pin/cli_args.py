@@ -59,6 +59,21 @@ def _named(fn: Callable[[str], object], name: str) -> Callable[[str], object]:
     return fn
 
 
+def _path_checker(fn: Callable[[str], Path]) -> Callable[[str], Path]:
+    """Turn an OSError of a path check (a name too long, a loop of links) into a message."""
+
+    def parse(text: str) -> Path:
+        try:
+            return fn(text)
+        except OSError as exc:
+            shown = text if len(text) <= 80 else text[:77] + "..."
+            raise argparse.ArgumentTypeError(
+                f"cannot use the path '{shown}': {exc.strerror or exc}") from None
+
+    parse.__doc__ = fn.__doc__
+    return _named(parse, fn.__name__)  # type: ignore[return-value]
+
+
 def _parse_float(text: str) -> float:
     try:
         return float(text)
@@ -219,7 +234,7 @@ def existing_file(kind: str = "file") -> Callable[[str], Path]:
                                              f"(permission denied)")
         return path
 
-    return _named(parse, kind)  # type: ignore[return-value]
+    return _path_checker(_named(parse, kind))  # type: ignore[arg-type]
 
 
 input_file = existing_file("file")
@@ -230,6 +245,7 @@ trajectory_file = existing_file("trajectory file")
 """An existing, readable trajectory file (``.npz``)."""
 
 
+@_path_checker
 def output_file(text: str) -> Path:
     """A file that can be written: new, or an existing regular file to replace.
 
@@ -272,4 +288,4 @@ def output_folder(*subfolders: str) -> Callable[[str], Path]:
                                                  f"a folder")
         return path
 
-    return _named(parse, "output folder")  # type: ignore[return-value]
+    return _path_checker(_named(parse, "output folder"))  # type: ignore[arg-type]

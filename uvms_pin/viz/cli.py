@@ -31,7 +31,11 @@ def _folder(text: str) -> Path:
     path = Path(text)
     if not text.strip():
         raise argparse.ArgumentTypeError("an empty path is not accepted")
-    if not path.is_dir():
+    try:
+        found = path.is_dir()
+    except OSError as exc:  # e.g. a name too long
+        raise argparse.ArgumentTypeError(f"cannot use '{text[:80]}': {exc.strerror}") from None
+    if not found:
         raise argparse.ArgumentTypeError(f"no such folder: '{path}'")
     return path
 
