@@ -16,6 +16,7 @@ replaced after parsing by a stub that records the checked arguments.
 from __future__ import annotations
 
 import argparse
+import shutil
 import warnings
 from pathlib import Path
 
@@ -54,6 +55,8 @@ def places(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
     (root / "folder").mkdir()
     (root / "link").symlink_to(root / "file.txt")
     (root / "dangling").symlink_to(root / "nowhere")
+    urdf = root / "arm6.urdf"  # a copy: `uvms urdf -o @urdf` may overwrite it
+    shutil.copyfile(DATA / "arm6.urdf", urdf)
     trajectory = root / "run.npz"
     assert cli.main(["simulate", "--duration", "0.1", "--move-time", "0.05", "--motion-start",
                      "0", "-o", str(trajectory), "--quiet"]) == 0
@@ -65,7 +68,7 @@ def places(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
         "link_to_file": str(root / "link"),
         "dangling": str(root / "dangling"),
         "proc": "/proc/uvms-fuzz/out",
-        "urdf": str(DATA / "arm6.urdf"),
+        "urdf": str(urdf),
         "trajectory": str(trajectory),
         "new_file": str(root / "out" / "new.html"),
         "new_folder": str(root / "results"),
@@ -124,6 +127,7 @@ def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_option_of_every_command(command, places, stubbed, capsys):
+    before = {p: p.read_bytes() for p in DATA.iterdir()}
     @settings(max_examples=25, deadline=None, derandomize=True, database=None,
               suppress_health_check=list(HealthCheck))
     @given(invocations(command))
@@ -142,7 +146,7 @@ def test_every_option_of_every_command(command, places, stubbed, capsys):
                 argv, captured.err)
 
     run()
-
+    assert {p: p.read_bytes() for p in DATA.iterdir()} == before  # nothing outside tmp
 
 def test_the_walk_finds_every_option():
     """The parser walk sees the options (a new option is fuzzed automatically)."""
