@@ -5,7 +5,8 @@ new option is fuzzed without touching this file. Each example runs
 ``uvms_pin.cli.main(argv)`` in-process with random values (numbers including nan,
 inf, negative and huge ones, empty strings, garbage, paths to files, folders,
 nonexistent places, symbolic links, valid inputs) and asserts: no traceback, exit
-status 0 or 2, and a failure is one line ``uvms <command>: error: ...``.
+status 0 or 2 (``check``: 1 too, a difference above the tolerance), and a failure
+is one line ``uvms <command>: error: ...``.
 
 Work is bounded through the arguments (a tiny ``--duration`` and ``--states 1``
 appended last: argparse still checks the fuzzed value first); only ``paper`` and
@@ -35,6 +36,8 @@ PATH_KINDS = ("file", "folder", "missing", "below_file", "link_to_file", "dangli
               "proc", "urdf", "trajectory", "new_file", "new_folder")
 BOUNDS = {"simulate": ["--duration", "0.04", "--quiet"], "check": ["--states", "1"]}
 """Appended after the fuzzed options (the last value wins; the fuzzed one is checked)."""
+ALLOWED_EXIT = {"check": (0, 1, 2)}
+"""``uvms check`` exits 1 when a difference exceeds the tolerance (``--tolerance 0``)."""
 
 
 def _commands() -> dict[str, list[argparse.Action]]:
@@ -75,12 +78,31 @@ def places(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
     }
 
 
-def _value(action: argparse.Action) -> st.SearchStrategy[str]:
-    pool = [st.sampled_from(NUMBERS), st.sampled_from(GARBAGE),
-            st.sampled_from(PATH_KINDS).map(lambda k: f"@{k}")]
+def _plausible(action: argparse.Action) -> list[str]:
+    """Values that may well be valid: the default, the right kind of path, the choices."""
+    values: list[str] = []
+    default = action.default
+    for item in default if isinstance(default, list) else [default]:
+        if isinstance(item, (str, int, float, Path)) and not isinstance(item, bool):
+            values.append(str(item))
+    dest = action.dest.lower()
+    for word, place in (("urdf", "@urdf"), ("trajectory", "@trajectory"),
+                        ("html", "@new_file"), ("out", "@new_folder")):
+        if word in dest:
+            values.append(place)
     if action.choices:
-        pool.append(st.sampled_from([str(c) for c in action.choices]))
-    return st.one_of(pool)
+        values += [str(c) for c in action.choices]
+    return values
+
+
+def _value(action: argparse.Action) -> st.SearchStrategy[str]:
+    hostile = st.one_of(st.sampled_from(NUMBERS), st.sampled_from(GARBAGE),
+                        st.sampled_from(PATH_KINDS).map(lambda k: f"@{k}"))
+    plausible = _plausible(action)
+    if not plausible:
+        return hostile
+    # about half of the values plausible, so that valid runs (exit 0) happen too
+    return st.one_of(hostile, st.sampled_from(plausible))
 
 
 def _nargs(action: argparse.Action) -> st.SearchStrategy[int]:
@@ -97,13 +119,15 @@ def _nargs(action: argparse.Action) -> st.SearchStrategy[int]:
 def invocations(draw: st.DrawFn, command: str) -> list[str]:
     """One argv of ``command``: a random subset of its options with random values."""
     argv = [command]
+    options = [a for a in COMMANDS[command] if a.option_strings]
+    rarely = max(3, len(options) // 3)  # about three options per run
     for action in COMMANDS[command]:
         if not action.option_strings:  # positional: usually given
             if action.nargs == "?" and not draw(st.booleans()):
                 continue
             argv += [draw(_value(action))]
             continue
-        if not draw(st.integers(0, 2)) == 0:  # each option present one time in three
+        if draw(st.integers(0, rarely - 1)) != 0:
             continue
         argv.append(draw(st.sampled_from(action.option_strings)))
         if action.nargs == 0:
@@ -128,7 +152,7 @@ def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_option_of_every_command(command, places, stubbed, capsys):
     before = {p: p.read_bytes() for p in DATA.iterdir()}
-    @settings(max_examples=25, deadline=None, derandomize=True, database=None,
+    @settings(max_examples=40, deadline=None, derandomize=True, database=None,
               suppress_health_check=list(HealthCheck))
     @given(invocations(command))
     def run(argv: list[str]) -> None:
@@ -139,7 +163,7 @@ def test_every_option_of_every_command(command, places, stubbed, capsys):
             code = cli.main(argv)
         captured = capsys.readouterr()
         assert "Traceback" not in captured.err, (argv, captured.err)
-        assert code in (0, 2), (argv, code, captured.err)
+        assert code in ALLOWED_EXIT.get(command, (0, 2)), (argv, code, captured.err)
         if code == 2:
             lines = captured.err.strip().splitlines()
             assert len(lines) == 1 and lines[0].startswith(f"uvms {command}: error: "), (
