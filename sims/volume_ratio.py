@@ -44,6 +44,7 @@ from uvms_pin.cli_args import (
     nonnegative_float,
     output_folder,
     positive_float,
+    scheduler_address,
 )
 from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
@@ -699,7 +700,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", type=count(1, 1024), default=None,
                         help="local worker processes, 1 to 1024 (default: CPU count; "
                              "1: serial)")
-    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", default=None,
+    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address,
+                        default=None,
                         help="run the cases on a Dask cluster ('local' for a LocalCluster)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -48,6 +49,7 @@ __all__ = [
     "trajectory_file",
     "output_file",
     "output_folder",
+    "scheduler_address",
 ]
 
 MAX_COUNT = 10**9
@@ -289,3 +291,22 @@ def output_folder(*subfolders: str) -> Callable[[str], Path]:
         return path
 
     return _path_checker(_named(parse, "output folder"))  # type: ignore[arg-type]
+
+
+_ADDRESS = re.compile(r"^(?:(tcp|tls|ws|wss|inproc|ucx)://)?([A-Za-z0-9_.\-]+|\[[0-9A-Fa-f:]+\])"
+                      r":([0-9]{1,5})$")
+
+
+def scheduler_address(text: str) -> str:
+    """A Dask scheduler address ``[tcp://]host:port`` (port 1 to 65535), or ``local``.
+
+    Raises:
+        argparse.ArgumentTypeError: for anything else (checked before connecting).
+    """
+    if text == "local":
+        return text
+    match = _ADDRESS.match(text)
+    if match is None or not 1 <= int(match.group(3)) <= 65535:
+        raise argparse.ArgumentTypeError(
+            f"must be 'local' or a scheduler address [tcp://]host:port, got {text!r}")
+    return text

@@ -85,6 +85,24 @@ def test_paper_bad_workers_is_one_line(value, tmp_path, monkeypatch, capsys):
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("value", ["garbage", "", "tcp://host", "host:99999", "a b:1"])
+def test_paper_bad_dask_address_is_refused_before_connecting(value, tmp_path, monkeypatch,
+                                                             capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["paper", "--out", str(tmp_path / "out"), "--dask", value, "--no-html",
+                 "--no-critical", "--quiet"]) == 2
+    assert "argument --dask: must be 'local' or a scheduler address" in one_line_error(
+        capsys, "paper")
+    assert not (tmp_path / "out").exists()
+
+
+def test_scheduler_addresses_accepted():
+    from uvms_pin.cli_args import scheduler_address
+
+    for text in ("local", "tcp://127.0.0.1:8786", "scheduler:8786", "tls://[::1]:8786"):
+        assert scheduler_address(text) == text
+
+
 # ------------------------------------------------------------------ uvms simulate
 @pytest.mark.parametrize("value", ["nan", "inf", "-inf", "0", "-0.01", "1e-400", "x"])
 def test_simulate_bad_output_dt_is_one_line(value, tmp_path, capsys):
