@@ -21,6 +21,7 @@ import sys
 import tempfile
 import time
 import traceback
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import NoReturn
@@ -57,6 +58,8 @@ EXIT_INTERRUPTED = 130
 """Ctrl-C (128 + SIGINT, the shell's convention)."""
 
 Handler = Callable[[argparse.Namespace], int]
+
+_NUMPY_FLOAT_WARNINGS = r"(overflow|invalid value|divide by zero|underflow) encountered"
 
 MAX_STEPS = 10**8
 """Largest number of integration steps ``uvms simulate`` accepts (duration / dt)."""
@@ -351,7 +354,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                   file=sys.stderr)
             return EXIT_USAGE
         handler: Handler = args.handler
-        return handler(args)
+        with warnings.catch_warnings():
+            # numpy's floating-point warnings are not the answer: a value that overflows
+            # ends in a project error (one line), not in warning lines around it
+            warnings.filterwarnings("ignore", category=RuntimeWarning,
+                                    message=_NUMPY_FLOAT_WARNINGS)
+            return handler(args)
     except (UVMSError, HydrodynamicsError) as exc:
         print(f"{command}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE

@@ -7,6 +7,7 @@ Each test here failed on the code before the fix (a traceback, an exception out 
 from __future__ import annotations
 
 import re
+import subprocess
 import sys
 import tempfile
 import warnings
@@ -188,6 +189,18 @@ def test_check_on_a_degenerate_model_is_one_line(name, tmp_path, capsys):
         code = main(["check", str(path), "--states", "2"])
     assert code == 2
     assert expected in one_line_error(capsys, "check")
+
+
+def test_overflow_warnings_do_not_add_lines(tmp_path):
+    """In a real process numpy's RuntimeWarnings printed extra lines around the error."""
+    source, old, new, expected = DEGENERATE["huge_mass"]
+    path = _mutated(tmp_path, "huge_mass", source, old, new)
+    result = subprocess.run([sys.executable, "-m", "uvms_pin.cli", "check", str(path),
+                             "--states", "1"], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("uvms check: error: "), result.stderr
+    assert expected in lines[0]
 
 
 def test_check_samples_joints_with_huge_limits(tmp_path, capsys):
