@@ -151,6 +151,27 @@ def test_diverging_simulation_saves_the_partial_trajectory(tmp_path, capsys):
     assert len(partial) >= 1 and partial.t[0] == 0.0
 
 
+def test_interrupted_simulation_saves_and_says_where(tmp_path, monkeypatch, capsys):
+    import uvms_pin.sim as sim
+    from uvms_pin.sim import SimulationInterrupted, Trajectory
+
+    first = tmp_path / "first.npz"
+    assert main(["simulate", "--duration", "0.06", "-o", str(first), "--quiet"]) == 0
+    capsys.readouterr()
+    partial = Trajectory.load(first)
+
+    def interrupted(*args, **kwargs):
+        raise SimulationInterrupted("interrupted at t = 0.06 s", time=0.06, trajectory=partial)
+
+    monkeypatch.setattr(sim, "simulate", interrupted)
+    out = tmp_path / "interrupted.npz"
+    assert main(["simulate", "--duration", "5", "-o", str(out), "--quiet"]) == 130
+    err = capsys.readouterr().err
+    assert err == (f"uvms simulate: interrupted at t = 0.06 s; saved the {len(partial)} samples "
+                   f"computed to {out}\n")
+    assert len(Trajectory.load(out)) == len(partial)
+
+
 # ------------------------------------------------------------------ uvms info / check
 def _mutated(tmp_path: Path, name: str, source: str, old: str, new: str) -> Path:
     text = (DATA / source).read_text()
