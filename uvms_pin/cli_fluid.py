@@ -10,37 +10,13 @@ URDF's simulator plugin blocks give (``<fluid_density>``, ``<uniform_fluid_densi
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
+from uvms_pin.cli_args import nonnegative_float, positive_float
 from uvms_pin.fluid_choice import FRESH_WATER_DENSITY, FluidChoice, choose_fluid
 from uvms_pin.urdf import read_hydro_parameters, read_urdf
 
 __all__ = ["add_fluid_arguments", "fluid_from_arguments"]
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
-    return value
-
-
-def _density(text: str) -> float:
-    value = _number(text)
-    if value <= 0.0:
-        raise argparse.ArgumentTypeError(f"must be > 0 [kg/m^3], got {text!r}")
-    return value
-
-
-def _gravity(text: str) -> float:
-    value = _number(text)
-    if value < 0.0:
-        raise argparse.ArgumentTypeError(f"must be >= 0 [m/s^2], got {text!r}")
-    return value
 
 
 def add_fluid_arguments(parser: argparse.ArgumentParser) -> None:
@@ -48,11 +24,11 @@ def add_fluid_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("fluid (default: the URDF's plugin blocks, else "
                                       "seawater 1025 kg/m^3, g = 9.8 m/s^2)")
     density = group.add_mutually_exclusive_group()
-    density.add_argument("--rho", type=_density, default=None, metavar="KG_M3",
+    density.add_argument("--rho", type=positive_float, default=None, metavar="KG_M3",
                          help="fluid density [kg/m^3]")
     density.add_argument("--fresh-water", action="store_true",
                          help=f"fresh water, rho = {FRESH_WATER_DENSITY:g} kg/m^3")
-    group.add_argument("--g", type=_gravity, default=None, metavar="M_S2",
+    group.add_argument("--g", type=nonnegative_float, default=None, metavar="M_S2",
                        help="gravity [m/s^2]")
 
 
