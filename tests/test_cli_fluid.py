@@ -52,18 +52,17 @@ def test_info_bundled_says_default_density(capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["info", "--rho", "-1"], "argument --rho: must be > 0"),
-    (["info", "--rho", "nan"], "argument --rho: must be finite"),
-    (["info", "--g", "-9.8"], "argument --g: must be >= 0"),
+    (["info", "--rho", "-1"], "argument --rho: must be a finite number > 0, got '-1'"),
+    (["info", "--rho", "nan"], "argument --rho: must be a finite number > 0, got 'nan'"),
+    (["info", "--g", "-9.8"], "argument --g: must be a finite number >= 0, got '-9.8'"),
     (["info", "--rho", "1000", "--fresh-water"], "not allowed with argument"),
-    (["check", "--rho", "0"], "argument --rho: must be > 0"),
-    (["simulate", "--g", "x"], "argument --g: must be a number"),
+    (["check", "--rho", "0"], "argument --rho: must be a finite number > 0, got '0'"),
+    (["simulate", "--g", "x"], "argument --g: not a number: 'x'"),
 ])
 def test_bad_fluid_options(argv, message, capsys):
-    with pytest.raises(SystemExit) as info:
-        main(argv)
-    assert info.value.code == 2
-    assert message in capsys.readouterr().err
+    assert main(argv) == 2  # one line on stderr, no SystemExit (docs/robustness.md)
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
 
 
 def test_check_in_the_files_fluid_and_in_fresh_water(capsys):

@@ -185,16 +185,18 @@ def test_info_on_an_overflowing_cylinder_is_one_line(tmp_path, capsys):
     path = _mutated(tmp_path, "cyl308", "shapes.urdf", 'radius="0.03"', 'radius="1e308"')
     assert main(["info", str(path)]) == 2
     line = one_line_error(capsys, "info")
-    assert "link 'cyl'" in line and "radius=1e+308" in line and "volume of inf" in line
+    # the description's load limits refuse it before any volume is computed
+    assert "link 'cyl'" in line and "radius must lie in [1e-06, 1e+06] m, got 1e+308" in line
 
 
 DEGENERATE = {
-    # a joint axis whose norm overflows (the Kane path's normalization gave a zero axis)
+    # a joint axis whose norm overflows (the Kane path's normalization gave a zero axis);
+    # the description's load limits refuse it first
     "huge_axis": ("arm6.urdf", '<axis xyz="0 0 1"/>', '<axis xyz="1e308 1e308 0"/>',
-                  "not positive-definite"),
-    # a link mass whose products overflow: the Kane mass matrix is not finite
+                  "joint 'j1': axis [1e+308, 1e+308, 0.0] is longer than the limit"),
+    # a link mass whose products overflow (the Kane mass matrix was not finite)
     "huge_mass": ("arm6.urdf", '<mass value="1.2"/>', '<mass value="1e300"/>',
-                  "not positive-definite"),
+                  "link 'l1': mass 1e+300 exceeds the limit"),
     # a cylinder whose added mass overflows (inf - inf in the Kane body table)
     "huge_link": ("arm6.urdf", '<cylinder radius="0.05" length="0.12"/>',
                   '<cylinder radius="1e100" length="1e100"/>', "link 'l1'"),
