@@ -30,9 +30,11 @@ def _format_range(lo: float, hi: float, kind: str) -> str:
 
 def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
+    from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
 
-    uvms = UVMS.from_urdf(args.urdf, locked_joints=() if args.keep_claw else None)
+    path, fluid = resolve_model(args.model or args.urdf)
+    uvms = UVMS.from_urdf(path, fluid=fluid, locked_joints=() if args.keep_claw else None)
     rho = uvms.fluid.rho
     desc = uvms.description
     print(f"model      {desc.robot_name}  ({uvms.path})")
@@ -63,7 +65,22 @@ def cmd_info(args: argparse.Namespace) -> int:
     if root is not None and root.name == desc.root_link and total_v > root.volume:
         ratio = (total_v - root.volume) / root.volume
         print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
+    _print_equilibrium(uvms)
     return 0
+
+
+def _print_equilibrium(uvms: object) -> None:
+    """The static attitude at the neutral joint positions (:func:`uvms_pin.trim.equilibrium`)."""
+    from uvms_pin.trim import TrimError, equilibrium
+
+    try:
+        eq = equilibrium(uvms)  # type: ignore[arg-type]
+    except TrimError as exc:
+        print(f"equilibrium  none: {exc}")
+        return
+    print(f"equilibrium  (joints at zero) roll {eq.roll_deg:+.2f} deg, pitch "
+          f"{eq.pitch_deg:+.2f} deg, net force {eq.net_force:+.3g} N, depth drift "
+          f"{eq.depth_drift:+.3g} m/s, |c_B - c_G| = {1000 * eq.righting_arm:.1f} mm")
 
 
 def cmd_urdf(args: argparse.Namespace) -> int:
@@ -158,6 +175,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
     from uvms_pin.actuation.cli import add_actuation_command
     from uvms_pin.kane.check import add_check_command
     from uvms_pin.viz.cli import add_export_html_command
+    from uvms_sims.replay import add_replay_command
     from uvms_sims.volume_ratio import add_paper_command
 
     commands: list[Callable[[argparse._SubParsersAction], None]] = [
@@ -167,6 +185,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
         add_export_html_command,
         add_actuation_command,
         add_bench_command,
+        add_replay_command,
     ]
     return commands
 
@@ -182,10 +201,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
     p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    p.add_argument("--model", default=None,
+                   help="bundled model by name (e.g. bluerov2_heavy_alpha5), instead of a URDF")
     p.set_defaults(handler=cmd_info)
 
     p = sub.add_parser("urdf", help="write the URDF of a preset")
-    p.add_argument("--preset", default="paper", help="preset name (default: paper)")
+    p.add_argument("--preset", default="paper",
+                   help="preset name: paper (default) or bluerov2-heavy-alpha5")
     p.add_argument("-o", "--output", default=None, help="output file (default: stdout)")
     p.set_defaults(handler=cmd_urdf)
 

@@ -23,7 +23,15 @@ from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.system import UVMS
 
-__all__ = ["MassProperties", "TrimResult", "TrimError", "trim_preset", "mass_properties"]
+__all__ = [
+    "Equilibrium",
+    "MassProperties",
+    "TrimResult",
+    "TrimError",
+    "equilibrium",
+    "trim_preset",
+    "mass_properties",
+]
 
 FloatArray = NDArray[np.float64]
 
@@ -158,3 +166,125 @@ def trim_preset(
         vehicle_com=tuple(float(x) for x in vehicle_com),
     )
     return TrimResult(trimmed, float(displaced), cog, cob)
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """The static attitude of a floating UVMS with its joints held, and its drift.
+
+    Attributes:
+        roll: Equilibrium roll phi [rad] (ZYX Euler, FLU body in z-up world).
+        pitch: Equilibrium pitch theta [rad].
+        net_force: Buoyancy minus weight of the whole system [N] (> 0: it rises).
+        depth_drift: Steady vertical speed under the net force and the damping at
+            the equilibrium attitude [m/s] (> 0: up), 0 when neutrally buoyant.
+        center_of_gravity: System center of gravity in {0} [m], shape (3,).
+        center_of_buoyancy: System center of buoyancy in {0} [m], shape (3,).
+        righting_arm: |c_B - c_G| [m] (the metacentric height of a submerged body).
+    """
+
+    roll: float
+    pitch: float
+    net_force: float
+    depth_drift: float
+    center_of_gravity: FloatArray
+    center_of_buoyancy: FloatArray
+    righting_arm: float
+
+    @property
+    def roll_deg(self) -> float:
+        """Roll [deg]."""
+        return float(np.degrees(self.roll))
+
+    @property
+    def pitch_deg(self) -> float:
+        """Pitch [deg]."""
+        return float(np.degrees(self.pitch))
+
+
+def _attitude_quaternion(roll: float, pitch: float) -> FloatArray:
+    """Quaternion (x, y, z, w) of R = Ry(pitch) Rx(roll) (zero yaw)."""
+    cr, sr = np.cos(roll / 2), np.sin(roll / 2)
+    cp, sp = np.cos(pitch / 2), np.sin(pitch / 2)
+    return np.array([sr * cp, cr * sp, -sr * sp, cr * cp])
+
+
+def equilibrium(uvms: UVMS, joint_positions: ArrayLike | None = None) -> Equilibrium:
+    """Static roll and pitch of ``uvms`` with the joints held at ``joint_positions``.
+
+    Gravity ``-W e_z`` acts at the system's center of gravity c_G and buoyancy
+    ``B e_z`` (``B = rho g V``) at its center of buoyancy c_B (DESIGN.md, eq. 40.9).
+    Their moment about c_G, ``(R (c_B - c_G)) x B e_z``, vanishes when c_B is
+    straight above c_G: with ``u = (c_B - c_G) / |c_B - c_G|`` in {0} and
+    ``R^T e_z = [-sin(theta), sin(phi) cos(theta), cos(phi) cos(theta)]``,
+    ``theta = asin(-u_x)`` and ``phi = atan2(u_y, u_z)`` (the stable branch, c_B above).
+    The net force ``B - W`` makes the system rise or sink; its steady speed
+    ``depth_drift`` solves ``e_z . R D(nu) nu = B - W`` for a vertical world velocity,
+    with D the model's damping (all bodies, :meth:`UVMS.damping_forces`).
+
+    Args:
+        uvms: The system (its first body the vehicle).
+        joint_positions: Joint positions [rad or m], shape (nq - 7,) (default zeros).
+
+    Returns:
+        The equilibrium.
+
+    Raises:
+        TrimError: for a wrong number of joint positions, or when c_B and c_G
+            coincide (no restoring moment: every attitude is an equilibrium).
+    """
+    q = uvms.neutral()
+    if joint_positions is not None:
+        joints = np.asarray(joint_positions, dtype=np.float64).reshape(-1)
+        if joints.shape != (uvms.nq - 7,) or not np.all(np.isfinite(joints)):
+            raise TrimError(f"joint_positions must be {uvms.nq - 7} finite numbers, got "
+                            f"{joint_positions!r}")
+        q[7:] = joints
+    props = mass_properties(uvms, q)
+    rho, g = uvms.fluid.rho, uvms.fluid.g
+    mass = props.vehicle_mass + props.arm_mass
+    volume = props.vehicle_volume + props.arm_volume
+    c_G = (props.vehicle_mass * props.vehicle_com + props.arm_mass * props.arm_com) / mass
+    c_B = props.center_of_buoyancy
+    arm = c_B - c_G
+    length = float(np.linalg.norm(arm))
+    if length < 1e-12:
+        raise TrimError("the centers of gravity and buoyancy coincide: no restoring moment, "
+                        "no unique equilibrium attitude")
+    u = arm / length
+    pitch = float(np.arcsin(np.clip(-u[0], -1.0, 1.0)))
+    roll = float(np.arctan2(u[1], u[2]))
+    net = float(rho * g * volume - mass * g)
+    q[3:7] = _attitude_quaternion(roll, pitch)
+    return Equilibrium(roll=roll, pitch=pitch, net_force=net,
+                       depth_drift=_drift_speed(uvms, q, net), center_of_gravity=c_G,
+                       center_of_buoyancy=c_B, righting_arm=length)
+
+
+def _drift_speed(uvms: UVMS, q: FloatArray, net_force: float) -> float:
+    """Vertical world speed w [m/s] at which the damping balances ``net_force`` [N]."""
+    if net_force == 0.0:
+        return 0.0
+    from scipy.optimize import brentq
+
+    quat = q[3:7]
+    x, y, z, w = quat
+    R_WB = np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+    def residual(speed: float) -> float:
+        v = np.zeros(uvms.nv)
+        v[:3] = R_WB.T @ np.array([0.0, 0.0, speed])
+        drag_up = -(R_WB @ uvms.damping_forces(q, v)[:3])[2]
+        return drag_up + net_force
+
+    bound = 0.1
+    while residual(np.sign(net_force) * bound) * np.sign(net_force) > 0.0 and bound < 100.0:
+        bound *= 2.0
+    if residual(np.sign(net_force) * bound) * np.sign(net_force) > 0.0:
+        return float(np.sign(net_force) * np.inf)  # no damping to balance it
+    lo, hi = sorted((0.0, float(np.sign(net_force) * bound)))
+    return float(brentq(residual, lo, hi, xtol=1e-10))

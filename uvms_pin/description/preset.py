@@ -260,13 +260,16 @@ PAPER_PRESET = UVMSPreset()
 PRESETS: dict[str, UVMSPreset] = {"paper": PAPER_PRESET}
 
 
-def get_preset(name: str) -> UVMSPreset:
-    """Look up a preset by name.
+def get_preset(name: str) -> Any:
+    """Look up a preset by name (``paper`` or ``bluerov2-heavy-alpha5``).
 
     Raises:
         PresetError: for an unknown name, listing the known ones.
     """
+    from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
+
+    known: dict[str, Any] = {**PRESETS, BLUEROV2_PRESET_NAME: BLUEROV2_HEAVY_ALPHA5}
     try:
-        return PRESETS[name]
+        return known[name]
     except KeyError:
-        raise PresetError(f"unknown preset {name!r}; known presets: {sorted(PRESETS)}") from None
+        raise PresetError(f"unknown preset {name!r}; known presets: {sorted(known)}") from None

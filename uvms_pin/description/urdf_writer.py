@@ -24,6 +24,7 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from uvms_pin._files import atomic_write_text
 from uvms_pin.description.preset import CylinderLink, JointRange, UVMSPreset
@@ -165,15 +166,18 @@ def _joint(
         )
 
 
-def preset_to_urdf(preset: UVMSPreset) -> str:
+def preset_to_urdf(preset: UVMSPreset | Any) -> str:
     """URDF text of the UVMS described by ``preset``.
 
     Args:
-        preset: The parameters.
+        preset: The parameters (a :class:`UVMSPreset`, or another preset type with a
+            ``to_urdf()`` method such as the BlueROV2 + Alpha 5 one).
 
     Returns:
         The URDF document as a string (deterministic: same preset, same text).
     """
+    if not isinstance(preset, UVMSPreset):
+        return str(preset.to_urdf())
     p = preset
     robot = ET.Element("robot", name=f"uvms_five_function_{p.name}")
     robot.append(ET.Comment(_HEADER.format(name=p.name)))
@@ -212,7 +216,7 @@ def preset_to_urdf(preset: UVMSPreset) -> str:
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
 
 
-def write_urdf(preset: UVMSPreset, path: str | Path) -> Path:
+def write_urdf(preset: UVMSPreset | Any, path: str | Path) -> Path:
     """Write :func:`preset_to_urdf` to ``path`` atomically; return the path.
 
     Raises:

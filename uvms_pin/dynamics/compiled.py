@@ -220,12 +220,48 @@ def _quintic_motion(t: float, times: np.ndarray, points: np.ndarray, pos: np.nda
 
 
 @njit(cache=True, nogil=True)
+def _piecewise_motion(t: float, breaks: np.ndarray, rows: np.ndarray, pos: np.ndarray,
+                      vel: np.ndarray, acc: np.ndarray) -> None:
+    """:class:`uvms_pin.sim.sampled_motion.SampledJointMotion` at t (same formulas).
+
+    ``rows[4 i + k]`` holds the coefficient of ``(t - breaks[i])^(3-k)`` of segment i;
+    outside ``[breaks[0], breaks[-1]]`` the joints rest at the end positions.
+    """
+    n = rows.shape[1]
+    last = breaks.shape[0] - 1
+    if t <= breaks[0] or t >= breaks[last]:
+        i = 0 if t <= breaks[0] else last - 1
+        s = 0.0 if t <= breaks[0] else breaks[last] - breaks[last - 1]
+        for j in range(n):
+            pos[j] = ((rows[4 * i, j] * s + rows[4 * i + 1, j]) * s
+                      + rows[4 * i + 2, j]) * s + rows[4 * i + 3, j]
+            vel[j] = 0.0
+            acc[j] = 0.0
+        return
+    i = np.searchsorted(breaks, t, side="right") - 1
+    s = t - breaks[i]
+    for j in range(n):
+        c3, c2, c1, c0 = rows[4 * i, j], rows[4 * i + 1, j], rows[4 * i + 2, j], rows[4 * i + 3, j]
+        pos[j] = ((c3 * s + c2) * s + c1) * s + c0
+        vel[j] = (3.0 * c3 * s + 2.0 * c2) * s + c1
+        acc[j] = 6.0 * c3 * s + 2.0 * c2
+
+
+@njit(cache=True, nogil=True)
 def _constrain(t: float, times: np.ndarray, points: np.ndarray, q: np.ndarray, v: np.ndarray,
                scratch: np.ndarray) -> None:
-    """Joint part of (q, v) set to the motion at t; its accelerations in scratch[2nd:3nd]."""
+    """Joint part of (q, v) set to the motion at t; its accelerations in scratch[2nd:3nd].
+
+    ``points`` with one row per time: quintic waypoints; with 4 rows per segment
+    (``4 (len(times) - 1)``): a piecewise cubic (a sampled motion).
+    """
     nd = v.shape[0] - 6
-    _quintic_motion(t, times, points, scratch[:nd], scratch[nd : 2 * nd],
-                    scratch[2 * nd : 3 * nd])
+    if points.shape[0] == times.shape[0]:
+        _quintic_motion(t, times, points, scratch[:nd], scratch[nd : 2 * nd],
+                        scratch[2 * nd : 3 * nd])
+    else:
+        _piecewise_motion(t, times, points, scratch[:nd], scratch[nd : 2 * nd],
+                          scratch[2 * nd : 3 * nd])
     q[7:] = scratch[:nd]
     v[6:] = scratch[nd : 2 * nd]
 
@@ -264,9 +300,10 @@ def rk4_run(core: int, q: np.ndarray, v: np.ndarray, step0: int, h: float, n_ste
     """Run ``n_steps`` RKMK4 steps from (q, v) at ``t = step0 h``, in place.
 
     Free dynamics under the constant generalized force ``tau`` when ``times`` is
-    empty; otherwise the joints follow the quintic waypoints ``(times, points)``
-    and the vehicle the partial dynamics under the constant ``thrust``. After each
-    step (q, v) is constrained to the motion and checked like
+    empty; otherwise the joints follow the quintic waypoints ``(times, points)`` (one
+    row per time) or the piecewise cubic ``(breaks, rows)`` (4 rows per segment, see
+    :func:`_piecewise_motion`), and the vehicle the partial dynamics under the
+    constant ``thrust``. After each step (q, v) is constrained to the motion and checked like
     :meth:`uvms_pin.sim.simulate._Run.check`.
 
     Returns:

@@ -2,6 +2,7 @@
 
 from uvms_pin.sim.motion import JointMotion, MotionError, QuinticWaypoints
 from uvms_pin.sim.replay import model_for_trajectory
+from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
 from uvms_pin.sim.trajectory import (
     Trajectory,
@@ -16,6 +17,7 @@ __all__ = [
     "JointMotion",
     "MotionError",
     "QuinticWaypoints",
+    "SampledJointMotion",
     "SimulationInterrupted",
     "Trajectory",
     "TrajectoryFileError",

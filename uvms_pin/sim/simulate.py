@@ -34,6 +34,7 @@ from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
+from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
 
@@ -171,13 +172,15 @@ class _Run:
 
         The compiled RKMK4 loop (:func:`uvms_pin.dynamics.compiled.rk4_run`) covers
         free dynamics under a constant force and the prescribed quintic-waypoint
-        motion with a constant thrust; a controller, a thrust law or another motion
-        type runs the Python loop.
+        motion or a :class:`SampledJointMotion` (its breaks and packed cubic
+        coefficients) with a constant thrust; a controller, a thrust law or another
+        motion type runs the Python loop.
         """
         if self.controller is not None or (self.thrust is not None
                                            and self.constant_thrust is None):
             return None
-        if self.motion is not None and not (isinstance(self.motion, QuinticWaypoints)
+        if self.motion is not None and not (isinstance(self.motion, (QuinticWaypoints,
+                                                                     SampledJointMotion))
                                             and self.motion.n_joints == self.nv - 6):
             return None
         thrust = self.constant_thrust if self.constant_thrust is not None else np.zeros(6)
@@ -185,6 +188,8 @@ class _Run:
         tau[:6] = thrust
         if self.motion is None:
             return tau, thrust, np.zeros(0), np.zeros((0, self.nv - 6))
+        if isinstance(self.motion, SampledJointMotion):
+            return tau, thrust, self.motion.breaks, self.motion.packed_coefficients
         return tau, thrust, np.asarray(self.motion.times), np.asarray(self.motion.waypoints)
 
     def record(self, t: float, q: FloatArray, v: FloatArray) -> None:

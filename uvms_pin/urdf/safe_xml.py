@@ -17,7 +17,7 @@ from defusedxml import DefusedXmlException
 
 from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError
 
-__all__ = ["URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
+__all__ = ["BUNDLED_MODELS", "URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
 
 BUNDLED_URDF_NAME = "uvms_five_function.urdf"
 
@@ -42,16 +42,33 @@ class URDFSource:
         return str(self.path) if self.path is not None else "<string>"
 
 
-def bundled_urdf_path() -> Path:
-    """Path of the bundled paper UVMS, ``urdf/uvms_five_function.urdf``.
+BUNDLED_MODELS = ("uvms_five_function", "bluerov2_heavy_alpha5")
+"""Names of the bundled models (``urdf/<name>.urdf``); the first is the default."""
+
+
+def bundled_urdf_path(name: str | None = None) -> Path:
+    """Path of a bundled model, by default the paper UVMS ``urdf/uvms_five_function.urdf``.
+
+    Args:
+        name: One of :data:`BUNDLED_MODELS` (e.g. ``"bluerov2_heavy_alpha5"``), or None.
 
     Installed, the file is the package data ``uvms_pin.bundled_urdf``; imported from a
     source checkout without installing, it is the repository's ``urdf/`` folder.
+
+    Raises:
+        URDFFileNotFoundError: for a name that is not a bundled model.
     """
+    if name is None:
+        file_name = BUNDLED_URDF_NAME
+    elif name in BUNDLED_MODELS:
+        file_name = f"{name}.urdf"
+    else:
+        raise URDFFileNotFoundError(
+            f"no bundled model named {name!r}; bundled: {', '.join(BUNDLED_MODELS)}")
     try:
-        return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(BUNDLED_URDF_NAME)))
+        return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(file_name)))
     except ModuleNotFoundError:
-        return Path(__file__).resolve().parents[2] / "urdf" / BUNDLED_URDF_NAME
+        return Path(__file__).resolve().parents[2] / "urdf" / file_name
 
 
 def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
