@@ -166,9 +166,11 @@ def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
         uvms.joint_names, cutoff_hz=config.cutoff_hz)
     q0[7:] = motion.positions(0.0)
     duration = motion.end
+    start = time.perf_counter()
     trajectory = simulate(uvms, q0, None, duration, motion=motion, dt=config.dt,
                           output_dt=config.output_dt,
                           notes={"trial": trial.name, "t0": t0})
+    trajectory.meta["notes"]["simulate_wall_s"] = time.perf_counter() - start
     return trajectory, motion
 
 
@@ -239,7 +241,8 @@ def run_case(case: Case) -> CaseResult:
              if config.time_shift == "auto" else float(config.time_shift))
     roll, pitch = trial.imu_roll_pitch_deg
     summary: dict[str, Any] = {"trial": trial.name, "window": list(window),
-                               "time_shift": shift, "wall_time_s": wall,
+                               "time_shift": shift, "case_wall_s": wall,
+                               "wall_time_s": trajectory.meta["notes"]["simulate_wall_s"],
                                "simulated_s": float(trajectory.duration),
                                "dropped": trial.dropped}
     summary.update(attitude_errors(t_sim, euler[:, 0], euler[:, 1], trial.imu_times, roll,
@@ -366,7 +369,7 @@ def write_report(summary_path: Path) -> Path:
         "",
         "| trial | pitch RMSE IMU [deg] | roll RMSE IMU [deg] | pitch RMSE mocap [deg] | "
         "roll RMSE mocap [deg] | rest roll/pitch [deg] | equilibrium roll/pitch [deg] | "
-        "shift [s] | wall [s] / simulated [s] |",
+        "shift [s] | simulate wall [s] / simulated [s] |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for name in sorted(trials):
@@ -456,6 +459,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     fmt.add_argument("--format", default="hinsdale-2023", help="built-in trial format")
     fmt.add_argument("--map", default=None, metavar="FILE.toml",
                      help="TOML mapping file for other CSV logs")
+    parser.add_argument("--data", type=Path, default=None, metavar="DIR",
+                        help="folder the TRIAL names are relative to (e.g. a checkout's "
+                             "data/hinsdale-data-2023)")
     parser.add_argument("--out", type=Path, default=Path("replay_results"),
                         help="output folder (default replay_results)")
     parser.add_argument("--window", type=float, nargs=2, metavar=("START", "END"),
@@ -478,7 +484,8 @@ def run_from_args(args: argparse.Namespace) -> int:
                           window=tuple(args.window) if args.window else None,
                           time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt)
     try:
-        trials = run_replay(args.trials, config, args.out, workers=args.workers,
+        prefixes = [str(args.data / t) if args.data else t for t in args.trials]
+        trials = run_replay(prefixes, config, args.out, workers=args.workers,
                             dask=args.dask, progress=not args.quiet)
     except KeyboardInterrupt:
         print(f"uvms replay: interrupted; finished trials are saved in {args.out / 'cases'}; "
