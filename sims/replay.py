@@ -112,12 +112,11 @@ class ReplayConfig:
 
 @lru_cache(maxsize=4)
 def load_model(model: str) -> Any:
-    """The UVMS of ``model``: a bundled name (with its water) or a URDF path."""
+    """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
     from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
 
-    path, fluid = resolve_model(model)
-    return UVMS.from_urdf(path, fluid=fluid)
+    return UVMS.from_urdf(resolve_model(model))
 
 
 def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:

@@ -10,8 +10,7 @@ from uvms_pin.trim import TrimError, _attitude_quaternion, equilibrium
 
 @pytest.fixture(scope="module")
 def rov():
-    path, fluid = resolve_model("bluerov2_heavy_alpha5")
-    return UVMS.from_urdf(path, fluid=fluid)
+    return UVMS.from_urdf(resolve_model("bluerov2_heavy_alpha5"))
 
 
 def _moment_about_cog(uvms, q, c_G):

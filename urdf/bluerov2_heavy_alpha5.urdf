@@ -190,6 +190,11 @@
       <lumped name="jaw" mass="0.05" volume="2e-05" xyz="0 0 -0.19" />
     </hydrodynamics>
   </link>
+  <gazebo>
+    <plugin name="uuv_fluid" filename="libuuv_underwater_object_ros_plugin.so">
+      <fluid_density>997.0</fluid_density>
+    </plugin>
+  </gazebo>
   <joint name="arm_mount" type="fixed">
     <origin xyz="0.25 -0.10965 0.005" rpy="0 0 0" />
     <parent link="vehicle" />

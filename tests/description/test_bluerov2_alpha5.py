@@ -21,8 +21,7 @@ REPO_URDF = Path(__file__).resolve().parents[2] / "urdf" / "bluerov2_heavy_alpha
 
 @pytest.fixture(scope="module")
 def rov():
-    path, fluid = resolve_model("bluerov2_heavy_alpha5")
-    return UVMS.from_urdf(path, fluid=fluid)
+    return UVMS.from_urdf(resolve_model("bluerov2_heavy_alpha5"))
 
 
 def test_committed_urdf_is_the_generator_output():

@@ -379,6 +379,12 @@ def bluerov2_alpha5_to_urdf(preset: BlueROV2Alpha5Preset = BLUEROV2_HEAVY_ALPHA5
             ET.SubElement(hydro, "lumped", name="jaw", mass=_f(p.jaw_mass),
                           volume=_f(p.jaw_volume), xyz=_vec(p.jaw_xyz))
 
+    # the water: a UUV Simulator plugin block holding only the fluid density (docs/urdf.md),
+    # which every loader uses unless the user gives a fluid
+    gazebo = ET.SubElement(robot, "gazebo")
+    plugin = ET.SubElement(gazebo, "plugin", name="uuv_fluid",
+                           filename="libuuv_underwater_object_ros_plugin.so")
+    ET.SubElement(plugin, "fluid_density").text = _f(p.fluid_density)
     joint = ET.SubElement(robot, "joint", name="arm_mount", type="fixed")
     ET.SubElement(joint, "origin", xyz=_vec(p.arm_mount), rpy="0 0 0")
     ET.SubElement(joint, "parent", link="vehicle")

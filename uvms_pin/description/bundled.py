@@ -1,31 +1,27 @@
-"""Bundled models by name: their URDF file and the water they were identified in."""
+"""Bundled models by name: ``bluerov2_heavy_alpha5`` -> ``urdf/bluerov2_heavy_alpha5.urdf``."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from hydrodynamics import Fluid
-from uvms_pin.description.bluerov2_alpha5 import FRESH_WATER_DENSITY, G
 from uvms_pin.urdf.safe_xml import BUNDLED_MODELS, bundled_urdf_path
 
-__all__ = ["MODEL_FLUIDS", "resolve_model"]
-
-MODEL_FLUIDS: dict[str, Fluid] = {
-    "bluerov2_heavy_alpha5": Fluid(rho=FRESH_WATER_DENSITY, g=G),
-}
-"""Fluid of a bundled model when it is not the default seawater: the BlueROV2 + Alpha 5
-was recorded in the (fresh water) Hinsdale pool."""
+__all__ = ["resolve_model"]
 
 
-def resolve_model(model: str | Path | None) -> tuple[Path | None, Fluid | None]:
-    """``(URDF path, fluid)`` of a bundled model name, or ``(path, None)`` for a file.
+def resolve_model(model: str | Path | None) -> Path | None:
+    """The URDF path of a bundled model name, or ``model`` itself as a path.
 
     Args:
         model: A name of :data:`uvms_pin.urdf.safe_xml.BUNDLED_MODELS`, a URDF path, or
-            None (the default bundled model; path None).
+            None (the default bundled model: None is returned, as the loaders expect).
+
+    The water a bundled model was identified in travels in its URDF (the BlueROV2's
+    UUV Simulator block gives ``<fluid_density>997</fluid_density>``), so the loaders
+    pick it up unless the user gives a fluid.
     """
     if model is None:
-        return None, None
+        return None
     if str(model) in BUNDLED_MODELS:
-        return bundled_urdf_path(str(model)), MODEL_FLUIDS.get(str(model))
-    return Path(model), None
+        return bundled_urdf_path(str(model))
+    return Path(model)

@@ -104,14 +104,22 @@ def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
 
 
 def read_urdf(path: str | Path | None = None) -> URDFSource:
-    """Read and check a URDF file (None: the bundled model).
+    """Read and check a URDF file, or a bundled model (None: the default; or a name).
+
+    A name of :data:`BUNDLED_MODELS` (e.g. ``"bluerov2_heavy_alpha5"``) that is not an
+    existing file reads that bundled model.
 
     Raises:
         URDFFileNotFoundError: when the path does not exist or is not a file.
         UnsafeXMLError: for DTDs, entities or external references.
         URDFError: for malformed XML or unreadable files.
     """
-    file = bundled_urdf_path() if path is None else Path(path)
+    if path is None:
+        file = bundled_urdf_path()
+    elif str(path) in BUNDLED_MODELS and not Path(path).is_file():
+        file = bundled_urdf_path(str(path))  # a bundled model by name
+    else:
+        file = Path(path)
     if not file.is_file():
         raise URDFFileNotFoundError("no such URDF file", path=str(file))
     try:
