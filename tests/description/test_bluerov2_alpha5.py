@@ -104,3 +104,22 @@ def test_cli_urdf_and_info(capsys, tmp_path):
     assert main(["info", "--model", "bluerov2_heavy_alpha5"]) == 0
     out = capsys.readouterr().out
     assert "rho = 997" in out and "equilibrium" in out and "alpha_axis_d" in out
+
+
+def test_compiled_kernel_equals_numpy_reference(rng):
+    from uvms_pin import Fluid
+
+    from helpers import random_state
+
+    rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"),
+                         fluid=Fluid(rho=997.0, current=(0.2, -0.1, 0.05)))
+    for _ in range(4):
+        q, v, a = random_state(rov, rng, speed=1.0)
+        M_ref, h_ref, forces_ref = rov.reference_terms(q, v, a)
+        np.testing.assert_allclose(rov.mass_matrix(q), M_ref, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(rov.nonlinear_effects(q, v), h_ref, rtol=1e-12,
+                                   atol=1e-11 * (1 + np.abs(h_ref).max()))
+        forces = rov.hydro_generalized_forces(q, v, a)
+        for term, ref in forces_ref.items():
+            np.testing.assert_allclose(forces[term], ref, rtol=1e-12,
+                                       atol=1e-11 * (1 + np.abs(ref).max()), err_msg=term)
