@@ -391,6 +391,10 @@ def write_report(summary_path: Path) -> Path:
         f"against the IMU): {published:.2f} deg. Here, over these {len(trials)} trial(s): "
         f"{_fmt(mean)} deg ({'lower' if mean < published else 'not lower'}).",
         "",
+        "Static equilibrium of the model at the first trial's initial joint positions: net "
+        f"force {trials[sorted(trials)[0]]['net_force_N']:+.3g} N (buoyancy minus weight), "
+        f"depth drift {trials[sorted(trials)[0]]['depth_drift_m_s']:+.3g} m/s.",
+        "",
         "The resting attitude (IMU, first "
         f"{doc['config']['rest_window']:g} s) against the model's static equilibrium "
         "(`uvms_pin.trim.equilibrium` at the initial joint positions) bounds the "

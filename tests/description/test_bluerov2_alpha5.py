@@ -82,8 +82,8 @@ def test_equilibrium_is_near_the_measured_rest(rov):
 
 
 def test_pinocchio_path_equals_kane_path():
-    assert main(["check", str(bundled_urdf_path("bluerov2_heavy_alpha5")), "--states",
-                 "10"]) == 0
+    # by name: a bundled model name works wherever a URDF path does
+    assert main(["check", "bluerov2_heavy_alpha5", "--states", "10"]) == 0
 
 
 def test_preset_validation():

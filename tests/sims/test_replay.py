@@ -82,3 +82,34 @@ def test_bad_input_is_one_line(tmp_path, capsys, args, message):
                  "--workers", "1", "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("uvms: error:") and message in err and "\n" not in err
+
+
+def test_another_log_through_a_toml_mapping_gives_the_same_replay(replayed, tmp_path):
+    """The vendored trial rewritten as another logger would (ms, degrees, wxyz, NED/FRD)."""
+    from uvms_pin.data import read_trial
+
+    trial = read_trial(HINSDALE / "traj_alt_002-0")
+    cols = [np.degrees(trial.joint_columns[f"axis_{c}_pos"]) for c in "bcde"]
+    np.savetxt(tmp_path / "run7_joints.csv",
+               np.column_stack([trial.joint_times * 1e3 + 5000.0, *cols]), delimiter=",",
+               comments="", header="stamp,jb,jc,jd,je", fmt="%.17g")
+    q = trial.imu_quat_xyzw * np.array([1.0, -1.0, -1.0, 1.0])  # z-up/FLU -> NED/FRD
+    np.savetxt(tmp_path / "run7_imu.csv",
+               np.column_stack([trial.imu_times * 1e3 + 5000.0, q[:, 3], q[:, :3]]),
+               delimiter=",", comments="", header="stamp,qw,qx,qy,qz", fmt="%.17g")
+    mapping = tmp_path / "other.toml"
+    mapping.write_text(
+        '[joints]\nsuffix = "_joints.csv"\ntime = "stamp"\ntime_unit = "ms"\n'
+        'columns = ["jb", "jc", "jd", "je"]\nunit = "deg"\n\n[joints.map]\n'
+        f'alpha_axis_e = ["je", {float(np.degrees(-3.07))!r}]\nalpha_axis_d = ["jd", 0.0]\n'
+        f'alpha_axis_c = ["jc", 0.0]\nalpha_axis_b = ["jb", {float(np.degrees(-2.879))!r}]\n\n'
+        '[imu]\nsuffix = "_imu.csv"\ntime = "stamp"\ntime_unit = "ms"\n'
+        'quaternion = ["qw", "qx", "qy", "qz"]\norder = "wxyz"\nframe = "ned-frd"\n')
+    out = tmp_path / "out"
+    assert main(["replay", "run7", "--data", str(tmp_path), "--map", str(mapping), "--out",
+                 str(out), "--workers", "1", "--quiet"]) == 0
+    other = json.loads((out / "summary.json").read_text())["trials"]["run7"]
+    same = json.loads((replayed / "summary.json").read_text())["trials"]["traj_alt_002-0"]
+    assert other["pitch_rmse_deg"] == pytest.approx(same["pitch_rmse_deg"], abs=1e-6)
+    assert other["roll_rmse_deg"] == pytest.approx(same["roll_rmse_deg"], abs=1e-6)
+    assert "mocap_pitch_rmse_deg" not in other
