@@ -37,6 +37,15 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin.cli_args import (
+    count,
+    existing_folder,
+    finite_float,
+    input_file,
+    output_folder,
+    positive_float,
+    scheduler_address,
+)
 from uvms_pin.errors import UVMSError
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 
@@ -460,30 +469,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="bundled model name or URDF path (default bluerov2_heavy_alpha5)")
     fmt = parser.add_mutually_exclusive_group()
     fmt.add_argument("--format", default="hinsdale-2023", help="built-in trial format")
-    fmt.add_argument("--map", default=None, metavar="FILE.toml",
+    fmt.add_argument("--map", type=input_file, default=None, metavar="FILE.toml",
                      help="TOML mapping file for other CSV logs")
-    parser.add_argument("--data", type=Path, default=None, metavar="DIR",
+    parser.add_argument("--data", type=existing_folder, default=None, metavar="DIR",
                         help="folder the TRIAL names are relative to (e.g. a checkout's "
                              "data/hinsdale-data-2023)")
-    parser.add_argument("--out", type=Path, default=Path("replay_results"),
+    parser.add_argument("--out", type=output_folder(), default=Path("replay_results"),
                         help="output folder (default replay_results)")
-    parser.add_argument("--window", type=float, nargs=2, metavar=("START", "END"),
+    parser.add_argument("--window", type=finite_float, nargs=2, metavar=("START", "END"),
                         default=None, help="comparison window on the trial clock [s]")
     parser.add_argument("--time-shift", default="0", metavar="auto|S",
                         help="IMU/mocap clock delay behind the joints [s], or auto")
-    parser.add_argument("--cutoff", type=float, default=2.0,
+    parser.add_argument("--cutoff", type=positive_float, default=2.0,
                         help="joint smoothing cutoff [Hz] (default 2)")
-    parser.add_argument("--dt", type=float, default=0.01, help="RK4 step [s]")
-    parser.add_argument("--workers", type=int, default=None,
+    parser.add_argument("--dt", type=positive_float, default=0.01, help="RK4 step [s]")
+    parser.add_argument("--workers", type=count(1, 1024), default=None,
                         help="processes (default: CPU count; 1 runs inline)")
-    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", default=None,
+    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address, default=None,
                         help="run the trials on a Dask cluster ('local' for this machine)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def run_from_args(args: argparse.Namespace) -> int:
     """Run ``uvms replay`` as the command line asked."""
-    config = ReplayConfig(model=args.model, mapping=args.map or args.format,
+    config = ReplayConfig(model=args.model, mapping=str(args.map) if args.map else args.format,
                           window=tuple(args.window) if args.window else None,
                           time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt)
     try:

@@ -44,6 +44,7 @@ __all__ = [
     "fraction",
     "count",
     "existing_file",
+    "existing_folder",
     "input_file",
     "urdf_file",
     "trajectory_file",
@@ -239,10 +240,39 @@ def existing_file(kind: str = "file") -> Callable[[str], Path]:
     return _path_checker(_named(parse, kind))  # type: ignore[arg-type]
 
 
+@_path_checker
+def existing_folder(text: str) -> Path:
+    """An existing folder (or a link to one), e.g. a data folder that is read.
+
+    Raises:
+        argparse.ArgumentTypeError: for an empty path, a missing path or a non-folder.
+    """
+    path = _nonempty_path(text)
+    if not path.exists():
+        raise argparse.ArgumentTypeError(f"no such folder: '{path}'")
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"'{path}' is not a folder")
+    return path
+
+
 input_file = existing_file("file")
 """An existing, readable regular file."""
-urdf_file = existing_file("URDF file")
-"""An existing, readable URDF file."""
+_existing_urdf = existing_file("URDF file")
+
+
+def urdf_file(text: str) -> Path | str:
+    """An existing, readable URDF file, or the name of a bundled model.
+
+    A name of :data:`uvms_pin.urdf.BUNDLED_MODELS` (``bluerov2_heavy_alpha5``) is
+    returned as given when no file of that name exists; ``read_urdf`` resolves it.
+    """
+    from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
+
+    if text in BUNDLED_MODELS and not Path(text).exists():
+        return text
+    return _existing_urdf(text)
+
+
 trajectory_file = existing_file("trajectory file")
 """An existing, readable trajectory file (``.npz``)."""
 

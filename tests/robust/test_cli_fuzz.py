@@ -151,7 +151,7 @@ def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
 
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_option_of_every_command(command, places, stubbed, capsys):
-    before = {p: p.read_bytes() for p in DATA.iterdir()}
+    before = {p: p.read_bytes() for p in DATA.rglob('*') if p.is_file()}
     @settings(max_examples=40, deadline=None, derandomize=True, database=None,
               suppress_health_check=list(HealthCheck))
     @given(invocations(command))
@@ -170,7 +170,9 @@ def test_every_option_of_every_command(command, places, stubbed, capsys):
                 argv, captured.err)
 
     run()
-    assert {p: p.read_bytes() for p in DATA.iterdir()} == before  # nothing outside tmp
+    after = {p: p.read_bytes() for p in DATA.rglob("*") if p.is_file()}
+    assert after == before  # nothing outside tmp
+
 
 def test_the_walk_finds_every_option():
     """The parser walk sees the options (a new option is fuzzed automatically)."""

@@ -81,7 +81,7 @@ def test_bad_input_is_one_line(tmp_path, capsys, args, message):
     assert main(["replay", *args, "--data", str(HINSDALE), "--out", str(tmp_path),
                  "--workers", "1", "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith("uvms: error:") and message in err and "\n" not in err
+    assert err.startswith("uvms replay: error:") and message in err and "\n" not in err
 
 
 def test_another_log_through_a_toml_mapping_gives_the_same_replay(replayed, tmp_path):

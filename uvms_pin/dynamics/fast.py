@@ -463,8 +463,11 @@ class FastDynamics:
         _check_vector("tau", tau, self._nv)
         _check_vector("thrust", thrust, 6)
         _check_arrays(times=times, points=points)
-        if times.ndim != 1 or points.ndim != 2 or points.shape != (times.shape[0],
-                                                                     self._nv - 6):
+        # quintic waypoints: one row per time; a sampled motion (piecewise cubic): four
+        # coefficient rows per interval between breaks (compiled._constrain)
+        rows = (times.shape[0], 4 * (times.shape[0] - 1)) if times.ndim == 1 else ()
+        if times.ndim != 1 or points.ndim != 2 or points.shape[0] not in rows or (
+                points.shape[1] != self._nv - 6):
             raise UVMSError(f"internal: motion arrays of shapes {times.shape}, {points.shape}")
         work = self.workspace()
         status, done = compiled.rk4_run(work.handle, q, v, step0, h, n_steps, tau, thrust,
