@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import UVMSError
 
-__all__ = ["JointMotion", "QuinticWaypoints", "MotionError"]
+__all__ = ["JointMotion", "EvaluatedMotion", "QuinticWaypoints", "MotionError"]
 
 FloatArray = NDArray[np.float64]
 
@@ -54,8 +54,30 @@ def _quintic(s: float) -> tuple[float, float, float]:
     )
 
 
+class EvaluatedMotion:
+    """The :class:`JointMotion` methods of a motion that evaluates all three at once.
+
+    A subclass defines ``_eval(t) -> (positions, rates, accelerations)``.
+    """
+
+    def _eval(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        raise NotImplementedError
+
+    def positions(self, t: float) -> FloatArray:
+        """Joint positions [rad or m], shape (n,)."""
+        return self._eval(t)[0]
+
+    def velocities(self, t: float) -> FloatArray:
+        """Joint rates [rad/s or m/s], shape (n,)."""
+        return self._eval(t)[1]
+
+    def accelerations(self, t: float) -> FloatArray:
+        """Joint accelerations [rad/s^2 or m/s^2], shape (n,)."""
+        return self._eval(t)[2]
+
+
 @dataclass(frozen=True)
-class QuinticWaypoints:
+class QuinticWaypoints(EvaluatedMotion):
     """Rest-to-rest quintic segments through waypoints (C2 in time).
 
     Between ``times[k]`` and ``times[k+1]`` every joint moves from ``waypoints[k]``
@@ -113,18 +135,6 @@ class QuinticWaypoints:
         p, dp, ddp = _quintic((t - t0) / T)
         delta = w[k + 1] - w[k]  # type: ignore[index]
         return w[k] + p * delta, dp / T * delta, ddp / (T * T) * delta  # type: ignore[index]
-
-    def positions(self, t: float) -> FloatArray:
-        """Joint positions [rad or m], shape (n,)."""
-        return self._eval(t)[0]
-
-    def velocities(self, t: float) -> FloatArray:
-        """Joint rates [rad/s or m/s], shape (n,)."""
-        return self._eval(t)[1]
-
-    def accelerations(self, t: float) -> FloatArray:
-        """Joint accelerations [rad/s^2 or m/s^2], shape (n,)."""
-        return self._eval(t)[2]
 
     @staticmethod
     def back_and_forth(

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.interpolate import PPoly, make_smoothing_spline
 
-from uvms_pin.sim.motion import MotionError
+from uvms_pin.sim.motion import EvaluatedMotion, MotionError
 
 __all__ = ["SampledJointMotion", "DEFAULT_CUTOFF_HZ", "smoothing_parameter"]
 
@@ -53,7 +53,7 @@ def smoothing_parameter(dt: float, cutoff_hz: float) -> float:
     return 1.0 / (dt * (2.0 * np.pi * cutoff_hz) ** 4)
 
 
-class SampledJointMotion:
+class SampledJointMotion(EvaluatedMotion):
     """Joint positions, velocities and accelerations from a C2 smoothing spline.
 
     Args:
@@ -223,18 +223,6 @@ class SampledJointMotion:
         vel = (3.0 * c3 * s + 2.0 * c2) * s + c1
         acc = 6.0 * c3 * s + 2.0 * c2
         return pos, vel, acc
-
-    def positions(self, t: float) -> FloatArray:
-        """Joint positions at t [rad or m], shape (n,)."""
-        return self._eval(t)[0]
-
-    def velocities(self, t: float) -> FloatArray:
-        """Joint rates at t [rad/s or m/s], shape (n,)."""
-        return self._eval(t)[1]
-
-    def accelerations(self, t: float) -> FloatArray:
-        """Joint accelerations at t [rad/s^2 or m/s^2], shape (n,)."""
-        return self._eval(t)[2]
 
 
 def _interpolating_spline(t: FloatArray, y: FloatArray):  # type: ignore[no-untyped-def]

@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.urdf._plugin_xml import plugin_label
-from uvms_pin.urdf.block_parameters import SOURCE_UUV, BlockLink, PluginBlock
+from uvms_pin.urdf.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
 from uvms_pin.urdf.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
@@ -123,21 +123,9 @@ class LinkHydroParameters:
         return out
 
 
-@dataclass(frozen=True)
-class FileFluid:
-    """The fluid the file's plugin blocks give (None where they give none).
-
-    Attributes:
-        rho: Density [kg/m^3].
-        rho_source: Where it came from.
-        current_W: Constant current, world frame (z up) [m/s], shape (3,).
-        current_source: Where it came from.
-    """
-
-    rho: float | None = None
-    rho_source: str | None = None
-    current_W: FloatArray | None = None
-    current_source: str | None = None
+FileFluid = BlockFluid
+"""The fluid the file's plugin blocks give, merged over the blocks (None where they give
+none): the same fields as one block's :class:`BlockFluid`."""
 
 
 @dataclass(frozen=True)
