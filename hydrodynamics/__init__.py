@@ -28,6 +28,7 @@ from hydrodynamics.line_drag import (
     segment_wrenches,
     signed_square_moments,
 )
+from hydrodynamics.mesh_shape import MeshShape
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
@@ -42,6 +43,7 @@ __all__ = [
     "HydroBody",
     "HydroOverride",
     "HydrodynamicsError",
+    "MeshShape",
     "PlacedShape",
     "SegmentSet",
     "Shape",

@@ -36,6 +36,10 @@ acts along the axis or on the end faces (strip theory).
 
 Sphere: one point at the center, ``1/2 rho C_D pi r^2 |U| U``.
 
+Mesh: strips along its principal axis with the projected widths of its sections
+(:mod:`hydrodynamics.mesh_shape`): a cylinder-like strip of the smaller width and a
+face strip of the difference along the axis that sees the wider side.
+
 The integrand ``|U_perp| U_perp`` has kinks where ``U_perp`` changes sign, so
 Gauss-Legendre converges algebraically there; the quadrature order is a parameter
 and ``tests/hydro/test_drag.py`` shows the convergence against
@@ -53,6 +57,7 @@ from numpy.typing import NDArray
 
 from hydrodynamics._checks import positive
 from hydrodynamics.errors import HydrodynamicsError
+from hydrodynamics.mesh_shape import MeshShape
 from hydrodynamics.quadrature import gauss_legendre
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import cross
@@ -76,6 +81,9 @@ CUBOID_DRAG_METHODS: tuple[str, ...] = ("two_axis", "face_integral")
 _AXIAL_STRIP = (1.0, -1.0)
 _FACE_NORMAL = (0.0, 1.0)
 _WHOLE_VECTOR = (1.0, 0.0)
+_WIDTH_RESOLUTION = 1e-3
+"""A mesh section's two widths differing by less than this fraction of the larger
+one count as equal (a polygon's own width varies by ``1 - cos(pi/n)``)."""
 
 
 @dataclass(frozen=True)
@@ -187,6 +195,25 @@ def _cuboid(
     return StripSet.concatenate(sets)
 
 
+def _mesh(
+    mesh: MeshShape, half_rho_cd: float, order: int, R_LS: FloatArray, p_LS: FloatArray
+) -> StripSet:
+    sec = mesh.sections(order)
+    R_SP = mesh.principal_axes_S
+    round_width = sec.widths.min(axis=1)
+    sets = [_make(sec.centers_S, tuple(R_SP[:, 0]), _AXIAL_STRIP,
+                  half_rho_cd * round_width * sec.weights, 1.0, R_LS, p_LS)]
+    excess = sec.widths[:, 0] - sec.widths[:, 1]  # w_2 - w_3
+    # a flow along e_3 meets the width w_2 and one along e_2 the width w_3
+    for normal, extra in ((R_SP[:, 2], np.maximum(excess, 0.0)),
+                          (R_SP[:, 1], np.maximum(-excess, 0.0))):
+        keep = extra > _WIDTH_RESOLUTION * sec.widths.max(axis=1)
+        if np.any(keep):
+            sets.append(_make(sec.centers_S[keep], tuple(normal), _FACE_NORMAL,
+                              half_rho_cd * extra[keep] * sec.weights[keep], 1.0, R_LS, p_LS))
+    return StripSet.concatenate(sets)
+
+
 def shape_strips(
     shape: Shape,
     R_LS: FloatArray,
@@ -228,6 +255,8 @@ def shape_strips(
         area = np.pi * shape.radius**2
         return _make(np.zeros(3), (1.0, 0.0, 0.0), _WHOLE_VECTOR, half_rho_cd * area, 1.0,
                      R_LS, p_LS)
+    if isinstance(shape, MeshShape):
+        return _mesh(shape, half_rho_cd, order, R_LS, p_LS)
     raise HydrodynamicsError(f"no drag model for shape {shape!r}")
 
 
