@@ -120,6 +120,8 @@ class UVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
     ) -> UVMS:
         """Load a URDF as a floating-base UVMS.
 
@@ -133,12 +135,17 @@ class UVMS:
                 the bundled model); pass ``()`` to keep every joint.
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
+            package_paths: Package roots for ``package://`` mesh files, name -> folder;
+                the URDF's folder and an installed ``example-robot-data`` serve too.
+            mesh_volume: ``"mesh"``: a collision mesh must be closed (after repair);
+                ``"hull"``: its convex hull is used (docs/urdf.md).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        return cls._from_source(read_urdf(path), fluid, hydro, locked_joints, lock_positions)
+        return cls._from_source(read_urdf(path), fluid, hydro, locked_joints, lock_positions,
+                                package_paths, mesh_volume)
 
     @classmethod
     def from_urdf_text(
@@ -149,10 +156,12 @@ class UVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
     ) -> UVMS:
         """Like :meth:`from_urdf`, from URDF text instead of a file (same checks)."""
         return cls._from_source(parse_urdf_text(text), fluid, hydro, locked_joints,
-                                lock_positions)
+                                lock_positions, package_paths, mesh_volume)
 
     @classmethod
     def _from_source(
@@ -162,9 +171,12 @@ class UVMS:
         hydro: HydroOptions | None,
         locked_joints: Sequence[str] | None,
         lock_positions: Mapping[str, float] | None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
     ) -> UVMS:
         fluid, hydro = resolve_environment(fluid, hydro)
-        description = parse_description(source)
+        description = parse_description(source, package_paths=package_paths,
+                                        mesh_volume=mesh_volume)
         build = build_pinocchio_model(
             description,
             gravity=fluid.g if hydro.gravity else 0.0,

@@ -99,6 +99,8 @@ class KaneUVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
     ) -> KaneUVMS:
         """Load a URDF as a floating-base UVMS.
 
@@ -110,6 +112,8 @@ class KaneUVMS:
                 locks ``("claw",)`` where the URDF has it; ``()`` keeps every joint.
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
+            package_paths: Package roots for ``package://`` mesh files, name -> folder.
+            mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
@@ -117,7 +121,8 @@ class KaneUVMS:
         """
         fluid, hydro = resolve_environment(fluid, hydro)
         source = read_urdf(path)
-        description = parse_description(source)
+        description = parse_description(source, package_paths=package_paths,
+                                        mesh_volume=mesh_volume)
         tree = build_tree(
             source, description, locked_joints=locked_joints, lock_positions=lock_positions
         )

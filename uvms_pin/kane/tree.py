@@ -28,15 +28,17 @@ import numpy as np
 import yourdfpy
 from numpy.typing import NDArray
 
-from hydrodynamics import Cuboid, Cylinder, HydroOverride, PlacedShape, Sphere
+from hydrodynamics import Cuboid, Cylinder, HydroOverride, MeshShape, PlacedShape, Sphere
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.kane.rotations import axis_angle_matrix
 from uvms_pin.urdf import (
     DEFAULT_LOCKED_JOINTS,
     URDFDescription,
     URDFSource,
+    load_mesh_shape,
     parse_hydro_override,
     resolve_locked_joints,
+    resolve_mesh_path,
 )
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
@@ -184,7 +186,27 @@ def _hydrodynamics_element(source: URDFSource, link: str) -> ET.Element | None:
     return None
 
 
-def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) -> TreeLink:
+def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
+                mesh: yourdfpy.Mesh) -> MeshShape:
+    """The hydrodynamic shape of a mesh collision.
+
+    The same file rule and law as the Pinocchio path's description: the mesh is a
+    constitutive input, like a box's size; kinematics stay this path's own.
+    """
+    where = f"link '{name}'"
+    scale = mesh.scale
+    if scale is None:
+        scale = (1.0, 1.0, 1.0)
+    elif np.ndim(scale) == 0:
+        scale = (float(scale),) * 3
+    real = resolve_mesh_path(mesh.filename, urdf_path=source.path,
+                             package_paths=description.package_paths, where=where)
+    return load_mesh_shape(real, tuple(float(x) for x in scale),
+                           mesh_volume=description.mesh_volume, label=source.label, where=where)
+
+
+def _link(source: URDFSource, description: URDFDescription, ylink: yourdfpy.Link,
+          parent_joint: int | None) -> TreeLink:
     name = ylink.name
     mass, com, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
     if ylink.inertial is not None and ylink.inertial.mass is not None:
@@ -204,6 +226,8 @@ def _link(source: URDFSource, ylink: yourdfpy.Link, parent_joint: int | None) ->
             shape = Cylinder(float(geo.cylinder.radius), float(geo.cylinder.length))
         elif geo.sphere is not None:
             shape = Sphere(float(geo.sphere.radius))
+        elif geo.mesh is not None:
+            shape = _mesh_shape(source, description, name, geo.mesh)
         else:
             has_mesh = True
             continue
@@ -264,7 +288,7 @@ def build_tree(
     for siblings in children.values():
         siblings.sort(key=lambda j: j.name.encode("utf-8"))
 
-    links: list[TreeLink] = [_link(source, ylinks[description.root_link], None)]
+    links: list[TreeLink] = [_link(source, description, ylinks[description.root_link], None)]
     joints: list[TreeJoint] = []
     names: list[str] = []
     lower: list[float] = []
@@ -296,7 +320,7 @@ def build_tree(
         joints.append(
             TreeJoint(yj.name, spec.type, kind, parent_index, child_index, R_PJ, p_PJ, axis, dof)
         )
-        links.append(_link(source, ylinks[yj.child], len(joints) - 1))
+        links.append(_link(source, description, ylinks[yj.child], len(joints) - 1))
         stack.extend((c, child_index) for c in reversed(children.get(yj.child, [])))
     return KinematicTree(
         label=label,

@@ -12,14 +12,23 @@ from uvms_pin.urdf.description import (
     resolve_locked_joints,
     rpy_to_matrix,
 )
+from uvms_pin.urdf.meshes import (
+    MESH_VOLUME_METHODS,
+    load_mesh_shape,
+    mesh_roots,
+    resolve_mesh_path,
+)
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
+    "MESH_VOLUME_METHODS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "JointSpec",
     "LinkSpec",
+    "load_mesh_shape",
+    "mesh_roots",
     "URDFDescription",
     "URDFSource",
     "bundled_urdf_path",
@@ -28,5 +37,6 @@ __all__ = [
     "parse_urdf_text",
     "read_urdf",
     "resolve_locked_joints",
+    "resolve_mesh_path",
     "rpy_to_matrix",
 ]

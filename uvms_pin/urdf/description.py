@@ -14,12 +14,14 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import Cuboid, Cylinder, HydrodynamicsError, HydroOverride, Shape, Sphere
 from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.urdf.meshes import load_mesh_shape, resolve_mesh_path
 from uvms_pin.urdf.safe_xml import URDFSource
 
 __all__ = [
@@ -65,15 +67,18 @@ class CollisionSpec:
 
     Attributes:
         kind: 'box', 'cylinder', 'sphere' or 'mesh'.
-        shape: The hydrodynamic shape, or None for a mesh.
+        shape: The hydrodynamic shape (a :class:`hydrodynamics.MeshShape` inferred
+            from the file for a mesh).
         R_LS: Orientation of the geometry in the link frame, shape (3, 3).
         p_LS: Origin of the geometry in the link frame [m], shape (3,).
+        mesh_path: The mesh file read (real path), or None for a primitive.
     """
 
     kind: str
     shape: Shape | None
     R_LS: FloatArray
     p_LS: FloatArray
+    mesh_path: str | None = None
 
 
 @dataclass(frozen=True)
@@ -88,6 +93,7 @@ class LinkSpec:
             [kg m^2], shape (3, 3).
         collisions: Its collision geometries.
         override: Its ``<hydrodynamics>`` values, or None.
+        massless_inertial: It has an ``<inertial>`` of mass 0 (a frame).
     """
 
     name: str
@@ -96,6 +102,7 @@ class LinkSpec:
     inertia_L: FloatArray
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
+    massless_inertial: bool = False
 
     @property
     def needs_hydrodynamics(self) -> bool:
@@ -140,6 +147,8 @@ class URDFDescription:
         links: Links by name, in document order.
         joints: Joints by name, in document order.
         root_link: Name of the one link that is no joint's child.
+        package_paths: Package roots given by the user for mesh files, name -> folder.
+        mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
     """
 
     source: URDFSource
@@ -147,13 +156,19 @@ class URDFDescription:
     links: dict[str, LinkSpec]
     joints: dict[str, JointSpec]
     root_link: str
+    package_paths: Mapping[str, str] | None = None
+    mesh_volume: str = "mesh"
 
 
 class _Context:
-    """Error factory that knows the file."""
+    """Error factory that knows the file (and how to find its meshes)."""
 
-    def __init__(self, source: URDFSource):
+    def __init__(self, source: URDFSource, package_paths: Mapping[str, str] | None = None,
+                 mesh_volume: str = "mesh"):
         self.label = source.label
+        self.path = source.path
+        self.package_paths = package_paths
+        self.mesh_volume = mesh_volume
 
     def error(self, element: str, message: str) -> URDFStructureError:
         return URDFStructureError(message, path=self.label, element=element)
@@ -213,7 +228,15 @@ def _collision(ctx: _Context, where: str, elem: ET.Element) -> CollisionSpec:
         elif geo.tag == "sphere":
             shape = Sphere(_positive(ctx, where, "sphere radius", geo.get("radius")))
         elif geo.tag == "mesh":
-            shape = None
+            filename = geo.get("filename")
+            if not filename:
+                raise ctx.error(where, "<mesh> has no filename")
+            scale = _numbers(ctx, where, "mesh scale", geo.get("scale", "1 1 1"), 3)
+            real = resolve_mesh_path(filename, urdf_path=ctx.path,
+                                     package_paths=ctx.package_paths, where=where)
+            shape = load_mesh_shape(real, tuple(scale), mesh_volume=ctx.mesh_volume,
+                                    label=ctx.label, where=where)
+            return CollisionSpec("mesh", shape, rpy_to_matrix(rpy), xyz, str(real))
         else:
             raise ctx.error(where, f"unknown geometry <{geo.tag}>")
     except HydrodynamicsError as exc:
@@ -292,7 +315,9 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         mass_elem = inertial.find("mass")
         if mass_elem is None:
             raise ctx.error(where, "<inertial> has no <mass>")
-        mass = _positive(ctx, where, "mass", mass_elem.get("value"))
+        mass = float(_numbers(ctx, where, "mass", mass_elem.get("value"), 1)[0])
+        if mass < 0.0:
+            raise ctx.error(where, f"mass must be > 0, got {mass:g} (0 makes a massless frame)")
         com, inertial_rpy = _origin(ctx, where, inertial.find("origin"))
         inertia = inertial.find("inertia")
         if inertia is None:
@@ -314,7 +339,29 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         inertia_L = R @ matrix @ R.T
     collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
     override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
-    return LinkSpec(name, mass, com, inertia_L, collisions, override)
+    return LinkSpec(name, mass, com, inertia_L, collisions, override,
+                    massless_inertial=inertial is not None and mass == 0.0)
+
+
+def _check_massless(ctx: _Context, links: dict[str, LinkSpec],
+                    joints: dict[str, JointSpec]) -> None:
+    """Refuse a massless body of its own that has a shape in the water.
+
+    A ``<mass value="0">`` link is a frame (as Pinocchio reads it): allowed without a
+    shape in the water, or on a fixed joint (its geometry then belongs to the parent
+    body).
+    """
+    parent_type = {j.child: j.type for j in joints.values()}
+    for link in links.values():
+        if not link.massless_inertial:
+            continue
+        has_shape = bool(link.collisions) or link.override is not None
+        if has_shape and parent_type.get(link.name) != "fixed":
+            raise ctx.error(
+                f"link '{link.name}'",
+                "mass must be > 0, got 0 for a link with a shape in the water that is a "
+                "body of its own (the root or on a movable joint); a massless link is a "
+                "frame: allowed without collision geometry, or on a fixed joint")
 
 
 def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:
@@ -357,14 +404,27 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
     return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper)
 
 
-def parse_description(source: URDFSource) -> URDFDescription:
+def parse_description(
+    source: URDFSource,
+    *,
+    package_paths: Mapping[str, str | Path] | None = None,
+    mesh_volume: str = "mesh",
+) -> URDFDescription:
     """Validate a checked URDF and describe its links and joints.
+
+    Args:
+        source: The checked document.
+        package_paths: Package roots for ``package://`` mesh files, name -> folder
+            (:func:`uvms_pin.urdf.meshes.resolve_mesh_path`).
+        mesh_volume: ``"mesh"`` (closed meshes only) or ``"hull"`` (convex hulls).
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
-        HydroModelError: for a malformed ``<hydrodynamics>`` element.
+        HydroModelError: for a malformed ``<hydrodynamics>`` element or a mesh that
+            cannot be found, read or closed.
     """
-    ctx = _Context(source)
+    paths = {str(k): str(v) for k, v in (package_paths or {}).items()}
+    ctx = _Context(source, paths, mesh_volume)
     root = source.root
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
@@ -387,6 +447,7 @@ def parse_description(source: URDFSource) -> URDFDescription:
             )
         joints[joint.name] = joint
         parent_of[joint.child] = joint.name
+    _check_massless(ctx, links, joints)
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         raise ctx.error("<robot>", f"the URDF must have exactly one root link, found {roots}")
@@ -401,7 +462,8 @@ def parse_description(source: URDFSource) -> URDFDescription:
         stack.extend(c for c in children.get(link, []) if c not in seen)
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
-    return URDFDescription(source, root.get("name", ""), links, joints, roots[0])
+    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], paths,
+                           mesh_volume)
 
 
 def resolve_locked_joints(

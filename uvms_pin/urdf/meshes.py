@@ -1,0 +1,224 @@
+"""Collision meshes named in a URDF: where they are, and their hydrodynamic shapes.
+
+:func:`resolve_mesh_path` turns a ``<mesh filename>`` into a file under one of the
+allowed roots and refuses everything else (issue 12's rule for files named inside
+another file): the URDF's own folder, the package roots the user gives
+(``package_paths={"NAME": DIR}``, ``--package-path NAME=DIR``), and the data of an
+installed ``example-robot-data`` wheel (its ``package://example-robot-data/...``
+paths). ``package://NAME/rest`` is looked up as ``ROOT/rest`` for the root of
+``NAME``; a relative path from the URDF's folder; ``file://`` and absolute paths
+only when they lie inside an allowed root. The real path (symlinks resolved) must
+lie inside a root.
+
+:func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
+it, repairs what can be repaired (merged duplicate vertices, degenerate and
+duplicate faces removed, normals made consistent and outward, small holes filled)
+and returns a :class:`hydrodynamics.MeshShape`; a mesh that stays open is refused
+with its file and how many edges are open, unless ``mesh_volume="hull"`` asks for
+its convex hull. Loaded shapes are cached by file, modification time, scale and
+method, so the Pinocchio path and the Kane path read each file once.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from hydrodynamics import HydrodynamicsError, MeshShape
+from uvms_pin.errors import HydroModelError
+
+__all__ = [
+    "MESH_VOLUME_METHODS",
+    "installed_package_roots",
+    "mesh_roots",
+    "resolve_mesh_path",
+    "load_mesh_shape",
+]
+
+MESH_VOLUME_METHODS = ("mesh", "hull")
+"""``"mesh"``: the closed surface itself (refused when open); ``"hull"``: its convex hull."""
+
+_ERD = "example-robot-data"
+
+
+@functools.lru_cache(maxsize=1)
+def installed_package_roots() -> dict[str, Path]:
+    """Package roots of installed description wheels: ``example-robot-data``'s share folder.
+
+    ``robot_descriptions`` downloads its descriptions at run time (from git), which
+    this toolkit never does; give such a folder with ``package_paths``.
+    """
+    roots: dict[str, Path] = {}
+    for entry in sys.path:
+        candidate = Path(entry or ".") / "cmeel.prefix" / "share" / _ERD
+        if candidate.is_dir():
+            roots[_ERD] = candidate.resolve()
+            break
+    return roots
+
+
+def mesh_roots(
+    urdf_path: Path | None, package_paths: Mapping[str, str | Path] | None
+) -> tuple[dict[str, Path], tuple[Path, ...]]:
+    """The package roots by name and every folder a mesh may be read from.
+
+    Args:
+        urdf_path: The URDF file (its folder is allowed), or None for text.
+        package_paths: User package roots, name -> folder.
+
+    Returns:
+        ``(packages, allowed)``: the package roots (user roots first, then
+        installed ones), and all allowed folders, real paths.
+
+    Raises:
+        HydroModelError: when a user package root is not a folder.
+    """
+    packages = dict(installed_package_roots())
+    for name, folder in (package_paths or {}).items():
+        path = Path(folder).expanduser()
+        if not path.is_dir():
+            raise HydroModelError(f"package path {name}={folder}: not a folder")
+        packages[str(name)] = path.resolve()
+    allowed = list(packages.values())
+    if urdf_path is not None:
+        allowed.insert(0, Path(urdf_path).resolve().parent)
+    return packages, tuple(allowed)
+
+
+def _inside(path: Path, folders: tuple[Path, ...]) -> bool:
+    return any(path == f or f in path.parents for f in folders)
+
+
+def resolve_mesh_path(
+    filename: str,
+    *,
+    urdf_path: Path | None,
+    package_paths: Mapping[str, str | Path] | None = None,
+    where: str = "",
+) -> Path:
+    """The real path of a URDF ``<mesh filename>``, inside an allowed root.
+
+    Args:
+        filename: The attribute as written (``package://``, ``file://``, relative
+            or absolute).
+        urdf_path: The URDF file, or None for text (then only package roots serve).
+        package_paths: User package roots, name -> folder.
+        where: The link, for messages.
+
+    Raises:
+        HydroModelError: naming the file and the link, when the package is unknown,
+            the file does not exist, or it lies outside every allowed root.
+    """
+    label = str(urdf_path) if urdf_path is not None else None
+    packages, allowed = mesh_roots(urdf_path, package_paths)
+
+    def fail(message: str) -> HydroModelError:
+        return HydroModelError(f"mesh '{filename}': {message}", path=label, element=where or None)
+
+    if filename.startswith("package://"):
+        rest = filename[len("package://"):]
+        name, _, inner = rest.partition("/")
+        if name not in packages:
+            known = ", ".join(sorted(packages)) or "none"
+            raise fail(f"unknown package '{name}' (known: {known}); give its folder with "
+                       f"--package-path {name}=DIR or package_paths={{'{name}': DIR}}")
+        candidate = packages[name] / inner
+        allowed = (*allowed, packages[name])
+    elif filename.startswith("file://"):
+        candidate = Path(filename[len("file://"):])
+    else:
+        candidate = Path(filename)
+        if not candidate.is_absolute():
+            if urdf_path is None:
+                raise fail("a relative mesh path needs a URDF file to be relative to")
+            candidate = Path(urdf_path).resolve().parent / candidate
+    real = Path(os.path.realpath(candidate))
+    if not _inside(real, allowed):
+        raise fail("it lies outside the URDF's folder and the package roots, so it is not "
+                   "read; add its folder with --package-path NAME=DIR")
+    if not real.is_file():
+        raise fail("no such file")
+    return real
+
+
+@functools.lru_cache(maxsize=256)
+def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
+                 method: str) -> MeshShape:
+    import trimesh
+
+    try:
+        loaded = trimesh.load(real, force="mesh", process=True)
+    except Exception as exc:  # trimesh raises assorted types on unreadable files
+        raise HydrodynamicsError(f"trimesh cannot read it: {type(exc).__name__}: {exc}") from exc
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise HydrodynamicsError("it holds no triangles")
+    mesh = loaded.copy()
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise HydrodynamicsError("it has non-finite vertex coordinates")
+    mesh.apply_scale(np.asarray(scale, dtype=np.float64))
+    if np.prod(scale) < 0.0:  # a mirroring scale turns the faces inside out
+        mesh.invert()
+    mesh.merge_vertices()
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
+    if not mesh.is_watertight:
+        trimesh.repair.fill_holes(mesh)
+    if method == "hull":
+        mesh = mesh.convex_hull
+    elif not mesh.is_watertight:
+        edges = mesh.edges_sorted
+        unique, counts = np.unique(edges, axis=0, return_counts=True)
+        open_edges = int(np.sum(counts == 1))
+        other = int(np.sum(counts > 2))
+        detail = f"{open_edges} open edges" + (f", {other} edges shared by more than two "
+                                                 "faces" if other else "")
+        raise HydrodynamicsError(
+            f"it is not a closed surface after repair ({detail}), so it has no volume; "
+            "use --mesh-volume hull (mesh_volume='hull') for its convex hull, or give "
+            "<volume> and <added_mass> in <hydrodynamics>")
+    trimesh.repair.fix_normals(mesh)
+    if mesh.volume < 0.0:
+        mesh.invert()
+    return MeshShape(np.asarray(mesh.vertices, dtype=np.float64),
+                     np.asarray(mesh.faces, dtype=np.intp), Path(real).name, method)
+
+
+def load_mesh_shape(
+    path: Path,
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    *,
+    mesh_volume: str = "mesh",
+    label: str | None = None,
+    where: str = "",
+) -> MeshShape:
+    """Read a collision mesh as a hydrodynamic shape in its (scaled) file frame.
+
+    Args:
+        path: The mesh file, already resolved (:func:`resolve_mesh_path`).
+        scale: The URDF ``<mesh scale>`` (dimensionless, each != 0).
+        mesh_volume: One of :data:`MESH_VOLUME_METHODS`.
+        label: The URDF file, for messages.
+        where: The link, for messages.
+
+    Raises:
+        HydroModelError: naming the URDF, the link and the mesh file.
+    """
+    if mesh_volume not in MESH_VOLUME_METHODS:
+        raise HydroModelError(f"mesh_volume must be one of {MESH_VOLUME_METHODS}, "
+                              f"got {mesh_volume!r}", path=label)
+    scale_t = tuple(float(x) for x in scale)
+    try:
+        if len(scale_t) != 3 or not all(np.isfinite(scale_t)) or 0.0 in scale_t:
+            raise HydrodynamicsError(f"mesh scale must be 3 finite non-zero numbers, "
+                                     f"got {scale_t}")
+        st = path.stat()
+        return _load_cached(str(path), st.st_mtime_ns, scale_t, mesh_volume)  # type: ignore[arg-type]
+    except (HydrodynamicsError, OSError) as exc:
+        raise HydroModelError(f"mesh '{path}': {exc}", path=label,
+                              element=where or None) from exc
