@@ -1,5 +1,6 @@
 """The UVMS description: parameter presets and the URDF generator."""
 
+from uvms_pin.description.mount import BUNDLED_VEHICLES, mount, vehicle_source
 from uvms_pin.description.preset import (
     PAPER_PRESET,
     PRESETS,
@@ -12,6 +13,7 @@ from uvms_pin.description.preset import (
 from uvms_pin.description.urdf_writer import preset_to_urdf, write_urdf
 
 __all__ = [
+    "BUNDLED_VEHICLES",
     "PAPER_PRESET",
     "PRESETS",
     "CylinderLink",
@@ -19,6 +21,8 @@ __all__ = [
     "PresetError",
     "UVMSPreset",
     "get_preset",
+    "mount",
     "preset_to_urdf",
+    "vehicle_source",
     "write_urdf",
 ]

@@ -14,6 +14,7 @@ from uvms_pin.urdf.description import (
 )
 from uvms_pin.urdf.meshes import (
     MESH_VOLUME_METHODS,
+    installed_package_roots,
     load_mesh_shape,
     mesh_roots,
     resolve_mesh_path,
@@ -27,6 +28,7 @@ __all__ = [
     "CollisionSpec",
     "JointSpec",
     "LinkSpec",
+    "installed_package_roots",
     "load_mesh_shape",
     "mesh_roots",
     "URDFDescription",

@@ -1,0 +1,88 @@
+"""Real arms from the example-robot-data wheel, mounted on the paper's vehicle as they are.
+
+The UR5 (14 mesh references, massless frames, a ``world`` root) and the Panda (mesh
+collisions, massless frames, mimic fingers) load without edits, the Pinocchio path
+equals the Kane path on them, their collision-mesh volumes equal trimesh's own, and
+they simulate and export to HTML with their meshes. Skipped only when the wheel is
+not installed (it is in the ``[test]`` extra).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+from uvms_pin.cli import main
+from uvms_pin.description import mount
+from uvms_pin.kane.check import run_check
+from uvms_pin.system import UVMS
+from uvms_pin.urdf import installed_package_roots
+
+ROOTS = installed_package_roots()
+pytestmark = pytest.mark.skipif("example-robot-data" not in ROOTS,
+                                reason="example-robot-data is not installed")
+ARMS = {
+    "ur5": "robots/ur_description/urdf/ur5_robot.urdf",
+    "panda": "robots/panda_description/urdf/panda.urdf",
+}
+MOUNT_POSE = (0.3, 0.0, -0.25, np.pi, 0.0, 0.0)  # under the vehicle's front, hanging down
+
+
+def _arm_path(name: str) -> Path:
+    return ROOTS["example-robot-data"] / ARMS[name]
+
+
+@pytest.fixture(scope="module", params=sorted(ARMS))
+def mounted(request, tmp_path_factory):
+    out = tmp_path_factory.mktemp(request.param) / f"{request.param}_on_paper.urdf"
+    out.write_text(mount(_arm_path(request.param), on="paper", at=MOUNT_POSE,
+                         output_dir=out.parent))
+    return request.param, out
+
+
+def test_arm_alone_loads_without_edits():
+    uvms = UVMS.from_urdf(_arm_path("ur5"))
+    assert uvms.nv == 6 + 6
+    assert "ee_link" in uvms.bodies.names  # the massless frame on a fixed joint keeps its box
+
+
+def test_mounted_arm_loads_and_the_two_paths_agree(mounted):
+    name, path = mounted
+    uvms = UVMS.from_urdf(path)
+    assert uvms.description.root_link == "vehicle"
+    assert "world" not in uvms.description.links
+    report = run_check(path, n_states=2, seed=1)
+    assert report.passed, report
+
+
+def test_mesh_volumes_equal_trimesh(mounted):
+    _, path = mounted
+    uvms = UVMS.from_urdf(path)
+    checked = 0
+    for link in uvms.description.links.values():
+        for c in link.collisions:
+            if c.kind != "mesh":
+                continue
+            reference = trimesh.load(c.mesh_path, force="mesh")
+            assert c.shape.volume == pytest.approx(reference.volume, rel=1e-9), c.mesh_path
+            checked += 1
+        if any(c.kind == "mesh" for c in link.collisions):
+            row = uvms.bodies[link.name]
+            assert row.volume == pytest.approx(sum(c.shape.volume for c in link.collisions))
+    assert checked >= 7
+
+
+def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
+    name, path = mounted
+    traj = tmp_path / "t.npz"
+    html = tmp_path / "t.html"
+    code = main(["simulate", str(path), "--duration", "0.2", "--dt", "0.01",
+                 "--output-dt", "0.05", "--quiet", "-o", str(traj)])
+    assert code == 0
+    share = ROOTS["example-robot-data"].parent
+    code = main(["export-html", str(traj), "-o", str(html),
+                 "--mesh-dir", str(share)])
+    assert code == 0
+    page = html.read_text()
+    assert len(page) > 100_000
