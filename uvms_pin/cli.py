@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 
 from hydrodynamics import HydrodynamicsError
 from uvms_pin.errors import UVMSError
+from uvms_pin.urdf.cli_args import add_description_arguments
 
 __all__ = ["main", "build_parser"]
 
@@ -31,8 +32,10 @@ def _format_range(lo: float, hi: float, kind: str) -> str:
 def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
     from uvms_pin.system import UVMS
+    from uvms_pin.urdf.cli_args import description_kwargs
 
-    uvms = UVMS.from_urdf(args.urdf, locked_joints=() if args.keep_claw else None)
+    uvms = UVMS.from_urdf(args.urdf, locked_joints=() if args.keep_claw else None,
+                          **description_kwargs(args))
     rho = uvms.fluid.rho
     desc = uvms.description
     print(f"model      {desc.robot_name}  ({uvms.path})")
@@ -55,6 +58,13 @@ def cmd_info(args: argparse.Namespace) -> int:
         cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
         print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
               f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+    inferred = [(row.name, placed.shape) for row in uvms.bodies for placed in row.hydro.shapes
+                if placed.shape.kind == "mesh"]
+    if inferred:
+        print("\ninferred from collision meshes (docs/urdf.md)")
+        for link, shape in inferred:
+            for quantity, source in shape.sources:  # type: ignore[attr-defined]
+                print(f"  {link:<16}{quantity:<20}{source}")
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -90,7 +100,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
-    uvms = UVMS.from_urdf(args.urdf, fluid=Fluid(current=tuple(args.current)), hydro=hydro)
+    from uvms_pin.urdf.cli_args import description_kwargs
+
+    uvms = UVMS.from_urdf(args.urdf, fluid=Fluid(current=tuple(args.current)), hydro=hydro,
+                          **description_kwargs(args))
     q0 = uvms.neutral()
     motion = None
     if args.motion == "sweep":
@@ -149,7 +162,50 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", default="trajectory.npz", help="trajectory file (.npz)")
     p.add_argument("--html", default=None, help="also write an HTML animation here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_description_arguments(p)
     p.set_defaults(handler=cmd_simulate)
+
+
+def cmd_mount(args: argparse.Namespace) -> int:
+    """Write the URDF of an arm mounted on a vehicle."""
+    from pathlib import Path
+
+    from uvms_pin._files import atomic_write_text
+    from uvms_pin.description import mount
+
+    out = None if args.output in (None, "-") else Path(args.output)
+    text = mount(args.arm, on=args.on, at=args.at,
+                 parent_link=args.parent_link, output_dir=out.parent if out else None)
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        atomic_write_text(out, text)
+        print(f"wrote {out} ({args.arm} on {args.on})", file=sys.stderr)
+    return 0
+
+
+def _pose(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(x) for x in text.replace(",", " ").split())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected 6 numbers 'x y z roll pitch yaw', "
+                                         f"got {text!r}") from None
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected 6 finite numbers 'x y z roll pitch yaw', "
+                                         f"got {text!r}")
+    return values
+
+
+def _add_mount(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("mount", help="write the URDF of an arm mounted on a vehicle")
+    p.add_argument("arm", help="the arm's URDF file")
+    p.add_argument("--on", default="paper",
+                   help="vehicle URDF file, or 'paper' for the bundled paper vehicle")
+    p.add_argument("--at", type=_pose, default=(0.0,) * 6, metavar='"X Y Z ROLL PITCH YAW"',
+                   help="pose of the arm's base in the vehicle link [m, rad]")
+    p.add_argument("--parent-link", default=None, help="vehicle link (default: its root)")
+    p.add_argument("-o", "--output", default=None, help="output URDF (default: stdout)")
+    p.set_defaults(handler=cmd_mount)
 
 
 def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
@@ -162,6 +218,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
 
     commands: list[Callable[[argparse._SubParsersAction], None]] = [
         _add_simulate,
+        _add_mount,
         add_paper_command,
         add_check_command,
         add_export_html_command,
@@ -182,6 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
     p.add_argument("urdf", nargs="?", default=None, help="URDF file (default: bundled model)")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    add_description_arguments(p)
     p.set_defaults(handler=cmd_info)
 
     p = sub.add_parser("urdf", help="write the URDF of a preset")

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -34,6 +34,7 @@ from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion
 from uvms_pin.kane.tolerance import DEFAULT_RTOL, acceleration_scale, relative_differences
+from uvms_pin.urdf.cli_args import add_description_arguments, description_kwargs
 
 if TYPE_CHECKING:  # pragma: no cover
     from uvms_pin.kane.system import KaneUVMS
@@ -256,6 +257,8 @@ def run_check(
     keep_claw: bool = False,
     fluid: Fluid | None = None,
     hydro: HydroOptions | None = None,
+    package_paths: Mapping[str, str | Path] | None = None,
+    mesh_volume: str = "mesh",
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -270,6 +273,8 @@ def run_check(
             default ``Fluid()``.
         hydro: Drag quadrature order and cuboid method (the term switches are set
             by the check); default ``HydroOptions()``.
+        package_paths: Package roots for ``package://`` mesh files, name -> folder.
+        mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
 
     Returns:
         The report.
@@ -289,8 +294,9 @@ def run_check(
     fluid = Fluid() if fluid is None else fluid
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
-    kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
-    pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
+    files = {"package_paths": package_paths, "mesh_volume": mesh_volume}
+    kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
+    pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     if tuple(pin_base.joint_names) != kane_base.joint_names:
         raise CheckError(
             f"the two paths order the joints differently: Pinocchio {pin_base.joint_names}, "
@@ -334,7 +340,8 @@ def run_check(
 def _cmd_check(args: argparse.Namespace) -> int:
     """Handler of ``uvms check``: print the table; 1 above the tolerance, else 0."""
     report = run_check(
-        args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw
+        args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
+        **description_kwargs(args),
     )
     print(report.format_table())
     return 0 if report.passed else 1
@@ -365,5 +372,6 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--tolerance", type=float, default=DEFAULT_RTOL, metavar="T",
                    help=f"largest relative difference (default: {DEFAULT_RTOL:g})")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
+    add_description_arguments(p)
     handler: Callable[[argparse.Namespace], int] = _cmd_check
     p.set_defaults(handler=handler)

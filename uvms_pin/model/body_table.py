@@ -63,7 +63,7 @@ class BodyRow:
 
     @property
     def shape_summary(self) -> str:
-        """E.g. 'box 0.7x0.5x0.5' or 'cylinder r0.04 L0.05' (several joined by '+')."""
+        """E.g. 'box 0.7x0.5x0.5', 'cylinder r0.04 L0.05' or 'mesh base.stl' (joined by '+')."""
         parts = []
         for placed in self.hydro.shapes:
             s = placed.shape
@@ -71,6 +71,8 @@ class BodyRow:
                 parts.append("box " + "x".join(f"{x:g}" for x in s.size))  # type: ignore[attr-defined]
             elif s.kind == "cylinder":
                 parts.append(f"cylinder r{s.radius:g} L{s.length:g}")  # type: ignore[attr-defined]
+            elif s.kind == "mesh":
+                parts.append(f"mesh {s.label}")  # type: ignore[attr-defined]
             else:
                 parts.append(f"sphere r{s.radius:g}")  # type: ignore[attr-defined]
         return " + ".join(parts) if parts else "(override only)"

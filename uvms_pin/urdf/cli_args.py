@@ -1,0 +1,42 @@
+"""Command-line options shared by every command that reads a URDF with meshes.
+
+``--package-path NAME=DIR`` (repeatable) gives the folder of a package named by
+``package://NAME/...`` mesh paths; ``--mesh-volume hull`` takes the convex hull of
+collision meshes that are not closed (docs/urdf.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from uvms_pin.urdf.meshes import MESH_VOLUME_METHODS
+
+__all__ = ["add_description_arguments", "description_kwargs", "parse_package_path"]
+
+
+def parse_package_path(text: str) -> tuple[str, Path]:
+    """``NAME=DIR`` -> (NAME, DIR); argparse turns the error into one line, exit 2."""
+    name, sep, folder = text.partition("=")
+    if not sep or not name or not folder:
+        raise argparse.ArgumentTypeError(f"expected NAME=DIR, got {text!r}")
+    path = Path(folder).expanduser()
+    if not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{name}={folder}: not a folder")
+    return name, path
+
+
+def add_description_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--package-path`` and ``--mesh-volume`` to a command's parser."""
+    parser.add_argument("--package-path", type=parse_package_path, action="append", default=[],
+                        metavar="NAME=DIR",
+                        help="folder of the package NAME of package://NAME/... mesh paths "
+                             "(repeatable; example-robot-data is found when installed)")
+    parser.add_argument("--mesh-volume", choices=MESH_VOLUME_METHODS, default="mesh",
+                        help="mesh: collision meshes must be closed (after repair); hull: use "
+                             "their convex hulls")
+
+
+def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
+    """The ``package_paths`` and ``mesh_volume`` keywords of ``from_urdf`` from ``args``."""
+    return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume}
