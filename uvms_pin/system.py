@@ -122,8 +122,9 @@ class UVMS:
         lock_positions: Mapping[str, float] | None = None,
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
+        xacro_args: Mapping[str, str] | None = None,
     ) -> UVMS:
-        """Load a URDF as a floating-base UVMS.
+        """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS
@@ -139,12 +140,14 @@ class UVMS:
                 the URDF's folder and an installed ``example-robot-data`` serve too.
             mesh_volume: ``"mesh"``: a collision mesh must be closed (after repair);
                 ``"hull"``: its convex hull is used (docs/urdf.md).
+            xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        return cls._from_source(read_urdf(path), fluid, hydro, locked_joints, lock_positions,
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
                                 package_paths, mesh_volume)
 
     @classmethod

@@ -259,6 +259,7 @@ def run_check(
     hydro: HydroOptions | None = None,
     package_paths: Mapping[str, str | Path] | None = None,
     mesh_volume: str = "mesh",
+    xacro_args: Mapping[str, str] | None = None,
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -275,6 +276,7 @@ def run_check(
             by the check); default ``HydroOptions()``.
         package_paths: Package roots for ``package://`` mesh files, name -> folder.
         mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
+        xacro_args: Arguments of a ``.xacro`` file, name -> value.
 
     Returns:
         The report.
@@ -294,7 +296,8 @@ def run_check(
     fluid = Fluid() if fluid is None else fluid
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
-    files = {"package_paths": package_paths, "mesh_volume": mesh_volume}
+    files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
+             "xacro_args": xacro_args}
     kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     if tuple(pin_base.joint_names) != kane_base.joint_names:

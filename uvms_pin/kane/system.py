@@ -101,8 +101,9 @@ class KaneUVMS:
         lock_positions: Mapping[str, float] | None = None,
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
+        xacro_args: Mapping[str, str] | None = None,
     ) -> KaneUVMS:
-        """Load a URDF as a floating-base UVMS.
+        """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS.
@@ -114,13 +115,14 @@ class KaneUVMS:
                 into the limits.
             package_paths: Package roots for ``package://`` mesh files, name -> folder.
             mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
+            xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
         fluid, hydro = resolve_environment(fluid, hydro)
-        source = read_urdf(path)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
         description = parse_description(source, package_paths=package_paths,
                                         mesh_volume=mesh_volume)
         tree = build_tree(

@@ -1,8 +1,9 @@
 """Command-line options shared by every command that reads a URDF with meshes.
 
 ``--package-path NAME=DIR`` (repeatable) gives the folder of a package named by
-``package://NAME/...`` mesh paths; ``--mesh-volume hull`` takes the convex hull of
-collision meshes that are not closed (docs/urdf.md).
+``package://NAME/...`` mesh paths and ``$(find NAME)``; ``--mesh-volume hull`` takes the
+convex hull of collision meshes that are not closed; ``--arg name:=value`` sets an
+argument of a ``.xacro`` input (docs/urdf.md).
 """
 
 from __future__ import annotations
@@ -12,7 +13,16 @@ from pathlib import Path
 
 from uvms_pin.urdf.meshes import MESH_VOLUME_METHODS
 
-__all__ = ["add_description_arguments", "description_kwargs", "parse_package_path"]
+__all__ = ["add_description_arguments", "description_kwargs", "parse_package_path",
+           "parse_xacro_arg"]
+
+
+def parse_xacro_arg(text: str) -> tuple[str, str]:
+    """``name:=value`` -> (name, value); argparse turns the error into one line, exit 2."""
+    name, sep, value = text.partition(":=")
+    if not sep or not name.strip():
+        raise argparse.ArgumentTypeError(f"expected name:=value, got {text!r}")
+    return name.strip(), value
 
 
 def parse_package_path(text: str) -> tuple[str, Path]:
@@ -35,8 +45,12 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mesh-volume", choices=MESH_VOLUME_METHODS, default="mesh",
                         help="mesh: collision meshes must be closed (after repair); hull: use "
                              "their convex hulls")
+    parser.add_argument("--arg", type=parse_xacro_arg, action="append", default=[],
+                        metavar="NAME:=VALUE", dest="xacro_arg",
+                        help="argument of a .xacro input (repeatable)")
 
 
 def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
-    """The ``package_paths`` and ``mesh_volume`` keywords of ``from_urdf`` from ``args``."""
-    return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume}
+    """The ``package_paths``, ``mesh_volume`` and ``xacro_args`` keywords of ``from_urdf``."""
+    return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume,
+            "xacro_args": dict(args.xacro_arg)}

@@ -8,6 +8,7 @@ Only text that passed this check is handed to Pinocchio's or yourdfpy's parser.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -86,17 +87,36 @@ def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
     return URDFSource(path=path, text=text, root=root)
 
 
-def read_urdf(path: str | Path | None = None) -> URDFSource:
-    """Read and check a URDF file (None: the bundled model).
+def read_urdf(
+    path: str | Path | None = None,
+    *,
+    xacro_args: Mapping[str, str] | None = None,
+    package_paths: Mapping[str, str | Path] | None = None,
+) -> URDFSource:
+    """Read and check a URDF file (None: the bundled model); a ``.xacro`` is expanded.
+
+    Args:
+        path: The file; a name ending in ``.xacro`` is expanded first
+            (:func:`uvms_pin.urdf.xacro_source.expand_xacro`).
+        xacro_args: Arguments of a xacro file, name -> value.
+        package_paths: Package roots for a xacro's ``$(find NAME)``, name -> folder.
 
     Raises:
         URDFFileNotFoundError: when the path does not exist or is not a file.
         UnsafeXMLError: for DTDs, entities or external references.
-        URDFError: for malformed XML or unreadable files.
+        URDFError: for malformed XML, unreadable files or a failed xacro expansion.
     """
     file = bundled_urdf_path() if path is None else Path(path)
     if not file.is_file():
         raise URDFFileNotFoundError("no such URDF file", path=str(file))
+    from uvms_pin.urdf.xacro_source import expand_xacro, is_xacro
+
+    if is_xacro(file):
+        text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths)
+        return parse_urdf_text(text, file)
+    if xacro_args:
+        raise URDFError(f"xacro arguments {sorted(xacro_args)} given for a file that is not "
+                        ".xacro", path=str(file))
     try:
         text = file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

@@ -1,0 +1,91 @@
+"""xacro inputs: arguments, macros, includes, $(find), the file rule and the errors."""
+
+import pytest
+
+from uvms_pin.cli import main
+from uvms_pin.errors import UnsafeXMLError, URDFError
+from uvms_pin.system import UVMS
+
+pytest.importorskip("xacro")
+
+MACROS = """<?xml version="1.0"?>
+<robot xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:macro name="body" params="name mass size">
+    <link name="${name}">
+      <inertial><mass value="${mass}"/>
+        <inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+      <collision><geometry><box size="${size}"/></geometry></collision>
+    </link>
+  </xacro:macro>
+</robot>
+"""
+
+ROBOT = """<?xml version="1.0"?>
+<robot name="x" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="mass" default="80"/>
+  <xacro:include filename="{include}"/>
+  <xacro:body name="vehicle" mass="$(arg mass)" size="0.7 0.5 0.5"/>
+  {extra}
+</robot>
+"""
+
+
+def _files(tmp_path, include="macros.xacro", extra=""):
+    (tmp_path / "macros.xacro").write_text(MACROS)
+    path = tmp_path / "robot.urdf.xacro"
+    path.write_text(ROBOT.format(include=include, extra=extra))
+    return path
+
+
+def test_xacro_expands_with_arguments(tmp_path):
+    path = _files(tmp_path)
+    assert UVMS.from_urdf(path).total_mass == pytest.approx(80.0)
+    assert UVMS.from_urdf(path, xacro_args={"mass": "120"}).total_mass == pytest.approx(120.0)
+
+
+def test_find_uses_the_package_roots(tmp_path):
+    pkg = tmp_path / "pkg"
+    pkg.mkdir()
+    (pkg / "macros.xacro").write_text(MACROS)
+    path = tmp_path / "robot.urdf.xacro"
+    path.write_text(ROBOT.format(include="$(find mypkg)/macros.xacro", extra=""))
+    with pytest.raises(URDFError, match=r"robot.urdf.xacro.*find mypkg.*unknown package.*"
+                                        r"--package-path mypkg=DIR"):
+        UVMS.from_urdf(path)
+    uvms = UVMS.from_urdf(path, package_paths={"mypkg": pkg})
+    assert uvms.total_mass == pytest.approx(80.0)
+
+
+def test_include_outside_the_folder_is_not_read(tmp_path):
+    inner = tmp_path / "inner"
+    inner.mkdir()
+    (tmp_path / "macros.xacro").write_text(MACROS)
+    path = inner / "robot.urdf.xacro"
+    path.write_text(ROBOT.format(include="../macros.xacro", extra=""))
+    with pytest.raises(URDFError, match="outside the xacro file's folder"):
+        UVMS.from_urdf(path)
+
+
+def test_errors_name_the_file_and_the_macro(tmp_path):
+    bad = '<xacro:body name="arm" mass="${undefined_symbol}" size="1 1 1"/>'
+    path = _files(tmp_path, extra=bad)
+    with pytest.raises(URDFError, match=r"robot.urdf.xacro.*in macro 'body'.*undefined_symbol"):
+        UVMS.from_urdf(path)
+
+
+def test_dtd_in_an_include_is_refused(tmp_path):
+    path = _files(tmp_path)
+    (tmp_path / "macros.xacro").write_text(
+        '<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa">]>' + MACROS.split("?>", 1)[1])
+    with pytest.raises(UnsafeXMLError, match="macros.xacro"):
+        UVMS.from_urdf(path)
+
+
+def test_cli_arg(tmp_path, capsys):
+    path = _files(tmp_path)
+    assert main(["info", str(path), "--arg", "mass:=95"]) == 0
+    assert "mass 95 kg" in capsys.readouterr().out
+    assert main(["info", str(path), "--arg", "nomass:=1"]) == 2
+    with pytest.raises(SystemExit) as exc:
+        main(["info", str(path), "--arg", "mass=1"])
+    assert exc.value.code == 2
