@@ -10,7 +10,9 @@ body's frame. Nothing here knows about kinematic trees or Pinocchio.
 from hydrodynamics.added_mass import added_mass_velocity_wrench, added_mass_wrench
 from hydrodynamics.body import DEFAULT_DRAG_ORDER, HydroBody, HydroOverride, PlacedShape
 from hydrodynamics.buoyancy import buoyancy_wrench, gravity_wrench
+from hydrodynamics.coriolis import coriolis_matrix, rigid_body_inertia
 from hydrodynamics.current import relative_twist, relative_twist_rate_offset
+from hydrodynamics.damping import damping_wrench, damping_wrench_jacobian, damping_wrenches
 from hydrodynamics.drag import (
     CUBOID_DRAG_METHODS,
     StripSet,
@@ -28,6 +30,7 @@ from hydrodynamics.line_drag import (
     segment_wrenches,
     signed_square_moments,
 )
+from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
 from hydrodynamics.mesh_shape import MeshShape
 from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
@@ -44,6 +47,7 @@ __all__ = [
     "HydroOverride",
     "HydrodynamicsError",
     "MeshShape",
+    "LumpedLoad",
     "PlacedShape",
     "SegmentSet",
     "Shape",
@@ -65,4 +69,10 @@ __all__ = [
     "signed_square_moments",
     "strip_forces",
     "strip_resultant",
+    "merge_lumped_inertia",
+    "coriolis_matrix",
+    "rigid_body_inertia",
+    "damping_wrench",
+    "damping_wrenches",
+    "damping_wrench_jacobian",
 ]

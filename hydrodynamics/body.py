@@ -17,10 +17,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hydrodynamics._checks import finite_vector, positive, rotation_matrix, symmetric_psd
+from hydrodynamics._checks import (
+    damping_matrix,
+    finite_vector,
+    positive,
+    quadratic_damping_matrix,
+    rotation_matrix,
+    symmetric_psd,
+)
 from hydrodynamics.drag import CUBOID_DRAG_METHODS, StripSet, shape_strips
 from hydrodynamics.errors import HydrodynamicsError
 from hydrodynamics.line_drag import SegmentSet, cuboid_segments
+from hydrodynamics.lumped import LumpedLoad
 from hydrodynamics.shapes import Cuboid, Shape
 from hydrodynamics.spatial import transform_inertia_to
 
@@ -30,6 +38,9 @@ FloatArray = NDArray[np.float64]
 
 DEFAULT_DRAG_ORDER = 8
 """Default Gauss-Legendre points per strip direction (see docs/hydrodynamics.md)."""
+
+_ZERO66 = np.zeros((6, 6))
+_ZERO66.setflags(write=False)
 
 
 @dataclass(frozen=True)
@@ -72,12 +83,34 @@ class HydroOverride:
         center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,).
         added_mass: 6x6 added mass about the link origin in link axes, linear first,
             symmetric positive semi-definite.
+        linear_damping: D_L [N s/m, N s, N m s], the linear part of the damping law
+            (:mod:`hydrodynamics.damping`), about the link origin in link axes
+            (FLU), linear first. A 6-vector is the diagonal; after validation a
+            (6, 6) array. Positive = dissipative: its symmetric part must be
+            positive semi-definite (then ``nu^T D_L nu >= 0``).
+        quadratic_damping: Q [N s^2/m^2, ...] of ``D_Q(|nu|)[i, j] = Q[i, j] |nu_j|``,
+            same frame and order. A 6-vector is the diagonal. Checked: finite, a
+            diagonal >= 0, and ``Q[k, k] >= (1/3) sum_{j != k} |Q[k, j]| + (2/3)
+            sum_{i != k} |Q[i, k]|`` for every k, which guarantees
+            ``nu^T D_Q(|nu|) nu >= 0`` for every nu (Young's inequality); a
+            diagonal Q >= 0 always passes.
+        linear_damping_forward_speed: D_LFS [N s^2/m^2, ...], multiplied by the
+            signed forward (surge) speed u_r (UUV Simulator's
+            ``linear_damping_forward_speed``), same frame and order. Only checked
+            finite: its power ``u_r nu^T D_LFS nu`` changes sign with u_r, so it is
+            not dissipative in general (it models speed-dependent lift).
+        lumped: Point masses and volumes fixed to the link (:class:`LumpedLoad`),
+            names unique.
     """
 
     drag_coefficient: float | None = None
     volume: float | None = None
     center_of_buoyancy: FloatArray | ArrayLike | None = None
     added_mass: FloatArray | ArrayLike | None = None
+    linear_damping: FloatArray | ArrayLike | None = None
+    quadratic_damping: FloatArray | ArrayLike | None = None
+    linear_damping_forward_speed: FloatArray | ArrayLike | None = None
+    lumped: tuple[LumpedLoad, ...] = ()
 
     def __post_init__(self) -> None:
         if self.drag_coefficient is not None:
@@ -94,6 +127,53 @@ class HydroOverride:
             )
         if self.added_mass is not None:
             object.__setattr__(self, "added_mass", symmetric_psd("added_mass", self.added_mass))
+        if self.linear_damping is not None:
+            object.__setattr__(
+                self,
+                "linear_damping",
+                damping_matrix("linear_damping", self.linear_damping, dissipative=True),
+            )
+        if self.quadratic_damping is not None:
+            object.__setattr__(
+                self,
+                "quadratic_damping",
+                quadratic_damping_matrix("quadratic_damping", self.quadratic_damping),
+            )
+        if self.linear_damping_forward_speed is not None:
+            object.__setattr__(
+                self,
+                "linear_damping_forward_speed",
+                damping_matrix(
+                    "linear_damping_forward_speed",
+                    self.linear_damping_forward_speed,
+                    dissipative=False,
+                ),
+            )
+        if isinstance(self.lumped, (LumpedLoad, str)) or not hasattr(self.lumped, "__iter__"):
+            raise HydrodynamicsError(
+                f"lumped must be a tuple of LumpedLoad objects, got {self.lumped!r}"
+            )
+        lumped = tuple(self.lumped)
+        for load in lumped:
+            if not isinstance(load, LumpedLoad):
+                raise HydrodynamicsError(f"lumped must hold LumpedLoad objects, got {load!r}")
+        names = [load.name for load in lumped]
+        for name in names:
+            if names.count(name) > 1:
+                raise HydrodynamicsError(f"lumped load name '{name}' is used twice")
+        object.__setattr__(self, "lumped", lumped)
+
+    @property
+    def has_damping_law(self) -> bool:
+        """True when any damping-law matrix is given (then strips need an explicit C_D)."""
+        return any(
+            m is not None
+            for m in (
+                self.linear_damping,
+                self.quadratic_damping,
+                self.linear_damping_forward_speed,
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -111,6 +191,15 @@ class HydroBody:
         strips: Drag strips of all shapes integrated numerically, in L (eqs. 40.3-40.8).
         segments: Strip lines integrated in closed form (the two-axis cuboid scheme,
             eqs. 40.5-40.7, see :mod:`hydrodynamics.line_drag`), in L.
+        linear_damping_L: D_L of the damping law (:mod:`hydrodynamics.damping`),
+            about L's origin in L axes, shape (6, 6) [N s/m, N s, N m s]; zeros
+            when not given.
+        quadratic_damping_L: Q of the damping law, shape (6, 6); zeros when not given.
+        forward_speed_damping_L: D_LFS of the damping law, shape (6, 6); zeros
+            when not given.
+        lumped: The link's lumped loads; their volumes are already in
+            :attr:`volume` and :attr:`center_of_buoyancy_L` (their masses belong
+            to the rigid inertia, see :func:`hydrodynamics.lumped.merge_lumped_inertia`).
     """
 
     name: str
@@ -121,6 +210,19 @@ class HydroBody:
     drag_coefficients: tuple[float, ...]
     strips: StripSet
     segments: SegmentSet = field(default_factory=SegmentSet.empty)
+    linear_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    quadratic_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    forward_speed_damping_L: FloatArray = field(default_factory=lambda: _ZERO66)
+    lumped: tuple[LumpedLoad, ...] = ()
+
+    @property
+    def has_damping_law(self) -> bool:
+        """True when any damping-law matrix is non-zero."""
+        return bool(
+            np.any(self.linear_damping_L)
+            or np.any(self.quadratic_damping_L)
+            or np.any(self.forward_speed_damping_L)
+        )
 
     @staticmethod
     def from_shapes(
@@ -138,7 +240,11 @@ class HydroBody:
 
         Volumes add; the center of buoyancy is the volume-weighted centroid; the
         added-mass matrices are moved to the link origin and add (each shape is
-        treated as if alone in the fluid: no interaction between shapes).
+        treated as if alone in the fluid: no interaction between shapes). The
+        volumes of the override's lumped loads add at their points (after the
+        override's volume and center of buoyancy, which describe the shapes). A
+        link whose override gives a damping law gets no strips unless the
+        override also gives a drag coefficient.
 
         Args:
             name: Link name, used in error messages.
@@ -175,7 +281,7 @@ class HydroBody:
                     "inferred; use box/cylinder/sphere collision geometry, or give <volume> "
                     "and <added_mass> in a <hydrodynamics> element"
                 )
-            if not shapes and override.volume is None:
+            if not shapes and override.volume is None and not override.lumped:
                 raise HydrodynamicsError(
                     "it has no collision geometry, so its hydrodynamic shape cannot be "
                     "inferred; add box/cylinder/sphere collision geometry or a "
@@ -192,18 +298,22 @@ class HydroBody:
                 cob = volumes @ centroids / shape_volume
             else:
                 cob = np.zeros(3)
+            volume, cob = _add_lumped_volumes(volume, cob, override.lumped)
             if override.added_mass is not None:
                 added = np.array(override.added_mass, dtype=np.float64)
             else:
                 added = sum((s.added_mass_L(rho) for s in shapes), np.zeros((6, 6)))
+            strip_shapes = shapes
+            if override.has_damping_law and override.drag_coefficient is None:
+                strip_shapes = ()
             cds = tuple(
                 override.drag_coefficient
                 if override.drag_coefficient is not None
                 else s.shape.default_drag_coefficient
-                for s in shapes
+                for s in strip_shapes
             )
             exact = [exact_lines and cuboid_method == "two_axis" and isinstance(s.shape, Cuboid)
-                     for s in shapes]
+                     for s in strip_shapes]
             strips = StripSet.concatenate(
                 [
                     shape_strips(
@@ -215,22 +325,52 @@ class HydroBody:
                         order=drag_order,
                         cuboid_method=cuboid_method,
                     )
-                    for s, cd, closed in zip(shapes, cds, exact) if not closed
+                    for s, cd, closed in zip(strip_shapes, cds, exact) if not closed
                 ]
             )
             segments = SegmentSet.concatenate(
                 [
                     cuboid_segments(s.shape, 0.5 * rho * positive("drag coefficient", cd),
                                     s.R_LS, s.p_LS)
-                    for s, cd, closed in zip(shapes, cds, exact) if closed
+                    for s, cd, closed in zip(strip_shapes, cds, exact) if closed
                 ]
             )
         except HydrodynamicsError as exc:
             raise HydrodynamicsError(where + str(exc)) from exc
         cob.setflags(write=False)
         added.setflags(write=False)
-        return HydroBody(name, shapes, float(volume), cob, added, cds, strips, segments)
+        return HydroBody(
+            name,
+            shapes,
+            float(volume),
+            cob,
+            added,
+            cds,
+            strips,
+            segments,
+            linear_damping_L=_or_zero(override.linear_damping),
+            quadratic_damping_L=_or_zero(override.quadratic_damping),
+            forward_speed_damping_L=_or_zero(override.linear_damping_forward_speed),
+            lumped=override.lumped,
+        )
 
     def displaced_mass(self, rho: float) -> float:
         """Mass of the displaced fluid ``rho V`` [kg]."""
         return rho * self.volume
+
+
+def _or_zero(matrix: FloatArray | ArrayLike | None) -> FloatArray:
+    return _ZERO66 if matrix is None else np.asarray(matrix, dtype=np.float64)
+
+
+def _add_lumped_volumes(
+    volume: float, cob_L: FloatArray, lumped: Sequence[LumpedLoad]
+) -> tuple[float, FloatArray]:
+    """Add the lumped volumes at their points: ``V = V0 + sum V_k``, volume-weighted CoB."""
+    total = volume + sum(load.volume for load in lumped)
+    if not lumped or total == 0.0:
+        return volume, cob_L
+    moment = volume * cob_L + sum(
+        (load.volume * np.asarray(load.position_L) for load in lumped), np.zeros(3)
+    )
+    return total, moment / total

@@ -58,10 +58,10 @@ def test_meshes_outside_the_roots_are_not_read(tmp_path, box_stl):
     inner.mkdir()
     for name in ("../meshes/box.stl", f"file://{box_stl}", str(box_stl)):
         path = _write(inner, "r.urdf", _urdf(name))
-        with pytest.raises(HydroModelError, match="outside the URDF's folder"):
+        with pytest.raises(HydroModelError, match="outside the allowed folders"):
             UVMS.from_urdf(path)
     (inner / "link.stl").symlink_to(box_stl)  # a symlink out of the folder
-    with pytest.raises(HydroModelError, match="outside the URDF's folder"):
+    with pytest.raises(HydroModelError, match="outside the allowed folders"):
         UVMS.from_urdf(_write(inner, "r.urdf", _urdf("link.stl")))
 
 
@@ -119,7 +119,7 @@ def test_mount_renames_clashes_drops_world_and_keeps_meshes(tmp_path, box_stl):
     assert "world" not in text
     assert 'link name="arm_vehicle"' in text and 'filename="../meshes/box.stl"' in text
     out = _write(out_dir, "m.urdf", text)
-    with pytest.raises(HydroModelError, match="outside the URDF's folder"):
+    with pytest.raises(HydroModelError, match="outside the allowed folders"):
         UVMS.from_urdf(out)  # the arm's meshes lie beside the arm, not the output
     uvms = UVMS.from_urdf(out, package_paths={"arm": tmp_path})
     assert uvms.bodies["arm_vehicle"].volume == pytest.approx(0.14e-3, rel=1e-6)

@@ -62,7 +62,7 @@ def test_include_outside_the_folder_is_not_read(tmp_path):
     (tmp_path / "macros.xacro").write_text(MACROS)
     path = inner / "robot.urdf.xacro"
     path.write_text(ROBOT.format(include="../macros.xacro", extra=""))
-    with pytest.raises(URDFError, match="outside the xacro file's folder"):
+    with pytest.raises(URDFError, match="outside the allowed folders"):
         UVMS.from_urdf(path)
 
 

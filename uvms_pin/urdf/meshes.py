@@ -8,7 +8,9 @@ installed ``example-robot-data`` wheel (its ``package://example-robot-data/...``
 paths). ``package://NAME/rest`` is looked up as ``ROOT/rest`` for the root of
 ``NAME``; a relative path from the URDF's folder; ``file://`` and absolute paths
 only when they lie inside an allowed root. The real path (symlinks resolved) must
-lie inside a root.
+lie inside a root (:func:`uvms_pin._files.resolve_inside`, the project's one file
+rule), and a file larger than :data:`uvms_pin.limits.MAX_MESH_BYTES` is refused
+before it is read.
 
 :func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
 it, repairs what can be repaired (merged duplicate vertices, degenerate and
@@ -22,15 +24,17 @@ method, so the Pinocchio path and the Kane path read each file once.
 from __future__ import annotations
 
 import functools
-import os
 import sys
+import urllib.parse
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from hydrodynamics import HydrodynamicsError, MeshShape
-from uvms_pin.errors import HydroModelError
+from uvms_pin._files import resolve_inside
+from uvms_pin.errors import ExportError, HydroModelError
+from uvms_pin.limits import MAX_MESH_BYTES
 
 __all__ = [
     "MESH_VOLUME_METHODS",
@@ -90,10 +94,6 @@ def mesh_roots(
     return packages, tuple(allowed)
 
 
-def _inside(path: Path, folders: tuple[Path, ...]) -> bool:
-    return any(path == f or f in path.parents for f in folders)
-
-
 def resolve_mesh_path(
     filename: str,
     *,
@@ -130,19 +130,24 @@ def resolve_mesh_path(
         candidate = packages[name] / inner
         allowed = (*allowed, packages[name])
     elif filename.startswith("file://"):
-        candidate = Path(filename[len("file://"):])
+        uri = urllib.parse.urlsplit(filename)
+        if uri.netloc not in ("", "localhost"):
+            raise fail("only local file:// URIs are read")
+        candidate = Path(urllib.parse.unquote(uri.path))
     else:
         candidate = Path(filename)
         if not candidate.is_absolute():
             if urdf_path is None:
                 raise fail("a relative mesh path needs a URDF file to be relative to")
             candidate = Path(urdf_path).resolve().parent / candidate
-    real = Path(os.path.realpath(candidate))
-    if not _inside(real, allowed):
-        raise fail("it lies outside the URDF's folder and the package roots, so it is not "
-                   "read; add its folder with --package-path NAME=DIR")
+    try:
+        real = resolve_inside(candidate, allowed, what="mesh")
+    except ExportError as exc:
+        raise fail(f"{exc}; add its folder with --package-path NAME=DIR") from exc
     if not real.is_file():
         raise fail("no such file")
+    MAX_MESH_BYTES.check(real.stat().st_size, HydroModelError,
+                         f"file '{label}', {where}: mesh '{filename}': ")
     return real
 
 

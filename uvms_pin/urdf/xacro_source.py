@@ -22,7 +22,6 @@ lock (one at a time; thread-safe).
 
 from __future__ import annotations
 
-import os
 import re
 import threading
 from collections.abc import Mapping
@@ -31,7 +30,8 @@ from pathlib import Path
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from uvms_pin.errors import UnsafeXMLError, URDFError
+from uvms_pin._files import resolve_inside
+from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError
 from uvms_pin.urdf.meshes import mesh_roots
 
 __all__ = ["XACRO_SUFFIX", "expand_xacro", "is_xacro"]
@@ -44,10 +44,6 @@ _ARG_DECLARATION = re.compile(r"<xacro:arg\s[^>]*?name\s*=\s*[\"']([^\"']+)[\"']
 def is_xacro(path: str | Path) -> bool:
     """True for a file name ending in ``.xacro`` (``robot.urdf.xacro`` too)."""
     return str(path).endswith(XACRO_SUFFIX)
-
-
-def _inside(path: Path, folders: tuple[Path, ...]) -> bool:
-    return any(path == f or f in path.parents for f in folders)
 
 
 def expand_xacro(
@@ -82,7 +78,6 @@ def expand_xacro(
     if not file.is_file():
         raise URDFError("no such xacro file", path=label)
     packages, allowed = mesh_roots(file, package_paths)
-    top = file.resolve()
 
     def find(name: str) -> str:
         if name not in packages:
@@ -97,18 +92,19 @@ def expand_xacro(
 
     def checked_abs(spec: str) -> str:
         filename = original_abs(spec)
-        real = Path(os.path.realpath(filename))
-        if not _inside(real, allowed):
-            raise xacro.XacroException(f"'{spec}' lies outside the xacro file's folder and "
-                                       "the package roots, so it is not read")
+        try:
+            resolve_inside(filename, allowed, what=f"'{spec}'")
+        except ExportError as exc:
+            raise xacro.XacroException(str(exc)) from exc
         return filename
 
     def checked_parse(inp, filename=None):  # xacro.parse.s signature
         if inp is None and filename is not None:
-            real = Path(os.path.realpath(Path(xacro.root_dir) / filename))
-            if real != top and not _inside(real, allowed):
-                raise xacro.XacroException(f"'{filename}' lies outside the xacro file's "
-                                           "folder and the package roots, so it is not read")
+            try:
+                real = resolve_inside(Path(xacro.root_dir) / filename, allowed,
+                                      what=f"'{filename}'")
+            except ExportError as exc:
+                raise xacro.XacroException(str(exc)) from exc
             try:
                 text = real.read_text(encoding="utf-8")
             except (OSError, UnicodeDecodeError) as exc:
@@ -129,7 +125,7 @@ def expand_xacro(
         saved = (xacro.abs_filename_spec, xacro.parse, subst._eval_find)
         xacro.abs_filename_spec, xacro.parse, subst._eval_find = checked_abs, checked_parse, find
         try:
-            doc = xacro.process_file(str(top), mappings=dict(xacro_args or {}))
+            doc = xacro.process_file(str(file.resolve()), mappings=dict(xacro_args or {}))
             unused = sorted(set(xacro_args or {}) - declared)
             if unused:
                 raise URDFError(f"arguments {unused} are declared by no <xacro:arg> of the "
