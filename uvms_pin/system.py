@@ -130,6 +130,7 @@ class UVMS:
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
+        continuous_unlimited: bool = False,
     ) -> UVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
@@ -148,6 +149,8 @@ class UVMS:
             mesh_volume: ``"mesh"``: a collision mesh must be closed (after repair);
                 ``"hull"``: its convex hull is used (docs/urdf.md).
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
+            continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
+                (urdfdom refuses it; ``--continuous-unlimited``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
@@ -155,7 +158,7 @@ class UVMS:
         """
         source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
         return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
-                                package_paths, mesh_volume)
+                                package_paths, mesh_volume, continuous_unlimited)
 
     @classmethod
     def from_urdf_text(
@@ -183,10 +186,12 @@ class UVMS:
         lock_positions: Mapping[str, float] | None,
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
+        continuous_unlimited: bool = False,
     ) -> UVMS:
         fluid, hydro = resolve_environment(fluid, hydro)
         description = parse_description(source, package_paths=package_paths,
-                                        mesh_volume=mesh_volume)
+                                        mesh_volume=mesh_volume,
+                                        continuous_unlimited=continuous_unlimited)
         build = build_pinocchio_model(
             description,
             gravity=fluid.g if hydro.gravity else 0.0,

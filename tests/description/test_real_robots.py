@@ -86,3 +86,29 @@ def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
     assert code == 0
     page = html.read_text()
     assert len(page) > 100_000
+
+
+def test_docs_urdf_example_runs(tmp_path, monkeypatch, capsys):
+    import re
+
+    docs = Path(__file__).resolve().parents[2] / "docs" / "urdf.md"
+    blocks = re.findall(r"```python\n(.*?)```", docs.read_text(), re.S)
+    assert blocks
+    monkeypatch.chdir(tmp_path)
+    for block in blocks:
+        exec(compile(block, "docs/urdf.md", "exec"), {})
+    out = capsys.readouterr().out.split()
+    assert out[:3] == ["12", "mesh", "upperarm.stl"] and out[-1] == "True"
+
+
+def test_cli_mount_and_info_sources(tmp_path, capsys):
+    out = tmp_path / "panda_on_paper.urdf"
+    assert main(["mount", str(_arm_path("panda")), "--on", "paper", "--at",
+                 "0.3 0 -0.25 3.14159 0 0", "-o", str(out)]) == 0
+    assert main(["info", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "inferred from collision meshes" in text
+    assert "divergence theorem over the closed mesh 'link3.stl'" in text
+    with pytest.raises(SystemExit) as exc:  # argparse: one line, exit 2
+        main(["mount", str(_arm_path("panda")), "--at", "1 2 3"])
+    assert exc.value.code == 2

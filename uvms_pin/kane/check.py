@@ -260,6 +260,7 @@ def run_check(
     package_paths: Mapping[str, str | Path] | None = None,
     mesh_volume: str = "mesh",
     xacro_args: Mapping[str, str] | None = None,
+    continuous_unlimited: bool = False,
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -277,6 +278,7 @@ def run_check(
         package_paths: Package roots for ``package://`` mesh files, name -> folder.
         mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
         xacro_args: Arguments of a ``.xacro`` file, name -> value.
+        continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous.
 
     Returns:
         The report.
@@ -297,7 +299,7 @@ def run_check(
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
     files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
-             "xacro_args": xacro_args}
+             "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited}
     kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     if tuple(pin_base.joint_names) != kane_base.joint_names:

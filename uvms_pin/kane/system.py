@@ -102,6 +102,7 @@ class KaneUVMS:
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
+        continuous_unlimited: bool = False,
     ) -> KaneUVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
@@ -116,6 +117,8 @@ class KaneUVMS:
             package_paths: Package roots for ``package://`` mesh files, name -> folder.
             mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
+            continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
+                (urdfdom refuses it; ``--continuous-unlimited``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
@@ -124,7 +127,8 @@ class KaneUVMS:
         fluid, hydro = resolve_environment(fluid, hydro)
         source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
         description = parse_description(source, package_paths=package_paths,
-                                        mesh_volume=mesh_volume)
+                                        mesh_volume=mesh_volume,
+                                        continuous_unlimited=continuous_unlimited)
         tree = build_tree(
             source, description, locked_joints=locked_joints, lock_positions=lock_positions
         )

@@ -73,7 +73,9 @@ def _pinocchio_text(desc: URDFDescription) -> str:
     root = copy.deepcopy(desc.source.root)
     _write_lumped_inertials(root, desc)
     for joint in root.findall("joint"):
-        if joint.get("type") == "continuous":
+        spec = desc.joints.get(joint.get("name", ""))
+        # continuous in the file, or a revolute joint without <limit> read as continuous
+        if joint.get("type") == "continuous" or (spec is not None and spec.type == "continuous"):
             joint.set("type", "revolute")
             limit = joint.find("limit")
             if limit is None:

@@ -48,9 +48,13 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arg", type=parse_xacro_arg, action="append", default=[],
                         metavar="NAME:=VALUE", dest="xacro_arg",
                         help="argument of a .xacro input (repeatable)")
+    parser.add_argument("--continuous-unlimited", action="store_true",
+                        help="read a revolute joint without <limit> as continuous (urdfdom "
+                             "refuses it)")
 
 
 def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
-    """The ``package_paths``, ``mesh_volume`` and ``xacro_args`` keywords of ``from_urdf``."""
+    """The description keywords of ``from_urdf`` (package paths, meshes, xacro, limits)."""
     return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume,
-            "xacro_args": dict(args.xacro_arg)}
+            "xacro_args": dict(args.xacro_arg),
+            "continuous_unlimited": args.continuous_unlimited}

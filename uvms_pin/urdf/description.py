@@ -175,8 +175,9 @@ class _Context:
     """Error factory that knows the file (and how to find its meshes)."""
 
     def __init__(self, source: URDFSource, package_paths: Mapping[str, str] | None = None,
-                 mesh_volume: str = "mesh"):
+                 mesh_volume: str = "mesh", continuous_unlimited: bool = False):
         self.label = source.label
+        self.continuous_unlimited = continuous_unlimited
         self.path = source.path
         self.package_paths = package_paths
         self.mesh_volume = mesh_volume
@@ -475,8 +476,14 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         axis = axis / norm
     if kind in ("revolute", "prismatic"):
         limit = elem.find("limit")
+        if limit is None and kind == "revolute" and ctx.continuous_unlimited:
+            return JointSpec(name, "continuous", ends["parent"], ends["child"], xyz, rpy, axis,
+                             -math.inf, math.inf)
         if limit is None:
-            raise ctx.error(where, f"a {kind} joint needs a <limit>")
+            hint = ("; pass --continuous-unlimited (continuous_unlimited=True) to read a "
+                    "revolute joint without <limit> as continuous" if kind == "revolute" else "")
+            raise ctx.error(where, f"a {kind} joint needs a <limit> (urdfdom, Pinocchio's "
+                                   f"parser, refuses it without){hint}")
         lower = float(_numbers(ctx, where, "limit lower", limit.get("lower", "0"), 1)[0])
         upper = float(_numbers(ctx, where, "limit upper", limit.get("upper", "0"), 1)[0])
         if lower > upper:
@@ -489,6 +496,7 @@ def parse_description(
     *,
     package_paths: Mapping[str, str | Path] | None = None,
     mesh_volume: str = "mesh",
+    continuous_unlimited: bool = False,
 ) -> URDFDescription:
     """Validate a checked URDF and describe its links and joints.
 
@@ -497,6 +505,8 @@ def parse_description(
         package_paths: Package roots for ``package://`` mesh files, name -> folder
             (:func:`uvms_pin.urdf.meshes.resolve_mesh_path`).
         mesh_volume: ``"mesh"`` (closed meshes only) or ``"hull"`` (convex hulls).
+        continuous_unlimited: Read a revolute joint without ``<limit>`` as a
+            continuous joint (urdfdom refuses it; docs/urdf.md).
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
@@ -504,7 +514,7 @@ def parse_description(
             cannot be found, read or closed.
     """
     paths = {str(k): str(v) for k, v in (package_paths or {}).items()}
-    ctx = _Context(source, paths, mesh_volume)
+    ctx = _Context(source, paths, mesh_volume, continuous_unlimited)
     root = source.root
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
