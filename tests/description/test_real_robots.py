@@ -92,8 +92,9 @@ def test_docs_urdf_example_runs(tmp_path, monkeypatch, capsys):
     import re
 
     docs = Path(__file__).resolve().parents[2] / "docs" / "urdf.md"
-    blocks = re.findall(r"```python\n(.*?)```", docs.read_text(), re.S)
-    assert blocks
+    blocks = [b for b in re.findall(r"```python\n(.*?)```", docs.read_text(), re.S)
+              if "mount(" in b]  # the mounting example (other blocks run from the repo root)
+    assert len(blocks) == 1
     monkeypatch.chdir(tmp_path)
     for block in blocks:
         exec(compile(block, "docs/urdf.md", "exec"), {})

@@ -12,6 +12,12 @@ from uvms_pin.urdf.description import (
     resolve_locked_joints,
     rpy_to_matrix,
 )
+from uvms_pin.urdf.hydro_sources import (
+    FileFluid,
+    HydroParameters,
+    LinkHydroParameters,
+    read_hydro_parameters,
+)
 from uvms_pin.urdf.meshes import (
     MESH_VOLUME_METHODS,
     installed_package_roots,
@@ -26,6 +32,9 @@ __all__ = [
     "MESH_VOLUME_METHODS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
+    "FileFluid",
+    "HydroParameters",
+    "LinkHydroParameters",
     "JointSpec",
     "LinkSpec",
     "installed_package_roots",
@@ -37,6 +46,7 @@ __all__ = [
     "parse_description",
     "parse_hydro_override",
     "parse_urdf_text",
+    "read_hydro_parameters",
     "read_urdf",
     "resolve_locked_joints",
     "resolve_mesh_path",

@@ -30,8 +30,10 @@ from hydrodynamics import (
     merge_lumped_inertia,
 )
 from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.urdf.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
 from uvms_pin.urdf.meshes import load_mesh_shape, resolve_mesh_path
 from uvms_pin.urdf.safe_xml import URDFSource
+from uvms_pin.urdf.text_form import attribute_or_text
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
@@ -103,7 +105,10 @@ class LinkSpec:
         inertia_L: Rotational inertia about the center of gravity, in link axes
             [kg m^2], shape (3, 3) (lumped point masses included).
         collisions: Its collision geometries.
-        override: Its ``<hydrodynamics>`` values, or None.
+        override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
+            simulator's plugin block, :mod:`uvms_pin.urdf.hydro_sources`), or None.
+        neutrally_buoyant: Its volume is ``mass / rho`` at the density used
+            (:func:`uvms_pin.urdf.hydro_sources.override_at_density`).
         massless_inertial: It has an ``<inertial>`` of mass 0 (a frame).
     """
 
@@ -113,6 +118,7 @@ class LinkSpec:
     inertia_L: FloatArray
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
+    neutrally_buoyant: bool = False
     massless_inertial: bool = False
 
     @property
@@ -158,6 +164,8 @@ class URDFDescription:
         links: Links by name, in document order.
         joints: Joints by name, in document order.
         root_link: Name of the one link that is no joint's child.
+        hydro_parameters: Every link's explicit hydrodynamic parameters with their
+            sources, and the fluid the file's plugin blocks give.
         package_paths: Package roots given by the user for mesh files, name -> folder.
         mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
     """
@@ -167,6 +175,7 @@ class URDFDescription:
     links: dict[str, LinkSpec]
     joints: dict[str, JointSpec]
     root_link: str
+    hydro_parameters: HydroParameters = HydroParameters({}, FileFluid())
     package_paths: Mapping[str, str] | None = None
     mesh_volume: str = "mesh"
 
@@ -304,9 +313,11 @@ def parse_hydro_override(
     if (drag := elem.find("drag")) is not None:
         kwargs["drag_coefficient"] = numbers("<drag coefficient>", drag.get("coefficient"), 1)[0]
     if (volume := elem.find("volume")) is not None:
-        kwargs["volume"] = numbers("<volume value>", volume.get("value"), 1)[0]
+        what, text = attribute_or_text(volume, "value", fail)
+        kwargs["volume"] = numbers(what, text, 1)[0]
     if (cob := elem.find("center_of_buoyancy")) is not None:
-        kwargs["center_of_buoyancy"] = numbers("<center_of_buoyancy xyz>", cob.get("xyz"), 3)
+        what, text = attribute_or_text(cob, "xyz", fail)
+        kwargs["center_of_buoyancy"] = numbers(what, text, 3)
     if (added := elem.find("added_mass")) is not None:
         values = numbers("<added_mass>", added.text, 36)
         kwargs["added_mass"] = np.array(values).reshape(6, 6)
@@ -382,7 +393,7 @@ def _interop_children(
     return out
 
 
-def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
+def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
     name = elem.get("name")
     if not name:
         raise ctx.error("<link>", "a link has no name")
@@ -416,12 +427,12 @@ def _link(ctx: _Context, elem: ET.Element) -> LinkSpec:
         R = rpy_to_matrix(inertial_rpy)
         inertia_L = R @ matrix @ R.T
     collisions = tuple(_collision(ctx, where, c) for c in elem.findall("collision"))
-    override = parse_hydro_override(elem.find("hydrodynamics"), name, ctx.label)
+    override = hydro.override(name)  # <hydrodynamics> or a plugin block, merged
     massless = inertial is not None and mass == 0.0
     if override is not None and override.lumped:  # point masses join the rigid inertia
         mass, com, inertia_L = merge_lumped_inertia(mass, com, inertia_L, override.lumped)
     return LinkSpec(name, mass, com, inertia_L, collisions, override,
-                    massless_inertial=massless and mass == 0.0)
+                    hydro.neutrally_buoyant(name), massless_inertial=massless and mass == 0.0)
 
 
 def _check_massless(ctx: _Context, links: dict[str, LinkSpec],
@@ -510,7 +521,8 @@ def parse_description(
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
-        HydroModelError: for a malformed ``<hydrodynamics>`` element or a mesh that
+        HydroModelError: for a malformed ``<hydrodynamics>`` element or plugin block,
+            a link given parameters in two places (docs/urdf.md), or a mesh that
             cannot be found, read or closed.
     """
     paths = {str(k): str(v) for k, v in (package_paths or {}).items()}
@@ -518,7 +530,11 @@ def parse_description(
     root = source.root
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
-        link = _link(ctx, elem)
+        if not elem.get("name"):
+            raise ctx.error("<link>", "a link has no name")
+    hydro = read_hydro_parameters(source)
+    for elem in root.findall("link"):
+        link = _link(ctx, elem, hydro)
         if link.name in links:
             raise ctx.error(f"link '{link.name}'", "is defined twice")
         links[link.name] = link
@@ -552,8 +568,8 @@ def parse_description(
         stack.extend(c for c in children.get(link, []) if c not in seen)
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
-    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], paths,
-                           mesh_volume)
+    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
+                           paths, mesh_volume)
 
 
 def resolve_locked_joints(
