@@ -174,10 +174,16 @@ class UVMS:
         lock_positions: Mapping[str, float] | None = None,
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
+        continuous_unlimited: bool = False,
+        mesh_dirs: Sequence[str | Path] = (),
     ) -> UVMS:
-        """Like :meth:`from_urdf`, from URDF text instead of a file (same checks)."""
+        """Like :meth:`from_urdf`, from URDF text instead of a file (same checks).
+
+        Relative mesh paths are looked up in ``mesh_dirs`` (text has no folder).
+        """
         return cls._from_source(parse_urdf_text(text), fluid, hydro, locked_joints,
-                                lock_positions, package_paths, mesh_volume)
+                                lock_positions, package_paths, mesh_volume,
+                                continuous_unlimited, mesh_dirs)
 
     @classmethod
     def _from_source(
@@ -190,10 +196,12 @@ class UVMS:
         package_paths: Mapping[str, str | Path] | None = None,
         mesh_volume: str = "mesh",
         continuous_unlimited: bool = False,
+        mesh_dirs: Sequence[str | Path] = (),
     ) -> UVMS:
         description = parse_description(source, package_paths=package_paths,
                                         mesh_volume=mesh_volume,
-                                        continuous_unlimited=continuous_unlimited)
+                                        continuous_unlimited=continuous_unlimited,
+                                        mesh_dirs=mesh_dirs)
         if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
             fluid = choose_fluid(description.hydro_parameters.fluid).fluid
         fluid, hydro = resolve_environment(fluid, hydro)

@@ -204,7 +204,8 @@ def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
     elif np.ndim(scale) == 0:
         scale = (float(scale),) * 3
     real = resolve_mesh_path(mesh.filename, urdf_path=source.path,
-                             package_paths=description.package_paths, where=where)
+                             package_paths=description.package_paths, where=where,
+                             mesh_dirs=description.mesh_dirs)
     return load_mesh_shape(real, tuple(float(x) for x in scale),
                            mesh_volume=description.mesh_volume, label=source.label, where=where)
 

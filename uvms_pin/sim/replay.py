@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
 from hydrodynamics import Fluid, HydrodynamicsError
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
@@ -10,8 +13,19 @@ from uvms_pin.system import UVMS
 __all__ = ["model_for_trajectory"]
 
 
-def model_for_trajectory(trajectory: Trajectory) -> UVMS:
+def model_for_trajectory(
+    trajectory: Trajectory,
+    *,
+    package_paths: Mapping[str, str | Path] | None = None,
+    mesh_dirs: Sequence[str | Path] = (),
+) -> UVMS:
     """The UVMS described by ``trajectory.meta`` (URDF text, fluid, options, locks).
+
+    Args:
+        trajectory: The trajectory.
+        package_paths: Package roots for the URDF's ``package://`` meshes, name -> folder
+            (the metadata name no folder: a trajectory never decides what is read).
+        mesh_dirs: Folders for the URDF's relative mesh paths.
 
     Raises:
         TrajectoryFileError: when the metadata lack the URDF text.
@@ -34,7 +48,16 @@ def model_for_trajectory(trajectory: Trajectory) -> UVMS:
         raise TrajectoryFileError(f"the trajectory's meta['hydro'] = {meta['hydro']!r} are "
                                   f"not hydrodynamic options: {exc}") from exc
     locked = meta.get("locked_joints", {})
+    how = meta.get("description", {})
+    if not isinstance(how, dict) or how.get("mesh_volume", "mesh") not in ("mesh", "hull") or (
+            not isinstance(how.get("continuous_unlimited", False), bool)):
+        raise TrajectoryFileError(f"the trajectory's meta['description'] = {how!r} is not "
+                                  "{'mesh_volume': 'mesh' or 'hull', 'continuous_unlimited': "
+                                  "bool}")
     uvms = UVMS.from_urdf_text(text, fluid=fluid, hydro=hydro, locked_joints=tuple(locked),
-                               lock_positions=locked)
+                               lock_positions=locked, package_paths=package_paths,
+                               mesh_dirs=mesh_dirs,
+                               mesh_volume=how.get("mesh_volume", "mesh"),
+                               continuous_unlimited=how.get("continuous_unlimited", False))
     trajectory.check_model(uvms.nq, uvms.nv, uvms.joint_names)
     return uvms

@@ -69,6 +69,9 @@ def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
                   "buoyancy": hydro.buoyancy, "gravity": hydro.gravity,
                   "current": hydro.current, "cuboid_drag": hydro.cuboid_drag,
                   "drag_order": hydro.drag_order, "exact_line_drag": hydro.exact_line_drag},
+        # how the description was read (no paths: a trajectory names no file to be read)
+        "description": {"mesh_volume": uvms.description.mesh_volume,
+                        "continuous_unlimited": uvms.description.continuous_unlimited},
         **extra,
     }
 

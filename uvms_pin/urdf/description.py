@@ -168,6 +168,8 @@ class URDFDescription:
             sources, and the fluid the file's plugin blocks give.
         package_paths: Package roots given by the user for mesh files, name -> folder.
         mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
+        mesh_dirs: Folders given by the user for relative mesh paths.
+        continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
     """
 
     source: URDFSource
@@ -178,15 +180,19 @@ class URDFDescription:
     hydro_parameters: HydroParameters = HydroParameters({}, FileFluid())
     package_paths: Mapping[str, str] | None = None
     mesh_volume: str = "mesh"
+    mesh_dirs: tuple[str, ...] = ()
+    continuous_unlimited: bool = False
 
 
 class _Context:
     """Error factory that knows the file (and how to find its meshes)."""
 
     def __init__(self, source: URDFSource, package_paths: Mapping[str, str] | None = None,
-                 mesh_volume: str = "mesh", continuous_unlimited: bool = False):
+                 mesh_volume: str = "mesh", continuous_unlimited: bool = False,
+                 mesh_dirs: Sequence[str] = ()):
         self.label = source.label
         self.continuous_unlimited = continuous_unlimited
+        self.mesh_dirs = tuple(mesh_dirs)
         self.path = source.path
         self.package_paths = package_paths
         self.mesh_volume = mesh_volume
@@ -254,7 +260,8 @@ def _collision(ctx: _Context, where: str, elem: ET.Element) -> CollisionSpec:
                 raise ctx.error(where, "<mesh> has no filename")
             scale = _numbers(ctx, where, "mesh scale", geo.get("scale", "1 1 1"), 3)
             real = resolve_mesh_path(filename, urdf_path=ctx.path,
-                                     package_paths=ctx.package_paths, where=where)
+                                     package_paths=ctx.package_paths, where=where,
+                                     mesh_dirs=ctx.mesh_dirs)
             shape = load_mesh_shape(real, tuple(scale), mesh_volume=ctx.mesh_volume,
                                     label=ctx.label, where=where)
             return CollisionSpec("mesh", shape, rpy_to_matrix(rpy), xyz, str(real))
@@ -508,6 +515,7 @@ def parse_description(
     package_paths: Mapping[str, str | Path] | None = None,
     mesh_volume: str = "mesh",
     continuous_unlimited: bool = False,
+    mesh_dirs: Sequence[str | Path] = (),
 ) -> URDFDescription:
     """Validate a checked URDF and describe its links and joints.
 
@@ -518,6 +526,7 @@ def parse_description(
         mesh_volume: ``"mesh"`` (closed meshes only) or ``"hull"`` (convex hulls).
         continuous_unlimited: Read a revolute joint without ``<limit>`` as a
             continuous joint (urdfdom refuses it; docs/urdf.md).
+        mesh_dirs: Folders for relative mesh paths, after the URDF's folder.
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
@@ -526,7 +535,8 @@ def parse_description(
             cannot be found, read or closed.
     """
     paths = {str(k): str(v) for k, v in (package_paths or {}).items()}
-    ctx = _Context(source, paths, mesh_volume, continuous_unlimited)
+    dirs = tuple(str(d) for d in mesh_dirs)
+    ctx = _Context(source, paths, mesh_volume, continuous_unlimited, dirs)
     root = source.root
     links: dict[str, LinkSpec] = {}
     for elem in root.findall("link"):
@@ -569,7 +579,7 @@ def parse_description(
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
-                           paths, mesh_volume)
+                           paths, mesh_volume, dirs, continuous_unlimited)
 
 
 def resolve_locked_joints(

@@ -26,7 +26,7 @@ from __future__ import annotations
 import functools
 import sys
 import urllib.parse
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -100,6 +100,7 @@ def resolve_mesh_path(
     urdf_path: Path | None,
     package_paths: Mapping[str, str | Path] | None = None,
     where: str = "",
+    mesh_dirs: Sequence[str | Path] = (),
 ) -> Path:
     """The real path of a URDF ``<mesh filename>``, inside an allowed root.
 
@@ -109,6 +110,8 @@ def resolve_mesh_path(
         urdf_path: The URDF file, or None for text (then only package roots serve).
         package_paths: User package roots, name -> folder.
         where: The link, for messages.
+        mesh_dirs: Folders the user gives for relative mesh paths, tried after the
+            URDF's folder (the only folders of a URDF given as text).
 
     Raises:
         HydroModelError: naming the file and the link, when the package is unknown,
@@ -116,6 +119,8 @@ def resolve_mesh_path(
     """
     label = str(urdf_path) if urdf_path is not None else None
     packages, allowed = mesh_roots(urdf_path, package_paths)
+    dirs = [Path(d).resolve() for d in mesh_dirs]
+    allowed = (*allowed, *dirs)
 
     def fail(message: str) -> HydroModelError:
         return HydroModelError(f"mesh '{filename}': {message}", path=label, element=where or None)
@@ -137,9 +142,13 @@ def resolve_mesh_path(
     else:
         candidate = Path(filename)
         if not candidate.is_absolute():
-            if urdf_path is None:
-                raise fail("a relative mesh path needs a URDF file to be relative to")
-            candidate = Path(urdf_path).resolve().parent / candidate
+            folders = ([Path(urdf_path).resolve().parent] if urdf_path is not None else [])
+            folders += dirs
+            if not folders:
+                raise fail("a relative mesh path needs a URDF file to be relative to, or a "
+                           "mesh folder (--mesh-dir DIR, mesh_dirs=[DIR])")
+            found = [f / candidate for f in folders if (f / candidate).exists()]
+            candidate = found[0] if found else folders[0] / candidate
     try:
         real = resolve_inside(candidate, allowed, what="mesh")
     except ExportError as exc:

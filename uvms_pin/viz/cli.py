@@ -18,6 +18,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from uvms_pin.urdf.cli_args import parse_package_path
+
 __all__ = ["add_export_html_command", "cmd_export_html"]
 
 
@@ -32,11 +34,12 @@ def cmd_export_html(args: argparse.Namespace) -> int:
     from uvms_pin.viz.sampling import frame_times
 
     trajectory = Trajectory.load(args.trajectory)
-    uvms = model_for_trajectory(trajectory)
+    packages = dict(args.package_path)
+    uvms = model_for_trajectory(trajectory, package_paths=packages, mesh_dirs=args.mesh_dir)
     path = export_html(
         uvms, trajectory, args.output, fps=args.fps, autoplay=not args.paused, loop=args.loop,
         show_path=not args.no_path, show_current=not args.no_current, camera=args.camera,
-        mesh_dirs=args.mesh_dir,
+        mesh_dirs=args.mesh_dir, package_paths=packages,
     )
     frames = len(frame_times(trajectory.t, args.fps))
     print(f"wrote {path} ({_format_size(path.stat().st_size)}, {frames} frames at "
@@ -67,5 +70,9 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
                         "when the vehicle travels farther than the robot is wide")
     p.add_argument("--mesh-dir", type=Path, action="append", default=[], metavar="DIR",
                    help="folder where the URDF's mesh files are looked up (repeatable)")
+    p.add_argument("--package-path", type=parse_package_path, action="append", default=[],
+                   metavar="NAME=DIR",
+                   help="folder of the package NAME of package://NAME/... mesh paths "
+                        "(repeatable; example-robot-data is found when installed)")
     p.set_defaults(handler=cmd_export_html)
     return p
