@@ -32,7 +32,7 @@ from hydrodynamics.line_drag import (
 )
 from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
 from hydrodynamics.mesh_shape import MeshShape
-from hydrodynamics.shapes import Cuboid, Cylinder, Shape, Sphere
+from hydrodynamics.shapes import MAX_DIMENSION, MIN_DIMENSION, Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
 __all__ = [
@@ -41,6 +41,8 @@ __all__ = [
     "SEAWATER_DENSITY",
     "STANDARD_GRAVITY_PAPER",
     "Cuboid",
+    "MAX_DIMENSION",
+    "MIN_DIMENSION",
     "Cylinder",
     "Fluid",
     "HydroBody",

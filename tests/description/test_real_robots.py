@@ -113,3 +113,17 @@ def test_cli_mount_and_info_sources(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:  # argparse: one line, exit 2
         main(["mount", str(_arm_path("panda")), "--at", "1 2 3"])
     assert exc.value.code == 2
+
+
+def test_panda_mimic_fingers_are_locked_with_their_leader(mounted):
+    name, path = mounted
+    if name != "panda":
+        pytest.skip("the Panda has the mimic joint")
+    uvms = UVMS.from_urdf(path)
+    assert set(uvms.locked_joints) == {"panda_finger_joint1", "panda_finger_joint2"}
+    assert uvms.nv == 6 + 7
+    from uvms_pin.errors import URDFStructureError
+
+    with pytest.raises(URDFStructureError, match=r"joint 'panda_finger_joint2'.*mimics joint "
+                                                 r"'panda_finger_joint1'.*lock both"):
+        UVMS.from_urdf(path, locked_joints=())

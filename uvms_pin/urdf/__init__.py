@@ -25,6 +25,7 @@ from uvms_pin.urdf.meshes import (
     mesh_roots,
     resolve_mesh_path,
 )
+from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
@@ -40,13 +41,17 @@ __all__ = [
     "installed_package_roots",
     "load_mesh_shape",
     "mesh_roots",
+    "NumberSyntaxError",
     "URDFDescription",
     "URDFSource",
     "bundled_urdf_path",
     "parse_description",
+    "parse_double",
     "parse_hydro_override",
+    "parse_number_list",
     "parse_urdf_text",
     "read_hydro_parameters",
+    "parse_vector",
     "read_urdf",
     "resolve_locked_joints",
     "resolve_mesh_path",
