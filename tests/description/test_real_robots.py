@@ -110,9 +110,8 @@ def test_cli_mount_and_info_sources(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "inferred from collision meshes" in text
     assert "divergence theorem over the closed mesh 'link3.stl'" in text
-    with pytest.raises(SystemExit) as exc:  # argparse: one line, exit 2
-        main(["mount", str(_arm_path("panda")), "--at", "1 2 3"])
-    assert exc.value.code == 2
+    assert main(["mount", str(_arm_path("panda")), "--at", "1 2 3"]) == 2  # argparse: one line
+    assert "expected 6 finite numbers" in capsys.readouterr().err
 
 
 def test_panda_mimic_fingers_are_locked_with_their_leader(mounted):

@@ -86,6 +86,5 @@ def test_cli_arg(tmp_path, capsys):
     assert main(["info", str(path), "--arg", "mass:=95"]) == 0
     assert "mass 95 kg" in capsys.readouterr().out
     assert main(["info", str(path), "--arg", "nomass:=1"]) == 2
-    with pytest.raises(SystemExit) as exc:
-        main(["info", str(path), "--arg", "mass=1"])
-    assert exc.value.code == 2
+    assert main(["info", str(path), "--arg", "mass=1"]) == 2  # argparse: one line
+    assert "expected name:=value" in capsys.readouterr().err
