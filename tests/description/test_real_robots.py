@@ -114,10 +114,9 @@ def test_cli_mount_and_info_sources(tmp_path, capsys):
     assert "expected 6 finite numbers" in capsys.readouterr().err
 
 
-def test_panda_mimic_fingers_are_locked_with_their_leader(mounted):
-    name, path = mounted
-    if name != "panda":
-        pytest.skip("the Panda has the mimic joint")
+def test_panda_mimic_fingers_are_locked_with_their_leader(tmp_path):
+    path = tmp_path / "panda_on_paper.urdf"
+    path.write_text(mount(_arm_path("panda"), on="paper", at=MOUNT_POSE, output_dir=tmp_path))
     uvms = UVMS.from_urdf(path)
     assert set(uvms.locked_joints) == {"panda_finger_joint1", "panda_finger_joint2"}
     assert uvms.nv == 6 + 7
