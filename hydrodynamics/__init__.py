@@ -31,6 +31,7 @@ from hydrodynamics.line_drag import (
     signed_square_moments,
 )
 from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
+from hydrodynamics.mesh_shape import MeshShape
 from hydrodynamics.shapes import MAX_DIMENSION, MIN_DIMENSION, Cuboid, Cylinder, Shape, Sphere
 from hydrodynamics.spatial import force_cross, motion_cross
 
@@ -47,6 +48,7 @@ __all__ = [
     "HydroBody",
     "HydroOverride",
     "HydrodynamicsError",
+    "MeshShape",
     "LumpedLoad",
     "PlacedShape",
     "SegmentSet",

@@ -38,6 +38,7 @@ from uvms_pin.cli_args import (
 )
 from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.errors import UVMSError
+from uvms_pin.urdf.cli_args import add_description_arguments
 
 if TYPE_CHECKING:
     from uvms_pin.system import UVMS
@@ -88,11 +89,13 @@ def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
     from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
+    from uvms_pin.urdf.cli_args import description_kwargs
 
     urdf = resolve_model(args.model) if args.model else args.urdf
     choice = fluid_from_arguments(args, urdf)
     uvms = UVMS.from_urdf(urdf, fluid=choice.fluid,
-                          locked_joints=() if args.keep_claw else None)
+                          locked_joints=() if args.keep_claw else None,
+                          **description_kwargs(args))
     rho = uvms.fluid.rho
     desc = uvms.description
     print(f"model      {desc.robot_name}  ({uvms.path})")
@@ -128,6 +131,13 @@ def cmd_info(args: argparse.Namespace) -> int:
     for block in desc.hydro_parameters.blocks:
         print(f"  plugin block read: {block}")
     _print_parameter_sources(uvms)
+    inferred = [(row.name, placed.shape) for row in uvms.bodies for placed in row.hydro.shapes
+                if placed.shape.kind == "mesh"]
+    if inferred:
+        print("\ninferred from collision meshes (docs/urdf.md)")
+        for link, shape in inferred:
+            for quantity, source in shape.sources:  # type: ignore[attr-defined]
+                print(f"  {link:<16}{quantity:<20}{source}")
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -229,8 +239,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
+    from uvms_pin.urdf.cli_args import description_kwargs
+
     uvms = UVMS.from_urdf(args.urdf, fluid=fluid_from_arguments(args, args.urdf).fluid,
-                          hydro=hydro)
+                          hydro=hydro, **description_kwargs(args))
     q0 = uvms.neutral()
     motion = None
     if args.motion == "sweep":
@@ -302,7 +314,50 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--html", type=output_file, default=None,
                    help="also write an HTML animation here")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    add_description_arguments(p)
     p.set_defaults(handler=cmd_simulate)
+
+
+def cmd_mount(args: argparse.Namespace) -> int:
+    """Write the URDF of an arm mounted on a vehicle."""
+    from pathlib import Path
+
+    from uvms_pin._files import atomic_write_text
+    from uvms_pin.description import mount
+
+    out = None if args.output in (None, "-") else Path(args.output)
+    text = mount(args.arm, on=args.on, at=args.at,
+                 parent_link=args.parent_link, output_dir=out.parent if out else None)
+    if out is None:
+        sys.stdout.write(text)
+    else:
+        atomic_write_text(out, text)
+        print(f"wrote {out} ({args.arm} on {args.on})", file=sys.stderr)
+    return 0
+
+
+def _pose(text: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(x) for x in text.replace(",", " ").split())
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected 6 numbers 'x y z roll pitch yaw', "
+                                         f"got {text!r}") from None
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected 6 finite numbers 'x y z roll pitch yaw', "
+                                         f"got {text!r}")
+    return values
+
+
+def _add_mount(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("mount", help="write the URDF of an arm mounted on a vehicle")
+    p.add_argument("arm", help="the arm's URDF file")
+    p.add_argument("--on", default="paper",
+                   help="vehicle URDF file, or 'paper' for the bundled paper vehicle")
+    p.add_argument("--at", type=_pose, default=(0.0,) * 6, metavar='"X Y Z ROLL PITCH YAW"',
+                   help="pose of the arm's base in the vehicle link [m, rad]")
+    p.add_argument("--parent-link", default=None, help="vehicle link (default: its root)")
+    p.add_argument("-o", "--output", default=None, help="output URDF (default: stdout)")
+    p.set_defaults(handler=cmd_mount)
 
 
 def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]:
@@ -316,6 +371,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
 
     commands: list[Callable[[argparse._SubParsersAction], None]] = [
         _add_simulate,
+        _add_mount,
         add_paper_command,
         add_check_command,
         add_export_html_command,
@@ -353,6 +409,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--model", default=None,
                    help="bundled model by name (e.g. bluerov2_heavy_alpha5), instead of a URDF")
     add_fluid_arguments(p)
+    add_description_arguments(p)
     p.set_defaults(handler=cmd_info)
 
     p = sub.add_parser("urdf", help="write the URDF of a preset")

@@ -44,7 +44,10 @@ def fluid_from_arguments(args: argparse.Namespace, urdf: str | Path | None) -> F
     Raises:
         URDFError: for a missing, unsafe or invalid file.
     """
-    file_fluid = read_hydro_parameters(read_urdf(urdf)).fluid
+    # a .xacro input is expanded with the command's --arg and --package-path
+    source = read_urdf(urdf, xacro_args=dict(getattr(args, "xacro_arg", [])),
+                       package_paths=dict(getattr(args, "package_path", [])))
+    file_fluid = read_hydro_parameters(source).fluid
     if args.fresh_water:
         rho, rho_source = FRESH_WATER_DENSITY, "--fresh-water"
     else:

@@ -148,8 +148,12 @@ class UVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
+        xacro_args: Mapping[str, str] | None = None,
+        continuous_unlimited: bool = False,
     ) -> UVMS:
-        """Load a URDF as a floating-base UVMS.
+        """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS
@@ -163,12 +167,21 @@ class UVMS:
                 the bundled model); pass ``()`` to keep every joint.
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
+            package_paths: Package roots for ``package://`` mesh files, name -> folder;
+                the URDF's folder and an installed ``example-robot-data`` serve too.
+            mesh_volume: ``"mesh"``: a collision mesh must be closed (after repair);
+                ``"hull"``: its convex hull is used (docs/urdf.md).
+            xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
+            continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
+                (urdfdom refuses it; ``--continuous-unlimited``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        return cls._from_source(read_urdf(path), fluid, hydro, locked_joints, lock_positions)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
+                                package_paths, mesh_volume, continuous_unlimited)
 
     @classmethod
     def from_urdf_text(
@@ -179,10 +192,18 @@ class UVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
+        continuous_unlimited: bool = False,
+        mesh_dirs: Sequence[str | Path] = (),
     ) -> UVMS:
-        """Like :meth:`from_urdf`, from URDF text instead of a file (same checks)."""
+        """Like :meth:`from_urdf`, from URDF text instead of a file (same checks).
+
+        Relative mesh paths are looked up in ``mesh_dirs`` (text has no folder).
+        """
         return cls._from_source(parse_urdf_text(text), fluid, hydro, locked_joints,
-                                lock_positions)
+                                lock_positions, package_paths, mesh_volume,
+                                continuous_unlimited, mesh_dirs)
 
     @classmethod
     def _from_source(
@@ -192,8 +213,15 @@ class UVMS:
         hydro: HydroOptions | None,
         locked_joints: Sequence[str] | None,
         lock_positions: Mapping[str, float] | None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
+        continuous_unlimited: bool = False,
+        mesh_dirs: Sequence[str | Path] = (),
     ) -> UVMS:
-        description = parse_description(source)
+        description = parse_description(source, package_paths=package_paths,
+                                        mesh_volume=mesh_volume,
+                                        continuous_unlimited=continuous_unlimited,
+                                        mesh_dirs=mesh_dirs)
         if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
             fluid = choose_fluid(description.hydro_parameters.fluid).fluid
         fluid, hydro = resolve_environment(fluid, hydro)

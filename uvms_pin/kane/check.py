@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -35,6 +35,7 @@ from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion
 from uvms_pin.kane.tolerance import DEFAULT_RTOL, acceleration_scale, relative_differences
+from uvms_pin.urdf.cli_args import add_description_arguments, description_kwargs
 
 if TYPE_CHECKING:  # pragma: no cover
     from uvms_pin.kane.system import KaneUVMS
@@ -260,6 +261,10 @@ def run_check(
     keep_claw: bool = False,
     fluid: Fluid | None = None,
     hydro: HydroOptions | None = None,
+    package_paths: Mapping[str, str | Path] | None = None,
+    mesh_volume: str = "mesh",
+    xacro_args: Mapping[str, str] | None = None,
+    continuous_unlimited: bool = False,
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -275,6 +280,10 @@ def run_check(
             (:mod:`uvms_pin.fluid_choice`).
         hydro: Drag quadrature order and cuboid method (the term switches are set
             by the check); default ``HydroOptions()``.
+        package_paths: Package roots for ``package://`` mesh files, name -> folder.
+        mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
+        xacro_args: Arguments of a ``.xacro`` file, name -> value.
+        continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous.
 
     Returns:
         The report.
@@ -293,8 +302,10 @@ def run_check(
         raise CheckError(f"the tolerance must be a finite number >= 0, got {tolerance!r}")
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
-    kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
-    pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked)
+    files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
+             "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited}
+    kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
+    pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     fluid = pin_base.fluid
     if kane_base.fluid != fluid:
         raise CheckError(f"the two paths chose different fluids: Pinocchio {fluid}, Kane "
@@ -346,6 +357,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     report = run_check(
         args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
         fluid=fluid_from_arguments(args, args.urdf).fluid,
+        **description_kwargs(args),
     )
     print(report.format_table())
     return 0 if report.passed else 1
@@ -381,5 +393,6 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
     from uvms_pin.cli_fluid import add_fluid_arguments
 
     add_fluid_arguments(p)
+    add_description_arguments(p)
     handler: Callable[[argparse.Namespace], int] = _cmd_check
     p.set_defaults(handler=handler)

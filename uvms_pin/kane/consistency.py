@@ -57,6 +57,8 @@ def _shape_key(placed: PlacedShape) -> tuple[str, tuple[float, ...]]:
         return s.kind, tuple(s.size)  # type: ignore[attr-defined]
     if s.kind == "cylinder":
         return s.kind, (s.radius, s.length)  # type: ignore[attr-defined]
+    if s.kind == "mesh":  # the file's triangles, as read by each path
+        return s.kind, (s.volume, *s.center_of_buoyancy, len(s.faces))  # type: ignore[attr-defined]
     return s.kind, (s.radius,)  # type: ignore[attr-defined]
 
 

@@ -122,8 +122,12 @@ class KaneUVMS:
         hydro: HydroOptions | None = None,
         locked_joints: Sequence[str] | None = None,
         lock_positions: Mapping[str, float] | None = None,
+        package_paths: Mapping[str, str | Path] | None = None,
+        mesh_volume: str = "mesh",
+        xacro_args: Mapping[str, str] | None = None,
+        continuous_unlimited: bool = False,
     ) -> KaneUVMS:
-        """Load a URDF as a floating-base UVMS.
+        """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS.
@@ -135,13 +139,20 @@ class KaneUVMS:
                 locks ``("claw",)`` where the URDF has it; ``()`` keeps every joint.
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
+            package_paths: Package roots for ``package://`` mesh files, name -> folder.
+            mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
+            xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
+            continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
+                (urdfdom refuses it; ``--continuous-unlimited``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        source = read_urdf(path)
-        description = parse_description(source)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        description = parse_description(source, package_paths=package_paths,
+                                        mesh_volume=mesh_volume,
+                                        continuous_unlimited=continuous_unlimited)
         if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
             fluid = choose_fluid(description.hydro_parameters.fluid).fluid
         fluid, hydro = resolve_environment(fluid, hydro)

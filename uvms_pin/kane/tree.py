@@ -33,6 +33,7 @@ from hydrodynamics import (
     Cuboid,
     Cylinder,
     HydroOverride,
+    MeshShape,
     PlacedShape,
     Sphere,
     merge_lumped_inertia,
@@ -45,7 +46,9 @@ from uvms_pin.urdf import (
     LinkSpec,
     URDFDescription,
     URDFSource,
+    load_mesh_shape,
     resolve_locked_joints,
+    resolve_mesh_path,
 )
 from uvms_pin.urdf.hydro_sources import HydroParameters, read_hydro_parameters
 
@@ -191,9 +194,29 @@ def _load(source: URDFSource) -> yourdfpy.URDF:
                                  path=source.label) from exc
 
 
+def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
+                mesh: yourdfpy.Mesh) -> MeshShape:
+    """The hydrodynamic shape of a mesh collision.
+
+    The same file rule and law as the Pinocchio path's description: the mesh is a
+    constitutive input, like a box's size; kinematics stay this path's own.
+    """
+    where = f"link '{name}'"
+    scale = mesh.scale
+    if scale is None:
+        scale = (1.0, 1.0, 1.0)
+    elif np.ndim(scale) == 0:
+        scale = (float(scale),) * 3
+    real = resolve_mesh_path(mesh.filename, urdf_path=source.path,
+                             package_paths=description.package_paths, where=where,
+                             mesh_dirs=description.mesh_dirs)
+    return load_mesh_shape(real, tuple(float(x) for x in scale),
+                           mesh_volume=description.mesh_volume, label=source.label, where=where)
+
+
 def _link(
-    hydro: HydroParameters, label: str | None, ylink: yourdfpy.Link, parent_joint: int | None,
-    spec: LinkSpec,
+    hydro: HydroParameters, source: URDFSource, description: URDFDescription,
+    ylink: yourdfpy.Link, parent_joint: int | None, spec: LinkSpec,
 ) -> TreeLink:
     name = ylink.name
     mass, com, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
@@ -214,6 +237,8 @@ def _link(
             shape = Cylinder(float(geo.cylinder.radius), float(geo.cylinder.length))
         elif geo.sphere is not None:
             shape = Sphere(float(geo.sphere.radius))
+        elif geo.mesh is not None:
+            shape = _mesh_shape(source, description, name, geo.mesh)
         else:
             has_mesh = True
             continue
@@ -221,7 +246,7 @@ def _link(
     override = hydro.override(name)  # <hydrodynamics> or a plugin block, merged
     if override is not None and override.lumped:  # point masses join the rigid inertia
         mass, com, inertia = merge_lumped_inertia(mass, com, inertia, override.lumped)
-    check_link(label, spec, mass, com, inertia, tuple(shapes), has_mesh)
+    check_link(source.label, spec, mass, com, inertia, tuple(shapes), has_mesh)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
                     tuple(shapes), has_mesh, override, hydro.neutrally_buoyant(name))
 
@@ -280,7 +305,7 @@ def build_tree(
 
     hydro = read_hydro_parameters(source)  # the Kane path's own reading of the file
     links: list[TreeLink] = [
-        _link(hydro, source.label, ylinks[description.root_link], None,
+        _link(hydro, source, description, ylinks[description.root_link], None,
               description.links[description.root_link])
     ]
     joints: list[TreeJoint] = []
@@ -315,7 +340,7 @@ def build_tree(
         joints.append(
             TreeJoint(yj.name, spec.type, kind, parent_index, child_index, R_PJ, p_PJ, axis, dof)
         )
-        links.append(_link(hydro, source.label, ylinks[yj.child], len(joints) - 1,
+        links.append(_link(hydro, source, description, ylinks[yj.child], len(joints) - 1,
                            description.links[yj.child]))
         stack.extend((c, child_index) for c in reversed(children.get(yj.child, [])))
     return KinematicTree(

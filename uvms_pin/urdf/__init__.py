@@ -18,11 +18,19 @@ from uvms_pin.urdf.hydro_sources import (
     LinkHydroParameters,
     read_hydro_parameters,
 )
+from uvms_pin.urdf.meshes import (
+    MESH_VOLUME_METHODS,
+    installed_package_roots,
+    load_mesh_shape,
+    mesh_roots,
+    resolve_mesh_path,
+)
 from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
 from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
+    "MESH_VOLUME_METHODS",
     "SUPPORTED_JOINT_TYPES",
     "CollisionSpec",
     "FileFluid",
@@ -30,6 +38,9 @@ __all__ = [
     "LinkHydroParameters",
     "JointSpec",
     "LinkSpec",
+    "installed_package_roots",
+    "load_mesh_shape",
+    "mesh_roots",
     "NumberSyntaxError",
     "URDFDescription",
     "URDFSource",
@@ -43,5 +54,6 @@ __all__ = [
     "parse_vector",
     "read_urdf",
     "resolve_locked_joints",
+    "resolve_mesh_path",
     "rpy_to_matrix",
 ]

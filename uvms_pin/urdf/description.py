@@ -17,6 +17,7 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,6 +34,7 @@ from hydrodynamics import (
 )
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.urdf.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
+from uvms_pin.urdf.meshes import load_mesh_shape, resolve_mesh_path
 from uvms_pin.urdf.numbers import (
     NumberSyntaxError,
     parse_double,
@@ -108,15 +110,18 @@ class CollisionSpec:
 
     Attributes:
         kind: 'box', 'cylinder', 'sphere' or 'mesh'.
-        shape: The hydrodynamic shape, or None for a mesh.
+        shape: The hydrodynamic shape (a :class:`hydrodynamics.MeshShape` inferred
+            from the file for a mesh).
         R_LS: Orientation of the geometry in the link frame, shape (3, 3).
         p_LS: Origin of the geometry in the link frame [m], shape (3,).
+        mesh_path: The mesh file read (real path), or None for a primitive.
     """
 
     kind: str
     shape: Shape | None
     R_LS: FloatArray
     p_LS: FloatArray
+    mesh_path: str | None = None
 
 
 @dataclass(frozen=True)
@@ -136,6 +141,7 @@ class LinkSpec:
             simulator's plugin block, :mod:`uvms_pin.urdf.hydro_sources`), or None.
         neutrally_buoyant: Its volume is ``mass / rho`` at the density used
             (:func:`uvms_pin.urdf.hydro_sources.override_at_density`).
+        massless_inertial: It has an ``<inertial>`` of mass 0 (a frame).
     """
 
     name: str
@@ -145,6 +151,7 @@ class LinkSpec:
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
     neutrally_buoyant: bool = False
+    massless_inertial: bool = False
 
     @property
     def needs_hydrodynamics(self) -> bool:
@@ -166,6 +173,8 @@ class JointSpec:
         axis: Unit joint axis in the joint frame, shape (3,).
         lower: Lower limit [rad or m] (-inf when none).
         upper: Upper limit [rad or m] (+inf when none).
+        mimic: ``(leader joint, multiplier, offset)`` of a ``<mimic>`` joint
+            (``q = multiplier q_leader + offset``), or None.
     """
 
     name: str
@@ -177,6 +186,7 @@ class JointSpec:
     axis: FloatArray
     lower: float
     upper: float
+    mimic: tuple[str, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -191,6 +201,10 @@ class URDFDescription:
         root_link: Name of the one link that is no joint's child.
         hydro_parameters: Every link's explicit hydrodynamic parameters with their
             sources, and the fluid the file's plugin blocks give.
+        package_paths: Package roots given by the user for mesh files, name -> folder.
+        mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
+        mesh_dirs: Folders given by the user for relative mesh paths.
+        continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
     """
 
     source: URDFSource
@@ -199,13 +213,24 @@ class URDFDescription:
     joints: dict[str, JointSpec]
     root_link: str
     hydro_parameters: HydroParameters = HydroParameters({}, FileFluid())
+    package_paths: Mapping[str, str] | None = None
+    mesh_volume: str = "mesh"
+    mesh_dirs: tuple[str, ...] = ()
+    continuous_unlimited: bool = False
 
 
 class _Context:
-    """Error factory that knows the file."""
+    """Error factory that knows the file (and how to find its meshes)."""
 
-    def __init__(self, source: URDFSource):
+    def __init__(self, source: URDFSource, package_paths: Mapping[str, str] | None = None,
+                 mesh_volume: str = "mesh", continuous_unlimited: bool = False,
+                 mesh_dirs: Sequence[str] = ()):
         self.label = source.label
+        self.continuous_unlimited = continuous_unlimited
+        self.mesh_dirs = tuple(mesh_dirs)
+        self.path = source.path
+        self.package_paths = package_paths
+        self.mesh_volume = mesh_volume
 
     def error(self, element: str, message: str) -> URDFStructureError:
         return URDFStructureError(message, path=self.label, element=element)
@@ -298,11 +323,20 @@ def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str) -> Collisio
         elif geo.tag == "sphere":
             shape = Sphere(_positive(ctx, where, "sphere radius", geo.get("radius")))
         elif geo.tag == "mesh":
-            if geo.get("filename") is None:
+            filename = geo.get("filename")
+            if filename is None:
                 raise ctx.error(where, "<mesh> has no filename")
-            if geo.get("scale") is not None:
-                _vector(ctx, where, "mesh scale", geo.get("scale"))
-            shape = None
+            scale = (_vector(ctx, where, "mesh scale", geo.get("scale"))
+                     if geo.get("scale") is not None else np.ones(3))
+            if tag != "collision":
+                shape = None  # a visual mesh is drawn by the viewer, not read here
+            else:
+                real = resolve_mesh_path(filename, urdf_path=ctx.path,
+                                         package_paths=ctx.package_paths, where=where,
+                                         mesh_dirs=ctx.mesh_dirs)
+                shape = load_mesh_shape(real, tuple(scale), mesh_volume=ctx.mesh_volume,
+                                        label=ctx.label, where=where)
+                return CollisionSpec("mesh", shape, rpy_to_matrix(rpy), xyz, str(real))
         else:
             raise ctx.error(where, f"unknown geometry <{geo.tag}>")
     except HydrodynamicsError as exc:
@@ -487,12 +521,14 @@ def _inertial(ctx: _Context, where: str, inertial: ET.Element) -> tuple[float, F
     mass_elem = _single(ctx, where, inertial, "mass")
     if mass_elem is None:
         raise ctx.error(where, "<inertial> has no <mass>")
-    mass = _positive(ctx, where, "mass", mass_elem.get("value"))
+    mass = _double(ctx, where, "mass", mass_elem.get("value"))
+    if mass < 0.0:
+        raise ctx.error(where, f"mass must be > 0, got {mass:g} (0 makes a massless frame)")
     _bounded(ctx, where, "mass", mass, MAX_MASS, "kg")
-    if mass < MIN_MASS:
+    if 0.0 < mass < MIN_MASS:  # exactly 0 is a massless frame (as Pinocchio reads it)
         raise ctx.error(where, f"mass {mass:g} kg is below the limit of {MIN_MASS:g} kg "
                                "(Pinocchio's inertia sums lose the center of mass below it; "
-                               "omit <inertial> for a massless link)")
+                               "give 0 or omit <inertial> for a massless link)")
     com, inertial_rpy = _origin(ctx, where, _single(ctx, where, inertial, "origin"))
     inertia = _single(ctx, where, inertial, "inertia")
     if inertia is None:
@@ -532,10 +568,32 @@ def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
         _visual_numbers(ctx, where + " <visual>", visual)
     _single(ctx, where, elem, "hydrodynamics")  # a repeated element is refused
     override = hydro.override(name)  # <hydrodynamics> or a plugin block, merged
+    massless = inertial is not None and mass == 0.0
     if override is not None and override.lumped:  # point masses join the rigid inertia
         mass, com, inertia_L = merge_lumped_inertia(mass, com, inertia_L, override.lumped)
     return LinkSpec(name, mass, com, inertia_L, collisions, override,
-                    hydro.neutrally_buoyant(name))
+                    hydro.neutrally_buoyant(name), massless_inertial=massless and mass == 0.0)
+
+
+def _check_massless(ctx: _Context, links: dict[str, LinkSpec],
+                    joints: dict[str, JointSpec]) -> None:
+    """Refuse a massless body of its own that has a shape in the water.
+
+    A ``<mass value="0">`` link is a frame (as Pinocchio reads it): allowed without a
+    shape in the water, or on a fixed joint (its geometry then belongs to the parent
+    body).
+    """
+    parent_type = {j.child: j.type for j in joints.values()}
+    for link in links.values():
+        if not link.massless_inertial:
+            continue
+        has_shape = bool(link.collisions) or link.override is not None
+        if has_shape and parent_type.get(link.name) != "fixed":
+            raise ctx.error(
+                f"link '{link.name}'",
+                "mass must be > 0, got 0 for a link with a shape in the water that is a "
+                "body of its own (the root or on a movable joint); a massless link is a "
+                "frame: allowed without collision geometry, or on a fixed joint")
 
 
 _OPTIONAL_JOINT_NUMBERS = {
@@ -546,11 +604,24 @@ _OPTIONAL_JOINT_NUMBERS = {
 """Joint children whose numbers urdfdom converts (a bad one fails the whole file)."""
 
 
+def _mimic(ctx: _Context, where: str, elem: ET.Element) -> tuple[str, float, float] | None:
+    """``(leader, multiplier, offset)`` of a ``<mimic>`` child, or None.
+
+    The dynamics cannot keep the coupling, so a mimic joint is accepted only locked
+    with its leader (:func:`resolve_locked_joints` locks both by default).
+    """
+    mimic = _single(ctx, where, elem, "mimic")
+    if mimic is None:
+        return None
+    leader = mimic.get("joint")
+    if not leader:
+        raise ctx.error(where, "<mimic> has no joint")
+    return (leader, _double(ctx, where, "mimic multiplier", mimic.get("multiplier", "1")),
+            _double(ctx, where, "mimic offset", mimic.get("offset", "0")))
+
+
 def _joint_extras(ctx: _Context, where: str, elem: ET.Element) -> None:
     """Check the joint children the dynamics does not use, as urdfdom does."""
-    if elem.find("mimic") is not None:
-        raise ctx.error(where, "<mimic> joints are not supported (the dynamics would ignore "
-                               "the coupling)")
     for tag, keys in _OPTIONAL_JOINT_NUMBERS.items():
         child = _single(ctx, where, elem, tag)
         if child is None:
@@ -598,8 +669,15 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
                                    f"{MAX_AXIS_NORM:g}")
         axis = axis / norm
     limit = _single(ctx, where, elem, "limit")
+    if limit is None and kind == "revolute" and ctx.continuous_unlimited:
+        _joint_extras(ctx, where, elem)
+        return JointSpec(name, "continuous", ends["parent"], ends["child"], xyz, rpy, axis,
+                         -math.inf, math.inf, _mimic(ctx, where, elem))
     if limit is None and kind in ("revolute", "prismatic"):
-        raise ctx.error(where, f"a {kind} joint needs a <limit>")
+        hint = ("; pass --continuous-unlimited (continuous_unlimited=True) to read a "
+                "revolute joint without <limit> as continuous" if kind == "revolute" else "")
+        raise ctx.error(where, f"a {kind} joint needs a <limit> (urdfdom, Pinocchio's "
+                               f"parser, refuses it without){hint}")
     if limit is not None:
         # urdfdom reads lower and upper (default 0) and requires effort and velocity
         # on every joint that has a <limit>, whatever its type
@@ -614,7 +692,8 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
             if lower > upper:
                 raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
     _joint_extras(ctx, where, elem)
-    return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper)
+    return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper,
+                     _mimic(ctx, where, elem))
 
 
 def _materials(ctx: _Context, root: ET.Element) -> set[str]:
@@ -630,15 +709,34 @@ def _materials(ctx: _Context, root: ET.Element) -> set[str]:
     return names
 
 
-def parse_description(source: URDFSource) -> URDFDescription:
+def parse_description(
+    source: URDFSource,
+    *,
+    package_paths: Mapping[str, str | Path] | None = None,
+    mesh_volume: str = "mesh",
+    continuous_unlimited: bool = False,
+    mesh_dirs: Sequence[str | Path] = (),
+) -> URDFDescription:
     """Validate a checked URDF and describe its links and joints.
+
+    Args:
+        source: The checked document.
+        package_paths: Package roots for ``package://`` mesh files, name -> folder
+            (:func:`uvms_pin.urdf.meshes.resolve_mesh_path`).
+        mesh_volume: ``"mesh"`` (closed meshes only) or ``"hull"`` (convex hulls).
+        continuous_unlimited: Read a revolute joint without ``<limit>`` as a
+            continuous joint (urdfdom refuses it; docs/urdf.md).
+        mesh_dirs: Folders for relative mesh paths, after the URDF's folder.
 
     Raises:
         URDFStructureError: for an invalid link, joint or tree, naming it.
         HydroModelError: for a malformed ``<hydrodynamics>`` element or plugin block,
-            or a link given parameters in two places (docs/urdf.md).
+            a link given parameters in two places (docs/urdf.md), or a mesh that
+            cannot be found, read or closed.
     """
-    ctx = _Context(source)
+    paths = {str(k): str(v) for k, v in (package_paths or {}).items()}
+    dirs = tuple(str(d) for d in mesh_dirs)
+    ctx = _Context(source, paths, mesh_volume, continuous_unlimited, dirs)
     root = source.root
     if not root.get("name"):
         raise ctx.error("<robot>", "the robot has no name (urdfdom requires one)")
@@ -676,6 +774,7 @@ def parse_description(source: URDFSource) -> URDFDescription:
             )
         joints[joint.name] = joint
         parent_of[joint.child] = joint.name
+    _check_massless(ctx, links, joints)
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         raise ctx.error("<robot>", f"the URDF must have exactly one root link, found {roots}")
@@ -690,7 +789,8 @@ def parse_description(source: URDFSource) -> URDFDescription:
         stack.extend(c for c in children.get(link, []) if c not in seen)
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
-    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro)
+    return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
+                           paths, mesh_volume, dirs, continuous_unlimited)
 
 
 def resolve_locked_joints(
@@ -703,7 +803,9 @@ def resolve_locked_joints(
     Args:
         description: The validated URDF.
         locked_joints: Joint names; None locks :data:`DEFAULT_LOCKED_JOINTS` where the
-            URDF has them; ``()`` keeps every joint.
+            URDF has them and every ``<mimic>`` joint with its leader (the leader at 0
+            clipped into its limits, the mimic joint where the coupling puts it);
+            ``()`` keeps every joint (and refuses mimic joints).
         lock_positions: Position of each locked joint [rad or m]; default 0 clipped
             into the joint's limits.
 
@@ -715,8 +817,17 @@ def resolve_locked_joints(
             limits, or a position given for a joint that is not locked.
     """
     label = description.source.label
+    mimics = {n: j.mimic for n, j in description.joints.items() if j.mimic is not None}
+    for name, (leader, _, _) in mimics.items():
+        if leader not in description.joints or description.joints[leader].type == "fixed":
+            raise URDFStructureError(f"<mimic joint='{leader}'>: no movable joint of that name",
+                                     path=label, element=f"joint '{name}'")
+    default = locked_joints is None
     if locked_joints is None:
         locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
+        # mimic joints and their leaders: the coupling is kept by holding both
+        for name, (leader, _, _) in mimics.items():
+            locked_joints += tuple(j for j in (leader, name) if j not in locked_joints)
     positions = dict(lock_positions or {})
     unknown = set(positions) - set(locked_joints)
     if unknown:
@@ -740,4 +851,20 @@ def resolve_locked_joints(
                 element=f"joint '{name}'",
             )
         locked[name] = value
+    for name, (leader, multiplier, offset) in mimics.items():
+        if name not in locked or leader not in locked:
+            raise URDFStructureError(
+                f"it mimics joint '{leader}' (<mimic>), a coupling the dynamics cannot keep: "
+                f"lock both ({'the default' if default else 'add them to locked_joints'}; "
+                "locked_joints=None locks every mimic joint with its leader)",
+                path=label, element=f"joint '{name}'")
+        if default and name not in positions:
+            value = multiplier * locked[leader] + offset
+            spec = description.joints[name]
+            if not spec.lower <= value <= spec.upper:
+                raise URDFStructureError(
+                    f"its mimic position {value!r} (from '{leader}' at {locked[leader]!r}) is "
+                    f"outside the limits [{spec.lower}, {spec.upper}]; give lock_positions",
+                    path=label, element=f"joint '{name}'")
+            locked[name] = value
     return locked

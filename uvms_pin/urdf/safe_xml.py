@@ -8,6 +8,7 @@ Only text that passed this check is handed to Pinocchio's or yourdfpy's parser.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -103,16 +104,27 @@ def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
     return URDFSource(path=path, text=text, root=root)
 
 
-def read_urdf(path: str | Path | None = None) -> URDFSource:
+def read_urdf(
+    path: str | Path | None = None,
+    *,
+    xacro_args: Mapping[str, str] | None = None,
+    package_paths: Mapping[str, str | Path] | None = None,
+) -> URDFSource:
     """Read and check a URDF file, or a bundled model (None: the default; or a name).
 
     A name of :data:`BUNDLED_MODELS` (e.g. ``"bluerov2_heavy_alpha5"``) that is not an
-    existing file reads that bundled model.
+    existing file reads that bundled model; a ``.xacro`` file is expanded.
+
+    Args:
+        path: The file; a name ending in ``.xacro`` is expanded first
+            (:func:`uvms_pin.urdf.xacro_source.expand_xacro`).
+        xacro_args: Arguments of a xacro file, name -> value.
+        package_paths: Package roots for a xacro's ``$(find NAME)``, name -> folder.
 
     Raises:
         URDFFileNotFoundError: when the path does not exist or is not a file.
         UnsafeXMLError: for DTDs, entities or external references.
-        URDFError: for malformed XML or unreadable files.
+        URDFError: for malformed XML, unreadable files or a failed xacro expansion.
     """
     if path is None:
         file = bundled_urdf_path()
@@ -122,6 +134,14 @@ def read_urdf(path: str | Path | None = None) -> URDFSource:
         file = Path(path)
     if not file.is_file():
         raise URDFFileNotFoundError("no such URDF file", path=str(file))
+    from uvms_pin.urdf.xacro_source import expand_xacro, is_xacro
+
+    if is_xacro(file):
+        text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths)
+        return parse_urdf_text(text, file)
+    if xacro_args:
+        raise URDFError(f"xacro arguments {sorted(xacro_args)} given for a file that is not "
+                        ".xacro", path=str(file))
     try:
         text = file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

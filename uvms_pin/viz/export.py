@@ -28,6 +28,7 @@ from uvms_pin._files import atomic_write_text
 from uvms_pin.errors import ExportError
 from uvms_pin.sim.trajectory import Trajectory, quaternion_to_rotation
 from uvms_pin.system import UVMS
+from uvms_pin.urdf import mesh_roots
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz.animation import TransformAnimation
 from uvms_pin.viz.page import build_page
@@ -106,7 +107,11 @@ def record_animation(
     times = frame_times(t, fps, max_frames=max_frames)
     q_frames = sample_configurations(uvms.model, t, q, times)
 
-    visuals = link_visuals(uvms.description, mesh_dirs=mesh_dirs, package_paths=package_paths,
+    # the package roots the model was loaded with (user roots, installed example-robot-data),
+    # then those given here
+    desc = uvms.description
+    packages = {**mesh_roots(desc.source.path, desc.package_paths)[0], **(package_paths or {})}
+    visuals = link_visuals(desc, mesh_dirs=mesh_dirs, package_paths=packages,
                            collision_fallback=collision_fallback,
                            max_mesh_bytes=max_mesh_bytes)
     root = uvms.description.root_link
@@ -202,8 +207,10 @@ def export_html(
         mesh_dirs: Folders where mesh files named by the URDF are looked up
             (see :mod:`uvms_pin.viz.visuals`).
         package_paths: Package name -> root folder, for ``package://NAME/...``
-            meshes. A mesh is read only from inside the URDF's own folder,
-            ``mesh_dirs`` or these folders (docs/robustness.md).
+            meshes, added to the package roots the model was loaded with
+            (``UVMS.from_urdf(package_paths=...)`` and an installed
+            ``example-robot-data``). A mesh is read only from inside the URDF's own
+            folder, ``mesh_dirs`` or these folders (docs/robustness.md).
         collision_fallback: Draw links without ``<visual>`` from their collisions.
         title: Page title; default the model's name.
         max_frames: Most animation frames; default :data:`uvms_pin.limits.MAX_FRAMES`
