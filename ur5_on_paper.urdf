@@ -26,7 +26,7 @@
       <drag coefficient="1.05" />
     </hydrodynamics>
   </link>
-  <!-- mounted by uvms-pin: /work/wt/describe/.venv/lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf on /work/wt/describe/urdf/uvms_five_function.urdf -->
+  <!-- mounted by uvms-pin: /work/venv/lib/python3.11/site-packages/cmeel.prefix/share/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf on /work/main/urdf/uvms_five_function.urdf -->
   <gazebo>
     <plugin filename="libgazebo_ros_control.so" name="ros_control">
       

@@ -36,9 +36,9 @@ from uvms_pin.cli_args import (
     positive_float,
     urdf_file,
 )
+from uvms_pin.cli_description import add_description_arguments
 from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.errors import UVMSError
-from uvms_pin.urdf.cli_args import add_description_arguments
 
 if TYPE_CHECKING:
     from uvms_pin.system import UVMS
@@ -87,9 +87,9 @@ def _format_range(lo: float, hi: float, kind: str) -> str:
 
 def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
+    from uvms_pin.cli_description import description_kwargs
     from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
-    from uvms_pin.urdf.cli_args import description_kwargs
 
     urdf = resolve_model(args.model) if args.model else args.urdf
     choice = fluid_from_arguments(args, urdf)
@@ -239,7 +239,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
-    from uvms_pin.urdf.cli_args import description_kwargs
+    from uvms_pin.cli_description import description_kwargs
 
     uvms = UVMS.from_urdf(args.urdf, fluid=fluid_from_arguments(args, args.urdf).fluid,
                           hydro=hydro, **description_kwargs(args))

@@ -31,11 +31,11 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin.cli_args import count, nonnegative_float, urdf_file
+from uvms_pin.cli_description import add_description_arguments, description_kwargs
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion
 from uvms_pin.kane.tolerance import DEFAULT_RTOL, acceleration_scale, relative_differences
-from uvms_pin.urdf.cli_args import add_description_arguments, description_kwargs
 
 if TYPE_CHECKING:  # pragma: no cover
     from uvms_pin.kane.system import KaneUVMS

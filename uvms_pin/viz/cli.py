@@ -19,7 +19,7 @@ import argparse
 from pathlib import Path
 
 from uvms_pin.cli_args import float_range, output_file, trajectory_file
-from uvms_pin.urdf.cli_args import parse_package_path
+from uvms_pin.cli_description import parse_package_path
 
 __all__ = ["MAX_FPS", "add_export_html_command", "cmd_export_html"]
 

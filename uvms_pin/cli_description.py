@@ -31,7 +31,11 @@ def parse_package_path(text: str) -> tuple[str, Path]:
     if not sep or not name or not folder:
         raise argparse.ArgumentTypeError(f"expected NAME=DIR, got {text!r}")
     path = Path(folder).expanduser()
-    if not path.is_dir():
+    try:
+        is_dir = path.is_dir()
+    except OSError as exc:  # a name too long, a loop of links
+        raise argparse.ArgumentTypeError(f"{name}={folder[:80]}: {exc.strerror or exc}") from None
+    if not is_dir:
         raise argparse.ArgumentTypeError(f"{name}={folder}: not a folder")
     return name, path
 
