@@ -1,4 +1,4 @@
-"""The Python examples of the interop docs run as written (docs/conventions.md)."""
+"""The URDF example of docs/urdf.md (an XML block, not run by tests/test_docs_blocks.py) loads."""
 
 import re
 from pathlib import Path
@@ -6,19 +6,6 @@ from pathlib import Path
 import pytest
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
-
-
-def python_blocks(name):
-    return re.findall(r"```python\n(.*?)```", (DOCS / name).read_text(), re.S)
-
-
-@pytest.mark.parametrize("name", ["conventions.md"])
-def test_python_examples_run(name, capsys):
-    blocks = python_blocks(name)
-    assert blocks
-    for block in blocks:
-        exec(compile(block, name, "exec"), {})
-    assert capsys.readouterr().out
 
 
 def test_urdf_damping_and_lumped_example_loads():

@@ -11,7 +11,8 @@ def readme_blocks(lang):
 
 
 def test_ci_runs_the_readme_commands():
-    install, tests = (b.strip() for b in readme_blocks("bash")[:2])
+    # the lines carry a trailing "# not run by the docs test: ..." (tests/test_docs_blocks.py)
+    install, tests = (re.sub(r"\s+#.*$", "", b.strip()) for b in readme_blocks("bash")[:2])
     ci = (ROOT / ".ci" / "run").read_text()
     assert install in ci
     assert tests in ci

@@ -1,0 +1,127 @@
+"""Every Python and shell block of README.md and docs/*.md runs as written.
+
+One mechanism for every page (a new page is collected automatically):
+
+* the blocks of a page run in document order, in one fresh temporary folder, the Python
+  blocks in one namespace, so a block may use what an earlier block of the page made;
+* a ``bash`` (or ``sh``/``shell``/``console``) block runs its ``uvms ...`` command lines
+  through the console script's entry point, each of which must exit with status 0;
+* a line (shell) or a block (Python) is skipped only when it carries the visible comment
+  ``# not run by the docs test: <reason>`` with a reason;
+* a fence without a language fails: say what it is (``text``, ``xml``, ...) so no shell
+  command hides in an unlabeled block;
+* files of the repository's ``tests/data`` that a page's blocks name are copied into the
+  temporary folder under the same path (the pages say these examples run from a checkout).
+"""
+
+from __future__ import annotations
+
+import re
+import shlex
+import shutil
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = sorted([ROOT / "README.md", *(ROOT / "docs").glob("*.md")])
+FENCE = re.compile(r"^```([^\n`]*)\n(.*?)^```[ \t]*$", re.S | re.M)
+PYTHON = {"python", "py"}
+SHELL = {"bash", "sh", "shell", "console"}
+NOT_RUN = re.compile(r"#\s*not run by the docs test:\s*(\S.*)$", re.I | re.M)
+DATA_FILE = re.compile(r"tests/data/[\w.\-/]+\.\w+")
+
+
+def page_blocks(page: Path) -> list[tuple[str, str, int]]:
+    """The fenced blocks of a page: (language, text, line number of the fence)."""
+    text = page.read_text(encoding="utf-8")
+    return [(match.group(1).strip().lower(), match.group(2),
+             text.count("\n", 0, match.start()) + 1)
+            for match in FENCE.finditer(text)]
+
+
+def shell_commands(block: str) -> list[tuple[list[str], str]]:
+    """The command lines of a shell block (continuations joined): (argv, raw line)."""
+    commands = []
+    for line in block.replace("\\\n", " ").splitlines():
+        if not line.strip() or line.lstrip().startswith("#"):
+            continue
+        commands.append((shlex.split(line, comments=True), line))
+    return commands
+
+
+def run_shell_block(block: str, where: str) -> None:
+    """Run the ``uvms`` command lines of a shell block; anything else must be marked."""
+    from uvms_pin.cli import main
+
+    for argv, line in shell_commands(block):
+        if NOT_RUN.search(line):
+            continue
+        assert argv and argv[0] == "uvms", (
+            f"{where}: `{line.strip()}` is not a `uvms` command: run it or mark it "
+            "`# not run by the docs test: <reason>`")
+        status = main(argv[1:])
+        assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
+
+
+def run_page(page: Path, folder: Path, root: Path = ROOT) -> int:
+    """Run every block of a page in ``folder``; returns the number of blocks run."""
+    name = page.relative_to(root).as_posix()
+    blocks = page_blocks(page)
+    for language, block, line in blocks:
+        assert language, (f"{name}:{line}: a fence without a language; label it "
+                          "(python, bash, text, xml, ...)")
+    for path in sorted({m for _, b, _ in blocks for m in DATA_FILE.findall(b)}):
+        if (root / path).is_file():
+            (folder / path).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(root / path, folder / path)
+    namespace: dict = {"__name__": "__docs__"}
+    ran = 0
+    for language, block, line in blocks:
+        where = f"{name}:{line}"
+        if language in PYTHON:
+            if NOT_RUN.search(block.split("\n", 1)[0]):
+                continue
+            exec(compile(block, where, "exec"), namespace)
+            ran += 1
+        elif language in SHELL:
+            run_shell_block(block, where)
+            ran += 1
+    return ran
+
+
+def test_pages_are_collected():
+    names = {page.relative_to(ROOT).as_posix() for page in PAGES}
+    assert {"README.md", "docs/kane.md", "docs/actuation.md", "docs/urdf.md"} <= names
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_page_blocks_run(page, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    run_page(page, tmp_path)
+    capsys.readouterr()
+
+
+def test_not_run_needs_a_reason_and_skips_only_that_line(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    block = "uvms no-such-command  # not run by the docs test: it does not exist\n"
+    run_shell_block(block, "example")  # skipped, no error
+    with pytest.raises(AssertionError, match="exited with status 2"):
+        run_shell_block(block + "uvms no-such-command\n", "example")
+    with pytest.raises(AssertionError, match="not a `uvms` command"):
+        run_shell_block("ls -l  # not run by the docs test:\n", "example")
+
+
+def test_an_unlabeled_fence_fails(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("text\n\n```\nuvms info\n```\n", encoding="utf-8")
+    with pytest.raises(AssertionError, match="without a language"):
+        run_page(page, tmp_path, root=tmp_path)
+
+
+def test_a_failing_python_block_fails(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("```python\nx = 1\n```\n\n```python\nprint(x + y)\n```\n",
+                    encoding="utf-8")
+    with pytest.raises(NameError, match="'y'"):
+        run_page(page, tmp_path, root=tmp_path)
