@@ -1,0 +1,93 @@
+"""The physical numbers quoted in the docs are what the code computes.
+
+A registry: the page, a pattern of the quoted text with the number as its one group, and
+the expression that computes it. The quoted number must agree with the computed one to
+half a unit of its last quoted digit ("6.0" means 5.95-6.05), so a number fails when the
+code drifts, and a quote fails when its text disappears from the page. Timings are not
+here: they are stated with the machine and the command that measured them
+(docs/performance.md), never asserted.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from decimal import Decimal
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def bundled():
+    from uvms_pin import UVMS
+
+    return UVMS.from_urdf()
+
+
+def rise_acceleration_at_rest() -> float:
+    """Upward acceleration of the literal bundled model released at rest [m/s^2]."""
+    uvms = bundled()
+    a = uvms.forward_dynamics(uvms.neutral(), np.zeros(uvms.nv), np.zeros(uvms.nv))
+    return float(a[2])
+
+
+def displaced_mass(body: str) -> float:
+    """Mass of the seawater a body displaces, rho V [kg]."""
+    return bundled().fluid.rho * bundled().bodies[body].volume
+
+
+def vehicle_buoyancy() -> float:
+    """Buoyancy of the vehicle, rho V g [N] (eq. 40.9)."""
+    return displaced_mass("vehicle") * bundled().fluid.g
+
+
+def volume_ratio_percent(with_jaws: bool = True) -> float:
+    """V_manipulator / V_vehicle of the bundled model [%]."""
+    rows = [row for row in bundled().bodies if row.name != "vehicle"]
+    if not with_jaws:
+        rows = [row for row in rows if not row.name.startswith("jaw")]
+    return 100.0 * sum(row.volume for row in rows) / bundled().bodies["vehicle"].volume
+
+
+#: (page, pattern with one group: the quoted number, expression that computes it)
+QUOTES = [
+    ("docs/model.md", r"rises at about ([\d.]+) m/s\^2 initially", rise_acceleration_at_rest),
+    ("docs/study.md", r"accelerates upwards at about ([\d.]+) m/s\^2", rise_acceleration_at_rest),
+    ("docs/model.md", r"The vehicle displaces ([\d.]+) kg of seawater",
+     lambda: displaced_mass("vehicle")),
+    ("docs/model.md", r"Each link displaces ([\d.]+) kg", lambda: displaced_mass("shoulder_link")),
+    ("docs/model.md", r"of the nominal system is ([\d.]+) %", volume_ratio_percent),
+    ("docs/study.md", r"\| nominal ratio \| ([\d.]+) %", volume_ratio_percent),
+    ("docs/study.md", r"\(([\d.]+) % without the jaws\)", lambda: volume_ratio_percent(False)),
+    ("docs/kane.md", r"the vehicle's\s+buoyancy of ([\d.]+) N", vehicle_buoyancy),
+]
+
+
+def quoted(page: str, pattern: str) -> str:
+    text = (ROOT / page).read_text(encoding="utf-8")
+    match = re.search(pattern, text)
+    assert match, f"{page}: the quoted text /{pattern}/ is no longer on the page"
+    return match.group(1)
+
+
+def half_unit(number: str) -> float:
+    """Half a unit of the last quoted digit ("6.0" -> 0.05, "1758" -> 0.5)."""
+    return 0.5 * 10.0 ** Decimal(number).as_tuple().exponent
+
+
+@pytest.mark.parametrize(("page", "pattern", "compute"), QUOTES,
+                         ids=[f"{p}:{pat[:30]}" for p, pat, _ in QUOTES])
+def test_quoted_number_is_computed(page, pattern, compute):
+    number = quoted(page, pattern)
+    value = compute()
+    assert abs(float(number) - value) <= half_unit(number), (
+        f"{page} quotes {number}, the code computes {value:.6g}")
+
+
+def test_the_rule_catches_a_drift():
+    assert half_unit("6.0") == pytest.approx(0.05)
+    assert abs(10.0 - rise_acceleration_at_rest()) > half_unit("10")  # the old "about 10"
