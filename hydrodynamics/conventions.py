@@ -1,6 +1,6 @@
 """Converters between this project's frames and the field's other conventions.
 
-This project (DESIGN.md, docs/conventions.md): world W is z-up (taken here as
+This project (docs/design.md, docs/conventions.md): world W is z-up (taken here as
 ENU: x east, y north, z up, as ROS REP-103), the body frame is FLU (x forward,
 y to port, z up), 6-vectors are linear first. Fossen (2011) and SNAME (1950) use
 a NED world (x north, y east, z down) and an FRD body frame (x forward, y to

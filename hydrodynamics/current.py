@@ -34,7 +34,7 @@ def relative_twist_rate_offset(nu_L: ArrayLike, R_WL: ArrayLike, v_c_W: ArrayLik
 
     The current is constant in W, so its body-frame components change as the body
     turns: ``d/dt (R^T v_c) = -w x (R^T v_c)``, hence ``+w x (R^T v_c)`` in the
-    rate of the relative twist (DESIGN.md).
+    rate of the relative twist (docs/hydrodynamics.md).
 
     Args:
         nu_L: Body twist [v; w] [m/s, rad/s], shape (..., 6), link frame.

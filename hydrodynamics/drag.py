@@ -14,7 +14,7 @@ axis ``e`` (eq. 40.8), ``(0, 1)`` along a face normal ``e`` (eqs. 40.5-40.6),
     F = sum_k s_k dF_k,        N = sum_k r_k x dF_k,
 
 where the paper's print writes ``v x r`` and "1/(2D)" for what is ``r x dF`` and
-``1/2 rho C_D`` (DESIGN.md). ``s_k = 1/2`` for the paper's two-axis cuboid scheme,
+``1/2 rho C_D`` (docs/hydrodynamics.md). ``s_k = 1/2`` for the paper's two-axis cuboid scheme,
 whose forces are averaged over the two strip directions while the moments add
 (eq. 40.7), and ``s_k = 1`` otherwise.
 

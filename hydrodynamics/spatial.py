@@ -1,6 +1,6 @@
 """Spatial-vector algebra with the linear-first convention.
 
-A twist is ``nu = [v; omega]`` and a wrench ``F = [f; tau]`` (DESIGN.md), both
+A twist is ``nu = [v; omega]`` and a wrench ``F = [f; tau]`` (docs/conventions.md), both
 expressed in one frame and taken about that frame's origin. All functions accept
 stacks: leading dimensions broadcast.
 """

@@ -1,6 +1,6 @@
 """The UVMS: a floating-base Pinocchio model with hydrodynamics, for controllers.
 
-Equation of motion (DESIGN.md conventions, SI units):
+Equation of motion (docs/conventions.md, docs/design.md; SI units):
 
     M(q) a + h(q, v) = tau
 

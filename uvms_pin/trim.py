@@ -1,6 +1,6 @@
 """Trim a UVMS preset: neutral buoyancy and the center of gravity below the center of buoyancy.
 
-The paper's Table 40.2 is not self-consistent (DESIGN.md): its 0.7 x 0.5 x 0.5 m
+The paper's Table 40.2 is not self-consistent (docs/model.md): its 0.7 x 0.5 x 0.5 m
 vehicle displaces 179 kg of seawater but weighs 70 kg. A real ROV is ballasted
 to be neutrally buoyant with its center of gravity G a distance BG below its
 center of buoyancy B. :func:`trim_preset` does that for the whole system (vehicle
