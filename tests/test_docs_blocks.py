@@ -5,7 +5,8 @@ One mechanism for every page (a new page is collected automatically):
 * the blocks of a page run in document order, in one fresh temporary folder, the Python
   blocks in one namespace, so a block may use what an earlier block of the page made;
 * a ``bash`` (or ``sh``/``shell``/``console``) block runs its ``uvms ...`` command lines
-  through the console script's entry point, each of which must exit with status 0;
+  through the console script's entry point and its ``python -m ...`` lines in a fresh
+  interpreter; each must exit with status 0;
 * a line (shell) or a block (Python) is skipped only when it carries the visible comment
   ``# not run by the docs test: <reason>`` with a reason;
 * a fence without a language fails: say what it is (``text``, ``xml``, ...) so no shell
@@ -19,6 +20,8 @@ from __future__ import annotations
 import re
 import shlex
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -57,9 +60,13 @@ def run_shell_block(block: str, where: str) -> None:
     for argv, line in shell_commands(block):
         if NOT_RUN.search(line):
             continue
+        if argv[:2] == ["python", "-m"]:  # a module of this project, in a fresh interpreter
+            status = subprocess.run([sys.executable, *argv[1:]], check=False).returncode
+            assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
+            continue
         assert argv and argv[0] == "uvms", (
-            f"{where}: `{line.strip()}` is not a `uvms` command: run it or mark it "
-            "`# not run by the docs test: <reason>`")
+            f"{where}: `{line.strip()}` is not a `uvms` or `python -m` command: run it or "
+            "mark it `# not run by the docs test: <reason>`")
         status = main(argv[1:])
         assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
 
@@ -108,7 +115,7 @@ def test_not_run_needs_a_reason_and_skips_only_that_line(tmp_path, monkeypatch):
     run_shell_block(block, "example")  # skipped, no error
     with pytest.raises(AssertionError, match="exited with status 2"):
         run_shell_block(block + "uvms no-such-command\n", "example")
-    with pytest.raises(AssertionError, match="not a `uvms` command"):
+    with pytest.raises(AssertionError, match="is not a `uvms` or `python -m` command"):
         run_shell_block("ls -l  # not run by the docs test:\n", "example")
 
 
