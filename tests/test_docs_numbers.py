@@ -53,6 +53,22 @@ def volume_ratio_percent(with_jaws: bool = True) -> float:
     return 100.0 * sum(row.volume for row in rows) / bundled().bodies["vehicle"].volume
 
 
+@functools.cache
+def static_payload():
+    """The static hold-payload task on the bundled model (docs/actuation.md)."""
+    from uvms_pin.actuation import requirements_for_static_load, static_payload_torques
+
+    load = static_payload_torques(bundled())
+    peaks = {row["joint"]: row for row in requirements_for_static_load(load).peak_rows()}
+    return load, peaks
+
+
+def payload_torque(joint: str) -> float:
+    """Joint torque holding the 10 kg payload at full reach [N m]."""
+    load, _ = static_payload()
+    return float(load.tau[6 + list(load.joint_names).index(joint)])
+
+
 #: (page, pattern with one group: the quoted number, expression that computes it)
 QUOTES = [
     ("docs/model.md", r"rises at about ([\d.]+) m/s\^2 initially", rise_acceleration_at_rest),
@@ -64,6 +80,14 @@ QUOTES = [
     ("docs/study.md", r"\| nominal ratio \| ([\d.]+) %", volume_ratio_percent),
     ("docs/study.md", r"\(([\d.]+) % without the jaws\)", lambda: volume_ratio_percent(False)),
     ("docs/kane.md", r"the vehicle's\s+buoyancy of ([\d.]+) N", vehicle_buoyancy),
+    ("docs/actuation.md", r"\| (-[\d.]+) N m, 406 N push",
+     lambda: payload_torque("upper_arm_lift")),
+    ("docs/actuation.md", r"-10.16 N m, ([\d.]+) N push",
+     lambda: static_payload()[1]["upper_arm_lift"]["max_push_N"]),
+    ("docs/actuation.md", r"406 N push, ([\d.]+) MPa",
+     lambda: static_payload()[1]["upper_arm_lift"]["max_pressure_Pa"] / 1e6),
+    ("docs/actuation.md", r"0.51 MPa \| (-[\d.]+) N m", lambda: payload_torque("elbow_rotate")),
+    ("docs/actuation.md", r"claw: grip ([\d.]+) N", lambda: static_payload()[0].grip_force),
 ]
 
 
