@@ -71,8 +71,8 @@ def run_shell_block(block: str, where: str) -> None:
         assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
 
 
-def run_page(page: Path, folder: Path, root: Path = ROOT) -> int:
-    """Run every block of a page in ``folder``; returns the number of blocks run."""
+def run_page(page: Path, folder: Path, root: Path = ROOT) -> dict:
+    """Run every block of a page in ``folder``; returns the Python blocks' namespace."""
     name = page.relative_to(root).as_posix()
     blocks = page_blocks(page)
     for language, block, line in blocks:
@@ -83,18 +83,15 @@ def run_page(page: Path, folder: Path, root: Path = ROOT) -> int:
             (folder / path).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy(root / path, folder / path)
     namespace: dict = {"__name__": "__docs__"}
-    ran = 0
     for language, block, line in blocks:
         where = f"{name}:{line}"
         if language in PYTHON:
             if NOT_RUN.search(block.split("\n", 1)[0]):
                 continue
             exec(compile(block, where, "exec"), namespace)
-            ran += 1
         elif language in SHELL:
             run_shell_block(block, where)
-            ran += 1
-    return ran
+    return namespace
 
 
 def test_pages_are_collected():

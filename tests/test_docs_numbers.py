@@ -91,6 +91,43 @@ QUOTES = [
 ]
 
 
+#: Numbers quoted in the comments of a page's Python blocks, against an expression evaluated
+#: in the namespace of that page's blocks once they ran (tests/test_docs_blocks.py):
+#: (page, pattern with one group: the quoted number, expression).
+BLOCK_QUOTES = [
+    ("docs/conventions.md", r"# 4\.03 \+ 18\.18 \* 0\.5 = ([\d.]+)", "D_FRD[0, 0]"),
+    ("docs/urdf.md", r"# 1028\.0 ([\d.]+): from the block",
+     'rexrov.bodies["rexrov/base_link"].volume'),
+    ("docs/urdf.md", r"# ([\d.]+) -409\.44: FRD",
+     'rexrov.bodies["rexrov/base_link"].added_mass_L[0, 1]'),
+    ("docs/urdf.md", r"# 6\.8773 (-[\d.]+): FRD",
+     'rexrov.bodies["rexrov/base_link"].added_mass_L[1, 3]'),
+    ("docs/urdf.md", r"# 74\.82 \+ 748\.22 \* \|u\| = ([\d.]+)", "fossen.D[0, 0]"),
+    ("docs/urdf.md", r"# -<xDotU> \.\.\. = ([\d.]+)",
+     'tethys.bodies["base_link"].added_mass_L[0, 0]'),
+    ("docs/urdf.md", r"# -<xDotU> \.\.\. = 4\.876 ([\d.]+)",
+     'tethys.bodies["base_link"].added_mass_L[1, 1]'),
+    ("docs/urdf.md", r"126\.3 126\.3 0 ([\d.]+)", 'tethys.bodies["base_link"].added_mass_L[4, 4]'),
+]
+
+
+@functools.cache
+def page_namespace(page: str) -> dict:
+    """The namespace of a page's Python blocks after they ran in a fresh folder."""
+    import os
+    import tempfile
+
+    from test_docs_blocks import run_page
+
+    cwd = Path.cwd()
+    with tempfile.TemporaryDirectory() as folder:
+        os.chdir(folder)
+        try:
+            return run_page(ROOT / page, Path(folder))
+        finally:
+            os.chdir(cwd)
+
+
 def quoted(page: str, pattern: str) -> str:
     text = (ROOT / page).read_text(encoding="utf-8")
     match = re.search(pattern, text)
@@ -110,6 +147,16 @@ def test_quoted_number_is_computed(page, pattern, compute):
     value = compute()
     assert abs(float(number) - value) <= half_unit(number), (
         f"{page} quotes {number}, the code computes {value:.6g}")
+
+
+@pytest.mark.parametrize(("page", "pattern", "expression"), BLOCK_QUOTES,
+                         ids=[f"{p}:{e[:40]}" for p, _, e in BLOCK_QUOTES])
+def test_number_quoted_in_a_block_comment_is_computed(page, pattern, expression, capsys):
+    number = quoted(page, pattern)
+    value = float(eval(expression, page_namespace(page)))
+    capsys.readouterr()
+    assert abs(float(number) - value) <= half_unit(number), (
+        f"{page} quotes {number} for {expression}, the blocks compute {value:.6g}")
 
 
 def test_the_rule_catches_a_drift():
