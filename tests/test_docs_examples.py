@@ -1,4 +1,4 @@
-"""The URDF example of docs/urdf.md (an XML block, not run by tests/test_docs_blocks.py) loads."""
+"""What two examples of docs/urdf.md give (tests/test_docs_blocks.py runs the blocks)."""
 
 import re
 from pathlib import Path
@@ -17,3 +17,14 @@ def test_urdf_damping_and_lumped_example_loads():
     row = uvms.bodies["vehicle"]
     assert row.mass == pytest.approx(12.6) and row.volume == pytest.approx(0.0119)
     assert row.hydro.has_damping_law and len(row.hydro.segments) == 0
+
+
+def test_urdf_fluid_example_says_where_the_density_came_from(capsys, monkeypatch):
+    from uvms_pin.cli import main
+
+    monkeypatch.chdir(DOCS.parent)
+    (command,) = re.findall(r"```bash\n(.*?)```", (DOCS / "urdf.md").read_text(), re.S)
+    argv = command.split()
+    assert argv[:2] == ["uvms", "info"]
+    assert main(argv[1:]) == 0
+    assert "(--fresh-water)" in capsys.readouterr().out
