@@ -1,4 +1,4 @@
-"""The Python examples of the interop docs run as written (docs/conventions.md)."""
+"""What two examples of docs/urdf.md give (tests/test_docs_blocks.py runs the blocks)."""
 
 import re
 from pathlib import Path
@@ -6,19 +6,6 @@ from pathlib import Path
 import pytest
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
-
-
-def python_blocks(name):
-    return re.findall(r"```python\n(.*?)```", (DOCS / name).read_text(), re.S)
-
-
-@pytest.mark.parametrize("name", ["conventions.md"])
-def test_python_examples_run(name, capsys):
-    blocks = python_blocks(name)
-    assert blocks
-    for block in blocks:
-        exec(compile(block, name, "exec"), {})
-    assert capsys.readouterr().out
 
 
 def test_urdf_damping_and_lumped_example_loads():
@@ -30,3 +17,14 @@ def test_urdf_damping_and_lumped_example_loads():
     row = uvms.bodies["vehicle"]
     assert row.mass == pytest.approx(12.6) and row.volume == pytest.approx(0.0119)
     assert row.hydro.has_damping_law and len(row.hydro.segments) == 0
+
+
+def test_urdf_fluid_example_says_where_the_density_came_from(capsys, monkeypatch):
+    from uvms_pin.cli import main
+
+    monkeypatch.chdir(DOCS.parent)
+    (command,) = re.findall(r"```bash\n(.*?)```", (DOCS / "urdf.md").read_text(), re.S)
+    argv = command.split()
+    assert argv[:2] == ["uvms", "info"]
+    assert main(argv[1:]) == 0
+    assert "(--fresh-water)" in capsys.readouterr().out

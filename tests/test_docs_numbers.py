@@ -1,0 +1,164 @@
+"""The physical numbers quoted in the docs are what the code computes.
+
+A registry: the page, a pattern of the quoted text with the number as its one group, and
+the expression that computes it. The quoted number must agree with the computed one to
+half a unit of its last quoted digit ("6.0" means 5.95-6.05), so a number fails when the
+code drifts, and a quote fails when its text disappears from the page. Timings are not
+here: they are stated with the machine and the command that measured them
+(docs/performance.md), never asserted.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from decimal import Decimal
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@functools.cache
+def bundled():
+    from uvms_pin import UVMS
+
+    return UVMS.from_urdf()
+
+
+def rise_acceleration_at_rest() -> float:
+    """Upward acceleration of the literal bundled model released at rest [m/s^2]."""
+    uvms = bundled()
+    a = uvms.forward_dynamics(uvms.neutral(), np.zeros(uvms.nv), np.zeros(uvms.nv))
+    return float(a[2])
+
+
+def displaced_mass(body: str) -> float:
+    """Mass of the seawater a body displaces, rho V [kg]."""
+    return bundled().fluid.rho * bundled().bodies[body].volume
+
+
+def vehicle_buoyancy() -> float:
+    """Buoyancy of the vehicle, rho V g [N] (eq. 40.9)."""
+    return displaced_mass("vehicle") * bundled().fluid.g
+
+
+def volume_ratio_percent(with_jaws: bool = True) -> float:
+    """V_manipulator / V_vehicle of the bundled model [%]."""
+    rows = [row for row in bundled().bodies if row.name != "vehicle"]
+    if not with_jaws:
+        rows = [row for row in rows if not row.name.startswith("jaw")]
+    return 100.0 * sum(row.volume for row in rows) / bundled().bodies["vehicle"].volume
+
+
+@functools.cache
+def static_payload():
+    """The static hold-payload task on the bundled model (docs/actuation.md)."""
+    from uvms_pin.actuation import requirements_for_static_load, static_payload_torques
+
+    load = static_payload_torques(bundled())
+    peaks = {row["joint"]: row for row in requirements_for_static_load(load).peak_rows()}
+    return load, peaks
+
+
+def payload_torque(joint: str) -> float:
+    """Joint torque holding the 10 kg payload at full reach [N m]."""
+    load, _ = static_payload()
+    return float(load.tau[6 + list(load.joint_names).index(joint)])
+
+
+#: (page, pattern with one group: the quoted number, expression that computes it)
+QUOTES = [
+    ("docs/model.md", r"rises at about ([\d.]+) m/s\^2 initially", rise_acceleration_at_rest),
+    ("docs/study.md", r"accelerates upwards at about ([\d.]+) m/s\^2", rise_acceleration_at_rest),
+    ("docs/model.md", r"The vehicle displaces ([\d.]+) kg of seawater",
+     lambda: displaced_mass("vehicle")),
+    ("docs/model.md", r"Each link displaces ([\d.]+) kg", lambda: displaced_mass("shoulder_link")),
+    ("docs/model.md", r"of the nominal system is ([\d.]+) %", volume_ratio_percent),
+    ("docs/study.md", r"\| nominal ratio \| ([\d.]+) %", volume_ratio_percent),
+    ("docs/study.md", r"\(([\d.]+) % without the jaws\)", lambda: volume_ratio_percent(False)),
+    ("docs/kane.md", r"the vehicle's\s+buoyancy of ([\d.]+) N", vehicle_buoyancy),
+    ("docs/actuation.md", r"\| (-[\d.]+) N m, 406 N push",
+     lambda: payload_torque("upper_arm_lift")),
+    ("docs/actuation.md", r"-10.16 N m, ([\d.]+) N push",
+     lambda: static_payload()[1]["upper_arm_lift"]["max_push_N"]),
+    ("docs/actuation.md", r"406 N push, ([\d.]+) MPa",
+     lambda: static_payload()[1]["upper_arm_lift"]["max_pressure_Pa"] / 1e6),
+    ("docs/actuation.md", r"0.51 MPa \| (-[\d.]+) N m", lambda: payload_torque("elbow_rotate")),
+    ("docs/actuation.md", r"claw: grip ([\d.]+) N", lambda: static_payload()[0].grip_force),
+]
+
+
+#: Numbers quoted in the comments of a page's Python blocks, against an expression evaluated
+#: in the namespace of that page's blocks once they ran (tests/test_docs_blocks.py):
+#: (page, pattern with one group: the quoted number, expression).
+BLOCK_QUOTES = [
+    ("docs/conventions.md", r"# 4\.03 \+ 18\.18 \* 0\.5 = ([\d.]+)", "D_FRD[0, 0]"),
+    ("docs/urdf.md", r"# 1028\.0 ([\d.]+): from the block",
+     'rexrov.bodies["rexrov/base_link"].volume'),
+    ("docs/urdf.md", r"# ([\d.]+) -409\.44: FRD",
+     'rexrov.bodies["rexrov/base_link"].added_mass_L[0, 1]'),
+    ("docs/urdf.md", r"# 6\.8773 (-[\d.]+): FRD",
+     'rexrov.bodies["rexrov/base_link"].added_mass_L[1, 3]'),
+    ("docs/urdf.md", r"# 74\.82 \+ 748\.22 \* \|u\| = ([\d.]+)", "fossen.D[0, 0]"),
+    ("docs/urdf.md", r"# -<xDotU> \.\.\. = ([\d.]+)",
+     'tethys.bodies["base_link"].added_mass_L[0, 0]'),
+    ("docs/urdf.md", r"# -<xDotU> \.\.\. = 4\.876 ([\d.]+)",
+     'tethys.bodies["base_link"].added_mass_L[1, 1]'),
+    ("docs/urdf.md", r"126\.3 126\.3 0 ([\d.]+)", 'tethys.bodies["base_link"].added_mass_L[4, 4]'),
+]
+
+
+@functools.cache
+def page_namespace(page: str) -> dict:
+    """The namespace of a page's Python blocks after they ran in a fresh folder."""
+    import os
+    import tempfile
+
+    from test_docs_blocks import run_page
+
+    cwd = Path.cwd()
+    with tempfile.TemporaryDirectory() as folder:
+        os.chdir(folder)
+        try:
+            return run_page(ROOT / page, Path(folder))
+        finally:
+            os.chdir(cwd)
+
+
+def quoted(page: str, pattern: str) -> str:
+    text = (ROOT / page).read_text(encoding="utf-8")
+    match = re.search(pattern, text)
+    assert match, f"{page}: the quoted text /{pattern}/ is no longer on the page"
+    return match.group(1)
+
+
+def half_unit(number: str) -> float:
+    """Half a unit of the last quoted digit ("6.0" -> 0.05, "1758" -> 0.5)."""
+    return 0.5 * 10.0 ** Decimal(number).as_tuple().exponent
+
+
+@pytest.mark.parametrize(("page", "pattern", "compute"), QUOTES,
+                         ids=[f"{p}:{pat[:30]}" for p, pat, _ in QUOTES])
+def test_quoted_number_is_computed(page, pattern, compute):
+    number = quoted(page, pattern)
+    value = compute()
+    assert abs(float(number) - value) <= half_unit(number), (
+        f"{page} quotes {number}, the code computes {value:.6g}")
+
+
+@pytest.mark.parametrize(("page", "pattern", "expression"), BLOCK_QUOTES,
+                         ids=[f"{p}:{e[:40]}" for p, _, e in BLOCK_QUOTES])
+def test_number_quoted_in_a_block_comment_is_computed(page, pattern, expression, capsys):
+    number = quoted(page, pattern)
+    value = float(eval(expression, page_namespace(page)))
+    capsys.readouterr()
+    assert abs(float(number) - value) <= half_unit(number), (
+        f"{page} quotes {number} for {expression}, the blocks compute {value:.6g}")
+
+
+def test_the_rule_catches_a_drift():
+    assert half_unit("6.0") == pytest.approx(0.05)
+    assert abs(10.0 - rise_acceleration_at_rest()) > half_unit("10")  # the old "about 10"
