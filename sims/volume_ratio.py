@@ -54,7 +54,7 @@ from uvms_pin.fluid_choice import FRESH_WATER_DENSITY
 from uvms_pin.sim import QuinticWaypoints, simulate
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 from uvms_pin.system import UVMS
-from uvms_pin.trim import trim_preset
+from uvms_pin.trim import DEFAULT_BG, trim_preset
 
 __all__ = [
     "VARIANTS",
@@ -118,7 +118,7 @@ class StudyConfig:
     """
 
     variant: str = "trimmed"
-    bg: float = 0.02
+    bg: float = DEFAULT_BG
     ratio_changes: tuple[float, ...] = (-0.2, -0.1, 0.0, 0.1, 0.2)
     duration: float = 20.0
     dt: float = 0.01
@@ -683,42 +683,53 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The study's options (each assumption, with the paper's value where it has one)."""
     d = StudyConfig()
     parser.add_argument("--out", type=output_folder("cases"), default="uvms-results/paper",
-                        help="results folder (default: uvms-results/paper)")
+                        help="results folder (default: %(default)s)")
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS),
-                        help="variants to run; the first is the primary (default: trimmed "
-                             "literal)")
+                        help="variants to run, trimmed and/or literal; the first is the "
+                             f"primary (default: {' '.join(VARIANTS)})")
     parser.add_argument("--bg", type=nonnegative_float, default=d.bg,
-                        help="trimmed: BG at nominal size [m]")
+                        help="trimmed: BG at nominal size [m] (default: %(default)s)")
     parser.add_argument("--duration", type=positive_float, default=d.duration,
-                        help="horizon [s]")
-    parser.add_argument("--dt", type=positive_float, default=d.dt, help="RK4 step [s]")
+                        help="horizon [s] (default: %(default)s)")
+    parser.add_argument("--dt", type=positive_float, default=d.dt,
+                        help="RK4 step [s] (default: %(default)s)")
     parser.add_argument("--motion-fraction", type=float_range(0.0, 1.0, lo_open=True),
                         default=d.motion_fraction,
-                        help="joint excursion as a fraction of each half-range")
+                        help="joint excursion as a fraction of each half-range, in (0, 1] [-] "
+                             "(default: %(default)s)")
     parser.add_argument("--move-time", type=positive_float, default=d.move_time,
-                        help="duration of each quintic segment [s]")
+                        help="duration of each quintic segment [s] (default: %(default)s)")
     parser.add_argument("--repeats", type=count(1, 10_000), default=d.repeats,
-                        help="back-and-forth cycles")
+                        help="back-and-forth cycles, 1 to 10000 (default: %(default)s)")
     parser.add_argument("--drag-method", choices=("two_axis", "face_integral"),
-                        default=d.cuboid_drag, help="vehicle drag scheme")
+                        default=d.cuboid_drag,
+                        help="vehicle drag: two_axis (the paper's strip scheme, eq. "
+                             "40.5-40.7) or face_integral (exact integral over the faces) "
+                             "(default: %(default)s)")
     parser.add_argument("--drag-order", type=count(1, 64), default=d.drag_order,
-                        help="quadrature points per strip")
+                        help="Gauss-Legendre points per strip, 1 to 64 (default: %(default)s)")
     parser.add_argument("--gauss-lines", action="store_true",
                         help="two-axis vehicle lines by Gauss-Legendre strips, not in closed form")
     parser.add_argument("--vehicle-cd", type=nonnegative_float,
-                        default=d.vehicle_drag_coefficient, help="vehicle drag coefficient")
+                        default=d.vehicle_drag_coefficient,
+                        help="vehicle drag coefficient C_D [-] (not in the paper; default: "
+                             "%(default)s)")
     parser.add_argument("--link-cd", type=nonnegative_float, default=d.link_drag_coefficient,
-                        help="link drag coefficient")
+                        help="link cross-flow drag coefficient C_D [-] (not in the paper; "
+                             "default: %(default)s)")
     parser.add_argument("--mount-point", type=finite_float, nargs=3, default=list(d.mount_point),
-                        metavar=("X", "Y", "Z"), help="arm mount point d in {0} [m]")
+                        metavar=("X", "Y", "Z"),
+                        help="arm mount point d in {0} [m] (not in the paper; default: "
+                             f"{' '.join(map(str, d.mount_point))})")
     parser.add_argument("--vehicle-mass", type=positive_float, default=d.vehicle_mass,
-                        help="literal: vehicle mass [kg] (Table 40.2: 70)")
+                        help="literal: vehicle mass [kg] (default: %(default)s, Table 40.2)")
     parser.add_argument("--threshold", type=float_range(0.0, 180.0, lo_open=True),
                         default=d.threshold_deg,
-                        help="capsize tilt [deg] (paper: 90)")
+                        help="capsize tilt [deg] (default: %(default)s, the paper's)")
     parser.add_argument("--tolerance", type=float_range(0.0, 1.0, lo_open=True),
                         default=d.tolerance,
-                        help="relative width of the critical-ratio bracket")
+                        help="relative width of the critical-ratio bracket [-] "
+                             "(default: %(default)s)")
     parser.add_argument("--no-critical", action="store_true", help="skip the critical search")
     parser.add_argument("--no-html", action="store_true",
                         help="do not write the HTML animation of the nominal case")
@@ -727,7 +738,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "1: serial)")
     parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address,
                         default=None,
-                        help="run the cases on a Dask cluster ('local' for a LocalCluster)")
+                        help="run the cases on a Dask cluster ('local' for a LocalCluster; "
+                             "default: local processes)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_fluid_arguments(parser)
 
@@ -827,6 +839,7 @@ def add_paper_command(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "paper", help="run the paper's volume-ratio study (Fig. 40.6, critical ratio)",
         description=__doc__.split("\n\n")[0] if __doc__ else None,
+        epilog="example: uvms paper --variants trimmed --duration 10 --out results",
     )
     add_arguments(parser)
     parser.set_defaults(handler=run_from_args)

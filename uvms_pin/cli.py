@@ -37,6 +37,7 @@ from uvms_pin.cli_args import (
     urdf_file,
 )
 from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
+from uvms_pin.cli_model import ModelChoice, add_model_arguments, model_from_arguments
 from uvms_pin.errors import UVMSError
 
 if TYPE_CHECKING:
@@ -84,16 +85,30 @@ def _format_range(lo: float, hi: float, kind: str) -> str:
     return f"[{lo_deg:+.1f}, {hi_deg:+.1f}] deg (span {hi_deg - lo_deg:.1f} deg)"
 
 
-def cmd_info(args: argparse.Namespace) -> int:
-    """Print the model summary."""
+def _load_model(model: ModelChoice, **kwargs: object) -> UVMS:
+    """The UVMS of a :class:`ModelChoice` (keyword arguments of ``UVMS.from_urdf``)."""
     from uvms_pin.system import UVMS
 
+    if model.urdf_text is not None:
+        return UVMS.from_urdf_text(model.urdf_text, **kwargs)  # type: ignore[arg-type]
+    return UVMS.from_urdf(model.path, **kwargs)  # type: ignore[arg-type]
+
+
+def _column_width(header: str, cells: Sequence[str]) -> int:
+    """Width of a table column that holds its header and every cell, plus two spaces."""
+    return max([len(header), *map(len, cells)]) + 2
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    """Print the model summary."""
     choice = fluid_from_arguments(args, args.urdf)
-    uvms = UVMS.from_urdf(args.urdf, fluid=choice.fluid,
-                          locked_joints=() if args.keep_claw else None)
+    model = model_from_arguments(args, choice.fluid)
+    uvms = _load_model(model, fluid=choice.fluid,
+                       locked_joints=() if args.keep_claw else None)
     rho = uvms.fluid.rho
     desc = uvms.description
-    print(f"model      {desc.robot_name}  ({uvms.path})")
+    print(f"model      {desc.robot_name}  ({uvms.path or 'built from the bundled preset'})")
+    print(f"which      {model.label}")
     print(f"nq = {uvms.nq}, nv = {uvms.nv}   (q = [p_W(3), quat xyzw(4), joints]; "
           f"v = [u v w p q r, joint rates])")
     if uvms.locked_joints:
@@ -103,25 +118,33 @@ def cmd_info(args: argparse.Namespace) -> int:
           f"({choice.g_source}), current = {uvms.fluid.current.tolist()} m/s "
           f"({choice.current_source})")
     print("\njoints")
-    print(f"  {'name':<18}{'type':<12}{'range':<44}")
+    wn = _column_width("name", uvms.joint_names)
+    wt = _column_width("type", [desc.joints[n].type for n in uvms.joint_names])
+    print(f"  {'name':<{wn}}{'type':<{wt}}range")
     for name in uvms.joint_names:
         j = desc.joints[name]
-        print(f"  {name:<18}{j.type:<12}{_format_range(j.lower, j.upper, j.type):<44}")
+        print(f"  {name:<{wn}}{j.type:<{wt}}{_format_range(j.lower, j.upper, j.type)}")
     print("\nbodies")
-    print(f"  {'link':<16}{'joint':<18}{'shape':<28}{'mass kg':>10}{'volume m^3':>13}"
+    rows = list(uvms.bodies)
+    wl = _column_width("link", [r.name for r in rows])
+    wj = _column_width("joint", [r.joint_name for r in rows])
+    ws = _column_width("shape", [r.shape_summary for r in rows])
+    print(f"  {'link':<{wl}}{'joint':<{wj}}{'shape':<{ws}}{'mass kg':>10}{'volume m^3':>13}"
           f"{'displaced kg':>14}{'C_D':>7}")
-    for row in uvms.bodies:
+    for row in rows:
         cds = sorted(set(row.hydro.drag_coefficients))
         cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
-        print(f"  {row.name:<16}{row.joint_name:<18}{row.shape_summary:<28}{row.mass:>10.4g}"
-              f"{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+        print(f"  {row.name:<{wl}}{row.joint_name:<{wj}}{row.shape_summary:<{ws}}"
+              f"{row.mass:>10.4g}{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
     print("\nrigid bodies as simulated (Pinocchio, fixed and locked links lumped; checked "
           "against the file)")
-    print(f"  {'joint':<18}{'mass kg':>10}  {'center of mass in the joint frame m':<36}")
-    for jid in range(1, uvms.model.njoints):
+    names = [uvms.model.names[jid] for jid in range(1, uvms.model.njoints)]
+    wr = _column_width("joint", names)
+    print(f"  {'joint':<{wr}}{'mass kg':>10}  center of mass in the joint frame m")
+    for jid, name in enumerate(names, start=1):
         inertia = uvms.model.inertias[jid]
         com = " ".join(f"{x:+.4g}" for x in inertia.lever)
-        print(f"  {uvms.model.names[jid]:<18}{inertia.mass:>10.4g}  {com:<36}")
+        print(f"  {name:<{wr}}{inertia.mass:>10.4g}  {com}")
     print("\nhydrodynamic parameters from")
     for block in desc.hydro_parameters.blocks:
         print(f"  plugin block read: {block}")
@@ -206,14 +229,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from uvms_pin.dynamics.options import HydroOptions
     from uvms_pin.errors import SimulationError
     from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
-    from uvms_pin.system import UVMS
 
     _check_run_size(args)
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
-    uvms = UVMS.from_urdf(args.urdf, fluid=fluid_from_arguments(args, args.urdf).fluid,
-                          hydro=hydro)
+    fluid = fluid_from_arguments(args, args.urdf).fluid
+    uvms = _load_model(model_from_arguments(args, fluid), fluid=fluid, hydro=hydro)
     q0 = uvms.neutral()
     motion = None
     if args.motion == "sweep":
@@ -248,42 +270,60 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
 
 def _add_simulate(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("simulate", help="run one simulation and save the trajectory (.npz)")
+    p = sub.add_parser(
+        "simulate", help="run one simulation and save the trajectory (default ./trajectory.npz)",
+        description="Simulate the UVMS from rest (the arm sweeping its joint ranges by "
+                    "default, constant thrust) and save the trajectory to -o (default "
+                    "./trajectory.npz in the current folder), optionally as HTML too. Without "
+                    "--trim the bundled model is the literal Table 40.2 vehicle, which is "
+                    "about 110 kg buoyant and rises.",
+        epilog="example: uvms simulate --trim --duration 20 -o run.npz --html run.html")
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
                    help="URDF file (default: bundled model)")
-    p.add_argument("--duration", type=positive_float, default=10.0, help="simulated time [s]")
+    add_model_arguments(p)
+    p.add_argument("--duration", type=positive_float, default=10.0,
+                   help="simulated time [s] (default: %(default)s)")
     p.add_argument("--motion", choices=("none", "sweep"), default="sweep",
                    help="prescribed arm motion: none (arm joints free, zero torque) or sweep "
-                        "(back and forth through the joint ranges); default sweep")
+                        "(back and forth through the joint ranges) (default: %(default)s)")
     p.add_argument("--motion-fraction", type=fraction, default=1.0,
-                   help="sweep excursion as a fraction of each half-range, in [0, 1]")
+                   help="sweep excursion as a fraction of each half-range, in [0, 1] [-] "
+                        "(default: %(default)s)")
     p.add_argument("--motion-start", type=nonnegative_float, default=1.0,
-                   help="sweep start time [s]")
+                   help="sweep start time [s] (default: %(default)s)")
     p.add_argument("--move-time", type=positive_float, default=2.5,
-                   help="sweep segment duration [s]")
-    p.add_argument("--repeats", type=count(1, MAX_REPEATS), default=1, help="sweep cycles")
+                   help="sweep segment duration [s] (default: %(default)s)")
+    p.add_argument("--repeats", type=count(1, MAX_REPEATS), default=1,
+                   help=f"sweep cycles, 1 to {MAX_REPEATS} (default: %(default)s)")
     p.add_argument("--current", type=finite_float, nargs=3, default=None,
                    metavar=("X", "Y", "Z"),
                    help="current in the world frame [m/s] (default: the URDF's "
                         "<default_current>, else none)")
     add_fluid_arguments(p)
-    p.add_argument("--thrust", type=finite_float, nargs=6, default=[0.0] * 6,
+    no_thrust = [0.0] * 6
+    p.add_argument("--thrust", type=finite_float, nargs=6, default=no_thrust,
                    metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
-                   help="constant thruster resultant in the vehicle frame [N, N m]")
-    p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4")
+                   help="constant thruster resultant in the vehicle frame [N, N m] "
+                        f"(default: {' '.join(map(str, no_thrust))})")
+    p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4",
+                   help="integrator: rk4 (fixed step --dt) or adaptive (error-controlled, "
+                        "steps up to --dt) (default: %(default)s)")
     p.add_argument("--dt", type=positive_float, default=0.01,
-                   help="step [s] (adaptive: largest step)")
+                   help="step [s] (adaptive: largest step) (default: %(default)s)")
     p.add_argument("--output-dt", type=positive_float, default=0.02,
-                   help="sampling interval [s]")
-    p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis")
+                   help="sampling interval of the saved trajectory [s] (default: %(default)s)")
+    p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis",
+                   help="vehicle drag: two_axis (the paper's strip scheme, eq. 40.5-40.7) or "
+                        "face_integral (exact integral over the faces) (default: %(default)s)")
     p.add_argument("--drag-order", type=count(1, MAX_DRAG_ORDER), default=8,
-                   help=f"Gauss-Legendre points per strip, 1 to {MAX_DRAG_ORDER}")
+                   help=f"Gauss-Legendre points per strip, 1 to {MAX_DRAG_ORDER} "
+                        f"(default: %(default)s)")
     p.add_argument("--gauss-lines", action="store_true",
                    help="two-axis cuboid lines by Gauss-Legendre strips, not in closed form")
     p.add_argument("-o", "--output", type=output_file, default="trajectory.npz",
-                   help="trajectory file (.npz)")
+                   help="trajectory file (.npz) (default: ./%(default)s)")
     p.add_argument("--html", type=output_file, default=None,
-                   help="also write an HTML animation here")
+                   help="also write an HTML animation here (default: none)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(handler=cmd_simulate)
 
@@ -327,15 +367,30 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("info", help="print the model summary of a URDF (default: bundled UVMS)")
+    p = sub.add_parser(
+        "info", help="print the model summary of a URDF (default: bundled UVMS)",
+        description="Print a model's joints, bodies (shapes, masses, volumes, C_D), rigid "
+                    "bodies as simulated, where each hydrodynamic parameter came from, and "
+                    "the net buoyancy; says which model it is (literal Table 40.2, trimmed, "
+                    "or a URDF file).",
+        epilog="example: uvms info --trim --fresh-water")
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
                    help="URDF file (default: bundled model)")
+    add_model_arguments(p)
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
     add_fluid_arguments(p)
     p.set_defaults(handler=cmd_info)
 
-    p = sub.add_parser("urdf", help="write the URDF of a preset")
-    p.add_argument("--preset", default="paper", help="preset name (default: paper)")
+    from uvms_pin.description import PRESETS
+
+    p = sub.add_parser(
+        "urdf", help="write the URDF of a preset",
+        description="Write the URDF of a preset (a parametric UVMS description) to a file or "
+                    "to stdout. The bundled urdf/uvms_five_function.urdf is the paper preset.",
+        epilog="example: uvms urdf --preset paper -o my_uvms.urdf")
+    p.add_argument("--preset", default="paper",  # checked by get_preset (names the presets)
+                   help="preset name, one of: " + ", ".join(sorted(PRESETS))
+                        + " (default: %(default)s)")
     p.add_argument("-o", "--output", type=_output_file_or_stdout, default=None,
                    help="output file (default: stdout; '-': stdout)")
     p.set_defaults(handler=cmd_urdf)

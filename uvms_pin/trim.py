@@ -23,9 +23,20 @@ from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.system import UVMS
 
-__all__ = ["MassProperties", "TrimResult", "TrimError", "trim_preset", "mass_properties"]
+__all__ = [
+    "DEFAULT_BG",
+    "MassProperties",
+    "TrimResult",
+    "TrimError",
+    "trim_preset",
+    "mass_properties",
+]
 
 FloatArray = NDArray[np.float64]
+
+DEFAULT_BG = 0.02
+"""BG of the trimmed vehicle at the nominal size [m] (not in the paper; chosen for the
+study, ``uvms paper --bg``, and ``--trim`` of ``uvms info`` / ``uvms simulate``)."""
 
 
 class TrimError(UVMSError, ValueError):

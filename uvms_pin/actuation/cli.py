@@ -119,6 +119,7 @@ def add_actuation_command(subparsers: Any) -> None:
             "(--task hold-payload: the 10 kg payload of Table 40.1 at full reach in water). "
             "Prints the peak table and writes <name>.csv, <name>_peaks.csv and <name>.png into "
             "OUT_DIR. See docs/actuation.md."),
+        epilog="example: uvms actuation --task hold-payload --arm design",
     )
     parser.add_argument("trajectory", nargs="?", type=trajectory_file, default=None,
                         metavar="TRAJECTORY_FILE",
@@ -128,15 +129,16 @@ def add_actuation_command(subparsers: Any) -> None:
                              "Table 40.1 payload at full reach in water, vehicle held")
     parser.add_argument("--arm", choices=ARMS, default="bundled",
                         help="hold-payload: the bundled model (Table 40.2 links) or the 650 mm "
-                             "design arm the actuators are sized for (default: bundled)")
+                             "design arm the actuators are sized for (default: %(default)s)")
     parser.add_argument("--payload-mass", type=positive_float, default=PAPER_PRESET.payload_mass,
-                        help="hold-payload: payload mass [kg] (Table 40.1: 10)")
+                        help="hold-payload: payload mass [kg] (default: %(default)s, Table 40.1)")
     parser.add_argument("--payload-density", type=positive_float, default=STEEL_DENSITY,
-                        help="hold-payload: payload density [kg/m^3] (assumed steel: 7850)")
+                        help="hold-payload: payload density [kg/m^3] (default: %(default)s, "
+                             "assumed steel)")
     parser.add_argument("--grip-force", type=nonnegative_float, default=None,
                         help="jaw normal force [N]; default: hold-payload: the friction grip "
                              "of the payload; trajectory: 0 (empty claw)")
     parser.add_argument("-o", "--out", type=output_folder(), default=str(DEFAULT_OUT),
                         metavar="OUT_DIR",
-                        help=f"output folder (default: {DEFAULT_OUT})")
+                        help="output folder (default: %(default)s)")
     parser.set_defaults(handler=run_actuation)

@@ -368,15 +368,16 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
         description="Compare mass matrix, nonlinear effects, accelerations and each "
         "hydrodynamic term's generalized force between the Pinocchio path and the Kane "
         "path on random states (exit status 1 above the tolerance).",
+        epilog="example: uvms check --states 200 --seed 1",
     )
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
                    help="URDF file (default: bundled model)")
     p.add_argument("--states", type=count(1, MAX_STATES), default=50, metavar="N",
-                   help=f"number of random states, 1 to {MAX_STATES} (default: 50)")
+                   help=f"number of random states, 1 to {MAX_STATES} (default: %(default)s)")
     p.add_argument("--seed", type=count(0, 2**63 - 1), default=0,
-                   help="random seed, >= 0 (default: 0)")
+                   help="random seed, >= 0 (default: %(default)s)")
     p.add_argument("--tolerance", type=nonnegative_float, default=DEFAULT_RTOL, metavar="T",
-                   help=f"largest relative difference (default: {DEFAULT_RTOL:g})")
+                   help="largest relative difference [-] (default: %(default)s)")
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
     from uvms_pin.cli_fluid import add_fluid_arguments
 

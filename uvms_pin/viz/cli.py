@@ -69,21 +69,25 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
         "export-html",
         help="write a self-contained HTML animation (meshcat) of a trajectory file",
         description="Write one HTML file that plays the trajectory in a browser, with no "
-                    "Python, server or network (meshcat's viewer is inlined).",
+                    "Python, server or network (meshcat's viewer is inlined). The model is "
+                    "the one stored in the trajectory file (the literal or the --trim "
+                    "model, as simulated).",
+        epilog="example: uvms export-html trajectory.npz -o run.html --camera fixed",
     )
     p.add_argument("trajectory", type=trajectory_file, metavar="TRAJECTORY_FILE",
                    help="trajectory file (.npz) written by uvms simulate / Trajectory.save")
     p.add_argument("-o", "--output", type=output_file, required=True, metavar="OUT.html",
                    help="HTML file to write")
     p.add_argument("--fps", type=float_range(0.0, MAX_FPS, lo_open=True), default=30.0,
-                   help=f"animation frame rate [1/s], at most {MAX_FPS:g} (default: 30)")
+                   help=f"animation frame rate [1/s], at most {MAX_FPS:g} (default: %(default)s)")
     p.add_argument("--loop", action="store_true", help="repeat the animation forever")
     p.add_argument("--paused", action="store_true", help="do not start playing on opening")
     p.add_argument("--no-path", action="store_true", help="do not draw the vehicle's path")
     p.add_argument("--no-current", action="store_true", help="do not draw the current arrow")
     p.add_argument("--camera", choices=("auto", "fixed", "follow"), default="auto",
                    help="fixed view of the whole motion, or follow the vehicle; auto follows "
-                        "when the vehicle travels farther than the robot is wide")
+                        "when the vehicle travels farther than the robot is wide (default: "
+                        "%(default)s)")
     p.add_argument("--mesh-dir", type=_folder, action="append", default=[], metavar="DIR",
                    help="folder where the URDF's mesh files are looked up (repeatable)")
     p.set_defaults(handler=cmd_export_html)
