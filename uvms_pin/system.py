@@ -17,10 +17,12 @@ Equation of motion (DESIGN.md conventions, SI units):
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, NoReturn
 
 import numpy as np
 import pinocchio as pin
@@ -94,6 +96,33 @@ class HybridSolution:
     def joint_torques(self) -> FloatArray:
         """tau[6:]: joint torques [N m] (or forces [N] for prismatic joints)."""
         return self.tau[VEHICLE_DOF:]
+
+
+
+def _model_method(method: Callable[..., FloatArray]) -> Any:
+    """A method that was static before: on the class it raises a one-line StateError.
+
+    ``UVMS.tau_from_thrust(R, T, joints)`` (the old static use) would otherwise bind
+    the arguments one place off and fail with a confusing TypeError.
+    """
+
+    class _Descriptor:
+        def __set_name__(self, owner: type, name: str) -> None:
+            self.name = name
+
+        def __get__(self, instance: object, owner: type | None = None) -> Any:
+            if instance is not None:
+                return method.__get__(instance, owner)
+
+            @functools.wraps(method)
+            def static_use(*args: object, **kwargs: object) -> NoReturn:
+                raise StateError(f"{self.name} is a method of a model now (it checks the "
+                                 f"joint count): call uvms.{self.name}(R_C0, T_C0, "
+                                 f"joint_torques) on a UVMS, not UVMS.{self.name}(...)")
+
+            return static_use
+
+    return _Descriptor()
 
 
 class UVMS:
@@ -350,25 +379,37 @@ class UVMS:
         self._check_finite((out,), q0=q0, q1=q1)
         return out
 
-    @staticmethod
+    @_model_method
     def tau_from_thrust(
-        R_C0: ArrayLike, T_C0: ArrayLike, joint_torques: ArrayLike
+        self, R_C0: ArrayLike, T_C0: ArrayLike, joint_torques: ArrayLike
     ) -> FloatArray:
         """Assemble tau from the thruster resultant and the joint torques.
+
+        A method of the model (it was a static method before issue 18): it checks that
+        ``joint_torques`` has one entry per joint of this model. Called on the class
+        (``UVMS.tau_from_thrust(...)``) it raises :class:`StateError` saying so.
 
         Args:
             R_C0: Thruster force resultant in the vehicle frame {0} [N], (3,), eq. 40.11.
             T_C0: Thruster moment resultant about {0}'s origin, in {0} [N m], (3,), eq. 40.11.
             joint_torques: Joint torques T_Ci [N m] (forces [N] for prismatic joints),
-                eq. 40.12.
+                eq. 40.12, shape (nv - 6,).
 
         Returns:
-            tau, shape (6 + n_joints,).
+            tau = [R_C0, T_C0, joint torques], shape (nv,).
+
+        Raises:
+            StateError: when an argument has the wrong size (naming it and the model's
+                joint count) or is not finite.
         """
         R = as_vector("R_C0", R_C0, 3)
         T = as_vector("T_C0", T_C0, 3)
+        n_joints = self.nv - 6
         joints = as_float_array("joint_torques", joint_torques).reshape(-1)
-        joints = as_vector("joint_torques", joints, joints.size)
+        if joints.size != n_joints:
+            raise StateError(f"joint_torques: this model has {n_joints} joints "
+                             f"({', '.join(self.joint_names)}), got {joints.size} torques")
+        joints = as_vector("joint_torques", joints, n_joints)
         return np.concatenate([R, T, joints])
 
     # -------------------------------------------------------------- kinematics

@@ -54,5 +54,21 @@ def test_gravity_matches_pinocchio_generalized_gravity(rng):
 
 
 def test_tau_from_thrust_layout():
-    tau = UVMS.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+    tau = UVMS.from_urdf().tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
     np.testing.assert_array_equal(tau, np.arange(1, 11))
+
+
+def test_tau_from_thrust_checks_the_joint_count():
+    """Issue 18: 3 torques for the 4 joints gave a 9-vector without error."""
+    from uvms_pin.errors import StateError
+
+    uvms = UVMS.from_urdf()
+    with pytest.raises(StateError, match=r"joint_torques: this model has 4 joints .* got 3"):
+        uvms.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9])
+
+
+def test_tau_from_thrust_on_the_class_says_it_is_a_method():
+    from uvms_pin.errors import StateError
+
+    with pytest.raises(StateError, match=r"tau_from_thrust is a method of a model now"):
+        UVMS.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])

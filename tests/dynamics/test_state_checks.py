@@ -54,3 +54,13 @@ def test_inputs_are_not_modified(bundled):
     before = q.copy()
     bundled.mass_matrix(q)
     np.testing.assert_array_equal(q, before)
+
+
+def test_wxyz_identity_is_a_valid_xyzw_roll_of_180_deg(bundled):
+    """docs/conventions.md: [1, 0, 0, 0] read as xyzw is a 180 deg roll, so it is accepted."""
+    q = bundled.neutral()
+    q[3:7] = [1.0, 0.0, 0.0, 0.0]
+    q = bundled.check_configuration(q)
+    np.testing.assert_array_equal(q[3:7], [1.0, 0.0, 0.0, 0.0])
+    kin = bundled.body_kinematics(q, np.zeros(bundled.nv))
+    np.testing.assert_allclose(kin.R_WL[0], np.diag([1.0, -1.0, -1.0]), atol=1e-15)
