@@ -51,7 +51,7 @@ from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import SimulationError, UVMSError
 from uvms_pin.fluid_choice import FRESH_WATER_DENSITY
-from uvms_pin.sim import QuinticWaypoints, simulate
+from uvms_pin.sim import QuinticWaypoints, Trajectory, euler_zyx, simulate
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 from uvms_pin.system import UVMS
 from uvms_pin.trim import DEFAULT_BG, trim_preset
@@ -64,6 +64,9 @@ __all__ = [
     "CriticalSearch",
     "build_case_model",
     "run_case",
+    "attitude_peaks",
+    "search_figure",
+    "fig40_6_figure",
     "run_study",
     "add_paper_command",
     "main",
@@ -264,7 +267,6 @@ def run_case(case: Case) -> CaseResult:
             raise
         trajectory = exc.trajectory  # type: ignore[assignment]
         status, message = "diverged", str(exc)
-    euler = np.degrees(trajectory.euler_zyx)
     tilt = np.degrees(trajectory.tilt)
     over = np.flatnonzero(tilt > config.threshold_deg)
     summary = {
@@ -275,9 +277,7 @@ def run_case(case: Case) -> CaseResult:
         "vehicle_mass": preset.vehicle_mass,
         "vehicle_com": list(preset.vehicle_com),
         "net_buoyancy_kg": uvms.fluid.rho * uvms.total_volume - uvms.total_mass,
-        "max_abs_phi_deg": float(np.max(np.abs(euler[:, 0]))),
-        "max_abs_theta_deg": float(np.max(np.abs(euler[:, 1]))),
-        "max_tilt_deg": float(np.max(tilt)),
+        **attitude_peaks(trajectory),
         "capsized": bool(over.size),
         "capsize_time": float(trajectory.t[over[0]]) if over.size else None,
         "final_depth_change_m": float(trajectory.q[-1, 2] - trajectory.q[0, 2]),
@@ -285,6 +285,26 @@ def run_case(case: Case) -> CaseResult:
         "message": message,
     }
     return CaseResult(summary=summary, trajectory=trajectory)
+
+
+def attitude_peaks(trajectory: Trajectory) -> dict[str, float]:
+    """Peak roll, pitch and tilt of a trajectory [deg], each within its range.
+
+    Roll phi is the ZYX angle wrapped into [-180, 180] deg (not the unwrapped
+    ``Trajectory.euler_zyx``, whose roll passes 180 deg when the vehicle turns over:
+    an attitude, not a count of turns), pitch theta is in [-90, 90] deg and the tilt
+    of the vehicle's z axis from the vertical in [0, 180] deg.
+
+    Returns:
+        ``max_abs_phi_deg`` in [0, 180], ``max_abs_theta_deg`` in [0, 90],
+        ``max_tilt_deg`` in [0, 180].
+    """
+    euler = np.degrees(euler_zyx(trajectory.R_WB))
+    return {
+        "max_abs_phi_deg": float(np.max(np.abs(euler[:, 0]))),
+        "max_abs_theta_deg": float(np.max(np.abs(euler[:, 1]))),
+        "max_tilt_deg": float(np.max(np.degrees(trajectory.tilt))),
+    }
 
 
 # ------------------------------------------------------------- critical ratio
@@ -456,6 +476,16 @@ def write_search_csv(result: StudyResult, path: Path) -> Path:
 
 def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     """phi(t), theta(t) for each ratio: the equivalent of the paper's Fig. 40.6."""
+    import matplotlib.pyplot as plt
+
+    fig = fig40_6_figure(result)
+    _save_figure(fig, path)
+    plt.close(fig)
+    return path
+
+
+def fig40_6_figure(result: StudyResult) -> Any:
+    """The matplotlib figure of :func:`plot_fig40_6` (roll wrapped into [-180, 180] deg)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -465,7 +495,7 @@ def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     nominal = result.config.nominal_ratio
     for ratio in sorted(result.sweep):
         tr = _trajectory(result, ratio)
-        euler = np.degrees(tr.euler_zyx)
+        euler = np.degrees(euler_zyx(tr.R_WB))
         label = f"{100 * ratio:.3f} % ({100 * (ratio / nominal - 1):+.0f} %)"
         axes[0].plot(tr.t, euler[:, 0], label=label)
         axes[1].plot(tr.t, euler[:, 1], label=label)
@@ -477,18 +507,40 @@ def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
+    return fig
+
+
+def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
+    """Peak |phi|, |theta| (and tilt) against the volume ratio."""
+    import matplotlib.pyplot as plt
+
+    fig = search_figure(results)
     _save_figure(fig, path)
     plt.close(fig)
     return path
 
 
-def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
-    """Peak |phi|, |theta| (and tilt) against the volume ratio."""
+def _log_axis_ticks(axis: Any, lo: float, hi: float) -> None:
+    """Labelled ticks on a log axis from ``lo`` to ``hi`` (> 0).
+
+    1-2-5 per decade, or every integer mantissa when the range spans less than a
+    decade (a single label, "1", is not a scale).
+    """
+    import matplotlib.ticker
+
+    subs = (1.0, 2.0, 5.0) if hi / lo > 10.0 else tuple(float(k) for k in range(1, 10))
+    axis.set_major_locator(matplotlib.ticker.LogLocator(base=10.0, subs=subs))
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    axis.set_minor_locator(matplotlib.ticker.LogLocator(base=10.0, subs="all"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def search_figure(results: Sequence[StudyResult]) -> Any:
+    """The matplotlib figure of :func:`plot_search`: one panel per variant."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, len(results), figsize=(6.5 * len(results), 4.5), squeeze=False)
     for ax, result in zip(axes[0], results):
@@ -507,17 +559,16 @@ def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
             ax.axvline(100 * search.critical, color="r", lw=1.0,
                        label=f"critical: {100 * search.critical:.3g} %")
         ax.set_xscale("log")
-        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        lo, hi = ax.get_xlim()
+        _log_axis_ticks(ax.xaxis, lo, hi)
         ax.set_xlabel("volume ratio V_manipulator / V_vehicle [%]")
         ax.set_ylabel("peak attitude [deg]")
         ax.set_title(f"{result.config.variant} variant, {result.config.duration:g} s horizon")
         ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylim(bottom=0.0, top=max(ax.get_ylim()[1], result.config.threshold_deg * 1.1))
         ax.legend(fontsize=8)
     fig.tight_layout()
-    _save_figure(fig, path)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def _save_figure(fig: Any, path: Path) -> None:

@@ -100,3 +100,78 @@ def test_paper_command_end_to_end_and_rerun_resumes(tmp_path, capsys):
     assert main(argv) == 0  # rerun: everything is loaded, nothing recomputed
     assert sorted(p.name for p in (out / "cases").glob("*.npz")) == cases
     assert all(p.stat().st_mtime_ns == stamps[p] for p in stamps)
+
+
+# ------------------------------------------------------------------ figures (issue 18)
+def _labelled_ticks(axis) -> list[str]:
+    """Tick labels drawn inside the axis' view (what a reader sees)."""
+    lo, hi = sorted(axis.get_view_interval())
+    return [t.get_text() for t, x in zip(axis.get_majorticklabels(), axis.get_majorticklocs())
+            if t.get_text() and lo <= x <= hi]
+
+
+def _check_axes(fig):
+    fig.canvas.draw()
+    for ax in fig.axes:
+        assert ax.get_ylabel() and len(_labelled_ticks(ax.yaxis)) > 1, ax.get_title()
+        # a shared x axis is labelled once, under the bottom panel
+        shared = ax.get_shared_x_axes().get_siblings(ax)
+        assert any(a.get_xlabel() for a in shared), ax.get_title()
+        assert max(len(_labelled_ticks(a.xaxis)) for a in shared) > 1, ax.get_title()
+    assert any(ax.get_legend() is not None for ax in fig.axes)  # what the lines are
+
+
+def rolling_over(case):
+    """A vehicle that rolls over past 180 deg above 1.1 % (the literal panel's narrow range)."""
+    import pinocchio as pin
+
+    ratio = case.params["ratio"]
+    roll_deg = np.linspace(0.0, 195.0 if ratio > 0.011 else 10.0, 40)
+    q = np.zeros((roll_deg.size, 11))
+    for k, r in enumerate(np.radians(roll_deg)):
+        q[k, 3:7] = pin.Quaternion(pin.utils.rpyToMatrix(r, 0.0, 0.0)).coeffs()
+    z = np.zeros((roll_deg.size, 10))
+    tr = Trajectory(t=np.linspace(0, 1, roll_deg.size), q=q, v=z, a=z, tau=z,
+                    kinetic_energy=np.zeros(roll_deg.size),
+                    potential_energy=np.zeros(roll_deg.size))
+    summary = {"ratio": ratio, **study.attitude_peaks(tr)}
+    summary["capsized"] = summary["max_tilt_deg"] > 90.0
+    return CaseResult(summary, tr)
+
+
+def test_attitude_peaks_stay_in_their_ranges():
+    """Issue 18: max |phi| was 195 deg (unwrapped) while the tilt stayed <= 180 deg."""
+    tr = rolling_over(study.StudyConfig().case(0.02)).trajectory
+    assert np.degrees(tr.euler_zyx[:, 0]).max() == pytest.approx(195.0)  # unwrapped
+    peaks = study.attitude_peaks(tr)
+    assert peaks["max_abs_phi_deg"] == pytest.approx(180.0, abs=1e-6)
+    assert peaks["max_tilt_deg"] == pytest.approx(180.0, abs=1e-6)
+    assert 0.0 <= peaks["max_abs_theta_deg"] <= 90.0
+
+
+def test_search_figure_reads(tmp_path, monkeypatch):
+    """Both panels have more than one labelled tick on each axis, and no angle > 180 deg."""
+    monkeypatch.setattr(study, "run_case", rolling_over)
+    results = [study.run_study(study.StudyConfig(variant=v, tolerance=0.05, min_ratio=0.008,
+                                                 max_ratio=0.02), tmp_path / v,
+                               InlineExecutor(), progress=False) for v in study.VARIANTS]
+    fig = study.search_figure(results)
+    _check_axes(fig)
+    for ax in fig.axes:
+        for line in ax.get_lines():
+            y = np.asarray(line.get_ydata(), dtype=float)
+            if line.get_label().startswith("max"):
+                assert np.all((y >= 0) & (y <= 180)), line.get_label()
+
+
+def test_fig40_6_figure_reads(tmp_path, monkeypatch):
+    monkeypatch.setattr(study, "run_case", rolling_over)
+    config = study.StudyConfig(ratio_changes=(-0.2, 0.0, 3.0))  # the last one rolls over
+    result = study.run_study(config, tmp_path, InlineExecutor(), critical=False,
+                             progress=False)
+    fig = study.fig40_6_figure(result)
+    _check_axes(fig)
+    roll = np.concatenate([line.get_ydata() for line in fig.axes[0].get_lines()])
+    pitch = np.concatenate([line.get_ydata() for line in fig.axes[1].get_lines()])
+    assert np.all(np.abs(roll) <= 180.0) and roll.max() > 170.0
+    assert np.all(np.abs(pitch) <= 90.0)
