@@ -23,7 +23,7 @@ from uvms_pin.viz import export_html
 
 WIDTH, HEIGHT = 800, 600
 PANEL = 260  # meshcat's control panel (dat.GUI, 245 px wide) at the top right
-CAPTION = 40  # the caption line at the bottom left
+CAPTION = 80  # the caption line and the two overlay lines above it, at the bottom left
 BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 FLAGS = (
     "--headless",
@@ -118,3 +118,31 @@ def test_missing_browser_fails_unless_allowed(monkeypatch):
     monkeypatch.setenv("UVMS_ALLOW_NO_BROWSER", "1")
     with pytest.raises(pytest.skip.Exception):
         find_browser()
+
+
+def rendered_dom(browser: str, url: str) -> str:
+    """The page's DOM after its scripts ran (Chromium's --dump-dom)."""
+    with tempfile.TemporaryDirectory(prefix="uvms-chromium-") as profile:
+        result = subprocess.run([browser, *FLAGS, f"--user-data-dir={profile}", "--dump-dom", url],
+                                capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, f"chromium failed: {result.stderr[-2000:]}"
+    return result.stdout
+
+
+def test_overlay_prints_time_attitude_depth_and_joints(tmp_path):
+    """Issue 18: the page prints the numbers of the frame it shows (a 1 deg change is
+    invisible on the 700 mm vehicle)."""
+    import re
+
+    from uvms_pin.viz.overlay import overlay_table  # noqa: F401 - the module under test
+
+    browser = find_browser()
+    page = export_html(bundled_with_current(), simulated_trajectory(), tmp_path / "m.html")
+    dom = rendered_dom(browser, f"{page.resolve().as_uri()}#t=1.4")
+    match = re.search(r'<div id="uvms-overlay">([^<]*)</div>', dom)
+    assert match, "no overlay element in the rendered page"
+    text = match.group(1)
+    assert re.search(r"t = 1\.40 s\s+roll [+-]\d+\.\d\d deg\s+pitch [+-]\d+\.\d\d deg\s+"
+                     r"depth [+-]\d+\.\d{3} m", text), text
+    for name in ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate"):
+        assert re.search(rf"{name} [+-]\d+\.\d deg", text), (name, text)

@@ -3,7 +3,7 @@
 ``add_export_html_command(subparsers)`` registers::
 
     uvms export-html TRAJECTORY_FILE -o OUT.html [--fps 30] [--loop] [--paused]
-                     [--no-path] [--no-current] [--camera auto|fixed|follow]
+                     [--no-path] [--no-current] [--camera auto|fixed|follow|arm]
                      [--mesh-dir DIR ...]
 
 The model is rebuilt from the trajectory file's metadata
@@ -72,7 +72,7 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
                     "Python, server or network (meshcat's viewer is inlined). The model is "
                     "the one stored in the trajectory file (the literal or the --trim "
                     "model, as simulated).",
-        epilog="example: uvms export-html trajectory.npz -o run.html --camera fixed",
+        epilog="example: uvms export-html trajectory.npz -o run.html --camera arm",
     )
     p.add_argument("trajectory", type=trajectory_file, metavar="TRAJECTORY_FILE",
                    help="trajectory file (.npz) written by uvms simulate / Trajectory.save")
@@ -84,10 +84,10 @@ def add_export_html_command(subparsers: argparse._SubParsersAction) -> argparse.
     p.add_argument("--paused", action="store_true", help="do not start playing on opening")
     p.add_argument("--no-path", action="store_true", help="do not draw the vehicle's path")
     p.add_argument("--no-current", action="store_true", help="do not draw the current arrow")
-    p.add_argument("--camera", choices=("auto", "fixed", "follow"), default="auto",
-                   help="fixed view of the whole motion, or follow the vehicle; auto follows "
-                        "when the vehicle travels farther than the robot is wide (default: "
-                        "%(default)s)")
+    p.add_argument("--camera", choices=("auto", "fixed", "follow", "arm"), default="auto",
+                   help="fixed view of the whole motion, follow the vehicle, or arm (follow "
+                        "the vehicle, framing the manipulator); auto follows when the vehicle "
+                        "travels farther than the robot is wide (default: %(default)s)")
     p.add_argument("--mesh-dir", type=_folder, action="append", default=[], metavar="DIR",
                    help="folder where the URDF's mesh files are looked up (repeatable)")
     p.set_defaults(handler=cmd_export_html)

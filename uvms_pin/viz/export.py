@@ -30,6 +30,7 @@ from uvms_pin.sim.trajectory import Trajectory, quaternion_to_rotation
 from uvms_pin.system import UVMS
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz.animation import TransformAnimation
+from uvms_pin.viz.overlay import OverlayTable, overlay_table
 from uvms_pin.viz.page import build_page
 from uvms_pin.viz.poses import link_poses
 from uvms_pin.viz.recorder import CommandRecorder
@@ -42,6 +43,7 @@ from uvms_pin.viz.scene import (
     add_underwater_look,
     add_vehicle_path,
     add_world_axes,
+    axes_origin,
     frame_camera,
     link_path,
     set_camera,
@@ -62,6 +64,7 @@ class RecordedAnimation:
         frame_times: Times of the animation frames [s], (F,).
         duration: Length of the animation [s] (the trajectory's duration).
         caption: The line the page shows at the bottom left.
+        overlay: Time, roll, pitch, depth and joint angles of every frame.
     """
 
     recorder: CommandRecorder
@@ -69,6 +72,7 @@ class RecordedAnimation:
     frame_times: np.ndarray
     duration: float
     caption: str
+    overlay: OverlayTable
 
 
 def _check_output(path: Path) -> None:
@@ -129,7 +133,7 @@ def record_animation(
     if show_path and len(times) > 1:
         add_vehicle_path(vis, poses.p_WL[:, 0])
     if show_axes:
-        add_world_axes(vis, 0.3 * view.radius)
+        add_world_axes(vis, 0.3 * view.radius, axes_origin(poses.p_WL, radii))
     speed = float(np.linalg.norm(uvms.fluid.current))
     current_drawn = show_current and uvms.hydro.current and add_current_arrow(
         vis, uvms.fluid.current,
@@ -139,7 +143,7 @@ def record_animation(
     animation = TransformAnimation((times - times[0]) * fps, fps)
     for j in drawn:
         animation.set_track(link_path(links[j]), poses.p_WL[:, j], poses.quat_WL[:, j])
-    if view.mode == "follow":
+    if view.mode in ("follow", "arm"):
         animation.set_track(WORLD_PATH, *world_track(view))
     vis.set_animation(animation, play=autoplay, repetitions=math.inf if loop else 1)
 
@@ -147,10 +151,13 @@ def record_animation(
     caption = f"{name}: {duration:.2f} s, {len(times)} frames at {fps:g} fps"
     if view.mode == "follow":
         caption += "; camera follows the vehicle"
+    elif view.mode == "arm":
+        caption += "; camera follows the arm"
     if current_drawn:
         caption += f"; current {speed:.3g} m/s (arrow)"
     return RecordedAnimation(recorder=recorder, links=tuple(links[j] for j in drawn),
-                             frame_times=times, duration=duration, caption=caption)
+                             frame_times=times, duration=duration, caption=caption,
+                             overlay=overlay_table(uvms, times, q_frames))
 
 
 def export_html(
@@ -166,6 +173,7 @@ def export_html(
     show_axes: bool = True,
     camera: str = "auto",
     show_controls: bool = True,
+    show_overlay: bool = True,
     mesh_dirs: Sequence[str | Path] = (),
     package_paths: Mapping[str, str | Path] | None = None,
     collision_fallback: bool = True,
@@ -193,12 +201,17 @@ def export_html(
         show_path: Draw the vehicle's path (its origin) as a line.
         show_current: Draw the ocean current ``uvms.fluid.current`` as an arrow
             when it is non-zero and acts (``uvms.hydro.current``).
-        show_axes: Draw W's axes at W's origin (x red, y green, z blue).
+        show_axes: Draw W's axes (x red, y green, z blue), beside the robot's start
+            pose rather than at W's origin, inside the vehicle.
         camera: 'fixed': one view holds the whole motion; 'follow': the view
             moves with the vehicle (W's axes and the path line show its drift);
-            'auto': follow when the vehicle's path is longer than the robot is
-            wide, else fixed. The mouse orbits, zooms and pans in every mode.
+            'arm': it follows the vehicle and frames the manipulator (the 150 mm arm
+            is small next to the 700 mm vehicle); 'auto': follow when the
+            vehicle's path is longer than the robot is wide, else fixed. The mouse
+            orbits, zooms and pans in every mode.
         show_controls: Open meshcat's control panel when the page opens.
+        show_overlay: Print the time, roll, pitch, depth and joint angles of the
+            frame shown, above the caption (:mod:`uvms_pin.viz.overlay`).
         mesh_dirs: Folders where mesh files named by the URDF are looked up
             (see :mod:`uvms_pin.viz.visuals`).
         package_paths: Package name -> root folder, for ``package://NAME/...``
@@ -237,5 +250,6 @@ def export_html(
         caption=recorded.caption,
         show_controls=show_controls,
         background=BACKGROUND_BOTTOM,
+        overlay_json=recorded.overlay.to_json() if show_overlay else None,
     )
     return atomic_write_text(path, page)

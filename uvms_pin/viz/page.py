@@ -30,10 +30,18 @@ from pathlib import Path
 
 from uvms_pin.viz.errors import VisualizationError
 
-__all__ = ["COMMANDS_ELEMENT_ID", "build_page", "viewer_script", "viewer_script_path"]
+__all__ = [
+    "COMMANDS_ELEMENT_ID",
+    "OVERLAY_ELEMENT_ID",
+    "build_page",
+    "viewer_script",
+    "viewer_script_path",
+]
 
 COMMANDS_ELEMENT_ID = "uvms-commands"
 """Id of the ``<script type="application/json">`` element that holds the commands."""
+OVERLAY_ELEMENT_ID = "uvms-overlay-data"
+"""Id of the JSON element with the overlay table (:mod:`uvms_pin.viz.overlay`)."""
 
 _BOOTSTRAP = """
 (function () {
@@ -64,6 +72,35 @@ _BOOTSTRAP = """
   seekFromHash();
   window.addEventListener("hashchange", seekFromHash);
   window.uvmsViewer = viewer;
+  var overlayData = document.getElementById("%(overlay_id)s");
+  var overlay = document.getElementById("uvms-overlay");
+  if (overlayData && overlay) {
+    var table = JSON.parse(overlayData.textContent);
+    var sign = function (x, digits) { return (x >= 0 ? "+" : "") + x.toFixed(digits); };
+    var shown = -1;
+    var drawOverlay = function () {
+      var actions = viewer.animator.actions;
+      var t = actions.length ? actions[0].time : 0;
+      var k = 0;  // the last frame at or before t (frames are sorted)
+      var lo = 0, hi = table.t.length - 1;
+      while (lo <= hi) {
+        var mid = (lo + hi) >> 1;
+        if (table.t[mid] <= t + 1e-9) { k = mid; lo = mid + 1; } else { hi = mid - 1; }
+      }
+      if (k !== shown) {
+        shown = k;
+        var joints = table.joint_names.map(function (name, j) {
+          var unit = table.joint_units[j];
+          return name + " " + sign(table.joints[k][j], unit === "m" ? 3 : 1) + " " + unit;
+        });
+        overlay.textContent = "t = " + table.t[k].toFixed(2) + " s   roll " +
+          sign(table.roll[k], 2) + " deg   pitch " + sign(table.pitch[k], 2) +
+          " deg   depth " + sign(table.depth[k], 3) + " m\\n" + joints.join("   ");
+      }
+      window.requestAnimationFrame(drawOverlay);
+    };
+    drawOverlay();
+  }
 })();
 """
 
@@ -72,6 +109,9 @@ body { margin: 0; background: rgb(%(bg)s); overflow: hidden; }
 #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }
 #uvms-caption { position: absolute; left: 10px; bottom: 8px; color: #cfe8ff;
   font: 13px/1.35 sans-serif; pointer-events: none; text-shadow: 0 0 3px #000; }
+#uvms-overlay { position: absolute; left: 10px; bottom: 30px; color: #ffffff;
+  font: 13px/1.35 monospace; white-space: pre; pointer-events: none;
+  text-shadow: 0 0 3px #000; }
 """
 
 
@@ -118,6 +158,7 @@ def build_page(
     caption: str,
     show_controls: bool = True,
     background: tuple[int, int, int] = (2, 12, 30),
+    overlay_json: str | None = None,
 ) -> str:
     """The HTML document that replays ``packets`` in meshcat's viewer.
 
@@ -128,14 +169,20 @@ def build_page(
         show_controls: Open meshcat's control panel (play, pause, reset, time
             scrubber, speed) with the scene tree folded.
         background: Page color behind the viewer (red, green, blue in 0..255).
+        overlay_json: The overlay table (:meth:`OverlayTable.to_json
+            <uvms_pin.viz.overlay.OverlayTable.to_json>`): time, roll, pitch, depth
+            and joint angles of the frame shown, printed above the caption; None
+            for no overlay.
 
     Returns:
         The page.
     """
     commands = json.dumps([base64.b64encode(p).decode("ascii") for p in packets])
     bootstrap = _BOOTSTRAP % {"commands_id": COMMANDS_ELEMENT_ID,
-                              "show_controls": "true" if show_controls else "false"}
+                              "show_controls": "true" if show_controls else "false",
+                              "overlay_id": OVERLAY_ELEMENT_ID}
     style = _STYLE % {"bg": ", ".join(str(int(c)) for c in background)}
+    overlay_safe = None if overlay_json is None else overlay_json.replace("</", "<\\/")
     return "\n".join([
         "<!DOCTYPE html>",
         _license_notice(),
@@ -148,6 +195,10 @@ def build_page(
         "<body>",
         '<div id="meshcat-pane"></div>',
         f'<div id="uvms-caption">{html.escape(caption)}</div>',
+        *([] if overlay_json is None else [
+            '<div id="uvms-overlay"></div>',
+            f'<script type="application/json" id="{OVERLAY_ELEMENT_ID}">'
+            f"{overlay_safe}</script>"]),
         f"<script>\n{viewer_script()}\n</script>",
         f'<script type="application/json" id="{COMMANDS_ELEMENT_ID}">{commands}</script>',
         f"<script>{bootstrap}</script>",

@@ -252,13 +252,39 @@ def add_current_arrow(vis: Visualizer, v_c_W: ArrayLike, anchor: ArrayLike,
     return True
 
 
-def add_world_axes(vis: Visualizer, scale: float) -> None:
-    """W's axes at W's origin, ``scale`` [m] long (meshcat's triad)."""
+def add_world_axes(vis: Visualizer, scale: float,
+                   origin_W: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+    """W's axes (parallel to W), ``scale`` [m] long, drawn at ``origin_W`` [m] (meshcat's triad).
+
+    The vehicle starts at W's origin, where the triad would sit inside it: the
+    export draws it beside the robot instead (:func:`axes_origin`).
+    """
     triad = mg.triad(scale)
     node = f"{WORLD_PATH}/axes"
     triad.geometry.uuid, triad.material.uuid, triad.uuid = (
         _uuid(node, k) for k in ("g", "m", "o"))
     vis[node].set_object(triad)
+    vis[node].set_transform(_translation(origin_W))
+
+
+def axes_origin(p_WL: FloatArray, radii: Sequence[float]) -> FloatArray:
+    """Where W's axes are drawn: beside the robot's start pose, on the camera's side [m], (3,).
+
+    On the vertical edge ``(x_max, y_min)`` of the box that holds every link's
+    sphere at the first frame (the front-left edge, which the camera looks at),
+    at mid-height, moved out by a twentieth of the box's diagonal: outside the
+    vehicle and inside the view.
+
+    Args:
+        p_WL: Link origins in W [m], (F, L, 3).
+        radii: Per link, the radius [m] of a sphere about its origin that holds
+            its geometry, (L,).
+    """
+    p0 = np.asarray(p_WL, dtype=np.float64)[0]
+    reach = np.asarray(radii, dtype=np.float64)[:, None]
+    lo, hi = np.min(p0 - reach, axis=0), np.max(p0 + reach, axis=0)
+    margin = 0.05 * float(np.linalg.norm(hi - lo))
+    return np.array([hi[0] + margin, lo[1] - margin, 0.5 * (lo[2] + hi[2])])
 
 
 @dataclass(frozen=True)
@@ -270,8 +296,9 @@ class CameraView:
     point of interest sits there.
 
     Attributes:
-        mode: 'fixed' (one view holds the whole motion) or 'follow' (the view
-            moves with the vehicle).
+        mode: 'fixed' (one view holds the whole motion), 'follow' (the view
+            moves with the vehicle) or 'arm' (it moves with the vehicle, framing
+            the manipulator).
         center_W: The point at the orbit center at each frame, in W [m], (F, 3);
             the same row repeated for 'fixed'.
         radius: Radius [m] of a sphere about the center that holds what is shown.
@@ -284,8 +311,9 @@ class CameraView:
     distance: float
 
 
-CAMERA_MODES = ("auto", "fixed", "follow")
-"""``auto`` follows the vehicle when its path is longer than the robot is wide."""
+CAMERA_MODES = ("auto", "fixed", "follow", "arm")
+"""``auto`` follows the vehicle when its path is longer than the robot is wide;
+``arm`` follows the manipulator, close enough that it fills the view."""
 
 
 def _bounds(points: FloatArray, reach: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -318,6 +346,10 @@ def frame_camera(p_WL: FloatArray, radii: Sequence[float], mode: str = "auto") -
     if mode == "fixed":
         center = np.repeat((0.5 * (lo + hi))[None, :], len(p_WL), axis=0)
         radius = max(0.5 * float(np.linalg.norm(hi - lo)), 0.25)
+    elif mode == "arm" and p_WL.shape[1] > 1:  # the links after the vehicle, all frames
+        arm_lo, arm_hi = _bounds(p_WL[:, 1:] - p_WB, reach[:, 1:])
+        center = p_WB[:, 0] + 0.5 * (arm_lo + arm_hi)
+        radius = max(0.5 * float(np.linalg.norm(arm_hi - arm_lo)), 0.05)
     else:
         center = p_WB[:, 0] + 0.5 * (rel_lo + rel_hi)
         radius = robot_radius
