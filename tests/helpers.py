@@ -1,4 +1,4 @@
-"""Helpers shared by the tests: random states and small URDF builders."""
+"""Helpers shared by the tests: random states, small URDF builders, figure checks."""
 
 from __future__ import annotations
 
@@ -68,3 +68,24 @@ def single_body_urdf(collision: str, mass: float = 1.0, com: str = "0 0 0",
                      hydro: str = "") -> str:
     """A URDF with one floating body (no joints)."""
     return robot(link("body", collision + hydro, mass=mass, com=com))
+
+
+def labelled_ticks(axis) -> list[str]:
+    """Tick labels drawn inside a matplotlib axis' view (what a reader sees)."""
+    lo, hi = sorted(axis.get_view_interval())
+    return [t.get_text() for t, x in zip(axis.get_majorticklabels(), axis.get_majorticklocs())
+            if t.get_text() and lo <= x <= hi]
+
+
+def check_figure_reads(fig) -> None:
+    """Every panel has a y label and more than one labelled tick on each axis (a shared x
+    axis is labelled once, under the bottom panel), and some panel has a legend."""
+    fig.canvas.draw()
+    for ax in fig.axes:
+        assert ax.get_ylabel() and len(labelled_ticks(ax.yaxis)) > 1, ax.get_title()
+        shared = ax.get_shared_x_axes().get_siblings(ax)
+        named = [t for t in labelled_ticks(ax.xaxis)
+                 if not t.replace("\u2212", "-").lstrip("-").replace(".", "", 1).isdigit()]
+        assert any(a.get_xlabel() for a in shared) or named, ax.get_title()  # unit or names
+        assert max(len(labelled_ticks(a.xaxis)) for a in shared) > 1, ax.get_title()
+    assert any(ax.get_legend() is not None for ax in fig.axes)  # what the marks are

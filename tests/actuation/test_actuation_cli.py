@@ -142,3 +142,17 @@ def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, ca
     assert uvms_main(["actuation", str(path), "-o", str(tmp_path)]) == 2
     err = _one_line_error(capsys)
     assert "joint 'wrist_rotate'" in err and "+100.00 deg at t = 1.2 s" in err
+
+
+def test_figures_read(trajectory):
+    """Issue 18: every figure has labelled ticks on each axis, labels and a legend."""
+    from uvms_pin.actuation.report import requirements_figure
+
+    from helpers import check_figure_reads
+
+    check_figure_reads(requirements_figure(requirements_from_trajectory(trajectory)))
+    static = Trajectory(t=trajectory.t[:1], q=trajectory.q[:1], v=trajectory.v[:1],
+                        a=trajectory.a[:1], tau=trajectory.tau[:1],
+                        kinetic_energy=trajectory.kinetic_energy[:1],
+                        potential_energy=trajectory.potential_energy[:1], meta=trajectory.meta)
+    check_figure_reads(requirements_figure(requirements_from_trajectory(static)))

@@ -10,6 +10,8 @@ from uvms_pin.cli import main
 from uvms_pin.sim import Trajectory
 from uvms_pin.sweep import CaseResult, InlineExecutor
 
+from helpers import check_figure_reads
+
 SHORT = dict(duration=4.0, dt=0.02, output_dt=0.1, move_time=1.0, repeats=1, motion_start=0.5)
 
 
@@ -103,24 +105,6 @@ def test_paper_command_end_to_end_and_rerun_resumes(tmp_path, capsys):
 
 
 # ------------------------------------------------------------------ figures (issue 18)
-def _labelled_ticks(axis) -> list[str]:
-    """Tick labels drawn inside the axis' view (what a reader sees)."""
-    lo, hi = sorted(axis.get_view_interval())
-    return [t.get_text() for t, x in zip(axis.get_majorticklabels(), axis.get_majorticklocs())
-            if t.get_text() and lo <= x <= hi]
-
-
-def _check_axes(fig):
-    fig.canvas.draw()
-    for ax in fig.axes:
-        assert ax.get_ylabel() and len(_labelled_ticks(ax.yaxis)) > 1, ax.get_title()
-        # a shared x axis is labelled once, under the bottom panel
-        shared = ax.get_shared_x_axes().get_siblings(ax)
-        assert any(a.get_xlabel() for a in shared), ax.get_title()
-        assert max(len(_labelled_ticks(a.xaxis)) for a in shared) > 1, ax.get_title()
-    assert any(ax.get_legend() is not None for ax in fig.axes)  # what the lines are
-
-
 def rolling_over(case):
     """A vehicle that rolls over past 180 deg above 1.1 % (the literal panel's narrow range)."""
     import pinocchio as pin
@@ -156,7 +140,7 @@ def test_search_figure_reads(tmp_path, monkeypatch):
                                                  max_ratio=0.02), tmp_path / v,
                                InlineExecutor(), progress=False) for v in study.VARIANTS]
     fig = study.search_figure(results)
-    _check_axes(fig)
+    check_figure_reads(fig)
     for ax in fig.axes:
         for line in ax.get_lines():
             y = np.asarray(line.get_ydata(), dtype=float)
@@ -170,7 +154,7 @@ def test_fig40_6_figure_reads(tmp_path, monkeypatch):
     result = study.run_study(config, tmp_path, InlineExecutor(), critical=False,
                              progress=False)
     fig = study.fig40_6_figure(result)
-    _check_axes(fig)
+    check_figure_reads(fig)
     roll = np.concatenate([line.get_ydata() for line in fig.axes[0].get_lines()])
     pitch = np.concatenate([line.get_ydata() for line in fig.axes[1].get_lines()])
     assert np.all(np.abs(roll) <= 180.0) and roll.max() > 170.0

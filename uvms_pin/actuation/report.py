@@ -16,7 +16,13 @@ import numpy as np
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
 from uvms_pin.actuation.requirements import ActuationRequirements
 
-__all__ = ["format_peak_table", "write_history_csv", "write_peaks_csv", "plot_requirements"]
+__all__ = [
+    "format_peak_table",
+    "write_history_csv",
+    "write_peaks_csv",
+    "plot_requirements",
+    "requirements_figure",
+]
 
 _HISTORY_COLUMNS = (
     ("angle", "angle_rad"),
@@ -108,6 +114,17 @@ def plot_requirements(requirements: ActuationRequirements, path: Path, title: st
 
     Over time for a motion; as bars per cylinder for a single (static) sample.
     """
+    import matplotlib.pyplot as plt
+
+    fig = requirements_figure(requirements, title)
+    try:
+        return _save(fig, path)
+    finally:
+        plt.close(fig)
+
+
+def requirements_figure(requirements: ActuationRequirements, title: str = "") -> Any:
+    """The matplotlib figure of :func:`plot_requirements`."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -151,7 +168,4 @@ def plot_requirements(requirements: ActuationRequirements, path: Path, title: st
             ax.grid(True, axis="y", alpha=0.3)
     fig.suptitle(title or f"Hydraulic cylinders: {requirements.source}")
     fig.tight_layout()
-    try:
-        return _save(fig, path)
-    finally:
-        plt.close(fig)
+    return fig
