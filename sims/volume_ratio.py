@@ -51,10 +51,10 @@ from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import SimulationError, UVMSError
 from uvms_pin.fluid_choice import FRESH_WATER_DENSITY
-from uvms_pin.sim import QuinticWaypoints, simulate
+from uvms_pin.sim import QuinticWaypoints, Trajectory, euler_zyx, simulate
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 from uvms_pin.system import UVMS
-from uvms_pin.trim import trim_preset
+from uvms_pin.trim import DEFAULT_BG, trim_preset
 
 __all__ = [
     "VARIANTS",
@@ -64,6 +64,9 @@ __all__ = [
     "CriticalSearch",
     "build_case_model",
     "run_case",
+    "attitude_peaks",
+    "search_figure",
+    "fig40_6_figure",
     "run_study",
     "add_paper_command",
     "main",
@@ -118,7 +121,7 @@ class StudyConfig:
     """
 
     variant: str = "trimmed"
-    bg: float = 0.02
+    bg: float = DEFAULT_BG
     ratio_changes: tuple[float, ...] = (-0.2, -0.1, 0.0, 0.1, 0.2)
     duration: float = 20.0
     dt: float = 0.01
@@ -264,7 +267,6 @@ def run_case(case: Case) -> CaseResult:
             raise
         trajectory = exc.trajectory  # type: ignore[assignment]
         status, message = "diverged", str(exc)
-    euler = np.degrees(trajectory.euler_zyx)
     tilt = np.degrees(trajectory.tilt)
     over = np.flatnonzero(tilt > config.threshold_deg)
     summary = {
@@ -275,9 +277,7 @@ def run_case(case: Case) -> CaseResult:
         "vehicle_mass": preset.vehicle_mass,
         "vehicle_com": list(preset.vehicle_com),
         "net_buoyancy_kg": uvms.fluid.rho * uvms.total_volume - uvms.total_mass,
-        "max_abs_phi_deg": float(np.max(np.abs(euler[:, 0]))),
-        "max_abs_theta_deg": float(np.max(np.abs(euler[:, 1]))),
-        "max_tilt_deg": float(np.max(tilt)),
+        **attitude_peaks(trajectory),
         "capsized": bool(over.size),
         "capsize_time": float(trajectory.t[over[0]]) if over.size else None,
         "final_depth_change_m": float(trajectory.q[-1, 2] - trajectory.q[0, 2]),
@@ -285,6 +285,26 @@ def run_case(case: Case) -> CaseResult:
         "message": message,
     }
     return CaseResult(summary=summary, trajectory=trajectory)
+
+
+def attitude_peaks(trajectory: Trajectory) -> dict[str, float]:
+    """Peak roll, pitch and tilt of a trajectory [deg], each within its range.
+
+    Roll phi is the ZYX angle wrapped into [-180, 180] deg (not the unwrapped
+    ``Trajectory.euler_zyx``, whose roll passes 180 deg when the vehicle turns over:
+    an attitude, not a count of turns), pitch theta is in [-90, 90] deg and the tilt
+    of the vehicle's z axis from the vertical in [0, 180] deg.
+
+    Returns:
+        ``max_abs_phi_deg`` in [0, 180], ``max_abs_theta_deg`` in [0, 90],
+        ``max_tilt_deg`` in [0, 180].
+    """
+    euler = np.degrees(euler_zyx(trajectory.R_WB))
+    return {
+        "max_abs_phi_deg": float(np.max(np.abs(euler[:, 0]))),
+        "max_abs_theta_deg": float(np.max(np.abs(euler[:, 1]))),
+        "max_tilt_deg": float(np.max(np.degrees(trajectory.tilt))),
+    }
 
 
 # ------------------------------------------------------------- critical ratio
@@ -456,6 +476,16 @@ def write_search_csv(result: StudyResult, path: Path) -> Path:
 
 def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     """phi(t), theta(t) for each ratio: the equivalent of the paper's Fig. 40.6."""
+    import matplotlib.pyplot as plt
+
+    fig = fig40_6_figure(result)
+    _save_figure(fig, path)
+    plt.close(fig)
+    return path
+
+
+def fig40_6_figure(result: StudyResult) -> Any:
+    """The matplotlib figure of :func:`plot_fig40_6` (roll wrapped into [-180, 180] deg)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -465,7 +495,7 @@ def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     nominal = result.config.nominal_ratio
     for ratio in sorted(result.sweep):
         tr = _trajectory(result, ratio)
-        euler = np.degrees(tr.euler_zyx)
+        euler = np.degrees(euler_zyx(tr.R_WB))
         label = f"{100 * ratio:.3f} % ({100 * (ratio / nominal - 1):+.0f} %)"
         axes[0].plot(tr.t, euler[:, 0], label=label)
         axes[1].plot(tr.t, euler[:, 1], label=label)
@@ -477,18 +507,40 @@ def plot_fig40_6(result: StudyResult, path: Path) -> Path:
     for ax in axes:
         ax.grid(True, alpha=0.3)
     fig.tight_layout()
+    return fig
+
+
+def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
+    """Peak |phi|, |theta| (and tilt) against the volume ratio."""
+    import matplotlib.pyplot as plt
+
+    fig = search_figure(results)
     _save_figure(fig, path)
     plt.close(fig)
     return path
 
 
-def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
-    """Peak |phi|, |theta| (and tilt) against the volume ratio."""
+def _log_axis_ticks(axis: Any, lo: float, hi: float) -> None:
+    """Labelled ticks on a log axis from ``lo`` to ``hi`` (> 0).
+
+    1-2-5 per decade, or every integer mantissa when the range spans less than a
+    decade (a single label, "1", is not a scale).
+    """
+    import matplotlib.ticker
+
+    subs = (1.0, 2.0, 5.0) if hi / lo > 10.0 else tuple(float(k) for k in range(1, 10))
+    axis.set_major_locator(matplotlib.ticker.LogLocator(base=10.0, subs=subs))
+    axis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    axis.set_minor_locator(matplotlib.ticker.LogLocator(base=10.0, subs="all"))
+    axis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
+def search_figure(results: Sequence[StudyResult]) -> Any:
+    """The matplotlib figure of :func:`plot_search`: one panel per variant."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import matplotlib.ticker
 
     fig, axes = plt.subplots(1, len(results), figsize=(6.5 * len(results), 4.5), squeeze=False)
     for ax, result in zip(axes[0], results):
@@ -507,17 +559,16 @@ def plot_search(results: Sequence[StudyResult], path: Path) -> Path:
             ax.axvline(100 * search.critical, color="r", lw=1.0,
                        label=f"critical: {100 * search.critical:.3g} %")
         ax.set_xscale("log")
-        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        lo, hi = ax.get_xlim()
+        _log_axis_ticks(ax.xaxis, lo, hi)
         ax.set_xlabel("volume ratio V_manipulator / V_vehicle [%]")
         ax.set_ylabel("peak attitude [deg]")
         ax.set_title(f"{result.config.variant} variant, {result.config.duration:g} s horizon")
         ax.grid(True, which="both", alpha=0.3)
+        ax.set_ylim(bottom=0.0, top=max(ax.get_ylim()[1], result.config.threshold_deg * 1.1))
         ax.legend(fontsize=8)
     fig.tight_layout()
-    _save_figure(fig, path)
-    plt.close(fig)
-    return path
+    return fig
 
 
 def _save_figure(fig: Any, path: Path) -> None:
@@ -683,42 +734,53 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The study's options (each assumption, with the paper's value where it has one)."""
     d = StudyConfig()
     parser.add_argument("--out", type=output_folder("cases"), default="uvms-results/paper",
-                        help="results folder (default: uvms-results/paper)")
+                        help="results folder (default: %(default)s)")
     parser.add_argument("--variants", nargs="+", choices=VARIANTS, default=list(VARIANTS),
-                        help="variants to run; the first is the primary (default: trimmed "
-                             "literal)")
+                        help="variants to run, trimmed and/or literal; the first is the "
+                             f"primary (default: {' '.join(VARIANTS)})")
     parser.add_argument("--bg", type=nonnegative_float, default=d.bg,
-                        help="trimmed: BG at nominal size [m]")
+                        help="trimmed: BG at nominal size [m] (default: %(default)s)")
     parser.add_argument("--duration", type=positive_float, default=d.duration,
-                        help="horizon [s]")
-    parser.add_argument("--dt", type=positive_float, default=d.dt, help="RK4 step [s]")
+                        help="horizon [s] (default: %(default)s)")
+    parser.add_argument("--dt", type=positive_float, default=d.dt,
+                        help="RK4 step [s] (default: %(default)s)")
     parser.add_argument("--motion-fraction", type=float_range(0.0, 1.0, lo_open=True),
                         default=d.motion_fraction,
-                        help="joint excursion as a fraction of each half-range")
+                        help="joint excursion as a fraction of each half-range, in (0, 1] [-] "
+                             "(default: %(default)s)")
     parser.add_argument("--move-time", type=positive_float, default=d.move_time,
-                        help="duration of each quintic segment [s]")
+                        help="duration of each quintic segment [s] (default: %(default)s)")
     parser.add_argument("--repeats", type=count(1, 10_000), default=d.repeats,
-                        help="back-and-forth cycles")
+                        help="back-and-forth cycles, 1 to 10000 (default: %(default)s)")
     parser.add_argument("--drag-method", choices=("two_axis", "face_integral"),
-                        default=d.cuboid_drag, help="vehicle drag scheme")
+                        default=d.cuboid_drag,
+                        help="vehicle drag: two_axis (the paper's strip scheme, eq. "
+                             "40.5-40.7) or face_integral (exact integral over the faces) "
+                             "(default: %(default)s)")
     parser.add_argument("--drag-order", type=count(1, 64), default=d.drag_order,
-                        help="quadrature points per strip")
+                        help="Gauss-Legendre points per strip, 1 to 64 (default: %(default)s)")
     parser.add_argument("--gauss-lines", action="store_true",
                         help="two-axis vehicle lines by Gauss-Legendre strips, not in closed form")
     parser.add_argument("--vehicle-cd", type=nonnegative_float,
-                        default=d.vehicle_drag_coefficient, help="vehicle drag coefficient")
+                        default=d.vehicle_drag_coefficient,
+                        help="vehicle drag coefficient C_D [-] (not in the paper; default: "
+                             "%(default)s)")
     parser.add_argument("--link-cd", type=nonnegative_float, default=d.link_drag_coefficient,
-                        help="link drag coefficient")
+                        help="link cross-flow drag coefficient C_D [-] (not in the paper; "
+                             "default: %(default)s)")
     parser.add_argument("--mount-point", type=finite_float, nargs=3, default=list(d.mount_point),
-                        metavar=("X", "Y", "Z"), help="arm mount point d in {0} [m]")
+                        metavar=("X", "Y", "Z"),
+                        help="arm mount point d in {0} [m] (not in the paper; default: "
+                             f"{' '.join(map(str, d.mount_point))})")
     parser.add_argument("--vehicle-mass", type=positive_float, default=d.vehicle_mass,
-                        help="literal: vehicle mass [kg] (Table 40.2: 70)")
+                        help="literal: vehicle mass [kg] (default: %(default)s, Table 40.2)")
     parser.add_argument("--threshold", type=float_range(0.0, 180.0, lo_open=True),
                         default=d.threshold_deg,
-                        help="capsize tilt [deg] (paper: 90)")
+                        help="capsize tilt [deg] (default: %(default)s, the paper's)")
     parser.add_argument("--tolerance", type=float_range(0.0, 1.0, lo_open=True),
                         default=d.tolerance,
-                        help="relative width of the critical-ratio bracket")
+                        help="relative width of the critical-ratio bracket [-] "
+                             "(default: %(default)s)")
     parser.add_argument("--no-critical", action="store_true", help="skip the critical search")
     parser.add_argument("--no-html", action="store_true",
                         help="do not write the HTML animation of the nominal case")
@@ -727,7 +789,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "1: serial)")
     parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address,
                         default=None,
-                        help="run the cases on a Dask cluster ('local' for a LocalCluster)")
+                        help="run the cases on a Dask cluster ('local' for a LocalCluster; "
+                             "default: local processes)")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_fluid_arguments(parser)
 
@@ -827,6 +890,7 @@ def add_paper_command(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "paper", help="run the paper's volume-ratio study (Fig. 40.6, critical ratio)",
         description=__doc__.split("\n\n")[0] if __doc__ else None,
+        epilog="example: uvms paper --variants trimmed --duration 10 --out results",
     )
     add_arguments(parser)
     parser.set_defaults(handler=run_from_args)

@@ -24,6 +24,7 @@ from uvms_pin.errors import UVMSError
 from uvms_pin.system import UVMS
 
 __all__ = [
+    "DEFAULT_BG",
     "Equilibrium",
     "MassProperties",
     "TrimResult",
@@ -34,6 +35,10 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+DEFAULT_BG = 0.02
+"""BG of the trimmed vehicle at the nominal size [m] (not in the paper; chosen for the
+study, ``uvms paper --bg``, and ``--trim`` of ``uvms info`` / ``uvms simulate``)."""
 
 
 class TrimError(UVMSError, ValueError):
