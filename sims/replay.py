@@ -466,26 +466,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="trial path prefix, e.g. DIR/traj_alt_002-0 (the reader finds "
                              "_imu.csv, _joint_states.csv, _mocap.csv, metadata_*.yml)")
     parser.add_argument("--model", default="bluerov2_heavy_alpha5",
-                        help="bundled model name or URDF path (default bluerov2_heavy_alpha5)")
+                        help="bundled model name or URDF path (default: %(default)s)")
     fmt = parser.add_mutually_exclusive_group()
-    fmt.add_argument("--format", default="hinsdale-2023", help="built-in trial format")
+    fmt.add_argument("--format", default="hinsdale-2023",
+                     help="built-in trial format (default: %(default)s)")
     fmt.add_argument("--map", type=input_file, default=None, metavar="FILE.toml",
                      help="TOML mapping file for other CSV logs")
     parser.add_argument("--data", type=existing_folder, default=None, metavar="DIR",
                         help="folder the TRIAL names are relative to (e.g. a checkout's "
                              "data/hinsdale-data-2023)")
     parser.add_argument("--out", type=output_folder(), default=Path("replay_results"),
-                        help="output folder (default replay_results)")
+                        help="output folder (default: %(default)s)")
     parser.add_argument("--window", type=finite_float, nargs=2, metavar=("START", "END"),
                         default=None, help="comparison window on the trial clock [s]")
     parser.add_argument("--time-shift", default="0", metavar="auto|S",
-                        help="IMU/mocap clock delay behind the joints [s], or auto")
+                        help="IMU/mocap clock delay behind the joints [s], or auto "
+                             "(default: %(default)s)")
     parser.add_argument("--cutoff", type=positive_float, default=2.0,
-                        help="joint smoothing cutoff [Hz] (default 2)")
-    parser.add_argument("--dt", type=positive_float, default=0.01, help="RK4 step [s]")
+                        help="joint smoothing cutoff [Hz] (default: %(default)s)")
+    parser.add_argument("--dt", type=positive_float, default=0.01,
+                        help="RK4 step [s] (default: %(default)s)")
     parser.add_argument("--workers", type=count(1, 1024), default=None,
                         help="processes (default: CPU count; 1 runs inline)")
-    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address, default=None,
+    parser.add_argument("--dask", metavar="SCHEDULER_ADDRESS", type=scheduler_address,
+                        default=None,
                         help="run the trials on a Dask cluster ('local' for this machine)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
@@ -519,7 +523,10 @@ def add_replay_command(subparsers: Any) -> None:
     """Register ``uvms replay`` on the ``uvms`` command line."""
     parser = subparsers.add_parser(
         "replay", help="replay recorded trials on a model and compare the attitude",
-        description=__doc__.split("\n\n")[0] if __doc__ else None)
+        description="Replay recorded pool trials on a model: the measured joint motion is "
+                    "prescribed, the vehicle floats, and its roll and pitch are compared with "
+                    "the IMU (and mocap) of each trial (docs/replay.md).",
+        epilog="example: uvms replay traj_alt_002-0 --data tests/data/hinsdale --out replay")
     add_arguments(parser)
     parser.set_defaults(handler=run_from_args)
 

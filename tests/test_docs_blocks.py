@@ -11,7 +11,7 @@ One mechanism for every page (a new page is collected automatically):
   ``# not run by the docs test: <reason>`` with a reason;
 * a fence without a language fails: say what it is (``text``, ``xml``, ...) so no shell
   command hides in an unlabeled block;
-* files of the repository's ``tests/data`` that a page's blocks name are copied into the
+* files and folders of the repository's ``tests/data`` that a page's blocks name are copied into the
   temporary folder under the same path (the pages say these examples run from a checkout).
 """
 
@@ -32,7 +32,7 @@ FENCE = re.compile(r"^```([^\n`]*)\n(.*?)^```[ \t]*$", re.S | re.M)
 PYTHON = {"python", "py"}
 SHELL = {"bash", "sh", "shell", "console"}
 NOT_RUN = re.compile(r"#\s*not run by the docs test:\s*(\S.*)$", re.I | re.M)
-DATA_FILE = re.compile(r"tests/data/[\w.\-/]+\.\w+")
+DATA_FILE = re.compile(r"tests/data/[\w.\-/]*[\w]")
 
 
 def page_blocks(page: Path) -> list[tuple[str, str, int]]:
@@ -82,6 +82,8 @@ def run_page(page: Path, folder: Path, root: Path = ROOT) -> dict:
         if (root / path).is_file():
             (folder / path).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy(root / path, folder / path)
+        elif (root / path).is_dir() and not (folder / path).exists():  # e.g. a data folder
+            shutil.copytree(root / path, folder / path)
     namespace: dict = {"__name__": "__docs__"}
     for language, block, line in blocks:
         where = f"{name}:{line}"

@@ -393,12 +393,20 @@ def _pose(text: str) -> tuple[float, ...]:
 
 
 def _add_mount(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("mount", help="write the URDF of an arm mounted on a vehicle")
+    p = sub.add_parser(
+        "mount", help="write the URDF of an arm mounted on a vehicle",
+        description="Write one URDF of an arm mounted on a vehicle with a fixed joint: clashing "
+                    "names are renamed, a 'world' root is dropped, mesh paths are rewritten "
+                    "for the output's folder (docs/urdf.md).",
+        epilog='example: uvms mount ur5.urdf --on paper --at "0.3 0 -0.25 0 0 0" -o uvms.urdf')
     p.add_argument("arm", help="the arm's URDF file")
     p.add_argument("--on", default="paper",
-                   help="vehicle URDF file, or 'paper' for the bundled paper vehicle")
-    p.add_argument("--at", type=_pose, default=(0.0,) * 6, metavar='"X Y Z ROLL PITCH YAW"',
-                   help="pose of the arm's base in the vehicle link [m, rad]")
+                   help="vehicle URDF file, or 'paper' for the bundled paper vehicle "
+                        "(default: %(default)s)")
+    p.add_argument("--at", type=_pose, default="0 0 0 0 0 0",  # argparse parses it with _pose
+                   metavar='"X Y Z ROLL PITCH YAW"',
+                   help="pose of the arm's base in the vehicle link [m, rad] "
+                        "(default: %(default)s)")
     p.add_argument("--parent-link", default=None, help="vehicle link (default: its root)")
     p.add_argument("-o", "--output", default=None, help="output URDF (default: stdout)")
     p.set_defaults(handler=cmd_mount)

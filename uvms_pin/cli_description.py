@@ -48,7 +48,7 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
                              "(repeatable; example-robot-data is found when installed)")
     parser.add_argument("--mesh-volume", choices=MESH_VOLUME_METHODS, default="mesh",
                         help="mesh: collision meshes must be closed (after repair); hull: use "
-                             "their convex hulls")
+                             "their convex hulls (default: %(default)s)")
     parser.add_argument("--arg", type=parse_xacro_arg, action="append", default=[],
                         metavar="NAME:=VALUE", dest="xacro_arg",
                         help="argument of a .xacro input (repeatable)")
