@@ -29,7 +29,7 @@ import sys
 import time
 from collections.abc import Sequence
 from concurrent.futures import Executor
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -115,6 +115,9 @@ class StudyConfig:
         min_ratio: Smallest volume ratio the search tries.
         fluid_density: Water density [kg/m^3] (Table 40.2: 1025; ``uvms paper --rho``).
         gravity: Gravity [m/s^2] (Table 40.2: 9.8; ``uvms paper --g``).
+        link_density: Density of the three cylinder links [kg/m^3], or None for
+            Table 40.2's masses (0.16 kg each: 637 kg/m^3); the jaws keep their mass.
+            Not in the paper as a density (the sensitivity study varies it).
     """
 
     variant: str = "trimmed"
@@ -141,6 +144,7 @@ class StudyConfig:
     extra: dict[str, Any] = field(default_factory=dict)
     fluid_density: float = PAPER_PRESET.fluid_density
     gravity: float = PAPER_PRESET.gravity
+    link_density: float | None = None
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -154,6 +158,9 @@ class StudyConfig:
             raise UVMSError(f"gravity must be finite and >= 0, got {self.gravity!r}")
         if not (self.bg >= 0 and math.isfinite(self.bg)):
             raise UVMSError(f"bg must be finite and >= 0, got {self.bg!r}")
+        if self.link_density is not None and not (math.isfinite(self.link_density)
+                                                  and self.link_density > 0):
+            raise UVMSError(f"link_density must be finite and > 0, got {self.link_density!r}")
         if not 0 < self.motion_fraction <= 1:
             raise UVMSError(f"motion_fraction must be in (0, 1], got {self.motion_fraction!r}")
         object.__setattr__(self, "ratio_changes", tuple(float(x) for x in self.ratio_changes))
@@ -163,6 +170,11 @@ class StudyConfig:
     @property
     def base_preset(self) -> UVMSPreset:
         """The paper preset with this study's choices."""
+        links = {}
+        if self.link_density is not None:
+            links = {name: replace(link, mass=self.link_density * link.volume)
+                     for name in ("link1", "link2", "link34")
+                     for link in [getattr(PAPER_PRESET, name)]}
         return PAPER_PRESET.replace(
             vehicle_drag_coefficient=self.vehicle_drag_coefficient,
             link_drag_coefficient=self.link_drag_coefficient,
@@ -170,6 +182,7 @@ class StudyConfig:
             vehicle_mass=self.vehicle_mass,
             fluid_density=self.fluid_density,
             gravity=self.gravity,
+            **links,
         )
 
     @property
@@ -188,13 +201,15 @@ class StudyConfig:
     def params(self) -> dict[str, Any]:
         """JSON form.
 
-        The fluid is included only when it is not the paper's, so that the case files
-        of earlier runs keep their names.
+        The fluid and the link density are included only when they are not the
+        paper's, so that the case files of earlier runs keep their names.
         """
         params = json.loads(json.dumps(asdict(self)))
         for name in ("fluid_density", "gravity"):
             if params[name] == getattr(PAPER_PRESET, name):
                 del params[name]
+        if params["link_density"] is None:
+            del params["link_density"]
         return params
 
     @staticmethod
@@ -358,6 +373,7 @@ def search_critical_ratio(
     def run(ratios: list[float], desc: str) -> None:
         nonlocal rounds
         rounds += 1
+        ratios = sorted(set(ratios) - set(evaluated))  # clamped to max/min_ratio: once
         evaluated.update(_evaluate(config, ratios, folder, executor, progress, desc))
 
     lower, upper = bracket()
@@ -720,6 +736,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         default=d.tolerance,
                         help="relative width of the critical-ratio bracket")
     parser.add_argument("--no-critical", action="store_true", help="skip the critical search")
+    parser.add_argument("--sensitivity", action=argparse.BooleanOptionalAction, default=True,
+                        help="sweep the unstated assumptions and search the values that give "
+                             "the paper's 2.5 %% (sims/sensitivity.py; on by default)")
+    parser.add_argument("--sensitivity-tolerance", type=float_range(0.0, 1.0, lo_open=True),
+                        default=0.05,
+                        help="relative bracket width of each sensitivity search (default 0.05)")
     parser.add_argument("--no-html", action="store_true",
                         help="do not write the HTML animation of the nominal case")
     parser.add_argument("--workers", type=count(1, 1024), default=None,
@@ -770,6 +792,13 @@ def run_from_args(args: argparse.Namespace) -> int:
                 results.append(run_study(config, out, executor, critical=not args.no_critical,
                                          points_per_round=max(2, workers or 2),
                                          progress=progress))
+            if args.sensitivity and not args.no_critical and "trimmed" in args.variants:
+                from uvms_sims.sensitivity import run_sensitivity, write_sensitivity_outputs
+
+                nominal = replace(config_from_args(args, "trimmed"),
+                                  tolerance=args.sensitivity_tolerance)
+                sensitivity = run_sensitivity(nominal, out, executor, progress=progress)
+                sensitivity_files = write_sensitivity_outputs(sensitivity, out, executor)
         except KeyboardInterrupt:
             done = len(list((out / "cases").glob("*.npz")))
             print(f"uvms paper: interrupted; {done} finished cases are saved in "
@@ -780,6 +809,8 @@ def run_from_args(args: argparse.Namespace) -> int:
                 executor.shutdown(wait=True, cancel_futures=True)
     wall = time.perf_counter() - start
     files: dict[str, str] = {}
+    if args.sensitivity and not args.no_critical and "trimmed" in args.variants:
+        files.update(sensitivity_files)
     for result in results:
         name = f"fig40_6_{result.config.variant}.png"
         files[f"fig_{result.config.variant}"] = plot_fig40_6(result, out / name).name
