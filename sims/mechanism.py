@@ -4,7 +4,8 @@ The vehicle is passive (no thrust), so its three rotational rows of
 ``M_RB(q) a + C_RB(q, v) v = Q_env`` (DESIGN.md; moments about the origin of {0},
 expressed in {0}) split into
 
-* restoring: gravity and buoyancy of every body, ``Q_gravity + Q_buoyancy`` (eq. 40.9);
+* gravity + buoyancy: of every body, ``Q_gravity + Q_buoyancy`` (eq. 40.9): the
+  vehicle's restoring moment ``m g BG sin(tilt)`` plus the arm's net buoyancy moment;
 * added mass: ``Q_added_mass`` including its Coriolis part (eq. 40.2);
 * drag: ``Q_drag``, strip theory (eqs. 40.3-40.8);
 * arm reaction: ``-(M_RB[vehicle, joints] a_joints + (C_RB v)_vehicle)``, the rigid
@@ -29,7 +30,7 @@ from uvms_pin.system import UVMS
 
 __all__ = ["TERMS", "moment_series", "moment_budget"]
 
-TERMS = ("restoring", "added mass", "drag", "arm reaction")
+TERMS = ("gravity + buoyancy", "added mass", "drag", "arm reaction")
 
 
 def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
@@ -51,7 +52,7 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         q, v, a = trajectory.q[i], trajectory.v[i], trajectory.a[i]
         forces = uvms.hydro_generalized_forces(q, v, a)
         m_rb, c_rb_v = rigid.mass_matrix(q), rigid.nonlinear_effects(q, v)
-        out["restoring"][i] = (forces["gravity"] + forces["buoyancy"])[3:6]
+        out["gravity + buoyancy"][i] = (forces["gravity"] + forces["buoyancy"])[3:6]
         out["added mass"][i] = forces["added_mass"][3:6]
         out["drag"][i] = forces["drag"][3:6]
         out["arm reaction"][i] = -(m_rb[3:6, 6:] @ a[6:] + c_rb_v[3:6])

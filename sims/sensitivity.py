@@ -53,6 +53,9 @@ __all__ = [
     "read_sensitivity_csv",
     "headline",
     "write_sensitivity_report",
+    "write_sensitivity_outputs",
+    "mechanism_lines",
+    "add_headline_to_report",
 ]
 
 CSV_COLUMNS = ("parameter", "value", "unit", "critical_ratio_lower", "critical_ratio_upper",
@@ -493,8 +496,10 @@ def headline(result: SensitivityResult) -> str:
                  and abs(r.point.midpoint - PAPER_CRITICAL_RATIO) <= PAPER_TOLERANCE]
     nominal_mid = next((p.midpoint for p in result.points.get("bg", [])
                         if p.value == result.nominal.bg), None)
-    parts = [f"{_fmt_value(r.parameter, r.value)} (critical ratio {_pct(r.point.midpoint)})"
-             for r in found]
+    parts = [f"{_fmt_value(r.parameter, r.value)} (critical ratio {_pct(r.point.midpoint)}"
+             + ("" if abs(r.point.midpoint - PAPER_CRITICAL_RATIO) <= PAPER_TOLERANCE  # type: ignore[operator]
+                else ", the closest the root search reached")
+             + ")" for r in found]
     sentence = "The paper's 2.5 % is reproduced, one assumption at a time, only by "
     if parts:
         sentence += " or ".join(parts)
@@ -575,8 +580,13 @@ def mechanism_lines(mechanism: dict[str, Any]) -> list[str]:
              "| term | peak [N m] | mean [N m] |", "|---|---|---|"]
     for k in order:
         lines.append(f"| {k} | {peaks[k]:.3g} | {mechanism['mean_moment_Nm'][k]:.3g} |")
-    lines += ["", f"The largest term is {order[0]}, the next {order[1]}; the restoring "
-              f"moment peaks at {peaks['restoring']:.3g} N m. The balance "
+    lines += ["", f"The largest term is {order[0]}, the next {order[1]}. With BG -> 0 the "
+              "vehicle's own restoring moment m g BG sin(tilt) vanishes, so the gravity + "
+              "buoyancy term is then the arm's static moment (its links displace more water "
+              "than they weigh, and they move away from the trim posture) plus what is "
+              "left of m g BG; this term, not the arm's reaction, added mass or drag, "
+              "dominates the budget (this split does not separate the vehicle's restoring "
+              "moment from the arm's static moment). The balance "
               "M_RB a = restoring + added mass + drag + arm reaction holds to "
               f"{mechanism['balance_residual_Nm']:.2g} N m.", ""]
     return lines
@@ -608,3 +618,11 @@ def write_sensitivity_outputs(result: SensitivityResult, out: Path,
     files.update(figures)
     files["sensitivity_report"] = write_sensitivity_report(result, out, figures, budget).name
     return files
+
+
+def add_headline_to_report(report: Path, result: SensitivityResult) -> Path:
+    """Put the headline sentence under the title of the study's ``report.md``."""
+    lines = Path(report).read_text().splitlines()
+    lines[1:1] = ["", f"**Which assumptions give the paper's 2.5 %:** {headline(result)} "
+                  "(details: `sensitivity.md`)"]
+    return atomic_write_text(Path(report), "\n".join(lines) + "\n")

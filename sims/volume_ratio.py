@@ -829,6 +829,10 @@ def run_from_args(args: argparse.Namespace) -> int:
     files["summary"] = write_summary(results, out, wall).name
     files["report"] = "report.md"
     write_report(results, out, wall, files)
+    if args.sensitivity and not args.no_critical and "trimmed" in args.variants:
+        from uvms_sims.sensitivity import add_headline_to_report
+
+        add_headline_to_report(out / "report.md", sensitivity)
     print(f"uvms paper: wrote {out.resolve()} in {wall:.0f} s")
     for name in sorted(set(files.values())):
         print(f"  {out / name}")

@@ -135,3 +135,23 @@ def test_moment_terms_balance_the_vehicle_inertia():
     scale = max(np.abs(series[k]).max() for k in TERMS)
     assert scale > 1e-3
     np.testing.assert_allclose(total, series["inertia"], atol=1e-6 * scale)
+
+
+def test_paper_command_writes_the_sensitivity_outputs(tmp_path):
+    from uvms_pin.cli import main
+
+    out = tmp_path / "paper"
+    argv = ["paper", "--out", str(out), "--variants", "trimmed", "--duration", "3", "--dt",
+            "0.02", "--move-time", "0.8", "--repeats", "1", "--tolerance", "0.25",
+            "--sensitivity-tolerance", "0.25", "--workers", "1", "--quiet", "--no-html"]
+    assert main(argv) == 0
+    rows = sens.read_sensitivity_csv(out / "sensitivity.csv")
+    assert {r["parameter"] for r in rows} == set(sens.PARAMETERS)
+    assert sum(r["parameter"] == "bg" for r in rows) == len(sens.PARAMETERS["bg"].values)
+    for name in (*sens.PARAMETERS, "tornado", "moments"):
+        assert (out / f"sensitivity_{name}.png").stat().st_size > 1000, name
+    report = (out / "report.md").read_text()
+    assert "Which assumptions give the paper's 2.5 %" in report
+    assert "Mechanism as BG -> 0" in (out / "sensitivity.md").read_text()
+    assert main([*argv[:-1], "--no-sensitivity", "--out", str(tmp_path / "skip")]) == 0
+    assert not (tmp_path / "skip" / "sensitivity.csv").exists()
