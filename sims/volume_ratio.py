@@ -800,10 +800,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-critical", action="store_true", help="skip the critical search")
     parser.add_argument("--sensitivity", action=argparse.BooleanOptionalAction, default=True,
                         help="sweep the unstated assumptions and search the values that give "
-                             "the paper's 2.5 %% (sims/sensitivity.py; on by default)")
+                             "the paper's 2.5 %% (sims/sensitivity.py; default: %(default)s)")
     parser.add_argument("--sensitivity-tolerance", type=float_range(0.0, 1.0, lo_open=True),
                         default=0.05,
-                        help="relative bracket width of each sensitivity search (default 0.05)")
+                        help="relative bracket width of each sensitivity search [-] "
+                             "(default: %(default)s)")
     parser.add_argument("--no-html", action="store_true",
                         help="do not write the HTML animation of the nominal case")
     parser.add_argument("--workers", type=count(1, 1024), default=None,

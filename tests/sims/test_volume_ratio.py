@@ -83,7 +83,8 @@ def test_critical_search_reports_no_capsize(tmp_path, monkeypatch):
 def test_paper_command_end_to_end_and_rerun_resumes(tmp_path, capsys):
     out = tmp_path / "paper"
     argv = ["paper", "--out", str(out), "--duration", "3", "--dt", "0.02", "--move-time", "0.8",
-            "--repeats", "1", "--tolerance", "0.25", "--workers", "1", "--quiet"]
+            "--repeats", "1", "--tolerance", "0.25", "--workers", "1", "--quiet",
+            "--no-sensitivity"]  # the sensitivity part has its own test (test_sensitivity.py)
     assert main(argv) == 0
     printed = capsys.readouterr().out
     assert "critical volume ratio" in printed
