@@ -85,7 +85,14 @@ def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
                  "--mesh-dir", str(share)])
     assert code == 0
     page = html.read_text()
-    assert len(page) > 100_000
+    # the page embeds every mesh the arm's links draw (meshcat packs each file's bytes):
+    # it is larger than all of them together, and dropping the meshes would shrink it below
+    from uvms_pin.viz.visuals import link_visuals
+
+    visuals = link_visuals(UVMS.from_urdf(path).description, mesh_dirs=[share])
+    meshes = {v.mesh_file for specs in visuals.values() for v in specs if v.kind == "mesh"}
+    assert len(meshes) >= 7 and all(m is not None and m.is_file() for m in meshes)
+    assert len(page) > sum(m.stat().st_size for m in meshes)
 
 
 def test_docs_urdf_example_runs(tmp_path, monkeypatch, capsys):
