@@ -10,7 +10,9 @@ temporary folder. pdoc is in the ``test`` extra (``pip install -e ".[test]"``).
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import tempfile
 import warnings
 from collections.abc import Sequence
 from pathlib import Path
@@ -54,11 +56,19 @@ def build_api_reference(output_dir: Path | str, modules: Sequence[str] = MODULES
         raise APIReferenceError(
             "the API reference needs pdoc: pip install -e '.[test]' (or pip install pdoc)"
         ) from exc
-    output = Path(output_dir)
+    output = Path(output_dir).resolve()
     pdoc.render.configure(docformat="google", show_source=False)
-    with warnings.catch_warnings(record=True) as caught:
+    here = Path.cwd()
+    with warnings.catch_warnings(record=True) as caught, tempfile.TemporaryDirectory() as empty:
         warnings.simplefilter("always")
-        pdoc.pdoc(*modules, output_directory=output)
+        # pdoc reads a module name that is also a folder of the working directory (a
+        # checkout beside an installed package) as ambiguous: document the importable
+        # modules from an empty folder
+        os.chdir(empty)
+        try:
+            pdoc.pdoc(*modules, output_directory=output)
+        finally:
+            os.chdir(here)
     if caught:
         first = caught[0]
         raise APIReferenceError(f"pdoc warned ({len(caught)} warnings), first: "
