@@ -12,9 +12,23 @@ expressed in {0}) split into
   arm's inertial reaction (and the rigid velocity-product terms);
 
 whose sum equals ``M_RB[vehicle, vehicle] a_vehicle``, the rigid inertia of the whole
-system driven by the vehicle's own acceleration. All from the library
-(:meth:`uvms_pin.system.UVMS.hydro_generalized_forces`, a rigid copy of the model for
-``M_RB`` and ``C_RB v``); no physics here.
+system driven by the vehicle's own acceleration.
+
+The gravity + buoyancy term is further split per body (:func:`static_by_body`: each
+body's wrench from :meth:`~uvms_pin.system.UVMS.body_wrenches`, projected with its
+LOCAL Jacobian, ``J_i^T w_i``): the vehicle's own part (its weight and buoyancy,
+including the trim ballast that balances the arm at the trim posture) and each arm
+link's. Since the trimmed system is neutrally buoyant, the total is a couple, and it
+splits into
+
+* system restoring: vehicle + arm with the joints at the trim posture (the first
+  sample's), i.e. ``m g BG sin(tilt)`` of the whole rigid system, nil at BG = 0;
+* arm posture: the arm's static moment at its current posture minus that at the
+  trim posture, the moment the arm's net weight and buoyancy exert because it moved.
+
+All from the library (:meth:`uvms_pin.system.UVMS.hydro_generalized_forces`,
+:meth:`~uvms_pin.system.UVMS.body_wrenches`, a rigid copy of the model for ``M_RB`` and
+``C_RB v``); no physics here.
 """
 
 from __future__ import annotations
@@ -28,9 +42,32 @@ from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim import Trajectory, model_for_trajectory
 from uvms_pin.system import UVMS
 
-__all__ = ["TERMS", "moment_series", "moment_budget"]
+__all__ = ["TERMS", "STATIC_PARTS", "static_by_body", "moment_series", "moment_budget",
+           "capsize_split"]
 
 TERMS = ("gravity + buoyancy", "added mass", "drag", "arm reaction")
+
+STATIC_PARTS = ("system restoring", "arm posture")
+"""Split of the gravity + buoyancy term (module docstring); they sum to it."""
+
+
+def static_by_body(uvms: UVMS, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
+    """Gravity + buoyancy of each body on the vehicle's rotational coordinates.
+
+    Args:
+        uvms: The model.
+        q: Configuration (nq,).
+        v: Generalized velocity (nv,) (gravity and buoyancy do not depend on it).
+
+    Returns:
+        Body name -> ``(J_i^T (w_gravity,i + w_buoyancy,i))[3:6]``, the moment about
+        the origin of {0} in {0} [N m]; they sum to the ``gravity + buoyancy`` term.
+    """
+    wrenches = uvms.body_wrenches(q, v)
+    jac = uvms.body_kinematics(q, v).J_L
+    static = wrenches["gravity"] + wrenches["buoyancy"]
+    return {name: jac[i, :, 3:6].T @ static[i]
+            for i, name in enumerate(uvms.bodies.names)}
 
 
 def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
@@ -40,14 +77,22 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         trajectory: A saved case (passive vehicle, prescribed joints).
 
     Returns:
-        ``TERMS`` and ``"inertia"`` (``M_RB[vehicle, vehicle] a_vehicle``) -> moment
-        about the origin of {0} in {0}, shape (N, 3) [N m]; ``"t"`` -> times (N,) [s].
+        ``TERMS``, ``STATIC_PARTS``, ``"vehicle body"`` (the vehicle's own gravity +
+        buoyancy), ``"arm bodies"`` (the links') and ``"inertia"`` (``M_RB[vehicle,
+        vehicle] a_vehicle``) -> moment about the origin of {0} in {0}, shape (N, 3)
+        [N m]; ``"by body"`` -> body name -> (N, 3) [N m]; ``"tilt"`` -> tilt of the
+        vehicle's z axis (N,) [rad]; ``"t"`` -> times (N,) [s].
     """
     uvms = model_for_trajectory(trajectory)
     rigid = UVMS.from_urdf_text(trajectory.meta["urdf_text"], fluid=uvms.fluid,
                                 hydro=HydroOptions.rigid())
     n = len(trajectory.t)
-    out = {k: np.zeros((n, 3)) for k in (*TERMS, "inertia")}
+    out: dict[str, Any] = {k: np.zeros((n, 3)) for k in
+                           (*TERMS, *STATIC_PARTS, "vehicle body", "arm bodies", "inertia")}
+    names = uvms.bodies.names
+    vehicle = names[0]
+    by_body = {name: np.zeros((n, 3)) for name in names}
+    trim_joints = np.array(trajectory.q[0, 7:])
     for i in range(n):
         q, v, a = trajectory.q[i], trajectory.v[i], trajectory.a[i]
         forces = uvms.hydro_generalized_forces(q, v, a)
@@ -57,6 +102,20 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         out["drag"][i] = forces["drag"][3:6]
         out["arm reaction"][i] = -(m_rb[3:6, 6:] @ a[6:] + c_rb_v[3:6])
         out["inertia"][i] = m_rb[3:6, :6] @ a[:6]
+        parts = static_by_body(uvms, q, v)
+        q_trim = np.array(q)
+        q_trim[7:] = trim_joints
+        at_trim = static_by_body(uvms, q_trim, v)
+        for name in names:
+            by_body[name][i] = parts[name]
+        arm = sum(parts[name] for name in names[1:])
+        arm_trim = sum(at_trim[name] for name in names[1:])
+        out["vehicle body"][i] = parts[vehicle]
+        out["arm bodies"][i] = arm
+        out["system restoring"][i] = parts[vehicle] + arm_trim
+        out["arm posture"][i] = arm - arm_trim
+    out["by body"] = by_body
+    out["tilt"] = np.asarray(trajectory.tilt, dtype=np.float64)
     out["t"] = np.asarray(trajectory.t, dtype=np.float64)
     return out
 
@@ -89,3 +148,107 @@ def moment_budget(path: Path, *, bg: float, ratio: float,
     residual = float(np.max(np.abs(total[keep] - series["inertia"][keep])))
     return {"bg": bg, "ratio": ratio, "capsize_time": end, "peak_moment_Nm": peak,
             "mean_moment_Nm": mean, "balance_residual_Nm": residual, "series": series}
+
+
+def capsize_split(series: dict[str, Any], capsize_time: float | None) -> dict[str, float]:
+    """What acts on the vehicle up to its capsize: peak roll-pitch moment per part.
+
+    Args:
+        series: :func:`moment_series` of the case.
+        capsize_time: Time it passes 90 deg [s] (None: the whole horizon).
+
+    Returns:
+        For ``STATIC_PARTS``, ``"added mass"``, ``"drag"``, ``"arm reaction"``,
+        ``"vehicle body"`` and ``"arm bodies"``: the peak over ``t <= capsize_time`` of
+        the norm of the roll-pitch components [N m]; ``"posture_share"``: peak arm
+        posture / (peak arm posture + peak system restoring) [-], the share of the
+        static moment that comes from the arm moving away from its trim posture (1 when
+        BG = 0: no restoring moment at all); ``"static_excess"``: peak arm posture / peak
+        system restoring [-] (the latter is ``m g BG``, the largest restoring moment, as
+        the tilt reaches 90 deg; inf at BG = 0): above 1 the arm's static moment alone
+        can hold the vehicle past 90 deg.
+    """
+    t = series["t"]
+    end = capsize_time if capsize_time is not None else float(t[-1])
+    keep = t <= end
+    out = {k: float(np.linalg.norm(series[k][keep, :2], axis=1).max())
+           for k in (*STATIC_PARTS, "added mass", "drag", "arm reaction", "vehicle body",
+                     "arm bodies")}
+    out["posture_share"] = out["arm posture"] / (out["arm posture"]
+                                                 + out["system restoring"])
+    restoring = out["system restoring"]
+    out["static_excess"] = out["arm posture"] / restoring if restoring > 0 else float("inf")
+    return out
+
+
+def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
+                  folder: Path | None = None, **config: Any) -> list[dict[str, Any]]:
+    """Critical search at each BG, then :func:`capsize_split` of its capsizing case.
+
+    Args:
+        bgs: BG values at nominal size [m].
+        folder: Case folder (default: a temporary one).
+        **config: :class:`uvms_sims.volume_ratio.StudyConfig` fields (default: the
+            trimmed variant's nominal assumptions).
+
+    Returns:
+        One row per BG: ``bg`` [m], ``lower``/``upper`` critical ratio [fraction],
+        ``capsize_time`` [s] and the :func:`capsize_split` values.
+
+    Raises:
+        UVMSError: when a search finds no capsizing case.
+    """
+    import tempfile
+
+    from uvms_pin.errors import UVMSError
+    from uvms_pin.sweep import InlineExecutor
+    from uvms_sims.volume_ratio import StudyConfig, _evaluate, search_critical_ratio
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        where = Path(folder) if folder is not None else Path(tmp)
+        for bg in bgs:
+            cfg = StudyConfig(**{**config, "bg": bg})
+            known = _evaluate(cfg, [cfg.nominal_ratio], where, InlineExecutor(), False, "bg")
+            search = search_critical_ratio(cfg, known, where, InlineExecutor(),
+                                           progress=False)
+            if search.upper is None:
+                raise UVMSError(f"BG = {bg:g} m: no capsize up to a ratio of "
+                                f"{cfg.max_ratio:g}")
+            summary = _evaluate(cfg, [search.upper], where, InlineExecutor(), False, "bg")
+            capsize_time = summary[search.upper].get("capsize_time")
+            series = moment_series(Trajectory.load(where / f"{cfg.case(search.upper).key}.npz"))
+            rows.append({"bg": bg, "lower": search.lower, "upper": search.upper,
+                         "capsize_time": capsize_time,
+                         **capsize_split(series, capsize_time)})
+    return rows
+
+
+def capsize_table_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """Markdown table of :func:`capsize_table` (moments in N m, ratios in %)."""
+    lines = ["| BG [mm] | critical ratio [%] | capsize t [s] | system restoring | "
+             "arm posture | arm reaction | added mass | drag | posture share | "
+             "posture / restoring |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lower = "open" if r["lower"] is None else f"{100 * r['lower']:.3g}"
+        lines.append(
+            f"| {1000 * r['bg']:.3g} | {lower} - {100 * r['upper']:.3g} | "
+            f"{r['capsize_time']:.3g} | {r['system restoring']:.3g} | "
+            f"{r['arm posture']:.3g} | {r['arm reaction']:.3g} | {r['added mass']:.3g} | "
+            f"{r['drag']:.3g} | {r['posture_share']:.3g} | {r['static_excess']:.3g} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m uvms_sims.mechanism [BG_mm ...]``: print the capsize table."""
+    import sys
+
+    args = sys.argv[1:] if argv is None else argv
+    bgs = tuple(float(x) / 1000 for x in args) or (0.0, 0.0005, 0.001, 0.002)
+    print("\n".join(capsize_table_lines(capsize_table(bgs))))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
