@@ -133,8 +133,8 @@ def moment_budget(path: Path, *, bg: float, ratio: float,
     Returns:
         ``peak_moment_Nm`` and ``mean_moment_Nm`` (term -> norm of the roll-pitch
         components [N m]), ``balance_residual_Nm`` (largest deviation of the sum of
-        the terms from the inertia), ``series`` (the arrays, for the figure) and the
-        case's ``bg``, ``ratio``, ``capsize_time``.
+        the terms from the inertia), ``split`` (:func:`capsize_split`), ``series`` (the
+        arrays, for the figure) and the case's ``bg``, ``ratio``, ``capsize_time``.
     """
     series = moment_series(Trajectory.load(path))
     t = series["t"]
@@ -147,7 +147,8 @@ def moment_budget(path: Path, *, bg: float, ratio: float,
     total = sum(series[k] for k in TERMS)
     residual = float(np.max(np.abs(total[keep] - series["inertia"][keep])))
     return {"bg": bg, "ratio": ratio, "capsize_time": end, "peak_moment_Nm": peak,
-            "mean_moment_Nm": mean, "balance_residual_Nm": residual, "series": series}
+            "mean_moment_Nm": mean, "balance_residual_Nm": residual,
+            "split": capsize_split(series, end), "series": series}
 
 
 def capsize_split(series: dict[str, Any], capsize_time: float | None) -> dict[str, float]:
@@ -177,7 +178,8 @@ def capsize_split(series: dict[str, Any], capsize_time: float | None) -> dict[st
     out["posture_share"] = out["arm posture"] / (out["arm posture"]
                                                  + out["system restoring"])
     restoring = out["system restoring"]
-    out["static_excess"] = out["arm posture"] / restoring if restoring > 0 else float("inf")
+    nil = restoring <= 1e-9 * out["arm posture"]  # BG = 0: round-off only
+    out["static_excess"] = float("inf") if nil else out["arm posture"] / restoring
     return out
 
 
@@ -193,7 +195,9 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
 
     Returns:
         One row per BG: ``bg`` [m], ``lower``/``upper`` critical ratio [fraction],
-        ``capsize_time`` [s] and the :func:`capsize_split` values.
+        ``capsize_time`` [s] of the upper case, ``lower_max_tilt_deg`` (peak tilt of
+        the lower, non-capsizing case [deg]) and the :func:`capsize_split` values of
+        the upper case.
 
     Raises:
         UVMSError: when a search finds no capsizing case.
@@ -215,11 +219,14 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
             if search.upper is None:
                 raise UVMSError(f"BG = {bg:g} m: no capsize up to a ratio of "
                                 f"{cfg.max_ratio:g}")
-            summary = _evaluate(cfg, [search.upper], where, InlineExecutor(), False, "bg")
+            ends = [search.upper] + ([] if search.lower is None else [search.lower])
+            summary = _evaluate(cfg, ends, where, InlineExecutor(), False, "bg")
             capsize_time = summary[search.upper].get("capsize_time")
+            below = (None if search.lower is None
+                     else summary[search.lower].get("max_tilt_deg"))
             series = moment_series(Trajectory.load(where / f"{cfg.case(search.upper).key}.npz"))
             rows.append({"bg": bg, "lower": search.lower, "upper": search.upper,
-                         "capsize_time": capsize_time,
+                         "capsize_time": capsize_time, "lower_max_tilt_deg": below,
                          **capsize_split(series, capsize_time)})
     return rows
 
@@ -228,15 +235,18 @@ def capsize_table_lines(rows: list[dict[str, Any]]) -> list[str]:
     """Markdown table of :func:`capsize_table` (moments in N m, ratios in %)."""
     lines = ["| BG [mm] | critical ratio [%] | capsize t [s] | system restoring | "
              "arm posture | arm reaction | added mass | drag | posture share | "
-             "posture / restoring |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "posture / restoring | peak tilt below [deg] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lower = "open" if r["lower"] is None else f"{100 * r['lower']:.3g}"
+        tilt = r["lower_max_tilt_deg"]
+        below = "" if tilt is None else f"{tilt:.3g}"
         lines.append(
             f"| {1000 * r['bg']:.3g} | {lower} - {100 * r['upper']:.3g} | "
             f"{r['capsize_time']:.3g} | {r['system restoring']:.3g} | "
             f"{r['arm posture']:.3g} | {r['arm reaction']:.3g} | {r['added mass']:.3g} | "
-            f"{r['drag']:.3g} | {r['posture_share']:.3g} | {r['static_excess']:.3g} |")
+            f"{r['drag']:.3g} | {r['posture_share']:.3g} | {r['static_excess']:.3g} | "
+            f"{below} |")
     return lines
 
 

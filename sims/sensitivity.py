@@ -580,15 +580,17 @@ def mechanism_lines(mechanism: dict[str, Any]) -> list[str]:
              "| term | peak [N m] | mean [N m] |", "|---|---|---|"]
     for k in order:
         lines.append(f"| {k} | {peaks[k]:.3g} | {mechanism['mean_moment_Nm'][k]:.3g} |")
-    lines += ["", f"The largest term is {order[0]}, the next {order[1]}. With BG -> 0 the "
-              "vehicle's own restoring moment m g BG sin(tilt) vanishes, so the gravity + "
-              "buoyancy term is then the arm's static moment (its links displace more water "
-              "than they weigh, and they move away from the trim posture) plus what is "
-              "left of m g BG; this term, not the arm's reaction, added mass or drag, "
-              "dominates the budget (this split does not separate the vehicle's restoring "
-              "moment from the arm's static moment). The balance "
-              "M_RB a = restoring + added mass + drag + arm reaction holds to "
-              f"{mechanism['balance_residual_Nm']:.2g} N m.", ""]
+    split = mechanism["split"]
+    lines += ["", f"The largest term is {order[0]}, the next {order[1]}. Split per body "
+              "(uvms_sims.mechanism.static_by_body), gravity + buoyancy = system restoring "
+              "(vehicle + arm at its trim posture: m g BG sin(tilt), nil at BG = 0; peak "
+              f"{split['system restoring']:.3g} N m, i.e. m g BG at 90 deg) + arm posture "
+              "(the arm's static moment minus its value at the trim posture; peak "
+              f"{split['arm posture']:.3g} N m): the arm's static moment is "
+              f"{split['static_excess']:.3g} times the largest restoring moment. The balance "
+              "M_RB a = gravity + buoyancy + added mass + drag + arm reaction holds to "
+              f"{mechanism['balance_residual_Nm']:.2g} N m; the other BGs: "
+              "`python -m uvms_sims.mechanism` (docs/study.md).", ""]
     return lines
 
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from uvms_sims.mechanism import TERMS
+from uvms_sims.mechanism import STATIC_PARTS, TERMS
 from uvms_sims.sensitivity import PARAMETERS, SensitivityResult
 from uvms_sims.volume_ratio import PAPER_CRITICAL_RATIO, _save_figure
 
@@ -97,6 +97,9 @@ def plot_moments(budget: dict[str, Any], path: Path) -> Path:
     for axis, ax in enumerate(axes):
         for term in TERMS:
             ax.plot(t, series[term][:, axis], label=term)
+        for part in STATIC_PARTS:  # the two parts of gravity + buoyancy
+            ax.plot(t, series[part][:, axis], ls="--", lw=1.0,
+                    label=f"{part} (part of gravity + buoyancy)")
         ax.axvline(budget["capsize_time"], color="k", ls=":", lw=0.8)
         ax.set_ylabel(f"moment about {'x' if axis == 0 else 'y'} of {{0}} [N m]")
         ax.grid(True, alpha=0.3)
