@@ -39,6 +39,9 @@ def test_per_body_parts_sum_to_the_gravity_buoyancy_term(series):
 def test_posture_share_regression(series):
     """Share of the arm's posture moment in the static moment up to the capsize.
 
+    Also the key ratio of docs/study.md: peak arm posture / peak system restoring
+    (``static_excess``; m g BG is the latter's peak, reached at 90 deg).
+
     Assumptions: SHORT horizon, trimmed variant, BG = 0.5 mm at nominal size, volume
     ratio 9 % (above this horizon's critical ratio, so the case capsizes); the share is
     peak |arm posture| / (peak |arm posture| + peak |system restoring|) of the roll-pitch
@@ -49,4 +52,5 @@ def test_posture_share_regression(series):
     assert capsize_time is not None
     split = capsize_split(s, capsize_time)
     assert split["posture_share"] == pytest.approx(0.8999683701086953, rel=1e-6)
+    assert split["static_excess"] == pytest.approx(8.996838011003227, rel=1e-6)
     assert split["arm posture"] > split["system restoring"]
