@@ -20,9 +20,9 @@ forces and add their moments),
 :func:`signed_square_moments` evaluates K0, K1 exactly (the integrand is a
 signed square, a polynomial on each side of the root of u), so this is the limit
 of the Gauss-Legendre strips of :mod:`hydrodynamics.drag` as their order grows,
-without the algebraic convergence those strips have at the kink. It is written
-with scalar arithmetic only, so that the compiled kernel
-(:mod:`uvms_pin.dynamics.kernel`) compiles the very same function with numba.
+without the algebraic convergence those strips have at the kink. The compiled
+core has the same function in C++ (``uvms_pin/native/src/laws.hpp``,
+``signed_square_moments``), checked against this one through the drag term.
 ``tests/hydro/test_line_drag.py`` checks it against :func:`scipy.integrate.quad`
 and against the strips.
 """
@@ -58,8 +58,8 @@ def signed_square_moments(alpha: float, beta: float, h: float) -> tuple[float, f
 
     Exact: on each side of the root of u the integrand is ``+-u^2``, and each
     piece's integrals are expanded about its midpoint, where the odd powers vanish,
-    so that no large terms cancel. (One self-contained function of scalars, so
-    that numba compiles it as it is.)
+    so that no large terms cancel. (One self-contained function of scalars; the
+    compiled core's C++ copy in ``laws.hpp`` follows it line by line.)
 
     Args:
         alpha: u at the segment's center [m/s].

@@ -5,12 +5,12 @@ from pathlib import Path
 import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
-MAPPED = {"urdf": "uvms_pin.bundled_urdf", "sims": "uvms_sims", "benchmarks": "uvms_benchmarks"}
 
 
 def test_every_package_is_listed():
-    config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
-    listed = set(config["packages"])
+    """Every top-level package folder is mapped into the wheel (scikit-build-core)."""
+    mapping = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["scikit-build"][
+        "wheel"]["packages"]
     found = set()
     for init in ROOT.glob("**/__init__.py"):
         rel = init.parent.relative_to(ROOT)
@@ -18,10 +18,17 @@ def test_every_package_is_listed():
             p.startswith(".") for p in rel.parts
         ):
             continue
-        top = MAPPED.get(rel.parts[0])
-        name = ".".join(rel.parts) if top is None else ".".join((top, *rel.parts[1:]))
-        found.add(name)
-    assert found == listed
+        found.add(rel.parts[0])
+    assert found == set(mapping.values())
+    assert mapping["uvms_pin/bundled_urdf"] == "urdf"
+
+
+def test_no_numba():
+    """numba left with the compiled core of issue 13: nothing imports it."""
+    for folder in ("uvms_pin", "hydrodynamics", "sims", "benchmarks"):
+        for path in (ROOT / folder).glob("**/*.py"):
+            text = path.read_text()
+            assert "import numba" not in text and "from numba" not in text, path
 
 
 def test_py_typed_markers():

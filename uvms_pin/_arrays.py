@@ -53,9 +53,9 @@ def is_compiled_ready(value: object, shape: tuple[int, ...]) -> bool:
     The fast-path test of the API (a few hundred nanoseconds): exactly an
     ``np.ndarray`` (no subclass), dtype float64, the given shape, and the flag
     ``carray`` (C-contiguous, aligned and writeable), so that its data pointer
-    addresses ``prod(shape)`` consecutive doubles. Writeable because numba types
-    a read-only array differently (it would compile every kernel again for it);
-    the API never writes into its inputs. It does not check the values.
+    addresses ``prod(shape)`` consecutive doubles (the compiled core reads a
+    read-only array too; the flag keeps the API's own arrays writeable, as the
+    checks return them). It does not check the values.
     """
     if type(value) is not _ndarray:
         return False

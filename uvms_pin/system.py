@@ -41,17 +41,15 @@ from uvms_pin._arrays import (
     as_configuration,
     as_float_array,
     as_vector,
-    is_compiled_ready,
 )
 from uvms_pin._finite import too_large_message
-from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
-from uvms_pin.dynamics.fast import FastDynamics, ThreadWorkspace
+from uvms_pin.dynamics.fast import Evaluation, FastDynamics
 from uvms_pin.dynamics.fossen import FossenMatrices
-from uvms_pin.dynamics.kernel import hybrid_solve
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
+from uvms_pin.native import NOT_FINITE, NOT_POSITIVE_DEFINITE
 from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.fluid_choice import choose_fluid
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
@@ -456,16 +454,6 @@ class UVMS:
         self._check_finite((M,), q=q)
         return np.triu(M) + np.triu(M, 1).T
 
-    def _plain_state(self, q: ArrayLike, v: ArrayLike) -> bool:
-        """True for C-contiguous, aligned, writeable float64 arrays of the model's sizes.
-
-        They may skip the Python checks: the kernel still checks their values
-        (finite, unit quaternion) and a flagged state goes through the full checks.
-        Anything else (a strided or reversed view, another dtype, a list) is
-        converted into a new contiguous float64 array by the full checks first.
-        """
-        return is_compiled_ready(q, self._q_shape) and is_compiled_ready(v, self._v_shape)
-
     def _check_finite(self, results: Sequence[ArrayLike], **inputs: ArrayLike) -> None:
         """Raise StateError naming the largest input when a result is not finite."""
         for out in results:
@@ -475,46 +463,54 @@ class UVMS:
             if total - total != 0.0 and not np.all(np.isfinite(arr)):
                 raise StateError(too_large_message(**inputs))
 
-    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> ThreadWorkspace:
-        """Run the hot path at (q, v) and return the calling thread's buffers.
+    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> Evaluation:
+        """Every term at (q, v) from the compiled core (:class:`Evaluation`).
 
-        Contiguous float64 vectors of the right sizes go straight to Pinocchio and
-        the kernel, which checks finiteness and the quaternion norm; anything else,
-        or a state the kernel flags, goes through the full checks (which raise
+        Arrays the core can read (C-contiguous float64 of the right sizes) go
+        straight to it, and it checks finiteness and the quaternion norm; anything
+        else, or a state it refuses, goes through the full checks (which raise
         StateError, convert, or normalize a nearly-unit quaternion) and is
         evaluated again.
         """
         fast = self._fast
-        if self._plain_state(q, v):
-            work = fast.evaluate_unguarded(q, v)  # type: ignore[arg-type]
-            if work is not None:
-                return work
+        work = fast.evaluate_unguarded(q, v)  # type: ignore[arg-type]
+        if work is not None:
+            return work
         work = fast.evaluate_unguarded(self._q(q), self._v(v))
         if work is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the kernel")
+            raise UVMSError("internal: a checked state was refused by the compiled core")
         return work
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).
 
-        Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block.
+        Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block. By the
+        CRBA with composite inertias ``I_i + M_A,i``.
         """
-        return self._evaluate(q, self._zero_v).mass_matrix()
+        M = self._fast.mass_matrix_unguarded(q)  # type: ignore[arg-type]
+        if M is None:
+            M = self._fast.mass_matrix_unguarded(self._q(q))
+        if M is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        return M
 
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
 
-        ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity``.
+        ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity`` (the
+        RNEA with the fluid at zero acceleration).
         """
-        return self._evaluate(q, v).bias()
+        return self._compiled_call(lambda q_, v_, _: self._fast.bias_unguarded(q_, v_), q, v,
+                                   self._zero_v, "v")
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """``(M(q), h(q, v))`` from one pass."""
-        work = self._evaluate(q, v)
-        return work.mass_matrix(), work.bias()
+        """``(M(q), h(q, v))``."""
+        return self.mass_matrix(q), self.nonlinear_effects(q, v)
 
     def forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike) -> FloatArray:
         """Generalized acceleration ``a = M^-1 (tau - h)``, shape (nv,).
+
+        By the articulated-body algorithm with the fluid inside (no mass matrix).
 
         Args:
             q: Configuration (nq,).
@@ -530,21 +526,18 @@ class UVMS:
     def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],
                                             FloatArray | None],
                        q: ArrayLike, v: ArrayLike, x: ArrayLike, name: str) -> FloatArray:
-        """``call(q, v, x)`` on checked inputs.
+        """``call(q, v, x)``, and again on checked inputs when the core refuses them.
 
-        C-contiguous float64 arrays of the right sizes go directly (the compiled code
-        checks their values); anything else, or a state it refuses, after the full
-        checks, which convert it into such arrays. ``call`` is an unguarded method of
-        :class:`FastDynamics`: this is the one check of the arrays it reads.
+        The compiled core reads C-contiguous float64 arrays of the right sizes as
+        they are and checks their values; anything else, or a state it refuses,
+        goes through the full checks, which convert it into such arrays or raise.
         """
-        if (is_compiled_ready(q, self._q_shape) and is_compiled_ready(v, self._v_shape)
-                and is_compiled_ready(x, self._v_shape)):
-            out = call(q, v, x)
-            if out is not None:
-                return out
+        out = call(q, v, x)  # type: ignore[arg-type]
+        if out is not None:
+            return out
         out = call(self._q(q), self._v(v), self._v(x, name))
         if out is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the kernel")
+            raise UVMSError("internal: a checked state was refused by the compiled core")
         return out
 
     def hydro_generalized_forces(
@@ -561,11 +554,13 @@ class UVMS:
             ``{"added_mass", "drag", "buoyancy", "gravity", "total"}`` -> (nv,)
             arrays [N, N m]; ``M_RB a + C_RB v = tau + total``.
         """
-        work = self._evaluate(q, v)
-        a = self._v(a, "a")
-        Q = work.Q
+        q, v, a = self._q(q), self._v(v), self._v(a, "a")
+        terms = self._fast.terms_unguarded(q, v, a)
+        if terms is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        Q = terms[1]
         out = {
-            "added_mass": Q[0] - work.M_add @ a,
+            "added_mass": Q[0].copy(),
             "drag": Q[1].copy(),
             "buoyancy": Q[2].copy(),
             "gravity": Q[3].copy(),
@@ -602,22 +597,25 @@ class UVMS:
         gives all three; the sums are grouped differently, so equality is to a few
         ulp, not bitwise).
         """
-        fast = self._evaluate(q, v)
-        return fast.rigid_coriolis() - fast.Q[0]
+        work = self._evaluate(q, v)
+        return work.rigid_coriolis() - work.Q[0]
 
     def fossen_split(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray,
                                                                   FloatArray]:
         """``(C(v) v, D v, g(q))`` of one kernel pass; their sum is ``h`` (see above)."""
-        fast = self._evaluate(q, v)
-        Q = fast.Q
-        return fast.rigid_coriolis() - Q[0], -Q[1], -(Q[2] + Q[3])
+        work = self._evaluate(q, v)
+        Q = work.Q
+        return work.rigid_coriolis() - Q[0], -Q[1], -(Q[2] + Q[3])
 
     def added_mass_matrix(self, q: ArrayLike) -> FloatArray:
         """``sum_i J_i^T M_A,i J_i``, shape (nv, nv): the added-mass part of M.
 
         Zero when added mass is off; ``mass_matrix = rigid_mass_matrix + this``.
         """
-        return self._evaluate(q, self._zero_v).M_add.copy()
+        M_add = self._fast.mass_matrix_unguarded(self._q(q), rigid=False)
+        if M_add is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        return M_add
 
     def fossen_matrices(
         self, q: ArrayLike, v: ArrayLike, body: str | None = None
@@ -710,8 +708,8 @@ class UVMS:
         """:meth:`forward_dynamics` for N states: rows of Q (N, nq), V, TAU (N, nv).
 
         The inputs are checked once for the whole batch; the states are then split
-        over numba's threads (``numba.set_num_threads``), each running the compiled
-        dynamics with its own Pinocchio data. Returns A (N, nv), equal to the single
+        over the compiled core's threads (``UVMS_PIN_THREADS``, default the machine's
+        cores), each running the compiled dynamics with its own workspace. Returns A (N, nv), equal to the single
         calls state by state.
         """
         Q, V = self._batch_pair(Q, V)
@@ -753,10 +751,10 @@ class UVMS:
         bad = np.flatnonzero(status)
         if not bad.size:
             return
-        if np.any(status[bad] == compiled.NOT_POSITIVE_DEFINITE):
-            rows = bad[status[bad] == compiled.NOT_POSITIVE_DEFINITE][:10].tolist()
+        if np.any(status[bad] == NOT_POSITIVE_DEFINITE):
+            rows = bad[status[bad] == NOT_POSITIVE_DEFINITE][:10].tolist()
             raise UVMSError(f"the mass matrix is not positive-definite in rows {rows}")
-        overflow = bad[status[bad] == compiled.NOT_FINITE]
+        overflow = bad[status[bad] == NOT_FINITE]
         if overflow.size:
             row = int(overflow[0])
             message = too_large_message(**{name: x[row] for name, x in inputs.items()})
@@ -866,13 +864,13 @@ class UVMS:
         Returns:
             The full acceleration and the full generalized force.
         """
-        work = self._evaluate(q, v)
+        q, v = self._q(q), self._v(v)
         a_j = as_vector("joint_accelerations", joint_accelerations, self.nv - VEHICLE_DOF)
         f_b = self._zero_thrust if thrust is None else as_vector("thrust", thrust, 6)
-        a = np.empty(self.nv)
-        tau = np.empty(self.nv)
-        hybrid_solve(work.M, work.h, a_j, f_b, a, tau)
-        self._check_finite((a, tau), q=q, v=v, joint_accelerations=a_j, thrust=f_b)
+        out = self._fast.hybrid_unguarded(q, v, a_j, f_b)
+        if out is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        a, tau = out
         return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy

@@ -1,35 +1,35 @@
-"""The compiled core (uvms_pin.native) against Python Pinocchio, and the compiled paths.
+"""The compiled core (uvms_pin.native, C++) against Pinocchio and the numpy reference.
 
-* the C functions of the core, called through ctypes, equal Python Pinocchio's
-  algorithms on a zero-gravity copy of each test model (the core's gravity is zero);
-* :class:`~uvms_pin.native.NativeCore` refuses the joints it does not support;
-* the batch API equals the single calls, with one thread and with two;
-* the fast path's forward and inverse dynamics satisfy ``M a + h = tau`` with the
-  numpy reference path's ``M`` and ``h``;
-* the status codes of :mod:`uvms_pin.dynamics.compiled` and the public API's errors
-  for bad states.
-
-tests/dynamics/test_kernel.py already checks M, h and the environment forces of the
-fast path against the reference path term by term; it is not repeated here.
+* with the fluid off, the core's ABA, RNEA and CRBA equal Pinocchio's ``aba``,
+  ``rnea`` and ``crba`` to 1e-12 relative on every test model, gravity on and off
+  (the core carries gravity as a per-joint wrench, Pinocchio as ``a_0 = -g``), and
+  on a hand-built model with every supported joint type;
+* with the fluid on, ``M a + h = tau`` with the reference path's ``M`` and ``h``
+  (tests/dynamics/test_kernel.py compares the terms one by one);
+* the hybrid algorithm equals the block solution of ``M a + h = tau`` (vehicle
+  rows free, joint rows prescribed) with the reference ``M`` and ``h``;
+* ``integrate`` equals Pinocchio's; unsupported joints are refused by name;
+* the buffer checks: only a C-contiguous, aligned float64 ``numpy.ndarray`` of the
+  right shape is read (everything else is ``BAD_ARRAY``), outputs must be writeable;
+* batches and rollouts equal single calls and ``rk4_run``, with 1, 2 and 16 threads;
+* the status codes and the API's errors for bad states.
 """
 
 from __future__ import annotations
 
-import ctypes
 import dataclasses
 import functools
 
-import numba
 import numpy as np
 import pinocchio as pin
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
-from hydrodynamics import Fluid
+from hydrodynamics import Fluid, StripSet
+from hydrodynamics.line_drag import SegmentSet
 from uvms_pin import UVMS, HydroOptions, StateError, native
-from uvms_pin.dynamics import compiled
+from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.fast import FastDynamics
+from uvms_pin.dynamics.joint_constants import fold_bodies
 from uvms_pin.errors import URDFStructureError, UVMSError
 from uvms_pin.native import JOINT_CODES, NativeCore
 
@@ -38,71 +38,17 @@ from helpers import random_quaternion, random_state
 
 MODELS = ("bundled", "bundled_all_joints", *sorted(TEST_URDFS))
 FLUID = Fluid(current=(0.4, -0.3, 0.2))
-GUARD = 4  # extra entries after each output buffer: the core must not write there
-SENTINEL = -7.25e300
+GRAVITY_ONLY = HydroOptions(added_mass=False, drag=False, buoyancy=False, gravity=True)
 
 
 @functools.cache
-def system(name: str, rigid: bool = False) -> UVMS:
-    hydro = HydroOptions.rigid() if rigid else HydroOptions()
+def system(name: str, hydro: HydroOptions | None = None) -> UVMS:
+    hydro = HydroOptions() if hydro is None else hydro
     if name == "bundled":
         return UVMS.from_urdf(fluid=FLUID, hydro=hydro)
     if name == "bundled_all_joints":
         return UVMS.from_urdf(fluid=FLUID, hydro=hydro, locked_joints=())
     return UVMS.from_urdf(TEST_URDFS[name], fluid=FLUID, hydro=hydro)
-
-
-# ------------------------------------------------------------ ctypes bindings
-_VP = ctypes.c_void_p
-_ARR = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
-
-
-def _function(name: str, restype, *argtypes):
-    """A fresh ctypes function object (``CDLL[name]`` is not cached, so setting its
-    argtypes does not touch the attributes ``uvms_pin.native`` configured)."""
-    function = native._LIB[name]
-    function.restype = restype
-    function.argtypes = list(argtypes)
-    return function
-
-
-CRBA_NLE = _function("uvms_core_crba_nle", None, _VP, *[_ARR] * 8)
-INVERSE = _function("uvms_core_inverse", None, _VP, *[_ARR] * 8)
-SOLVE = _function("uvms_core_solve", ctypes.c_int, _VP, _ARR, _ARR, _ARR)
-INTEGRATE = _function("uvms_core_integrate", None, _VP, _ARR, _ARR, _ARR)
-TANGENT6 = _function("uvms_core_tangent6", None, _ARR, _ARR, _ARR)
-NQ = _function("uvms_core_nq", ctypes.c_int, _VP)
-NV = _function("uvms_core_nv", ctypes.c_int, _VP)
-NJOINTS = _function("uvms_core_njoints", ctypes.c_int, _VP)
-
-
-class Outputs:
-    """Output buffers filled with a sentinel, each followed by GUARD sentinel entries."""
-
-    def __init__(self, **shapes: tuple[int, ...]):
-        self._full = {k: np.full(int(np.prod(s)) + GUARD, SENTINEL) for k, s in shapes.items()}
-        self._shapes = shapes
-
-    def __getitem__(self, key: str) -> np.ndarray:
-        size = int(np.prod(self._shapes[key]))
-        return self._full[key][:size].reshape(self._shapes[key])
-
-    def args(self, *keys: str) -> list[np.ndarray]:
-        return [self[k] for k in keys]
-
-    def assert_guards(self) -> None:
-        for key, full in self._full.items():
-            assert np.all(full[-GUARD:] == SENTINEL), f"the core wrote past the end of {key}"
-
-
-def kinematic_outputs(nv: int, nj: int) -> Outputs:
-    return Outputs(M=(nv, nv), nle=(nv,), J=(6, nv), R=(nj, 3, 3), p=(nj, 3), a=(nj, 6))
-
-
-def zero_gravity(model: pin.Model) -> tuple[pin.Model, pin.Data]:
-    m = model.copy()
-    m.gravity = pin.Motion.Zero()
-    return m, m.createData()
 
 
 def assert_close(actual, expected, rtol: float = 1e-12, err_msg: str = "") -> None:
@@ -112,189 +58,90 @@ def assert_close(actual, expected, rtol: float = 1e-12, err_msg: str = "") -> No
     np.testing.assert_allclose(actual, expected, rtol=rtol, atol=rtol * scale, err_msg=err_msg)
 
 
-def placements(data: pin.Data, nj: int) -> tuple[np.ndarray, np.ndarray]:
-    R = np.array([data.oMi[j].rotation for j in range(nj)])
-    p = np.array([data.oMi[j].translation for j in range(nj)])
-    return R, p
-
-
-def motions(values, nj: int) -> np.ndarray:
-    return np.array([values[j].vector for j in range(nj)])
-
-
-@functools.cache
-def core(name: str) -> NativeCore:
-    return NativeCore(system(name).model)
-
-
 def states(uvms: UVMS, seed: int, n: int, speed: float = 2.0):
     rng = np.random.default_rng(seed)
     return [random_state(uvms, rng, speed=speed) for _ in range(n)]
 
 
-# ------------------------------------------------------ 1. the core's functions
+def _core_of(model: pin.Model):
+    """A core with no bodies (every term off) for a hand-built model."""
+    empty = BodyArrays(
+        frame_ids=(), mass=np.zeros(0), com_L=np.zeros((0, 3)), volume=np.zeros(0),
+        cob_L=np.zeros((0, 3)), added_mass_L=np.zeros((0, 6, 6)),
+        strips=StripSet.concatenate([]), strip_body=np.zeros(0, dtype=np.intp),
+        segments=SegmentSet.concatenate([]), segment_body=np.zeros(0, dtype=np.intp),
+        linear_damping_L=np.zeros((0, 6, 6)), quadratic_damping_L=np.zeros((0, 6, 6)),
+        forward_speed_damping_L=np.zeros((0, 6, 6)))
+    return NativeCore(model, fold_bodies(model, empty, Fluid(), HydroOptions.rigid()))
+
+
+def _core_calls(core, q, v, x):
+    nv = core.nv
+    a, tau, M = np.empty(nv), np.empty(nv), np.empty((nv, nv))
+    status = (core.forward(q, v, x, a), core.inverse(q, v, x, tau),
+              core.mass_matrix(q, M, True, True))
+    assert status == (native.OK,) * 3
+    return a, tau, M
+
+
+# ------------------------------------------- 1. fluid off: Pinocchio's algorithms
+@pytest.mark.parametrize("gravity", [False, True], ids=["no_gravity", "gravity"])
 @pytest.mark.parametrize("name", MODELS)
-def test_core_sizes_match_model(name):
-    model, c = system(name).model, core(name)
-    assert (c.nq, c.nv, c.njoints) == (model.nq, model.nv, model.njoints)
-    assert (NQ(c.handle), NV(c.handle), NJOINTS(c.handle)) == (model.nq, model.nv,
-                                                                 model.njoints)
-    assert model.njoints > 2 and model.joints[1].shortname() == "JointModelFreeFlyer"
+def test_fluid_off_equals_pinocchio(name, gravity):
+    uvms = system(name, GRAVITY_ONLY if gravity else HydroOptions.rigid())
+    model = uvms.model.copy()
+    if not gravity:
+        model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    for q, v, x in states(uvms, 3, 4):
+        x = x * 20.0
+        a, tau, M = _core_calls(uvms._fast.core, q, v, x)
+        assert_close(a, pin.aba(model, data, q, v, x), err_msg="aba")
+        assert_close(tau, pin.rnea(model, data, q, v, x), err_msg="rnea")
+        M_pin = pin.crba(model, data, q)
+        assert_close(M, np.triu(M_pin) + np.triu(M_pin, 1).T, err_msg="crba")
+        assert_close(uvms.forward_dynamics(q, v, x), a, rtol=0)
+        assert_close(uvms.mass_matrix(q), M, rtol=0)
+
+
+def test_every_supported_joint_code_equals_pinocchio():
+    model = _all_codes_model()
+    kinds = {model.joints[j].shortname() for j in range(1, model.njoints)}
+    assert kinds == set(JOINT_CODES)
+    core = _core_of(model)
+    assert (core.nq, core.nv, core.njoints) == (model.nq, model.nv, model.njoints)
+    data = model.createData()
+    rng = np.random.default_rng(8)
+    for _ in range(4):
+        q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+        q[3:7] = random_quaternion(rng)
+        v, x = rng.normal(size=model.nv), rng.normal(size=model.nv)
+        a, tau, M = _core_calls(core, q, v, x)
+        assert_close(a, pin.aba(model, data, q, v, x), err_msg="aba")
+        assert_close(tau, pin.rnea(model, data, q, v, x), err_msg="rnea")
+        M_pin = pin.crba(model, data, q)
+        assert_close(M, np.triu(M_pin) + np.triu(M_pin, 1).T, err_msg="crba")
+        out = np.empty(model.nq)
+        dv = rng.normal(size=model.nv)
+        assert core.integrate(q, dv, out) == native.OK
+        assert_close(out, pin.integrate(model, q, dv))
 
 
 def test_core_keeps_the_armature():
-    uvms = system("arm6")
-    m, d = zero_gravity(uvms.model)
-    m.armature[:] = 0.1
-    c = NativeCore(m)
-    q, v, a = states(uvms, 18, 1)[0]
-    out = kinematic_outputs(m.nv, m.njoints)
-    CRBA_NLE(c.handle, q, v, *out.args("M", "nle", "J", "R", "p", "a"))
-    assert_close(np.diag(out["M"]), np.diag(pin.crba(m, d, q)))
-    out = kinematic_outputs(m.nv, m.njoints)
-    INVERSE(c.handle, q, v, a, *out.args("nle", "J", "R", "p", "a"))
-    assert_close(out["nle"], pin.rnea(m, d, q, v, a))
+    uvms = system("arm6", HydroOptions.rigid())
+    model = uvms.model.copy()
+    model.armature = np.linspace(0.0, 0.5, model.nv)
+    model.gravity = pin.Motion.Zero()
+    core = _core_of(model)
+    q, v, x = states(uvms, 4, 1)[0]
+    a, tau, M = _core_calls(core, q, v, x)
+    data = model.createData()
+    assert_close(a, pin.aba(model, data, q, v, x))
+    assert_close(tau, pin.rnea(model, data, q, v, x))
+    M_pin = pin.crba(model, data, q)
+    assert_close(M, np.triu(M_pin) + np.triu(M_pin, 1).T)
 
 
-@pytest.mark.parametrize("name", MODELS)
-def test_crba_nle_equals_pinocchio(name):
-    uvms, c = system(name), core(name)
-    m, d = zero_gravity(uvms.model)
-    nv, nj = m.nv, m.njoints
-    iu = np.triu_indices(nv)
-    for q, v, _ in states(uvms, 1, 4):
-        out = kinematic_outputs(nv, nj)
-        CRBA_NLE(c.handle, q, v, *out.args("M", "nle", "J", "R", "p", "a"))
-        out.assert_guards()
-        nle = pin.nonLinearEffects(m, d, q, v).copy()
-        a_gf = motions(d.a_gf, nj)
-        M = pin.crba(m, d, q).copy()
-        J = pin.computeJointJacobians(m, d, q).copy()
-        R, p = placements(d, nj)
-        assert np.abs(nle).max() > 1e-3 and np.abs(a_gf).max() > 1e-3  # a moving state
-        assert_close(out["M"][iu], M[iu], err_msg="M")
-        assert_close(out["nle"], nle, err_msg="nle")
-        assert_close(out["J"], J, err_msg="J")
-        assert_close(out["R"], R, err_msg="R")
-        assert_close(out["p"], p, err_msg="p")
-        assert_close(out["a"], a_gf, err_msg="a_gf")
-
-
-def test_core_has_no_gravity_but_python_model_has():
-    uvms, c = system("arm6"), core("arm6")
-    assert np.linalg.norm(uvms.model.gravity.linear) == pytest.approx(FLUID.g)
-    q, v = uvms.neutral(), np.zeros(uvms.nv)
-    out = kinematic_outputs(uvms.nv, uvms.model.njoints)
-    CRBA_NLE(c.handle, q, v, *out.args("M", "nle", "J", "R", "p", "a"))
-    np.testing.assert_array_equal(out["nle"], 0.0)
-    np.testing.assert_array_equal(out["a"], 0.0)
-    assert np.abs(pin.nonLinearEffects(uvms.model, uvms.model.createData(), q, v)).max() > 1.0
-
-
-@pytest.mark.parametrize("name", MODELS)
-def test_inverse_equals_rnea(name):
-    uvms, c = system(name), core(name)
-    m, d = zero_gravity(uvms.model)
-    nv, nj = m.nv, m.njoints
-    for q, v, a in states(uvms, 2, 4):
-        out = kinematic_outputs(nv, nj)
-        INVERSE(c.handle, q, v, a, *out.args("nle", "J", "R", "p", "a"))
-        out.assert_guards()
-        J = pin.computeJointJacobians(m, d, q).copy()
-        tau = pin.rnea(m, d, q, v, a).copy()
-        R, p = placements(d, nj)
-        assert_close(out["nle"], tau, err_msg="tau")
-        assert_close(out["J"], J, err_msg="J")
-        assert_close(out["R"], R, err_msg="R")
-        assert_close(out["p"], p, err_msg="p")
-        assert_close(out["a"], motions(d.a_gf, nj), err_msg="a_gf")
-        # and rnea is M a + nle
-        M = pin.crba(m, d, q)
-        M = np.triu(M) + np.triu(M, 1).T
-        assert_close(out["nle"], M @ a + pin.nonLinearEffects(m, d, q, v), rtol=1e-11)
-
-
-@pytest.mark.parametrize("name", MODELS)
-def test_solve_equals_dense_solve(name):
-    uvms, c = system(name), core(name)
-    rng = np.random.default_rng(4)
-    nv = uvms.nv
-    for q, v, _ in states(uvms, 4, 3):
-        M = uvms.mass_matrix(q)  # total mass matrix: the rigid one's sparsity
-        rhs = rng.normal(size=nv) * np.abs(M).max()
-        x = np.full(nv + GUARD, SENTINEL)
-        assert SOLVE(c.handle, M, rhs, x[:nv]) == 0
-        assert np.all(x[nv:] == SENTINEL)
-        x_ref = np.linalg.solve(M, rhs)
-        # cond(M) is up to 1e7, but both solves are backward stable: seen <= 2e-15
-        assert np.abs(x[:nv] - x_ref).max() <= 1e-12 * np.abs(x_ref).max()
-        assert_close(M @ x[:nv], rhs, rtol=1e-12)
-
-
-@pytest.mark.parametrize("name", MODELS)
-def test_solve_refuses_non_positive_definite(name):
-    uvms, c = system(name), core(name)
-    q, v, _ = states(uvms, 5, 1)[0]
-    M = uvms.mass_matrix(q)
-    rhs = np.ones(uvms.nv)
-    x = np.zeros(uvms.nv)
-    for k in (0, 5, uvms.nv - 1):
-        for value in (-1.0, 0.0, np.nan):
-            bad = M.copy()
-            bad[k, k] = value
-            assert SOLVE(c.handle, bad, rhs, x) == 1, (k, value)
-    # indefinite with a positive diagonal: a strong coupling of the last joint
-    bad = M.copy()
-    j = uvms.nv - 1
-    parent = int(uvms.model.parents[uvms.model.njoints - 1])
-    i = uvms.model.joints[parent].idx_v  # a speed that supports the last joint
-    bad[i, j] = bad[j, i] = 10 * np.sqrt(M[i, i] * M[j, j])
-    assert np.linalg.eigvalsh(bad).min() < 0
-    assert SOLVE(c.handle, bad, rhs, x) == 1
-    # a refused matrix leaves nothing behind: the next solve is right again
-    assert SOLVE(c.handle, M, rhs, x) == 0
-    assert_close(M @ x, rhs, rtol=1e-12)
-
-
-@pytest.mark.parametrize("name", MODELS)
-def test_integrate_equals_pinocchio(name):
-    uvms, c = system(name), core(name)
-    rng = np.random.default_rng(6)
-    for q, _, _ in states(uvms, 6, 4):
-        for scale in (1e-9, 0.3, 4.0):
-            dv = scale * rng.normal(size=uvms.nv)
-            out = np.full(uvms.nq + GUARD, SENTINEL)
-            INTEGRATE(c.handle, q, dv, out[: uvms.nq])
-            assert np.all(out[uvms.nq :] == SENTINEL)
-            assert_close(out[: uvms.nq], pin.integrate(uvms.model, q, dv), rtol=1e-13)
-            assert np.linalg.norm(out[3:7]) == pytest.approx(1.0, abs=1e-14)
-
-
-_theta = st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6)
-
-
-@settings(max_examples=60, deadline=None, derandomize=True, database=None)
-@given(theta=_theta, v=_theta, tiny=st.sampled_from([1.0, 1e-5, 1e-9, 0.0]))
-def test_tangent6_equals_jlog6_exp6(theta, v, tiny):
-    theta = tiny * np.array(theta)
-    v = np.array(v)
-    out = np.full(6 + GUARD, SENTINEL)
-    TANGENT6(theta, v, out[:6])
-    assert np.all(out[6:] == SENTINEL)
-    expected = pin.Jlog6(pin.exp6(theta)) @ v
-    assert_close(out[:6], expected, rtol=1e-12)
-
-
-def test_tangent6_is_not_the_identity():
-    theta = np.array([0.1, -0.2, 0.3, 0.4, -0.5, 0.6])
-    v = np.array([1.0, 2.0, 3.0, -1.0, 0.5, 0.25])
-    out = np.zeros(6)
-    TANGENT6(theta, v, out)
-    assert np.abs(out - v).max() > 0.1
-    assert_close(out, pin.Jlog6(pin.exp6(theta)) @ v)
-
-
-# --------------------------------------------------------- every joint code
 def _all_codes_model() -> pin.Model:
     """A free flyer carrying a chain and a branch with every supported joint type."""
     rng = np.random.default_rng(7)
@@ -324,37 +171,45 @@ def _all_codes_model() -> pin.Model:
     return model
 
 
-def test_every_supported_joint_code_is_rebuilt_exactly():
-    model = _all_codes_model()
-    kinds = {model.joints[j].shortname() for j in range(1, model.njoints)}
-    assert kinds == set(JOINT_CODES)
-    c = NativeCore(model)
-    assert (c.nq, c.nv, c.njoints) == (model.nq, model.nv, model.njoints)
-    d = model.createData()
-    nv, nj = model.nv, model.njoints
-    iu = np.triu_indices(nv)
-    rng = np.random.default_rng(8)
-    for _ in range(4):
-        q = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
-        q[3:7] = random_quaternion(rng)
-        v, a = rng.normal(size=nv), rng.normal(size=nv)
-        out = kinematic_outputs(nv, nj)
-        CRBA_NLE(c.handle, q, v, *out.args("M", "nle", "J", "R", "p", "a"))
-        out.assert_guards()
-        nle = pin.nonLinearEffects(model, d, q, v).copy()
-        assert_close(out["a"], motions(d.a_gf, nj), err_msg="a_gf")
-        assert_close(out["nle"], nle, err_msg="nle")
-        assert_close(out["M"][iu], pin.crba(model, d, q)[iu], err_msg="M")
-        assert_close(out["J"], pin.computeJointJacobians(model, d, q), err_msg="J")
-        R, p = placements(d, nj)
-        assert_close(out["R"], R, err_msg="R")
-        assert_close(out["p"], p, err_msg="p")
-        tau = np.empty(nv)
-        INVERSE(c.handle, q, v, a, tau, *out.args("J", "R", "p", "a"))
-        assert_close(tau, pin.rnea(model, d, q, v, a), err_msg="tau")
+
+# ----------------------------------------------- 2. fluid on: the reference path
+@pytest.mark.parametrize("rigid", [False, True], ids=["hydro", "rigid"])
+@pytest.mark.parametrize("name", MODELS)
+def test_forward_and_inverse_satisfy_the_reference_equation(name, rigid):
+    uvms = system(name, HydroOptions.rigid() if rigid else None)
+    rng = np.random.default_rng(12)
+    for q, v, a in states(uvms, 13, 3):
+        M, h, _ = uvms.reference_terms(q, v, a)
+        assert np.abs(h).max() > 1e-3
+        tau = rng.normal(size=uvms.nv) * 20.0
+        acc = uvms.forward_dynamics(q, v, tau)
+        residual = np.abs(M @ acc + h - tau) / (np.abs(tau) + np.abs(h))
+        assert residual.max() < 1e-10
+        expected = M @ a + h
+        tau_inv = uvms.inverse_dynamics(q, v, a)
+        scale = np.abs(M) @ np.abs(a) + np.abs(h)
+        assert (np.abs(tau_inv - expected) / scale).max() < 1e-12
+        assert_close(uvms.forward_dynamics(q, v, tau_inv), a, rtol=1e-9)
+        assert_close(uvms.mass_matrix(q), M, rtol=1e-12)
 
 
-# ----------------------------------------------------- 2. unsupported joints
+@pytest.mark.parametrize("name", MODELS)
+def test_hybrid_equals_the_block_solution(name):
+    uvms = system(name)
+    rng = np.random.default_rng(21)
+    for q, v, a in states(uvms, 22, 3):
+        M, h, _ = uvms.reference_terms(q, v, np.zeros(uvms.nv))
+        a_j = a[6:]
+        thrust = rng.normal(size=6) * 30.0
+        out = uvms.prescribed_joint_dynamics(q, v, a_j, thrust)
+        a_b = np.linalg.solve(M[:6, :6], thrust - h[:6] - M[:6, 6:] @ a_j)
+        full = np.concatenate([a_b, a_j])
+        assert_close(out.a, full, rtol=1e-10)
+        np.testing.assert_array_equal(out.tau[:6], thrust)
+        assert_close(out.tau[6:], M[6:] @ full + h[6:], rtol=1e-10)
+
+
+# ------------------------------------------------------- 3. unsupported joints
 def _model_with(second, name: str) -> pin.Model:
     model = pin.Model()
     inertia = pin.Inertia(1.0, np.zeros(3), np.eye(3) * 0.1)
@@ -374,53 +229,85 @@ def _model_with(second, name: str) -> pin.Model:
 def test_unsupported_joint_is_refused_by_name(joint):
     model = _model_with(joint, "wrist_ball")
     with pytest.raises(URDFStructureError, match=rf"'wrist_ball' is a {joint.shortname()}"):
-        NativeCore(model)
+        _core_of(model)
 
 
 def test_second_free_flyer_is_refused_by_name():
     model = _model_with(pin.JointModelFreeFlyer(), "second_base")
     with pytest.raises(URDFStructureError, match="'second_base': only the root may be a free"):
-        NativeCore(model)
+        _core_of(model)
 
 
 def test_supported_hand_built_model_is_accepted():
     # the same builder with a supported third joint: the refusals above are about the joint
     model = _model_with(pin.JointModelRX(), "wrist")
-    c = NativeCore(model)
+    c = _core_of(model)
     assert (c.nq, c.nv, c.njoints) == (model.nq, model.nv, model.njoints) == (9, 8, 4)
 
 
-# ------------------------------------------------------ 3. batches == singles
-def _thread_counts() -> list[int]:
-    return sorted({1, min(2, numba.config.NUMBA_NUM_THREADS)})
+
+# ------------------------------------------------------------- 4. buffers
+def _variants(x: np.ndarray):
+    """Arrays holding x's numbers that the core must not read as they are."""
+    yield "strided", np.repeat(x, 2)[::2]
+    yield "float32", x.astype(np.float32)
+    yield "int64", np.round(x).astype(np.int64)
+    yield "list", list(x)
+    yield "masked", np.ma.array(x, mask=np.zeros(x.size, dtype=bool))
+    yield "matrix-shaped", x.reshape(1, -1)
+    yield "too short", x[:-1].copy()
+    buffer = np.zeros(x.size * 8 + 1, dtype=np.uint8)
+    unaligned = np.frombuffer(buffer[1:].data, dtype=np.float64)
+    unaligned[:] = x
+    yield "unaligned", unaligned
 
 
-def _batch_and_single(uvms: UVMS, Q, V, A, TAU) -> tuple[dict, dict]:
-    """The four batch functions (for each thread count) and the per-row single calls."""
-    n = Q.shape[0]
-    single = {
-        "forward": np.array([uvms.forward_dynamics(Q[k], V[k], TAU[k]) for k in range(n)]),
-        "inverse": np.array([uvms.inverse_dynamics(Q[k], V[k], A[k]) for k in range(n)]),
-        "mass": np.array([uvms.mass_matrix(Q[k]) for k in range(n)]),
-        "bias": np.array([uvms.nonlinear_effects(Q[k], V[k]) for k in range(n)]),
-    }
-    before = numba.get_num_threads()
-    results = {}
-    try:
-        for threads in _thread_counts():
-            numba.set_num_threads(threads)
-            results[threads] = {
-                "forward": uvms.forward_dynamics_batch(Q, V, TAU),
-                "inverse": uvms.inverse_dynamics_batch(Q, V, A),
-                "mass": uvms.mass_matrix_batch(Q),
-                "bias": uvms.nonlinear_effects_batch(Q, V),
-            }
-    finally:
-        numba.set_num_threads(before)
-    assert numba.get_num_threads() == before
-    return results, single
+@pytest.mark.parametrize("argument", range(3), ids=["q", "v", "tau"])
+def test_only_contiguous_float64_arrays_are_read(argument):
+    core = system("branched")._fast.core
+    q, v, a = states(system("branched"), 5, 1)[0]
+    args = [q, v, a]
+    assert core.forward(*args, np.empty(core.nv)) == native.OK
+    for label, bad in _variants(args[argument]):
+        trial = list(args)
+        trial[argument] = bad
+        assert core.forward(*trial, np.empty(core.nv)) == native.BAD_ARRAY, label
+    read_only = args[argument].copy()
+    read_only.setflags(write=False)
+    trial = list(args)
+    trial[argument] = read_only
+    assert core.forward(*trial, np.empty(core.nv)) == native.OK  # inputs are only read
 
 
+def test_outputs_must_be_writeable_contiguous_float64():
+    core = system("branched")._fast.core
+    q, v, a = states(system("branched"), 6, 1)[0]
+    out = np.empty(core.nv)
+    out.setflags(write=False)
+    assert core.forward(q, v, a, out) == native.BAD_ARRAY
+    assert core.forward(q, v, a, np.empty(2 * core.nv)[::2]) == native.BAD_ARRAY
+    assert core.forward(q, v, a, np.empty(core.nv, dtype=np.float32)) == native.BAD_ARRAY
+
+
+def test_the_api_converts_what_the_core_refuses():
+    uvms = system("branched")
+    q, v, a = states(uvms, 7, 1)[0]
+    expected = uvms.forward_dynamics(q, v, a)
+    hidden = np.ma.array(v, mask=np.eye(1, v.size, dtype=bool)[0])
+    for bad in (v[:-1].copy(), hidden):
+        with pytest.raises(StateError):
+            uvms.forward_dynamics(q, bad, a)
+    for label, bad in _variants(v):
+        if label == "too short":
+            continue
+        got = uvms.forward_dynamics(q, bad, a)
+        converted = np.array(bad, dtype=np.float64)
+        assert_close(got, uvms.forward_dynamics(q, converted, a), rtol=0, err_msg=label)
+        if label in ("strided", "list", "unaligned", "masked", "matrix-shaped"):
+            assert_close(got, expected, rtol=0, err_msg=label)
+
+
+# --------------------------------------------------- 5. batches == single calls
 def _batch_inputs(uvms: UVMS, n: int, seed: int):
     drawn = states(uvms, seed, n)
     Q = np.array([s[0] for s in drawn])
@@ -433,106 +320,55 @@ def _batch_inputs(uvms: UVMS, n: int, seed: int):
 @pytest.mark.parametrize("name", MODELS)
 def test_batches_equal_single_calls_exactly(name):
     uvms = system(name)
-    n = 51  # odd: the threads get unequal shares
-    Q, V, A, TAU = _batch_inputs(uvms, n, 10)
-    # quaternions unit to 1e-12: neither path normalizes them
-    assert np.abs(np.linalg.norm(Q[:, 3:7], axis=1) - 1.0).max() < 1e-15
-    results, single = _batch_and_single(uvms, Q, V, A, TAU)
-    assert np.abs(single["forward"]).max() > 1e-3
-    assert np.abs(single["bias"]).max() > 1e-3
-    for threads, batch in results.items():
-        for key, expected in single.items():
-            assert batch[key].shape == expected.shape
-            np.testing.assert_array_equal(batch[key], expected,
-                                          err_msg=f"{key}, {threads} threads")
+    fast = uvms._fast
+    Q, V, A, TAU = _batch_inputs(uvms, 7, 31)
+    single_fd = np.array([uvms.forward_dynamics(Q[k], V[k], TAU[k]) for k in range(7)])
+    single_id = np.array([uvms.inverse_dynamics(Q[k], V[k], A[k]) for k in range(7)])
+    single_M = np.array([uvms.mass_matrix(Q[k]) for k in range(7)])
+    single_h = np.array([uvms.nonlinear_effects(Q[k], V[k]) for k in range(7)])
+    for threads in (1, 2, 16):
+        fd, status = fast.forward_batch(Q, V, TAU, threads=threads)
+        assert not status.any()
+        np.testing.assert_array_equal(fd, single_fd)
+        tau, status = fast.inverse_batch(Q, V, A, threads=threads)
+        assert not status.any()
+        np.testing.assert_array_equal(tau, single_id)
+        M, H, status = fast.terms_batch(Q, V, threads=threads)
+        assert not status.any()
+        np.testing.assert_array_equal(M, single_M)
+        np.testing.assert_array_equal(H, single_h)
+    np.testing.assert_array_equal(uvms.forward_dynamics_batch(Q, V, TAU), single_fd)
 
 
-@pytest.mark.parametrize("name", ["bundled", "branched"])
-def test_batches_with_near_unit_quaternions_equal_single_calls(name):
-    # a batch normalizes all its quaternions when one row is off unit norm by more
-    # than 1e-12, a single call only that row's: equal to round-off, not bit for bit
-    uvms = system(name)
-    n = 21
-    Q, V, A, TAU = _batch_inputs(uvms, n, 16)
-    Q[::7, 3:7] *= 1.0 + 3e-9
-    results, single = _batch_and_single(uvms, Q, V, A, TAU)
-    for threads, batch in results.items():
-        for key, expected in single.items():
-            assert_close(batch[key], expected, rtol=1e-12, err_msg=f"{key}, {threads} threads")
-
-
-def test_batch_accepts_what_single_calls_accept():
+def test_empty_batch_and_fewer_rows_than_threads():
     uvms = system("branched")
-    q, v, a = states(uvms, 17, 1)[0]
-    q[3:7] *= 1.0 + 0.8e-12  # |quat|^2 - 1 = 1.6e-12
-    expected = uvms.mass_matrix(q)  # accepted (normalized) by the single call
-    np.testing.assert_array_equal(uvms.mass_matrix_batch(q[None])[0], expected)
+    fast = uvms._fast
+    Q, V, A, TAU = _batch_inputs(uvms, 1, 32)
+    for n in (0, 1):
+        out, status = fast.forward_batch(Q[:n], V[:n], TAU[:n], threads=4)
+        assert out.shape == (n, uvms.nv) and status.shape == (n,)
 
 
-def test_batch_sizes_below_and_at_the_thread_count():
+def test_rollout_equals_rk4_run_row_by_row():
     uvms = system("branched")
-    before = numba.get_num_threads()
-    try:
-        numba.set_num_threads(max(_thread_counts()))
-        for n in (0, 1, 2, 3):
-            drawn = states(uvms, 11 + n, n)
-            Q = np.array([s[0] for s in drawn]).reshape(n, uvms.nq)
-            V = np.array([s[1] for s in drawn]).reshape(n, uvms.nv)
-            A = np.array([s[2] for s in drawn]).reshape(n, uvms.nv)
-            TAU = uvms.inverse_dynamics_batch(Q, V, A)
-            assert TAU.shape == (n, uvms.nv)
-            for k in range(n):
-                np.testing.assert_array_equal(TAU[k], uvms.inverse_dynamics(Q[k], V[k], A[k]))
-            assert uvms.mass_matrix_batch(Q).shape == (n, uvms.nv, uvms.nv)
-            assert_close(uvms.forward_dynamics_batch(Q, V, TAU), A, rtol=1e-9)
-    finally:
-        numba.set_num_threads(before)
+    fast = uvms._fast
+    Q, V, _, TAU = _batch_inputs(uvms, 3, 33)
+    Qr, Vr, status, done = fast.rollout(Q, V, TAU, 1e-3, 5, 1e3, threads=2)
+    assert status.tolist() == [0, 0, 0] and done.tolist() == [5, 5, 5]
+    empty_t, empty_p = np.zeros(0), np.zeros((0, uvms.nv - 6))
+    for k in range(3):
+        q, v = Q[k].copy(), V[k].copy()
+        np.testing.assert_array_equal(Qr[k, 0], q)
+        for step in range(5):
+            assert fast.rk4_run(q, v, step, 1e-3, 1, TAU[k], np.zeros(6), empty_t, empty_p,
+                                1e3) == (native.OK, 1)
+            np.testing.assert_array_equal(Qr[k, step + 1], q)
+            np.testing.assert_array_equal(Vr[k, step + 1], v)
 
 
-# ------------------------------------- 4. fast path against the reference path
-@pytest.mark.parametrize("rigid", [False, True], ids=["hydro", "rigid"])
-@pytest.mark.parametrize("name", MODELS)
-def test_forward_and_inverse_satisfy_the_reference_equation(name, rigid):
-    uvms = system(name, rigid)
-    rng = np.random.default_rng(12)
-    for q, v, a in states(uvms, 13, 3):
-        M, h, _ = uvms.reference_terms(q, v, a)
-        assert np.abs(h).max() > 1e-3
-        tau = rng.normal(size=uvms.nv) * 20.0
-        acc = uvms.forward_dynamics(q, v, tau)
-        residual = np.abs(M @ acc + h - tau) / (np.abs(tau) + np.abs(h))
-        assert residual.max() < 1e-10
-        expected = M @ a + h
-        tau_inv = uvms.inverse_dynamics(q, v, a)
-        scale = np.abs(M) @ np.abs(a) + np.abs(h)
-        assert (np.abs(tau_inv - expected) / scale).max() < 1e-12
-        # and the two are inverse to each other
-        assert_close(uvms.forward_dynamics(q, v, tau_inv), a, rtol=1e-9)
-
-
-# ------------------------------------------------------------ 5. status codes
-def _fast(name: str = "branched") -> FastDynamics:
-    return system(name)._fast
-
-
-def _call(fast: FastDynamics, function: str, q, v, tau=None) -> int:
-    nv = fast.model.nv
-    if function == "terms":
-        return compiled.terms(fast.core.handle, q, v, fast.ws, fast._floats, fast._ints)
-    out = np.zeros(nv)
-    tau = np.zeros(nv) if tau is None else tau
-    fn = compiled.forward if function == "forward" else compiled.inverse
-    return fn(fast.core.handle, q, v, tau, fast.ws, fast._floats, fast._ints, out)
-
-
+# ------------------------------------------------------------ 6. status codes
 def _good_state(name: str = "branched"):
     return states(system(name), 14, 1)[0]
-
-
-@pytest.mark.parametrize("function", ["forward", "terms", "inverse"])
-def test_good_state_is_ok(function):
-    q, v, a = _good_state()
-    assert _call(_fast(), function, q, v, a) == compiled.OK
 
 
 BAD = {
@@ -559,11 +395,27 @@ def _bad_state(kind: str):
     return q, v, a
 
 
+
+def _call(fast: FastDynamics, function: str, q, v, tau=None) -> int:
+    nv = fast.model.nv
+    tau = np.zeros(nv) if tau is None else tau
+    core = fast.core
+    if function == "terms":
+        return core.terms(q, v, tau, np.empty(nv), np.empty((5, nv)))
+    return getattr(core, function)(q, v, tau, np.empty(nv))
+
+
+@pytest.mark.parametrize("function", ["forward", "terms", "inverse"])
+def test_good_state_is_ok(function):
+    q, v, a = _good_state()
+    assert _call(system("branched")._fast, function, q, v, a) == native.OK
+
+
 @pytest.mark.parametrize("function", ["forward", "terms", "inverse"])
 @pytest.mark.parametrize("kind", sorted(BAD))
 def test_bad_state_gives_bad_state_status(kind, function):
     q, v, a = _bad_state(kind)
-    assert _call(_fast(), function, q, v, a) == compiled.BAD_STATE
+    assert _call(system("branched")._fast, function, q, v, a) == native.BAD_STATE
 
 
 @pytest.mark.parametrize("kind", sorted(BAD))
@@ -587,37 +439,36 @@ def test_bad_state_raises_state_error_in_the_api(kind):
             call()
 
 
-@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
-@pytest.mark.parametrize("index", [0, 4, 10])
-def test_non_finite_tau(index, value):
-    fast, uvms = _fast(), system("branched")
+
+def test_non_finite_tau():
+    uvms = system("branched")
     q, v, _ = _good_state()
-    tau = np.ones(uvms.nv)
-    tau[index] = value
-    assert _call(fast, "forward", q, v, tau) == compiled.BAD_STATE
-    with pytest.raises(StateError, match=rf"tau has non-finite entries at indices \[{index}\]"):
-        uvms.forward_dynamics(q, v, tau)
-    with pytest.raises(StateError, match="TAU has non-finite entries in rows"):
-        uvms.forward_dynamics_batch(q[None], v[None], tau[None])
+    for index, value in ((0, np.nan), (4, np.inf), (10, -np.inf)):
+        tau = np.ones(uvms.nv)
+        tau[index] = value
+        assert _call(uvms._fast, "forward", q, v, tau) == native.BAD_STATE
+        with pytest.raises(StateError, match=rf"tau has non-finite entries at indices \[{index}\]"):
+            uvms.forward_dynamics(q, v, tau)
+        with pytest.raises(StateError, match="TAU has non-finite entries in rows"):
+            uvms.forward_dynamics_batch(q[None], v[None], tau[None])
 
 
-def test_quaternion_slightly_off_unit_is_bad_for_the_kernel_but_normalized_by_the_api():
+def test_quaternion_slightly_off_unit_is_bad_for_the_core_but_normalized_by_the_api():
     uvms = system("branched")
     q, v, _ = _good_state()
     tau = np.ones(uvms.nv)
     q_off = q.copy()
     q_off[3:7] *= 1.0 + 1e-9  # |q|^2 - 1 = 2e-9 > 1e-12, within the API's 1e-6
-    assert _call(_fast(), "forward", q_off, v, tau) == compiled.BAD_STATE
-    assert _call(_fast(), "terms", q_off, v) == compiled.BAD_STATE
+    assert _call(uvms._fast, "forward", q_off, v, tau) == native.BAD_STATE
     q_unit = q_off.copy()
     q_unit[3:7] /= np.linalg.norm(q_unit[3:7])
-    assert _call(_fast(), "forward", q_unit, v, tau) == compiled.OK
+    assert _call(uvms._fast, "forward", q_unit, v, tau) == native.OK
     assert_close(uvms.forward_dynamics(q_off, v, tau), uvms.forward_dynamics(q_unit, v, tau))
     assert_close(uvms.nonlinear_effects(q_off, v), uvms.nonlinear_effects(q_unit, v))
 
 
 def test_bad_state_in_a_batch_row_is_flagged_only_there():
-    fast = _fast()
+    fast = system("branched")._fast
     drawn = states(system("branched"), 15, 6)
     Q = np.array([s[0] for s in drawn])
     V = np.array([s[1] for s in drawn])
@@ -630,8 +481,8 @@ def test_bad_state_in_a_batch_row_is_flagged_only_there():
     assert status.tolist() == [0, 1, 1, 0, 1, 1]
     _, _, status = fast.terms_batch(Q, V)
     assert status.tolist() == [0, 1, 0, 0, 1, 1]
-    _, status = fast.inverse_batch(Q, V, TAU)  # (A is not checked by the kernel)
-    assert status[[0, 1, 3, 4, 5]].tolist() == [0, 1, 0, 1, 1]
+    _, status = fast.inverse_batch(Q, V, TAU)
+    assert status.tolist() == [0, 1, 1, 0, 1, 1]
 
 
 def test_not_positive_definite_status():
@@ -643,18 +494,20 @@ def test_not_positive_definite_status():
                         HydroOptions())
     q, v, _ = _good_state()
     tau = np.ones(uvms.nv)
-    assert _call(fast, "terms", q, v) == compiled.OK
-    assert np.linalg.eigvalsh(fast.M).min() < 0
-    assert _call(fast, "forward", q, v, tau) == compiled.NOT_POSITIVE_DEFINITE
+    M = fast.mass_matrix_unguarded(q)
+    assert np.linalg.eigvalsh(M).min() < 0
+    assert _call(fast, "forward", q, v, tau) == native.NOT_POSITIVE_DEFINITE
     with pytest.raises(UVMSError, match="not positive-definite"):
-        fast.forward(q, v, tau)
+        fast.forward_unguarded(q, v, tau)
     _, status = fast.forward_batch(q[None], v[None], tau[None])
-    assert status.tolist() == [compiled.NOT_POSITIVE_DEFINITE]
+    assert status.tolist() == [native.NOT_POSITIVE_DEFINITE]
+    with pytest.raises(UVMSError, match="not positive-definite"):
+        fast.hybrid_unguarded(q, v, np.zeros(uvms.nv - 6), np.zeros(6))
 
 
-def test_a_source_tree_without_the_library_finds_the_installed_one(tmp_path):
+def test_a_source_tree_without_the_module_finds_the_installed_one(tmp_path):
     # `pip install .` then a script run from the repository imports uvms_pin from the
-    # source tree, which has no compiled core: the installed one is used
+    # source tree, which has no compiled module: the installed one is used
     import shutil
     import subprocess
     import sys
@@ -665,13 +518,13 @@ def test_a_source_tree_without_the_library_finds_the_installed_one(tmp_path):
     source = tmp_path / "src"
     shutil.copytree(Path(uvms_pin.__file__).parent, source / "uvms_pin",
                     ignore=shutil.ignore_patterns("*.so", "__pycache__"))
-    installed = native.library_path().parents[2]
+    installed = Path(native._core.__file__).resolve().parents[2]
     script = ("import uvms_pin, uvms_pin.native as n; "
-              "print(uvms_pin.__file__); print(n.library_path())")
+              "print(uvms_pin.__file__); print(n._core.__file__)")
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                             cwd=source, env={"PYTHONPATH": f"{source}:{installed}"},
                             check=False)
     assert result.returncode == 0, result.stderr
     module, library = result.stdout.split()
     assert module.startswith(str(source))
-    assert Path(library) == native.library_path()
+    assert Path(library).resolve() == Path(native._core.__file__).resolve()

@@ -1,45 +1,90 @@
-"""The compiled rigid-body core: Pinocchio's algorithms behind a C interface.
+"""The compiled core: Featherstone's recursions with the fluid inside (C++).
 
-``core.cpp`` (built by ``setup.py`` into the extension ``uvms_pin.native._core``)
-holds, per :class:`NativeCore`, a ``pinocchio::Model`` rebuilt from the arrays of
-the Python model (joint types, axes, joint placements, lumped inertias, armature)
-and its ``pinocchio::Data``, and exposes ``crba`` + ``nonLinearEffects``, the
-Jacobians + ``rnea``, the sparse Cholesky solve, ``integrate`` and the SE(3)
-tangent map as C functions writing into caller-owned arrays. The core's gravity
-is zero: the hydrodynamic kernel applies gravity per body with buoyancy (eq.
-40.9), as the numpy reference path does, so that a state at rest gives exactly
-zero bias accelerations.
+``uvms_pin/native/src`` holds one header-only C++ library, templated on the
+scalar type, and ``bindings.cpp`` its one nanobind module, ``_core`` (built by
+scikit-build-core with CMake, ``CMakeLists.txt``): the articulated-body algorithm
+with articulated inertias that start from ``I_i + M_A,i`` and bias forces that
+carry the hydrodynamic wrenches, Featherstone's hybrid algorithm (vehicle free,
+joints prescribed), the RNEA and the CRBA with the same inertias and wrenches,
+the laws of :mod:`hydrodynamics` (added mass, strips, closed-form lines, the
+damping law, buoyancy, gravity, current), an RKMK4 stepper, and batches on a
+C++ thread pool. Pinocchio supplies the joint models, the spatial algebra and
+``integrate``; its own ``aba``/``rnea``/``crba`` are the reference the core is
+checked against (``tests/native/test_core.py``).
 
-They are called from numba-compiled code (:mod:`uvms_pin.dynamics.compiled`) as
-external functions resolved by symbol name, so the hot paths (a dynamics call, a
-batch, an RK4 run) run without Python between Pinocchio and the hydrodynamic
-kernel, and numba can cache them on disk. Importing this module makes the
-library's symbols visible to numba (``llvmlite.binding.load_library_permanently``).
-
-The rebuilt model is checked against the Python one when a core is made (sizes
-here; the mass matrix and bias at a sample state in
-:class:`uvms_pin.dynamics.fast.FastDynamics`), so that a difference in how the
-two were built cannot go unnoticed.
+:class:`NativeCore` builds one ``Core`` from a Pinocchio model (its joints,
+placements, lumped inertias and armature are rebuilt in C++; gravity is zero: it
+is one of the fluid's wrenches, eq. 40.9) and the per-joint constants of
+:mod:`uvms_pin.dynamics.joint_constants`. Its methods read their arguments
+through the buffer protocol and accept only C-contiguous, aligned float64
+``numpy.ndarray`` of the right shape; anything else returns :data:`BAD_ARRAY`.
 """
 
 from __future__ import annotations
 
-import ctypes
-import importlib.machinery
-import sys
-import weakref
-from pathlib import Path
-
-import llvmlite.binding as llvm
 import numpy as np
 import pinocchio as pin
 
+from uvms_pin.dynamics.joint_constants import JointConstants
 from uvms_pin.errors import URDFStructureError, UVMSError
 
-__all__ = ["ABI_VERSION", "JOINT_CODES", "NativeCore", "library_path"]
 
-ABI_VERSION = 1
-"""Version of the C interface of ``core.cpp`` this module is written for."""
+
+def _installed_module() -> object:
+    """The compiled module of an installed uvms-pin, for a source tree that has none.
+
+    A script run from the repository after ``pip install .`` imports ``uvms_pin``
+    from the source tree, which holds no compiled module: the installed
+    distribution's (the first ``uvms_pin/native/_core*`` on ``sys.path``) is used.
+    """
+    import importlib.machinery
+    import importlib.util
+    import sys
+    from pathlib import Path
+
+    here = Path(__file__).resolve().parent
+    for entry in sys.path:
+        folder = (Path(entry or ".") / "uvms_pin" / "native").resolve()
+        if folder == here:
+            continue
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            path = folder / f"_core{suffix}"
+            if path.is_file():
+                spec = importlib.util.spec_from_file_location("uvms_pin.native._core", path)
+                if spec is not None and spec.loader is not None:
+                    module = importlib.util.module_from_spec(spec)
+                    sys.modules["uvms_pin.native._core"] = module
+                    spec.loader.exec_module(module)
+                    return module
+    raise UVMSError(
+        f"uvms-pin's compiled core (uvms_pin/native/_core*.so) is missing in {here} and no "
+        "installed uvms-pin has one: install the package with `pip install .`, which builds "
+        "it with scikit-build-core and CMake (a C++17 compiler is needed)")
+
+
+try:
+    from uvms_pin.native import _core
+except ImportError:
+    _core = _installed_module()  # type: ignore[assignment]
+
+__all__ = [
+    "ABI_VERSION", "JOINT_CODES", "NativeCore", "OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE",
+    "DIVERGED", "NOT_FINITE", "BAD_ARRAY",
+]
+
+ABI_VERSION = 2
+"""Version of the ``_core`` interface this module is written for."""
+
+OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY = range(6)
+"""Status codes of the core's calls (``recursions.hpp``, ``Status``): OK; q or v not
+finite or the quaternion not unit to 1e-12 (the caller checks the state properly);
+the mass matrix not positive-definite; a simulation diverged; finite inputs whose
+results overflow (the caller names the input); an argument compiled code cannot
+read (the caller converts it)."""
+
+if _core.ABI_VERSION != ABI_VERSION:  # pragma: no cover - a stale build
+    raise UVMSError(f"the compiled core has interface version {_core.ABI_VERSION}, this "
+                    f"uvms_pin expects {ABI_VERSION}: reinstall the package (`pip install .`)")
 
 JOINT_CODES = {
     "JointModelFreeFlyer": 0,
@@ -52,53 +97,11 @@ JOINT_CODES = {
     "JointModelPZ": 7,
     "JointModelPrismaticUnaligned": 8,
 }
-"""Pinocchio joint types the core supports, with their codes in ``core.cpp``."""
-
-
-def library_path() -> Path:
-    """The compiled core's shared library.
-
-    Next to this file (an installed package, or a source tree built in place with
-    ``pip install -e .``); for a source tree imported as such (a script run from
-    the repository after ``pip install .``), the installed distribution's library.
-    """
-    here = Path(__file__).resolve().parent
-    folders = [here] + [Path(entry or ".") / "uvms_pin" / "native" for entry in sys.path]
-    for folder in folders:
-        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
-            if (folder / f"_core{suffix}").is_file():
-                return (folder / f"_core{suffix}").resolve()
-    raise UVMSError(
-        f"uvms-pin's compiled core (uvms_pin/native/_core*.so) is missing in {here} and no "
-        "installed uvms-pin has one: install the package with `pip install .` (or "
-        "`pip install -e .` to work on it), which builds it with setup.py"
-    )
-
-
-_PATH = library_path()
-_LIB = ctypes.CDLL(str(_PATH))
-_LIB.uvms_core_abi.restype = ctypes.c_int
-if _LIB.uvms_core_abi() != ABI_VERSION:  # pragma: no cover - a stale build
-    raise UVMSError(
-        f"the compiled core {_PATH} has interface version {_LIB.uvms_core_abi()}, this "
-        f"uvms_pin expects {ABI_VERSION}: reinstall the package (`pip install .`)"
-    )
-llvm.load_library_permanently(str(_PATH))
-_P = ctypes.c_void_p
-_LIB.uvms_core_new.restype = _P
-_LIB.uvms_core_new.argtypes = [ctypes.c_int, _P, _P, _P, _P, _P, _P, _P]
-_LIB.uvms_core_free.restype = None
-_LIB.uvms_core_free.argtypes = [_P]
-for _name in ("uvms_core_nq", "uvms_core_nv", "uvms_core_njoints"):
-    getattr(_LIB, _name).restype = ctypes.c_int
-    getattr(_LIB, _name).argtypes = [_P]
+"""Pinocchio joint types the core supports, with their codes in ``core.hpp``."""
 
 
 def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
-    """(parents, codes, axes, placements, inertias, armature, gravity) of ``model``.
-
-    The gravity is zero: the kernel applies gravity per body (eq. 40.9).
-    """
+    """(parents, codes, axes, placements, inertias, armature) of ``model``."""
     nj = model.njoints
     parents = np.array(list(model.parents), dtype=np.int32)
     codes = np.zeros(nj, dtype=np.int32)
@@ -125,54 +128,31 @@ def _model_arrays(model: pin.Model) -> tuple[np.ndarray, ...]:
         inertias[j] = [inertia.mass, *inertia.lever, Ic[0, 0], Ic[0, 1], Ic[0, 2], Ic[1, 1],
                        Ic[1, 2], Ic[2, 2]]
     armature = np.array(model.armature, dtype=np.float64).reshape(model.nv)
-    return parents, codes, axes, placements, inertias, armature, np.zeros(3)
+    return parents, codes, axes, placements, inertias, armature
 
 
-_LAYOUT = (  # (dtype, rows per joint or per speed, columns) of each _model_arrays array
-    (np.int32, "njoints", 1), (np.int32, "njoints", 1), (np.float64, "njoints", 3),
-    (np.float64, "njoints", 12), (np.float64, "njoints", 10), (np.float64, "nv", 1),
-    (np.float64, None, 3),
-)
+def NativeCore(model: pin.Model, constants: JointConstants) -> _core.Core:  # noqa: N802
+    """A compiled ``Core`` for ``model`` with the fluid's ``constants``.
 
-
-def _check_layout(arrays: tuple[np.ndarray, ...], njoints: int, nv: int) -> None:
-    """Raise ``UVMSError("internal: ...")`` unless each array is what ``core.cpp`` reads.
-
-    ``uvms_core_new`` reads the arrays through their data pointers: each must be
-    C-contiguous (and aligned) of the dtype and size in :data:`_LAYOUT`.
+    Raises:
+        URDFStructureError: for a joint type the core does not support, or a free
+            flyer that is not the root.
+        UVMSError: when the core refuses the arrays (an internal inconsistency).
     """
-    sizes = {"njoints": njoints, "nv": nv, None: 1}
-    for k, (arr, (dtype, rows, cols)) in enumerate(zip(arrays, _LAYOUT, strict=True)):
-        if (arr.dtype != np.dtype(dtype) or not arr.flags.c_contiguous
-                or not arr.flags.aligned or arr.size != sizes[rows] * cols):
-            raise UVMSError(f"internal: model array {k} for the compiled core has dtype "
-                            f"{arr.dtype}, shape {arr.shape}, strides {arr.strides}; "
-                            f"core.cpp reads {sizes[rows] * cols} contiguous {np.dtype(dtype)}")
-
-
-class NativeCore:
-    """One ``pinocchio::Model`` + ``Data`` in the compiled core.
-
-    Attributes:
-        handle: The core's address, passed to the compiled functions.
-        nq: Configuration size.
-        nv: Velocity size.
-        njoints: Joints including the universe (rows of the per-joint outputs).
-    """
-
-    def __init__(self, model: pin.Model):
-        arrays = _model_arrays(model)
-        _check_layout(arrays, model.njoints, model.nv)
-        handle = _LIB.uvms_core_new(model.njoints, *(a.ctypes.data for a in arrays))
-        if not handle:
-            raise UVMSError("the compiled core refused the model (joint parents out of order)")
-        self.handle: int = int(handle)
-        self._finalizer = weakref.finalize(self, _LIB.uvms_core_free, self.handle)
-        self.nq = int(_LIB.uvms_core_nq(self.handle))
-        self.nv = int(_LIB.uvms_core_nv(self.handle))
-        self.njoints = int(_LIB.uvms_core_njoints(self.handle))
-        if (self.nq, self.nv, self.njoints) != (model.nq, model.nv, model.njoints):
-            raise UVMSError(
-                f"the compiled core rebuilt a model with nq, nv, njoints = {self.nq}, "
-                f"{self.nv}, {self.njoints}; Pinocchio's has {model.nq}, {model.nv}, "
-                f"{model.njoints}")
+    parents, codes, axes, placements, inertias, armature = _model_arrays(model)
+    c = constants
+    try:
+        core = _core.Core(
+            model.njoints, parents, codes, axes, placements, inertias, armature, model.nv,
+            tuple(bool(f) for f in c.flags), c.current_W, c.added_mass_J, c.has_added_mass,
+            c.buoyancy, c.buoyancy_moment_J, c.weight, c.weight_moment_J, c.strip_start,
+            c.strips_J, c.line_start, c.lines_J, c.damping_joint, c.damping_placement,
+            c.damping_identity, c.damping_matrices)
+    except (ValueError, TypeError) as exc:
+        raise UVMSError(f"internal: the compiled core refused the model: {exc}") from None
+    if (core.nq, core.nv, core.njoints) != (model.nq, model.nv, model.njoints):
+        raise UVMSError(
+            f"internal: the compiled core rebuilt a model with nq, nv, njoints = {core.nq}, "
+            f"{core.nv}, {core.njoints}; Pinocchio's has {model.nq}, {model.nv}, "
+            f"{model.njoints}")
+    return core

@@ -1,0 +1,35 @@
+# The compiled core of uvms-pin: one C++ library (uvms_pin/native/src, header-only
+# templates) and one nanobind module, uvms_pin.native._core. Built by
+# scikit-build-core (pyproject.toml) against Pinocchio from the libpinocchio wheel
+# and Eigen from cmeel-eigen, which pip installs into the build environment.
+cmake_minimum_required(VERSION 3.18...3.31)
+project(uvms_pin_core LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Python 3.10 COMPONENTS Interpreter Development.Module REQUIRED)
+
+# nanobind and the cmeel prefix (Pinocchio, Eigen, Boost) of the build environment
+execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+                OUTPUT_VARIABLE nanobind_ROOT OUTPUT_STRIP_TRAILING_WHITESPACE
+                COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
+                OUTPUT_VARIABLE CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET COMMAND_ERROR_IS_FATAL ANY)
+list(APPEND CMAKE_PREFIX_PATH ${CMEEL_PREFIX})
+find_package(nanobind CONFIG REQUIRED)
+find_package(pinocchio CONFIG REQUIRED)
+
+nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp)
+# Pinocchio header-only: its include directories and compile definitions, no library
+# (the recursions use its joint models, spatial algebra and integrate only)
+target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)
+target_link_options(_core PRIVATE -Wl,--as-needed)
+target_compile_definitions(_core PRIVATE NDEBUG)
+target_compile_options(_core PRIVATE -O3 -g0)
+
+install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)

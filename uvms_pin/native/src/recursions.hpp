@@ -1,0 +1,575 @@
+// Featherstone's recursions with the fluid inside, on Pinocchio's joint models.
+//
+// Structure of Pinocchio's aba.hxx / rnea.hxx / crba.hxx (a visitor per pass, the
+// local convention for ABA and RNEA, the world convention for CRBA), templated on
+// the scalar. The differences from the rigid algorithms:
+//  * every inertia is I_i + M_A,J (the rigid spatial inertia of joint i's links and
+//    their added mass, a general symmetric 6x6: ABA and CRBA never need the rigid
+//    structure);
+//  * every bias force carries the fluid: p_i = v_i x* I_i v_i + b_A,i - F_i, with
+//    b_A the added-mass velocity terms (laws.hpp, added_mass_bias) and F_i the
+//    applied drag, buoyancy and gravity wrenches (laws.hpp), evaluated per joint in
+//    the first pass, from the pose and the twist only;
+//  * the model's gravity is zero: gravity is one of those wrenches (eq. 40.9, with
+//    buoyancy), so a state at rest gives exactly zero bias.
+// With the fluid off and gravity on, each recursion is Pinocchio's (checked to
+// round-off against pin.aba / pin.rnea / pin.crba in tests/native/test_core.py).
+#pragma once
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <pinocchio/multibody/data.hpp>
+#include <pinocchio/multibody/model.hpp>
+#include <pinocchio/multibody/visitor.hpp>
+
+#include "laws.hpp"
+
+namespace uvms {
+
+namespace pin = pinocchio;
+
+// Status codes, shared with uvms_pin/native/__init__.py.
+enum Status : int {
+  kOk = 0,
+  kBadState = 1,          // q or v not finite, or the quaternion not unit to 1e-12
+  kNotPositiveDefinite = 2,
+  kDiverged = 3,          // a simulation left the finite or the speed bound
+  kNotFinite = 4,         // finite inputs whose results overflow
+  kBadArray = 5,          // an argument is not a C-contiguous float64 array of its size
+};
+
+// Which of the fluid's wrenches a pass keeps per joint (for the per-term forces).
+enum Term : int { kAddedMass = 0, kDrag = 1, kBuoyancy = 2, kGravity = 3, kRigid = 4 };
+
+// The per-thread scratch of the recursions: Pinocchio's Data and the fluid's extra.
+template <typename Scalar>
+struct Workspace {
+  using T = Types<Scalar>;
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  Data data;
+  std::vector<typename T::Vec6> nu_r;   // relative twist per joint (J frame)
+  std::vector<typename T::Vec3> c_J;    // current per joint (J frame)
+  std::vector<typename T::Vec6> term[5];  // per-term wrenches (terms passes only)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> prescribed;  // hybrid: the given accelerations
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> zeros;       // nv zeros (the bias: RNEA at a = 0)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Q;  // terms
+  bool keep_terms = false;
+  explicit Workspace(const Model& model)
+      : data(model), prescribed(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)),
+        zeros(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)), Q(5, model.nv) {
+    const auto n = static_cast<std::size_t>(model.njoints);
+    nu_r.assign(n, T::Vec6::Zero());
+    c_J.assign(n, T::Vec3::Zero());
+    for (auto& t : term) t.assign(n, T::Vec6::Zero());
+  }
+};
+
+// I_parent = X* I X*^T for a 6x6 inertia-like matrix I in a child frame placed at
+// M = (R, t) in the parent ([linear; angular] order; X* the force transform).
+template <typename Scalar>
+inline typename Types<Scalar>::Mat6 inertia_to_parent(const typename Types<Scalar>::SE3& M,
+                                                      const typename Types<Scalar>::Mat6& I) {
+  using T = Types<Scalar>;
+  const typename T::Mat3& R = M.rotation();
+  const typename T::Vec3& t = M.translation();
+  const typename T::Mat3 A = R * I.template block<3, 3>(0, 0) * R.transpose();
+  const typename T::Mat3 B = R * I.template block<3, 3>(0, 3) * R.transpose();
+  const typename T::Mat3 D = R * I.template block<3, 3>(3, 3) * R.transpose();
+  typename T::Mat3 tx;
+  tx << Scalar(0), -t[2], t[1], t[2], Scalar(0), -t[0], -t[1], t[0], Scalar(0);
+  typename T::Mat6 out;
+  const typename T::Mat3 TR = B - A * tx;  // -A t^ + B
+  out.template block<3, 3>(0, 0) = A;
+  out.template block<3, 3>(0, 3) = TR;
+  out.template block<3, 3>(3, 0) = TR.transpose();
+  out.template block<3, 3>(3, 3) = D + tx * B - tx * A * tx - B.transpose() * tx;
+  return out;
+}
+
+// The fluid's part of joint i's bias force, b_A - F (drag, buoyancy, gravity), from
+// its pose oMi and twist v_i; the per-term applied wrenches are kept when asked.
+template <typename Scalar>
+inline typename Types<Scalar>::Vec6 fluid_bias(const HydroModel<Scalar>& hm,
+                                               const JointHydro<Scalar>& jh,
+                                               const typename Types<Scalar>::SE3& oMi,
+                                               const typename Types<Scalar>::Vec6& v_i,
+                                               Workspace<Scalar>& ws, std::size_t i) {
+  using T = Types<Scalar>;
+  const typename T::Mat3& R = oMi.rotation();
+  typename T::Vec6& nu_r = ws.nu_r[i];
+  nu_r = v_i;
+  typename T::Vec3& c_J = ws.c_J[i];
+  if (hm.has_current) {
+    c_J.noalias() = R.transpose() * hm.current_W;
+    nu_r.template head<3>() -= c_J;
+  } else {
+    c_J.setZero();
+  }
+  typename T::Vec6 b = T::Vec6::Zero();
+  if (hm.flags.added_mass && jh.has_added_mass) {
+    b = added_mass_bias<Scalar>(jh.added_mass, nu_r, c_J);
+    if (ws.keep_terms) ws.term[kAddedMass][i] = b;  // completed with -M_A a by the caller
+  } else if (ws.keep_terms) {
+    ws.term[kAddedMass][i].setZero();
+  }
+  if (hm.flags.drag) {
+    const typename T::Vec6 F = drag_wrench(hm, jh, nu_r);
+    b -= F;
+    if (ws.keep_terms) ws.term[kDrag][i] = F;
+  } else if (ws.keep_terms) {
+    ws.term[kDrag][i].setZero();
+  }
+  if (hm.flags.buoyancy || hm.flags.gravity) {
+    const typename T::Vec3 z_J = R.row(2).transpose();  // the world's up axis in J
+    if (hm.flags.buoyancy) {
+      const typename T::Vec6 F = vertical_wrench<Scalar>(jh.buoyancy, jh.buoyancy_moment, z_J);
+      b -= F;
+      if (ws.keep_terms) ws.term[kBuoyancy][i] = F;
+    }
+    if (hm.flags.gravity) {
+      const typename T::Vec6 F = vertical_wrench<Scalar>(-jh.weight, -jh.weight_moment, z_J);
+      b -= F;
+      if (ws.keep_terms) ws.term[kGravity][i] = F;
+    }
+  }
+  if (ws.keep_terms) {
+    if (!hm.flags.buoyancy) ws.term[kBuoyancy][i].setZero();
+    if (!hm.flags.gravity) ws.term[kGravity][i].setZero();
+  }
+  return b;
+}
+
+// Forward pass of ABA, RNEA and the hybrid algorithm: joint kinematics, twists, the
+// bias accelerations (with S qdd and the parent's acceleration when WithAcceleration:
+// RNEA), the inertias I + M_A (ABA) and the bias forces with the fluid.
+template <typename Scalar, bool WithAcceleration, typename ConfigVector, typename TangentVector>
+struct ForwardStep
+    : public pin::fusion::JointUnaryVisitorBase<
+          ForwardStep<Scalar, WithAcceleration, ConfigVector, TangentVector>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&, const HydroModel<Scalar>&,
+                                Workspace<Scalar>&, const ConfigVector&, const TangentVector&,
+                                const TangentVector&>
+      ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, const HydroModel<Scalar>& hm,
+                   Workspace<Scalar>& ws, const ConfigVector& q, const TangentVector& v,
+                   const TangentVector& qdd) {
+    using Force = pin::ForceTpl<Scalar, 0>;
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    jmodel.calc(jdata.derived(), q, v);
+    data.liMi[i] = model.jointPlacements[i] * jdata.M();
+    if (parent > 0)
+      data.oMi[i] = data.oMi[parent] * data.liMi[i];
+    else
+      data.oMi[i] = data.liMi[i];
+    data.v[i] = jdata.v();
+    if (parent > 0) data.v[i] += data.liMi[i].actInv(data.v[parent]);
+    data.a_gf[i] = jdata.c() + (data.v[i] ^ jdata.v());
+    if (WithAcceleration) {
+      data.a_gf[i] += jdata.S() * jmodel.jointVelocitySelector(qdd);
+      data.a_gf[i] += data.liMi[i].actInv(data.a_gf[parent]);
+    }
+    const JointHydro<Scalar>& jh = hm.joints[i];
+    const auto b = fluid_bias(hm, jh, data.oMi[i], data.v[i].toVector(), ws, i);
+    data.h[i] = model.inertias[i] * data.v[i];
+    data.f[i] = data.v[i].cross(data.h[i]);
+    if (WithAcceleration) {
+      data.f[i] += model.inertias[i] * data.a_gf[i];
+      if (ws.keep_terms) ws.term[kRigid][i] = data.f[i].toVector();
+      if (hm.flags.added_mass && jh.has_added_mass) {
+        const typename Types<Scalar>::Vec6 MAa = jh.added_mass * data.a_gf[i].toVector();
+        data.f[i].toVector() += MAa;
+        if (ws.keep_terms) ws.term[kAddedMass][i] += MAa;
+      }
+      if (ws.keep_terms) ws.term[kAddedMass][i] = -ws.term[kAddedMass][i];
+    } else {
+      data.Yaba[i] = model.inertias[i].matrix();
+      if (hm.flags.added_mass && jh.has_added_mass) data.Yaba[i] += jh.added_mass;
+    }
+    data.f[i].toVector() += b;
+  }
+};
+
+// True when the pivot of ABA at this joint, D = S^T Ia S + armature, is
+// positive-definite: from D^-1 for one degree of freedom (the 1-dof joints' calc_aba
+// sets only Dinv), by Cholesky of D (StU) otherwise (the free flyer sets it).
+template <typename JointData>
+inline bool positive_definite(const JointData& jdata) {
+  if (jdata.Dinv().rows() == 1) return jdata.Dinv()(0, 0) > 0;  // NaN is refused too
+  Eigen::LLT<typename std::decay<decltype(jdata.StU())>::type::PlainObject> llt(jdata.StU());
+  return llt.info() == Eigen::Success;
+}
+
+// ABA backward pass (Pinocchio's local convention, with I + M_A and the fluid's bias).
+template <typename Scalar>
+struct AbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<AbaBackwardStep<Scalar>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&, bool&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, bool& ok) {
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    typename Data::Inertia::Matrix6& Ia = data.Yaba[i];
+    jmodel.jointVelocitySelector(data.u) -= jdata.S().transpose() * data.f[i];
+    jmodel.calc_aba(jdata.derived(), jmodel.jointVelocitySelector(model.armature), Ia,
+                    parent > 0);
+    if (!positive_definite(jdata)) ok = false;
+    if (parent > 0) {
+      auto& pa = data.f[i];
+      pa.toVector().noalias() +=
+          Ia * data.a_gf[i].toVector() + jdata.UDinv() * jmodel.jointVelocitySelector(data.u);
+      data.Yaba[parent] += inertia_to_parent<Scalar>(data.liMi[i], Ia);
+      data.f[parent] += data.liMi[i].act(pa);
+    }
+  }
+};
+
+// ABA second forward pass: the accelerations.
+template <typename Scalar>
+struct AbaForwardStep2 : public pin::fusion::JointUnaryVisitorBase<AbaForwardStep2<Scalar>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data) {
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    data.a_gf[i] += data.liMi[i].actInv(data.a_gf[parent]);
+    jmodel.jointVelocitySelector(data.ddq).noalias() =
+        jdata.Dinv() * jmodel.jointVelocitySelector(data.u) -
+        jdata.UDinv().transpose() * data.a_gf[i].toVector();
+    data.a_gf[i] += jdata.S() * jmodel.jointVelocitySelector(data.ddq);
+  }
+};
+
+// RNEA backward pass: tau_i = S_i^T f_i, f_parent += X* f_i; the per-term wrenches
+// too when kept (Q_t = S^T of each, accumulated the same way).
+template <typename Scalar>
+struct RneaBackwardStep : public pin::fusion::JointUnaryVisitorBase<RneaBackwardStep<Scalar>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  using MatQ = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  typedef boost::fusion::vector<const Model&, Data&, Workspace<Scalar>&, MatQ&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, Workspace<Scalar>& ws, MatQ& Q) {
+    using Force = pin::ForceTpl<Scalar, 0>;
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    jmodel.jointVelocitySelector(data.tau).noalias() = jdata.S().transpose() * data.f[i];
+    if (parent > 0) data.f[parent] += data.liMi[i].act(data.f[i]);
+    if (ws.keep_terms) {
+      for (int t = 0; t < 5; ++t) {
+        const Force F(ws.term[t][i]);
+        const Eigen::Matrix<Scalar, JointModel::NV, 1> Qi = jdata.S().transpose() * F;
+        Q.row(t).segment(jmodel.idx_v(), jmodel.nv()) = Qi.transpose();
+        if (parent > 0) ws.term[t][parent] += data.liMi[i].act(F).toVector();
+      }
+    }
+  }
+};
+
+// Hybrid dynamics backward pass: the root (the free vehicle) is a free joint of ABA;
+// every other joint has its acceleration prescribed, so its articulated inertia and
+// bias pass to the parent whole (Featherstone 2008, sec. 9.2):
+//   I^a = I^A_i,  p^a = p^A_i + I^A_i (c_i + S_i qdd_i).
+template <typename Scalar, typename TangentVector>
+struct HybridBackwardStep
+    : public pin::fusion::JointUnaryVisitorBase<HybridBackwardStep<Scalar, TangentVector>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&, const TangentVector&, bool&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, const TangentVector& qdd, bool& ok) {
+    using Motion = pin::MotionTpl<Scalar, 0>;
+    using Force = pin::ForceTpl<Scalar, 0>;
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    typename Data::Inertia::Matrix6& Ia = data.Yaba[i];
+    if (parent == 0) {  // the free root
+      jmodel.jointVelocitySelector(data.u) -= jdata.S().transpose() * data.f[i];
+      jmodel.calc_aba(jdata.derived(), jmodel.jointVelocitySelector(model.armature), Ia, false);
+      if (!positive_definite(jdata)) ok = false;
+      return;
+    }
+    Motion a_i = data.a_gf[i];
+    a_i += jdata.S() * jmodel.jointVelocitySelector(qdd);
+    const Force pa(data.f[i].toVector() + Ia * a_i.toVector());
+    data.Yaba[parent] += inertia_to_parent<Scalar>(data.liMi[i], Ia);
+    data.f[parent] += data.liMi[i].act(pa);
+  }
+};
+
+// Hybrid forward pass: the root's acceleration from ABA, the prescribed joints' given;
+// each prescribed joint's force tau_i = S_i^T (I^A_i a_i + p^A_i) + armature qdd_i.
+template <typename Scalar, typename TangentVector>
+struct HybridForwardStep
+    : public pin::fusion::JointUnaryVisitorBase<HybridForwardStep<Scalar, TangentVector>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&, const TangentVector&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, const TangentVector& qdd) {
+    using Force = pin::ForceTpl<Scalar, 0>;
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    if (parent == 0) {
+      jmodel.jointVelocitySelector(data.ddq).noalias() =
+          jdata.Dinv() * jmodel.jointVelocitySelector(data.u) -
+          jdata.UDinv().transpose() * data.a_gf[i].toVector();
+      data.a_gf[i] += jdata.S() * jmodel.jointVelocitySelector(data.ddq);
+      return;
+    }
+    jmodel.jointVelocitySelector(data.ddq) = jmodel.jointVelocitySelector(qdd);
+    data.a_gf[i] += data.liMi[i].actInv(data.a_gf[parent]);
+    data.a_gf[i] += jdata.S() * jmodel.jointVelocitySelector(qdd);
+    const Force f(data.Yaba[i] * data.a_gf[i].toVector() + data.f[i].toVector());
+    jmodel.jointVelocitySelector(data.tau).noalias() = jdata.S().transpose() * f;
+    jmodel.jointVelocitySelector(data.tau).array() +=
+        jmodel.jointVelocitySelector(model.armature).array() *
+        jmodel.jointVelocitySelector(qdd).array();
+  }
+};
+
+// CRBA, world convention (Pinocchio's crba.hxx): composite inertias I + M_A in W.
+template <typename Scalar, typename ConfigVector>
+struct CrbaForwardStep
+    : public pin::fusion::JointUnaryVisitorBase<CrbaForwardStep<Scalar, ConfigVector>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&, const HydroModel<Scalar>&,
+                                const ConfigVector&, const bool&, const bool&>
+      ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data, const HydroModel<Scalar>& hm,
+                   const ConfigVector& q, const bool& rigid, const bool& added) {
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    jmodel.calc(jdata.derived(), q);
+    data.liMi[i] = model.jointPlacements[i] * jdata.M();
+    if (parent > 0)
+      data.oMi[i] = data.oMi[parent] * data.liMi[i];
+    else
+      data.oMi[i] = data.liMi[i];
+    jmodel.jointCols(data.J) = data.oMi[i].act(jdata.S());
+    auto& Yc = data.oYaba[i];
+    if (rigid)
+      Yc = data.oMi[i].act(model.inertias[i]).matrix();
+    else
+      Yc.setZero();
+    const JointHydro<Scalar>& jh = hm.joints[i];
+    if (added && hm.flags.added_mass && jh.has_added_mass)
+      Yc += inertia_to_parent<Scalar>(data.oMi[i], jh.added_mass);
+  }
+};
+
+template <typename Scalar>
+struct CrbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<CrbaBackwardStep<Scalar>> {
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  typedef boost::fusion::vector<const Model&, Data&> ArgsType;
+
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   const Model& model, Data& data) {
+    const pin::JointIndex i = jmodel.id();
+    const pin::JointIndex parent = model.parents[i];
+    auto J_cols = jmodel.jointCols(data.J);
+    auto Ag_cols = jmodel.jointCols(data.Ag);
+    Ag_cols.noalias() = data.oYaba[i] * J_cols;
+    data.M.block(jmodel.idx_v(), jmodel.idx_v(), jmodel.nv(), data.nvSubtree[i]).noalias() =
+        J_cols.transpose() * data.Ag.middleCols(jmodel.idx_v(), data.nvSubtree[i]);
+    if (parent > 0) data.oYaba[parent] += data.oYaba[i];
+  }
+};
+
+// ---------------------------------------------------------------- algorithms
+template <typename Scalar>
+struct Algorithms {
+  using T = Types<Scalar>;
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using ConstMap = Eigen::Map<const VectorX>;
+  using MatQ = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  // True when q and v are finite and the root quaternion q[3:7] is unit to 1e-12.
+  static bool state_ok(const Model& model, const Scalar* q, const Scalar* v) {
+    using std::abs;
+    using std::isfinite;
+    for (int k = 0; k < model.nq; ++k)
+      if (!isfinite(q[k])) return false;
+    for (int k = 0; k < model.nv; ++k)
+      if (!isfinite(v[k])) return false;
+    const Scalar n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
+    return abs(n2 - Scalar(1)) <= Scalar(1e-12);
+  }
+
+  static bool finite(const Scalar* x, int n) {
+    Scalar total = 0;
+    for (int k = 0; k < n; ++k) total += x[k] * Scalar(0);  // NaN for an inf or NaN entry
+    return total == total;
+  }
+
+  template <bool WithAcceleration>
+  static void forward_pass(const Model& model, const HydroModel<Scalar>& hm,
+                           Workspace<Scalar>& ws, const ConstMap& q, const ConstMap& v,
+                           const ConstMap& qdd) {
+    Data& data = ws.data;
+    data.v[0].setZero();
+    data.a_gf[0].setZero();
+    data.f[0].setZero();
+    using Pass = ForwardStep<Scalar, WithAcceleration, ConstMap, ConstMap>;
+    for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
+      Pass::run(model.joints[i], data.joints[i],
+                typename Pass::ArgsType(model, data, hm, ws, q, v, qdd));
+  }
+
+  // a = M^-1 (tau - h) by ABA. Returns a Status; a in data.ddq.
+  static int forward(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                     const Scalar* q, const Scalar* v, const Scalar* tau, Scalar* a) {
+    if (!state_ok(model, q, v)) return kBadState;
+    const int nq = model.nq, nv = model.nv;
+    for (int k = 0; k < nv; ++k)
+      if (!std::isfinite(tau[k])) return kBadState;
+    Data& data = ws.data;
+    ws.keep_terms = false;
+    const ConstMap qm(q, nq), vm(v, nv), none(v, nv);
+    forward_pass<false>(model, hm, ws, qm, vm, none);
+    data.u = Eigen::Map<const VectorX>(tau, nv);
+    bool ok = true;
+    using Pass2 = AbaBackwardStep<Scalar>;
+    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
+      Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data, ok));
+    if (!ok) return finite(data.u.data(), nv) ? kNotPositiveDefinite : kNotFinite;
+    using Pass3 = AbaForwardStep2<Scalar>;
+    for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
+      Pass3::run(model.joints[i], data.joints[i], typename Pass3::ArgsType(model, data));
+    Eigen::Map<VectorX>(a, nv) = data.ddq;
+    return finite(a, nv) ? kOk : kNotFinite;
+  }
+
+  // tau = M a + h by RNEA (no mass matrix). With Q (5 x nv, row-major) the per-term
+  // generalized forces (applied sign: added mass, drag, buoyancy, gravity) and the
+  // rigid M_RB a + C_RB v in row 4.
+  static int inverse(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                     const Scalar* q, const Scalar* v, const Scalar* qdd, Scalar* tau,
+                     Scalar* Q = nullptr) {
+    if (!state_ok(model, q, v)) return kBadState;
+    const int nq = model.nq, nv = model.nv;
+    for (int k = 0; k < nv; ++k)
+      if (!std::isfinite(qdd[k])) return kBadState;
+    Data& data = ws.data;
+    ws.keep_terms = Q != nullptr;
+    const ConstMap qm(q, nq), vm(v, nv), am(qdd, nv);
+    forward_pass<true>(model, hm, ws, qm, vm, am);
+    MatQ& Qm = ws.Q;
+    using Pass2 = RneaBackwardStep<Scalar>;
+    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
+      Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data, ws, Qm));
+    data.tau.array() += model.armature.array() * am.array();
+    Eigen::Map<VectorX>(tau, nv) = data.tau;
+    if (ws.keep_terms) {
+      Qm.row(kRigid).array() += model.armature.array().transpose() * am.array().transpose();
+      Eigen::Map<MatQ>(Q, 5, nv) = Qm;
+      if (!finite(Q, 5 * nv)) return kNotFinite;
+    }
+    return finite(tau, nv) ? kOk : kNotFinite;
+  }
+
+  // Partial dynamics: vehicle free under `thrust` (6), joint accelerations given
+  // (nv - 6); a (nv) and tau (nv: thrust, then the joint forces).
+  static int hybrid(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                    const Scalar* q, const Scalar* v, const Scalar* a_joints,
+                    const Scalar* thrust, Scalar* a, Scalar* tau) {
+    if (!state_ok(model, q, v)) return kBadState;
+    const int nq = model.nq, nv = model.nv;
+    Data& data = ws.data;
+    VectorX& prescribed = ws.prescribed;  // joint accelerations; the root's entries unused
+    prescribed.setZero();
+    for (int k = 6; k < nv; ++k) {
+      if (!std::isfinite(a_joints[k - 6])) return kBadState;
+      prescribed[k] = a_joints[k - 6];
+    }
+    for (int k = 0; k < 6; ++k)
+      if (!std::isfinite(thrust[k])) return kBadState;
+    ws.keep_terms = false;
+    const ConstMap qm(q, nq), vm(v, nv), none(v, nv);
+    forward_pass<false>(model, hm, ws, qm, vm, none);
+    data.u.setZero();
+    data.u.template head<6>() = Eigen::Map<const Eigen::Matrix<Scalar, 6, 1>>(thrust);
+    bool ok = true;
+    using Pass2 = HybridBackwardStep<Scalar, VectorX>;
+    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
+      Pass2::run(model.joints[i], data.joints[i],
+                 typename Pass2::ArgsType(model, data, prescribed, ok));
+    if (!ok) return finite(data.u.data(), nv) ? kNotPositiveDefinite : kNotFinite;
+    using Pass3 = HybridForwardStep<Scalar, VectorX>;
+    for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
+      Pass3::run(model.joints[i], data.joints[i], typename Pass3::ArgsType(model, data, prescribed));
+    for (int k = 0; k < 6; ++k) tau[k] = thrust[k];
+    for (int k = 6; k < nv; ++k) tau[k] = data.tau[k];
+    Eigen::Map<VectorX>(a, nv) = data.ddq;
+    return finite(a, nv) && finite(tau, nv) ? kOk : kNotFinite;
+  }
+
+  // M (full, symmetric, row-major nv x nv) by CRBA: rigid and/or added parts.
+  static int mass_matrix(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                         const Scalar* q, Scalar* M, bool rigid = true, bool added = true) {
+    const int nq = model.nq, nv = model.nv;
+    {
+      using std::abs;
+      for (int k = 0; k < nq; ++k)
+        if (!std::isfinite(q[k])) return kBadState;
+      const Scalar n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
+      if (!(abs(n2 - Scalar(1)) <= Scalar(1e-12))) return kBadState;
+    }
+    Data& data = ws.data;
+    const ConstMap qm(q, nq);
+    using Pass1 = CrbaForwardStep<Scalar, ConstMap>;
+    for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
+      Pass1::run(model.joints[i], data.joints[i],
+                 typename Pass1::ArgsType(model, data, hm, qm, rigid, added));
+    using Pass2 = CrbaBackwardStep<Scalar>;
+    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
+      Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data));
+    if (rigid) data.M.diagonal() += model.armature;
+    for (int r = 0; r < nv; ++r)
+      for (int s = r; s < nv; ++s) {
+        const Scalar m = data.M(r, s);
+        M[r * nv + s] = m;
+        M[s * nv + r] = m;
+      }
+    return finite(M, nv * nv) ? kOk : kNotFinite;
+  }
+};
+
+}  // namespace uvms
