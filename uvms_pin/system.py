@@ -49,10 +49,10 @@ from uvms_pin.dynamics.fast import Evaluation, FastDynamics
 from uvms_pin.dynamics.fossen import FossenMatrices
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
-from uvms_pin.native import NOT_FINITE, NOT_POSITIVE_DEFINITE
 from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.fluid_choice import choose_fluid
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
+from uvms_pin.native import NOT_FINITE, NOT_POSITIVE_DEFINITE
 from uvms_pin.urdf import (
     DEFAULT_LOCKED_JOINTS,
     URDFDescription,
@@ -709,8 +709,8 @@ class UVMS:
 
         The inputs are checked once for the whole batch; the states are then split
         over the compiled core's threads (``UVMS_PIN_THREADS``, default the machine's
-        cores), each running the compiled dynamics with its own workspace. Returns A (N, nv), equal to the single
-        calls state by state.
+        cores), each running the compiled dynamics with its own workspace. Returns
+        A (N, nv), equal to the single calls state by state.
         """
         Q, V = self._batch_pair(Q, V)
         TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])

@@ -58,7 +58,11 @@ def test_each_part_is_zero_with_its_terms_off(rng):
     q, v, _ = random_state(uvms, rng, speed=2.0)
     np.testing.assert_array_equal(uvms.damping_forces(q, v), 0.0)
     np.testing.assert_array_equal(uvms.restoring_forces(q), 0.0)
-    np.testing.assert_array_equal(uvms.coriolis_forces(q, v), uvms.nonlinear_effects(q, v))
+    # equal to round-off: the RNEA sums the rigid and added-mass forces per body before
+    # projecting, the split projects them apart
+    h = uvms.nonlinear_effects(q, v)
+    np.testing.assert_allclose(uvms.coriolis_forces(q, v), h, rtol=0,
+                               atol=1e-14 * np.abs(h).max())
     rigid = load("damped", hydro=HydroOptions.rigid())
     np.testing.assert_array_equal(rigid.added_mass_matrix(q), 0.0)
 

@@ -304,19 +304,20 @@ def test_integers_beyond_float64_precision_are_refused(bundled):
 
 
 def test_fast_dynamics_refuses_arrays_compiled_code_cannot_read(bundled):
+    # the compiled core reads only C-contiguous, aligned float64 ndarrays of the right
+    # size: anything else is refused (None: the API then converts it), never read
     from uvms_pin.errors import UVMSError
 
     fast = bundled._fast
     q, v, tau = _state(bundled, np.random.default_rng(5))
     for bad in (strided(q), q[::-1], q.astype(np.float32), q.astype(np.int64), q.tolist()):
-        with pytest.raises(UVMSError, match="internal: q handed to compiled code"):
-            fast.forward(bad, v, tau)
-        with pytest.raises(UVMSError, match="internal: q handed to compiled code"):
-            fast.evaluate(bad, v)
-    with pytest.raises(UVMSError, match="internal: tau handed to compiled code"):
-        fast.forward(q, v, tau[::-1])
-    with pytest.raises(UVMSError, match="internal: rows0 handed to compiled code"):
-        fast.forward_batch(q[None], np.asfortranarray(np.tile(v, (2, 1)))[:1], tau[None])
+        assert fast.forward_unguarded(bad, v, tau) is None
+        assert fast.evaluate_unguarded(bad, v) is None
+        assert fast.mass_matrix_unguarded(bad) is None
+    assert fast.forward_unguarded(q, v, tau[::-1]) is None
+    with pytest.raises(UVMSError, match="internal: batch array 1 handed to compiled code"):
+        fast.forward_batch(q[None], np.asfortranarray(np.tile(v, (2, 1)))[:1][:, ::-1],
+                           tau[None])
 
 
 # ------------------------------------------------------------------ Kane tests
@@ -374,19 +375,41 @@ def test_random_strides_offsets_and_dtypes(bundled, layout_q, layout_v, layout_t
                                   bundled.nonlinear_effects(*copies[:2]))
 
 
-def test_native_core_refuses_model_arrays_it_cannot_read(bundled):
+def test_native_core_reads_model_arrays_of_any_layout_and_refuses_wrong_sizes(bundled):
+    # the model arrays are converted by the binding (nanobind's C-contiguous, typed
+    # ndarray arguments); a wrong size is refused, never read past its end
     from uvms_pin.errors import UVMSError
-    from uvms_pin.native import _check_layout, _model_arrays
+    from uvms_pin.native import NativeCore, _model_arrays
 
     model = bundled.model
+    constants = bundled._fast.constants
+    q, v, tau = _state(bundled, np.random.default_rng(6))
+    expected = bundled.forward_dynamics(q, v, tau)
     arrays = list(_model_arrays(model))
-    _check_layout(tuple(arrays), model.njoints, model.nv)  # the real ones pass
-    for k, bad in ((3, np.asfortranarray(arrays[3])), (0, arrays[0].astype(np.int64)),
-                   (5, np.repeat(arrays[5], 2)[::2]), (4, arrays[4][:-1])):
-        changed = list(arrays)
-        changed[k] = bad
-        with pytest.raises(UVMSError, match=f"internal: model array {k} for the compiled core"):
-            _check_layout(tuple(changed), model.njoints, model.nv)
+    for k, changed in ((3, np.asfortranarray(arrays[3])), (5, np.repeat(arrays[5], 2)[::2])):
+        trial = list(arrays)
+        trial[k] = changed
+        a = np.empty(model.nv)
+        core = _core_from(model, trial, constants)
+        assert core.forward(q, v, tau, a) == 0
+        np.testing.assert_array_equal(a, expected)
+    trial = list(arrays)
+    trial[4] = arrays[4][:-1]
+    with pytest.raises((UVMSError, ValueError), match="model sizes"):
+        _core_from(model, trial, constants)
+    assert NativeCore(model, constants).nv == model.nv
+
+
+def _core_from(model, arrays, c):
+    from uvms_pin.native import _core
+
+    parents, codes, axes, placements, inertias, armature = arrays
+    return _core.Core(
+        model.njoints, parents, codes, axes, placements, inertias, armature, model.nv,
+        tuple(bool(f) for f in c.flags), c.current_W, c.added_mass_J, c.has_added_mass,
+        c.buoyancy, c.buoyancy_moment_J, c.weight, c.weight_moment_J, c.strip_start,
+        c.strips_J, c.line_start, c.lines_J, c.damping_joint, c.damping_placement,
+        c.damping_identity, c.damping_matrices)
 
 
 @settings(max_examples=25, deadline=None, derandomize=True,

@@ -100,14 +100,18 @@ def _numbers(result) -> list[np.ndarray]:
 @pytest.mark.parametrize("name", ["forward_dynamics", "nonlinear_effects", "mass_matrix",
                                   "forward_dynamics_batch"])
 def test_a_huge_position_is_not_reported_as_not_positive_definite(bundled, name):
-    # the reported case: "the mass matrix is not positive-definite" for a 1e300 position
+    # the reported case: "the mass matrix is not positive-definite" for a 1e300 position.
+    # The recursions of the compiled core work in the joints' local frames, where the
+    # vehicle's position does not enter (a uniform current and gravity): the result is
+    # the one at the origin, finite, to round-off
     q, v, x = _state(bundled)
-    q[1] = 1e300
     calls = _fast_calls(bundled)
     calls["mass_matrix"] = lambda q, v, x: bundled.mass_matrix(q)
-    with pytest.raises(StateError, match="(?i)" + re.escape("q has entries too large for "
-                                                            "finite dynamics: |q[1]| = 1e+300")):
-        calls[name](q, v, x)
+    at_origin = np.asarray(calls[name](q, v, x), dtype=float)
+    q[1] = 1e300
+    far = np.asarray(calls[name](q, v, x), dtype=float)
+    assert np.all(np.isfinite(far))
+    np.testing.assert_allclose(far, at_origin, rtol=1e-12, atol=1e-12 * np.abs(at_origin).max())
 
 
 def test_the_batch_names_the_row(bundled):

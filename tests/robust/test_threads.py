@@ -157,38 +157,25 @@ def test_kane_forward_dynamics_from_threads():
     _compare_with_serial(kane.forward_dynamics, _states(kane, 40))
 
 
-_WORKQUEUE_SCRIPT = """
-import threading
-import numpy as np
-from uvms_pin import UVMS
-uvms = UVMS.from_urdf()
-rng = np.random.default_rng(0)
-Q = np.tile(uvms.neutral(), (64, 1))
-V, TAU = rng.normal(size=(64, uvms.nv)), rng.normal(size=(64, uvms.nv))
-expected = uvms.forward_dynamics_batch(Q, V, TAU)
-wrong = []
-def work():
-    for _ in range(30):
-        wrong.append(not np.array_equal(uvms.forward_dynamics_batch(Q, V, TAU), expected))
-threads = [threading.Thread(target=work) for _ in range(4)]
-for t in threads:
-    t.start()
-for t in threads:
-    t.join()
-import numba
-print(numba.threading_layer(), sum(wrong))
-"""
+def test_concurrent_batches_from_threads():
+    # four Python threads run threaded batches of the compiled core at once (each
+    # batch splits over two C++ threads with workspaces from the core's pool)
+    import threading
 
+    uvms = UVMS.from_urdf()
+    rng = np.random.default_rng(0)
+    Q = np.tile(uvms.neutral(), (64, 1))
+    V, TAU = rng.normal(size=(64, uvms.nv)), rng.normal(size=(64, uvms.nv))
+    expected = uvms.forward_dynamics_batch(Q, V, TAU)
+    wrong = []
 
-def test_concurrent_batches_under_numba_workqueue_layer():
-    # numba's default workqueue layer aborts the process ("not threadsafe") when two
-    # Python threads launch parallel kernels at once; the batches then take turns
-    import os
-    import subprocess
-    import sys
+    def work():
+        for _ in range(30):
+            wrong.append(not np.array_equal(uvms.forward_dynamics_batch(Q, V, TAU), expected))
 
-    env = dict(os.environ, NUMBA_THREADING_LAYER="workqueue")
-    done = subprocess.run([sys.executable, "-c", _WORKQUEUE_SCRIPT], env=env,
-                          capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr[-2000:]
-    assert done.stdout.split() == ["workqueue", "0"]
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(wrong) == 120 and sum(wrong) == 0

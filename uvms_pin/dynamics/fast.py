@@ -41,6 +41,7 @@ from uvms_pin.errors import HydroModelError, StateError, URDFStructureError, UVM
 from uvms_pin.native import (
     BAD_ARRAY,
     BAD_STATE,
+    LIMIT_IGNORE,
     NOT_FINITE,
     NOT_POSITIVE_DEFINITE,
     OK,
@@ -189,13 +190,19 @@ class FastDynamics:
                           ) -> FloatArray | None:
         """``a = M^-1 (tau - h)`` by ABA, or None when the core refuses an argument."""
         a = np.empty(self._nv)
-        return self._result(self.core.forward(q, v, tau, a), a, q=q, v=v, tau=tau)  # type: ignore
+        status = self.core.forward(q, v, tau, a)
+        if status == OK:  # the hot path: one check before the general handling
+            return a
+        return self._result(status, a, q=q, v=v, tau=tau)  # type: ignore
 
     def inverse_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                           ) -> FloatArray | None:
         """``tau = M a + h`` by RNEA, or None when the core refuses an argument."""
         tau = np.empty(self._nv)
-        return self._result(self.core.inverse(q, v, a, tau), tau, q=q, v=v, a=a)  # type: ignore
+        status = self.core.inverse(q, v, a, tau)
+        if status == OK:
+            return tau
+        return self._result(status, tau, q=q, v=v, a=a)  # type: ignore
 
     def mass_matrix_unguarded(self, q: FloatArray, rigid: bool = True, added: bool = True
                               ) -> FloatArray | None:
@@ -299,6 +306,11 @@ class FastDynamics:
         times: FloatArray,
         points: FloatArray,
         max_speed: float,
+        *,
+        lower: FloatArray | None = None,
+        upper: FloatArray | None = None,
+        events: NDArray[np.int8] | None = None,
+        limit_mode: int = LIMIT_IGNORE,
     ) -> tuple[int, int]:
         """``n_steps`` compiled RKMK4 steps in place (``stepper.hpp``).
 
@@ -307,13 +319,21 @@ class FastDynamics:
         (one row per time) or the piecewise cubic ``(breaks, rows)`` (4 rows per
         interval) and the vehicle the hybrid dynamics under the constant ``thrust``.
 
+        Joint limits (free dynamics only): ``lower``, ``upper`` (nv - 6,) [rad or m]
+        with +-inf where a joint has none, ``events`` an int8 (n_steps, nv - 6) array
+        the loop writes (+1 / -1: the step ended beyond the upper / lower limit),
+        ``limit_mode`` one of ``LIMIT_IGNORE``, ``LIMIT_STOP`` (the inelastic stop of
+        :func:`uvms_pin.sim.joint_limits.stop_at_limits` after each step),
+        ``LIMIT_ERROR`` (stop with status ``JOINT_LIMIT``, (q, v) at that step's end).
+
         Returns:
             ``(status, steps_done)``; ``status`` is ``OK`` or the code of the
             failure in the step after ``steps_done`` ((q, v) left at the last good
             step).
         """
         status, done = self.core.rk4_run(q, v, int(step0), float(h), int(n_steps), tau, thrust,
-                                         times, points, float(max_speed))
+                                         times, points, float(max_speed), lower, upper, events,
+                                         int(limit_mode))
         if status == BAD_ARRAY:
             raise UVMSError(f"internal: arrays handed to the compiled stepper: q {q.shape}, "
                             f"v {v.shape}, tau {tau.shape}, thrust {thrust.shape}, motion "

@@ -115,9 +115,10 @@ def fold_bodies(model: pin.Model, bodies: BodyArrays, fluid: Fluid,
     p = np.array([X.translation for X in placements]).reshape(n, 3)
 
     added = np.zeros((nj, 6, 6))
-    for i in range(n):
-        X = placements[i].inverse().action  # motion: J coordinates -> L coordinates
-        added[joint[i]] += X.T @ bodies.added_mass_L[i] @ X
+    with np.errstate(all="ignore"):  # values that overflow are refused by FastDynamics
+        for i in range(n):
+            X = placements[i].inverse().action  # motion: J coordinates -> L coordinates
+            added[joint[i]] += X.T @ bodies.added_mass_L[i] @ X
     added = 0.5 * (added + np.transpose(added, (0, 2, 1)))  # symmetric to round-off
     rho_g, g = fluid.rho * fluid.g, fluid.g
     cob_J = np.einsum("nij,nj->ni", R, bodies.cob_L) + p

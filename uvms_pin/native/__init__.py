@@ -29,7 +29,6 @@ from uvms_pin.dynamics.joint_constants import JointConstants
 from uvms_pin.errors import URDFStructureError, UVMSError
 
 
-
 def _installed_module() -> object:
     """The compiled module of an installed uvms-pin, for a source tree that has none.
 
@@ -69,18 +68,23 @@ except ImportError:
 
 __all__ = [
     "ABI_VERSION", "JOINT_CODES", "NativeCore", "OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE",
-    "DIVERGED", "NOT_FINITE", "BAD_ARRAY",
+    "DIVERGED", "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT", "LIMIT_IGNORE", "LIMIT_STOP",
+    "LIMIT_ERROR",
 ]
 
 ABI_VERSION = 2
 """Version of the ``_core`` interface this module is written for."""
 
-OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY = range(6)
+OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY, JOINT_LIMIT = range(7)
 """Status codes of the core's calls (``recursions.hpp``, ``Status``): OK; q or v not
 finite or the quaternion not unit to 1e-12 (the caller checks the state properly);
 the mass matrix not positive-definite; a simulation diverged; finite inputs whose
 results overflow (the caller names the input); an argument compiled code cannot
-read (the caller converts it)."""
+read (the caller converts it); a simulation step ended beyond a joint limit (limit
+mode "error")."""
+
+LIMIT_IGNORE, LIMIT_STOP, LIMIT_ERROR = 0, 1, 2
+"""Joint-limit modes of the compiled stepper (``stepper.hpp``, ``JointLimits``)."""
 
 if _core.ABI_VERSION != ABI_VERSION:  # pragma: no cover - a stale build
     raise UVMSError(f"the compiled core has interface version {_core.ABI_VERSION}, this "

@@ -17,7 +17,7 @@ sample spacing.
 
 The result is a piecewise cubic: breaks ``t_0 < ... < t_K`` and per segment and
 joint the coefficients of ``sum_k c_k (t - t_i)^(3-k)``, the layout that
-:func:`uvms_pin.dynamics.compiled.rk4_run` evaluates, so a sampled motion runs in
+:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run` evaluates, so a sampled motion runs in
 the compiled stepper. Before ``t_0`` and after ``t_K`` the joints rest at the end
 positions (zero velocity and acceleration).
 """
@@ -192,7 +192,7 @@ class SampledJointMotion(EvaluatedMotion):
     def packed_coefficients(self) -> FloatArray:
         """The coefficients as rows ``4 i + k`` (segment i, power 3-k), shape (4K, n).
 
-        The layout :func:`uvms_pin.dynamics.compiled.rk4_run` reads with the breaks.
+        The layout :meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run` reads with the breaks.
         """
         return np.ascontiguousarray(self._coeffs.reshape(-1, self.n_joints))
 

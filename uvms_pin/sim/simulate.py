@@ -177,7 +177,7 @@ class _Run:
     def compiled_plan(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
         """``(tau, thrust, times, points)`` for the compiled stepper, or None.
 
-        The compiled RKMK4 loop (:func:`uvms_pin.dynamics.compiled.rk4_run`) covers
+        The compiled RKMK4 loop (:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run`) covers
         free dynamics under a constant force and the prescribed quintic-waypoint
         motion or a :class:`SampledJointMotion` (its breaks and packed cubic
         coefficients) with a constant thrust; a controller, a thrust law or another

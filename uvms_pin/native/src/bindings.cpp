@@ -25,11 +25,12 @@ namespace {
 
 PyObject* g_ndarray_type = nullptr;  // numpy.ndarray, looked up at import
 
-// A buffer of a numpy.ndarray of doubles (or int64 for `integer`) with `dims`.
+// A buffer of a numpy.ndarray of doubles (or int64 for `integer`, int8 for `bytes`)
+// with `dims` (-1: any).
 class Buffer {
  public:
   Buffer(nb::handle obj, std::initializer_list<Py_ssize_t> dims, bool writable,
-         bool integer = false) {
+         bool integer = false, bool bytes = false) {
     PyObject* o = obj.ptr();
     if (Py_TYPE(o) != reinterpret_cast<PyTypeObject*>(g_ndarray_type)) return;
     int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT;
@@ -41,16 +42,17 @@ class Buffer {
     held_ = true;
     const char* f = view_.format ? view_.format : "B";
     if (*f == '<' || *f == '=' || *f == '@') ++f;
-    const bool type_ok = integer ? (view_.itemsize == 8 && (std::strcmp(f, "l") == 0 ||
-                                                            std::strcmp(f, "q") == 0))
-                                 : (view_.itemsize == 8 && std::strcmp(f, "d") == 0);
+    const bool type_ok =
+        bytes ? (view_.itemsize == 1 && std::strcmp(f, "b") == 0)
+        : integer ? (view_.itemsize == 8 && (std::strcmp(f, "l") == 0 || std::strcmp(f, "q") == 0))
+                  : (view_.itemsize == 8 && std::strcmp(f, "d") == 0);
     if (!type_ok || view_.ndim != static_cast<int>(dims.size())) return;
     int k = 0;
     for (Py_ssize_t d : dims) {
       if (d >= 0 && view_.shape[k] != d) return;
       ++k;
     }
-    if (reinterpret_cast<std::uintptr_t>(view_.buf) % 8 != 0) return;
+    if (!bytes && reinterpret_cast<std::uintptr_t>(view_.buf) % 8 != 0) return;
     ok_ = true;
   }
   ~Buffer() {
@@ -61,6 +63,7 @@ class Buffer {
   bool ok() const { return ok_; }
   double* data() const { return static_cast<double*>(view_.buf); }
   std::int64_t* ints() const { return static_cast<std::int64_t*>(view_.buf); }
+  std::int8_t* bytes() const { return static_cast<std::int8_t*>(view_.buf); }
   Py_ssize_t dim(int k) const { return view_.shape[k]; }
 
  private:
@@ -191,9 +194,12 @@ NB_MODULE(_core, m) {
   m.doc() = "uvms-pin's compiled core: Featherstone's recursions with the fluid inside "
             "(uvms_pin/native/src), one Core per model.";
   g_ndarray_type = nb::module_::import_("numpy").attr("ndarray").inc_ref().ptr();
+  // cores cached by their users (functools.cache, module globals) live until the
+  // interpreter exits, after nanobind has started to tear down: not leaks
+  nb::set_leak_warnings(false);
   m.attr("ABI_VERSION") = 2;
   m.attr("STATUS") = nb::make_tuple("OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE", "DIVERGED",
-                                    "NOT_FINITE", "BAD_ARRAY");
+                                    "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT");
 
   nb::class_<Core>(m, "Core")
       .def(
@@ -350,7 +356,8 @@ NB_MODULE(_core, m) {
       .def("rk4_run",
            [](Core& c, nb::handle q, nb::handle v, long step0, double h, long n_steps,
               nb::handle tau, nb::handle thrust, nb::handle times, nb::handle points,
-              double max_speed) -> std::tuple<int, long> {
+              double max_speed, nb::handle lower, nb::handle upper, nb::handle events,
+              int limit_mode) -> std::tuple<int, long> {
              const Py_ssize_t nq = c.model().nq, nv = c.model().nv;
              Buffer Bq(q, {nq}, true), Bv(v, {nv}, true), Bt(tau, {nv}, false),
                  Bh(thrust, {6}, false), Bti(times, {-1}, false), Bp(points, {-1, nv - 6}, false);
@@ -360,13 +367,33 @@ NB_MODULE(_core, m) {
              if (!(rows == nt || (nt >= 2 && rows == 4 * (nt - 1)) || (nt == 0 && rows == 0)))
                return {kBadArray, 0};
              const uvms::JointMotion motion = motion_of(Bti, Bp, static_cast<int>(nv - 6));
+             uvms::JointLimits limits;
+             const Py_ssize_t nd = nv - 6;
+             Buffer Bl(lower, {nd}, false), Bu(upper, {nd}, false),
+                 Be(events, {n_steps, nd}, true, false, true);
+             if (limit_mode != uvms::JointLimits::kIgnore) {
+               if (!(Bl.ok() && Bu.ok() && Be.ok() && nt == 0 &&
+                     (limit_mode == uvms::JointLimits::kStop ||
+                      limit_mode == uvms::JointLimits::kError)))
+                 return {kBadArray, 0};
+               limits.lower = Bl.data();
+               limits.upper = Bu.data();
+               limits.events = Be.bytes();
+               limits.mode = limit_mode;
+             }
              long done = 0;
              nb::gil_scoped_release release;
              const int status = c.rk4_run(Bq.data(), Bv.data(), step0, h, n_steps, Bt.data(),
-                                          Bh.data(), motion, max_speed, done);
+                                          Bh.data(), motion, max_speed, done, limits);
              return {status, done};
            },
-           "n_steps RKMK4 steps in place from (q, v) at t = step0 h: (status, steps done).")
+           nb::arg("q"), nb::arg("v"), nb::arg("step0"), nb::arg("h"), nb::arg("n_steps"),
+           nb::arg("tau"), nb::arg("thrust"), nb::arg("times"), nb::arg("points"),
+           nb::arg("max_speed"), nb::arg("lower") = nb::none(), nb::arg("upper") = nb::none(),
+           nb::arg("events") = nb::none(), nb::arg("limit_mode") = 0,
+           "n_steps RKMK4 steps in place from (q, v) at t = step0 h: (status, steps done); "
+           "joint limits (free dynamics) with lower, upper, an int8 events array "
+           "(n_steps, nv - 6) and limit_mode 0 ignore, 1 stop, 2 error.")
       .def("rollout",
            [](Core& c, nb::handle Q0, nb::handle V0, nb::handle TAU, double h, long n_steps,
               double max_speed, nb::handle Qout, nb::handle Vout, nb::handle status,

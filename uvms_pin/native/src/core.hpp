@@ -133,9 +133,11 @@ class Core {
     return kOk;
   }
   int rk4_run(double* q, double* v, long step0, double h, long n_steps, const double* tau,
-              const double* thrust, const JointMotion& motion, double max_speed, long& done) {
+              const double* thrust, const JointMotion& motion, double max_speed, long& done,
+              const JointLimits& limits = JointLimits()) {
     Lease ws(*this);
     Stepper stepper(model_, hm_, *ws, motion, tau, thrust);
+    stepper.limits = limits;
     return stepper.run(q, v, step0, h, n_steps, max_speed, done);
   }
 

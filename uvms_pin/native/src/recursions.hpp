@@ -38,6 +38,7 @@ enum Status : int {
   kDiverged = 3,          // a simulation left the finite or the speed bound
   kNotFinite = 4,         // finite inputs whose results overflow
   kBadArray = 5,          // an argument is not a C-contiguous float64 array of its size
+  kJointLimit = 6,        // a simulation step ended beyond a joint limit (limit mode "error")
 };
 
 // Which of the fluid's wrenches a pass keeps per joint (for the per-term forces).
@@ -355,7 +356,10 @@ struct HybridForwardStep
   }
 };
 
-// CRBA, world convention (Pinocchio's crba.hxx): composite inertias I + M_A in W.
+// CRBA, local convention (Featherstone 2008, Table 6.2; Pinocchio's crba.hxx, LOCAL):
+// composite inertias I + M_A in each joint's frame, so that a body far from W's origin
+// loses no precision (the world-frame inertia of a small link far away is a difference
+// of large numbers). The local motion subspaces are kept in data.J.
 template <typename Scalar, typename ConfigVector>
 struct CrbaForwardStep
     : public pin::fusion::JointUnaryVisitorBase<CrbaForwardStep<Scalar, ConfigVector>> {
@@ -371,22 +375,16 @@ struct CrbaForwardStep
                    const Model& model, Data& data, const HydroModel<Scalar>& hm,
                    const ConfigVector& q, const bool& rigid, const bool& added) {
     const pin::JointIndex i = jmodel.id();
-    const pin::JointIndex parent = model.parents[i];
     jmodel.calc(jdata.derived(), q);
     data.liMi[i] = model.jointPlacements[i] * jdata.M();
-    if (parent > 0)
-      data.oMi[i] = data.oMi[parent] * data.liMi[i];
-    else
-      data.oMi[i] = data.liMi[i];
-    jmodel.jointCols(data.J) = data.oMi[i].act(jdata.S());
-    auto& Yc = data.oYaba[i];
+    jmodel.jointCols(data.J) = jdata.S().matrix();
+    auto& Yc = data.Yaba[i];
     if (rigid)
-      Yc = data.oMi[i].act(model.inertias[i]).matrix();
+      Yc = model.inertias[i].matrix();
     else
       Yc.setZero();
     const JointHydro<Scalar>& jh = hm.joints[i];
-    if (added && hm.flags.added_mass && jh.has_added_mass)
-      Yc += inertia_to_parent<Scalar>(data.oMi[i], jh.added_mass);
+    if (added && hm.flags.added_mass && jh.has_added_mass) Yc += jh.added_mass;
   }
 };
 
@@ -400,14 +398,21 @@ struct CrbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<CrbaBackward
   static void algo(const pin::JointModelBase<JointModel>& jmodel,
                    pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
                    const Model& model, Data& data) {
+    using Mat6x = Eigen::Matrix<Scalar, 6, JointModel::NV>;
     const pin::JointIndex i = jmodel.id();
+    const int nv_i = jmodel.nv(), idx_i = jmodel.idx_v();
+    Mat6x F = data.Yaba[i] * jmodel.jointCols(data.J);  // F = Yc_i S_i
+    data.M.block(idx_i, idx_i, nv_i, nv_i).noalias() = jmodel.jointCols(data.J).transpose() * F;
+    pin::JointIndex j = i;
+    while (model.parents[j] > 0) {  // M_ji = S_j^T (X*_{j <- i} F), up the ancestors
+      F = data.liMi[j].toDualActionMatrix() * F;
+      j = model.parents[j];
+      const int idx_j = model.joints[j].idx_v(), nv_j = model.joints[j].nv();
+      data.M.block(idx_j, idx_i, nv_j, nv_i).noalias() =
+          data.J.middleCols(idx_j, nv_j).transpose() * F;
+    }
     const pin::JointIndex parent = model.parents[i];
-    auto J_cols = jmodel.jointCols(data.J);
-    auto Ag_cols = jmodel.jointCols(data.Ag);
-    Ag_cols.noalias() = data.oYaba[i] * J_cols;
-    data.M.block(jmodel.idx_v(), jmodel.idx_v(), jmodel.nv(), data.nvSubtree[i]).noalias() =
-        J_cols.transpose() * data.Ag.middleCols(jmodel.idx_v(), data.nvSubtree[i]);
-    if (parent > 0) data.oYaba[parent] += data.oYaba[i];
+    if (parent > 0) data.Yaba[parent] += inertia_to_parent<Scalar>(data.liMi[i], data.Yaba[i]);
   }
 };
 
@@ -562,6 +567,7 @@ struct Algorithms {
     for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
       Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data));
     if (rigid) data.M.diagonal() += model.armature;
+    // the blocks above the diagonal (ancestor rows) are set; the rest are zero
     for (int r = 0; r < nv; ++r)
       for (int s = r; s < nv; ++s) {
         const Scalar m = data.M(r, s);

@@ -9,7 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include <pinocchio/algorithm/joint-configuration.hpp>
 #include <pinocchio/spatial/explog.hpp>
@@ -82,6 +86,17 @@ struct JointMotion {
   }
 };
 
+// Joint limits of a simulation (uvms_pin/sim/joint_limits.py is the specification):
+// lower/upper per joint coordinate (+-inf where none), an int8 event row per step
+// (+1 / -1: the step ended beyond the upper / lower limit), and the mode.
+struct JointLimits {
+  enum Mode : int { kIgnore = 0, kStop = 1, kError = 2 };
+  const double* lower = nullptr;
+  const double* upper = nullptr;
+  std::int8_t* events = nullptr;  // (n_steps, nv - 6)
+  int mode = kIgnore;
+};
+
 struct Stepper {
   using Alg = Algorithms<double>;
   using VectorX = Eigen::VectorXd;
@@ -92,6 +107,8 @@ struct Stepper {
   const double* tau;     // nv, free dynamics
   const double* thrust;  // 6, prescribed motion
   VectorX pos, vel, acc, q1, v1, qs, vs, a1, a2, a3, a4, k1, k2, k3, k4, half, tau_out;
+  JointLimits limits;
+  Eigen::MatrixXd M;
 
   Stepper(const pin::Model& m, const HydroModel<double>& h, Workspace<double>& w,
           const JointMotion& mo, const double* tau_, const double* thrust_)
@@ -130,6 +147,69 @@ struct Stepper {
 
   void integrate(const VectorX& q, const VectorX& dv, VectorX& out) {
     pin::integrate(model, q, dv, out);
+  }
+
+  // The inelastic joint stop after one step, in place (uvms_pin/sim/joint_limits.py,
+  // stop_at_limits, is the specification):
+  //  1. every joint beyond a limit is put on it, its event set to +1 / -1;
+  //  2. while some joint on a limit moves outward, for the set S of them the impulse
+  //     v -= M^-1 E lambda with (E^T M^-1 E) lambda = E^T v (E the unit columns of S,
+  //     M the total mass matrix with added mass at the clamped q) removes their
+  //     outward speed and conserves the momentum of every other direction; then
+  //     v_j = 0 for j in S (round-off); joints the impulse turned outward join S
+  //     (at most nv - 6 passes).
+  int stop_at_limits(double* q, double* v, std::int8_t* events) {
+    const int nv = model.nv, nd = nv - 6;
+    for (int j = 0; j < nd; ++j) {
+      const double x = q[7 + j];
+      if (x > limits.upper[j]) {
+        q[7 + j] = limits.upper[j];
+        events[j] = 1;
+      } else if (x < limits.lower[j]) {
+        q[7 + j] = limits.lower[j];
+        events[j] = -1;
+      }
+    }
+    std::vector<int> active;
+    std::vector<char> in(static_cast<std::size_t>(nd), 0);
+    bool have_m = false;
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    for (int pass = 0; pass < nd; ++pass) {
+      bool grow = false;
+      for (int j = 0; j < nd; ++j) {
+        const double r = v[6 + j];
+        if (!in[j] && ((q[7 + j] >= limits.upper[j] && r > 0.0) ||
+                       (q[7 + j] <= limits.lower[j] && r < 0.0))) {
+          in[j] = 1;
+          active.push_back(6 + j);
+          grow = true;
+        }
+      }
+      if (!grow) break;
+      if (!have_m) {
+        M.resize(nv, nv);
+        const int status = Algorithms<double>::mass_matrix(model, hm, ws, q, M.data());
+        if (status != kOk) return status;
+        llt.compute(M);  // M is symmetric: row- and column-major storage agree
+        if (llt.info() != Eigen::Success) return kNotPositiveDefinite;
+        have_m = true;
+      }
+      const int k = static_cast<int>(active.size());
+      Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nv, k);
+      for (int i = 0; i < k; ++i) E(active[i], i) = 1.0;
+      const Eigen::MatrixXd MinvE = llt.solve(E);
+      Eigen::MatrixXd A(k, k);
+      Eigen::VectorXd b(k);
+      for (int i = 0; i < k; ++i) {
+        b[i] = v[active[i]];
+        for (int m = 0; m < k; ++m) A(i, m) = MinvE(active[i], m);
+      }
+      const Eigen::VectorXd lambda = A.partialPivLu().solve(b);
+      Eigen::Map<VectorX> vm(v, nv);
+      vm.noalias() -= MinvE * lambda;
+      for (int i = 0; i < k; ++i) v[active[i]] = 0.0;
+    }
+    return kOk;
   }
 
   // n_steps RKMK4 steps from (q, v) at t = step0 h, in place; `done` steps done.
@@ -182,6 +262,22 @@ struct Stepper {
       for (int k = 0; k < nq; ++k)
         if (!std::isfinite(qs[k])) return kDiverged;
       if (speed > max_speed) return kDiverged;
+      if (limits.mode != JointLimits::kIgnore) {
+        std::int8_t* events = limits.events + step * (nv - 6);
+        if (limits.mode == JointLimits::kError) {
+          for (int j = 0; j < nv - 6; ++j) {
+            if (qs[7 + j] > limits.upper[j] || qs[7 + j] < limits.lower[j]) {
+              events[j] = qs[7 + j] > limits.upper[j] ? 1 : -1;
+              qm = qs;
+              vm = vs;
+              return kJointLimit;
+            }
+          }
+        } else {
+          const int status = stop_at_limits(qs.data(), vs.data(), events);
+          if (status != kOk) return status;
+        }
+      }
       qm = qs;
       vm = vs;
     }
