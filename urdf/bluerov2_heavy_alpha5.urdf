@@ -228,4 +228,28 @@
     <axis xyz="0 0 1" />
     <limit lower="-2.879793265791" upper="2.879793265791" effort="9.0" velocity="1.0" />
   </joint>
+  <thruster name="thruster1" link="vehicle" xyz="0.14 -0.092 0" axis="-0.707106781187 -0.707106781187 0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster2" link="vehicle" xyz="0.14 0.092 0" axis="-0.707106781187 0.707106781187 0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster3" link="vehicle" xyz="-0.14 -0.092 0" axis="0.707106781187 -0.707106781187 0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster4" link="vehicle" xyz="-0.14 0.092 0" axis="0.707106781187 0.707106781187 0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster5" link="vehicle" xyz="0.118 -0.215 0.064" axis="0 0 -1.0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster6" link="vehicle" xyz="0.118 0.215 0.064" axis="0 0 -1.0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster7" link="vehicle" xyz="-0.118 -0.215 0.064" axis="0 0 -1.0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
+  <thruster name="thruster8" link="vehicle" xyz="-0.118 0.215 0.064" axis="0 0 -1.0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">
+    <thrust_curve command="-1.0 -0.75 -0.5 -0.25 -0.0625 0.0625 0.25 0.5 0.75 1.0" thrust="-40.207265 -28.439285 -15.69064 -4.4129925 -0.04903325 0.04903325 5.3936575 19.6133 36.284605 51.4849125" />
+  </thruster>
 </robot>

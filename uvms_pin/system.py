@@ -64,6 +64,7 @@ from uvms_pin.urdf import (
     read_urdf,
     resolve_locked_joints,
 )
+from uvms_pin.urdf.thrusters import ThrusterSpec
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 
@@ -439,6 +440,79 @@ class UVMS:
                              f"({', '.join(self.joint_names)}), got {joints.size} torques")
         joints = as_vector("joint_torques", joints, n_joints)
         return np.concatenate([R, T, joints])
+
+    # --------------------------------------------------------------- thrusters
+    @property
+    def thrusters(self) -> tuple[ThrusterSpec, ...]:
+        """The model's thrusters (the URDF's ``<thruster>`` elements), in order."""
+        return self._description.thrusters
+
+    def _thruster_table(self) -> tuple[list[tuple[int, FloatArray]], FloatArray | None]:
+        """Per thruster (frame id, unit wrench at the link origin in the link frame).
+
+        The second item is the constant (nv, n) matrix when every thruster is on the
+        vehicle (root) link, else None. Built once (a benign race: same result).
+        """
+        try:
+            return self._thruster_cache  # type: ignore[has-type, no-any-return]
+        except AttributeError:
+            pass
+        model = self._model
+        table = []
+        on_vehicle = True
+        for spec in self.thrusters:
+            fid = model.getFrameId(spec.link, pin.BODY)
+            if fid >= len(model.frames):
+                raise UVMSError(f"thruster '{spec.name}': link '{spec.link}' is not in the "
+                                "Pinocchio model")
+            frame = model.frames[fid]
+            d_L, p_L = np.array(spec.axis), np.array(spec.xyz)
+            table.append((fid, np.concatenate([d_L, np.cross(p_L, d_L)])))
+            on_vehicle &= int(frame.parentJoint) == 1
+        constant = None
+        if on_vehicle and table:
+            constant = self._thruster_columns(table, pin.neutral(model))
+        self._thruster_cache = (table, constant)
+        return self._thruster_cache
+
+    def _thruster_columns(self, table: list[tuple[int, FloatArray]], q: FloatArray
+                          ) -> FloatArray:
+        model, data = self._model, self._thread_data()
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        B = np.empty((self.nv, len(table)))
+        for k, (fid, w_L) in enumerate(table):
+            B[:, k] = pin.getFrameJacobian(model, data, fid, pin.LOCAL).T @ w_L
+        return B
+
+    def thruster_generalized_matrix(self, q: ArrayLike) -> FloatArray:
+        """Generalized force of a unit force of each thruster, shape (nv, n_thrusters).
+
+        Column k is ``J_k(q)^T [d_k; p_k x d_k]``: the thruster's force ``f_k d_k`` at
+        ``p_k`` (both in its link frame L) as a wrench about L's origin, projected
+        through L's LOCAL Jacobian (the principle of virtual work, as every body
+        wrench, docs/design.md), so ``tau = B(q) f`` [N, N m] for forces f [N]. Its
+        first six rows are :meth:`thruster_matrix`; the others are the joint torques a
+        thruster on an arm link produces. For thrusters on the vehicle link only, B
+        does not depend on q (it is computed once).
+        """
+        table, constant = self._thruster_table()
+        if constant is not None:
+            self._q(q)
+            return constant.copy()
+        if not table:
+            return np.zeros((self.nv, 0))
+        return self._thruster_columns(table, self._q(q))
+
+    def thruster_matrix(self, q: ArrayLike) -> FloatArray:
+        """Thrust configuration matrix, shape (6, n_thrusters), in the vehicle frame {0}.
+
+        ``[R_C0; T_C0] = T(q) f``: the resultant force and moment about {0}'s origin
+        (eq. 40.11) of thruster forces f [N]; column k of a vehicle-mounted thruster
+        is ``[d_k; p_k x d_k]`` (Fossen 2011, eq. 11.4); a thruster on an arm link is
+        projected through its Jacobian (:meth:`thruster_generalized_matrix`).
+        """
+        return self.thruster_generalized_matrix(q)[:6]
 
     # -------------------------------------------------------------- kinematics
     def body_kinematics(self, q: ArrayLike, v: ArrayLike) -> BodyKinematics:

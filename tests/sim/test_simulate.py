@@ -62,11 +62,17 @@ def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
         sol = uvms.prescribed_joint_dynamics(q, v, motion.accelerations(t))
         return sol.tau
 
-    driven = simulate(uvms, q0, None, 2.0, controller=feedforward, dt=0.002, output_dt=0.1)
-    np.testing.assert_allclose(driven.q[:, 7:], prescribed.q[:, 7:], atol=1e-8)
-    for qa, qb in zip(driven.q, prescribed.q):
-        assert np.abs(uvms.difference(qa, qb)).max() < 1e-8
-    np.testing.assert_allclose(driven.tau[:, 6:], prescribed.tau[:, 6:], rtol=1e-6, atol=1e-7)
+    # A controller is sampled once per control period and held (issue 16), so the
+    # open-loop feedforward reproduces the prescribed run to first order in the
+    # period, not to round-off as the per-stage torque law of before did: the error
+    # halves with the period.
+    errors = []
+    for dt in (0.002, 0.001):
+        reference = simulate(uvms, q0, None, 2.0, motion=motion, dt=dt, output_dt=0.1)
+        driven = simulate(uvms, q0, None, 2.0, controller=feedforward, dt=dt, output_dt=0.1)
+        errors.append(max(np.abs(uvms.difference(qa, qb)).max()
+                          for qa, qb in zip(driven.q, reference.q)))
+    assert 1.7 < errors[0] / errors[1] < 2.3, errors
     assert np.abs(prescribed.q[-1, :3] - q0[:3]).max() > 1e-4  # the vehicle did move
 
 

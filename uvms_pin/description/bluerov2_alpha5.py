@@ -27,6 +27,8 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from uvms_pin.description.preset import JointRange, PresetError
+from uvms_pin.description.thruster_layouts import bluerov2_heavy_thrusters
+from uvms_pin.urdf.thrusters import ThrusterSpec, thruster_xml
 
 __all__ = [
     "ArmLinkSpec",
@@ -230,8 +232,9 @@ class BlueROV2Alpha5Preset:
         joint_effort: URDF effort limit [N m] (Reach Alpha 5 URDF: 9).
         joint_velocity: URDF velocity limit [rad/s] (Reach Alpha 5 URDF: 0.5, raised
             to 1.0 as the wrist's).
-        thrusters: Thruster layout, empty until the control issue adds the 8 T200s
-            (4 vectored, 4 vertical).
+        thrusters: The 8 T200s at 16 V (4 vectored horizontal, 4 vertical) on the
+            vehicle link (:func:`~uvms_pin.description.thruster_layouts.bluerov2_heavy_thrusters`:
+            the gz-sim bluerov2_heavy model's poses, an approximate T200 curve).
         fluid_density: Fresh water [kg/m^3].
         gravity: [m/s^2].
     """
@@ -255,7 +258,7 @@ class BlueROV2Alpha5Preset:
     link_drag_coefficient: float = 1.1
     joint_effort: float = 9.0
     joint_velocity: float = 1.0
-    thrusters: tuple[Any, ...] = ()
+    thrusters: tuple[ThrusterSpec, ...] = field(default_factory=bluerov2_heavy_thrusters)
     fluid_density: float = FRESH_WATER_DENSITY
     gravity: float = G
 
@@ -282,6 +285,14 @@ class BlueROV2Alpha5Preset:
                 raise PresetError(f"{owner}.{attr} must be >= 0, got {getattr(self, attr)!r}")
         if len(self.arm_links) != 5:
             raise PresetError(f"{owner}.arm_links must hold the 5 Alpha 5 bodies")
+        object.__setattr__(self, "thrusters", tuple(self.thrusters))
+        links = {"vehicle", *(spec.name for spec in self.arm_links)}
+        for spec in self.thrusters:
+            if not isinstance(spec, ThrusterSpec):
+                raise PresetError(f"{owner}.thrusters must hold ThrusterSpec, got {spec!r}")
+            if spec.link not in links:
+                raise PresetError(f"{owner}: thruster '{spec.name}' is on link "
+                                  f"'{spec.link}', not a link of the model")
 
     @property
     def vehicle_volume(self) -> float:
@@ -397,5 +408,7 @@ def bluerov2_alpha5_to_urdf(preset: BlueROV2Alpha5Preset = BLUEROV2_HEAVY_ALPHA5
         ET.SubElement(joint, "axis", xyz="0 0 1")
         ET.SubElement(joint, "limit", lower=_f(limits.lower), upper=_f(limits.upper),
                       effort=_f(p.joint_effort), velocity=_f(p.joint_velocity))
+    for spec in p.thrusters:  # the <thruster> extension (uvms_pin/urdf/thrusters.py)
+        robot.append(thruster_xml(spec))
     ET.indent(robot, space="  ")
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"

@@ -23,6 +23,7 @@ translations (njoints x 3) and accelerations (njoints x 6), ``M_add``, ``Q``
 Status codes returned: :data:`OK`, :data:`BAD_STATE` (q or v not finite, or the
 quaternion not unit to 1e-12: the caller checks the state properly and reports
 or normalizes), :data:`NOT_POSITIVE_DEFINITE`, :data:`DIVERGED` (rk4_run),
+:data:`JOINT_LIMIT` (rk4_run with ``limit_mode=LIMIT_ERROR``),
 :data:`NOT_FINITE` (finite inputs whose results overflow: the mass matrix, h, Q,
 the acceleration or the force has a non-finite entry; the caller names the input).
 
@@ -54,9 +55,16 @@ __all__ = [
     "inverse_batch",
     "terms_batch",
     "rk4_run",
+    "JOINT_LIMIT",
+    "LIMIT_IGNORE",
+    "LIMIT_STOP",
+    "LIMIT_ERROR",
+    "joint_limit_stop",
 ]
 
 OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE = 0, 1, 2, 3, 4
+JOINT_LIMIT = 5  # rk4_run with LIMIT_ERROR: the step ended beyond a joint limit
+LIMIT_IGNORE, LIMIT_STOP, LIMIT_ERROR = 0, 1, 2  # rk4_run's limit_mode
 
 _vp = types.voidptr
 _core_njoints = types.ExternalFunction("uvms_core_njoints", types.intc(_vp))
@@ -322,7 +330,9 @@ def _tangent(theta: np.ndarray, v: np.ndarray, out: np.ndarray) -> None:
 @njit(cache=True, nogil=True)
 def rk4_run(core: int, q: np.ndarray, v: np.ndarray, step0: int, h: float, n_steps: int,
             tau: np.ndarray, thrust: np.ndarray, times: np.ndarray, points: np.ndarray,
-            max_speed: float, ws: np.ndarray, floats: np.ndarray, ints: np.ndarray) -> tuple:
+            max_speed: float, ws: np.ndarray, floats: np.ndarray, ints: np.ndarray,
+            lower: np.ndarray | None = None, upper: np.ndarray | None = None,
+            events: np.ndarray | None = None, limit_mode: int = 0) -> tuple:
     """Run ``n_steps`` RKMK4 steps from (q, v) at ``t = step0 h``, in place.
 
     Free dynamics under the constant generalized force ``tau`` when ``times`` is
@@ -331,6 +341,14 @@ def rk4_run(core: int, q: np.ndarray, v: np.ndarray, step0: int, h: float, n_ste
     :func:`_piecewise_motion`), and the vehicle the partial dynamics under the
     constant ``thrust``. After each step (q, v) is constrained to the motion and checked like
     :meth:`uvms_pin.sim.simulate._Run.check`.
+
+    Joint limits (free dynamics only; ``lower``, ``upper``: (nv - 6,) [rad or m], +-inf
+    for none; ``events``: int8 (n_steps, nv - 6), written with +1 / -1 where a step
+    ended beyond the upper / lower limit): with ``limit_mode`` :data:`LIMIT_STOP`,
+    :func:`joint_limit_stop` is called once after each step; with
+    :data:`LIMIT_ERROR` a step that ends beyond a limit stops the run with
+    :data:`JOINT_LIMIT`, (q, v) left at that step's end (beyond the limit) so the
+    caller can name the value.
 
     Returns:
         ``(status, steps_done)``: :data:`OK` after ``n_steps``; otherwise the code
@@ -398,6 +416,96 @@ def rk4_run(core: int, q: np.ndarray, v: np.ndarray, step0: int, h: float, n_ste
                 return DIVERGED, step
         if speed > max_speed:
             return DIVERGED, step
+        # ---- joint limits (the only addition of the control issue; see joint_limit_stop)
+        if limit_mode != LIMIT_IGNORE and lower is not None and upper is not None \
+                and events is not None:
+            if limit_mode == LIMIT_ERROR:
+                for j in range(nv - 6):
+                    if qs[7 + j] > upper[j] or qs[7 + j] < lower[j]:
+                        events[step, j] = 1 if qs[7 + j] > upper[j] else -1
+                        q[:] = qs
+                        v[:] = vs
+                        return JOINT_LIMIT, step
+            else:
+                status = joint_limit_stop(core, qs, vs, lower, upper, ws, floats, ints,
+                                          events[step])
+                if status != OK:
+                    return status, step
         q[:] = qs
         v[:] = vs
     return OK, n_steps
+
+
+@njit(cache=True, nogil=True)
+def joint_limit_stop(core: int, q: np.ndarray, v: np.ndarray, lower: np.ndarray,
+                     upper: np.ndarray, ws: np.ndarray, floats: np.ndarray, ints: np.ndarray,
+                     events: np.ndarray) -> int:
+    """The inelastic joint stop after one step, in place (spec: ``stop_at_limits``).
+
+    :func:`uvms_pin.sim.joint_limits.stop_at_limits` is the specification; this
+    gives the same numbers:
+
+    1. every joint j beyond a limit is clamped onto it (``q[7+j]``) and
+       ``events[j]`` set to +1 (upper) or -1 (lower);
+    2. when some joint on a limit moves outward (``v[6+j] > 0`` on the upper,
+       ``< 0`` on the lower), M is evaluated at the clamped q (:func:`terms`: total
+       mass matrix with added mass) and, for the set S of those joints,
+       ``v -= M^-1 E lambda`` with ``(E^T M^-1 E) lambda = E^T v`` (``E`` the unit
+       columns of S; ``M^-1 e_j`` by the core's sparse Cholesky, the small system
+       by Gaussian elimination with partial pivoting), then ``v[6+j] = 0`` for j in S;
+    3. step 2 is repeated with the joints on a limit that now move outward added
+       to S (at most ``nv - 6`` passes).
+
+    Returns:
+        :data:`OK`, or the status of :func:`terms` / :data:`NOT_POSITIVE_DEFINITE`.
+    """
+    nv = v.shape[0]
+    nd = nv - 6
+    for j in range(nd):
+        x = q[7 + j]
+        if x > upper[j]:
+            q[7 + j] = upper[j]
+            events[j] = 1
+        elif x < lower[j]:
+            q[7 + j] = lower[j]
+            events[j] = -1
+    active = np.zeros(nd, dtype=np.bool_)
+    have_m = False
+    for _ in range(nd):
+        grow = False
+        for j in range(nd):
+            r = v[6 + j]
+            if not active[j] and ((q[7 + j] >= upper[j] and r > 0.0)
+                                  or (q[7 + j] <= lower[j] and r < 0.0)):
+                active[j] = True
+                grow = True
+        if not grow:
+            break
+        if not have_m:
+            status = terms(core, q, v, ws, floats, ints)
+            if status != OK:
+                return status
+            have_m = True
+        M = views(ws, ints[2], _core_njoints(core))[0]
+        cols = np.flatnonzero(active) + 6
+        k = cols.shape[0]
+        minv_e = np.empty((k, nv))  # row i: M^-1 e_cols[i]
+        e = np.zeros(nv)
+        for i in range(k):
+            e[:] = 0.0
+            e[cols[i]] = 1.0
+            if _solve(core, M.ctypes, e.ctypes, minv_e[i].ctypes):
+                return NOT_POSITIVE_DEFINITE
+        A = np.empty((k, k))
+        b = np.empty(k)
+        for i in range(k):
+            b[i] = v[cols[i]]
+            for m in range(k):
+                A[i, m] = minv_e[m, cols[i]]
+        lam = np.linalg.solve(A, b)
+        for i in range(k):
+            for r in range(nv):
+                v[r] -= minv_e[i, r] * lam[i]
+        for i in range(k):
+            v[cols[i]] = 0.0
+    return OK

@@ -449,10 +449,22 @@ class FastDynamics:
         times: FloatArray,
         points: FloatArray,
         max_speed: float,
+        *,
+        lower: FloatArray | None = None,
+        upper: FloatArray | None = None,
+        events: NDArray[np.int8] | None = None,
+        limit_mode: int = 0,
     ) -> tuple[int, int]:
         """``n_steps`` compiled RKMK4 steps in place (see :func:`compiled.rk4_run`).
 
         Runs on the calling thread's core and workspace.
+
+        Joint limits (control issue; free dynamics only): ``lower``, ``upper``
+        (nv - 6,) [rad or m] with +-inf where a joint has none, ``events`` an int8
+        (n_steps, nv - 6) array the loop writes (+1 / -1: the step ended beyond the
+        upper / lower limit), ``limit_mode`` one of ``compiled.LIMIT_IGNORE``,
+        ``LIMIT_STOP`` (:func:`compiled.joint_limit_stop` after each step),
+        ``LIMIT_ERROR`` (stop with status ``compiled.JOINT_LIMIT``).
 
         Returns:
             ``(status, steps_done)``; ``status`` is ``compiled.OK`` or the code of the
@@ -470,9 +482,25 @@ class FastDynamics:
                 points.shape[1] != self._nv - 6):
             raise UVMSError(f"internal: motion arrays of shapes {times.shape}, {points.shape}")
         work = self.workspace()
+        if limit_mode == compiled.LIMIT_IGNORE:
+            status, done = compiled.rk4_run(work.handle, q, v, step0, h, n_steps, tau, thrust,
+                                            times, points, max_speed, work.ws, self._floats,
+                                            self._ints)
+            return int(status), int(done)
+        _check_vector("lower", lower, self._nv - 6)
+        _check_vector("upper", upper, self._nv - 6)
+        if not (type(events) is _ndarray and events.dtype == np.int8  # type: ignore[union-attr]
+                and events.flags.carray  # type: ignore[union-attr]
+                and events.shape == (n_steps, self._nv - 6)  # type: ignore[union-attr]
+                and times.shape[0] == 0
+                and limit_mode in (compiled.LIMIT_STOP, compiled.LIMIT_ERROR)):
+            raise UVMSError(f"internal: joint-limit arguments of rk4_run: events "
+                            f"{getattr(events, 'dtype', type(events).__name__)} "
+                            f"{getattr(events, 'shape', '')}, mode {limit_mode!r}, "
+                            f"{times.shape[0]} motion times")
         status, done = compiled.rk4_run(work.handle, q, v, step0, h, n_steps, tau, thrust,
                                         times, points, max_speed, work.ws, self._floats,
-                                        self._ints)
+                                        self._ints, lower, upper, events, limit_mode)
         return int(status), int(done)
 
 

@@ -1,9 +1,12 @@
 """Simulation: integrators on the manifold, prescribed motions, trajectories."""
 
+from uvms_pin.sim.joint_limits import JOINT_LIMIT_MODES, JointLimitError, JointLimitEvent
 from uvms_pin.sim.motion import JointMotion, MotionError, QuinticWaypoints
 from uvms_pin.sim.replay import model_for_trajectory
 from uvms_pin.sim.sampled_motion import SampledJointMotion
+from uvms_pin.sim.sensors import Noise, SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
+from uvms_pin.sim.simulator import Simulator
 from uvms_pin.sim.trajectory import (
     Trajectory,
     TrajectoryFileError,
@@ -13,6 +16,14 @@ from uvms_pin.sim.trajectory import (
 )
 
 __all__ = [
+    "JOINT_LIMIT_MODES",
+    "JointLimitError",
+    "JointLimitEvent",
+    "Noise",
+    "SensorConfig",
+    "SensorReading",
+    "Sensors",
+    "Simulator",
     "METHODS",
     "JointMotion",
     "MotionError",

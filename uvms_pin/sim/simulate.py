@@ -4,14 +4,28 @@
 configuration manifold and returns a :class:`~uvms_pin.sim.trajectory.Trajectory`
 sampled every ``output_dt``. Two ways to drive the system:
 
-* ``controller(t, q, v) -> tau`` (nv,): the controller hook (torque law); and/or
+* ``controller(t, q, v[, sensors]) -> u``: a controller sampled at the control
+  rate. It is called **exactly once per control period** (``control_dt``, default
+  ``dt``), at the period's start, with the time, the state and (when it takes a
+  fourth argument) the :class:`~uvms_pin.sim.sensors.SensorReading`; its output is
+  held over the period (a zero-order hold) by a loop over
+  :meth:`uvms_pin.sim.simulator.Simulator.step` (docs/control.md). ``u`` is the
+  generalized force (nv,) or, with ``actuation="thrusters"``, the thruster
+  commands and joint torques; and/or
   ``thrust(t, q, v) -> [R_C0; T_C0]`` (6,) or a constant (6,), the thruster
-  resultant in the vehicle frame (eq. 40.11).
+  resultant in the vehicle frame (eq. 40.11) (with a controller, also sampled once
+  per control period).
 * ``motion``: a prescribed joint trajectory (positions, velocities and
   accelerations of time, see :mod:`uvms_pin.sim.motion`). The joints follow it
   exactly; the vehicle floats free under the partial dynamics
   (:meth:`uvms_pin.UVMS.prescribed_joint_dynamics`); ``tau`` records the joint
   torques that realize the motion.
+
+Joint limits (:mod:`uvms_pin.sim.joint_limits`): ``joint_limits="stop"`` (an
+inelastic stop after each step), ``"error"`` or ``"ignore"`` (this function's
+default, as before limits existed; the Simulator's default is ``"stop"``); a
+prescribed motion and the ``"adaptive"`` method ignore them. Contact onsets are in
+``trajectory.joint_limit_events``.
 
 A diverging run (non-finite state, or a speed above ``max_speed``) stops with a
 :class:`~uvms_pin.errors.SimulationError` that says when and in which state, and
@@ -22,6 +36,7 @@ carries the trajectory computed so far (``error.trajectory``). Ctrl-C raises
 from __future__ import annotations
 
 import hashlib
+import inspect
 import math
 from collections.abc import Callable
 from typing import Any
@@ -31,12 +46,22 @@ from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
 from uvms_pin._arrays import as_float_array, as_vector
+from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
+from uvms_pin.sim.joint_limits import (
+    JOINT_LIMIT_MODES,
+    ContactTracker,
+    limit_arrays,
+    limit_error,
+    stop_at_limits,
+)
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
 from uvms_pin.sim.sampled_motion import SampledJointMotion
+from uvms_pin.sim.sensors import SensorConfig
+from uvms_pin.sim.simulator import Simulator
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
 
@@ -214,6 +239,148 @@ class _Run:
         })
 
 
+_LIMIT_MODE = {"ignore": compiled.LIMIT_IGNORE, "stop": compiled.LIMIT_STOP,
+               "error": compiled.LIMIT_ERROR}
+
+
+class _Limits:
+    """Joint limits of the fixed-step loop without a controller (compiled and Python)."""
+
+    def __init__(self, uvms: UVMS, mode: str, h: float):
+        self.uvms = uvms
+        self.h = h
+        self.lower, self.upper = limit_arrays(uvms.joint_lower_limits, uvms.joint_upper_limits)
+        nd = uvms.nv - 6
+        finite = bool(np.any(np.isfinite(self.lower)) or np.any(np.isfinite(self.upper)))
+        self.mode = _LIMIT_MODE[mode] if finite and nd else compiled.LIMIT_IGNORE
+        self.tracker = ContactTracker(uvms.joint_names, h)
+        self.json: list[dict[str, object]] = []
+        self._buffer = np.zeros((_CHUNK, nd), dtype=np.int8)
+
+    def arguments(self, n: int) -> dict[str, Any]:
+        """Keyword arguments of ``FastDynamics.rk4_run`` for n steps."""
+        if self.mode == compiled.LIMIT_IGNORE:
+            return {}
+        self._buffer[:n] = 0
+        return {"lower": self.lower, "upper": self.upper, "events": self._buffer[:n],
+                "limit_mode": self.mode}
+
+    def _record(self, rows: NDArray[np.int8], k0: int) -> None:
+        before = len(self.tracker.events)
+        self.tracker.note(rows, k0)
+        self.json.extend(e.to_json() for e in self.tracker.events[before:])
+
+    def note(self, k0: int, done: int, status: int, q: FloatArray) -> None:
+        """Events of a compiled call from step k0; raise for ``"error"``."""
+        if self.mode == compiled.LIMIT_IGNORE:
+            return
+        hit = status == compiled.JOINT_LIMIT
+        self._record(self._buffer[: done + hit], k0)
+        if hit:
+            raise limit_error(self.uvms.joint_names, self._buffer[done], q, self.lower,
+                              self.upper, (k0 + done + 1) * self.h)
+
+    def python_step(self, k: int, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The limits after a Python step ending at step k (same as the compiled loop)."""
+        if self.mode == compiled.LIMIT_IGNORE:
+            return q, v
+        row = np.zeros(self.uvms.nv - 6, dtype=np.int8)
+        if self.mode == compiled.LIMIT_STOP:
+            clamped = q.copy()
+            clamped[7:] = np.clip(q[7:], self.lower, self.upper)
+            if np.any(clamped[7:] >= self.upper) or np.any(clamped[7:] <= self.lower):
+                q, v, row = stop_at_limits(q, v, self.uvms.mass_matrix(clamped), self.lower,
+                                           self.upper)
+        else:
+            row[q[7:] > self.upper] = 1
+            row[q[7:] < self.lower] = -1
+            if row.any():
+                raise limit_error(self.uvms.joint_names, row, q, self.lower, self.upper,
+                                  k * self.h)
+        self._record(row[None, :], k - 1)
+        return q, v
+
+
+def _takes_sensors(controller: Callable[..., ArrayLike]) -> bool:
+    """True when ``controller`` accepts a fourth positional argument (the sensors)."""
+    try:
+        inspect.signature(controller).bind(0.0, None, None, None)
+    except TypeError:
+        return False
+    except ValueError:  # no signature (a builtin): the three-argument form
+        return False
+    return True
+
+
+def _simulate_controlled(
+    uvms: UVMS, q: FloatArray, v: FloatArray, duration: float, run: _Run, *, dt: float,
+    control_dt: float | None, spacing: float, max_speed: float, progress: bool,
+    notes: dict[str, Any] | None, joint_limits: str, actuation: str,
+    sensors: SensorConfig | None,
+) -> Trajectory:
+    """``simulate`` with a controller: a loop over :meth:`Simulator.step`.
+
+    The controller is called once per control period, at its start; the period is
+    ``control_dt`` (default dt) shortened so that a whole number of periods makes
+    the duration, and dt with it so that a whole number of steps makes a period.
+    """
+    period = _check_positive("control_dt", control_dt if control_dt is not None else dt)
+    substeps = round(period / dt)
+    if substeps < 1 or abs(period / dt - substeps) > 1e-9 * period / dt:
+        raise SimulationError(f"control_dt {period:g} s must be a whole multiple of dt "
+                              f"{dt:g} s")
+    n_periods = max(1, math.ceil(duration / period - 1e-9))
+    period = duration / n_periods
+    every = max(1, round(spacing / period))
+    sim = Simulator(uvms, dt=period / substeps, control_dt=period, q0=q, v0=v,
+                    joint_limits=joint_limits, actuation=actuation, sensors=sensors,
+                    max_speed=max_speed, record_every=every, notes=notes)
+    controller = run.controller
+    assert controller is not None
+    four = _takes_sensors(controller)
+    n_u = sim.n_controls
+    name = "controller(t, q, v, sensors)" if four else "controller(t, q, v)"
+    bar = tqdm(total=duration, unit="s", desc="simulate", disable=not progress, leave=False,
+               bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+    t = 0.0
+    try:
+        for _ in range(n_periods):
+            t = sim.t
+            q, v = sim.q, sim.v
+            out = controller(t, q, v, sim.sensors()) if four else controller(t, q, v)
+            u = as_float_array(name, out)
+            if u.shape != (n_u,):
+                raise StateError(f"{name} must return {n_u} numbers, got shape {u.shape}")
+            if run.thrust is not None and actuation == "generalized":
+                u = u.copy()
+                u[:6] += run._thrust(t, q, v)
+            sim.step(u)
+            bar.update(sim.t - bar.n)
+        return sim.trajectory()
+    except KeyboardInterrupt as exc:
+        raise SimulationInterrupted(f"interrupted at t = {t:.6g} s", time=t,
+                                    trajectory=_partial(sim)) from exc
+    except (SimulationError, UVMSError, FloatingPointError, np.linalg.LinAlgError) as exc:
+        partial = _partial(sim)
+        if isinstance(exc, SimulationError) and exc.time is not None:
+            raise type(exc)(str(exc), time=exc.time, trajectory=partial) from exc
+        raise SimulationError(
+            f"the simulation failed at t = {t:.6g} s: {exc}; "
+            f"q = {np.array2string(sim.q, precision=4)}, "
+            f"v = {np.array2string(sim.v, precision=4)}", time=t, trajectory=partial,
+        ) from exc
+    finally:
+        bar.close()
+
+
+def _partial(sim: Simulator) -> Trajectory | None:
+    """What a failed run recorded (its samples before the failure), or None."""
+    try:
+        return sim.trajectory(include_current=False)
+    except (UVMSError, FloatingPointError, np.linalg.LinAlgError):
+        return None
+
+
 def simulate(
     uvms: UVMS,
     q0: ArrayLike,
@@ -232,6 +399,10 @@ def simulate(
     progress: bool = False,
     notes: dict[str, Any] | None = None,
     max_samples: int | None = None,
+    control_dt: float | None = None,
+    joint_limits: str | None = None,
+    actuation: str = "generalized",
+    sensors: SensorConfig | None = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -241,7 +412,10 @@ def simulate(
         v0: Initial velocity (nv,); None for rest. With a motion, its joint part is
             replaced by the prescription.
         duration: Simulated time [s], > 0.
-        controller: Torque law ``tau(t, q, v)`` (nv,) [N, N m].
+        controller: Controller ``u(t, q, v)`` or ``u(t, q, v, sensors)``, called once
+            per control period at its start, its output held over the period: the
+            generalized force (nv,) [N, N m], or with ``actuation="thrusters"`` the
+            thruster commands then the joint torques. Needs ``method="rk4"``.
         thrust: Thruster resultant ``[R_C0; T_C0]`` in {0} [N, N m]: a callable
             ``(t, q, v) -> (6,)`` or a constant (6,); added to the vehicle part.
         motion: Prescribed joint motion (see :mod:`uvms_pin.sim.motion`).
@@ -258,6 +432,17 @@ def simulate(
         notes: Extra JSON-serializable metadata stored in the trajectory.
         max_samples: Most output samples; default :data:`uvms_pin.limits.MAX_SAMPLES`
             (``UVMS_MAX_SAMPLES``), checked before the run starts.
+        control_dt: Control period [s] of a controller, a whole multiple of ``dt``
+            (default ``dt``); ``output_dt`` is then rounded to a multiple of it.
+        joint_limits: ``"stop"``, ``"ignore"`` or ``"error"`` (``"rk4"`` runs of free
+            dynamics only; a prescribed motion or ``"adaptive"`` ignore limits).
+            Default ``"ignore"``, this function's behaviour before limits existed (the
+            energy and order checks of the physics suites rely on it);
+            :class:`~uvms_pin.sim.simulator.Simulator` stops by default.
+        actuation: What a controller returns: ``"generalized"`` (tau) or
+            ``"thrusters"`` (commands + joint torques, for a model with thrusters).
+        sensors: Sensor mounting and noise of the readings a 4-argument controller
+            gets (default: at the vehicle origin, no noise).
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -270,6 +455,18 @@ def simulate(
     """
     if method not in METHODS:
         raise SimulationError(f"method must be one of {METHODS}, got {method!r}")
+    if joint_limits is not None and joint_limits not in JOINT_LIMIT_MODES:
+        raise SimulationError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
+                              f"{joint_limits!r}")
+    stops_possible = method == "rk4" and motion is None
+    if joint_limits is None:
+        joint_limits = "ignore"
+    elif joint_limits != "ignore" and not stops_possible:
+        raise SimulationError(f"joint_limits={joint_limits!r} needs method='rk4' and no "
+                              "prescribed motion; use joint_limits='ignore'")
+    if controller is not None and method != "rk4":
+        raise SimulationError("a controller is sampled at the control rate by the fixed-step "
+                              "loop: use method='rk4' (with control_dt)")
     duration = _check_positive("duration", duration)
     dt = _check_positive("dt", dt)
     q = uvms.check_configuration(q0)
@@ -282,16 +479,25 @@ def simulate(
     wanted = duration / max(spacing, dt if method == "rk4" else spacing) + 2.0
     MAX_SAMPLES.check(math.ceil(wanted) if math.isfinite(wanted) else 2**63, SimulationError,
                       f"a {duration:g} s run sampled every {spacing:g} s: ", max_samples)
+    if controller is not None:
+        return _simulate_controlled(
+            uvms, q, v, duration, run, dt=dt, control_dt=control_dt, spacing=spacing,
+            max_speed=max_speed, progress=progress, notes=notes, joint_limits=joint_limits,
+            actuation=actuation, sensors=sensors)
     if method == "rk4":
         every = max(1, round(spacing / dt))
         n_steps = max(1, math.ceil(duration / dt - 1e-9))
         h = duration / n_steps
+        limits = _Limits(uvms, joint_limits, h)
     else:
         out = spacing
         n_out = max(1, math.ceil(duration / out - 1e-9))
         t_out = np.linspace(0.0, duration, n_out + 1)
 
-    meta = trajectory_meta(uvms, method=method, dt=dt, notes=notes or {})
+    meta = trajectory_meta(uvms, method=method, dt=dt, notes=notes or {},
+                           joint_limits=joint_limits)
+    if method == "rk4":
+        meta["joint_limit_events"] = limits.json  # filled as the run goes
     bar = tqdm(total=duration, unit="s", desc="simulate", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
     t = 0.0
@@ -307,7 +513,9 @@ def simulate(
                     # Ctrl-C and the progress bar are served)
                     stop = min(n_steps, (k // every + 1) * every, k + _CHUNK)
                     q, v = q.copy(), v.copy()  # the loop works in place; samples keep theirs
-                    status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed)
+                    status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed,
+                                                      **limits.arguments(stop - k))
+                    limits.note(k, done, status, q)
                     k += done
                     t = k * h
                 # the Python step: without a plan, and for a step the compiled loop
@@ -318,6 +526,7 @@ def simulate(
                     t = k * h
                     q, v = run.constrain(t, q, v)
                     run.check(t, q, v)
+                    q, v = limits.python_step(k, q, v)
                 if k % every == 0 or k == n_steps:
                     run.record(t, q, v)
                     bar.update(t - bar.n)

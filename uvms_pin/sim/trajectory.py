@@ -52,7 +52,8 @@ _META_TYPES: dict[str, tuple[type, ...]] = {
     "urdf_path": (str, type(None)), "urdf_sha256": (str,), "urdf_text": (str,),
     "joint_names": (list,), "locked_joints": (dict,), "nq": (int,), "nv": (int,),
     "fluid": (dict,), "hydro": (dict,), "notes": (dict,), "method": (str,),
-    "dt": (int, float), "sweep": (dict,),
+    "dt": (int, float), "sweep": (dict,), "control_dt": (int, float), "joint_limits": (str,),
+    "joint_limit_events": (list,),
 }
 """Types of the metadata entries the library reads (others are kept as they are)."""
 
@@ -143,6 +144,12 @@ def _parse_meta(path: Path, member: np.ndarray) -> dict[str, Any]:
     if not (isinstance(current, list) and len(current) == 3 and all(map(_is_number, current))):
         raise TrajectoryFileError(f"{label}: fluid 'current' is {current!r}, expected three "
                                   "finite numbers [m/s]")
+    for k, event in enumerate(meta.get("joint_limit_events", [])):
+        if not (isinstance(event, dict) and set(event) == {"joint", "side", "time"}
+                and isinstance(event["joint"], str) and event["side"] in ("upper", "lower")
+                and _is_number(event["time"])):
+            raise TrajectoryFileError(f"{label}: joint_limit_events[{k}] is {event!r}, expected "
+                                      "{'joint': name, 'side': 'upper' or 'lower', 'time': s}")
     return meta
 
 
@@ -220,6 +227,15 @@ class Trajectory:
     def joint_names(self) -> tuple[str, ...]:
         """Joint names of q[7:] (from meta)."""
         return tuple(self.meta.get("joint_names", ()))
+
+    @property
+    def joint_limit_events(self) -> list[tuple[str, str, float]]:
+        """Joint-limit contact onsets ``(joint, side, time [s])`` (from meta).
+
+        Empty for files written before joint limits were simulated.
+        """
+        return [(e["joint"], e["side"], float(e["time"]))
+                for e in self.meta.get("joint_limit_events", [])]
 
     @property
     def position_W(self) -> FloatArray:

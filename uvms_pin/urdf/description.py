@@ -43,6 +43,7 @@ from uvms_pin.urdf.numbers import (
 )
 from uvms_pin.urdf.safe_xml import URDFSource
 from uvms_pin.urdf.text_form import attribute_or_text
+from uvms_pin.urdf.thrusters import ThrusterSpec, parse_thrusters
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",
@@ -205,6 +206,8 @@ class URDFDescription:
         mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
         mesh_dirs: Folders given by the user for relative mesh paths.
         continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
+        thrusters: The ``<thruster>`` elements (:mod:`uvms_pin.urdf.thrusters`), in
+            document order.
     """
 
     source: URDFSource
@@ -217,6 +220,7 @@ class URDFDescription:
     mesh_volume: str = "mesh"
     mesh_dirs: tuple[str, ...] = ()
     continuous_unlimited: bool = False
+    thrusters: tuple[ThrusterSpec, ...] = ()
 
 
 class _Context:
@@ -789,8 +793,9 @@ def parse_description(
         stack.extend(c for c in children.get(link, []) if c not in seen)
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
+    thrusters = parse_thrusters(root, list(links), ctx.label)
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
-                           paths, mesh_volume, dirs, continuous_unlimited)
+                           paths, mesh_volume, dirs, continuous_unlimited, thrusters)
 
 
 def resolve_locked_joints(

@@ -1,0 +1,340 @@
+"""A step loop at the control rate: ``Simulator.step(u)`` holds u over one control period.
+
+``sim = Simulator(uvms, dt=0.001, control_dt=0.01, q0=..., v0=...)``; each
+``sim.step(u)`` advances ``control_dt`` with ``u`` held constant (a zero-order
+hold) over ``control_dt / dt`` RKMK4 steps of ``dt`` run in compiled code
+(:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run`), and returns the new
+``(q, v)``. Semantics (docs/control.md):
+
+* ``u`` is the generalized force ``tau`` (nv,) [N, N m] (``actuation="generalized"``),
+  or, for a model with thrusters (``actuation="thrusters"``, their default), the
+  thruster commands followed by the joint torques (n_thrusters + nv - 6,). Commands
+  are clipped to each thruster's ``[min_thrust_cmd, max_thrust_cmd]`` and turned
+  into forces by its thrust curve; ``tau = B(q_k) f + [0; joint torques]`` with
+  ``B`` :meth:`uvms_pin.UVMS.thruster_generalized_matrix` at the period's start.
+  The held quantity is this tau (for thrusters on the vehicle link B is constant,
+  so this is exactly a hold of the forces).
+* joint limits (:mod:`uvms_pin.sim.joint_limits`): ``"stop"`` (default, an
+  inelastic stop after every integrator step), ``"ignore"`` or ``"error"``; each
+  contact onset is a :class:`~uvms_pin.sim.joint_limits.JointLimitEvent` in
+  :attr:`Simulator.events` and in the trajectory.
+* the trajectory (:meth:`Simulator.trajectory`, the same files as
+  :func:`~uvms_pin.sim.simulate.simulate`) has one sample at the start of every
+  ``record_every``-th control period, with the tau held from it, plus the final
+  state (with the last tau); its accelerations and forces are computed when it is
+  built, not in the loop.
+* :meth:`Simulator.sensors` reads the sensors (:mod:`uvms_pin.sim.sensors`) at the
+  current state, with the acceleration under the last held tau (what the IMU felt
+  just before now; zero tau before the first step).
+
+A Simulator holds one state: it is not meant to be stepped from several threads
+at once (its methods take a lock, so concurrent calls are serialized and safe).
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uvms_pin._arrays import as_vector
+from uvms_pin.dynamics import compiled
+from uvms_pin.dynamics.options import TERMS
+from uvms_pin.errors import SimulationError
+from uvms_pin.sim.integrators import rkmk4_step
+from uvms_pin.sim.joint_limits import (
+    JOINT_LIMIT_MODES,
+    ContactTracker,
+    JointLimitEvent,
+    limit_arrays,
+    limit_error,
+    stop_at_limits,
+)
+from uvms_pin.sim.sensors import SensorConfig, SensorReading, Sensors
+from uvms_pin.sim.trajectory import Trajectory
+from uvms_pin.system import UVMS
+from uvms_pin.urdf.thrusters import ThrusterBank
+
+__all__ = ["Simulator", "ACTUATIONS", "INTEGRATORS"]
+
+FloatArray = NDArray[np.float64]
+
+ACTUATIONS = ("generalized", "thrusters")
+"""What ``u`` is: the generalized force, or thruster commands + joint torques."""
+
+INTEGRATORS = ("rk4",)
+"""Integrators of the step loop (the compiled fixed-step RKMK4)."""
+
+_MODE = {"ignore": compiled.LIMIT_IGNORE, "stop": compiled.LIMIT_STOP,
+         "error": compiled.LIMIT_ERROR}
+
+
+def _positive(name: str, value: float) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise SimulationError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(x) and x > 0.0):
+        raise SimulationError(f"{name} must be finite and > 0, got {value!r}")
+    return x
+
+
+class Simulator:
+    """The UVMS as a controller testbed (module docstring).
+
+    Args:
+        uvms: The system.
+        dt: Integrator step [s].
+        control_dt: Control period [s], a whole multiple of dt (default dt).
+        integrator: ``"rk4"`` (compiled RKMK4).
+        q0: Initial configuration (default ``uvms.neutral()``).
+        v0: Initial velocity (default rest).
+        joint_limits: ``"stop"``, ``"ignore"`` or ``"error"``.
+        actuation: ``"generalized"`` or ``"thrusters"`` (default: thrusters when the
+            model has some).
+        sensors: Sensor mounting and noise (default: at the vehicle origin, no noise).
+        max_speed: Largest accepted |v| entry [m/s or rad/s] before the run counts
+            as diverged.
+        record_every: Record a trajectory sample every this many control periods
+            (0: record nothing).
+        notes: Extra JSON-serializable metadata for the trajectory.
+    """
+
+    def __init__(
+        self,
+        uvms: UVMS,
+        dt: float = 0.001,
+        control_dt: float | None = None,
+        integrator: str = "rk4",
+        q0: ArrayLike | None = None,
+        v0: ArrayLike | None = None,
+        *,
+        joint_limits: str = "stop",
+        actuation: str | None = None,
+        sensors: SensorConfig | None = None,
+        max_speed: float = 1.0e3,
+        record_every: int = 1,
+        notes: dict[str, Any] | None = None,
+    ):
+        if integrator not in INTEGRATORS:
+            raise SimulationError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+        if joint_limits not in JOINT_LIMIT_MODES:
+            raise SimulationError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
+                                  f"{joint_limits!r}")
+        actuation = actuation if actuation is not None else (
+            "thrusters" if uvms.thrusters else "generalized")
+        if actuation not in ACTUATIONS:
+            raise SimulationError(f"actuation must be one of {ACTUATIONS}, got {actuation!r}")
+        if actuation == "thrusters" and not uvms.thrusters:
+            raise SimulationError(f"actuation='thrusters': model "
+                                  f"'{uvms.description.robot_name}' has no thrusters")
+        self.uvms = uvms
+        self.dt = _positive("dt", dt)
+        self.control_dt = _positive("control_dt", control_dt if control_dt is not None else dt)
+        ratio = self.control_dt / self.dt
+        self.substeps = round(ratio)
+        if self.substeps < 1 or abs(ratio - self.substeps) > 1e-9 * ratio:
+            raise SimulationError(f"control_dt {self.control_dt:g} s must be a whole multiple "
+                                  f"of dt {self.dt:g} s (ratio {ratio:.12g})")
+        self.max_speed = _positive("max_speed", max_speed)
+        if isinstance(record_every, bool) or not isinstance(record_every, int) or (
+                record_every < 0):
+            raise SimulationError(f"record_every must be an integer >= 0, got {record_every!r}")
+        self.record_every = record_every
+        self.joint_limits = joint_limits
+        self.actuation = actuation
+        self.notes = dict(notes or {})
+        nd = uvms.nv - 6
+        self.n_joints = nd
+        self._lower, self._upper = limit_arrays(uvms.joint_lower_limits,
+                                                uvms.joint_upper_limits)
+        has_limits = bool(np.any(np.isfinite(self._lower)) or np.any(np.isfinite(self._upper)))
+        self._mode = _MODE[joint_limits] if has_limits and nd else compiled.LIMIT_IGNORE
+        self._events_buffer = np.zeros((self.substeps, nd), dtype=np.int8)
+        self._bank = ThrusterBank(uvms.thrusters) if actuation == "thrusters" else None
+        self.n_controls = (len(uvms.thrusters) + nd) if actuation == "thrusters" else uvms.nv
+        self._sensors = Sensors(uvms, sensors)
+        self._zero6 = np.zeros(6)
+        self._no_times = np.zeros(0)
+        self._no_points = np.zeros((0, nd))
+        self._lock = threading.RLock()
+        self.reset(q0, v0)
+
+    # ------------------------------------------------------------------ state
+    def reset(self, q0: ArrayLike | None = None, v0: ArrayLike | None = None) -> None:
+        """Back to t = 0 at (q0, v0) (defaults: neutral, rest); clears records and events."""
+        uvms = self.uvms
+        with self._lock:
+            q = uvms.neutral() if q0 is None else uvms.check_configuration(q0)
+            self._q = np.array(q, dtype=np.float64)
+            self._v = (np.zeros(uvms.nv) if v0 is None
+                       else np.array(as_vector("v0", v0, uvms.nv), dtype=np.float64))
+            self._k = 0  # integrator steps done
+            self._periods = 0
+            self._tau = np.zeros(uvms.nv)
+            self._records: list[tuple[float, FloatArray, FloatArray, FloatArray]] = []
+            self._tracker = ContactTracker(uvms.joint_names, self.dt)
+
+    @property
+    def t(self) -> float:
+        """Simulated time [s]."""
+        return self._k * self.dt
+
+    @property
+    def q(self) -> FloatArray:
+        """Configuration (nq,) (a copy)."""
+        return self._q.copy()
+
+    @property
+    def v(self) -> FloatArray:
+        """Velocity (nv,) (a copy)."""
+        return self._v.copy()
+
+    @property
+    def events(self) -> list[JointLimitEvent]:
+        """Joint-limit contact onsets so far (joint, side, time)."""
+        return list(self._tracker.events)
+
+    @property
+    def tau(self) -> FloatArray:
+        """The generalized force held over the last period [N, N m] (a copy)."""
+        return self._tau.copy()
+
+    # ------------------------------------------------------------- actuation
+    def generalized_force(self, u: ArrayLike | None, q: FloatArray | None = None) -> FloatArray:
+        """Tau (nv,) of a control ``u`` at configuration q (default: the current one)."""
+        uvms = self.uvms
+        if u is None:
+            return np.zeros(uvms.nv)
+        u = as_vector("u", u, self.n_controls)
+        if self._bank is None:
+            return np.array(u, dtype=np.float64)
+        n = len(self._bank.specs)
+        forces = self._bank.forces(u[:n])
+        constant = uvms._thruster_table()[1]
+        B = constant if constant is not None else uvms.thruster_generalized_matrix(
+            self._q if q is None else q)
+        tau = B @ forces
+        tau[6:] += u[n:]
+        return tau
+
+    # ------------------------------------------------------------------ step
+    def step(self, u: ArrayLike | None = None) -> tuple[FloatArray, FloatArray]:
+        """Advance one control period with u held (module docstring); the new (q, v).
+
+        Raises:
+            StateError: for a u of the wrong size or not finite.
+            JointLimitError: with ``joint_limits="error"``, at a step ending beyond a
+                limit (naming the joint, value, limit and time).
+            SimulationError: when the state diverges (non-finite, or faster than
+                max_speed), with ``time``.
+        """
+        with self._lock:
+            tau = self.generalized_force(u)
+            self._tau = tau
+            if self.record_every and self._periods % self.record_every == 0:
+                self._records.append((self.t, self._q.copy(), self._v.copy(), tau))
+            self._periods += 1
+            self._advance(tau, self.substeps)
+            return self._q.copy(), self._v.copy()
+
+    def _advance(self, tau: FloatArray, n: int) -> None:
+        fast = self.uvms._fast
+        q, v = self._q, self._v
+        events = self._events_buffer
+        while n > 0:
+            events[:n] = 0
+            status, done = fast.rk4_run(
+                q, v, self._k, self.dt, n, tau, self._zero6, self._no_times, self._no_points,
+                self.max_speed, lower=self._lower, upper=self._upper,
+                events=events[:n] if self._mode != compiled.LIMIT_IGNORE else None,
+                limit_mode=self._mode)
+            self._note_events(events[: done + (status == compiled.JOINT_LIMIT)], self._k)
+            self._k += done
+            n -= done
+            if status == compiled.OK:
+                return
+            if status == compiled.JOINT_LIMIT:
+                self._k += 1
+                self._raise_limit(events[done])
+            self._python_step(tau)  # refused by the compiled loop: same errors, or normalize
+            n -= 1
+
+    def _python_step(self, tau: FloatArray) -> None:
+        """One RKMK4 step in Python (the compiled loop refused it), then the limits."""
+        uvms = self.uvms
+
+        def f(t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray,
+                                                              FloatArray]:
+            return q, v, uvms.forward_dynamics(q, v, tau)
+
+        q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
+        self._k += 1
+        total = float(np.sum(q) + np.sum(v))
+        if not math.isfinite(total) or float(np.abs(v).max()) > self.max_speed:
+            raise SimulationError(
+                f"the simulation diverged at t = {self.t:.6g} s (non-finite state or speed "
+                f"above max_speed {self.max_speed:g}); q = {np.array2string(q, precision=4)}",
+                time=self.t)
+        q = uvms.check_configuration(q)
+        row = np.zeros(self.n_joints, dtype=np.int8)
+        if self._mode == compiled.LIMIT_STOP:
+            clamped = q.copy()
+            clamped[7:] = np.clip(q[7:], self._lower, self._upper)
+            q, v, row = stop_at_limits(q, v, uvms.mass_matrix(clamped), self._lower,
+                                       self._upper)
+        elif self._mode == compiled.LIMIT_ERROR:
+            row[q[7:] > self._upper] = 1
+            row[q[7:] < self._lower] = -1
+            if row.any():
+                self._q[:], self._v[:] = q, v
+                self._raise_limit(row)
+        self._note_events(row[None, :], self._k - 1)
+        self._q[:], self._v[:] = q, v
+
+    def _note_events(self, rows: NDArray[np.int8], k0: int) -> None:
+        self._tracker.note(rows, k0)
+
+    def _raise_limit(self, row: NDArray[np.int8]) -> None:
+        raise limit_error(self.uvms.joint_names, row, self._q, self._lower, self._upper,
+                          self.t, self.trajectory() if self._records else None)
+
+    # --------------------------------------------------------------- outputs
+    def sensors(self) -> SensorReading:
+        """Sensor reading at the current state (the acceleration under the last held tau)."""
+        with self._lock:
+            a = self.uvms.forward_dynamics(self._q, self._v, self._tau)
+            return self._sensors.read(self.t, self._q, self._v, a)
+
+    def trajectory(self, include_current: bool = True) -> Trajectory:
+        """The recorded samples (and the current state) as a :class:`Trajectory`.
+
+        Args:
+            include_current: Append the current state (with the last held tau) when
+                it is not the last record; always when nothing was recorded.
+        """
+        from uvms_pin.sim.simulate import trajectory_meta
+
+        uvms = self.uvms
+        with self._lock:
+            records = list(self._records)
+            if not records or (include_current and records[-1][0] < self.t):
+                records.append((self.t, self._q.copy(), self._v.copy(), self._tau.copy()))
+            samples = []
+            for t, q, v, tau in records:
+                a = uvms.forward_dynamics(q, v, tau)
+                samples.append({
+                    "t": t, "q": q, "v": v, "a": a, "tau": tau,
+                    "forces": uvms.hydro_generalized_forces(q, v, a),
+                    "kinetic_energy": uvms.kinetic_energy(q, v),
+                    "potential_energy": uvms.potential_energy(q),
+                })
+            meta = trajectory_meta(
+                uvms, method="rk4", dt=self.dt, notes=self.notes, control_dt=self.control_dt,
+                joint_limits=self.joint_limits,
+                joint_limit_events=[e.to_json() for e in self.events])
+            return Trajectory.from_samples(samples, meta, (*TERMS, "total"))
+
