@@ -215,6 +215,18 @@ def cmd_urdf(args: argparse.Namespace) -> int:
     from uvms_pin.description import get_preset, preset_to_urdf, write_urdf
 
     preset = get_preset(args.preset)
+    if args.thrusters is not None:
+        from uvms_pin._files import atomic_write_text
+        from uvms_pin.description.thruster_layouts import add_thrusters, thruster_layout
+
+        text = add_thrusters(preset_to_urdf(preset), thruster_layout(args.thrusters))
+        if args.output in (None, "-"):
+            sys.stdout.write(text)
+        else:
+            path = atomic_write_text(Path(args.output), text)
+            print(f"wrote {path} (preset '{preset.name}', thrusters '{args.thrusters}')",
+                  file=sys.stderr)
+        return 0
     if args.output in (None, "-"):
         sys.stdout.write(preset_to_urdf(preset))
     else:
@@ -483,6 +495,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="preset name, one of: "
                         + ", ".join(sorted([*PRESETS, BLUEROV2_PRESET_NAME]))
                         + " (default: %(default)s)")
+    p.add_argument("--thrusters", default=None, choices=("paper-4", "bluerov2-heavy-8"),
+                   help="add a thruster layout on the vehicle link, one of: paper-4 (an "
+                        "assumed 4-T200 layout for the paper's box vehicle), bluerov2-heavy-8 "
+                        "(docs/control.md; default: the preset's own thrusters)")
     p.add_argument("-o", "--output", type=_output_file_or_stdout, default=None,
                    help="output file (default: stdout; '-': stdout)")
     p.set_defaults(handler=cmd_urdf)

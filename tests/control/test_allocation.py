@@ -115,3 +115,14 @@ def test_allocation_errors(bluerov):
         allocate(UVMS.from_urdf(), np.zeros(6))
     with pytest.raises(Exception, match="wrench"):
         allocate(bluerov, [1.0, 2.0])
+
+
+def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
+    from uvms_pin.cli import main
+
+    out = tmp_path / "p4.urdf"
+    assert main(["urdf", "--preset", "paper", "--thrusters", "paper-4", "-o", str(out)]) == 0
+    uvms = UVMS.from_urdf(out)
+    assert [t.name for t in uvms.thrusters] == ["stern_port", "stern_starboard",
+                                                "vertical_port", "vertical_starboard"]
+    assert UVMS.from_urdf().thrusters == ()  # the bundled paper model has none

@@ -27,9 +27,11 @@
 from __future__ import annotations
 
 import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 
 from uvms_pin.description.preset import PresetError
-from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterSpec
+from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterSpec, thruster_xml
 
 __all__ = [
     "KGF",
@@ -38,6 +40,7 @@ __all__ = [
     "bluerov2_heavy_thrusters",
     "paper_four_thrusters",
     "thruster_layout",
+    "add_thrusters",
 ]
 
 KGF = 9.80665
@@ -104,3 +107,16 @@ def thruster_layout(name: str, link: str = "vehicle") -> tuple[ThrusterSpec, ...
     except KeyError:
         raise PresetError(f"unknown thruster layout {name!r}; one of "
                           f"{', '.join(sorted(LAYOUTS))}") from None
+
+
+def add_thrusters(urdf_text: str, specs: Sequence[ThrusterSpec]) -> str:
+    """``urdf_text`` with ``<thruster>`` elements for ``specs`` before ``</robot>``.
+
+    The rest of the text is kept as it is; the loader checks the links exist.
+    """
+    end = urdf_text.rfind("</robot>")
+    if end < 0:
+        raise PresetError("the URDF text has no closing </robot>")
+    lines = "".join("  " + ET.tostring(thruster_xml(s), encoding="unicode") + "\n"
+                    for s in specs)
+    return urdf_text[:end] + lines + urdf_text[end:]
