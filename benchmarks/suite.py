@@ -10,6 +10,9 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
 * the Kane path against the Pinocchio path;
 * the batch API over N random states, per state, against the single call;
 * RK4 steps per second of ``simulate`` against ``mj_step`` with MuJoCo's RK4;
+* the controller loop (``benchmarks/controller_loop.py``): ``Simulator.step`` with a
+  Python controller against the compiled loop, ``mj_step`` in a Python loop as the
+  peer, and the thrust allocation per call;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -40,6 +43,7 @@ from uvms_pin.sim import simulate
 from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
+from .controller_loop import controller_loop_rows
 from .timing import Timing, time_call
 
 __all__ = ["run_suite", "format_table", "main", "add_bench_command"]
@@ -184,6 +188,9 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
                        ratio=steps_per_s / mj_rate)
     rows.append(sim_row)
 
+    say("controller loop (Simulator.step, allocation)")
+    rows.extend(controller_loop_rows(uvms, mj, quick=quick, repeat=repeat, target=target))
+
     say("scaling with the number of links")
     scaling = []
     for n_links in (4, 8) if quick else (4, 8, 16, 32):
@@ -244,6 +251,9 @@ def format_table(results: dict[str, Any]) -> str:
             lines.append(f"{r['name']:<38}{r['steps_per_s']:>10.0f}/s"
                          + (f"{base:>10.0f}/s{r['ratio']:>9.3f}  {r['baseline']} / "
                             f"{r['target']}" if base else f"{'':>12}{'':>9}  {r['target']}"))
+            if "peer_steps_per_s" in r:
+                lines.append(f"{'  peer':<38}{'':>12}{r['peer_steps_per_s']:>10.0f}/s"
+                             f"{r['ratio_to_peer']:>9.3f}  {r['peer']}")
             continue
         base = r.get("baseline_us")
         lines.append(f"{r['name']:<38}{r['us']:>10.2f}us"

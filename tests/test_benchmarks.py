@@ -16,7 +16,9 @@ def test_benchmark_smoke_run(tmp_path, capsys):
     names = [r["name"] for r in results["rows"]]
     for expected in ("forward_dynamics", "inverse_dynamics", "mass_matrix", "nonlinear_effects",
                      "Kane forward_dynamics", "forward_dynamics_batch (per state)",
-                     "simulate RK4 steps/s"):
+                     "simulate RK4 steps/s", "Simulator.step, Python PD, control_dt = 10 dt",
+                     "Simulator.step, Python PD, control_dt = 1 dt",
+                     "allocate, 8 thrusters, within limits", "allocate, 8 thrusters, saturated"):
         assert expected in names
     assert all(r["ratio"] > 0 for r in results["rows"] if "ratio" in r)
     assert [s["links"] for s in results["scaling_links"]] == [4, 8]

@@ -16,12 +16,12 @@ Method (a documented closed form plus an active set, no QP library):
 1. the unconstrained minimizer ``f* = (T^T T + eps I)^-1 T^T w`` (for thrusters on the
    vehicle the matrix ``K = (T^T T + eps I)^-1 T^T`` is computed once); when f* is
    within the limits it is the answer (the usual case, a 6-column matrix product);
-2. otherwise the primal active-set method for a strictly convex QP with bounds
-   (Nocedal & Wright 2006, *Numerical Optimization*, Algorithm 16.3), started from
-   ``clip(f*)`` with the clipped thrusters on their bounds: solve for the free
-   thrusters with the others fixed, step to the first bound met, free a thruster
-   whose multiplier has the wrong sign; it ends in at most a few passes for n <= 8
-   and is exact (KKT to round-off), not an approximation.
+2. otherwise block principal pivoting for bounds (Júdice & Pires 1994; usually 1-3
+   small solves), and, should it cycle, the primal active-set method for a strictly
+   convex QP with bounds (Nocedal & Wright 2006, *Numerical Optimization*, Algorithm
+   16.3), which cannot: solve for the free thrusters with the others fixed, step to
+   the first bound met, free a thruster whose multiplier has the wrong sign. Both
+   end at the exact optimum (KKT to round-off), not an approximation.
 
 The result (:class:`Allocation`) gives the forces [N], the commands through the
 thrust curves where given, the achieved wrench ``T f`` and whether a limit bound.
@@ -65,8 +65,10 @@ class Allocation:
             itself without one), (n,).
         wrench: Achieved wrench ``T(q) forces`` in {0} [N, N m], (6,).
         requested: The wanted wrench in {0} [N, N m], (6,).
-        saturated: True when a force limit bound (the unconstrained solution was
-            outside the limits); then ``wrench`` is the closest reachable one.
+        saturated: True when a thruster ends on a force limit: the least-force
+            solution was outside the limits. With spare thrusters (8 for 6
+            directions) the wrench may still be met exactly by another split;
+            otherwise ``wrench`` is the closest reachable one (see ``residual``).
         at_limit: Which thrusters end on a limit, (n,) bool.
     """
 
@@ -127,15 +129,51 @@ class Allocator:
             H, K = self._factors(T)
         f = K @ w
         lo, hi = self.lower, self.upper
-        saturated = bool(((f < lo) | (f > hi)).any())
-        if saturated:
-            f = _box_qp(H, T.T @ w, lo, hi, f)
+        if ((f < lo) | (f > hi)).any():
+            g = T.T @ w
+            f = _block_pivoting(H, g, lo, hi, f)
+            if f is None:  # no convergence in its pass limit: the monotone method
+                f = _box_qp(H, g, lo, hi, K @ w)
         at_limit = (f <= lo) | (f >= hi)
-        return Allocation(f, self.commands(f), T @ f, w.copy(), saturated, at_limit)
+        return Allocation(f, self.commands(f), T @ f, w.copy(), bool(at_limit.any()),
+                          at_limit)
 
     def commands(self, forces: FloatArray) -> FloatArray:
         """Commands of thruster forces [N] (inverse thrust curves), within the limits."""
         return self.bank.commands(forces)
+
+
+def _block_pivoting(H: FloatArray, g: FloatArray, lo: FloatArray, hi: FloatArray,
+                    f_free: FloatArray) -> FloatArray | None:
+    """The box QP by block principal pivoting, or None after ``3 n`` passes.
+
+    Júdice & Pires (1994), "A block principal pivoting algorithm for large-scale
+    strictly monotone linear complementarity problems", for bounds: guess which
+    thrusters sit on which bound, solve for the others, then move every free one
+    outside its limits onto it and free every bound one whose multiplier has the
+    wrong sign, all at once. Usually 1-3 passes; it can cycle, hence the limit (the
+    caller then runs :func:`_box_qp`, which cannot).
+    """
+    at_lo = f_free < lo
+    at_hi = f_free > hi
+    f = np.empty_like(g)
+    for _ in range(3 * g.shape[0]):
+        free = ~(at_lo | at_hi)
+        f[at_lo] = lo[at_lo]
+        f[at_hi] = hi[at_hi]
+        if free.any():
+            fixed = ~free
+            rhs = g[free] - H[np.ix_(free, fixed)] @ f[fixed]
+            f[free] = np.linalg.solve(H[np.ix_(free, free)], rhs)
+        grad = H @ f - g
+        below = free & (f < lo)
+        above = free & (f > hi)
+        release = (at_lo & (grad < 0.0)) | (at_hi & (grad > 0.0))
+        if not (below.any() or above.any() or release.any()):
+            return f
+        at_lo = (at_lo & ~release) | below
+        at_hi = (at_hi & ~release) | above
+    return None
 
 
 def _box_qp(H: FloatArray, g: FloatArray, lo: FloatArray, hi: FloatArray,
