@@ -30,16 +30,6 @@ DT = 0.001
 """Integrator step of the loop rows [s] (the issue's example)."""
 
 
-def _rate(run: Callable[[], int], repeat: int) -> tuple[float, float, float]:
-    """(median, low, high) integrator steps per second of ``run`` (returns its steps)."""
-    rates = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        steps = run()
-        rates.append(steps / (time.perf_counter() - start))
-    return float(np.median(rates)), float(min(rates)), float(max(rates))
-
-
 def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
                          repeat: int, target: float) -> list[dict[str, Any]]:
     """The rows (see the module docstring); ``mj`` is (model, data) of the peer or None."""
@@ -73,11 +63,8 @@ def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
             return n_steps
         return run
 
-    compiled_loop()
-    stepped(1)()  # warm-up (compilation, caches)
-    base = _rate(compiled_loop, runs)
-    rows: list[dict[str, Any]] = []
-    peer = None
+    runners: dict[str, Callable[[], int]] = {
+        "compiled": compiled_loop, "step10": stepped(10), "step1": stepped(1)}
     if mj is not None:
         import mujoco
 
@@ -94,19 +81,32 @@ def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
                 mujoco.mj_step(mj_model, mj_data)
             return n_steps
 
-        mj_loop()
-        peer = _rate(mj_loop, runs)
+        runners["mujoco"] = mj_loop
+    for run in runners.values():  # warm-up (compilation, caches)
+        run()
+    # interleaved, so that a shared machine's load falls on all alike
+    samples: dict[str, list[float]] = {name: [] for name in runners}
+    for _ in range(runs):
+        for name, run in runners.items():
+            start = time.perf_counter()
+            steps = run()
+            samples[name].append(steps / (time.perf_counter() - start))
+    rate = {name: float(np.median(x)) for name, x in samples.items()}
+    rows: list[dict[str, Any]] = []
     for substeps, goal in ((10, ">= 0.7x"), (1, ">= 0.3x")):
-        ours = _rate(stepped(substeps), runs)
+        ours = samples[f"step{substeps}"]
         row: dict[str, Any] = {
             "name": f"Simulator.step, Python PD, control_dt = {substeps} dt",
-            "steps_per_s": ours[0], "spread_steps_per_s": [ours[1], ours[2]],
-            "baseline": "compiled rk4_run, no controller", "baseline_steps_per_s": base[0],
-            "ratio": ours[0] / base[0], "target": goal, "dt": DT,
+            "steps_per_s": rate[f"step{substeps}"],
+            "spread_steps_per_s": [min(ours), max(ours)],
+            "baseline": "compiled rk4_run, no controller",
+            "baseline_steps_per_s": rate["compiled"],
+            "ratio": rate[f"step{substeps}"] / rate["compiled"], "target": goal, "dt": DT,
         }
-        if peer is not None:
+        if "mujoco" in rate:
             row.update(peer="mujoco.mj_step (RK4) + Python PD per step",
-                       peer_steps_per_s=peer[0], ratio_to_peer=ours[0] / peer[0])
+                       peer_steps_per_s=rate["mujoco"],
+                       ratio_to_peer=rate[f"step{substeps}"] / rate["mujoco"])
         rows.append(row)
 
     rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
@@ -118,3 +118,41 @@ def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
         rows.append({"name": f"allocate, 8 thrusters, {label}", "us": t.us,
                      "spread_us": [t.low * 1e6, t.high * 1e6], "target": "<= 20 us"})
     return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the controller-loop rows (``python -m uvms_benchmarks.controller_loop``)."""
+    import argparse
+
+    from hydrodynamics import Fluid
+
+    parser = argparse.ArgumentParser(
+        description="Benchmark rows of the controller loop (docs/performance.md).",
+        epilog="example: python -m uvms_benchmarks.controller_loop --quick")
+    parser.add_argument("--quick", action="store_true", help="short runs (a smoke test)")
+    parser.add_argument("--repeat", type=int, default=15,
+                        help="timing batches of the allocation rows [-] (default: %(default)s)")
+    args = parser.parse_args(argv)
+    uvms = UVMS.from_urdf(fluid=Fluid(current=(0.5, 0.0, 0.0)))
+    mj = None
+    try:
+        from .mujoco_model import load_mujoco
+
+        mj = load_mujoco(uvms)
+    except ImportError:
+        pass
+    for row in controller_loop_rows(uvms, mj, quick=args.quick, repeat=args.repeat,
+                                    target=0.02):
+        if "steps_per_s" in row:
+            peer = (f"; peer {row['peer_steps_per_s']:.0f}/s (ratio {row['ratio_to_peer']:.2f})"
+                    if "peer_steps_per_s" in row else "")
+            print(f"{row['name']}: {row['steps_per_s']:.0f} steps/s, compiled loop "
+                  f"{row['baseline_steps_per_s']:.0f}/s, ratio {row['ratio']:.2f} "
+                  f"(target {row['target']}){peer}")
+        else:
+            print(f"{row['name']}: {row['us']:.1f} us (target {row['target']})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

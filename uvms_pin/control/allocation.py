@@ -129,13 +129,16 @@ class Allocator:
             H, K = self._factors(T)
         f = K @ w
         lo, hi = self.lower, self.upper
-        if ((f < lo) | (f > hi)).any():
+        if (f < lo).any() or (f > hi).any():
             g = T.T @ w
-            f = _block_pivoting(H, g, lo, hi, f)
-            if f is None:  # no convergence in its pass limit: the monotone method
-                f = _box_qp(H, g, lo, hi, K @ w)
-        at_limit = (f <= lo) | (f >= hi)
-        return Allocation(f, self.commands(f), T @ f, w.copy(), bool(at_limit.any()),
+            solved = _block_pivoting(H, g, lo, hi, f)
+            if solved is None:  # no convergence in its pass limit: the monotone method
+                solved = _box_qp(H, g, lo, hi, f)
+            f = solved
+            at_limit = (f <= lo) | (f >= hi)
+        else:
+            at_limit = np.zeros(f.shape[0], dtype=bool)
+        return Allocation(f, self.bank.commands(f), T @ f, w.copy(), bool(at_limit.any()),
                           at_limit)
 
     def commands(self, forces: FloatArray) -> FloatArray:

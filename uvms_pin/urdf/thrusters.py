@@ -198,7 +198,10 @@ class ThrusterBank:
 
     def forces(self, commands: FloatArray) -> FloatArray:
         """Forces [N] of commands (n,), each clipped to its command limits first."""
-        c = np.clip(commands, self.min_command, self.max_command)
+        c = np.minimum(np.maximum(commands, self.min_command), self.max_command)
+        if len(self._groups) == 1:
+            curve = self._groups[0][1]
+            return c if curve is None else np.interp(c, curve.command, curve.thrust)
         out = np.empty_like(c)
         for ks, curve in self._groups:
             out[ks] = c[ks] if curve is None else np.interp(c[ks], curve.command, curve.thrust)
@@ -206,11 +209,15 @@ class ThrusterBank:
 
     def commands(self, forces: FloatArray) -> FloatArray:
         """Commands of forces [N] (n,) through the inverse curves, within the limits."""
-        out = np.empty_like(forces)
-        for ks, curve in self._groups:
-            out[ks] = forces[ks] if curve is None else np.interp(forces[ks], curve.thrust,
-                                                                 curve.command)
-        return np.clip(out, self.min_command, self.max_command)
+        if len(self._groups) == 1:  # one curve for all (the usual layout)
+            curve = self._groups[0][1]
+            out = forces if curve is None else np.interp(forces, curve.thrust, curve.command)
+        else:
+            out = np.empty_like(forces)
+            for ks, curve in self._groups:
+                out[ks] = forces[ks] if curve is None else np.interp(forces[ks], curve.thrust,
+                                                                     curve.command)
+        return np.minimum(np.maximum(out, self.min_command), self.max_command)
 
 
 def _fmt(x: float) -> str:
