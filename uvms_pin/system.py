@@ -509,8 +509,10 @@ class UVMS:
 
         ``[R_C0; T_C0] = T(q) f``: the resultant force and moment about {0}'s origin
         (eq. 40.11) of thruster forces f [N]; column k of a vehicle-mounted thruster
-        is ``[d_k; p_k x d_k]`` (Fossen 2011, eq. 11.4); a thruster on an arm link is
-        projected through its Jacobian (:meth:`thruster_generalized_matrix`).
+        is ``[d_k; p_k x d_k]`` (the thrust configuration matrix of Fossen 2011,
+        *Handbook of Marine Craft Hydrodynamics and Motion Control*, ch. 11, with
+        d_k the unit direction and p_k the position of thruster k); a thruster on an
+        arm link is projected through its Jacobian (:meth:`thruster_generalized_matrix`).
         """
         return self.thruster_generalized_matrix(q)[:6]
 

@@ -144,3 +144,23 @@ def test_bad_modes_are_refused(uvms):
         Simulator(uvms, joint_limits="bounce")
     with pytest.raises(SimulationError, match="needs method='rk4'"):
         simulate(uvms, uvms.neutral(), None, 0.1, method="adaptive", joint_limits="stop")
+
+
+def test_simulator_python_steps_equal_its_compiled_steps(monkeypatch):
+    """Steps the compiled loop refuses run in Python with the same stop and events."""
+    uvms = UVMS.from_urdf(hydro=IDEAL)
+    v0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
+
+    def run():
+        sim = Simulator(uvms, dt=0.004, control_dt=0.02, v0=v0)
+        for _ in range(60):
+            sim.step(np.linspace(-1.0, 1.0, uvms.nv))
+        return sim
+
+    compiled_sim = run()
+    monkeypatch.setattr(uvms._fast, "rk4_run",
+                        lambda *args, **kwargs: (compiled.BAD_STATE, 0))
+    python_sim = run()
+    assert compiled_sim.events and compiled_sim.events == python_sim.events
+    np.testing.assert_allclose(python_sim.q, compiled_sim.q, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(python_sim.v, compiled_sim.v, rtol=0, atol=1e-9)

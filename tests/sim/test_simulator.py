@@ -86,3 +86,23 @@ def test_bad_arguments(uvms):
     with pytest.raises(SimulationError, match="method='rk4'"):
         simulate(uvms, uvms.neutral(), None, 0.1, method="adaptive",
                  controller=lambda t, q, v: np.zeros(uvms.nv))
+
+
+def test_simulators_and_allocation_in_threads_match_sequential_runs():
+    from concurrent.futures import ThreadPoolExecutor
+
+    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    wrenches = [np.array([10.0 * k, -5.0, 3.0, 0.2, 0.1, -0.3 * k]) for k in range(8)]
+
+    def drive(wrench):
+        sim = Simulator(uvms, dt=0.004, control_dt=0.02)
+        for _ in range(10):
+            sol = allocate(uvms, wrench)
+            sim.step(np.concatenate([sol.commands, np.zeros(4)]))
+        return sim.q
+
+    sequential = [drive(w) for w in wrenches]
+    with ThreadPoolExecutor(4) as pool:
+        threaded = list(pool.map(drive, wrenches))
+    for a, b in zip(sequential, threaded):
+        np.testing.assert_array_equal(a, b)

@@ -11,8 +11,9 @@ both fixed in the link frame. The vocabulary follows gz-sim's Thruster system
   force [N] at each command (any unit: e.g. the normalized ESC signal -1 .. 1), both
   strictly increasing, linear in between; the command limits must lie inside it.
   (gz-sim's ``thrust_coefficient`` and ``propeller_diameter`` model thrust from the
-  propeller's angular velocity, ``T = C_T rho n^2 D^4`` (Fossen 2011, eq. 9.1); a
-  curve of measured bollard thrust takes their place here.)
+  propeller's angular velocity, ``T = C_T rho n^2 D^4``, after Fossen's *Guidance
+  and Control of Ocean Vehicles* (1994), p. 246, as its documentation says; a curve
+  of measured bollard thrust takes their place here.)
 
 URDF form (a child of ``<robot>``; every attribute is checked, nothing ignored)::
 
