@@ -120,6 +120,7 @@ class _Run:
         thrust: TorqueLaw | ArrayLike | None,
         motion: JointMotion | None,
         max_speed: float,
+        joint_torques: ArrayLike | None = None,
     ):
         self.uvms = uvms
         self.controller = controller
@@ -140,6 +141,12 @@ class _Run:
         if motion is not None and controller is not None:
             raise SimulationError("give either a controller (torque law) or a prescribed "
                                   "motion, not both; use thrust= to drive the vehicle")
+        self.joint_torques: FloatArray | None = None
+        if joint_torques is not None:
+            if motion is not None:
+                raise SimulationError("joint_torques= drives free joints; with a prescribed "
+                                      "motion the joints follow it (give one of the two)")
+            self.joint_torques = as_vector("joint_torques", joint_torques, self.nv - 6).copy()
         self.samples: list[dict[str, Any]] = []
         self._zero_tau = np.zeros(self.nv)
 
@@ -168,7 +175,7 @@ class _Run:
             sol = uvms.prescribed_joint_dynamics(q, v, self.motion.accelerations(t),
                                                  self._thrust(t, q, v))
             return sol.a, sol.tau
-        if self.controller is None and self.thrust is None:
+        if self.controller is None and self.thrust is None and self.joint_torques is None:
             return uvms.forward_dynamics(q, v, self._zero_tau), self._zero_tau
         tau = np.zeros(self.nv)
         if self.controller is not None:
@@ -178,6 +185,8 @@ class _Run:
                                  f"got shape {tau.shape}")
         tau = tau.copy()
         tau[:6] += self._thrust(t, q, v)
+        if self.joint_torques is not None:
+            tau[6:] += self.joint_torques
         return uvms.forward_dynamics(q, v, tau), tau
 
     def f(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray,
@@ -218,6 +227,8 @@ class _Run:
         thrust = self.constant_thrust if self.constant_thrust is not None else np.zeros(6)
         tau = np.zeros(self.nv)
         tau[:6] = thrust
+        if self.joint_torques is not None:
+            tau[6:] = self.joint_torques
         if self.motion is None:
             return tau, thrust, np.zeros(0), np.zeros((0, self.nv - 6))
         if isinstance(self.motion, SampledJointMotion):
@@ -351,9 +362,12 @@ def _simulate_controlled(
             u = as_float_array(name, out)
             if u.shape != (n_u,):
                 raise StateError(f"{name} must return {n_u} numbers, got shape {u.shape}")
-            if run.thrust is not None and actuation == "generalized":
+            if actuation == "generalized" and (run.thrust is not None
+                                               or run.joint_torques is not None):
                 u = u.copy()
                 u[:6] += run._thrust(t, q, v)
+                if run.joint_torques is not None:
+                    u[6:] += run.joint_torques
             sim.step(u)
             bar.update(sim.t - bar.n)
         return sim.trajectory()
@@ -403,6 +417,7 @@ def simulate(
     joint_limits: str | None = None,
     actuation: str = "generalized",
     sensors: SensorConfig | None = None,
+    joint_torques: ArrayLike | None = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -443,6 +458,8 @@ def simulate(
             ``"thrusters"`` (commands + joint torques, for a model with thrusters).
         sensors: Sensor mounting and noise of the readings a 4-argument controller
             gets (default: at the vehicle origin, no noise).
+        joint_torques: Constant joint torques (nv - 6,) [N m, N for prismatic joints],
+            added to tau; with a constant thrust (or none) the run stays compiled.
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -471,7 +488,7 @@ def simulate(
     dt = _check_positive("dt", dt)
     q = uvms.check_configuration(q0)
     v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
-    run = _Run(uvms, controller, thrust, motion, max_speed)
+    run = _Run(uvms, controller, thrust, motion, max_speed, joint_torques)
     if method == "rk4":
         spacing = _check_positive("output_dt", output_dt if output_dt is not None else dt)
     else:
