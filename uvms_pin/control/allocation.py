@@ -107,6 +107,8 @@ class Allocator:
         if self._constant:
             self._T = uvms.thruster_matrix(uvms.neutral())
             self._H, self._K = self._factors(self._T)
+        self._bits = 1 << np.arange(len(self.specs), dtype=np.int64)
+        self._passes: dict[int, tuple[FloatArray, FloatArray]] = {}
 
     @staticmethod
     def _factors(T: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -131,7 +133,8 @@ class Allocator:
         lo, hi = self.lower, self.upper
         if (f < lo).any() or (f > hi).any():
             g = T.T @ w
-            solved = _block_pivoting(H, g, lo, hi, f)
+            solved = (self._pivot_constant(g, f) if self._constant
+                      else _block_pivoting(H, g, lo, hi, f))
             if solved is None:  # no convergence in its pass limit: the monotone method
                 solved = _box_qp(H, g, lo, hi, f)
             f = solved
@@ -140,6 +143,47 @@ class Allocator:
             at_limit = np.zeros(f.shape[0], dtype=bool)
         return Allocation(f, self.bank.commands(f), T @ f, w.copy(), bool(at_limit.any()),
                           at_limit)
+
+    def _pass_matrices(self, at_bound: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
+        """The pass matrices of a set of thrusters fixed on their bounds.
+
+        ``f = A g + B b`` solves the QP with the thrusters ``at_bound`` fixed at the
+        values ``b`` (zero elsewhere); built once per set (2^n sets at most).
+        """
+        key = int(at_bound @ self._bits)
+        found = self._passes.get(key)
+        if found is not None:
+            return found
+        H = self._H
+        n = H.shape[0]
+        free = ~at_bound
+        A = np.zeros((n, n))
+        B = np.diag(at_bound.astype(np.float64))
+        if free.any():
+            inv = np.linalg.inv(H[np.ix_(free, free)])
+            A[np.ix_(free, free)] = inv
+            B[np.ix_(free, at_bound)] = -inv @ H[np.ix_(free, at_bound)]
+        self._passes[key] = (A, B)  # a benign race between threads: equal values
+        return A, B
+
+    def _pivot_constant(self, g: FloatArray, f_free: FloatArray) -> FloatArray | None:
+        """:func:`_block_pivoting` with the per-set matrices cached (constant T)."""
+        H, lo, hi = self._H, self.lower, self.upper
+        at_lo = f_free < lo
+        at_hi = f_free > hi
+        for _ in range(3 * g.shape[0]):
+            A, B = self._pass_matrices(at_lo | at_hi)
+            f = A @ g + B @ np.where(at_lo, lo, np.where(at_hi, hi, 0.0))
+            grad = H @ f - g
+            free = ~(at_lo | at_hi)
+            below = free & (f < lo)
+            above = free & (f > hi)
+            release = (at_lo & (grad < 0.0)) | (at_hi & (grad > 0.0))
+            if not (below.any() or above.any() or release.any()):
+                return f
+            at_lo = (at_lo & ~release) | below
+            at_hi = (at_hi & ~release) | above
+        return None
 
     def commands(self, forces: FloatArray) -> FloatArray:
         """Commands of thruster forces [N] (inverse thrust curves), within the limits."""
