@@ -16,7 +16,7 @@ Method (a documented closed form plus an active set, no QP library):
 1. the unconstrained minimizer ``f* = (T^T T + eps I)^-1 T^T w`` (for thrusters on the
    vehicle the matrix ``K = (T^T T + eps I)^-1 T^T`` is computed once); when f* is
    within the limits it is the answer (the usual case, a 6-column matrix product);
-2. otherwise block principal pivoting for bounds (Júdice & Pires 1994; usually 1-3
+2. otherwise block principal pivoting for bounds (Júdice & Pires 1994; a few
    small solves), and, should it cycle, the primal active-set method for a strictly
    convex QP with bounds (Nocedal & Wright 2006, *Numerical Optimization*, Algorithm
    16.3), which cannot: solve for the free thrusters with the others fixed, step to
@@ -198,7 +198,7 @@ def _block_pivoting(H: FloatArray, g: FloatArray, lo: FloatArray, hi: FloatArray
     strictly monotone linear complementarity problems", for bounds: guess which
     thrusters sit on which bound, solve for the others, then move every free one
     outside its limits onto it and free every bound one whose multiplier has the
-    wrong sign, all at once. Usually 1-3 passes; it can cycle, hence the limit (the
+    wrong sign, all at once. A few passes as a rule; it can cycle, hence the limit (the
     caller then runs :func:`_box_qp`, which cannot).
     """
     at_lo = f_free < lo
