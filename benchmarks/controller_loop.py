@@ -16,6 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
 from uvms_pin.control import allocate
 from uvms_pin.sim import Simulator
@@ -112,11 +113,19 @@ def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
     rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
     inside = np.array([20.0, -10.0, 15.0, 1.0, -0.5, 2.0])
     outside = np.array([400.0, 200.0, -300.0, 20.0, 10.0, 30.0])
+    model = uvms.model
+    data = model.createData()
+    v, tau = np.zeros(uvms.nv), np.zeros(uvms.nv)
     for label, wrench in (("within limits", inside), ("saturated", outside)):
         allocate(rov, wrench)
         t = time_call(lambda w=wrench: allocate(rov, w), repeat=repeat, target=target)
+        # pin.aba timed right after, as a yardstick of the machine's speed at that moment
+        aba = time_call(lambda: pin.aba(model, data, q_hold, v, tau), repeat=repeat,
+                        target=target)
         rows.append({"name": f"allocate, 8 thrusters, {label}", "us": t.us,
-                     "spread_us": [t.low * 1e6, t.high * 1e6], "target": "<= 20 us"})
+                     "spread_us": [t.low * 1e6, t.high * 1e6], "baseline": "pin.aba",
+                     "baseline_us": aba.us, "ratio": t.median / aba.median,
+                     "target": "<= 20 us"})
     return rows
 
 
@@ -150,7 +159,8 @@ def main(argv: list[str] | None = None) -> int:
                   f"{row['baseline_steps_per_s']:.0f}/s, ratio {row['ratio']:.2f} "
                   f"(target {row['target']}){peer}")
         else:
-            print(f"{row['name']}: {row['us']:.1f} us (target {row['target']})")
+            print(f"{row['name']}: {row['us']:.1f} us, {row['ratio']:.1f}x pin.aba "
+                  f"({row['baseline_us']:.2f} us in the same run) (target {row['target']})")
     return 0
 
 
