@@ -394,6 +394,17 @@ NB_MODULE(_core, m) {
            "n_steps RKMK4 steps in place from (q, v) at t = step0 h: (status, steps done); "
            "joint limits (free dynamics) with lower, upper, an int8 events array "
            "(n_steps, nv - 6) and limit_mode 0 ignore, 1 stop, 2 error.")
+      .def("joint_limit_stop",
+           [](Core& c, nb::handle q, nb::handle v, nb::handle lower, nb::handle upper,
+              nb::handle events) -> int {
+             const Py_ssize_t nq = c.model().nq, nv = c.model().nv, nd = nv - 6;
+             Buffer Bq(q, {nq}, true), Bv(v, {nv}, true), Bl(lower, {nd}, false),
+                 Bu(upper, {nd}, false), Be(events, {nd}, true, false, true);
+             if (!(Bq.ok() && Bv.ok() && Bl.ok() && Bu.ok() && Be.ok())) return kBadArray;
+             nb::gil_scoped_release release;
+             return c.joint_limit_stop(Bq.data(), Bv.data(), Bl.data(), Bu.data(), Be.bytes());
+           },
+           "The inelastic joint stop of the stepper, once, in place (q, v, events).")
       .def("rollout",
            [](Core& c, nb::handle Q0, nb::handle V0, nb::handle TAU, double h, long n_steps,
               double max_speed, nb::handle Qout, nb::handle Vout, nb::handle status,

@@ -141,6 +141,17 @@ class Core {
     return stepper.run(q, v, step0, h, n_steps, max_speed, done);
   }
 
+  int joint_limit_stop(double* q, double* v, const double* lower, const double* upper,
+                       std::int8_t* events) {
+    Lease ws(*this);
+    const JointMotion none;
+    Stepper stepper(model_, hm_, *ws, none, nullptr, nullptr);
+    stepper.limits.lower = lower;
+    stepper.limits.upper = upper;
+    stepper.limits.mode = JointLimits::kStop;
+    return stepper.stop_at_limits(q, v, events);
+  }
+
   // fn(workspace, row) for rows [0, n) on `threads` threads (the caller's one of them).
   template <typename Fn>
   void parallel_rows(long n, int threads, Fn fn) {
