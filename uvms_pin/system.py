@@ -44,6 +44,7 @@ from uvms_pin._arrays import (
     is_compiled_ready,
 )
 from uvms_pin._finite import too_large_message
+from uvms_pin._threads import batch_threads, check_threads
 from uvms_pin.dynamics import compiled
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
@@ -671,29 +672,30 @@ class UVMS:
         )
 
     # ------------------------------------------------------------------- batch
-    def _batch(self, name: str, value: ArrayLike, width: int, rows: int | None = None
-               ) -> FloatArray:
-        """Stack of N states (N, width), checked as a whole (N == rows when given)."""
+    def _batch(self, name: str, value: ArrayLike, width: int, rows: int | None = None,
+               rows_of: str = "Q") -> FloatArray:
+        """Stack of N states (N, width), checked as a whole (N == rows, those of rows_of)."""
         arr = as_float_array(name, value, f"an (N, {width}) array of numbers")  # C-contiguous
         if arr.ndim != 2 or arr.shape[1] != width:
             raise StateError(f"{name} must have shape (N, {width}), got {arr.shape}")
         if rows is not None and arr.shape[0] != rows:
-            raise StateError(f"Q has {rows} rows but {name} has {arr.shape[0]}")
+            raise StateError(f"{rows_of} has {rows} rows but {name} has {arr.shape[0]}")
         if not np.all(np.isfinite(arr)):
             rows = np.flatnonzero(~np.all(np.isfinite(arr), axis=1))[:10].tolist()
             raise StateError(f"{name} has non-finite entries in rows {rows}")
         return arr
 
-    def _batch_configurations(self, Q: ArrayLike) -> FloatArray:
+    def _batch_configurations(self, Q: ArrayLike, name: str = "Q") -> FloatArray:
         """Rows checked like :meth:`check_configuration`, each normalized as it would be."""
-        Q = self._batch("Q", Q, self.nq)
+        Q = self._batch(name, Q, self.nq)
         x, y, z, w = Q[:, 3], Q[:, 4], Q[:, 5], Q[:, 6]
         norm2 = x * x + y * y + z * z + w * w  # the single call's arithmetic, row by row
         norms = np.sqrt(norm2)
         bad = np.abs(norms - 1.0) > QUATERNION_TOLERANCE
         if np.any(bad):
             rows = np.flatnonzero(bad)[:10].tolist()
-            raise StateError(f"Q[:, 3:7] (vehicle quaternions) must have unit norm; rows {rows} "
+            raise StateError(f"{name}[:, 3:7] (vehicle quaternions) must have unit norm; "
+                             f"rows {rows} "
                              f"have norms {norms[rows].tolist()}")
         off = np.abs(norm2 - 1.0) > UNIT_EXACT
         if np.any(off):
@@ -701,46 +703,91 @@ class UVMS:
             Q[off, 3:7] /= norms[off, None]
         return Q
 
-    def _batch_pair(self, Q: ArrayLike, V: ArrayLike, name: str = "V") -> tuple[FloatArray,
-                                                                                  FloatArray]:
-        Q = self._batch_configurations(Q)
-        return Q, self._batch(name, V, self.nv, rows=Q.shape[0])
+    def _batch_pair(self, Q: ArrayLike, V: ArrayLike, name: str = "V", q_name: str = "Q"
+                    ) -> tuple[FloatArray, FloatArray]:
+        Q = self._batch_configurations(Q, q_name)
+        return Q, self._batch(name, V, self.nv, rows=Q.shape[0], rows_of=q_name)
 
-    def forward_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, TAU: ArrayLike) -> FloatArray:
+    def forward_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, TAU: ArrayLike, *,
+                               threads: int | None = None) -> FloatArray:
         """:meth:`forward_dynamics` for N states: rows of Q (N, nq), V, TAU (N, nv).
 
         The inputs are checked once for the whole batch; the states are then split
-        over numba's threads (``numba.set_num_threads``), each running the compiled
-        dynamics with its own Pinocchio data. Returns A (N, nv), equal to the single
-        calls state by state.
+        over ``threads`` worker threads (None: one per core; an integer from 1 to
+        the cores this process may use, :func:`uvms_pin._threads.max_threads`),
+        each running the compiled dynamics with its own Pinocchio data. Returns
+        A (N, nv), equal to the single calls state by state for any ``threads``.
         """
+        workers = check_threads(threads)
         Q, V = self._batch_pair(Q, V)
         TAU = self._batch("TAU", TAU, self.nv, rows=Q.shape[0])
-        A, status = self._fast.forward_batch(Q, V, TAU)
+        with batch_threads(workers):
+            A, status = self._fast.forward_batch(Q, V, TAU)
         self._batch_status(status, Q=Q, V=V, TAU=TAU)
         return A
 
-    def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike) -> FloatArray:
-        """:meth:`inverse_dynamics` for N states; returns TAU (N, nv)."""
+    def inverse_dynamics_batch(self, Q: ArrayLike, V: ArrayLike, A: ArrayLike, *,
+                               threads: int | None = None) -> FloatArray:
+        """:meth:`inverse_dynamics` for N states; returns TAU (N, nv).
+
+        ``threads`` as in :meth:`forward_dynamics_batch`.
+        """
+        workers = check_threads(threads)
         Q, V = self._batch_pair(Q, V)
         A = self._batch("A", A, self.nv, rows=Q.shape[0])
-        TAU, status = self._fast.inverse_batch(Q, V, A)
+        with batch_threads(workers):
+            TAU, status = self._fast.inverse_batch(Q, V, A)
         self._batch_status(status, Q=Q, V=V, A=A)
         return TAU
 
-    def mass_matrix_batch(self, Q: ArrayLike) -> FloatArray:
-        """:meth:`mass_matrix` for N configurations; returns (N, nv, nv)."""
+    def mass_matrix_batch(self, Q: ArrayLike, *, threads: int | None = None) -> FloatArray:
+        """:meth:`mass_matrix` for N configurations; returns (N, nv, nv).
+
+        ``threads`` as in :meth:`forward_dynamics_batch`.
+        """
+        workers = check_threads(threads)
         Q = self._batch_configurations(Q)
-        M, _, status = self._fast.terms_batch(Q, np.zeros((Q.shape[0], self.nv)))
+        with batch_threads(workers):
+            M, _, status = self._fast.terms_batch(Q, np.zeros((Q.shape[0], self.nv)))
         self._batch_status(status, Q=Q)
         return M
 
-    def nonlinear_effects_batch(self, Q: ArrayLike, V: ArrayLike) -> FloatArray:
-        """:meth:`nonlinear_effects` for N states; returns H (N, nv)."""
+    def nonlinear_effects_batch(self, Q: ArrayLike, V: ArrayLike, *,
+                                threads: int | None = None) -> FloatArray:
+        """:meth:`nonlinear_effects` for N states; returns H (N, nv).
+
+        ``threads`` as in :meth:`forward_dynamics_batch`.
+        """
+        workers = check_threads(threads)
         Q, V = self._batch_pair(Q, V)
-        _, H, status = self._fast.terms_batch(Q, V)
+        with batch_threads(workers):
+            _, H, status = self._fast.terms_batch(Q, V)
         self._batch_status(status, Q=Q, V=V)
         return H
+
+    def rollout(self, Q0: ArrayLike, V0: ArrayLike, TAU: ArrayLike, dt: float, n_steps: int,
+                threads: int | None = None) -> tuple[FloatArray, FloatArray]:
+        """B independent RK4 runs under constant generalized forces, like ``mujoco.rollout``.
+
+        Run b starts at ``(Q0[b], V0[b])`` and integrates ``M a + h = TAU[b]`` with
+        the RKMK4 steps of :func:`uvms_pin.sim.simulate` (see
+        :func:`uvms_pin.sim.rollout.rollout`).
+
+        Args:
+            Q0: Initial configurations (B, nq).
+            V0: Initial velocities (B, nv) [m/s, rad/s].
+            TAU: Constant generalized forces (B, nv) [N, N m].
+            dt: Step [s], finite and > 0.
+            n_steps: Steps per run, >= 1.
+            threads: Worker threads (None: one per core, at most B).
+
+        Returns:
+            ``(Q, V)`` of shapes (B, n_steps + 1, nq), (B, n_steps + 1, nv): the
+            states at ``t = 0, dt, ..., n_steps dt``.
+        """
+        from uvms_pin.sim.rollout import rollout
+
+        return rollout(self, Q0, V0, TAU, dt, n_steps, threads=threads)
 
     @staticmethod
     def _batch_status(status: NDArray[np.int64], **inputs: FloatArray) -> None:

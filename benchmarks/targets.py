@@ -1,0 +1,84 @@
+"""The targets of issue 13 ([core]) per benchmark row, and whether a measured ratio meets them.
+
+Each target compares the row's ``ratio`` (its definition is the row's ``ratio_is``) with
+a bound: ``"<="`` for a cost ratio (ours over the peer's time), ``">="`` for a rate or an
+efficiency. The moonshot is the issue's stretch bound, where it gives one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["Target", "TARGETS", "judge"]
+
+
+@dataclass(frozen=True)
+class Target:
+    """One line of the issue's target table.
+
+    Attributes:
+        sense: ``"<="`` (the ratio must not exceed the bound) or ``">="``.
+        bound: The target [ratio, dimensionless].
+        moonshot: The stretch bound [ratio], or None.
+        issue_line: The line of the issue's table, as written there.
+    """
+
+    sense: str
+    bound: float
+    moonshot: float | None
+    issue_line: str
+
+    def __post_init__(self) -> None:
+        if self.sense not in ("<=", ">="):
+            raise ValueError(f"sense must be '<=' or '>=', got {self.sense!r}")
+
+    def meets(self, ratio: float, bound: float) -> bool:
+        """True when ``ratio`` is on the good side of ``bound``."""
+        return ratio <= bound if self.sense == "<=" else ratio >= bound
+
+    def text(self, bound: float | None = None) -> str:
+        """The bound as the table prints it, e.g. ``<= 2x``."""
+        return f"{self.sense} {self.bound if bound is None else bound:g}x"
+
+
+TARGETS: dict[str, Target] = {
+    "forward_dynamics": Target("<=", 2.0, 1.5, "`forward_dynamics` / `pin.aba`"),
+    "inverse_dynamics": Target("<=", 2.0, None, "`inverse_dynamics` / `pin.rnea`"),
+    "mass_matrix": Target("<=", 2.5, None, "`mass_matrix` / `pin.crba`"),
+    "forward_dynamics vs MuJoCo": Target("<=", 1.0, 0.7,
+                                         "`forward_dynamics` / `mj_forward` (ellipsoid fluid)"),
+    "simulate RK4 steps/s": Target(">=", 1.2, 2.0, "`simulate` RK4 steps/s / `mj_step` RK4"),
+    "simulate recording every step": Target(
+        ">=", 0.8, None, "`simulate` recording every step (`output_dt = dt`) / not recording"),
+    "forward_dynamics_batch threads": Target(
+        ">=", 0.8, None,
+        "batch of 10,000 states, both cores: throughput / (2 x single-thread throughput)"),
+    "rollout vs mujoco.rollout": Target(
+        ">=", 1.0, None, "batch rollouts vs `mujoco.rollout` with the same threads and steps"),
+    "forward_dynamics / pin.aba across chains": Target(
+        "<=", 1.3, None, "`forward_dynamics` / `pin.aba` on chains of 4-64 links: flat "
+                         "within 1.3x (largest over smallest ratio)"),
+    "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
+    "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
+}
+"""Issue 13's target table, keyed by benchmark row name (the last two: install_time.sh)."""
+
+
+def judge(row: dict[str, Any]) -> dict[str, Any]:
+    """``row`` with ``target``, ``moonshot``, ``met`` and ``moonshot_met`` from :data:`TARGETS`.
+
+    Rows without an issue-13 target, or without a ratio (the peer is missing), keep
+    their own ``target`` text and get ``met = None``.
+    """
+    goal = TARGETS.get(row["name"])
+    if goal is None:
+        row.setdefault("met", None)
+        return row
+    ratio = row.get("ratio")
+    row["target"] = goal.text()
+    row["moonshot"] = goal.text(goal.moonshot) if goal.moonshot is not None else ""
+    row["met"] = None if ratio is None else goal.meets(ratio, goal.bound)
+    row["moonshot_met"] = (None if ratio is None or goal.moonshot is None
+                           else goal.meets(ratio, goal.moonshot))
+    return row

@@ -1,0 +1,145 @@
+"""Batch rollouts: B independent RK4 runs under constant generalized forces.
+
+``rollout(uvms, Q0, V0, TAU, dt, n_steps)`` integrates ``M a + h = TAU[b]`` from
+``(Q0[b], V0[b])`` for ``n_steps`` RKMK4 steps of ``dt`` (the method of
+:func:`uvms_pin.sim.simulate`, :func:`uvms_pin.sim.integrators.rkmk4_step`) and
+returns every state, like ``mujoco.rollout``. Row b equals
+``simulate(uvms, Q0[b], V0[b], n_steps * dt, controller=lambda t, q, v: TAU[b],
+dt=dt)`` when ``n_steps * dt / n_steps == dt`` (simulate's step is
+``duration / n_steps``).
+
+Today each step of each row is one call of the compiled RKMK4 loop
+(:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run`), the rows split over a pool
+of Python threads (the compiled code releases the GIL); a step the compiled loop
+refuses runs simulate's Python step, which normalizes a drifting quaternion or
+raises simulate's errors.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import operator
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uvms_pin._threads import check_threads, max_threads
+from uvms_pin.errors import SimulationError, UVMSError
+from uvms_pin.limits import MAX_SAMPLES
+from uvms_pin.sim.integrators import rkmk4_step
+from uvms_pin.sim.simulate import _Run
+from uvms_pin.system import UVMS
+
+__all__ = ["rollout", "MAX_SPEED"]
+
+FloatArray = NDArray[np.float64]
+
+MAX_SPEED = 1.0e3
+"""Largest accepted |v| entry [m/s or rad/s] of a rollout: simulate's default ``max_speed``."""
+
+
+def _check_step(dt: object) -> float:
+    h = float(dt) if isinstance(dt, numbers.Real) and not isinstance(dt, bool) else math.nan
+    if not (math.isfinite(h) and h > 0.0):
+        raise SimulationError(f"dt must be finite and > 0 [s], got {dt!r}")
+    return h
+
+
+def _check_count(n_steps: object) -> int:
+    try:
+        if isinstance(n_steps, bool):
+            raise TypeError
+        n = operator.index(n_steps)  # type: ignore[call-overload]
+    except TypeError:
+        raise SimulationError(f"n_steps must be an integer >= 1, got {n_steps!r}") from None
+    if n < 1:
+        raise SimulationError(f"n_steps must be an integer >= 1, got {n}")
+    return int(n)
+
+
+def _run_row(uvms: UVMS, row: int, tau: FloatArray, h: float, Q: FloatArray,
+             V: FloatArray) -> None:
+    """Fill Q[1:], V[1:] (one row's (n_steps + 1, nq), (n_steps + 1, nv)) from Q[0], V[0]."""
+    fast = uvms._fast
+    thrust = np.zeros(6)
+    times, points = np.zeros(0), np.zeros((0, uvms.nv - 6))
+    run: _Run | None = None
+    for k in range(Q.shape[0] - 1):
+        q, v = Q[k + 1], V[k + 1]  # contiguous rows: the compiled step works in place
+        q[:] = Q[k]
+        v[:] = V[k]
+        status, _ = fast.rk4_run(q, v, k, h, 1, tau, thrust, times, points, MAX_SPEED)
+        if status == 0:
+            continue
+        # simulate's Python step for a step the compiled loop refused: it normalizes
+        # a drifting quaternion, or raises simulate's error for a diverging run
+        if run is None:
+            run = _Run(uvms, lambda t, q, v: tau, None, None, MAX_SPEED)
+        try:
+            q1, v1 = rkmk4_step(uvms.model, run.f, k * h, Q[k], V[k], h)
+            run.check((k + 1) * h, q1, v1)
+        except (UVMSError, FloatingPointError, np.linalg.LinAlgError) as exc:
+            raise SimulationError(f"rollout row {row} failed in step {k + 1} "
+                                  f"(t = {(k + 1) * h:.6g} s): {' '.join(str(exc).split())}",
+                                  time=(k + 1) * h) from None
+        q[:] = q1
+        v[:] = v1
+
+
+def rollout(uvms: UVMS, Q0: ArrayLike, V0: ArrayLike, TAU: ArrayLike, dt: float,
+            n_steps: int, *, threads: int | None = None) -> tuple[FloatArray, FloatArray]:
+    """B independent RK4 runs from (Q0[b], V0[b]) under the constant forces TAU[b].
+
+    Args:
+        uvms: The system.
+        Q0: Initial configurations (B, nq), checked and normalized like
+            :meth:`uvms_pin.UVMS.forward_dynamics_batch` does.
+        V0: Initial velocities (B, nv) [m/s, rad/s].
+        TAU: Constant generalized forces (B, nv) [N, N m], one per run.
+        dt: RK4 step [s], finite and > 0.
+        n_steps: Steps per run, an integer >= 1.
+        threads: Worker threads, an integer from 1 to the cores this process may use
+            (:func:`uvms_pin._threads.max_threads`); None: one per core, at most B.
+
+    Returns:
+        ``(Q, V)`` of shapes (B, n_steps + 1, nq) and (B, n_steps + 1, nv): every
+        state, ``Q[:, 0] = Q0`` (normalized), ``Q[:, k]`` at ``t = k dt``.
+
+    Raises:
+        StateError: for bad Q0, V0, TAU or threads.
+        SimulationError: for a bad dt or n_steps, more than ``UVMS_MAX_SAMPLES``
+            states in all, or a run that diverges (|v| above :data:`MAX_SPEED` or not
+            finite), naming the row and the step.
+    """
+    Q0, V0 = uvms._batch_pair(Q0, V0, "V0", "Q0")
+    TAU = uvms._batch("TAU", TAU, uvms.nv, rows=Q0.shape[0], rows_of="Q0").copy()  # writeable
+    h = _check_step(dt)
+    n = _check_count(n_steps)
+    workers = check_threads(threads)
+    B = Q0.shape[0]
+    MAX_SAMPLES.check(B * (n + 1), SimulationError,
+                      f"a rollout of {B} runs x {n + 1} states: ")
+    Q = np.empty((B, n + 1, uvms.nq))
+    V = np.empty((B, n + 1, uvms.nv))
+    Q[:, 0] = Q0
+    V[:, 0] = V0
+    workers = min(B, workers if workers is not None else max_threads())
+    if workers <= 1:
+        for b in range(B):
+            _run_row(uvms, b, TAU[b], h, Q[b], V[b])
+        return Q, V
+    with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="uvms-rollout") as pool:
+        # contiguous blocks of rows, one per worker (each worker has its own core)
+        blocks = np.array_split(np.arange(B), workers)
+        futures = [pool.submit(_run_block, uvms, rows, TAU, h, Q, V) for rows in blocks]
+        for future in futures:
+            future.result()  # the first block's error first
+    return Q, V
+
+
+def _run_block(uvms: UVMS, rows: NDArray[np.int64], TAU: FloatArray, h: float, Q: FloatArray,
+               V: FloatArray) -> None:
+    for b in rows:
+        _run_row(uvms, int(b), TAU[b], h, Q[b], V[b])
