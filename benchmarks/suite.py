@@ -8,10 +8,18 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
 * ``forward_dynamics`` against MuJoCo's ``mj_forward`` with its ellipsoid fluid model
   on an equivalent model (``benchmarks/mujoco_model.py``; needs the ``bench`` extra);
 * the Kane path against the Pinocchio path;
-* the batch API over N random states, per state, against the single call;
-* RK4 steps per second of ``simulate`` against ``mj_step`` with MuJoCo's RK4;
+* the batch API over N random states, per state, against the single call, and its
+  throughput on 2 threads against twice that on 1 (``threads=``);
+* RK4 steps per second of ``simulate`` against ``mj_step`` with MuJoCo's RK4, and
+  ``simulate`` recording every step against recording only the end;
+* batch rollouts (:meth:`uvms_pin.UVMS.rollout`) against ``mujoco.rollout`` with the
+  same runs, steps and threads;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
+
+Rows with a target of issue 13 carry it, its moonshot and whether they meet it
+(``benchmarks/targets.py``). ``pip install .`` and the first ``uvms paper`` after it are
+measured by ``benchmarks/install_time.sh`` (a fresh venv), not here.
 
 ``python -m benchmarks [--quick] [-o FILE.json]`` or ``uvms bench``.
 """
@@ -34,17 +42,23 @@ import pinocchio as pin
 
 from hydrodynamics import Fluid
 from uvms_pin._files import atomic_write_text
+from uvms_pin._threads import max_threads
 from uvms_pin.cli_args import count, float_range, output_file
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim import simulate
 from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
+from .targets import judge
 from .timing import Timing, time_call
 
 __all__ = ["run_suite", "format_table", "main", "add_bench_command"]
 
 CURRENT = (0.5, 0.0, 0.0)
+CHAIN_LINKS = (4, 8, 16, 32, 64)
+"""Links of the generated chains (the quick run: the first two)."""
+THREADS = 2
+"""Threads of the batch and rollout rows: the issue's "both cores" (fewer on a 1-core host)."""
 
 
 def _states(uvms: UVMS, n: int, seed: int = 7) -> tuple[np.ndarray, ...]:
@@ -77,6 +91,90 @@ def _mujoco() -> Any:
     except ImportError:
         return None
     return mujoco
+
+
+def _best_of(fn: Any, runs: int) -> Timing:
+    """Timing of ``fn()`` over ``runs`` runs after one warm-up run [s per run]."""
+    fn()
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return Timing(float(np.median(times)), min(times), max(times), 1, runs)
+
+
+def _batch_threads_row(uvms: UVMS, Q: np.ndarray, V: np.ndarray, TAU: np.ndarray,
+                       threads: int, runs: int) -> dict[str, Any]:
+    """``forward_dynamics_batch`` on ``threads`` threads against ``threads`` x one thread."""
+    name = "forward_dynamics_batch threads"
+    one = _best_of(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=1), runs)
+    row: dict[str, Any] = {"name": name, "states": len(Q), "threads": threads,
+                           "single_thread_states_per_s": len(Q) / one.median}
+    if threads < 2:
+        row["note"] = "one core: nothing to compare"
+        return row
+    many = _best_of(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=threads), runs)
+    row.update(states_per_s=len(Q) / many.median,
+               ratio=one.median / (threads * many.median),
+               ratio_is=f"throughput on {threads} threads / ({threads} x throughput on 1)",
+               baseline=f"{threads} x forward_dynamics_batch(threads=1)")
+    return row
+
+
+def _recording_row(uvms: UVMS, q0: np.ndarray, v0: np.ndarray, duration: float, dt: float,
+                   plain_steps_per_s: float) -> dict[str, Any]:
+    """``simulate`` sampled every step (``output_dt = dt``) against sampled at the end only."""
+    start = time.perf_counter()
+    simulate(uvms, q0, v0, duration, dt=dt, output_dt=dt)
+    rate = duration / dt / (time.perf_counter() - start)
+    return {"name": "simulate recording every step", "steps_per_s": rate,
+            "baseline": "simulate recording the end only", "baseline_steps_per_s":
+            plain_steps_per_s, "ratio": rate / plain_steps_per_s,
+            "ratio_is": "steps/s with output_dt = dt / steps/s with output_dt = duration"}
+
+
+def _rollout_starts(uvms: UVMS, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``n`` start states and constant forces that do not diverge within a second."""
+    Q, V, _, TAU = _states(uvms, n, seed=13)
+    TAU[:, 6:] *= 0.01  # the light arm links: joint torques of 0.1 N m
+    return Q, 0.2 * V, TAU
+
+
+def _rollout_row(uvms: UVMS, mujoco: Any, mj: Any, dt: float, threads: int, quick: bool
+                 ) -> dict[str, Any]:
+    """``UVMS.rollout`` against ``mujoco.rollout``: the same runs, steps, threads, RK4 step."""
+    runs, n_steps = (4 * threads, 20) if quick else (16 * threads, 200)
+    Q0, V0, TAU = _rollout_starts(uvms, runs)
+    ours = _best_of(lambda: uvms.rollout(Q0, V0, TAU, dt, n_steps, threads=threads),
+                    2 if quick else 3)
+    row: dict[str, Any] = {"name": "rollout vs mujoco.rollout", "runs": runs,
+                           "steps": n_steps, "threads": threads,
+                           "steps_per_s": runs * n_steps / ours.median}
+    if mj is None:
+        return row
+    from mujoco import rollout as mj_rollout
+
+    mj_model, _ = mj
+    mj_model.opt.timestep = dt
+    mj_model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    datas = [mujoco.MjData(mj_model) for _ in range(threads)]
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    state = np.empty((runs, mujoco.mj_stateSize(mj_model, spec)))
+    for b in range(runs):
+        d = datas[0]
+        d.qpos[:] = np.concatenate([Q0[b, :3], Q0[b, [6, 3, 4, 5]], Q0[b, 7:]])
+        d.qvel[:] = V0[b]
+        mujoco.mj_getState(mj_model, d, state[b], spec)
+    control = np.repeat(TAU[:, None, :], n_steps, axis=1)
+    theirs = _best_of(lambda: mj_rollout.rollout(
+        mj_model, datas, state, control, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED,
+        nstep=n_steps), 2 if quick else 3)
+    mj_rate = runs * n_steps / theirs.median
+    row.update(baseline=f"mujoco.rollout (RK4, {threads} MjData)", baseline_steps_per_s=mj_rate,
+               ratio=row["steps_per_s"] / mj_rate,
+               ratio_is="steps/s of UVMS.rollout / steps/s of mujoco.rollout")
+    return row
 
 
 def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
@@ -157,6 +255,9 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     t_batch = Timing(per_state, min(runs), max(runs), len(Q), len(runs))
     rows.append(_row("forward_dynamics_batch (per state)", t_batch,
                      singles["forward_dynamics"], "UVMS.forward_dynamics", "<= 0.2x"))
+    threads = min(THREADS, max_threads())
+    say(f"batch of {len(Q)} states on 1 and {threads} threads")
+    rows.append(_batch_threads_row(uvms, Q, V, TAU, threads, 3 if quick else 5))
 
     say("simulation throughput")
     duration = 1.0 if quick else 5.0
@@ -183,10 +284,14 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
         sim_row.update(baseline="mujoco.mj_step (RK4)", baseline_steps_per_s=mj_rate,
                        ratio=steps_per_s / mj_rate)
     rows.append(sim_row)
+    rows.append(_recording_row(uvms, q0, v0, duration, dt, steps_per_s))
+
+    say(f"batch rollouts on {threads} threads")
+    rows.append(_rollout_row(uvms, mujoco, mj, dt, threads, quick))
 
     say("scaling with the number of links")
     scaling = []
-    for n_links in (4, 8) if quick else (4, 8, 16, 32):
+    for n_links in CHAIN_LINKS[:2] if quick else CHAIN_LINKS:
         chain = UVMS.from_urdf_text(chain_urdf(n_links), fluid=Fluid(current=CURRENT))
         Qc, Vc, _, TAUc = _states(chain, 1, seed=n_links)
         dc = chain.model.createData()
@@ -196,6 +301,12 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
                         pin.aba(c.model, d, x, y, z), repeat=repeat, target=target)
         scaling.append({"links": n_links, "nv": chain.nv, "forward_dynamics_us": t_c.us,
                         "aba_us": t_a.us, "ratio": t_c.median / t_a.median})
+    ratios = [s["ratio"] for s in scaling]
+    rows.append({"name": "forward_dynamics / pin.aba across chains",
+                 "ratio": max(ratios) / min(ratios),
+                 "ratio_is": "largest over smallest forward_dynamics / pin.aba of the chains "
+                             f"of {', '.join(str(s['links']) for s in scaling)} links",
+                 "links": [s["links"] for s in scaling]})
 
     say("scaling with the quadrature order")
     orders = []
@@ -228,27 +339,50 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
                     "mujoco": getattr(mujoco, "__version__", None) if mujoco else None},
         "settings": {"repeat": repeat, "target_s": target, "batch": len(Q), "quick": quick,
                      "model": "bundled UVMS, all terms on, current (0.5, 0, 0) m/s"},
-        "rows": rows,
+        "rows": [judge(row) for row in rows],
         "scaling_links": scaling,
         "scaling_quadrature": orders,
         "uvms_paper_wall_s": paper_s,
     }
 
 
+def _verdict(row: dict[str, Any]) -> str:
+    """`` (met)``, `` (not met)`` or nothing; and the moonshot's, where there is one."""
+    met = row.get("met")
+    if met is None:
+        return ""
+    text = " (met" if met else " (not met"
+    if row.get("moonshot_met") is not None:
+        text += f"; moonshot {row['moonshot']} " + ("met" if row["moonshot_met"] else "not met")
+    return text + ")"
+
+
+def _table_line(r: dict[str, Any]) -> str:
+    """One row of the table: times, rates (steps or states per second) or a ratio only."""
+    target = r.get("target", "")
+    ratio = f"{r['ratio']:>9.3f}" if "ratio" in r else f"{'':>9}"
+    if "us" in r:
+        base = r.get("baseline_us")
+        return (f"{r['name']:<42}{r['us']:>10.2f}us"
+                + (f"{base:>10.2f}us{ratio}  {r['baseline']} / {target}"
+                   if base is not None else ""))
+    for key, unit in (("steps_per_s", "/s"), ("states_per_s", "/s")):
+        if key in r:
+            base = r.get("baseline_steps_per_s")
+            if key == "states_per_s":
+                base = r["threads"] * r["single_thread_states_per_s"]
+            return (f"{r['name']:<42}{r[key]:>10.0f}{unit}"
+                    + (f"{base:>10.0f}{unit}{ratio}  {r['baseline']} / {target}" if base
+                       else f"{'':>12}{'':>9}  {target}"))
+    return f"{r['name']:<42}{'':>12}{'':>12}{ratio}  {r.get('ratio_is', r.get('note', ''))}" + (
+        f" / {target}" if target else "")
+
+
 def format_table(results: dict[str, Any]) -> str:
     """The results as a plain-text table."""
-    lines = [f"{'measurement':<38}{'ours':>12}{'baseline':>12}{'ratio':>9}  baseline / target"]
+    lines = [f"{'measurement':<42}{'ours':>12}{'baseline':>12}{'ratio':>9}  baseline / target"]
     for r in results["rows"]:
-        if "steps_per_s" in r:
-            base = r.get("baseline_steps_per_s")
-            lines.append(f"{r['name']:<38}{r['steps_per_s']:>10.0f}/s"
-                         + (f"{base:>10.0f}/s{r['ratio']:>9.3f}  {r['baseline']} / "
-                            f"{r['target']}" if base else f"{'':>12}{'':>9}  {r['target']}"))
-            continue
-        base = r.get("baseline_us")
-        lines.append(f"{r['name']:<38}{r['us']:>10.2f}us"
-                     + (f"{base:>10.2f}us{r['ratio']:>9.2f}  {r['baseline']} / {r['target']}"
-                        if base is not None else ""))
+        lines.append(_table_line(r) + _verdict(r))
     lines.append("")
     lines.append("links  nv  forward_dynamics [us]  pin.aba [us]  ratio")
     for s in results["scaling_links"]:
