@@ -1,4 +1,5 @@
-"""The profile tooling of issue 13: py-spy raw stacks to top entries, and profile.sh itself."""
+"""The profile and install-time tooling of issue 13 (benchmarks/profiling.py, profile.sh,
+install_time.sh)."""
 
 import os
 import shutil
@@ -78,3 +79,16 @@ def test_profile_script_prints_the_top_entries(tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     assert "simulate: " in done.stdout and (tmp_path / "simulate.txt").is_file()
     assert "self    frame" in done.stdout and "FastDynamics.rk4_run" in done.stdout
+
+
+def test_install_time_script_parses_and_states_the_issue_targets():
+    from uvms_benchmarks.targets import TARGETS
+
+    script = ROOT / "benchmarks" / "install_time.sh"
+    assert subprocess.run(["bash", "-n", str(script)]).returncode == 0
+    text = script.read_text()
+    for name, label, var in (("pip install", "pip install .", "install_s"),
+                             ("first uvms paper", "first uvms paper", "first_s")):
+        bound = TARGETS[name].bound
+        assert f"{label}: ${{{var}}}" in text and f"target <= {bound:g} s" in text, name
+        assert f'verdict "${var}" {bound:g})' in text, name  # the verdict uses the same bound
