@@ -137,7 +137,8 @@ class UVMS:
     the input that is too large.
 
     Thread safety: one ``UVMS`` may be shared by several threads; every method,
-    the batch methods and :func:`uvms_pin.sim.simulate` give the serial results.
+    the batch methods, :meth:`rollout` and :func:`uvms_pin.sim.simulate` give the
+    serial results.
     Each thread computes in its own native core, workspace and Pinocchio data
     (:attr:`data` is the calling thread's), made on its first call; the compiled
     code releases the GIL, so single calls from several threads run in parallel.

@@ -150,7 +150,7 @@ def test_too_many_states_are_refused_before_running(uvms, monkeypatch):
 def test_a_diverging_row_names_the_row_and_the_step(uvms):
     Q0, V0, TAU = _starts(uvms, 3, seed=SEED + 9)
     TAU[2, 6] = 1e9  # joint 1 spins up past max_speed within a step
-    for threads in (1, 2):
+    for threads in sorted({1, min(2, max_threads())}):
         with pytest.raises(SimulationError, match=r"rollout row 2 failed in step 1 .*diverged"
                            ) as info:
             uvms.rollout(Q0, V0, TAU, DT, 4, threads=threads)
@@ -169,7 +169,8 @@ def test_rollouts_from_threads_equal_the_serial_ones(uvms):
     def work(k: int) -> None:
         barrier.wait()
         try:
-            results[k] = [uvms.rollout(*starts[k], DT, 5, threads=2) for _ in range(5)]
+            results[k] = [uvms.rollout(*starts[k], DT, 5, threads=min(2, max_threads()))
+                          for _ in range(5)]
         except BaseException as exc:  # noqa: BLE001 - reported below
             errors.append(exc)
 
