@@ -158,6 +158,14 @@ def test_a_diverging_row_names_the_row_and_the_step(uvms):
         assert info.value.time == DT
 
 
+def test_the_lowest_diverging_row_is_reported_whatever_the_threads(uvms):
+    Q0, V0, TAU = _starts(uvms, 6, seed=SEED + 11)
+    TAU[[1, 4], 6] = 1e9  # rows 1 and 4 diverge in their first step; 4 in another block
+    for threads in sorted({1, min(2, max_threads())}):
+        with pytest.raises(SimulationError, match=r"rollout row 1 failed in step 1 "):
+            uvms.rollout(Q0, V0, TAU, DT, 3, threads=threads)
+
+
 def test_rollouts_from_threads_equal_the_serial_ones(uvms):
     # 4 Python threads share one UVMS, each running rollouts on its own starts
     starts = [_starts(uvms, 3, seed=SEED + 10 + k) for k in range(4)]

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -130,16 +131,41 @@ def rollout(uvms: UVMS, Q0: ArrayLike, V0: ArrayLike, TAU: ArrayLike, dt: float,
         for b in range(B):
             _run_row(uvms, b, TAU[b], h, Q[b], V[b])
         return Q, V
+    first_failure = _FirstFailure(B)
     with ThreadPoolExecutor(max_workers=workers, thread_name_prefix="uvms-rollout") as pool:
         # contiguous blocks of rows, one per worker (each worker has its own core)
         blocks = np.array_split(np.arange(B), workers)
-        futures = [pool.submit(_run_block, uvms, rows, TAU, h, Q, V) for rows in blocks]
+        futures = [pool.submit(_run_block, uvms, rows, TAU, h, Q, V, first_failure)
+                   for rows in blocks]
         for future in futures:
-            future.result()  # the first block's error first
+            future.result()  # in row order: the lowest failing row's error, as serially
     return Q, V
 
 
+class _FirstFailure:
+    """The lowest row that failed so far (B: none), shared by the workers of one rollout."""
+
+    def __init__(self, rows: int):
+        self.row = rows
+        self._lock = threading.Lock()
+
+    def record(self, row: int) -> None:
+        with self._lock:
+            self.row = min(self.row, row)
+
+
 def _run_block(uvms: UVMS, rows: NDArray[np.int64], TAU: FloatArray, h: float, Q: FloatArray,
-               V: FloatArray) -> None:
+               V: FloatArray, first_failure: _FirstFailure) -> None:
+    """Rows ``rows`` in order, until one fails or a lower row of another block has failed.
+
+    The rows below the first failure all run, so the error raised is that of the lowest
+    failing row whatever the thread count.
+    """
     for b in rows:
-        _run_row(uvms, int(b), TAU[b], h, Q[b], V[b])
+        if b > first_failure.row:
+            return
+        try:
+            _run_row(uvms, int(b), TAU[b], h, Q[b], V[b])
+        except BaseException:
+            first_failure.record(int(b))
+            raise
