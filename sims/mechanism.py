@@ -33,6 +33,7 @@ All from the library (:meth:`uvms_pin.system.UVMS.hydro_generalized_forces`,
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -42,13 +43,27 @@ from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.sim import Trajectory, model_for_trajectory
 from uvms_pin.system import UVMS
 
-__all__ = ["TERMS", "STATIC_PARTS", "static_by_body", "moment_series", "moment_budget",
-           "capsize_split"]
+__all__ = ["TERMS", "STATIC_PARTS", "DETAILED_TERMS", "static_by_body", "moment_series",
+           "term_work", "rocking_periods", "moment_budget", "capsize_split", "capsize_table",
+           "capsize_table_lines", "WORK_LABELS", "work_table_lines", "main"]
 
 TERMS = ("gravity + buoyancy", "added mass", "drag", "arm reaction")
 
 STATIC_PARTS = ("system restoring", "arm posture")
 """Split of the gravity + buoyancy term (module docstring); they sum to it."""
+
+DETAILED_TERMS = ("system restoring", "arm posture", "arm reaction",
+                  "vehicle added-mass inertia", "vehicle added-mass velocity",
+                  "arm added mass", "vehicle drag", "arm drag")
+"""The finest split (module docstring); they sum to ``M_RB[vehicle, vehicle] a_vehicle``.
+
+* vehicle added-mass inertia: ``-(M_A,0 a_0)`` of the vehicle's own added mass, the
+  fluid's inertial reaction to the vehicle's acceleration (eq. 40.2, the ``a`` part);
+* vehicle added-mass velocity: the vehicle's ``-(nu_r x* M_A,0 nu_r)``, the Munk /
+  Kirchhoff moments (eq. 40.2, the velocity part);
+* arm added mass: both parts, on the arm's links;
+* vehicle drag, arm drag: the strip drag (eqs. 40.3-40.8) on the vehicle, on the links.
+"""
 
 
 def static_by_body(uvms: UVMS, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
@@ -70,6 +85,11 @@ def static_by_body(uvms: UVMS, q: np.ndarray, v: np.ndarray) -> dict[str, np.nda
             for i, name in enumerate(uvms.bodies.names)}
 
 
+def _projected(jac: np.ndarray, wrenches: np.ndarray, rows: range) -> np.ndarray:
+    """``sum_i (J_i^T w_i)[3:6]`` over the body rows ``rows`` [N m] (LOCAL Jacobians)."""
+    return sum((jac[i, :, 3:6].T @ wrenches[i] for i in rows), np.zeros(3))
+
+
 def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
     """Per-term vehicle moments along a trajectory.
 
@@ -77,20 +97,22 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         trajectory: A saved case (passive vehicle, prescribed joints).
 
     Returns:
-        ``TERMS``, ``STATIC_PARTS``, ``"vehicle body"`` (the vehicle's own gravity +
-        buoyancy), ``"arm bodies"`` (the links') and ``"inertia"`` (``M_RB[vehicle,
-        vehicle] a_vehicle``) -> moment about the origin of {0} in {0}, shape (N, 3)
-        [N m]; ``"by body"`` -> body name -> (N, 3) [N m]; ``"tilt"`` -> tilt of the
-        vehicle's z axis (N,) [rad]; ``"t"`` -> times (N,) [s].
+        ``TERMS``, ``DETAILED_TERMS`` (``STATIC_PARTS`` among them), ``"vehicle
+        body"`` (the vehicle's own gravity + buoyancy), ``"arm bodies"`` (the links')
+        and ``"inertia"`` (``M_RB[vehicle, vehicle] a_vehicle``) -> moment about the
+        origin of {0} in {0}, shape (N, 3) [N m]; ``"by body"`` -> body name -> (N, 3)
+        [N m]; ``"tilt"`` -> tilt of the vehicle's z axis (N,) [rad]; ``"t"`` -> times
+        (N,) [s]; ``"omega"`` -> the vehicle's angular velocity in {0} (N, 3) [rad/s].
     """
     uvms = model_for_trajectory(trajectory)
     rigid = UVMS.from_urdf_text(trajectory.meta["urdf_text"], fluid=uvms.fluid,
                                 hydro=HydroOptions.rigid())
     n = len(trajectory.t)
     out: dict[str, Any] = {k: np.zeros((n, 3)) for k in
-                           (*TERMS, *STATIC_PARTS, "vehicle body", "arm bodies", "inertia")}
+                           (*TERMS, *DETAILED_TERMS, "vehicle body", "arm bodies", "inertia")}
     names = uvms.bodies.names
     vehicle = names[0]
+    on_vehicle, on_arm = range(0, 1), range(1, len(names))
     by_body = {name: np.zeros((n, 3)) for name in names}
     trim_joints = np.array(trajectory.q[0, 7:])
     for i in range(n):
@@ -114,9 +136,90 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         out["arm bodies"][i] = arm
         out["system restoring"][i] = parts[vehicle] + arm_trim
         out["arm posture"][i] = arm - arm_trim
+        jac = uvms.body_kinematics(q, v).J_L
+        full, velocity = uvms.body_wrenches(q, v, a), uvms.body_wrenches(q, v)
+        inertial = full["added_mass"] - velocity["added_mass"]
+        out["vehicle added-mass inertia"][i] = _projected(jac, inertial, on_vehicle)
+        out["vehicle added-mass velocity"][i] = _projected(jac, velocity["added_mass"],
+                                                           on_vehicle)
+        out["arm added mass"][i] = _projected(jac, full["added_mass"], on_arm)
+        out["vehicle drag"][i] = _projected(jac, full["drag"], on_vehicle)
+        out["arm drag"][i] = _projected(jac, full["drag"], on_arm)
     out["by body"] = by_body
     out["tilt"] = np.asarray(trajectory.tilt, dtype=np.float64)
     out["t"] = np.asarray(trajectory.t, dtype=np.float64)
+    out["omega"] = np.asarray(trajectory.v[:, 3:6], dtype=np.float64)
+    return out
+
+
+def term_work(series: dict[str, Any], capsize_time: float | None) -> dict[str, float]:
+    """Work of each term on the vehicle's roll-pitch rotation up to the capsize [J].
+
+    ``W_k = int_0^T tau_k . omega dt`` with ``tau_k`` the roll-pitch (x, y in {0})
+    components of the term's moment and ``omega`` the vehicle's angular velocity in
+    {0} (trapezoidal rule on the trajectory's samples). Positive: the term drives the
+    tilting motion; negative: it resists it.
+
+    Args:
+        series: :func:`moment_series` of the case.
+        capsize_time: Time it passes 90 deg [s] (None: the whole horizon).
+
+    Returns:
+        ``DETAILED_TERMS`` and ``"inertia"`` -> work [J].
+    """
+    t = series["t"]
+    end = capsize_time if capsize_time is not None else float(t[-1])
+    keep = t <= end
+    omega = series["omega"][keep, :2]
+    out = {}
+    for k in (*DETAILED_TERMS, "inertia"):
+        power = np.sum(series[k][keep, :2] * omega, axis=1)
+        out[k] = float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t[keep])))
+    return out
+
+
+_SLOWEST_MODE = (2 * math.pi / 1e6) ** 2
+"""Eigenvalues below this [1/s^2] (periods above 1e6 s) are round-off of a nil stiffness."""
+
+
+def rocking_periods(uvms: UVMS, q: np.ndarray, *, step: float = 1e-6) -> dict[str, float]:
+    """Small-oscillation periods of the vehicle with the joints held at ``q``'s [s].
+
+    The vehicle's six coordinates linearized about ``q`` (an equilibrium: the trim
+    posture at rest): ``M_vv x'' + K x = 0`` with ``M_vv`` the vehicle block of the
+    mass matrix (rigid + added mass, eq. 40.2: :meth:`~uvms_pin.system.UVMS.mass_matrix`)
+    and ``K = d g / d x`` the derivative of the restoring forces (eq. 40.9:
+    :meth:`~uvms_pin.system.UVMS.restoring_forces`) along the vehicle's velocity
+    coordinates (central differences on the manifold, ``uvms.integrate``). Each
+    positive generalized eigenvalue ``lambda`` of ``(K, M_vv)`` is a mode of period
+    ``2 pi / sqrt(lambda)``, named by its largest rotational component.
+
+    Args:
+        uvms: The model.
+        q: Equilibrium configuration (nq,).
+        step: Finite-difference step [rad, m].
+
+    Returns:
+        ``"roll"`` and ``"pitch"`` -> period [s] (inf without restoring stiffness, as
+        at BG = 0).
+    """
+    import scipy.linalg
+
+    q = np.asarray(q, dtype=np.float64)
+    mass = uvms.mass_matrix(q)[:6, :6]
+    stiffness = np.zeros((6, 6))
+    for j in range(6):
+        dv = np.zeros(uvms.nv)
+        dv[j] = step
+        stiffness[:, j] = (uvms.restoring_forces(uvms.integrate(q, dv))[:6]
+                           - uvms.restoring_forces(uvms.integrate(q, -dv))[:6]) / (2 * step)
+    eigenvalues, vectors = scipy.linalg.eig(stiffness, mass)
+    out = {"roll": math.inf, "pitch": math.inf}
+    for value, vector in zip(eigenvalues, vectors.T):
+        if abs(value.imag) <= 1e-9 * abs(value) and value.real > _SLOWEST_MODE:
+            axis = ("roll", "pitch", "yaw")[int(np.argmax(np.abs(vector[3:6])))]
+            if axis in out:
+                out[axis] = min(out[axis], 2 * math.pi / math.sqrt(value.real))
     return out
 
 
@@ -131,24 +234,26 @@ def moment_budget(path: Path, *, bg: float, ratio: float,
         capsize_time: Time it passes 90 deg [s] (None: the whole horizon).
 
     Returns:
-        ``peak_moment_Nm`` and ``mean_moment_Nm`` (term -> norm of the roll-pitch
-        components [N m]), ``balance_residual_Nm`` (largest deviation of the sum of
-        the terms from the inertia), ``split`` (:func:`capsize_split`), ``series`` (the
-        arrays, for the figure) and the case's ``bg``, ``ratio``, ``capsize_time``.
+        ``peak_moment_Nm`` and ``mean_moment_Nm`` (``DETAILED_TERMS`` -> norm of the
+        roll-pitch components [N m]), ``work_J`` (:func:`term_work`),
+        ``balance_residual_Nm`` (largest deviation of the sum of the terms from the
+        inertia), ``split`` (:func:`capsize_split`), ``series`` (the arrays, for the
+        figure) and the case's ``bg``, ``ratio``, ``capsize_time``.
     """
     series = moment_series(Trajectory.load(path))
     t = series["t"]
     end = capsize_time if capsize_time is not None else float(t[-1])
     keep = t <= end
     peak, mean = {}, {}
-    for k in TERMS:
+    for k in DETAILED_TERMS:
         horizontal = np.linalg.norm(series[k][keep, :2], axis=1)
         peak[k], mean[k] = float(horizontal.max()), float(horizontal.mean())
-    total = sum(series[k] for k in TERMS)
+    total = sum(series[k] for k in DETAILED_TERMS)
     residual = float(np.max(np.abs(total[keep] - series["inertia"][keep])))
     return {"bg": bg, "ratio": ratio, "capsize_time": end, "peak_moment_Nm": peak,
-            "mean_moment_Nm": mean, "balance_residual_Nm": residual,
-            "split": capsize_split(series, end), "series": series}
+            "mean_moment_Nm": mean, "work_J": term_work(series, end),
+            "balance_residual_Nm": residual, "split": capsize_split(series, end),
+            "series": series}
 
 
 def capsize_split(series: dict[str, Any], capsize_time: float | None) -> dict[str, float]:
@@ -196,8 +301,10 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
     Returns:
         One row per BG: ``bg`` [m], ``lower``/``upper`` critical ratio [fraction],
         ``capsize_time`` [s] of the upper case, ``lower_max_tilt_deg`` (peak tilt of
-        the lower, non-capsizing case [deg]) and the :func:`capsize_split` values of
-        the upper case.
+        the lower, non-capsizing case [deg]), the :func:`capsize_split` values of
+        the upper case, its ``work`` (:func:`term_work` [J]), the ``periods`` of its
+        model at the trim posture (:func:`rocking_periods` [s]) and ``motion_cycle``,
+        the period of the arm's back-and-forth motion (three segments) [s].
 
     Raises:
         UVMSError: when a search finds no capsizing case.
@@ -206,7 +313,12 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
 
     from uvms_pin.errors import UVMSError
     from uvms_pin.sweep import InlineExecutor
-    from uvms_sims.volume_ratio import StudyConfig, _evaluate, search_critical_ratio
+    from uvms_sims.volume_ratio import (
+        StudyConfig,
+        _evaluate,
+        build_case_model,
+        search_critical_ratio,
+    )
 
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -224,10 +336,15 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
             capsize_time = summary[search.upper].get("capsize_time")
             below = (None if search.lower is None
                      else summary[search.lower].get("max_tilt_deg"))
-            series = moment_series(Trajectory.load(where / f"{cfg.case(search.upper).key}.npz"))
+            trajectory = Trajectory.load(where / f"{cfg.case(search.upper).key}.npz")
+            series = moment_series(trajectory)
+            uvms, _ = build_case_model(cfg, search.upper)
             rows.append({"bg": bg, "lower": search.lower, "upper": search.upper,
                          "capsize_time": capsize_time, "lower_max_tilt_deg": below,
-                         **capsize_split(series, capsize_time)})
+                         **capsize_split(series, capsize_time),
+                         "work": term_work(series, capsize_time),
+                         "periods": rocking_periods(uvms, trajectory.q[0]),
+                         "motion_cycle": 3 * cfg.move_time})
     return rows
 
 
@@ -250,13 +367,65 @@ def capsize_table_lines(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m uvms_sims.mechanism [BG_mm ...]``: print the capsize table."""
-    import sys
+WORK_LABELS = {"system restoring": "restoring", "arm posture": "arm posture",
+               "arm reaction": "arm rigid reaction",
+               "vehicle added-mass inertia": "vehicle added-mass inertia",
+               "vehicle added-mass velocity": "vehicle Munk/Kirchhoff",
+               "arm added mass": "arm added mass", "vehicle drag": "vehicle drag",
+               "arm drag": "arm drag"}
+"""Column headings of :func:`work_table_lines` for ``DETAILED_TERMS``."""
 
-    args = sys.argv[1:] if argv is None else argv
-    bgs = tuple(float(x) / 1000 for x in args) or (0.0, 0.0005, 0.001, 0.002)
-    print("\n".join(capsize_table_lines(capsize_table(bgs))))
+
+def work_table_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """Markdown table: work of each term up to the capsize [mJ] and the rocking periods."""
+    lines = ["| BG [mm] | critical ratio [%] | capsize t [s] | roll / pitch period [s] | "
+             "motion cycle [s] | " + " | ".join(WORK_LABELS[k] for k in DETAILED_TERMS)
+             + " | kinetic (sum) |",
+             "|---" * (6 + len(DETAILED_TERMS)) + "|"]
+    for r in rows:
+        periods = r["periods"]
+        work = r["work"]
+        lines.append(
+            f"| {1000 * r['bg']:.3g} | {100 * r['upper']:.3g} | {r['capsize_time']:.3g} | "
+            f"{periods['roll']:.3g} / {periods['pitch']:.3g} | {r['motion_cycle']:.3g} | "
+            + " | ".join(f"{1000 * work[k]:.3g}" for k in DETAILED_TERMS)
+            + f" | {1000 * sum(work[k] for k in DETAILED_TERMS):.2g} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m uvms_sims.mechanism``: the mechanism tables of docs/study.md."""
+    import argparse
+
+    parser = argparse.ArgumentParser(
+        prog="python -m uvms_sims.mechanism",
+        description="Per-term moments along the critical runs of the trimmed study, and "
+                    "the term-switching experiments (docs/study.md, issue 20).")
+    parser.add_argument("bg_mm", nargs="*", type=float,
+                        help="BG values at nominal size [mm] (default: 0 0.5 1 2; with "
+                             "--switch: 0.5)")
+    parser.add_argument("--switch", action="store_true",
+                        help="run the term-switching experiments at each BG instead "
+                             "(uvms_sims.switching; default: off)")
+    parser.add_argument("--figure", type=Path, default=None,
+                        help="with --switch: also write the bar chart of the experiments "
+                             "to this PNG file (default: none)")
+    args = parser.parse_args(argv)
+    if args.switch:
+        from uvms_sims.sensitivity_plots import plot_switching
+        from uvms_sims.switching import run_switching, switching_lines
+
+        bgs = tuple(x / 1000 for x in args.bg_mm) or (0.0005,)
+        rows = [row for bg in bgs for row in run_switching(bg)]
+        print("\n".join(switching_lines(rows)))
+        if args.figure is not None:
+            plot_switching(rows, args.figure)
+        return 0
+    bgs = tuple(x / 1000 for x in args.bg_mm) or (0.0, 0.0005, 0.001, 0.002)
+    rows = capsize_table(bgs)
+    print("\n".join(capsize_table_lines(rows)))
+    print()
+    print("\n".join(work_table_lines(rows)))
     return 0
 
 

@@ -569,27 +569,32 @@ def write_sensitivity_report(result: SensitivityResult, out: Path,
 
 def mechanism_lines(mechanism: dict[str, Any]) -> list[str]:
     """Report lines of :func:`uvms_sims.mechanism.moment_budget`'s result."""
+    from uvms_sims.mechanism import WORK_LABELS
+
     peaks = mechanism["peak_moment_Nm"]
     order = sorted(peaks, key=lambda k: -peaks[k])
     lines = ["## Mechanism as BG -> 0", "",
              f"Moments about the vehicle's origin, in {{0}}, along the capsizing case at the "
              f"smallest positive BG ({1000 * mechanism['bg']:.3g} mm, ratio "
              f"{_pct(mechanism['ratio'])}, passes 90 deg at t = "
-             f"{mechanism['capsize_time']:.3g} s), up to that time: peak of the horizontal "
-             "(roll-pitch) moment per term [N m]:", "",
-             "| term | peak [N m] | mean [N m] |", "|---|---|---|"]
+             f"{mechanism['capsize_time']:.3g} s), up to that time: peak and mean of the "
+             "horizontal (roll-pitch) moment per term [N m], and the term's work on the "
+             "roll-pitch rotation [mJ] (positive: it drives the tilt):", "",
+             "| term | peak [N m] | mean [N m] | work [mJ] |", "|---|---|---|---|"]
     for k in order:
-        lines.append(f"| {k} | {peaks[k]:.3g} | {mechanism['mean_moment_Nm'][k]:.3g} |")
+        lines.append(f"| {WORK_LABELS[k]} | {peaks[k]:.3g} | "
+                     f"{mechanism['mean_moment_Nm'][k]:.3g} | "
+                     f"{1000 * mechanism['work_J'][k]:.3g} |")
     split = mechanism["split"]
-    lines += ["", f"The largest term is {order[0]}, the next {order[1]}. Split per body "
-              "(uvms_sims.mechanism.static_by_body), gravity + buoyancy = system restoring "
-              "(vehicle + arm at its trim posture: m g BG sin(tilt), nil at BG = 0; peak "
-              f"{split['system restoring']:.3g} N m, i.e. m g BG at 90 deg) + arm posture "
-              "(the arm's static moment minus its value at the trim posture; peak "
-              f"{split['arm posture']:.3g} N m): the arm's static moment is "
-              f"{split['static_excess']:.3g} times the largest restoring moment. The balance "
-              "M_RB a = gravity + buoyancy + added mass + drag + arm reaction holds to "
-              f"{mechanism['balance_residual_Nm']:.2g} N m; the other BGs: "
+    lines += ["", f"The largest term is {WORK_LABELS[order[0]]}, the next "
+              f"{WORK_LABELS[order[1]]}. Restoring = the vehicle and the arm at its trim "
+              "posture (m g BG sin(tilt), nil at BG = 0; peak "
+              f"{split['system restoring']:.3g} N m, i.e. m g BG at 90 deg); arm posture = "
+              "the arm's static moment minus its value at the trim posture (peak "
+              f"{split['arm posture']:.3g} N m, {split['static_excess']:.3g} times the "
+              "largest restoring moment). The balance M_RB a = sum of the terms holds to "
+              f"{mechanism['balance_residual_Nm']:.2g} N m. Which term sets the critical "
+              "ratio (the term-switching experiments) and the other BGs: "
               "`python -m uvms_sims.mechanism` (docs/study.md).", ""]
     return lines
 

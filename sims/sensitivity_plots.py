@@ -1,17 +1,18 @@
-"""Figures of the sensitivity study: one per parameter, the tornado chart, the moments."""
+"""Figures of the sensitivity study: per parameter, tornado, moments, term switching."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from uvms_sims.mechanism import STATIC_PARTS, TERMS
+from uvms_sims.mechanism import DETAILED_TERMS, WORK_LABELS
 from uvms_sims.sensitivity import PARAMETERS, SensitivityResult
 from uvms_sims.volume_ratio import PAPER_CRITICAL_RATIO, _save_figure
 
-__all__ = ["plot_parameter", "plot_tornado", "plot_moments", "plot_all"]
+__all__ = ["plot_parameter", "plot_tornado", "plot_moments", "plot_switching", "plot_all"]
 
 
 def _pyplot() -> Any:
@@ -89,24 +90,59 @@ def plot_tornado(result: SensitivityResult, path: Path) -> Path:
 
 
 def plot_moments(budget: dict[str, Any], path: Path) -> Path:
-    """Roll and pitch moment per term along the capsizing run at small BG."""
+    """Roll and pitch moment per term (``DETAILED_TERMS``) along a capsizing run."""
     plt = _pyplot()
     series = budget["series"]
     t = series["t"]
-    fig, axes = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    styles = ("-", "-", "--", "--", ":", "-.", "-.", ":")
     for axis, ax in enumerate(axes):
-        for term in TERMS:
-            ax.plot(t, series[term][:, axis], label=term)
-        for part in STATIC_PARTS:  # the two parts of gravity + buoyancy
-            ax.plot(t, series[part][:, axis], ls="--", lw=1.0,
-                    label=f"{part} (part of gravity + buoyancy)")
+        for term, style in zip(DETAILED_TERMS, styles):
+            ax.plot(t, series[term][:, axis], ls=style, lw=1.2, label=WORK_LABELS[term])
         ax.axvline(budget["capsize_time"], color="k", ls=":", lw=0.8)
         ax.set_ylabel(f"moment about {'x' if axis == 0 else 'y'} of {{0}} [N m]")
         ax.grid(True, alpha=0.3)
     axes[0].set_title(f"Moments on the vehicle, BG = {1000 * budget['bg']:.3g} mm, ratio "
-                      f"{100 * budget['ratio']:.3g} % (dotted: passes 90 deg)")
-    axes[0].legend(fontsize=8)
+                      f"{100 * budget['ratio']:.3g} % (dotted line: passes 90 deg)")
+    axes[0].legend(fontsize=7, ncol=2)
     axes[1].set_xlabel("time [s]")
+    fig.tight_layout()
+    _save_figure(fig, path)
+    plt.close(fig)
+    return path
+
+
+def plot_switching(rows: Sequence[Any], path: Path) -> Path:
+    """Critical ratio of each term-switching experiment relative to the nominal, per BG.
+
+    Args:
+        rows: :func:`uvms_sims.switching.run_switching` rows (one or more BGs).
+        path: PNG file to write.
+    """
+    from uvms_sims.switching import nominal_midpoint
+
+    plt = _pyplot()
+    bgs = sorted({r.bg for r in rows})
+    names = list(dict.fromkeys(r.experiment.name for r in rows
+                               if r.experiment.term != "nominal"))
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(names) * max(1, len(bgs) / 2) + 1.8))
+    height = 0.8 / len(bgs)
+    for j, bg in enumerate(bgs):
+        nominal = nominal_midpoint(rows, bg)
+        ratio = {r.experiment.name: r.midpoint for r in rows if r.bg == bg}
+        y = [i + (j - (len(bgs) - 1) / 2) * height for i in range(len(names))]
+        x = [(ratio.get(n) or np.nan) / nominal if nominal else np.nan for n in names]
+        ax.barh(y, np.array(x) - 1.0, left=1.0, height=height,
+                label=f"BG = {1000 * bg:.3g} mm (nominal {100 * nominal:.3g} %)"
+                if nominal else f"BG = {1000 * bg:.3g} mm")
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yticks(range(len(names)), names, fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlabel("critical volume ratio / nominal critical ratio [-] (log)")
+    ax.set_title("One term changed at a time: which moves the critical ratio")
+    ax.grid(True, axis="x", which="both", alpha=0.3)
+    ax.legend(fontsize=8)
     fig.tight_layout()
     _save_figure(fig, path)
     plt.close(fig)

@@ -55,6 +55,7 @@ from uvms_pin.sim import QuinticWaypoints, Trajectory, euler_zyx, simulate
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 from uvms_pin.system import UVMS
 from uvms_pin.trim import DEFAULT_BG, trim_preset
+from uvms_sims.inertia_scaling import scale_rigid_inertia
 
 __all__ = [
     "VARIANTS",
@@ -121,6 +122,14 @@ class StudyConfig:
         link_density: Density of the three cylinder links [kg/m^3], or None for
             Table 40.2's masses (0.16 kg each: 637 kg/m^3); the jaws keep their mass.
             Not in the paper as a density (the sensitivity study varies it).
+        added_mass: Added mass on (eq. 40.2); False only in the term-switching
+            experiments of :mod:`uvms_sims.switching` (the mechanism of issue 20).
+        drag: Drag on (eqs. 40.3-40.8); False only in those experiments.
+        arm_inertia_scale: Factor on the arm links' rigid mass and inertia with their
+            weight in water kept (:func:`uvms_sims.inertia_scaling.scale_rigid_inertia`):
+            only the arm's inertial reaction changes (1.0: the model as described).
+        vehicle_inertia_scale: Factor on the vehicle's rotational inertia about its
+            center of gravity, its mass kept (1.0: the model as described).
     """
 
     variant: str = "trimmed"
@@ -148,6 +157,10 @@ class StudyConfig:
     fluid_density: float = PAPER_PRESET.fluid_density
     gravity: float = PAPER_PRESET.gravity
     link_density: float | None = None
+    added_mass: bool = True
+    drag: bool = True
+    arm_inertia_scale: float = 1.0
+    vehicle_inertia_scale: float = 1.0
 
     def __post_init__(self) -> None:
         if self.variant not in VARIANTS:
@@ -164,6 +177,13 @@ class StudyConfig:
         if self.link_density is not None and not (math.isfinite(self.link_density)
                                                   and self.link_density > 0):
             raise UVMSError(f"link_density must be finite and > 0, got {self.link_density!r}")
+        for name in ("added_mass", "drag"):
+            if not isinstance(getattr(self, name), bool):
+                raise UVMSError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        for name in ("arm_inertia_scale", "vehicle_inertia_scale"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise UVMSError(f"{name} must be finite and > 0, got {value!r}")
         if not 0 < self.motion_fraction <= 1:
             raise UVMSError(f"motion_fraction must be in (0, 1], got {self.motion_fraction!r}")
         object.__setattr__(self, "ratio_changes", tuple(float(x) for x in self.ratio_changes))
@@ -204,8 +224,9 @@ class StudyConfig:
     def params(self) -> dict[str, Any]:
         """JSON form.
 
-        The fluid and the link density are included only when they are not the
-        paper's, so that the case files of earlier runs keep their names.
+        The fluid, the link density and the term switches are included only when
+        they are not the defaults, so that the case files of earlier runs keep their
+        names.
         """
         params = json.loads(json.dumps(asdict(self)))
         for name in ("fluid_density", "gravity"):
@@ -213,6 +234,9 @@ class StudyConfig:
                 del params[name]
         if params["link_density"] is None:
             del params["link_density"]
+        for name, default in _SWITCH_DEFAULTS.items():
+            if params[name] == default:
+                del params[name]
         return params
 
     @staticmethod
@@ -236,16 +260,27 @@ class StudyConfig:
         )
 
 
+_SWITCH_DEFAULTS: dict[str, Any] = {"added_mass": True, "drag": True,
+                                    "arm_inertia_scale": 1.0, "vehicle_inertia_scale": 1.0}
+"""The term switches of :class:`StudyConfig` and their defaults (left out of ``params``)."""
+
+
 def build_case_model(config: StudyConfig, ratio: float) -> tuple[UVMS, UVMSPreset]:
-    """The UVMS of one case: scaled vehicle, trimmed or literal."""
+    """The UVMS of one case: scaled vehicle, trimmed or literal, with the term switches."""
     scale = config.scale_for(ratio)
     preset = config.base_preset.with_vehicle_scale(scale)
     if config.variant == "trimmed":
         preset = trim_preset(preset, bg=config.bg * scale).preset
     fluid = Fluid(rho=preset.fluid_density, g=preset.gravity)
     hydro = HydroOptions(cuboid_drag=config.cuboid_drag, drag_order=config.drag_order,
-                         exact_line_drag=config.exact_line_drag)
-    return UVMS.from_urdf_text(preset_to_urdf(preset), fluid=fluid, hydro=hydro), preset
+                         exact_line_drag=config.exact_line_drag,
+                         added_mass=config.added_mass, drag=config.drag)
+    urdf_text = preset_to_urdf(preset)
+    if config.arm_inertia_scale != 1.0 or config.vehicle_inertia_scale != 1.0:
+        urdf_text = scale_rigid_inertia(urdf_text, fluid_density=fluid.rho,
+                                        arm=config.arm_inertia_scale,
+                                        vehicle_rotational=config.vehicle_inertia_scale)
+    return UVMS.from_urdf_text(urdf_text, fluid=fluid, hydro=hydro), preset
 
 
 def arm_motion(config: StudyConfig, uvms: UVMS) -> QuinticWaypoints:

@@ -4,7 +4,14 @@ import numpy as np
 import pytest
 
 import uvms_sims.volume_ratio as study
-from uvms_sims.mechanism import STATIC_PARTS, capsize_split, moment_series
+from uvms_sims.mechanism import (
+    DETAILED_TERMS,
+    STATIC_PARTS,
+    capsize_split,
+    moment_series,
+    rocking_periods,
+    term_work,
+)
 
 # Short horizon so the test is fast: 4 s, dt 0.02 s, one 1 s-segment cycle from 0.5 s;
 # everything else the trimmed variant's nominal assumptions (as test_sensitivity.SHORT).
@@ -54,3 +61,69 @@ def test_posture_share_regression(series):
     assert split["posture_share"] == pytest.approx(0.8999683701086953, rel=1e-6)
     assert split["static_excess"] == pytest.approx(8.996838011003227, rel=1e-6)
     assert split["arm posture"] > split["system restoring"]
+
+
+def test_detailed_terms_sum_to_the_rigid_inertia(series):
+    """The eight parts of the balance (DETAILED_TERMS) sum to M_RB[vehicle] a_vehicle."""
+    s, capsize_time = series
+    total = sum(s[k] for k in DETAILED_TERMS)
+    scale = np.abs(s["inertia"]).max()
+    assert scale > 1e-3
+    np.testing.assert_allclose(total, s["inertia"], rtol=0, atol=1e-9 * scale)
+    # the finer parts regroup into the coarse ones
+    np.testing.assert_allclose(s["vehicle added-mass inertia"] + s["vehicle added-mass velocity"]
+                               + s["arm added mass"], s["added mass"], rtol=0,
+                               atol=1e-9 * scale)
+    np.testing.assert_allclose(s["vehicle drag"] + s["arm drag"], s["drag"], rtol=0,
+                               atol=1e-9 * scale)
+    work = term_work(s, capsize_time)
+    assert sum(work[k] for k in DETAILED_TERMS) == pytest.approx(work["inertia"], rel=1e-9)
+    assert work["arm posture"] > 0 > work["vehicle drag"]  # drives / dissipates
+
+
+def test_term_work_of_a_known_series():
+    """tau = (1, 0, 0) N m at omega = (t, 0, 0) rad/s for 2 s: work 2 J, trapezoid exact."""
+    t = np.linspace(0.0, 3.0, 31)
+    zeros = np.zeros((len(t), 3))
+    series = {k: zeros for k in (*DETAILED_TERMS, "inertia")}
+    series = {**series, "arm posture": np.tile([1.0, 0.0, 5.0], (len(t), 1)), "t": t,
+              "omega": np.column_stack([t, np.zeros_like(t), t])}
+    work = term_work(series, 2.0)
+    assert work["arm posture"] == pytest.approx(2.0, rel=1e-12)  # yaw (z) left out
+    assert work["system restoring"] == 0.0
+
+
+def test_rocking_period_matches_a_free_oscillation():
+    """The linearized roll period against a simulation: 0.5 deg roll, drag off, arm held.
+
+    BG = 1 mm at a ratio of 2.94 % (the critical case of docs/study.md); the period of the
+    simulated roll is twice the mean spacing of its zero crossings over 40 s.
+    """
+    from uvms_pin.sim import QuinticWaypoints, euler_zyx, simulate
+
+    config = study.StudyConfig(bg=0.001, drag=False)
+    uvms, _ = study.build_case_model(config, 0.0294)
+    q_trim = uvms.neutral()
+    q_trim[7:] = study.arm_motion(config, uvms).positions(0.0)
+    periods = rocking_periods(uvms, q_trim)
+    assert 5.0 < periods["roll"] < periods["pitch"] < 30.0
+    dv = np.zeros(uvms.nv)
+    dv[3] = np.radians(0.5)
+    hold = QuinticWaypoints([0.0, 40.0], [q_trim[7:], q_trim[7:]])
+    trajectory = simulate(uvms, uvms.integrate(q_trim, dv), None, 40.0, motion=hold, dt=0.01,
+                          output_dt=0.01)
+    roll = euler_zyx(trajectory.R_WB)[:, 0]
+    t = trajectory.t
+    k = np.flatnonzero(np.sign(roll[1:]) != np.sign(roll[:-1]))
+    crossings = t[k] - roll[k] * (t[k + 1] - t[k]) / (roll[k + 1] - roll[k])
+    assert len(crossings) >= 6
+    simulated = 2.0 * np.mean(np.diff(crossings))
+    assert simulated == pytest.approx(periods["roll"], rel=0.01)
+
+
+def test_rocking_period_is_infinite_without_restoring():
+    config = study.StudyConfig(bg=0.0)
+    uvms, _ = study.build_case_model(config, 0.0069)
+    q_trim = uvms.neutral()
+    q_trim[7:] = study.arm_motion(config, uvms).positions(0.0)
+    assert rocking_periods(uvms, q_trim) == {"roll": np.inf, "pitch": np.inf}
