@@ -78,11 +78,14 @@ def static_by_body(uvms: UVMS, q: np.ndarray, v: np.ndarray) -> dict[str, np.nda
         Body name -> ``(J_i^T (w_gravity,i + w_buoyancy,i))[3:6]``, the moment about
         the origin of {0} in {0} [N m]; they sum to the ``gravity + buoyancy`` term.
     """
-    wrenches = uvms.body_wrenches(q, v)
-    jac = uvms.body_kinematics(q, v).J_L
+    return _static_parts(uvms.body_kinematics(q, v).J_L, uvms.body_wrenches(q, v),
+                         uvms.bodies.names)
+
+
+def _static_parts(jac: np.ndarray, wrenches: dict[str, np.ndarray],
+                  names: tuple[str, ...]) -> dict[str, np.ndarray]:
     static = wrenches["gravity"] + wrenches["buoyancy"]
-    return {name: jac[i, :, 3:6].T @ static[i]
-            for i, name in enumerate(uvms.bodies.names)}
+    return {name: jac[i, :, 3:6].T @ static[i] for i, name in enumerate(names)}
 
 
 def _projected(jac: np.ndarray, wrenches: np.ndarray, rows: range) -> np.ndarray:
@@ -124,7 +127,9 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         out["drag"][i] = forces["drag"][3:6]
         out["arm reaction"][i] = -(m_rb[3:6, 6:] @ a[6:] + c_rb_v[3:6])
         out["inertia"][i] = m_rb[3:6, :6] @ a[:6]
-        parts = static_by_body(uvms, q, v)
+        jac = uvms.body_kinematics(q, v).J_L
+        full, velocity = uvms.body_wrenches(q, v, a), uvms.body_wrenches(q, v)
+        parts = _static_parts(jac, velocity, names)
         q_trim = np.array(q)
         q_trim[7:] = trim_joints
         at_trim = static_by_body(uvms, q_trim, v)
@@ -136,8 +141,6 @@ def moment_series(trajectory: Trajectory) -> dict[str, np.ndarray]:
         out["arm bodies"][i] = arm
         out["system restoring"][i] = parts[vehicle] + arm_trim
         out["arm posture"][i] = arm - arm_trim
-        jac = uvms.body_kinematics(q, v).J_L
-        full, velocity = uvms.body_wrenches(q, v, a), uvms.body_wrenches(q, v)
         inertial = full["added_mass"] - velocity["added_mass"]
         out["vehicle added-mass inertia"][i] = _projected(jac, inertial, on_vehicle)
         out["vehicle added-mass velocity"][i] = _projected(jac, velocity["added_mass"],
@@ -380,7 +383,7 @@ def work_table_lines(rows: list[dict[str, Any]]) -> list[str]:
     """Markdown table: work of each term up to the capsize [mJ] and the rocking periods."""
     lines = ["| BG [mm] | critical ratio [%] | capsize t [s] | roll / pitch period [s] | "
              "motion cycle [s] | " + " | ".join(WORK_LABELS[k] for k in DETAILED_TERMS)
-             + " | kinetic (sum) |",
+             + " | sum |",
              "|---" * (6 + len(DETAILED_TERMS)) + "|"]
     for r in rows:
         periods = r["periods"]

@@ -24,6 +24,14 @@ def _pyplot() -> Any:
     return plt
 
 
+def matplotlib_ticker() -> Any:
+    """``matplotlib.ticker`` (imported with the Agg backend chosen)."""
+    _pyplot()
+    import matplotlib.ticker
+
+    return matplotlib.ticker
+
+
 def plot_parameter(result: SensitivityResult, name: str, path: Path) -> Path:
     """Critical ratio (bracket) against one parameter, the paper's 2.5 %, the nominal."""
     plt = _pyplot()
@@ -125,7 +133,7 @@ def plot_switching(rows: Sequence[Any], path: Path) -> Path:
     bgs = sorted({r.bg for r in rows})
     names = list(dict.fromkeys(r.experiment.name for r in rows
                                if r.experiment.term != "nominal"))
-    fig, ax = plt.subplots(figsize=(8, 0.45 * len(names) * max(1, len(bgs) / 2) + 1.8))
+    fig, ax = plt.subplots(figsize=(8, 0.42 * len(names) + 1.6))
     height = 0.8 / len(bgs)
     for j, bg in enumerate(bgs):
         nominal = nominal_midpoint(rows, bg)
@@ -137,6 +145,10 @@ def plot_switching(rows: Sequence[Any], path: Path) -> Path:
                 if nominal else f"BG = {1000 * bg:.3g} mm")
     ax.axvline(1.0, color="k", lw=0.8)
     ax.set_xscale("log")
+    ax.set_xticks([t for t in (0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0)
+                   if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]])
+    ax.xaxis.set_major_formatter(matplotlib_ticker().FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(matplotlib_ticker().NullFormatter())
     ax.set_yticks(range(len(names)), names, fontsize=8)
     ax.invert_yaxis()
     ax.set_xlabel("critical volume ratio / nominal critical ratio [-] (log)")

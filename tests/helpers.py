@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 INERTIAL = (
@@ -89,3 +91,26 @@ def check_figure_reads(fig) -> None:
         assert any(a.get_xlabel() for a in shared) or named, ax.get_title()  # unit or names
         assert max(len(labelled_ticks(a.xaxis)) for a in shared) > 1, ax.get_title()
     assert any(ax.get_legend() is not None for ax in fig.axes)  # what the marks are
+
+
+def switching_at_half_mm():
+    """Term-switching rows at BG = 0.5 mm for the experiments docs/study.md quotes (cached).
+
+    Nominal, added mass off, links neutrally buoyant, arm rigid inertia x2 and the motion
+    2x slower, each bracketed by the study's search to its default 2 % (about 50 cases of
+    20 s, about 15 s); shared by tests/sims/test_switching.py and tests/test_docs_numbers.py.
+    """
+    return _switching_at_half_mm()
+
+
+def _switching_rows():
+    from uvms_sims.switching import EXPERIMENTS, run_switching
+
+    names = ("nominal", "added mass off", "links neutrally buoyant (1025 kg/m^3)",
+             "arm rigid inertia x2", "motion 2x slower (segments 5 s)")
+    experiments = [e for e in EXPERIMENTS if e.name in names]
+    assert len(experiments) == len(names)
+    return {row.experiment.name: row for row in run_switching(0.0005, experiments)}
+
+
+_switching_at_half_mm = functools.cache(_switching_rows)

@@ -69,6 +69,33 @@ def payload_torque(joint: str) -> float:
     return float(load.tau[6 + list(load.joint_names).index(joint)])
 
 
+def switching_percent(experiment: str, end: str) -> float:
+    """Critical ratio [%] of a term-switching experiment at BG = 0.5 mm (docs/study.md)."""
+    from helpers import switching_at_half_mm
+
+    row = switching_at_half_mm()[experiment]
+    return 100.0 * getattr(row, end)
+
+
+def rocking_period(bg: float, ratio: float, axis: str) -> float:
+    """Small-oscillation period of the trimmed case at the trim posture [s]."""
+    import uvms_sims.volume_ratio as study
+    from uvms_sims.mechanism import rocking_periods
+
+    config = study.StudyConfig(bg=bg)
+    uvms, _ = study.build_case_model(config, ratio)
+    q = uvms.neutral()
+    q[7:] = study.arm_motion(config, uvms).positions(0.0)
+    return rocking_periods(uvms, q)[axis]
+
+
+def _switch_row(experiment: str, end: str) -> tuple:
+    name = re.escape(experiment)
+    pattern = (rf"\| 0\.5 \| {name} \| [^|]+ \| ([\d.]+) - [\d.]+ \|" if end == "lower"
+               else rf"\| 0\.5 \| {name} \| [^|]+ \| [\d.]+ - ([\d.]+) \|")
+    return ("docs/study.md", pattern, lambda: switching_percent(experiment, end))
+
+
 #: (page, pattern with one group: the quoted number, expression that computes it)
 QUOTES = [
     ("docs/model.md", r"rises at about ([\d.]+) m/s\^2 initially", rise_acceleration_at_rest),
@@ -88,6 +115,17 @@ QUOTES = [
      lambda: static_payload()[1]["upper_arm_lift"]["max_pressure_Pa"] / 1e6),
     ("docs/actuation.md", r"0.51 MPa \| (-[\d.]+) N m", lambda: payload_torque("elbow_rotate")),
     ("docs/actuation.md", r"claw: grip ([\d.]+) N", lambda: static_payload()[0].grip_force),
+    # the mechanism of the ~2.9 % limit (python -m uvms_sims.mechanism --switch 0.5)
+    *[_switch_row(name, end)
+      for name in ("nominal", "added mass off", "links neutrally buoyant (1025 kg/m^3)",
+                   "arm rigid inertia x2", "motion 2x slower (segments 5 s)")
+      for end in ("lower", "upper")],
+    ("docs/study.md", r"the critical ratio goes from 2\.9\s+to ([\d.]+) - 6\.41 %",
+     lambda: switching_percent("links neutrally buoyant (1025 kg/m^3)", "lower")),
+    ("docs/study.md", r"\(segments of 5 s\) lowers it to\s+([\d.]+) - 1\.79 %",
+     lambda: switching_percent("motion 2x slower (segments 5 s)", "lower")),
+    ("docs/study.md", r"the roll period \(about ([\d.]+) s at the critical ratio\)",
+     lambda: rocking_period(0.001, 0.0294, "roll")),
 ]
 
 
