@@ -45,7 +45,8 @@ from uvms_pin.system import UVMS
 
 __all__ = ["TERMS", "STATIC_PARTS", "DETAILED_TERMS", "static_by_body", "moment_series",
            "term_work", "rocking_periods", "moment_budget", "capsize_split", "capsize_table",
-           "capsize_table_lines", "WORK_LABELS", "work_table_lines", "main"]
+           "capsize_table_lines", "SCAN_RATIOS", "tilt_scan", "tilt_scan_lines", "WORK_LABELS",
+           "work_table_lines", "main"]
 
 TERMS = ("gravity + buoyancy", "added mass", "drag", "arm reaction")
 
@@ -370,6 +371,55 @@ def capsize_table_lines(rows: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
+SCAN_RATIOS = (0.019, 0.020, 0.021, 0.022, 0.023, 0.024, 0.025, 0.026, 0.027)
+"""Volume ratios of :func:`tilt_scan` [fraction]: around the paper's 2.5 %."""
+
+
+def tilt_scan(bg: float, ratios: tuple[float, ...] = SCAN_RATIOS,
+              **config: Any) -> list[dict[str, Any]]:
+    """Peak tilt and capsize time of the cases at one BG over a grid of ratios.
+
+    The critical-ratio search brackets one transition assuming that capsizing is
+    monotone in the ratio; this scan shows where it is not (a capsizing window below
+    an upright band).
+
+    Args:
+        bg: BG at nominal size [m].
+        ratios: Volume ratios [fraction].
+        **config: Other :class:`uvms_sims.volume_ratio.StudyConfig` fields.
+
+    Returns:
+        One row per ratio: ``ratio`` [fraction], ``capsized``, ``capsize_time`` [s] (None
+        if upright), ``max_tilt_deg`` [deg].
+    """
+    from uvms_sims.volume_ratio import StudyConfig, run_case
+
+    cfg = StudyConfig(**{**config, "bg": bg})
+    rows = []
+    for ratio in ratios:
+        summary = run_case(cfg.case(float(ratio))).summary
+        rows.append({"bg": bg, "ratio": float(ratio), "capsized": summary["capsized"],
+                     "capsize_time": summary["capsize_time"],
+                     "max_tilt_deg": summary["max_tilt_deg"]})
+    return rows
+
+
+def tilt_scan_lines(rows: list[dict[str, Any]]) -> list[str]:
+    """Markdown table of :func:`tilt_scan` rows (one column per ratio, one row per BG)."""
+    ratios = sorted({r["ratio"] for r in rows})
+    bgs = sorted({r["bg"] for r in rows})
+    lines = ["| BG [mm] | " + " | ".join(f"{100 * x:.3g} %" for x in ratios) + " |",
+             "|---" * (1 + len(ratios)) + "|"]
+    for bg in bgs:
+        cells = []
+        for x in ratios:
+            r = next(r for r in rows if r["bg"] == bg and r["ratio"] == x)
+            cells.append(f"**{r['capsize_time']:.3g} s**" if r["capsized"]
+                         else f"{r['max_tilt_deg']:.3g} deg")
+        lines.append(f"| {1000 * bg:.3g} | " + " | ".join(cells) + " |")
+    return lines
+
+
 WORK_LABELS = {"system restoring": "restoring", "arm posture": "arm posture",
                "arm reaction": "arm rigid reaction",
                "vehicle added-mass inertia": "vehicle added-mass inertia",
@@ -406,14 +456,25 @@ def main(argv: list[str] | None = None) -> int:
                     "the term-switching experiments (docs/study.md, issue 20).")
     parser.add_argument("bg_mm", nargs="*", type=float,
                         help="BG values at nominal size [mm] (default: 0 0.5 1 2; with "
-                             "--switch: 0.5)")
+                             "--switch: 0.5; with --scan: 0.29 0.3)")
     parser.add_argument("--switch", action="store_true",
                         help="run the term-switching experiments at each BG instead "
                              "(uvms_sims.switching; default: off)")
+    parser.add_argument("--scan", action="store_true",
+                        help="print the peak tilt (or the capsize time) over volume ratios "
+                             "of 1.9 to 2.7 %% at each BG instead (default: off)")
+    parser.add_argument("--ratios", type=float, nargs="+", default=None,
+                        help="with --scan: the volume ratios [%%] (default: 1.9 to 2.7 in "
+                             "steps of 0.1)")
     parser.add_argument("--figure", type=Path, default=None,
                         help="with --switch: also write the bar chart of the experiments "
                              "to this PNG file (default: none)")
     args = parser.parse_args(argv)
+    if args.scan:
+        bgs = tuple(x / 1000 for x in args.bg_mm) or (0.00029, 0.0003)
+        ratios = SCAN_RATIOS if args.ratios is None else tuple(x / 100 for x in args.ratios)
+        print("\n".join(tilt_scan_lines([r for bg in bgs for r in tilt_scan(bg, ratios)])))
+        return 0
     if args.switch:
         from uvms_sims.sensitivity_plots import plot_switching
         from uvms_sims.switching import run_switching, switching_lines

@@ -89,6 +89,14 @@ def rocking_period(bg: float, ratio: float, axis: str) -> float:
     return rocking_periods(uvms, q)[axis]
 
 
+def peak_tilt_deg(bg: float, ratio: float) -> float:
+    """Peak tilt of one trimmed case of the study [deg] (docs/study.md, the scan)."""
+    import uvms_sims.volume_ratio as study
+
+    config = study.StudyConfig(bg=bg)
+    return study.run_case(config.case(ratio)).summary["max_tilt_deg"]
+
+
 def _switch_row(experiment: str, end: str) -> tuple:
     name = re.escape(experiment)
     pattern = (rf"\| 0\.5 \| {name} \| [^|]+ \| ([\d.]+) - [\d.]+ \|" if end == "lower"
@@ -126,6 +134,11 @@ QUOTES = [
      lambda: switching_percent("motion 2x slower (segments 5 s)", "lower")),
     ("docs/study.md", r"the roll period \(about ([\d.]+) s at the critical ratio\)",
      lambda: rocking_period(0.001, 0.0294, "roll")),
+    # the upright band between the two capsize routes (python -m uvms_sims.mechanism --scan)
+    ("docs/study.md", r"\| 0\.29 \| 86\.5 deg \| 89\.4 deg \| \*\*12\.6 s\*\* \| "
+     r"\*\*12\.7 s\*\* \| 86\.8 deg \| ([\d.]+) deg", lambda: peak_tilt_deg(0.00029, 0.024)),
+    ("docs/study.md", r"\(([\d.]+) deg at 2\.1 % for 0\.3 mm\)",
+     lambda: peak_tilt_deg(0.0003, 0.021)),
 ]
 
 

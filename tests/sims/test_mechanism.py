@@ -11,6 +11,8 @@ from uvms_sims.mechanism import (
     moment_series,
     rocking_periods,
     term_work,
+    tilt_scan,
+    tilt_scan_lines,
 )
 
 # Short horizon so the test is fast: 4 s, dt 0.02 s, one 1 s-segment cycle from 0.5 s;
@@ -127,3 +129,14 @@ def test_rocking_period_is_infinite_without_restoring():
     q_trim = uvms.neutral()
     q_trim[7:] = study.arm_motion(config, uvms).positions(0.0)
     assert rocking_periods(uvms, q_trim) == {"roll": np.inf, "pitch": np.inf}
+
+
+def test_capsizing_is_not_monotone_in_the_ratio_near_0_3_mm():
+    """At BG = 0.29 mm: 2.1 % capsizes late (second cycle), 2.4 % stays upright, 2.6 %
+    capsizes early (first cycle): the window below the jump of docs/study.md."""
+    rows = tilt_scan(0.00029, (0.021, 0.024, 0.026))
+    assert [r["capsized"] for r in rows] == [True, False, True]
+    assert rows[0]["capsize_time"] > 10.0 > 8.0 > rows[2]["capsize_time"]
+    assert rows[1]["max_tilt_deg"] < 85.0
+    lines = tilt_scan_lines(rows)
+    assert lines[2].startswith("| 0.29 | **12.6 s** | 82 deg | **6.85 s** |")
