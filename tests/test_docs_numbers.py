@@ -139,6 +139,8 @@ QUOTES = [
      r"\*\*12\.7 s\*\* \| 86\.8 deg \| ([\d.]+) deg", lambda: peak_tilt_deg(0.00029, 0.024)),
     ("docs/study.md", r"\(([\d.]+) deg at 2\.1 % for 0\.3 mm\)",
      lambda: peak_tilt_deg(0.0003, 0.021)),
+    ("docs/study.md", r"is gone at 0\.299 mm \(([\d.]+) deg at 2\.15 %\)",
+     lambda: peak_tilt_deg(0.000299, 0.0215)),
 ]
 
 
