@@ -450,11 +450,13 @@ def main(argv: list[str] | None = None) -> int:
     """``python -m uvms_sims.mechanism``: the mechanism tables of docs/study.md."""
     import argparse
 
+    from uvms_pin.cli_args import float_range, nonnegative_float
+
     parser = argparse.ArgumentParser(
         prog="python -m uvms_sims.mechanism",
         description="Per-term moments along the critical runs of the trimmed study, and "
                     "the term-switching experiments (docs/study.md, issue 20).")
-    parser.add_argument("bg_mm", nargs="*", type=float,
+    parser.add_argument("bg_mm", nargs="*", type=nonnegative_float,
                         help="BG values at nominal size [mm] (default: 0 0.5 1 2; with "
                              "--switch: 0.5; with --scan: 0.29 0.3)")
     parser.add_argument("--switch", action="store_true",
@@ -463,13 +465,30 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scan", action="store_true",
                         help="print the peak tilt (or the capsize time) over volume ratios "
                              "of 1.9 to 2.7 %% at each BG instead (default: off)")
-    parser.add_argument("--ratios", type=float, nargs="+", default=None,
+    parser.add_argument("--ratios", type=float_range(0.0, 100.0, lo_open=True), nargs="+",
+                        default=None,
                         help="with --scan: the volume ratios [%%] (default: 1.9 to 2.7 in "
                              "steps of 0.1)")
     parser.add_argument("--figure", type=Path, default=None,
                         help="with --switch: also write the bar chart of the experiments "
                              "to this PNG file (default: none)")
     args = parser.parse_args(argv)
+    if args.figure is not None and not args.switch:
+        parser.error("--figure needs --switch")
+    if args.figure is not None and not args.figure.parent.is_dir():
+        parser.error(f"--figure: folder {str(args.figure.parent)!r} does not exist")
+    if args.ratios is not None and not args.scan:
+        parser.error("--ratios needs --scan")
+    from uvms_pin.errors import UVMSError
+
+    try:
+        return _run(args)
+    except UVMSError as exc:
+        parser.error(str(exc).splitlines()[0])  # one line, exit 2
+    return 2  # not reached: parser.error exits
+
+
+def _run(args: Any) -> int:
     if args.scan:
         bgs = tuple(x / 1000 for x in args.bg_mm) or (0.00029, 0.0003)
         ratios = SCAN_RATIOS if args.ratios is None else tuple(x / 100 for x in args.ratios)

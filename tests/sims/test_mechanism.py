@@ -140,3 +140,23 @@ def test_capsizing_is_not_monotone_in_the_ratio_near_0_3_mm():
     assert rows[1]["max_tilt_deg"] < 85.0
     lines = tilt_scan_lines(rows)
     assert lines[2].startswith("| 0.29 | **12.6 s** | 82 deg | **6.85 s** |")
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--", "-1"], "argument bg_mm: must be a finite number >= 0, got '-1'"),
+    (["nan"], "argument bg_mm: must be a finite number >= 0, got 'nan'"),
+    (["--scan", "--ratios", "0"], "argument --ratios: must be a finite number in (0, 100]"),
+    (["--ratios", "2"], "--ratios needs --scan"),
+    (["--figure", "x.png"], "--figure needs --switch"),
+    (["--switch", "--figure", "/nonexistent-folder/x.png"], "folder '/nonexistent-folder'"),
+])
+def test_command_line_errors_are_one_line(argv, message, capsys):
+    from uvms_sims.mechanism import main
+
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("python -m uvms_sims.mechanism: error: ")
+    assert message in err[-1]
+    assert "Traceback" not in "\n".join(err)
