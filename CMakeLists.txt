@@ -33,3 +33,13 @@ target_compile_definitions(_core PRIVATE NDEBUG)
 target_compile_options(_core PRIVATE -O3 -g0)
 
 install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)
+
+# The top-level folders installed under another package name (pyproject.toml,
+# [tool.scikit-build]): source folder -> package folder in the wheel.
+foreach(pair "urdf:uvms_pin/bundled_urdf" "sims:uvms_sims" "benchmarks:uvms_benchmarks")
+  string(REPLACE ":" ";" parts "${pair}")
+  list(GET parts 0 source)
+  list(GET parts 1 destination)
+  install(DIRECTORY "${source}/" DESTINATION "${destination}"
+          PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+endforeach()

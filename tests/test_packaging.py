@@ -7,20 +7,26 @@ import tomllib
 ROOT = Path(__file__).resolve().parents[1]
 
 
+RENAMED = {"urdf": "uvms_pin/bundled_urdf", "sims": "uvms_sims",
+           "benchmarks": "uvms_benchmarks"}
+
+
 def test_every_package_is_listed():
-    """Every top-level package folder is mapped into the wheel (scikit-build-core)."""
-    mapping = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["scikit-build"][
+    """Every top-level package folder goes into the wheel: copied or installed renamed."""
+    copied = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["scikit-build"][
         "wheel"]["packages"]
     found = set()
     for init in ROOT.glob("**/__init__.py"):
         rel = init.parent.relative_to(ROOT)
-        if rel.parts[0] in ("tests", "build", ".venv") or any(
+        if rel.parts[0] in ("tests", "build", ".venv", "mutants") or any(
             p.startswith(".") for p in rel.parts
         ):
             continue
         found.add(rel.parts[0])
-    assert found == set(mapping.values())
-    assert mapping["uvms_pin/bundled_urdf"] == "urdf"
+    assert found == set(copied) | set(RENAMED)
+    cmake = (ROOT / "CMakeLists.txt").read_text()
+    for source, destination in RENAMED.items():
+        assert f'"{source}:{destination}"' in cmake
 
 
 def test_no_numba():
