@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, HydroOptions
-from uvms_pin import native
+from uvms_pin import UVMS, HydroOptions, native
 from uvms_pin.sim import JointLimitError, Simulator, Trajectory, simulate
 from uvms_pin.sim.joint_limits import limit_arrays, stop_at_limits
 from uvms_pin.sim.simulate import trajectory_meta

@@ -45,8 +45,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from tqdm import tqdm
 
-from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin import native
+from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES

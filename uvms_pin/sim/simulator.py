@@ -40,8 +40,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from uvms_pin._arrays import as_vector
 from uvms_pin import native
+from uvms_pin._arrays import as_vector
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError
 from uvms_pin.sim.integrators import rkmk4_step
