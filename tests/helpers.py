@@ -89,3 +89,45 @@ def check_figure_reads(fig) -> None:
         assert any(a.get_xlabel() for a in shared) or named, ax.get_title()  # unit or names
         assert max(len(labelled_ticks(a.xaxis)) for a in shared) > 1, ax.get_title()
     assert any(ax.get_legend() is not None for ax in fig.axes)  # what the marks are
+
+
+# ------------------------------------------------------------ finite differences (issue 19)
+#: Relative step of the central differences: their truncation error is O(step^2) times the
+#: third derivative, their round-off O(machine epsilon / step) times the function:
+#: balanced near epsilon^(1/3) ~ 6e-6.
+FD_STEP = 6e-6
+
+
+def central_difference_tolerance(step: float, scale: float) -> float:
+    """Error bound of a central difference of step ``step`` [unit of x] of a function of size
+    ``scale`` that varies on a length of order 1 [unit of x]: ``10 (step^2 + eps / step) scale``.
+
+    The factor 10 covers the constants of both error terms (f'''/6 and the round-off of the
+    two evaluations); a wrong derivative is wrong by O(scale), orders of magnitude above it.
+    """
+    return 10.0 * (step**2 + np.finfo(float).eps / step) * scale
+
+
+def velocity_jacobian_fd(f, v: np.ndarray, step: float = FD_STEP) -> np.ndarray:
+    """d f / d v by central differences, shape (m, nv): column k is
+    ``(f(v + h e_k) - f(v - h e_k)) / (2 h)``."""
+    v = np.asarray(v, dtype=float)
+    columns = []
+    for k in range(v.size):
+        e = np.zeros_like(v)
+        e[k] = step
+        columns.append((np.asarray(f(v + e)) - np.asarray(f(v - e))) / (2.0 * step))
+    return np.stack(columns, axis=-1)
+
+
+def configuration_jacobian_fd(f, uvms, q: np.ndarray, step: float = FD_STEP) -> np.ndarray:
+    """d f / d q on the manifold by central differences, shape (m, nv): column k is
+    ``(f(integrate(q, h e_k)) - f(integrate(q, -h e_k))) / (2 h)``, the derivative along the
+    tangent direction e_k (Pinocchio's convention: the vehicle's part is a twist in {0})."""
+    columns = []
+    for k in range(uvms.nv):
+        e = np.zeros(uvms.nv)
+        e[k] = step
+        columns.append((np.asarray(f(uvms.integrate(q, e)))
+                        - np.asarray(f(uvms.integrate(q, -e)))) / (2.0 * step))
+    return np.stack(columns, axis=-1)
