@@ -33,6 +33,7 @@ import numpy as np
 import pinocchio as pin
 
 from hydrodynamics import Fluid
+from uvms_pin import __version__ as uvms_pin_version
 from uvms_pin._files import atomic_write_text
 from uvms_pin.cli_args import count, float_range, output_file
 from uvms_pin.dynamics.options import HydroOptions
@@ -225,7 +226,8 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
         "machine": {"platform": platform.platform(), "python": platform.python_version(),
                     "processor": platform.processor() or platform.machine(),
                     "cpus": os.cpu_count(), "pinocchio": pin.__version__,
-                    "mujoco": getattr(mujoco, "__version__", None) if mujoco else None},
+                    "mujoco": getattr(mujoco, "__version__", None) if mujoco else None,
+                    "numpy": np.__version__, "uvms_pin": uvms_pin_version},
         "settings": {"repeat": repeat, "target_s": target, "batch": len(Q), "quick": quick,
                      "model": "bundled UVMS, all terms on, current (0.5, 0, 0) m/s"},
         "rows": rows,

@@ -1,25 +1,109 @@
-"""Smoke run of the benchmark suite (tiny repeat counts; no timing is asserted)."""
+"""The benchmark suite's results have the structure they claim (no timing is asserted).
 
+A smoke run (tiny repeat counts) is checked against the registry of rows in
+``benchmarks/rows.py``: no registered row is missing (MuJoCo's rows too, since the test
+extra installs MuJoCo), no row is unregistered, every row names its baseline and carries
+the baseline's measurement from the same run with the ratio of the two, and the machine and
+the versions are recorded.
+"""
+
+import importlib.util
 import json
+import math
 
+import pytest
+
+from uvms_benchmarks.rows import EXPECTED_ROWS, expected_rows
 from uvms_pin.cli import main
 
+HAVE_MUJOCO = importlib.util.find_spec("mujoco") is not None
 
-def test_benchmark_smoke_run(tmp_path, capsys):
-    out = tmp_path / "bench.json"
+
+@pytest.fixture(scope="module")
+def bench_results(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench") / "bench.json"
     argv = ["bench", "--quick", "--no-paper", "--repeat", "1", "--target", "0.001",
             "--batch", "20", "-o", str(out)]
     assert main(argv) == 0
-    table = capsys.readouterr().out
-    assert "forward_dynamics" in table and "pin.aba" in table
-    results = json.loads(out.read_text())
-    names = [r["name"] for r in results["rows"]]
-    for expected in ("forward_dynamics", "inverse_dynamics", "mass_matrix", "nonlinear_effects",
-                     "Kane forward_dynamics", "forward_dynamics_batch (per state)",
-                     "simulate RK4 steps/s"):
-        assert expected in names
-    assert all(r["ratio"] > 0 for r in results["rows"] if "ratio" in r)
-    assert [s["links"] for s in results["scaling_links"]] == [4, 8]
+    return json.loads(out.read_text())
+
+
+def positive(x) -> bool:
+    return isinstance(x, (int, float)) and math.isfinite(x) and x > 0
+
+
+def test_no_row_missing_and_none_unregistered(bench_results):
+    names = [r["name"] for r in bench_results["rows"]]
+    assert len(names) == len(set(names)), "a row name twice"
+    expected = expected_rows(mujoco=HAVE_MUJOCO)
+    assert set(expected) <= set(names), f"missing rows: {set(expected) - set(names)}"
+    registered = {row.name for row in EXPECTED_ROWS}
+    assert set(names) <= registered, (
+        f"rows not in benchmarks/rows.py: {set(names) - registered}")
+
+
+def test_mujoco_is_installed_for_the_tests():
+    """The test extra installs MuJoCo: its rows are never silently skipped in CI."""
+    assert HAVE_MUJOCO
+
+
+def test_every_row_has_its_baseline_measured_in_the_same_run(bench_results):
+    registry = {row.name: row for row in EXPECTED_ROWS}
+    for row in bench_results["rows"]:
+        spec = registry[row["name"]]
+        ours_key, base_key = (("us", "baseline_us") if spec.per_call
+                              else ("steps_per_s", "baseline_steps_per_s"))
+        assert positive(row[ours_key]), row
+        if spec.needs_mujoco and not HAVE_MUJOCO:
+            assert base_key not in row
+            continue
+        assert row["baseline"].startswith(spec.baseline), row
+        assert positive(row[base_key]), row
+        assert "target" in row, row
+        if spec.per_call:  # ratio of the medians; us and baseline_us are the medians
+            assert row["ratio"] == pytest.approx(row["us"] / row["baseline_us"], rel=1e-9)
+            low, high = row["spread_us"]
+            assert low <= row["us"] <= high, row
+        else:
+            assert row["ratio"] == pytest.approx(row["steps_per_s"] / row[base_key],
+                                                 rel=1e-9)
+
+
+def test_machine_and_versions_are_recorded(bench_results):
+    machine = bench_results["machine"]
+    for key in ("platform", "python", "processor", "pinocchio", "numpy", "uvms_pin"):
+        assert isinstance(machine[key], str) and machine[key], key
+    assert isinstance(machine["cpus"], int) and machine["cpus"] >= 1
+    if HAVE_MUJOCO:
+        import mujoco
+
+        assert machine["mujoco"] == mujoco.__version__
+    import numpy
+    import pinocchio
+
+    import uvms_pin
+
+    assert (machine["pinocchio"], machine["numpy"], machine["uvms_pin"]) == (
+        pinocchio.__version__, numpy.__version__, uvms_pin.__version__)
+    assert bench_results["settings"]["repeat"] == 1 and bench_results["settings"]["quick"]
+
+
+def test_scaling_tables_have_their_baselines(bench_results):
+    links = bench_results["scaling_links"]
+    assert [s["links"] for s in links] == [4, 8]
+    for s in links:
+        assert positive(s["forward_dynamics_us"]) and positive(s["aba_us"])
+        assert s["ratio"] == pytest.approx(s["forward_dynamics_us"] / s["aba_us"], rel=1e-9)
+    for s in bench_results["scaling_quadrature"]:
+        assert positive(s["forward_dynamics_us"]) and positive(s["ratio_to_aba"])
+
+
+def test_table_prints_every_row(bench_results):
+    from uvms_benchmarks.suite import format_table
+
+    table = format_table(bench_results)
+    for row in bench_results["rows"]:
+        assert row["name"] in table
 
 
 def test_mujoco_equivalent_model_has_the_same_mass_and_dofs():
