@@ -12,11 +12,18 @@ One mechanism for every page (a new page is collected automatically):
 * a fence without a language fails: say what it is (``text``, ``xml``, ...) so no shell
   command hides in an unlabeled block;
 * files and folders of the repository's ``tests/data`` that a page's blocks name are copied into the
-  temporary folder under the same path (the pages say these examples run from a checkout).
+  temporary folder under the same path (the pages say these examples run from a checkout);
+* a block that prints shows what it prints: the next block is a ``text output`` block
+  (the fence ```` ```text output ````), compared with what the block printed: the words
+  exactly (whitespace aside), each number to half a unit of its last shown digit plus a
+  round-off of 1e-9 relative ("1.83826" means 1.838255-1.838265). A block whose output
+  cannot be shown (timings) says so with the comment ``# output not shown: <reason>``.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import re
 import shlex
 import shutil
@@ -33,6 +40,9 @@ PYTHON = {"python", "py"}
 SHELL = {"bash", "sh", "shell", "console"}
 NOT_RUN = re.compile(r"#\s*not run by the docs test:\s*(\S.*)$", re.I | re.M)
 DATA_FILE = re.compile(r"tests/data/[\w.\-/]*[\w]")
+OUTPUT = "text output"
+OUTPUT_NOT_SHOWN = re.compile(r"#.*output not shown:\s*(\S.*)$", re.I | re.M)
+NUMBER = re.compile(r"(?<![\w.])[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?![\w.])")
 
 
 def page_blocks(page: Path) -> list[tuple[str, str, int]]:
@@ -61,14 +71,49 @@ def run_shell_block(block: str, where: str) -> None:
         if NOT_RUN.search(line):
             continue
         if argv[:2] == ["python", "-m"]:  # a module of this project, in a fresh interpreter
-            status = subprocess.run([sys.executable, *argv[1:]], check=False).returncode
-            assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
+            done = subprocess.run([sys.executable, *argv[1:]], check=False, text=True,
+                                  stdout=subprocess.PIPE)
+            sys.stdout.write(done.stdout)
+            assert done.returncode == 0, (
+                f"{where}: `{line.strip()}` exited with status {done.returncode}")
             continue
         assert argv and argv[0] == "uvms", (
             f"{where}: `{line.strip()}` is not a `uvms` or `python -m` command: run it or "
             "mark it `# not run by the docs test: <reason>`")
         status = main(argv[1:])
         assert status == 0, f"{where}: `{line.strip()}` exited with status {status}"
+
+
+def half_unit(number: str) -> float:
+    """Half a unit of the last digit of a shown number ("6.0" -> 0.05, "1e-3" -> 0.0005)."""
+    mantissa, _, exponent = number.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 0.5 * 10.0 ** (int(exponent or 0) - decimals)
+
+
+def compare_output(shown: str, printed: str, where: str) -> None:
+    """The printed text is the shown one: the same words, numbers to their shown digits."""
+    def words(text: str) -> str:
+        return " ".join(NUMBER.sub("#", text).split())
+
+    assert words(printed) == words(shown), (
+        f"{where}: the block prints\n{printed}\nbut the page shows\n{shown}")
+    for a, b in zip(NUMBER.findall(shown), NUMBER.findall(printed)):
+        tolerance = half_unit(a.lstrip("+-")) + 1e-9 * abs(float(b))
+        assert abs(float(a) - float(b)) <= tolerance, (
+            f"{where}: the page shows {a}, the block prints {b}")
+
+
+def check_output(blocks: list[tuple[str, str, int]], k: int, printed: str, where: str) -> None:
+    """Block k printed ``printed``: the next block must show it (or the block says why not)."""
+    following = blocks[k + 1] if k + 1 < len(blocks) else None
+    if following is not None and following[0] == OUTPUT:
+        compare_output(following[1], printed, f"{where} (output block at line {following[2]})")
+        return
+    if printed.strip() and not OUTPUT_NOT_SHOWN.search(blocks[k][1]):
+        raise AssertionError(
+            f"{where}: the block prints {len(printed.splitlines())} lines that the page does "
+            f"not show: add a ```{OUTPUT} block after it with\n{printed}")
 
 
 def run_page(page: Path, folder: Path, root: Path = ROOT) -> dict:
@@ -85,14 +130,19 @@ def run_page(page: Path, folder: Path, root: Path = ROOT) -> dict:
         elif (root / path).is_dir() and not (folder / path).exists():  # e.g. a data folder
             shutil.copytree(root / path, folder / path)
     namespace: dict = {"__name__": "__docs__"}
-    for language, block, line in blocks:
+    for k, (language, block, line) in enumerate(blocks):
         where = f"{name}:{line}"
-        if language in PYTHON:
-            if NOT_RUN.search(block.split("\n", 1)[0]):
-                continue
-            exec(compile(block, where, "exec"), namespace)
-        elif language in SHELL:
-            run_shell_block(block, where)
+        if language not in PYTHON | SHELL:
+            continue
+        if language in PYTHON and NOT_RUN.search(block.split("\n", 1)[0]):
+            continue
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            if language in PYTHON:
+                exec(compile(block, where, "exec"), namespace)
+            else:
+                run_shell_block(block, where)
+        check_output(blocks, k, printed.getvalue(), where)
     return namespace
 
 
@@ -131,3 +181,33 @@ def test_a_failing_python_block_fails(tmp_path):
                     encoding="utf-8")
     with pytest.raises(NameError, match="'y'"):
         run_page(page, tmp_path, root=tmp_path)
+
+
+def test_a_block_that_prints_must_show_its_output(tmp_path):
+    page = tmp_path / "page.md"
+    page.write_text("```python\nprint(1.5)\n```\n", encoding="utf-8")
+    with pytest.raises(AssertionError, match="prints 1 lines that the page does not show"):
+        run_page(page, tmp_path, root=tmp_path)
+    page.write_text("```python\nprint(1.5)  # output not shown: a timing\n```\n",
+                    encoding="utf-8")
+    run_page(page, tmp_path, root=tmp_path)
+
+
+def test_the_output_block_is_compared_words_exactly_numbers_to_their_digits(tmp_path):
+    page = tmp_path / "page.md"
+    code = "```python\nprint('mass', 2 / 3, 'kg')\n```\n\n"
+    for shown in ("mass 0.6667 kg", "mass 0.667 kg", "mass  0.66666666666667  kg"):
+        page.write_text(code + f"```text output\n{shown}\n```\n", encoding="utf-8")
+        run_page(page, tmp_path, root=tmp_path)
+    for shown, message in (("mass 0.6666 kg", "shows 0.6666"), ("mass 0.67 g", "prints"),
+                           ("mass 0.6667", "prints")):
+        page.write_text(code + f"```text output\n{shown}\n```\n", encoding="utf-8")
+        with pytest.raises(AssertionError, match=message):
+            run_page(page, tmp_path, root=tmp_path)
+
+
+def test_half_unit_of_the_last_shown_digit():
+    assert half_unit("1.83826") == pytest.approx(5e-6)
+    assert half_unit("1758") == pytest.approx(0.5)
+    assert half_unit("1.7656e+03") == pytest.approx(0.05)
+    assert half_unit("13.120000000000001") == pytest.approx(5e-16)

@@ -1,4 +1,4 @@
-"""The README's two commands are what CI runs, and its example works."""
+"""The README's two commands are what CI runs, and its example prints what it shows."""
 
 import re
 from pathlib import Path
@@ -18,7 +18,15 @@ def test_ci_runs_the_readme_commands():
     assert tests in ci
 
 
-def test_readme_example_runs(capsys):
-    (example,) = readme_blocks("python")
-    exec(compile(example, "README.md", "exec"), {})
-    assert capsys.readouterr().out
+def test_readme_example_prints_what_the_readme_shows(capsys):
+    """The example's output block is what it prints (numbers to their shown digits)."""
+    from test_docs_blocks import OUTPUT, compare_output, page_blocks
+
+    blocks = page_blocks(ROOT / "README.md")
+    (k,) = [i for i, (language, _, _) in enumerate(blocks) if language == "python"]
+    language, shown, _ = blocks[k + 1]
+    assert language == OUTPUT
+    exec(compile(blocks[k][1], "README.md", "exec"), {})
+    printed = capsys.readouterr().out
+    compare_output(shown, printed, "README.md")
+    assert "1.7656e+03" in shown  # the buoyancy on the heave axis [N], as the page shows it
