@@ -199,3 +199,73 @@ def test_the_laws_accept_integer_input():
         got = np.asarray(function(*as_int))
         assert got.dtype == np.float64, function.__name__
         np.testing.assert_allclose(got, expected, rtol=1e-15, atol=0, err_msg=function.__name__)
+
+
+def test_lumped_load_normalizes_and_names_its_fields():
+    from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
+
+    load = LumpedLoad("dvl", mass=2, volume="0.001", position_L=[1, 0, 0])
+    assert type(load.mass) is float and type(load.volume) is float
+    assert load.volume == 0.001
+    assert isinstance(load.position_L, np.ndarray) and not load.position_L.flags.writeable
+    for kwargs, message in (
+        ({"mass": -1.0, "volume": 0.0}, r"^lumped load 'dvl': mass must be finite and >= 0"),
+        ({"mass": 1.0, "volume": -1.0}, r"^lumped load 'dvl': volume must be finite and >= 0"),
+        ({"mass": 1.0, "volume": "big"}, r"^lumped load 'dvl': volume must be a number"),
+        ({"mass": 1.0, "volume": 0.0, "position_L": (1, 2)},
+         r"^lumped load 'dvl': xyz must have 3 entries"),
+        ({"mass": 1.0, "volume": 0.0, "position_L": ("a", 0, 0)},
+         r"^lumped load 'dvl': xyz must be 3 numbers"),
+        ({"mass": 0.0, "volume": 0.0}, "mass and volume are both 0"),
+    ):
+        with pytest.raises(HydrodynamicsError, match=message):
+            LumpedLoad("dvl", **kwargs)
+    for name in ("", "  ", 3):
+        with pytest.raises(HydrodynamicsError,
+                           match=r"^lumped load name must be a non-empty string, got "):
+            LumpedLoad(name, mass=1.0, volume=0.0)
+    # only loads with mass move the center of mass; a volume-only load leaves it as it was
+    float_only = LumpedLoad("foam", mass=0.0, volume=0.01, position_L=(0, 0, 1))
+    m, c, inertia = merge_lumped_inertia(3, [0, 0, 0], np.eye(3), [float_only])
+    assert type(m) is float and m == 3.0
+    np.testing.assert_array_equal(c, 0.0)
+    m, c, inertia = merge_lumped_inertia(3.0, [0, 0, 0], np.eye(3), [load, float_only])
+    assert m == 5.0
+    np.testing.assert_allclose(c, [0.4, 0.0, 0.0])
+    # about the new center: 3 kg at -0.4 m and 2 kg at +0.6 m along x
+    expected = np.eye(3) + (3 * 0.4**2 + 2 * 0.6**2) * np.diag([0.0, 1.0, 1.0])
+    np.testing.assert_allclose(inertia, expected, atol=1e-15)
+
+
+def test_coriolis_matrix_blocks_of_a_body():
+    """``C(nu) = [[0, -S(M11 v + M12 w)], [-S(M11 v + M12 w), -S(M21 v + M22 w)]]``
+    (Fossen 2011 eq. 6.43), checked entry by entry on a full M."""
+    from hydrodynamics.coriolis import coriolis_matrix
+    from hydrodynamics.spatial import skew
+
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 6))
+    M = A @ A.T + 6 * np.eye(6)
+    nu = rng.normal(size=6)
+    p = M @ nu
+    C = coriolis_matrix(M, nu)
+    np.testing.assert_allclose(C[:3, :3], 0.0)
+    np.testing.assert_allclose(C[:3, 3:], -skew(p[:3]))
+    np.testing.assert_allclose(C[3:, :3], -skew(p[:3]))
+    np.testing.assert_allclose(C[3:, 3:], -skew(p[3:]))
+    np.testing.assert_allclose(nu @ C @ nu, 0.0, atol=1e-12)  # it does no work
+
+
+def test_spatial_cross_products_of_a_batch():
+    from hydrodynamics.spatial import force_cross, motion_cross
+
+    rng = np.random.default_rng(4)
+    nu, m = rng.normal(size=(5, 6)), rng.normal(size=(5, 6))
+    out = motion_cross(nu, m)
+    assert out.shape == (5, 6)
+    for k in range(5):
+        np.testing.assert_allclose(out[k], motion_cross(nu[k], m[k]))
+        # duality: (nu x m) . f = -m . (nu x* f)
+        f = rng.normal(size=6)
+        assert np.dot(motion_cross(nu[k], m[k]), f) == pytest.approx(
+            -np.dot(m[k], force_cross(nu[k], f)), abs=1e-12)

@@ -1,0 +1,114 @@
+"""Summarize a mutmut run over hydrodynamics/: score, and every survivor by kind of change.
+
+Run after ``mutmut run`` from the repository root (docs/testing.md)::
+
+    python tests/mutation_report.py            # markdown on stdout
+
+It reads ``mutmut results --all true`` and the mutated sources under ``mutants/`` and puts
+each surviving mutant in one class, from its one-line change:
+
+* ``einsum-case``: the subscripts of an ``np.einsum`` changed case only (``"ij,ij->i"`` to
+  ``"IJ,IJ->I"``): the same contraction, an equivalent mutant;
+* ``float-conversion``: ``dtype=np.float64`` removed or set to None in an input conversion
+  whose value then enters only float arithmetic (integer input is tested, see
+  tests/hydro/test_errors_name_their_argument.py): equivalent for every numeric input;
+* ``tolerance-boundary``: ``>`` to ``>=`` (or ``<`` to ``<=``) against a tolerance or a
+  scale (a product with a small constant): differs only when the two sides are exactly
+  equal, equivalent in floating point practice;
+* anything else is not equivalent and counts against the score.
+
+The score printed is killed / (killed + surviving non-equivalent), over the mutants that
+some selected test covers ("no tests" mutants are listed apart).
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import subprocess
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EQUIVALENT = ("einsum-case", "float-conversion", "tolerance-boundary")
+
+
+def results() -> dict[str, str]:
+    """mutant name -> status (killed, survived, no tests, timeout, ...)."""
+    text = subprocess.run([sys.executable, "-m", "mutmut", "results", "--all", "true"],
+                          cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    out = {}
+    for line in text.splitlines():
+        name, _, status = line.strip().rpartition(": ")
+        if name:
+            out[name] = status
+    return out
+
+
+_SOURCES: dict[Path, dict[str, str]] = {}
+
+
+def functions(path: Path) -> dict[str, str]:
+    if path not in _SOURCES:
+        source = path.read_text(encoding="utf-8")
+        lines = source.splitlines()
+        _SOURCES[path] = {node.name: "\n".join(lines[node.lineno - 1:node.end_lineno])
+                          for node in ast.walk(ast.parse(source))
+                          if isinstance(node, ast.FunctionDef)}
+    return _SOURCES[path]
+
+
+def change(name: str) -> tuple[str, str]:
+    """The first changed line of a mutant: (original, mutated)."""
+    module, _, function = name.rpartition(".")
+    base = function.rsplit("__mutmut_", 1)[0]
+    found = functions(ROOT / "mutants" / (module.replace(".", "/") + ".py"))
+    original = found[base + "__mutmut_orig"].replace(base + "__mutmut_orig", "f").splitlines()
+    mutated = found[function].replace(function, "f").splitlines()
+    for a, b in zip(original, mutated):
+        if a != b:
+            return a.strip(), b.strip()
+    return "", ""
+
+
+def classify(original: str, mutated: str) -> str:
+    if "einsum" in original and original.lower() == mutated.lower():
+        return "einsum-case"
+    if "dtype=np.float64" in original and ("dtype=None" in mutated
+                                           or mutated.count("dtype=") < original.count("dtype=")):
+        return "float-conversion"
+    for strict, loose in ((">", ">="), ("<", "<=")):
+        if (f" {strict} " in original and original.replace(f" {strict} ", f" {loose} ", 1)
+                == mutated and re.search(r"\d(e-\d+)?\s*\*\s*\w", original)):
+            return "tolerance-boundary"
+    return "not equivalent"
+
+
+def main() -> int:
+    status = results()
+    survivors = defaultdict(list)
+    for name, state in sorted(status.items()):
+        if state == "survived":
+            original, mutated = change(name)
+            survivors[classify(original, mutated)].append((name, original, mutated))
+    killed = sum(1 for s in status.values() if s == "killed")
+    equivalent = sum(len(survivors[k]) for k in EQUIVALENT)
+    alive = len(survivors["not equivalent"])
+    counts = defaultdict(int)
+    for state in status.values():
+        counts[state] += 1
+    print(f"mutants: {len(status)}; " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
+    print(f"surviving equivalent: {equivalent}; surviving not equivalent: {alive}")
+    if killed + alive:
+        print(f"score: {killed} / {killed + alive} = {100 * killed / (killed + alive):.1f} % "
+              "of the covered non-equivalent mutants killed")
+    for kind in (*EQUIVALENT, "not equivalent"):
+        print(f"\n### {kind} ({len(survivors[kind])})\n")
+        for name, original, mutated in survivors[kind]:
+            print(f"- `{name}`: `{original}` -> `{mutated}`")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
