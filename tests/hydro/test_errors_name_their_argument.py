@@ -269,3 +269,67 @@ def test_spatial_cross_products_of_a_batch():
         f = rng.normal(size=6)
         assert np.dot(motion_cross(nu[k], m[k]), f) == pytest.approx(
             -np.dot(m[k], force_cross(nu[k], f)), abs=1e-12)
+
+
+# ---------------------------------------------------------------- meshes (mesh_shape.py)
+def box_mesh(size, center):
+    """A closed box of 8 vertices and 12 outward triangles."""
+    sx, sy, sz = (0.5 * np.asarray(size, dtype=float))
+    corners = np.array([[x, y, z] for x in (-sx, sx) for y in (-sy, sy) for z in (-sz, sz)])
+    faces = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+             [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+    return corners + np.asarray(center, dtype=float), np.array(faces)
+
+
+TETRAHEDRON = (np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]),
+               np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]))
+
+
+def test_a_tetrahedron_is_the_smallest_mesh():
+    from hydrodynamics.mesh_shape import MeshShape
+
+    vertices, faces = TETRAHEDRON
+    mesh = MeshShape(vertices, faces, "tet")
+    assert mesh.volume == pytest.approx(1.0 / 6.0, rel=1e-14)
+    np.testing.assert_allclose(mesh.center_of_buoyancy, [0.25, 0.25, 0.25], atol=1e-15)
+    assert mesh.vertices.dtype == np.float64 and not mesh.vertices.flags.writeable
+    assert mesh.faces.dtype == np.intp and not mesh.faces.flags.writeable
+    assert mesh.equivalent_cylinder is None and len(mesh.equivalent_semi_axes) == 3
+    for bad_vertices, bad_faces, message in (
+        (vertices[:3], faces, r"^mesh 'tet': needs at least 4 vertices of 3 coordinates, got "
+                              r"shape \(3, 3\)"),
+        (vertices[:, :2], faces, "needs at least 4 vertices of 3 coordinates"),
+        (vertices, faces[:3], r"^mesh 'tet': needs at least 4 triangles, got shape \(3, 3\)"),
+        (vertices, faces[:, :2], "needs at least 4 triangles"),
+        (vertices, np.where(faces == 3, 4, faces), "a face refers to a vertex that does not"),
+        (vertices, faces[:, ::-1], r"^mesh 'tet': volume -0.166667 m\^3: its faces point inward"),
+        (vertices * [1, 1, 0], faces, r"volume 0 m\^3: it encloses no volume"),
+        (vertices, [["a", "b", "c"]] * 4, r"^mesh 'tet': vertices and faces must be numeric"),
+    ):
+        with pytest.raises(HydrodynamicsError, match=message):
+            MeshShape(bad_vertices, bad_faces, "tet")
+
+
+def test_sections_of_an_offset_box_are_its_cross_sections():
+    """A 0.8 x 0.3 x 0.2 m box centered at (1, -2, 0.5): the strip axis e_1 is its long
+    axis; every station cuts the full 0.3 x 0.2 section, centered on the axis through the
+    centroid, at the Gauss-Legendre stations of [-0.4, 0.4]."""
+    from hydrodynamics.mesh_shape import MeshShape
+    from hydrodynamics.quadrature import gauss_legendre
+
+    center = np.array([1.0, -2.0, 0.5])
+    mesh = MeshShape(*box_mesh((0.8, 0.3, 0.2), center), "box")
+    assert mesh.volume == pytest.approx(0.8 * 0.3 * 0.2, rel=1e-13)
+    axes = mesh.principal_axes_S
+    assert abs(axes[:, 0] @ [1, 0, 0]) == pytest.approx(1.0)
+    sec = mesh.sections(5)
+    s, w = gauss_legendre(5, -0.4, 0.4)
+    np.testing.assert_allclose(sorted(np.abs(sec.s)), sorted(np.abs(s)), atol=1e-12)
+    np.testing.assert_allclose(sec.weights, w, atol=1e-12)
+    np.testing.assert_allclose(np.sort(sec.widths, axis=1), [[0.2, 0.3]] * 5, atol=1e-12)
+    expected = center + np.outer(sec.s, axes[:, 0])
+    np.testing.assert_allclose(sec.centers_S, expected, atol=1e-12)
+    # a box is not a cylinder: its equivalent ellipsoid has semi-axes in the box's ratios
+    assert mesh.equivalent_cylinder is None
+    a = sorted(mesh.equivalent_semi_axes)
+    np.testing.assert_allclose(np.array(a) / a[-1], [0.25, 0.375, 1.0], rtol=1e-12)
