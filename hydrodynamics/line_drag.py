@@ -53,7 +53,11 @@ TWO_AXIS_FORCE_SCALE = 0.5
 """Eq. 40.7: each face pair's forces are averaged over its two strip directions."""
 
 
-def signed_square_moments(alpha: float, beta: float, h: float) -> tuple[float, float]:
+# numba compiles this function (uvms_pin.dynamics.kernel): mutmut's trampoline cannot be
+# compiled, so mutation testing skips it (docs/testing.md).
+def signed_square_moments(
+    alpha: float, beta: float, h: float
+) -> tuple[float, float]:  # pragma: no mutate block
     """``(K0, K1) = (int |u| u ds, int s |u| u ds)`` for ``u = alpha + beta s`` on [-h, h].
 
     Exact: on each side of the root of u the integrand is ``+-u^2``, and each

@@ -15,6 +15,7 @@ each surviving mutant in one class, from its one-line change:
 * ``tolerance-boundary``: ``>`` to ``>=`` (or ``<`` to ``<=``) against a tolerance or a
   scale (a product with a small constant): differs only when the two sides are exactly
   equal, equivalent in floating point practice;
+* ``argued``: shown equivalent one by one (:data:`ARGUED`);
 * anything else is not equivalent and counts against the score.
 
 The score printed is killed / (killed + surviving non-equivalent), over the mutants that
@@ -31,7 +32,19 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-EQUIVALENT = ("einsum-case", "float-conversion", "tolerance-boundary")
+EQUIVALENT = ("einsum-case", "float-conversion", "tolerance-boundary", "argued")
+
+#: Survivors shown equivalent by an argument (this run's mutant names; a change of the
+#: source renumbers them, and the report then lists them as not equivalent again).
+ARGUED = {
+    "hydrodynamics.drag.x__cuboid__mutmut_84":
+        "meshgrid 'xy' instead of 'ij' on the face grid: point (s_j, t_i) gets weight "
+        "ws_i wt_j = (L_a L_c / 4) w_i w_j, which is its own weight, since both directions use "
+        "the same Gauss-Legendre order",
+    "hydrodynamics.drag.x__cuboid__mutmut_88":
+        "the face grid mirrored in t: Gauss-Legendre nodes and weights are symmetric, so the "
+        "set of (point, weight) pairs is the same",
+}
 
 
 def results() -> dict[str, str]:
@@ -72,7 +85,9 @@ def change(name: str) -> tuple[str, str]:
     return "", ""
 
 
-def classify(original: str, mutated: str) -> str:
+def classify(name: str, original: str, mutated: str) -> str:
+    if name in ARGUED:
+        return "argued"
     if "einsum" in original and original.lower() == mutated.lower():
         return "einsum-case"
     if "dtype=np.float64" in original and ("dtype=None" in mutated
@@ -91,7 +106,7 @@ def main() -> int:
     for name, state in sorted(status.items()):
         if state == "survived":
             original, mutated = change(name)
-            survivors[classify(original, mutated)].append((name, original, mutated))
+            survivors[classify(name, original, mutated)].append((name, original, mutated))
     killed = sum(1 for s in status.values() if s == "killed")
     equivalent = sum(len(survivors[k]) for k in EQUIVALENT)
     alive = len(survivors["not equivalent"])
@@ -106,7 +121,8 @@ def main() -> int:
     for kind in (*EQUIVALENT, "not equivalent"):
         print(f"\n### {kind} ({len(survivors[kind])})\n")
         for name, original, mutated in survivors[kind]:
-            print(f"- `{name}`: `{original}` -> `{mutated}`")
+            why = f" ({ARGUED[name]})" if name in ARGUED else ""
+            print(f"- `{name}`: `{original}` -> `{mutated}`{why}")
     return 0
 
 

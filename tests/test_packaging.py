@@ -14,7 +14,7 @@ def test_every_package_is_listed():
     found = set()
     for init in ROOT.glob("**/__init__.py"):
         rel = init.parent.relative_to(ROOT)
-        if rel.parts[0] in ("tests", "build", ".venv") or any(
+        if rel.parts[0] in ("tests", "build", ".venv", "mutants") or any(
             p.startswith(".") for p in rel.parts
         ):
             continue
