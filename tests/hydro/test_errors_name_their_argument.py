@@ -333,3 +333,31 @@ def test_sections_of_an_offset_box_are_its_cross_sections():
     assert mesh.equivalent_cylinder is None
     a = sorted(mesh.equivalent_semi_axes)
     np.testing.assert_allclose(np.array(a) / a[-1], [0.25, 0.375, 1.0], rtol=1e-12)
+
+
+def test_sections_of_a_triangular_prism_are_its_triangle():
+    """A prism 1 m long along x over the triangle (y, z) = (0, 0), (0.3, 0), (0, 0.2),
+    offset: every station's cut is the triangle, so its extents along e_2, e_3 and their
+    middle follow from the triangle's three corners projected on those axes (an
+    independent computation: corners, not the cut edges)."""
+    from hydrodynamics.mesh_shape import MeshShape
+
+    tri = np.array([[0.0, 0.0], [0.3, 0.0], [0.0, 0.2]])
+    offset = np.array([2.0, -1.0, 0.5])
+    vertices = np.array([[x, y, z] for x in (-0.5, 0.5) for y, z in tri]) + offset
+    faces = np.array([[0, 2, 1], [3, 4, 5],  # the end caps, outward
+                      [0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4], [2, 0, 3], [2, 3, 5]])
+    mesh = MeshShape(vertices, faces, "prism")
+    assert mesh.volume == pytest.approx(0.03, rel=1e-13)
+    R_SP = mesh.principal_axes_S
+    centroid = mesh.center_of_buoyancy
+    assert abs(R_SP[0, 0]) == pytest.approx(1.0)  # the strip axis is the prism's
+    corners = (np.column_stack([np.zeros(3), tri]) + offset - centroid) @ R_SP
+    lo, hi = corners[:, 1:].min(axis=0), corners[:, 1:].max(axis=0)
+    sec = mesh.sections(4)
+    for k, s in enumerate(sec.s):
+        np.testing.assert_allclose(sec.widths[k], hi - lo, atol=1e-12)
+        np.testing.assert_allclose(sec.centers_S[k],
+                                   centroid + R_SP @ np.array([s, *(0.5 * (lo + hi))]),
+                                   atol=1e-12)
+    assert np.abs(0.5 * (lo + hi)).max() > 0.01  # the cut is not centered on the axis
