@@ -44,6 +44,14 @@ ARGUED = {
     "hydrodynamics.drag.x__cuboid__mutmut_88":
         "the face grid mirrored in t: Gauss-Legendre nodes and weights are symmetric, so the "
         "set of (point, weight) pairs is the same",
+    "hydrodynamics.coriolis.x_coriolis_matrix__mutmut_21":
+        "skew(p[:4]) reads the first three entries only, those of skew(p[:3])",
+    "hydrodynamics.coriolis.x_coriolis_matrix__mutmut_27":
+        "skew(p[:4]) reads the first three entries only, those of skew(p[:3])",
+    "hydrodynamics.line_drag.x_segment_integrals__mutmut_60":
+        "numpy's reshape takes any negative size as the unknown one: (-2, 2) is (-1, 2)",
+    "hydrodynamics.drag.x_drag_wrenches__mutmut_27":
+        "astype(None) is astype(float64)",
 }
 
 

@@ -361,3 +361,43 @@ def test_sections_of_a_triangular_prism_are_its_triangle():
                                    centroid + R_SP @ np.array([s, *(0.5 * (lo + hi))]),
                                    atol=1e-12)
     assert np.abs(0.5 * (lo + hi)).max() > 0.01  # the cut is not centered on the axis
+
+
+def test_psd_tolerances_are_relative_to_the_largest_entry():
+    """1e-9 times the largest entry, for small and for large matrices alike."""
+    small = 1e-6 * (np.eye(6) + 1e-6 * np.triu(np.ones((6, 6)), 1))  # asymmetric by 1e-6
+    with pytest.raises(HydrodynamicsError, match="must be symmetric"):
+        symmetric_psd("M_A", small)
+    large = 1e4 * np.eye(6)
+    large[0, 1] += 1e-8  # 1e-12 relative: round-off, accepted
+    symmetric_psd("M_A", large)
+    near_singular = 1e4 * np.diag([1.0, 1, 1, 1, 1, 0]) - 1e-8 * np.diag([0, 0, 0, 0, 0, 1.0])
+    np.testing.assert_allclose(symmetric_psd("M_A", near_singular), near_singular)
+
+
+def test_a_single_line_has_drag():
+    """One two-axis line of a box (the smallest SegmentSet) moving across: not zero."""
+    from hydrodynamics import Cuboid
+    from hydrodynamics.line_drag import SegmentSet, cuboid_segments, segment_wrenches
+
+    six = cuboid_segments(Cuboid((0.7, 0.5, 0.5)), 0.5 * 1025.0 * 1.05, np.eye(3), np.zeros(3))
+    one = SegmentSet(**{name: getattr(six, name)[:1] for name in
+                        ("c_L", "a_L", "n_L", "half_length", "coef", "force_scale")})
+    assert len(one) == 1
+    nu = np.array([[0.3, 0.4, 0.5, 0.1, -0.2, 0.3]])
+    wrench = segment_wrenches(one, np.zeros(1, dtype=np.intp), nu)
+    assert np.abs(wrench).max() > 1e-3
+    empty = SegmentSet.empty()
+    np.testing.assert_array_equal(segment_wrenches(empty, np.zeros(0, dtype=np.intp), nu), 0.0)
+
+
+def test_a_massless_link_with_a_float_keeps_its_inertia():
+    """A link of mass 0 whose only load is a volume: nothing to average (no division by a
+    zero total mass)."""
+    from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
+
+    foam = LumpedLoad("foam", mass=0.0, volume=0.01, position_L=(0, 0, 1))
+    m, c, inertia = merge_lumped_inertia(0.0, [0.1, 0, 0], np.zeros((3, 3)), [foam])
+    assert m == 0.0
+    np.testing.assert_array_equal(c, [0.1, 0.0, 0.0])
+    np.testing.assert_array_equal(inertia, 0.0)
