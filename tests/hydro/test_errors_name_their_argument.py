@@ -401,3 +401,20 @@ def test_a_massless_link_with_a_float_keeps_its_inertia():
     assert m == 0.0
     np.testing.assert_array_equal(c, [0.1, 0.0, 0.0])
     np.testing.assert_array_equal(inertia, 0.0)
+
+
+def test_a_mesh_gets_the_default_drag_coefficient_of_what_it_is_recognized_as():
+    """A cylinder mesh: 1.1 (DNV-RP-C205, smooth cylinder); a box mesh: 1.05 (bluff body),
+    not the base class's 1.0; the recognized cylinder keeps its radius and length."""
+    import trimesh
+
+    from hydrodynamics.mesh_shape import MeshShape
+
+    tm = trimesh.creation.cylinder(radius=0.04, height=0.3, sections=256)
+    cylinder = MeshShape(np.asarray(tm.vertices), np.asarray(tm.faces), "cyl")
+    assert cylinder.default_drag_coefficient == 1.1
+    assert cylinder.equivalent_cylinder.radius == pytest.approx(0.04, rel=1e-3)
+    assert cylinder.equivalent_semi_axes is None
+    box = MeshShape(*box_mesh((0.8, 0.3, 0.2), (0.0, 0.0, 0.0)), "box")
+    assert box.default_drag_coefficient == 1.05
+    assert box.equivalent_cylinder is None
