@@ -27,10 +27,11 @@ from helpers import random_state
 DURATION = 2.0
 
 
-def thrust(t, q, v):
-    """Vehicle wrench in {0} [N, N m]: a few newtons, changing sign."""
-    return np.array([15.0 * np.sin(2.0 * t), -8.0 * np.cos(1.5 * t), 5.0, 1.0,
-                     -2.0 * np.sin(t), 0.8])
+THRUST = np.array([15.0, -8.0, 5.0, 1.0, -2.0, 0.8])
+"""Vehicle wrench in {0} [N, N m], constant: with a controller, simulate holds a thrust
+law's value over each control period too, and a held wrench on the vehicle has no exact
+work formula from the samples (its integral of the body velocity is not a difference of
+configurations); the joint torques vary and are held."""
 
 
 def joint_torques(uvms: UVMS, q0: np.ndarray):
@@ -52,11 +53,18 @@ def balance_residual(uvms: UVMS, dt: float) -> tuple[float, float]:
     q0[7:] = 0.5 * (uvms.joint_lower_limits + uvms.joint_upper_limits).clip(-1, 1)
     v0 = np.zeros(uvms.nv)
     v0[:6] = [0.3, -0.2, 0.1, 0.2, -0.1, 0.3]
-    tr = simulate(uvms, q0, v0, DURATION, controller=joint_torques(uvms, q0), thrust=thrust,
-                  dt=dt, output_dt=dt)
+    # constant thrust and joint torques (simulate's compiled path) and the drag: the power
+    # is smooth, Simpson's rule is fourth order. (A controller's output is held over each
+    # control period, docs/control.md: the acceleration jumps at the samples, the power has
+    # kinks there and Simpson's rule across them is only second order, so the balance
+    # would not show the integrator's order)
+    torques = joint_torques(uvms, q0)(0.0, q0, v0)[6:]
+    tr = simulate(uvms, q0, v0, DURATION, thrust=THRUST, joint_torques=torques, dt=dt,
+                  output_dt=dt)
     zero = np.zeros(uvms.nv)
-    power = np.array([v @ (tau + uvms.hydro_generalized_forces(q, v, zero)["drag"])
-                      for q, v, tau in zip(tr.q, tr.v, tr.tau)])
+    force = np.concatenate([THRUST, torques])
+    power = np.array([v @ (force + uvms.hydro_generalized_forces(q, v, zero)["drag"])
+                      for q, v in zip(tr.q, tr.v)])
     work = cumulative_simpson(power, x=tr.t, initial=0.0)
     energy = np.array([uvms.kinetic_energy(q, v) + uvms.potential_energy(q)
                        for q, v in zip(tr.q, tr.v)])
@@ -85,7 +93,7 @@ def test_a_missing_power_term_breaks_the_balance():
     q0 = uvms.neutral()
     v0 = np.zeros(uvms.nv)
     v0[:6] = [0.3, -0.2, 0.1, 0.2, -0.1, 0.3]
-    tr = simulate(uvms, q0, v0, DURATION, thrust=thrust, dt=0.01, output_dt=0.01)
+    tr = simulate(uvms, q0, v0, DURATION, thrust=THRUST, dt=0.01, output_dt=0.01)
     power = np.einsum("ij,ij->i", tr.v, tr.tau)  # thrust only
     work = cumulative_simpson(power, x=tr.t, initial=0.0)
     change = tr.energy - tr.energy[0]
