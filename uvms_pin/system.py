@@ -578,8 +578,13 @@ class UVMS:
         ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity`` (the
         RNEA with the fluid at zero acceleration).
         """
-        return self._compiled_call(lambda q_, v_, _: self._fast.bias_unguarded(q_, v_), q, v,
-                                   self._zero_v, "v")
+        out = self._fast.bias_unguarded(q, v)  # type: ignore[arg-type]
+        if out is not None:
+            return out
+        out = self._fast.bias_unguarded(self._q(q), self._v(v))
+        if out is None:  # pragma: no cover - the checks above raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        return out
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """``(M(q), h(q, v))``."""
@@ -595,10 +600,16 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
+        out = self._fast.forward_unguarded(q, v, tau)  # type: ignore[arg-type]
+        if out is not None:  # the hot path: the core read the arrays as they are
+            return out
         return self._compiled_call(self._fast.forward_unguarded, q, v, tau, "tau")
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
+        out = self._fast.inverse_unguarded(q, v, a)  # type: ignore[arg-type]
+        if out is not None:
+            return out
         return self._compiled_call(self._fast.inverse_unguarded, q, v, a, "a")
 
     def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],

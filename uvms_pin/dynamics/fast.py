@@ -213,7 +213,10 @@ class FastDynamics:
     def bias_unguarded(self, q: FloatArray, v: FloatArray) -> FloatArray | None:
         """``h(q, v)`` by RNEA at zero acceleration, or None when refused."""
         h = np.empty(self._nv)
-        return self._result(self.core.bias(q, v, h), h, q=q, v=v)  # type: ignore
+        status = self.core.bias(q, v, h)
+        if status == OK:
+            return h
+        return self._result(status, h, q=q, v=v)  # type: ignore
 
     def terms_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                         ) -> tuple[FloatArray, FloatArray] | None:

@@ -71,9 +71,7 @@ inline typename Types<Scalar>::Vec6 added_mass_bias(const typename Types<Scalar>
   using T = Types<Scalar>;
   const auto w = nu_r.template tail<3>();
   const auto vr = nu_r.template head<3>();
-  typename T::Vec6 rate = T::Vec6::Zero();
-  rate.template head<3>() = w.cross(c_J);
-  typename T::Vec6 out = MA * rate;
+  typename T::Vec6 out = MA.template leftCols<3>() * w.cross(c_J);  // M_A [w x c_J; 0]
   const typename T::Vec6 mom = MA * nu_r;
   out.template head<3>() += w.cross(mom.template head<3>());
   out.template tail<3>() += vr.cross(mom.template head<3>()) + w.cross(mom.template tail<3>());

@@ -123,7 +123,16 @@ inline typename Types<Scalar>::Vec6 fluid_bias(const HydroModel<Scalar>& hm,
   } else if (ws.keep_terms) {
     ws.term[kDrag][i].setZero();
   }
-  if (hm.flags.buoyancy || hm.flags.gravity) {
+  if (!ws.keep_terms && (hm.flags.buoyancy || hm.flags.gravity)) {
+    // one vertical force for both (parallel forces: their sum at the weighted center)
+    const typename T::Vec3 z_J = R.row(2).transpose();  // the world's up axis in J
+    const Scalar F = (hm.flags.buoyancy ? jh.buoyancy : Scalar(0)) -
+                     (hm.flags.gravity ? jh.weight : Scalar(0));
+    typename T::Vec3 moment = T::Vec3::Zero();
+    if (hm.flags.buoyancy) moment += jh.buoyancy_moment;
+    if (hm.flags.gravity) moment -= jh.weight_moment;
+    b -= vertical_wrench<Scalar>(F, moment, z_J);
+  } else if (hm.flags.buoyancy || hm.flags.gravity) {
     const typename T::Vec3 z_J = R.row(2).transpose();  // the world's up axis in J
     if (hm.flags.buoyancy) {
       const typename T::Vec6 F = vertical_wrench<Scalar>(jh.buoyancy, jh.buoyancy_moment, z_J);
@@ -187,9 +196,13 @@ struct ForwardStep
       data.f[i] += model.inertias[i] * data.a_gf[i];
       if (ws.keep_terms) ws.term[kRigid][i] = data.f[i].toVector();
       if (hm.flags.added_mass && jh.has_added_mass) {
-        const typename Types<Scalar>::Vec6 MAa = jh.added_mass * data.a_gf[i].toVector();
-        data.f[i].toVector() += MAa;
-        if (ws.keep_terms) ws.term[kAddedMass][i] += MAa;
+        if (ws.keep_terms) {
+          const typename Types<Scalar>::Vec6 MAa = jh.added_mass * data.a_gf[i].toVector();
+          data.f[i].toVector() += MAa;
+          ws.term[kAddedMass][i] += MAa;
+        } else {
+          data.f[i].toVector().noalias() += jh.added_mass * data.a_gf[i].toVector();
+        }
       }
       if (ws.keep_terms) ws.term[kAddedMass][i] = -ws.term[kAddedMass][i];
     } else {
