@@ -30,7 +30,9 @@ nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)
 target_link_options(_core PRIVATE -Wl,--as-needed)
 target_compile_definitions(_core PRIVATE NDEBUG)
-target_compile_options(_core PRIVATE -O3 -g0)
+# -fno-math-errno: std::sqrt need not set errno (nothing reads it), so the strip loop
+# (laws.hpp) vectorizes; results are the same (IEEE sqrt is correctly rounded either way)
+target_compile_options(_core PRIVATE -O3 -g0 -fno-math-errno)
 
 install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)
 

@@ -7,6 +7,7 @@
 // origin. "Applied" wrenches act on the body (the paper's F_r sign).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include <pinocchio/spatial/force.hpp>
@@ -90,26 +91,46 @@ inline void add_strip_drag(const Strips<Scalar>& s, int begin, int end,
   using std::sqrt;
   const Scalar vx = nu_r[0], vy = nu_r[1], vz = nu_r[2];
   const Scalar wx = nu_r[3], wy = nu_r[4], wz = nu_r[5];
+  // In chunks: each strip's wrench first, in a loop without dependences between strips
+  // (which the compiler vectorizes), then the sums in strip order (the same sums, in the
+  // same order, as one loop would make).
+  constexpr int kChunk = 64;
+  Scalar D[6][kChunk];
   Scalar f0 = 0, f1 = 0, f2 = 0, f3 = 0, f4 = 0, f5 = 0;
-  for (int k = begin; k < end; ++k) {
-    const Scalar rx = s.rx[k], ry = s.ry[k], rz = s.rz[k];
-    const Scalar ex = s.ex[k], ey = s.ey[k], ez = s.ez[k];
-    const Scalar mx = s.mx[k], my = s.my[k], mz = s.mz[k];
-    const Scalar Ux = -(vx + wy * rz - wz * ry);
-    const Scalar Uy = -(vy + wz * rx - wx * rz);
-    const Scalar Uz = -(vz + wx * ry - wy * rx);
-    const Scalar un = s.beta[k] * (Ux * ex + Uy * ey + Uz * ez);
-    const Scalar al = s.alpha[k];
-    const Scalar ox = al * Ux + un * ex, oy = al * Uy + un * ey, oz = al * Uz + un * ez;
-    const Scalar cf = s.coef[k] * sqrt(ox * ox + oy * oy + oz * oz);
-    const Scalar dx = cf * ox, dy = cf * oy, dz = cf * oz;
-    const Scalar sc = s.scale[k];
-    f0 += sc * dx;
-    f1 += sc * dy;
-    f2 += sc * dz;
-    f3 += my * dz - mz * dy;
-    f4 += mz * dx - mx * dz;
-    f5 += mx * dy - my * dx;
+  for (int k0 = begin; k0 < end; k0 += kChunk) {
+    const int n = std::min(kChunk, end - k0);
+    const Scalar* rx = s.rx.data() + k0; const Scalar* ry = s.ry.data() + k0;
+    const Scalar* rz = s.rz.data() + k0; const Scalar* ex = s.ex.data() + k0;
+    const Scalar* ey = s.ey.data() + k0; const Scalar* ez = s.ez.data() + k0;
+    const Scalar* mx = s.mx.data() + k0; const Scalar* my = s.my.data() + k0;
+    const Scalar* mz = s.mz.data() + k0; const Scalar* beta = s.beta.data() + k0;
+    const Scalar* alpha = s.alpha.data() + k0; const Scalar* coef = s.coef.data() + k0;
+    const Scalar* scale = s.scale.data() + k0;
+    for (int k = 0; k < n; ++k) {
+      const Scalar Ux = -(vx + wy * rz[k] - wz * ry[k]);
+      const Scalar Uy = -(vy + wz * rx[k] - wx * rz[k]);
+      const Scalar Uz = -(vz + wx * ry[k] - wy * rx[k]);
+      const Scalar un = beta[k] * (Ux * ex[k] + Uy * ey[k] + Uz * ez[k]);
+      const Scalar al = alpha[k];
+      const Scalar ox = al * Ux + un * ex[k], oy = al * Uy + un * ey[k], oz = al * Uz + un * ez[k];
+      const Scalar cf = coef[k] * sqrt(ox * ox + oy * oy + oz * oz);
+      const Scalar dx = cf * ox, dy = cf * oy, dz = cf * oz;
+      const Scalar sc = scale[k];
+      D[0][k] = sc * dx;
+      D[1][k] = sc * dy;
+      D[2][k] = sc * dz;
+      D[3][k] = my[k] * dz - mz[k] * dy;
+      D[4][k] = mz[k] * dx - mx[k] * dz;
+      D[5][k] = mx[k] * dy - my[k] * dx;
+    }
+    for (int k = 0; k < n; ++k) {
+      f0 += D[0][k];
+      f1 += D[1][k];
+      f2 += D[2][k];
+      f3 += D[3][k];
+      f4 += D[4][k];
+      f5 += D[5][k];
+    }
   }
   f[0] += f0;
   f[1] += f1;
