@@ -161,6 +161,8 @@ class UVMS:
         self._fluid = fluid
         self._hydro = hydro
         self._fast = FastDynamics(self._model, self._arrays, fluid, hydro)
+        self._core = self._fast.core  # the compiled core (its calls are thread-safe)
+        self._nv = self._model.nv
         self._zero_v = np.zeros(self._model.nv)
         self._zero_thrust = np.zeros(VEHICLE_DOF)
         self._q_shape = (self._model.nq,)
@@ -578,9 +580,9 @@ class UVMS:
         ``h = C_RB(v) v - Q_added_mass(a=0) - Q_drag - Q_buoyancy - Q_gravity`` (the
         RNEA with the fluid at zero acceleration).
         """
-        out = self._fast.bias_unguarded(q, v)  # type: ignore[arg-type]
-        if out is not None:
-            return out
+        h = np.empty(self._nv)
+        if self._core.bias(q, v, h) == 0:  # the hot path, as in forward_dynamics
+            return h
         out = self._fast.bias_unguarded(self._q(q), self._v(v))
         if out is None:  # pragma: no cover - the checks above raise first
             raise UVMSError("internal: a checked state was refused by the compiled core")
@@ -600,16 +602,16 @@ class UVMS:
             v: Generalized velocity (nv,) [m/s, rad/s].
             tau: Generalized force (nv,) [N, N m].
         """
-        out = self._fast.forward_unguarded(q, v, tau)  # type: ignore[arg-type]
-        if out is not None:  # the hot path: the core read the arrays as they are
-            return out
+        a = np.empty(self._nv)
+        if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core read them as they are
+            return a
         return self._compiled_call(self._fast.forward_unguarded, q, v, tau, "tau")
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
-        out = self._fast.inverse_unguarded(q, v, a)  # type: ignore[arg-type]
-        if out is not None:
-            return out
+        tau = np.empty(self._nv)
+        if self._core.inverse(q, v, a, tau) == 0:  # the hot path, as in forward_dynamics
+            return tau
         return self._compiled_call(self._fast.inverse_unguarded, q, v, a, "a")
 
     def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],
