@@ -46,7 +46,7 @@ from uvms_pin._finite import too_large_message
 from uvms_pin._threads import check_threads
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.environment import environment_wrenches, project
-from uvms_pin.dynamics.fast import Evaluation, FastDynamics
+from uvms_pin.dynamics.fast import FastDynamics
 from uvms_pin.dynamics.fossen import FossenMatrices
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
@@ -543,23 +543,29 @@ class UVMS:
             if total - total != 0.0 and not np.all(np.isfinite(arr)):
                 raise StateError(too_large_message(**inputs))
 
-    def _evaluate(self, q: ArrayLike, v: ArrayLike) -> Evaluation:
-        """Every term at (q, v) from the compiled core (:class:`Evaluation`).
+    @staticmethod
+    def _checked_result(out: Any) -> Any:
+        """``out`` of a compiled call on checked inputs (which the core cannot refuse)."""
+        if out is None:  # pragma: no cover - the checks raise first
+            raise UVMSError("internal: a checked state was refused by the compiled core")
+        return out
 
-        Arrays the core can read (C-contiguous float64 of the right sizes) go
-        straight to it, and it checks finiteness and the quaternion norm; anything
-        else, or a state it refuses, goes through the full checks (which raise
-        StateError, convert, or normalize a nearly-unit quaternion) and is
-        evaluated again.
+    def _forces_at_zero_acceleration(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
+        """The per-term generalized forces at (q, v, a = 0), (5, nv) [N, N m].
+
+        Rows: added mass (its velocity terms and ``-M_A J_dot v``), drag, buoyancy,
+        gravity (applied-force sign, as ``TERMS``), and the rigid ``C_RB(v) v``. Arrays
+        the compiled core can read go straight to it (it checks finiteness and the
+        quaternion); anything else, or a state it refuses, goes through the full
+        checks (which raise StateError, convert, or normalize a nearly-unit
+        quaternion) and is evaluated again.
         """
         fast = self._fast
-        work = fast.evaluate_unguarded(q, v)  # type: ignore[arg-type]
-        if work is not None:
-            return work
-        work = fast.evaluate_unguarded(self._q(q), self._v(v))
-        if work is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        return work
+        terms = fast.terms_unguarded(q, v, self._zero_v)  # type: ignore[arg-type]
+        if terms is None:
+            terms = self._checked_result(fast.terms_unguarded(self._q(q), self._v(v),
+                                                              self._zero_v))
+        return terms[1]  # type: ignore[no-any-return]
 
     def mass_matrix(self, q: ArrayLike) -> FloatArray:
         """Mass matrix ``M = M_RB + sum_i J_i^T M_A,i J_i``, shape (nv, nv).
@@ -568,11 +574,9 @@ class UVMS:
         CRBA with composite inertias ``I_i + M_A,i``.
         """
         M = self._fast.mass_matrix_unguarded(q)  # type: ignore[arg-type]
-        if M is None:
-            M = self._fast.mass_matrix_unguarded(self._q(q))
-        if M is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        return M
+        if M is not None:
+            return M
+        return self._checked_result(self._fast.mass_matrix_unguarded(self._q(q)))
 
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
@@ -583,10 +587,7 @@ class UVMS:
         h = np.empty(self._nv)
         if self._core.bias(q, v, h) == 0:  # the hot path, as in forward_dynamics
             return h
-        out = self._fast.bias_unguarded(self._q(q), self._v(v))
-        if out is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        return out
+        return self._checked_result(self._fast.bias_unguarded(self._q(q), self._v(v)))
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """``(M(q), h(q, v))``."""
@@ -605,31 +606,17 @@ class UVMS:
         a = np.empty(self._nv)
         if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core read them as they are
             return a
-        return self._compiled_call(self._fast.forward_unguarded, q, v, tau, "tau")
+        # refused (an array the core cannot read, or a state to check): convert, check, again
+        return self._checked_result(self._fast.forward_unguarded(self._q(q), self._v(v),
+                                                                 self._v(tau, "tau")))
 
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
         tau = np.empty(self._nv)
         if self._core.inverse(q, v, a, tau) == 0:  # the hot path, as in forward_dynamics
             return tau
-        return self._compiled_call(self._fast.inverse_unguarded, q, v, a, "a")
-
-    def _compiled_call(self, call: Callable[[FloatArray, FloatArray, FloatArray],
-                                            FloatArray | None],
-                       q: ArrayLike, v: ArrayLike, x: ArrayLike, name: str) -> FloatArray:
-        """``call(q, v, x)``, and again on checked inputs when the core refuses them.
-
-        The compiled core reads C-contiguous float64 arrays of the right sizes as
-        they are and checks their values; anything else, or a state it refuses,
-        goes through the full checks, which convert it into such arrays or raise.
-        """
-        out = call(q, v, x)  # type: ignore[arg-type]
-        if out is not None:
-            return out
-        out = call(self._q(q), self._v(v), self._v(x, name))
-        if out is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        return out
+        return self._checked_result(self._fast.inverse_unguarded(self._q(q), self._v(v),
+                                                                 self._v(a, "a")))
 
     def hydro_generalized_forces(
         self, q: ArrayLike, v: ArrayLike, a: ArrayLike
@@ -646,10 +633,7 @@ class UVMS:
             arrays [N, N m]; ``M_RB a + C_RB v = tau + total``.
         """
         q, v, a = self._q(q), self._v(v), self._v(a, "a")
-        terms = self._fast.terms_unguarded(q, v, a)
-        if terms is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        Q = terms[1]
+        Q = self._checked_result(self._fast.terms_unguarded(q, v, a))[1]
         out = {
             "added_mass": Q[0].copy(),
             "drag": Q[1].copy(),
@@ -668,7 +652,7 @@ class UVMS:
         (the analogue of Pinocchio's ``computeGeneralizedGravity``, with buoyancy).
         Terms that are off are zero.
         """
-        Q = self._evaluate(q, self._zero_v).Q
+        Q = self._forces_at_zero_acceleration(q, self._zero_v)
         return -(Q[2] + Q[3])
 
     def damping_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
@@ -677,36 +661,32 @@ class UVMS:
         ``-Q_drag``: the strips' and lines' drag and the damping law of every body
         (:mod:`hydrodynamics.damping`), with the current; zero when drag is off.
         """
-        return -self._evaluate(q, v).Q[1]
+        return -self._forces_at_zero_acceleration(q, v)[1]
 
     def coriolis_forces(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """Fossen's ``C(v) v``: rigid and added-mass velocity terms, (nv,) [N, N m].
 
         ``C_RB(v) v - Q_added_mass(a = 0)`` (the added-mass Coriolis terms, eq.
         40.2, with the current), so that ``coriolis_forces + damping_forces +
-        restoring_forces == nonlinear_effects`` to round-off (the same kernel pass
+        restoring_forces == nonlinear_effects`` to round-off (the same RNEA pass
         gives all three; the sums are grouped differently, so equality is to a few
         ulp, not bitwise).
         """
-        work = self._evaluate(q, v)
-        return work.rigid_coriolis() - work.Q[0]
+        Q = self._forces_at_zero_acceleration(q, v)
+        return Q[4] - Q[0]
 
     def fossen_split(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray,
                                                                   FloatArray]:
-        """``(C(v) v, D v, g(q))`` of one kernel pass; their sum is ``h`` (see above)."""
-        work = self._evaluate(q, v)
-        Q = work.Q
-        return work.rigid_coriolis() - Q[0], -Q[1], -(Q[2] + Q[3])
+        """``(C(v) v, D v, g(q))`` of one RNEA pass; their sum is ``h`` (see above)."""
+        Q = self._forces_at_zero_acceleration(q, v)
+        return Q[4] - Q[0], -Q[1], -(Q[2] + Q[3])
 
     def added_mass_matrix(self, q: ArrayLike) -> FloatArray:
         """``sum_i J_i^T M_A,i J_i``, shape (nv, nv): the added-mass part of M.
 
         Zero when added mass is off; ``mass_matrix = rigid_mass_matrix + this``.
         """
-        M_add = self._fast.mass_matrix_unguarded(self._q(q), rigid=False)
-        if M_add is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        return M_add
+        return self._checked_result(self._fast.mass_matrix_unguarded(self._q(q), rigid=False))
 
     def fossen_matrices(
         self, q: ArrayLike, v: ArrayLike, body: str | None = None
@@ -905,7 +885,7 @@ class UVMS:
         The same quantities as :meth:`mass_matrix`, :meth:`nonlinear_effects` and
         :meth:`hydro_generalized_forces`, computed from :meth:`body_kinematics`
         (per-frame Pinocchio Jacobians), the laws of :mod:`hydrodynamics` and
-        :func:`~uvms_pin.dynamics.environment.project` instead of the compiled kernel.
+        :func:`~uvms_pin.dynamics.environment.project` instead of the compiled core.
         """
         q, v, a = self._q(q), self._v(v), self._v(a, "a")
         kin, wrenches = self._environment(q, v, a)
@@ -1001,10 +981,7 @@ class UVMS:
         q, v = self._q(q), self._v(v)
         a_j = as_vector("joint_accelerations", joint_accelerations, self.nv - VEHICLE_DOF)
         f_b = self._zero_thrust if thrust is None else as_vector("thrust", thrust, 6)
-        out = self._fast.hybrid_unguarded(q, v, a_j, f_b)
-        if out is None:  # pragma: no cover - the checks above raise first
-            raise UVMSError("internal: a checked state was refused by the compiled core")
-        a, tau = out
+        a, tau = self._checked_result(self._fast.hybrid_unguarded(q, v, a_j, f_b))
         return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy

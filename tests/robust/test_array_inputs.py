@@ -312,7 +312,7 @@ def test_fast_dynamics_refuses_arrays_compiled_code_cannot_read(bundled):
     q, v, tau = _state(bundled, np.random.default_rng(5))
     for bad in (strided(q), q[::-1], q.astype(np.float32), q.astype(np.int64), q.tolist()):
         assert fast.forward_unguarded(bad, v, tau) is None
-        assert fast.evaluate_unguarded(bad, v) is None
+        assert fast.terms_unguarded(bad, v, np.zeros(bundled.nv)) is None
         assert fast.mass_matrix_unguarded(bad) is None
     assert fast.forward_unguarded(q, v, tau[::-1]) is None
     with pytest.raises(UVMSError, match="internal: batch array 1 handed to compiled code"):

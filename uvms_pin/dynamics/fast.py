@@ -26,7 +26,7 @@ split their rows over C++ threads (``threads``; default: the machine's cores).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
@@ -48,7 +48,7 @@ from uvms_pin.native import (
     NativeCore,
 )
 
-__all__ = ["FastDynamics", "Evaluation", "NOT_FINITE_MESSAGE", "default_threads"]
+__all__ = ["FastDynamics", "NOT_FINITE_MESSAGE", "default_threads"]
 
 FloatArray = NDArray[np.float64]
 
@@ -72,39 +72,6 @@ def default_threads() -> int:
                else (os.cpu_count() or 1))
 
 
-@dataclass(frozen=True)
-class Evaluation:
-    """Every term at one state (:meth:`FastDynamics.evaluate`), owned arrays.
-
-    Attributes:
-        M: Total mass matrix ``M_RB + M_add`` (nv, nv) [kg, kg m, kg m^2].
-        M_add: The added-mass part ``sum_i J_i^T M_A,i J_i`` (nv, nv).
-        Q: Environment generalized forces at zero acceleration (4, nv) [N, N m]:
-            added mass (its velocity terms and ``-M_A J_dot v``), drag, buoyancy,
-            gravity (applied-force sign, rows as in ``TERMS``).
-        nle: Rigid ``C_RB(v) v`` (no gravity) (nv,) [N, N m].
-        h: ``h(q, v) = nle - sum(Q)`` (nv,) [N, N m].
-    """
-
-    M: FloatArray
-    M_add: FloatArray
-    Q: FloatArray
-    nle: FloatArray
-    h: FloatArray
-
-    def mass_matrix(self) -> FloatArray:
-        """``M_RB + M_add``."""
-        return self.M
-
-    def bias(self) -> FloatArray:
-        """``h``."""
-        return self.h
-
-    def rigid_coriolis(self) -> FloatArray:
-        """``C_RB(v) v`` [N, N m] (no gravity)."""
-        return self.nle
-
-
 class FastDynamics:
     """The compiled core of one model, fluid and options, and its Python boundary.
 
@@ -121,9 +88,9 @@ class FastDynamics:
         self.core = NativeCore(model, self.constants)
         self._nq, self._nv = model.nq, model.nv
         self._zeros = np.zeros(model.nv)
-        self._check_core(bodies, fluid)
+        self._check_core(bodies)
 
-    def _check_core(self, bodies: BodyArrays, fluid: Fluid) -> None:
+    def _check_core(self, bodies: BodyArrays) -> None:
         """The core's rigid dynamics equal Pinocchio's (Python) at a sample state.
 
         A core with every term off is compared with Pinocchio's ``rnea`` and
@@ -141,9 +108,8 @@ class FastDynamics:
         q[7:] = 0.3
         v = np.linspace(-0.5, 0.7, model.nv)
         a = np.linspace(0.9, -0.4, model.nv)
-        off = HydroOptions(added_mass=False, drag=False, buoyancy=False, gravity=False,
-                           current=False)
-        rigid_core = NativeCore(self.model, fold_bodies(self.model, bodies, fluid, off))
+        # the same constants with every term off: the rigid recursions alone
+        rigid_core = NativeCore(self.model, replace(self.constants, flags=(False,) * 4))
         tau = np.empty(model.nv)
         M = np.empty((model.nv, model.nv))
         status = rigid_core.inverse(q, v, a, tau), rigid_core.mass_matrix(q, M, True, False)
@@ -229,18 +195,6 @@ class FastDynamics:
         Q = np.empty((5, self._nv))
         return self._result(self.core.terms(q, v, a, tau, Q), (tau, Q), q=q, v=v,  # type: ignore
                             a=a)
-
-    def evaluate_unguarded(self, q: FloatArray, v: FloatArray) -> Evaluation | None:
-        """Every term at (q, v) (:class:`Evaluation`), or None when refused."""
-        M = self.mass_matrix_unguarded(q)
-        if M is None:
-            return None
-        M_add = self.mass_matrix_unguarded(q, rigid=False)
-        terms = self.terms_unguarded(q, v, self._zeros)
-        if M_add is None or terms is None:
-            return None
-        h, Q = terms
-        return Evaluation(M=M, M_add=M_add, Q=Q[:4], nle=Q[4], h=h)
 
     def hybrid_unguarded(self, q: FloatArray, v: FloatArray, a_joints: FloatArray,
                          thrust: FloatArray) -> tuple[FloatArray, FloatArray] | None:
