@@ -51,8 +51,6 @@ struct Workspace {
   using Model = pin::ModelTpl<Scalar>;
   using Data = pin::DataTpl<Scalar>;
   Data data;
-  std::vector<typename T::Vec6> nu_r;   // relative twist per joint (J frame)
-  std::vector<typename T::Vec3> c_J;    // current per joint (J frame)
   std::vector<typename T::Vec6> term[5];  // per-term wrenches (terms passes only)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> prescribed;  // hybrid: the given accelerations
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> zeros;       // nv zeros (the bias: RNEA at a = 0)
@@ -62,8 +60,6 @@ struct Workspace {
       : data(model), prescribed(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)),
         zeros(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)), Q(5, model.nv) {
     const auto n = static_cast<std::size_t>(model.njoints);
-    nu_r.assign(n, T::Vec6::Zero());
-    c_J.assign(n, T::Vec3::Zero());
     for (auto& t : term) t.assign(n, T::Vec6::Zero());
   }
 };
@@ -100,14 +96,11 @@ inline typename Types<Scalar>::Vec6 fluid_bias(const HydroModel<Scalar>& hm,
                                                Workspace<Scalar>& ws, std::size_t i) {
   using T = Types<Scalar>;
   const typename T::Mat3& R = oMi.rotation();
-  typename T::Vec6& nu_r = ws.nu_r[i];
-  nu_r = v_i;
-  typename T::Vec3& c_J = ws.c_J[i];
+  typename T::Vec6 nu_r = v_i;  // the relative twist
+  typename T::Vec3 c_J = T::Vec3::Zero();  // the current in J
   if (hm.has_current) {
     c_J.noalias() = R.transpose() * hm.current_W;
     nu_r.template head<3>() -= c_J;
-  } else {
-    c_J.setZero();
   }
   typename T::Vec6 b = T::Vec6::Zero();
   if (hm.flags.added_mass && jh.has_added_mass) {
@@ -439,16 +432,22 @@ struct Algorithms {
   using ConstMap = Eigen::Map<const VectorX>;
   using MatQ = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-  // True when q and v are finite and the root quaternion q[3:7] is unit to 1e-12.
-  static bool state_ok(const Model& model, const Scalar* q, const Scalar* v) {
+  // True when q is finite and the root quaternion q[3:7] is unit to 1e-12.
+  static bool configuration_ok(const Model& model, const Scalar* q) {
     using std::abs;
     using std::isfinite;
     for (int k = 0; k < model.nq; ++k)
       if (!isfinite(q[k])) return false;
-    for (int k = 0; k < model.nv; ++k)
-      if (!isfinite(v[k])) return false;
     const Scalar n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
     return abs(n2 - Scalar(1)) <= Scalar(1e-12);
+  }
+
+  // configuration_ok and v finite.
+  static bool state_ok(const Model& model, const Scalar* q, const Scalar* v) {
+    using std::isfinite;
+    for (int k = 0; k < model.nv; ++k)
+      if (!isfinite(v[k])) return false;
+    return configuration_ok(model, q);
   }
 
   static bool finite(const Scalar* x, int n) {
@@ -562,14 +561,8 @@ struct Algorithms {
   // M (full, symmetric, row-major nv x nv) by CRBA: rigid and/or added parts.
   static int mass_matrix(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
                          const Scalar* q, Scalar* M, bool rigid = true, bool added = true) {
+    if (!configuration_ok(model, q)) return kBadState;
     const int nq = model.nq, nv = model.nv;
-    {
-      using std::abs;
-      for (int k = 0; k < nq; ++k)
-        if (!std::isfinite(q[k])) return kBadState;
-      const Scalar n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
-      if (!(abs(n2 - Scalar(1)) <= Scalar(1e-12))) return kBadState;
-    }
     Data& data = ws.data;
     const ConstMap qm(q, nq);
     using Pass1 = CrbaForwardStep<Scalar, ConstMap>;
