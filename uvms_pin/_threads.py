@@ -10,16 +10,30 @@ many C++ threads of the compiled core (``uvms_pin/native/src/core.hpp``,
 from __future__ import annotations
 
 import operator
+import os
 
-from uvms_pin.dynamics.fast import default_threads
-from uvms_pin.errors import StateError
+from uvms_pin.errors import StateError, UVMSError
 
 __all__ = ["max_threads", "check_threads"]
 
 
 def max_threads() -> int:
-    """Most worker threads a call may use (``UVMS_PIN_THREADS``, else the cores)."""
-    return default_threads()
+    """Most worker threads a call may use: ``UVMS_PIN_THREADS`` if set, else the cores.
+
+    The default of the compiled batches and rollouts for ``threads=None``.
+    """
+    value = os.environ.get("UVMS_PIN_THREADS", "")
+    if value.strip():
+        try:
+            n = int(value)
+        except ValueError:
+            raise UVMSError(f"UVMS_PIN_THREADS must be a positive integer, got {value!r}"
+                            ) from None
+        if n < 1:
+            raise UVMSError(f"UVMS_PIN_THREADS must be a positive integer, got {value!r}")
+        return n
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else (os.cpu_count() or 1))
 
 
 def check_threads(threads: object) -> int | None:

@@ -25,7 +25,6 @@ split their rows over C++ threads (``threads``; default: the machine's cores).
 
 from __future__ import annotations
 
-import os
 from dataclasses import replace
 
 import numpy as np
@@ -34,6 +33,7 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin._finite import too_large_message
+from uvms_pin._threads import max_threads
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.joint_constants import fold_bodies
 from uvms_pin.dynamics.options import HydroOptions
@@ -48,28 +48,12 @@ from uvms_pin.native import (
     NativeCore,
 )
 
-__all__ = ["FastDynamics", "NOT_FINITE_MESSAGE", "default_threads"]
+__all__ = ["FastDynamics", "NOT_FINITE_MESSAGE"]
 
 FloatArray = NDArray[np.float64]
 
 NOT_FINITE_MESSAGE = "model values too large for finite dynamics"
 """Start of the load-time error for a model whose sample evaluation overflows."""
-
-
-def default_threads() -> int:
-    """Threads of a batch by default: ``UVMS_PIN_THREADS`` if set, else the cores."""
-    value = os.environ.get("UVMS_PIN_THREADS", "")
-    if value.strip():
-        try:
-            n = int(value)
-        except ValueError:
-            raise UVMSError(f"UVMS_PIN_THREADS must be a positive integer, got {value!r}"
-                            ) from None
-        if n < 1:
-            raise UVMSError(f"UVMS_PIN_THREADS must be a positive integer, got {value!r}")
-        return n
-    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
-               else (os.cpu_count() or 1))
 
 
 class FastDynamics:
@@ -221,7 +205,7 @@ class FastDynamics:
         self._check_batch(Q, V, X)
         out = np.empty_like(V)
         status = np.zeros(Q.shape[0], dtype=np.int64)
-        code = self.core.forward_batch(Q, V, X, out, status, threads or default_threads(),
+        code = self.core.forward_batch(Q, V, X, out, status, threads or max_threads(),
                                        inverse)
         if code != OK:
             raise UVMSError("internal: the compiled batch refused its arrays")
@@ -245,7 +229,7 @@ class FastDynamics:
         M = np.empty((Q.shape[0], nv, nv))
         H = np.empty_like(V)
         status = np.zeros(Q.shape[0], dtype=np.int64)
-        code = self.core.terms_batch(Q, V, M, H, status, threads or default_threads())
+        code = self.core.terms_batch(Q, V, M, H, status, threads or max_threads())
         if code != OK:
             raise UVMSError("internal: the compiled batch refused its arrays")
         return M, H, status
@@ -313,7 +297,7 @@ class FastDynamics:
         status = np.zeros(B, dtype=np.int64)
         done = np.zeros(B, dtype=np.int64)
         code = self.core.rollout(Q0, V0, TAU, float(h), int(n_steps), float(max_speed), Q, V,
-                                 status, done, threads or default_threads())
+                                 status, done, threads or max_threads())
         if code != OK:
             raise UVMSError("internal: the compiled rollout refused its arrays")
         return Q, V, status, done
