@@ -644,6 +644,77 @@ class UVMS:
         self._check_finite((out["added_mass"], out["total"]), q=q, v=v, a=a)
         return out
 
+    # ------------------------------------------------------------ derivatives
+    def forward_dynamics_derivatives(
+        self, q: ArrayLike, v: ArrayLike, tau: ArrayLike
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Exact partial derivatives of ``a = forward_dynamics(q, v, tau)``.
+
+        Pinocchio's convention (``computeABADerivatives``): ``da_dq`` is the derivative
+        along ``integrate(q, dq)`` at dq = 0 (the tangent space of q: for the free
+        flyer the body twist, [linear; angular] in the vehicle frame) with v and tau
+        held fixed. Every term of the fluid and the current are differentiated
+        (docs/derivatives.md): the compiled RNEA's tangent recursion gives dtau/dq and
+        dtau/dv, and ``da/dx = -M^-1 dtau/dx``, ``da/dtau = M^-1`` (differentiating
+        ``RNEA(q, v, a(q, v, tau)) = tau``).
+
+        Args:
+            q: Configuration (nq,).
+            v: Generalized velocity (nv,) [m/s, rad/s].
+            tau: Generalized force (nv,) [N, N m].
+
+        Returns:
+            ``(da_dq, da_dv, da_dtau)``, each (nv, nv).
+        """
+        fast = self._fast
+        out = fast.forward_derivatives_unguarded(q, v, tau)  # type: ignore[arg-type]
+        if out is not None:
+            return out
+        return self._checked_result(fast.forward_derivatives_unguarded(
+            self._q(q), self._v(v), self._v(tau, "tau")))
+
+    def inverse_dynamics_derivatives(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Exact partial derivatives of ``tau = inverse_dynamics(q, v, a)``.
+
+        Conventions as :meth:`forward_dynamics_derivatives` (Pinocchio's
+        ``computeRNEADerivatives``).
+
+        Returns:
+            ``(dtau_dq, dtau_dv, dtau_da)``, each (nv, nv); ``dtau_da`` is ``M(q)``.
+        """
+        fast = self._fast
+        out = fast.inverse_derivatives_unguarded(q, v, a)  # type: ignore[arg-type]
+        if out is None:
+            q, v, a = self._q(q), self._v(v), self._v(a, "a")
+            out = self._checked_result(fast.inverse_derivatives_unguarded(q, v, a))
+        return out[0], out[1], self.mass_matrix(q)
+
+    def hydro_generalized_forces_derivatives(
+        self, q: ArrayLike, v: ArrayLike, a: ArrayLike
+    ) -> dict[str, tuple[FloatArray, FloatArray, FloatArray]]:
+        """Exact partial derivatives of :meth:`hydro_generalized_forces`, per term.
+
+        Conventions as :meth:`forward_dynamics_derivatives`. Only the added mass
+        depends on the acceleration: its ``dQ_da`` is ``-M_A(q)`` (the added part of
+        the mass matrix, negated: applied-force sign), the other terms' are zero.
+
+        Returns:
+            ``{"added_mass", "drag", "buoyancy", "gravity", "total"}`` ->
+            ``(dQ_dq, dQ_dv, dQ_da)``, each (nv, nv).
+        """
+        q, v, a = self._q(q), self._v(v), self._v(a, "a")
+        fast = self._fast
+        dQ_dq, dQ_dv = self._checked_result(fast.terms_derivatives_unguarded(q, v, a))
+        minus_MA = -self._checked_result(fast.mass_matrix_unguarded(q, rigid=False, added=True))
+        zero = np.zeros((self._nv, self._nv))
+        out = {term: (dQ_dq[k].copy(), dQ_dv[k].copy(),
+                      minus_MA if term == "added_mass" else zero.copy())
+               for k, term in enumerate(TERMS)}
+        out["total"] = (dQ_dq.sum(axis=0), dQ_dv.sum(axis=0), minus_MA.copy())
+        return out
+
     # ----------------------------------------------------------- Fossen split
     def restoring_forces(self, q: ArrayLike) -> FloatArray:
         """Fossen's restoring forces g(q): gravity and buoyancy, left-hand side, (nv,).

@@ -189,6 +189,43 @@ class FastDynamics:
         return self._result(status, (a, tau), q=q, v=v, joint_accelerations=a_joints,  # type: ignore
                             thrust=thrust)
 
+    # -------------------------------------------------------------- derivatives
+    def forward_derivatives_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray
+                                      ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+        """``(da_dq, da_dv, da_dtau)`` at (q, v, tau), or None when refused.
+
+        The compiled ABA, the tangent recursion of the RNEA and ``M^-1`` (native/src/
+        derivatives.hpp); da_dq in the tangent space of q.
+        """
+        nv = self._nv
+        a = np.empty(nv)
+        out = np.empty((nv, nv)), np.empty((nv, nv)), np.empty((nv, nv))
+        status = self.core.forward_derivatives(q, v, tau, a, *out)
+        if status == OK:
+            return out
+        return self._result(status, out, q=q, v=v, tau=tau)  # type: ignore
+
+    def inverse_derivatives_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
+                                      ) -> tuple[FloatArray, FloatArray] | None:
+        """``(dtau_dq, dtau_dv)`` of the RNEA at (q, v, a), or None when refused."""
+        nv = self._nv
+        out = np.empty((nv, nv)), np.empty((nv, nv))
+        status = self.core.inverse_derivatives(q, v, a, *out)
+        if status == OK:
+            return out
+        return self._result(status, out, q=q, v=v, a=a)  # type: ignore
+
+    def terms_derivatives_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
+                                    ) -> tuple[FloatArray, FloatArray] | None:
+        """``(dQ_dq, dQ_dv)``, each (4, nv, nv), of the applied per-term forces, or None.
+
+        Rows of the first axis: added mass, drag, buoyancy, gravity (as ``terms_unguarded``).
+        """
+        nv = self._nv
+        out = np.empty((4, nv, nv)), np.empty((4, nv, nv))
+        return self._result(self.core.terms_derivatives(q, v, a, *out), out,  # type: ignore
+                            q=q, v=v, a=a)
+
     # ------------------------------------------------------------------ batches
     def _check_batch(self, Q: FloatArray, *rows: FloatArray) -> None:
         for k, x in enumerate((Q, *rows)):

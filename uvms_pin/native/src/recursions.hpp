@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -44,6 +45,9 @@ enum Status : int {
 // Which of the fluid's wrenches a pass keeps per joint (for the per-term forces).
 enum Term : int { kAddedMass = 0, kDrag = 1, kBuoyancy = 2, kGravity = 3, kRigid = 4 };
 
+template <typename Scalar>
+struct TangentScratch;  // derivatives.hpp
+
 // The per-thread scratch of the recursions: Pinocchio's Data and the fluid's extra.
 template <typename Scalar>
 struct Workspace {
@@ -56,6 +60,7 @@ struct Workspace {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> zeros;       // nv zeros (the bias: RNEA at a = 0)
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Q;  // terms
   bool keep_terms = false;
+  std::shared_ptr<TangentScratch<Scalar>> tangent;  // the derivatives' (made on first use)
   explicit Workspace(const Model& model)
       : data(model), prescribed(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)),
         zeros(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)), Q(5, model.nv) {

@@ -1,0 +1,354 @@
+// Exact derivatives of the inverse and forward dynamics with the fluid inside.
+//
+// The RNEA of recursions.hpp is differentiated by its tangent recursion (forward-mode
+// differentiation written out, one tangent direction at a time): Pinocchio's
+// convention, the configuration moves along q (+) dq (for the free flyer the SE(3)
+// exponential of the body twist dq), v and a are held fixed. A direction dq_k of
+// joint j turns j's joint frame by sigma = S_j e_k (its placement becomes
+// liMi exp(sigma), the motion subspace S is constant in the child frame for every
+// supported joint), so that, in each joint frame i of j's subtree,
+//   parent-to-child motion X_i m     ->  X_i dm + (X_i m) x sigma   (i = j)
+//   twist        d nu_i = X_i d nu_p (+ (X_i nu_p) x sigma at j)
+//   acceleration d a_i  = X_i d a_p (+ (X_i a_p) x sigma at j) + d nu_i x nu_J,i
+//   frame turn   xi_i   = X_i xi_p (= sigma at j): R_WJ -> R_WJ exp([xi]_x), so the
+//                current and the up axis in J turn by dc = c x xi, dz = z x xi
+//   body wrench  d f_i  = (I + M_A) d a_i + K_i d nu_i + G_i xi_i,
+// with K_i = d f_i / d nu_i (gyroscopic, added-mass velocity terms, drag) and G_i the
+// dependence through the frame's orientation (current, buoyancy, gravity) from
+// law_jacobians.hpp; and backwards
+//   d F_i = d f_i + sum over children c of X*_c (d F_c (+ sigma x* F_c at j)),
+//   d tau_i = S_i^T d F_i.
+// A direction dv_k gives d nu_j = s = S_j e_k, d a_j = s x nu_J + nu_j x s and no turn.
+// dtau/da is M (CRBA). Forward dynamics from the identity RNEA(q, v, ABA(q, v, tau)) =
+// tau: da/dx = -M^-1 dtau/dx, da/dtau = M^-1 (Carpentier and Mansard 2018, as
+// Pinocchio's computeABADerivatives). Cost O(n nv) for the tangents after one RNEA.
+#pragma once
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Cholesky>
+
+#include "law_jacobians.hpp"
+#include "recursions.hpp"
+
+namespace uvms {
+
+// The per-joint linearization of one wrench (a term of the fluid, or the total):
+// d f = A d a + K d nu + G xi.
+template <typename Scalar>
+struct WrenchLinearization {
+  using T = Types<Scalar>;
+  std::vector<typename T::Mat6> A, K;
+  std::vector<typename JacobianTypes<Scalar>::Mat63> G;
+  std::vector<bool> uses_a;  // A is not zero (skip the product otherwise)
+  void resize(std::size_t n) {
+    A.assign(n, T::Mat6::Zero());
+    K.assign(n, T::Mat6::Zero());
+    G.assign(n, JacobianTypes<Scalar>::Mat63::Zero());
+    uses_a.assign(n, false);
+  }
+};
+
+// Scratch of the tangent recursions (one per Workspace, made on first use).
+template <typename Scalar>
+struct TangentScratch {
+  using T = Types<Scalar>;
+  using Motion = pin::MotionTpl<Scalar, 0>;
+  using Force = pin::ForceTpl<Scalar, 0>;
+  WrenchLinearization<Scalar> lin[5];  // the four terms (kAddedMass..kGravity), the total
+  std::vector<Motion> nu_J, nu_parent, a_parent;  // S v_i, X_i nu_p, X_i a_p
+  std::vector<Motion> dnu, da, xi;
+  std::vector<Force> dF;
+  std::vector<int> last;       // the last joint of each joint's subtree
+  std::vector<int> dof_joint;  // the joint of each velocity coordinate
+  Eigen::Matrix<Scalar, 6, Eigen::Dynamic> S;  // local motion subspaces (6 x nv)
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> M;
+  Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt;
+
+  explicit TangentScratch(const pin::ModelTpl<Scalar>& model) {
+    const auto n = static_cast<std::size_t>(model.njoints);
+    for (auto& l : lin) l.resize(n);
+    nu_J.assign(n, Motion::Zero());
+    nu_parent = a_parent = dnu = da = xi = nu_J;
+    dF.assign(n, Force::Zero());
+    last.assign(n, 0);
+    for (int i = model.njoints - 1; i > 0; --i) {
+      last[i] = std::max(last[i], i);
+      const int p = static_cast<int>(model.parents[i]);
+      if (p > 0) last[p] = std::max(last[p], last[i]);
+    }
+    dof_joint.assign(static_cast<std::size_t>(model.nv), 0);
+    for (int j = 1; j < model.njoints; ++j)
+      for (int k = 0; k < model.joints[j].nv(); ++k) dof_joint[model.joints[j].idx_v() + k] = j;
+    S.setZero(6, model.nv);
+    M.setZero(model.nv, model.nv);
+  }
+};
+
+// After the RNEA's forward pass: the local motion subspace and the joint twist S v.
+template <typename Scalar>
+struct StoreSubspaceStep
+    : public pin::fusion::JointUnaryVisitorBase<StoreSubspaceStep<Scalar>> {
+  typedef boost::fusion::vector<TangentScratch<Scalar>&> ArgsType;
+  template <typename JointModel>
+  static void algo(const pin::JointModelBase<JointModel>& jmodel,
+                   pin::JointDataBase<typename JointModel::JointDataDerived>& jdata,
+                   TangentScratch<Scalar>& ts) {
+    jmodel.jointCols(ts.S) = jdata.S().matrix();
+    ts.nu_J[jmodel.id()] = jdata.v();
+  }
+};
+
+template <typename Scalar>
+struct Derivatives {
+  using T = Types<Scalar>;
+  using Alg = Algorithms<Scalar>;
+  using Model = pin::ModelTpl<Scalar>;
+  using Data = pin::DataTpl<Scalar>;
+  using Motion = pin::MotionTpl<Scalar, 0>;
+  using Force = pin::ForceTpl<Scalar, 0>;
+  using Mat63 = typename JacobianTypes<Scalar>::Mat63;
+  using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using ConstMap = Eigen::Map<const VectorX>;
+  using RowMajorMap = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic,
+                                               Eigen::RowMajor>>;
+
+  static TangentScratch<Scalar>& scratch(const Model& model, Workspace<Scalar>& ws) {
+    if (!ws.tangent) ws.tangent = std::make_shared<TangentScratch<Scalar>>(model);
+    return *ws.tangent;
+  }
+
+  // The linearizations of every joint's wrench at the state of the last RNEA pass.
+  static void linearize(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                        TangentScratch<Scalar>& ts, bool terms) {
+    const Data& data = ws.data;
+    for (int i = 1; i < model.njoints; ++i) {
+      const JointHydro<Scalar>& jh = hm.joints[i];
+      const typename T::Mat3& R = data.oMi[i].rotation();
+      const typename T::Vec6 nu = data.v[i].toVector();
+      typename T::Vec6 nu_r = nu;
+      typename T::Vec3 c_J = T::Vec3::Zero();
+      if (hm.has_current) {
+        c_J.noalias() = R.transpose() * hm.current_W;
+        nu_r.template head<3>() -= c_J;
+      }
+      const typename T::Mat3 C = skew<Scalar>(c_J);  // dc = [c]_x xi
+      const typename T::Vec3 z_J = R.row(2).transpose();
+      const typename T::Mat6 I = model.inertias[i].matrix();
+      WrenchLinearization<Scalar>& total = ts.lin[4];
+      total.A[i] = I;
+      total.uses_a[i] = true;
+      total.K[i] = gyroscopic_jacobian<Scalar>(I, nu);
+      total.G[i].setZero();
+      for (int t = 0; t < 4 && terms; ++t) {
+        ts.lin[t].A[i].setZero();
+        ts.lin[t].K[i].setZero();
+        ts.lin[t].G[i].setZero();
+        ts.lin[t].uses_a[i] = false;
+      }
+      if (hm.flags.added_mass && jh.has_added_mass) {
+        typename T::Mat6 Jb;
+        Mat63 Jc;
+        added_mass_bias_jacobians<Scalar>(jh.added_mass, nu_r, c_J, Jb, Jc);
+        // f gains M_A a + b_A(nu - [c; 0], c): d nu_r = d nu - [C xi; 0]
+        const Mat63 G = Jc * C - Jb.template leftCols<3>() * C;
+        total.A[i] += jh.added_mass;
+        total.K[i] += Jb;
+        total.G[i] += G;
+        if (terms) {  // the applied term is -(M_A a + b_A)
+          ts.lin[kAddedMass].A[i] = -jh.added_mass;
+          ts.lin[kAddedMass].uses_a[i] = true;
+          ts.lin[kAddedMass].K[i] = -Jb;
+          ts.lin[kAddedMass].G[i] = -G;
+        }
+      }
+      if (hm.flags.drag) {
+        const typename T::Mat6 Jd = drag_jacobian(hm, jh, nu_r);
+        const Mat63 G = -(Jd.template leftCols<3>() * C);
+        total.K[i] -= Jd;  // f gains -F_drag(nu_r)
+        total.G[i] -= G;
+        if (terms) {
+          ts.lin[kDrag].K[i] = Jd;
+          ts.lin[kDrag].G[i] = G;
+        }
+      }
+      if (hm.flags.buoyancy) {
+        const Mat63 G = vertical_wrench_jacobian<Scalar>(jh.buoyancy, jh.buoyancy_moment, z_J);
+        total.G[i] -= G;
+        if (terms) ts.lin[kBuoyancy].G[i] = G;
+      }
+      if (hm.flags.gravity) {
+        const Mat63 G = vertical_wrench_jacobian<Scalar>(-jh.weight, -jh.weight_moment, z_J);
+        total.G[i] -= G;
+        if (terms) ts.lin[kGravity].G[i] = G;
+      }
+    }
+  }
+
+  // The tangent of every joint's twist, acceleration and turn along direction k
+  // (k < nv: dq_k, else dv_{k - nv}); nonzero only in the subtree of k's joint.
+  static void tangent_forward(const Model& model, const Data& data, TangentScratch<Scalar>& ts,
+                              int k) {
+    const int nv = model.nv;
+    const bool along_q = k < nv;
+    const int dof = along_q ? k : k - nv;
+    const int j = ts.dof_joint[dof];
+    const Motion s(ts.S.col(dof));
+    for (int i = j; i <= ts.last[j]; ++i) {
+      if (i == j) {
+        if (along_q) {
+          ts.dnu[i] = ts.nu_parent[i].cross(s);
+          ts.da[i] = ts.a_parent[i].cross(s) + ts.dnu[i].cross(ts.nu_J[i]);
+          ts.xi[i] = s;
+        } else {
+          ts.dnu[i] = s;
+          ts.da[i] = s.cross(ts.nu_J[i]) + data.v[i].cross(s);
+          ts.xi[i].setZero();
+        }
+        continue;
+      }
+      const int p = static_cast<int>(model.parents[i]);
+      const auto& X = data.liMi[i];
+      ts.dnu[i] = X.actInv(ts.dnu[p]);
+      ts.da[i] = X.actInv(ts.da[p]) + ts.dnu[i].cross(ts.nu_J[i]);
+      ts.xi[i] = along_q ? X.actInv(ts.xi[p]) : Motion::Zero();
+    }
+  }
+
+  // d tau of one wrench (lin, with subtree totals F) along direction k into column k
+  // of out (row-major nv x nv), from the tangents of tangent_forward. Rows outside
+  // j's subtree and ancestors are not written (they are zero).
+  template <typename Totals>
+  static void tangent_backward(const Model& model, const Data& data, TangentScratch<Scalar>& ts,
+                               const WrenchLinearization<Scalar>& lin, const Totals& F, int k,
+                               Scalar* out) {
+    const int nv = model.nv;
+    const bool along_q = k < nv;
+    const int dof = along_q ? k : k - nv;
+    const int j = ts.dof_joint[dof];
+    for (int i = j; i <= ts.last[j]; ++i) ts.dF[i].setZero();
+    for (int a = static_cast<int>(model.parents[j]); a > 0; a = static_cast<int>(model.parents[a]))
+      ts.dF[a].setZero();
+    auto project = [&](int i) {  // d tau_i = S_i^T d F_i
+      const auto& joint = model.joints[i];
+      const typename T::Vec6 dFi = ts.dF[i].toVector();
+      for (int r = 0; r < joint.nv(); ++r)
+        out[(joint.idx_v() + r) * nv + dof] = ts.S.col(joint.idx_v() + r).dot(dFi);
+    };
+    for (int i = ts.last[j]; i >= j; --i) {  // children (larger indices) came first
+      typename T::Vec6 df = lin.K[i] * ts.dnu[i].toVector();
+      if (lin.uses_a[i]) df.noalias() += lin.A[i] * ts.da[i].toVector();
+      if (along_q) df.noalias() += lin.G[i] * ts.xi[i].angular();
+      ts.dF[i].toVector() += df;
+      project(i);
+      const int p = static_cast<int>(model.parents[i]);
+      if (p == 0) continue;
+      if (i == j && along_q) {  // j's placement turns by sigma: X*_j (dF_j + sigma x* F_j)
+        const Motion sigma(ts.S.col(dof));
+        ts.dF[p] += data.liMi[i].act(Force(ts.dF[i] + sigma.cross(Force(F[i]))));
+      } else {
+        ts.dF[p] += data.liMi[i].act(ts.dF[i]);
+      }
+    }
+    for (int a = static_cast<int>(model.parents[j]); a > 0;) {  // up j's ancestors
+      project(a);
+      const int p = static_cast<int>(model.parents[a]);
+      if (p > 0) ts.dF[p] += data.liMi[a].act(ts.dF[a]);
+      a = p;
+    }
+  }
+
+  // The RNEA at (q, v, qdd) with its per-joint state for the tangents.
+  static int rnea_with_state(const Model& model, const HydroModel<Scalar>& hm,
+                             Workspace<Scalar>& ws, TangentScratch<Scalar>& ts, const Scalar* q,
+                             const Scalar* v, const Scalar* qdd, bool terms) {
+    if (!Alg::state_ok(model, q, v)) return kBadState;
+    const int nq = model.nq, nv = model.nv;
+    for (int k = 0; k < nv; ++k)
+      if (!std::isfinite(qdd[k])) return kBadState;
+    Data& data = ws.data;
+    ws.keep_terms = terms;
+    const ConstMap qm(q, nq), vm(v, nv), am(qdd, nv);
+    Alg::template forward_pass<true>(model, hm, ws, qm, vm, am);
+    for (int i = 1; i < model.njoints; ++i) {
+      using Pass = StoreSubspaceStep<Scalar>;
+      Pass::run(model.joints[i], data.joints[i], typename Pass::ArgsType(ts));
+      const int p = static_cast<int>(model.parents[i]);
+      ts.nu_parent[i] = data.v[i] - ts.nu_J[i];
+      ts.a_parent[i] = p > 0 ? Motion(data.liMi[i].actInv(data.a_gf[p])) : Motion::Zero();
+    }
+    linearize(model, hm, ws, ts, terms);
+    // the backward pass: subtree totals of the wrenches (data.f, ws.term)
+    using Pass2 = RneaBackwardStep<Scalar>;
+    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
+      Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data, ws, ws.Q));
+    return kOk;
+  }
+
+  static bool finite(const Scalar* x, int n) { return Alg::finite(x, n); }
+
+  // dtau/dq and dtau/dv (row-major nv x nv) of the inverse dynamics at (q, v, qdd).
+  static int inverse(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                     const Scalar* q, const Scalar* v, const Scalar* qdd, Scalar* dtau_dq,
+                     Scalar* dtau_dv) {
+    TangentScratch<Scalar>& ts = scratch(model, ws);
+    const int status = rnea_with_state(model, hm, ws, ts, q, v, qdd, false);
+    if (status != kOk) return status;
+    const int nv = model.nv;
+    std::fill(dtau_dq, dtau_dq + nv * nv, Scalar(0));
+    std::fill(dtau_dv, dtau_dv + nv * nv, Scalar(0));
+    for (int k = 0; k < 2 * nv; ++k) {
+      tangent_forward(model, ws.data, ts, k);
+      tangent_backward(model, ws.data, ts, ts.lin[4], ws.data.f, k, k < nv ? dtau_dq : dtau_dv);
+    }
+    return finite(dtau_dq, nv * nv) && finite(dtau_dv, nv * nv) ? kOk : kNotFinite;
+  }
+
+  // The per-term derivatives: dQ_dq and dQ_dv (4 x nv x nv, row-major blocks) of the
+  // applied generalized forces added mass, drag, buoyancy, gravity at (q, v, qdd).
+  static int terms(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                   const Scalar* q, const Scalar* v, const Scalar* qdd, Scalar* dQ_dq,
+                   Scalar* dQ_dv) {
+    TangentScratch<Scalar>& ts = scratch(model, ws);
+    const int status = rnea_with_state(model, hm, ws, ts, q, v, qdd, true);
+    if (status != kOk) return status;
+    const int nv = model.nv;
+    std::fill(dQ_dq, dQ_dq + 4 * nv * nv, Scalar(0));
+    std::fill(dQ_dv, dQ_dv + 4 * nv * nv, Scalar(0));
+    for (int k = 0; k < 2 * nv; ++k) {
+      tangent_forward(model, ws.data, ts, k);
+      for (int t = 0; t < 4; ++t)
+        tangent_backward(model, ws.data, ts, ts.lin[t], ws.term[t], k,
+                         (k < nv ? dQ_dq : dQ_dv) + t * nv * nv);
+    }
+    return finite(dQ_dq, 4 * nv * nv) && finite(dQ_dv, 4 * nv * nv) ? kOk : kNotFinite;
+  }
+
+  // da/dq, da/dv, da/dtau = M^-1 (row-major nv x nv) at (q, v, tau); a into `a`.
+  static int forward(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
+                     const Scalar* q, const Scalar* v, const Scalar* tau, Scalar* a,
+                     Scalar* da_dq, Scalar* da_dv, Scalar* Minv) {
+    int status = Alg::forward(model, hm, ws, q, v, tau, a);
+    if (status != kOk) return status;
+    status = inverse(model, hm, ws, q, v, a, da_dq, da_dv);
+    if (status != kOk) return status;
+    TangentScratch<Scalar>& ts = scratch(model, ws);
+    const int nv = model.nv;
+    status = Alg::mass_matrix(model, hm, ws, q, ts.M.data(), true, true);  // symmetric
+    if (status != kOk) return status;
+    ts.llt.compute(ts.M);
+    if (ts.llt.info() != Eigen::Success) return kNotPositiveDefinite;
+    RowMajorMap Dq(da_dq, nv, nv), Dv(da_dv, nv, nv), Mi(Minv, nv, nv);
+    Mi.setIdentity();
+    ts.llt.solveInPlace(Mi);
+    Dq = -(Mi * Dq).eval();
+    Dv = -(Mi * Dv).eval();
+    return finite(da_dq, nv * nv) && finite(da_dv, nv * nv) && finite(Minv, nv * nv)
+               ? kOk
+               : kNotFinite;
+  }
+};
+
+}  // namespace uvms
