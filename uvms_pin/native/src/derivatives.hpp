@@ -1,7 +1,8 @@
 // Exact derivatives of the inverse and forward dynamics with the fluid inside.
 //
 // The RNEA of recursions.hpp is differentiated by its tangent recursion (forward-mode
-// differentiation written out, one tangent direction at a time): Pinocchio's
+// differentiation written out; the directions of one joint at a time, as the columns
+// of 6 x N blocks): Pinocchio's
 // convention, the configuration moves along q (+) dq (for the free flyer the SE(3)
 // exponential of the body twist dq), v and a are held fixed. A direction dq_k of
 // joint j turns j's joint frame by sigma = S_j e_k (its placement becomes
@@ -51,18 +52,21 @@ struct WrenchLinearization {
   }
 };
 
-// Scratch of the tangent recursions (one per Workspace, made on first use).
+// Scratch of the tangent recursions (one per Workspace, made on first use). The
+// tangents of one joint's directions are carried together, as the columns of 6 x N
+// blocks (N = 2 nv_j <= 12: its q directions, then its v directions).
 template <typename Scalar>
 struct TangentScratch {
   using T = Types<Scalar>;
   using Motion = pin::MotionTpl<Scalar, 0>;
-  using Force = pin::ForceTpl<Scalar, 0>;
+  using Block = Eigen::Matrix<Scalar, 6, Eigen::Dynamic, Eigen::ColMajor, 6, 12>;
+  using Block3 = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 6>;
   WrenchLinearization<Scalar> lin[5];  // the four terms (kAddedMass..kGravity), the total
   std::vector<Motion> nu_J, nu_parent, a_parent;  // S v_i, X_i nu_p, X_i a_p
-  std::vector<Motion> dnu, da, xi;
-  std::vector<Force> dF;
+  std::vector<typename T::Mat6> to_child, to_parent, cross_nu_J;  // X_i, X*_i, [nu_J x]
+  std::vector<Block> dnu, da, dF;
+  std::vector<Block3> xi;      // the turn's angular part (q directions only)
   std::vector<int> last;       // the last joint of each joint's subtree
-  std::vector<int> dof_joint;  // the joint of each velocity coordinate
   Eigen::Matrix<Scalar, 6, Eigen::Dynamic> S;  // local motion subspaces (6 x nv)
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> M;
   Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt;
@@ -71,21 +75,35 @@ struct TangentScratch {
     const auto n = static_cast<std::size_t>(model.njoints);
     for (auto& l : lin) l.resize(n);
     nu_J.assign(n, Motion::Zero());
-    nu_parent = a_parent = dnu = da = xi = nu_J;
-    dF.assign(n, Force::Zero());
+    nu_parent = a_parent = nu_J;
+    to_child.assign(n, T::Mat6::Zero());
+    to_parent = cross_nu_J = to_child;
+    dnu.assign(n, Block());
+    da = dF = dnu;
+    xi.assign(n, Block3());
     last.assign(n, 0);
     for (int i = model.njoints - 1; i > 0; --i) {
       last[i] = std::max(last[i], i);
       const int p = static_cast<int>(model.parents[i]);
       if (p > 0) last[p] = std::max(last[p], last[i]);
     }
-    dof_joint.assign(static_cast<std::size_t>(model.nv), 0);
-    for (int j = 1; j < model.njoints; ++j)
-      for (int k = 0; k < model.joints[j].nv(); ++k) dof_joint[model.joints[j].idx_v() + k] = j;
     S.setZero(6, model.nv);
     M.setZero(model.nv, model.nv);
   }
 };
+
+// [m x] for motions: m x n = [w x v_n + v x w_n; w x w_n] for m = [v; w].
+template <typename Scalar>
+inline typename Types<Scalar>::Mat6 motion_cross_matrix(const typename Types<Scalar>::Vec6& m) {
+  using T = Types<Scalar>;
+  const typename T::Mat3 W = skew<Scalar>(m.template tail<3>());
+  typename T::Mat6 out;
+  out.template block<3, 3>(0, 0) = W;
+  out.template block<3, 3>(0, 3) = skew<Scalar>(m.template head<3>());
+  out.template block<3, 3>(3, 0).setZero();
+  out.template block<3, 3>(3, 3) = W;
+  return out;
+}
 
 // After the RNEA's forward pass: the local motion subspace and the joint twist S v.
 template <typename Scalar>
@@ -187,75 +205,76 @@ struct Derivatives {
     }
   }
 
-  // The tangent of every joint's twist, acceleration and turn along direction k
-  // (k < nv: dq_k, else dv_{k - nv}); nonzero only in the subtree of k's joint.
+  // The tangents of every joint's twist, acceleration and turn along the directions
+  // of joint j (its q directions, then its v directions); nonzero only in j's subtree.
   static void tangent_forward(const Model& model, const Data& data, TangentScratch<Scalar>& ts,
-                              int k) {
-    const int nv = model.nv;
-    const bool along_q = k < nv;
-    const int dof = along_q ? k : k - nv;
-    const int j = ts.dof_joint[dof];
-    const Motion s(ts.S.col(dof));
-    for (int i = j; i <= ts.last[j]; ++i) {
-      if (i == j) {
-        if (along_q) {
-          ts.dnu[i] = ts.nu_parent[i].cross(s);
-          ts.da[i] = ts.a_parent[i].cross(s) + ts.dnu[i].cross(ts.nu_J[i]);
-          ts.xi[i] = s;
-        } else {
-          ts.dnu[i] = s;
-          ts.da[i] = s.cross(ts.nu_J[i]) + data.v[i].cross(s);
-          ts.xi[i].setZero();
-        }
-        continue;
-      }
+                              int j) {
+    const int nj = model.joints[j].nv(), idx = model.joints[j].idx_v();
+    const auto Sj = ts.S.middleCols(idx, nj);
+    auto& dnu = ts.dnu[j];
+    auto& da = ts.da[j];
+    dnu.resize(6, 2 * nj);
+    da.resize(6, 2 * nj);
+    // q: d nu = (X nu_p) x sigma, d a = (X a_p) x sigma + d nu x nu_J, xi = sigma
+    dnu.leftCols(nj).noalias() = motion_cross_matrix<Scalar>(ts.nu_parent[j].toVector()) * Sj;
+    da.leftCols(nj).noalias() = motion_cross_matrix<Scalar>(ts.a_parent[j].toVector()) * Sj;
+    da.leftCols(nj).noalias() -= ts.cross_nu_J[j] * dnu.leftCols(nj);
+    // v: d nu = s, d a = s x nu_J + nu x s
+    dnu.rightCols(nj) = Sj;
+    da.rightCols(nj).noalias() =
+        (motion_cross_matrix<Scalar>(data.v[j].toVector()) - ts.cross_nu_J[j]) * Sj;
+    ts.xi[j] = Sj.template bottomRows<3>();
+    for (int i = j + 1; i <= ts.last[j]; ++i) {
       const int p = static_cast<int>(model.parents[i]);
-      const auto& X = data.liMi[i];
-      ts.dnu[i] = X.actInv(ts.dnu[p]);
-      ts.da[i] = X.actInv(ts.da[p]) + ts.dnu[i].cross(ts.nu_J[i]);
-      ts.xi[i] = along_q ? X.actInv(ts.xi[p]) : Motion::Zero();
+      ts.dnu[i].noalias() = ts.to_child[i] * ts.dnu[p];
+      ts.da[i].noalias() = ts.to_child[i] * ts.da[p];
+      ts.da[i].noalias() -= ts.cross_nu_J[i] * ts.dnu[i];
+      ts.xi[i].noalias() = data.liMi[i].rotation().transpose() * ts.xi[p];
     }
   }
 
-  // d tau of one wrench (lin, with subtree totals F) along direction k into column k
-  // of out (row-major nv x nv), from the tangents of tangent_forward. Rows outside
-  // j's subtree and ancestors are not written (they are zero).
+  // d tau of one wrench (lin, with subtree totals F) along joint j's directions into
+  // its columns of out_q and out_v (row-major nv x nv), from tangent_forward's
+  // tangents. Rows outside j's subtree and ancestors are not written (they are zero).
   template <typename Totals>
-  static void tangent_backward(const Model& model, const Data& data, TangentScratch<Scalar>& ts,
-                               const WrenchLinearization<Scalar>& lin, const Totals& F, int k,
-                               Scalar* out) {
+  static void tangent_backward(const Model& model, TangentScratch<Scalar>& ts,
+                               const WrenchLinearization<Scalar>& lin, const Totals& F, int j,
+                               Scalar* out_q, Scalar* out_v) {
     const int nv = model.nv;
-    const bool along_q = k < nv;
-    const int dof = along_q ? k : k - nv;
-    const int j = ts.dof_joint[dof];
-    for (int i = j; i <= ts.last[j]; ++i) ts.dF[i].setZero();
-    for (int a = static_cast<int>(model.parents[j]); a > 0; a = static_cast<int>(model.parents[a]))
-      ts.dF[a].setZero();
+    const int nj = model.joints[j].nv(), idx = model.joints[j].idx_v();
     auto project = [&](int i) {  // d tau_i = S_i^T d F_i
       const auto& joint = model.joints[i];
-      const typename T::Vec6 dFi = ts.dF[i].toVector();
-      for (int r = 0; r < joint.nv(); ++r)
-        out[(joint.idx_v() + r) * nv + dof] = ts.S.col(joint.idx_v() + r).dot(dFi);
+      const auto& dF = ts.dF[i];
+      for (int r = 0; r < joint.nv(); ++r) {
+        const int row = joint.idx_v() + r;
+        const auto Sr = ts.S.col(row);
+        for (int c = 0; c < nj; ++c) {
+          out_q[row * nv + idx + c] = Sr.dot(dF.col(c));
+          out_v[row * nv + idx + c] = Sr.dot(dF.col(nj + c));
+        }
+      }
     };
+    for (int a = static_cast<int>(model.parents[j]); a > 0; a = static_cast<int>(model.parents[a]))
+      ts.dF[a].setZero(6, 2 * nj);
+    for (int i = ts.last[j]; i >= j; --i) ts.dF[i].setZero(6, 2 * nj);
     for (int i = ts.last[j]; i >= j; --i) {  // children (larger indices) came first
-      typename T::Vec6 df = lin.K[i] * ts.dnu[i].toVector();
-      if (lin.uses_a[i]) df.noalias() += lin.A[i] * ts.da[i].toVector();
-      if (along_q) df.noalias() += lin.G[i] * ts.xi[i].angular();
-      ts.dF[i].toVector() += df;
+      auto& dF = ts.dF[i];
+      dF.noalias() += lin.K[i] * ts.dnu[i];
+      if (lin.uses_a[i]) dF.noalias() += lin.A[i] * ts.da[i];
+      dF.leftCols(nj).noalias() += lin.G[i] * ts.xi[i];
       project(i);
       const int p = static_cast<int>(model.parents[i]);
       if (p == 0) continue;
-      if (i == j && along_q) {  // j's placement turns by sigma: X*_j (dF_j + sigma x* F_j)
-        const Motion sigma(ts.S.col(dof));
-        ts.dF[p] += data.liMi[i].act(Force(ts.dF[i] + sigma.cross(Force(F[i]))));
-      } else {
-        ts.dF[p] += data.liMi[i].act(ts.dF[i]);
-      }
+      if (i == j)  // j's placement turns by sigma: X*_j (dF_j + sigma x* F_j) to the parent
+        dF.leftCols(nj).noalias() +=
+            force_cross_matrix_of_motion<Scalar>(Force(F[i]).toVector()) *
+            ts.S.middleCols(idx, nj);
+      ts.dF[p].noalias() += ts.to_parent[i] * dF;
     }
     for (int a = static_cast<int>(model.parents[j]); a > 0;) {  // up j's ancestors
       project(a);
       const int p = static_cast<int>(model.parents[a]);
-      if (p > 0) ts.dF[p] += data.liMi[a].act(ts.dF[a]);
+      if (p > 0) ts.dF[p].noalias() += ts.to_parent[a] * ts.dF[a];
       a = p;
     }
   }
@@ -278,6 +297,9 @@ struct Derivatives {
       const int p = static_cast<int>(model.parents[i]);
       ts.nu_parent[i] = data.v[i] - ts.nu_J[i];
       ts.a_parent[i] = p > 0 ? Motion(data.liMi[i].actInv(data.a_gf[p])) : Motion::Zero();
+      ts.to_child[i] = data.liMi[i].toActionMatrixInverse();
+      ts.to_parent[i] = data.liMi[i].toDualActionMatrix();
+      ts.cross_nu_J[i] = motion_cross_matrix<Scalar>(ts.nu_J[i].toVector());
     }
     linearize(model, hm, ws, ts, terms);
     // the backward pass: subtree totals of the wrenches (data.f, ws.term)
@@ -299,9 +321,9 @@ struct Derivatives {
     const int nv = model.nv;
     std::fill(dtau_dq, dtau_dq + nv * nv, Scalar(0));
     std::fill(dtau_dv, dtau_dv + nv * nv, Scalar(0));
-    for (int k = 0; k < 2 * nv; ++k) {
-      tangent_forward(model, ws.data, ts, k);
-      tangent_backward(model, ws.data, ts, ts.lin[4], ws.data.f, k, k < nv ? dtau_dq : dtau_dv);
+    for (int j = 1; j < model.njoints; ++j) {
+      tangent_forward(model, ws.data, ts, j);
+      tangent_backward(model, ts, ts.lin[4], ws.data.f, j, dtau_dq, dtau_dv);
     }
     return finite(dtau_dq, nv * nv) && finite(dtau_dv, nv * nv) ? kOk : kNotFinite;
   }
@@ -317,11 +339,11 @@ struct Derivatives {
     const int nv = model.nv;
     std::fill(dQ_dq, dQ_dq + 4 * nv * nv, Scalar(0));
     std::fill(dQ_dv, dQ_dv + 4 * nv * nv, Scalar(0));
-    for (int k = 0; k < 2 * nv; ++k) {
-      tangent_forward(model, ws.data, ts, k);
+    for (int j = 1; j < model.njoints; ++j) {
+      tangent_forward(model, ws.data, ts, j);
       for (int t = 0; t < 4; ++t)
-        tangent_backward(model, ws.data, ts, ts.lin[t], ws.term[t], k,
-                         (k < nv ? dQ_dq : dQ_dv) + t * nv * nv);
+        tangent_backward(model, ts, ts.lin[t], ws.term[t], j, dQ_dq + t * nv * nv,
+                         dQ_dv + t * nv * nv);
     }
     return finite(dQ_dq, 4 * nv * nv) && finite(dQ_dv, 4 * nv * nv) ? kOk : kNotFinite;
   }
