@@ -351,8 +351,7 @@ class HydroBody:
             )
             segments = SegmentSet.concatenate(
                 [
-                    cuboid_segments(s.shape, 0.5 * rho * positive("drag coefficient", cd),
-                                    s.R_LS, s.p_LS)
+                    cuboid_segments(s.shape, 0.5 * rho * cd, s.R_LS, s.p_LS)
                     for s, cd, closed in zip(strip_shapes, cds, exact) if closed
                 ]
             )
