@@ -7,6 +7,11 @@ from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.sensors import Noise, SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
 from uvms_pin.sim.simulator import Simulator
+from uvms_pin.sim.step_derivatives import (
+    StepDerivatives,
+    control_period_derivatives,
+    rkmk4_step_derivatives,
+)
 from uvms_pin.sim.trajectory import (
     Trajectory,
     TrajectoryFileError,
@@ -24,6 +29,9 @@ __all__ = [
     "SensorReading",
     "Sensors",
     "Simulator",
+    "StepDerivatives",
+    "control_period_derivatives",
+    "rkmk4_step_derivatives",
     "METHODS",
     "JointMotion",
     "MotionError",

@@ -54,6 +54,12 @@ from uvms_pin.sim.joint_limits import (
     stop_at_limits,
 )
 from uvms_pin.sim.sensors import SensorConfig, SensorReading, Sensors
+from uvms_pin.sim.step_derivatives import (
+    StepDerivatives,
+    control_period_derivatives,
+    thrust_configuration_derivative,
+    thrust_slopes,
+)
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
 from uvms_pin.urdf.thrusters import ThrusterBank
@@ -240,6 +246,49 @@ class Simulator:
             self._periods += 1
             self._advance(tau, self.substeps)
             return self._q.copy(), self._v.copy()
+
+    def step_derivatives(self, u: ArrayLike | None = None) -> StepDerivatives:
+        """Derivatives of :meth:`step` at the current state, without stepping.
+
+        The state is ``x = (q, v)`` with the tangent ``(dq, dv)`` (``q (+) dq``, the
+        vehicle part a twist in {0}); ``A = d x_next / d x`` (2 nv, 2 nv) and
+        ``B = d x_next / d u`` (2 nv, n_controls) over one control period (the
+        ``control_dt / dt`` RKMK4 steps with tau held), exact
+        (:mod:`uvms_pin.sim.step_derivatives`). With thrusters,
+        ``tau = B_T(q_k) force(u_thrusters) + [0; u_joints]`` at the period's start
+        q_k: B carries the thrust curves' slopes (:func:`thrust_slopes`, zero for
+        a clipped command), and A the dependence of B_T on q_k when a thruster sits
+        on an arm link. With ``joint_limits="stop"``, the derivatives ignore the
+        stop where it acts; :attr:`StepDerivatives.stopped` names those joints.
+
+        Args:
+            u: The control :meth:`step` would hold (None: zero).
+
+        Raises:
+            StateError: for a u of the wrong size or not finite.
+        """
+        uvms = self.uvms
+        nv = uvms.nv
+        with self._lock:
+            q, v = self._q.copy(), self._v.copy()
+            tau = self.generalized_force(u, q)
+            stop = self._mode == native.LIMIT_STOP
+            out = control_period_derivatives(
+                uvms, q, v, tau, self.dt, self.substeps,
+                lower=self._lower if stop else None, upper=self._upper if stop else None)
+        if self._bank is None:
+            return out
+        u = as_vector("u", u if u is not None else np.zeros(self.n_controls),
+                      self.n_controls)
+        n = len(self._bank.specs)
+        forces = self._bank.forces(u[:n])
+        dtau_du = np.zeros((nv, self.n_controls))
+        dtau_du[:, :n] = uvms.thruster_generalized_matrix(q) * thrust_slopes(
+            self._bank.specs, u[:n])
+        dtau_du[6:, n:] = np.eye(nv - 6)
+        A = out.A.copy()
+        A[:, :nv] += out.B @ thrust_configuration_derivative(uvms, q, forces)
+        return StepDerivatives(A=A, B=out.B @ dtau_du, q=out.q, v=out.v, stopped=out.stopped)
 
     def _advance(self, tau: FloatArray, n: int) -> None:
         fast = self.uvms._fast

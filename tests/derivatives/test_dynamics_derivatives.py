@@ -1,0 +1,145 @@
+"""forward/inverse dynamics and per-term derivatives against central differences of the
+numpy reference path and of the Kane path (issue 17, item 2; the rule and the step in
+derivative_support.py), on every test model and option set, with the current on, in
+states whose strips' normal flow crosses zero, and at exact kinks of |u| u."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from derivative_support import (
+    check_all,
+    kane_differences,
+    needs_derivatives,
+    reference_differences,
+)
+
+from uvms_pin import UVMS, Fluid, HydroOptions
+from uvms_pin.kane import KaneUVMS
+
+from conftest import TEST_URDFS
+from helpers import random_state
+
+pytestmark = needs_derivatives
+
+MODELS = [None, *sorted(TEST_URDFS)]
+CURRENT = (0.7, -0.5, 0.3)  # [m/s] in W
+OPTIONS = {  # the option sets of tests/dynamics/test_kernel.py
+    "all": HydroOptions(),
+    "face_integral": HydroOptions(cuboid_drag="face_integral", drag_order=5),
+    "gauss_lines": HydroOptions(exact_line_drag=False, drag_order=3),
+    "added_mass": HydroOptions.only("added_mass"),
+    "drag": HydroOptions.only("drag"),
+    "buoyancy_gravity": HydroOptions.only("buoyancy", "gravity"),
+    "still_water": HydroOptions(current=False),
+    "rigid": HydroOptions.rigid(),
+}
+
+
+def _name(name):
+    return "bundled" if name is None else name
+
+
+def _load(name, hydro, current=CURRENT):
+    path = None if name is None else TEST_URDFS[name]
+    fluid = Fluid(current=current)
+    return (UVMS.from_urdf(path, fluid=fluid, hydro=hydro),
+            KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro))
+
+
+def _state(uvms, seed, speed=2.0):
+    rng = np.random.default_rng(seed)
+    q, v, a = random_state(uvms, rng, speed=speed)
+    tau = 20.0 * rng.normal(size=uvms.nv)
+    return q, v, a, tau
+
+
+def _spinning_state(uvms, seed):
+    """The vehicle turning at 1.5 rad/s about a slanted axis through its origin while
+    drifting at 0.1 m/s: the normal flow of its strips (and the links') changes sign
+    along them."""
+    q, _, a, tau = _state(uvms, seed)
+    v = np.zeros(uvms.nv)
+    v[:3] = [0.1, -0.05, 0.02]
+    v[3:6] = 1.5 * np.array([0.3, -0.4, 0.866]) / np.linalg.norm([0.3, -0.4, 0.866])
+    v[6:] = 0.5
+    return q, v, a, tau
+
+
+@pytest.mark.parametrize("option", sorted(OPTIONS))
+@pytest.mark.parametrize("name", MODELS, ids=_name)
+def test_derivatives_match_the_reference_path(name, option):
+    uvms, _ = _load(name, OPTIONS[option])
+    for seed, make in ((17, _state), (18, _spinning_state)):
+        q, v, a, tau = make(uvms, seed)
+        check_all(uvms, reference_differences(uvms, q, v, a, tau), q, v, a, tau,
+                  f"{_name(name)}/{option}/state {seed}")
+
+
+KANE_CASES = [(name, "all") for name in MODELS] + [
+    (None, option) for option in ("added_mass", "drag", "buoyancy_gravity", "still_water",
+                                  "rigid")]
+
+
+@pytest.mark.parametrize(("name", "option"), KANE_CASES,
+                         ids=[f"{_name(n)}-{o}" for n, o in KANE_CASES])
+def test_derivatives_match_the_kane_path(name, option):
+    uvms, kane = _load(name, OPTIONS[option])
+    q, v, a, tau = _spinning_state(uvms, 21) if option == "all" else _state(uvms, 22)
+    check_all(uvms, kane_differences(kane, uvms.model, q, v, a, tau), q, v, a, tau,
+              f"kane {_name(name)}/{option}")
+
+
+def _one_sided(f, q, v, direction, step):
+    """``(f(x + s d) - f(x)) / s`` for s = +step and -step, d a velocity direction."""
+    f0 = f(q, v)
+    return [(f(q, v + s * direction) - f0) / s for s in (step, -step)]
+
+
+@pytest.mark.parametrize("name", ["shapes", "damped", None], ids=_name)
+def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
+    """Still water, the vehicle at rest: the normal flow of every vehicle strip is exactly
+    0 (a kink of |u| u); the joints turn, so the first link's flow vanishes at its joint
+    axis. The drag's velocity derivative there is finite and equals both one-sided
+    differences, to their own error ``10 h S`` (S: the size of the drag's second
+    derivative, the row scale of dQ/dv at 1 m/s); at complete rest too."""
+    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
+                          hydro=HydroOptions(current=False))
+    rng = np.random.default_rng(5)
+    q, _, a = random_state(uvms, rng)
+    step = 1e-7
+
+    def drag(qs, vs):
+        return uvms.reference_terms(qs, vs, a)[2]["drag"]
+
+    unit = np.zeros(uvms.nv)
+    unit[:6] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
+    S = np.abs(uvms.hydro_generalized_forces_derivatives(q, unit, a)["drag"][1]).max(axis=1)
+    for joints in (0.0, 0.8):
+        v = np.zeros(uvms.nv)
+        v[6:] = joints
+        for term, (dq, dv, da) in uvms.hydro_generalized_forces_derivatives(q, v, a).items():
+            assert all(np.all(np.isfinite(m)) for m in (dq, dv, da)), term
+        _, dv, _ = uvms.hydro_generalized_forces_derivatives(q, v, a)["drag"]
+        _, da_dv, _ = uvms.forward_dynamics_derivatives(q, v, np.zeros(uvms.nv))
+        assert np.all(np.isfinite(da_dv))
+        for k in range(6):  # the vehicle's speeds: across the kink of its strips
+            e = np.zeros(uvms.nv)
+            e[k] = 1.0
+            for side in _one_sided(drag, q, v, e, step):
+                tol = 10.0 * step * (S + 1e-3 * S.max())
+                assert np.all(np.abs(dv[:, k] - side) <= tol), (k, dv[:, k], side)
+
+
+def test_rigid_derivatives_equal_pinocchio():
+    """With the fluid off, the derivatives are Pinocchio's ABA and RNEA derivatives."""
+    uvms = UVMS.from_urdf(TEST_URDFS["arm6"], hydro=HydroOptions.rigid())
+    q, v, a, tau = _state(uvms, 3)
+    model, data = uvms.model, uvms.model.createData()
+    expected = [np.array(x) for x in pin.computeABADerivatives(model, data, q, v, tau)]
+    for J, E in zip(uvms.forward_dynamics_derivatives(q, v, tau), expected):
+        np.testing.assert_allclose(J, E, rtol=1e-10, atol=1e-10 * np.abs(E).max())
+    expected = [np.array(x) for x in pin.computeRNEADerivatives(model, data, q, v, a)]
+    for J, E in zip(uvms.inverse_dynamics_derivatives(q, v, a), expected):
+        np.testing.assert_allclose(J, E, rtol=1e-10, atol=1e-10 * np.abs(E).max())

@@ -1,0 +1,363 @@
+"""Exact derivatives (A, B) of the Simulator's integrator step and control period.
+
+The state is ``x = (q, v)`` on the configuration manifold SE(3) x R^n x R^nv; its
+tangent is ``dx = (dq, dv)`` with the perturbed configuration ``q (+) dq``
+(Pinocchio's ``integrate``; the vehicle's part of dq is a twist in {0}, linear
+first). One step of :func:`uvms_pin.sim.integrators.rkmk4_step` (the arithmetic of
+the compiled stepper, ``uvms_pin/native/src/stepper.hpp``) maps ``x`` to
+``x_next = f(x, tau)``; its derivatives are
+
+    A = d x_next / d x   (2 nv, 2 nv), tangent at x -> tangent at x_next,
+    B = d x_next / d tau (2 nv, nv),
+
+with the output tangent ``dq_next`` measured the same way (``q_next (+) dq_next``).
+They are exact (no finite differences): the chain rule through the four stages,
+
+* the accelerations by :meth:`uvms_pin.UVMS.forward_dynamics_derivatives` (the
+  derivative of ``a = M^-1 (tau - h)`` along ``q (+) dq``);
+* ``q0 (+) theta`` by Pinocchio's ``dIntegrate`` with respect to both arguments;
+* the stage map ``_tangent(theta, w) = Jlog6(exp6(theta_b)) w_b`` (the inverse right
+  Jacobian of SE(3)'s exponential applied to the vehicle twist) by its Bernoulli
+  series ``Jr^-1(theta) = sum_n (-1)^n B_n / n! ad_theta^n`` (B_n the Bernoulli
+  numbers, ``ad_theta = [[w^, v^], [0, w^]]`` the motion cross product) and the
+  series of its derivative ``d(ad_theta^n w) = ad_theta d(ad_theta^(n-1) w) -
+  ad_(ad_theta^(n-1) w) dtheta``, both summed until the terms are below round-off
+  (:func:`inverse_right_jacobian_se3`, checked against ``pin.Jlog6(pin.exp6(theta))``).
+
+A control period of the :class:`~uvms_pin.sim.simulator.Simulator` chains
+``control_dt / dt`` steps with tau held (a zero-order hold):
+:func:`control_period_derivatives`. Where a joint stop acts (``joint_limits="stop"``)
+the map is not differentiable; the nominal states follow the stop, as the simulator
+does, but the derivatives are those of the steps *without* the stop, and
+:attr:`StepDerivatives.stopped` names the joints the stop acted on (empty: the
+derivatives are exact).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from uvms_pin.errors import SimulationError
+from uvms_pin.system import UVMS
+from uvms_pin.urdf.thrusters import ThrusterSpec
+
+__all__ = [
+    "StepDerivatives",
+    "inverse_right_jacobian_se3",
+    "tangent_derivatives",
+    "rkmk4_step_derivatives",
+    "control_period_derivatives",
+    "thrust_slopes",
+    "thrust_configuration_derivative",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Largest rotation [rad] of a stage's vehicle increment theta for which the series
+#: is summed (it converges for |omega| < 2 pi; a stage turning the vehicle by 1 rad
+#: means a step far too large for RK4 anyway).
+MAX_STAGE_ROTATION = 2.0
+
+def _series_coefficients(n: int) -> FloatArray:
+    """``c_k = (-1)^k B_k / k!`` for k < n: the coefficients of x / (1 - exp(-x)).
+
+    In exact rational arithmetic: ``x / (exp(x) - 1) = sum b_k x^k`` with
+    ``sum_{k<=m} b_k / (m + 1 - k)! = 0`` for m >= 1, ``b_0 = 1``.
+    """
+    b = [Fraction(1)]
+    for m in range(1, n):
+        b.append(-sum(b[k] / math.factorial(m + 1 - k) for k in range(m)))
+    return np.array([float(x) * (-1.0) ** k for k, x in enumerate(b)])
+
+
+_C = _series_coefficients(64)
+
+
+def _hat(x: FloatArray) -> FloatArray:
+    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
+
+
+def _ad(theta: FloatArray) -> FloatArray:
+    """Motion cross-product matrix ``ad_theta = [[w^, v^], [0, w^]]`` of ``theta = [v; w]``."""
+    out = np.zeros((6, 6))
+    w_hat = _hat(theta[3:])
+    out[:3, :3] = w_hat
+    out[:3, 3:] = _hat(theta[:3])
+    out[3:, 3:] = w_hat
+    return out
+
+
+def _check_rotation(theta: FloatArray) -> None:
+    angle = float(np.linalg.norm(theta[3:6]))
+    if not angle < MAX_STAGE_ROTATION:
+        raise SimulationError(
+            f"step derivatives: a stage turns the vehicle by {angle:.3g} rad (>= "
+            f"{MAX_STAGE_ROTATION:g} rad, MAX_STAGE_ROTATION); use a smaller dt")
+
+
+def _series(theta: FloatArray, w: FloatArray | None) -> tuple[FloatArray, FloatArray | None]:
+    """``(Jr^-1(theta), d(Jr^-1(theta) w)/d theta)`` (the second None without w).
+
+    Sums ``c_n ad^n`` and ``c_n d(ad^n w)`` until the next coefficient times the
+    current powers is below round-off of the sums (at most ``_C.size`` terms).
+    """
+    _check_rotation(theta)
+    ad = _ad(theta)
+    eps = np.finfo(float).eps
+    J = np.eye(6)
+    power = np.eye(6)  # ad^n
+    y = None if w is None else w.copy()  # ad^n w
+    D = np.zeros((6, 6))  # d(ad^n w)/d theta
+    dJw = None if w is None else np.zeros((6, 6))
+    for n in range(1, _C.size - 1):
+        power = ad @ power
+        if y is not None:
+            D = ad @ D - _ad(y)
+            y = ad @ y
+        J += _C[n] * power
+        if dJw is not None:
+            dJw += _C[n] * D
+        size = float(np.abs(power).max()) + float(np.abs(D).max())
+        total = float(np.abs(J).max()) + (0.0 if dJw is None else float(np.abs(dJw).max()))
+        if n >= 2 and size * max(abs(_C[n + 1]), abs(_C[n + 2])) < eps * total:
+            break
+    return J, dJw
+
+
+def inverse_right_jacobian_se3(theta: FloatArray) -> FloatArray:
+    """``Jr^-1(theta) = Jlog6(exp6(theta))`` by its Bernoulli series, (6, 6).
+
+    Args:
+        theta: Twist increment ``[v; w]`` (6,) [m, rad], ``|w| < MAX_STAGE_ROTATION``.
+    """
+    return _series(np.asarray(theta, dtype=np.float64), None)[0]
+
+
+def tangent_derivatives(theta: FloatArray, w: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Derivatives of the stage map ``T(theta, w) = Jr^-1(theta) w`` (free-flyer block).
+
+    Args:
+        theta: Twist increment ``[v; w]`` (6,) [m, rad] in the chart at the step's start.
+        w: Vehicle twist (6,) [m/s, rad/s] in {0}.
+
+    Returns:
+        ``(dT/dw, dT/dtheta)``, each (6, 6): ``Jr^-1(theta)`` and the derivative of
+        ``Jr^-1(theta) w`` with w held.
+    """
+    J, D = _series(np.asarray(theta, dtype=np.float64), np.asarray(w, dtype=np.float64))
+    assert D is not None
+    return J, D
+
+
+@dataclass(frozen=True)
+class StepDerivatives:
+    """Derivatives of ``x_next = f(x, u)`` at one state (module docstring).
+
+    Attributes:
+        A: ``d x_next / d x`` (2 nv, 2 nv): rows and columns ``[dq (nv); dv (nv)]``,
+            dq in the tangent space (``q (+) dq``, the vehicle part a twist in {0}).
+        B: ``d x_next / d u`` (2 nv, n_controls) [per N, N m or command unit].
+        q: Nominal next configuration (nq,).
+        v: Nominal next velocity (nv,) [m/s, rad/s].
+        stopped: Joints a stop acted on during the steps (A and B ignore the stop
+            there; empty: exact).
+    """
+
+    A: FloatArray
+    B: FloatArray
+    q: FloatArray
+    v: FloatArray
+    stopped: tuple[str, ...] = ()
+
+
+def _tangent_jacobians(model: pin.Model, theta: FloatArray, w: FloatArray
+                       ) -> tuple[FloatArray, FloatArray]:
+    """``(dT/dw, dT/dtheta)`` of ``_tangent`` for the whole velocity (nv, nv)."""
+    nv = model.nv
+    T_w = np.eye(nv)
+    T_theta = np.zeros((nv, nv))
+    T_w[:6, :6], T_theta[:6, :6] = tangent_derivatives(theta[:6], w[:6])
+    return T_w, T_theta
+
+
+def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
+                           dt: float) -> StepDerivatives:
+    """One RKMK4 step of size dt from (q, v) with tau held, and its exact derivatives.
+
+    Args:
+        uvms: The system.
+        q: Configuration (nq,).
+        v: Velocity (nv,) [m/s, rad/s].
+        tau: Generalized force (nv,) [N, N m], held over the step.
+        dt: Step [s].
+
+    Returns:
+        :class:`StepDerivatives` with ``B = d x_next / d tau`` (2 nv, nv).
+    """
+    model = uvms.model
+    q = uvms.check_configuration(q)
+    v = np.array(v, dtype=np.float64)
+    tau = np.array(tau, dtype=np.float64)
+    nv = uvms.nv
+    h = float(dt)
+    width = 3 * nv  # derivatives with respect to (dq, dv, dtau)
+    eye = np.eye(nv)
+    zero = np.zeros((nv, nv))
+    d_q0 = np.hstack([eye, zero, zero])
+    d_v0 = np.hstack([zero, eye, zero])
+    d_tau = np.hstack([zero, zero, eye])
+
+    def stage(theta: FloatArray, d_theta: FloatArray, w: FloatArray, d_w: FloatArray
+              ) -> tuple[FloatArray, FloatArray]:
+        """Acceleration at ``(q (+) theta, w)`` and its derivative (nv, width)."""
+        q_s = pin.integrate(model, q, theta)
+        d_qs = (pin.dIntegrate(model, q, theta, pin.ARG0) @ d_q0
+                + pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta)
+        a = uvms.forward_dynamics(q_s, w, tau)
+        da_dq, da_dv, da_dtau = uvms.forward_dynamics_derivatives(q_s, w, tau)
+        return a, da_dq @ d_qs + da_dv @ d_w + da_dtau @ d_tau
+
+    def rate(theta: FloatArray, d_theta: FloatArray, w: FloatArray, d_w: FloatArray
+             ) -> tuple[FloatArray, FloatArray]:
+        """``h _tangent(theta, w)`` and its derivative."""
+        out = w.copy()
+        T_w, T_theta = _tangent_jacobians(model, theta, w)
+        out[:6] = T_w[:6, :6] @ w[:6]
+        return h * out, h * (T_theta @ d_theta + T_w @ d_w)
+
+    zeros = np.zeros(nv)
+    a1, da1 = stage(zeros, np.zeros((nv, width)), v, d_v0)
+    k1, dk1 = h * v, h * d_v0
+    v2, dv2 = v + 0.5 * h * a1, d_v0 + 0.5 * h * da1
+    a2, da2 = stage(0.5 * k1, 0.5 * dk1, v2, dv2)
+    k2, dk2 = rate(0.5 * k1, 0.5 * dk1, v2, dv2)
+    v3, dv3 = v + 0.5 * h * a2, d_v0 + 0.5 * h * da2
+    a3, da3 = stage(0.5 * k2, 0.5 * dk2, v3, dv3)
+    k3, dk3 = rate(0.5 * k2, 0.5 * dk2, v3, dv3)
+    v4, dv4 = v + h * a3, d_v0 + h * da3
+    a4, da4 = stage(k3, dk3, v4, dv4)
+    k4, dk4 = rate(k3, dk3, v4, dv4)
+    theta = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
+    d_theta = (dk1 + 2.0 * dk2 + 2.0 * dk3 + dk4) / 6.0
+    q_next = pin.integrate(model, q, theta)
+    dq_next = (pin.dIntegrate(model, q, theta, pin.ARG0) @ d_q0
+               + pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta)
+    v_next = v + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
+    dv_next = d_v0 + h * (da1 + 2.0 * da2 + 2.0 * da3 + da4) / 6.0
+    D = np.vstack([dq_next, dv_next])
+    return StepDerivatives(A=D[:, : 2 * nv], B=D[:, 2 * nv:], q=q_next, v=v_next)
+
+
+def control_period_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
+                               dt: float, n_steps: int, *,
+                               lower: FloatArray | None = None,
+                               upper: FloatArray | None = None) -> StepDerivatives:
+    """``n_steps`` RKMK4 steps with tau held (a zero-order hold), chained.
+
+    Args:
+        uvms: The system.
+        q: Configuration (nq,) at the period's start.
+        v: Velocity (nv,) [m/s, rad/s].
+        tau: Generalized force (nv,) [N, N m], held over the period.
+        dt: Integrator step [s].
+        n_steps: Steps per period (>= 1).
+        lower: Lower joint limits (nv - 6,) [rad or m] of an inelastic stop after each
+            step (None: no stop).
+        upper: Upper joint limits (nv - 6,), with lower.
+
+    Returns:
+        :class:`StepDerivatives` with ``B = d x_end / d tau`` (2 nv, nv); ``stopped``
+        names the joints a stop acted on (the derivatives ignore the stop there).
+    """
+    from uvms_pin.sim.joint_limits import stop_at_limits
+
+    if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
+        raise SimulationError(f"n_steps must be an integer >= 1, got {n_steps!r}")
+    nv = uvms.nv
+    A = np.eye(2 * nv)
+    B = np.zeros((2 * nv, nv))
+    stopped: set[int] = set()
+    for _ in range(n_steps):
+        step = rkmk4_step_derivatives(uvms, q, v, tau, dt)
+        A = step.A @ A
+        B = step.A @ B + step.B
+        q, v = step.q, step.v
+        if lower is not None and upper is not None and nv > 6:
+            clamped = q.copy()
+            clamped[7:] = np.clip(q[7:], lower, upper)
+            q_stop, v_stop, events = stop_at_limits(q, v, uvms.mass_matrix(clamped), lower,
+                                                    upper)
+            joints, rates = q_stop[7:], v[6:]
+            changed = ((events != 0) | ((joints >= upper) & (rates > 0.0))
+                       | ((joints <= lower) & (rates < 0.0)))
+            stopped.update(int(j) for j in np.flatnonzero(changed))
+            q, v = q_stop, v_stop
+    names = tuple(uvms.joint_names[j] for j in sorted(stopped))
+    return StepDerivatives(A=A, B=B, q=q, v=v, stopped=names)
+
+
+def thrust_slopes(specs: tuple[ThrusterSpec, ...], commands: FloatArray) -> FloatArray:
+    """``d force_k / d command_k`` of each thruster (n,) [N per command unit].
+
+    The force is the thrust curve (linear interpolation, or the identity without a
+    curve) of the command clipped to ``[min_thrust_cmd, max_thrust_cmd]``. Strictly
+    outside those limits the slope is 0; inside, the slope of the curve's segment
+    that starts at the command (right-sided at a knot of the curve and at
+    ``min_thrust_cmd``), and at ``max_thrust_cmd`` the segment that ends there
+    (the one-sided value from inside the limits).
+
+    Args:
+        specs: The thrusters, in order.
+        commands: Commands (n,) [command unit].
+    """
+    out = np.zeros(len(specs))
+    for k, (spec, c) in enumerate(zip(specs, np.asarray(commands, dtype=np.float64))):
+        if c < spec.min_thrust_cmd or c > spec.max_thrust_cmd:
+            continue
+        if spec.curve is None:
+            out[k] = 1.0
+            continue
+        knots = np.asarray(spec.curve.command)
+        thrust = np.asarray(spec.curve.thrust)
+        side = "left" if c == spec.max_thrust_cmd else "right"
+        i = int(np.clip(np.searchsorted(knots, c, side=side) - 1, 0, knots.size - 2))
+        out[k] = (thrust[i + 1] - thrust[i]) / (knots[i + 1] - knots[i])
+    return out
+
+
+def thrust_configuration_derivative(uvms: UVMS, q: FloatArray, forces: FloatArray
+                                    ) -> FloatArray:
+    """``d (B(q) f) / dq`` with the thruster forces f held, (nv, nv) [N or N m per unit].
+
+    ``B(q) f = sum_k J_k(q)^T w_k f_k`` (:meth:`uvms_pin.UVMS.thruster_generalized_matrix`)
+    is minus the generalized force of the thrusters' wrenches, held in their link
+    frames, in Pinocchio's RNEA without gravity at v = a = 0; its derivative is
+    Pinocchio's ``computeRNEADerivatives`` with those ``fext``. Zero when every
+    thruster is on the vehicle link (B does not depend on q).
+
+    Args:
+        uvms: The system.
+        q: Configuration (nq,).
+        forces: Thruster forces (n_thrusters,) [N].
+    """
+    table, constant = uvms._thruster_table()
+    nv = uvms.nv
+    if constant is not None or not table:
+        return np.zeros((nv, nv))
+    model = pin.Model(uvms.model)
+    model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    fext = [pin.Force.Zero() for _ in range(model.njoints)]
+    for (fid, w_L), f in zip(table, forces):
+        frame = model.frames[fid]
+        fext[frame.parentJoint] += frame.placement.act(pin.Force(w_L * f))
+    zeros = np.zeros(nv)
+    dtau_dq, _, _ = pin.computeRNEADerivatives(model, data, np.asarray(q, dtype=np.float64),
+                                               zeros, zeros, fext)
+    return -np.array(dtau_dq)
