@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.dynamics.options import TERMS
@@ -28,12 +27,6 @@ from uvms_pin.kane import KaneUVMS
 from helpers import FD_STEP
 
 RTOL = 1e-6
-
-#: Until the compiled derivatives (issue 17, item 1) are merged, the checks that call
-#: them are skipped; the marker goes with that merge.
-needs_derivatives = pytest.mark.skipif(
-    not hasattr(UVMS, "forward_dynamics_derivatives"),
-    reason="UVMS.forward_dynamics_derivatives is not merged yet (issue 17, item 1)")
 
 
 def relative_error(J: np.ndarray, F: np.ndarray, group: float = 0.0) -> float:

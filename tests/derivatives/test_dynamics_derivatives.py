@@ -11,7 +11,6 @@ import pytest
 from derivative_support import (
     check_all,
     kane_differences,
-    needs_derivatives,
     reference_differences,
 )
 
@@ -20,8 +19,6 @@ from uvms_pin.kane import KaneUVMS
 
 from conftest import TEST_URDFS
 from helpers import random_state
-
-pytestmark = needs_derivatives
 
 MODELS = [None, *sorted(TEST_URDFS)]
 CURRENT = (0.7, -0.5, 0.3)  # [m/s] in W
@@ -100,10 +97,11 @@ def _one_sided(f, q, v, direction, step):
 @pytest.mark.parametrize("name", ["shapes", "damped", None], ids=_name)
 def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
     """Still water, the vehicle at rest: the normal flow of every vehicle strip is exactly
-    0 (a kink of |u| u); the joints turn, so the first link's flow vanishes at its joint
-    axis. The drag's velocity derivative there is finite and equals both one-sided
-    differences, to their own error ``10 h S`` (S: the size of the drag's second
-    derivative, the row scale of dQ/dv at 1 m/s); at complete rest too."""
+    0 (a kink of |u| u); the joints turn (or not: complete rest), so the first link's
+    flow vanishes at its joint axis. The derivatives there are finite, and the drag's
+    derivative by each vehicle speed equals both one-sided differences of step h to their
+    own error ``10 h S_k`` (S_k: the size of the drag's second derivative along e_k, the
+    largest entry of column k of dQ/dv at 1 m/s or 1 rad/s along e_k)."""
     uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
                           hydro=HydroOptions(current=False))
     rng = np.random.default_rng(5)
@@ -113,23 +111,21 @@ def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
     def drag(qs, vs):
         return uvms.reference_terms(qs, vs, a)[2]["drag"]
 
-    unit = np.zeros(uvms.nv)
-    unit[:6] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0]
-    S = np.abs(uvms.hydro_generalized_forces_derivatives(q, unit, a)["drag"][1]).max(axis=1)
     for joints in (0.0, 0.8):
         v = np.zeros(uvms.nv)
         v[6:] = joints
         for term, (dq, dv, da) in uvms.hydro_generalized_forces_derivatives(q, v, a).items():
             assert all(np.all(np.isfinite(m)) for m in (dq, dv, da)), term
         _, dv, _ = uvms.hydro_generalized_forces_derivatives(q, v, a)["drag"]
-        _, da_dv, _ = uvms.forward_dynamics_derivatives(q, v, np.zeros(uvms.nv))
-        assert np.all(np.isfinite(da_dv))
+        assert all(np.all(np.isfinite(m))
+                   for m in uvms.forward_dynamics_derivatives(q, v, np.zeros(uvms.nv)))
         for k in range(6):  # the vehicle's speeds: across the kink of its strips
             e = np.zeros(uvms.nv)
             e[k] = 1.0
+            S = np.abs(uvms.hydro_generalized_forces_derivatives(q, v + e, a)["drag"][1][:, k])
+            tol = 10.0 * step * S.max()
             for side in _one_sided(drag, q, v, e, step):
-                tol = 10.0 * step * (S + 1e-3 * S.max())
-                assert np.all(np.abs(dv[:, k] - side) <= tol), (k, dv[:, k], side)
+                assert np.all(np.abs(dv[:, k] - side) <= tol), (k, dv[:, k], side, tol)
 
 
 def test_rigid_derivatives_equal_pinocchio():

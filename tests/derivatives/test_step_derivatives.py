@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from derivative_support import assert_derivative, needs_derivatives, relative_error
+from derivative_support import assert_derivative, relative_error
 
 from uvms_pin import UVMS, Fluid, HydroOptions
 from uvms_pin.errors import SimulationError
@@ -104,7 +104,6 @@ def _check(label, got, A, B):
     assert_derivative(f"{label} B", got.B, B, group)
 
 
-@needs_derivatives
 @pytest.mark.parametrize("name", [None, "branched"], ids=lambda n: n or "bundled")
 def test_step_derivatives_match_the_reference_path(name):
     uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
@@ -127,7 +126,6 @@ def test_step_derivatives_match_the_reference_path(name):
     _check(f"reference step {name}", got, *_step_differences(uvms.model, step, q, v, tau))
 
 
-@needs_derivatives
 def test_step_derivatives_match_the_kane_path():
     uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
     kane = KaneUVMS.from_urdf(fluid=Fluid(current=CURRENT))
@@ -158,7 +156,6 @@ def _simulator_differences(sim, u):
     return out
 
 
-@needs_derivatives
 def test_control_period_derivatives_match_the_compiled_simulator():
     """Four steps of 5 ms held (zero-order hold), generalized forces, current on."""
     uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
@@ -182,7 +179,6 @@ def _bluerov_text(thruster_link="vehicle"):
                         f'<thruster name="thruster1" link="{thruster_link}"')
 
 
-@needs_derivatives
 @pytest.mark.parametrize("link", ["vehicle", "alpha_forearm_link"])
 def test_thruster_period_derivatives_match_the_compiled_simulator(link):
     """u = 8 thruster commands (through their thrust curves) + 4 joint torques; with a
@@ -203,7 +199,6 @@ def test_thruster_period_derivatives_match_the_compiled_simulator(link):
         assert error > 1e-4
 
 
-@needs_derivatives
 def test_a_clipped_thruster_command_has_no_effect():
     uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
     sim = Simulator(uvms, dt=0.01, joint_limits="ignore")
@@ -227,7 +222,6 @@ def test_thrust_slopes_are_one_sided_at_knots_and_limits():
     np.testing.assert_array_equal(thrust_slopes((right,), np.array([0.0])), [2.0])
 
 
-@needs_derivatives
 def test_a_joint_stop_is_named_and_ignored():
     """A joint driven into its limit within the period: the stop acts on the nominal
     state, ``stopped`` names the joint, and A, B are those of the free steps."""
