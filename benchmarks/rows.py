@@ -64,6 +64,11 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("allocate, 8 thrusters, within limits", "pin.aba"),
     ExpectedRow("allocate, 8 thrusters, saturated", "pin.aba"),
     ExpectedRow("forward_dynamics / pin.aba across chains", "", ratio_only=True),
+    ExpectedRow("forward_dynamics_derivatives", "pin.computeABADerivatives"),
+    ExpectedRow("inverse_dynamics_derivatives", "pin.computeRNEADerivatives"),
+    ExpectedRow("forward_dynamics_derivatives vs MuJoCo", "mujoco.mjd_transitionFD",
+                needs_mujoco=True),
+    ExpectedRow("step derivatives vs MuJoCo", "mujoco.mjd_transitionFD", needs_mujoco=True),
 )
 
 

@@ -17,6 +17,8 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
 * the controller loop (``benchmarks/controller_loop.py``): ``Simulator.step`` with a
   Python controller against the compiled loop, ``mj_step`` in a Python loop as the
   peer, and the thrust allocation per call;
+* the derivatives (``benchmarks/derivative_rows.py``) against Pinocchio's rigid ABA and
+  RNEA derivatives and MuJoCo's ``mjd_transitionFD``;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -54,6 +56,7 @@ from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
 from .controller_loop import controller_loop_rows
+from .derivative_rows import derivative_rows
 from .targets import judge
 from .timing import Timing, time_call
 
@@ -296,6 +299,9 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
 
     say("controller loop (Simulator.step, allocation)")
     rows.extend(controller_loop_rows(uvms, mj, quick=quick, repeat=repeat, target=target))
+
+    say("derivatives (Pinocchio's rigid derivatives, mjd_transitionFD)")
+    rows.extend(derivative_rows(uvms, mujoco, q, v, a, tau, repeat=repeat, target=target))
 
     say("scaling with the number of links")
     scaling = []

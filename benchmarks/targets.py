@@ -1,4 +1,4 @@
-"""The targets of issue 13 ([core]) per benchmark row, and whether a measured ratio meets them.
+"""The targets of issues 13 ([core]) and 17 ([mpc]) per benchmark row, and their verdicts.
 
 Each target compares the row's ``ratio`` (its definition is the row's ``ratio_is``) with
 a bound: ``"<="`` for a cost ratio (ours over the peer's time), ``">="`` for a rate or an
@@ -59,10 +59,17 @@ TARGETS: dict[str, Target] = {
     "forward_dynamics / pin.aba across chains": Target(
         "<=", 1.3, None, "`forward_dynamics` / `pin.aba` on chains of 4-64 links: flat "
                          "within 1.3x (largest over smallest ratio)"),
+    "forward_dynamics_derivatives": Target(
+        "<=", 5.0, 3.0, "`forward_dynamics_derivatives` / `pin.computeABADerivatives` "
+                        "(issue 17)"),
+    "forward_dynamics_derivatives vs MuJoCo": Target(
+        "<=", 1.0, None, "`forward_dynamics_derivatives` faster than `mjd_transitionFD` "
+                         "(centered; issue 17)"),
     "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
     "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
 }
-"""Issue 13's target table, keyed by benchmark row name (the last two: install_time.sh)."""
+"""Issue 13's target table and issue 17's derivative targets, keyed by benchmark row name
+(``pip install`` and ``first uvms paper``: install_time.sh)."""
 
 
 def judge(row: dict[str, Any]) -> dict[str, Any]:

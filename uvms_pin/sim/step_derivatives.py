@@ -35,6 +35,7 @@ derivatives are exact).
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -79,18 +80,29 @@ def _series_coefficients(n: int) -> FloatArray:
 _C = _series_coefficients(64)
 
 
-def _hat(x: FloatArray) -> FloatArray:
-    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
+
+@functools.cache
+def _shifted_coefficients(N: int) -> FloatArray:
+    """``[j, m] -> c_(j+1+m)`` for ``j + 1 + m <= N``, else 0, shape (N, N)."""
+    j, m = np.indices((N, N))
+    return np.where(j + 1 + m <= N, _C[np.minimum(j + 1 + m, _C.size - 1)], 0.0)
+
+
+# ad_theta's nonzero entries: (row, column, index into theta = [x, y, z, a, b, c], sign)
+_AD_ENTRIES = ((0, 1, 5, -1), (0, 2, 4, 1), (1, 0, 5, 1), (1, 2, 3, -1), (2, 0, 4, -1),
+               (2, 1, 3, 1), (3, 4, 5, -1), (3, 5, 4, 1), (4, 3, 5, 1), (4, 5, 3, -1),
+               (5, 3, 4, -1), (5, 4, 3, 1), (0, 4, 2, -1), (0, 5, 1, 1), (1, 3, 2, 1),
+               (1, 5, 0, -1), (2, 3, 1, -1), (2, 4, 0, 1))
+_AD_FLAT = np.array([6 * r + c for r, c, _, _ in _AD_ENTRIES])
+_AD_SOURCE = np.array([k for _, _, k, _ in _AD_ENTRIES])
+_AD_SIGN = np.array([float(g) for _, _, _, g in _AD_ENTRIES])
 
 
 def _ad(theta: FloatArray) -> FloatArray:
     """Motion cross-product matrix ``ad_theta = [[w^, v^], [0, w^]]`` of ``theta = [v; w]``."""
-    out = np.zeros((6, 6))
-    w_hat = _hat(theta[3:])
-    out[:3, :3] = w_hat
-    out[:3, 3:] = _hat(theta[:3])
-    out[3:, 3:] = w_hat
-    return out
+    out = np.zeros(36)
+    out[_AD_FLAT] = _AD_SIGN * theta[_AD_SOURCE]
+    return out.reshape(6, 6)
 
 
 def _check_rotation(theta: FloatArray) -> None:
@@ -101,33 +113,52 @@ def _check_rotation(theta: FloatArray) -> None:
             f"{MAX_STAGE_ROTATION:g} rad, MAX_STAGE_ROTATION); use a smaller dt")
 
 
+def _terms(theta: FloatArray, w: FloatArray | None) -> int:
+    """Number N of terms after which the rest of both series is below round-off.
+
+    With ``r = |w_theta|`` (the rotation), ``|c_n| <= 4 / (2 pi)^n`` (n >= 2),
+    ``|ad^n| <= r^n + n |v_theta| r^(n-1)`` (ad is block-triangular with the rotation's
+    hat on its diagonal) and ``|d(ad^n w)| <= n |ad^(n-1)| |w|``: an N >= 3 with
+    ``4 (N + 1)^2 (1 + |v_theta|)^2 (1 + |w|) (r / 2 pi)^(N - 1) < eps / 4``, taking
+    (N + 1)^2 at its largest value (63^2) to solve for N by a logarithm; 3 without
+    rotation (ad^2 = 0 then); at most 63 (enough for r < MAX_STAGE_ROTATION = 2).
+    """
+    r = math.sqrt(float(theta[3] ** 2 + theta[4] ** 2 + theta[5] ** 2))
+    limit = _C.size - 1
+    if r == 0.0:
+        return 3
+    size = 4.0 * (1.0 + float(np.abs(theta[:3]).max())) ** 2 * (
+        1.0 + (0.0 if w is None else float(np.abs(w).max())))
+    # (N + 1)^2 <= limit^2: N - 1 >= log(eps / (4 size limit^2)) / log(r / 2 pi)
+    ratio = r / (2.0 * math.pi)
+    n = 1.0 + math.log(0.25 * np.finfo(float).eps / (size * limit**2)) / math.log(ratio)
+    return min(limit, max(3, math.ceil(n)))
+
+
 def _series(theta: FloatArray, w: FloatArray | None) -> tuple[FloatArray, FloatArray | None]:
     """``(Jr^-1(theta), d(Jr^-1(theta) w)/d theta)`` (the second None without w).
 
-    Sums ``c_n ad^n`` and ``c_n d(ad^n w)`` until the next coefficient times the
-    current powers is below round-off of the sums (at most ``_C.size`` terms).
+    ``Jr^-1 = sum_{n<=N} c_n ad^n`` and, from ``d(ad^n w) = ad d(ad^(n-1) w) -
+    ad_(ad^(n-1) w)``, ``d(Jr^-1 w) = -sum_j P_j ad_(y_j)`` with ``y_j = ad^j w`` and
+    ``P_j = sum_m c_(j+1+m) ad^m`` (N from :func:`_terms`), in a few array operations.
     """
     _check_rotation(theta)
     ad = _ad(theta)
-    eps = np.finfo(float).eps
-    J = np.eye(6)
-    power = np.eye(6)  # ad^n
-    y = None if w is None else w.copy()  # ad^n w
-    D = np.zeros((6, 6))  # d(ad^n w)/d theta
-    dJw = None if w is None else np.zeros((6, 6))
-    for n in range(1, _C.size - 1):
-        power = ad @ power
-        if y is not None:
-            D = ad @ D - _ad(y)
-            y = ad @ y
-        J += _C[n] * power
-        if dJw is not None:
-            dJw += _C[n] * D
-        size = float(np.abs(power).max()) + float(np.abs(D).max())
-        total = float(np.abs(J).max()) + (0.0 if dJw is None else float(np.abs(dJw).max()))
-        if n >= 2 and size * max(abs(_C[n + 1]), abs(_C[n + 2])) < eps * total:
-            break
-    return J, dJw
+    N = _terms(theta, w)
+    powers = np.empty((N + 1, 6, 6))
+    powers[0] = np.eye(6)
+    for n in range(1, N + 1):
+        powers[n] = ad @ powers[n - 1]
+    flat = powers.reshape(N + 1, 36)
+    J = (_C[: N + 1] @ flat).reshape(6, 6)
+    if w is None:
+        return J, None
+    Y = powers[:N] @ w  # y_j = ad^j w, j < N
+    L = np.zeros((N, 36))
+    L[:, _AD_FLAT] = _AD_SIGN * Y[:, _AD_SOURCE]  # ad_(y_j)
+    P = (_shifted_coefficients(N) @ flat[:N]).reshape(N, 6, 6)
+    # sum_j P_j L_j as one product: [P_0 ... P_(N-1)] (6, 6N) by [L_0; ...; L_(N-1)] (6N, 6)
+    return J, -(P.transpose(1, 0, 2).reshape(6, 6 * N) @ L.reshape(6 * N, 6))
 
 
 def inverse_right_jacobian_se3(theta: FloatArray) -> FloatArray:
@@ -176,16 +207,6 @@ class StepDerivatives:
     stopped: tuple[str, ...] = ()
 
 
-def _tangent_jacobians(model: pin.Model, theta: FloatArray, w: FloatArray
-                       ) -> tuple[FloatArray, FloatArray]:
-    """``(dT/dw, dT/dtheta)`` of ``_tangent`` for the whole velocity (nv, nv)."""
-    nv = model.nv
-    T_w = np.eye(nv)
-    T_theta = np.zeros((nv, nv))
-    T_w[:6, :6], T_theta[:6, :6] = tangent_derivatives(theta[:6], w[:6])
-    return T_w, T_theta
-
-
 def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
                            dt: float) -> StepDerivatives:
     """One RKMK4 step of size dt from (q, v) with tau held, and its exact derivatives.
@@ -209,27 +230,28 @@ def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatA
     width = 3 * nv  # derivatives with respect to (dq, dv, dtau)
     eye = np.eye(nv)
     zero = np.zeros((nv, nv))
-    d_q0 = np.hstack([eye, zero, zero])
-    d_v0 = np.hstack([zero, eye, zero])
-    d_tau = np.hstack([zero, zero, eye])
+    d_v0 = np.hstack([zero, eye, zero])  # columns (dq, dv, dtau); d_q0 = [I, 0, 0]
 
     def stage(theta: FloatArray, d_theta: FloatArray, w: FloatArray, d_w: FloatArray
               ) -> tuple[FloatArray, FloatArray]:
         """Acceleration at ``(q (+) theta, w)`` and its derivative (nv, width)."""
         q_s = pin.integrate(model, q, theta)
-        d_qs = (pin.dIntegrate(model, q, theta, pin.ARG0) @ d_q0
-                + pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta)
+        d_qs = pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta
+        d_qs[:, :nv] += pin.dIntegrate(model, q, theta, pin.ARG0)  # d_q0 = [I, 0, 0]
         a = uvms.forward_dynamics(q_s, w, tau)
         da_dq, da_dv, da_dtau = uvms.forward_dynamics_derivatives(q_s, w, tau)
-        return a, da_dq @ d_qs + da_dv @ d_w + da_dtau @ d_tau
+        da = da_dq @ d_qs + da_dv @ d_w
+        da[:, 2 * nv:] += da_dtau  # d_tau = [0, 0, I]
+        return a, da
 
     def rate(theta: FloatArray, d_theta: FloatArray, w: FloatArray, d_w: FloatArray
              ) -> tuple[FloatArray, FloatArray]:
-        """``h _tangent(theta, w)`` and its derivative."""
-        out = w.copy()
-        T_w, T_theta = _tangent_jacobians(model, theta, w)
-        out[:6] = T_w[:6, :6] @ w[:6]
-        return h * out, h * (T_theta @ d_theta + T_w @ d_w)
+        """``h _tangent(theta, w)`` and its derivative (only the free flyer's block)."""
+        T_w, T_theta = tangent_derivatives(theta[:6], w[:6])
+        out, d_out = w.copy(), d_w.copy()
+        out[:6] = T_w @ w[:6]
+        d_out[:6] = T_theta @ d_theta[:6] + T_w @ d_w[:6]
+        return h * out, h * d_out
 
     zeros = np.zeros(nv)
     a1, da1 = stage(zeros, np.zeros((nv, width)), v, d_v0)
@@ -246,8 +268,8 @@ def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatA
     theta = (k1 + 2.0 * k2 + 2.0 * k3 + k4) / 6.0
     d_theta = (dk1 + 2.0 * dk2 + 2.0 * dk3 + dk4) / 6.0
     q_next = pin.integrate(model, q, theta)
-    dq_next = (pin.dIntegrate(model, q, theta, pin.ARG0) @ d_q0
-               + pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta)
+    dq_next = pin.dIntegrate(model, q, theta, pin.ARG1) @ d_theta
+    dq_next[:, :nv] += pin.dIntegrate(model, q, theta, pin.ARG0)
     v_next = v + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
     dv_next = d_v0 + h * (da1 + 2.0 * da2 + 2.0 * da3 + da4) / 6.0
     D = np.vstack([dq_next, dv_next])
