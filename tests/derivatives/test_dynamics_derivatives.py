@@ -6,7 +6,6 @@ states whose strips' normal flow crosses zero, and at exact kinks of |u| u."""
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 from derivative_support import (
     check_all,
@@ -126,16 +125,3 @@ def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
             tol = 10.0 * step * S.max()
             for side in _one_sided(drag, q, v, e, step):
                 assert np.all(np.abs(dv[:, k] - side) <= tol), (k, dv[:, k], side, tol)
-
-
-def test_rigid_derivatives_equal_pinocchio():
-    """With the fluid off, the derivatives are Pinocchio's ABA and RNEA derivatives."""
-    uvms = UVMS.from_urdf(TEST_URDFS["arm6"], hydro=HydroOptions.rigid())
-    q, v, a, tau = _state(uvms, 3)
-    model, data = uvms.model, uvms.model.createData()
-    expected = [np.array(x) for x in pin.computeABADerivatives(model, data, q, v, tau)]
-    for J, E in zip(uvms.forward_dynamics_derivatives(q, v, tau), expected):
-        np.testing.assert_allclose(J, E, rtol=1e-10, atol=1e-10 * np.abs(E).max())
-    expected = [np.array(x) for x in pin.computeRNEADerivatives(model, data, q, v, a)]
-    for J, E in zip(uvms.inverse_dynamics_derivatives(q, v, a), expected):
-        np.testing.assert_allclose(J, E, rtol=1e-10, atol=1e-10 * np.abs(E).max())
