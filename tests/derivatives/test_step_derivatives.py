@@ -13,7 +13,7 @@ import pytest
 from derivative_support import assert_derivative, relative_error
 
 from uvms_pin import UVMS, Fluid, HydroOptions
-from uvms_pin.errors import SimulationError
+from uvms_pin.errors import SimulationError, StateError
 from uvms_pin.kane import KaneUVMS
 from uvms_pin.sim import Simulator, control_period_derivatives, rkmk4_step_derivatives
 from uvms_pin.sim.integrators import rkmk4_step
@@ -238,3 +238,38 @@ def test_a_joint_stop_is_named_and_ignored():
     np.testing.assert_array_equal(stop.A, free.A)
     assert stop.q[7 + j] == uvms.joint_upper_limits[j]
     assert abs(stop.v[6 + j]) < 1e-12 < abs(free.v[6 + j])
+
+
+def test_bad_arguments_name_themselves():
+    uvms = UVMS.from_urdf(TEST_URDFS["arm6"])
+    q, v, tau = uvms.neutral(), np.zeros(uvms.nv), np.zeros(uvms.nv)
+    with pytest.raises(StateError, match="v"):
+        rkmk4_step_derivatives(uvms, q, v[:-1], tau, 0.01)
+    with pytest.raises(StateError, match="tau"):
+        rkmk4_step_derivatives(uvms, q, v, np.full(uvms.nv, np.nan), 0.01)
+    for dt in (0.0, -1.0, float("inf"), "fast"):
+        with pytest.raises(SimulationError, match="dt"):
+            rkmk4_step_derivatives(uvms, q, v, tau, dt)
+    with pytest.raises(SimulationError, match="n_steps"):
+        control_period_derivatives(uvms, q, v, tau, 0.01, 0)
+    with pytest.raises(SimulationError, match="lower: 6 joint limits"):
+        control_period_derivatives(uvms, q, v, tau, 0.01, 1, lower=np.zeros(2),
+                                   upper=np.ones(6))
+    with pytest.raises(SimulationError, match="only lower"):
+        control_period_derivatives(uvms, q, v, tau, 0.01, 1, lower=np.zeros(6))
+    with pytest.raises(StateError, match="u"):
+        Simulator(uvms).step_derivatives(np.zeros(3))
+
+
+def test_calls_from_several_threads_give_the_serial_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    rng = np.random.default_rng(11)
+    cases = [(*random_state(uvms, rng)[:2], rng.normal(size=uvms.nv)) for _ in range(6)]
+    serial = [rkmk4_step_derivatives(uvms, q, v, tau, 0.01) for q, v, tau in cases]
+    with ThreadPoolExecutor(3) as pool:
+        threaded = list(pool.map(lambda c: rkmk4_step_derivatives(uvms, *c, 0.01), cases))
+    for one, other in zip(serial, threaded):
+        np.testing.assert_array_equal(one.A, other.A)
+        np.testing.assert_array_equal(one.B, other.B)

@@ -44,6 +44,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin.errors import SimulationError
 from uvms_pin.system import UVMS
 from uvms_pin.urdf.thrusters import ThrusterSpec
@@ -181,9 +182,9 @@ def tangent_derivatives(theta: FloatArray, w: FloatArray) -> tuple[FloatArray, F
         ``(dT/dw, dT/dtheta)``, each (6, 6): ``Jr^-1(theta)`` and the derivative of
         ``Jr^-1(theta) w`` with w held.
     """
-    J, D = _series(np.asarray(theta, dtype=np.float64), np.asarray(w, dtype=np.float64))
-    assert D is not None
-    return J, D
+    w = np.asarray(w, dtype=np.float64)
+    J, D = _series(np.asarray(theta, dtype=np.float64), w)
+    return J, D if D is not None else np.zeros((6, 6))
 
 
 @dataclass(frozen=True)
@@ -207,6 +208,16 @@ class StepDerivatives:
     stopped: tuple[str, ...] = ()
 
 
+def _step_size(dt: float) -> float:
+    try:
+        h = float(dt)
+    except (TypeError, ValueError):
+        raise SimulationError(f"dt must be a number [s], got {dt!r}") from None
+    if not (math.isfinite(h) and h > 0.0):
+        raise SimulationError(f"dt must be finite and > 0 [s], got {dt!r}")
+    return h
+
+
 def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
                            dt: float) -> StepDerivatives:
     """One RKMK4 step of size dt from (q, v) with tau held, and its exact derivatives.
@@ -220,13 +231,18 @@ def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatA
 
     Returns:
         :class:`StepDerivatives` with ``B = d x_next / d tau`` (2 nv, nv).
+
+    Raises:
+        StateError: for q, v or tau of the wrong size or not finite.
+        SimulationError: for a dt that is not a finite positive number, or a stage
+            that turns the vehicle by MAX_STAGE_ROTATION or more.
     """
     model = uvms.model
-    q = uvms.check_configuration(q)
-    v = np.array(v, dtype=np.float64)
-    tau = np.array(tau, dtype=np.float64)
     nv = uvms.nv
-    h = float(dt)
+    q = uvms.check_configuration(q)
+    v = np.array(as_vector("v", v, nv))
+    tau = np.array(as_vector("tau", tau, nv))
+    h = _step_size(dt)
     width = 3 * nv  # derivatives with respect to (dq, dv, dtau)
     eye = np.eye(nv)
     zero = np.zeros((nv, nv))
@@ -276,6 +292,14 @@ def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatA
     return StepDerivatives(A=D[:, : 2 * nv], B=D[:, 2 * nv:], q=q_next, v=v_next)
 
 
+def _limits(name: str, value: FloatArray, size: int) -> FloatArray:
+    out = as_float_array(name, value).reshape(-1)
+    if out.size != size or np.any(np.isnan(out)):
+        raise SimulationError(f"{name}: {size} joint limits [rad or m] (+-inf for none) "
+                              f"expected, got {out.size} values {out.tolist()!r}")
+    return out
+
+
 def control_period_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
                                dt: float, n_steps: int, *,
                                lower: FloatArray | None = None,
@@ -296,12 +320,23 @@ def control_period_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: Fl
     Returns:
         :class:`StepDerivatives` with ``B = d x_end / d tau`` (2 nv, nv); ``stopped``
         names the joints a stop acted on (the derivatives ignore the stop there).
+
+    Raises:
+        StateError: as :func:`rkmk4_step_derivatives`.
+        SimulationError: for n_steps not an integer >= 1, limits of the wrong size or
+            only one of them, and as :func:`rkmk4_step_derivatives`.
     """
     from uvms_pin.sim.joint_limits import stop_at_limits
 
     if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
         raise SimulationError(f"n_steps must be an integer >= 1, got {n_steps!r}")
     nv = uvms.nv
+    if (lower is None) != (upper is None):
+        raise SimulationError("lower and upper joint limits go together: got only "
+                              f"{'lower' if upper is None else 'upper'}")
+    if lower is not None and upper is not None:
+        lower = _limits("lower", lower, nv - 6)
+        upper = _limits("upper", upper, nv - 6)
     A = np.eye(2 * nv)
     B = np.zeros((2 * nv, nv))
     stopped: set[int] = set()
@@ -358,10 +393,11 @@ def thrust_configuration_derivative(uvms: UVMS, q: FloatArray, forces: FloatArra
     """``d (B(q) f) / dq`` with the thruster forces f held, (nv, nv) [N or N m per unit].
 
     ``B(q) f = sum_k J_k(q)^T w_k f_k`` (:meth:`uvms_pin.UVMS.thruster_generalized_matrix`)
-    is minus the generalized force of the thrusters' wrenches, held in their link
-    frames, in Pinocchio's RNEA without gravity at v = a = 0; its derivative is
-    Pinocchio's ``computeRNEADerivatives`` with those ``fext``. Zero when every
-    thruster is on the vehicle link (B does not depend on q).
+    is what the thrusters' wrenches, held in their link frames as ``fext``, take
+    from Pinocchio's RNEA at v = a = 0: ``rnea(q, 0, 0, fext) = g(q) - B(q) f``; its
+    derivative is ``computeGeneralizedGravityDerivatives`` less
+    ``computeRNEADerivatives`` with those ``fext``. Zero when every thruster is on the
+    vehicle link (B does not depend on q).
 
     Args:
         uvms: The system.
@@ -372,14 +408,14 @@ def thrust_configuration_derivative(uvms: UVMS, q: FloatArray, forces: FloatArra
     nv = uvms.nv
     if constant is not None or not table:
         return np.zeros((nv, nv))
-    model = pin.Model(uvms.model)
-    model.gravity = pin.Motion.Zero()
+    model = uvms.model
     data = model.createData()
     fext = [pin.Force.Zero() for _ in range(model.njoints)]
     for (fid, w_L), f in zip(table, forces):
         frame = model.frames[fid]
         fext[frame.parentJoint] += frame.placement.act(pin.Force(w_L * f))
+    q = uvms.check_configuration(q)
     zeros = np.zeros(nv)
-    dtau_dq, _, _ = pin.computeRNEADerivatives(model, data, np.asarray(q, dtype=np.float64),
-                                               zeros, zeros, fext)
-    return -np.array(dtau_dq)
+    # rnea(q, 0, 0, fext) = g(q) - B(q) f: its derivative less that of g
+    dtau_dq = np.array(pin.computeRNEADerivatives(model, data, q, zeros, zeros, fext)[0])
+    return np.array(pin.computeGeneralizedGravityDerivatives(model, data, q)) - dtau_dq
