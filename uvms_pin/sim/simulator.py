@@ -262,7 +262,8 @@ class Simulator:
         stop where it acts; :attr:`StepDerivatives.stopped` names those joints.
 
         Args:
-            u: The control :meth:`step` would hold (None: zero).
+            u: The control :meth:`step` would hold (None: zero tau, as :meth:`step`;
+                the thrust slopes are those at command 0).
 
         Raises:
             StateError: for a u of the wrong size or not finite.
@@ -278,13 +279,15 @@ class Simulator:
                 lower=self._lower if stop else None, upper=self._upper if stop else None)
         if self._bank is None:
             return out
-        u = as_vector("u", u if u is not None else np.zeros(self.n_controls),
-                      self.n_controls)
         n = len(self._bank.specs)
-        forces = self._bank.forces(u[:n])
+        if u is None:  # step(None) holds tau = 0: no thrust, slopes at command 0
+            commands, forces = np.zeros(n), np.zeros(n)
+        else:
+            commands = as_vector("u", u, self.n_controls)[:n]
+            forces = self._bank.forces(commands)
         dtau_du = np.zeros((nv, self.n_controls))
         dtau_du[:, :n] = uvms.thruster_generalized_matrix(q) * thrust_slopes(
-            self._bank.specs, u[:n])
+            self._bank.specs, commands)
         dtau_du[6:, n:] = np.eye(nv - 6)
         A = out.A.copy()
         A[:, :nv] += out.B @ thrust_configuration_derivative(uvms, q, forces)
