@@ -3,16 +3,16 @@ manifold of the numpy reference path and of the Kane path, and the comparison ru
 
 The rule: every entry of a derivative J agrees with its central difference F to
 
-    |J_ij - F_ij| <= RTOL * s_i,    RTOL = 1e-6,
-    s_i = max(max_j |F_ij|, 1e-3 G),
+    |J_ij - F_ij| <= RTOL * s_i + e_i,    RTOL = 1e-6,
+    s_i = max_j |F_ij|,    e_i = central_difference_tolerance(FD_STEP, f_i),
 
 a relative error per row (the wrist's torques are held to wrist-sized numbers, not to
-the vehicle's), with a floor for rows that are zero: G is the largest entry of the
-quantity's three derivatives (by q, v and the third argument) at that state, so a
-derivative that is identically zero (drag by a) is held to the others' scale. The
-differences use the step ``FD_STEP`` = 6e-6 (tests/helpers.py): their own error,
-``10 (h^2 + eps / h)`` times the function's size (~1e-9 relative), is far below RTOL,
-and a wrong derivative is wrong by O(1) relative.
+the vehicle's) plus the differences' own error ``e_i = 10 (h^2 + eps / h) f_i``
+(tests/helpers.py), f_i the largest |value| of row i over the evaluations, and at
+least ``F_FLOOR = 1e-2`` of the quantity's largest: a row that is a sum of cancelling
+terms (a joint torque projected from body wrenches, near zero) carries the round-off of
+its terms, not of its value. The step ``FD_STEP`` = 6e-6 makes e_i ~ 7e-10 f_i; a
+wrong derivative is wrong by O(1) relative (a row off by 1e-5 fails).
 """
 
 from __future__ import annotations
@@ -24,37 +24,46 @@ from uvms_pin import UVMS
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.kane import KaneUVMS
 
-from helpers import FD_STEP
+from helpers import FD_STEP, central_difference_tolerance
 
 RTOL = 1e-6
+F_FLOOR = 1e-2
 
 
-def relative_error(J: np.ndarray, F: np.ndarray, group: float = 0.0) -> float:
-    """Largest ``|J - F| / s_i`` (module docstring; ``group`` is G)."""
+def relative_error(J: np.ndarray, F: np.ndarray, f_size=0.0) -> float:
+    """Largest ``|J - F| / (s_i + e_i / RTOL)``: at most RTOL under the rule (module
+    docstring; ``f_size``: the |values| of each row (or one number) before the floor)."""
     J, F = np.asarray(J), np.asarray(F)
     assert J.shape == F.shape, (J.shape, F.shape)
-    floor = 1e-3 * max(float(np.abs(F).max()), group) + 1e-300
-    scale = np.maximum(np.abs(F).max(axis=1), floor)
-    return float((np.abs(J - F) / scale[:, None]).max())
+    return float(_normalized(J, F, f_size).max())
 
 
-def assert_derivative(label: str, J: np.ndarray, F: np.ndarray, group: float = 0.0,
-                      rtol: float = RTOL) -> float:
-    """Assert the rule of the module docstring; return the relative error."""
+def _normalized(J: np.ndarray, F: np.ndarray, f_size) -> np.ndarray:
+    f = np.broadcast_to(np.asarray(f_size, dtype=float), F.shape[:1])
+    own = central_difference_tolerance(FD_STEP, np.maximum(f, F_FLOOR * f.max()))
+    scale = np.abs(F).max(axis=1) + own / RTOL + 1e-300
+    return np.abs(J - F) / scale[:, None]
+
+
+def assert_derivative(label: str, J: np.ndarray, F: np.ndarray, f_size=0.0) -> float:
+    """Assert the rule of the module docstring; return :func:`relative_error`."""
     assert np.all(np.isfinite(J)), f"{label}: non-finite entries"
-    err = relative_error(J, F, group)
-    if not err <= rtol:
-        i, j = np.unravel_index(int(np.argmax(np.abs(J - F))), J.shape)
-        raise AssertionError(f"{label}: relative error {err:.3e} > {rtol:g} (worst entry "
+    err = relative_error(J, F, f_size)
+    if not err <= RTOL:
+        i, j = np.unravel_index(int(np.argmax(_normalized(J, F, f_size))), J.shape)
+        raise AssertionError(f"{label}: relative error {err:.3e} > {RTOL:g} (worst entry "
                              f"[{i}, {j}]: derivative {J[i, j]!r}, difference {F[i, j]!r})")
     return err
 
 
-def _jacobians(evaluate, model: pin.Model, q, v, w, step: float = FD_STEP):
-    """Central differences of ``evaluate(q, v, w) -> dict`` along ``q (+) dq``, v and w."""
+def _jacobians(evaluate, model: pin.Model, q, v, w, sizes: dict, args=(0, 1, 2),
+               step: float = FD_STEP):
+    """Central differences of ``evaluate(q, v, w) -> dict`` along ``q (+) dq``, v and w
+    (the arguments ``args``); ``sizes[key]`` gets the largest |value| of each row over
+    the evaluations."""
     nv = model.nv
     out: dict[str, list[np.ndarray]] = {}
-    for arg in range(3):
+    for arg in args:
         columns: dict[str, list[np.ndarray]] = {}
         for k in range(nv):
             e = np.zeros(nv)
@@ -65,6 +74,8 @@ def _jacobians(evaluate, model: pin.Model, q, v, w, step: float = FD_STEP):
                 vs = v + sign * e if arg == 1 else v
                 ws = w + sign * e if arg == 2 else w
                 sides.append(evaluate(qs, vs, ws))
+                for key, value in sides[-1].items():
+                    sizes[key] = np.maximum(sizes.get(key, 0.0), np.abs(value))
             for key in sides[0]:
                 columns.setdefault(key, []).append((sides[0][key] - sides[1][key]) / (2 * step))
         for key, cols in columns.items():
@@ -79,7 +90,8 @@ def reference_differences(uvms: UVMS, q, v, a, tau):
     ``M a + h`` by (q, v, a); each term of ``reference_terms`` by (q, v, a). M and h
     are :meth:`UVMS.reference_terms` (projection through the Jacobians). One
     evaluation per perturbation serves all of them; da/dtau = M^-1 and dtau/da = M of
-    the reference are exact, not differenced.
+    the reference are exact, not differenced. Returns ``(forward, inverse, terms,
+    sizes)``, sizes the f_i of each quantity.
     """
     def evaluate(qs, vs, w):
         M, h, forces = uvms.reference_terms(qs, vs, w)
@@ -87,12 +99,13 @@ def reference_differences(uvms: UVMS, q, v, a, tau):
         out["forward"] = np.linalg.solve(M, tau - h)
         return out
 
-    fd = _jacobians(evaluate, uvms.model, q, v, a)
+    sizes: dict[str, np.ndarray] = {}
+    fd = _jacobians(evaluate, uvms.model, q, v, a, sizes)
     M = uvms.reference_terms(q, v, a)[0]
     forward = (fd["forward"][0], fd["forward"][1], np.linalg.inv(M))
     inverse = (fd["inverse"][0], fd["inverse"][1], M)
     terms = {t: fd[t] for t in (*TERMS, "total")}
-    return forward, inverse, terms
+    return forward, inverse, terms, sizes
 
 
 def kane_differences(kane: KaneUVMS, model: pin.Model, q, v, a, tau):
@@ -101,46 +114,33 @@ def kane_differences(kane: KaneUVMS, model: pin.Model, q, v, a, tau):
     :func:`reference_differences`."""
     def evaluate(qs, vs, w):
         forces = kane.kane_forces(qs, vs, w)
-        out = {"inverse": -(forces.rigid_inertia.value + forces.total.value),
-               "total": forces.total.value,
-               **{t: forces.terms[t].value for t in TERMS}}
-        return out
+        return {"inverse": -(forces.rigid_inertia.value + forces.total.value),
+                "total": forces.total.value, **{t: forces.terms[t].value for t in TERMS}}
 
     def evaluate_forward(qs, vs, w):
         return {"forward": kane.forward_dynamics(qs, vs, tau)}
 
-    fd = _jacobians(evaluate, model, q, v, a)
-    nv = model.nv
-    step = FD_STEP
-    columns = []
-    for arg in range(2):
-        cols = []
-        for k in range(nv):
-            e = np.zeros(nv)
-            e[k] = step
-            plus = (pin.integrate(model, q, e), v) if arg == 0 else (q, v + e)
-            minus = (pin.integrate(model, q, -e), v) if arg == 0 else (q, v - e)
-            cols.append((kane.forward_dynamics(*plus, tau) - kane.forward_dynamics(*minus, tau))
-                        / (2 * step))
-        columns.append(np.stack(cols, axis=1))
+    sizes: dict[str, np.ndarray] = {}
+    fd = _jacobians(evaluate, model, q, v, a, sizes)
+    fd.update(_jacobians(evaluate_forward, model, q, v, tau, sizes, args=(0, 1)))
     M = kane.mass_matrix(q)
-    forward = (columns[0], columns[1], np.linalg.inv(M))
+    forward = (fd["forward"][0], fd["forward"][1], np.linalg.inv(M))
     inverse = (fd["inverse"][0], fd["inverse"][1], M)
     terms = {t: fd[t] for t in (*TERMS, "total")}
-    return forward, inverse, terms
+    return forward, inverse, terms, sizes
 
 
 def check_all(uvms: UVMS, differences, q, v, a, tau, label: str) -> dict[str, float]:
-    """Compare the three derivative APIs with ``differences = (forward, inverse, terms)``;
-    return the relative error of each matrix."""
-    forward, inverse, terms = differences
+    """Compare the three derivative APIs with ``differences = (forward, inverse, terms,
+    sizes)``; return the relative error of each matrix."""
+    forward, inverse, terms, sizes = differences
     errors = {}
 
     def compare(what: str, names: tuple[str, ...], got, expected) -> None:
-        group = max(float(np.abs(F).max()) for F in expected)
         assert len(got) == len(expected) == 3, what
         for name, J, F in zip(names, got, expected):
-            errors[f"{what} {name}"] = assert_derivative(f"{label} {what} {name}", J, F, group)
+            errors[f"{what} {name}"] = assert_derivative(f"{label} {what} {name}", J, F,
+                                                         sizes[what])
 
     compare("forward", ("da_dq", "da_dv", "da_dtau"),
             uvms.forward_dynamics_derivatives(q, v, tau), forward)

@@ -82,7 +82,9 @@ def test_a_stage_turning_too_far_is_refused():
 
 
 def _step_differences(model, step, q, v, tau, n_controls=None):
-    """Central differences of ``step(q, v, tau) -> (q_next, v_next)`` by (dq, dv, dtau)."""
+    """Central differences of ``step(q, v, tau) -> (q_next, v_next)`` by (dq, dv, dtau),
+    and the f_i of their rows: the size of the configuration (the round-off of
+    ``difference``) and of the velocities."""
     nv = model.nv
     q_next, v_next = step(q, v, tau)
     cols = []
@@ -95,13 +97,14 @@ def _step_differences(model, step, q, v, tau, n_controls=None):
             return np.concatenate([pin.difference(model, q_next, qs), vs - v_next])
         cols.append((shifted(FD_STEP) - shifted(-FD_STEP)) / (2 * FD_STEP))
     F = np.stack(cols, axis=1)
-    return F[:, : 2 * nv], F[:, 2 * nv:]
+    sizes = np.concatenate([np.full(nv, 1.0 + np.abs(q_next).max()),
+                            np.abs(v_next) + np.abs(v)])
+    return F[:, : 2 * nv], F[:, 2 * nv:], sizes
 
 
-def _check(label, got, A, B):
-    group = max(float(np.abs(A).max()), float(np.abs(B).max()))
-    assert_derivative(f"{label} A", got.A, A, group)
-    assert_derivative(f"{label} B", got.B, B, group)
+def _check(label, got, A, B, sizes):
+    assert_derivative(f"{label} A", got.A, A, sizes)
+    assert_derivative(f"{label} B", got.B, B, sizes)
 
 
 @pytest.mark.parametrize("name", [None, "branched"], ids=lambda n: n or "bundled")
@@ -189,10 +192,10 @@ def test_thruster_period_derivatives_match_the_compiled_simulator(link):
     sim = Simulator(uvms, dt=0.005, control_dt=0.01, q0=q, v0=v, joint_limits="ignore")
     u = np.concatenate([[0.4, -0.3, 0.1, 0.6, -0.7, 0.2, 0.33, -0.15], rng.normal(size=4)])
     got = sim.step_derivatives(u)
-    A, B = _simulator_differences(sim, u)
-    _check(f"thrusters on {link}", got, A, B)
+    A, B, sizes = _simulator_differences(sim, u)
+    _check(f"thrusters on {link}", got, A, B, sizes)
     held = control_period_derivatives(uvms, q, v, sim.generalized_force(u), 0.005, 2)
-    error = relative_error(held.A, A, float(np.abs(A).max()))
+    error = relative_error(held.A, A, sizes)
     if link == "vehicle":  # B_T constant: A is that of the held tau
         assert error <= 1e-6
     else:  # without the dependence of B_T on q the check would fail
