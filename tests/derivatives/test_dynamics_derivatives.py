@@ -8,9 +8,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from derivative_support import (
+    RTOL,
     check_all,
     kane_differences,
     reference_differences,
+    relative_error,
 )
 
 from uvms_pin import UVMS, Fluid, HydroOptions
@@ -125,3 +127,18 @@ def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
             tol = 10.0 * step * S.max()
             for side in _one_sided(drag, q, v, e, step):
                 assert np.all(np.abs(dv[:, k] - side) <= tol), (k, dv[:, k], side, tol)
+
+
+@pytest.mark.parametrize("name", MODELS, ids=_name)
+def test_the_rule_rejects_a_row_off_by_1e_5(name):
+    """The rule is tight enough to see a small error: da/dq and da/dv with the vehicle's
+    first row or the last joint's row scaled by 1 + 1e-5 fail it."""
+    uvms, _ = _load(name, OPTIONS["all"])
+    q, v, a, tau = _state(uvms, 17)
+    forward, _, _, sizes = reference_differences(uvms, q, v, a, tau)
+    for J, F in zip(uvms.forward_dynamics_derivatives(q, v, tau)[:2], forward[:2]):
+        assert relative_error(J, F, sizes["forward"]) <= RTOL
+        for row in (0, uvms.nv - 1):
+            wrong = J.copy()
+            wrong[row] *= 1.0 + 1e-5
+            assert relative_error(wrong, F, sizes["forward"]) > RTOL, row
