@@ -259,7 +259,9 @@ class Simulator:
         q_k: B carries the thrust curves' slopes (:func:`thrust_slopes`, zero for
         a clipped command), and A the dependence of B_T on q_k when a thruster sits
         on an arm link. With ``joint_limits="stop"``, the derivatives ignore the
-        stop where it acts; :attr:`StepDerivatives.stopped` names those joints.
+        stop where it acts; :attr:`StepDerivatives.stopped` names those joints. With
+        ``"error"`` they are those of the free steps (where :meth:`step` would raise,
+        ``stopped`` stays empty: nothing checks the limits here).
 
         Args:
             u: The control :meth:`step` would hold (None: zero tau, as :meth:`step`;
