@@ -89,6 +89,35 @@ def test_derivatives_match_the_kane_path(name, option):
               f"kane {_name(name)}/{option}")
 
 
+VARIANTS = {  # the other models of the cross-validation suite (tests/cross_validation)
+    "bundled_claw_kept": (None, {"locked_joints": ()}, HydroOptions()),
+    "bundled_claw_at_0.5": (None, {"locked_joints": ("claw",), "lock_positions": {"claw": 0.5}},
+                            HydroOptions()),
+    "branched_locked": ("branched", {"locked_joints": ("left_extend", "right_roll"),
+                                     "lock_positions": {"left_extend": 0.1, "right_roll": 1.3}},
+                        HydroOptions()),
+    **{f"{_name(n)}_face_integral": (n, {}, HydroOptions(cuboid_drag="face_integral"))
+       for n in (None, "arm6", "branched", "shapes")},
+    **{f"{_name(n)}_gauss_lines": (n, {}, HydroOptions(exact_line_drag=False))
+       for n in (None, "shapes")},
+}
+
+
+@pytest.mark.parametrize("variant", sorted(VARIANTS))
+def test_derivatives_on_the_cross_validation_variants(variant):
+    """Locked joints, the face-integral cuboid and Gauss-Legendre lines, against both
+    paths, at the spinning state with the current on."""
+    name, kwargs, hydro = VARIANTS[variant]
+    path = None if name is None else TEST_URDFS[name]
+    fluid = Fluid(current=CURRENT)
+    uvms = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, **kwargs)
+    kane = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, **kwargs)
+    q, v, a, tau = _spinning_state(uvms, 23)
+    check_all(uvms, reference_differences(uvms, q, v, a, tau), q, v, a, tau, variant)
+    check_all(uvms, kane_differences(kane, uvms.model, q, v, a, tau), q, v, a, tau,
+              f"kane {variant}")
+
+
 def _one_sided(f, q, v, direction, step):
     """``(f(x + s d) - f(x)) / s`` for s = +step and -step, d a velocity direction."""
     f0 = f(q, v)
