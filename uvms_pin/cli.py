@@ -430,6 +430,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
     from uvms_pin.actuation.cli import add_actuation_command
     from uvms_pin.kane.check import add_check_command
     from uvms_pin.viz.cli import add_export_html_command
+    from uvms_sims.plan import add_plan_command
     from uvms_sims.replay import add_replay_command
     from uvms_sims.volume_ratio import add_paper_command
 
@@ -442,6 +443,7 @@ def _registered_commands() -> list[Callable[[argparse._SubParsersAction], None]]
         add_actuation_command,
         add_bench_command,
         add_replay_command,
+        add_plan_command,
     ]
     return commands
 

@@ -25,7 +25,7 @@ integrator (``IntegratedActionModelEuler``, ``IntegratedActionModelRK``) and sol
   ``ResidualModelFramePlacement``: same definitions, in Python Pinocchio; each
   docstring says why Crocoddyl's own cannot be used here). Other residuals are refused.
   Before the costs, ``calc`` computes the frame placements and ``calcDiff`` the joint
-  Jacobians of the data's Pinocchio data.
+  Jacobians of the data's Pinocchio data (when the costs have a frame residual).
 
 Actuation (:class:`UVMSActuation`), ``tau = S u``:
 
@@ -586,6 +586,9 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
         self.u_lb = actuation.u_lb.copy()
         self.u_ub = actuation.u_ub.copy()
         self._kinematics = state.pinocchio
+        # the kinematics are computed only for costs that read them
+        self._frames = any(isinstance(item.cost.residual, _FRAME_RESIDUALS)
+                           for item in costs.costs.todict().values())
         self._S = np.ascontiguousarray(actuation.matrix)
         self._identity = actuation.kind == "generalized"
         self._nq = uvms.nq
@@ -613,8 +616,9 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
                 data.xout = np.zeros(self.uvms.nv)
                 data.cost = np.inf
                 return
-        pin.forwardKinematics(self._kinematics, data.pinocchio, q)
-        pin.updateFramePlacements(self._kinematics, data.pinocchio)
+        if self._frames:
+            pin.forwardKinematics(self._kinematics, data.pinocchio, q)
+            pin.updateFramePlacements(self._kinematics, data.pinocchio)
         if u is None:
             self.costs.calc(data.costs, x)
         else:
@@ -625,8 +629,9 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
                  u: FloatArray | None = None) -> None:
         """``Fx``, ``Fu`` (exact) and the cost derivatives at (x, u); call calc first."""
         q, v = x[: self._nq], x[self._nq:]
-        pin.computeJointJacobians(self._kinematics, data.pinocchio, q)
-        pin.updateFramePlacements(self._kinematics, data.pinocchio)
+        if self._frames:
+            pin.computeJointJacobians(self._kinematics, data.pinocchio, q)
+            pin.updateFramePlacements(self._kinematics, data.pinocchio)
         if u is None:
             self.costs.calcDiff(data.costs, x)
             return
@@ -650,6 +655,7 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
         return DifferentialActionDataUVMS(self)
 
 
+_FRAME_RESIDUALS = (ResidualFrameTranslation, ResidualFramePlacement)
 _ALLOWED_RESIDUALS = (crocoddyl.ResidualModelControl, ResidualState,
                       ResidualFrameTranslation, ResidualFramePlacement)
 
