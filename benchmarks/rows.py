@@ -64,6 +64,8 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("allocate, 8 thrusters, within limits", "pin.aba"),
     ExpectedRow("allocate, 8 thrusters, saturated", "pin.aba"),
     ExpectedRow("forward_dynamics / pin.aba across chains", "", ratio_only=True),
+    ExpectedRow("FDDP iteration, reach 3 s / 100 knots", "4 x 100 pin.computeABADerivatives"),
+    ExpectedRow("FDDP iterations to converge, reach", "", ratio_only=True),
 )
 
 

@@ -54,6 +54,7 @@ from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
 from .controller_loop import controller_loop_rows
+from .ocp import ocp_rows
 from .targets import judge
 from .timing import Timing, time_call
 
@@ -296,6 +297,9 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
 
     say("controller loop (Simulator.step, allocation)")
     rows.extend(controller_loop_rows(uvms, mj, quick=quick, repeat=repeat, target=target))
+
+    say("optimal control (FDDP on the reach of uvms plan)")
+    rows.extend(ocp_rows(quick=quick))
 
     say("scaling with the number of links")
     scaling = []

@@ -59,6 +59,9 @@ TARGETS: dict[str, Target] = {
     "forward_dynamics / pin.aba across chains": Target(
         "<=", 1.3, None, "`forward_dynamics` / `pin.aba` on chains of 4-64 links: flat "
                          "within 1.3x (largest over smallest ratio)"),
+    "FDDP iterations to converge, reach": Target(
+        "<=", 1.0, None, "issue 17: the reach problem converges in <= 50 FDDP iterations "
+                         "(iterations / 50)"),
     "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
     "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
 }
