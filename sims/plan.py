@@ -16,8 +16,8 @@ cannot push sideways or pitch (docs/control.md).
 Three runs follow the plan:
 
 * **open-loop replay**: the planned forces, turned into thruster commands through the
-  inverse thrust curves, and the joint torques are held over each knot in
-  :class:`uvms_pin.sim.Simulator` (compiled RKMK4) with the current; once with one
+  inverse thrust curves, and the joint torques are held over each knot by
+  :func:`uvms_pin.sim.simulate` (compiled RKMK4) with the current; once with one
   RKMK4 step per knot (the step of Crocoddyl's RK4) and once with ``sim_dt``. The jaw
   tip's distance from the planned one is reported;
 * **MPC with the current unknown**: at ``mpc_rate`` the controller re-solves a
@@ -418,25 +418,34 @@ def _tip_model(uvms: UVMS, config: PlanConfig) -> tuple[pin.Model, int]:
 
 def replay_open_loop(config: PlanConfig, plan: PlanSolution, plant: UVMS, dt: float
                      ) -> tuple[Any, FloatArray]:
-    """The planned controls held over each knot in the Simulator (RKMK4 step dt).
+    """The planned controls replayed by :func:`uvms_pin.sim.simulate` (RKMK4 step dt).
+
+    The controller returns knot k's thruster commands (the planned forces through the
+    inverse thrust curves) and joint torques; ``simulate`` calls it once per knot
+    (``control_dt`` = the knot step) and holds its output, as Crocoddyl's RK4 holds u.
 
     Returns:
-        (trajectory, tip error at each knot [m], (knots + 1,)).
+        (trajectory sampled at the knots, tip error at each knot [m], (knots + 1,)).
     """
-    from uvms_pin.sim import Simulator
+    from uvms_pin.sim import simulate
 
     actuation = _crocoddyl().UVMSActuation(plant, "thrusters")
+    controls = [actuation.simulator_controls(u) for u in plan.us]
     nq = plant.nq
-    sim = Simulator(plant, dt=dt, control_dt=config.dt, q0=plan.xs[0, :nq],
-                    v0=plan.xs[0, nq:], joint_limits="ignore", actuation="thrusters",
-                    notes={"study": "uvms plan", "run": f"open-loop replay, dt = {dt:g} s"})
-    Q = [sim.q]
-    for u in plan.us:
-        q, _ = sim.step(actuation.simulator_controls(u))
-        Q.append(q)
+
+    def controller(t: float, q: FloatArray, v: FloatArray) -> FloatArray:
+        return controls[min(round(t / config.dt), len(controls) - 1)]
+
+    trajectory = simulate(plant, plan.xs[0, :nq], plan.xs[0, nq:], config.horizon,
+                          controller=controller, actuation="thrusters", dt=dt,
+                          control_dt=config.dt, output_dt=config.dt,
+                          notes={"study": "uvms plan", "run": f"open-loop replay, dt = {dt:g} s"})
+    if len(trajectory.t) != len(plan.t):
+        raise PlanError(f"internal: the replay has {len(trajectory.t)} samples, the plan "
+                        f"{len(plan.t)} knots")
     model, tip_id = _tip_model(plant, config)
-    tip = tip_positions(model, tip_id, np.array(Q))
-    return sim.trajectory(), np.linalg.norm(tip - plan.tip, axis=1)
+    tip = tip_positions(model, tip_id, trajectory.q)
+    return trajectory, np.linalg.norm(tip - plan.tip, axis=1)
 
 
 def _reference_path(plan: PlanSolution, times: FloatArray) -> FloatArray:
