@@ -72,6 +72,7 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 MODEL = "bluerov2_heavy_alpha5"
+INTEGRATORS = ("rk4", "euler")
 TIP_NAME = "jaw_tip"
 
 
@@ -118,6 +119,9 @@ class PlanConfig:
         mpc_horizon: MPC horizon [s].
         mpc_iterations: FDDP iterations per MPC step.
         w_track: MPC weight of the tip's distance from the planned path per second.
+        integrator: Crocoddyl's integrator of the knots, ``"rk4"`` (default: its replay in
+            the simulator follows the plan) or ``"euler"`` (Crocoddyl's semi-implicit
+            Euler: a quarter of the model evaluations, for comparison).
     """
 
     current: tuple[float, float, float] = (-0.3, 0.0, 0.0)
@@ -141,9 +145,12 @@ class PlanConfig:
     mpc_horizon: float = 0.6
     mpc_iterations: int = 2
     w_track: float = 1e4
+    integrator: str = "rk4"
     notes: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        if self.integrator not in INTEGRATORS:
+            raise PlanError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         for name in ("current", "target_offset", "tip_xyz"):
             object.__setattr__(self, name, _vector(name, getattr(self, name), 3))
         object.__setattr__(self, "start_joints", _vector("start_joints", self.start_joints, 4))
@@ -274,8 +281,10 @@ class ReachProblem:
         def integrated(terminal: bool, reference: FloatArray | None) -> Any:
             dam = croc.DifferentialActionModelUVMS(uvms, costs(terminal, reference),
                                                    self.actuation)
-            return crocoddyl.IntegratedActionModelRK(dam, crocoddyl.RKType.four,
-                                                     0.0 if terminal else dt)
+            step = 0.0 if terminal else dt
+            if config.integrator == "euler":
+                return crocoddyl.IntegratedActionModelEuler(dam, step)
+            return crocoddyl.IntegratedActionModelRK(dam, crocoddyl.RKType.four, step)
 
         refs = tip_references
         running = [integrated(False, None if refs is None else refs[k]) for k in range(knots)]
@@ -668,6 +677,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="MPC horizon [s] (default: %(default)s)")
     parser.add_argument("--mpc-iterations", type=count(1, 1000), default=d.mpc_iterations,
                         help="FDDP iterations per MPC step, 1 to 1000 (default: %(default)s)")
+    parser.add_argument("--integrator", choices=INTEGRATORS, default=d.integrator,
+                        help="Crocoddyl integrator of the knots: rk4, or euler (a quarter "
+                             "of the evaluations; for comparison) (default: %(default)s)")
     parser.add_argument("--no-mpc", action="store_true",
                         help="plan and replay only (no closed-loop runs; default: run them)")
     parser.add_argument("--no-html", action="store_true",
@@ -685,7 +697,7 @@ def config_from_args(args: argparse.Namespace) -> PlanConfig:
         "current": tuple(args.current), "horizon": args.horizon, "knots": args.knots,
         "target_offset": tuple(args.target_offset), "max_iterations": args.max_iterations,
         "sim_dt": args.sim_dt, "mpc_rate": args.mpc_rate, "mpc_horizon": args.mpc_horizon,
-        "mpc_iterations": args.mpc_iterations,
+        "mpc_iterations": args.mpc_iterations, "integrator": args.integrator,
     }
     if args.quick:
         values.update(QUICK)

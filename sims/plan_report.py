@@ -96,7 +96,8 @@ def write_report(out: Path) -> Path:
     lines += [
         f"Model `{s['model']}` (8 thrusters: all six vehicle directions). Current "
         f"{c['current']} m/s (world frame), water {c['fluid_density']} kg/m^3. Horizon "
-        f"{c['horizon']} s in {c['knots']} knots of {s['dt_s']:.3g} s, Crocoddyl RK4, "
+        f"{c['horizon']} s in {c['knots']} knots of {s['dt_s']:.3g} s, Crocoddyl "
+        f"{c['integrator'].upper()}, "
         "FDDP. Jaw tip start "
         f"{np.round(p['tip_start_m'], 4).tolist()} m, target "
         f"{np.round(p['target_m'], 4).tolist()} m (offset {c['target_offset']} m).",
@@ -124,7 +125,7 @@ def write_report(out: Path) -> Path:
         "",
         f"* step {r['sim_dt_s']} s: largest tip distance from the plan "
         f"{_mm(r['tip_error_max_m'])}, at the end {_mm(r['tip_error_final_m'])};",
-        f"* one RKMK4 step per knot ({s['dt_s']:.3g} s, the step of Crocoddyl's RK4): "
+        f"* one RKMK4 step per knot ({s['dt_s']:.3g} s, the step of the plan's integrator): "
         f"largest {_mm(r['knot_step_tip_error_max_m'])}.",
         "",
     ]

@@ -78,6 +78,8 @@ def test_bad_options_are_one_line_errors(capsys):
     assert main(["plan", "--knots", "0"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith("uvms plan: error: argument --knots") and "\n" not in err
+    with pytest.raises(PlanError, match="integrator must be one of"):
+        PlanConfig(integrator="midpoint")
     with pytest.raises(PlanError, match="whole multiple of sim_dt"):
         PlanConfig(sim_dt=0.007)
     with pytest.raises(PlanError, match="target_offset must be 3 finite numbers"):
