@@ -338,6 +338,15 @@ def test_importing_uvms_pin_does_not_import_crocoddyl():
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
+def test_the_control_package_gives_the_crocoddyl_names_on_first_use():
+    import uvms_pin.control as control
+
+    assert control.DifferentialActionModelUVMS is DifferentialActionModelUVMS
+    assert control.StateUVMS is StateUVMS
+    with pytest.raises(AttributeError, match="no attribute 'Solver'"):
+        _ = control.Solver
+
+
 def test_without_crocoddyl_the_module_says_how_to_install_it():
     code = ("import sys; sys.modules['crocoddyl'] = None\n"
             "try:\n    import uvms_pin.control.crocoddyl\n"
