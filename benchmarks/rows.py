@@ -69,6 +69,8 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("forward_dynamics_derivatives vs MuJoCo", "mujoco.mjd_transitionFD",
                 needs_mujoco=True),
     ExpectedRow("step derivatives vs MuJoCo", "mujoco.mjd_transitionFD", needs_mujoco=True),
+    ExpectedRow("FDDP iteration, reach 3 s / 100 knots", "4 x 100 pin.computeABADerivatives"),
+    ExpectedRow("FDDP iterations to converge, reach", "", ratio_only=True),
 )
 
 

@@ -57,6 +57,7 @@ from uvms_pin.system import UVMS
 from .chains import chain_urdf
 from .controller_loop import controller_loop_rows
 from .derivative_rows import derivative_rows
+from .ocp import ocp_rows
 from .targets import judge
 from .timing import Timing, time_call
 
@@ -302,6 +303,8 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
 
     say("derivatives (Pinocchio's rigid derivatives, mjd_transitionFD)")
     rows.extend(derivative_rows(uvms, mujoco, q, v, a, tau, repeat=repeat, target=target))
+    say("optimal control (FDDP on the reach of uvms plan)")
+    rows.extend(ocp_rows(quick=quick))
 
     say("scaling with the number of links")
     scaling = []

@@ -65,6 +65,9 @@ TARGETS: dict[str, Target] = {
     "forward_dynamics_derivatives vs MuJoCo": Target(
         "<=", 1.0, None, "`forward_dynamics_derivatives` faster than `mjd_transitionFD` "
                          "(centered; issue 17)"),
+    "FDDP iterations to converge, reach": Target(
+        "<=", 1.0, None, "issue 17: the reach problem converges in <= 50 FDDP iterations "
+                         "(iterations / 50)"),
     "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
     "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
 }
