@@ -106,9 +106,12 @@ def test_relative_twist_and_rate_offset():
     w = nu[3:]
     from scipy.spatial.transform import Rotation
 
-    R2 = R @ Rotation.from_rotvec(w * dt).as_matrix()
-    numeric = -(R2.T @ v_c - R.T @ v_c) / dt
-    np.testing.assert_allclose(relative_twist_rate_offset(nu, R, v_c)[:3], numeric, rtol=1e-5)
+    # central difference: its error O(dt^2) is far below the tolerance whatever the state
+    R_plus = R @ Rotation.from_rotvec(w * dt).as_matrix()
+    R_minus = R @ Rotation.from_rotvec(-w * dt).as_matrix()
+    numeric = -(R_plus.T @ v_c - R_minus.T @ v_c) / (2.0 * dt)
+    np.testing.assert_allclose(relative_twist_rate_offset(nu, R, v_c)[:3], numeric, rtol=1e-7,
+                               atol=1e-9 * np.linalg.norm(w) * np.linalg.norm(v_c))
 
 
 def test_fluid_validation():
