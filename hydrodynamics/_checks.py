@@ -152,7 +152,7 @@ def quadratic_damping_matrix(name: str, value: ArrayLike, where: str = "") -> ND
         k = int(np.argmin(diag))
         raise HydrodynamicsError(
             f"{where}{name} diagonal must be >= 0 (positive = dissipative), "
-            f"got {diag[k]!r} at ({k}, {k})"
+            f"got {float(diag[k])!r} at ({k}, {k})"
         )
     off = np.abs(arr - np.diag(diag))
     bound = off.sum(axis=1) / 3.0 + 2.0 * off.sum(axis=0) / 3.0
