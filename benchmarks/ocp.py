@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .timing import Timing
+from .timing import median_of_runs
 
 __all__ = ["ocp_rows", "ITERATION_ROW", "ITERATIONS_ROW"]
 
@@ -31,16 +31,6 @@ ITERATION_ROW = "FDDP iteration, reach 3 s / 100 knots"
 ITERATIONS_ROW = "FDDP iterations to converge, reach"
 ITERATION_BOUND = 50
 """The issue's bound on the iterations of the reach problem."""
-
-
-def _median_timing(fn: Any, runs: int) -> Timing:
-    fn()
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return Timing(float(np.median(times)), min(times), max(times), 1, runs)
 
 
 def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
@@ -67,7 +57,7 @@ def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
     def one_iteration() -> None:
         solver.solve(xs, us, 1, False)
 
-    ours = _median_timing(one_iteration, runs)
+    ours = median_of_runs(one_iteration, runs)
     rigid = uvms.model
     data = rigid.createData()
     states = [(x[:uvms.nq], x[uvms.nq:]) for x in xs[:-1]]
@@ -79,7 +69,7 @@ def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
                 pin.aba(rigid, data, q, v, tau)
                 pin.computeABADerivatives(rigid, data, q, v, tau)
 
-    base = _median_timing(rigid_work, runs)
+    base = median_of_runs(rigid_work, runs)
     rows: list[dict[str, Any]] = [{
         "name": ITERATION_ROW, "us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6],
         "baseline": "4 x 100 pin.computeABADerivatives + pin.aba (rigid, same model)",

@@ -59,7 +59,7 @@ from .controller_loop import controller_loop_rows
 from .derivative_rows import derivative_rows
 from .ocp import ocp_rows
 from .targets import judge
-from .timing import Timing, time_call
+from .timing import Timing, median_of_runs, time_call
 
 __all__ = ["run_suite", "format_table", "main", "add_bench_command"]
 
@@ -102,28 +102,17 @@ def _mujoco() -> Any:
     return mujoco
 
 
-def _best_of(fn: Any, runs: int) -> Timing:
-    """Timing of ``fn()`` over ``runs`` runs after one warm-up run [s per run]."""
-    fn()
-    times = []
-    for _ in range(runs):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return Timing(float(np.median(times)), min(times), max(times), 1, runs)
-
-
 def _batch_threads_row(uvms: UVMS, Q: np.ndarray, V: np.ndarray, TAU: np.ndarray,
                        threads: int, runs: int) -> dict[str, Any]:
     """``forward_dynamics_batch`` on ``threads`` threads against ``threads`` x one thread."""
     name = "forward_dynamics_batch threads"
-    one = _best_of(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=1), runs)
+    one = median_of_runs(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=1), runs)
     row: dict[str, Any] = {"name": name, "states": len(Q), "threads": threads,
                            "single_thread_states_per_s": len(Q) / one.median}
     if threads < 2:
         row["note"] = "one core: nothing to compare"
         return row
-    many = _best_of(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=threads), runs)
+    many = median_of_runs(lambda: uvms.forward_dynamics_batch(Q, V, TAU, threads=threads), runs)
     row.update(states_per_s=len(Q) / many.median,
                ratio=one.median / (threads * many.median),
                ratio_is=f"throughput on {threads} threads / ({threads} x throughput on 1)",
@@ -155,7 +144,7 @@ def _rollout_row(uvms: UVMS, mujoco: Any, mj: Any, dt: float, threads: int, quic
     """``UVMS.rollout`` against ``mujoco.rollout``: the same runs, steps, threads, RK4 step."""
     runs, n_steps = (4 * threads, 20) if quick else (16 * threads, 200)
     Q0, V0, TAU = _rollout_starts(uvms, runs)
-    ours = _best_of(lambda: uvms.rollout(Q0, V0, TAU, dt, n_steps, threads=threads),
+    ours = median_of_runs(lambda: uvms.rollout(Q0, V0, TAU, dt, n_steps, threads=threads),
                     2 if quick else 3)
     row: dict[str, Any] = {"name": "rollout vs mujoco.rollout", "runs": runs,
                            "steps": n_steps, "threads": threads,
@@ -176,7 +165,7 @@ def _rollout_row(uvms: UVMS, mujoco: Any, mj: Any, dt: float, threads: int, quic
         d.qvel[:] = V0[b]
         mujoco.mj_getState(mj_model, d, state[b], spec)
     control = np.repeat(TAU[:, None, :], n_steps, axis=1)
-    theirs = _best_of(lambda: mj_rollout.rollout(
+    theirs = median_of_runs(lambda: mj_rollout.rollout(
         mj_model, datas, state, control, control_spec=mujoco.mjtState.mjSTATE_QFRC_APPLIED,
         nstep=n_steps), 2 if quick else 3)
     mj_rate = runs * n_steps / theirs.median

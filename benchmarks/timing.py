@@ -64,3 +64,18 @@ def time_call(fn: Callable[[], object], *, repeat: int = 15, target: float = 0.0
         per_call.append((time.perf_counter() - start) / calls)
     return Timing(statistics.median(per_call), min(per_call), max(per_call), calls,
                   len(per_call))
+
+
+def median_of_runs(fn: Callable[[], object], runs: int) -> Timing:
+    """``fn()`` timed once per run over ``runs`` runs after one warm-up run [s per run].
+
+    The median and the extremes of the runs, one call per run (for calls long enough to
+    time alone: a batch, a rollout, an FDDP iteration).
+    """
+    fn()
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return Timing(statistics.median(times), min(times), max(times), 1, runs)
