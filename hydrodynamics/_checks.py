@@ -11,6 +11,11 @@ from numpy.typing import ArrayLike, NDArray
 from hydrodynamics.errors import HydrodynamicsError
 
 
+def _shown(value: object) -> str:
+    """``repr`` of a value for an error message; a numpy scalar as its Python number."""
+    return repr(value.item() if isinstance(value, np.generic) else value)
+
+
 def positive(name: str, value: float, where: str = "") -> float:
     """Return ``value`` as float if finite and > 0, else raise naming it."""
     try:
@@ -18,7 +23,7 @@ def positive(name: str, value: float, where: str = "") -> float:
     except (TypeError, ValueError) as exc:
         raise HydrodynamicsError(f"{where}{name} must be a number, got {value!r}") from exc
     if not math.isfinite(x) or x <= 0.0:
-        raise HydrodynamicsError(f"{where}{name} must be finite and > 0, got {value!r}")
+        raise HydrodynamicsError(f"{where}{name} must be finite and > 0, got {_shown(value)}")
     return x
 
 
@@ -33,7 +38,7 @@ def bounded_positive(name: str, value: float, lower: float, upper: float,
     if not lower <= x <= upper:
         raise HydrodynamicsError(
             f"{where}{name} must lie in [{lower:g}, {upper:g}]{' ' + unit if unit else ''}, "
-            f"got {value!r}"
+            f"got {_shown(value)}"
         )
     return x
 
@@ -45,7 +50,7 @@ def non_negative(name: str, value: float, where: str = "") -> float:
     except (TypeError, ValueError) as exc:
         raise HydrodynamicsError(f"{where}{name} must be a number, got {value!r}") from exc
     if not math.isfinite(x) or x < 0.0:
-        raise HydrodynamicsError(f"{where}{name} must be finite and >= 0, got {value!r}")
+        raise HydrodynamicsError(f"{where}{name} must be finite and >= 0, got {_shown(value)}")
     return x
 
 

@@ -137,6 +137,7 @@ class Cuboid(Shape):
 
     def added_mass(self, rho: float) -> FloatArray:
         """Added mass of the equal-volume ellipsoid (see module docstring)."""
+        rho = positive("rho", rho, "Cuboid: ")
         semi = [_EQUAL_VOLUME_ELLIPSOID_SCALE * 0.5 * x for x in self.size]
         return ellipsoid_added_mass(semi[0], semi[1], semi[2], rho)
 

@@ -52,6 +52,48 @@ ARGUED = {
         "numpy's reshape takes any negative size as the unknown one: (-2, 2) is (-1, 2)",
     "hydrodynamics.drag.x_drag_wrenches__mutmut_27":
         "astype(None) is astype(float64)",
+    "hydrodynamics._checks.x_damping_matrix__mutmut_21":
+        "numpy's reshape takes any negative size as the unknown one: -2 is -1",
+    "hydrodynamics._checks.x_finite_vector__mutmut_9":
+        "numpy's reshape takes any negative size as the unknown one: -2 is -1",
+    "hydrodynamics._checks.x_non_negative__mutmut_1":
+        "the default of `where`: every caller (Fluid, LumpedLoad) passes its own",
+    "hydrodynamics._checks.x_quadratic_damping_matrix__mutmut_6":
+        "dissipative=None is false like False",
+    "hydrodynamics._checks.x_rotation_matrix__mutmut_27":
+        "det <= 0 for < 0 after the orthogonality check: an orthogonal matrix has det +-1",
+    "hydrodynamics.body.x__add_lumped_volumes__mutmut_14":
+        "sum's start: the loads are not empty here (returned before), and 0 + array is the "
+        "array",
+    "hydrodynamics.body.xǁHydroOverrideǁ__post_init____mutmut_140":
+        "dissipative=None is false like False",
+    "hydrodynamics.drag.x_shape_strips__mutmut_35":
+        "gauss_legendre here only validates the order; its nodes are not used",
+    "hydrodynamics.drag.x_shape_strips__mutmut_36":
+        "gauss_legendre here only validates the order; its nodes are not used",
+    "hydrodynamics.drag.x_shape_strips__mutmut_81":
+        "the sphere's strip is a whole-vector one (alpha 1, beta 0): its direction is unused",
+    "hydrodynamics.drag.x_shape_strips__mutmut_82":
+        "the sphere's strip is a whole-vector one (alpha 1, beta 0): its direction is unused",
+    "hydrodynamics.drag.x_shape_strips__mutmut_83":
+        "the sphere's strip is a whole-vector one (alpha 1, beta 0): its direction is unused",
+    "hydrodynamics.line_drag.x_signed_square_moments__mutmut_45":
+        "alpha >= 0 for > 0 where |alpha| >= |beta| h: alpha = 0 means beta = 0, both give 0",
+    "hydrodynamics.line_drag.x_signed_square_moments__mutmut_47":
+        "alpha <= 0 for < 0 where |alpha| >= |beta| h: alpha = 0 means beta = 0, both give 0",
+    "hydrodynamics.line_drag.x_signed_square_moments__mutmut_48":
+        "alpha < 1 for < 0 after the branch alpha > 0: only alpha = 0 differs, which gives 0",
+    "hydrodynamics.line_drag.x_signed_square_moments__mutmut_67":
+        "beta >= 0 for > 0 where the root is inside the segment: beta is not 0 there",
+    "hydrodynamics.line_drag.xǁSegmentSetǁ__post_init____mutmut_7":
+        "n of a c_L that is not 2-D: the shape check of c_L itself fails for any n",
+    "hydrodynamics.line_drag.xǁSegmentSetǁ__post_init____mutmut_8":
+        "n of a c_L that is not 2-D: the shape check of c_L itself fails for any n",
+    "hydrodynamics.conventions.x_quaternion_to_matrix__mutmut_24":
+        "> for >= at the norm tolerance 1e-6: differs only at |n - 1| = 1e-6 exactly",
+    "hydrodynamics.conventions.x_matrix_to_quaternion__mutmut_165":
+        "the quaternion is unit by construction to round-off: dividing or multiplying by "
+        "its norm differs by about 1e-16",
 }
 
 

@@ -1,0 +1,86 @@
+"""What the full mutmut run of this session found untested in shapes.py, ellipsoid.py,
+quadrature.py and conventions.py (issue 19 item 6, docs/testing.md).
+
+Every shape names its class, the field and the unit in its errors (as a word: a renamed
+field inside a longer word does not pass), numpy scalars are shown as numbers, the sizes
+are stored as Python floats, the cuboid's added mass names the cuboid (not the ellipsoid
+it is computed from); the Gauss-Legendre rule takes integer orders only and maps its
+nodes in order onto any interval; half-turn rotations give the quaternion with the
+rotation axis positive.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import hydrodynamics.conventions as cv
+from hydrodynamics._checks import quadratic_damping_matrix
+from hydrodynamics.ellipsoid import ellipsoid_added_mass, lamb_integrals
+from hydrodynamics.errors import HydrodynamicsError
+from hydrodynamics.quadrature import gauss_legendre
+from hydrodynamics.shapes import Cuboid, Cylinder, Sphere
+
+
+def _message(fn, *args, **kwargs) -> str:
+    with pytest.raises(HydrodynamicsError) as err:
+        fn(*args, **kwargs)
+    return str(err.value)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Cuboid((1.0, -1.0, 1.0)), "Cuboid: ly must be finite and > 0, got -1.0"),
+    (lambda: Cuboid((0.0, 1.0, 1.0)), "Cuboid: lx must be finite and > 0, got 0.0"),
+    (lambda: Cuboid((1.0, 1.0, 2e6)), "Cuboid: lz must lie in [1e-06, 1e+06] m, got 2000000.0"),
+    (lambda: Cuboid((1.0, 1.0)), "Cuboid: size must have 3 entries, got 2"),
+    (lambda: Cylinder(-1.0, 1.0), "Cylinder: radius must be finite and > 0, got -1.0"),
+    (lambda: Cylinder(1.0, 1e7), "Cylinder: length must lie in [1e-06, 1e+06] m, got 10000000.0"),
+    (lambda: Sphere(1e-7), "Sphere: radius must lie in [1e-06, 1e+06] m, got 1e-07"),
+    (lambda: Cuboid((1.0, 1.0, 1.0)).added_mass(-1.0),
+     "Cuboid: rho must be finite and > 0, got -1.0"),
+    (lambda: Cylinder(1.0, 1.0).added_mass(0.0), "Cylinder: rho must be finite and > 0, got 0.0"),
+    (lambda: Sphere(1.0).added_mass(-1.0), "Sphere: rho must be finite and > 0, got -1.0"),
+    (lambda: lamb_integrals(-1.0, 2.0, 1.0), "ellipsoid: a must be finite and > 0, got -1.0"),
+    (lambda: lamb_integrals(1.0, -2.0, 1.0), "ellipsoid: b must be finite and > 0, got -2.0"),
+    (lambda: lamb_integrals(1.0, 2.0, 0.0), "ellipsoid: c must be finite and > 0, got 0.0"),
+    (lambda: ellipsoid_added_mass(1.0, 2.0, 3.0, -1.0),
+     "ellipsoid: rho must be finite and > 0, got -1.0"),
+])
+def test_shape_errors_say_the_class_the_field_and_the_unit(make, message):
+    assert _message(make) == message
+
+
+def test_shape_sizes_are_stored_as_floats():
+    box = Cuboid([1, 2, 3])
+    assert box.size == (1.0, 2.0, 3.0) and all(type(x) is float for x in box.size)
+    cylinder, sphere = Cylinder(1, 2), Sphere(1)
+    assert type(cylinder.radius) is float and type(cylinder.length) is float
+    assert type(sphere.radius) is float
+
+
+def test_quadratic_damping_shape_errors_keep_the_prefix():
+    assert _message(quadratic_damping_matrix, "Q", np.ones(5), "link 'a': ").startswith(
+        "link 'a': Q must be 6")
+
+
+@pytest.mark.parametrize("order", [2.5, True, 0, "3"])
+def test_gauss_legendre_takes_integer_orders_only(order):
+    assert _message(gauss_legendre, order, 0.0, 1.0) == (
+        f"quadrature order must be an integer >= 1, got {order!r}")
+
+
+def test_gauss_legendre_maps_its_nodes_in_order_onto_the_interval():
+    nodes, weights = gauss_legendre(3, 2.0, 5.0)
+    assert np.all(np.diff(nodes) > 0) and 2.0 < nodes[0] and nodes[-1] < 5.0
+    np.testing.assert_allclose(weights.sum(), 3.0, rtol=1e-15)
+    # exact for degree 5: the integral of x^5 over [2, 5] is (5^6 - 2^6) / 6
+    np.testing.assert_allclose(weights @ nodes**5, (5.0**6 - 2.0**6) / 6.0, rtol=1e-13)
+
+
+@pytest.mark.parametrize("axis", range(3))
+def test_a_half_turn_gives_the_quaternion_with_its_axis_positive(axis):
+    R = -np.eye(3)
+    R[axis, axis] = 1.0
+    expected = np.zeros(4)
+    expected[axis] = 1.0  # (x, y, z, w): w = 0, the axis entry +1
+    np.testing.assert_array_equal(cv.matrix_to_quaternion(R), expected)
