@@ -41,7 +41,6 @@ from numpy.typing import NDArray
 
 from hydrodynamics._checks import bounded_positive, finite_vector, positive
 from hydrodynamics.ellipsoid import ellipsoid_added_mass
-from hydrodynamics.errors import HydrodynamicsError
 
 __all__ = ["MIN_DIMENSION", "MAX_DIMENSION", "Shape", "Cuboid", "Cylinder", "Sphere"]
 
@@ -94,16 +93,6 @@ class Shape:
         """
         raise NotImplementedError
 
-    def _check_volume(self) -> None:
-        """Refuse dimensions whose volume overflows to inf or underflows to 0."""
-        try:
-            volume = self.volume
-        except OverflowError:  # math's ** raises instead of returning inf
-            volume = math.inf
-        if not (math.isfinite(volume) and volume > 0.0):
-            raise HydrodynamicsError(f"{type(self).__name__}: the dimensions {self} give a "
-                                     f"volume of {volume} m^3, not a finite number > 0")
-
 
 @dataclass(frozen=True)
 class Cuboid(Shape):
@@ -121,7 +110,6 @@ class Cuboid(Shape):
         vec = finite_vector("size", self.size, 3, "Cuboid: ")
         sizes = tuple(_dimension(n, x, "Cuboid: ") for n, x in zip(("lx", "ly", "lz"), vec))
         object.__setattr__(self, "size", sizes)
-        self._check_volume()
 
     @property
     def volume(self) -> float:
@@ -159,7 +147,6 @@ class Cylinder(Shape):
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _dimension("radius", self.radius, "Cylinder: "))
         object.__setattr__(self, "length", _dimension("length", self.length, "Cylinder: "))
-        self._check_volume()
 
     @property
     def volume(self) -> float:
@@ -196,7 +183,6 @@ class Sphere(Shape):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _dimension("radius", self.radius, "Sphere: "))
-        self._check_volume()
 
     @property
     def volume(self) -> float:
