@@ -208,7 +208,6 @@ class MeshShape(Shape):
             R_SP[:, 2] = -R_SP[:, 2]
         R_SP.setflags(write=False)
         props["R_SP"] = R_SP
-        props["cylinder"] = cylinder
         if cylinder is not None:
             radius = math.sqrt(volume / (math.pi * cylinder[2]))
             props["equivalent"] = Cylinder(radius, cylinder[2])

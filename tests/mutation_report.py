@@ -91,6 +91,24 @@ ARGUED = {
         "n of a c_L that is not 2-D: the shape check of c_L itself fails for any n",
     "hydrodynamics.conventions.x_quaternion_to_matrix__mutmut_24":
         "> for >= at the norm tolerance 1e-6: differs only at |n - 1| = 1e-6 exactly",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ__post_init____mutmut_58":
+        "<= for < at the flat-mesh tolerance: differs only at volume = 1e-12 extent^3 exactly",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_26":
+        "> for >= at the tolerance tol * m_t: differs only at exact equality",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_46":
+        "<= for < at the tolerance: differs only at exact equality",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_56":
+        "<= for < at the tolerance: differs only at exact equality",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_69":
+        "det <= 0 for < 0 of eigh's orthogonal eigenvectors: their det is +-1",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_75":
+        "the principal axes are never handed out (principal_axes_S returns a copy)",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_76":
+        "the principal axes are never handed out (principal_axes_S returns a copy)",
+    "hydrodynamics.drag.x__mesh__mutmut_45":
+        "> for >= at the width resolution: differs only at exact equality",
+    "hydrodynamics.ellipsoid.x__rotational__mutmut_4":
+        "<= for < at the spheroid tolerance: differs only at exact equality",
     "hydrodynamics.conventions.x_matrix_to_quaternion__mutmut_165":
         "the quaternion is unit by construction to round-off: dividing or multiplying by "
         "its norm differs by about 1e-16",

@@ -84,3 +84,36 @@ def test_a_half_turn_gives_the_quaternion_with_its_axis_positive(axis):
     expected = np.zeros(4)
     expected[axis] = 1.0  # (x, y, z, w): w = 0, the axis entry +1
     np.testing.assert_array_equal(cv.matrix_to_quaternion(R), expected)
+
+
+# ------------------------------------------------------------------- meshes
+def _box_mesh(size, offset=(0.0, 0.0, 0.0)):
+    """A closed box mesh (12 outward triangles) of the given size, centered at offset."""
+    from hydrodynamics.mesh_shape import MeshShape
+
+    corners = np.array([[x, y, z] for x in (-0.5, 0.5) for y in (-0.5, 0.5)
+                        for z in (-0.5, 0.5)]) * np.asarray(size) + np.asarray(offset)
+    faces = [(0, 1, 3), (0, 3, 2), (4, 6, 7), (4, 7, 5), (0, 4, 5), (0, 5, 1),
+             (2, 3, 7), (2, 7, 6), (0, 2, 6), (0, 6, 4), (1, 5, 7), (1, 7, 3)]
+    return MeshShape.from_arrays(corners, np.array(faces), label="box")
+
+
+def test_a_mesh_encloses_a_volume_relative_to_its_largest_side():
+    # accepted above 1e-12 of its largest bounding-box side cubed, refused at or below
+    assert _box_mesh((10.0, 10.0, 2e-11)).volume == pytest.approx(2e-9, rel=1e-6)
+    message = _message(_box_mesh, (10.0, 10.0, 5e-12))
+    assert message.startswith("mesh 'box': volume 5e-10 m^3: it encloses no volume")
+    # the side, not the spread of all coordinates nor of a vertex's: far from the origin too
+    assert _box_mesh((1.0, 1.0, 1e-9), offset=(100.0, 0.0, 0.0)).volume == pytest.approx(
+        1e-9, rel=1e-4)
+
+
+def test_a_flat_mesh_has_zero_volume_properties():
+    from hydrodynamics.mesh_shape import mesh_volume_properties
+
+    square = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    faces = np.array([(0, 1, 2), (0, 2, 3), (0, 2, 1), (0, 3, 2)])  # both sides
+    volume, center, second = mesh_volume_properties(square, faces)
+    assert volume == 0.0
+    np.testing.assert_array_equal(center, [0.5, 0.5, 0.0])
+    assert second.shape == (3, 3) and not np.any(second)
