@@ -117,3 +117,12 @@ def test_a_flat_mesh_has_zero_volume_properties():
     assert volume == 0.0
     np.testing.assert_array_equal(center, [0.5, 0.5, 0.0])
     assert second.shape == (3, 3) and not np.any(second)
+
+
+def test_mesh_from_arrays_defaults():
+    box = _box_mesh((1.0, 2.0, 3.0))
+    from hydrodynamics.mesh_shape import MeshShape
+
+    plain = MeshShape.from_arrays(box.vertices.tolist(), box.faces.tolist())
+    assert plain.label == "<mesh>" and plain.volume_method == "mesh"
+    assert plain.volume == pytest.approx(6.0, rel=1e-12)
