@@ -126,3 +126,30 @@ def test_mesh_from_arrays_defaults():
     plain = MeshShape.from_arrays(box.vertices.tolist(), box.faces.tolist())
     assert plain.label == "<mesh>" and plain.volume_method == "mesh"
     assert plain.volume == pytest.approx(6.0, rel=1e-12)
+
+
+def _octahedron(L: float = 2.0, a: float = 1.0, b: float = 0.5):
+    """The diamond with tips at x = +-L and half-diagonals a (y), b (z) at x = 0."""
+    from hydrodynamics.mesh_shape import MeshShape
+
+    vertices = np.array([[L, 0, 0], [-L, 0, 0], [0, a, 0], [0, -a, 0], [0, 0, b], [0, 0, -b]],
+                        dtype=float)
+    faces = np.array([(0, 2, 4), (0, 4, 3), (0, 3, 5), (0, 5, 2),
+                      (1, 4, 2), (1, 3, 4), (1, 5, 3), (1, 2, 5)])
+    return MeshShape.from_arrays(vertices, faces, label="diamond")
+
+
+def test_mesh_sections_of_a_diamond_are_its_rhombi():
+    # the cut at x = s is a rhombus of half-diagonals a (1 - |s|/L), b (1 - |s|/L): its
+    # widths along e_2 (y) and e_3 (z) are twice those; edges from the far tip do not
+    # cross the cut and must not count, the near ones do
+    L, a, b = 2.0, 1.0, 0.5
+    diamond = _octahedron(L, a, b)
+    assert diamond.volume == pytest.approx(4.0 / 3.0 * L * a * b, rel=1e-12)
+    section = diamond.sections(5)
+    scale = 1.0 - np.abs(section.s) / L
+    np.testing.assert_allclose(section.widths, np.column_stack([2 * a * scale, 2 * b * scale]),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(section.centers_S[:, 1:], 0.0, atol=1e-12)
+    np.testing.assert_allclose(np.abs(section.centers_S[:, 0]), np.abs(section.s),
+                               rtol=1e-12)
