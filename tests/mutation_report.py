@@ -109,6 +109,19 @@ ARGUED = {
         "> for >= at the width resolution: differs only at exact equality",
     "hydrodynamics.ellipsoid.x__rotational__mutmut_4":
         "<= for < at the spheroid tolerance: differs only at exact equality",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_107":
+        "a constant factor on all spreads (V^2): k rescales them to the mesh's volume",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_109":
+        "a constant factor on all spreads (sqrt(6/5)): k rescales them to the mesh's volume",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁ_classify__mutmut_31":
+        "the length is max - min of d: a shift of every d by centroid . e cancels",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁfrom_arrays__mutmut_12":
+        "volume_method omitted: MeshShape's default is from_arrays' default, 'mesh'",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁsections__mutmut_62":
+        "a third entry of mid is never read",
+    "hydrodynamics.mesh_shape.xǁMeshShapeǁsections__mutmut_40":
+        "the quotient has the product's sign; they differ only where a vertex lies exactly "
+        "on a station (a zero denominator)",
     "hydrodynamics.conventions.x_matrix_to_quaternion__mutmut_165":
         "the quaternion is unit by construction to round-off: dividing or multiplying by "
         "its norm differs by about 1e-16",

@@ -153,3 +153,51 @@ def test_mesh_sections_of_a_diamond_are_its_rhombi():
     np.testing.assert_allclose(section.centers_S[:, 1:], 0.0, atol=1e-12)
     np.testing.assert_allclose(np.abs(section.centers_S[:, 0]), np.abs(section.s),
                                rtol=1e-12)
+
+
+def test_mesh_sections_of_a_small_diamond_count_only_crossing_edges():
+    # at a small scale every product (d_a - s)(d_b - s) is below 1: the sign decides
+    L, a, b = 0.2, 0.1, 0.05
+    section = _octahedron(L, a, b).sections(5)
+    scale = 1.0 - np.abs(section.s) / L
+    np.testing.assert_allclose(section.widths, np.column_stack([2 * a * scale, 2 * b * scale]),
+                               rtol=1e-12, atol=1e-14)
+
+
+def test_a_station_in_a_gap_of_the_mesh_has_zero_widths_on_the_axis():
+    from hydrodynamics.mesh_shape import MeshShape
+
+    left, right = _box_mesh((1.0, 0.6, 0.4), (-1.5, 0.0, 0.0)), _box_mesh((1.0, 0.6, 0.4),
+                                                                          (1.5, 0.0, 0.0))
+    two = MeshShape.from_arrays(np.vstack([left.vertices, right.vertices]),
+                                np.vstack([left.faces, right.faces + len(left.vertices)]),
+                                label="two boxes")
+    section = two.sections(3)  # the middle station at the centroid, in the gap
+    assert section.s[1] == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_array_equal(section.widths[1], [0.0, 0.0])
+    np.testing.assert_allclose(section.centers_S[1], two.center_of_buoyancy, atol=1e-12)
+    np.testing.assert_allclose(section.widths[0], [0.6, 0.4], rtol=1e-12)
+
+
+def _cylinder_mesh(radius: float, length: float, n: int = 256):
+    from hydrodynamics.mesh_shape import MeshShape
+
+    angles = 2.0 * np.pi * np.arange(n) / n
+    ring = np.column_stack([radius * np.cos(angles), radius * np.sin(angles)])
+    vertices = np.vstack([np.column_stack([ring, np.full(n, -0.5 * length)]),
+                          np.column_stack([ring, np.full(n, 0.5 * length)]),
+                          [[0.0, 0.0, -0.5 * length], [0.0, 0.0, 0.5 * length]]])
+    faces = []
+    for k in range(n):
+        k1 = (k + 1) % n
+        faces += [(k, k1, n + k1), (k, n + k1, n + k), (2 * n, k1, k), (2 * n + 1, n + k, n + k1)]
+    return MeshShape.from_arrays(vertices, np.array(faces), label="cylinder")
+
+
+@pytest.mark.parametrize("scale", [1e-2, 1.0, 1e2])
+def test_a_cylinder_mesh_is_recognized_at_any_scale(scale):
+    cylinder = _cylinder_mesh(0.5 * scale, 3.0 * scale)
+    equivalent = cylinder.equivalent_cylinder
+    assert equivalent is not None
+    assert equivalent.length == pytest.approx(3.0 * scale, rel=1e-9)
+    assert equivalent.radius == pytest.approx(0.5 * scale, rel=1e-3)
