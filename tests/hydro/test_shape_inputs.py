@@ -201,3 +201,26 @@ def test_a_cylinder_mesh_is_recognized_at_any_scale(scale):
     assert equivalent is not None
     assert equivalent.length == pytest.approx(3.0 * scale, rel=1e-9)
     assert equivalent.radius == pytest.approx(0.5 * scale, rel=1e-3)
+
+
+def test_mesh_drag_strips_of_a_diamond_follow_its_sections():
+    # axial strips weighted by the round width min(w2, w3) of each station, face strips
+    # along e_3 by the excess w2 - w3 where it exceeds 1e-3 of that station's width: here
+    # 1.5e-3 of it at every station (kept everywhere, whatever the station's size)
+    from hydrodynamics.drag import shape_strips
+
+    L, a = 2.0, 1.0
+    b = a * (1.0 - 1.5e-3)
+    diamond = _octahedron(L, a, b)
+    rho, cd, order = 1000.0, 1.2, 5
+    strips = shape_strips(diamond, np.eye(3), np.zeros(3), rho=rho, drag_coefficient=cd,
+                          order=order)
+    section = diamond.sections(order)
+    half = 0.5 * rho * cd
+    axial = half * section.widths.min(axis=1) * section.weights
+    excess = half * (section.widths[:, 0] - section.widths[:, 1]) * section.weights
+    assert len(strips) == 2 * order
+    np.testing.assert_allclose(strips.coef[:order], axial, rtol=1e-12)
+    np.testing.assert_allclose(strips.coef[order:], excess, rtol=1e-9)
+    e3 = diamond.principal_axes_S[:, 2]
+    np.testing.assert_allclose(np.abs(strips.e_L[order:] @ e3), 1.0, rtol=1e-12)
