@@ -224,3 +224,21 @@ def test_mesh_drag_strips_of_a_diamond_follow_its_sections():
     np.testing.assert_allclose(strips.coef[order:], excess, rtol=1e-9)
     e3 = diamond.principal_axes_S[:, 2]
     np.testing.assert_allclose(np.abs(strips.e_L[order:] @ e3), 1.0, rtol=1e-12)
+
+
+def test_mesh_sections_read_every_edge_slot_of_the_faces():
+    # the same diamond with its faces' vertices rotated (the same triangles, the same
+    # orientation) so that an extreme edge of the x > 0 half sits in the same slot of
+    # both its faces: (0, 2) first, (0, 5) second, (0, 3) third; a cut that skipped or
+    # misread a slot would lose that extreme
+    from hydrodynamics.mesh_shape import MeshShape
+
+    L, a, b = 2.0, 1.0, 0.5
+    base = _octahedron(L, a, b)
+    faces = np.array([(0, 2, 4), (0, 4, 3), (3, 5, 0), (2, 0, 5),
+                      (1, 4, 2), (1, 3, 4), (1, 5, 3), (1, 2, 5)])
+    rotated = MeshShape.from_arrays(base.vertices, faces, label="diamond")
+    section = rotated.sections(5)
+    scale = 1.0 - np.abs(section.s) / L
+    np.testing.assert_allclose(section.widths, np.column_stack([2 * a * scale, 2 * b * scale]),
+                               rtol=1e-12, atol=1e-12)
