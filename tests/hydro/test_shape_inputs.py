@@ -242,3 +242,15 @@ def test_mesh_sections_read_every_edge_slot_of_the_faces():
     scale = 1.0 - np.abs(section.s) / L
     np.testing.assert_allclose(section.widths, np.column_stack([2 * a * scale, 2 * b * scale]),
                                rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("q", [
+    # a zero component whose off-diagonal partner is the largest entry of the candidates:
+    # Shepperd's method must not divide by that component (x, y = 0 here)
+    (0.0, np.sqrt(0.28), 0.6, 0.6), (0.0, np.sqrt(0.28), -0.6, 0.6),
+    (0.6, 0.0, np.sqrt(0.28), 0.6), (-0.6, 0.0, np.sqrt(0.28), 0.6),
+])
+def test_matrix_to_quaternion_picks_a_safe_divisor(q):
+    q = np.array(q)
+    np.testing.assert_allclose(cv.matrix_to_quaternion(cv.quaternion_to_matrix(q)), q,
+                               rtol=0, atol=1e-12)
