@@ -69,6 +69,7 @@ struct TangentScratch {
   std::vector<int> last;       // the last joint of each joint's subtree
   Eigen::Matrix<Scalar, 6, Eigen::Dynamic> S;  // local motion subspaces (6 x nv)
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> M;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tau, Q;  // the RNEA's outputs (not read)
   Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt;
 
   explicit TangentScratch(const pin::ModelTpl<Scalar>& model) {
@@ -89,6 +90,8 @@ struct TangentScratch {
     }
     S.setZero(6, model.nv);
     M.setZero(model.nv, model.nv);
+    tau.setZero(model.nv);
+    Q.setZero(5 * model.nv);
   }
 };
 
@@ -283,14 +286,13 @@ struct Derivatives {
   static int rnea_with_state(const Model& model, const HydroModel<Scalar>& hm,
                              Workspace<Scalar>& ws, TangentScratch<Scalar>& ts, const Scalar* q,
                              const Scalar* v, const Scalar* qdd, bool terms) {
-    if (!Alg::state_ok(model, q, v)) return kBadState;
-    const int nq = model.nq, nv = model.nv;
-    for (int k = 0; k < nv; ++k)
-      if (!std::isfinite(qdd[k])) return kBadState;
+    // the RNEA itself (its checks, both passes; the per-term totals when asked): the
+    // forward pass leaves the per-joint kinematics the tangents need, the backward pass
+    // the subtree totals of the wrenches (data.f, ws.term)
+    const int status = Alg::inverse(model, hm, ws, q, v, qdd, ts.tau.data(),
+                                    terms ? ts.Q.data() : nullptr);
+    if (status != kOk) return status;
     Data& data = ws.data;
-    ws.keep_terms = terms;
-    const ConstMap qm(q, nq), vm(v, nv), am(qdd, nv);
-    Alg::template forward_pass<true>(model, hm, ws, qm, vm, am);
     for (int i = 1; i < model.njoints; ++i) {
       using Pass = StoreSubspaceStep<Scalar>;
       Pass::run(model.joints[i], data.joints[i], typename Pass::ArgsType(ts));
@@ -302,10 +304,6 @@ struct Derivatives {
       ts.cross_nu_J[i] = motion_cross_matrix<Scalar>(ts.nu_J[i].toVector());
     }
     linearize(model, hm, ws, ts, terms);
-    // the backward pass: subtree totals of the wrenches (data.f, ws.term)
-    using Pass2 = RneaBackwardStep<Scalar>;
-    for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
-      Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data, ws, ws.Q));
     return kOk;
   }
 
