@@ -6,7 +6,10 @@ field inside a longer word does not pass), numpy scalars are shown as numbers, t
 are stored as Python floats, the cuboid's added mass names the cuboid (not the ellipsoid
 it is computed from); the Gauss-Legendre rule takes integer orders only and maps its
 nodes in order onto any interval; half-turn rotations give the quaternion with the
-rotation axis positive.
+rotation axis positive. The rotational added inertia of a near-spheroid keeps the
+fifth-power scaling at every size and meets its axisymmetric limit continuously; the
+mesh drag of a body whose sections turn their wider side gives each section its own
+width across the flow.
 """
 
 from __future__ import annotations
@@ -75,6 +78,40 @@ def test_gauss_legendre_maps_its_nodes_in_order_onto_the_interval():
     np.testing.assert_allclose(weights.sum(), 3.0, rtol=1e-15)
     # exact for degree 5: the integral of x^5 over [2, 5] is (5^6 - 2^6) / 6
     np.testing.assert_allclose(weights @ nodes**5, (5.0**6 - 2.0**6) / 6.0, rtol=1e-13)
+
+
+# ---------------------------------------------------------- near-spheroids
+# The rotational added inertia about e_z of semi-axes (L, L (1 + eps), c) is
+# rho V / 5 (a^2 - b^2)^2 (beta0 - alpha0) / (2 (a^2 - b^2) + (a^2 + b^2)(alpha0 - beta0)),
+# 0/0 at eps = 0, where its limit is 0 (rotation about a symmetry axis displaces no
+# fluid). Near the limit it goes as eps^2 and, as every added inertia, as L^5.
+def _near_spheroid_inertia(L: float, eps: float) -> float:
+    return ellipsoid_added_mass(L, L * (1.0 + eps), 0.5 * L, 1000.0)[5, 5]
+
+
+@pytest.mark.parametrize("eps", [1e-3, 1e-5])
+def test_near_spheroid_rotational_inertia_scales_as_the_fifth_power_of_size(eps):
+    # the spheroid's tolerance is relative to the semi-axes squared: a body ten times
+    # smaller or a hundred times larger keeps its term (a tolerance in m^2 would zero the
+    # small ones, whose a^2 - b^2 is below it)
+    unit = _near_spheroid_inertia(1.0, eps)
+    assert unit > 0.0
+    for L in (1e-3, 1e-2, 0.1, 10.0, 100.0):
+        assert _near_spheroid_inertia(L, eps) == pytest.approx(unit * L**5, rel=1e-9)
+
+
+def test_near_spheroid_rotational_inertia_tends_to_the_limit_as_eps_squared():
+    # the general formula is well conditioned down to the tolerance (1e-10 of a^2 + b^2):
+    # I / eps^2 settles on one constant (to O(eps)) from eps = 1e-5 to 1e-9, so the jump to the
+    # limit 0 below the tolerance is below 1e-19 rho L^5; within the tolerance the value
+    # is the limit itself, exactly (an axisymmetric body up to round-off has no term)
+    ratios = [_near_spheroid_inertia(1.0, eps) / eps**2 for eps in (1e-5, 1e-6, 1e-8, 1e-9)]
+    np.testing.assert_allclose(ratios, ratios[0], rtol=1e-5)
+    assert ratios[0] > 0.0
+    for L in (1e-3, 1.0, 100.0):
+        assert _near_spheroid_inertia(L, 1e-11) == 0.0
+        assert _near_spheroid_inertia(L, -1e-11) == 0.0
+        assert _near_spheroid_inertia(L, 0.0) == 0.0
 
 
 @pytest.mark.parametrize("axis", range(3))
@@ -224,6 +261,29 @@ def test_mesh_drag_strips_of_a_diamond_follow_its_sections():
     np.testing.assert_allclose(strips.coef[order:], excess, rtol=1e-9)
     e3 = diamond.principal_axes_S[:, 2]
     np.testing.assert_allclose(np.abs(strips.e_L[order:] @ e3), 1.0, rtol=1e-12)
+
+
+def test_mesh_drag_of_a_body_whose_sections_turn_meets_each_sections_own_width():
+    # two boxes end to end: 1 m wide 0.6 (y) by 0.2 (z), then 1 m wide 0.2 (y) by 0.4 (z);
+    # e_2 is y (the wider on the whole), so the second half is wider along e_3 than along
+    # e_2 and its excess w_3 - w_2 is a face strip normal to e_2. A flow along y meets the
+    # z-extents (0.2 then 0.4 over 1 m each), one along z the y-extents (0.6 then 0.2):
+    # exact with an even number of stations (as many in each half, symmetric weights)
+    from hydrodynamics.drag import shape_strips, strip_forces
+    from hydrodynamics.mesh_shape import MeshShape
+
+    first, second = _box_mesh((1.0, 0.6, 0.2), (-0.5, 0.0, 0.0)), _box_mesh((1.0, 0.2, 0.4),
+                                                                            (0.5, 0.0, 0.0))
+    turn = MeshShape.from_arrays(np.vstack([first.vertices, second.vertices]),
+                                 np.vstack([first.faces, second.faces + len(first.vertices)]),
+                                 label="turn")
+    np.testing.assert_allclose(np.abs(turn.principal_axes_S), np.eye(3), atol=1e-12)
+    rho, cd, speed = 1000.0, 1.2, 0.7
+    strips = shape_strips(turn, np.eye(3), np.zeros(3), rho=rho, drag_coefficient=cd, order=4)
+    for flow, extent in (((0.0, speed, 0.0), 0.2 + 0.4), ((0.0, 0.0, speed), 0.6 + 0.2)):
+        force = strip_forces(strips, np.tile(flow, (len(strips), 1))).sum(axis=0)
+        expected = 0.5 * rho * cd * extent * speed**2 * np.asarray(flow) / speed
+        np.testing.assert_allclose(force, expected, rtol=1e-12, atol=1e-12)
 
 
 def test_mesh_sections_read_every_edge_slot_of_the_faces():
