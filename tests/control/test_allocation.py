@@ -126,3 +126,32 @@ def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
     assert [t.name for t in uvms.thrusters] == ["stern_port", "stern_starboard",
                                                 "vertical_port", "vertical_starboard"]
     assert UVMS.from_urdf().thrusters == ()  # the bundled paper model has none
+
+
+def test_a_disabled_thruster_takes_no_force_and_the_others_the_optimum(bluerov):
+    # min_thrust_cmd = max_thrust_cmd = 0: a thruster held at zero force (a failed one);
+    # its multiplier may have either sign, so no method may free it (the active-set
+    # method of the numpy version cycled on such a thruster)
+    from scipy.optimize import lsq_linear
+
+    text = bundled_urdf_path("bluerov2_heavy_alpha5").read_text()
+    old = ('<thruster name="thruster3" link="vehicle" xyz="-0.14 -0.092 0" '
+           'axis="0.707106781187 -0.707106781187 0" min_thrust_cmd="-1.0" max_thrust_cmd="1.0">')
+    assert old in text
+    disabled = UVMS.from_urdf_text(text.replace(old, old.replace(
+        'min_thrust_cmd="-1.0" max_thrust_cmd="1.0"', 'min_thrust_cmd="0" max_thrust_cmd="0"')))
+    T = disabled.thruster_matrix(disabled.neutral())
+    lo = np.array([s.min_force for s in disabled.thrusters])
+    hi = np.array([s.max_force for s in disabled.thrusters])
+    assert lo[2] == hi[2] == 0.0
+    others = np.arange(8) != 2
+    rng = np.random.default_rng(11)
+    for scale in (20.0, 400.0):
+        for _ in range(4):
+            w = rng.uniform(-1, 1, 6) * [scale, scale, scale, scale / 10, scale / 10, scale / 10]
+            sol = allocate(disabled, w)
+            assert sol.forces[2] == 0.0 and sol.at_limit[2]
+            ref = lsq_linear(T[:, others], w, bounds=(lo[others], hi[others]), tol=1e-12,
+                             method="bvls")
+            assert np.linalg.norm(sol.wrench - w) == pytest.approx(
+                np.linalg.norm(T[:, others] @ ref.x - w), rel=1e-6, abs=1e-8 * np.abs(w).max())

@@ -11,17 +11,17 @@ the per-thruster force limits of the model (:class:`~uvms_pin.urdf.thrusters.Thr
 for 6 directions, or 4 for 4, the exact solutions form a set; eps picks the one of
 least force, as the pseudo-inverse does, to a relative wrench error of ~1e-9).
 
-Method (a documented closed form plus an active set, no QP library):
+Method (a documented closed form plus an active set, no QP library), in the
+compiled core (``uvms_pin/native/src/allocation.hpp``, one call per allocation):
 
-1. the unconstrained minimizer ``f* = (T^T T + eps I)^-1 T^T w`` (for thrusters on the
-   vehicle the matrix ``K = (T^T T + eps I)^-1 T^T`` is computed once); when f* is
-   within the limits it is the answer (the usual case, a 6-column matrix product);
+1. the unconstrained minimizer ``f* = (T^T T + eps I)^-1 T^T w`` (a Cholesky solve of
+   the n x n matrix); when f* is within the limits it is the answer (the usual case);
 2. otherwise block principal pivoting for bounds (Júdice & Pires 1994; a few
-   small solves), and, should it cycle, the primal active-set method for a strictly
-   convex QP with bounds (Nocedal & Wright 2006, *Numerical Optimization*, Algorithm
-   16.3), which cannot: solve for the free thrusters with the others fixed, step to
-   the first bound met, free a thruster whose multiplier has the wrong sign. Both
-   end at the exact optimum (KKT to round-off), not an approximation.
+   small solves), and, should it cycle (after ``3 n`` passes), the primal active-set
+   method for a strictly convex QP with bounds (Nocedal & Wright 2006, *Numerical
+   Optimization*, Algorithm 16.3), which cannot: solve for the free thrusters with the
+   others fixed, step to the first bound met, free a thruster whose multiplier has the
+   wrong sign. Both end at the exact optimum (KKT to round-off), not an approximation.
 
 The result (:class:`Allocation`) gives the forces [N], the commands through the
 thrust curves where given, the achieved wrench ``T f`` and whether a limit bound.
@@ -38,10 +38,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from uvms_pin import native
 from uvms_pin._arrays import as_vector
 from uvms_pin.errors import UVMSError
 from uvms_pin.system import UVMS
-from uvms_pin.urdf.thrusters import ThrusterBank
+from uvms_pin.urdf.thrusters import ThrusterBank, ThrusterSpec
 
 __all__ = ["Allocation", "Allocator", "AllocationError", "allocate"]
 
@@ -104,18 +105,12 @@ class Allocator:
         self.lower = self.bank.min_force
         self.upper = self.bank.max_force
         self._constant = uvms._thruster_table()[1] is not None
-        if self._constant:
-            self._T = uvms.thruster_matrix(uvms.neutral())
-            self._H, self._K = self._factors(self._T)
-        self._bits = 1 << np.arange(len(self.specs), dtype=np.int64)
-        self._passes: dict[int, tuple[FloatArray, FloatArray]] = {}
-
-    @staticmethod
-    def _factors(T: FloatArray) -> tuple[FloatArray, FloatArray]:
-        n = T.shape[1]
-        H = T.T @ T
-        H += (REGULARIZATION * max(np.trace(H), 1e-300) / n) * np.eye(n)
-        return H, np.linalg.solve(H, T.T)
+        self._T = (np.ascontiguousarray(uvms.thruster_matrix(uvms.neutral()), dtype=np.float64)
+                   if self._constant else None)
+        self._curves = _packed_curves(self.specs)
+        self._command_limits = (np.ascontiguousarray(self.bank.min_command, dtype=np.float64),
+                                np.ascontiguousarray(self.bank.max_command, dtype=np.float64))
+        self._pivot_passes = 3 * len(self.specs)
 
     def allocate(self, wrench: ArrayLike, q: ArrayLike | None = None) -> Allocation:
         """Forces for ``wrench`` ([R_C0; T_C0] in {0} [N, N m], (6,)) at configuration q.
@@ -124,141 +119,45 @@ class Allocator:
         neutral configuration).
         """
         w = as_vector("wrench", wrench, 6)
-        if self._constant:
-            T, H, K = self._T, self._H, self._K
-        else:
-            T = self.uvms.thruster_matrix(self.uvms.neutral() if q is None else q)
-            H, K = self._factors(T)
-        f = K @ w
-        lo, hi = self.lower, self.upper
-        if (f < lo).any() or (f > hi).any():
-            g = T.T @ w
-            solved = (self._pivot_constant(g, f) if self._constant
-                      else _block_pivoting(H, g, lo, hi, f))
-            if solved is None:  # no convergence in its pass limit: the monotone method
-                solved = _box_qp(H, g, lo, hi, f)
-            f = solved
-            at_limit = (f <= lo) | (f >= hi)
-        else:
-            at_limit = np.zeros(f.shape[0], dtype=bool)
-        return Allocation(f, self.bank.commands(f), T @ f, w.copy(), bool(at_limit.any()),
-                          at_limit)
-
-    def _pass_matrices(self, at_bound: NDArray[np.bool_]) -> tuple[FloatArray, FloatArray]:
-        """The pass matrices of a set of thrusters fixed on their bounds.
-
-        ``f = A g + B b`` solves the QP with the thrusters ``at_bound`` fixed at the
-        values ``b`` (zero elsewhere); built once per set (2^n sets at most).
-        """
-        key = int(at_bound @ self._bits)
-        found = self._passes.get(key)
-        if found is not None:
-            return found
-        H = self._H
-        n = H.shape[0]
-        free = ~at_bound
-        A = np.zeros((n, n))
-        B = np.diag(at_bound.astype(np.float64))
-        if free.any():
-            inv = np.linalg.inv(H[np.ix_(free, free)])
-            A[np.ix_(free, free)] = inv
-            B[np.ix_(free, at_bound)] = -inv @ H[np.ix_(free, at_bound)]
-        self._passes[key] = (A, B)  # a benign race between threads: equal values
-        return A, B
-
-    def _pivot_constant(self, g: FloatArray, f_free: FloatArray) -> FloatArray | None:
-        """:func:`_block_pivoting` with the per-set matrices cached (constant T)."""
-        H, lo, hi = self._H, self.lower, self.upper
-        at_lo = f_free < lo
-        at_hi = f_free > hi
-        for _ in range(3 * g.shape[0]):
-            A, B = self._pass_matrices(at_lo | at_hi)
-            f = A @ g + B @ np.where(at_lo, lo, np.where(at_hi, hi, 0.0))
-            grad = H @ f - g
-            free = ~(at_lo | at_hi)
-            below = free & (f < lo)
-            above = free & (f > hi)
-            release = (at_lo & (grad < 0.0)) | (at_hi & (grad > 0.0))
-            if not (below.any() or above.any() or release.any()):
-                return f
-            at_lo = (at_lo & ~release) | below
-            at_hi = (at_hi & ~release) | above
-        return None
+        T = self._T
+        if T is None:
+            T = np.ascontiguousarray(
+                self.uvms.thruster_matrix(self.uvms.neutral() if q is None else q),
+                dtype=np.float64)
+        n = len(self.specs)
+        forces, commands, achieved = np.empty(n), np.empty(n), np.empty(6)
+        at_limit = np.empty(n, dtype=np.int8)
+        status = native.allocate(T, w, self.lower, self.upper, REGULARIZATION,
+                                 self._pivot_passes, *self._curves, *self._command_limits,
+                                 forces, commands, achieved, at_limit)
+        if status != native.OK:
+            raise UVMSError(f"internal: the compiled allocation returned status "
+                            f"{native.STATUS[status]} for the wrench {w.tolist()}")
+        limited = at_limit.astype(bool)
+        return Allocation(forces, commands, achieved, w.copy(), bool(limited.any()), limited)
 
     def commands(self, forces: FloatArray) -> FloatArray:
         """Commands of thruster forces [N] (inverse thrust curves), within the limits."""
         return self.bank.commands(forces)
 
 
-def _block_pivoting(H: FloatArray, g: FloatArray, lo: FloatArray, hi: FloatArray,
-                    f_free: FloatArray) -> FloatArray | None:
-    """The box QP by block principal pivoting, or None after ``3 n`` passes.
+def _packed_curves(specs: tuple[ThrusterSpec, ...]) -> tuple[NDArray[np.int64], FloatArray,
+                                                              FloatArray]:
+    """The inverse thrust curves for the core: (starts (n + 1,), thrusts, commands).
 
-    Júdice & Pires (1994), "A block principal pivoting algorithm for large-scale
-    strictly monotone linear complementarity problems", for bounds: guess which
-    thrusters sit on which bound, solve for the others, then move every free one
-    outside its limits onto it and free every bound one whose multiplier has the
-    wrong sign, all at once. A few passes as a rule; it can cycle, hence the limit (the
-    caller then runs :func:`_box_qp`, which cannot).
+    Thruster k's table is entries ``starts[k] .. starts[k + 1] - 1`` of the thrusts [N]
+    and commands; an empty range is a thruster without a curve (command = force).
     """
-    at_lo = f_free < lo
-    at_hi = f_free > hi
-    f = np.empty_like(g)
-    for _ in range(3 * g.shape[0]):
-        free = ~(at_lo | at_hi)
-        f[at_lo] = lo[at_lo]
-        f[at_hi] = hi[at_hi]
-        if free.any():
-            fixed = ~free
-            rhs = g[free] - H[np.ix_(free, fixed)] @ f[fixed]
-            f[free] = np.linalg.solve(H[np.ix_(free, free)], rhs)
-        grad = H @ f - g
-        below = free & (f < lo)
-        above = free & (f > hi)
-        release = (at_lo & (grad < 0.0)) | (at_hi & (grad > 0.0))
-        if not (below.any() or above.any() or release.any()):
-            return f
-        at_lo = (at_lo & ~release) | below
-        at_hi = (at_hi & ~release) | above
-    return None
-
-
-def _box_qp(H: FloatArray, g: FloatArray, lo: FloatArray, hi: FloatArray,
-            f_free: FloatArray) -> FloatArray:
-    """``argmin 1/2 f^T H f - g^T f`` on ``lo <= f <= hi`` (H positive-definite).
-
-    The primal active-set method (Nocedal & Wright 2006, Algorithm 16.3) specialized
-    to bounds, started at ``clip(f_free)`` with the clipped entries in the working set.
-    """
-    n = g.shape[0]
-    f = np.clip(f_free, lo, hi)
-    fixed = (f_free < lo) | (f_free > hi)
-    scale = 1e-12 * (1.0 + float(np.abs(g).max()) + float(np.abs(H).max()))
-    for _ in range(10 * n + 10):
-        grad = H @ f - g
-        free = ~fixed
-        p = np.zeros(n)
-        if free.any():
-            p[free] = -np.linalg.solve(H[np.ix_(free, free)], grad[free])
-        if np.abs(p).max() <= scale * (1.0 + np.abs(f).max()):
-            # multipliers of the fixed bounds: >= 0 at an optimum
-            lam = np.where(f <= lo, grad, -grad)
-            lam[free] = np.inf
-            k = int(np.argmin(lam))
-            if lam[k] >= -scale:
-                return f
-            fixed[k] = False
-            continue
-        with np.errstate(divide="ignore", invalid="ignore"):
-            room = np.where(p > 0.0, (hi - f) / p, np.where(p < 0.0, (lo - f) / p, np.inf))
-        room[fixed] = np.inf
-        k = int(np.argmin(room))
-        alpha = min(1.0, float(room[k]))
-        f = f + alpha * p
-        if alpha < 1.0:
-            f[k] = hi[k] if p[k] > 0.0 else lo[k]
-            fixed[k] = True
-    raise UVMSError("internal: the allocation's active-set method did not converge")
+    starts = [0]
+    thrust: list[float] = []
+    command: list[float] = []
+    for spec in specs:
+        if spec.curve is not None:
+            thrust += spec.curve.thrust
+            command += spec.curve.command
+        starts.append(len(thrust))
+    return (np.array(starts, dtype=np.int64), np.array(thrust, dtype=np.float64),
+            np.array(command, dtype=np.float64))
 
 
 _ALLOCATORS: weakref.WeakKeyDictionary[UVMS, Allocator] = weakref.WeakKeyDictionary()

@@ -69,10 +69,10 @@ except ImportError:
 __all__ = [
     "ABI_VERSION", "JOINT_CODES", "NativeCore", "OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE",
     "DIVERGED", "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT", "LIMIT_IGNORE", "LIMIT_STOP",
-    "LIMIT_ERROR",
+    "LIMIT_ERROR", "STATUS", "allocate",
 ]
 
-ABI_VERSION = 2
+ABI_VERSION = 3
 """Version of the ``_core`` interface this module is written for."""
 
 OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY, JOINT_LIMIT = range(7)
@@ -89,6 +89,13 @@ LIMIT_IGNORE, LIMIT_STOP, LIMIT_ERROR = 0, 1, 2
 if _core.ABI_VERSION != ABI_VERSION:  # pragma: no cover - a stale build
     raise UVMSError(f"the compiled core has interface version {_core.ABI_VERSION}, this "
                     f"uvms_pin expects {ABI_VERSION}: reinstall the package (`pip install .`)")
+
+STATUS: tuple[str, ...] = _core.STATUS
+"""The status codes' names, indexed by code (for messages)."""
+
+allocate = _core.allocate
+"""The thrust allocation's bounded least squares (``allocation.hpp``), called by
+:class:`uvms_pin.control.Allocator` with its packed arrays; see its docstring."""
 
 JOINT_CODES = {
     "JointModelFreeFlyer": 0,

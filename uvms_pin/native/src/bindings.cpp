@@ -1,4 +1,5 @@
-// The Python module uvms_pin.native._core (nanobind): one class, Core.
+// The Python module uvms_pin.native._core (nanobind): one class, Core, and the thrust
+// allocation (bindings_allocation.cpp).
 //
 // The hot methods take plain Python objects and read them through the buffer
 // protocol, accepting exactly a numpy.ndarray (no subclass: a masked array's data
@@ -21,6 +22,7 @@
 #include "core.hpp"
 
 void bind_derivatives(nanobind::class_<uvms::Core>& core);  // bindings_derivatives.cpp
+void bind_allocation(nanobind::module_& m);                 // bindings_allocation.cpp
 
 namespace nb = nanobind;
 
@@ -155,7 +157,7 @@ NB_MODULE(_core, m) {
   // cores cached by their users (functools.cache, module globals) live until the
   // interpreter exits, after nanobind has started to tear down: not leaks
   nb::set_leak_warnings(false);
-  m.attr("ABI_VERSION") = 2;
+  m.attr("ABI_VERSION") = 3;
   m.attr("STATUS") = nb::make_tuple("OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE", "DIVERGED",
                                     "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT");
 
@@ -406,4 +408,5 @@ NB_MODULE(_core, m) {
            },
            "B independent RK4 runs under constant generalized forces, every step recorded.");
   bind_derivatives(core);
+  bind_allocation(m);
 }
