@@ -1,7 +1,8 @@
 """Step derivatives (A, B) of RKMK4 and of the Simulator's control period against central
 differences on the manifold (the rule and the step in derivative_support.py): of the
 step with the numpy reference dynamics, with the Kane dynamics, and of the compiled
-``Simulator.step`` (with thrusters, their curves and a thruster on an arm link)."""
+``Simulator.step`` (with thrusters, their curves and a thruster on an arm link); the
+compiled step derivatives against their Python specification, to round-off."""
 
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.step_derivatives import (
     MAX_STAGE_ROTATION,
     inverse_right_jacobian_se3,
+    rkmk4_step_derivatives_reference,
     tangent_derivatives,
     thrust_slopes,
 )
@@ -276,3 +278,32 @@ def test_calls_from_several_threads_give_the_serial_results():
     for one, other in zip(serial, threaded):
         np.testing.assert_array_equal(one.A, other.A)
         np.testing.assert_array_equal(one.B, other.B)
+
+
+@pytest.mark.parametrize("name", [None, *sorted(TEST_URDFS)], ids=lambda n: n or "bundled")
+def test_the_compiled_step_derivatives_equal_their_specification(name):
+    # every test model with every term and a current, fast states, small and large steps:
+    # the compiled chain rule (step_derivatives.hpp) is the Python one's arithmetic
+    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
+                          fluid=Fluid(current=CURRENT))
+    rng = np.random.default_rng(21)
+    for dt in (0.001, 0.02):
+        for _ in range(2):
+            q, v, _ = random_state(uvms, rng, speed=2.0)
+            tau = 20.0 * rng.normal(size=uvms.nv)
+            got = rkmk4_step_derivatives(uvms, q, v, tau, dt)
+            ref = rkmk4_step_derivatives_reference(uvms, q, v, tau, dt)
+            for field in ("A", "B", "q", "v"):
+                a, b = getattr(got, field), getattr(ref, field)
+                np.testing.assert_allclose(a, b, rtol=0, atol=1e-11 * (1.0 + np.abs(b).max()),
+                                           err_msg=f"{name} {field} dt={dt}")
+
+
+def test_the_compiled_step_refuses_a_stage_turning_too_far_with_the_angle():
+    uvms = UVMS.from_urdf(TEST_URDFS["arm6"])
+    q, tau = uvms.neutral(), np.zeros(uvms.nv)
+    v = np.zeros(uvms.nv)
+    v[5] = 150.0  # [rad/s]: at dt = 0.02 the stages turn the vehicle by more than 2 rad
+    with pytest.raises(SimulationError, match=r"a stage turns the vehicle by [0-9.]+ rad"):
+        rkmk4_step_derivatives(uvms, q, v, tau, 0.02)
+    assert rkmk4_step_derivatives(uvms, q, v, tau, 0.001).A.shape == (2 * uvms.nv,) * 2

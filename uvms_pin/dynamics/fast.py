@@ -45,6 +45,7 @@ from uvms_pin.native import (
     NOT_FINITE,
     NOT_POSITIVE_DEFINITE,
     OK,
+    STAGE_ROTATION,
     NativeCore,
 )
 
@@ -225,6 +226,22 @@ class FastDynamics:
         out = np.empty((4, nv, nv)), np.empty((4, nv, nv))
         return self._result(self.core.terms_derivatives(q, v, a, *out), out,  # type: ignore
                             q=q, v=v, a=a)
+
+    def step_derivatives_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray,
+                                   h: float, coefficients: FloatArray
+                                   ) -> tuple[FloatArray, FloatArray, FloatArray] | int | None:
+        """``(q_next, v_next, D)`` of one RKMK4 step of size h with tau held.
+
+        ``D = [A | B]`` (2 nv, 3 nv) (native/src/step_derivatives.hpp; ``coefficients``
+        the 64 of the Bernoulli series); None when refused, ``STAGE_ROTATION`` when a
+        stage turns the vehicle by 2 rad or more (the caller raises with the angle).
+        """
+        nv = self._nv
+        out = np.empty(q.shape[0]), np.empty(nv), np.empty((2 * nv, 3 * nv))
+        status = self.core.step_derivatives(q, v, tau, h, coefficients, *out)
+        if status == STAGE_ROTATION:
+            return status
+        return self._result(status, out, q=q, v=v, tau=tau)  # type: ignore
 
     # ------------------------------------------------------------------ batches
     def _check_batch(self, Q: FloatArray, *rows: FloatArray) -> None:

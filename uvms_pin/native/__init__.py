@@ -68,20 +68,21 @@ except ImportError:
 
 __all__ = [
     "ABI_VERSION", "JOINT_CODES", "NativeCore", "OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE",
-    "DIVERGED", "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT", "LIMIT_IGNORE", "LIMIT_STOP",
-    "LIMIT_ERROR", "STATUS", "allocate",
+    "DIVERGED", "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT", "STAGE_ROTATION", "LIMIT_IGNORE",
+    "LIMIT_STOP", "LIMIT_ERROR", "STATUS", "allocate",
 ]
 
 ABI_VERSION = 3
 """Version of the ``_core`` interface this module is written for."""
 
-OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY, JOINT_LIMIT = range(7)
+(OK, BAD_STATE, NOT_POSITIVE_DEFINITE, DIVERGED, NOT_FINITE, BAD_ARRAY, JOINT_LIMIT,
+ STAGE_ROTATION) = range(8)
 """Status codes of the core's calls (``recursions.hpp``, ``Status``): OK; q or v not
 finite or the quaternion not unit to 1e-12 (the caller checks the state properly);
 the mass matrix not positive-definite; a simulation diverged; finite inputs whose
 results overflow (the caller names the input); an argument compiled code cannot
 read (the caller converts it); a simulation step ended beyond a joint limit (limit
-mode "error")."""
+mode "error"); a stage of the step derivatives turned the vehicle by 2 rad or more."""
 
 LIMIT_IGNORE, LIMIT_STOP, LIMIT_ERROR = 0, 1, 2
 """Joint-limit modes of the compiled stepper (``stepper.hpp``, ``JointLimits``)."""

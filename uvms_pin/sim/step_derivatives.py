@@ -54,6 +54,7 @@ __all__ = [
     "inverse_right_jacobian_se3",
     "tangent_derivatives",
     "rkmk4_step_derivatives",
+    "rkmk4_step_derivatives_reference",
     "control_period_derivatives",
     "thrust_slopes",
     "thrust_configuration_derivative",
@@ -221,6 +222,43 @@ def _step_size(dt: float) -> float:
 def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatArray,
                            dt: float) -> StepDerivatives:
     """One RKMK4 step of size dt from (q, v) with tau held, and its exact derivatives.
+
+    One call of the compiled core (``uvms_pin/native/src/step_derivatives.hpp``), the
+    port of :func:`rkmk4_step_derivatives_reference` (the specification; the two agree
+    to round-off, tests/derivatives).
+
+    Args:
+        uvms: The system.
+        q: Configuration (nq,).
+        v: Velocity (nv,) [m/s, rad/s].
+        tau: Generalized force (nv,) [N, N m], held over the step.
+        dt: Step [s].
+
+    Returns:
+        :class:`StepDerivatives` with ``B = d x_next / d tau`` (2 nv, nv).
+
+    Raises:
+        StateError: for q, v or tau of the wrong size or not finite.
+        SimulationError: for a dt that is not a finite positive number, or a stage
+            that turns the vehicle by MAX_STAGE_ROTATION or more.
+    """
+    nv = uvms.nv
+    q = uvms.check_configuration(q)
+    v = as_vector("v", v, nv)
+    tau = as_vector("tau", tau, nv)
+    h = _step_size(dt)
+    out = uvms._fast.step_derivatives_unguarded(q, v, tau, h, _C)
+    if isinstance(out, int):  # a stage turned too far: the reference says by how much
+        return rkmk4_step_derivatives_reference(uvms, q, v, tau, h)
+    if out is None:  # pragma: no cover - the checks above leave nothing to refuse
+        raise SimulationError("internal: the compiled step derivatives refused a checked state")
+    q_next, v_next, D = out
+    return StepDerivatives(A=D[:, : 2 * nv], B=D[:, 2 * nv:], q=q_next, v=v_next)
+
+
+def rkmk4_step_derivatives_reference(uvms: UVMS, q: FloatArray, v: FloatArray,
+                                     tau: FloatArray, dt: float) -> StepDerivatives:
+    """:func:`rkmk4_step_derivatives` in Python: the specification of the compiled one.
 
     Args:
         uvms: The system.

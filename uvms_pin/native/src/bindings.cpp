@@ -159,7 +159,8 @@ NB_MODULE(_core, m) {
   nb::set_leak_warnings(false);
   m.attr("ABI_VERSION") = 3;
   m.attr("STATUS") = nb::make_tuple("OK", "BAD_STATE", "NOT_POSITIVE_DEFINITE", "DIVERGED",
-                                    "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT");
+                                    "NOT_FINITE", "BAD_ARRAY", "JOINT_LIMIT",
+                                    "STAGE_ROTATION");
 
   nb::class_<Core> core(m, "Core");
   core

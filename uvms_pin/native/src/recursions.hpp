@@ -40,6 +40,7 @@ enum Status : int {
   kNotFinite = 4,         // finite inputs whose results overflow
   kBadArray = 5,          // an argument is not a C-contiguous float64 array of its size
   kJointLimit = 6,        // a simulation step ended beyond a joint limit (limit mode "error")
+  kStageRotation = 7,     // a stage of the step derivatives turns the vehicle by >= 2 rad
 };
 
 // Which of the fluid's wrenches a pass keeps per joint (for the per-term forces).
