@@ -243,6 +243,11 @@ def angular_first_to_linear_first(x: ArrayLike) -> FloatArray:
 
 # ------------------------------------------------------------------------ SNAME
 def _sname_names(suffix: str) -> dict[str, tuple[int, int]]:
+    """SNAME name -> (row, column) for a suffix pattern such as ``"{s}dot"`` (X_udot).
+
+    Built at each call (36 entries), not once at import: a mutation run attributes the
+    function to the tests that reach it only when it runs during them (docs/testing.md).
+    """
     out = {}
     for i, force in enumerate(SNAME_FORCES):
         for j, speed in enumerate(SNAME_SPEEDS):
@@ -250,13 +255,14 @@ def _sname_names(suffix: str) -> dict[str, tuple[int, int]]:
     return out
 
 
-_ADDED = _sname_names("{s}dot")
-_LINEAR = _sname_names("{s}")
-_QUADRATIC = _sname_names("{s}abs{s}")
+_ADDED = "{s}dot"  # the suffixes of the SNAME names of each kind of coefficient
+_LINEAR = "{s}"
+_QUADRATIC = "{s}abs{s}"
 
 
-def _from_sname(coefficients: Mapping[str, float], names: dict[str, tuple[int, int]],
-                what: str, example: str) -> FloatArray:
+def _from_sname(coefficients: Mapping[str, float], suffix: str, what: str,
+                example: str) -> FloatArray:
+    names = _sname_names(suffix)
     out = np.zeros((6, 6))
     for key, value in coefficients.items():
         if key not in names:
@@ -274,10 +280,10 @@ def _from_sname(coefficients: Mapping[str, float], names: dict[str, tuple[int, i
     return out
 
 
-def _to_sname(matrix: ArrayLike, names: dict[str, tuple[int, int]], name: str,
-              keep_zeros: bool) -> dict[str, float]:
+def _to_sname(matrix: ArrayLike, suffix: str, name: str, keep_zeros: bool) -> dict[str, float]:
     arr = _array(name, matrix, (6, 6))
-    return {key: float(-arr[ij]) for key, ij in names.items() if keep_zeros or arr[ij] != 0.0}
+    return {key: float(-arr[ij]) for key, ij in _sname_names(suffix).items()
+            if keep_zeros or arr[ij] != 0.0}
 
 
 def added_mass_from_sname(coefficients: Mapping[str, float]) -> FloatArray:
