@@ -23,6 +23,11 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
 list(APPEND CMAKE_PREFIX_PATH ${CMEEL_PREFIX})
 find_package(nanobind CONFIG REQUIRED)
 find_package(pinocchio CONFIG REQUIRED)
+# NumPy's C API headers (buffer.hpp reads the arrays' fields; built against NumPy 2 with
+# the 1.19 API, so the module runs with the NumPy 1.24+ the package needs)
+execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get_include())"
+                OUTPUT_VARIABLE NUMPY_INCLUDE_DIR OUTPUT_STRIP_TRAILING_WHITESPACE
+                COMMAND_ERROR_IS_FATAL ANY)
 
 nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
                     uvms_pin/native/src/bindings_derivatives.cpp
@@ -30,6 +35,7 @@ nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
 # Pinocchio header-only: its include directories and compile definitions, no library
 # (the recursions use its joint models, spatial algebra and integrate only)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)
+target_include_directories(_core PRIVATE ${NUMPY_INCLUDE_DIR})
 target_link_options(_core PRIVATE -Wl,--as-needed)
 target_compile_definitions(_core PRIVATE NDEBUG)
 # -fno-math-errno: std::sqrt need not set errno (nothing reads it), so the strip loop

@@ -133,6 +133,8 @@ def _not_an_array_variants(x: np.ndarray):
     yield "float32", x.astype(np.float32)
     yield "list", x.tolist()
     yield "too short", x[..., :-1].copy()
+    if x.dtype.itemsize > 1:  # a byte has no byte order
+        yield "byte-swapped", x.astype(x.dtype.newbyteorder())
 
 
 @pytest.mark.parametrize("name", ["T", "w", "lo", "hi", "starts", "thrust", "min_command",

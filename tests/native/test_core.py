@@ -256,6 +256,7 @@ def _variants(x: np.ndarray):
     yield "masked", np.ma.array(x, mask=np.zeros(x.size, dtype=bool))
     yield "matrix-shaped", x.reshape(1, -1)
     yield "too short", x[:-1].copy()
+    yield "byte-swapped", x.astype(x.dtype.newbyteorder())
     buffer = np.zeros(x.size * 8 + 1, dtype=np.uint8)
     unaligned = np.frombuffer(buffer[1:].data, dtype=np.float64)
     unaligned[:] = x
@@ -287,6 +288,13 @@ def test_outputs_must_be_writeable_contiguous_float64():
     assert core.forward(q, v, a, out) == native.BAD_ARRAY
     assert core.forward(q, v, a, np.empty(2 * core.nv)[::2]) == native.BAD_ARRAY
     assert core.forward(q, v, a, np.empty(core.nv, dtype=np.float32)) == native.BAD_ARRAY
+    assert core.forward(q, v, a, np.empty(core.nv, dtype=">f8")) == native.BAD_ARRAY
+    M = np.empty((core.nv, core.nv))
+    assert core.mass_matrix(q, M, True, True) == native.OK
+    assert core.mass_matrix(q, np.empty((core.nv, core.nv), order="F"), True, True) == (
+        native.BAD_ARRAY)
+    assert core.mass_matrix(q, np.empty((core.nv, core.nv + 1))[:, :-1], True, True) == (
+        native.BAD_ARRAY)
 
 
 def test_the_api_converts_what_the_core_refuses():
@@ -303,7 +311,7 @@ def test_the_api_converts_what_the_core_refuses():
         got = uvms.forward_dynamics(q, bad, a)
         converted = np.array(bad, dtype=np.float64)
         assert_close(got, uvms.forward_dynamics(q, converted, a), rtol=0, err_msg=label)
-        if label in ("strided", "list", "unaligned", "masked", "matrix-shaped"):
+        if label in ("strided", "list", "unaligned", "masked", "matrix-shaped", "byte-swapped"):
             assert_close(got, expected, rtol=0, err_msg=label)
 
 

@@ -1,8 +1,8 @@
 // The Python module uvms_pin.native._core (nanobind): one class, Core, and the thrust
 // allocation (bindings_allocation.cpp).
 //
-// The hot methods take plain Python objects and read them through the buffer
-// protocol, accepting exactly a numpy.ndarray (no subclass: a masked array's data
+// The hot methods take plain Python objects and read them through NumPy's C API
+// (buffer.hpp), accepting exactly a numpy.ndarray (no subclass: a masked array's data
 // would be read without its mask) of float64, C-contiguous and aligned, of the
 // expected shape; anything else returns kBadArray and the Python layer
 // (uvms_pin/dynamics/fast.py) converts or refuses it with the project's errors.
@@ -18,6 +18,7 @@
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/tuple.h>
 
+#define UVMS_IMPORT_NUMPY  // the one translation unit that imports NumPy's C API table
 #include "buffer.hpp"
 #include "core.hpp"
 
@@ -153,6 +154,7 @@ using uvms::kBadArray;
 NB_MODULE(_core, m) {
   m.doc() = "uvms-pin's compiled core: Featherstone's recursions with the fluid inside "
             "(uvms_pin/native/src), one Core per model.";
+  if (_import_array() < 0) throw nb::python_error();  // NumPy's C API (buffer.hpp)
   g_ndarray_type = nb::module_::import_("numpy").attr("ndarray").inc_ref().ptr();
   // cores cached by their users (functools.cache, module globals) live until the
   // interpreter exits, after nanobind has started to tear down: not leaks
