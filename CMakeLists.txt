@@ -25,7 +25,8 @@ find_package(nanobind CONFIG REQUIRED)
 find_package(pinocchio CONFIG REQUIRED)
 
 nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
-                    uvms_pin/native/src/bindings_derivatives.cpp)
+                    uvms_pin/native/src/bindings_derivatives.cpp
+                    uvms_pin/native/src/bindings_record.cpp)
 # Pinocchio header-only: its include directories and compile definitions, no library
 # (the recursions use its joint models, spatial algebra and integrate only)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)

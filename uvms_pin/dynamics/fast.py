@@ -318,6 +318,98 @@ class FastDynamics:
                             f"{times.shape}, {points.shape} (C-contiguous float64 required)")
         return int(status), int(done)
 
+    def rk4_record(
+        self,
+        q: FloatArray,
+        v: FloatArray,
+        step0: int,
+        h: float,
+        n_steps: int,
+        tau: FloatArray,
+        thrust: FloatArray,
+        times: FloatArray,
+        points: FloatArray,
+        max_speed: float,
+        *,
+        every: int,
+        last: int,
+        lower: FloatArray | None = None,
+        upper: FloatArray | None = None,
+        events: NDArray[np.int8] | None = None,
+        limit_mode: int = LIMIT_IGNORE,
+        out: tuple[FloatArray, FloatArray, FloatArray] | None = None,
+    ) -> tuple[int, int, FloatArray, FloatArray, FloatArray, NDArray[np.int8]]:
+        """:meth:`rk4_run`'s steps, keeping the states of the sample instants.
+
+        The state after each step ending at step index ``k`` (counted from 0 at t = 0)
+        with ``k % every == 0`` or ``k == last`` is kept, with the acceleration there
+        when the next step runs in this call (its first RKMK4 stage evaluates it:
+        the same compiled call as ``forward_dynamics`` or the hybrid algorithm at
+        that state); ``native/src/record.hpp``. The limits' arguments are
+        :meth:`rk4_run`'s; ``out``: C-contiguous ``(Q, V, A)`` rows to write the kept
+        states into (as many as the call keeps; default: new arrays).
+
+        Returns:
+            ``(status, steps_done, Q, V, A, known)``: status and steps as
+            :meth:`rk4_run`; the kept states Q (R, nq), V (R, nv) in step order, A (R,
+            nv) their accelerations where the int8 ``known`` (R,) is 1 (elsewhere
+            unset).
+        """
+        if out is None:
+            cap = n_steps // every + 2
+            Qs, Vs, As = np.empty((cap, self._nq)), np.empty((cap, self._nv)), np.empty(
+                (cap, self._nv))
+        else:
+            Qs, Vs, As = out
+            cap = Qs.shape[0]
+        known = np.zeros(cap, dtype=np.int8)
+        none = self._zeros[:0]  # the limits' arrays, unread when they are ignored
+        status, done, rows = self.core.rk4_record(
+            q, v, int(step0), float(h), int(n_steps), tau, thrust, times, points,
+            float(max_speed), none if lower is None else lower,
+            none if upper is None else upper, none if events is None else events,
+            int(limit_mode), int(every), int(last), Qs, Vs, As, known)
+        if status == BAD_ARRAY:
+            raise UVMSError(f"internal: arrays handed to the compiled recording stepper: q "
+                            f"{q.shape}, v {v.shape}, tau {tau.shape}, thrust {thrust.shape}, "
+                            f"motion {times.shape}, {points.shape}, every {every}")
+        return int(status), int(done), Qs[:rows], Vs[:rows], As[:rows], known[:rows]
+
+    def record_batch(self, T: FloatArray, Q: FloatArray, V: FloatArray, known: NDArray[np.int8],
+                     TAU: FloatArray, times: FloatArray, points: FloatArray,
+                     out: tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray],
+                     threads: int = 1) -> NDArray[np.int64]:
+        """The sample quantities of N checked, contiguous states (``native/src/record.hpp``).
+
+        Args:
+            T: Times (N,) [s] (the motion's instants).
+            Q: Configurations (N, nq), consistent with the motion at T when there is one.
+            V: Velocities (N, nv) [m/s, rad/s].
+            known: int8 (N,): 1 where ``out[0]`` already holds the acceleration.
+            TAU: Applied generalized forces (N, nv) [N, N m]; with a motion, the
+                thrust in the first 6 columns (the rest unused).
+            times: The prescribed motion's times (as :meth:`rk4_run`; empty: free
+                dynamics).
+            points: Its waypoints or cubic coefficients (as :meth:`rk4_run`).
+            out: C-contiguous outputs ``(A, TAU, F, KE, PE)``: accelerations (N, nv)
+                (read where known), applied forces (N, nv: with a motion the thrust then
+                the joint torques that realize it), the per-term forces F (N, 4, nv:
+                added mass, drag, buoyancy, gravity, applied sign), kinetic and
+                potential energies (N,) [J].
+            threads: C++ threads over the rows.
+
+        Returns:
+            The status of each row.
+        """
+        status = np.zeros(T.shape[0], dtype=np.int64)
+        code = self.core.record_batch(T, Q, V, out[0], known, TAU, times, points, *out[1:],
+                                      status, int(threads))
+        if code != OK:
+            raise UVMSError("internal: the compiled recording batch refused its arrays: "
+                            f"T {T.shape}, Q {Q.shape}, V {V.shape}, TAU {TAU.shape}, motion "
+                            f"{times.shape}, {points.shape}, outputs {[x.shape for x in out]}")
+        return status
+
     def rollout(self, Q0: FloatArray, V0: FloatArray, TAU: FloatArray, h: float, n_steps: int,
                 max_speed: float, threads: int | None = None
                 ) -> tuple[FloatArray, FloatArray, NDArray[np.int64], NDArray[np.int64]]:

@@ -59,6 +59,7 @@ from uvms_pin.sim.joint_limits import (
     stop_at_limits,
 )
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
+from uvms_pin.sim.recording import SampleRecorder
 from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.sensors import SensorConfig
 from uvms_pin.sim.simulator import Simulator
@@ -237,17 +238,33 @@ class _Run:
         return (tau, thrust, as_float_array("motion.times", self.motion.times),
                 as_float_array("motion.waypoints", self.motion.waypoints))
 
-    def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
-        """Store a sample at (t, q, v): accelerations, forces per term, energies."""
+    def sample(self, t: float, q: FloatArray, v: FloatArray) -> dict[str, Any]:
+        """The sample at (t, q, v) by single calls: accelerations, forces per term, energies.
+
+        The specification of the compiled recording (:mod:`uvms_pin.sim.recording`),
+        and the record of the Python loop (a controller, a thrust law, another motion
+        type, ``"adaptive"``).
+        """
         q, v = self.constrain(t, q, v)
         self.check(t, q, v)
         a, tau = self.evaluate(t, q, v)
         forces = self.uvms.hydro_generalized_forces(q, v, a)
-        self.samples.append({
+        return {
             "t": t, "q": q, "v": v, "a": a, "tau": tau, "forces": forces,
             "kinetic_energy": self.uvms.kinetic_energy(q, v),
             "potential_energy": self.uvms.potential_energy(q),
-        })
+        }
+
+    def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
+        """Store the sample at (t, q, v) (:meth:`sample`)."""
+        self.samples.append(self.sample(t, q, v))
+
+    def recorder(self, plan: tuple[FloatArray, FloatArray, FloatArray, FloatArray],
+                 capacity: int) -> SampleRecorder:
+        """The array recorder of a compiled run with ``plan`` (:meth:`compiled_plan`)."""
+        _, _, times, points = plan
+        return SampleRecorder(self.uvms, lambda t, q, v, tau: self.sample(t, q, v),
+                              capacity, times, points)
 
 
 _LIMIT_MODE = {"ignore": native.LIMIT_IGNORE, "stop": native.LIMIT_STOP,
@@ -518,23 +535,46 @@ def simulate(
     bar = tqdm(total=duration, unit="s", desc="simulate", disable=not progress, leave=False,
                bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
     t = 0.0
+    plan = run.compiled_plan() if method == "rk4" else None
+    recorder = None
+    if plan is not None:
+        recorder = run.recorder(plan, n_steps // every + 2)  # the run's samples
+
+    def trajectory() -> Trajectory:
+        if recorder is not None:
+            return recorder.trajectory(meta)
+        return Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
+
     try:
         q, v = run.constrain(0.0, q, v)
-        run.record(0.0, q, v)
+        if recorder is None:
+            run.record(0.0, q, v)
+        else:
+            run.check(0.0, q, v)
+            recorder.add(np.zeros(1), q[None, :], v[None, :], plan[0][None, :])
         if method == "rk4":
-            plan = run.compiled_plan()
             k = 0
             while k < n_steps:
                 if plan is not None:
-                    # compiled steps up to the next sample (at most _CHUNK, so that
-                    # Ctrl-C and the progress bar are served)
-                    stop = min(n_steps, (k // every + 1) * every, k + _CHUNK)
-                    q, v = q.copy(), v.copy()  # the loop works in place; samples keep theirs
-                    status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed,
-                                                      **limits.arguments(stop - k))
+                    # compiled steps (at most _CHUNK, so that Ctrl-C and the progress
+                    # bar are served), keeping the states of the sample instants
+                    stop = min(n_steps, k + _CHUNK)
+                    q, v = q.copy(), v.copy()  # the loop works in place
+                    kept = (stop // every - k // every  # sample instants in (k, stop]
+                            + int(stop == n_steps and n_steps % every != 0))
+                    status, done, Q, V, A, known = uvms._fast.rk4_record(
+                        q, v, k, h, stop - k, *plan, max_speed, every=every, last=n_steps,
+                        out=recorder.free_rows(kept), **limits.arguments(stop - k))
+                    steps = np.arange(k + 1, k + done + 1)
+                    steps = steps[(steps % every == 0) | (steps == n_steps)]
+                    if steps.size != Q.shape[0]:  # pragma: no cover - the loop's own rule
+                        raise UVMSError(f"internal: the compiled loop kept {Q.shape[0]} "
+                                        f"states for {steps.size} sample instants")
+                    recorder.add(steps * h, Q, V, plan[0][None, :], A, known)
                     limits.note(k, done, status, q)
                     k += done
                     t = k * h
+                    bar.update(t - bar.n)
                 # the Python step: without a plan, and for a step the compiled loop
                 # refused (it then raises the same errors, or normalizes the state)
                 if plan is None or status != 0:
@@ -544,9 +584,13 @@ def simulate(
                     q, v = run.constrain(t, q, v)
                     run.check(t, q, v)
                     q, v = limits.python_step(k, q, v)
-                if k % every == 0 or k == n_steps:
-                    run.record(t, q, v)
-                    bar.update(t - bar.n)
+                    if k % every == 0 or k == n_steps:
+                        if recorder is None:
+                            run.record(t, q, v)
+                        else:
+                            recorder.add(np.array([t]), q[None, :], v[None, :],
+                                         plan[0][None, :])
+                        bar.update(t - bar.n)
         else:
             integrator = ChartIntegrator(uvms.model, run.f, rtol=rtol, atol=atol, max_step=dt)
             pending = t_out[1:]
@@ -560,12 +604,11 @@ def simulate(
                 bar.update(t - bar.n)
     except KeyboardInterrupt as exc:
         raise SimulationInterrupted(
-            f"interrupted at t = {t:.6g} s", time=t,
-            trajectory=Trajectory.from_samples(run.samples, meta, (*TERMS, "total")),
+            f"interrupted at t = {t:.6g} s", time=t, trajectory=trajectory(),
         ) from exc
     except (SimulationError, UVMSError, FloatingPointError, np.linalg.LinAlgError) as exc:
-        partial = (Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
-                   if run.samples else None)
+        recorded = len(recorder) if recorder is not None else len(run.samples)
+        partial = trajectory() if recorded else None
         if isinstance(exc, SimulationError) and exc.time is not None:
             raise SimulationError(str(exc), time=exc.time, trajectory=partial) from exc
         raise SimulationError(
@@ -575,4 +618,4 @@ def simulate(
         ) from exc
     finally:
         bar.close()
-    return Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
+    return trajectory()

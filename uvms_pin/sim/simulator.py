@@ -42,7 +42,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
-from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.joint_limits import (
@@ -53,6 +52,7 @@ from uvms_pin.sim.joint_limits import (
     limit_error,
     stop_at_limits,
 )
+from uvms_pin.sim.recording import SampleFallback, SampleRecorder
 from uvms_pin.sim.sensors import SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.step_derivatives import (
     StepDerivatives,
@@ -377,18 +377,26 @@ class Simulator:
             records = list(self._records)
             if not records or (include_current and records[-1][0] < self.t):
                 records.append((self.t, self._q.copy(), self._v.copy(), self._tau.copy()))
-            samples = []
-            for t, q, v, tau in records:
-                a = uvms.forward_dynamics(q, v, tau)
-                samples.append({
-                    "t": t, "q": q, "v": v, "a": a, "tau": tau,
-                    "forces": uvms.hydro_generalized_forces(q, v, a),
-                    "kinetic_energy": uvms.kinetic_energy(q, v),
-                    "potential_energy": uvms.potential_energy(q),
-                })
+            # the sample quantities of all records in one compiled batch
+            # (uvms_pin.sim.recording), the single calls of _sample for a refused state
+            recorder = SampleRecorder(uvms, _sample(uvms), len(records))
+            recorder.add(np.array([r[0] for r in records]), np.array([r[1] for r in records]),
+                         np.array([r[2] for r in records]), np.array([r[3] for r in records]))
             meta = trajectory_meta(
                 uvms, method="rk4", dt=self.dt, notes=self.notes, control_dt=self.control_dt,
                 joint_limits=self.joint_limits,
                 joint_limit_events=[e.to_json() for e in self.events])
-            return Trajectory.from_samples(samples, meta, (*TERMS, "total"))
+            return recorder.trajectory(meta)
 
+
+def _sample(uvms: UVMS) -> SampleFallback:
+    """The record of one state under a held tau by the single calls of ``uvms``."""
+
+    def sample(t: float, q: FloatArray, v: FloatArray, tau: FloatArray) -> dict[str, Any]:
+        a = uvms.forward_dynamics(q, v, tau)
+        return {"t": t, "q": q, "v": v, "a": a, "tau": tau,
+                "forces": uvms.hydro_generalized_forces(q, v, a),
+                "kinetic_energy": uvms.kinetic_energy(q, v),
+                "potential_energy": uvms.potential_energy(q)}
+
+    return sample

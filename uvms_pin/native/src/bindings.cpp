@@ -21,6 +21,7 @@
 #include "core.hpp"
 
 void bind_derivatives(nanobind::class_<uvms::Core>& core);  // bindings_derivatives.cpp
+void bind_record(nanobind::class_<uvms::Core>& core);       // bindings_record.cpp
 
 namespace nb = nanobind;
 
@@ -406,4 +407,5 @@ NB_MODULE(_core, m) {
            },
            "B independent RK4 runs under constant generalized forces, every step recorded.");
   bind_derivatives(core);
+  bind_record(core);
 }
