@@ -35,6 +35,7 @@ import argparse
 import json
 import os
 import platform
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -121,15 +122,25 @@ def _batch_threads_row(uvms: UVMS, Q: np.ndarray, V: np.ndarray, TAU: np.ndarray
 
 
 def _recording_row(uvms: UVMS, q0: np.ndarray, v0: np.ndarray, duration: float, dt: float,
-                   plain_steps_per_s: float) -> dict[str, Any]:
-    """``simulate`` sampled every step (``output_dt = dt``) against sampled at the end only."""
-    start = time.perf_counter()
-    simulate(uvms, q0, v0, duration, dt=dt, output_dt=dt)
-    rate = duration / dt / (time.perf_counter() - start)
-    return {"name": "simulate recording every step", "steps_per_s": rate,
-            "baseline": "simulate recording the end only", "baseline_steps_per_s":
-            plain_steps_per_s, "ratio": rate / plain_steps_per_s,
-            "ratio_is": "steps/s with output_dt = dt / steps/s with output_dt = duration"}
+                   runs: int) -> dict[str, Any]:
+    """``simulate`` sampled every step (``output_dt = dt``) against sampled at the end only.
+
+    The two are timed alternately, ``runs`` times each after a warm-up of each; the
+    medians are compared (one run of each is too noisy on a shared machine).
+    """
+    every_step, end_only = [], []
+    for k in range(runs + 1):
+        for output_dt, times in ((dt, every_step), (duration, end_only)):
+            start = time.perf_counter()
+            simulate(uvms, q0, v0, duration, dt=dt, output_dt=output_dt)
+            if k:  # the first of each is the warm-up
+                times.append(time.perf_counter() - start)
+    rate = duration / dt / statistics.median(every_step)
+    plain = duration / dt / statistics.median(end_only)
+    return {"name": "simulate recording every step", "steps_per_s": rate, "runs": runs,
+            "baseline": "simulate recording the end only", "baseline_steps_per_s": plain,
+            "ratio": rate / plain,
+            "ratio_is": "median steps/s with output_dt = dt / with output_dt = duration"}
 
 
 def _rollout_starts(uvms: UVMS, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -282,7 +293,7 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
         sim_row.update(baseline="mujoco.mj_step (RK4)", baseline_steps_per_s=mj_rate,
                        ratio=steps_per_s / mj_rate)
     rows.append(sim_row)
-    rows.append(_recording_row(uvms, q0, v0, duration, dt, steps_per_s))
+    rows.append(_recording_row(uvms, q0, v0, duration, dt, 3 if quick else 7))
 
     say(f"batch rollouts on {threads} threads")
     rows.append(_rollout_row(uvms, mujoco, mj, dt, threads, quick))

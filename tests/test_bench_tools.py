@@ -78,7 +78,8 @@ def test_profile_script_prints_the_top_entries(tmp_path):
         pytest.skip(f"py-spy may not trace here: {done.stderr.strip()[-200:]}")
     assert done.returncode == 0, done.stderr[-2000:]
     assert "simulate: " in done.stdout and (tmp_path / "simulate.txt").is_file()
-    assert "self    frame" in done.stdout and "FastDynamics.rk4_run" in done.stdout
+    # simulate's compiled loop (it keeps the samples since the array recording)
+    assert "self    frame" in done.stdout and "FastDynamics.rk4_record" in done.stdout
 
 
 def test_install_time_script_parses_and_states_the_issue_targets():
