@@ -8,6 +8,9 @@ workloads of this module and prints :func:`top_entries` of each:
   cycling over 64 random states;
 * ``python -m uvms_benchmarks.profiling run simulate --seconds 10``: RK4 ``simulate``
   runs of 1 s at dt = 5 ms, recording only the end (the compiled stepper);
+* ``python -m uvms_benchmarks.profiling run simulate_recording --seconds 10``: the same
+  runs recording every step (``output_dt = dt``: the compiled stepper and the
+  recording batch);
 * ``python -m uvms_benchmarks.profiling top FILE --top 15``: the frames with the most
   samples at the top of the stack (self) and anywhere in it (inclusive).
 
@@ -31,7 +34,7 @@ import numpy as np
 __all__ = ["WORKLOADS", "run_workload", "profiled_loop", "read_stacks", "top_entries",
            "format_top", "main"]
 
-WORKLOADS = ("forward_dynamics", "simulate")
+WORKLOADS = ("forward_dynamics", "simulate", "simulate_recording")
 
 _LINE = re.compile(r":\d+$")
 _ADDRESS = re.compile(r"^0x[0-9a-f]+ ", re.I)
@@ -50,11 +53,12 @@ def run_workload(name: str, seconds: float) -> int:
     if name == "forward_dynamics":
         def call(k: int) -> object:
             return uvms.forward_dynamics(Q[k % 64], V[k % 64], TAU[k % 64])
-    elif name == "simulate":
+    elif name in ("simulate", "simulate_recording"):
         q0, v0 = uvms.neutral(), 0.2 * np.ones(uvms.nv)
+        output_dt = 1.0 if name == "simulate" else 0.005
 
         def call(k: int) -> object:
-            return simulate(uvms, q0, v0, 1.0, dt=0.005, output_dt=1.0)
+            return simulate(uvms, q0, v0, 1.0, dt=0.005, output_dt=output_dt)
     else:
         raise SystemExit(f"profiling: unknown workload {name!r}; choose from {WORKLOADS}")
     call(0)  # compile and warm up before the clock starts

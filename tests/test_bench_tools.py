@@ -60,7 +60,7 @@ def test_bad_files_are_refused_with_one_line(tmp_path):
         main(["top", str(empty)])
 
 
-@pytest.mark.parametrize("workload", ["forward_dynamics", "simulate"])
+@pytest.mark.parametrize("workload", ["forward_dynamics", "simulate", "simulate_recording"])
 def test_workloads_run(workload):
     assert run_workload(workload, 0.05) >= 1
 

@@ -27,6 +27,11 @@ default, as before limits existed; the Simulator's default is ``"stop"``); a
 prescribed motion and the ``"adaptive"`` method ignore them. Contact onsets are in
 ``trajectory.joint_limit_events``.
 
+A fixed-step run the compiled loop covers (``_Run.compiled_plan``) records arrays: the
+loop keeps the states of the sample instants and one compiled batch computes their
+quantities (:mod:`uvms_pin.sim.recording`); the Python loop records sample by sample
+with the same single calls (``_Run.sample``).
+
 A diverging run (non-finite state, or a speed above ``max_speed``) stops with a
 :class:`~uvms_pin.errors.SimulationError` that says when and in which state, and
 carries the trajectory computed so far (``error.trajectory``). Ctrl-C raises
