@@ -248,3 +248,21 @@ def test_a_failing_row_raises_and_keeps_the_rows_before_it(uvms):
         recorder.add(np.array([0.0, 0.1, 0.2]), Q, V, np.zeros((3, uvms.nv)))
     assert len(recorder) == 2
     np.testing.assert_array_equal(recorder.arrays()["q"], Q[:2])
+
+
+def test_the_simulators_trajectory_equals_its_single_call_records(uvms):
+    """A controller's run: the records' batch equals the per-record single calls."""
+    from uvms_pin.sim import Simulator
+    from uvms_pin.sim.simulator import _sample
+
+    sim = Simulator(uvms, dt=0.004, control_dt=0.02, v0=_v0(uvms), actuation="generalized")
+    for k in range(15):
+        sim.step(np.r_[20.0 * np.sin(k), -5.0, 10.0, 0.0, 1.0, -1.0,
+                       0.01 * np.ones(uvms.nv - 6)])
+    new = sim.trajectory()
+    fallback = _sample(uvms)
+    samples = [fallback(float(t), q, v, tau) for t, q, v, tau in
+               zip(new.t, new.q, new.v, new.tau)]
+    old = Trajectory.from_samples(samples, {}, (*TERMS, "total"))
+    _assert_same(new, old)
+    np.testing.assert_array_equal(new.a, old.a)
