@@ -266,3 +266,19 @@ def test_the_simulators_trajectory_equals_its_single_call_records(uvms):
     old = Trajectory.from_samples(samples, {}, (*TERMS, "total"))
     _assert_same(new, old)
     np.testing.assert_array_equal(new.a, old.a)
+
+
+def test_arrays_of_other_shapes_are_refused_by_name(uvms):
+    recorder = SampleRecorder(uvms, lambda *args: pytest.fail("no fallback"))
+    q, v = uvms.neutral()[None], np.zeros((1, uvms.nv))
+    with pytest.raises(StateError, match=r"Q must have shape \(1, "):
+        recorder.add(np.zeros(1), q[:, :-1], v, v)
+    with pytest.raises(StateError, match=r"TAU must have shape"):
+        recorder.add(np.zeros(1), q, v, np.zeros((2, uvms.nv)))
+    with pytest.raises(StateError, match=r"known must have shape \(1,\)"):
+        recorder.add(np.zeros(1), q, v, v, v, np.zeros(2, dtype=np.int8))
+    with pytest.raises(StateError, match=r"T must have shape \(N,\)"):
+        recorder.add(np.zeros((1, 1)), q, v, v)
+    assert len(recorder) == 0
+    recorder.add([0.0], q.tolist(), v.tolist(), [[0.0] * uvms.nv])  # lists are converted
+    assert len(recorder) == 1 and recorder.arrays()["a"].shape == (1, uvms.nv)

@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.dynamics.options import TERMS
-from uvms_pin.errors import UVMSError
+from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.native import OK
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
@@ -123,9 +123,11 @@ class SampleRecorder:
             known: int8 (N,); None: none known.
 
         Raises:
-            The fallback's errors (StateError, UVMSError) for a state whose
-            quantities cannot be computed; the states before it stay recorded.
+            StateError: for arrays of other shapes (naming the argument), and the
+                fallback's errors (StateError, UVMSError) for a state whose quantities
+                cannot be computed; the states before it stay recorded.
         """
+        T, Q, V, TAU, A, known = self._checked(T, Q, V, TAU, A, known)
         n = T.shape[0]
         if n == 0:
             return
@@ -160,6 +162,29 @@ class SampleRecorder:
                 F[k, j] = sample["forces"][term]
             d["total"][k] = sample["forces"]["total"]
         self._n = stop
+
+    def _checked(self, T: Any, Q: Any, V: Any, TAU: Any, A: Any, known: Any) -> tuple[Any, ...]:
+        """The arguments of :meth:`add` as contiguous arrays of their shapes, or StateError."""
+        T = np.ascontiguousarray(T, dtype=np.float64)
+        if T.ndim != 1:
+            raise StateError(f"T must have shape (N,), got {T.shape}")
+        n, nq, nv = T.shape[0], self.uvms.nq, self.uvms.nv
+        out = [T]
+        for name, x, shapes in (("Q", Q, [(n, nq)]), ("V", V, [(n, nv)]),
+                                ("TAU", TAU, [(n, nv), (1, nv)]), ("A", A, [(n, nv)])):
+            if x is None and name == "A":
+                out.append(None)
+                continue
+            x = np.ascontiguousarray(x, dtype=np.float64)
+            if x.shape not in shapes:
+                raise StateError(f"{name} must have shape {' or '.join(map(str, shapes))} "
+                                 f"for N = {n} states, got {x.shape}")
+            out.append(x)
+        if known is not None:
+            known = np.ascontiguousarray(known, dtype=np.int8)
+            if known.shape != (n,):
+                raise StateError(f"known must have shape ({n},), got {known.shape}")
+        return (*out, known)
 
     def arrays(self) -> dict[str, FloatArray]:
         """The samples so far: t, q, v, a, tau, energies and one entry per term (views)."""
