@@ -153,10 +153,11 @@ def test_a_joint_limit_error_keeps_the_samples_before_it(uvms):
     v0[6:] = 8.0
     with pytest.raises(SimulationError, match="limit") as info:
         simulate(uvms, uvms.neutral(), v0, 1.0, dt=0.004, joint_limits="error")
-    old, _, error = _old_way(uvms, uvms.neutral(), v0, 1.0, dt=0.004, output_dt=0.004,
-                             joint_limits="error")
+    old, events, error = _old_way(uvms, uvms.neutral(), v0, 1.0, dt=0.004, output_dt=0.004,
+                                  joint_limits="error")
     assert error is not None and str(error) in str(info.value)
     _assert_same(info.value.trajectory, old)
+    assert info.value.trajectory.meta["joint_limit_events"] == events != []
 
 
 def test_the_compiled_path_makes_no_single_call_record(uvms, monkeypatch):

@@ -59,6 +59,7 @@ from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
 from uvms_pin.sim.joint_limits import (
     JOINT_LIMIT_MODES,
     ContactTracker,
+    JointLimitError,
     limit_arrays,
     limit_error,
     stop_at_limits,
@@ -575,8 +576,14 @@ def simulate(
                     if steps.size != Q.shape[0]:  # pragma: no cover - the loop's own rule
                         raise UVMSError(f"internal: the compiled loop kept {Q.shape[0]} "
                                         f"states for {steps.size} sample instants")
+                    try:  # the chunk's contact events, then its samples, then its error
+                        limits.note(k, done, status, q)
+                        stopped = None
+                    except JointLimitError as exc:
+                        stopped = exc
                     recorder.add(steps * h, Q, V, plan[0][None, :], A, known)
-                    limits.note(k, done, status, q)
+                    if stopped is not None:
+                        raise stopped
                     k += done
                     t = k * h
                     bar.update(t - bar.n)
