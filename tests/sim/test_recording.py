@@ -127,6 +127,11 @@ def test_recorded_every_field_equals_the_per_sample_record(uvms, name, output_dt
                                   output_dt=output_dt, **drive)
     assert error is None
     _assert_same(new, old)
+    # the same compiled calls at the same states: the state, a and the forces bit for bit
+    for name in ("q", "v", "a"):
+        np.testing.assert_array_equal(getattr(new, name), getattr(old, name), err_msg=name)
+    for term in old.forces:
+        np.testing.assert_array_equal(new.forces[term], old.forces[term], err_msg=term)
     assert new.meta["joint_limit_events"] == events
     if name == "joint stops":
         assert events  # the stops were hit
