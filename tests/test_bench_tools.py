@@ -60,7 +60,7 @@ def test_bad_files_are_refused_with_one_line(tmp_path):
         main(["top", str(empty)])
 
 
-@pytest.mark.parametrize("workload", ["forward_dynamics", "simulate"])
+@pytest.mark.parametrize("workload", ["forward_dynamics", "simulate", "simulate_recording"])
 def test_workloads_run(workload):
     assert run_workload(workload, 0.05) >= 1
 
@@ -78,7 +78,8 @@ def test_profile_script_prints_the_top_entries(tmp_path):
         pytest.skip(f"py-spy may not trace here: {done.stderr.strip()[-200:]}")
     assert done.returncode == 0, done.stderr[-2000:]
     assert "simulate: " in done.stdout and (tmp_path / "simulate.txt").is_file()
-    assert "self    frame" in done.stdout and "FastDynamics.rk4_run" in done.stdout
+    # simulate's compiled loop (it keeps the samples since the array recording)
+    assert "self    frame" in done.stdout and "FastDynamics.rk4_record" in done.stdout
 
 
 def test_install_time_script_parses_and_states_the_issue_targets():

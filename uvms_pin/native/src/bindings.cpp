@@ -24,6 +24,7 @@
 
 void bind_derivatives(nanobind::class_<uvms::Core>& core);  // bindings_derivatives.cpp
 void bind_allocation(nanobind::module_& m);                 // bindings_allocation.cpp
+void bind_record(nanobind::class_<uvms::Core>& core);       // bindings_record.cpp
 
 namespace nb = nanobind;
 
@@ -412,4 +413,5 @@ NB_MODULE(_core, m) {
            "B independent RK4 runs under constant generalized forces, every step recorded.");
   bind_derivatives(core);
   bind_allocation(m);
+  bind_record(core);
 }

@@ -1,6 +1,6 @@
 // The thrust allocation of uvms_pin.native._core (allocation.hpp), a module function in
 // its own translation unit. The same conventions as bindings.cpp: arguments read
-// through the buffer protocol (buffer.hpp: exactly numpy.ndarray, float64 / int64 /
+// through NumPy's C API (buffer.hpp: exactly numpy.ndarray, float64 / int64 /
 // int8, C-contiguous, aligned, of the expected shape, else kBadArray for the Python
 // layer to handle), outputs caller-owned, a status code returned, the GIL released
 // while computing.

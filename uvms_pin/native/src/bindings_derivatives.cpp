@@ -1,6 +1,6 @@
 // The derivative methods of uvms_pin.native._core.Core (derivatives.hpp), in their
 // own translation unit so that the two compile in parallel. The same conventions as
-// bindings.cpp: arguments read through the buffer protocol (buffer.hpp), outputs
+// bindings.cpp: arguments read through NumPy's C API (buffer.hpp), outputs
 // caller-owned, a status code returned, the GIL released while computing.
 #include <cmath>
 
