@@ -52,6 +52,7 @@ from tqdm import tqdm
 
 from uvms_pin import native
 from uvms_pin._arrays import as_float_array, as_vector
+from uvms_pin._threads import max_threads
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import SimulationError, StateError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
@@ -269,8 +270,10 @@ class _Run:
                  capacity: int) -> SampleRecorder:
         """The array recorder of a compiled run with ``plan`` (:meth:`compiled_plan`)."""
         _, _, times, points = plan
+        # the batch of each block on every core (UVMS_PIN_THREADS): its rows are
+        # independent, so the results do not depend on the count
         return SampleRecorder(self.uvms, lambda t, q, v, tau: self.sample(t, q, v),
-                              capacity, times, points)
+                              capacity, times, points, threads=max_threads())
 
 
 _LIMIT_MODE = {"ignore": native.LIMIT_IGNORE, "stop": native.LIMIT_STOP,
