@@ -260,20 +260,9 @@ def rkmk4_step_derivatives_reference(uvms: UVMS, q: FloatArray, v: FloatArray,
                                      tau: FloatArray, dt: float) -> StepDerivatives:
     """:func:`rkmk4_step_derivatives` in Python: the specification of the compiled one.
 
-    Args:
-        uvms: The system.
-        q: Configuration (nq,).
-        v: Velocity (nv,) [m/s, rad/s].
-        tau: Generalized force (nv,) [N, N m], held over the step.
-        dt: Step [s].
-
-    Returns:
-        :class:`StepDerivatives` with ``B = d x_next / d tau`` (2 nv, nv).
-
-    Raises:
-        StateError: for q, v or tau of the wrong size or not finite.
-        SimulationError: for a dt that is not a finite positive number, or a stage
-            that turns the vehicle by MAX_STAGE_ROTATION or more.
+    The same arguments, result and errors (the chain rule of the module docstring,
+    with Pinocchio's Python ``integrate``/``dIntegrate`` and the series of
+    :func:`tangent_derivatives`).
     """
     model = uvms.model
     nv = uvms.nv
