@@ -40,7 +40,6 @@ carries the trajectory computed so far (``error.trajectory``). Ctrl-C raises
 
 from __future__ import annotations
 
-import hashlib
 import inspect
 import math
 from collections.abc import Callable
@@ -70,7 +69,7 @@ from uvms_pin.sim.recording import SampleRecorder
 from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.sensors import SensorConfig
 from uvms_pin.sim.simulator import Simulator
-from uvms_pin.sim.trajectory import Trajectory
+from uvms_pin.sim.trajectory import Trajectory, trajectory_meta
 from uvms_pin.system import UVMS
 
 __all__ = ["simulate", "SimulationInterrupted", "METHODS", "trajectory_meta"]
@@ -83,32 +82,6 @@ _CHUNK = 2000  # longest run of compiled steps between two returns to Python
 
 class SimulationInterrupted(SimulationError):
     """The run was interrupted (Ctrl-C); ``trajectory`` holds what was computed."""
-
-
-def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
-    """The metadata a trajectory of ``uvms`` carries (model, fluid, options)."""
-    text = uvms.description.source.text
-    hydro = uvms.hydro
-    return {
-        "model": uvms.description.robot_name,
-        "urdf_path": str(uvms.path) if uvms.path is not None else None,
-        "urdf_sha256": hashlib.sha256(text.encode()).hexdigest(),
-        "urdf_text": text,
-        "joint_names": list(uvms.joint_names),
-        "locked_joints": uvms.locked_joints,
-        "nq": uvms.nq,
-        "nv": uvms.nv,
-        "fluid": {"rho": uvms.fluid.rho, "g": uvms.fluid.g,
-                  "current": [float(x) for x in uvms.fluid.current]},
-        "hydro": {"added_mass": hydro.added_mass, "drag": hydro.drag,
-                  "buoyancy": hydro.buoyancy, "gravity": hydro.gravity,
-                  "current": hydro.current, "cuboid_drag": hydro.cuboid_drag,
-                  "drag_order": hydro.drag_order, "exact_line_drag": hydro.exact_line_drag},
-        # how the description was read (no paths: a trajectory names no file to be read)
-        "description": {"mesh_volume": uvms.description.mesh_volume,
-                        "continuous_unlimited": uvms.description.continuous_unlimited},
-        **extra,
-    }
 
 
 def _check_positive(name: str, value: float) -> float:

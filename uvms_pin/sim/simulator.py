@@ -60,7 +60,7 @@ from uvms_pin.sim.step_derivatives import (
     thrust_configuration_derivative,
     thrust_slopes,
 )
-from uvms_pin.sim.trajectory import Trajectory
+from uvms_pin.sim.trajectory import Trajectory, trajectory_meta
 from uvms_pin.system import UVMS
 from uvms_pin.urdf.thrusters import ThrusterBank
 
@@ -370,8 +370,6 @@ class Simulator:
             include_current: Append the current state (with the last held tau) when
                 it is not the last record; always when nothing was recorded.
         """
-        from uvms_pin.sim.simulate import trajectory_meta
-
         uvms = self.uvms
         with self._lock:
             records = list(self._records)

@@ -16,6 +16,7 @@ member's name, dtype, shape, values and the metadata's types are checked
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import math
@@ -23,7 +24,7 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -32,6 +33,9 @@ from uvms_pin._files import atomic_write_bytes
 from uvms_pin._npz import read_npz
 from uvms_pin.errors import ModelMismatchError, UVMSError
 
+if TYPE_CHECKING:
+    from uvms_pin.system import UVMS
+
 __all__ = [
     "TRAJECTORY_FORMAT",
     "Trajectory",
@@ -39,6 +43,7 @@ __all__ = [
     "euler_zyx",
     "tilt_angle",
     "quaternion_to_rotation",
+    "trajectory_meta",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -408,3 +413,29 @@ class Trajectory:
             potential_energy=stack("potential_energy"),
             meta=meta,
         )
+
+
+def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
+    """The metadata a trajectory of ``uvms`` carries (model, fluid, options)."""
+    text = uvms.description.source.text
+    hydro = uvms.hydro
+    return {
+        "model": uvms.description.robot_name,
+        "urdf_path": str(uvms.path) if uvms.path is not None else None,
+        "urdf_sha256": hashlib.sha256(text.encode()).hexdigest(),
+        "urdf_text": text,
+        "joint_names": list(uvms.joint_names),
+        "locked_joints": uvms.locked_joints,
+        "nq": uvms.nq,
+        "nv": uvms.nv,
+        "fluid": {"rho": uvms.fluid.rho, "g": uvms.fluid.g,
+                  "current": [float(x) for x in uvms.fluid.current]},
+        "hydro": {"added_mass": hydro.added_mass, "drag": hydro.drag,
+                  "buoyancy": hydro.buoyancy, "gravity": hydro.gravity,
+                  "current": hydro.current, "cuboid_drag": hydro.cuboid_drag,
+                  "drag_order": hydro.drag_order, "exact_line_drag": hydro.exact_line_drag},
+        # how the description was read (no paths: a trajectory names no file to be read)
+        "description": {"mesh_volume": uvms.description.mesh_volume,
+                        "continuous_unlimited": uvms.description.continuous_unlimited},
+        **extra,
+    }
