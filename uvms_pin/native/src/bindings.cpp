@@ -19,12 +19,12 @@
 #include <nanobind/stl/tuple.h>
 
 #define UVMS_IMPORT_NUMPY  // the one translation unit that imports NumPy's C API table
+#include "bindings_record.hpp"  // the recording methods, in this translation unit
 #include "buffer.hpp"
 #include "core.hpp"
 
 void bind_derivatives(nanobind::class_<uvms::Core>& core);  // bindings_derivatives.cpp
 void bind_allocation(nanobind::module_& m);                 // bindings_allocation.cpp
-void bind_record(nanobind::class_<uvms::Core>& core);       // bindings_record.cpp
 
 namespace nb = nanobind;
 
@@ -413,5 +413,5 @@ NB_MODULE(_core, m) {
            "B independent RK4 runs under constant generalized forces, every step recorded.");
   bind_derivatives(core);
   bind_allocation(m);
-  bind_record(core);
+  uvms_bindings::bind_record(core);
 }

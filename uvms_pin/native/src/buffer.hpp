@@ -1,4 +1,4 @@
-// The view of the compiled core's array arguments (bindings.cpp, bindings_record.cpp,
+// The view of the compiled core's array arguments (bindings.cpp with bindings_record.hpp,
 // bindings_derivatives.cpp, bindings_allocation.cpp): exactly a numpy.ndarray (no
 // subclass), float64 (or int64 / int8) in native byte order, C-contiguous, aligned (and
 // writeable for an output), of the expected shape; anything else is not ok() and the

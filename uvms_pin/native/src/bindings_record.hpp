@@ -1,7 +1,12 @@
-// The recording methods of uvms_pin.native._core.Core (record.hpp), in their own
-// translation unit. The same conventions as bindings.cpp: arguments read through NumPy's C
-// API (buffer.hpp), outputs caller-owned, a status code returned, the GIL
-// released while computing.
+// The recording methods of uvms_pin.native._core.Core (record.hpp), bound by
+// bindings.cpp, which includes this header: one translation unit with the other Core
+// methods, so that the recursions they call are instantiated and compiled once (a
+// translation unit of its own compiled them again: 2-3 minutes of g++ -O3 more on a
+// fresh install). The same conventions as bindings.cpp: arguments read through NumPy's
+// C API (buffer.hpp), outputs caller-owned, a status code returned, the GIL released
+// while computing.
+#pragma once
+
 #include <cstdint>
 #include <tuple>
 
@@ -12,14 +17,12 @@
 #include "core.hpp"
 #include "record.hpp"
 
-namespace nb = nanobind;
-using uvms::Core;
-using uvms_bindings::Buffer;
+namespace uvms_bindings {
 
-namespace {
+using uvms::Core;
 
 // The motion (times, points) as stepper.hpp reads it, or false for inconsistent sizes.
-bool read_motion(const Buffer& times, const Buffer& points, int nd, uvms::JointMotion& m) {
+inline bool read_motion(const Buffer& times, const Buffer& points, int nd, uvms::JointMotion& m) {
   const Py_ssize_t nt = times.dim(0), rows = points.dim(0);
   if (!(rows == nt || (nt >= 2 && rows == 4 * (nt - 1)) || (nt == 0 && rows == 0)))
     return false;
@@ -31,9 +34,7 @@ bool read_motion(const Buffer& times, const Buffer& points, int nd, uvms::JointM
   return true;
 }
 
-}  // namespace
-
-void bind_record(nb::class_<Core>& core) {
+inline void bind_record(nb::class_<Core>& core) {
   core.def(
       "rk4_record",
       [](Core& c, nb::handle q, nb::handle v, long step0, double h, long n_steps,
@@ -122,3 +123,5 @@ void bind_record(nb::class_<Core>& core) {
       "threads; TAU (N or 1, nv) the applied force (one row: the same for every state), or "
       "with a motion (times, points) the thrust in its first 6 columns.");
 }
+
+}  // namespace uvms_bindings
