@@ -42,7 +42,7 @@ void need(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("internal: compiled core arrays: " + what);
 }
 
-uvms::HydroModel<double> build_hydro(const pinocchio::Model& model, nb::tuple flags,
+uvms::HydroModel<double> build_hydro(const uvms::Model& model, nb::tuple flags,
                                      const DoubleArray& current, const DoubleArray& added_mass,
                                      const IntArray& has_added_mass, const DoubleArray& buoyancy,
                                      const DoubleArray& buoyancy_moment, const DoubleArray& weight,
@@ -185,7 +185,7 @@ NB_MODULE(_core, m) {
                      count(placements) == 12 * nj && count(inertias) == 10 * nj &&
                      count(armature) == static_cast<std::size_t>(nv),
                  "model sizes");
-            pinocchio::Model model =
+            uvms::Model model =
                 uvms::build_model(n_joints, parents.data(), codes.data(), axes.data(),
                                   placements.data(), inertias.data(), armature.data(), nv);
             auto hm = build_hydro(model, flags, current, added_mass, has_added_mass, buoyancy,

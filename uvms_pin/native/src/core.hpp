@@ -33,10 +33,10 @@ enum JointCode : int {
 // placement in the parent (12: rotation row-major, translation), lumped inertia (10:
 // mass, center (3), rotational inertia about the center Ixx Ixy Ixz Iyy Iyz Izz);
 // the armature (nv). Gravity is zero (the fluid's laws carry it, eq. 40.9).
-inline pin::Model build_model(int n_joints, const int* parents, const int* codes,
+inline Model build_model(int n_joints, const int* parents, const int* codes,
                               const double* axes, const double* placements,
                               const double* inertias, const double* armature, int nv_expected) {
-  pin::Model model;
+  Model model;
   for (int j = 1; j < n_joints; ++j) {
     const int parent = parents[j];
     if (parent < 0 || parent >= j) throw std::invalid_argument("joint parents out of order");
@@ -84,9 +84,9 @@ class Core {
   using Alg = Algorithms<double>;
   using WS = Workspace<double>;
 
-  Core(pin::Model model, HydroModel<double> hm) : model_(std::move(model)), hm_(std::move(hm)) {}
+  Core(Model model, HydroModel<double> hm) : model_(std::move(model)), hm_(std::move(hm)) {}
 
-  const pin::Model& model() const { return model_; }
+  const Model& model() const { return model_; }
   const HydroModel<double>& hydro() const { return hm_; }
 
   // A workspace for the duration of one call (returned to the pool on destruction).
@@ -184,7 +184,7 @@ class Core {
     free_.push_back(std::move(ws));
   }
 
-  pin::Model model_;
+  Model model_;
   HydroModel<double> hm_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<WS>> free_;

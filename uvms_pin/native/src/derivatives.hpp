@@ -72,7 +72,7 @@ struct TangentScratch {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tau, Q;  // the RNEA's outputs (not read)
   Eigen::LLT<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>> llt;
 
-  explicit TangentScratch(const pin::ModelTpl<Scalar>& model) {
+  explicit TangentScratch(const ModelT<Scalar>& model) {
     const auto n = static_cast<std::size_t>(model.njoints);
     for (auto& l : lin) l.resize(n);
     nu_J.assign(n, Motion::Zero());
@@ -126,8 +126,8 @@ template <typename Scalar>
 struct Derivatives {
   using T = Types<Scalar>;
   using Alg = Algorithms<Scalar>;
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   using Motion = pin::MotionTpl<Scalar, 0>;
   using Force = pin::ForceTpl<Scalar, 0>;
   using Mat63 = typename JacobianTypes<Scalar>::Mat63;

@@ -33,7 +33,7 @@ namespace uvms {
 // thrust in its first 6 entries. `a` (nv): read when `known`, else computed.
 // Outputs: tau (nv), Q4 (4 x nv, row-major: added mass, drag, buoyancy, gravity, the
 // applied sign), kinetic [J], potential [J]. Returns a Status.
-inline int record_sample(const pin::Model& model, const HydroModel<double>& hm,
+inline int record_sample(const Model& model, const HydroModel<double>& hm,
                          Workspace<double>& ws, const JointMotion& motion, double t,
                          const double* q, const double* v, const double* tau_in, bool known,
                          double* a, double* tau, double* Q4, double& kinetic,
@@ -67,7 +67,7 @@ inline int record_sample(const pin::Model& model, const HydroModel<double>& hm,
     for (int k = 6; k < nv; ++k) tau[k] = tau_rnea[k];
   }
   // the energies from the RNEA's forward pass: twists v_i, momenta h_i = I_i v_i, oMi
-  const pin::DataTpl<double>& data = ws.data;
+  const DataT<double>& data = ws.data;
   double twice_kinetic = 0.0, pot = 0.0;
   for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i) {
     const auto vi = data.v[i].toVector();
@@ -99,7 +99,7 @@ inline int rk4_record(Core& core, double* q, double* v, long step0, double h, lo
                       long cap, double* Qs, double* Vs, double* As, std::int8_t* known,
                       long& done, long& recorded) {
   Core::Lease ws(core);
-  const pin::Model& model = core.model();
+  const Model& model = core.model();
   const int nq = model.nq, nv = model.nv, nd = nv - 6;
   Stepper stepper(model, core.hydro(), *ws, motion, tau, thrust);
   stepper.limits = limits;

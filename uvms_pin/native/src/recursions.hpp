@@ -25,6 +25,7 @@
 #include <pinocchio/multibody/model.hpp>
 #include <pinocchio/multibody/visitor.hpp>
 
+#include "joint_collection.hpp"
 #include "laws.hpp"
 
 namespace uvms {
@@ -53,8 +54,8 @@ struct TangentScratch;  // derivatives.hpp
 template <typename Scalar>
 struct Workspace {
   using T = Types<Scalar>;
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   Data data;
   std::vector<typename T::Vec6> term[5];  // per-term wrenches (terms passes only)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> prescribed;  // hybrid: the given accelerations
@@ -158,8 +159,8 @@ template <typename Scalar, bool WithAcceleration, typename ConfigVector, typenam
 struct ForwardStep
     : public pin::fusion::JointUnaryVisitorBase<
           ForwardStep<Scalar, WithAcceleration, ConfigVector, TangentVector>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&, const HydroModel<Scalar>&,
                                 Workspace<Scalar>&, const ConfigVector&, const TangentVector&,
                                 const TangentVector&>
@@ -225,8 +226,8 @@ inline bool positive_definite(const JointData& jdata) {
 // ABA backward pass (Pinocchio's local convention, with I + M_A and the fluid's bias).
 template <typename Scalar>
 struct AbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<AbaBackwardStep<Scalar>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&, bool&> ArgsType;
 
   template <typename JointModel>
@@ -253,8 +254,8 @@ struct AbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<AbaBackwardSt
 // ABA second forward pass: the accelerations.
 template <typename Scalar>
 struct AbaForwardStep2 : public pin::fusion::JointUnaryVisitorBase<AbaForwardStep2<Scalar>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&> ArgsType;
 
   template <typename JointModel>
@@ -275,8 +276,8 @@ struct AbaForwardStep2 : public pin::fusion::JointUnaryVisitorBase<AbaForwardSte
 // too when kept (Q_t = S^T of each, accumulated the same way).
 template <typename Scalar>
 struct RneaBackwardStep : public pin::fusion::JointUnaryVisitorBase<RneaBackwardStep<Scalar>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   using MatQ = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   typedef boost::fusion::vector<const Model&, Data&, Workspace<Scalar>&, MatQ&> ArgsType;
 
@@ -307,8 +308,8 @@ struct RneaBackwardStep : public pin::fusion::JointUnaryVisitorBase<RneaBackward
 template <typename Scalar, typename TangentVector>
 struct HybridBackwardStep
     : public pin::fusion::JointUnaryVisitorBase<HybridBackwardStep<Scalar, TangentVector>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&, const TangentVector&, bool&> ArgsType;
 
   template <typename JointModel>
@@ -339,8 +340,8 @@ struct HybridBackwardStep
 template <typename Scalar, typename TangentVector>
 struct HybridForwardStep
     : public pin::fusion::JointUnaryVisitorBase<HybridForwardStep<Scalar, TangentVector>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&, const TangentVector&> ArgsType;
 
   template <typename JointModel>
@@ -375,8 +376,8 @@ struct HybridForwardStep
 template <typename Scalar, typename ConfigVector>
 struct CrbaForwardStep
     : public pin::fusion::JointUnaryVisitorBase<CrbaForwardStep<Scalar, ConfigVector>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&, const HydroModel<Scalar>&,
                                 const ConfigVector&, const bool&, const bool&>
       ArgsType;
@@ -402,8 +403,8 @@ struct CrbaForwardStep
 
 template <typename Scalar>
 struct CrbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<CrbaBackwardStep<Scalar>> {
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   typedef boost::fusion::vector<const Model&, Data&> ArgsType;
 
   template <typename JointModel>
@@ -432,8 +433,8 @@ struct CrbaBackwardStep : public pin::fusion::JointUnaryVisitorBase<CrbaBackward
 template <typename Scalar>
 struct Algorithms {
   using T = Types<Scalar>;
-  using Model = pin::ModelTpl<Scalar>;
-  using Data = pin::DataTpl<Scalar>;
+  using Model = ModelT<Scalar>;
+  using Data = DataT<Scalar>;
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using ConstMap = Eigen::Map<const VectorX>;
   using MatQ = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

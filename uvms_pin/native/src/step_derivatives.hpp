@@ -85,7 +85,7 @@ struct StepDerivatives {
   }
 
   // One step of size h from (q, v) with tau held: q_next, v_next and D (2 nv, 3 nv).
-  static int rkmk4(const pin::Model& model, const HydroModel<double>& hm, Workspace<double>& ws,
+  static int rkmk4(const Model& model, const HydroModel<double>& hm, Workspace<double>& ws,
                    const double* q_data, const double* v_data, const double* tau, double h,
                    const double* c, double* q_next, double* v_next, double* D_data) {
     using Deriv = Derivatives<double>;

@@ -100,7 +100,7 @@ struct JointLimits {
 struct Stepper {
   using Alg = Algorithms<double>;
   using VectorX = Eigen::VectorXd;
-  const pin::Model& model;
+  const Model& model;
   const HydroModel<double>& hm;
   Workspace<double>& ws;
   const JointMotion& motion;
@@ -110,7 +110,7 @@ struct Stepper {
   JointLimits limits;
   Eigen::MatrixXd M;
 
-  Stepper(const pin::Model& m, const HydroModel<double>& h, Workspace<double>& w,
+  Stepper(const Model& m, const HydroModel<double>& h, Workspace<double>& w,
           const JointMotion& mo, const double* tau_, const double* thrust_)
       : model(m), hm(h), ws(w), motion(mo), tau(tau_), thrust(thrust_) {
     const int nq = m.nq, nv = m.nv, nd = nv - 6;
