@@ -20,6 +20,7 @@
 
 #define UVMS_IMPORT_NUMPY  // the one translation unit that imports NumPy's C API table
 #include "bindings_record.hpp"  // the recording methods, in this translation unit
+#include "bindings_stepper.hpp"
 #include "buffer.hpp"
 #include "core.hpp"
 
@@ -31,6 +32,8 @@ namespace nb = nanobind;
 namespace {
 
 using uvms_bindings::Buffer;
+using uvms_bindings::read_limits;
+using uvms_bindings::read_motion;
 using uvms_bindings::g_ndarray_type;
 
 using DoubleArray = nb::ndarray<const double, nb::c_contig, nb::device::cpu>;
@@ -135,16 +138,6 @@ uvms::HydroModel<double> build_hydro(const uvms::Model& model, nb::tuple flags,
     hm.joints[static_cast<std::size_t>(j)].damping.push_back(d);
   }
   return hm;
-}
-
-uvms::JointMotion motion_of(const Buffer& times, const Buffer& points, int nd) {
-  uvms::JointMotion m;
-  m.times = times.data();
-  m.points = points.data();
-  m.n_times = static_cast<int>(times.dim(0));
-  m.n_rows = static_cast<int>(points.dim(0));
-  m.nd = nd;
-  return m;
 }
 
 using uvms::Core;
@@ -323,29 +316,15 @@ NB_MODULE(_core, m) {
               nb::handle tau, nb::handle thrust, nb::handle times, nb::handle points,
               double max_speed, nb::handle lower, nb::handle upper, nb::handle events,
               int limit_mode) -> std::tuple<int, long> {
-             const Py_ssize_t nq = c.model().nq, nv = c.model().nv;
+             const Py_ssize_t nq = c.model().nq, nv = c.model().nv, nd = nv - 6;
              Buffer Bq(q, {nq}, true), Bv(v, {nv}, true), Bt(tau, {nv}, false),
-                 Bh(thrust, {6}, false), Bti(times, {-1}, false), Bp(points, {-1, nv - 6}, false);
-             if (!(Bq.ok() && Bv.ok() && Bt.ok() && Bh.ok() && Bti.ok() && Bp.ok()))
-               return {kBadArray, 0};
-             const Py_ssize_t nt = Bti.dim(0), rows = Bp.dim(0);
-             if (!(rows == nt || (nt >= 2 && rows == 4 * (nt - 1)) || (nt == 0 && rows == 0)))
-               return {kBadArray, 0};
-             const uvms::JointMotion motion = motion_of(Bti, Bp, static_cast<int>(nv - 6));
+                 Bh(thrust, {6}, false), Bti(times, {-1}, false), Bp(points, {-1, nd}, false);
+             uvms::JointMotion motion;
              uvms::JointLimits limits;
-             const Py_ssize_t nd = nv - 6;
-             Buffer Bl(lower, {nd}, false), Bu(upper, {nd}, false),
-                 Be(events, {n_steps, nd}, true, false, true);
-             if (limit_mode != uvms::JointLimits::kIgnore) {
-               if (!(Bl.ok() && Bu.ok() && Be.ok() && nt == 0 &&
-                     (limit_mode == uvms::JointLimits::kStop ||
-                      limit_mode == uvms::JointLimits::kError)))
-                 return {kBadArray, 0};
-               limits.lower = Bl.data();
-               limits.upper = Bu.data();
-               limits.events = Be.bytes();
-               limits.mode = limit_mode;
-             }
+             if (!(Bq.ok() && Bv.ok() && Bt.ok() && Bh.ok() && Bti.ok() && Bp.ok() &&
+                   read_motion(Bti, Bp, static_cast<int>(nd), motion) &&
+                   read_limits(lower, upper, events, n_steps, nd, limit_mode, motion, limits)))
+               return {kBadArray, 0};
              long done = 0;
              nb::gil_scoped_release release;
              const int status = c.rk4_run(Bq.data(), Bv.data(), step0, h, n_steps, Bt.data(),

@@ -13,6 +13,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/tuple.h>
 
+#include "bindings_stepper.hpp"
 #include "buffer.hpp"
 #include "core.hpp"
 #include "record.hpp"
@@ -20,19 +21,6 @@
 namespace uvms_bindings {
 
 using uvms::Core;
-
-// The motion (times, points) as stepper.hpp reads it, or false for inconsistent sizes.
-inline bool read_motion(const Buffer& times, const Buffer& points, int nd, uvms::JointMotion& m) {
-  const Py_ssize_t nt = times.dim(0), rows = points.dim(0);
-  if (!(rows == nt || (nt >= 2 && rows == 4 * (nt - 1)) || (nt == 0 && rows == 0)))
-    return false;
-  m.times = times.data();
-  m.points = points.data();
-  m.n_times = static_cast<int>(nt);
-  m.n_rows = static_cast<int>(rows);
-  m.nd = nd;
-  return true;
-}
 
 inline void bind_record(nb::class_<Core>& core) {
   core.def(
@@ -53,21 +41,10 @@ inline void bind_record(nb::class_<Core>& core) {
         Buffer BV(Vs, {cap, nv}, true), BA(As, {cap, nv}, true),
             Bk(known, {cap}, true, false, true);
         uvms::JointMotion motion;
-        if (!(BV.ok() && BA.ok() && Bk.ok() && read_motion(Bti, Bp, static_cast<int>(nd), motion)))
-          return {uvms::kBadArray, 0, 0};
         uvms::JointLimits limits;
-        Buffer Bl(lower, {nd}, false), Bu(upper, {nd}, false),
-            Be(events, {n_steps, nd}, true, false, true);
-        if (limit_mode != uvms::JointLimits::kIgnore) {
-          if (!(Bl.ok() && Bu.ok() && Be.ok() && motion.empty() &&
-                (limit_mode == uvms::JointLimits::kStop ||
-                 limit_mode == uvms::JointLimits::kError)))
-            return {uvms::kBadArray, 0, 0};
-          limits.lower = Bl.data();
-          limits.upper = Bu.data();
-          limits.events = Be.bytes();
-          limits.mode = limit_mode;
-        }
+        if (!(BV.ok() && BA.ok() && Bk.ok() && read_motion(Bti, Bp, static_cast<int>(nd), motion) &&
+              read_limits(lower, upper, events, n_steps, nd, limit_mode, motion, limits)))
+          return {uvms::kBadArray, 0, 0};
         long done = 0, recorded = 0;
         nb::gil_scoped_release release;
         const int status = uvms::rk4_record(c, Bq.data(), Bv.data(), step0, h, n_steps,

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <initializer_list>
 
 #include <nanobind/nanobind.h>
@@ -56,7 +55,6 @@ class Buffer {
       if (d >= 0 && shape[k] != d) return;
       ++k;
     }
-    ndim_ = PyArray_NDIM(a);
     shape_ = shape;
     data_ = PyArray_DATA(a);
     ok_ = true;
@@ -72,7 +70,6 @@ class Buffer {
  private:
   void* data_ = nullptr;
   const npy_intp* shape_ = nullptr;
-  int ndim_ = 0;
   bool ok_ = false;
 };
 
