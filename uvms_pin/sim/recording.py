@@ -39,13 +39,26 @@ from uvms_pin.native import OK
 from uvms_pin.sim.trajectory import Trajectory
 from uvms_pin.system import UVMS
 
-__all__ = ["SampleRecorder", "SampleFallback"]
+__all__ = ["SampleRecorder", "SampleFallback", "single_sample"]
 
 FloatArray = NDArray[np.float64]
 SampleFallback = Callable[[float, FloatArray, FloatArray, FloatArray], Mapping[str, Any]]
 """``(t, q, v, tau) -> sample`` by the single calls (keys of :meth:`SampleRecorder.arrays`)."""
 
 _FIELDS = ("t", "q", "v", "a", "tau", "kinetic_energy", "potential_energy")
+
+
+def single_sample(uvms: UVMS, t: float, q: FloatArray, v: FloatArray, a: FloatArray,
+                  tau: FloatArray) -> dict[str, Any]:
+    """The sample at (t, q, v) by the single calls of ``uvms``, a and tau given.
+
+    The per-term forces and both energies, under the keys of
+    :meth:`SampleRecorder.arrays` (the forces as one mapping).
+    """
+    return {"t": t, "q": q, "v": v, "a": a, "tau": tau,
+            "forces": uvms.hydro_generalized_forces(q, v, a),
+            "kinetic_energy": uvms.kinetic_energy(q, v),
+            "potential_energy": uvms.potential_energy(q)}
 
 
 class SampleRecorder:

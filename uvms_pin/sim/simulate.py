@@ -65,7 +65,7 @@ from uvms_pin.sim.joint_limits import (
     stop_at_limits,
 )
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
-from uvms_pin.sim.recording import SampleRecorder
+from uvms_pin.sim.recording import SampleRecorder, single_sample
 from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.sensors import SensorConfig
 from uvms_pin.sim.simulator import Simulator
@@ -228,12 +228,7 @@ class _Run:
         q, v = self.constrain(t, q, v)
         self.check(t, q, v)
         a, tau = self.evaluate(t, q, v)
-        forces = self.uvms.hydro_generalized_forces(q, v, a)
-        return {
-            "t": t, "q": q, "v": v, "a": a, "tau": tau, "forces": forces,
-            "kinetic_energy": self.uvms.kinetic_energy(q, v),
-            "potential_energy": self.uvms.potential_energy(q),
-        }
+        return single_sample(self.uvms, t, q, v, a, tau)
 
     def record(self, t: float, q: FloatArray, v: FloatArray) -> None:
         """Store the sample at (t, q, v) (:meth:`sample`)."""

@@ -52,7 +52,7 @@ from uvms_pin.sim.joint_limits import (
     limit_error,
     stop_at_limits,
 )
-from uvms_pin.sim.recording import SampleFallback, SampleRecorder
+from uvms_pin.sim.recording import SampleFallback, SampleRecorder, single_sample
 from uvms_pin.sim.sensors import SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.step_derivatives import (
     StepDerivatives,
@@ -391,10 +391,6 @@ def _sample(uvms: UVMS) -> SampleFallback:
     """The record of one state under a held tau by the single calls of ``uvms``."""
 
     def sample(t: float, q: FloatArray, v: FloatArray, tau: FloatArray) -> dict[str, Any]:
-        a = uvms.forward_dynamics(q, v, tau)
-        return {"t": t, "q": q, "v": v, "a": a, "tau": tau,
-                "forces": uvms.hydro_generalized_forces(q, v, a),
-                "kinetic_energy": uvms.kinetic_energy(q, v),
-                "potential_energy": uvms.potential_energy(q)}
+        return single_sample(uvms, t, q, v, uvms.forward_dynamics(q, v, tau), tau)
 
     return sample
