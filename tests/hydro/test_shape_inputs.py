@@ -201,14 +201,18 @@ def test_mesh_sections_of_a_small_diamond_count_only_crossing_edges():
                                rtol=1e-12, atol=1e-14)
 
 
-def test_a_station_in_a_gap_of_the_mesh_has_zero_widths_on_the_axis():
+def _joined(first, second, label: str):
+    """One mesh of the triangles of two (their vertices stacked, the second's renumbered)."""
     from hydrodynamics.mesh_shape import MeshShape
 
-    left, right = _box_mesh((1.0, 0.6, 0.4), (-1.5, 0.0, 0.0)), _box_mesh((1.0, 0.6, 0.4),
-                                                                          (1.5, 0.0, 0.0))
-    two = MeshShape.from_arrays(np.vstack([left.vertices, right.vertices]),
-                                np.vstack([left.faces, right.faces + len(left.vertices)]),
-                                label="two boxes")
+    return MeshShape.from_arrays(np.vstack([first.vertices, second.vertices]),
+                                 np.vstack([first.faces, second.faces + len(first.vertices)]),
+                                 label=label)
+
+
+def test_a_station_in_a_gap_of_the_mesh_has_zero_widths_on_the_axis():
+    two = _joined(_box_mesh((1.0, 0.6, 0.4), (-1.5, 0.0, 0.0)),
+                  _box_mesh((1.0, 0.6, 0.4), (1.5, 0.0, 0.0)), "two boxes")
     section = two.sections(3)  # the middle station at the centroid, in the gap
     assert section.s[1] == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_array_equal(section.widths[1], [0.0, 0.0])
@@ -270,13 +274,9 @@ def test_mesh_drag_of_a_body_whose_sections_turn_meets_each_sections_own_width()
     # z-extents (0.2 then 0.4 over 1 m each), one along z the y-extents (0.6 then 0.2):
     # exact with an even number of stations (as many in each half, symmetric weights)
     from hydrodynamics.drag import shape_strips, strip_forces
-    from hydrodynamics.mesh_shape import MeshShape
 
-    first, second = _box_mesh((1.0, 0.6, 0.2), (-0.5, 0.0, 0.0)), _box_mesh((1.0, 0.2, 0.4),
-                                                                            (0.5, 0.0, 0.0))
-    turn = MeshShape.from_arrays(np.vstack([first.vertices, second.vertices]),
-                                 np.vstack([first.faces, second.faces + len(first.vertices)]),
-                                 label="turn")
+    turn = _joined(_box_mesh((1.0, 0.6, 0.2), (-0.5, 0.0, 0.0)),
+                   _box_mesh((1.0, 0.2, 0.4), (0.5, 0.0, 0.0)), "turn")
     np.testing.assert_allclose(np.abs(turn.principal_axes_S), np.eye(3), atol=1e-12)
     rho, cd, speed = 1000.0, 1.2, 0.7
     strips = shape_strips(turn, np.eye(3), np.zeros(3), rho=rho, drag_coefficient=cd, order=4)
