@@ -47,6 +47,7 @@ if TYPE_CHECKING:
 __all__ = [
     "EXIT_OK",
     "EXIT_USAGE",
+    "EXIT_ERROR",
     "EXIT_INTERNAL",
     "EXIT_INTERRUPTED",
     "CommandParser",
@@ -58,6 +59,8 @@ __all__ = [
 EXIT_OK = 0
 EXIT_USAGE = 2
 """Bad input: an argument, a file, or a project error while the command ran."""
+EXIT_ERROR = EXIT_USAGE
+"""A project error while the command ran (a file's content, a diverging run)."""
 EXIT_INTERNAL = 3
 """An exception that is not a project error: a bug (the traceback goes to a file)."""
 EXIT_INTERRUPTED = 130
@@ -577,7 +580,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             return handler(args)
     except (UVMSError, HydrodynamicsError) as exc:
         print(f"{command}: error: {_one_line(exc)}", file=sys.stderr)
-        return EXIT_USAGE
+        return EXIT_USAGE if isinstance(exc, UsageError) else EXIT_ERROR
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
