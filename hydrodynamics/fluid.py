@@ -22,29 +22,57 @@ SEAWATER_DENSITY = 1025.0
 STANDARD_GRAVITY_PAPER = 9.8
 """Gravitational acceleration [m/s^2], paper Table 40.2."""
 
+FIELDS = ("rho", "g", "current")
+"""The values of a fluid, in the constructor's order."""
+
 
 @dataclass(frozen=True)
 class Fluid:
     """Fluid properties.
+
+    A value left out is filled with its default here, and remembered as not given
+    (:attr:`given`): a model loaded with ``Fluid(current=(0.2, 0, 0))`` keeps the
+    density and gravity of its description (``uvms_pin.fluid_choice``), while the
+    numpy laws read the defaults.
 
     Attributes:
         rho: Density in [kg/m^3], > 0. Default: seawater, Table 40.2.
         g: Magnitude of gravity in [m/s^2], >= 0, acting along -z of W. Default 9.8
             (Table 40.2).
         current: Current velocity v_c_W, shape (3,), in [m/s], world frame. Constant
-            and irrotational (section 40.3.1).
+            and irrotational (section 40.3.1). Default: still water.
+        given: The names of the fields given to the constructor (not compared).
     """
 
-    rho: float = SEAWATER_DENSITY
-    g: float = STANDARD_GRAVITY_PAPER
-    current: NDArray[np.float64] | ArrayLike = field(default=(0.0, 0.0, 0.0))
+    rho: float | None = None
+    g: float | None = None
+    current: NDArray[np.float64] | ArrayLike | None = None
+    given: frozenset[str] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "rho", positive("rho (fluid density)", self.rho, "Fluid: "))
-        object.__setattr__(self, "g", non_negative("g (gravity)", self.g, "Fluid: "))
+        given = frozenset(name for name in FIELDS if getattr(self, name) is not None)
+        object.__setattr__(self, "given", given)
+        rho = SEAWATER_DENSITY if self.rho is None else self.rho
+        g = STANDARD_GRAVITY_PAPER if self.g is None else self.g
+        current = (0.0, 0.0, 0.0) if self.current is None else self.current
+        object.__setattr__(self, "rho", positive("rho (fluid density)", rho, "Fluid: "))
+        object.__setattr__(self, "g", non_negative("g (gravity)", g, "Fluid: "))
         object.__setattr__(
-            self, "current", finite_vector("current (v_c_W)", self.current, 3, "Fluid: ")
+            self, "current", finite_vector("current (v_c_W)", current, 3, "Fluid: ")
         )
+
+    def over(self, base: Fluid) -> Fluid:
+        """The fluid with this one's given values and ``base``'s for the others.
+
+        Args:
+            base: Where the values not given here come from (e.g. a description's).
+
+        Returns:
+            A fluid whose :attr:`given` is the union of both.
+        """
+        values = {name: getattr(self if name in self.given else base, name)
+                  for name in FIELDS if name in self.given | base.given}
+        return Fluid(**values)
 
     @property
     def gravity_W(self) -> NDArray[np.float64]:
@@ -52,8 +80,8 @@ class Fluid:
         return np.array([0.0, 0.0, -self.g])
 
     def with_current(self, current: ArrayLike) -> Fluid:
-        """Return a copy with another current [m/s] (world frame)."""
-        return Fluid(rho=self.rho, g=self.g, current=current)
+        """Return a copy with another current [m/s] (world frame), the others as given."""
+        return Fluid(current=current).over(self)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Fluid):

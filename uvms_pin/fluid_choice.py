@@ -1,12 +1,14 @@
 """Which fluid a model is simulated in, and where each of its values came from.
 
 Order of precedence, per value (density, gravity, current): what the user gives
-(the ``fluid`` argument, or ``--rho``/``--fresh-water``/``--g``/``--current`` on the
-command line), then what the URDF's simulator plugin blocks give (UUV Simulator's
-``<fluid_density>``, gz-sim's ``<uniform_fluid_density>``/``<water_density>`` and
-``<default_current>``, :mod:`uvms_pin.urdf.hydro_sources`), then this project's
-defaults (:class:`hydrodynamics.Fluid`: seawater 1025 kg/m^3 and g = 9.8 m/s^2 from
-the paper's Table 40.2, no current). Both the Pinocchio path and the Kane path use
+(the values given to the ``fluid`` argument's :class:`hydrodynamics.Fluid`, whose
+:attr:`~hydrodynamics.Fluid.given` names them, or ``--rho``/``--fresh-water``/
+``--g``/``--current`` on the command line), then what the URDF's simulator plugin
+blocks give (UUV Simulator's ``<fluid_density>``, gz-sim's
+``<uniform_fluid_density>``/``<water_density>`` and ``<default_current>``,
+:mod:`uvms_pin.urdf.hydro_sources`), then this project's defaults
+(:class:`hydrodynamics.Fluid`: seawater 1025 kg/m^3 and g = 9.8 m/s^2 from the
+paper's Table 40.2, no current). Both the Pinocchio path and the Kane path use
 it, so they simulate the same fluid.
 """
 
@@ -21,7 +23,7 @@ from hydrodynamics import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid, Hydro
 from uvms_pin.errors import UVMSError
 from uvms_pin.urdf.hydro_sources import FileFluid
 
-__all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid"]
+__all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid", "fluid_over_file"]
 
 FRESH_WATER_DENSITY = 997.0
 """Density of fresh water at 25 degC [kg/m^3] (997.05, CRC Handbook of Chemistry and
@@ -100,3 +102,24 @@ def choose_fluid(
     except HydrodynamicsError as exc:
         raise FluidError(str(exc)) from exc
     return FluidChoice(fluid, rho_source, g_source, current_source)
+
+
+def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidChoice:
+    """The fluid of a model: the values given in ``fluid``, the file's for the others.
+
+    ``Fluid(current=(0.2, 0, 0))`` on a fresh-water description keeps its 997 kg/m^3;
+    ``Fluid()`` (nothing given) is the description's fluid.
+
+    Args:
+        fluid: What the user gave (None: nothing).
+        file_fluid: What the URDF's plugin blocks give (None: nothing).
+
+    Returns:
+        The fluid and where each value came from.
+    """
+    given = frozenset() if fluid is None else fluid.given
+    return choose_fluid(file_fluid,
+                        rho=fluid.rho if "rho" in given else None,  # type: ignore[union-attr]
+                        g=fluid.g if "g" in given else None,  # type: ignore[union-attr]
+                        current_W=fluid.current if "current" in given  # type: ignore[union-attr]
+                        else None)

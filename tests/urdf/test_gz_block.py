@@ -125,8 +125,11 @@ def test_default_current_and_default_density():
     uvms = UVMS.from_urdf_text(text)
     np.testing.assert_array_equal(uvms.fluid.current, [0.1, -0.2, 0.0])
     assert uvms.fluid.rho == 1000.0  # Buoyancy.cc:540-546
-    given = UVMS.from_urdf_text(text, fluid=Fluid(rho=1025.0))
-    np.testing.assert_array_equal(given.fluid.current, [0.0, 0.0, 0.0])
+    given = UVMS.from_urdf_text(text, fluid=Fluid(rho=1025.0))  # the file's current stays
+    assert given.fluid.rho == 1025.0
+    np.testing.assert_array_equal(given.fluid.current, [0.1, -0.2, 0.0])
+    still = UVMS.from_urdf_text(text, fluid=Fluid(current=(0, 0, 0)))
+    np.testing.assert_array_equal(still.fluid.current, [0.0, 0.0, 0.0])
 
 
 def test_off_diagonal_added_mass_warns_about_gz_coriolis():
