@@ -103,6 +103,8 @@ def as_float_array(name: str, value: ArrayLike, what: str = "an array of real nu
     """
     if type(value) is _ndarray:
         src: np.ndarray = value  # type: ignore[assignment]
+    elif value is None:
+        raise StateError(f"{name} must be {what}, got None")
     elif isinstance(value, np.ma.MaskedArray) and np.ma.is_masked(value):
         raise StateError(f"{name} is a masked array with masked entries; numpy would drop "
                          "the mask: pass the values to use (e.g. value.filled(...))")
@@ -140,10 +142,9 @@ def as_float_array(name: str, value: ArrayLike, what: str = "an array of real nu
 def _slow_vector(name: str, value: ArrayLike, size: int) -> NDArray[np.float64]:
     arr = as_float_array(name, value, f"an array of {size} numbers")
     if arr.shape != (size,):
-        if arr.size == size and arr.ndim == 2 and 1 in arr.shape:
-            arr = arr.reshape(size)
-        else:
-            raise StateError(f"{name} must have shape ({size},), got {arr.shape}")
+        hint = (f" (a {'row' if arr.shape[0] == 1 else 'column'}: pass a 1-D array, e.g. "
+                f"np.ravel({name}))" if arr.size == size and arr.ndim == 2 else "")
+        raise StateError(f"{name} must have shape ({size},), got {arr.shape}{hint}")
     if not np.all(np.isfinite(arr)):
         bad = np.flatnonzero(~np.isfinite(arr)).tolist()
         raise StateError(f"{name} has non-finite entries at indices {bad}: {arr[bad].tolist()}")

@@ -3,7 +3,8 @@
 ``--package-path NAME=DIR`` (repeatable) gives the folder of a package named by
 ``package://NAME/...`` mesh paths and ``$(find NAME)``; ``--mesh-volume hull`` takes the
 convex hull of collision meshes that are not closed; ``--arg name:=value`` sets an
-argument of a ``.xacro`` input (docs/urdf.md).
+argument of a ``.xacro`` input (docs/urdf.md); ``--allow-massless`` accepts a body in the
+water without mass (:mod:`uvms_pin.urdf.massless`).
 """
 
 from __future__ import annotations
@@ -55,10 +56,14 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--continuous-unlimited", action="store_true",
                         help="read a revolute joint without <limit> as continuous (urdfdom "
                              "refuses it)")
+    parser.add_argument("--allow-massless", action="store_true",
+                        help="accept a body with a shape in the water and no mass (a link "
+                             "without <inertial>): it gets buoyancy and added mass, no weight")
 
 
 def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
     """The description keywords of ``from_urdf`` (package paths, meshes, xacro, limits)."""
     return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume,
             "xacro_args": dict(args.xacro_arg),
-            "continuous_unlimited": args.continuous_unlimited}
+            "continuous_unlimited": args.continuous_unlimited,
+            "allow_massless": args.allow_massless}

@@ -51,7 +51,7 @@ from uvms_pin.dynamics.fossen import FossenMatrices
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError, UVMSError
-from uvms_pin.fluid_choice import choose_fluid
+from uvms_pin.fluid_choice import fluid_over_file
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
 from uvms_pin.native import NOT_FINITE, NOT_POSITIVE_DEFINITE
 from uvms_pin.urdf import (
@@ -63,6 +63,7 @@ from uvms_pin.urdf import (
     read_urdf,
     resolve_locked_joints,
 )
+from uvms_pin.urdf.massless import check_massless_bodies
 from uvms_pin.urdf.thrusters import ThrusterSpec
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
@@ -151,8 +152,11 @@ class UVMS:
         bodies: BodyTable,
         fluid: Fluid,
         hydro: HydroOptions,
+        fluid_sources: Mapping[str, str] | None = None,
     ):
         self._description = description
+        self._fluid_sources = dict(fluid_sources or dict.fromkeys(("rho", "g", "current"),
+                                                                  "given"))
         self._build = build
         self._model = build.model
         self._local = threading.local()  # per thread: the Pinocchio data
@@ -184,15 +188,19 @@ class UVMS:
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
         continuous_unlimited: bool = False,
+        allow_massless: bool = False,
     ) -> UVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS
                 (``urdf/uvms_five_function.urdf``).
-            fluid: Fluid; default: the density and current of the URDF's simulator
-                plugin blocks where it has them (:mod:`uvms_pin.fluid_choice`), else
-                ``Fluid(rho=1025.0, g=9.8, current=(0, 0, 0))``.
+            fluid: Fluid; each value given (``Fluid(current=...)`` gives only the
+                current) replaces the description's; the others are the density and
+                current of the URDF's simulator plugin blocks where it has them
+                (:mod:`uvms_pin.fluid_choice`), else ``Fluid()``'s defaults (rho
+                1025 kg/m^3, g 9.8 m/s^2, no current). :attr:`fluid_sources` says
+                where each value came from.
             hydro: Environment terms; default all on.
             locked_joints: Joints to lock (Pinocchio reduced model). None locks
                 :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them (the claw of
@@ -206,6 +214,9 @@ class UVMS:
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
             continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
                 (urdfdom refuses it; ``--continuous-unlimited``).
+            allow_massless: Accept a body with a shape in the water and no mass (a
+                link without ``<inertial>``): it gets buoyancy and added mass and no
+                weight (:mod:`uvms_pin.urdf.massless`; ``--allow-massless``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
@@ -213,7 +224,8 @@ class UVMS:
         """
         source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
         return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
-                                package_paths, mesh_volume, continuous_unlimited)
+                                package_paths, mesh_volume, continuous_unlimited,
+                                allow_massless=allow_massless)
 
     @classmethod
     def from_urdf_text(
@@ -228,6 +240,7 @@ class UVMS:
         mesh_volume: str = "mesh",
         continuous_unlimited: bool = False,
         mesh_dirs: Sequence[str | Path] = (),
+        allow_massless: bool = False,
     ) -> UVMS:
         """Like :meth:`from_urdf`, from URDF text instead of a file (same checks).
 
@@ -235,7 +248,7 @@ class UVMS:
         """
         return cls._from_source(parse_urdf_text(text), fluid, hydro, locked_joints,
                                 lock_positions, package_paths, mesh_volume,
-                                continuous_unlimited, mesh_dirs)
+                                continuous_unlimited, mesh_dirs, allow_massless=allow_massless)
 
     @classmethod
     def _from_source(
@@ -249,19 +262,21 @@ class UVMS:
         mesh_volume: str = "mesh",
         continuous_unlimited: bool = False,
         mesh_dirs: Sequence[str | Path] = (),
+        *,
+        allow_massless: bool = False,
     ) -> UVMS:
         description = parse_description(source, package_paths=package_paths,
                                         mesh_volume=mesh_volume,
                                         continuous_unlimited=continuous_unlimited,
                                         mesh_dirs=mesh_dirs)
-        if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
-            fluid = choose_fluid(description.hydro_parameters.fluid).fluid
-        fluid, hydro = resolve_environment(fluid, hydro)
+        # the values given, the URDF's plugin blocks' for the others, else the defaults
+        fluid, hydro = resolve_environment(fluid, hydro)  # type checks; None: nothing given
+        choice = fluid_over_file(fluid, description.hydro_parameters.fluid)
+        fluid, hydro = resolve_environment(choice.fluid, hydro)
+        locked = resolve_locked_joints(description, locked_joints, lock_positions)
+        check_massless_bodies(description, locked, allow_massless=allow_massless)
         build = build_pinocchio_model(
-            description,
-            gravity=fluid.g if hydro.gravity else 0.0,
-            locked_joints=resolve_locked_joints(description, locked_joints, lock_positions),
-        )
+            description, gravity=fluid.g if hydro.gravity else 0.0, locked_joints=locked)
         bodies = build_body_table(
             description,
             build.model,
@@ -270,12 +285,22 @@ class UVMS:
             cuboid_method=hydro.cuboid_drag,
             exact_lines=hydro.exact_line_drag,
         )
-        return cls(description, build, bodies, fluid, hydro)
+        sources = {"rho": choice.rho_source, "g": choice.g_source,
+                   "current": choice.current_source}
+        return cls(description, build, bodies, fluid, hydro, sources)
 
     def with_options(
         self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None
     ) -> UVMS:
-        """The same system with another fluid and/or other hydrodynamic options."""
+        """The same system with another fluid and/or other hydrodynamic options.
+
+        The values of ``fluid`` that were given replace this system's; the others stay.
+        """
+        sources = dict(self._fluid_sources)
+        if fluid is not None:
+            sources.update(dict.fromkeys(fluid.given, "given"))
+            fluid = fluid.over(Fluid(rho=self._fluid.rho, g=self._fluid.g,
+                                     current=self._fluid.current))
         fluid, hydro = resolve_environment(
             self._fluid if fluid is None else fluid, self._hydro if hydro is None else hydro
         )
@@ -288,7 +313,7 @@ class UVMS:
             self._description, build.model, fluid, drag_order=hydro.drag_order,
             cuboid_method=hydro.cuboid_drag, exact_lines=hydro.exact_line_drag,
         )
-        return UVMS(self._description, build, bodies, fluid, hydro)
+        return UVMS(self._description, build, bodies, fluid, hydro, sources)
 
     # ---------------------------------------------------------------- properties
     @property
@@ -328,6 +353,15 @@ class UVMS:
     def fluid(self) -> Fluid:
         """The fluid."""
         return self._fluid
+
+    @property
+    def fluid_sources(self) -> dict[str, str]:
+        """Where each value of :attr:`fluid` came from: ``rho``, ``g``, ``current`` -> text.
+
+        ``"given"`` (the ``fluid`` argument), a plugin block of the description (e.g.
+        ``"UUV Simulator <fluid_density>"``), or a default.
+        """
+        return dict(self._fluid_sources)
 
     @property
     def hydro(self) -> HydroOptions:
@@ -436,7 +470,10 @@ class UVMS:
         R = as_vector("R_C0", R_C0, 3)
         T = as_vector("T_C0", T_C0, 3)
         n_joints = self.nv - 6
-        joints = as_float_array("joint_torques", joint_torques).reshape(-1)
+        joints = as_float_array("joint_torques", joint_torques)
+        if joints.ndim != 1:
+            raise StateError(f"joint_torques must be a 1-D array of {n_joints} torques, got "
+                             f"shape {joints.shape}")
         if joints.size != n_joints:
             raise StateError(f"joint_torques: this model has {n_joints} joints "
                              f"({', '.join(self.joint_names)}), got {joints.size} torques")
@@ -585,8 +622,11 @@ class UVMS:
         RNEA with the fluid at zero acceleration).
         """
         h = np.empty(self._nv)
-        if self._core.bias(q, v, h) == 0:  # the hot path, as in forward_dynamics
-            return h
+        try:
+            if self._core.bias(q, v, h) == 0:  # the hot path, as in forward_dynamics
+                return h
+        except TypeError:  # an argument nanobind cannot pass (None): checked below
+            pass
         return self._checked_result(self._fast.bias_unguarded(self._q(q), self._v(v)))
 
     def mass_matrix_and_bias(self, q: ArrayLike, v: ArrayLike) -> tuple[FloatArray, FloatArray]:
@@ -604,8 +644,11 @@ class UVMS:
             tau: Generalized force (nv,) [N, N m].
         """
         a = np.empty(self._nv)
-        if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core read them as they are
-            return a
+        try:
+            if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core read them as they are
+                return a
+        except TypeError:  # an argument nanobind cannot pass (None): checked below
+            pass
         # refused (an array the core cannot read, or a state to check): convert, check, again
         return self._checked_result(self._fast.forward_unguarded(self._q(q), self._v(v),
                                                                  self._v(tau, "tau")))
@@ -613,8 +656,11 @@ class UVMS:
     def inverse_dynamics(self, q: ArrayLike, v: ArrayLike, a: ArrayLike) -> FloatArray:
         """Generalized force ``tau = M a + h`` that produces acceleration ``a``, shape (nv,)."""
         tau = np.empty(self._nv)
-        if self._core.inverse(q, v, a, tau) == 0:  # the hot path, as in forward_dynamics
-            return tau
+        try:
+            if self._core.inverse(q, v, a, tau) == 0:  # the hot path, as in forward_dynamics
+                return tau
+        except TypeError:  # an argument nanobind cannot pass (None): checked below
+            pass
         return self._checked_result(self._fast.inverse_unguarded(self._q(q), self._v(v),
                                                                  self._v(a, "a")))
 

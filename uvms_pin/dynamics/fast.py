@@ -25,7 +25,10 @@ split their rows over C++ threads (``threads``; default: the machine's cores).
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -56,6 +59,23 @@ FloatArray = NDArray[np.float64]
 NOT_FINITE_MESSAGE = "model values too large for finite dynamics"
 """Start of the load-time error for a model whose sample evaluation overflows."""
 
+
+
+def _refused_when_unpassable(method: Callable[..., Any]) -> Callable[..., Any]:
+    """A core call whose argument nanobind cannot pass (None, ...) is refused: None.
+
+    nanobind raises TypeError before the core sees an argument it cannot convert
+    (``None`` for an array); the caller then converts the arguments with the API's
+    checks, which name the argument (:class:`~uvms_pin.errors.StateError`).
+    """
+    @functools.wraps(method)
+    def call(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return method(*args, **kwargs)
+        except TypeError:
+            return None
+
+    return call
 
 class FastDynamics:
     """The compiled core of one model, fluid and options, and its Python boundary.
@@ -137,6 +157,7 @@ class FastDynamics:
             raise UVMSError("the mass matrix is not positive-definite at this state")
         raise UVMSError(f"internal: compiled core status {status}")  # pragma: no cover
 
+    @_refused_when_unpassable
     def forward_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray
                           ) -> FloatArray | None:
         """``a = M^-1 (tau - h)`` by ABA, or None when the core refuses an argument."""
@@ -146,6 +167,7 @@ class FastDynamics:
             return a
         return self._result(status, a, q=q, v=v, tau=tau)  # type: ignore
 
+    @_refused_when_unpassable
     def inverse_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                           ) -> FloatArray | None:
         """``tau = M a + h`` by RNEA, or None when the core refuses an argument."""
@@ -155,12 +177,14 @@ class FastDynamics:
             return tau
         return self._result(status, tau, q=q, v=v, a=a)  # type: ignore
 
+    @_refused_when_unpassable
     def mass_matrix_unguarded(self, q: FloatArray, rigid: bool = True, added: bool = True
                               ) -> FloatArray | None:
         """``M`` by CRBA (its rigid and/or added part), or None when refused."""
         M = np.empty((self._nv, self._nv))
         return self._result(self.core.mass_matrix(q, M, rigid, added), M, q=q)  # type: ignore
 
+    @_refused_when_unpassable
     def bias_unguarded(self, q: FloatArray, v: FloatArray) -> FloatArray | None:
         """``h(q, v)`` by RNEA at zero acceleration, or None when refused."""
         h = np.empty(self._nv)
@@ -169,6 +193,7 @@ class FastDynamics:
             return h
         return self._result(status, h, q=q, v=v)  # type: ignore
 
+    @_refused_when_unpassable
     def terms_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                         ) -> tuple[FloatArray, FloatArray] | None:
         """``(tau, Q5)``: RNEA and the per-term forces at (q, v, a), or None when refused.
@@ -181,6 +206,7 @@ class FastDynamics:
         return self._result(self.core.terms(q, v, a, tau, Q), (tau, Q), q=q, v=v,  # type: ignore
                             a=a)
 
+    @_refused_when_unpassable
     def hybrid_unguarded(self, q: FloatArray, v: FloatArray, a_joints: FloatArray,
                          thrust: FloatArray) -> tuple[FloatArray, FloatArray] | None:
         """``(a, tau)`` of the partial dynamics (hybrid ABA), or None when refused."""
@@ -191,6 +217,7 @@ class FastDynamics:
                             thrust=thrust)
 
     # -------------------------------------------------------------- derivatives
+    @_refused_when_unpassable
     def forward_derivatives_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray
                                       ) -> tuple[FloatArray, FloatArray, FloatArray] | None:
         """``(da_dq, da_dv, da_dtau)`` at (q, v, tau), or None when refused.
@@ -206,6 +233,7 @@ class FastDynamics:
             return out
         return self._result(status, out, q=q, v=v, tau=tau)  # type: ignore
 
+    @_refused_when_unpassable
     def inverse_derivatives_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                                       ) -> tuple[FloatArray, FloatArray] | None:
         """``(dtau_dq, dtau_dv)`` of the RNEA at (q, v, a), or None when refused."""
@@ -216,6 +244,7 @@ class FastDynamics:
             return out
         return self._result(status, out, q=q, v=v, a=a)  # type: ignore
 
+    @_refused_when_unpassable
     def terms_derivatives_unguarded(self, q: FloatArray, v: FloatArray, a: FloatArray
                                     ) -> tuple[FloatArray, FloatArray] | None:
         """``(dQ_dq, dQ_dv)``, each (4, nv, nv), of the applied per-term forces, or None.
@@ -227,6 +256,7 @@ class FastDynamics:
         return self._result(self.core.terms_derivatives(q, v, a, *out), out,  # type: ignore
                             q=q, v=v, a=a)
 
+    @_refused_when_unpassable
     def step_derivatives_unguarded(self, q: FloatArray, v: FloatArray, tau: FloatArray,
                                    h: float, coefficients: FloatArray
                                    ) -> tuple[FloatArray, FloatArray, FloatArray] | int | None:

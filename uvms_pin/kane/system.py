@@ -32,7 +32,7 @@ from uvms_pin._arrays import as_configuration, as_vector
 from uvms_pin._finite import too_large_message
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError
-from uvms_pin.fluid_choice import choose_fluid
+from uvms_pin.fluid_choice import fluid_over_file
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -44,7 +44,8 @@ from uvms_pin.kane.inertia_forces import (
 )
 from uvms_pin.kane.partials import LinkMotion, link_motions
 from uvms_pin.kane.tree import KinematicTree, build_tree
-from uvms_pin.urdf import URDFSource, parse_description, read_urdf
+from uvms_pin.urdf import URDFSource, parse_description, read_urdf, resolve_locked_joints
+from uvms_pin.urdf.massless import check_massless_bodies
 
 __all__ = ["KaneUVMS", "KaneForces"]
 
@@ -126,14 +127,16 @@ class KaneUVMS:
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
         continuous_unlimited: bool = False,
+        allow_massless: bool = False,
     ) -> KaneUVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
         Args:
             path: URDF file; None for the bundled five-function UVMS.
-            fluid: Fluid; default: the density and current of the URDF's simulator
-                plugin blocks where it has them (:mod:`uvms_pin.fluid_choice`), else
-                ``Fluid()`` (rho 1025 kg/m^3, g 9.8 m/s^2, no current).
+            fluid: Fluid; each value given replaces the description's, the others
+                are the density and current of the URDF's simulator plugin blocks where
+                it has them (:mod:`uvms_pin.fluid_choice`), else ``Fluid()``'s defaults
+                (rho 1025 kg/m^3, g 9.8 m/s^2, no current).
             hydro: Environment terms; default all on.
             locked_joints: Joints to lock (made fixed at their lock position). None
                 locks ``("claw",)`` where the URDF has it; ``()`` keeps every joint.
@@ -144,6 +147,8 @@ class KaneUVMS:
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
             continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
                 (urdfdom refuses it; ``--continuous-unlimited``).
+            allow_massless: Accept a body with a shape in the water and no mass
+                (:mod:`uvms_pin.urdf.massless`).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
@@ -153,9 +158,13 @@ class KaneUVMS:
         description = parse_description(source, package_paths=package_paths,
                                         mesh_volume=mesh_volume,
                                         continuous_unlimited=continuous_unlimited)
-        if fluid is None:  # the URDF's plugin blocks, else the defaults (uvms_pin.fluid_choice)
-            fluid = choose_fluid(description.hydro_parameters.fluid).fluid
+        # the values given, the URDF's plugin blocks' for the others, else the defaults
+        fluid, hydro = resolve_environment(fluid, hydro)  # type checks; None: nothing given
+        fluid = fluid_over_file(fluid, description.hydro_parameters.fluid).fluid
         fluid, hydro = resolve_environment(fluid, hydro)
+        check_massless_bodies(description,
+                              resolve_locked_joints(description, locked_joints, lock_positions),
+                              allow_massless=allow_massless)
         tree = build_tree(
             source, description, locked_joints=locked_joints, lock_positions=lock_positions
         )

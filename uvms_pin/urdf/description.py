@@ -579,27 +579,6 @@ def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
                     hydro.neutrally_buoyant(name), massless_inertial=massless and mass == 0.0)
 
 
-def _check_massless(ctx: _Context, links: dict[str, LinkSpec],
-                    joints: dict[str, JointSpec]) -> None:
-    """Refuse a massless body of its own that has a shape in the water.
-
-    A ``<mass value="0">`` link is a frame (as Pinocchio reads it): allowed without a
-    shape in the water, or on a fixed joint (its geometry then belongs to the parent
-    body).
-    """
-    parent_type = {j.child: j.type for j in joints.values()}
-    for link in links.values():
-        if not link.massless_inertial:
-            continue
-        has_shape = bool(link.collisions) or link.override is not None
-        if has_shape and parent_type.get(link.name) != "fixed":
-            raise ctx.error(
-                f"link '{link.name}'",
-                "mass must be > 0, got 0 for a link with a shape in the water that is a "
-                "body of its own (the root or on a movable joint); a massless link is a "
-                "frame: allowed without collision geometry, or on a fixed joint")
-
-
 _OPTIONAL_JOINT_NUMBERS = {
     "dynamics": ("damping", "friction"),
     "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
@@ -778,7 +757,6 @@ def parse_description(
             )
         joints[joint.name] = joint
         parent_of[joint.child] = joint.name
-    _check_massless(ctx, links, joints)
     roots = [name for name in links if name not in parent_of]
     if len(roots) != 1:
         raise ctx.error("<robot>", f"the URDF must have exactly one root link, found {roots}")
