@@ -58,7 +58,8 @@ def run_workload(name: str, seconds: float) -> int:
         output_dt = 1.0 if name == "simulate" else 0.005
 
         def call(k: int) -> object:
-            return simulate(uvms, q0, v0, 1.0, dt=0.005, output_dt=output_dt)
+            return simulate(uvms, q0, v0, 1.0, dt=0.005, output_dt=output_dt,
+                            joint_limits="ignore")
     else:
         raise SystemExit(f"profiling: unknown workload {name!r}; choose from {WORKLOADS}")
     call(0)  # compile and warm up before the clock starts

@@ -132,7 +132,8 @@ def _recording_row(uvms: UVMS, q0: np.ndarray, v0: np.ndarray, duration: float, 
     for k in range(runs + 1):
         for output_dt, times in ((dt, every_step), (duration, end_only)):
             start = time.perf_counter()
-            simulate(uvms, q0, v0, duration, dt=dt, output_dt=output_dt)
+            simulate(uvms, q0, v0, duration, dt=dt, output_dt=output_dt,
+                     joint_limits="ignore")  # the MuJoCo peer's joints are unlimited
             if k:  # the first of each is the warm-up
                 times.append(time.perf_counter() - start)
     rate = duration / dt / statistics.median(every_step)
@@ -273,9 +274,9 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     dt = 0.005
     q0 = uvms.neutral()
     v0 = 0.2 * np.ones(uvms.nv)
-    simulate(uvms, q0, v0, 0.05, dt=dt)
+    simulate(uvms, q0, v0, 0.05, dt=dt, joint_limits="ignore")
     start = time.perf_counter()
-    simulate(uvms, q0, v0, duration, dt=dt, output_dt=duration)
+    simulate(uvms, q0, v0, duration, dt=dt, output_dt=duration, joint_limits="ignore")
     steps_per_s = duration / dt / (time.perf_counter() - start)
     sim_row: dict[str, Any] = {"name": "simulate RK4 steps/s", "steps_per_s": steps_per_s,
                                "target": ">= MuJoCo"}

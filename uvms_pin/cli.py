@@ -74,6 +74,9 @@ MAX_STEPS = 10**8
 """Largest number of integration steps ``uvms simulate`` accepts (duration / dt)."""
 MAX_SAMPLES = 10**6
 """Largest number of trajectory samples ``uvms simulate`` accepts (duration / output dt)."""
+SIMULATE_DT = 0.005
+"""Default ``--dt`` [s] of ``uvms simulate``: :data:`uvms_pin.sim.defaults.DT` (a test
+holds them equal; the CLI does not import the simulation package to build its parser)."""
 MAX_REPEATS = 10_000
 """Largest ``--repeats`` of the sweep motion."""
 MAX_DRAG_ORDER = 64
@@ -275,6 +278,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from uvms_pin.errors import SimulationError
     from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, simulate
 
+    if args.dt is None:
+        args.dt = SIMULATE_DT
     _check_run_size(args)
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
@@ -356,8 +361,10 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4",
                    help="integrator: rk4 (fixed step --dt) or adaptive (error-controlled, "
                         "steps up to --dt) (default: %(default)s)")
-    p.add_argument("--dt", type=positive_float, default=0.01,
-                   help="step [s] (adaptive: largest step) (default: %(default)s)")
+    p.add_argument("--dt", type=positive_float, default=None,
+                   help=f"step [s] (adaptive: largest step) (default: {SIMULATE_DT:g}, as "
+                        "simulate() and the Simulator; joint limits stop the joints, as "
+                        "there: uvms_pin.sim.defaults)")
     p.add_argument("--output-dt", type=positive_float, default=0.02,
                    help="sampling interval of the saved trajectory [s] (default: %(default)s)")
     p.add_argument("--drag-method", choices=("two_axis", "face_integral"), default="two_axis",

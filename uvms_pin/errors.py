@@ -23,6 +23,7 @@ __all__ = [
     "StateError",
     "ModelMismatchError",
     "SimulationError",
+    "SimulationArgumentError",
     "ExportError",
     "UVMSWarning",
     "HydroModelWarning",
@@ -89,6 +90,14 @@ class SimulationError(UVMSError, RuntimeError):
         self.time = time
         self.trajectory = trajectory
         super().__init__(message)
+
+
+class SimulationArgumentError(SimulationError, ValueError):
+    """A simulation's argument is invalid (a step, a duration, a mode name...).
+
+    A :class:`ValueError` (bad input), and a :class:`SimulationError` for code that
+    catches every simulation error.
+    """
 
 
 class ExportError(UVMSError, OSError):

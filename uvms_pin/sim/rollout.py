@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._threads import check_threads
-from uvms_pin.errors import SimulationError, UVMSError
+from uvms_pin.errors import SimulationArgumentError, SimulationError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.simulate import _Run
@@ -43,7 +43,7 @@ MAX_SPEED = 1.0e3
 def _check_step(dt: object) -> float:
     h = float(dt) if isinstance(dt, numbers.Real) and not isinstance(dt, bool) else math.nan
     if not (math.isfinite(h) and h > 0.0):
-        raise SimulationError(f"dt must be finite and > 0 [s], got {dt!r}")
+        raise SimulationArgumentError(f"dt must be finite and > 0 [s], got {dt!r}")
     return h
 
 
@@ -53,9 +53,9 @@ def _check_count(n_steps: object) -> int:
             raise TypeError
         n = operator.index(n_steps)  # type: ignore[call-overload]
     except TypeError:
-        raise SimulationError(f"n_steps must be an integer >= 1, got {n_steps!r}") from None
+        raise SimulationArgumentError(f"n_steps must be an integer >= 1, got {n_steps!r}") from None
     if n < 1:
-        raise SimulationError(f"n_steps must be an integer >= 1, got {n}")
+        raise SimulationArgumentError(f"n_steps must be an integer >= 1, got {n}")
     return int(n)
 
 

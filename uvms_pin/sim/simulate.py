@@ -22,10 +22,10 @@ sampled every ``output_dt``. Two ways to drive the system:
   torques that realize the motion.
 
 Joint limits (:mod:`uvms_pin.sim.joint_limits`): ``joint_limits="stop"`` (an
-inelastic stop after each step), ``"error"`` or ``"ignore"`` (this function's
-default, as before limits existed; the Simulator's default is ``"stop"``); a
-prescribed motion and the ``"adaptive"`` method ignore them. Contact onsets are in
-``trajectory.joint_limit_events``.
+inelastic stop after each step, the default, as the Simulator's), ``"error"`` or
+``"ignore"``; a prescribed motion and the ``"adaptive"`` method ignore them. Contact
+onsets are in ``trajectory.joint_limit_events``. The step, the joint-limit mode and
+the actuation default to the Simulator's (:mod:`uvms_pin.sim.defaults`).
 
 A fixed-step run the compiled loop covers (``_Run.compiled_plan``) records arrays: the
 loop keeps the states of the sample instants and one compiled batch computes their
@@ -53,8 +53,10 @@ from uvms_pin import native
 from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin._threads import max_threads
 from uvms_pin.dynamics.options import TERMS
-from uvms_pin.errors import SimulationError, StateError, UVMSError
+from uvms_pin.errors import SimulationArgumentError, SimulationError, StateError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
+from uvms_pin.sim import defaults
+from uvms_pin.sim.divergence import explain_divergence
 from uvms_pin.sim.integrators import ChartIntegrator, rkmk4_step
 from uvms_pin.sim.joint_limits import (
     JOINT_LIMIT_MODES,
@@ -87,7 +89,7 @@ class SimulationInterrupted(SimulationError):
 def _check_positive(name: str, value: float) -> float:
     x = float(value)
     if not (math.isfinite(x) and x > 0.0):
-        raise SimulationError(f"{name} must be finite and > 0, got {value!r}")
+        raise SimulationArgumentError(f"{name} must be finite and > 0, got {value!r}")
     return x
 
 
@@ -120,13 +122,14 @@ class _Run:
             self.constant_thrust = constant
             self.thrust = lambda t, q, v: constant
         if motion is not None and controller is not None:
-            raise SimulationError("give either a controller (torque law) or a prescribed "
+            raise SimulationArgumentError("give either a controller (torque law) or a prescribed "
                                   "motion, not both; use thrust= to drive the vehicle")
         self.joint_torques: FloatArray | None = None
         if joint_torques is not None:
             if motion is not None:
-                raise SimulationError("joint_torques= drives free joints; with a prescribed "
-                                      "motion the joints follow it (give one of the two)")
+                raise SimulationArgumentError(
+                    "joint_torques= drives free joints; with a prescribed motion the joints "
+                    "follow it (give one of the two)")
             self.joint_torques = as_vector("joint_torques", joint_torques, self.nv - 6).copy()
         self.samples: list[dict[str, Any]] = []
         self._zero_tau = np.zeros(self.nv)
@@ -332,7 +335,7 @@ def _simulate_controlled(
     period = _check_positive("control_dt", control_dt if control_dt is not None else dt)
     substeps = round(period / dt)
     if substeps < 1 or abs(period / dt - substeps) > 1e-9 * period / dt:
-        raise SimulationError(f"control_dt {period:g} s must be a whole multiple of dt "
+        raise SimulationArgumentError(f"control_dt {period:g} s must be a whole multiple of dt "
                               f"{dt:g} s")
     n_periods = max(1, math.ceil(duration / period - 1e-9))
     period = duration / n_periods
@@ -399,7 +402,7 @@ def simulate(
     thrust: TorqueLaw | ArrayLike | None = None,
     motion: JointMotion | None = None,
     method: str = "rk4",
-    dt: float = 0.005,
+    dt: float = defaults.DT,
     output_dt: float | None = None,
     rtol: float = 1e-8,
     atol: float = 1e-10,
@@ -409,7 +412,7 @@ def simulate(
     max_samples: int | None = None,
     control_dt: float | None = None,
     joint_limits: str | None = None,
-    actuation: str = "generalized",
+    actuation: str = defaults.ACTUATION,
     sensors: SensorConfig | None = None,
     joint_torques: ArrayLike | None = None,
 ) -> Trajectory:
@@ -445,11 +448,12 @@ def simulate(
             (default ``dt``); ``output_dt`` is then rounded to a multiple of it.
         joint_limits: ``"stop"``, ``"ignore"`` or ``"error"`` (``"rk4"`` runs of free
             dynamics only; a prescribed motion or ``"adaptive"`` ignore limits).
-            Default ``"ignore"``, this function's behaviour before limits existed (the
-            energy and order checks of the physics suites rely on it);
-            :class:`~uvms_pin.sim.simulator.Simulator` stops by default.
-        actuation: What a controller returns: ``"generalized"`` (tau) or
-            ``"thrusters"`` (commands + joint torques, for a model with thrusters).
+            Default (None): ``"stop"`` where it applies, as the
+            :class:`~uvms_pin.sim.simulator.Simulator`
+            (:data:`uvms_pin.sim.defaults.JOINT_LIMITS`), else ``"ignore"``.
+        actuation: What a controller returns: ``"generalized"`` (tau, the default, as
+            the Simulator's) or ``"thrusters"`` (commands + joint torques, for a
+            model with thrusters).
         sensors: Sensor mounting and noise of the readings a 4-argument controller
             gets (default: at the vehicle origin, no noise).
         joint_torques: Constant joint torques (nv - 6,) [N m, N for prismatic joints],
@@ -465,19 +469,19 @@ def simulate(
         StateError: for bad initial states or controller outputs.
     """
     if method not in METHODS:
-        raise SimulationError(f"method must be one of {METHODS}, got {method!r}")
+        raise SimulationArgumentError(f"method must be one of {METHODS}, got {method!r}")
     if joint_limits is not None and joint_limits not in JOINT_LIMIT_MODES:
-        raise SimulationError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
+        raise SimulationArgumentError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
                               f"{joint_limits!r}")
     stops_possible = method == "rk4" and motion is None
     if joint_limits is None:
-        joint_limits = "ignore"
+        joint_limits = defaults.JOINT_LIMITS if stops_possible else "ignore"
     elif joint_limits != "ignore" and not stops_possible:
-        raise SimulationError(f"joint_limits={joint_limits!r} needs method='rk4' and no "
+        raise SimulationArgumentError(f"joint_limits={joint_limits!r} needs method='rk4' and no "
                               "prescribed motion; use joint_limits='ignore'")
     if controller is not None and method != "rk4":
-        raise SimulationError("a controller is sampled at the control rate by the fixed-step "
-                              "loop: use method='rk4' (with control_dt)")
+        raise SimulationArgumentError("a controller is sampled at the control rate by the "
+                                      "fixed-step loop: use method='rk4' (with control_dt)")
     duration = _check_positive("duration", duration)
     dt = _check_positive("dt", dt)
     q = uvms.check_configuration(q0)
@@ -522,8 +526,10 @@ def simulate(
             return recorder.trajectory(meta)
         return Trajectory.from_samples(run.samples, meta, (*TERMS, "total"))
 
+    good = (0.0, q, v, 0)  # the last finite state (t, q, v, steps done), for the diagnosis
     try:
         q, v = run.constrain(0.0, q, v)
+        good = (0.0, q, v, 0)
         if recorder is None:
             run.record(0.0, q, v)
         else:
@@ -557,10 +563,12 @@ def simulate(
                         raise stopped
                     k += done
                     t = k * h
+                    good = (t, q, v, k)
                     bar.update(t - bar.n)
                 # the Python step: without a plan, and for a step the compiled loop
                 # refused (it then raises the same errors, or normalizes the state)
                 if plan is None or status != 0:
+                    good = (t, q, v, k)
                     q, v = rkmk4_step(uvms.model, run.f, t, q, v, h)
                     k += 1
                     t = k * h
@@ -584,6 +592,7 @@ def simulate(
                 pending = pending[len(samples):]
                 q, v = run.constrain(t, q, v)
                 run.check(t, q, v)
+                good = (t, q, v, None)
                 bar.update(t - bar.n)
     except KeyboardInterrupt as exc:
         raise SimulationInterrupted(
@@ -592,13 +601,26 @@ def simulate(
     except (SimulationError, UVMSError, FloatingPointError, np.linalg.LinAlgError) as exc:
         recorded = len(recorder) if recorder is not None else len(run.samples)
         partial = trajectory() if recorded else None
+        why = _explain(uvms, run, good, dt=h if method == "rk4" else dt, method=method)
         if isinstance(exc, SimulationError) and exc.time is not None:
-            raise SimulationError(str(exc), time=exc.time, trajectory=partial) from exc
+            raise SimulationError(f"{exc}; {why}", time=exc.time, trajectory=partial) from exc
         raise SimulationError(
             f"the simulation failed at t = {t:.6g} s: {exc}; "
-            f"q = {np.array2string(q, precision=4)}, v = {np.array2string(v, precision=4)}",
-            time=t, trajectory=partial,
+            f"q = {np.array2string(q, precision=4)}, v = {np.array2string(v, precision=4)}; "
+            f"{why}", time=t, trajectory=partial,
         ) from exc
     finally:
         bar.close()
     return trajectory()
+
+
+def _explain(uvms: UVMS, run: _Run, good: tuple[float, FloatArray, FloatArray, int | None],
+             *, dt: float, method: str) -> str:
+    """:func:`uvms_pin.sim.divergence.explain_divergence` at the last finite state."""
+    t, q, v, done = good
+    try:
+        tau = run.evaluate(t, q, v)[1]
+    except (UVMSError, FloatingPointError, np.linalg.LinAlgError):
+        tau = None
+    return explain_divergence(uvms, q, v, tau, t=t, dt=dt, method=method,
+                              step=None if done is None or method != "rk4" else done + 1)

@@ -1,13 +1,13 @@
 """A step loop at the control rate: ``Simulator.step(u)`` holds u over one control period.
 
-``sim = Simulator(uvms, dt=0.001, control_dt=0.01, q0=..., v0=...)``; each
+``sim = Simulator(uvms, dt=0.005, control_dt=0.01, q0=..., v0=...)``; each
 ``sim.step(u)`` advances ``control_dt`` with ``u`` held constant (a zero-order
 hold) over ``control_dt / dt`` RKMK4 steps of ``dt`` run in compiled code
 (:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run`), and returns the new
 ``(q, v)``. Semantics (docs/control.md):
 
-* ``u`` is the generalized force ``tau`` (nv,) [N, N m] (``actuation="generalized"``),
-  or, for a model with thrusters (``actuation="thrusters"``, their default), the
+* ``u`` is the generalized force ``tau`` (nv,) [N, N m] (``actuation="generalized"``,
+  the default), or, for a model with thrusters (``actuation="thrusters"``), the
   thruster commands followed by the joint torques (n_thrusters + nv - 6,). Commands
   are clipped to each thruster's ``[min_thrust_cmd, max_thrust_cmd]`` and turned
   into forces by its thrust curve; ``tau = B(q_k) f + [0; joint torques]`` with
@@ -27,6 +27,9 @@ hold) over ``control_dt / dt`` RKMK4 steps of ``dt`` run in compiled code
   current state, with the acceleration under the last held tau (what the IMU felt
   just before now; zero tau before the first step).
 
+The defaults (step, joint limits, actuation) are :func:`~uvms_pin.sim.simulate.simulate`'s
+and ``uvms simulate``'s too (:mod:`uvms_pin.sim.defaults`).
+
 A Simulator holds one state: it is not meant to be stepped from several threads
 at once (its methods take a lock, so concurrent calls are serialized and safe).
 """
@@ -42,7 +45,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
-from uvms_pin.errors import SimulationError
+from uvms_pin.errors import SimulationArgumentError, SimulationError
+from uvms_pin.sim import defaults
+from uvms_pin.sim.divergence import explain_divergence
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.joint_limits import (
     JOINT_LIMIT_MODES,
@@ -82,9 +87,9 @@ def _positive(name: str, value: float) -> float:
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise SimulationError(f"{name} must be a number, got {value!r}") from None
+        raise SimulationArgumentError(f"{name} must be a number, got {value!r}") from None
     if not (math.isfinite(x) and x > 0.0):
-        raise SimulationError(f"{name} must be finite and > 0, got {value!r}")
+        raise SimulationArgumentError(f"{name} must be finite and > 0, got {value!r}")
     return x
 
 
@@ -93,14 +98,14 @@ class Simulator:
 
     Args:
         uvms: The system.
-        dt: Integrator step [s].
+        dt: Integrator step [s] (default :data:`uvms_pin.sim.defaults.DT`, 5 ms).
         control_dt: Control period [s], a whole multiple of dt (default dt).
         integrator: ``"rk4"`` (compiled RKMK4).
         q0: Initial configuration (default ``uvms.neutral()``).
         v0: Initial velocity (default rest).
-        joint_limits: ``"stop"``, ``"ignore"`` or ``"error"``.
-        actuation: ``"generalized"`` or ``"thrusters"`` (default: thrusters when the
-            model has some).
+        joint_limits: ``"stop"`` (default), ``"ignore"`` or ``"error"``.
+        actuation: ``"generalized"`` (default: u is tau) or ``"thrusters"`` (u is the
+            thruster commands, then the joint torques).
         sensors: Sensor mounting and noise (default: at the vehicle origin, no noise).
         max_speed: Largest accepted |v| entry [m/s or rad/s] before the run counts
             as diverged.
@@ -112,30 +117,30 @@ class Simulator:
     def __init__(
         self,
         uvms: UVMS,
-        dt: float = 0.001,
+        dt: float = defaults.DT,
         control_dt: float | None = None,
         integrator: str = "rk4",
         q0: ArrayLike | None = None,
         v0: ArrayLike | None = None,
         *,
-        joint_limits: str = "stop",
-        actuation: str | None = None,
+        joint_limits: str = defaults.JOINT_LIMITS,
+        actuation: str = defaults.ACTUATION,
         sensors: SensorConfig | None = None,
         max_speed: float = 1.0e3,
         record_every: int = 1,
         notes: dict[str, Any] | None = None,
     ):
         if integrator not in INTEGRATORS:
-            raise SimulationError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+            raise SimulationArgumentError(f"integrator must be one of {INTEGRATORS}, got "
+                                          f"{integrator!r}")
         if joint_limits not in JOINT_LIMIT_MODES:
-            raise SimulationError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
+            raise SimulationArgumentError(f"joint_limits must be one of {JOINT_LIMIT_MODES}, got "
                                   f"{joint_limits!r}")
-        actuation = actuation if actuation is not None else (
-            "thrusters" if uvms.thrusters else "generalized")
         if actuation not in ACTUATIONS:
-            raise SimulationError(f"actuation must be one of {ACTUATIONS}, got {actuation!r}")
+            raise SimulationArgumentError(f"actuation must be one of {ACTUATIONS}, got "
+                                          f"{actuation!r}")
         if actuation == "thrusters" and not uvms.thrusters:
-            raise SimulationError(f"actuation='thrusters': model "
+            raise SimulationArgumentError(f"actuation='thrusters': model "
                                   f"'{uvms.description.robot_name}' has no thrusters")
         self.uvms = uvms
         self.dt = _positive("dt", dt)
@@ -143,12 +148,13 @@ class Simulator:
         ratio = self.control_dt / self.dt
         self.substeps = round(ratio)
         if self.substeps < 1 or abs(ratio - self.substeps) > 1e-9 * ratio:
-            raise SimulationError(f"control_dt {self.control_dt:g} s must be a whole multiple "
-                                  f"of dt {self.dt:g} s (ratio {ratio:.12g})")
+            raise SimulationArgumentError(f"control_dt {self.control_dt:g} s must be a whole "
+                                          f"multiple of dt {self.dt:g} s (ratio {ratio:.12g})")
         self.max_speed = _positive("max_speed", max_speed)
         if isinstance(record_every, bool) or not isinstance(record_every, int) or (
                 record_every < 0):
-            raise SimulationError(f"record_every must be an integer >= 0, got {record_every!r}")
+            raise SimulationArgumentError(f"record_every must be an integer >= 0, got "
+                                          f"{record_every!r}")
         self.record_every = record_every
         self.joint_limits = joint_limits
         self.actuation = actuation
@@ -325,14 +331,16 @@ class Simulator:
                                                               FloatArray]:
             return q, v, uvms.forward_dynamics(q, v, tau)
 
+        t0, q0, v0 = self.t, self._q.copy(), self._v.copy()
         q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
         self._k += 1
         total = float(np.sum(q) + np.sum(v))
         if not math.isfinite(total) or float(np.abs(v).max()) > self.max_speed:
+            why = explain_divergence(uvms, q0, v0, tau, t=t0, dt=self.dt, step=self._k)
             raise SimulationError(
                 f"the simulation diverged at t = {self.t:.6g} s (non-finite state or speed "
-                f"above max_speed {self.max_speed:g}); q = {np.array2string(q, precision=4)}",
-                time=self.t)
+                f"above max_speed {self.max_speed:g}); q = {np.array2string(q, precision=4)}; "
+                f"{why}", time=self.t)
         q = uvms.check_configuration(q)
         row = np.zeros(self.n_joints, dtype=np.int8)
         if self._mode == native.LIMIT_STOP:

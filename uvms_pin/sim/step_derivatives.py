@@ -45,7 +45,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from uvms_pin._arrays import as_float_array, as_vector
-from uvms_pin.errors import SimulationError
+from uvms_pin.errors import SimulationArgumentError, SimulationError
 from uvms_pin.system import UVMS
 from uvms_pin.urdf.thrusters import ThrusterSpec
 
@@ -213,9 +213,9 @@ def _step_size(dt: float) -> float:
     try:
         h = float(dt)
     except (TypeError, ValueError):
-        raise SimulationError(f"dt must be a number [s], got {dt!r}") from None
+        raise SimulationArgumentError(f"dt must be a number [s], got {dt!r}") from None
     if not (math.isfinite(h) and h > 0.0):
-        raise SimulationError(f"dt must be finite and > 0 [s], got {dt!r}")
+        raise SimulationArgumentError(f"dt must be finite and > 0 [s], got {dt!r}")
     return h
 
 
@@ -322,7 +322,7 @@ def rkmk4_step_derivatives_reference(uvms: UVMS, q: FloatArray, v: FloatArray,
 def _limits(name: str, value: FloatArray, size: int) -> FloatArray:
     out = as_float_array(name, value).reshape(-1)
     if out.size != size or np.any(np.isnan(out)):
-        raise SimulationError(f"{name}: {size} joint limits [rad or m] (+-inf for none) "
+        raise SimulationArgumentError(f"{name}: {size} joint limits [rad or m] (+-inf for none) "
                               f"expected, got {out.size} values {out.tolist()!r}")
     return out
 
@@ -356,10 +356,10 @@ def control_period_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: Fl
     from uvms_pin.sim.joint_limits import stop_at_limits
 
     if isinstance(n_steps, bool) or not isinstance(n_steps, int) or n_steps < 1:
-        raise SimulationError(f"n_steps must be an integer >= 1, got {n_steps!r}")
+        raise SimulationArgumentError(f"n_steps must be an integer >= 1, got {n_steps!r}")
     nv = uvms.nv
     if (lower is None) != (upper is None):
-        raise SimulationError("lower and upper joint limits go together: got only "
+        raise SimulationArgumentError("lower and upper joint limits go together: got only "
                               f"{'lower' if upper is None else 'upper'}")
     if lower is not None and upper is not None:
         lower = _limits("lower", lower, nv - 6)
