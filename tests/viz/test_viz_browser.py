@@ -1,7 +1,8 @@
 """The exported page in a real browser: headless Chromium renders the motion.
 
 Chromium comes from Debian (``apt-get install -y chromium``; .ci/run installs it).
-Without it this test FAILS, unless UVMS_ALLOW_NO_BROWSER=1 is set (then it skips).
+Without it these tests skip with one line saying how to run them, unless
+UVMS_REQUIRE_BROWSER=1 is set (.ci/run sets it): then they FAIL.
 The page is opened with the fragment ``#t=SECONDS``, which the exported page
 understands (seek and pause), at two times of the motion; the screenshots are
 kept in pytest's tmp folder (path printed on failure).
@@ -9,22 +10,22 @@ kept in pytest's tmp folder (path printed on failure).
 
 from __future__ import annotations
 
-import os
-import shutil
 import subprocess
 import tempfile
 from pathlib import Path
 
 import numpy as np
 import pytest
+from viz_browser_rule import browser_or_skip
 from viz_support import bundled_with_current, simulated_trajectory
 
 from uvms_pin.viz import export_html
 
+browser_or_skip(module=True)  # one skip line for the whole module without Chromium
+
 WIDTH, HEIGHT = 800, 600
 PANEL = 260  # meshcat's control panel (dat.GUI, 245 px wide) at the top right
 CAPTION = 80  # the caption line and the two overlay lines above it, at the bottom left
-BROWSERS = ("chromium", "chromium-browser", "google-chrome")
 FLAGS = (
     "--headless",
     "--no-sandbox",
@@ -42,15 +43,8 @@ FLAGS = (
 
 
 def find_browser() -> str:
-    for name in BROWSERS:
-        found = shutil.which(name)
-        if found:
-            return found
-    message = ("headless Chromium is not installed: .ci/run installs it with "
-               "'apt-get install -y chromium' (set UVMS_ALLOW_NO_BROWSER=1 to skip this test)")
-    if os.environ.get("UVMS_ALLOW_NO_BROWSER") == "1":
-        pytest.skip(message)
-    pytest.fail(message)
+    """The browser (the module is skipped, or fails, without one: see browser_rule)."""
+    return browser_or_skip()
 
 
 def screenshot(browser: str, url: str, out: Path) -> np.ndarray:
@@ -108,16 +102,6 @@ def test_two_times_show_different_poses(shots):
     a, b = (shots[t][:HEIGHT - CAPTION, : WIDTH - PANEL] for t in (0.2, 1.4))
     changed = np.abs(a - b).max(axis=2) > 40
     assert changed.sum() > 2000, "the frames at 0.2 s and 1.4 s look the same"
-
-
-def test_missing_browser_fails_unless_allowed(monkeypatch):
-    monkeypatch.setattr(shutil, "which", lambda name: None)
-    monkeypatch.delenv("UVMS_ALLOW_NO_BROWSER", raising=False)
-    with pytest.raises(pytest.fail.Exception, match=r"\.ci/run installs it"):
-        find_browser()
-    monkeypatch.setenv("UVMS_ALLOW_NO_BROWSER", "1")
-    with pytest.raises(pytest.skip.Exception):
-        find_browser()
 
 
 def rendered_dom(browser: str, url: str) -> str:
