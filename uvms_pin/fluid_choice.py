@@ -23,7 +23,8 @@ from hydrodynamics import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid, Hydro
 from uvms_pin.errors import UVMSError
 from uvms_pin.urdf.hydro_sources import FileFluid
 
-__all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid", "fluid_over_file"]
+__all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid", "fluid_over_file",
+           "require_given"]
 
 FRESH_WATER_DENSITY = 997.0
 """Density of fresh water at 25 degC [kg/m^3] (997.05, CRC Handbook of Chemistry and
@@ -108,7 +109,7 @@ def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidC
     """The fluid of a model: the values given in ``fluid``, the file's for the others.
 
     ``Fluid(current=(0.2, 0, 0))`` on a fresh-water description keeps its 997 kg/m^3;
-    ``Fluid()`` (nothing given) is the description's fluid.
+    ``Fluid()`` gives no value and is refused as ambiguous (:func:`require_given`).
 
     Args:
         fluid: What the user gave (None: nothing).
@@ -116,10 +117,33 @@ def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidC
 
     Returns:
         The fluid and where each value came from.
+
+    Raises:
+        FluidError: for a Fluid with no value given.
     """
     given = frozenset() if fluid is None else fluid.given
+    if fluid is not None:
+        require_given(fluid)
     return choose_fluid(file_fluid,
                         rho=fluid.rho if "rho" in given else None,  # type: ignore[union-attr]
                         g=fluid.g if "g" in given else None,  # type: ignore[union-attr]
                         current_W=fluid.current if "current" in given  # type: ignore[union-attr]
                         else None)
+
+
+def require_given(fluid: Fluid) -> Fluid:
+    """Refuse ``Fluid()``: it gives no value, so it could mean the defaults or no change.
+
+    Before values were remembered as given, ``fluid=Fluid()`` replaced a model's fluid
+    with the defaults; now the values not given keep the model's, so an empty Fluid
+    would silently change meaning. It is refused, with both spellings.
+
+    Raises:
+        FluidError: saying how to ask for either.
+    """
+    if not fluid.given:
+        raise FluidError("fluid=Fluid() gives no value: pass the values to change (e.g. "
+                         "Fluid(current=(0, 0, 0)) for still water; "
+                         "Fluid(rho=1025.0, g=9.8, current=(0, 0, 0)) for the defaults), "
+                         "or fluid=None to keep the model's fluid")
+    return fluid

@@ -51,7 +51,7 @@ from uvms_pin.dynamics.fossen import FossenMatrices
 from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError, UVMSError
-from uvms_pin.fluid_choice import fluid_over_file
+from uvms_pin.fluid_choice import fluid_over_file, require_given
 from uvms_pin.model import BodyTable, PinocchioBuild, build_body_table, build_pinocchio_model
 from uvms_pin.native import NOT_FINITE, NOT_POSITIVE_DEFINITE
 from uvms_pin.urdf import (
@@ -270,7 +270,7 @@ class UVMS:
                                         continuous_unlimited=continuous_unlimited,
                                         mesh_dirs=mesh_dirs)
         # the values given, the URDF's plugin blocks' for the others, else the defaults
-        fluid, hydro = resolve_environment(fluid, hydro)  # type checks; None: nothing given
+        resolve_environment(fluid, hydro)  # the type checks (None: nothing given)
         choice = fluid_over_file(fluid, description.hydro_parameters.fluid)
         fluid, hydro = resolve_environment(choice.fluid, hydro)
         locked = resolve_locked_joints(description, locked_joints, lock_positions)
@@ -294,10 +294,12 @@ class UVMS:
     ) -> UVMS:
         """The same system with another fluid and/or other hydrodynamic options.
 
-        The values of ``fluid`` that were given replace this system's; the others stay.
+        The values of ``fluid`` that were given replace this system's; the others stay
+        (``Fluid()``, which gives none, is refused: :func:`uvms_pin.fluid_choice.require_given`).
         """
         sources = dict(self._fluid_sources)
         if fluid is not None:
+            require_given(fluid)
             sources.update(dict.fromkeys(fluid.given, "given"))
             fluid = fluid.over(Fluid(rho=self._fluid.rho, g=self._fluid.g,
                                      current=self._fluid.current))

@@ -164,7 +164,7 @@ def test_options_switch_terms_off(rng):
             else:
                 assert not np.any(only[other])
     still = kane.with_options(hydro=HydroOptions(current=False))
-    no_current = kane.with_options(fluid=Fluid())
+    no_current = kane.with_options(fluid=Fluid(current=(0, 0, 0)))
     for key, value in still.generalized_forces(q, v, a).items():
         np.testing.assert_array_equal(value, no_current.generalized_forces(q, v, a)[key])
     assert not np.allclose(still.generalized_forces(q, v, a)["drag"], full["drag"])

@@ -47,8 +47,22 @@ def test_a_given_density_replaces_the_files():
     assert uvms.fluid.rho == SEAWATER_DENSITY and uvms.fluid_sources["rho"] == "given"
 
 
-def test_an_empty_fluid_is_the_descriptions():
-    assert UVMS.from_urdf(BLUEROV, fluid=Fluid()).fluid == UVMS.from_urdf(BLUEROV).fluid
+def test_an_empty_fluid_is_refused_as_ambiguous():
+    """Fluid() once meant the defaults; with values kept it would mean no change."""
+    from uvms_pin.fluid_choice import FluidError
+
+    for load in (lambda: UVMS.from_urdf(BLUEROV, fluid=Fluid()),
+                 lambda: KaneUVMS.from_urdf(BLUEROV, fluid=Fluid()),
+                 lambda: UVMS.from_urdf(BLUEROV).with_options(fluid=Fluid()),
+                 lambda: KaneUVMS.from_urdf(BLUEROV).with_options(fluid=Fluid())):
+        with pytest.raises(FluidError, match=r"Fluid\(\) gives no value.*fluid=None"):
+            load()
+    assert UVMS.from_urdf(BLUEROV, fluid=None).fluid.rho == 997.0
+
+
+def test_kane_with_options_keeps_the_values_not_given():
+    kane = KaneUVMS.from_urdf(BLUEROV).with_options(fluid=Fluid(current=(0, 0.3, 0)))
+    assert kane.fluid.rho == 997.0
 
 
 def test_with_options_keeps_the_values_not_given():

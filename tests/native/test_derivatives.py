@@ -194,7 +194,7 @@ def test_calls_from_several_threads_give_the_serial_results():
 def test_drag_velocity_derivative_satisfies_euler_homogeneity(name):
     # still water: every drag law is homogeneous of degree 1 (linear damping) or 2 (strips,
     # lines, quadratic damping) in v, so (dQ/dv) v = Q(2 v) / 2 exactly (Euler's theorem)
-    uvms = system(name).with_options(fluid=Fluid())
+    uvms = system(name).with_options(fluid=Fluid(current=(0, 0, 0)))
     for q, v, a in states(uvms, 27, 2):
         dQ_dv = uvms.hydro_generalized_forces_derivatives(q, v, a)["drag"][1]
         doubled = uvms.hydro_generalized_forces(q, 2.0 * v, a)["drag"]
@@ -206,7 +206,7 @@ def test_face_integral_strip_damping_is_symmetric_negative_semidefinite():
     # a sum of point forces k |o| o: dQ/dv = -sum J^T k (|o| I + o o^T/|o|) P J, symmetric
     uvms = system("bundled", HydroOptions(cuboid_drag="face_integral", exact_line_drag=False,
                                           added_mass=False, buoyancy=False, gravity=False))
-    uvms = uvms.with_options(fluid=Fluid())
+    uvms = uvms.with_options(fluid=Fluid(current=(0, 0, 0)))
     for q, v, a in states(uvms, 28, 2):
         dQ_dv = uvms.hydro_generalized_forces_derivatives(q, v, a)["drag"][1]
         assert_close(dQ_dv, dQ_dv.T, 1e-12)

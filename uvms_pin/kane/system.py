@@ -32,7 +32,7 @@ from uvms_pin._arrays import as_configuration, as_vector
 from uvms_pin._finite import too_large_message
 from uvms_pin.dynamics.options import TERMS, HydroOptions, resolve_environment
 from uvms_pin.errors import StateError
-from uvms_pin.fluid_choice import fluid_over_file
+from uvms_pin.fluid_choice import fluid_over_file, require_given
 from uvms_pin.kane.active_forces import buoyancy_force, control_force, drag_force, gravity_force
 from uvms_pin.kane.bodies import WaterBody, water_bodies
 from uvms_pin.kane.generalized import GeneralizedForce, MassMatrix
@@ -159,7 +159,7 @@ class KaneUVMS:
                                         mesh_volume=mesh_volume,
                                         continuous_unlimited=continuous_unlimited)
         # the values given, the URDF's plugin blocks' for the others, else the defaults
-        fluid, hydro = resolve_environment(fluid, hydro)  # type checks; None: nothing given
+        resolve_environment(fluid, hydro)  # the type checks (None: nothing given)
         fluid = fluid_over_file(fluid, description.hydro_parameters.fluid).fluid
         fluid, hydro = resolve_environment(fluid, hydro)
         check_massless_bodies(description,
@@ -173,7 +173,14 @@ class KaneUVMS:
     def with_options(
         self, *, fluid: Fluid | None = None, hydro: HydroOptions | None = None
     ) -> KaneUVMS:
-        """The same system with another fluid and/or other hydrodynamic options."""
+        """The same system with another fluid and/or other hydrodynamic options.
+
+        The values of ``fluid`` that were given replace this system's; the others stay
+        (``Fluid()`` is refused, as by :meth:`uvms_pin.system.UVMS.with_options`).
+        """
+        if isinstance(fluid, Fluid):
+            fluid = require_given(fluid).over(Fluid(rho=self._fluid.rho, g=self._fluid.g,
+                                                    current=self._fluid.current))
         fluid, hydro = resolve_environment(
             self._fluid if fluid is None else fluid, self._hydro if hydro is None else hydro
         )
