@@ -94,7 +94,7 @@ def _load_model(model: ModelChoice, **kwargs: object) -> UVMS:
     from uvms_pin.system import UVMS
 
     if model.urdf_text is not None:  # a preset's text: no xacro to expand
-        kwargs = {k: v for k, v in kwargs.items() if k != "xacro_args"}
+        kwargs = {k: v for k, v in kwargs.items() if k not in ("xacro_args", "trust_xacro")}
         return UVMS.from_urdf_text(model.urdf_text, **kwargs)  # type: ignore[arg-type]
     return UVMS.from_urdf(model.path, **kwargs)  # type: ignore[arg-type]
 

@@ -3,7 +3,8 @@
 ``--package-path NAME=DIR`` (repeatable) gives the folder of a package named by
 ``package://NAME/...`` mesh paths and ``$(find NAME)``; ``--mesh-volume hull`` takes the
 convex hull of collision meshes that are not closed; ``--arg name:=value`` sets an
-argument of a ``.xacro`` input (docs/urdf.md).
+argument of a ``.xacro`` input and ``--trust-xacro`` lets its expressions run as Python
+(docs/urdf.md).
 """
 
 from __future__ import annotations
@@ -52,6 +53,10 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arg", type=parse_xacro_arg, action="append", default=[],
                         metavar="NAME:=VALUE", dest="xacro_arg",
                         help="argument of a .xacro input (repeatable)")
+    parser.add_argument("--trust-xacro", action="store_true",
+                        help="evaluate a .xacro input's expressions with Python, which can "
+                             "run any code (default: a safe evaluator of arithmetic, math, "
+                             "properties and arguments; docs/urdf.md)")
     parser.add_argument("--continuous-unlimited", action="store_true",
                         help="read a revolute joint without <limit> as continuous (urdfdom "
                              "refuses it)")
@@ -60,5 +65,5 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
 def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
     """The description keywords of ``from_urdf`` (package paths, meshes, xacro, limits)."""
     return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume,
-            "xacro_args": dict(args.xacro_arg),
+            "xacro_args": dict(args.xacro_arg), "trust_xacro": args.trust_xacro,
             "continuous_unlimited": args.continuous_unlimited}

@@ -46,7 +46,8 @@ def fluid_from_arguments(args: argparse.Namespace, urdf: str | Path | None) -> F
     """
     # a .xacro input is expanded with the command's --arg and --package-path
     source = read_urdf(urdf, xacro_args=dict(getattr(args, "xacro_arg", [])),
-                       package_paths=dict(getattr(args, "package_path", [])))
+                       package_paths=dict(getattr(args, "package_path", [])),
+                       trust_xacro=getattr(args, "trust_xacro", False))
     file_fluid = read_hydro_parameters(source).fluid
     if args.fresh_water:
         rho, rho_source = FRESH_WATER_DENSITY, "--fresh-water"

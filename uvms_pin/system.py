@@ -184,6 +184,7 @@ class UVMS:
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
         continuous_unlimited: bool = False,
+        trust_xacro: bool = False,
     ) -> UVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
@@ -206,12 +207,16 @@ class UVMS:
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
             continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
                 (urdfdom refuses it; ``--continuous-unlimited``).
+            trust_xacro: Evaluate a ``.xacro`` file's expressions with the xacro
+                package's Python ``eval`` (any code) instead of the safe evaluator
+                (``--trust-xacro``; docs/urdf.md): only for a file you trust.
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths,
+                           trust_xacro=trust_xacro)
         return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
                                 package_paths, mesh_volume, continuous_unlimited)
 

@@ -265,6 +265,7 @@ def run_check(
     mesh_volume: str = "mesh",
     xacro_args: Mapping[str, str] | None = None,
     continuous_unlimited: bool = False,
+    trust_xacro: bool = False,
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -284,6 +285,7 @@ def run_check(
         mesh_volume: ``"mesh"`` (closed meshes) or ``"hull"`` (convex hulls).
         xacro_args: Arguments of a ``.xacro`` file, name -> value.
         continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous.
+        trust_xacro: Evaluate a ``.xacro`` file's expressions with Python (any code).
 
     Returns:
         The report.
@@ -303,7 +305,8 @@ def run_check(
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
     files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
-             "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited}
+             "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited,
+             "trust_xacro": trust_xacro}
     kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     fluid = pin_base.fluid

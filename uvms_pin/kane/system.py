@@ -126,6 +126,7 @@ class KaneUVMS:
         mesh_volume: str = "mesh",
         xacro_args: Mapping[str, str] | None = None,
         continuous_unlimited: bool = False,
+        trust_xacro: bool = False,
     ) -> KaneUVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
@@ -144,12 +145,15 @@ class KaneUVMS:
             xacro_args: Arguments of a ``.xacro`` file, name -> value (``--arg name:=value``).
             continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
                 (urdfdom refuses it; ``--continuous-unlimited``).
+            trust_xacro: Evaluate a ``.xacro`` file's expressions with Python (any
+                code) instead of the safe evaluator (``--trust-xacro``).
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths,
+                           trust_xacro=trust_xacro)
         description = parse_description(source, package_paths=package_paths,
                                         mesh_volume=mesh_volume,
                                         continuous_unlimited=continuous_unlimited)

@@ -109,6 +109,7 @@ def read_urdf(
     *,
     xacro_args: Mapping[str, str] | None = None,
     package_paths: Mapping[str, str | Path] | None = None,
+    trust_xacro: bool = False,
 ) -> URDFSource:
     """Read and check a URDF file, or a bundled model (None: the default; or a name).
 
@@ -120,6 +121,8 @@ def read_urdf(
             (:func:`uvms_pin.urdf.xacro_source.expand_xacro`).
         xacro_args: Arguments of a xacro file, name -> value.
         package_paths: Package roots for a xacro's ``$(find NAME)``, name -> folder.
+        trust_xacro: Let the xacro package evaluate the file's expressions with Python
+            (any code) instead of the safe evaluator: only for a file you trust.
 
     Raises:
         URDFFileNotFoundError: when the path does not exist or is not a file.
@@ -137,7 +140,8 @@ def read_urdf(
     from uvms_pin.urdf.xacro_source import expand_xacro, is_xacro
 
     if is_xacro(file):
-        text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths)
+        text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths,
+                            trust_xacro=trust_xacro)
         return parse_urdf_text(text, file)
     if xacro_args:
         raise URDFError(f"xacro arguments {sorted(xacro_args)} given for a file that is not "
