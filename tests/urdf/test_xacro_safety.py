@@ -302,3 +302,12 @@ def test_yaml_unit_tags_do_not_outlive_the_expansion(tmp_path):
     assert str(math.pi / 2) in expand_xacro(path)
     with pytest.raises(yaml.constructor.ConstructorError, match="!degrees"):
         yaml.safe_load("angle: !degrees 90")
+
+
+def test_other_xacro_errors_are_one_line(tmp_path):
+    """xacro appends "\\nwhen evaluating expression ..."; the error keeps one line."""
+    path = _doc(tmp_path, _text("${undefined_symbol + 1}"))
+    with pytest.raises(URDFError) as caught:
+        expand_xacro(path)
+    assert "\n" not in str(caught.value)
+    assert "name 'undefined_symbol' is not defined when evaluating expression" in str(caught.value)
