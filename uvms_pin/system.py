@@ -189,6 +189,7 @@ class UVMS:
         xacro_args: Mapping[str, str] | None = None,
         continuous_unlimited: bool = False,
         allow_massless: bool = False,
+        trust_xacro: bool = False,
     ) -> UVMS:
         """Load a URDF (or a ``.xacro``) as a floating-base UVMS.
 
@@ -217,12 +218,16 @@ class UVMS:
             allow_massless: Accept a body with a shape in the water and no mass (a
                 link without ``<inertial>``): it gets buoyancy and added mass and no
                 weight (:mod:`uvms_pin.urdf.massless`; ``--allow-massless``).
+            trust_xacro: Evaluate a ``.xacro`` file's expressions with the xacro
+                package's Python ``eval`` (any code) instead of the safe evaluator
+                (``--trust-xacro``; docs/urdf.md): only for a file you trust.
 
         Raises:
             URDFError: (and subclasses) for a missing, unsafe or invalid file,
                 naming the file, link or joint.
         """
-        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths)
+        source = read_urdf(path, xacro_args=xacro_args, package_paths=package_paths,
+                           trust_xacro=trust_xacro)
         return cls._from_source(source, fluid, hydro, locked_joints, lock_positions,
                                 package_paths, mesh_volume, continuous_unlimited,
                                 allow_massless=allow_massless)
@@ -647,7 +652,7 @@ class UVMS:
         """
         a = np.empty(self._nv)
         try:
-            if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core read them as they are
+            if self._core.forward(q, v, tau, a) == 0:  # the hot path: the core reads them as is
                 return a
         except TypeError:  # an argument nanobind cannot pass (None): checked below
             pass

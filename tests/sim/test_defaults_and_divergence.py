@@ -81,10 +81,10 @@ def test_a_step_too_large_is_named_with_the_term_the_body_and_a_step_that_works(
 
 def test_the_fastest_rate_of_a_damped_body_is_its_damping_over_its_inertia(write_urdf):
     """One sphere with linear damping d only (no quadratic drag, neutral): rate d / (m + m_a)."""
-    from helpers import link, robot, sphere
-
     from hydrodynamics import Fluid
     from uvms_pin.system import UVMS
+
+    from helpers import link, robot, sphere
 
     r, m, d = 0.1, 4.0, 200.0
     volume = 4.0 / 3.0 * np.pi * r**3

@@ -266,6 +266,7 @@ def run_check(
     xacro_args: Mapping[str, str] | None = None,
     continuous_unlimited: bool = False,
     allow_massless: bool = False,
+    trust_xacro: bool = False,
 ) -> CheckReport:
     """Compare the Pinocchio path with the Kane path on random states.
 
@@ -286,6 +287,7 @@ def run_check(
         xacro_args: Arguments of a ``.xacro`` file, name -> value.
         continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous.
         allow_massless: Accept a body with a shape in the water and no mass.
+        trust_xacro: Evaluate a ``.xacro`` file's expressions with Python (any code).
 
     Returns:
         The report.
@@ -306,7 +308,7 @@ def run_check(
     locked = () if keep_claw else None
     files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
              "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited,
-             "allow_massless": allow_massless}
+             "allow_massless": allow_massless, "trust_xacro": trust_xacro}
     kane_base = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     pin_base = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, locked_joints=locked, **files)
     fluid = pin_base.fluid
