@@ -27,6 +27,7 @@ import json
 import math
 import sys
 import time
+import warnings
 from collections.abc import Sequence
 from contextlib import nullcontext
 from dataclasses import asdict, dataclass
@@ -37,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin._text import printable
 from uvms_pin.cli_args import (
     count,
     existing_folder,
@@ -46,6 +48,8 @@ from uvms_pin.cli_args import (
     positive_float,
     scheduler_address,
 )
+from uvms_pin.data.mapping import TrialDataWarning
+from uvms_pin.data.packaged import SAMPLE_NAME
 from uvms_pin.errors import UVMSError
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 
@@ -238,7 +242,9 @@ def run_case(case: Case) -> CaseResult:
                              "window": tuple(params["config"]["window"])
                              if params["config"]["window"] is not None else None})
     start = time.perf_counter()
-    trial = read_trial(params["prefix"], config.mapping)
+    with warnings.catch_warnings():  # run_replay read the trial first and showed them
+        warnings.simplefilter("ignore", TrialDataWarning)
+        trial = read_trial(params["prefix"], config.mapping)
     trajectory, motion = simulate_trial(trial, config)
     wall = time.perf_counter() - start
     t0 = float(trajectory.meta["notes"]["t0"])
@@ -273,7 +279,8 @@ def run_case(case: Case) -> CaseResult:
 
 
 def _case_key(prefix: str) -> str:
-    return "".join(c if c.isalnum() or c in "_.+-" else "_" for c in Path(prefix).name)
+    return "".join(c if c.isascii() and (c.isalnum() or c in "_.+-") else "_"
+                   for c in Path(prefix).name)
 
 
 def _plot_trial(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path) -> Path:
@@ -420,17 +427,16 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
                progress: bool = True) -> dict[str, dict[str, Any]]:
     """Replay every trial (resuming from ``out/cases``), write the files; return summaries.
 
+    Every trial is read here first (its warnings shown once, a bad file refused before
+    any simulation starts), then simulated in the workers.
+
     Raises:
-        ReplayError: for a trial prefix whose joint-state file does not exist.
+        TrialDataError: for a trial that cannot be read (the file, row and column named).
     """
-    from uvms_pin.data import get_mapping, read_trial
+    from uvms_pin.data import read_trial
     from uvms_pin.sweep import load_case
 
-    mapping = get_mapping(config.mapping)
-    for prefix in prefixes:
-        path = mapping.joints.path(Path(prefix))
-        if not path.is_file():
-            raise ReplayError(f"trial {prefix!r}: no file {path}")
+    read = [read_trial(prefix, config.mapping) for prefix in prefixes]
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     params_config = asdict(config)
@@ -447,9 +453,8 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
     from uvms_pin.sim import Trajectory
 
     trials: dict[str, dict[str, Any]] = {}
-    for case, prefix in zip(cases, prefixes):
+    for case, trial in zip(cases, read):
         summary = summaries[case.key]
-        trial = read_trial(prefix, config.mapping)
         trajectory = Trajectory.load(out / "cases" / f"{case.key}.npz")
         _plot_trial(trial, trajectory, summary, out / f"{trial.name}.png")
         _write_trial_csv(trial, trajectory, summary, out / f"{trial.name}.csv")
@@ -462,9 +467,12 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``uvms replay``."""
-    parser.add_argument("trials", nargs="+", metavar="TRIAL",
+    parser.add_argument("trials", nargs="*", metavar="TRIAL",
                         help="trial path prefix, e.g. DIR/traj_alt_002-0 (the reader finds "
                              "_imu.csv, _joint_states.csv, _mocap.csv, metadata_*.yml)")
+    parser.add_argument("--sample", action="store_true",
+                        help=f"replay the sample trial installed with the package "
+                             f"({SAMPLE_NAME}: 5.5 s of Kolano et al.'s traj_alt_002-0)")
     parser.add_argument("--model", default="bluerov2_heavy_alpha5",
                         help="bundled model name or URDF path (default: %(default)s)")
     fmt = parser.add_mutually_exclusive_group()
@@ -494,13 +502,43 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
+def _prefixes(args: argparse.Namespace, mapping: Any) -> list[str]:
+    """The trial prefixes the command line names (TRIAL... with --data, or --sample)."""
+    from uvms_pin.cli import UsageError
+    from uvms_pin.data import sample_trial
+    from uvms_pin.data.packaged import SAMPLE_ORIGIN
+
+    if args.sample:
+        if args.trials or args.data is not None or args.map is not None:
+            raise UsageError("argument --sample: replays the installed sample trial alone; "
+                             "give either --sample or TRIAL... (with --data, --map)")
+        prefix = sample_trial()
+        print(f"sample trial {SAMPLE_NAME}: {SAMPLE_ORIGIN}")
+        return [str(prefix)]
+    if not args.trials:
+        example = "DIR/traj_alt_002-0"
+        files = f"{example}{mapping.joints.suffix} and {example}{mapping.imu.suffix}"
+        optional = [f"{example}{mapping.mocap.suffix}"] if mapping.mocap is not None else []
+        meta = mapping.metadata_name("traj_alt_002-0")
+        optional += [f"DIR/{meta}"] if meta is not None else []
+        files += f" (optional: {', '.join(optional)})" if optional else ""
+        raise UsageError(printable(
+            f"name a trial: a path prefix such as {example}, for the files {files} in the "
+            f"format '{mapping.name}', or a trial name with --data DIR; or use --sample to "
+            "replay the sample trial installed with the package"))
+
+    return [str(args.data / t) if args.data else t for t in args.trials]
+
+
 def run_from_args(args: argparse.Namespace) -> int:
     """Run ``uvms replay`` as the command line asked."""
+    from uvms_pin.data import get_mapping
+
     config = ReplayConfig(model=args.model, mapping=str(args.map) if args.map else args.format,
                           window=tuple(args.window) if args.window else None,
                           time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt)
+    prefixes = _prefixes(args, get_mapping(config.mapping))
     try:
-        prefixes = [str(args.data / t) if args.data else t for t in args.trials]
         trials = run_replay(prefixes, config, args.out, workers=args.workers,
                             dask=args.dask, progress=not args.quiet)
     except KeyboardInterrupt:
@@ -511,7 +549,7 @@ def run_from_args(args: argparse.Namespace) -> int:
     print(f"{'trial':<20}{'pitch RMSE':>12}{'roll RMSE':>12}   (deg, vs IMU)")
     for name in sorted(trials):
         s = trials[name]
-        print(f"{name:<20}{s['pitch_rmse_deg']:>12.2f}{s['roll_rmse_deg']:>12.2f}")
+        print(f"{printable(name):<20}{s['pitch_rmse_deg']:>12.2f}{s['roll_rmse_deg']:>12.2f}")
     print(f"{'mean':<20}{doc['mean_pitch_rmse_deg']:>12.2f}{doc['mean_roll_rmse_deg']:>12.2f}"
           f"   (published mean pitch: {PUBLISHED_PITCH_RMSE_DEG:.2f})")
     print(f"wrote {args.out / 'summary.json'}, {args.out / 'report.md'} and per-trial "
@@ -526,7 +564,8 @@ def add_replay_command(subparsers: Any) -> None:
         description="Replay recorded pool trials on a model: the measured joint motion is "
                     "prescribed, the vehicle floats, and its roll and pitch are compared with "
                     "the IMU (and mocap) of each trial (docs/replay.md).",
-        epilog="example: uvms replay traj_alt_002-0 --data tests/data/hinsdale --out replay")
+        epilog="examples: uvms replay --sample; uvms replay traj_alt_002-0 --data "
+               "tests/data/hinsdale --out replay")
     add_arguments(parser)
     parser.set_defaults(handler=run_from_args)
 

@@ -1,4 +1,4 @@
-"""How a trial's CSV logs map to the model: files, columns, units, quaternion order, frames.
+r"""How a trial's CSV logs map to the model: files, columns, units, quaternion order, frames.
 
 A :class:`LogMapping` names, for the joint states, the IMU and (optionally) the mocap,
 the file suffix after the trial prefix, the time column and its unit, and for the
@@ -34,19 +34,30 @@ pool trials; any other log is described by a TOML file::
     ...
 
     metadata = "meta_{code}.yml"     # optional, top level: file with `start_time: <s>`
+
+docs/replay.md lists every key with its default. File names are confined to the
+trial's folder: a suffix or a metadata pattern is a plain file-name part (no ``/``,
+``\``, ``..``, NUL or control character), and the metadata pattern's only
+placeholders are ``{name}``, ``{code}`` and ``{prefix}``, replaced literally (not a
+Python format string: any other brace is an error).
 """
 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from uvms_pin.errors import UVMSError
+from uvms_pin._text import printable
+from uvms_pin.errors import UVMSError, UVMSWarning
 
 __all__ = [
     "TrialDataError",
+    "TrialDataWarning",
+    "METADATA_PLACEHOLDERS",
+    "MAX_MAPPING_BYTES",
     "StreamMapping",
     "LogMapping",
     "HINSDALE_2023",
@@ -61,8 +72,71 @@ _ORDERS = ("xyzw", "wxyz")
 _FRAMES = ("enu-flu", "ned-frd")
 
 
+MAX_MAPPING_BYTES = 1 << 20
+"""Largest TOML mapping file read [bytes] (a mapping is a few hundred bytes)."""
+
+METADATA_PLACEHOLDERS = ("name", "code", "prefix")
+"""The placeholders of a metadata pattern: ``{name}`` and ``{prefix}`` are the trial's
+name (``traj_alt_002-0``), ``{code}`` the name without a leading ``traj``."""
+
+_PLACEHOLDER = re.compile(r"\{([^{}]*)\}")
+
+
 class TrialDataError(UVMSError, ValueError):
     """A trial's files cannot be read (names the file, and the row and column)."""
+
+
+class TrialDataWarning(UVMSWarning):
+    """A trial's file was read after a repair the reader states (rows sorted by time)."""
+
+
+def check_file_part(text: str, where: str) -> str:
+    r"""``text`` if it is a plain part of a file name in the trial's folder, else refuse it.
+
+    Refused: an empty part, a path separator (``/``, ``\``), ``..``, NUL and control
+    characters: a suffix or metadata pattern never leaves the trial's folder.
+
+    Raises:
+        TrialDataError: naming ``where`` and the offending part (escaped).
+    """
+    bad = ("/" in text or "\\" in text or ".." in text or not text
+           or not text.isprintable())
+    if bad:
+        raise TrialDataError(f"{where} = {printable(repr(text))}: must be a plain file-name "
+                             "part (no '/', '\\', '..' or control characters): every file "
+                             "of a trial is read from the trial's own folder")
+    return text
+
+
+def check_metadata_pattern(pattern: str, where: str) -> str:
+    """``pattern`` if its only braces are the placeholders of METADATA_PLACEHOLDERS.
+
+    Raises:
+        TrialDataError: for an unknown placeholder or a stray brace, or a pattern that
+            is not a plain file name (:func:`check_file_part`).
+    """
+    check_file_part(pattern, where)
+    for match in _PLACEHOLDER.finditer(pattern):
+        if match.group(1) not in METADATA_PLACEHOLDERS:
+            raise TrialDataError(
+                f"{where} = {printable(repr(pattern))}: unknown placeholder "
+                f"{printable(match.group(0))!r} (the placeholders are "
+                f"{', '.join('{' + k + '}' for k in METADATA_PLACEHOLDERS)}, replaced "
+                "literally)")
+    if "{" in _PLACEHOLDER.sub("", pattern) or "}" in _PLACEHOLDER.sub("", pattern):
+        raise TrialDataError(f"{where} = {printable(repr(pattern))}: a brace that is not "
+                             "part of a placeholder ({name}, {code}, {prefix})")
+    return pattern
+
+
+def substitute_placeholders(pattern: str, name: str) -> str:
+    """The metadata file name of trial ``name``: each placeholder replaced by its value.
+
+    One pass, literal replacement (a value that contains braces is not expanded again).
+    """
+    values = {"name": name, "prefix": name,
+              "code": name[4:] if name.startswith("traj") else name}
+    return _PLACEHOLDER.sub(lambda m: values[m.group(1)], pattern)
 
 
 @dataclass(frozen=True)
@@ -88,9 +162,12 @@ class StreamMapping:
     quaternion_order: str = "xyzw"
     frame: str = "enu-flu"
 
+    def __post_init__(self) -> None:
+        check_file_part(self.suffix, "suffix")
+
     def path(self, prefix: Path) -> Path:
-        """The stream's file for the trial at ``prefix``."""
-        return prefix.with_name(prefix.name + self.suffix)
+        """The stream's file for the trial at ``prefix`` (in the prefix's folder)."""
+        return prefix.parent / (prefix.name + self.suffix)
 
 
 @dataclass(frozen=True)
@@ -104,8 +181,9 @@ class LogMapping:
         joint_scales: Radians per unit of each column.
         imu: The IMU stream (attitude quaternion).
         mocap: The motion-capture stream, or None.
-        metadata: Metadata file pattern with ``{prefix}``, ``{name}`` and ``{code}``
-            fields, or None. ``{code}`` is the name without a leading ``traj``.
+        metadata: Metadata file name pattern with the placeholders ``{name}``,
+            ``{code}`` and ``{prefix}`` (METADATA_PLACEHOLDERS, replaced literally), or
+            None. ``{code}`` is the name without a leading ``traj``.
         joint_map: Joint -> (column, offset [rad]) given by the mapping, or None
             (then the model's map is used).
     """
@@ -119,14 +197,15 @@ class LogMapping:
     metadata: str | None = None
     joint_map: dict[str, tuple[str, float]] | None = None
 
-    def metadata_path(self, prefix: Path) -> Path | None:
-        """The metadata file of the trial at ``prefix``, or None when there is none."""
+    def __post_init__(self) -> None:
+        if self.metadata is not None:
+            check_metadata_pattern(self.metadata, "metadata")
+
+    def metadata_name(self, name: str) -> str | None:
+        """The metadata file name of the trial ``name``, or None without a pattern."""
         if self.metadata is None:
             return None
-        name = prefix.name
-        code = name[4:] if name.startswith("traj") else name
-        path = prefix.parent / self.metadata.format(prefix=name, name=name, code=code)
-        return path if path.is_file() else None
+        return substitute_placeholders(self.metadata, name)
 
 
 HINSDALE_2023 = LogMapping(
@@ -155,13 +234,20 @@ def _get(table: dict[str, Any], key: str, kind: type | tuple[type, ...], where: 
         return default
     value = table[key]
     if not isinstance(value, kind) or isinstance(value, bool):
-        raise TrialDataError(f"{where}: key {key!r} has the wrong type ({value!r})")
+        raise TrialDataError(f"{where}: key {key!r} has the wrong type ({_shown(value)})")
     return value
+
+
+def _shown(value: Any, limit: int = 80) -> str:
+    """``repr(value)``, shortened to ``limit`` characters, control characters escaped."""
+    text = repr(value)
+    return printable(text if len(text) <= limit else text[: limit - 3] + "...")
 
 
 def _choice(value: str, allowed: Any, where: str, key: str) -> str:
     if value not in allowed:
-        raise TrialDataError(f"{where}: {key} = {value!r} is not one of {sorted(allowed)}")
+        raise TrialDataError(f"{where}: {key} = {_shown(value)} is not one of "
+                             f"{sorted(allowed)}")
     return value
 
 
@@ -172,7 +258,8 @@ def _stream(table: Any, where: str, attitude: bool) -> StreamMapping:
              "columns", "unit", "map"}
     extra = sorted(set(table) - known)
     if extra:
-        raise TrialDataError(f"{where}: unknown key {extra[0]!r} (known: {sorted(known)})")
+        raise TrialDataError(f"{where}: unknown key {_shown(extra[0])} (known: "
+                             f"{sorted(known)})")
     unit = _choice(_get(table, "time_unit", str, where, "s"), _TIME_UNITS, where, "time_unit")
     offset = float(_get(table, "time_offset", (int, float), where, 0.0))
     if not math.isfinite(offset):
@@ -181,9 +268,11 @@ def _stream(table: Any, where: str, attitude: bool) -> StreamMapping:
     if attitude:
         quat = tuple(_get(table, "quaternion", list, where))
         if len(quat) != 4 or not all(isinstance(c, str) for c in quat):
-            raise TrialDataError(f"{where}: quaternion must be 4 column names, got {quat!r}")
+            raise TrialDataError(f"{where}: quaternion must be 4 column names, got "
+                                 f"{_shown(quat)}")
     return StreamMapping(
-        suffix=_get(table, "suffix", str, where), time=_get(table, "time", str, where),
+        suffix=check_file_part(_get(table, "suffix", str, where), f"{where} suffix"),
+        time=_get(table, "time", str, where),
         time_scale=_TIME_UNITS[unit], time_offset=offset, quaternion=quat,
         quaternion_order=_choice(_get(table, "order", str, where, "xyzw"), _ORDERS, where,
                                  "order"),
@@ -205,19 +294,28 @@ def load_mapping(path: str | Path) -> LogMapping:
             raise TrialDataError("reading a TOML mapping file needs Python >= 3.11 or the "
                                  "'tomli' package") from None
     path = Path(path)
+    shown = printable(path)
     if not path.is_file():
-        raise TrialDataError(f"{path}: no such mapping file")
+        raise TrialDataError(f"{shown}: no such mapping file")
     try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+        with path.open("rb") as handle:
+            data = handle.read(MAX_MAPPING_BYTES + 1)
+        if len(data) > MAX_MAPPING_BYTES:
+            raise TrialDataError(f"{shown}: larger than {MAX_MAPPING_BYTES} bytes, not a "
+                                 "mapping file")
+        doc = tomllib.loads(data.decode("utf-8"))
+    except RecursionError:
+        raise TrialDataError(f"{shown}: not a readable TOML file: arrays or tables nested "
+                             "too deeply") from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise TrialDataError(f"{path}: not a readable TOML file: {exc}") from exc
+        raise TrialDataError(f"{shown}: not a readable TOML file: {printable(exc)}") from exc
     extra = sorted(set(doc) - {"joints", "imu", "mocap", "metadata"})
     if extra:
-        raise TrialDataError(f"{path}: unknown key {extra[0]!r}")
+        raise TrialDataError(f"{shown}: unknown key {_shown(extra[0])}")
     if "joints" not in doc or "imu" not in doc:
-        raise TrialDataError(f"{path}: the sections [joints] and [imu] are required")
+        raise TrialDataError(f"{shown}: the sections [joints] and [imu] are required")
     joints = doc["joints"]
-    where = f"{path} [joints]"
+    where = f"{shown} [joints]"
     js = _stream(joints, where, attitude=False)
     columns = _get(joints, "columns", list, where)
     if not columns or not all(isinstance(c, str) for c in columns):
@@ -230,14 +328,16 @@ def load_mapping(path: str | Path) -> LogMapping:
         for joint, entry in _get(joints, "map", dict, where).items():
             if (not isinstance(entry, list) or len(entry) != 2 or entry[0] not in columns
                     or not isinstance(entry[1], (int, float))):
-                raise TrialDataError(f"{where}: map.{joint} must be [column of `columns`, "
-                                     f"offset], got {entry!r}")
+                raise TrialDataError(f"{where}: map.{printable(joint)} must be [column of "
+                                     f"`columns`, offset], got {_shown(entry)}")
             joint_map[joint] = (entry[0], float(entry[1]) * scale)
-    mocap = _stream(doc["mocap"], f"{path} [mocap]", True) if "mocap" in doc else None
-    metadata = _get(doc, "metadata", str, str(path), None)
+    mocap = _stream(doc["mocap"], f"{shown} [mocap]", True) if "mocap" in doc else None
+    metadata = _get(doc, "metadata", str, shown, None)
+    if metadata is not None:
+        check_metadata_pattern(metadata, f"{shown}: metadata")
     return LogMapping(name=path.stem, joints=js, joint_columns=tuple(columns),
                       joint_scales=(scale,) * len(columns),
-                      imu=_stream(doc["imu"], f"{path} [imu]", True), mocap=mocap,
+                      imu=_stream(doc["imu"], f"{shown} [imu]", True), mocap=mocap,
                       metadata=metadata, joint_map=joint_map)
 
 
@@ -252,5 +352,6 @@ def get_mapping(name_or_path: str | Path) -> LogMapping:
         return FORMATS[key]
     if key.endswith(".toml") or Path(key).is_file():
         return load_mapping(key)
-    raise TrialDataError(f"unknown trial format {key!r}; built-in: {sorted(FORMATS)}, or "
-                         "give a TOML mapping file")
+    raise TrialDataError(f"unknown trial format {_shown(key)}; built-in: {sorted(FORMATS)}, "
+                         "or give a TOML mapping file")
+

@@ -4,28 +4,34 @@
 files named by a :class:`~uvms_pin.data.mapping.LogMapping` (the built-in
 ``hinsdale-2023`` format, or a TOML mapping file). It
 
-* parses every CSV strictly (an unreadable number is an error naming the file, the
-  row and the column);
-* drops rows with a NaN and rows whose time stamp repeats or goes back (counted in
-  :attr:`Trial.dropped`, never silently);
+* parses every CSV strictly (a cell that is not a plain decimal number is an error
+  naming the file, the row and the column: :mod:`uvms_pin.data.timestamps`);
+* drops rows with a NaN data cell and rows repeated word for word (counted in
+  :attr:`Trial.dropped`, never silently), sorts rows that are out of time order (with
+  a warning), refuses one time stamp with two sets of values and outlier time stamps;
+* reads every file from the trial's folder only
+  (:mod:`uvms_pin.data.trial_files`), and says which file is missing and what is there;
 * rejects mocap tracking flips: samples whose roll or pitch is more than
   ``flip_threshold_deg`` from the running median (1 s) of the mocap attitude;
 * converts quaternions to xyzw in the model's frames (FLU body, z-up world) and
   aligns the clocks: ``t = 0`` is the first joint-state sample, every stream shifted
-  by the same amount plus its mapping's ``time_offset``.
+  by the same amount plus its mapping's ``time_offset`` (relative to the joint
+  stream's), and each attitude stream must overlap the joint-state span.
 """
 
 from __future__ import annotations
 
 import csv
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
+from uvms_pin._text import printable
 from uvms_pin.data.mapping import LogMapping, StreamMapping, TrialDataError, get_mapping
+from uvms_pin.data.timestamps import order_rows, parse_cell
+from uvms_pin.data.trial_files import check_trial_files, trial_file
 
 __all__ = ["Trial", "read_trial", "read_csv_columns", "roll_pitch_deg", "trial_name"]
 
@@ -40,68 +46,68 @@ def roll_pitch_deg(quat_xyzw: FloatArray) -> tuple[FloatArray, FloatArray]:
     return np.degrees(roll), np.degrees(pitch)
 
 
-def read_csv_columns(path: Path, needed: list[str]) -> dict[str, FloatArray]:
+def read_csv_columns(path: Path, needed: list[str], *,
+                     time: str | None = None) -> dict[str, FloatArray]:
     """The ``needed`` columns of a CSV file with a header row, as float arrays.
 
-    Empty cells and ``nan`` read as NaN (the caller drops those rows).
+    Every cell is parsed strictly (:func:`uvms_pin.data.timestamps.parse_cell`): empty
+    cells and ``nan`` read as NaN (the caller drops those rows), except in the column
+    ``time``, where they are refused.
 
     Raises:
         TrialDataError: for a missing file, a missing column or a cell that is not a
-            number (file, row and column named; rows count from 1 = the header).
+            number (file, row and column named; rows count from 1 = the header; text
+            from the file escaped).
     """
+    shown = printable(path)
     if not path.is_file():
-        raise TrialDataError(f"{path}: no such file")
+        raise TrialDataError(f"{shown}: no such file")
     try:
         with path.open(newline="", encoding="utf-8") as handle:
             rows = list(csv.reader(handle))
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise TrialDataError(f"{path}: cannot read the file: {exc}") from exc
+        raise TrialDataError(f"{shown}: cannot read the file: {printable(exc)}") from exc
     if not rows:
-        raise TrialDataError(f"{path}: the file is empty (no header row)")
+        raise TrialDataError(f"{shown}: the file is empty (no header row)")
     header = [h.strip() for h in rows[0]]
     missing = [c for c in needed if c not in header]
     if missing:
-        raise TrialDataError(f"{path}: column {missing[0]!r} is missing (header: "
-                             f"{', '.join(header)})")
+        raise TrialDataError(f"{shown}: column {printable(repr(missing[0]))} is missing (the "
+                             f"columns: {', '.join(printable(repr(h)) for h in header)})")
     index = [header.index(c) for c in needed]
     out = np.empty((len(rows) - 1, len(needed)))
     for r, row in enumerate(rows[1:], start=2):
         for k, (col, i) in enumerate(zip(needed, index)):
-            text = row[i].strip() if i < len(row) else ""
-            if text == "" or text.lower() == "nan":
-                out[r - 2, k] = math.nan
-                continue
-            try:
-                out[r - 2, k] = float(text)
-            except ValueError:
-                raise TrialDataError(f"{path}: row {r}, column {col!r}: {text!r} is not a "
-                                     "number") from None
-            if math.isinf(out[r - 2, k]):
-                raise TrialDataError(f"{path}: row {r}, column {col!r}: {text!r} is infinite")
+            out[r - 2, k] = parse_cell(row[i] if i < len(row) else "",
+                                       f"{shown}: row {r}, column {printable(repr(col))}",
+                                       time=col == time)
     if out.shape[0] < 2:
-        raise TrialDataError(f"{path}: fewer than 2 data rows")
+        raise TrialDataError(f"{shown}: fewer than 2 data rows")
     return {c: out[:, k] for k, c in enumerate(needed)}
 
 
-def _clean(path: Path, time_col: str, data: dict[str, FloatArray],
-           dropped: dict[str, int], key: str) -> dict[str, FloatArray]:
-    """Drop NaN rows and rows whose time does not increase; count them in ``dropped``."""
-    stacked = np.stack(list(data.values()), axis=1)
-    finite = np.all(np.isfinite(stacked), axis=1)
-    t = data[time_col]
-    keep = finite.copy()
-    last = -math.inf
-    for i in np.flatnonzero(finite):  # keep a row only if its time is past the last kept
-        if t[i] > last:
-            last = t[i]
-        else:
-            keep[i] = False
-    dropped[f"{key}_nan_rows"] = int((~finite).sum())
-    dropped[f"{key}_repeated_time_rows"] = int((finite & ~keep).sum())
-    if keep.sum() < 4:
-        raise TrialDataError(f"{path}: fewer than 4 usable rows after dropping NaN and "
-                             "repeated time stamps")
-    return {c: v[keep] for c, v in data.items()}
+def _read_stream(prefix: Path, stream: StreamMapping, columns: list[str], what: str,
+                 dropped: dict[str, int], key: str) -> tuple[Path, dict[str, FloatArray]]:
+    """A stream's file (in the trial's folder) and its cleaned columns in time order."""
+    path = trial_file(prefix, prefix.name + stream.suffix, what)
+    data = read_csv_columns(path, [stream.time, *columns], time=stream.time)
+    return path, order_rows(path, stream.time, data, dropped, key, stream.time_scale)
+
+
+def _aligned(stream: StreamMapping, t_file: FloatArray, t0: float,
+             joints: StreamMapping) -> FloatArray:
+    """A stream's times on the trial clock [s]: the joint stream's offset cancels."""
+    return (t_file * stream.time_scale - t0) + (stream.time_offset - joints.time_offset)
+
+
+def _check_overlap(path: Path, t: FloatArray, joint_end: float) -> None:
+    """Refuse an attitude stream whose times miss the joint-state span [0, joint_end]."""
+    if t[-1] < 0.0 or t[0] > joint_end:
+        raise TrialDataError(
+            f"{printable(path)}: its time stamps span [{t[0]:.6g}, {t[-1]:.6g}] s on the "
+            f"trial clock, outside the joint states' [0, {joint_end:.6g}] s: check the "
+            "mapping's time_unit and time_offset")
+
 
 
 def _quaternions(stream: StreamMapping, data: dict[str, FloatArray], path: Path) -> FloatArray:
@@ -200,6 +206,9 @@ def read_trial(
 ) -> Trial:
     """Read the trial at ``prefix`` with ``mapping`` (a name or a :class:`LogMapping`).
 
+    Warns:
+        TrialDataWarning: once per file whose rows were sorted by time.
+
     Args:
         prefix: Path prefix of the trial's files (``DIR/traj_alt_002-0``).
         mapping: ``"hinsdale-2023"``, a path to a TOML mapping file, or a mapping.
@@ -208,75 +217,65 @@ def read_trial(
 
     Raises:
         TrialDataError: for missing files or columns, unreadable cells, too few rows,
-            non-unit quaternions (file, row and column named).
+            one time stamp with two sets of values, outlier time stamps, an attitude
+            stream that misses the joint-state span, non-unit quaternions, a file that
+            leads outside the trial's folder (file, row and column named).
     """
     if isinstance(mapping, str):
         mapping = get_mapping(mapping)
     prefix = Path(prefix)
-    name = trial_name(prefix)
+    check_trial_files(prefix, mapping)
     dropped: dict[str, int] = {}
-    files: list[str] = []
-
-    js = mapping.joints
-    js_path = js.path(prefix)
-    js_cols = [js.time] + list(mapping.joint_columns)
-    js_data = _clean(js_path, js.time, read_csv_columns(js_path, js_cols), dropped, "joints")
-    files.append(str(js_path))
-    t0 = float(js_data[js.time][0] * js.time_scale + js.time_offset)
-
-    imu = mapping.imu
-    imu_path = imu.path(prefix)
-    imu_data = _clean(imu_path, imu.time,
-                      read_csv_columns(imu_path, [imu.time, *imu.quaternion]), dropped, "imu")
-    files.append(str(imu_path))
-    imu_t = imu_data[imu.time] * imu.time_scale + imu.time_offset - t0
+    js, imu = mapping.joints, mapping.imu
+    js_path, js_data = _read_stream(prefix, js, list(mapping.joint_columns),
+                                    "the joint-state file", dropped, "joints")
+    t0 = float(js_data[js.time][0] * js.time_scale)  # the joint clock's first time [s]
+    joint_t = js_data[js.time] * js.time_scale - t0
+    imu_path, imu_data = _read_stream(prefix, imu, list(imu.quaternion), "the IMU file",
+                                      dropped, "imu")
+    imu_t = _aligned(imu, imu_data[imu.time], t0, js)
+    _check_overlap(imu_path, imu_t, float(joint_t[-1]))
+    files = [str(js_path), str(imu_path)]
 
     mocap_t = mocap_q = None
-    if mapping.mocap is not None:
-        mo = mapping.mocap
-        mo_path = mo.path(prefix)
-        if mo_path.is_file():
-            mo_data = _clean(mo_path, mo.time,
-                             read_csv_columns(mo_path, [mo.time, *mo.quaternion]), dropped,
-                             "mocap")
-            files.append(str(mo_path))
-            mocap_t = mo_data[mo.time] * mo.time_scale + mo.time_offset - t0
-            mocap_t, mocap_q, flips = _reject_flips(
-                mocap_t, _quaternions(mo, mo_data, mo_path), flip_threshold_deg)
-            dropped["mocap_flip_samples"] = flips
-            if mocap_t.size < 4:
-                raise TrialDataError(f"{mo_path}: fewer than 4 samples left after rejecting "
-                                     "tracking flips")
+    mo = mapping.mocap
+    if mo is not None and trial_file(prefix, prefix.name + mo.suffix, "the mocap file").is_file():
+        mo_path, mo_data = _read_stream(prefix, mo, list(mo.quaternion), "the mocap file",
+                                        dropped, "mocap")
+        files.append(str(mo_path))
+        mocap_t = _aligned(mo, mo_data[mo.time], t0, js)
+        _check_overlap(mo_path, mocap_t, float(joint_t[-1]))
+        mocap_t, mocap_q, flips = _reject_flips(
+            mocap_t, _quaternions(mo, mo_data, mo_path), flip_threshold_deg)
+        dropped["mocap_flip_samples"] = flips
+        if mocap_t.size < 4:
+            raise TrialDataError(f"{printable(mo_path)}: fewer than 4 samples left after "
+                                 "rejecting tracking flips")
 
-    joint_t = js_data[js.time] * js.time_scale + js.time_offset - t0
     scale = {c: s for c, s in zip(mapping.joint_columns, mapping.joint_scales)}
     columns = {c: js_data[c] * scale[c] for c in mapping.joint_columns}
     motion_start = None
-    meta_path = mapping.metadata_path(prefix)
-    if meta_path is not None:
-        motion_start = _read_start_time(meta_path) - t0
-        files.append(str(meta_path))
-    return Trial(name=name, joint_times=joint_t, joint_columns=columns, imu_times=imu_t,
-                 imu_quat_xyzw=_quaternions(imu, imu_data, imu_path), mocap_times=mocap_t,
-                 mocap_quat_xyzw=mocap_q, motion_start=motion_start, dropped=dropped,
-                 files=tuple(files))
+    meta_name = mapping.metadata_name(prefix.name)
+    if meta_name is not None:
+        meta_path = trial_file(prefix, meta_name, "the metadata file")
+        if meta_path.is_file():
+            motion_start = _read_start_time(meta_path) - t0 - js.time_offset
+            files.append(str(meta_path))
+    return Trial(name=trial_name(prefix), joint_times=joint_t, joint_columns=columns,
+                 imu_times=imu_t, imu_quat_xyzw=_quaternions(imu, imu_data, imu_path),
+                 mocap_times=mocap_t, mocap_quat_xyzw=mocap_q, motion_start=motion_start,
+                 dropped=dropped, files=tuple(files))
 
 
 def _read_start_time(path: Path) -> float:
     """``start_time: <s>`` of a Hinsdale metadata file (a one-key YAML mapping)."""
+    shown = printable(path)
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError) as exc:
-        raise TrialDataError(f"{path}: cannot read the file: {exc}") from exc
+        raise TrialDataError(f"{shown}: cannot read the file: {printable(exc)}") from exc
     for r, line in enumerate(lines, start=1):
         key, sep, value = line.partition(":")
         if sep and key.strip() == "start_time":
-            try:
-                x = float(value.strip())
-            except ValueError:
-                raise TrialDataError(f"{path}: line {r}, key 'start_time': {value.strip()!r} "
-                                     "is not a number") from None
-            if not math.isfinite(x):
-                raise TrialDataError(f"{path}: line {r}, key 'start_time' is not finite")
-            return x
-    raise TrialDataError(f"{path}: key 'start_time' is missing")
+            return parse_cell(value, f"{shown}: line {r}, key 'start_time'", time=True)
+    raise TrialDataError(f"{shown}: key 'start_time' is missing")
