@@ -98,7 +98,7 @@ def test_bad_cells_name_file_row_and_column(tmp_path, edit, match):
 
 
 def test_missing_file_and_column(tmp_path):
-    with pytest.raises(TrialDataError, match="no such file"):
+    with pytest.raises(TrialDataError, match="no trial 'nothing' in the folder"):
         read_trial(tmp_path / "nothing")
     prefix = _copy_trial(tmp_path, rows=20)
     path = tmp_path / "traj_alt_002-0_imu.csv"

@@ -254,8 +254,9 @@ def _choice(value: str, allowed: Any, where: str, key: str) -> str:
 def _stream(table: Any, where: str, attitude: bool) -> StreamMapping:
     if not isinstance(table, dict):
         raise TrialDataError(f"{where}: must be a table")
-    known = {"suffix", "time", "time_unit", "time_offset", "quaternion", "order", "frame",
-             "columns", "unit", "map"}
+    known = {"suffix", "time", "time_unit", "time_offset"} | (
+        {"quaternion", "order", "frame"} if attitude else {"columns", "unit", "map"})
+
     extra = sorted(set(table) - known)
     if extra:
         raise TrialDataError(f"{where}: unknown key {_shown(extra[0])} (known: "
@@ -309,9 +310,10 @@ def load_mapping(path: str | Path) -> LogMapping:
                              "too deeply") from None
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise TrialDataError(f"{shown}: not a readable TOML file: {printable(exc)}") from exc
-    extra = sorted(set(doc) - {"joints", "imu", "mocap", "metadata"})
+    top = ["imu", "joints", "metadata", "mocap"]
+    extra = sorted(set(doc) - set(top))
     if extra:
-        raise TrialDataError(f"{shown}: unknown key {_shown(extra[0])}")
+        raise TrialDataError(f"{shown}: unknown key {_shown(extra[0])} (known: {top})")
     if "joints" not in doc or "imu" not in doc:
         raise TrialDataError(f"{shown}: the sections [joints] and [imu] are required")
     joints = doc["joints"]
