@@ -1,5 +1,9 @@
 """Replay recorded pool trials on a model, run as ``uvms replay TRIAL...``.
 
+``uvms replay --sample`` replays the sample trial installed with the package
+(:func:`uvms_pin.data.sample_trial`); without a trial or ``--sample`` the command says
+how to name one.
+
 Per trial (a path prefix, e.g. ``tests/data/hinsdale/traj_alt_002-0``): read the
 logs (:func:`uvms_pin.data.read_trial`), start the vehicle at rest at the measured
 attitude (IMU quaternion averaged over ``rest_window`` seconds from the start), make

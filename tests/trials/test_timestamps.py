@@ -159,9 +159,10 @@ def test_a_stream_that_misses_the_joint_span_is_refused(tmp_path, joints_extra, 
 
 
 def test_equal_offsets_cancel_exactly(tmp_path):
-    """Epoch-sized offsets on every stream change nothing (only differences matter)."""
+    """Equal offsets on every stream change nothing, however large (only differences
+    matter); 1e12 s: float64 times there are 1.2e-4 s apart."""
     prefix = _copy(tmp_path)
-    offset = "time_offset = -1.7e9\n"
+    offset = "time_offset = 1e12\n"
     trial = read_trial(prefix, _mapping(tmp_path, offset, offset))
     reference = read_trial(prefix, _mapping(tmp_path))
     np.testing.assert_array_equal(trial.joint_times, reference.joint_times)
