@@ -17,6 +17,8 @@ limit                      environment variable         keyword             defa
 :data:`MAX_SAMPLES`        ``UVMS_MAX_SAMPLES``         ``max_samples``     10,000,000
 :data:`MAX_NPZ_BYTES`      ``UVMS_MAX_NPZ_BYTES``       ``max_bytes``       512 MiB
 :data:`MAX_MESH_BYTES`     ``UVMS_MAX_MESH_BYTES``      ``max_mesh_bytes``  64 MiB
+:data:`MAX_XML_DEPTH`      ``UVMS_MAX_XML_DEPTH``       ``max_xml_depth``   100
+:data:`MAX_LINKS`          ``UVMS_MAX_LINKS``           ``max_links``       10,000
 =========================  ===========================  ==================  ==============
 """
 
@@ -34,6 +36,8 @@ __all__ = [
     "MAX_SAMPLES",
     "MAX_NPZ_BYTES",
     "MAX_MESH_BYTES",
+    "MAX_XML_DEPTH",
+    "MAX_LINKS",
 ]
 
 
@@ -111,4 +115,17 @@ the ``.npy`` headers before anything is decompressed."""
 
 MAX_MESH_BYTES = Limit("the size of a mesh file", "bytes", 64 * 2**20, "UVMS_MAX_MESH_BYTES",
                        "max_mesh_bytes")
-"""One mesh file embedded in an HTML export."""
+"""One mesh file embedded in an HTML export or read as a hydrodynamic shape; for a
+compressed mesh (``.stl.bz2``, ``.zip``, ``.tar.gz``...) its decompressed size too,
+counted while it is decompressed (:mod:`uvms_pin.urdf.compressed_meshes`)."""
+
+MAX_XML_DEPTH = Limit("the nesting depth of XML elements", "levels", 100, "UVMS_MAX_XML_DEPTH",
+                      "max_xml_depth")
+"""How deeply the elements of one XML document (URDF, xacro, COLLADA) nest, counted
+before any parser builds a tree (:mod:`uvms_pin.urdf.xml_text`); a URDF nests about
+6 deep, and 200,000 levels crash the parsers' recursive code."""
+
+MAX_LINKS = Limit("the links (or joints) of one URDF", "elements", 10_000,
+                  "UVMS_MAX_LINKS", "max_links")
+"""Links, and joints, of one model (each counted); 100,000 links take minutes and
+gigabytes to build."""

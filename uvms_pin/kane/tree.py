@@ -182,8 +182,10 @@ def _transform(origin: FloatArray | None) -> tuple[FloatArray, FloatArray]:
 
 def _load(source: URDFSource) -> yourdfpy.URDF:
     try:
+        # bytes: lxml refuses a text stream whose document declares an encoding, and
+        # the checked text is the decoded one (uvms_pin.urdf.xml_text), handed on as UTF-8
         return yourdfpy.URDF.load(
-            io.StringIO(source.text),
+            io.BytesIO(source.text.encode("utf-8")),
             build_scene_graph=False,
             load_meshes=False,
             build_collision_scene_graph=False,

@@ -1,8 +1,13 @@
-"""Read a URDF file safely: no entity expansion, no external references.
+"""Read a URDF file safely: no entity expansion, no external references, bounded sizes.
 
-The text is parsed once with :mod:`defusedxml`, which refuses any DTD (and so
-"billion laughs" entity bombs and external entities) before anything is expanded.
-Only text that passed this check is handed to Pinocchio's or yourdfpy's parser.
+The file's bytes are decoded once (:func:`uvms_pin.urdf.xml_text.decode_xml`: byte
+order mark, then the declared encoding, else UTF-8; the mark and declaration removed)
+and the nesting depth is bounded before any parser runs
+(:data:`uvms_pin.limits.MAX_XML_DEPTH`). The text is then parsed once with
+:mod:`defusedxml`, which refuses any DTD (and so "billion laughs" entity bombs and
+external entities) before anything is expanded, and the number of links and of joints
+is bounded (:data:`uvms_pin.limits.MAX_LINKS`). Only text that passed these checks is
+handed to Pinocchio's or yourdfpy's parser.
 """
 
 from __future__ import annotations
@@ -16,7 +21,9 @@ from pathlib import Path
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError
+from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError, URDFStructureError
+from uvms_pin.limits import MAX_LINKS
+from uvms_pin.urdf.xml_text import check_nesting_depth, decode_xml, strip_declaration
 
 __all__ = ["BUNDLED_MODELS", "URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
 
@@ -29,7 +36,7 @@ class URDFSource:
 
     Attributes:
         path: File it was read from, or None for an in-memory string.
-        text: The document text.
+        text: The document text (decoded; no byte order mark, no XML declaration).
         root: The parsed ``<robot>`` element.
     """
 
@@ -72,21 +79,36 @@ def bundled_urdf_path(name: str | None = None) -> Path:
         return Path(__file__).resolve().parents[2] / "urdf" / file_name
 
 
-def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
+def parse_urdf_text(text: str | bytes, path: Path | None = None, *,
+                    max_xml_depth: int | None = None,
+                    max_links: int | None = None) -> URDFSource:
     """Check and parse URDF text.
 
     Args:
-        text: The XML document.
+        text: The XML document: a string (a byte order mark and an XML declaration
+            are dropped), or the file's bytes (decoded by their declared encoding).
         path: Where it came from, for messages.
+        max_xml_depth: Deepest element nesting; default
+            :data:`uvms_pin.limits.MAX_XML_DEPTH` (``UVMS_MAX_XML_DEPTH``).
+        max_links: Most links, and most joints; default
+            :data:`uvms_pin.limits.MAX_LINKS` (``UVMS_MAX_LINKS``).
 
     Returns:
         The checked source.
 
     Raises:
         UnsafeXMLError: when the document has a DTD, entities or external references.
-        URDFError: when it is not well-formed XML or its root is not ``<robot>``.
+        XMLDepthError: when its elements nest deeper than ``max_xml_depth``.
+        URDFStructureError: when it has more links or joints than ``max_links``.
+        URDFError: when it is not well-formed XML, not in its declared encoding, or
+            its root is not ``<robot>``.
     """
     label = str(path) if path is not None else None
+    if not isinstance(text, (str, bytes)):
+        raise URDFError(f"URDF text must be a str or bytes, got {type(text).__name__}",
+                        path=label)
+    text = decode_xml(text, label) if isinstance(text, bytes) else strip_declaration(text)
+    check_nesting_depth(text, label, max_xml_depth=max_xml_depth)
     try:
         root = SafeET.fromstring(
             text, forbid_dtd=True, forbid_entities=True, forbid_external=True
@@ -101,6 +123,9 @@ def parse_urdf_text(text: str, path: Path | None = None) -> URDFSource:
         raise URDFError(f"malformed XML: {exc}", path=label) from exc
     if root.tag != "robot":
         raise URDFError(f"the root element must be <robot>, got <{root.tag}>", path=label)
+    for tag in ("link", "joint"):
+        MAX_LINKS.check(len(root.findall(tag)), URDFStructureError,
+                        f"file '{label or '<string>'}', <{tag}>: ", max_links)
     return URDFSource(path=path, text=text, root=root)
 
 
@@ -109,6 +134,8 @@ def read_urdf(
     *,
     xacro_args: Mapping[str, str] | None = None,
     package_paths: Mapping[str, str | Path] | None = None,
+    max_xml_depth: int | None = None,
+    max_links: int | None = None,
 ) -> URDFSource:
     """Read and check a URDF file, or a bundled model (None: the default; or a name).
 
@@ -120,6 +147,8 @@ def read_urdf(
             (:func:`uvms_pin.urdf.xacro_source.expand_xacro`).
         xacro_args: Arguments of a xacro file, name -> value.
         package_paths: Package roots for a xacro's ``$(find NAME)``, name -> folder.
+        max_xml_depth: Deepest element nesting (:func:`parse_urdf_text`).
+        max_links: Most links, and most joints (:func:`parse_urdf_text`).
 
     Raises:
         URDFFileNotFoundError: when the path does not exist or is not a file.
@@ -138,12 +167,12 @@ def read_urdf(
 
     if is_xacro(file):
         text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths)
-        return parse_urdf_text(text, file)
+        return parse_urdf_text(text, file, max_xml_depth=max_xml_depth, max_links=max_links)
     if xacro_args:
         raise URDFError(f"xacro arguments {sorted(xacro_args)} given for a file that is not "
                         ".xacro", path=str(file))
     try:
-        text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise URDFError(f"cannot read the file: {exc}", path=str(file)) from exc
-    return parse_urdf_text(text, file)
+        raw = file.read_bytes()
+    except OSError as exc:
+        raise URDFError(f"cannot read the file: {exc.strerror or exc}", path=str(file)) from exc
+    return parse_urdf_text(raw, file, max_xml_depth=max_xml_depth, max_links=max_links)

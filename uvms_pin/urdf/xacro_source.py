@@ -33,6 +33,7 @@ from defusedxml import DefusedXmlException
 from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError
 from uvms_pin.urdf.meshes import mesh_roots
+from uvms_pin.urdf.xml_text import read_xml_file
 
 __all__ = ["XACRO_SUFFIX", "expand_xacro", "is_xacro"]
 
@@ -105,10 +106,10 @@ def expand_xacro(
                                       what=f"'{filename}'")
             except ExportError as exc:
                 raise xacro.XacroException(str(exc)) from exc
-            try:
-                text = real.read_text(encoding="utf-8")
-            except (OSError, UnicodeDecodeError) as exc:
-                raise xacro.XacroException(f"cannot read '{filename}': {exc}") from exc
+            try:  # decoded by its declared encoding, nesting bounded (as a URDF)
+                text = read_xml_file(real, filename)
+            except URDFError as exc:
+                raise xacro.XacroException(str(exc)) from exc
             declared.update(_ARG_DECLARATION.findall(text))
             try:
                 SafeET.fromstring(text, forbid_dtd=True, forbid_entities=True,
