@@ -10,7 +10,10 @@ paths). ``package://NAME/rest`` is looked up as ``ROOT/rest`` for the root of
 only when they lie inside an allowed root. The real path (symlinks resolved) must
 lie inside a root (:func:`uvms_pin._files.resolve_inside`, the project's one file
 rule), and a file larger than :data:`uvms_pin.limits.MAX_MESH_BYTES` is refused
-before it is read.
+before it is read; so is a compressed one (``.stl.bz2``, ``.zip``...) whose content is,
+counted while it is decompressed (:mod:`uvms_pin.urdf.compressed_meshes`). A COLLADA
+file passes the checks of every XML document the project reads (its encoding, nesting
+depth, no DTD or entities: :mod:`uvms_pin.urdf.xml_text`) before trimesh parses it.
 
 :func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
 it, repairs what can be repaired (merged duplicate vertices, degenerate and
@@ -35,6 +38,7 @@ from hydrodynamics import HydrodynamicsError, MeshShape
 from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, HydroModelError
 from uvms_pin.limits import MAX_MESH_BYTES
+from uvms_pin.urdf.compressed_meshes import check_decompressed_size
 
 __all__ = [
     "MESH_VOLUME_METHODS",
@@ -160,11 +164,34 @@ def resolve_mesh_path(
     return real
 
 
+def _check_collada(path: Path) -> None:
+    """A COLLADA file's XML passes the project's checks (encoding, depth, no DTD)."""
+    import defusedxml.ElementTree as SafeET
+    from defusedxml import DefusedXmlException
+
+    from uvms_pin.errors import URDFError
+    from uvms_pin.urdf.xml_text import read_xml_file
+
+    try:
+        SafeET.fromstring(read_xml_file(path), forbid_dtd=True, forbid_entities=True,
+                          forbid_external=True)
+    except URDFError as exc:
+        raise HydrodynamicsError(str(exc)) from None
+    except DefusedXmlException:
+        raise HydrodynamicsError("its XML declares a DTD, entities or external references, "
+                                 "which are refused (not expanded) for safety") from None
+    except SafeET.ParseError as exc:
+        raise HydrodynamicsError(f"malformed XML: {exc}") from None
+
+
 @functools.lru_cache(maxsize=256)
 def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
-                 method: str) -> MeshShape:
+                 method: str, max_bytes: int) -> MeshShape:
     import trimesh
 
+    check_decompressed_size(Path(real), max_bytes)
+    if real.lower().endswith(".dae"):
+        _check_collada(Path(real))
     try:
         loaded = trimesh.load(real, force="mesh", process=True)
     except Exception as exc:  # trimesh raises assorted types on unreadable files
@@ -232,7 +259,8 @@ def load_mesh_shape(
             raise HydrodynamicsError(f"mesh scale must be 3 finite non-zero numbers, "
                                      f"got {scale_t}")
         st = path.stat()
-        return _load_cached(str(path), st.st_mtime_ns, scale_t, mesh_volume)  # type: ignore[arg-type]
+        return _load_cached(str(path), st.st_mtime_ns, scale_t,  # type: ignore[arg-type]
+                            mesh_volume, MAX_MESH_BYTES.value())
     except (HydrodynamicsError, OSError) as exc:
         raise HydroModelError(f"mesh '{path}': {exc}", path=label,
                               element=where or None) from exc
