@@ -146,3 +146,25 @@ def test_overlay_prints_time_attitude_depth_and_joints(tmp_path):
                      r"depth [+-]\d+\.\d{3} m", text), text
     for name in ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate"):
         assert re.search(rf"{name} [+-]\d+\.\d deg", text), (name, text)
+
+
+def test_a_page_with_hostile_names_still_draws(tmp_path):
+    """A joint named ``<!--<script>`` blanked the page (tests/viz/test_viz_escaping.py)."""
+    import html
+
+    from viz_support import kinematic_trajectory
+
+    from uvms_pin import UVMS
+
+    from helpers import box, joint, link, robot
+
+    browser = find_browser()
+    name = html.escape("<!--<script>", quote=True)
+    uvms = UVMS.from_urdf_text(robot(link("base", box("0.6 0.5 0.4")),
+                                     link("arm", box("0.1 0.1 0.1")),
+                                     joint(name, "base", "arm"), name=name))
+    t = np.linspace(0.0, 1.0, 3)
+    page = export_html(uvms, kinematic_trajectory(uvms, t, np.zeros((3, 1))),
+                       tmp_path / "names.html")
+    mask = scene_mask(screenshot(browser, page.resolve().as_uri(), tmp_path / "names.png"))
+    assert mask.sum() > 0.01 * mask.size, "the page with hostile names is blank"

@@ -1,4 +1,4 @@
-"""The self-contained HTML page: meshcat's viewer script and the recorded commands.
+r"""The self-contained HTML page: meshcat's viewer script and the recorded commands.
 
 Layout of the page, in order:
 
@@ -10,6 +10,12 @@ Layout of the page, in order:
    each) in a ``<script type="application/json" id="uvms-commands">`` element;
 4. a short bootstrap script that creates ``MeshCat.Viewer``, decodes each packet
    and hands it to ``viewer.handle_command_bytearray`` in order, synchronously.
+
+Every text from the model (link, joint and robot names) is escaped for where it
+lands: :func:`html.escape` in the title and caption, and :func:`script_json` in the
+JSON of a ``<script>`` element (``<``, ``>``, ``&``, U+2028 and U+2029 written as
+``\uXXXX`` escapes, so that no name like ``<!--<script>`` can end or swallow the
+element and blank the page).
 
 Nothing is fetched: no ``src``/``href`` to another file or host, no server
 (meshcat's ``static_html()`` needs its zmq server to collect the scene; this page
@@ -34,6 +40,7 @@ __all__ = [
     "COMMANDS_ELEMENT_ID",
     "OVERLAY_ELEMENT_ID",
     "build_page",
+    "script_json",
     "viewer_script",
     "viewer_script_path",
 ]
@@ -115,6 +122,20 @@ body { margin: 0; background: rgb(%(bg)s); overflow: hidden; }
 """
 
 
+_SCRIPT_UNSAFE = str.maketrans({"<": "\\u003c", ">": "\\u003e", "&": "\\u0026",
+                                "\u2028": "\\u2028", "\u2029": "\\u2029"})
+
+
+def script_json(text: str) -> str:
+    r"""JSON text made safe inside a ``<script>`` element (the same JSON value).
+
+    ``<``, ``>`` and ``&`` (which can only occur inside JSON strings) and the line
+    separators U+2028 and U+2029 become ``\uXXXX`` escapes: the HTML tokenizer
+    then sees no ``</script``, ``<!--`` or ``<script`` in the element's text.
+    """
+    return text.translate(_SCRIPT_UNSAFE)
+
+
 def viewer_script_path() -> Path:
     """Path of meshcat's bundled viewer script, ``meshcat/viewer/dist/main.min.js``."""
     return Path(str(resources.files("meshcat").joinpath("viewer", "dist", "main.min.js")))
@@ -177,12 +198,12 @@ def build_page(
     Returns:
         The page.
     """
-    commands = json.dumps([base64.b64encode(p).decode("ascii") for p in packets])
+    commands = script_json(json.dumps([base64.b64encode(p).decode("ascii") for p in packets]))
     bootstrap = _BOOTSTRAP % {"commands_id": COMMANDS_ELEMENT_ID,
                               "show_controls": "true" if show_controls else "false",
                               "overlay_id": OVERLAY_ELEMENT_ID}
     style = _STYLE % {"bg": ", ".join(str(int(c)) for c in background)}
-    overlay_safe = None if overlay_json is None else overlay_json.replace("</", "<\\/")
+    overlay_safe = None if overlay_json is None else script_json(overlay_json)
     return "\n".join([
         "<!DOCTYPE html>",
         _license_notice(),

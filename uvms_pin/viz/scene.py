@@ -29,10 +29,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import defusedxml.ElementTree as SafeET
 import numpy as np
 import umsgpack
+from defusedxml import DefusedXmlException
 from numpy.typing import ArrayLike, NDArray
 
+from uvms_pin.errors import URDFError
+from uvms_pin.urdf.xml_text import check_nesting_depth, decode_xml
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz._meshcat import geometry as mg
 from uvms_pin.viz.errors import VisualizationError
@@ -45,6 +49,7 @@ __all__ = [
     "CURRENT_PATH",
     "WORLD_PATH",
     "MeshFileGeometry",
+    "collada_without_images",
     "link_path",
     "add_underwater_look",
     "add_link_geometry",
@@ -83,7 +88,7 @@ _PATH_POINTS = 2000
 
 _NAMESPACE = uuid.UUID("5d6b1f5e-3c1a-4f7e-9a51-75766d732d70")
 _STL_EXT = 0x12  # msgpack-lite extension type of a Uint8Array
-_DAE_IMAGES = re.compile(r"<library_images\b.*?(?:</library_images\s*>|/>)", re.DOTALL)
+_DAE_IMAGES = re.compile(r"<library_images\b(?:[^>]*?/>|.*?</library_images\s*>)", re.DOTALL)
 
 
 def _uuid(*parts: str) -> str:
@@ -141,18 +146,51 @@ def _geometry(spec: VisualSpec) -> tuple[mg.Geometry, FloatArray]:
         return mg.Cylinder(length, radius), spec.T_LV @ _rotation_x(math.pi / 2)
     if spec.kind == "mesh" and spec.mesh_file is not None:
         fmt = MESH_FORMATS[spec.mesh_file.suffix.lower()]
+        where = f"link '{spec.link}': mesh '{spec.mesh_file}'"
         try:
             raw = spec.mesh_file.read_bytes()
-            data: bytes | str = raw if fmt == "stl" else raw.decode("utf-8")
+            data: bytes | str = raw if fmt != "obj" else raw.decode("utf-8")
         except (OSError, UnicodeDecodeError) as exc:
-            raise VisualizationError(
-                f"link '{spec.link}': cannot read the mesh '{spec.mesh_file}': {exc}") from exc
-        if fmt == "dae" and isinstance(data, str):
-            # Texture images would be fetched by the viewer at view time: drop them
-            # (the URDF's color is used). OBJ material libraries are never loaded.
-            data = _DAE_IMAGES.sub("", data)
+            raise VisualizationError(f"{where}: cannot read it: {exc}") from exc
+        if fmt == "dae":
+            data = collada_without_images(raw, where)
         return MeshFileGeometry(data, fmt), spec.T_LV
     raise VisualizationError(f"link '{spec.link}': cannot draw a '{spec.kind}'")
+
+
+def collada_without_images(raw: bytes, where: str) -> str:
+    """A COLLADA file's text with its texture images removed, for the offline page.
+
+    Texture images would be fetched by the viewer at view time: they are dropped (the
+    URDF's color is used; OBJ material libraries are never loaded). The file is
+    decoded and checked as every XML document (:mod:`uvms_pin.urdf.xml_text`) and a
+    DTD is refused, so that no entity can hide an image from the stripping (the
+    browser's parser would expand it); the stripped text is parsed again and must
+    hold no ``<library_images>``.
+
+    Raises:
+        VisualizationError: naming ``where`` for a file that declares a DTD or
+            entities, is malformed, or still names an image after stripping.
+    """
+    try:
+        text = decode_xml(raw, None)
+        check_nesting_depth(text)
+        stripped = _DAE_IMAGES.sub("", text)
+        root = SafeET.fromstring(stripped, forbid_dtd=True, forbid_entities=True,
+                                 forbid_external=True)
+    except URDFError as exc:
+        raise VisualizationError(f"{where}: {exc}") from None
+    except DefusedXmlException:
+        raise VisualizationError(f"{where}: the COLLADA file declares a DTD or entities, "
+                                 "which are refused (an entity could fetch a texture "
+                                 "from the network)") from None
+    except SafeET.ParseError as exc:
+        raise VisualizationError(f"{where}: malformed COLLADA XML: {exc}") from None
+    if any(elem.tag.rsplit("}", 1)[-1] == "library_images" for elem in root.iter()):
+        raise VisualizationError(f"{where}: the COLLADA file still has <library_images> "
+                                 "after they were removed; refused, the page would fetch "
+                                 "their images")
+    return stripped
 
 
 def add_underwater_look(vis: Visualizer) -> None:
