@@ -92,14 +92,17 @@ def resolve_inside(path: str | Path, roots: Sequence[str | Path], *, what: str) 
         The resolved real path (read that one, not ``path``).
 
     Raises:
-        ExportError: when the real path lies outside every root, naming the file,
-            where it resolves to, the roots and the rule.
+        ExportError: when the real path lies outside every root, naming the file as
+            given, the roots and the rule; the message is the same whether the file
+            exists or not and never names a symbolic link's target.
     """
     real = Path(os.path.realpath(path))
     real_roots = [Path(os.path.realpath(root)) for root in roots]
     for root in real_roots:
         if real == root or root in real.parents:
             return real
-    allowed = ", ".join(f"'{root}'" for root in real_roots) or "none given"
-    raise ExportError(f"{what}: '{path}' resolves to '{real}', outside the allowed folders "
-                      f"({allowed}); refused: {INSIDE_RULE}")
+    allowed = ", ".join(f"'{root}'" for root in roots) or "none given"
+    # neither where it resolves to (a symbolic link's target) nor whether it exists is
+    # said: the message is the same for every path outside the roots
+    raise ExportError(f"{what}: '{path}' lies outside the allowed folders ({allowed}; "
+                      f"symbolic links followed); refused: {INSIDE_RULE}")

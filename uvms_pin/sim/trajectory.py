@@ -421,7 +421,9 @@ def trajectory_meta(uvms: UVMS, **extra: Any) -> dict[str, Any]:
     hydro = uvms.hydro
     return {
         "model": uvms.description.robot_name,
-        "urdf_path": str(uvms.path) if uvms.path is not None else None,
+        # the file's name only: a trajectory that travels says nothing of the folders
+        # it was made in (the model is the urdf_text; no reader opens this name)
+        "urdf_path": uvms.path.name if uvms.path is not None else None,
         "urdf_sha256": hashlib.sha256(text.encode()).hexdigest(),
         "urdf_text": text,
         "joint_names": list(uvms.joint_names),

@@ -29,7 +29,7 @@ from __future__ import annotations
 import functools
 import sys
 import urllib.parse
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -98,6 +98,14 @@ def mesh_roots(
     return packages, tuple(allowed)
 
 
+def _inside(candidate: Path, allowed: Sequence[Path],
+            fail: Callable[[str], HydroModelError]) -> Path:
+    try:
+        return resolve_inside(candidate, allowed, what="mesh")
+    except ExportError as exc:
+        raise fail(f"{exc}; add its folder with --package-path NAME=DIR") from None
+
+
 def resolve_mesh_path(
     filename: str,
     *,
@@ -151,12 +159,12 @@ def resolve_mesh_path(
             if not folders:
                 raise fail("a relative mesh path needs a URDF file to be relative to, or a "
                            "mesh folder (--mesh-dir DIR, mesh_dirs=[DIR])")
-            found = [f / candidate for f in folders if (f / candidate).exists()]
-            candidate = found[0] if found else folders[0] / candidate
-    try:
-        real = resolve_inside(candidate, allowed, what="mesh")
-    except ExportError as exc:
-        raise fail(f"{exc}; add its folder with --package-path NAME=DIR") from exc
+            options = [f / candidate for f in folders]
+            for option in options:  # each inside a root before any is looked at: a
+                _inside(option, allowed, fail)  # file outside is refused, found or not
+            found = [option for option in options if option.exists()]
+            candidate = found[0] if found else options[0]
+    real = _inside(candidate, allowed, fail)
     if not real.is_file():
         raise fail("no such file")
     MAX_MESH_BYTES.check(real.stat().st_size, HydroModelError,

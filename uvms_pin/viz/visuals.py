@@ -232,11 +232,12 @@ class _Reader:
         else:
             folders = ([self.folder] if self.folder is not None else []) + list(self.mesh_dirs)
             candidates += [folder / filename for folder in folders]
-        for candidate in candidates:
-            if not (candidate.is_symlink() or candidate.exists()):
-                continue
-            real = resolve_inside(candidate, roots,
-                                  what=f"file '{self.label}', {where}: mesh '{filename}'")
+        # every candidate inside a root before any is looked at: a file outside is
+        # refused in the same words whether it exists or not
+        reals = [resolve_inside(candidate, roots,
+                                what=f"file '{self.label}', {where}: mesh '{filename}'")
+                 for candidate in candidates]
+        for real in reals:
             if not real.is_file():
                 continue
             if real.suffix.lower() not in MESH_FORMATS:
