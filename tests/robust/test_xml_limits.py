@@ -118,3 +118,19 @@ def test_the_link_limit_counts_joints_too_and_is_overridable(monkeypatch):
     with pytest.raises(URDFStructureError, match=r"<joint>: 3 elements exceed the limit of 2"):
         parse_urdf_text(robot(link("a"), *(joint(f"j{i}", "a", "a") for i in range(3))),
                         max_links=2)
+
+
+def test_the_documented_limits_are_the_code_s():
+    from pathlib import Path
+
+    from uvms_pin.limits import MAX_LINKS, MAX_MESH_BYTES, MAX_XML_DEPTH
+
+    docs = Path(__file__).parents[2] / "docs"
+    urdf = (docs / "urdf.md").read_text(encoding="utf-8")
+    table = (docs / "robustness.md").read_text(encoding="utf-8")
+    assert f"at most {MAX_XML_DEPTH.default} deep" in urdf
+    assert f"at most {MAX_LINKS.default:,} links and {MAX_LINKS.default:,} joints" in urdf
+    assert f"at most {MAX_MESH_BYTES.default // 2**20} MiB" in urdf
+    for limit, shown in ((MAX_XML_DEPTH, f"{MAX_XML_DEPTH.default}"),
+                         (MAX_LINKS, f"{MAX_LINKS.default:,}")):
+        assert f"| `{limit.env}` | `{limit.keyword}` | {shown} |" in table
