@@ -59,7 +59,8 @@ def test_symlink_inside_the_urdf_folder_pointing_outside_is_refused(tmp_path, se
     with pytest.raises(ExportError) as info:
         export_html(uvms, still_trajectory(uvms), tmp_path / "page.html")
     message = str(info.value)
-    assert "hull.stl" in message and str(secret) in message and "refused" in message
+    assert "hull.stl" in message and "refused" in message
+    assert str(secret) not in message  # the link's target is not told (issue 27)
     assert "\n" not in message
     assert not (tmp_path / "page.html").exists()
 
