@@ -10,7 +10,10 @@ paths). ``package://NAME/rest`` is looked up as ``ROOT/rest`` for the root of
 only when they lie inside an allowed root. The real path (symlinks resolved) must
 lie inside a root (:func:`uvms_pin._files.resolve_inside`, the project's one file
 rule), and a file larger than :data:`uvms_pin.limits.MAX_MESH_BYTES` is refused
-before it is read.
+before it is read; so is a compressed one (``.stl.bz2``, ``.zip``...) whose content is,
+counted while it is decompressed (:mod:`uvms_pin.urdf.compressed_meshes`). A COLLADA
+file passes the checks of every XML document the project reads (its encoding, nesting
+depth, no DTD or entities: :mod:`uvms_pin.urdf.xml_text`) before trimesh parses it.
 
 :func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
 it, repairs what can be repaired (merged duplicate vertices, degenerate and
@@ -26,7 +29,7 @@ from __future__ import annotations
 import functools
 import sys
 import urllib.parse
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +38,7 @@ from hydrodynamics import HydrodynamicsError, MeshShape
 from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, HydroModelError
 from uvms_pin.limits import MAX_MESH_BYTES
+from uvms_pin.urdf.compressed_meshes import check_decompressed_size
 
 __all__ = [
     "MESH_VOLUME_METHODS",
@@ -94,6 +98,14 @@ def mesh_roots(
     return packages, tuple(allowed)
 
 
+def _inside(candidate: Path, allowed: Sequence[Path],
+            fail: Callable[[str], HydroModelError]) -> Path:
+    try:
+        return resolve_inside(candidate, allowed, what="mesh")
+    except ExportError as exc:
+        raise fail(f"{exc}; add its folder with --package-path NAME=DIR") from None
+
+
 def resolve_mesh_path(
     filename: str,
     *,
@@ -147,12 +159,12 @@ def resolve_mesh_path(
             if not folders:
                 raise fail("a relative mesh path needs a URDF file to be relative to, or a "
                            "mesh folder (--mesh-dir DIR, mesh_dirs=[DIR])")
-            found = [f / candidate for f in folders if (f / candidate).exists()]
-            candidate = found[0] if found else folders[0] / candidate
-    try:
-        real = resolve_inside(candidate, allowed, what="mesh")
-    except ExportError as exc:
-        raise fail(f"{exc}; add its folder with --package-path NAME=DIR") from exc
+            options = [f / candidate for f in folders]
+            for option in options:  # each inside a root before any is looked at: a
+                _inside(option, allowed, fail)  # file outside is refused, found or not
+            found = [option for option in options if option.exists()]
+            candidate = found[0] if found else options[0]
+    real = _inside(candidate, allowed, fail)
     if not real.is_file():
         raise fail("no such file")
     MAX_MESH_BYTES.check(real.stat().st_size, HydroModelError,
@@ -160,11 +172,34 @@ def resolve_mesh_path(
     return real
 
 
+def _check_collada(path: Path) -> None:
+    """A COLLADA file's XML passes the project's checks (encoding, depth, no DTD)."""
+    import defusedxml.ElementTree as SafeET
+    from defusedxml import DefusedXmlException
+
+    from uvms_pin.errors import URDFError
+    from uvms_pin.urdf.xml_text import read_xml_file
+
+    try:
+        SafeET.fromstring(read_xml_file(path), forbid_dtd=True, forbid_entities=True,
+                          forbid_external=True)
+    except URDFError as exc:
+        raise HydrodynamicsError(str(exc)) from None
+    except DefusedXmlException:
+        raise HydrodynamicsError("its XML declares a DTD, entities or external references, "
+                                 "which are refused (not expanded) for safety") from None
+    except SafeET.ParseError as exc:
+        raise HydrodynamicsError(f"malformed XML: {exc}") from None
+
+
 @functools.lru_cache(maxsize=256)
 def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
-                 method: str) -> MeshShape:
+                 method: str, max_bytes: int) -> MeshShape:
     import trimesh
 
+    check_decompressed_size(Path(real), max_bytes)
+    if real.lower().endswith(".dae"):
+        _check_collada(Path(real))
     try:
         loaded = trimesh.load(real, force="mesh", process=True)
     except Exception as exc:  # trimesh raises assorted types on unreadable files
@@ -232,7 +267,8 @@ def load_mesh_shape(
             raise HydrodynamicsError(f"mesh scale must be 3 finite non-zero numbers, "
                                      f"got {scale_t}")
         st = path.stat()
-        return _load_cached(str(path), st.st_mtime_ns, scale_t, mesh_volume)  # type: ignore[arg-type]
+        return _load_cached(str(path), st.st_mtime_ns, scale_t,  # type: ignore[arg-type]
+                            mesh_volume, MAX_MESH_BYTES.value())
     except (HydrodynamicsError, OSError) as exc:
         raise HydroModelError(f"mesh '{path}': {exc}", path=label,
                               element=where or None) from exc

@@ -43,6 +43,7 @@ from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError
 from uvms_pin.urdf.meshes import mesh_roots
 from uvms_pin.urdf.xacro_eval import ALLOWED_FUNCTIONS, XacroRefusal, evaluate
+from uvms_pin.urdf.xml_text import read_xml_file
 
 __all__ = ["XACRO_SUFFIX", "expand_xacro", "is_xacro"]
 
@@ -175,10 +176,12 @@ def _checked_include(xacro: Any, filename: str, allowed: Any, label: str) -> str
         real = resolve_inside(Path(xacro.root_dir) / filename, allowed, what=f"'{filename}'")
     except ExportError as exc:
         raise xacro.XacroException(str(exc)) from exc
-    try:
-        text = real.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise xacro.XacroException(f"cannot read '{filename}': {exc}") from exc
+    try:  # decoded by its declared encoding, nesting bounded (as a URDF)
+        text = read_xml_file(real, filename)
+    except UnsafeXMLError:
+        raise
+    except URDFError as exc:
+        raise xacro.XacroException(str(exc)) from exc
     try:
         SafeET.fromstring(text, forbid_dtd=True, forbid_entities=True, forbid_external=True)
     except DefusedXmlException as exc:
