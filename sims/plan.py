@@ -447,6 +447,7 @@ def replay_open_loop(config: PlanConfig, plan: PlanSolution, plant: UVMS, dt: fl
 
     trajectory = simulate(plant, plan.xs[0, :nq], plan.xs[0, nq:], config.horizon,
                           controller=controller, actuation="thrusters", dt=dt,
+                          joint_limits="ignore",  # as the plan's model: no joint stops
                           control_dt=config.dt, output_dt=config.dt,
                           notes={"study": "uvms plan", "run": f"open-loop replay, dt = {dt:g} s"})
     if len(trajectory.t) != len(plan.t):

@@ -191,7 +191,8 @@ def test_thruster_period_derivatives_match_the_compiled_simulator(link):
     uvms = UVMS.from_urdf_text(_bluerov_text(link), fluid=Fluid(current=(0.3, 0.0, -0.1)))
     rng = np.random.default_rng(10)
     q, v, _ = random_state(uvms, rng, speed=0.5)
-    sim = Simulator(uvms, dt=0.005, control_dt=0.01, q0=q, v0=v, joint_limits="ignore")
+    sim = Simulator(uvms, dt=0.005, control_dt=0.01, q0=q, v0=v, joint_limits="ignore",
+                    actuation="thrusters")
     u = np.concatenate([[0.4, -0.3, 0.1, 0.6, -0.7, 0.2, 0.33, -0.15], rng.normal(size=4)])
     got = sim.step_derivatives(u)
     A, B, sizes = _simulator_differences(sim, u)
@@ -206,7 +207,7 @@ def test_thruster_period_derivatives_match_the_compiled_simulator(link):
 
 def test_a_clipped_thruster_command_has_no_effect():
     uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
-    sim = Simulator(uvms, dt=0.01, joint_limits="ignore")
+    sim = Simulator(uvms, dt=0.01, joint_limits="ignore", actuation="thrusters")
     u = np.zeros(sim.n_controls)
     u[2] = 1.5  # above max_thrust_cmd 1
     got = sim.step_derivatives(u)

@@ -308,10 +308,14 @@ def test_the_api_converts_what_the_core_refuses():
     for label, bad in _variants(v):
         if label == "too short":
             continue
+        if label == "matrix-shaped":  # a (1, nv) row is refused by name, not reshaped
+            with pytest.raises(StateError, match=r"a row: pass a 1-D array"):
+                uvms.forward_dynamics(q, bad, a)
+            continue
         got = uvms.forward_dynamics(q, bad, a)
         converted = np.array(bad, dtype=np.float64)
         assert_close(got, uvms.forward_dynamics(q, converted, a), rtol=0, err_msg=label)
-        if label in ("strided", "list", "unaligned", "masked", "matrix-shaped", "byte-swapped"):
+        if label in ("strided", "list", "unaligned", "masked", "byte-swapped"):
             assert_close(got, expected, rtol=0, err_msg=label)
 
 

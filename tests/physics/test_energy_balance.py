@@ -60,6 +60,7 @@ def balance_residual(uvms: UVMS, dt: float) -> tuple[float, float]:
     # would not show the integrator's order)
     torques = joint_torques(uvms, q0)(0.0, q0, v0)[6:]
     tr = simulate(uvms, q0, v0, DURATION, thrust=THRUST, joint_torques=torques, dt=dt,
+                  joint_limits="ignore",
                   output_dt=dt)
     zero = np.zeros(uvms.nv)
     force = np.concatenate([THRUST, torques])
@@ -93,7 +94,8 @@ def test_a_missing_power_term_breaks_the_balance():
     q0 = uvms.neutral()
     v0 = np.zeros(uvms.nv)
     v0[:6] = [0.3, -0.2, 0.1, 0.2, -0.1, 0.3]
-    tr = simulate(uvms, q0, v0, DURATION, thrust=THRUST, dt=0.01, output_dt=0.01)
+    tr = simulate(uvms, q0, v0, DURATION, thrust=THRUST, dt=0.01, output_dt=0.01,
+                  joint_limits="ignore")
     power = np.einsum("ij,ij->i", tr.v, tr.tau)  # thrust only
     work = cumulative_simpson(power, x=tr.t, initial=0.0)
     change = tr.energy - tr.energy[0]

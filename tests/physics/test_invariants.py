@@ -37,7 +37,7 @@ def test_energy_is_conserved_in_an_ideal_fluid():
     q0[3:7] = [0.1, 0.2, -0.1, 0.97]
     q0[3:7] /= np.linalg.norm(q0[3:7])
     v0 = np.array([0.4, -0.2, 0.3, 0.3, -0.4, 0.2, 1.5, -1.0, 1.2, 3.0])
-    tr = simulate(uvms, q0, v0, 20.0, dt=0.004, output_dt=0.5)
+    tr = simulate(uvms, q0, v0, 20.0, dt=0.004, output_dt=0.5, joint_limits="ignore")
     np.testing.assert_allclose(tr.potential_energy, tr.potential_energy[0], atol=1e-9)
     drift = np.abs(tr.kinetic_energy - tr.kinetic_energy[0]).max() / tr.kinetic_energy[0]
     assert drift <= 1e-6
@@ -47,7 +47,8 @@ def test_energy_is_conserved_in_an_ideal_fluid():
 def test_drag_only_removes_energy():
     uvms = UVMS.from_urdf_text(neutral_bundled_text())
     v0 = np.array([0.8, -0.4, 0.5, 0.6, -0.8, 0.4, 2.0, -1.5, 1.2, 3.0])
-    tr = simulate(uvms, uvms.neutral(), v0, 5.0, dt=0.002, output_dt=0.05)
+    tr = simulate(uvms, uvms.neutral(), v0, 5.0, dt=0.002, output_dt=0.05,
+                  joint_limits="ignore")
     energy = tr.energy
     assert np.all(np.diff(energy) <= 1e-9 * energy[0])
     assert energy[-1] < 0.5 * energy[0]
@@ -63,7 +64,8 @@ def test_neutral_body_drifts_with_the_current(write_urdf):
                           fluid=Fluid(current=(U, 0.0, 0.0)))
     m_A = uvms.bodies["body"].added_mass_L[0, 0]
     c = 0.5 * RHO * 1.05 * 0.3 * 0.2
-    tr = simulate(uvms, uvms.neutral(), None, 60.0, dt=0.02, output_dt=2.0)
+    tr = simulate(uvms, uvms.neutral(), None, 60.0, dt=0.02, output_dt=2.0,
+                  joint_limits="ignore")
     expected = U - U / (1.0 + c * U * tr.t / (m + m_A))
     np.testing.assert_allclose(tr.v[:, 0], expected, rtol=1e-7, atol=1e-9)
     np.testing.assert_allclose(tr.v[:, 1:], 0.0, atol=1e-12)
@@ -76,7 +78,8 @@ def test_terminal_sinking_velocity_of_a_broadside_cylinder(write_urdf):
     horizontal = '<origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/>'
     uvms = UVMS.from_urdf(write_urdf(single_body_urdf(cylinder(r, L, horizontal), mass=m)))
     expected = math.sqrt(2 * (m - RHO * V) * G / (RHO * 1.1 * 2 * r * L))
-    tr = simulate(uvms, uvms.neutral(), None, 15.0, dt=0.005, output_dt=0.5)
+    tr = simulate(uvms, uvms.neutral(), None, 15.0, dt=0.005, output_dt=0.5,
+                  joint_limits="ignore")
     assert tr.v[-1, 2] == pytest.approx(-expected, rel=1e-4)
     np.testing.assert_allclose(tr.v[-1, [0, 1, 3, 4, 5]], 0.0, atol=1e-9)
 
@@ -103,7 +106,8 @@ def test_pendulum_period_with_added_inertia(write_urdf):
     expected = 2 * math.pi * math.sqrt(I_hinge / ((m - RHO * V) * G * arm))
     q0 = uvms.neutral()
     q0[7] = 0.01
-    tr = simulate(uvms, q0, None, 3.2 * expected, dt=expected / 400, output_dt=expected / 400)
+    tr = simulate(uvms, q0, None, 3.2 * expected, dt=expected / 400, output_dt=expected / 400,
+                  joint_limits="ignore")
     angle = tr.q[:, 7]
     # upward zero crossings, interpolated
     idx = np.flatnonzero((angle[:-1] < 0) & (angle[1:] >= 0))

@@ -86,7 +86,7 @@ def test_uncompensated_shoulder_stays_within_its_limit():
     lower, upper = uvms.joint_lower_limits, uvms.joint_upper_limits
     assert np.all(tr.q[:, 7:] >= lower - 1e-12) and np.all(tr.q[:, 7:] <= upper + 1e-12)
     assert ("shoulder_rotate", "lower") in [(j, s) for j, s, _ in tr.joint_limit_events]
-    ignored = simulate(uvms, q0, v0, 2.0, dt=0.002, output_dt=0.02)
+    ignored = simulate(uvms, q0, v0, 2.0, dt=0.002, output_dt=0.02, joint_limits="ignore")
     assert ignored.q[:, 7].min() < lower[0] - 0.02  # what happened without the stop
 
 

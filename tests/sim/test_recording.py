@@ -108,6 +108,7 @@ DRIVES = {
 
 def _drive(uvms, name):
     drive = dict(DRIVES[name])
+    drive.setdefault("joint_limits", "ignore")  # as the per-sample record below
     if drive.get("motion"):
         drive["motion"] = _motion(uvms, sampled=drive["motion"] == "sampled")
     if drive.get("joint_torques") == "small":

@@ -18,10 +18,10 @@ def ideal():
 
 def test_rk4_is_fourth_order(ideal):
     q0 = ideal.neutral()
-    ref = simulate(ideal, q0, V0, 1.0, dt=1 / 640, output_dt=1.0)
+    ref = simulate(ideal, q0, V0, 1.0, dt=1 / 640, output_dt=1.0, joint_limits="ignore")
     errors = []
     for dt in (1 / 20, 1 / 40, 1 / 80):
-        tr = simulate(ideal, q0, V0, 1.0, dt=dt, output_dt=1.0)
+        tr = simulate(ideal, q0, V0, 1.0, dt=dt, output_dt=1.0, joint_limits="ignore")
         errors.append(np.abs(ideal.difference(tr.q[-1], ref.q[-1])).max())
     rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     assert np.all(rates > 3.6), rates
@@ -29,7 +29,7 @@ def test_rk4_is_fourth_order(ideal):
 
 def test_rk4_and_adaptive_agree_and_quaternion_stays_unit(ideal):
     q0 = ideal.neutral()
-    rk4 = simulate(ideal, q0, V0, 2.0, dt=0.0025, output_dt=0.25)
+    rk4 = simulate(ideal, q0, V0, 2.0, dt=0.0025, output_dt=0.25, joint_limits="ignore")
     adaptive = simulate(ideal, q0, V0, 2.0, method="adaptive", rtol=1e-10, atol=1e-12,
                         dt=0.1, output_dt=0.25)
     np.testing.assert_allclose(rk4.t, adaptive.t)
@@ -44,7 +44,8 @@ def test_adaptive_recenters_its_chart_for_large_rotations(ideal):
     spin = np.zeros(ideal.nv)
     spin[5] = 3.0  # 3 rad/s yaw: the chart limit of 0.5 rad is crossed many times
     tr = simulate(ideal, ideal.neutral(), spin, 3.0, method="adaptive", dt=0.05, output_dt=0.5)
-    rk4 = simulate(ideal, ideal.neutral(), spin, 3.0, dt=0.002, output_dt=0.5)
+    rk4 = simulate(ideal, ideal.neutral(), spin, 3.0, dt=0.002, output_dt=0.5,
+                   joint_limits="ignore")
     assert np.abs(ideal.difference(tr.q[-1], rk4.q[-1])).max() < 1e-6
 
 

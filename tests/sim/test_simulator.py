@@ -63,8 +63,9 @@ def test_step_holds_u_over_the_period_like_the_compiled_loop(uvms):
 
 def test_thruster_commands_drive_the_bundled_bluerov2():
     uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
-    sim = Simulator(uvms, dt=0.002, control_dt=0.02)
-    assert sim.actuation == "thrusters" and sim.n_controls == 8 + 4
+    assert Simulator(uvms).actuation == "generalized"  # the default, whatever the model
+    sim = Simulator(uvms, dt=0.002, control_dt=0.02, actuation="thrusters")
+    assert sim.n_controls == 8 + 4
     wrench = np.array([20.0, 0.0, 0.0, 0.0, 0.0, 0.0])  # surge
     sol = allocate(uvms, wrench)
     u = np.concatenate([sol.commands, np.zeros(4)])
@@ -95,7 +96,7 @@ def test_simulators_and_allocation_in_threads_match_sequential_runs():
     wrenches = [np.array([10.0 * k, -5.0, 3.0, 0.2, 0.1, -0.3 * k]) for k in range(8)]
 
     def drive(wrench):
-        sim = Simulator(uvms, dt=0.004, control_dt=0.02)
+        sim = Simulator(uvms, dt=0.004, control_dt=0.02, actuation="thrusters")
         for _ in range(10):
             sol = allocate(uvms, wrench)
             sim.step(np.concatenate([sol.commands, np.zeros(4)]))
