@@ -3,8 +3,16 @@
 import numpy as np
 import pytest
 
+from uvms_pin.errors import SimulationError
 from uvms_pin.sim import Trajectory
-from uvms_pin.sweep import Case, CaseResult, InlineExecutor, SweepError, run_sweep
+from uvms_pin.sweep import (
+    Case,
+    CaseInternalError,
+    CaseResult,
+    InlineExecutor,
+    SweepError,
+    run_sweep,
+)
 
 CALLS: list[str] = []
 
@@ -24,7 +32,11 @@ def tiny_case(case: Case) -> CaseResult:
 
 
 def failing_case(case: Case) -> CaseResult:
-    raise RuntimeError("boom")
+    raise SimulationError("boom")
+
+
+def buggy_case(case: Case) -> CaseResult:
+    raise ZeroDivisionError("a bug")
 
 
 def test_sweep_saves_every_case_and_resumes_after_interrupt(tmp_path):
@@ -57,6 +69,16 @@ def test_failing_case_is_a_sweep_error(tmp_path):
     with pytest.raises(SweepError, match="case 'bad' failed: boom"):
         run_sweep([Case("bad", {})], failing_case, tmp_path, executor=InlineExecutor(),
                   progress=False)
+
+
+def test_a_bug_in_a_case_is_not_a_sweep_error(tmp_path):
+    """A project error is bad input; any other exception is a bug (issue 27)."""
+    with pytest.raises(CaseInternalError, match="case 'bug' failed: ZeroDivisionError: a bug"
+                       ) as info:
+        run_sweep([Case("bug", {})], buggy_case, tmp_path, executor=InlineExecutor(),
+                  progress=False)
+    assert not isinstance(info.value, SweepError)
+    assert isinstance(info.value.__cause__, ZeroDivisionError)
 
 
 def test_bad_keys():

@@ -46,10 +46,12 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
+from hydrodynamics import HydrodynamicsError
 from uvms_pin.errors import UVMSError
 from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
 
 __all__ = [
+    "CaseInternalError",
     "Case",
     "CaseResult",
     "SweepError",
@@ -72,7 +74,16 @@ _KEY = re.compile(r"^[A-Za-z0-9_.+-]+$")
 
 
 class SweepError(UVMSError, RuntimeError):
-    """A sweep could not run (bad case keys, missing Dask, failing case function)."""
+    """A sweep could not run (bad case keys, missing Dask, a case's project error)."""
+
+
+class CaseInternalError(RuntimeError):
+    """A case function failed with an exception that is not a project error: a bug.
+
+    Not a :class:`UVMSError`, so the command line reports it as an internal error
+    (exit status 3, the traceback, the worker's included, in the crash file), apart
+    from bad input (a :class:`SweepError`, exit status 1).
+    """
 
 
 @dataclass(frozen=True)
@@ -317,8 +328,9 @@ def run_sweep(
         Case key -> summary, in the order of ``cases``.
 
     Raises:
-        SweepError: for duplicate keys or when a case function fails (the cases
-            finished before are saved).
+        SweepError: for duplicate keys or when a case function raises a project error
+            (the cases finished before are saved).
+        CaseInternalError: when a case function raises any other exception (a bug).
         KeyboardInterrupt: re-raised after cancelling what did not start; finished
             cases are saved.
     """
@@ -348,8 +360,11 @@ def run_sweep(
         case = pending.pop(future)
         try:
             result = future.result()
-        except Exception as exc:
+        except (UVMSError, HydrodynamicsError) as exc:  # bad input or a diverging case
             raise SweepError(f"case '{case.key}' failed: {exc}") from exc
+        except Exception as exc:  # noqa: BLE001 - a bug: kept apart from bad input
+            raise CaseInternalError(f"case '{case.key}' failed: {type(exc).__name__}: "
+                                    f"{exc}") from exc
         _save(folder, case, result)
         summaries[case.key] = result.summary
         bar.update(1)
