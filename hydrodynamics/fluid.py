@@ -13,14 +13,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics._checks import finite_vector, non_negative, positive
+from hydrodynamics.errors import HydrodynamicsError
 
-__all__ = ["Fluid", "SEAWATER_DENSITY", "STANDARD_GRAVITY_PAPER"]
+__all__ = ["Fluid", "MAX_CURRENT_SPEED", "SEAWATER_DENSITY", "STANDARD_GRAVITY_PAPER"]
 
 SEAWATER_DENSITY = 1025.0
 """Density of seawater [kg/m^3], paper Table 40.2."""
 
 STANDARD_GRAVITY_PAPER = 9.8
 """Gravitational acceleration [m/s^2], paper Table 40.2."""
+
+MAX_CURRENT_SPEED = 100.0
+"""Largest current speed accepted [m/s]: the fastest ocean and tidal currents are
+below 10 m/s; a larger value is a mistake (a unit, an exponent), refused by name
+rather than blamed later on the bodies whose forces it overflows."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +51,12 @@ class Fluid:
         object.__setattr__(
             self, "current", finite_vector("current (v_c_W)", self.current, 3, "Fluid: ")
         )
+        largest = float(np.max(np.abs(self.current)))  # the norm of 1e200 overflows
+        speed = largest if largest > MAX_CURRENT_SPEED else float(np.linalg.norm(self.current))
+        if speed > MAX_CURRENT_SPEED:
+            raise HydrodynamicsError(
+                f"Fluid: current (v_c_W) {self.current.tolist()} m/s has a speed of at least "
+                f"{speed:.4g} m/s, above the physical limit of {MAX_CURRENT_SPEED:g} m/s")
 
     @property
     def gravity_W(self) -> NDArray[np.float64]:
