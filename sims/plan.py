@@ -50,7 +50,16 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
-from uvms_pin.cli_args import count, finite_float, float_range, output_folder, positive_float
+from uvms_pin.cli_args import (
+    UsageError,
+    count,
+    current_component,
+    finite_float,
+    float_range,
+    output_folder,
+    positive_float,
+)
+from uvms_pin.cli_description import add_model_source_arguments
 from uvms_pin.errors import UVMSError
 from uvms_pin.system import UVMS
 
@@ -122,6 +131,10 @@ class PlanConfig:
         integrator: Crocoddyl's integrator of the knots, ``"rk4"`` (default: its replay in
             the simulator follows the plan) or ``"euler"`` (Crocoddyl's semi-implicit
             Euler: a quarter of the model evaluations, for comparison).
+        model: Bundled model name or URDF path (``--model``; default the BlueROV2 Heavy
+            + Alpha 5: another model needs ``tip_link`` and four joints).
+        package_paths: ``(NAME, DIR)`` pairs of the model's meshes (``--package-path``).
+        xacro_args: ``(name, value)`` arguments of a ``.xacro`` model (``--arg``).
     """
 
     current: tuple[float, float, float] = (-0.3, 0.0, 0.0)
@@ -146,9 +159,15 @@ class PlanConfig:
     mpc_iterations: int = 2
     w_track: float = 1e4
     integrator: str = "rk4"
+    model: str = MODEL
+    package_paths: tuple[tuple[str, str], ...] = ()
+    xacro_args: tuple[tuple[str, str], ...] = ()
     notes: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        for name in ("package_paths", "xacro_args"):
+            object.__setattr__(self, name, tuple((str(k), str(v))
+                                                 for k, v in getattr(self, name)))
         if self.integrator not in INTEGRATORS:
             raise PlanError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         for name in ("current", "target_offset", "tip_xyz"):
@@ -205,12 +224,23 @@ def _crocoddyl() -> Any:
 
 
 def build_plant(config: PlanConfig, *, with_current: bool = True) -> UVMS:
-    """The bundled BlueROV2 Heavy + Alpha 5 in the study's water (and current)."""
-    from uvms_pin.urdf import bundled_urdf_path
+    """The model (default the bundled BlueROV2 Heavy + Alpha 5) in the study's water.
 
+    Raises:
+        PlanError: for a model without ``config.tip_link`` or without as many joints
+            as ``config.start_joints``.
+    """
     current = config.current if with_current else (0.0, 0.0, 0.0)
-    return UVMS.from_urdf(bundled_urdf_path(MODEL),
-                          fluid=Fluid(rho=config.fluid_density, current=current))
+    uvms = UVMS.from_urdf(config.model, fluid=Fluid(rho=config.fluid_density, current=current),
+                          package_paths=dict(config.package_paths),
+                          xacro_args=dict(config.xacro_args))
+    if config.tip_link not in uvms.description.links:
+        raise PlanError(f"model '{config.model}': no link '{config.tip_link}' for the jaw tip "
+                        f"(the plan is set up for {MODEL})")
+    if uvms.nq - 7 != len(config.start_joints):
+        raise PlanError(f"model '{config.model}': {uvms.nq - 7} joints, the plan's start "
+                        f"pose has {len(config.start_joints)} (it is set up for {MODEL})")
+    return uvms
 
 
 def start_state(uvms: UVMS, config: PlanConfig) -> FloatArray:
@@ -612,7 +642,7 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
     summary: dict[str, Any] = {
         "config": {k: v for k, v in asdict(config).items() if k != "notes"},
         "quick": quick,
-        "model": MODEL,
+        "model": config.model,
         "dt_s": config.dt,
         "plan": _plan_summary(config, plan),
         "replay": {
@@ -654,7 +684,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     d = PlanConfig()
     parser.add_argument("--out", type=output_folder(), default="uvms-results/plan",
                         help="results folder (default: %(default)s)")
-    parser.add_argument("--current", type=finite_float, nargs=3, default=list(d.current),
+    add_model_source_arguments(parser, default=MODEL)
+    parser.add_argument("--current", type=current_component, nargs=3, default=list(d.current),
                         metavar=("X", "Y", "Z"),
                         help="current in the world frame [m/s] (default: "
                              f"{' '.join(map(str, d.current))}, 0.3 m/s from ahead)")
@@ -698,10 +729,15 @@ def config_from_args(args: argparse.Namespace) -> PlanConfig:
         "target_offset": tuple(args.target_offset), "max_iterations": args.max_iterations,
         "sim_dt": args.sim_dt, "mpc_rate": args.mpc_rate, "mpc_horizon": args.mpc_horizon,
         "mpc_iterations": args.mpc_iterations, "integrator": args.integrator,
+        "model": str(args.model), "xacro_args": tuple(args.xacro_arg),
+        "package_paths": tuple((k, str(v)) for k, v in args.package_path),
     }
     if args.quick:
         values.update(QUICK)
-    return PlanConfig(**values)
+    try:
+        return PlanConfig(**values)
+    except PlanError as exc:  # options that do not fit together: a usage error
+        raise UsageError(str(exc)) from exc
 
 
 def run_from_args(args: argparse.Namespace) -> int:

@@ -38,6 +38,7 @@ import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
 from uvms_pin.cli_args import (
+    UsageError,
     count,
     existing_folder,
     finite_float,
@@ -46,6 +47,7 @@ from uvms_pin.cli_args import (
     positive_float,
     scheduler_address,
 )
+from uvms_pin.cli_description import add_model_source_arguments
 from uvms_pin.errors import UVMSError
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 
@@ -87,6 +89,9 @@ class ReplayConfig:
         rest_window: Duration averaged for the initial attitude [s].
         dt: RK4 step [s].
         output_dt: Sampling interval of the simulation [s].
+        package_paths: ``(NAME, DIR)`` pairs of the model's ``package://`` meshes and
+            ``$(find NAME)`` (``--package-path``).
+        xacro_args: ``(name, value)`` arguments of a ``.xacro`` model (``--arg``).
     """
 
     model: str = "bluerov2_heavy_alpha5"
@@ -97,8 +102,13 @@ class ReplayConfig:
     rest_window: float = 0.5
     dt: float = 0.01
     output_dt: float = 0.05
+    package_paths: tuple[tuple[str, str], ...] = ()
+    xacro_args: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
+        for name in ("package_paths", "xacro_args"):  # lists when read back from JSON
+            object.__setattr__(self, name, tuple((str(k), str(v))
+                                                 for k, v in getattr(self, name)))
         if self.window is not None:
             lo, hi = (float(x) for x in self.window)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
@@ -120,12 +130,14 @@ class ReplayConfig:
 
 
 @lru_cache(maxsize=4)
-def load_model(model: str) -> Any:
+def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
+               xacro_args: tuple[tuple[str, str], ...] = ()) -> Any:
     """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
     from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
 
-    return UVMS.from_urdf(resolve_model(model))
+    return UVMS.from_urdf(resolve_model(model), package_paths=dict(package_paths),
+                          xacro_args=dict(xacro_args))
 
 
 def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
@@ -154,7 +166,7 @@ def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
     """
     from uvms_pin.sim import SampledJointMotion, simulate
 
-    uvms = load_model(config.model)
+    uvms = load_model(config.model, config.package_paths, config.xacro_args)
     from uvms_pin.data import get_mapping
 
     mapping = get_mapping(config.mapping)
@@ -261,7 +273,7 @@ def run_case(case: Case) -> CaseResult:
                               window, shift)
         summary.update({"mocap_roll_rmse_deg": err["roll_rmse_deg"],
                         "mocap_pitch_rmse_deg": err["pitch_rmse_deg"]})
-    uvms = load_model(config.model)
+    uvms = load_model(config.model, config.package_paths, config.xacro_args)
     eq = equilibrium(uvms, trajectory.q[0, 7:])
     rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
     summary.update({
@@ -460,15 +472,24 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
     return trials
 
 
+def _trial_format(text: str) -> str:
+    """``--format``: a built-in trial format (an unknown name is a usage error, exit 2)."""
+    from uvms_pin.data.mapping import FORMATS
+
+    if text not in FORMATS:
+        raise argparse.ArgumentTypeError(f"unknown trial format {text!r}; built-in: "
+                                         f"{sorted(FORMATS)} (--map FILE.toml for another log)")
+    return text
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``uvms replay``."""
     parser.add_argument("trials", nargs="+", metavar="TRIAL",
                         help="trial path prefix, e.g. DIR/traj_alt_002-0 (the reader finds "
                              "_imu.csv, _joint_states.csv, _mocap.csv, metadata_*.yml)")
-    parser.add_argument("--model", default="bluerov2_heavy_alpha5",
-                        help="bundled model name or URDF path (default: %(default)s)")
+    add_model_source_arguments(parser, default="bluerov2_heavy_alpha5")
     fmt = parser.add_mutually_exclusive_group()
-    fmt.add_argument("--format", default="hinsdale-2023",
+    fmt.add_argument("--format", type=_trial_format, default="hinsdale-2023",
                      help="built-in trial format (default: %(default)s)")
     fmt.add_argument("--map", type=input_file, default=None, metavar="FILE.toml",
                      help="TOML mapping file for other CSV logs")
@@ -496,9 +517,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_from_args(args: argparse.Namespace) -> int:
     """Run ``uvms replay`` as the command line asked."""
-    config = ReplayConfig(model=args.model, mapping=str(args.map) if args.map else args.format,
-                          window=tuple(args.window) if args.window else None,
-                          time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt)
+    try:
+        config = ReplayConfig(model=str(args.model),
+                              mapping=str(args.map) if args.map else args.format,
+                              window=tuple(args.window) if args.window else None,
+                              time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
+                              package_paths=tuple((k, str(v)) for k, v in args.package_path),
+                              xacro_args=tuple(args.xacro_arg))
+    except ReplayError as exc:  # an option's value (--window, --time-shift)
+        raise UsageError(str(exc)) from exc
     try:
         prefixes = [str(args.data / t) if args.data else t for t in args.trials]
         trials = run_replay(prefixes, config, args.out, workers=args.workers,

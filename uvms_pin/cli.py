@@ -1,15 +1,23 @@
 """Command line: ``uvms info``, ``uvms urdf``, and the commands of later modules.
 
-Every command answers with one line, never a traceback. Exit status:
+Every command answers with one line, never a traceback (``uvms --debug COMMAND ...``
+prints the traceback too). ``uvms --version`` prints the installed distribution's
+version. Every command that reads a model takes ``--model NAME|PATH`` (a bundled model,
+``uvms info --list``, or a file) with ``--package-path NAME=DIR`` and ``--arg
+NAME:=VALUE`` (:mod:`uvms_pin.cli_description`). Exit status:
 
-* 0: done (``uvms check``: 1 when a difference exceeds the tolerance);
-* 2: bad input, one line ``uvms <command>: error: <argument or file>: <what is
-  wrong>``. Arguments are checked when parsed, before any work starts (the typed
-  arguments of :mod:`uvms_pin.cli_args`); a project error (:class:`UVMSError`,
-  :class:`HydrodynamicsError`) raised while the command runs ends the same way;
-* 3: an internal error (any other exception: a bug). One line names it and the file
-  where the full traceback was written (``$TMPDIR/uvms-crash-<time>-<pid>.txt``);
-* 130: interrupted (Ctrl-C), one line.
+* 0 (:data:`EXIT_OK`): done (``uvms check``: 1 when a difference exceeds the tolerance);
+* 1 (:data:`EXIT_ERROR`): a project error while the command ran (:class:`UVMSError`,
+  :class:`HydrodynamicsError`: a file's content, a diverging simulation), one line
+  ``uvms <command>: error: <file, link or value>: <what is wrong>``;
+* 2 (:data:`EXIT_USAGE`): a usage error: an argument argparse refuses (the typed
+  arguments of :mod:`uvms_pin.cli_args` are checked when parsed, before any work
+  starts) or values that do not fit together (:class:`UsageError`), one line of the
+  same form;
+* 3 (:data:`EXIT_INTERNAL`): an internal error (any other exception: a bug). One line
+  names it and the file where the full traceback was written (a new file
+  ``$TMPDIR/uvms-crash-<random>.txt``, mode 0600);
+* 130 (:data:`EXIT_INTERRUPTED`): interrupted (Ctrl-C), one line.
 """
 
 from __future__ import annotations
@@ -18,9 +26,6 @@ import argparse
 import math
 import os
 import sys
-import tempfile
-import time
-import traceback
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -28,7 +33,9 @@ from typing import TYPE_CHECKING, NoReturn
 
 from hydrodynamics import HydrodynamicsError
 from uvms_pin.cli_args import (
+    UsageError,
     count,
+    current_component,
     finite_float,
     fraction,
     nonnegative_float,
@@ -37,6 +44,13 @@ from uvms_pin.cli_args import (
     urdf_file,
 )
 from uvms_pin.cli_description import add_description_arguments
+from uvms_pin.cli_exit import (
+    VersionAction,
+    WarningDisplay,
+    one_line,
+    print_traceback,
+    write_crash_file,
+)
 from uvms_pin.cli_fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.cli_model import ModelChoice, add_model_arguments, model_from_arguments
 from uvms_pin.errors import UVMSError
@@ -57,10 +71,10 @@ __all__ = [
 ]
 
 EXIT_OK = 0
-EXIT_USAGE = 2
-"""Bad input: an argument, a file, or a project error while the command ran."""
-EXIT_ERROR = EXIT_USAGE
+EXIT_ERROR = 1
 """A project error while the command ran (a file's content, a diverging run)."""
+EXIT_USAGE = 2
+"""A usage error: an argument argparse refuses, or a :class:`UsageError`."""
 EXIT_INTERNAL = 3
 """An exception that is not a project error: a bug (the traceback goes to a file)."""
 EXIT_INTERRUPTED = 130
@@ -99,18 +113,32 @@ def _load_model(model: ModelChoice, **kwargs: object) -> UVMS:
     return UVMS.from_urdf(model.path, **kwargs)  # type: ignore[arg-type]
 
 
-def _column_width(header: str, cells: Sequence[str]) -> int:
-    """Width of a table column that holds its header and every cell, plus two spaces."""
-    return max([len(header), *map(len, cells)]) + 2
+def _print_table(header: Sequence[str] | None, rows: Sequence[Sequence[str]],
+                 right: Sequence[bool] = ()) -> None:
+    """Print an indented table: each column as wide as its widest cell, two spaces apart.
+
+    Args:
+        header: Column titles, or None for a table without a title row.
+        rows: The cells, one sequence per row, as many as ``header``.
+        right: Per column, True to align it right (numbers); default left.
+    """
+    lines = ([] if header is None else [tuple(header)]) + [tuple(r) for r in rows]
+    if not lines:
+        return
+    widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
+    for line in lines:
+        cells = [f"{cell:>{w}}" if i < len(right) and right[i] else f"{cell:<{w}}"
+                 for i, (cell, w) in enumerate(zip(line, widths))]
+        print(("  " + "  ".join(cells)).rstrip())
 
 
 def cmd_info(args: argparse.Namespace) -> int:
     """Print the model summary."""
-    from uvms_pin.cli_description import description_kwargs
-    from uvms_pin.description.bundled import resolve_model
+    from uvms_pin.cli_description import description_kwargs, model_source
 
-    if args.model:
-        args.urdf = resolve_model(args.model)
+    if args.list:
+        return _print_model_list()
+    args.urdf = model_source(args)
     choice = fluid_from_arguments(args, args.urdf)
     model = model_from_arguments(args, choice.fluid)
     uvms = _load_model(model, fluid=choice.fluid,
@@ -129,44 +157,37 @@ def cmd_info(args: argparse.Namespace) -> int:
           f"({choice.g_source}), current = {uvms.fluid.current.tolist()} m/s "
           f"({choice.current_source})")
     print("\njoints")
-    wn = _column_width("name", uvms.joint_names)
-    wt = _column_width("type", [desc.joints[n].type for n in uvms.joint_names])
-    print(f"  {'name':<{wn}}{'type':<{wt}}range")
-    for name in uvms.joint_names:
-        j = desc.joints[name]
-        print(f"  {name:<{wn}}{j.type:<{wt}}{_format_range(j.lower, j.upper, j.type)}")
+    _print_table(("name", "type", "range"),
+                 [(n, desc.joints[n].type, _format_range(desc.joints[n].lower,
+                                                          desc.joints[n].upper,
+                                                          desc.joints[n].type))
+                  for n in uvms.joint_names])
     print("\nbodies")
-    rows = list(uvms.bodies)
-    wl = _column_width("link", [r.name for r in rows])
-    wj = _column_width("joint", [r.joint_name for r in rows])
-    ws = _column_width("shape", [r.shape_summary for r in rows])
-    print(f"  {'link':<{wl}}{'joint':<{wj}}{'shape':<{ws}}{'mass kg':>10}{'volume m^3':>13}"
-          f"{'displaced kg':>14}{'C_D':>7}")
-    for row in rows:
+    rows = []
+    for row in uvms.bodies:
         cds = sorted(set(row.hydro.drag_coefficients))
-        cd = "/".join(f"{c:g}" for c in cds) if cds else "-"
-        print(f"  {row.name:<{wl}}{row.joint_name:<{wj}}{row.shape_summary:<{ws}}"
-              f"{row.mass:>10.4g}{row.volume:>13.4e}{rho * row.volume:>14.4g}{cd:>7}")
+        rows.append((row.name, row.joint_name, row.shape_summary, f"{row.mass:.4g}",
+                     f"{row.volume:.4e}", f"{rho * row.volume:.4g}",
+                     "/".join(f"{c:g}" for c in cds) if cds else "-"))
+    _print_table(("link", "joint", "shape", "mass kg", "volume m^3", "displaced kg", "C_D"),
+                 rows, right=(False, False, False, True, True, True, True))
     print("\nrigid bodies as simulated (Pinocchio, fixed and locked links lumped; checked "
           "against the file)")
-    names = [uvms.model.names[jid] for jid in range(1, uvms.model.njoints)]
-    wr = _column_width("joint", names)
-    print(f"  {'joint':<{wr}}{'mass kg':>10}  center of mass in the joint frame m")
-    for jid, name in enumerate(names, start=1):
-        inertia = uvms.model.inertias[jid]
-        com = " ".join(f"{x:+.4g}" for x in inertia.lever)
-        print(f"  {name:<{wr}}{inertia.mass:>10.4g}  {com}")
+    inertias = [(uvms.model.names[jid], uvms.model.inertias[jid])
+                for jid in range(1, uvms.model.njoints)]
+    _print_table(("joint", "mass kg", "center of mass in the joint frame m"),
+                 [(name, f"{inertia.mass:.4g}", " ".join(f"{x:+.4g}" for x in inertia.lever))
+                  for name, inertia in inertias], right=(False, True, False))
     print("\nhydrodynamic parameters from")
     for block in desc.hydro_parameters.blocks:
         print(f"  plugin block read: {block}")
     _print_parameter_sources(uvms)
-    inferred = [(row.name, placed.shape) for row in uvms.bodies for placed in row.hydro.shapes
-                if placed.shape.kind == "mesh"]
+    inferred = [(row.name, quantity, source) for row in uvms.bodies
+                for placed in row.hydro.shapes if placed.shape.kind == "mesh"
+                for quantity, source in placed.shape.sources]  # type: ignore[attr-defined]
     if inferred:
         print("\ninferred from collision meshes (docs/urdf.md)")
-        for link, shape in inferred:
-            for quantity, source in shape.sources:  # type: ignore[attr-defined]
-                print(f"  {link:<16}{quantity:<20}{source}")
+        _print_table(None, inferred)
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -177,6 +198,17 @@ def cmd_info(args: argparse.Namespace) -> int:
         print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
     _print_equilibrium(uvms)
     return 0
+
+
+def _print_model_list() -> int:
+    """``uvms info --list``: one line per bundled model and preset."""
+    from uvms_pin.urdf.model_names import CATALOG
+
+    print("bundled models and presets (--model NAME, uvms urdf --preset NAME; '-' and '_' "
+          "are alike)")
+    _print_table(("name", "what"), [(e.name + "".join(f", {a}" for a in e.aliases), e.summary)
+                                    for e in CATALOG])
+    return EXIT_OK
 
 
 def _print_parameter_sources(uvms: UVMS) -> None:
@@ -215,9 +247,14 @@ def _print_equilibrium(uvms: object) -> None:
 
 def cmd_urdf(args: argparse.Namespace) -> int:
     """Write a URDF from a preset."""
-    from uvms_pin.description import get_preset, preset_to_urdf, write_urdf
+    from uvms_pin.description import PresetError, get_preset, preset_to_urdf, write_urdf
+    from uvms_pin.urdf.model_names import canonical_model_name
 
-    preset = get_preset(args.preset)
+    try:
+        preset = get_preset(args.preset)
+    except PresetError as exc:  # the value of --preset
+        raise UsageError(f"argument --preset: {exc}") from exc
+    shown = canonical_model_name(args.preset) or preset.name  # printed in one spelling
     if args.thrusters is not None:
         from uvms_pin._files import atomic_write_text
         from uvms_pin.description.thruster_layouts import add_thrusters, thruster_layout
@@ -227,19 +264,15 @@ def cmd_urdf(args: argparse.Namespace) -> int:
             sys.stdout.write(text)
         else:
             path = atomic_write_text(Path(args.output), text)
-            print(f"wrote {path} (preset '{preset.name}', thrusters '{args.thrusters}')",
+            print(f"wrote {path} (preset '{shown}', thrusters '{args.thrusters}')",
                   file=sys.stderr)
         return 0
     if args.output in (None, "-"):
         sys.stdout.write(preset_to_urdf(preset))
     else:
         path = write_urdf(preset, args.output)
-        print(f"wrote {path} (preset '{preset.name}')", file=sys.stderr)
+        print(f"wrote {path} (preset '{shown}')", file=sys.stderr)
     return 0
-
-
-class UsageError(UVMSError, ValueError):
-    """Command-line values that are each valid but do not fit together."""
 
 
 def _check_run_size(args: argparse.Namespace) -> None:
@@ -279,8 +312,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     hydro = HydroOptions(cuboid_drag=args.drag_method, drag_order=args.drag_order,
                          exact_line_drag=not args.gauss_lines)
-    from uvms_pin.cli_description import description_kwargs
+    from uvms_pin.cli_description import description_kwargs, model_source
 
+    args.urdf = model_source(args)
     fluid = fluid_from_arguments(args, args.urdf).fluid
     uvms = _load_model(model_from_arguments(args, fluid), fluid=fluid, hydro=hydro,
                        **description_kwargs(args))
@@ -304,9 +338,10 @@ def cmd_simulate(args: argparse.Namespace) -> int:
               f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
         return EXIT_INTERRUPTED
     except SimulationError as exc:
-        print(f"uvms simulate: error: {_one_line(exc)}; "
+        print(f"uvms simulate: error: {one_line(exc)}; "
               f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
-        return EXIT_USAGE
+        print_traceback(getattr(args, "debug", False))
+        return EXIT_ERROR
     path = trajectory.save(args.output)
     print(f"wrote {path} ({len(trajectory)} samples, {trajectory.duration:g} s)")
     if args.html:
@@ -327,7 +362,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
                     "about 110 kg buoyant and rises.",
         epilog="example: uvms simulate --trim --duration 20 -o run.npz --html run.html")
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
-                   help="URDF file (default: bundled model)")
+                   help="URDF file or bundled model name, as --model (default: bundled model)")
     add_model_arguments(p)
     p.add_argument("--duration", type=positive_float, default=10.0,
                    help="simulated time [s] (default: %(default)s)")
@@ -343,7 +378,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
                    help="sweep segment duration [s] (default: %(default)s)")
     p.add_argument("--repeats", type=count(1, MAX_REPEATS), default=1,
                    help=f"sweep cycles, 1 to {MAX_REPEATS} (default: %(default)s)")
-    p.add_argument("--current", type=finite_float, nargs=3, default=None,
+    p.add_argument("--current", type=current_component, nargs=3, default=None,
                    metavar=("X", "Y", "Z"),
                    help="current in the world frame [m/s] (default: the URDF's "
                         "<default_current>, else none)")
@@ -407,6 +442,15 @@ def _pose(text: str) -> tuple[float, ...]:
     return values
 
 
+def _vehicle(text: str) -> Path | str:
+    """``--on``: ``paper`` (the bundled vehicle, either case), else as ``--model``."""
+    from uvms_pin.description import BUNDLED_VEHICLES
+
+    if text.strip().lower() in BUNDLED_VEHICLES and not Path(text).exists():
+        return text.strip().lower()
+    return urdf_file(text)
+
+
 def _add_mount(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "mount", help="write the URDF of an arm mounted on a vehicle",
@@ -414,9 +458,10 @@ def _add_mount(sub: argparse._SubParsersAction) -> None:
                     "names are renamed, a 'world' root is dropped, mesh paths are rewritten "
                     "for the output's folder (docs/urdf.md).",
         epilog='example: uvms mount ur5.urdf --on paper --at "0.3 0 -0.25 0 0 0" -o uvms.urdf')
-    p.add_argument("arm", help="the arm's URDF file")
-    p.add_argument("--on", default="paper",
-                   help="vehicle URDF file, or 'paper' for the bundled paper vehicle "
+    p.add_argument("arm", type=urdf_file, help="the arm's URDF file")
+    p.add_argument("--on", type=_vehicle, default="paper", metavar="paper|NAME|PATH",
+                   help="vehicle: 'paper' (the bundled paper vehicle's link alone), a "
+                        "bundled model name (uvms info --list) or a URDF file "
                         "(default: %(default)s)")
     p.add_argument("--at", type=_pose, default="0 0 0 0 0 0",  # argparse parses it with _pose
                    metavar='"X Y Z ROLL PITCH YAW"',
@@ -469,6 +514,10 @@ def build_parser() -> argparse.ArgumentParser:
         prog="uvms",
         description="Dynamics of an underwater vehicle-manipulator system (uvms-pin).",
     )
+    parser.add_argument("--version", action=VersionAction,
+                        help="print the installed version of uvms-pin and exit")
+    parser.add_argument("--debug", action="store_true",
+                        help="after an error's one line, print its traceback too")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser(
@@ -479,17 +528,16 @@ def build_parser() -> argparse.ArgumentParser:
                     "or a URDF file).",
         epilog="example: uvms info --trim --fresh-water")
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
-                   help="URDF file (default: bundled model)")
+                   help="URDF file or bundled model name, as --model (default: bundled model)")
     add_model_arguments(p)
     p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
-    p.add_argument("--model", default=None,
-                   help="bundled model by name (e.g. bluerov2_heavy_alpha5), instead of a URDF")
+    p.add_argument("--list", action="store_true",
+                   help="list the bundled models and presets (one line each) and exit")
     add_fluid_arguments(p)
     add_description_arguments(p)
     p.set_defaults(handler=cmd_info)
 
-    from uvms_pin.description import PRESETS
-    from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_PRESET_NAME
+    from uvms_pin.urdf.model_names import spellings
 
     p = sub.add_parser(
         "urdf", help="write the URDF of a preset",
@@ -497,9 +545,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "to stdout. The bundled urdf/uvms_five_function.urdf is the paper preset.",
         epilog="example: uvms urdf --preset paper -o my_uvms.urdf")
     p.add_argument("--preset", default="paper",  # checked by get_preset (names the presets)
-                   help="preset name, one of: "
-                        + ", ".join(sorted([*PRESETS, BLUEROV2_PRESET_NAME]))
-                        + " (default: %(default)s)")
+                   help=f"preset name, one of: {spellings()} ('-' and '_' alike; "
+                        f"uvms info --list) (default: %(default)s)")
     p.add_argument("--thrusters", default=None, choices=("paper-4", "bluerov2-heavy-8"),
                    help="add a thruster layout on the vehicle link, one of: paper-4 (an "
                         "assumed 4-T200 layout for the paper's box vehicle), bluerov2-heavy-8 "
@@ -513,38 +560,8 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
-                  file: object = None, line: str | None = None) -> None:
-    """Print a warning as one line ``uvms: warning: ...`` (no source line)."""
-    print(f"uvms: warning: {message}", file=sys.stderr)
-
-
 def _output_file_or_stdout(text: str) -> Path | str:
     return text if text == "-" else output_file(text)
-
-
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
-
-
-def _write_crash_file(command: str, argv: Sequence[str]) -> Path | None:
-    """Write the current exception's traceback to ``$TMPDIR/uvms-crash-<time>-<pid>.txt``."""
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    path = Path(tempfile.gettempdir()) / f"uvms-crash-{stamp}-{os.getpid()}.txt"
-    try:
-        from importlib.metadata import version
-
-        try:
-            release = version("uvms-pin")
-        except Exception:  # noqa: BLE001 - an uninstalled source tree has no version
-            release = "unknown"
-        with path.open("w", encoding="utf-8") as fh:
-            fh.write(f"uvms {command}: internal error (uvms-pin {release}, Python "
-                     f"{sys.version.split()[0]})\nargv: {list(argv)!r}\n\n")
-            fh.write(traceback.format_exc())
-    except OSError:
-        return None
-    return path
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -554,20 +571,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         argv: Arguments without the program name (default: ``sys.argv[1:]``).
 
     Returns:
-        0 (done; ``uvms check``: 1 above the tolerance), 2 (bad input, one line on
-        stderr), 3 (internal error: one line and the crash file), 130 (Ctrl-C).
+        0 (done; ``uvms check``: 1 above the tolerance), 1 (:data:`EXIT_ERROR`, a
+        project error while the command ran), 2 (:data:`EXIT_USAGE`), 3 (internal
+        error: one line and the crash file), 130 (Ctrl-C); each error one line on
+        stderr, followed by the traceback with ``--debug``.
     """
     argv = list(sys.argv[1:] if argv is None else argv)
-    command = "uvms"
+    command, debug = "uvms", False
     try:
         parser = build_parser()
         try:
             args, extra = parser.parse_known_args(argv)
         except SystemExit as exc:  # --help (0) or a bad argument (2, already printed)
             return exc.code if isinstance(exc.code, int) else EXIT_USAGE
-        command = f"uvms {args.command}"
+        command, debug = f"uvms {args.command}", args.debug
         if extra:  # reported by the command, not by the top-level parser
-            print(f"{command}: error: unrecognized arguments: {_one_line(' '.join(extra))}",
+            print(f"{command}: error: unrecognized arguments: {one_line(' '.join(extra))}",
                   file=sys.stderr)
             return EXIT_USAGE
         handler: Handler = args.handler
@@ -576,10 +595,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             # ends in a project error (one line), not in warning lines around it
             warnings.filterwarnings("ignore", category=RuntimeWarning,
                                     message=_NUMPY_FLOAT_WARNINGS)
-            warnings.showwarning = _show_warning  # a project warning is one line too
+            warnings.showwarning = WarningDisplay()  # one line each, each once
             return handler(args)
     except (UVMSError, HydrodynamicsError) as exc:
-        print(f"{command}: error: {_one_line(exc)}", file=sys.stderr)
+        print(f"{command}: error: {one_line(exc)}", file=sys.stderr)
+        print_traceback(debug)
         return EXIT_USAGE if isinstance(exc, UsageError) else EXIT_ERROR
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
@@ -588,11 +608,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_OK
     except Exception as exc:  # noqa: BLE001 - any other exception is a bug: say where it is
-        crash = _write_crash_file(command, argv)
+        crash = write_crash_file(command, argv)
         where = (f"the traceback is in {crash}" if crash is not None
                  else "the traceback could not be written")
         print(f"{command}: internal error (a bug, please report it): {type(exc).__name__}: "
-              f"{_one_line(exc)[:300]}; {where}", file=sys.stderr)
+              f"{one_line(exc)[:300]}; {where}", file=sys.stderr)
+        print_traceback(debug)
         return EXIT_INTERNAL
 
 

@@ -35,14 +35,18 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from uvms_pin.errors import UVMSError
+
 __all__ = [
     "MAX_COUNT",
+    "UsageError",
     "finite_float",
     "float_range",
     "positive_float",
     "nonnegative_float",
     "fraction",
     "count",
+    "current_component",
     "existing_file",
     "existing_folder",
     "input_file",
@@ -52,6 +56,10 @@ __all__ = [
     "output_folder",
     "scheduler_address",
 ]
+
+class UsageError(UVMSError, ValueError):
+    """Command-line values that are each valid but do not fit together (exit status 2)."""
+
 
 MAX_COUNT = 10**9
 """Default upper bound of :func:`count` (no command needs more of anything)."""
@@ -148,6 +156,20 @@ nonnegative_float = float_range(0.0)
 """A finite float >= 0."""
 fraction = float_range(0.0, 1.0)
 """A finite float in [0, 1]."""
+
+
+def _current_component() -> Callable[[str], float]:
+    from hydrodynamics.fluid import MAX_CURRENT_SPEED
+
+    parse = float_range(-MAX_CURRENT_SPEED, MAX_CURRENT_SPEED)
+    return _named(parse, f"current component in [-{MAX_CURRENT_SPEED:g}, "  # type: ignore[return-value]
+                         f"{MAX_CURRENT_SPEED:g}] m/s")
+
+
+current_component = _current_component()
+"""One component of ``--current X Y Z`` [m/s]: finite, at most
+:data:`hydrodynamics.fluid.MAX_CURRENT_SPEED` in magnitude (a larger speed is a
+mistake; ``Fluid`` refuses a larger vector too)."""
 
 
 def count(lo: int = 0, hi: int = MAX_COUNT) -> Callable[[str], int]:
@@ -261,16 +283,27 @@ _existing_urdf = existing_file("URDF file")
 
 
 def urdf_file(text: str) -> Path | str:
-    """An existing, readable URDF file, or the name of a bundled model.
+    """An existing, readable URDF (or ``.xacro``) file, or the name of a bundled model.
 
-    A name of :data:`uvms_pin.urdf.BUNDLED_MODELS` (``bluerov2_heavy_alpha5``) is
-    returned as given when no file of that name exists; ``read_urdf`` resolves it.
+    The type of every model argument (``--model NAME|PATH`` and the positional URDF):
+    a name of :mod:`uvms_pin.urdf.model_names` in either spelling
+    (``bluerov2-heavy-alpha5`` or ``bluerov2_heavy_alpha5``, ``paper``) is returned in
+    its canonical form when no file of that name exists; ``read_urdf`` resolves it.
     """
-    from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
+    from uvms_pin.urdf.model_names import canonical_model_name
 
-    if text in BUNDLED_MODELS and not Path(text).exists():
-        return text
-    return _existing_urdf(text)
+    name = canonical_model_name(text)
+    if name is not None and not Path(text).exists():
+        return name
+    try:
+        return _existing_urdf(text)
+    except argparse.ArgumentTypeError as exc:
+        if "/" in text or "." in text:  # a path, not a misspelt name
+            raise
+        from uvms_pin.urdf.model_names import spellings
+
+        raise argparse.ArgumentTypeError(f"{exc}, and no bundled model of that name "
+                                         f"(bundled: {spellings()}; uvms info --list)") from None
 
 
 trajectory_file = existing_file("trajectory file")

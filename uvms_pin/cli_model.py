@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hydrodynamics import Fluid
-from uvms_pin.errors import UVMSError
+from uvms_pin.cli_args import UsageError
 
 __all__ = ["ModelChoice", "TrimUsageError", "add_model_arguments", "model_from_arguments"]
 
@@ -27,7 +27,7 @@ TRIM_HELP = ("the study's trimmed vehicle instead of the literal Table 40.2 one:
              "buoyant and rises)")
 
 
-class TrimUsageError(UVMSError, ValueError):
+class TrimUsageError(UsageError):
     """``--trim`` given with a URDF file (only the bundled model's preset can be trimmed)."""
 
 

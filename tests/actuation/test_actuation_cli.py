@@ -122,7 +122,7 @@ def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, ca
 
     not_npz = tmp_path / "text.npz"
     not_npz.write_text("hello")
-    assert uvms_main(["actuation", str(not_npz)]) == 2
+    assert uvms_main(["actuation", str(not_npz)]) == cli.EXIT_ERROR  # the file's content
     _one_line_error(capsys)
 
     foreign = Trajectory(t=trajectory.t, q=trajectory.q, v=trajectory.v, a=trajectory.a,
@@ -130,7 +130,7 @@ def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, ca
                          potential_energy=trajectory.potential_energy,
                          meta={**trajectory.meta, "joint_names": ["a", "b", "c", "d"]})
     path = foreign.save(tmp_path / "foreign.npz")
-    assert uvms_main(["actuation", str(path), "-o", str(tmp_path)]) == 2
+    assert uvms_main(["actuation", str(path), "-o", str(tmp_path)]) == cli.EXIT_ERROR
     assert "no actuator model" in _one_line_error(capsys)
 
     q = trajectory.q.copy()
@@ -139,7 +139,7 @@ def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, ca
                          tau=trajectory.tau, kinetic_energy=trajectory.kinetic_energy,
                          potential_energy=trajectory.potential_energy, meta=trajectory.meta)
     path = too_far.save(tmp_path / "too_far.npz")
-    assert uvms_main(["actuation", str(path), "-o", str(tmp_path)]) == 2
+    assert uvms_main(["actuation", str(path), "-o", str(tmp_path)]) == cli.EXIT_ERROR
     err = _one_line_error(capsys)
     assert "joint 'wrist_rotate'" in err and "+100.00 deg at t = 1.2 s" in err
 

@@ -1,4 +1,5 @@
-"""Every ``uvms`` command answers bad input with one line and exit status 2 (issue 12).
+"""Every ``uvms`` command answers bad input with one line (issue 12): exit status 2 for a
+usage error, ``EXIT_ERROR`` (1) for a project error while it runs (issue 27).
 
 Each test here failed on the code before the fix (a traceback, an exception out of
 ``main``, a usage block, or nothing saved) and passes now.
@@ -144,7 +145,7 @@ def test_diverging_simulation_saves_the_partial_trajectory(tmp_path, capsys):
     out = tmp_path / "diverged.npz"
     # 1 MN of surge thrust: the vehicle passes max_speed (1000 m/s) within 0.2 s
     assert main(["simulate", "--motion", "none", "--duration", "1", "--thrust", "1e6", "0",
-                 "0", "0", "0", "0", "-o", str(out), "--quiet"]) == 2
+                 "0", "0", "0", "0", "-o", str(out), "--quiet"]) == cli.EXIT_ERROR
     line = one_line_error(capsys, "simulate")
     assert "diverged" in line and f"saved the 1 samples computed to {out}" in line
     partial = Trajectory.load(out)
@@ -183,7 +184,7 @@ def _mutated(tmp_path: Path, name: str, source: str, old: str, new: str) -> Path
 
 def test_info_on_an_overflowing_cylinder_is_one_line(tmp_path, capsys):
     path = _mutated(tmp_path, "cyl308", "shapes.urdf", 'radius="0.03"', 'radius="1e308"')
-    assert main(["info", str(path)]) == 2
+    assert main(["info", str(path)]) == cli.EXIT_ERROR  # the file's content
     line = one_line_error(capsys, "info")
     # the description's load limits refuse it before any volume is computed
     assert "link 'cyl'" in line and "radius must lie in [1e-06, 1e+06] m, got 1e+308" in line
@@ -210,7 +211,7 @@ def test_check_on_a_degenerate_model_is_one_line(name, tmp_path, capsys):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # numpy's overflow warnings
         code = main(["check", str(path), "--states", "2"])
-    assert code == 2
+    assert code == cli.EXIT_ERROR
     assert expected in one_line_error(capsys, "check")
 
 
@@ -220,7 +221,7 @@ def test_overflow_warnings_do_not_add_lines(tmp_path):
     path = _mutated(tmp_path, "huge_mass", source, old, new)
     result = subprocess.run([sys.executable, "-m", "uvms_pin.cli", "check", str(path),
                              "--states", "1"], capture_output=True, text=True, timeout=300)
-    assert result.returncode == 2
+    assert result.returncode == cli.EXIT_ERROR
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("uvms check: error: "), result.stderr
     assert expected in lines[0]

@@ -37,7 +37,8 @@ PATH_KINDS = ("file", "folder", "missing", "below_file", "link_to_file", "dangli
 BOUNDS = {"simulate": ["--duration", "0.04", "--quiet"], "check": ["--states", "1"]}
 """Appended after the fuzzed options (the last value wins; the fuzzed one is checked)."""
 ALLOWED_EXIT = {"check": (0, 1, 2)}
-"""``uvms check`` exits 1 when a difference exceeds the tolerance (``--tolerance 0``)."""
+"""``uvms check`` exits 1 when a difference exceeds the tolerance (``--tolerance 0``);
+every command may exit ``EXIT_ERROR`` (a project error while it ran, one line) or 2."""
 
 
 def _commands() -> dict[str, list[argparse.Action]]:
@@ -163,8 +164,10 @@ def test_every_option_of_every_command(command, places, stubbed, capsys):
             code = cli.main(argv)
         captured = capsys.readouterr()
         assert "Traceback" not in captured.err, (argv, captured.err)
-        assert code in ALLOWED_EXIT.get(command, (0, 2)), (argv, code, captured.err)
-        if code == 2:
+        assert code in ALLOWED_EXIT.get(command, (0, cli.EXIT_ERROR, 2)), (argv, code,
+                                                                            captured.err)
+        check_failed = command == "check" and code == 1 and not captured.err.strip()
+        if code in (cli.EXIT_ERROR, 2) and not check_failed:
             lines = captured.err.strip().splitlines()
             assert len(lines) == 1 and lines[0].startswith(f"uvms {command}: error: "), (
                 argv, captured.err)

@@ -120,13 +120,13 @@ def test_resolve_inside_is_the_one_rule(tmp_path):
 
 
 def test_export_html_command_refuses_in_one_line(tmp_path, secret, capsys):
-    from uvms_pin.cli import main
+    from uvms_pin.cli import EXIT_ERROR, main
 
     uvms = UVMS.from_urdf_text(MESH_URDF.format(mesh="x.stl"))
     trajectory = still_trajectory(uvms, meta={"urdf_text": MESH_URDF.format(
         mesh=f"file://{secret}")})
     file = trajectory.save(tmp_path / "crafted.npz")
-    assert main(["export-html", str(file), "-o", str(tmp_path / "page.html")]) == 2
+    assert main(["export-html", str(file), "-o", str(tmp_path / "page.html")]) == EXIT_ERROR
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "passwd.stl" in err and "refused" in err
     assert not (tmp_path / "page.html").exists()

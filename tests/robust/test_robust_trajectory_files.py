@@ -199,11 +199,11 @@ def test_member_names_must_be_plain_arrays(tmp_path, good_bytes):
 
 
 def test_actuation_command_refuses_nan_samples_and_reversed_time(tmp_path, good_bytes, capsys):
-    from uvms_pin.cli import main
+    from uvms_pin.cli import EXIT_ERROR, main
 
     for name in ("nan_sample", "reversed_time"):
         data, expected = crafted(good_bytes)[name]
         path = write(tmp_path, data, f"{name}.npz")
-        assert main(["actuation", str(path), "--out", str(tmp_path / "out")]) == 2
+        assert main(["actuation", str(path), "--out", str(tmp_path / "out")]) == EXIT_ERROR
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and expected in err and f"{name}.npz" in err

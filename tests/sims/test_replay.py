@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uvms_pin.cli import main
+from uvms_pin.cli import EXIT_ERROR, main
 
 REPLAY = __import__("importlib").import_module("uvms_sims.replay")
 HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
@@ -71,15 +71,15 @@ def test_window_and_auto_time_shift(tmp_path):
     assert s["samples"] == pytest.approx(10 * 20, abs=3)  # 20 Hz IMU over 10 s
 
 
-@pytest.mark.parametrize("args, message", [
-    (["nowhere/traj_x"], "no file"),
-    (["traj_alt_002-0", "--time-shift", "soon"], "--time-shift must be 'auto' or a number"),
-    (["traj_alt_002-0", "--window", "5", "1"], "--window needs START < END"),
-    (["traj_alt_002-0", "--format", "csv9"], "unknown trial format 'csv9'"),
+@pytest.mark.parametrize("args, message, code", [
+    (["nowhere/traj_x"], "no file", EXIT_ERROR),  # found when the trial is read
+    (["traj_alt_002-0", "--time-shift", "soon"], "--time-shift must be 'auto' or a number", 2),
+    (["traj_alt_002-0", "--window", "5", "1"], "--window needs START < END", 2),
+    (["traj_alt_002-0", "--format", "csv9"], "unknown trial format 'csv9'", 2),
 ])
-def test_bad_input_is_one_line(tmp_path, capsys, args, message):
+def test_bad_input_is_one_line(tmp_path, capsys, args, message, code):
     assert main(["replay", *args, "--data", str(HINSDALE), "--out", str(tmp_path),
-                 "--workers", "1", "--quiet"]) == 2
+                 "--workers", "1", "--quiet"]) == code
     err = capsys.readouterr().err.strip()
     assert err.startswith("uvms replay: error:") and message in err and "\n" not in err
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from uvms_pin.cli import main
+from uvms_pin.cli import EXIT_ERROR, main
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.kane.check import run_check
 from uvms_pin.kane.system import KaneUVMS
@@ -34,7 +34,7 @@ def test_refused_with_the_way_out(path, capsys):
     with pytest.raises(URDFStructureError, match=r"joint 'shoulder'.*needs a <limit>.*"
                                                  r"--continuous-unlimited"):
         UVMS.from_urdf(path)
-    assert main(["info", str(path)]) == 2
+    assert main(["info", str(path)]) == EXIT_ERROR
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--continuous-unlimited" in err
 

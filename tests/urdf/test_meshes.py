@@ -129,12 +129,12 @@ def test_mount_renames_clashes_drops_world_and_keeps_meshes(tmp_path, box_stl):
 
 
 def test_trajectory_of_a_mesh_model_replays_with_the_mesh_folder(tmp_path, box_stl):
-    from uvms_pin.cli import main
+    from uvms_pin.cli import EXIT_ERROR, main
 
     path = _write(tmp_path, "r.urdf", _urdf("meshes/box.stl", mass=100.0))
     traj, html = tmp_path / "t.npz", tmp_path / "t.html"
     assert main(["simulate", str(path), "--duration", "0.1", "--quiet", "-o", str(traj)]) == 0
     # the trajectory carries the URDF text, which has no folder: the meshes' folder is given
-    assert main(["export-html", str(traj), "-o", str(html)]) == 2
+    assert main(["export-html", str(traj), "-o", str(html)]) == EXIT_ERROR
     assert main(["export-html", str(traj), "-o", str(html), "--mesh-dir", str(tmp_path)]) == 0
     assert html.stat().st_size > 0

@@ -2,7 +2,7 @@
 
 import pytest
 
-from uvms_pin.cli import main
+from uvms_pin.cli import EXIT_ERROR, main
 from uvms_pin.errors import UnsafeXMLError, URDFError
 from uvms_pin.system import UVMS
 
@@ -85,6 +85,6 @@ def test_cli_arg(tmp_path, capsys):
     path = _files(tmp_path)
     assert main(["info", str(path), "--arg", "mass:=95"]) == 0
     assert "mass 95 kg" in capsys.readouterr().out
-    assert main(["info", str(path), "--arg", "nomass:=1"]) == 2
+    assert main(["info", str(path), "--arg", "nomass:=1"]) == EXIT_ERROR  # the expansion
     assert main(["info", str(path), "--arg", "mass=1"]) == 2  # argparse: one line
     assert "expected name:=value" in capsys.readouterr().err

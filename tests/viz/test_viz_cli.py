@@ -76,15 +76,16 @@ def test_trajectory_of_another_model(uvms_main, trajectory_file, tmp_path, capsy
     bad = tmp_path / "bad.npz"
     traj.save(bad)
     out = tmp_path / "bad.html"
-    assert uvms_main(["export-html", str(bad), "-o", str(out)]) == 2
+    assert uvms_main(["export-html", str(bad), "-o", str(out)]) == uvms_pin.cli.EXIT_ERROR
     assert "nq=11" in one_line_error(capsys)
     assert not out.exists()
 
 
-@pytest.mark.parametrize("target", ["missing/dir/out.html", "."])
-def test_unwritable_output(uvms_main, trajectory_file, tmp_path, capsys, target):
+@pytest.mark.parametrize("target, code", [("missing/dir/out.html", uvms_pin.cli.EXIT_ERROR),
+                                          (".", 2)])  # found when writing / when parsed
+def test_unwritable_output(uvms_main, trajectory_file, tmp_path, capsys, target, code):
     out = tmp_path / target
-    assert uvms_main(["export-html", str(trajectory_file), "-o", str(out)]) == 2
+    assert uvms_main(["export-html", str(trajectory_file), "-o", str(out)]) == code
     assert "cannot write" in one_line_error(capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
@@ -103,7 +104,8 @@ def test_bad_options(uvms_main, trajectory_file, tmp_path, capsys, argv, words):
 def test_not_a_trajectory(uvms_main, tmp_path, capsys):
     fake = tmp_path / "fake.npz"
     np.savez(fake, meta=np.array(json.dumps({"format": "something else"})))
-    assert uvms_main(["export-html", str(fake), "-o", str(tmp_path / "x.html")]) == 2
+    assert uvms_main(["export-html", str(fake), "-o", str(tmp_path / "x.html")]
+                     ) == uvms_pin.cli.EXIT_ERROR  # the file's content
     assert "fake.npz" in one_line_error(capsys)
     assert uvms_main(["export-html", str(tmp_path / "none.npz"), "-o",
                       str(tmp_path / "x.html")]) == 2

@@ -14,8 +14,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from uvms_pin.actuation.errors import ActuationError
 from uvms_pin.cli_args import (
+    UsageError,
     nonnegative_float,
     output_folder,
     positive_float,
@@ -71,8 +71,8 @@ def run_actuation(args: argparse.Namespace) -> int:
     """Run ``uvms actuation`` as parsed; returns the exit status.
 
     Raises:
-        ActuationError: when neither or both of TRAJECTORY_FILE and ``--task`` are
-            given, or for invalid drives, payloads or angles.
+        UsageError: when neither or both of TRAJECTORY_FILE and ``--task`` are given.
+        ActuationError: for invalid drives, payloads or angles.
         TrajectoryFileError: for a missing or invalid trajectory file.
         ExportError: when the output folder or a file cannot be written.
     """
@@ -84,8 +84,8 @@ def run_actuation(args: argparse.Namespace) -> int:
     )
 
     if (args.trajectory is None) == (args.task is None):
-        raise ActuationError("give either a TRAJECTORY_FILE or --task hold-payload "
-                             "(exactly one of them)")
+        raise UsageError("give either a TRAJECTORY_FILE or --task hold-payload "
+                         "(exactly one of them)")
     requirements, title, name = (_hold_payload(args) if args.task is not None
                                  else _trajectory(args))
     out = Path(args.out)

@@ -261,15 +261,17 @@ PRESETS: dict[str, UVMSPreset] = {"paper": PAPER_PRESET}
 
 
 def get_preset(name: str) -> Any:
-    """Look up a preset by name (``paper`` or ``bluerov2-heavy-alpha5``).
+    """Look up a preset by name (``paper``, ``bluerov2_heavy_alpha5``; ``-`` = ``_``).
 
     Raises:
         PresetError: for an unknown name, listing the known ones.
     """
     from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
+    from uvms_pin.urdf.model_names import model_entry, spellings
 
     known: dict[str, Any] = {**PRESETS, BLUEROV2_PRESET_NAME: BLUEROV2_HEAVY_ALPHA5}
+    entry = model_entry(name)  # either spelling, or the name of its bundled model
     try:
-        return known[name]
+        return known[entry.preset if entry is not None else name]
     except KeyError:
-        raise PresetError(f"unknown preset {name!r}; known presets: {sorted(known)}") from None
+        raise PresetError(f"unknown preset {name!r}; known presets: {spellings()}") from None

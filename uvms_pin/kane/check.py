@@ -352,11 +352,13 @@ def run_check(
 
 def _cmd_check(args: argparse.Namespace) -> int:
     """Handler of ``uvms check``: print the table; 1 above the tolerance, else 0."""
+    from uvms_pin.cli_description import model_source
     from uvms_pin.cli_fluid import fluid_from_arguments
 
+    urdf = model_source(args)
     report = run_check(
-        args.urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
-        fluid=fluid_from_arguments(args, args.urdf).fluid,
+        urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
+        fluid=fluid_from_arguments(args, urdf).fluid,
         **description_kwargs(args),
     )
     print(report.format_table())
@@ -366,10 +368,10 @@ def _cmd_check(args: argparse.Namespace) -> int:
 def add_check_command(subparsers: argparse._SubParsersAction) -> None:
     """Register the ``check`` subcommand on the ``uvms`` parser.
 
-    ``uvms check [URDF] [--states N] [--seed S] [--tolerance T] [--keep-claw]``
-    prints the table of :meth:`CheckReport.format_table` and exits with status 1
-    when a difference exceeds the tolerance, 0 otherwise (2 for bad input, from
-    the CLI's error handling).
+    ``uvms check [URDF | --model NAME|PATH] [--states N] [--seed S] [--tolerance T]
+    [--keep-claw]`` prints the table of :meth:`CheckReport.format_table` and exits
+    with status 1 when a difference exceeds the tolerance, 0 otherwise (the CLI's
+    error handling: 1 for a project error while it runs, 2 for a usage error).
 
     Args:
         subparsers: The object returned by ``ArgumentParser.add_subparsers``.
@@ -383,7 +385,7 @@ def add_check_command(subparsers: argparse._SubParsersAction) -> None:
         epilog="example: uvms check --states 200 --seed 1",
     )
     p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
-                   help="URDF file (default: bundled model)")
+                   help="URDF file or bundled model name, as --model (default: bundled model)")
     p.add_argument("--states", type=count(1, MAX_STATES), default=50, metavar="N",
                    help=f"number of random states, 1 to {MAX_STATES} (default: %(default)s)")
     p.add_argument("--seed", type=count(0, 2**63 - 1), default=0,

@@ -17,6 +17,7 @@ import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
 from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError
+from uvms_pin.urdf.model_names import canonical_model_name
 
 __all__ = ["BUNDLED_MODELS", "URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
 
@@ -61,8 +62,8 @@ def bundled_urdf_path(name: str | None = None) -> Path:
     """
     if name is None:
         file_name = BUNDLED_URDF_NAME
-    elif name in BUNDLED_MODELS:
-        file_name = f"{name}.urdf"
+    elif canonical_model_name(name) in BUNDLED_MODELS:  # either spelling (model_names)
+        file_name = f"{canonical_model_name(name)}.urdf"
     else:
         raise URDFFileNotFoundError(
             f"no bundled model named {name!r}; bundled: {', '.join(BUNDLED_MODELS)}")
@@ -128,8 +129,8 @@ def read_urdf(
     """
     if path is None:
         file = bundled_urdf_path()
-    elif str(path) in BUNDLED_MODELS and not Path(path).is_file():
-        file = bundled_urdf_path(str(path))  # a bundled model by name
+    elif canonical_model_name(str(path)) in BUNDLED_MODELS and not Path(path).is_file():
+        file = bundled_urdf_path(str(path))  # a bundled model by name (either spelling)
     else:
         file = Path(path)
     if not file.is_file():
