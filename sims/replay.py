@@ -44,6 +44,7 @@ import numpy as np
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
 from uvms_pin._text import printable
 from uvms_pin.cli_args import (
+    UsageError,
     count,
     existing_folder,
     finite_float,
@@ -52,6 +53,7 @@ from uvms_pin.cli_args import (
     positive_float,
     scheduler_address,
 )
+from uvms_pin.cli_description import add_model_source_arguments
 from uvms_pin.data.mapping import TrialDataWarning
 from uvms_pin.data.packaged import SAMPLE_NAME
 from uvms_pin.errors import UVMSError
@@ -95,6 +97,11 @@ class ReplayConfig:
         rest_window: Duration averaged for the initial attitude [s].
         dt: RK4 step [s].
         output_dt: Sampling interval of the simulation [s].
+        package_paths: ``(NAME, DIR)`` pairs of the model's ``package://`` meshes and
+            ``$(find NAME)`` (``--package-path``).
+        xacro_args: ``(name, value)`` arguments of a ``.xacro`` model (``--arg``).
+        trust_xacro: Evaluate a ``.xacro`` model's expressions with Python
+            (``--trust-xacro``; default: the safe evaluator).
     """
 
     model: str = "bluerov2_heavy_alpha5"
@@ -105,8 +112,14 @@ class ReplayConfig:
     rest_window: float = 0.5
     dt: float = 0.01
     output_dt: float = 0.05
+    package_paths: tuple[tuple[str, str], ...] = ()
+    xacro_args: tuple[tuple[str, str], ...] = ()
+    trust_xacro: bool = False
 
     def __post_init__(self) -> None:
+        for name in ("package_paths", "xacro_args"):  # lists when read back from JSON
+            object.__setattr__(self, name, tuple((str(k), str(v))
+                                                 for k, v in getattr(self, name)))
         if self.window is not None:
             lo, hi = (float(x) for x in self.window)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
@@ -128,12 +141,14 @@ class ReplayConfig:
 
 
 @lru_cache(maxsize=4)
-def load_model(model: str) -> Any:
+def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
+               xacro_args: tuple[tuple[str, str], ...] = (), trust_xacro: bool = False) -> Any:
     """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
     from uvms_pin.description.bundled import resolve_model
     from uvms_pin.system import UVMS
 
-    return UVMS.from_urdf(resolve_model(model))
+    return UVMS.from_urdf(resolve_model(model), package_paths=dict(package_paths),
+                          xacro_args=dict(xacro_args), trust_xacro=trust_xacro)
 
 
 def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
@@ -162,7 +177,8 @@ def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
     """
     from uvms_pin.sim import SampledJointMotion, simulate
 
-    uvms = load_model(config.model)
+    uvms = load_model(config.model, config.package_paths, config.xacro_args,
+                      config.trust_xacro)
     from uvms_pin.data import get_mapping
 
     mapping = get_mapping(config.mapping)
@@ -271,7 +287,8 @@ def run_case(case: Case) -> CaseResult:
                               window, shift)
         summary.update({"mocap_roll_rmse_deg": err["roll_rmse_deg"],
                         "mocap_pitch_rmse_deg": err["pitch_rmse_deg"]})
-    uvms = load_model(config.model)
+    uvms = load_model(config.model, config.package_paths, config.xacro_args,
+                      config.trust_xacro)
     eq = equilibrium(uvms, trajectory.q[0, 7:])
     rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
     summary.update({
@@ -469,6 +486,16 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
     return trials
 
 
+def _trial_format(text: str) -> str:
+    """``--format``: a built-in trial format (an unknown name is a usage error, exit 2)."""
+    from uvms_pin.data.mapping import FORMATS
+
+    if text not in FORMATS:
+        raise argparse.ArgumentTypeError(f"unknown trial format {text!r}; built-in: "
+                                         f"{sorted(FORMATS)} (--map FILE.toml for another log)")
+    return text
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``uvms replay``."""
     parser.add_argument("trials", nargs="*", metavar="TRIAL",
@@ -477,10 +504,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--sample", action="store_true",
                         help=f"replay the sample trial installed with the package "
                              f"({SAMPLE_NAME}: 5.5 s of Kolano et al.'s traj_alt_002-0)")
-    parser.add_argument("--model", default="bluerov2_heavy_alpha5",
-                        help="bundled model name or URDF path (default: %(default)s)")
+    add_model_source_arguments(parser, default="bluerov2_heavy_alpha5")
     fmt = parser.add_mutually_exclusive_group()
-    fmt.add_argument("--format", default="hinsdale-2023",
+    fmt.add_argument("--format", type=_trial_format, default="hinsdale-2023",
                      help="built-in trial format (default: %(default)s)")
     fmt.add_argument("--map", type=input_file, default=None, metavar="FILE.toml",
                      help="TOML mapping file for other CSV logs")
@@ -508,7 +534,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _prefixes(args: argparse.Namespace, mapping: Any) -> list[str]:
     """The trial prefixes the command line names (TRIAL... with --data, or --sample)."""
-    from uvms_pin.cli import UsageError
     from uvms_pin.data import sample_trial
     from uvms_pin.data.packaged import SAMPLE_ORIGIN
 
@@ -538,9 +563,15 @@ def run_from_args(args: argparse.Namespace) -> int:
     """Run ``uvms replay`` as the command line asked."""
     from uvms_pin.data import get_mapping
 
-    config = ReplayConfig(model=args.model, mapping=str(args.map) if args.map else args.format,
-                          window=tuple(args.window) if args.window else None,
-                          time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt)
+    try:
+        config = ReplayConfig(model=str(args.model),
+                              mapping=str(args.map) if args.map else args.format,
+                              window=tuple(args.window) if args.window else None,
+                              time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
+                              package_paths=tuple((k, str(v)) for k, v in args.package_path),
+                              xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro)
+    except ReplayError as exc:  # an option's value (--window, --time-shift)
+        raise UsageError(str(exc)) from exc
     prefixes = _prefixes(args, get_mapping(config.mapping))
     try:
         trials = run_replay(prefixes, config, args.out, workers=args.workers,
