@@ -87,6 +87,23 @@ def test_simulate_takes_density_and_current_from_the_file(tmp_path, write_urdf):
     assert meta["rho"] == 997.0 and meta["current"] == [0.0, 0.2, 0.0]
 
 
+def test_a_current_alone_keeps_the_files_density_and_info_names_each_source(tmp_path,
+                                                                             capsys):
+    from uvms_pin.sim import Trajectory
+
+    out = tmp_path / "run.npz"
+    assert main(["simulate", "--model", "bluerov2_heavy_alpha5", "--motion", "none",
+                 "--duration", "0.05", "-o", str(out), "--quiet", "--current", "0.2", "0",
+                 "0"]) == 0
+    meta = Trajectory.load(out).meta["fluid"]
+    assert meta["rho"] == 997.0 and meta["current"] == [0.2, 0.0, 0.0]  # was 1025
+    capsys.readouterr()
+    assert main(["info", "--model", "bluerov2_heavy_alpha5", "--g", "9.81"]) == 0
+    line = fluid_line(capsys)
+    assert "rho = 997 kg/m^3 (UUV block <fluid_density>)" in line
+    assert "g = 9.81 m/s^2 (--g)" in line and "(default (still water))" in line
+
+
 def test_paper_fluid_options_reach_the_study_config():
     import argparse
 

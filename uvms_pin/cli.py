@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from hydrodynamics import HydrodynamicsError
+from uvms_pin._text import printable
 from uvms_pin.cli_args import (
     UsageError,
     count,
@@ -125,7 +126,10 @@ def _print_table(header: Sequence[str] | None, rows: Sequence[Sequence[str]],
         rows: The cells, one sequence per row, as many as ``header``.
         right: Per column, True to align it right (numbers); default left.
     """
-    lines = ([] if header is None else [tuple(header)]) + [tuple(r) for r in rows]
+    # names read from a file reach the terminal: bidirectional overrides and other
+    # control characters are shown escaped (uvms_pin._text.printable)
+    lines = ([] if header is None else [tuple(header)]) + [tuple(map(printable, r))
+                                                           for r in rows]
     if not lines:
         return
     widths = [max(len(line[i]) for line in lines) for i in range(len(lines[0]))]
@@ -142,23 +146,25 @@ def cmd_info(args: argparse.Namespace) -> int:
     if args.list:
         return _print_model_list()
     args.urdf = model_source(args)
-    choice = fluid_from_arguments(args, args.urdf)
-    model = model_from_arguments(args, choice.fluid)
-    uvms = _load_model(model, fluid=choice.fluid,
+    command_fluid = fluid_from_arguments(args)
+    model = model_from_arguments(args, command_fluid.fluid)
+    uvms = _load_model(model, fluid=command_fluid.fluid,
                        locked_joints=() if args.keep_claw else None,
                        **description_kwargs(args))
     rho = uvms.fluid.rho
     desc = uvms.description
-    print(f"model      {desc.robot_name}  ({uvms.path or 'built from the bundled preset'})")
+    print(printable(f"model      {desc.robot_name}  "
+                    f"({uvms.path or 'built from the bundled preset'})"))
     print(f"which      {model.label}")
     print(f"nq = {uvms.nq}, nv = {uvms.nv}   (q = [p_W(3), quat xyzw(4), joints]; "
           f"v = [u v w p q r, joint rates])")
     if uvms.locked_joints:
         locked = ", ".join(f"{k} at {v:g}" for k, v in uvms.locked_joints.items())
         print(f"locked     {locked}")
-    print(f"fluid      rho = {rho:g} kg/m^3 ({choice.rho_source}), g = {uvms.fluid.g:g} m/s^2 "
-          f"({choice.g_source}), current = {uvms.fluid.current.tolist()} m/s "
-          f"({choice.current_source})")
+    source = command_fluid.sources(uvms.fluid_sources)
+    print(f"fluid      rho = {rho:g} kg/m^3 ({source['rho']}), g = {uvms.fluid.g:g} m/s^2 "
+          f"({source['g']}), current = {uvms.fluid.current.tolist()} m/s "
+          f"({source['current']})")
     print("\njoints")
     _print_table(("name", "type", "range"),
                  [(n, desc.joints[n].type, _format_range(desc.joints[n].lower,
@@ -224,14 +230,15 @@ def _print_parameter_sources(uvms: UVMS) -> None:
         if entry is None:
             continue
         src = entry.parameter_sources(has_shapes=bool(row.hydro.shapes))
-        rows.append((row.name, src["volume"], src["center_of_buoyancy"], src["added_mass"],
-                     src["damping"], src["drag_coefficient"]))
-        hints[row.name] = entry.hints
+        rows.append(tuple(map(printable, (row.name, src["volume"], src["center_of_buoyancy"],
+                                          src["added_mass"], src["damping"],
+                                          src["drag_coefficient"]))))
+        hints[rows[-1][0]] = entry.hints
     widths = [max(len(r[i]) for r in [header, *rows]) + 2 for i in range(len(header))]
     for r in [header, *rows]:
         print("  " + "".join(f"{cell:<{w}}" for cell, w in zip(r, widths)).rstrip())
         for hint in hints.get(r[0], {}).values():
-            print(f"  {'':<{widths[0]}}read, no effect: {hint}")
+            print(f"  {'':<{widths[0]}}read, no effect: {printable(hint)}")
 
 
 def _print_equilibrium(uvms: object) -> None:
@@ -320,7 +327,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     from uvms_pin.cli_description import description_kwargs, model_source
 
     args.urdf = model_source(args)
-    fluid = fluid_from_arguments(args, args.urdf).fluid
+    fluid = fluid_from_arguments(args).fluid
     uvms = _load_model(model_from_arguments(args, fluid), fluid=fluid, hydro=hydro,
                        **description_kwargs(args))
     q0 = uvms.neutral()
@@ -512,7 +519,7 @@ class CommandParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         """Print ``<prog>: error: <message>`` on one line and exit with status 2."""
-        self.exit(EXIT_USAGE, f"{self.prog}: error: {' '.join(message.split())}\n")
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {one_line(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -17,13 +17,20 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
+from uvms_pin._text import printable
+
 __all__ = ["VersionAction", "WarningDisplay", "one_line", "print_traceback", "release",
            "write_crash_file"]
 
 
 def one_line(text: str) -> str:
-    """``text`` (a message, an exception) with its whitespace runs folded to one space."""
-    return " ".join(str(text).split())
+    """``text`` (a message, an exception) on one line, safe for a terminal.
+
+    Whitespace runs are folded to one space, and control characters that came from a
+    file (an escape sequence in a CSV header or a link name) are shown escaped
+    (:func:`uvms_pin._text.printable`).
+    """
+    return printable(" ".join(str(text).split()))
 
 
 def release() -> str | None:

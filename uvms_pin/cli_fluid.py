@@ -1,22 +1,24 @@
 """The fluid options of the command line: ``--rho``, ``--fresh-water``, ``--g``.
 
 :func:`add_fluid_arguments` adds them to a command's parser and
-:func:`fluid_from_arguments` turns the parsed values into a
-:class:`uvms_pin.fluid_choice.FluidChoice`: what the user gives wins, then what the
-URDF's simulator plugin blocks give (``<fluid_density>``, ``<uniform_fluid_density>``,
-``<default_current>``), then the defaults.
+:func:`fluid_from_arguments` turns the parsed values into a :class:`CommandFluid`: a
+Fluid of the values given, which the model loads over its file's (what the user gives
+wins, then what the URDF's simulator plugin blocks give (``<fluid_density>``,
+``<uniform_fluid_density>``, ``<default_current>``), then the defaults), and the option
+that gave each, for ``uvms info``.
 """
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
+from collections.abc import Mapping
+from dataclasses import dataclass
 
+from hydrodynamics import Fluid, HydrodynamicsError
 from uvms_pin.cli_args import nonnegative_float, positive_float
-from uvms_pin.fluid_choice import FRESH_WATER_DENSITY, FluidChoice, choose_fluid
-from uvms_pin.urdf import read_hydro_parameters, read_urdf
+from uvms_pin.fluid_choice import FRESH_WATER_DENSITY, FluidError
 
-__all__ = ["add_fluid_arguments", "fluid_from_arguments"]
+__all__ = ["CommandFluid", "add_fluid_arguments", "fluid_from_arguments"]
 
 
 def add_fluid_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,27 +34,54 @@ def add_fluid_arguments(parser: argparse.ArgumentParser) -> None:
                        help="gravity [m/s^2]")
 
 
-def fluid_from_arguments(args: argparse.Namespace, urdf: str | Path | None) -> FluidChoice:
-    """The fluid of a command: its options, else the URDF's plugin blocks, else defaults.
+@dataclass(frozen=True)
+class CommandFluid:
+    """The fluid values a command line gives, and how it gave them.
+
+    Attributes:
+        fluid: A :class:`hydrodynamics.Fluid` of the values given (its
+            :attr:`~hydrodynamics.Fluid.given`), or None when none is: the model then
+            keeps its description's values for the others (:mod:`uvms_pin.fluid_choice`).
+        options: Value name (``rho``, ``g``, ``current``) -> the option that gave it.
+    """
+
+    fluid: Fluid | None
+    options: dict[str, str]
+
+    def sources(self, fluid_sources: Mapping[str, str]) -> dict[str, str]:
+        """A model's :attr:`~uvms_pin.system.UVMS.fluid_sources`, with ``given`` named.
+
+        Args:
+            fluid_sources: Value name -> source, ``"given"`` for what this gave.
+        """
+        return {name: self.options.get(name, source) if source == "given" else source
+                for name, source in fluid_sources.items()}
+
+
+def fluid_from_arguments(args: argparse.Namespace) -> CommandFluid:
+    """The fluid values of a command's options (the model's file gives the others).
+
+    The file is not read here: ``UVMS.from_urdf(..., fluid=command.fluid)`` keeps its
+    values for what the options leave out.
 
     Args:
         args: Parsed options of a parser given :func:`add_fluid_arguments`; a
             ``current`` attribute (3 numbers [m/s], world frame, or None) is used
             when present.
-        urdf: The command's URDF file (None: the bundled model).
-
-    Raises:
-        URDFError: for a missing, unsafe or invalid file.
     """
-    # a .xacro input is expanded with the command's --arg and --package-path
-    source = read_urdf(urdf, xacro_args=dict(getattr(args, "xacro_arg", [])),
-                       package_paths=dict(getattr(args, "package_path", [])),
-                       trust_xacro=getattr(args, "trust_xacro", False))
-    file_fluid = read_hydro_parameters(source).fluid
+    values: dict[str, object] = {}
+    options: dict[str, str] = {}
     if args.fresh_water:
-        rho, rho_source = FRESH_WATER_DENSITY, "--fresh-water"
-    else:
-        rho, rho_source = args.rho, "--rho"
+        values["rho"], options["rho"] = FRESH_WATER_DENSITY, "--fresh-water"
+    elif args.rho is not None:
+        values["rho"], options["rho"] = args.rho, "--rho"
+    if args.g is not None:
+        values["g"], options["g"] = args.g, "--g"
     current = getattr(args, "current", None)
-    return choose_fluid(file_fluid, rho=rho, g=args.g, current_W=current,
-                        rho_source=rho_source, g_source="--g", current_source="--current")
+    if current is not None:
+        values["current"], options["current"] = tuple(current), "--current"
+    try:
+        fluid = Fluid(**values) if values else None  # type: ignore[arg-type]
+    except HydrodynamicsError as exc:
+        raise FluidError(str(exc)) from exc
+    return CommandFluid(fluid, options)

@@ -54,12 +54,13 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trim", action="store_true", help=TRIM_HELP.format(bg=DEFAULT_BG))
 
 
-def model_from_arguments(args: argparse.Namespace, fluid: Fluid) -> ModelChoice:
+def model_from_arguments(args: argparse.Namespace, fluid: Fluid | None) -> ModelChoice:
     """The model a command uses: the URDF given, the bundled one, or the bundled one trimmed.
 
     Args:
         args: Parsed options with ``urdf`` (a path or None) and ``trim``.
-        fluid: The command's fluid (the trim is for neutral buoyancy in it).
+        fluid: The fluid values the command gives (the trim is for neutral buoyancy
+            in it, the preset's values for the others), or None.
 
     Raises:
         TrimUsageError: for ``--trim`` with a URDF file.
@@ -79,7 +80,9 @@ def model_from_arguments(args: argparse.Namespace, fluid: Fluid) -> ModelChoice:
     from uvms_pin.description import PAPER_PRESET, preset_to_urdf
     from uvms_pin.trim import DEFAULT_BG, trim_preset
 
-    result = trim_preset(PAPER_PRESET, bg=DEFAULT_BG, fluid=fluid)
+    preset_fluid = Fluid(rho=PAPER_PRESET.fluid_density, g=PAPER_PRESET.gravity)
+    result = trim_preset(PAPER_PRESET, bg=DEFAULT_BG,
+                         fluid=preset_fluid if fluid is None else fluid.over(preset_fluid))
     label = (f"trimmed: the bundled model ballasted for neutral buoyancy (vehicle "
              f"{result.preset.vehicle_mass:.4g} kg, BG = {DEFAULT_BG:g} m), as in uvms paper")
     return ModelChoice(None, preset_to_urdf(result.preset), label)

@@ -363,7 +363,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
     urdf = model_source(args)
     report = run_check(
         urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
-        fluid=fluid_from_arguments(args, urdf).fluid,
+        fluid=fluid_from_arguments(args).fluid,
         **description_kwargs(args),
     )
     print(report.format_table())
