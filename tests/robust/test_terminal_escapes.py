@@ -1,8 +1,8 @@
 """What a file holds reaches the terminal escaped: errors, warnings and info's tables."""
 
-from helpers import box, link, robot
-
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
+
+from helpers import box, link, robot
 
 RLO = "\u202e"  # RIGHT-TO-LEFT OVERRIDE: turns the rest of the line around
 ESC = "\x1b"

@@ -30,7 +30,13 @@ from pathlib import Path
 import numpy as np
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
+from uvms_pin.urdf import (
+    URDFSource,
+    bundled_urdf_path,
+    parse_description,
+    parse_urdf_text,
+    read_urdf,
+)
 
 __all__ = ["BUNDLED_VEHICLES", "mount", "vehicle_source"]
 
@@ -172,7 +178,8 @@ def mount(
         The combined URDF text.
 
     Raises:
-        URDFError: for an unreadable or invalid file, a bad pose, an unknown parent
+        URDFError: for an unreadable or invalid file (each is checked as a
+            description: its numbers, tree and meshes), a bad pose, an unknown parent
             link, or an arm whose root cannot be mounted.
     """
     pose = np.array(at, dtype=np.float64).reshape(-1) if len(at) else np.zeros(0)
@@ -181,6 +188,8 @@ def mount(
                                  f"got {list(at)}")
     arm_src = read_urdf(arm)
     veh_src = vehicle_source(on)
+    for source in (arm_src, veh_src):  # each a valid description (numbers, tree, meshes)
+        parse_description(source)
     vehicle = copy.deepcopy(veh_src.root)
     arm_root = copy.deepcopy(arm_src.root)
     _drop_world_root(arm_root, arm_src.label)

@@ -156,9 +156,12 @@ class SampledJointMotion(EvaluatedMotion):
             time_offset: As for the constructor.
 
         Raises:
-            MotionError: for a joint missing from the map or a column missing from
-                the data (both named).
+            MotionError: for no joint, a joint missing from the map or a column missing
+                from the data (both named).
         """
+        if not joint_names:
+            raise MotionError("the model has no movable joint for the joint columns to drive "
+                              f"(mapped joints: {sorted(joint_map)})")
         cols, offsets = [], []
         for name in joint_names:
             if name not in joint_map:
