@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_cli_errors import one_line_error
 
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
 
@@ -78,15 +79,6 @@ def _command_lines(path: Path, out: Path) -> dict[str, list[str]]:
 COMMANDS = list(_command_lines(Path("x"), Path("y")))
 
 
-def _one_line(capsys, command: str) -> str:
-    err = capsys.readouterr().err
-    assert "Traceback" not in err, err
-    lines = err.strip().splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith(f"uvms {command}: error: "), err
-    return lines[0]
-
-
 @pytest.mark.parametrize("command", COMMANDS)
 @pytest.mark.parametrize("case", DESCRIPTIONS)
 def test_a_malformed_description_is_one_line_on_every_command(case, command, tmp_path,
@@ -103,11 +95,11 @@ def test_a_malformed_description_is_one_line_on_every_command(case, command, tmp
         assert main(argv) == 0
         capsys.readouterr()
         assert main(["info", str(tmp_path / "mounted.urdf")]) == EXIT_ERROR
-        assert "mass must be > 0" in _one_line(capsys, "info")
+        assert "mass must be > 0" in one_line_error(capsys, "info")
         return
     status = main(argv)
     assert status in (EXIT_ERROR, EXIT_USAGE), (case, command, status)
-    _one_line(capsys, argv[0])
+    one_line_error(capsys, argv[0])
     assert not (tmp_path / "t.npz").exists() and not (tmp_path / "mounted.urdf").exists()
 
 
@@ -121,7 +113,7 @@ def test_a_path_that_is_no_file_is_a_usage_error(command, where, tmp_path, capsy
         path.symlink_to(tmp_path / "model.urdf")
     argv = _command_lines(path, tmp_path)[command]
     assert main(argv) == EXIT_USAGE
-    _one_line(capsys, command)
+    one_line_error(capsys, command)
 
 
 def _trajectories(tmp_path: Path) -> dict[str, Path]:
@@ -147,7 +139,7 @@ def test_a_malformed_trajectory_is_one_line(case, command, tmp_path, capsys):
     argv = [command, str(path)] + (["-o", str(tmp_path / "out.html")]
                                    if command == "export-html" else [])
     assert main(argv) in (EXIT_ERROR, EXIT_USAGE)
-    _one_line(capsys, command)
+    one_line_error(capsys, command)
     assert not (tmp_path / "out.html").exists()
 
 
@@ -183,7 +175,7 @@ def test_a_malformed_trial_is_one_line(case, tmp_path, capsys):
     status = main(["replay", "traj_alt_002-0", "--data", str(folder), "--out",
                    str(tmp_path / "r"), "--workers", "1", "--quiet"])
     assert status == EXIT_ERROR
-    _one_line(capsys, "replay")
+    one_line_error(capsys, "replay")
 
 
 @pytest.mark.parametrize("case", ["entity bomb", "deep nesting", "xacro payload",
