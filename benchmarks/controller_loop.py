@@ -52,7 +52,7 @@ def controller_loop_rows(uvms: UVMS, mj: tuple[Any, Any] | None, *, quick: bool,
 
     def compiled_loop() -> int:
         q, v = q_hold.copy(), np.zeros(uvms.nv)
-        uvms._fast.rk4_run(q, v, 0, DT, n_steps, np.zeros(uvms.nv), np.zeros(6),
+        uvms.core.rk4_run(q, v, 0, DT, n_steps, np.zeros(uvms.nv), np.zeros(6),
                            np.zeros(0), np.zeros((0, uvms.nv - 6)), 1e3)
         return n_steps
 

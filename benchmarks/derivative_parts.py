@@ -40,7 +40,7 @@ def parts(hydro: HydroOptions) -> dict[str, float]:
     q = uvms.neutral()
     q[7:] += 0.2
     v, a = 0.3 * rng.normal(size=uvms.nv), rng.normal(size=uvms.nv)
-    nv, core = uvms.nv, uvms._core
+    nv, core = uvms.nv, uvms.core.core
     square = [np.empty((nv, nv)) for _ in range(3)]
     tau, Q, acc = np.empty(nv), np.empty((5, nv)), np.empty(nv)
     model = uvms.model

@@ -12,7 +12,7 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
   throughput on 2 threads against twice that on 1 (``threads=``);
 * RK4 steps per second of ``simulate`` against ``mj_step`` with MuJoCo's RK4, and
   ``simulate`` recording every step against recording only the end;
-* batch rollouts (:meth:`uvms_pin.UVMS.rollout`) against ``mujoco.rollout`` with the
+* batch rollouts (:func:`uvms_pin.sim.rollout`) against ``mujoco.rollout`` with the
   same runs, steps and threads;
 * the controller loop (``benchmarks/controller_loop.py``): ``Simulator.step`` with a
   Python controller against the compiled loop, ``mj_step`` in a Python loop as the
@@ -52,7 +52,7 @@ from uvms_pin._files import atomic_write_text
 from uvms_pin._threads import max_threads
 from uvms_pin.cli_args import count, float_range, output_file
 from uvms_pin.dynamics.options import HydroOptions
-from uvms_pin.sim import simulate
+from uvms_pin.sim import rollout, simulate
 from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
@@ -153,10 +153,10 @@ def _rollout_starts(uvms: UVMS, n: int) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 def _rollout_row(uvms: UVMS, mujoco: Any, mj: Any, dt: float, threads: int, quick: bool
                  ) -> dict[str, Any]:
-    """``UVMS.rollout`` against ``mujoco.rollout``: the same runs, steps, threads, RK4 step."""
+    """``uvms_pin.sim.rollout`` against ``mujoco.rollout``: same runs, steps, threads, RK4 step."""
     runs, n_steps = (4 * threads, 20) if quick else (16 * threads, 200)
     Q0, V0, TAU = _rollout_starts(uvms, runs)
-    ours = median_of_runs(lambda: uvms.rollout(Q0, V0, TAU, dt, n_steps, threads=threads),
+    ours = median_of_runs(lambda: rollout(uvms, Q0, V0, TAU, dt, n_steps, threads=threads),
                     2 if quick else 3)
     row: dict[str, Any] = {"name": "rollout vs mujoco.rollout", "runs": runs,
                            "steps": n_steps, "threads": threads,
@@ -183,7 +183,7 @@ def _rollout_row(uvms: UVMS, mujoco: Any, mj: Any, dt: float, threads: int, quic
     mj_rate = runs * n_steps / theirs.median
     row.update(baseline=f"mujoco.rollout (RK4, {threads} MjData)", baseline_steps_per_s=mj_rate,
                ratio=row["steps_per_s"] / mj_rate,
-               ratio_is="steps/s of UVMS.rollout / steps/s of mujoco.rollout")
+               ratio_is="steps/s of uvms_pin.sim.rollout / steps/s of mujoco.rollout")
     return row
 
 
@@ -336,8 +336,8 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
                            hydro=HydroOptions(drag_order=order, exact_line_drag=exact))
         t_o = time_call(lambda u=u: u.forward_dynamics(q, v, tau), repeat=repeat, target=target)
         orders.append({"drag_order": order, "exact_line_drag": exact,
-                       "strips": int(len(u._arrays.strips)),
-                       "segments": int(len(u._arrays.segments)),
+                       "strips": int(len(u.body_arrays.strips)),
+                       "segments": int(len(u.body_arrays.segments)),
                        "forward_dynamics_us": t_o.us,
                        "ratio_to_aba": t_o.median / rows[0]["baseline_us"] * 1e6})
 

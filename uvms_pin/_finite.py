@@ -10,10 +10,14 @@ the largest-magnitude input entry (the quaternion q[3:7], of unit norm, is left 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["too_large_message", "largest_entry"]
+from uvms_pin.errors import StateError
+
+__all__ = ["too_large_message", "largest_entry", "check_finite"]
 
 
 def largest_entry(**inputs: ArrayLike) -> tuple[str, str, float]:
@@ -47,3 +51,19 @@ def too_large_message(**inputs: ArrayLike) -> str:
     return (f"{name} has entries too large for finite dynamics: |{name}[{index}]| = "
             f"{abs(value):.3g} (the result overflows float64; the largest input entry is "
             f"named)")
+
+
+def check_finite(results: Sequence[ArrayLike], **inputs: ArrayLike) -> None:
+    """Raise StateError naming the largest input when a result is not finite.
+
+    Args:
+        results: The computed arrays.
+        **inputs: The inputs they were computed from, by argument name (as
+            :func:`too_large_message`).
+    """
+    for out in results:
+        arr = np.asarray(out)
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = float(arr.sum())  # finite sum: every entry is finite
+        if total - total != 0.0 and not np.all(np.isfinite(arr)):
+            raise StateError(too_large_message(**inputs))

@@ -78,7 +78,7 @@ def test_the_count_reaches_the_compiled_batch(uvms, states, threads, monkeypatch
     if threads > max_threads():
         pytest.skip("one core")
     Q, V, X = states
-    fast = uvms._fast
+    fast = uvms.core
     spy = _CoreSpy(fast.core)
     monkeypatch.setattr(fast, "core", spy)
     _all_batches(uvms, Q, V, X, threads)

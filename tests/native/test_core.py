@@ -95,7 +95,7 @@ def test_fluid_off_equals_pinocchio(name, gravity):
     data = model.createData()
     for q, v, x in states(uvms, 3, 4):
         x = x * 20.0
-        a, tau, M = _core_calls(uvms._fast.core, q, v, x)
+        a, tau, M = _core_calls(uvms.core.core, q, v, x)
         assert_close(a, pin.aba(model, data, q, v, x), err_msg="aba")
         assert_close(tau, pin.rnea(model, data, q, v, x), err_msg="rnea")
         M_pin = pin.crba(model, data, q)
@@ -265,7 +265,7 @@ def _variants(x: np.ndarray):
 
 @pytest.mark.parametrize("argument", range(3), ids=["q", "v", "tau"])
 def test_only_contiguous_float64_arrays_are_read(argument):
-    core = system("branched")._fast.core
+    core = system("branched").core.core
     q, v, a = states(system("branched"), 5, 1)[0]
     args = [q, v, a]
     assert core.forward(*args, np.empty(core.nv)) == native.OK
@@ -281,7 +281,7 @@ def test_only_contiguous_float64_arrays_are_read(argument):
 
 
 def test_outputs_must_be_writeable_contiguous_float64():
-    core = system("branched")._fast.core
+    core = system("branched").core.core
     q, v, a = states(system("branched"), 6, 1)[0]
     out = np.empty(core.nv)
     out.setflags(write=False)
@@ -332,7 +332,7 @@ def _batch_inputs(uvms: UVMS, n: int, seed: int):
 @pytest.mark.parametrize("name", MODELS)
 def test_batches_equal_single_calls_exactly(name):
     uvms = system(name)
-    fast = uvms._fast
+    fast = uvms.core
     Q, V, A, TAU = _batch_inputs(uvms, 7, 31)
     single_fd = np.array([uvms.forward_dynamics(Q[k], V[k], TAU[k]) for k in range(7)])
     single_id = np.array([uvms.inverse_dynamics(Q[k], V[k], A[k]) for k in range(7)])
@@ -354,7 +354,7 @@ def test_batches_equal_single_calls_exactly(name):
 
 def test_empty_batch_and_fewer_rows_than_threads():
     uvms = system("branched")
-    fast = uvms._fast
+    fast = uvms.core
     Q, V, A, TAU = _batch_inputs(uvms, 1, 32)
     for n in (0, 1):
         out, status = fast.forward_batch(Q[:n], V[:n], TAU[:n], threads=4)
@@ -363,7 +363,7 @@ def test_empty_batch_and_fewer_rows_than_threads():
 
 def test_rollout_equals_rk4_run_row_by_row():
     uvms = system("branched")
-    fast = uvms._fast
+    fast = uvms.core
     Q, V, _, TAU = _batch_inputs(uvms, 3, 33)
     Qr, Vr, status, done = fast.rollout(Q, V, TAU, 1e-3, 5, 1e3, threads=2)
     assert status.tolist() == [0, 0, 0] and done.tolist() == [5, 5, 5]
@@ -420,14 +420,14 @@ def _call(fast: FastDynamics, function: str, q, v, tau=None) -> int:
 @pytest.mark.parametrize("function", ["forward", "terms", "inverse"])
 def test_good_state_is_ok(function):
     q, v, a = _good_state()
-    assert _call(system("branched")._fast, function, q, v, a) == native.OK
+    assert _call(system("branched").core, function, q, v, a) == native.OK
 
 
 @pytest.mark.parametrize("function", ["forward", "terms", "inverse"])
 @pytest.mark.parametrize("kind", sorted(BAD))
 def test_bad_state_gives_bad_state_status(kind, function):
     q, v, a = _bad_state(kind)
-    assert _call(system("branched")._fast, function, q, v, a) == native.BAD_STATE
+    assert _call(system("branched").core, function, q, v, a) == native.BAD_STATE
 
 
 @pytest.mark.parametrize("kind", sorted(BAD))
@@ -458,7 +458,7 @@ def test_non_finite_tau():
     for index, value in ((0, np.nan), (4, np.inf), (10, -np.inf)):
         tau = np.ones(uvms.nv)
         tau[index] = value
-        assert _call(uvms._fast, "forward", q, v, tau) == native.BAD_STATE
+        assert _call(uvms.core, "forward", q, v, tau) == native.BAD_STATE
         with pytest.raises(StateError, match=rf"tau has non-finite entries at indices \[{index}\]"):
             uvms.forward_dynamics(q, v, tau)
         with pytest.raises(StateError, match="TAU has non-finite entries in rows"):
@@ -471,16 +471,16 @@ def test_quaternion_slightly_off_unit_is_bad_for_the_core_but_normalized_by_the_
     tau = np.ones(uvms.nv)
     q_off = q.copy()
     q_off[3:7] *= 1.0 + 1e-9  # |q|^2 - 1 = 2e-9 > 1e-12, within the API's 1e-6
-    assert _call(uvms._fast, "forward", q_off, v, tau) == native.BAD_STATE
+    assert _call(uvms.core, "forward", q_off, v, tau) == native.BAD_STATE
     q_unit = q_off.copy()
     q_unit[3:7] /= np.linalg.norm(q_unit[3:7])
-    assert _call(uvms._fast, "forward", q_unit, v, tau) == native.OK
+    assert _call(uvms.core, "forward", q_unit, v, tau) == native.OK
     assert_close(uvms.forward_dynamics(q_off, v, tau), uvms.forward_dynamics(q_unit, v, tau))
     assert_close(uvms.nonlinear_effects(q_off, v), uvms.nonlinear_effects(q_unit, v))
 
 
 def test_bad_state_in_a_batch_row_is_flagged_only_there():
-    fast = system("branched")._fast
+    fast = system("branched").core
     drawn = states(system("branched"), 15, 6)
     Q = np.array([s[0] for s in drawn])
     V = np.array([s[1] for s in drawn])
@@ -499,7 +499,7 @@ def test_bad_state_in_a_batch_row_is_flagged_only_there():
 
 def test_not_positive_definite_status():
     uvms = system("branched")
-    arrays = uvms._arrays
+    arrays = uvms.body_arrays
     negative = np.zeros_like(arrays.added_mass_L)
     negative[:] = -1e6 * np.eye(6)
     fast = FastDynamics(uvms.model, dataclasses.replace(arrays, added_mass_L=negative), FLUID,

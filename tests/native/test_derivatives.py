@@ -78,7 +78,7 @@ def test_fluid_off_equals_pinocchio(name, gravity):
     if not gravity:
         model.gravity = pin.Motion.Zero()
     for q, v, x in states(uvms, 21, 3):
-        _assert_equal_to_pinocchio(uvms._fast.core, model, q, v, 20.0 * x)
+        _assert_equal_to_pinocchio(uvms.core.core, model, q, v, 20.0 * x)
 
 
 def test_every_supported_joint_code_equals_pinocchio():
@@ -148,7 +148,7 @@ def test_bad_states_are_refused(kind):
     q, v, a = _bad_state(kind)
     uvms = system("branched")
     nv = uvms.nv
-    core = uvms._fast.core
+    core = uvms.core.core
     assert core.inverse_derivatives(q, v, a, np.empty((nv, nv)), np.empty((nv, nv))) == \
         native.BAD_STATE
     with pytest.raises(UVMSError) as err:

@@ -308,7 +308,7 @@ def test_fast_dynamics_refuses_arrays_compiled_code_cannot_read(bundled):
     # size: anything else is refused (None: the API then converts it), never read
     from uvms_pin.errors import UVMSError
 
-    fast = bundled._fast
+    fast = bundled.core
     q, v, tau = _state(bundled, np.random.default_rng(5))
     for bad in (strided(q), q[::-1], q.astype(np.float32), q.astype(np.int64), q.tolist()):
         assert fast.forward_unguarded(bad, v, tau) is None
@@ -382,7 +382,7 @@ def test_native_core_reads_model_arrays_of_any_layout_and_refuses_wrong_sizes(bu
     from uvms_pin.native import NativeCore, _model_arrays
 
     model = bundled.model
-    constants = bundled._fast.constants
+    constants = bundled.core.constants
     q, v, tau = _state(bundled, np.random.default_rng(6))
     expected = bundled.forward_dynamics(q, v, tau)
     arrays = list(_model_arrays(model))

@@ -191,7 +191,7 @@ def test_hydrodynamic_values_that_overflow_are_refused_at_load(bundled):
 
     from uvms_pin.dynamics.fast import FastDynamics
 
-    arrays = bundled._arrays
+    arrays = bundled.body_arrays
     with np.errstate(over="ignore"):
         huge = arrays.added_mass_L * 1e307
     with pytest.raises(HydroModelError, match="model values too large for finite dynamics"):

@@ -65,7 +65,7 @@ def test_compiled_stop_equals_the_python_specification(uvms, seed):
     q_ref, v_ref, ev_ref = stop_at_limits(q, v, uvms.mass_matrix(clamped), lower, upper)
     qc, vc = q.copy(), v.copy()
     events = np.zeros(uvms.nv - 6, dtype=np.int8)
-    status = uvms._fast.core.joint_limit_stop(qc, vc, lower, upper, events)
+    status = uvms.core.core.joint_limit_stop(qc, vc, lower, upper, events)
     assert status == native.OK
     np.testing.assert_array_equal(events, ev_ref)
     np.testing.assert_array_equal(qc, q_ref)
@@ -154,7 +154,7 @@ def test_simulator_python_steps_equal_its_compiled_steps(monkeypatch):
         return sim
 
     compiled_sim = run()
-    monkeypatch.setattr(uvms._fast, "rk4_run",
+    monkeypatch.setattr(uvms.core, "rk4_run",
                         lambda *args, **kwargs: (native.BAD_STATE, 0))
     python_sim = run()
     assert compiled_sim.events and compiled_sim.events == python_sim.events

@@ -69,7 +69,7 @@ def _old_way(uvms, q0, v0, duration, *, dt, output_dt, thrust=None, motion=None,
         while k < n_steps:
             stop = min(n_steps, (k // every + 1) * every)
             q, v = q.copy(), v.copy()
-            status, done = uvms._fast.rk4_run(q, v, k, h, stop - k, *plan, max_speed,
+            status, done = uvms.core.rk4_run(q, v, k, h, stop - k, *plan, max_speed,
                                               **limits.arguments(stop - k))
             limits.note(k, done, status, q)
             assert status == 0  # these runs need no Python step

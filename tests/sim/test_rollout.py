@@ -1,4 +1,4 @@
-"""UVMS.rollout: B independent RK4 runs, each equal to simulate with the same tau, dt, steps.
+"""uvms_pin.sim.rollout: B independent RK4 runs, each equal to simulate with the same tau and dt.
 
 Issue 13 (batch rollouts API, the peer of ``mujoco.rollout``). The step is a power of
 two (1/256 s) so that simulate's step ``duration / n_steps`` is exactly ``dt``.
@@ -14,7 +14,7 @@ import pytest
 from uvms_pin import UVMS
 from uvms_pin._threads import max_threads
 from uvms_pin.errors import SimulationError, StateError
-from uvms_pin.sim import simulate
+from uvms_pin.sim import rollout, simulate
 
 DT = 1.0 / 256
 N_STEPS = 12
@@ -41,7 +41,7 @@ def _starts(uvms, n: int, seed: int = SEED):
 
 def test_shapes_and_first_state(uvms):
     Q0, V0, TAU = _starts(uvms, 3)
-    Q, V = uvms.rollout(Q0, V0, TAU, DT, N_STEPS)
+    Q, V = rollout(uvms, Q0, V0, TAU, DT, N_STEPS)
     assert Q.shape == (3, N_STEPS + 1, uvms.nq)
     assert V.shape == (3, N_STEPS + 1, uvms.nv)
     np.testing.assert_array_equal(Q[:, 0], Q0)
@@ -53,7 +53,7 @@ def test_each_row_equals_simulate_with_a_constant_thrust_bit_for_bit(uvms):
     # a vehicle-only force: simulate takes its compiled RKMK4 loop, as the rollout does
     Q0, V0, TAU = _starts(uvms, 4)
     TAU[:, 6:] = 0.0
-    Q, V = uvms.rollout(Q0, V0, TAU, DT, N_STEPS)
+    Q, V = rollout(uvms, Q0, V0, TAU, DT, N_STEPS)
     for b in range(4):
         run = simulate(uvms, Q0[b], V0[b], N_STEPS * DT, thrust=TAU[b, :6], dt=DT)
         np.testing.assert_array_equal(Q[b], run.q)
@@ -70,7 +70,7 @@ def test_each_row_equals_simulate_with_a_constant_torque_law(uvms):
     # joint torques too: simulate runs its Python RKMK4 loop (controller hook), the same
     # arithmetic step for step (tests/sim/test_compiled_stepper.py)
     Q0, V0, TAU = _starts(uvms, 3, seed=SEED + 1)
-    Q, V = uvms.rollout(Q0, V0, TAU, DT, N_STEPS)
+    Q, V = rollout(uvms, Q0, V0, TAU, DT, N_STEPS)
     for b in range(3):
         run = simulate(uvms, Q0[b], V0[b], N_STEPS * DT, dt=DT,
                        controller=_constant(TAU[b]))
@@ -83,26 +83,26 @@ def test_threads_give_the_serial_result_bit_for_bit(uvms, threads):
     if threads > max_threads():
         pytest.skip("one core")
     Q0, V0, TAU = _starts(uvms, 5, seed=SEED + 2)
-    serial = uvms.rollout(Q0, V0, TAU, DT, 6, threads=1)
-    Q, V = uvms.rollout(Q0, V0, TAU, DT, 6, threads=threads)
+    serial = rollout(uvms, Q0, V0, TAU, DT, 6, threads=1)
+    Q, V = rollout(uvms, Q0, V0, TAU, DT, 6, threads=threads)
     np.testing.assert_array_equal(Q, serial[0])
     np.testing.assert_array_equal(V, serial[1])
 
 
 def test_rows_are_independent(uvms):
     Q0, V0, TAU = _starts(uvms, 4, seed=SEED + 3)
-    Q, V = uvms.rollout(Q0, V0, TAU, DT, 5)
-    Q2, V2 = uvms.rollout(Q0[2:3], V0[2:3], TAU[2:3], DT, 5)
+    Q, V = rollout(uvms, Q0, V0, TAU, DT, 5)
+    Q2, V2 = rollout(uvms, Q0[2:3], V0[2:3], TAU[2:3], DT, 5)
     np.testing.assert_array_equal(Q[2], Q2[0])
     np.testing.assert_array_equal(V[2], V2[0])
 
 
 def test_inputs_of_any_layout_give_the_contiguous_result(uvms):
     Q0, V0, TAU = _starts(uvms, 3, seed=SEED + 4)
-    expected = uvms.rollout(Q0, V0, TAU, DT, 3)
+    expected = rollout(uvms, Q0, V0, TAU, DT, 3)
     Qf, Vf, Tf = (np.asfortranarray(x) for x in (Q0, V0, TAU))
     Tf.flags.writeable = False
-    Q, V = uvms.rollout(Qf, Vf, Tf.tolist(), DT, np.int64(3))
+    Q, V = rollout(uvms, Qf, Vf, Tf.tolist(), DT, np.int64(3))
     np.testing.assert_array_equal(Q, expected[0])
     np.testing.assert_array_equal(V, expected[1])
 
@@ -110,7 +110,7 @@ def test_inputs_of_any_layout_give_the_contiguous_result(uvms):
 def test_a_nearly_unit_quaternion_is_normalized_like_the_batch_methods(uvms):
     Q0, V0, TAU = _starts(uvms, 2, seed=SEED + 5)
     Q0[:, 3:7] *= 1 + 1e-9
-    Q, _ = uvms.rollout(Q0, V0, TAU, DT, 2)
+    Q, _ = rollout(uvms, Q0, V0, TAU, DT, 2)
     np.testing.assert_allclose(np.linalg.norm(Q[:, :, 3:7], axis=2), 1.0, atol=1e-15)
 
 
@@ -135,7 +135,7 @@ def test_bad_inputs_are_refused_with_one_line(uvms, kwargs, error, message):
     Q0, V0, TAU = _starts(uvms, 2, seed=SEED + 6)
     args = {"Q0": Q0, "V0": V0, "TAU": TAU, "dt": DT, "n_steps": 3, "threads": None, **kwargs}
     with pytest.raises(error, match=message) as info:
-        uvms.rollout(**args)
+        rollout(uvms, **args)
     assert "\n" not in str(info.value)
 
 
@@ -143,14 +143,14 @@ def test_a_non_unit_quaternion_is_refused(uvms):
     Q0, V0, TAU = _starts(uvms, 3, seed=SEED + 7)
     Q0[1, 3:7] *= 2.0
     with pytest.raises(StateError, match=r"Q0\[:, 3:7\] .* rows \[1\]"):
-        uvms.rollout(Q0, V0, TAU, DT, 2)
+        rollout(uvms, Q0, V0, TAU, DT, 2)
 
 
 def test_too_many_states_are_refused_before_running(uvms, monkeypatch):
     monkeypatch.setenv("UVMS_MAX_SAMPLES", "100")
     Q0, V0, TAU = _starts(uvms, 10, seed=SEED + 8)
     with pytest.raises(SimulationError, match="a rollout of 10 runs x 11 states"):
-        uvms.rollout(Q0, V0, TAU, DT, 10)
+        rollout(uvms, Q0, V0, TAU, DT, 10)
 
 
 def test_a_diverging_row_names_the_row_and_the_step(uvms):
@@ -159,7 +159,7 @@ def test_a_diverging_row_names_the_row_and_the_step(uvms):
     for threads in sorted({1, min(2, max_threads())}):
         with pytest.raises(SimulationError, match=r"rollout row 2 failed in step 1 .*diverged"
                            ) as info:
-            uvms.rollout(Q0, V0, TAU, DT, 4, threads=threads)
+            rollout(uvms, Q0, V0, TAU, DT, 4, threads=threads)
         assert "\n" not in str(info.value)
         assert info.value.time == DT
 
@@ -169,13 +169,13 @@ def test_the_lowest_diverging_row_is_reported_whatever_the_threads(uvms):
     TAU[[1, 4], 6] = 1e9  # rows 1 and 4 diverge in their first step; 4 in another block
     for threads in sorted({1, min(2, max_threads())}):
         with pytest.raises(SimulationError, match=r"rollout row 1 failed in step 1 "):
-            uvms.rollout(Q0, V0, TAU, DT, 3, threads=threads)
+            rollout(uvms, Q0, V0, TAU, DT, 3, threads=threads)
 
 
 def test_rollouts_from_threads_equal_the_serial_ones(uvms):
     # 4 Python threads share one UVMS, each running rollouts on its own starts
     starts = [_starts(uvms, 3, seed=SEED + 10 + k) for k in range(4)]
-    serial = [uvms.rollout(*s, DT, 5, threads=1) for s in starts]
+    serial = [rollout(uvms, *s, DT, 5, threads=1) for s in starts]
     barrier = threading.Barrier(4)
     results: list = [None] * 4
     errors: list[BaseException] = []
@@ -183,7 +183,7 @@ def test_rollouts_from_threads_equal_the_serial_ones(uvms):
     def work(k: int) -> None:
         barrier.wait()
         try:
-            results[k] = [uvms.rollout(*starts[k], DT, 5, threads=min(2, max_threads()))
+            results[k] = [rollout(uvms, *starts[k], DT, 5, threads=min(2, max_threads()))
                           for _ in range(5)]
         except BaseException as exc:  # noqa: BLE001 - reported below
             errors.append(exc)

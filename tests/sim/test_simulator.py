@@ -48,7 +48,7 @@ def test_step_holds_u_over_the_period_like_the_compiled_loop(uvms):
     q, v = sim.step(tau)
     assert sim.t == pytest.approx(0.04)
     q_ref, v_ref = uvms.neutral(), np.zeros(uvms.nv)
-    status, done = uvms._fast.rk4_run(q_ref, v_ref, 0, 0.004, 10, tau, np.zeros(6),
+    status, done = uvms.core.rk4_run(q_ref, v_ref, 0, 0.004, 10, tau, np.zeros(6),
                                       np.zeros(0), np.zeros((0, 4)), 1e3)
     assert (status, done) == (0, 10)
     np.testing.assert_array_equal(q, q_ref)

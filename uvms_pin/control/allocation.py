@@ -104,7 +104,7 @@ class Allocator:
         self.bank = ThrusterBank(self.specs)
         self.lower = self.bank.min_force
         self.upper = self.bank.max_force
-        self._constant = uvms._thruster_table()[1] is not None
+        self._constant = uvms.thruster_geometry.constant_matrix is not None
         self._T = (np.ascontiguousarray(uvms.thruster_matrix(uvms.neutral()), dtype=np.float64)
                    if self._constant else None)
         self._curves = _packed_curves(self.specs)

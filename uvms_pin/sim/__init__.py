@@ -1,8 +1,9 @@
-"""Simulation: integrators on the manifold, prescribed motions, trajectories."""
+"""Simulation: integrators on the manifold, prescribed motions, runs, rollouts, trajectories."""
 
 from uvms_pin.sim.joint_limits import JOINT_LIMIT_MODES, JointLimitError, JointLimitEvent
 from uvms_pin.sim.motion import JointMotion, MotionError, QuinticWaypoints
 from uvms_pin.sim.replay import model_for_trajectory
+from uvms_pin.sim.rollout import rollout
 from uvms_pin.sim.sampled_motion import SampledJointMotion
 from uvms_pin.sim.sensors import Noise, SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
@@ -43,6 +44,7 @@ __all__ = [
     "euler_zyx",
     "model_for_trajectory",
     "quaternion_to_rotation",
+    "rollout",
     "simulate",
     "tilt_angle",
 ]

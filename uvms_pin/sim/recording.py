@@ -153,7 +153,7 @@ class SampleRecorder:
                 d[key][:] = x
         if A is None or known is None:
             known = np.zeros(n, dtype=np.int8)
-        status = self.uvms._fast.record_batch(
+        status = self.uvms.core.record_batch(
             d["t"], d["q"], d["v"], known, TAU, self.times, self.points,
             (d["a"], d["tau"], d["F"], d["kinetic_energy"], d["potential_energy"]),
             self.threads)

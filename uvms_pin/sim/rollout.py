@@ -1,15 +1,15 @@
 """Batch rollouts: B independent RK4 runs under constant generalized forces.
 
-``rollout(uvms, Q0, V0, TAU, dt, n_steps)`` integrates ``M a + h = TAU[b]`` from
-``(Q0[b], V0[b])`` for ``n_steps`` RKMK4 steps of ``dt`` (the method of
-:func:`uvms_pin.sim.simulate`, :func:`uvms_pin.sim.integrators.rkmk4_step`) and
-returns every state, like ``mujoco.rollout``. Row b equals
+``uvms_pin.sim.rollout(uvms, Q0, V0, TAU, dt, n_steps)`` integrates
+``M a + h = TAU[b]`` from ``(Q0[b], V0[b])`` for ``n_steps`` RKMK4 steps of ``dt``
+(the method of :func:`uvms_pin.sim.simulate`, :func:`uvms_pin.sim.integrators.rkmk4_step`)
+and returns every state, like ``mujoco.rollout``. Row b equals
 ``simulate(uvms, Q0[b], V0[b], n_steps * dt, controller=lambda t, q, v: TAU[b],
 dt=dt)`` when ``n_steps * dt / n_steps == dt`` (simulate's step is
 ``duration / n_steps``).
 
-The runs are one call of the compiled core
-(:meth:`uvms_pin.dynamics.fast.FastDynamics.rollout`: the RKMK4 stepper of
+The runs are one call of the compiled core (:attr:`uvms_pin.UVMS.core`,
+:meth:`uvms_pin.dynamics.fast.FastDynamics.rollout`: the RKMK4 stepper of
 ``stepper.hpp``, every step recorded, the rows split over C++ threads with a
 workspace each). A row the compiled stepper stops (a state it refuses, or a
 diverging run) continues from that step with simulate's Python step, which
@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._threads import check_threads
+from uvms_pin.dynamics.batch import check_rows, check_states
 from uvms_pin.errors import SimulationArgumentError, SimulationError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
 from uvms_pin.sim.integrators import rkmk4_step
@@ -66,7 +67,7 @@ def _run_row(uvms: UVMS, row: int, tau: FloatArray, h: float, Q: FloatArray,
     Step by step from (Q[start], V[start]): the compiled step, or simulate's Python
     step where the compiled one refuses.
     """
-    fast = uvms._fast
+    fast = uvms.core
     thrust = np.zeros(6)
     times, points = np.zeros(0), np.zeros((0, uvms.nv - 6))
     run: _Run | None = None
@@ -117,15 +118,15 @@ def rollout(uvms: UVMS, Q0: ArrayLike, V0: ArrayLike, TAU: ArrayLike, dt: float,
             states in all, or a run that diverges (|v| above :data:`MAX_SPEED` or not
             finite), naming the row and the step.
     """
-    Q0, V0 = uvms._batch_pair(Q0, V0, "V0", "Q0")
-    TAU = uvms._batch("TAU", TAU, uvms.nv, rows=Q0.shape[0], rows_of="Q0").copy()  # writeable
+    Q0, V0 = check_states(Q0, V0, uvms.nq, uvms.nv, "V0", "Q0")
+    TAU = check_rows("TAU", TAU, uvms.nv, rows=Q0.shape[0], rows_of="Q0").copy()  # writeable
     h = _check_step(dt)
     n = _check_count(n_steps)
     workers = check_threads(threads)
     B = Q0.shape[0]
     MAX_SAMPLES.check(B * (n + 1), SimulationError,
                       f"a rollout of {B} runs x {n + 1} states: ")
-    Q, V, status, done = uvms._fast.rollout(Q0, V0, TAU, h, n, MAX_SPEED, threads=workers)
+    Q, V, status, done = uvms.core.rollout(Q0, V0, TAU, h, n, MAX_SPEED, threads=workers)
     for b in np.flatnonzero(status):  # in row order: the lowest failing row's error
         _run_row(uvms, int(b), TAU[b], h, Q[b], V[b], start=int(done[b]))
     return Q, V

@@ -545,7 +545,7 @@ def simulate(
                     q, v = q.copy(), v.copy()  # the loop works in place
                     kept = (stop // every - k // every  # sample instants in (k, stop]
                             + int(stop == n_steps and n_steps % every != 0))
-                    status, done, Q, V, A, known = uvms._fast.rk4_record(
+                    status, done, Q, V, A, known = uvms.core.rk4_record(
                         q, v, k, h, stop - k, *plan, max_speed, every=every, last=n_steps,
                         out=recorder.free_rows(kept), **limits.arguments(stop - k))
                     steps = np.arange(k + 1, k + done + 1)

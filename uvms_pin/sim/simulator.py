@@ -226,7 +226,7 @@ class Simulator:
             return np.array(u, dtype=np.float64)
         n = len(self._bank.specs)
         forces = self._bank.forces(u[:n])
-        constant = uvms._thruster_table()[1]
+        constant = uvms.thruster_geometry.constant_matrix
         B = constant if constant is not None else uvms.thruster_generalized_matrix(
             self._q if q is None else q)
         tau = B @ forces
@@ -302,7 +302,7 @@ class Simulator:
         return StepDerivatives(A=A, B=out.B @ dtau_du, q=out.q, v=out.v, stopped=out.stopped)
 
     def _advance(self, tau: FloatArray, n: int) -> None:
-        fast = self.uvms._fast
+        fast = self.uvms.core
         q, v = self._q, self._v
         events = self._events_buffer
         while n > 0:

@@ -247,7 +247,7 @@ def rkmk4_step_derivatives(uvms: UVMS, q: FloatArray, v: FloatArray, tau: FloatA
     v = as_vector("v", v, nv)
     tau = as_vector("tau", tau, nv)
     h = _step_size(dt)
-    out = uvms._fast.step_derivatives_unguarded(q, v, tau, h, _C)
+    out = uvms.core.step_derivatives_unguarded(q, v, tau, h, _C)
     if isinstance(out, int):  # a stage turned too far: the reference says by how much
         return rkmk4_step_derivatives_reference(uvms, q, v, tau, h)
     if out is None:  # pragma: no cover - the checks above leave nothing to refuse
@@ -431,16 +431,13 @@ def thrust_configuration_derivative(uvms: UVMS, q: FloatArray, forces: FloatArra
         q: Configuration (nq,).
         forces: Thruster forces (n_thrusters,) [N].
     """
-    table, constant = uvms._thruster_table()
+    geometry = uvms.thruster_geometry
     nv = uvms.nv
-    if constant is not None or not table:
+    if not geometry.depends_on_configuration:
         return np.zeros((nv, nv))
     model = uvms.model
     data = model.createData()
-    fext = [pin.Force.Zero() for _ in range(model.njoints)]
-    for (fid, w_L), f in zip(table, forces):
-        frame = model.frames[fid]
-        fext[frame.parentJoint] += frame.placement.act(pin.Force(w_L * f))
+    fext = geometry.external_forces(forces)
     q = uvms.check_configuration(q)
     zeros = np.zeros(nv)
     # rnea(q, 0, 0, fext) = g(q) - B(q) f: its derivative less that of g
