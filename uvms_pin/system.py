@@ -399,12 +399,17 @@ class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
         Symmetric positive-definite; units [kg], [kg m], [kg m^2] by block. By the
         CRBA with composite inertias ``I_i + M_A,i``.
         """
-        return self._checked_call(self._fast.mass_matrix_unguarded, q)  # type: ignore[no-any-return]
+        # benchmarked against pin.crba (<= 2.5x): the raw try inline, as the three below
+        M = self._fast.mass_matrix_unguarded(q)  # type: ignore[arg-type]
+        if M is not None:
+            return M
+        return self._call_checked(self._fast.mass_matrix_unguarded, q)  # type: ignore[no-any-return]
 
-    # The three hot paths below (benchmarked against pin.aba / pin.rnea in one process)
-    # call the binding inline: status 0 returns at once. The generic _checked_call would
-    # add a Python call and an unguarded wrapper per evaluation; only a refused call
-    # (an array the core cannot read, None, or a state to check) takes _call_checked.
+    # The hot paths (mass_matrix above and the three below, benchmarked against pin.crba,
+    # pin.nonLinearEffects, pin.aba, pin.rnea in one process) make the raw try inline:
+    # _checked_call costs one more Python call per evaluation (~0.2 us, measured on
+    # mass_matrix). Only a refused call (an array the core cannot read, None, or a state
+    # to check) takes the shared slow half, _call_checked.
     def nonlinear_effects(self, q: ArrayLike, v: ArrayLike) -> FloatArray:
         """``h(q, v)``: everything in ``M a + h = tau`` but ``M a``, shape (nv,).
 

@@ -1,5 +1,6 @@
 """The UVMS description: parameter presets and the URDF generator."""
 
+from uvms_pin.description.catalog import get_preset
 from uvms_pin.description.mount import BUNDLED_VEHICLES, mount, vehicle_source
 from uvms_pin.description.preset import (
     PAPER_PRESET,
@@ -8,7 +9,6 @@ from uvms_pin.description.preset import (
     JointRange,
     PresetError,
     UVMSPreset,
-    get_preset,
 )
 from uvms_pin.description.urdf_writer import preset_to_urdf, write_urdf
 

@@ -21,7 +21,6 @@ __all__ = [
     "UVMSPreset",
     "PAPER_PRESET",
     "PRESETS",
-    "get_preset",
 ]
 
 
@@ -258,18 +257,3 @@ PAPER_PRESET = UVMSPreset()
 """The paper's system: Tables 40.1 and 40.2, with the documented choices."""
 
 PRESETS: dict[str, UVMSPreset] = {"paper": PAPER_PRESET}
-
-
-def get_preset(name: str) -> Any:
-    """Look up a preset by name (``paper`` or ``bluerov2-heavy-alpha5``).
-
-    Raises:
-        PresetError: for an unknown name, listing the known ones.
-    """
-    from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
-
-    known: dict[str, Any] = {**PRESETS, BLUEROV2_PRESET_NAME: BLUEROV2_HEAVY_ALPHA5}
-    try:
-        return known[name]
-    except KeyError:
-        raise PresetError(f"unknown preset {name!r}; known presets: {sorted(known)}") from None

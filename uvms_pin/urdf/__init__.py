@@ -8,10 +8,10 @@ from uvms_pin.urdf.description import (
     LinkSpec,
     URDFDescription,
     parse_description,
-    parse_hydro_override,
     resolve_locked_joints,
     rpy_to_matrix,
 )
+from uvms_pin.urdf.hydro_element import parse_hydro_override
 from uvms_pin.urdf.hydro_sources import (
     FileFluid,
     HydroParameters,

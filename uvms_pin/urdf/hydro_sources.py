@@ -42,6 +42,7 @@ from uvms_pin.urdf.gz_block import (
     read_gz_buoyancy_block,
     read_gz_hydrodynamics_block,
 )
+from uvms_pin.urdf.hydro_element import parse_hydro_override
 from uvms_pin.urdf.safe_xml import URDFSource
 from uvms_pin.urdf.uuv_block import is_uuv_block, read_uuv_block
 
@@ -277,8 +278,6 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
             and for a UUV Simulator block's forces on a link whose center of mass is
             not at its origin (UUV Simulator applies them at the center of mass).
     """
-    from uvms_pin.urdf.description import parse_hydro_override  # no import cycle
-
     label = source.label
     blocks = _blocks(source)
     link_elems = {e.get("name", ""): e for e in source.root.findall("link")}

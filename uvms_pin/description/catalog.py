@@ -1,0 +1,29 @@
+"""The named presets, looked up by name.
+
+``paper`` (:data:`~uvms_pin.description.preset.PAPER_PRESET`) and
+``bluerov2-heavy-alpha5`` (:mod:`uvms_pin.description.bluerov2_alpha5`). This module
+sits above the presets it names (each preset module imports only
+:mod:`uvms_pin.description.preset`), so the lookup makes no import circle.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
+from uvms_pin.description.preset import PRESETS, PresetError
+
+__all__ = ["get_preset"]
+
+
+def get_preset(name: str) -> Any:
+    """Look up a preset by name (``paper`` or ``bluerov2-heavy-alpha5``).
+
+    Raises:
+        PresetError: for an unknown name, listing the known ones.
+    """
+    known: dict[str, Any] = {**PRESETS, BLUEROV2_PRESET_NAME: BLUEROV2_HEAVY_ALPHA5}
+    try:
+        return known[name]
+    except KeyError:
+        raise PresetError(f"unknown preset {name!r}; known presets: {sorted(known)}") from None
