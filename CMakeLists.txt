@@ -30,8 +30,8 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get
                 COMMAND_ERROR_IS_FATAL ANY)
 
 nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
-                    uvms_pin/native/src/bindings_derivatives.cpp
-                    uvms_pin/native/src/bindings_allocation.cpp)
+                    uvms_pin/native/src/core_derivatives.cpp
+                    uvms_pin/native/src/law_autodiff.cpp)
 # Pinocchio header-only: its include directories and compile definitions, no library
 # (the recursions use its joint models, spatial algebra and integrate only)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)

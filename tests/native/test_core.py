@@ -29,9 +29,9 @@ from hydrodynamics.line_drag import SegmentSet
 from uvms_pin import UVMS, HydroOptions, StateError, native
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.fast import FastDynamics
-from uvms_pin.dynamics.joint_constants import fold_bodies
 from uvms_pin.errors import URDFStructureError, UVMSError
 from uvms_pin.native import JOINT_CODES, NativeCore
+from uvms_pin.native.packing import pack_fluid
 
 from conftest import TEST_URDFS
 from helpers import random_quaternion, random_state
@@ -72,7 +72,7 @@ def _core_of(model: pin.Model):
         segments=SegmentSet.concatenate([]), segment_body=np.zeros(0, dtype=np.intp),
         linear_damping_L=np.zeros((0, 6, 6)), quadratic_damping_L=np.zeros((0, 6, 6)),
         forward_speed_damping_L=np.zeros((0, 6, 6)))
-    return NativeCore(model, fold_bodies(model, empty, Fluid(), HydroOptions.rigid()))
+    return NativeCore(model, pack_fluid(model, empty, Fluid(), HydroOptions.rigid()))
 
 
 def _core_calls(core, q, v, x):
@@ -102,6 +102,32 @@ def test_fluid_off_equals_pinocchio(name, gravity):
         assert_close(M, np.triu(M_pin) + np.triu(M_pin, 1).T, err_msg="crba")
         assert_close(uvms.forward_dynamics(q, v, x), a, rtol=0)
         assert_close(uvms.mass_matrix(q), M, rtol=0)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_sample_state_of_the_load_check_equals_pinocchio(name):
+    # what FastDynamics checked at every load until issue 28: the core with every term
+    # off (the same packed constants) equals Pinocchio's rnea and crba, gravity off, at
+    # the sample state of the load-time overflow check, to 1e-9
+    from dataclasses import replace
+
+    from uvms_pin.dynamics.fast import sample_state
+
+    fast = system(name)._fast
+    model = fast.model.copy()
+    model.gravity = pin.Motion.Zero()
+    data = model.createData()
+    q, v, a = sample_state(model)
+    rigid_core = NativeCore(fast.model, replace(fast.constants, added_mass=False, drag=False,
+                                                buoyancy=False, gravity=False))
+    tau, M = np.empty(model.nv), np.empty((model.nv, model.nv))
+    status = rigid_core.inverse(q, v, a, tau), rigid_core.mass_matrix(q, M, True, False)
+    assert status == (native.OK, native.OK)
+    rigid = pin.rnea(model, data, q, v, a)
+    M_pin = pin.crba(model, data, q)
+    M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+    assert float(np.abs(tau - rigid).max()) <= 1e-9 * (1.0 + np.abs(rigid).max())
+    assert float(np.abs(M - M_pin).max()) <= 1e-9 * (1.0 + np.abs(M_pin).max())
 
 
 def test_every_supported_joint_code_equals_pinocchio():

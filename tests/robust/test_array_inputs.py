@@ -378,38 +378,33 @@ def test_random_strides_offsets_and_dtypes(bundled, layout_q, layout_v, layout_t
 def test_native_core_reads_model_arrays_of_any_layout_and_refuses_wrong_sizes(bundled):
     # the model arrays are converted by the binding (nanobind's C-contiguous, typed
     # ndarray arguments); a wrong size is refused, never read past its end
+    from dataclasses import replace
+
     from uvms_pin.errors import UVMSError
-    from uvms_pin.native import NativeCore, _model_arrays
+    from uvms_pin.native import NativeCore
+    from uvms_pin.native.packing import pack_model
 
     model = bundled.model
     constants = bundled._fast.constants
     q, v, tau = _state(bundled, np.random.default_rng(6))
     expected = bundled.forward_dynamics(q, v, tau)
-    arrays = list(_model_arrays(model))
-    for k, changed in ((3, np.asfortranarray(arrays[3])), (5, np.repeat(arrays[5], 2)[::2])):
-        trial = list(arrays)
-        trial[k] = changed
+    arrays = pack_model(model)
+    for changed in (replace(arrays, placements=np.asfortranarray(arrays.placements)),
+                    replace(arrays, armature=np.repeat(arrays.armature, 2)[::2])):
         a = np.empty(model.nv)
-        core = _core_from(model, trial, constants)
+        core = _core_from(changed, constants)
         assert core.forward(q, v, tau, a) == 0
         np.testing.assert_array_equal(a, expected)
-    trial = list(arrays)
-    trial[4] = arrays[4][:-1]
     with pytest.raises((UVMSError, ValueError), match="model sizes"):
-        _core_from(model, trial, constants)
+        _core_from(replace(arrays, inertias=arrays.inertias[:-1]), constants)
     assert NativeCore(model, constants).nv == model.nv
 
 
-def _core_from(model, arrays, c):
+def _core_from(arrays, constants):
     from uvms_pin.native import _core
+    from uvms_pin.native.packing import as_arguments
 
-    parents, codes, axes, placements, inertias, armature = arrays
-    return _core.Core(
-        model.njoints, parents, codes, axes, placements, inertias, armature, model.nv,
-        tuple(bool(f) for f in c.flags), c.current_W, c.added_mass_J, c.has_added_mass,
-        c.buoyancy, c.buoyancy_moment_J, c.weight, c.weight_moment_J, c.strip_start,
-        c.strips_J, c.line_start, c.lines_J, c.damping_joint, c.damping_placement,
-        c.damping_identity, c.damping_matrices)
+    return _core.Core(**as_arguments(arrays), **as_arguments(constants))
 
 
 @settings(max_examples=25, deadline=None, derandomize=True,

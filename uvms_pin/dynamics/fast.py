@@ -5,7 +5,7 @@
 inside: ABA for the forward dynamics, RNEA for the inverse dynamics and the
 per-term forces, CRBA for the mass matrix, the hybrid algorithm for the
 prescribed-joint dynamics, RKMK4 runs and batches), built from the per-joint
-constants of :mod:`uvms_pin.dynamics.joint_constants`.
+constants packed by :mod:`uvms_pin.native.packing`.
 
 One binding call per evaluation: the core checks its arguments itself (exactly
 a C-contiguous, aligned float64 ``numpy.ndarray`` of the right shape; see
@@ -38,7 +38,6 @@ from hydrodynamics import Fluid
 from uvms_pin._finite import too_large_message
 from uvms_pin._threads import max_threads
 from uvms_pin.dynamics.body_arrays import BodyArrays
-from uvms_pin.dynamics.joint_constants import fold_bodies
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import HydroModelError, StateError, URDFStructureError, UVMSError
 from uvms_pin.native import (
@@ -50,7 +49,9 @@ from uvms_pin.native import (
     OK,
     STAGE_ROTATION,
     NativeCore,
+    Term,
 )
+from uvms_pin.native.packing import pack_fluid
 
 __all__ = ["FastDynamics", "NOT_FINITE_MESSAGE"]
 
@@ -60,12 +61,12 @@ NOT_FINITE_MESSAGE = "model values too large for finite dynamics"
 """Start of the load-time error for a model whose sample evaluation overflows."""
 
 
-
 def _refused_when_unpassable(method: Callable[..., Any]) -> Callable[..., Any]:
-    """A core call whose argument nanobind cannot pass (None, ...) is refused: None.
+    """A core call whose argument nanobind cannot pass is refused: None.
 
-    nanobind raises TypeError before the core sees an argument it cannot convert
-    (``None`` for an array); the caller then converts the arguments with the API's
+    The core takes any object for an array (one it cannot read is ``BAD_ARRAY``), but
+    nanobind raises TypeError before the core runs for a scalar argument it cannot
+    convert (a string for ``h``); the caller then converts the arguments with the API's
     checks, which name the argument (:class:`~uvms_pin.errors.StateError`).
     """
     @functools.wraps(method)
@@ -89,52 +90,36 @@ class FastDynamics:
 
     def __init__(self, model: pin.Model, bodies: BodyArrays, fluid: Fluid, hydro: HydroOptions):
         self.model = model
-        self.constants = fold_bodies(model, bodies, fluid, hydro)
+        self.constants = pack_fluid(model, bodies, fluid, hydro)
         self.core = NativeCore(model, self.constants)
         self._nq, self._nv = model.nq, model.nv
         self._zeros = np.zeros(model.nv)
-        self._check_core(bodies)
+        self._empty = self._zeros[:0]  # the limits' arrays, unread when they are ignored
+        self._refuse_overflow(bodies)
 
-    def _check_core(self, bodies: BodyArrays) -> None:
-        """The core's rigid dynamics equal Pinocchio's (Python) at a sample state.
+    def _refuse_overflow(self, bodies: BodyArrays) -> None:
+        """Refuse model values whose products overflow, with a one-line error.
 
-        A core with every term off is compared with Pinocchio's ``rnea`` and
-        ``crba`` (gravity off). A sample evaluation that is not finite means model
-        values whose products overflow (a mass of 1e308, a joint origin of 1e300):
-        :class:`URDFStructureError` for the rigid part, :class:`HydroModelError`
-        for the hydrodynamic one, both starting with :data:`NOT_FINITE_MESSAGE`.
+        The core with every term off (the rigid recursions alone), then the core itself,
+        at a sample state: an evaluation that is not finite means model values whose
+        products overflow (a mass of 1e308, a joint origin of 1e300):
+        :class:`URDFStructureError` for the rigid part, :class:`HydroModelError` for
+        the hydrodynamic one, both starting with :data:`NOT_FINITE_MESSAGE`. (That the
+        core's rigid recursions equal Pinocchio's is a test,
+        ``tests/native/test_core.py``, not a load-time check.)
         """
-        model = self.model.copy()
-        model.gravity = pin.Motion.Zero()
-        data = model.createData()
-        q = pin.neutral(model)
-        q[:3] = (0.3, -0.2, 0.1)
-        q[3:7] = (0.2, -0.1, 0.3, 0.9) / np.linalg.norm((0.2, -0.1, 0.3, 0.9))
-        q[7:] = 0.3
-        v = np.linspace(-0.5, 0.7, model.nv)
-        a = np.linspace(0.9, -0.4, model.nv)
-        # the same constants with every term off: the rigid recursions alone
-        rigid_core = NativeCore(self.model, replace(self.constants, flags=(False,) * 4))
-        tau = np.empty(model.nv)
-        M = np.empty((model.nv, model.nv))
+        q, v, a = sample_state(self.model)
+        nv = self._nv
+        rigid_core = NativeCore(self.model, replace(
+            self.constants, added_mass=False, drag=False, buoyancy=False, gravity=False))
+        tau, M = np.empty(nv), np.empty((nv, nv))
         status = rigid_core.inverse(q, v, a, tau), rigid_core.mass_matrix(q, M, True, False)
-        with np.errstate(all="ignore"):
-            rigid = pin.rnea(model, data, q, v, a)
-            M_pin = pin.crba(model, data, q)
-            M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
-        if NOT_FINITE in status or not (np.all(np.isfinite(rigid)) and np.all(np.isfinite(M_pin))):
+        if NOT_FINITE in status:
             raise URDFStructureError(f"{NOT_FINITE_MESSAGE}: {_largest_rigid_value(self.model)[1]}"
                                      " (the rigid-body dynamics at a sample state overflow)")
-        ok = (status == (OK, OK)
-              and float(np.abs(tau - rigid).max()) <= 1e-9 * (1.0 + np.abs(rigid).max())
-              and float(np.abs(M - M_pin).max()) <= 1e-9 * (1.0 + np.abs(M_pin).max()))
-        if not ok:
-            raise UVMSError("internal: the compiled core's model differs from Pinocchio's "
-                            "(rnea or crba at a sample state)")
-        Q = np.empty((5, model.nv))
+        Q = np.empty((len(Term), nv))
         terms = self.core.terms(q, v, a, tau, Q)
-        Mt = np.empty((model.nv, model.nv))
-        mass = self.core.mass_matrix(q, Mt, True, True)
+        mass = self.core.mass_matrix(q, M, True, True)
         if NOT_FINITE in (terms, mass):
             # gravity and buoyancy, drag and added mass: name the largest value of either
             rigid_v, hydro_v = _largest_rigid_value(self.model), _largest_hydro_value(
@@ -202,7 +187,7 @@ class FastDynamics:
         buoyancy, gravity (applied sign), and the rigid ``M_RB a + C_RB v``.
         """
         tau = np.empty(self._nv)
-        Q = np.empty((5, self._nv))
+        Q = np.empty((len(Term), self._nv))
         return self._result(self.core.terms(q, v, a, tau, Q), (tau, Q), q=q, v=v,  # type: ignore
                             a=a)
 
@@ -356,9 +341,11 @@ class FastDynamics:
             failure in the step after ``steps_done`` ((q, v) left at the last good
             step).
         """
-        status, done = self.core.rk4_run(q, v, int(step0), float(h), int(n_steps), tau, thrust,
-                                         times, points, float(max_speed), lower, upper, events,
-                                         int(limit_mode))
+        none = self._empty
+        status, done = self.core.rk4_run(
+            q, v, int(step0), float(h), int(n_steps), tau, thrust, times, points,
+            float(max_speed), none if lower is None else lower, none if upper is None else upper,
+            none if events is None else events, int(limit_mode))
         if status == BAD_ARRAY:
             raise UVMSError(f"internal: arrays handed to the compiled stepper: q {q.shape}, "
                             f"v {v.shape}, tau {tau.shape}, thrust {thrust.shape}, motion "
@@ -410,7 +397,7 @@ class FastDynamics:
             Qs, Vs, As = out
             cap = Qs.shape[0]
         known = np.zeros(cap, dtype=np.int8)
-        none = self._zeros[:0]  # the limits' arrays, unread when they are ignored
+        none = self._empty
         status, done, rows = self.core.rk4_record(
             q, v, int(step0), float(h), int(n_steps), tau, thrust, times, points,
             float(max_speed), none if lower is None else lower,
@@ -477,6 +464,15 @@ class FastDynamics:
         if code != OK:
             raise UVMSError("internal: the compiled rollout refused its arrays")
         return Q, V, status, done
+
+
+def sample_state(model: pin.Model) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The sample state ``(q, v, a)`` of the load-time overflow check (and its test)."""
+    q = pin.neutral(model)
+    q[:3] = (0.3, -0.2, 0.1)
+    q[3:7] = (0.2, -0.1, 0.3, 0.9) / np.linalg.norm((0.2, -0.1, 0.3, 0.9))
+    q[7:] = 0.3
+    return q, np.linspace(-0.5, 0.7, model.nv), np.linspace(0.9, -0.4, model.nv)
 
 
 def _largest_rigid_value(model: pin.Model) -> tuple[float, str]:

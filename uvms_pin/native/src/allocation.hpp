@@ -24,7 +24,7 @@
 #include <limits>
 #include <vector>
 
-#include "recursions.hpp"
+#include "array_view.hpp"
 
 namespace uvms::allocation {
 
@@ -197,8 +197,8 @@ struct Curves {
 // The allocation: f, the commands, the achieved wrench T f and which thrusters end on
 // a limit (1) for the wanted wrench w. T is 6 x n, row-major. pivot_passes bounds the
 // block principal pivoting before the active-set method takes over (0: the active-set
-// method alone). kNotFinite for a non-finite T or w (or results), kNotPositiveDefinite
-// when H is not (round-off only: eps > 0), kDiverged when the active-set method did not
+// method alone). kNOT_FINITE for a non-finite T or w (or results), kNOT_POSITIVE_DEFINITE
+// when H is not (round-off only: eps > 0), kDIVERGED when the active-set method did not
 // converge.
 inline int allocate(int n, const double* T_data, const double* w_data, const double* lo_data,
                     const double* hi_data, double regularization, int pivot_passes,
@@ -208,13 +208,13 @@ inline int allocate(int n, const double* T_data, const double* w_data, const dou
                                                                                        n);
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> w(w_data);
   const Eigen::Map<const Vector> lo(lo_data, n), hi(hi_data, n);
-  if (!T.allFinite() || !w.allFinite()) return kNotFinite;
+  if (!T.allFinite() || !w.allFinite()) return kNOT_FINITE;
   Matrix H = T.transpose() * T;
   const double eps = regularization * std::max(H.trace(), 1e-300) / n;
   H.diagonal().array() += eps;
   const Vector g = T.transpose() * w;
   Eigen::LLT<Matrix> llt(H);
-  if (llt.info() != Eigen::Success) return kNotPositiveDefinite;
+  if (llt.info() != Eigen::Success) return kNOT_POSITIVE_DEFINITE;
   const Vector f_free = llt.solve(g);
   Vector f = f_free;
   bool outside = false;
@@ -223,7 +223,7 @@ inline int allocate(int n, const double* T_data, const double* w_data, const dou
   if (outside) {
     if (!block_pivoting(H, g, lo, hi, f_free, pivot_passes, f) &&
         !active_set(H, g, lo, hi, f_free, f))
-      return kDiverged;
+      return kDIVERGED;
     for (int k = 0; k < n; ++k) at_limit[k] = f[k] <= lo[k] || f[k] >= hi[k];
   }
   const Eigen::Matrix<double, 6, 1> achieved = T * f;
@@ -237,8 +237,36 @@ inline int allocate(int n, const double* T_data, const double* w_data, const dou
     commands[k] = std::min(std::max(c, curves.min_command[k]), curves.max_command[k]);
   }
   for (int k = 0; k < n; ++k)
-    if (!std::isfinite(forces[k]) || !std::isfinite(commands[k])) return kNotFinite;
-  return kOk;
+    if (!std::isfinite(forces[k]) || !std::isfinite(commands[k])) return kNOT_FINITE;
+  return kOK;
+}
+
+// The entry of allocate with its arrays checked (kBAD_ARRAY otherwise): T (6, n), w
+// (6,), force limits lo, hi (n,), regularization > 0, pivot_passes >= 0, the inverse
+// thrust curves (starts (n + 1,) from 0, non-decreasing, to the tables' length, each
+// curve empty or of 2 points at least; thrusts, commands) and the command limits (n,);
+// outputs forces, commands (n,), the achieved wrench (6,), at_limit (n,).
+inline int allocate_checked(In T, In w, In lo, In hi, double regularization, int pivot_passes,
+                            InInts curve_start, In curve_thrust, In curve_command,
+                            In min_command, In max_command, Out forces, Out commands,
+                            Out wrench, OutBytes at_limit) {
+  const std::ptrdiff_t n = T.dim(1);
+  UVMS_CHECK_ARGUMENT_SIZES(
+      T.is({6, -1}) && n >= 1 && w.is({6}) && lo.is({n}) && hi.is({n}) &&
+      curve_start.is({n + 1}) && curve_thrust.is({-1}) &&
+      curve_command.is({curve_thrust.dim(0)}) && min_command.is({n}) && max_command.is({n}) &&
+      forces.is({n}) && commands.is({n}) && wrench.is({6}) && at_limit.is({n}) &&
+      regularization > 0.0 && pivot_passes >= 0);
+  const std::int64_t* s = curve_start.data;
+  UVMS_CHECK_ARGUMENT_SIZES(s[0] == 0 && s[n] == curve_thrust.dim(0));
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::int64_t size = s[k + 1] - s[k];
+    UVMS_CHECK_ARGUMENT_SIZES(size >= 0 && size != 1);
+  }
+  const Curves curves{s, curve_thrust.data, curve_command.data, min_command.data,
+                      max_command.data};
+  return allocate(static_cast<int>(n), T.data, w.data, lo.data, hi.data, regularization,
+                  pivot_passes, curves, forces.data, commands.data, wrench.data, at_limit.data);
 }
 
 }  // namespace uvms::allocation

@@ -1,12 +1,13 @@
-// The view of the compiled core's array arguments (bindings.cpp with bindings_record.hpp,
-// bindings_derivatives.cpp, bindings_allocation.cpp): exactly a numpy.ndarray (no
-// subclass), float64 (or int64 / int8) in native byte order, C-contiguous, aligned (and
-// writeable for an output), of the expected shape; anything else is not ok() and the
-// method returns kBadArray for the Python layer to handle.
+// numpy arrays as the core's ArrayViews (array_view.hpp), for bindings.cpp and
+// bindings_allocation.cpp: exactly a numpy.ndarray (no subclass: a masked array's data
+// would be read without its mask), float64 (or int64 / int8) in native byte order,
+// C-contiguous, aligned (and writeable for a non-const element type), of at most 3
+// dimensions; anything else gives a view with ndim -1, and the call returns
+// kBAD_ARRAY for the Python layer (uvms_pin/dynamics/fast.py) to convert or refuse.
 #pragma once
 
 #include <cstdint>
-#include <initializer_list>
+#include <type_traits>
 
 #include <nanobind/nanobind.h>
 
@@ -18,59 +19,46 @@
 #define NPY_NO_DEPRECATED_API NPY_1_19_API_VERSION
 #include <numpy/arrayobject.h>
 
+#include "array_view.hpp"
+
 namespace uvms_bindings {
 
 namespace nb = nanobind;
 
 inline PyObject* g_ndarray_type = nullptr;  // numpy.ndarray, looked up at import (bindings.cpp)
 
-// A view of a numpy.ndarray of doubles (or int64 for `integer`, int8 for `bytes`) with
-// `dims` (-1: any), read from the array's own fields through NumPy's C API (the type,
+// The view of `obj`, read from the array's own fields through NumPy's C API (the type,
 // the flags, the shape and the data pointer: a few nanoseconds, where the buffer protocol
-// took about 100 ns per array, more for a new one, whose format string it builds). The
-// caller's reference keeps the array alive during the call; as in NumPy's own
-// GIL-releasing loops, an array resized with refcheck=False by another thread meanwhile
-// is the user's error.
-class Buffer {
- public:
-  Buffer(nb::handle obj, std::initializer_list<Py_ssize_t> dims, bool writable,
-         bool integer = false, bool bytes = false) {
-    PyObject* o = obj.ptr();
-    if (Py_TYPE(o) != reinterpret_cast<PyTypeObject*>(g_ndarray_type)) return;
-    PyArrayObject* a = reinterpret_cast<PyArrayObject*>(o);
-    const int type = PyArray_TYPE(a);
-    const bool type_ok = bytes     ? type == NPY_BYTE
-                         : integer ? ((type == NPY_LONG || type == NPY_LONGLONG) &&
-                                      PyArray_ITEMSIZE(a) == 8)
-                                   : type == NPY_DOUBLE;
-    const int flags = PyArray_FLAGS(a);
-    const int needed = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED |
-                       (writable ? NPY_ARRAY_WRITEABLE : 0);
-    if (!type_ok || (flags & needed) != needed || !PyArray_ISNOTSWAPPED(a) ||
-        PyArray_NDIM(a) != static_cast<int>(dims.size()))
-      return;
-    const npy_intp* shape = PyArray_DIMS(a);
-    int k = 0;
-    for (Py_ssize_t d : dims) {
-      if (d >= 0 && shape[k] != d) return;
-      ++k;
-    }
-    shape_ = shape;
-    data_ = PyArray_DATA(a);
-    ok_ = true;
-  }
-  Buffer(const Buffer&) = delete;
-  Buffer& operator=(const Buffer&) = delete;
-  bool ok() const { return ok_; }
-  double* data() const { return static_cast<double*>(data_); }
-  std::int64_t* ints() const { return static_cast<std::int64_t*>(data_); }
-  std::int8_t* bytes() const { return static_cast<std::int8_t*>(data_); }
-  Py_ssize_t dim(int k) const { return static_cast<Py_ssize_t>(shape_[k]); }
-
- private:
-  void* data_ = nullptr;
-  const npy_intp* shape_ = nullptr;
-  bool ok_ = false;
-};
+// took about 100 ns per array). The caller's reference keeps the array alive during the
+// call; as in NumPy's own GIL-releasing loops, an array resized with refcheck=False by
+// another thread meanwhile is the user's error.
+template <typename T>
+uvms::ArrayView<T> read_array(nb::handle obj) {
+  using Element = std::remove_const_t<T>;
+  constexpr bool writable = !std::is_const_v<T>;
+  uvms::ArrayView<T> view;
+  PyObject* o = obj.ptr();
+  if (Py_TYPE(o) != reinterpret_cast<PyTypeObject*>(g_ndarray_type)) return view;
+  PyArrayObject* a = reinterpret_cast<PyArrayObject*>(o);
+  const int type = PyArray_TYPE(a);
+  bool type_ok;
+  if constexpr (std::is_same_v<Element, double>)
+    type_ok = type == NPY_DOUBLE;
+  else if constexpr (std::is_same_v<Element, std::int64_t>)
+    type_ok = (type == NPY_LONG || type == NPY_LONGLONG) && PyArray_ITEMSIZE(a) == 8;
+  else
+    type_ok = type == NPY_BYTE;
+  const int flags = PyArray_FLAGS(a);
+  const int needed = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED |
+                     (writable ? NPY_ARRAY_WRITEABLE : 0);
+  const int ndim = PyArray_NDIM(a);
+  if (!type_ok || (flags & needed) != needed || !PyArray_ISNOTSWAPPED(a) || ndim > 3)
+    return view;
+  const npy_intp* shape = PyArray_DIMS(a);
+  for (int k = 0; k < ndim; ++k) view.shape[k] = static_cast<std::ptrdiff_t>(shape[k]);
+  view.data = static_cast<T*>(PyArray_DATA(a));
+  view.ndim = ndim;
+  return view;
+}
 
 }  // namespace uvms_bindings

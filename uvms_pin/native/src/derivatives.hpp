@@ -31,10 +31,13 @@
 
 #include <Eigen/Cholesky>
 
-#include "law_jacobians.hpp"
+#include "laws.hpp"
 #include "recursions.hpp"
 
 namespace uvms {
+
+// The linearization after the fluid terms in TangentScratch::lin: the whole body wrench.
+inline constexpr int kTotal = kFluidTerms;
 
 // The per-joint linearization of one wrench (a term of the fluid, or the total):
 // d f = A d a + K d nu + G xi.
@@ -42,12 +45,12 @@ template <typename Scalar>
 struct WrenchLinearization {
   using T = Types<Scalar>;
   std::vector<typename T::Mat6> A, K;
-  std::vector<typename JacobianTypes<Scalar>::Mat63> G;
+  std::vector<typename Types<Scalar>::Mat63> G;
   std::vector<bool> uses_a;  // A is not zero (skip the product otherwise)
   void resize(std::size_t n) {
     A.assign(n, T::Mat6::Zero());
     K.assign(n, T::Mat6::Zero());
-    G.assign(n, JacobianTypes<Scalar>::Mat63::Zero());
+    G.assign(n, Types<Scalar>::Mat63::Zero());
     uses_a.assign(n, false);
   }
 };
@@ -61,12 +64,12 @@ struct TangentScratch {
   using Motion = pin::MotionTpl<Scalar, 0>;
   using Block = Eigen::Matrix<Scalar, 6, Eigen::Dynamic, Eigen::ColMajor, 6, 12>;
   using Block3 = Eigen::Matrix<Scalar, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 6>;
-  WrenchLinearization<Scalar> lin[5];  // the four terms (kAddedMass..kGravity), the total
+  WrenchLinearization<Scalar> lin[5];  // the four terms (kADDED_MASS..kGRAVITY), the total
   std::vector<Motion> nu_J, nu_parent, a_parent;  // S v_i, X_i nu_p, X_i a_p
   std::vector<typename T::Mat6> to_child, to_parent, cross_nu_J;  // X_i, X*_i, [nu_J x]
   std::vector<Block> dnu, da, dF;
   std::vector<Block3> xi;      // the turn's angular part (q directions only)
-  std::vector<int> last;       // the last joint of each joint's subtree
+  std::vector<int> last;       // the last joint of each joint's subtree (Model::subtrees)
   Eigen::Matrix<Scalar, 6, Eigen::Dynamic> S;  // local motion subspaces (6 x nv)
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> M;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> tau, Q;  // the RNEA's outputs (not read)
@@ -83,30 +86,14 @@ struct TangentScratch {
     da = dF = dnu;
     xi.assign(n, Block3());
     last.assign(n, 0);
-    for (int i = model.njoints - 1; i > 0; --i) {
-      last[i] = std::max(last[i], i);
-      const int p = static_cast<int>(model.parents[i]);
-      if (p > 0) last[p] = std::max(last[p], last[i]);
-    }
+    for (std::size_t i = 1; i < n; ++i)  // a subtree is its root, then its joints in order
+      last[i] = static_cast<int>(model.subtrees[i].back());
     S.setZero(6, model.nv);
     M.setZero(model.nv, model.nv);
     tau.setZero(model.nv);
-    Q.setZero(5 * model.nv);
+    Q.setZero(kTermRows * model.nv);
   }
 };
-
-// [m x] for motions: m x n = [w x v_n + v x w_n; w x w_n] for m = [v; w].
-template <typename Scalar>
-inline typename Types<Scalar>::Mat6 motion_cross_matrix(const typename Types<Scalar>::Vec6& m) {
-  using T = Types<Scalar>;
-  const typename T::Mat3 W = skew<Scalar>(m.template tail<3>());
-  typename T::Mat6 out;
-  out.template block<3, 3>(0, 0) = W;
-  out.template block<3, 3>(0, 3) = skew<Scalar>(m.template head<3>());
-  out.template block<3, 3>(3, 0).setZero();
-  out.template block<3, 3>(3, 3) = W;
-  return out;
-}
 
 // After the RNEA's forward pass: the local motion subspace and the joint twist S v.
 template <typename Scalar>
@@ -130,7 +117,7 @@ struct Derivatives {
   using Data = DataT<Scalar>;
   using Motion = pin::MotionTpl<Scalar, 0>;
   using Force = pin::ForceTpl<Scalar, 0>;
-  using Mat63 = typename JacobianTypes<Scalar>::Mat63;
+  using Mat63 = typename Types<Scalar>::Mat63;
   using VectorX = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using ConstMap = Eigen::Map<const VectorX>;
   using RowMajorMap = Eigen::Map<Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic,
@@ -155,15 +142,15 @@ struct Derivatives {
         c_J.noalias() = R.transpose() * hm.current_W;
         nu_r.template head<3>() -= c_J;
       }
-      const typename T::Mat3 C = skew<Scalar>(c_J);  // dc = [c]_x xi
+      const typename T::Mat3 C = pinocchio::skew(c_J);  // dc = [c]_x xi
       const typename T::Vec3 z_J = R.row(2).transpose();
       const typename T::Mat6 I = model.inertias[i].matrix();
-      WrenchLinearization<Scalar>& total = ts.lin[4];
+      WrenchLinearization<Scalar>& total = ts.lin[kTotal];
       total.A[i] = I;
       total.uses_a[i] = true;
       total.K[i] = gyroscopic_jacobian<Scalar>(I, nu);
       total.G[i].setZero();
-      for (int t = 0; t < 4 && terms; ++t) {
+      for (int t = 0; t < kFluidTerms && terms; ++t) {
         ts.lin[t].A[i].setZero();
         ts.lin[t].K[i].setZero();
         ts.lin[t].G[i].setZero();
@@ -179,10 +166,10 @@ struct Derivatives {
         total.K[i] += Jb;
         total.G[i] += G;
         if (terms) {  // the applied term is -(M_A a + b_A)
-          ts.lin[kAddedMass].A[i] = -jh.added_mass;
-          ts.lin[kAddedMass].uses_a[i] = true;
-          ts.lin[kAddedMass].K[i] = -Jb;
-          ts.lin[kAddedMass].G[i] = -G;
+          ts.lin[kADDED_MASS].A[i] = -jh.added_mass;
+          ts.lin[kADDED_MASS].uses_a[i] = true;
+          ts.lin[kADDED_MASS].K[i] = -Jb;
+          ts.lin[kADDED_MASS].G[i] = -G;
         }
       }
       if (hm.flags.drag) {
@@ -191,19 +178,19 @@ struct Derivatives {
         total.K[i] -= Jd;  // f gains -F_drag(nu_r)
         total.G[i] -= G;
         if (terms) {
-          ts.lin[kDrag].K[i] = Jd;
-          ts.lin[kDrag].G[i] = G;
+          ts.lin[kDRAG].K[i] = Jd;
+          ts.lin[kDRAG].G[i] = G;
         }
       }
       if (hm.flags.buoyancy) {
         const Mat63 G = vertical_wrench_jacobian<Scalar>(jh.buoyancy, jh.buoyancy_moment, z_J);
         total.G[i] -= G;
-        if (terms) ts.lin[kBuoyancy].G[i] = G;
+        if (terms) ts.lin[kBUOYANCY].G[i] = G;
       }
       if (hm.flags.gravity) {
         const Mat63 G = vertical_wrench_jacobian<Scalar>(-jh.weight, -jh.weight_moment, z_J);
         total.G[i] -= G;
-        if (terms) ts.lin[kGravity].G[i] = G;
+        if (terms) ts.lin[kGRAVITY].G[i] = G;
       }
     }
   }
@@ -291,7 +278,7 @@ struct Derivatives {
     // the subtree totals of the wrenches (data.f, ws.term)
     const int status = Alg::inverse(model, hm, ws, q, v, qdd, ts.tau.data(),
                                     terms ? ts.Q.data() : nullptr);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     Data& data = ws.data;
     for (int i = 1; i < model.njoints; ++i) {
       using Pass = StoreSubspaceStep<Scalar>;
@@ -304,7 +291,7 @@ struct Derivatives {
       ts.cross_nu_J[i] = motion_cross_matrix<Scalar>(ts.nu_J[i].toVector());
     }
     linearize(model, hm, ws, ts, terms);
-    return kOk;
+    return kOK;
   }
 
   static bool finite(const Scalar* x, int n) { return Alg::finite(x, n); }
@@ -315,15 +302,15 @@ struct Derivatives {
                      Scalar* dtau_dv) {
     TangentScratch<Scalar>& ts = scratch(model, ws);
     const int status = rnea_with_state(model, hm, ws, ts, q, v, qdd, false);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     const int nv = model.nv;
     std::fill(dtau_dq, dtau_dq + nv * nv, Scalar(0));
     std::fill(dtau_dv, dtau_dv + nv * nv, Scalar(0));
     for (int j = 1; j < model.njoints; ++j) {
       tangent_forward(model, ws.data, ts, j);
-      tangent_backward(model, ts, ts.lin[4], ws.data.f, j, dtau_dq, dtau_dv);
+      tangent_backward(model, ts, ts.lin[kTotal], ws.data.f, j, dtau_dq, dtau_dv);
     }
-    return finite(dtau_dq, nv * nv) && finite(dtau_dv, nv * nv) ? kOk : kNotFinite;
+    return finite(dtau_dq, nv * nv) && finite(dtau_dv, nv * nv) ? kOK : kNOT_FINITE;
   }
 
   // The per-term derivatives: dQ_dq and dQ_dv (4 x nv x nv, row-major blocks) of the
@@ -333,17 +320,18 @@ struct Derivatives {
                    Scalar* dQ_dv) {
     TangentScratch<Scalar>& ts = scratch(model, ws);
     const int status = rnea_with_state(model, hm, ws, ts, q, v, qdd, true);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     const int nv = model.nv;
-    std::fill(dQ_dq, dQ_dq + 4 * nv * nv, Scalar(0));
-    std::fill(dQ_dv, dQ_dv + 4 * nv * nv, Scalar(0));
+    std::fill(dQ_dq, dQ_dq + kFluidTerms * nv * nv, Scalar(0));
+    std::fill(dQ_dv, dQ_dv + kFluidTerms * nv * nv, Scalar(0));
     for (int j = 1; j < model.njoints; ++j) {
       tangent_forward(model, ws.data, ts, j);
-      for (int t = 0; t < 4; ++t)
+      for (int t = 0; t < kFluidTerms; ++t)
         tangent_backward(model, ts, ts.lin[t], ws.term[t], j, dQ_dq + t * nv * nv,
                          dQ_dv + t * nv * nv);
     }
-    return finite(dQ_dq, 4 * nv * nv) && finite(dQ_dv, 4 * nv * nv) ? kOk : kNotFinite;
+    return finite(dQ_dq, kFluidTerms * nv * nv) && finite(dQ_dv, kFluidTerms * nv * nv) ? kOK
+                                                                                 : kNOT_FINITE;
   }
 
   // da/dq, da/dv, da/dtau = M^-1 (row-major nv x nv) at (q, v, tau); a into `a`.
@@ -351,23 +339,23 @@ struct Derivatives {
                      const Scalar* q, const Scalar* v, const Scalar* tau, Scalar* a,
                      Scalar* da_dq, Scalar* da_dv, Scalar* Minv) {
     int status = Alg::forward(model, hm, ws, q, v, tau, a);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     status = inverse(model, hm, ws, q, v, a, da_dq, da_dv);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     TangentScratch<Scalar>& ts = scratch(model, ws);
     const int nv = model.nv;
     status = Alg::mass_matrix(model, hm, ws, q, ts.M.data(), true, true);  // symmetric
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     ts.llt.compute(ts.M);
-    if (ts.llt.info() != Eigen::Success) return kNotPositiveDefinite;
+    if (ts.llt.info() != Eigen::Success) return kNOT_POSITIVE_DEFINITE;
     RowMajorMap Dq(da_dq, nv, nv), Dv(da_dv, nv, nv), Mi(Minv, nv, nv);
     Mi.setIdentity();
     ts.llt.solveInPlace(Mi);
     Dq = -(Mi * Dq).eval();
     Dv = -(Mi * Dv).eval();
     return finite(da_dq, nv * nv) && finite(da_dv, nv * nv) && finite(Minv, nv * nv)
-               ? kOk
-               : kNotFinite;
+               ? kOK
+               : kNOT_FINITE;
   }
 };
 

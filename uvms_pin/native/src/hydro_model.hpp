@@ -32,6 +32,7 @@ struct Types {
   using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
   using Mat3 = Eigen::Matrix<Scalar, 3, 3>;
   using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
+  using Mat63 = Eigen::Matrix<Scalar, 6, 3>;
   using SE3 = pinocchio::SE3Tpl<Scalar, 0>;
 };
 

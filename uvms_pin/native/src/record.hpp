@@ -40,28 +40,28 @@ inline int record_sample(const Model& model, const HydroModel<double>& hm,
                          double& potential) {
   using Alg = Algorithms<double>;
   const int nv = model.nv, nd = nv - 6;
-  int status = kOk;
+  int status = kOK;
   if (motion.empty()) {
     if (!known) status = Alg::forward(model, hm, ws, q, v, tau_in, a);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     std::memcpy(tau, tau_in, sizeof(double) * nv);
   } else if (!known) {
     Eigen::VectorXd pos(nd), vel(nd), acc(nd);
     motion.at(t, pos.data(), vel.data(), acc.data());
     status = Alg::hybrid(model, hm, ws, q, v, acc.data(), tau_in, a, tau);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
   }
   Eigen::VectorXd tau_rnea(nv);
-  double Q5[5 * 64];  // the common case without allocation
-  Eigen::VectorXd Q5_heap;
-  double* Qp = Q5;
-  if (5 * nv > 5 * 64) {
-    Q5_heap.resize(5 * nv);
-    Qp = Q5_heap.data();
+  double Q_stack[kTermRows * 64];  // the common case without allocation
+  Eigen::VectorXd Q_heap;
+  double* Qp = Q_stack;
+  if (nv > 64) {
+    Q_heap.resize(kTermRows * nv);
+    Qp = Q_heap.data();
   }
   status = Alg::inverse(model, hm, ws, q, v, a, tau_rnea.data(), Qp);
-  if (status != kOk) return status;
-  std::memcpy(Q4, Qp, sizeof(double) * 4 * nv);
+  if (status != kOK) return status;
+  std::memcpy(Q4, Qp, sizeof(double) * kFluidTerms * nv);
   if (!motion.empty()) {
     for (int k = 0; k < 6; ++k) tau[k] = tau_in[k];
     for (int k = 6; k < nv; ++k) tau[k] = tau_rnea[k];
@@ -82,7 +82,7 @@ inline int record_sample(const Model& model, const HydroModel<double>& hm,
   for (int k = 0; k < nv; ++k) twice_kinetic += model.armature[k] * v[k] * v[k];
   kinetic = 0.5 * twice_kinetic;
   potential = pot;
-  return std::isfinite(kinetic) && std::isfinite(potential) ? kOk : kNotFinite;
+  return std::isfinite(kinetic) && std::isfinite(potential) ? kOK : kNOT_FINITE;
 }
 
 // Core::rk4_run's n_steps steps, one at a time, keeping the samples: after the step
@@ -107,10 +107,10 @@ inline int rk4_record(Core& core, double* q, double* v, long step0, double h, lo
   long pending = -1;  // the row whose acceleration the next step's first stage gives
   for (long s = 0; s < n_steps; ++s) {
     done = s;
-    if (limits.mode != JointLimits::kIgnore) stepper.limits.events = limits.events + s * nd;
+    if (limits.mode != kIGNORE) stepper.limits.events = limits.events + s * nd;
     long one = 0;
     const int status = stepper.run(q, v, step0 + s, h, 1, max_speed, one);
-    if (status != kOk) return status;
+    if (status != kOK) return status;
     if (pending >= 0) {
       std::memcpy(As + pending * nv, stepper.a1.data(), sizeof(double) * nv);
       known[pending] = 1;
@@ -118,7 +118,7 @@ inline int rk4_record(Core& core, double* q, double* v, long step0, double h, lo
     }
     const long k = step0 + s + 1;
     if (k % every == 0 || k == last) {
-      if (recorded >= cap) return kBadArray;
+      if (recorded >= cap) return kBAD_ARRAY;
       std::memcpy(Qs + recorded * nq, q, sizeof(double) * nq);
       std::memcpy(Vs + recorded * nv, v, sizeof(double) * nv);
       known[recorded] = 0;
@@ -126,7 +126,49 @@ inline int rk4_record(Core& core, double* q, double* v, long step0, double h, lo
     }
   }
   done = n_steps;
-  return kOk;
+  return kOK;
+}
+
+inline Core::Recording Core::rk4_record(Out q, Out v, long step0, double h, long n_steps, In tau,
+                                        In thrust, In times, In points, double max_speed,
+                                        In lower, In upper, OutBytes events, int limit_mode,
+                                        long every, long last, Out Qs, Out Vs, Out As,
+                                        OutBytes known) {
+  const std::ptrdiff_t cap = Qs.dim(0);
+  JointMotion motion;
+  JointLimits limits;
+  UVMS_CHECK_ARGUMENT_SIZES(
+      every >= 1 && n_steps >= 0 && q.is({nq()}) && v.is({nv()}) && tau.is({nv()}) &&
+      thrust.is({6}) && Qs.is({-1, nq()}) && Vs.is({cap, nv()}) && As.is({cap, nv()}) &&
+      known.is({cap}) && read_motion(times, points, motion) &&
+      read_limits(lower, upper, events, n_steps, limit_mode, motion, limits));
+  long done = 0, recorded = 0;
+  const int status = uvms::rk4_record(*this, q.data, v.data, step0, h, n_steps, tau.data,
+                                      thrust.data, motion, max_speed, limits, every, last, cap,
+                                      Qs.data, Vs.data, As.data, known.data, done, recorded);
+  return {status, done, recorded};
+}
+
+// TAU (N or 1, nv): the applied force (one row: the same for every state), or with a
+// motion the thrust in its first 6 columns.
+inline int Core::record_batch(In T, In Q, In V, Out A, InBytes known, In TAU, In times,
+                              In points, Out TAU_out, Out F, Out KE, Out PE, OutInts status,
+                              int threads) {
+  const std::ptrdiff_t n = T.dim(0), nq_ = nq(), nv_ = nv();
+  JointMotion motion;
+  UVMS_CHECK_ARGUMENT_SIZES(
+      T.is({-1}) && Q.is({n, nq_}) && V.is({n, nv_}) && A.is({n, nv_}) && known.is({n}) &&
+      TAU.is({-1, nv_}) && (TAU.dim(0) == n || TAU.dim(0) == 1) && TAU_out.is({n, nv_}) &&
+      F.is({n, kFluidTerms, nv_}) && KE.is({n}) && PE.is({n}) && status.is({n}) &&
+      read_motion(times, points, motion));
+  const std::ptrdiff_t tau_stride = TAU.dim(0) == 1 ? 0 : nv_;
+  parallel_rows(n, threads, [&](WS& ws, long k) {
+    status.data[k] = record_sample(model_, hm_, ws, motion, T.data[k], Q.data + k * nq_,
+                                   V.data + k * nv_, TAU.data + k * tau_stride,
+                                   known.data[k] != 0, A.data + k * nv_, TAU_out.data + k * nv_,
+                                   F.data + k * kFluidTerms * nv_, KE.data[k], PE.data[k]);
+  });
+  return kOK;
 }
 
 }  // namespace uvms

@@ -21,31 +21,18 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <pinocchio/algorithm/aba.hpp>  // internal::SE3actOn
 #include <pinocchio/multibody/data.hpp>
 #include <pinocchio/multibody/model.hpp>
 #include <pinocchio/multibody/visitor.hpp>
 
+#include "codes.hpp"
 #include "joint_collection.hpp"
 #include "laws.hpp"
 
 namespace uvms {
 
 namespace pin = pinocchio;
-
-// Status codes, shared with uvms_pin/native/__init__.py.
-enum Status : int {
-  kOk = 0,
-  kBadState = 1,          // q or v not finite, or the quaternion not unit to 1e-12
-  kNotPositiveDefinite = 2,
-  kDiverged = 3,          // a simulation left the finite or the speed bound
-  kNotFinite = 4,         // finite inputs whose results overflow
-  kBadArray = 5,          // an argument is not a C-contiguous float64 array of its size
-  kJointLimit = 6,        // a simulation step ended beyond a joint limit (limit mode "error")
-  kStageRotation = 7,     // a stage of the step derivatives turns the vehicle by >= 2 rad
-};
-
-// Which of the fluid's wrenches a pass keeps per joint (for the per-term forces).
-enum Term : int { kAddedMass = 0, kDrag = 1, kBuoyancy = 2, kGravity = 3, kRigid = 4 };
 
 template <typename Scalar>
 struct TangentScratch;  // derivatives.hpp
@@ -57,7 +44,7 @@ struct Workspace {
   using Model = ModelT<Scalar>;
   using Data = DataT<Scalar>;
   Data data;
-  std::vector<typename T::Vec6> term[5];  // per-term wrenches (terms passes only)
+  std::vector<typename T::Vec6> term[kTermRows];  // per-term wrenches (terms passes only)
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> prescribed;  // hybrid: the given accelerations
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> zeros;       // nv zeros (the bias: RNEA at a = 0)
   Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Q;  // terms
@@ -65,32 +52,19 @@ struct Workspace {
   std::shared_ptr<TangentScratch<Scalar>> tangent;  // the derivatives' (made on first use)
   explicit Workspace(const Model& model)
       : data(model), prescribed(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)),
-        zeros(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)), Q(5, model.nv) {
+        zeros(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>::Zero(model.nv)), Q(kTermRows, model.nv) {
     const auto n = static_cast<std::size_t>(model.njoints);
     for (auto& t : term) t.assign(n, T::Vec6::Zero());
   }
 };
 
-// I_parent = X* I X*^T for a 6x6 inertia-like matrix I in a child frame placed at
-// M = (R, t) in the parent ([linear; angular] order; X* the force transform).
+// I_parent = X* I X*^T for a 6x6 inertia-like matrix I (I + M_A: not a rigid
+// Inertia) in a child frame placed at M in the parent: Pinocchio's SE3actOn, which its
+// ABA uses for the same articulated inertias (aba.hxx).
 template <typename Scalar>
 inline typename Types<Scalar>::Mat6 inertia_to_parent(const typename Types<Scalar>::SE3& M,
                                                       const typename Types<Scalar>::Mat6& I) {
-  using T = Types<Scalar>;
-  const typename T::Mat3& R = M.rotation();
-  const typename T::Vec3& t = M.translation();
-  const typename T::Mat3 A = R * I.template block<3, 3>(0, 0) * R.transpose();
-  const typename T::Mat3 B = R * I.template block<3, 3>(0, 3) * R.transpose();
-  const typename T::Mat3 D = R * I.template block<3, 3>(3, 3) * R.transpose();
-  typename T::Mat3 tx;
-  tx << Scalar(0), -t[2], t[1], t[2], Scalar(0), -t[0], -t[1], t[0], Scalar(0);
-  typename T::Mat6 out;
-  const typename T::Mat3 TR = B - A * tx;  // -A t^ + B
-  out.template block<3, 3>(0, 0) = A;
-  out.template block<3, 3>(0, 3) = TR;
-  out.template block<3, 3>(3, 0) = TR.transpose();
-  out.template block<3, 3>(3, 3) = D + tx * B - tx * A * tx - B.transpose() * tx;
-  return out;
+  return pin::impl::internal::SE3actOn<Scalar>::run(M, I);
 }
 
 // The fluid's part of joint i's bias force, b_A - F (drag, buoyancy, gravity), from
@@ -112,16 +86,16 @@ inline typename Types<Scalar>::Vec6 fluid_bias(const HydroModel<Scalar>& hm,
   typename T::Vec6 b = T::Vec6::Zero();
   if (hm.flags.added_mass && jh.has_added_mass) {
     b = added_mass_bias<Scalar>(jh.added_mass, nu_r, c_J);
-    if (ws.keep_terms) ws.term[kAddedMass][i] = b;  // completed with -M_A a by the caller
+    if (ws.keep_terms) ws.term[kADDED_MASS][i] = b;  // completed with -M_A a by the caller
   } else if (ws.keep_terms) {
-    ws.term[kAddedMass][i].setZero();
+    ws.term[kADDED_MASS][i].setZero();
   }
   if (hm.flags.drag) {
     const typename T::Vec6 F = drag_wrench(hm, jh, nu_r);
     b -= F;
-    if (ws.keep_terms) ws.term[kDrag][i] = F;
+    if (ws.keep_terms) ws.term[kDRAG][i] = F;
   } else if (ws.keep_terms) {
-    ws.term[kDrag][i].setZero();
+    ws.term[kDRAG][i].setZero();
   }
   if (!ws.keep_terms && (hm.flags.buoyancy || hm.flags.gravity)) {
     // one vertical force for both (parallel forces: their sum at the weighted center)
@@ -137,17 +111,17 @@ inline typename Types<Scalar>::Vec6 fluid_bias(const HydroModel<Scalar>& hm,
     if (hm.flags.buoyancy) {
       const typename T::Vec6 F = vertical_wrench<Scalar>(jh.buoyancy, jh.buoyancy_moment, z_J);
       b -= F;
-      if (ws.keep_terms) ws.term[kBuoyancy][i] = F;
+      if (ws.keep_terms) ws.term[kBUOYANCY][i] = F;
     }
     if (hm.flags.gravity) {
       const typename T::Vec6 F = vertical_wrench<Scalar>(-jh.weight, -jh.weight_moment, z_J);
       b -= F;
-      if (ws.keep_terms) ws.term[kGravity][i] = F;
+      if (ws.keep_terms) ws.term[kGRAVITY][i] = F;
     }
   }
   if (ws.keep_terms) {
-    if (!hm.flags.buoyancy) ws.term[kBuoyancy][i].setZero();
-    if (!hm.flags.gravity) ws.term[kGravity][i].setZero();
+    if (!hm.flags.buoyancy) ws.term[kBUOYANCY][i].setZero();
+    if (!hm.flags.gravity) ws.term[kGRAVITY][i].setZero();
   }
   return b;
 }
@@ -194,17 +168,17 @@ struct ForwardStep
     data.f[i] = data.v[i].cross(data.h[i]);
     if (WithAcceleration) {
       data.f[i] += model.inertias[i] * data.a_gf[i];
-      if (ws.keep_terms) ws.term[kRigid][i] = data.f[i].toVector();
+      if (ws.keep_terms) ws.term[kRIGID][i] = data.f[i].toVector();
       if (hm.flags.added_mass && jh.has_added_mass) {
         if (ws.keep_terms) {
           const typename Types<Scalar>::Vec6 MAa = jh.added_mass * data.a_gf[i].toVector();
           data.f[i].toVector() += MAa;
-          ws.term[kAddedMass][i] += MAa;
+          ws.term[kADDED_MASS][i] += MAa;
         } else {
           data.f[i].toVector().noalias() += jh.added_mass * data.a_gf[i].toVector();
         }
       }
-      if (ws.keep_terms) ws.term[kAddedMass][i] = -ws.term[kAddedMass][i];
+      if (ws.keep_terms) ws.term[kADDED_MASS][i] = -ws.term[kADDED_MASS][i];
     } else {
       data.Yaba[i] = model.inertias[i].matrix();
       if (hm.flags.added_mass && jh.has_added_mass) data.Yaba[i] += jh.added_mass;
@@ -291,7 +265,7 @@ struct RneaBackwardStep : public pin::fusion::JointUnaryVisitorBase<RneaBackward
     jmodel.jointVelocitySelector(data.tau).noalias() = jdata.S().transpose() * data.f[i];
     if (parent > 0) data.f[parent] += data.liMi[i].act(data.f[i]);
     if (ws.keep_terms) {
-      for (int t = 0; t < 5; ++t) {
+      for (int t = 0; t < kTermRows; ++t) {
         const Force F(ws.term[t][i]);
         const Eigen::Matrix<Scalar, JointModel::NV, 1> Qi = jdata.S().transpose() * F;
         Q.row(t).segment(jmodel.idx_v(), jmodel.nv()) = Qi.transpose();
@@ -480,10 +454,10 @@ struct Algorithms {
   // a = M^-1 (tau - h) by ABA. Returns a Status; a in data.ddq.
   static int forward(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
                      const Scalar* q, const Scalar* v, const Scalar* tau, Scalar* a) {
-    if (!state_ok(model, q, v)) return kBadState;
+    if (!state_ok(model, q, v)) return kBAD_STATE;
     const int nq = model.nq, nv = model.nv;
     for (int k = 0; k < nv; ++k)
-      if (!std::isfinite(tau[k])) return kBadState;
+      if (!std::isfinite(tau[k])) return kBAD_STATE;
     Data& data = ws.data;
     ws.keep_terms = false;
     const ConstMap qm(q, nq), vm(v, nv), none(v, nv);
@@ -493,24 +467,24 @@ struct Algorithms {
     using Pass2 = AbaBackwardStep<Scalar>;
     for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
       Pass2::run(model.joints[i], data.joints[i], typename Pass2::ArgsType(model, data, ok));
-    if (!ok) return finite(data.u.data(), nv) ? kNotPositiveDefinite : kNotFinite;
+    if (!ok) return finite(data.u.data(), nv) ? kNOT_POSITIVE_DEFINITE : kNOT_FINITE;
     using Pass3 = AbaForwardStep2<Scalar>;
     for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
       Pass3::run(model.joints[i], data.joints[i], typename Pass3::ArgsType(model, data));
     Eigen::Map<VectorX>(a, nv) = data.ddq;
-    return finite(a, nv) ? kOk : kNotFinite;
+    return finite(a, nv) ? kOK : kNOT_FINITE;
   }
 
-  // tau = M a + h by RNEA (no mass matrix). With Q (5 x nv, row-major) the per-term
-  // generalized forces (applied sign: added mass, drag, buoyancy, gravity) and the
-  // rigid M_RB a + C_RB v in row 4.
+  // tau = M a + h by RNEA (no mass matrix). With Q (kTermRows x nv, row-major) the
+  // per-term generalized forces (rows Term: applied sign for added mass, drag,
+  // buoyancy, gravity, then the rigid M_RB a + C_RB v in row kRIGID).
   static int inverse(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
                      const Scalar* q, const Scalar* v, const Scalar* qdd, Scalar* tau,
                      Scalar* Q = nullptr) {
-    if (!state_ok(model, q, v)) return kBadState;
+    if (!state_ok(model, q, v)) return kBAD_STATE;
     const int nq = model.nq, nv = model.nv;
     for (int k = 0; k < nv; ++k)
-      if (!std::isfinite(qdd[k])) return kBadState;
+      if (!std::isfinite(qdd[k])) return kBAD_STATE;
     Data& data = ws.data;
     ws.keep_terms = Q != nullptr;
     const ConstMap qm(q, nq), vm(v, nv), am(qdd, nv);
@@ -522,11 +496,11 @@ struct Algorithms {
     data.tau.array() += model.armature.array() * am.array();
     Eigen::Map<VectorX>(tau, nv) = data.tau;
     if (ws.keep_terms) {
-      Qm.row(kRigid).array() += model.armature.array().transpose() * am.array().transpose();
-      Eigen::Map<MatQ>(Q, 5, nv) = Qm;
-      if (!finite(Q, 5 * nv)) return kNotFinite;
+      Qm.row(kRIGID).array() += model.armature.array().transpose() * am.array().transpose();
+      Eigen::Map<MatQ>(Q, kTermRows, nv) = Qm;
+      if (!finite(Q, kTermRows * nv)) return kNOT_FINITE;
     }
-    return finite(tau, nv) ? kOk : kNotFinite;
+    return finite(tau, nv) ? kOK : kNOT_FINITE;
   }
 
   // Partial dynamics: vehicle free under `thrust` (6), joint accelerations given
@@ -534,17 +508,17 @@ struct Algorithms {
   static int hybrid(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
                     const Scalar* q, const Scalar* v, const Scalar* a_joints,
                     const Scalar* thrust, Scalar* a, Scalar* tau) {
-    if (!state_ok(model, q, v)) return kBadState;
+    if (!state_ok(model, q, v)) return kBAD_STATE;
     const int nq = model.nq, nv = model.nv;
     Data& data = ws.data;
     VectorX& prescribed = ws.prescribed;  // joint accelerations; the root's entries unused
     prescribed.setZero();
     for (int k = 6; k < nv; ++k) {
-      if (!std::isfinite(a_joints[k - 6])) return kBadState;
+      if (!std::isfinite(a_joints[k - 6])) return kBAD_STATE;
       prescribed[k] = a_joints[k - 6];
     }
     for (int k = 0; k < 6; ++k)
-      if (!std::isfinite(thrust[k])) return kBadState;
+      if (!std::isfinite(thrust[k])) return kBAD_STATE;
     ws.keep_terms = false;
     const ConstMap qm(q, nq), vm(v, nv), none(v, nv);
     forward_pass<false>(model, hm, ws, qm, vm, none);
@@ -555,20 +529,20 @@ struct Algorithms {
     for (pin::JointIndex i = model.njoints - 1; i > 0; --i)
       Pass2::run(model.joints[i], data.joints[i],
                  typename Pass2::ArgsType(model, data, prescribed, ok));
-    if (!ok) return finite(data.u.data(), nv) ? kNotPositiveDefinite : kNotFinite;
+    if (!ok) return finite(data.u.data(), nv) ? kNOT_POSITIVE_DEFINITE : kNOT_FINITE;
     using Pass3 = HybridForwardStep<Scalar, VectorX>;
     for (pin::JointIndex i = 1; i < static_cast<pin::JointIndex>(model.njoints); ++i)
       Pass3::run(model.joints[i], data.joints[i], typename Pass3::ArgsType(model, data, prescribed));
     for (int k = 0; k < 6; ++k) tau[k] = thrust[k];
     for (int k = 6; k < nv; ++k) tau[k] = data.tau[k];
     Eigen::Map<VectorX>(a, nv) = data.ddq;
-    return finite(a, nv) && finite(tau, nv) ? kOk : kNotFinite;
+    return finite(a, nv) && finite(tau, nv) ? kOK : kNOT_FINITE;
   }
 
   // M (full, symmetric, row-major nv x nv) by CRBA: rigid and/or added parts.
   static int mass_matrix(const Model& model, const HydroModel<Scalar>& hm, Workspace<Scalar>& ws,
                          const Scalar* q, Scalar* M, bool rigid = true, bool added = true) {
-    if (!configuration_ok(model, q)) return kBadState;
+    if (!configuration_ok(model, q)) return kBAD_STATE;
     const int nq = model.nq, nv = model.nv;
     Data& data = ws.data;
     const ConstMap qm(q, nq);
@@ -587,7 +561,7 @@ struct Algorithms {
         M[r * nv + s] = m;
         M[s * nv + r] = m;
       }
-    return finite(M, nv * nv) ? kOk : kNotFinite;
+    return finite(M, nv * nv) ? kOK : kNOT_FINITE;
   }
 };
 

@@ -38,18 +38,7 @@ struct StepDerivatives {
   static constexpr double kMaxStageRotation = 2.0;  // [rad], MAX_STAGE_ROTATION
 
   // ad_theta = [[w^, v^], [0, w^]] of theta = [v; w].
-  static Mat6 ad(const Vec6& t) {
-    Mat6 A = Mat6::Zero();
-    const auto hat = [](double x, double y, double z) {
-      Eigen::Matrix3d H;
-      H << 0.0, -z, y, z, 0.0, -x, -y, x, 0.0;
-      return H;
-    };
-    A.topLeftCorner<3, 3>() = hat(t[3], t[4], t[5]);
-    A.topRightCorner<3, 3>() = hat(t[0], t[1], t[2]);
-    A.bottomRightCorner<3, 3>() = A.topLeftCorner<3, 3>();
-    return A;
-  }
+  static Mat6 ad(const Vec6& t) { return pin::Motion(t).toActionMatrix(); }  // [t x]
 
   // The specification's term count (_terms): an N >= 3 after which both series' rest
   // is below round-off, 3 without rotation, at most 63.
@@ -96,7 +85,7 @@ struct StepDerivatives {
     RowMatrix Dq(nv, nv), Dv(nv, nv), Minv(nv, nv);
     Matrix J0(nv, nv), J1(nv, nv), d_qs(nv, width);
     VectorX q_s(nq);
-    int status = kOk;
+    int status = kOK;
     // J0, J1 = d(q (+) theta)/dq, /dtheta: block-diagonal, and Pinocchio's dIntegrate
     // writes only the joints' blocks
     const auto jacobians = [&](const VectorX& theta) {
@@ -116,7 +105,7 @@ struct StepDerivatives {
       a.resize(nv);
       status = Deriv::forward(model, hm, ws, q_s.data(), w.data(), tau, a.data(), Dq.data(),
                               Dv.data(), Minv.data());
-      if (status != kOk) return false;
+      if (status != kOK) return false;
       da.noalias() = Dq * d_qs;
       da.noalias() += Dv * d_w;
       da.rightCols(nv) += Minv;
@@ -127,7 +116,7 @@ struct StepDerivatives {
                           const Matrix& d_w, VectorX& out, Matrix& d_out) {
       const Vec6 th = theta.head<6>(), w6 = w.head<6>();
       if (!(th.tail<3>().norm() < kMaxStageRotation)) {
-        status = kStageRotation;
+        status = kSTAGE_ROTATION;
         return false;
       }
       Mat6 J, Dth;
@@ -170,7 +159,7 @@ struct StepDerivatives {
     D.topRows(nv).leftCols(nv) += J0;
     vn = v + h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0;
     D.bottomRows(nv) = d_v0 + h * (da1 + 2.0 * da2 + 2.0 * da3 + da4) / 6.0;
-    return D.allFinite() && qn.allFinite() && vn.allFinite() ? kOk : kNotFinite;
+    return D.allFinite() && qn.allFinite() && vn.allFinite() ? kOK : kNOT_FINITE;
   }
 };
 

@@ -90,11 +90,10 @@ struct JointMotion {
 // lower/upper per joint coordinate (+-inf where none), an int8 event row per step
 // (+1 / -1: the step ended beyond the upper / lower limit), and the mode.
 struct JointLimits {
-  enum Mode : int { kIgnore = 0, kStop = 1, kError = 2 };
   const double* lower = nullptr;
   const double* upper = nullptr;
   std::int8_t* events = nullptr;  // (n_steps, nv - 6)
-  int mode = kIgnore;
+  int mode = kIGNORE;             // a LimitMode (codes.hpp)
 };
 
 struct Stepper {
@@ -189,9 +188,9 @@ struct Stepper {
       if (!have_m) {
         M.resize(nv, nv);
         const int status = Algorithms<double>::mass_matrix(model, hm, ws, q, M.data());
-        if (status != kOk) return status;
+        if (status != kOK) return status;
         llt.compute(M);  // M is symmetric: row- and column-major storage agree
-        if (llt.info() != Eigen::Success) return kNotPositiveDefinite;
+        if (llt.info() != Eigen::Success) return kNOT_POSITIVE_DEFINITE;
         have_m = true;
       }
       const int k = static_cast<int>(active.size());
@@ -209,7 +208,7 @@ struct Stepper {
       vm.noalias() -= MinvE * lambda;
       for (int i = 0; i < k; ++i) v[active[i]] = 0.0;
     }
-    return kOk;
+    return kOK;
   }
 
   // n_steps RKMK4 steps from (q, v) at t = step0 h, in place; `done` steps done.
@@ -225,26 +224,26 @@ struct Stepper {
       q1 = qm;
       v1 = vm;
       int status = dynamics(t, q1.data(), v1.data(), a1.data());
-      if (status != kOk) return status;
+      if (status != kOK) return status;
       k1 = h * v1;
       half = 0.5 * k1;
       vs = v1 + 0.5 * h * a1;
       integrate(q1, half, qs);
       status = dynamics(t + 0.5 * h, qs.data(), vs.data(), a2.data());
-      if (status != kOk) return status;
+      if (status != kOK) return status;
       tangent(half, vs, k2);
       k2 *= h;
       half = 0.5 * k2;
       vs = v1 + 0.5 * h * a2;
       integrate(q1, half, qs);
       status = dynamics(t + 0.5 * h, qs.data(), vs.data(), a3.data());
-      if (status != kOk) return status;
+      if (status != kOK) return status;
       tangent(half, vs, k3);
       k3 *= h;
       vs = v1 + h * a3;
       integrate(q1, k3, qs);
       status = dynamics(t + h, qs.data(), vs.data(), a4.data());
-      if (status != kOk) return status;
+      if (status != kOK) return status;
       tangent(k3, vs, k4);
       k4 *= h;
       for (int k = 0; k < nv; ++k) {
@@ -256,33 +255,33 @@ struct Stepper {
         constrain(static_cast<double>(step0 + step + 1) * h, qs.data(), vs.data());
       double speed = 0.0;
       for (int k = 0; k < nv; ++k) {
-        if (!std::isfinite(vs[k])) return kDiverged;
+        if (!std::isfinite(vs[k])) return kDIVERGED;
         speed = std::max(speed, std::abs(vs[k]));
       }
       for (int k = 0; k < nq; ++k)
-        if (!std::isfinite(qs[k])) return kDiverged;
-      if (speed > max_speed) return kDiverged;
-      if (limits.mode != JointLimits::kIgnore) {
+        if (!std::isfinite(qs[k])) return kDIVERGED;
+      if (speed > max_speed) return kDIVERGED;
+      if (limits.mode != kIGNORE) {
         std::int8_t* events = limits.events + step * (nv - 6);
-        if (limits.mode == JointLimits::kError) {
+        if (limits.mode == kERROR) {
           for (int j = 0; j < nv - 6; ++j) {
             if (qs[7 + j] > limits.upper[j] || qs[7 + j] < limits.lower[j]) {
               events[j] = qs[7 + j] > limits.upper[j] ? 1 : -1;
               qm = qs;
               vm = vs;
-              return kJointLimit;
+              return kJOINT_LIMIT;
             }
           }
         } else {
           const int status = stop_at_limits(qs.data(), vs.data(), events);
-          if (status != kOk) return status;
+          if (status != kOK) return status;
         }
       }
       qm = qs;
       vm = vs;
     }
     done = n_steps;
-    return kOk;
+    return kOK;
   }
 };
 
