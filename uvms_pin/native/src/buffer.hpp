@@ -1,5 +1,5 @@
-// numpy arrays as the core's ArrayViews (array_view.hpp), for bindings.cpp and
-// bindings_allocation.cpp: exactly a numpy.ndarray (no subclass: a masked array's data
+// numpy arrays as the core's ArrayViews (array_view.hpp), for
+// bindings.cpp: exactly a numpy.ndarray (no subclass: a masked array's data
 // would be read without its mask), float64 (or int64 / int8) in native byte order,
 // C-contiguous, aligned (and writeable for a non-const element type), of at most 3
 // dimensions; anything else gives a view with ndim -1, and the call returns

@@ -16,7 +16,7 @@
 //   body wrench  d f_i  = (I + M_A) d a_i + K_i d nu_i + G_i xi_i,
 // with K_i = d f_i / d nu_i (gyroscopic, added-mass velocity terms, drag) and G_i the
 // dependence through the frame's orientation (current, buoyancy, gravity) from
-// law_jacobians.hpp; and backwards
+// laws.hpp; and backwards
 //   d F_i = d f_i + sum over children c of X*_c (d F_c (+ sigma x* F_c at j)),
 //   d tau_i = S_i^T d F_i.
 // A direction dv_k gives d nu_j = s = S_j e_k, d a_j = s x nu_J + nu_j x s and no turn.

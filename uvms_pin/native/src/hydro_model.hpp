@@ -1,10 +1,10 @@
 // The constants of the hydrodynamic laws, per joint of the Pinocchio model.
 //
-// Built once per model (uvms_pin/dynamics/fast.py passes the arrays of
-// uvms_pin.dynamics.body_arrays.BodyArrays, which come from the URDF's
+// Built once per model by core_build.hpp from the rows uvms_pin/native/packing.py packs
+// (from uvms_pin.dynamics.body_arrays.BodyArrays, which come from the URDF's
 // <hydrodynamics> blocks through uvms_pin.model.BodyTable). Every law is a body
 // wrench that depends on the pose and the twist only, so the bodies (links) lumped
-// on one joint are folded into that joint's frame J here, where the recursions
+// on one joint are folded into that joint's frame J there, where the recursions
 // (recursions.hpp) use them:
 //  * added mass, eq. 40.2: M_A,J = X_LJ^T M_A,L X_LJ summed over the joint's links
 //    (a general symmetric 6x6 inertia, constant in J);
@@ -57,7 +57,7 @@ template <typename Scalar>
 struct Line {
   using T = Types<Scalar>;
   typename T::Vec3 n, cn, an;  // normal, c x n, a x n [m]
-  typename T::Vec3 cn_moment;  // c x n + (s - 1) p x n: the moment's (joint_constants.py)
+  typename T::Vec3 cn_moment;  // c x n + (s - 1) p x n: the moment's (native/packing.py)
   Scalar h, k, scale;          // half-length [m], 1/2 rho C_D b [kg/m^2], force factor
 };
 
@@ -77,7 +77,7 @@ struct JointHydro {
 };
 
 // Strips of all joints, structure of arrays (joint by joint), in their joint frames:
-// point r, direction e, moment arm m = r + (s - 1) p (uvms_pin/dynamics/joint_constants.py).
+// point r, direction e, moment arm m = r + (s - 1) p (uvms_pin/native/packing.py).
 template <typename Scalar>
 struct Strips {
   std::vector<Scalar> rx, ry, rz, ex, ey, ez, mx, my, mz, alpha, beta, coef, scale;
