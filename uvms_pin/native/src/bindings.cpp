@@ -18,7 +18,8 @@
 #include "record.hpp"  // Core::rk4_record and record_batch, compiled here with the rest
 
 namespace uvms {
-int law_jacobians(Core& core, int j, In nu_r, In c_J, In z_J, Out hand, Out ad);  // law_autodiff.cpp
+int law_jacobians(const HydroModel<double>& hm, int j, In nu_r, In c_J, In z_J, Out hand,
+                  Out ad);  // law_autodiff.cpp
 }  // namespace uvms
 
 namespace nb = nanobind;
@@ -78,6 +79,12 @@ nb::dict layout_dict() {
   UVMS_ROW_KINDS(UVMS_EXPORT_ROW)
 #undef UVMS_EXPORT_ROW
   return out;
+}
+
+// The laws' Jacobians at joint j of a core (law_autodiff.cpp), for the tests.
+int law_jacobians(Core& core, int j, uvms::In nu_r, uvms::In c_J, uvms::In z_J, uvms::Out hand,
+                  uvms::Out ad) {
+  return uvms::law_jacobians(core.hydro(), j, nu_r, c_J, z_J, hand, ad);
 }
 
 void bind_codes(nb::module_& m) {
@@ -140,6 +147,6 @@ NB_MODULE(_core, m) {
   def_method(core, "rollout", &Core::rollout, "B RK4 runs, every step recorded.");
   def_function(m, "allocate", &uvms::allocation::allocate_checked,
                "Thruster forces for a wrench (allocation.hpp, allocate_checked).");
-  def_function(m, "_law_jacobians", &uvms::law_jacobians,
+  def_function(m, "_law_jacobians", &law_jacobians,
                "The laws' hand-written Jacobians and their AutoDiffScalar derivatives (tests).");
 }

@@ -3,9 +3,14 @@
 // Jacobian, for tests/native/test_law_jacobians.py (bound as
 // uvms_pin.native._core._law_jacobians). This is what makes the laws' scalar template
 // real (docs/design.md, "The compiled core's scalar").
+// Only the laws and their constants are included (no recursions, no Core): a light
+// translation unit.
+#include <array>
+#include <utility>
+
 #include <unsupported/Eigen/AutoDiff>
 
-#include "core.hpp"
+#include "array_view.hpp"
 #include "laws.hpp"
 
 namespace uvms {
@@ -74,10 +79,10 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> derivatives(const Vector& f, int column
 // At joint j, relative twist nu_r (6), current c_J (3) and up axis z_J (3) in J: the
 // columns [d drag/d nu_r (6) | d b_A/d nu_r (6) | d b_A/d c_J (3) | d W_buoyancy/d xi (3)
 // | d W_gravity/d xi (3)] (6 x 21, row-major), by hand into `hand`, by AD into `ad`.
-int law_jacobians(Core& core, int j, In nu_r, In c_J, In z_J, Out hand, Out ad) {
-  UVMS_CHECK_ARGUMENT_SIZES(j >= 1 && j < core.njoints() && nu_r.is({6}) && c_J.is({3}) &&
-                            z_J.is({3}) && hand.is({6, 21}) && ad.is({6, 21}));
-  const HydroModel<double>& hm = core.hydro();
+int law_jacobians(const HydroModel<double>& hm, int j, In nu_r, In c_J, In z_J, Out hand,
+                  Out ad) {
+  UVMS_CHECK_ARGUMENT_SIZES(j >= 1 && j < static_cast<int>(hm.joints.size()) && nu_r.is({6}) &&
+                            c_J.is({3}) && z_J.is({3}) && hand.is({6, 21}) && ad.is({6, 21}));
   const JointHydro<double>& jh = hm.joints[static_cast<std::size_t>(j)];
   const TD::Vec6 nu = Eigen::Map<const TD::Vec6>(nu_r.data);
   const TD::Vec3 c = Eigen::Map<const TD::Vec3>(c_J.data), z = Eigen::Map<const TD::Vec3>(z_J.data);
