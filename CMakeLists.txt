@@ -44,12 +44,13 @@ target_compile_options(_core PRIVATE -O3 -g0 -fno-math-errno)
 
 install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)
 
-# The top-level folders installed under another package name (pyproject.toml,
-# [tool.scikit-build]): source folder -> package folder in the wheel.
-foreach(pair "urdf:uvms_pin/bundled_urdf" "sims:uvms_sims" "benchmarks:uvms_benchmarks")
+# The bundled URDFs (data, not a Python package: pyproject.toml, [tool.scikit-build]):
+# source folder -> folder in the wheel, beside the package that reads them
+# (uvms_pin.urdf.safe_xml.bundled_urdf_path).
+foreach(pair "urdf:uvms_pin/bundled_urdf")
   string(REPLACE ":" ";" parts "${pair}")
   list(GET parts 0 source)
   list(GET parts 1 destination)
   install(DIRECTORY "${source}/" DESTINATION "${destination}"
-          PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+          FILES_MATCHING PATTERN "*.urdf")
 endforeach()

@@ -104,7 +104,7 @@ def switching_at_half_mm():
 
 
 def _switching_rows():
-    from uvms_sims.switching import EXPERIMENTS, run_switching
+    from uvms_pin.studies.switching import EXPERIMENTS, run_switching
 
     names = ("nominal", "added mass off", "links neutrally buoyant (1025 kg/m^3)",
              "arm rigid inertia x2", "motion 2x slower (segments 5 s)")
@@ -156,3 +156,15 @@ def configuration_jacobian_fd(f, uvms, q: np.ndarray, step: float = FD_STEP) -> 
         columns.append((np.asarray(f(uvms.integrate(q, e)))
                         - np.asarray(f(uvms.integrate(q, -e)))) / (2.0 * step))
     return np.stack(columns, axis=-1)
+
+
+def sims_script(name: str):
+    """The runnable script ``sims/<name>.py`` as a module (sims/ is scripts, not a package)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "sims" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(f"sims_script_{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

@@ -1,4 +1,4 @@
-"""The profile and install-time tooling of issue 13 (benchmarks/profiling.py, profile.sh,
+"""The profile and install-time tooling of issue 13 (uvms_pin/benchmarks/profiling.py, profile.sh,
 install_time.sh)."""
 
 import os
@@ -9,18 +9,18 @@ from pathlib import Path
 
 import pytest
 
-from uvms_benchmarks.profiling import main, read_stacks, run_workload, top_entries
+from uvms_pin.benchmarks.profiling import main, read_stacks, run_workload, top_entries
 
 ROOT = Path(__file__).resolve().parents[1]
 
 RAW = """\
 <module> (x.py:1);import_it (y.py:3) 50
-<module> (x.py:1);profiled_loop (benchmarks/profiling.py:80);call (p.py:9);f (s.py:10) 30
-<module> (x.py:1);profiled_loop (benchmarks/profiling.py:81);call (p.py:9);f (s.py:12);\
+<module> (x.py:1);profiled_loop (uvms_pin/benchmarks/profiling.py:80);call (p.py:9);f (s.py:10) 30
+<module> (x.py:1);profiled_loop (uvms_pin/benchmarks/profiling.py:81);call (p.py:9);f (s.py:12);\
 0x7f00aa (libm.so.6) 10
-<module> (x.py:1);profiled_loop (benchmarks/profiling.py:80);call (p.py:9);\
+<module> (x.py:1);profiled_loop (uvms_pin/benchmarks/profiling.py:80);call (p.py:9);\
 pinocchio::impl::aba<double, 0, J<A, B>>::run<X> (/a/b/_core.cpython-311-x86_64-linux-gnu.so) 15
-<module> (x.py:1);profiled_loop (benchmarks/profiling.py:80);0x55aa01 (?) 5
+<module> (x.py:1);profiled_loop (uvms_pin/benchmarks/profiling.py:80);0x55aa01 (?) 5
 """
 
 
@@ -38,7 +38,7 @@ def test_top_entries_count_only_the_timed_loop(raw):
                    ("[unresolved] (libm.so.6)", 10), ("[unresolved] (?)", 5)]
     inc = dict(inclusive)
     assert inc["call (p.py)"] == 55 and inc["f (s.py)"] == 40  # line numbers merged
-    assert "profiled_loop (benchmarks/profiling.py)" not in inc  # in every sample
+    assert "profiled_loop (uvms_pin/benchmarks/profiling.py)" not in inc  # in every sample
     total_all, _, _ = top_entries(read_stacks(raw), 10, within="")
     assert total_all == 110
 
@@ -83,7 +83,7 @@ def test_profile_script_prints_the_top_entries(tmp_path):
 
 
 def test_install_time_script_parses_and_states_the_issue_targets():
-    from uvms_benchmarks.targets import TARGETS
+    from uvms_pin.benchmarks.targets import TARGETS
 
     script = ROOT / "benchmarks" / "install_time.sh"
     assert subprocess.run(["bash", "-n", str(script)]).returncode == 0

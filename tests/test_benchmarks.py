@@ -1,7 +1,7 @@
 """The benchmark suite's results have the structure they claim (no timing is asserted).
 
 A smoke run (tiny repeat counts) is checked against the registry of rows in
-``benchmarks/rows.py``: no registered row is missing (MuJoCo's rows too, since the test
+``uvms_pin/benchmarks/rows.py``: no registered row is missing (MuJoCo's rows too, since the test
 extra installs MuJoCo), no row is unregistered, every row names its baseline and carries
 the baseline's measurement from the same run with the ratio of the two, and the machine and
 the versions are recorded.
@@ -13,9 +13,9 @@ import math
 
 import pytest
 
-from uvms_benchmarks.rows import EXPECTED_ROWS, expected_rows
-from uvms_benchmarks.suite import CHAIN_LINKS
-from uvms_benchmarks.targets import TARGETS, judge
+from uvms_pin.benchmarks.rows import EXPECTED_ROWS, expected_rows
+from uvms_pin.benchmarks.suite import CHAIN_LINKS
+from uvms_pin.benchmarks.targets import TARGETS, judge
 from uvms_pin.cli import main
 
 HAVE_MUJOCO = importlib.util.find_spec("mujoco") is not None
@@ -41,7 +41,7 @@ def test_no_row_missing_and_none_unregistered(bench_results):
     assert set(expected) <= set(names), f"missing rows: {set(expected) - set(names)}"
     registered = {row.name for row in EXPECTED_ROWS}
     assert set(names) <= registered, (
-        f"rows not in benchmarks/rows.py: {set(names) - registered}")
+        f"rows not in uvms_pin/benchmarks/rows.py: {set(names) - registered}")
 
 
 def test_mujoco_is_installed_for_the_tests():
@@ -105,7 +105,7 @@ def test_scaling_tables_have_their_baselines(bench_results):
 
 
 def test_table_prints_every_row(bench_results):
-    from uvms_benchmarks.suite import format_table
+    from uvms_pin.benchmarks.suite import format_table
 
     table = format_table(bench_results)
     for row in bench_results["rows"]:
@@ -114,7 +114,7 @@ def test_table_prints_every_row(bench_results):
 
 def test_the_target_rows_of_issue_13(bench_results):
     """A row per line of issue 13's target table, each with its peer, target and verdict."""
-    from uvms_benchmarks.suite import format_table
+    from uvms_pin.benchmarks.suite import format_table
 
     results = bench_results
     table = format_table(results)
@@ -163,8 +163,8 @@ def test_the_targets_judge_both_senses():
 
 def test_mujoco_equivalent_model_has_the_same_mass_and_dofs():
     # the test extra installs mujoco (the 'bench' extra for users)
-    from uvms_benchmarks.mujoco_model import load_mujoco
     from uvms_pin import UVMS
+    from uvms_pin.benchmarks.mujoco_model import load_mujoco
 
     uvms = UVMS.from_urdf()
     model, _ = load_mujoco(uvms)

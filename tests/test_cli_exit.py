@@ -18,6 +18,7 @@ import trimesh
 from hydrodynamics import Fluid, HydrodynamicsError
 from uvms_pin import UVMS, cli
 from uvms_pin.cli import EXIT_ERROR, EXIT_INTERNAL, EXIT_USAGE, main
+from uvms_pin.cli import info as cli_info
 from uvms_pin.errors import HydroModelWarning, SimulationError
 
 from helpers import box, joint, link, robot
@@ -97,7 +98,7 @@ def _crash(monkeypatch, tmp_path, capsys) -> Path:
     def broken(args):
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr(cli, "cmd_info", broken)
+    monkeypatch.setattr(cli_info, "cmd_info", broken)
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     assert main(["info"]) == EXIT_INTERNAL
     match = re.search(r"the traceback is in (\S+)$", capsys.readouterr().err.strip())
@@ -162,11 +163,11 @@ def _bad_input(*args, **kwargs):
 def case_command(request, tmp_path):
     """(argv, module, function to break) of a command that runs cases through a sweep."""
     if request.param == "replay":
-        module = importlib.import_module("uvms_sims.replay")
+        module = importlib.import_module("uvms_pin.studies.replay.trial")
         argv = ["replay", "baseline1", "--data", str(HINSDALE), "--workers", "1"]
         target = "simulate_trial"
     else:
-        module = importlib.import_module("uvms_sims.volume_ratio")
+        module = importlib.import_module("uvms_pin.studies.volume_ratio.cases")
         argv = ["paper", "--variants", "trimmed", "--no-critical", "--no-sensitivity",
                 "--no-html", "--duration", "0.1", "--workers", "1"]
         target = "build_case_model"

@@ -107,7 +107,9 @@ def test_a_current_alone_keeps_the_files_density_and_info_names_each_source(tmp_
 def test_paper_fluid_options_reach_the_study_config():
     import argparse
 
-    from uvms_sims.volume_ratio import PAPER_PRESET, StudyConfig, add_arguments, config_from_args
+    from uvms_pin.cli.paper import add_arguments, config_from_args
+    from uvms_pin.description import PAPER_PRESET
+    from uvms_pin.studies.volume_ratio import StudyConfig
 
     parser = argparse.ArgumentParser()
     add_arguments(parser)

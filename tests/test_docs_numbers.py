@@ -79,8 +79,8 @@ def switching_percent(experiment: str, end: str) -> float:
 
 def rocking_period(bg: float, ratio: float, axis: str) -> float:
     """Small-oscillation period of the trimmed case at the trim posture [s]."""
-    import uvms_sims.volume_ratio as study
-    from uvms_sims.mechanism import rocking_periods
+    import uvms_pin.studies.volume_ratio as study
+    from uvms_pin.studies.mechanism import rocking_periods
 
     config = study.StudyConfig(bg=bg)
     uvms, _ = study.build_case_model(config, ratio)
@@ -91,7 +91,7 @@ def rocking_period(bg: float, ratio: float, axis: str) -> float:
 
 def peak_tilt_deg(bg: float, ratio: float) -> float:
     """Peak tilt of one trimmed case of the study [deg] (docs/study.md, the scan)."""
-    import uvms_sims.volume_ratio as study
+    import uvms_pin.studies.volume_ratio as study
 
     config = study.StudyConfig(bg=bg)
     return study.run_case(config.case(ratio)).summary["max_tilt_deg"]
@@ -123,7 +123,7 @@ QUOTES = [
      lambda: static_payload()[1]["upper_arm_lift"]["max_pressure_Pa"] / 1e6),
     ("docs/actuation.md", r"0.51 MPa \| (-[\d.]+) N m", lambda: payload_torque("elbow_rotate")),
     ("docs/actuation.md", r"claw: grip ([\d.]+) N", lambda: static_payload()[0].grip_force),
-    # the mechanism of the ~2.9 % limit (python -m uvms_sims.mechanism --switch 0.5)
+    # the mechanism of the ~2.9 % limit (python sims/mechanism.py --switch 0.5)
     *[_switch_row(name, end)
       for name in ("nominal", "added mass off", "links neutrally buoyant (1025 kg/m^3)",
                    "arm rigid inertia x2", "motion 2x slower (segments 5 s)")
@@ -134,7 +134,7 @@ QUOTES = [
      lambda: switching_percent("motion 2x slower (segments 5 s)", "lower")),
     ("docs/study.md", r"the roll period \(about ([\d.]+) s at the critical ratio\)",
      lambda: rocking_period(0.001, 0.0294, "roll")),
-    # the upright band between the two capsize routes (python -m uvms_sims.mechanism --scan)
+    # the upright band between the two capsize routes (python sims/mechanism.py --scan)
     ("docs/study.md", r"\| 0\.29 \| 86\.5 deg \| 89\.4 deg \| \*\*12\.6 s\*\* \| "
      r"\*\*12\.7 s\*\* \| 86\.8 deg \| ([\d.]+) deg", lambda: peak_tilt_deg(0.00029, 0.024)),
     ("docs/study.md", r"\(([\d.]+) deg at 2\.1 % for 0\.3 mm\)",

@@ -1,4 +1,4 @@
-"""Packaging: every package folder is listed in pyproject.toml and typed."""
+"""Packaging: every package folder is listed in pyproject.toml and typed; data installed."""
 
 from pathlib import Path
 
@@ -6,15 +6,11 @@ import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 
+DATA = {"urdf": "uvms_pin/bundled_urdf"}
+"""Top-level data folders (not packages) -> their folder in the wheel (CMakeLists.txt)."""
 
-RENAMED = {"urdf": "uvms_pin/bundled_urdf", "sims": "uvms_sims",
-           "benchmarks": "uvms_benchmarks"}
 
-
-def test_every_package_is_listed():
-    """Every top-level package folder goes into the wheel: copied or installed renamed."""
-    copied = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["scikit-build"][
-        "wheel"]["packages"]
+def _top_level_packages() -> set[str]:
     found = set()
     for init in ROOT.glob("**/__init__.py"):
         rel = init.parent.relative_to(ROOT)
@@ -23,15 +19,50 @@ def test_every_package_is_listed():
         ):
             continue
         found.add(rel.parts[0])
-    assert found == set(copied) | set(RENAMED)
+    return found
+
+
+def test_every_package_is_listed():
+    """Every top-level package folder goes into the wheel as it is named (no renaming)."""
+    copied = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["scikit-build"][
+        "wheel"]["packages"]
+    assert _top_level_packages() == set(copied)
+
+
+def test_every_data_folder_is_installed():
+    """The bundled URDFs are data (no __init__.py), each folder installed by CMakeLists.txt
+    where bundled_urdf_path() looks in a non-editable install."""
     cmake = (ROOT / "CMakeLists.txt").read_text()
-    for source, destination in RENAMED.items():
+    for source, destination in DATA.items():
+        assert not (ROOT / source / "__init__.py").exists()
+        assert any((ROOT / source).glob("*.urdf"))
         assert f'"{source}:{destination}"' in cmake
+    assert not set(DATA) & _top_level_packages()
 
 
+def test_bundled_urdf_path_finds_the_installed_copy_first(tmp_path, monkeypatch):
+    """From a clone the path is urdf/ beside uvms_pin; installed, uvms_pin/bundled_urdf/."""
+    from uvms_pin.urdf import safe_xml
+
+    clone = safe_xml.bundled_urdf_path()
+    assert clone == ROOT / "urdf" / clone.name and clone.is_file()
+    package = tmp_path / "site-packages" / "uvms_pin"
+    (package / "urdf").mkdir(parents=True)
+    (package / "bundled_urdf").mkdir()
+    (package / "bundled_urdf" / clone.name).write_text(clone.read_text())
+    monkeypatch.setattr(safe_xml, "__file__", str(package / "urdf" / "safe_xml.py"))
+    assert safe_xml.bundled_urdf_path() == package / "bundled_urdf" / clone.name
+
+
+def test_sims_are_scripts_over_the_package():
+    """sims/ holds runnable scripts (no package): each imports uvms_pin, nothing renamed."""
+    assert not (ROOT / "sims" / "__init__.py").exists()
+    for path in (ROOT / "sims").glob("*.py"):
+        text = path.read_text()
+        assert "uvms_sims" not in text and 'if __name__ == "__main__":' in text, path
 def test_no_numba():
     """numba left with the compiled core of issue 13: nothing imports it."""
-    for folder in ("uvms_pin", "hydrodynamics", "sims", "benchmarks"):
+    for folder in ("uvms_pin", "hydrodynamics", "sims"):
         for path in (ROOT / folder).glob("**/*.py"):
             text = path.read_text()
             assert "import numba" not in text and "from numba" not in text, path

@@ -87,7 +87,7 @@ def test_animation_duration_and_recorder_size():
 
 
 def test_capsize_table_lines_formats_each_row():
-    from uvms_sims.mechanism import capsize_table_lines
+    from uvms_pin.studies.mechanism import capsize_table_lines
 
     row = {"bg": 0.0005, "lower": 0.0287, "upper": 0.0294, "capsize_time": 6.05,
            "system restoring": 0.1, "arm posture": 0.05, "arm reaction": 0.06,
@@ -100,7 +100,7 @@ def test_capsize_table_lines_formats_each_row():
 
 
 def test_mesh_primitives_rows_agree_with_the_primitives():
-    from uvms_sims.mesh_primitives import rows
+    from uvms_pin.studies.mesh_primitives import rows
 
     table = rows()
     assert len(table) == 5
@@ -110,14 +110,18 @@ def test_mesh_primitives_rows_agree_with_the_primitives():
     assert table[0][5] < 1e-12  # the box mesh is exact
 
 
-@pytest.mark.parametrize("module", ["uvms_sims.volume_ratio", "uvms_sims.replay",
-                                    "uvms_benchmarks.suite"])
+@pytest.mark.parametrize("module", ["sims/paper.py", "sims/replay.py", "sims/plan.py",
+                                    "uvms_pin.benchmarks.__main__"])
 def test_module_entry_points_show_their_help(module, capsys):
-    """The ``python -m`` entry points (the docs run them in a subprocess, which coverage
-    does not follow) parse their options in process: ``--help`` exits with status 0."""
+    """The scripts of sims/ and ``python -m uvms_pin.benchmarks`` (the docs run them in a
+    subprocess, which coverage does not follow) parse their options in process:
+    ``--help`` exits with status 0."""
     import importlib
 
-    main = importlib.import_module(module).main
+    from helpers import sims_script
+
+    main = (sims_script(module[len("sims/"):-len(".py")]).main if module.startswith("sims/")
+            else importlib.import_module(module).main)
     try:
         status = main(["--help"])
     except SystemExit as exc:
@@ -127,7 +131,7 @@ def test_module_entry_points_show_their_help(module, capsys):
 
 
 def test_mesh_primitives_entry_point_prints_the_table(capsys):
-    from uvms_sims.mesh_primitives import main
+    from uvms_pin.studies.mesh_primitives import main
 
     assert main([]) == 0
     out = capsys.readouterr().out

@@ -8,7 +8,8 @@ import pytest
 
 from uvms_pin import cli
 from uvms_pin.actuation import PAPER_ACTUATION, requirements_from_trajectory
-from uvms_pin.actuation.cli import add_actuation_command
+from uvms_pin.cli import actuation as cli_actuation
+from uvms_pin.cli.app import COMMANDS
 from uvms_pin.sim import QuinticWaypoints, Trajectory, simulate
 
 JOINTS = ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate", "claw")
@@ -29,17 +30,9 @@ def trajectory_file(trajectory, tmp_path_factory):
 
 
 @pytest.fixture
-def uvms_main(monkeypatch):
-    """uvms_pin.cli.main with the actuation command registered (until the lead wires it)."""
-    registered = cli._registered_commands
-
-    def with_actuation():
-        commands = registered()
-        if not any(c.__name__ == "add_actuation_command" for c in commands):
-            commands.append(add_actuation_command)
-        return commands
-
-    monkeypatch.setattr(cli, "_registered_commands", with_actuation)
+def uvms_main():
+    """uvms_pin.cli.main (the actuation command is registered: uvms_pin.cli.app.COMMANDS)."""
+    assert cli_actuation in COMMANDS
     return cli.main
 
 

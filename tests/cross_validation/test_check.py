@@ -7,9 +7,10 @@ import pytest
 
 import uvms_pin.kane.system as kane_system
 from uvms_pin import UVMSError
+from uvms_pin.cli.check import add_command as add_check_command
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.kane import KaneUVMS
-from uvms_pin.kane.check import CheckError, add_check_command, run_check
+from uvms_pin.kane.check import CheckError, run_check
 from uvms_pin.kane.generalized import GeneralizedForce
 
 from conftest import TEST_URDFS
@@ -103,16 +104,12 @@ def test_bad_arguments(kwargs):
 
 
 def test_through_the_uvms_entry_point(monkeypatch, capsys):
-    """Wired into uvms_pin.cli (patched in here if the CLI does not list it yet)."""
+    """Wired into uvms_pin.cli (registered in uvms_pin.cli.app.COMMANDS)."""
     import uvms_pin.cli as cli
+    from uvms_pin.cli import check
+    from uvms_pin.cli.app import COMMANDS
 
-    registered = cli._registered_commands
-
-    def with_check():
-        commands = registered()
-        return commands if add_check_command in commands else [*commands, add_check_command]
-
-    monkeypatch.setattr(cli, "_registered_commands", with_check)
+    assert check in COMMANDS
     assert cli.main(["check", str(TEST_URDFS["arm6"]), "--states", "2"]) == 0
     assert "PASS" in capsys.readouterr().out
     assert cli.main(["check", str(TEST_URDFS["arm6"]), "--states", "0"]) == 2

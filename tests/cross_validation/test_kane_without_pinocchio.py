@@ -41,8 +41,8 @@ SCRIPT = textwrap.dedent("""
         out[path] = {"a": kane.forward_dynamics(q, v, np.ones(kane.nv)).tolist(),
                      "names": list(kane.joint_names)}
     import argparse
-    from uvms_pin.kane.check import add_check_command   # registering `uvms check` is free
-    add_check_command(argparse.ArgumentParser().add_subparsers())
+    from uvms_pin.cli.check import add_command   # registering `uvms check` is free
+    add_command(argparse.ArgumentParser().add_subparsers())
     loaded = sorted(m for m, module in sys.modules.items()
                     if module is not None and m.startswith(("pinocchio", "uvms_pin")))
     out["modules"] = loaded

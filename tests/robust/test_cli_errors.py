@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 from uvms_pin import cli
+from uvms_pin.cli import info as cli_info
 from uvms_pin.cli import main
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -99,7 +100,7 @@ def test_paper_bad_dask_address_is_refused_before_connecting(value, tmp_path, mo
 
 
 def test_scheduler_addresses_accepted():
-    from uvms_pin.cli_args import scheduler_address
+    from uvms_pin.cli.args import scheduler_address
 
     for text in ("local", "tcp://127.0.0.1:8786", "scheduler:8786", "tls://[::1]:8786"):
         assert scheduler_address(text) == text
@@ -242,7 +243,7 @@ def test_internal_error_is_one_line_and_a_crash_file(tmp_path, monkeypatch, caps
     def broken(args):
         raise ZeroDivisionError("a bug deep inside")
 
-    monkeypatch.setattr(cli, "cmd_info", broken)
+    monkeypatch.setattr(cli_info, "cmd_info", broken)
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     assert main(["info"]) == 3
     err = capsys.readouterr().err
@@ -262,7 +263,7 @@ def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
     def interrupted(args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "cmd_info", interrupted)
+    monkeypatch.setattr(cli_info, "cmd_info", interrupted)
     assert main(["info"]) == 130
     err = capsys.readouterr().err
     assert err == "uvms info: interrupted\n"

@@ -140,8 +140,8 @@ def invocations(draw: st.DrawFn, command: str) -> list[str]:
 @pytest.fixture
 def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
     """Replace the minutes-long work of ``paper`` and ``bench`` after their parsing."""
-    import uvms_benchmarks.suite as bench
-    import uvms_sims.volume_ratio as paper
+    import uvms_pin.cli.bench as bench
+    import uvms_pin.cli.paper as paper
 
     calls: dict[str, list] = {"paper": [], "bench": []}
     monkeypatch.setattr(paper, "run_from_args", lambda args: calls["paper"].append(args) or 0)

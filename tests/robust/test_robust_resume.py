@@ -15,7 +15,7 @@ import shutil
 import numpy as np
 import pytest
 
-import uvms_sims.volume_ratio as study
+import uvms_pin.studies.volume_ratio as study
 from uvms_pin.sim import Trajectory
 from uvms_pin.sweep import Case, CaseResult, InlineExecutor
 
@@ -93,7 +93,7 @@ KINDS = ["edited_summary", "summary_without_capsized", "meta_is_a_list", "trunca
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_damaged_case_file_is_recomputed_and_said_so(tmp_path, monkeypatch, capsys, kind):
-    monkeypatch.setattr(study, "run_case", fake_case)
+    monkeypatch.setattr(study.cases, "run_case", fake_case)
     first = run(tmp_path)
     assert first.search.converged and first.search.lower < 0.031 < first.search.upper
     ratios = sorted(first.sweep)

@@ -5,7 +5,7 @@ import inspect
 import numpy as np
 import pytest
 
-from uvms_pin.cli import SIMULATE_DT
+from uvms_pin.cli.simulate import SIMULATE_DT
 from uvms_pin.errors import SimulationArgumentError, SimulationError
 from uvms_pin.sim import Simulator, defaults, simulate
 from uvms_pin.sim.divergence import RK4_STABILITY_LIMIT, fastest_rate, suggested_step

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-import uvms_sims.volume_ratio as study
+import uvms_pin.studies.volume_ratio as study
 from uvms_pin.errors import UVMSError
-from uvms_sims.inertia_scaling import scale_rigid_inertia
+from uvms_pin.studies.inertia_scaling import scale_rigid_inertia
 
 from helpers import random_state
 

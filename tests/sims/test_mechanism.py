@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-import uvms_sims.volume_ratio as study
-from uvms_sims.mechanism import (
+import uvms_pin.studies.volume_ratio as study
+from uvms_pin.studies.mechanism import (
     DETAILED_TERMS,
     STATIC_PARTS,
     capsize_split,
@@ -151,12 +151,13 @@ def test_capsizing_is_not_monotone_in_the_ratio_near_0_3_mm():
     (["--switch", "--figure", "/nonexistent-folder/x.png"], "folder '/nonexistent-folder'"),
 ])
 def test_command_line_errors_are_one_line(argv, message, capsys):
-    from uvms_sims.mechanism import main
+    from helpers import sims_script
 
+    main = sims_script("mechanism").main
     with pytest.raises(SystemExit) as exit_info:
         main(argv)
     assert exit_info.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith("python -m uvms_sims.mechanism: error: ")
+    assert err[-1].startswith("python sims/mechanism.py: error: ")
     assert message in err[-1]
     assert "Traceback" not in "\n".join(err)

@@ -1,4 +1,4 @@
-"""``uvms plan`` (sims/plan.py): a small run writes every file, its report from its numbers.
+"""``uvms plan`` (uvms_pin/studies/plan): a run writes every file, its report from its numbers.
 
 The quick run (``--quick``: 1.5 s, 30 knots, a 0.2 m reach, a 0.2 s MPC horizon at 50 Hz)
 is the CI-sized version of the issue's 3 s, 100-knot task; it checks what the full run
@@ -17,7 +17,7 @@ pytest.importorskip("crocoddyl")
 
 from uvms_pin.cli import main  # noqa: E402
 from uvms_pin.sim import Trajectory  # noqa: E402
-from uvms_sims.plan import PlanConfig, PlanError  # noqa: E402
+from uvms_pin.studies.plan import PlanConfig, PlanError  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ import tomllib
 
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
 
-REPLAY = __import__("importlib").import_module("uvms_sims.replay")
+REPLAY = __import__("importlib").import_module("uvms_pin.studies.replay")
 ROOT = Path(__file__).resolve().parents[2]
 HINSDALE = ROOT / "tests" / "data" / "hinsdale"
 
@@ -63,7 +63,7 @@ def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     def fail(case):
         raise AssertionError(f"recomputed {case.key}")
 
-    monkeypatch.setattr(REPLAY, "run_case", fail)
+    monkeypatch.setattr(REPLAY.trial, "run_case", fail)
     assert main(["replay", str(HINSDALE / "traj_alt_002-0"), str(HINSDALE / "baseline1"),
                  "--out", str(replayed), "--workers", "1", "--quiet"]) == 0
     assert "traj_alt_002-0" in capsys.readouterr().out

@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
-import uvms_sims.sensitivity as sens
-import uvms_sims.volume_ratio as study
+import uvms_pin.studies.sensitivity as sens
+import uvms_pin.studies.volume_ratio as study
 from uvms_pin.errors import UVMSError
 from uvms_pin.sim import Trajectory
+from uvms_pin.studies.mechanism import TERMS, moment_series
 from uvms_pin.sweep import CaseResult, InlineExecutor
-from uvms_sims.mechanism import TERMS, moment_series
 
 # Short horizon so the test is fast: 4 s, dt 0.02 s, one 1 s-segment cycle from 0.5 s,
 # search bracket to 10 %; everything else the trimmed variant's nominal assumptions.
@@ -90,9 +90,9 @@ def _never_capsizes(case):
 def test_search_widening_past_max_ratio_runs_it_once(tmp_path, monkeypatch):
     # Regression: from 0.6, both widening points clamp to max_ratio 1.0; the search
     # sent the same case twice and the sweep refused the duplicate key.
-    monkeypatch.setattr(study, "run_case", _never_capsizes)
+    monkeypatch.setattr(study.cases, "run_case", _never_capsizes)
     config = study.StudyConfig()
-    known = study._evaluate(config, [0.6], tmp_path, InlineExecutor(), False, "t")
+    known = study.evaluate_ratios(config, [0.6], tmp_path, InlineExecutor(), False, "t")
     search = study.search_critical_ratio(config, known, tmp_path, InlineExecutor(),
                                          progress=False)
     assert search.upper is None and max(search.evaluated) == pytest.approx(1.0)

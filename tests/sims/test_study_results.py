@@ -37,7 +37,7 @@ import re
 import pytest
 from test_docs_numbers import ROOT, half_unit, quoted
 
-import uvms_sims.volume_ratio as study
+import uvms_pin.studies.volume_ratio as study
 from uvms_pin.sweep import InlineExecutor
 
 #: variant -> (lower, upper) bracket of the critical volume ratio [-], and the time the

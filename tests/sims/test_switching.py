@@ -9,9 +9,9 @@ leaves the critical ratio within its bracket; removing most of the arm's weight 
 
 import pytest
 
-import uvms_sims.volume_ratio as study
-from uvms_sims.sensitivity_plots import plot_switching
-from uvms_sims.switching import EXPERIMENTS, Experiment, switching_lines
+import uvms_pin.studies.volume_ratio as study
+from uvms_pin.studies.sensitivity.plots import plot_switching
+from uvms_pin.studies.switching import EXPERIMENTS, Experiment, switching_lines
 
 from helpers import switching_at_half_mm
 

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-import uvms_sims.volume_ratio as study
+import uvms_pin.studies.volume_ratio as study
 from uvms_pin.cli import main
 from uvms_pin.sim import Trajectory
 from uvms_pin.sweep import CaseResult, InlineExecutor
@@ -61,7 +61,7 @@ def fake_case(case):
 
 
 def test_critical_search_brackets_to_tolerance(tmp_path, monkeypatch):
-    monkeypatch.setattr(study, "run_case", fake_case)
+    monkeypatch.setattr(study.cases, "run_case", fake_case)
     config = study.StudyConfig(tolerance=0.01)
     result = study.run_study(config, tmp_path, InlineExecutor(), progress=False)
     search = result.search
@@ -73,7 +73,7 @@ def test_critical_search_brackets_to_tolerance(tmp_path, monkeypatch):
 
 
 def test_critical_search_reports_no_capsize(tmp_path, monkeypatch):
-    monkeypatch.setattr(study, "run_case", fake_case)
+    monkeypatch.setattr(study.cases, "run_case", fake_case)
     config = study.StudyConfig(max_ratio=0.02)
     search = study.run_study(config, tmp_path, InlineExecutor(), progress=False).search
     assert search.upper is None
@@ -136,7 +136,7 @@ def test_attitude_peaks_stay_in_their_ranges():
 
 def test_search_figure_reads(tmp_path, monkeypatch):
     """Both panels have more than one labelled tick on each axis, and no angle > 180 deg."""
-    monkeypatch.setattr(study, "run_case", rolling_over)
+    monkeypatch.setattr(study.cases, "run_case", rolling_over)
     results = [study.run_study(study.StudyConfig(variant=v, tolerance=0.05, min_ratio=0.008,
                                                  max_ratio=0.02), tmp_path / v,
                                InlineExecutor(), progress=False) for v in study.VARIANTS]
@@ -150,7 +150,7 @@ def test_search_figure_reads(tmp_path, monkeypatch):
 
 
 def test_fig40_6_figure_reads(tmp_path, monkeypatch):
-    monkeypatch.setattr(study, "run_case", rolling_over)
+    monkeypatch.setattr(study.cases, "run_case", rolling_over)
     config = study.StudyConfig(ratio_changes=(-0.2, 0.0, 3.0))  # the last one rolls over
     result = study.run_study(config, tmp_path, InlineExecutor(), critical=False,
                              progress=False)

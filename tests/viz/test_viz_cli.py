@@ -10,8 +10,8 @@ import pytest
 from viz_support import decode_commands, simulated_trajectory
 
 import uvms_pin.cli
+from uvms_pin.cli.export_html import add_command as add_export_html_command
 from uvms_pin.sim import Trajectory
-from uvms_pin.viz.cli import add_export_html_command
 
 
 def _has_export_html() -> bool:
@@ -22,11 +22,7 @@ def _has_export_html() -> bool:
 
 @pytest.fixture
 def uvms_main(monkeypatch):
-    """``uvms``'s main with export-html registered (until uvms_pin/cli.py registers it)."""
-    if not _has_export_html():
-        original = uvms_pin.cli._registered_commands
-        monkeypatch.setattr(uvms_pin.cli, "_registered_commands",
-                            lambda: [*original(), add_export_html_command])
+    """``uvms``'s main (export-html is registered: uvms_pin.cli.app.COMMANDS)."""
     assert _has_export_html()
     return uvms_pin.cli.main
 

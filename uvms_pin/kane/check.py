@@ -19,9 +19,8 @@ not import this module.
 
 from __future__ import annotations
 
-import argparse
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -30,8 +29,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hydrodynamics import Fluid
-from uvms_pin.cli_args import count, nonnegative_float, urdf_file
-from uvms_pin.cli_description import add_description_arguments, description_kwargs
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion
@@ -48,7 +45,6 @@ __all__ = [
     "CheckReport",
     "random_states",
     "run_check",
-    "add_check_command",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -353,54 +349,3 @@ def run_check(
         rows=tuple(rows),
         states=states,
     )
-
-
-def _cmd_check(args: argparse.Namespace) -> int:
-    """Handler of ``uvms check``: print the table; 1 above the tolerance, else 0."""
-    from uvms_pin.cli_description import model_source
-    from uvms_pin.cli_fluid import fluid_from_arguments
-
-    urdf = model_source(args)
-    report = run_check(
-        urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
-        fluid=fluid_from_arguments(args).fluid,
-        **description_kwargs(args),
-    )
-    print(report.format_table())
-    return 0 if report.passed else 1
-
-
-def add_check_command(subparsers: argparse._SubParsersAction) -> None:
-    """Register the ``check`` subcommand on the ``uvms`` parser.
-
-    ``uvms check [URDF | --model NAME|PATH] [--states N] [--seed S] [--tolerance T]
-    [--keep-claw]`` prints the table of :meth:`CheckReport.format_table` and exits
-    with status 1 when a difference exceeds the tolerance, 0 otherwise (the CLI's
-    error handling: 1 for a project error while it runs, 2 for a usage error).
-
-    Args:
-        subparsers: The object returned by ``ArgumentParser.add_subparsers``.
-    """
-    p = subparsers.add_parser(
-        "check",
-        help="compare the Pinocchio path with the independent Kane formulation",
-        description="Compare mass matrix, nonlinear effects, accelerations and each "
-        "hydrodynamic term's generalized force between the Pinocchio path and the Kane "
-        "path on random states (exit status 1 above the tolerance).",
-        epilog="example: uvms check --states 200 --seed 1",
-    )
-    p.add_argument("urdf", nargs="?", type=urdf_file, default=None,
-                   help="URDF file or bundled model name, as --model (default: bundled model)")
-    p.add_argument("--states", type=count(1, MAX_STATES), default=50, metavar="N",
-                   help=f"number of random states, 1 to {MAX_STATES} (default: %(default)s)")
-    p.add_argument("--seed", type=count(0, 2**63 - 1), default=0,
-                   help="random seed, >= 0 (default: %(default)s)")
-    p.add_argument("--tolerance", type=nonnegative_float, default=DEFAULT_RTOL, metavar="T",
-                   help="largest relative difference [-] (default: %(default)s)")
-    p.add_argument("--keep-claw", action="store_true", help="do not lock the claw joint")
-    from uvms_pin.cli_fluid import add_fluid_arguments
-
-    add_fluid_arguments(p)
-    add_description_arguments(p)
-    handler: Callable[[argparse.Namespace], int] = _cmd_check
-    p.set_defaults(handler=handler)

@@ -15,7 +15,6 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import defusedxml.ElementTree as SafeET
@@ -61,8 +60,10 @@ def bundled_urdf_path(name: str | None = None) -> Path:
     Args:
         name: One of :data:`BUNDLED_MODELS` (e.g. ``"bluerov2_heavy_alpha5"``), or None.
 
-    Installed, the file is the package data ``uvms_pin.bundled_urdf``; imported from a
-    source checkout without installing, it is the repository's ``urdf/`` folder.
+    The files are data in the repository's top-level ``urdf/`` folder: imported from a
+    clone (or an editable install), the path is there, beside the ``uvms_pin`` folder;
+    a non-editable install has them in ``uvms_pin/bundled_urdf/`` (CMakeLists.txt copies
+    ``urdf/*.urdf`` into the wheel there).
 
     Raises:
         URDFFileNotFoundError: for a name that is not a bundled model.
@@ -74,10 +75,9 @@ def bundled_urdf_path(name: str | None = None) -> Path:
     else:
         raise URDFFileNotFoundError(
             f"no bundled model named {name!r}; bundled: {', '.join(BUNDLED_MODELS)}")
-    try:
-        return Path(str(resources.files("uvms_pin.bundled_urdf").joinpath(file_name)))
-    except ModuleNotFoundError:
-        return Path(__file__).resolve().parents[2] / "urdf" / file_name
+    package = Path(__file__).resolve().parents[1]  # the uvms_pin folder
+    installed = package / "bundled_urdf" / file_name
+    return installed if installed.is_file() else package.parent / "urdf" / file_name
 
 
 def parse_urdf_text(text: str | bytes, path: Path | None = None, *,

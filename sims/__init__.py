@@ -1,1 +1,0 @@
-"""Studies built on uvms-pin (installed as ``uvms_sims``)."""

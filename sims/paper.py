@@ -1,0 +1,17 @@
+"""``python sims/paper.py ...``: the paper's volume-ratio study, the same as ``uvms paper ...``."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+from uvms_pin.cli import main as uvms_main
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``uvms paper`` with these arguments (default: the script's)."""
+    return uvms_main(["paper", *(sys.argv[1:] if argv is None else argv)])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,1 +1,0 @@
-"""Bundled URDFs (installed as the package data ``uvms_pin.bundled_urdf``)."""

@@ -1,0 +1,132 @@
+"""``uvms plan`` without its parser: plan, replay, MPC, and every file (:func:`run_plan`)."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin.studies.plan import report as plan_report
+from uvms_pin.studies.plan.closed_loop import MPCRun, replay_open_loop, run_mpc
+from uvms_pin.studies.plan.config import FloatArray, PlanConfig
+from uvms_pin.studies.plan.problem import PlanSolution, build_plant, solve_plan
+
+__all__ = ["run_plan"]
+
+
+# ------------------------------------------------------------------ the run
+def _plan_summary(config: PlanConfig, plan: PlanSolution) -> dict[str, Any]:
+    n = len(plan.force_limits[0])
+    forces, torques = plan.us[:, :n], plan.us[:, n:]
+    station = np.linalg.norm(plan.xs[:, :3] - plan.xs[0, :3], axis=1)
+    lower, upper = plan.force_limits
+    return {
+        "iterations": plan.iterations,
+        "converged": plan.converged,
+        "solve_s": plan.solve_s,
+        "iteration_ms": 1e3 * plan.iteration_s,
+        "cost": plan.cost,
+        "tip_start_m": plan.tip[0].tolist(),
+        "target_m": plan.target.tolist(),
+        "final_tip_error_m": float(np.linalg.norm(plan.tip[-1] - plan.target)),
+        "max_station_error_m": float(station.max()),
+        "station_within_tolerance": bool(station.max() <= config.station_tolerance),
+        "max_abs_thrust_n": float(np.abs(forces).max()),
+        "thrust_within_limits": bool(np.all(forces >= lower) and np.all(forces <= upper)),
+        "force_limits_n": [float(lower.min()), float(upper.max())],
+        "max_abs_joint_torque_nm": float(np.abs(torques).max()),
+        "thrust_impulse_ns": float(np.abs(forces).sum() * config.dt),
+        "final_joints_rad": plan.xs[-1, 7:7 + len(config.start_joints)].tolist(),
+    }
+
+
+def _mpc_summary(run: MPCRun, config: PlanConfig) -> dict[str, Any]:
+    return {
+        "tip_error_rms_m": float(np.sqrt(np.mean(run.tip_error ** 2))),
+        "tip_error_max_m": float(run.tip_error.max()),
+        "tip_error_final_m": float(run.tip_error[-1]),
+        "max_station_error_m": float(run.station_error.max()),
+        "station_within_tolerance": bool(run.station_error.max() <= config.station_tolerance),
+        "solve_ms_median": float(1e3 * np.median(run.solve_s)),
+        "solve_ms_max": float(1e3 * run.solve_s.max()),
+        "control_period_ms": 1e3 * config.control_dt,
+        "steps": len(run.solve_s),
+        "saturated_steps": run.saturated_steps,
+    }
+
+
+def _save_arrays(path: Path, **arrays: FloatArray) -> Path:
+    import io
+
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return atomic_write_bytes(path, buffer.getvalue())
+
+
+def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = True,
+             quick: bool = False, progress: bool = True) -> dict[str, Any]:
+    """Plan, replay, run the MPC; write every file into ``out``; the summary.
+
+    Files: ``plan.npz`` (t, xs, us, tip, target), ``plan_replay.npz`` (the replay in
+    the project's Trajectory format), ``mpc_current.npz`` and ``mpc_still.npz`` (the
+    MPC runs, Trajectory format), ``plan.png``, ``mpc.png``, ``plan.html`` (offline
+    animation of the replay), ``summary.json``, ``report.md``.
+    """
+    def say(text: str) -> None:
+        if progress:
+            print(f"uvms plan: {text}", file=sys.stderr, flush=True)
+
+    out.mkdir(parents=True, exist_ok=True)
+    wall = time.perf_counter()
+    plant = build_plant(config)
+    say(f"planning {config.horizon:g} s, {config.knots} knots (FDDP)")
+    plan = solve_plan(config, plant)
+    files = {"plan": _save_arrays(out / "plan.npz", t=plan.t, xs=plan.xs, us=plan.us,
+                                  tip=plan.tip, target=plan.target).name}
+    say(f"plan: {plan.iterations} iterations, {1e3 * plan.iteration_s:.1f} ms each; replaying")
+    replay, replay_error = replay_open_loop(config, plan, plant, config.sim_dt)
+    _, replay_error_knot = replay_open_loop(config, plan, plant, config.dt)
+    files["replay"] = replay.save(out / "plan_replay.npz").name
+    summary: dict[str, Any] = {
+        "config": {k: v for k, v in asdict(config).items() if k != "notes"},
+        "quick": quick,
+        "model": config.model,
+        "dt_s": config.dt,
+        "plan": _plan_summary(config, plan),
+        "replay": {
+            "sim_dt_s": config.sim_dt,
+            "tip_error_max_m": float(replay_error.max()),
+            "tip_error_final_m": float(replay_error[-1]),
+            "knot_step_tip_error_max_m": float(replay_error_knot.max()),
+        },
+    }
+    runs: list[MPCRun] = []
+    if mpc:
+        for plant_current in (True, False):
+            say(f"MPC at {config.mpc_rate:g} Hz, plant {'with' if plant_current else 'without'}"
+                " the current")
+            run = run_mpc(config, plan, plant_current=plant_current)
+            runs.append(run)
+            key = "mpc_current" if plant_current else "mpc_still"
+            files[key] = run.trajectory.save(out / f"{key}.npz").name
+            summary[key] = _mpc_summary(run, config)
+    files["plan_plot"] = plan_report.plot_plan(plan, replay_error, config,
+                                               out / "plan.png").name
+    if runs:
+        files["mpc_plot"] = plan_report.plot_mpc(runs, config, out / "mpc.png").name
+    if html:
+        from uvms_pin.viz import export_html
+
+        files["html"] = export_html(plant, replay, out / "plan.html",
+                                    title="uvms plan: planned reach (open-loop replay)").name
+    summary["wall_s"] = time.perf_counter() - wall
+    summary["files"] = {**files, "summary": "summary.json", "report": "report.md"}
+    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    plan_report.write_report(out)
+    return summary

@@ -1,0 +1,232 @@
+"""One trial replayed (joints prescribed, vehicle floating), and every trial of a run.
+
+:func:`simulate_trial` and :func:`attitude_errors` for one trial; :func:`run_replay`
+runs every trial through :func:`uvms_pin.sweep.run_sweep`.
+"""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Sequence
+from contextlib import nullcontext
+from dataclasses import asdict
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uvms_pin.data.mapping import TrialDataWarning
+from uvms_pin.studies.replay.config import ReplayConfig, ReplayError
+from uvms_pin.studies.replay.report import plot_trial, write_report, write_summary, write_trial_csv
+from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
+
+__all__ = ["load_model", "simulate_trial", "attitude_errors", "run_case", "run_replay"]
+
+
+@lru_cache(maxsize=4)
+def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
+               xacro_args: tuple[tuple[str, str], ...] = (), trust_xacro: bool = False) -> Any:
+    """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
+    from uvms_pin.description.bundled import resolve_model
+    from uvms_pin.system import UVMS
+
+    return UVMS.from_urdf(resolve_model(model), package_paths=dict(package_paths),
+                          xacro_args=dict(xacro_args), trust_xacro=trust_xacro)
+
+
+def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
+    from uvms_pin.description.bluerov2_alpha5 import HINSDALE_JOINT_MAP
+
+    if mapping.joint_map is not None:
+        return dict(mapping.joint_map)
+    if set(uvms.joint_names) <= set(HINSDALE_JOINT_MAP):
+        return HINSDALE_JOINT_MAP
+    raise ReplayError(f"no column-to-joint map for the joints {list(uvms.joint_names)}: give "
+                      "one in the TOML mapping file ([joints.map])")
+
+
+def _mean_quaternion(quat: np.ndarray) -> np.ndarray:
+    """Average of nearby unit quaternions (x, y, z, w): sign-aligned mean, normalized."""
+    signs = np.sign(quat @ quat[0])
+    mean = (quat * signs[:, None]).mean(axis=0)
+    return mean / np.linalg.norm(mean)
+
+
+def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
+    """Simulate ``trial`` on ``config.model``; return (trajectory, motion).
+
+    Raises:
+        ReplayError: when the IMU does not cover the start of the joint data.
+    """
+    from uvms_pin.sim import SampledJointMotion, simulate
+
+    uvms = load_model(config.model, config.package_paths, config.xacro_args,
+                      config.trust_xacro)
+    from uvms_pin.data import get_mapping
+
+    mapping = get_mapping(config.mapping)
+    motion = SampledJointMotion.from_columns(
+        trial.joint_times, trial.joint_columns, _joint_map(uvms, mapping), uvms.joint_names,
+        cutoff_hz=config.cutoff_hz)
+    t0 = max(motion.start, float(trial.imu_times[0]))
+    rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
+    if not rest.any():
+        raise ReplayError(f"trial {trial.name}: no IMU sample in the rest window "
+                          f"[{t0:.3g}, {t0 + config.rest_window:.3g}] s")
+    q0 = uvms.neutral()
+    q0[3:7] = _mean_quaternion(trial.imu_quat_xyzw[rest])
+    # the motion's clock starts at t0: shift its breaks so that simulation time 0 = t0
+    motion = SampledJointMotion.from_columns(
+        trial.joint_times - t0, trial.joint_columns, _joint_map(uvms, mapping),
+        uvms.joint_names, cutoff_hz=config.cutoff_hz)
+    q0[7:] = motion.positions(0.0)
+    duration = motion.end
+    start = time.perf_counter()
+    trajectory = simulate(uvms, q0, None, duration, motion=motion, dt=config.dt,
+                          output_dt=config.output_dt,
+                          notes={"trial": trial.name, "t0": t0})
+    trajectory.meta["notes"]["simulate_wall_s"] = time.perf_counter() - start
+    return trajectory, motion
+
+
+def _rmse(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
+def attitude_errors(t_sim: np.ndarray, roll_sim: np.ndarray, pitch_sim: np.ndarray,
+                    t_meas: np.ndarray, roll_meas: np.ndarray, pitch_meas: np.ndarray,
+                    window: tuple[float, float], shift: float) -> dict[str, float]:
+    """Roll and pitch RMSE [deg] of a simulation against a measurement over ``window``.
+
+    Args:
+        t_sim: Simulation times on the trial clock [s], shape (N,).
+        roll_sim: Simulated roll [deg], shape (N,).
+        pitch_sim: Simulated pitch [deg], shape (N,).
+        t_meas: Measurement times [s], shape (M,).
+        roll_meas: Measured roll [deg], shape (M,).
+        pitch_meas: Measured pitch [deg], shape (M,).
+        window: (start, end) on the trial clock [s].
+        shift: The measurement's clock runs ``shift`` seconds behind [s]: the sample
+            at ``t_meas`` is compared with the simulation at ``t_meas - shift``.
+
+    Returns:
+        ``{"roll_rmse_deg", "pitch_rmse_deg", "samples"}``.
+
+    Raises:
+        ReplayError: when no measurement falls in the window.
+    """
+    t = t_meas - shift
+    inside = (t >= max(window[0], t_sim[0])) & (t <= min(window[1], t_sim[-1]))
+    if inside.sum() < 2:
+        raise ReplayError(f"fewer than 2 measurements in the window {window} s")
+    r = np.interp(t[inside], t_sim, roll_sim)
+    p = np.interp(t[inside], t_sim, pitch_sim)
+    return {"roll_rmse_deg": _rmse(r, roll_meas[inside]),
+            "pitch_rmse_deg": _rmse(p, pitch_meas[inside]), "samples": int(inside.sum())}
+
+
+def _best_shift(t_sim: np.ndarray, roll_sim: np.ndarray, pitch_sim: np.ndarray, trial: Any,
+                window: tuple[float, float]) -> float:
+    """The IMU shift in [-1, 1] s (0.01 s grid) with the smallest pitch RMSE."""
+    roll, pitch = trial.imu_roll_pitch_deg
+    shifts = np.round(np.arange(-1.0, 1.0 + 1e-9, 0.01), 2)
+    costs = [attitude_errors(t_sim, roll_sim, pitch_sim, trial.imu_times, roll, pitch, window,
+                             s)["pitch_rmse_deg"] for s in shifts]
+    return float(shifts[int(np.argmin(costs))])
+
+
+def run_case(case: Case) -> CaseResult:
+    """One trial (the sweep's case function; module level so that it pickles)."""
+    from uvms_pin.data import read_trial
+    from uvms_pin.trim import equilibrium
+
+    params = case.params
+    config = ReplayConfig(**{**params["config"],
+                             "window": tuple(params["config"]["window"])
+                             if params["config"]["window"] is not None else None})
+    start = time.perf_counter()
+    with warnings.catch_warnings():  # run_replay read the trial first and showed them
+        warnings.simplefilter("ignore", TrialDataWarning)
+        trial = read_trial(params["prefix"], config.mapping)
+    trajectory, motion = simulate_trial(trial, config)
+    wall = time.perf_counter() - start
+    t0 = float(trajectory.meta["notes"]["t0"])
+    t_sim = trajectory.t + t0
+    euler = np.degrees(trajectory.euler_zyx)
+    window = config.window or (t0, t0 + motion.end)
+    shift = (_best_shift(t_sim, euler[:, 0], euler[:, 1], trial, window)
+             if config.time_shift == "auto" else float(config.time_shift))
+    roll, pitch = trial.imu_roll_pitch_deg
+    summary: dict[str, Any] = {"trial": trial.name, "window": list(window),
+                               "time_shift": shift, "case_wall_s": wall,
+                               "wall_time_s": trajectory.meta["notes"]["simulate_wall_s"],
+                               "simulated_s": float(trajectory.duration),
+                               "dropped": trial.dropped}
+    summary.update(attitude_errors(t_sim, euler[:, 0], euler[:, 1], trial.imu_times, roll,
+                                   pitch, window, shift))
+    mocap = trial.mocap_roll_pitch_deg
+    if mocap is not None:
+        err = attitude_errors(t_sim, euler[:, 0], euler[:, 1], trial.mocap_times, *mocap,
+                              window, shift)
+        summary.update({"mocap_roll_rmse_deg": err["roll_rmse_deg"],
+                        "mocap_pitch_rmse_deg": err["pitch_rmse_deg"]})
+    uvms = load_model(config.model, config.package_paths, config.xacro_args,
+                      config.trust_xacro)
+    eq = equilibrium(uvms, trajectory.q[0, 7:])
+    rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
+    summary.update({
+        "rest_roll_deg": float(np.mean(roll[rest])), "rest_pitch_deg": float(np.mean(pitch[rest])),
+        "equilibrium_roll_deg": eq.roll_deg, "equilibrium_pitch_deg": eq.pitch_deg,
+        "net_force_N": eq.net_force, "depth_drift_m_s": eq.depth_drift,
+    })
+    return CaseResult(summary=summary, trajectory=trajectory)
+
+
+def _case_key(prefix: str) -> str:
+    return "".join(c if c.isascii() and (c.isalnum() or c in "_.+-") else "_"
+                   for c in Path(prefix).name)
+
+
+def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
+               workers: int | None = None, dask: str | None = None,
+               progress: bool = True) -> dict[str, dict[str, Any]]:
+    """Replay every trial (resuming from ``out/cases``), write the files; return summaries.
+
+    Every trial is read here first (its warnings shown once, a bad file refused before
+    any simulation starts), then simulated in the workers.
+
+    Raises:
+        TrialDataError: for a trial that cannot be read (the file, row and column named).
+    """
+    from uvms_pin.data import read_trial
+    from uvms_pin.sweep import load_case
+
+    read = [read_trial(prefix, config.mapping) for prefix in prefixes]
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    params_config = asdict(config)
+    cases = [Case(_case_key(p), {"prefix": str(Path(p).resolve()), "config": params_config})
+             for p in prefixes]
+    context = dask_executor(dask) if dask else nullcontext(default_executor(workers))
+    with context as executor:
+        try:
+            summaries = run_sweep(cases, run_case, out / "cases", executor=executor,
+                                  progress=progress, desc="replay")
+        finally:
+            if not dask:
+                executor.shutdown(wait=True, cancel_futures=True)
+    from uvms_pin.sim import Trajectory
+
+    trials: dict[str, dict[str, Any]] = {}
+    for case, trial in zip(cases, read):
+        summary = summaries[case.key]
+        trajectory = Trajectory.load(out / "cases" / f"{case.key}.npz")
+        plot_trial(trial, trajectory, summary, out / f"{trial.name}.png")
+        write_trial_csv(trial, trajectory, summary, out / f"{trial.name}.csv")
+        trials[trial.name] = summary
+        assert load_case(out / "cases", case) is not None
+    write_summary(trials, config, out, time.perf_counter() - start)
+    write_report(out / "summary.json")
+    return trials
