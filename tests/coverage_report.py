@@ -21,7 +21,7 @@ from pathlib import Path
 import coverage
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("hydrodynamics", "uvms_pin", "sims", "benchmarks")
+PACKAGES = ("hydrodynamics", "uvms_pin", "sims")
 CORE: set[str] = set()  # files listed apart (none since the numba kernel left, issue 13)
 
 

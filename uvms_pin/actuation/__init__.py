@@ -15,7 +15,7 @@ stroke and, by virtual work, the joint torque to the cylinder's force
 :data:`PAPER_ACTUATION` holds the chosen geometry (docs/actuation.md);
 :func:`requirements_from_trajectory` and :func:`static_payload_torques` with
 :func:`requirements_for_static_load` give forces, strokes, rates, pressures and
-hydraulic power; ``uvms actuation`` (:func:`add_actuation_command`) reports them.
+hydraulic power; ``uvms actuation`` (:mod:`uvms_pin.cli.actuation`) reports them.
 """
 
 from uvms_pin.actuation.claw import ClawDrive

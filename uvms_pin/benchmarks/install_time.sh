@@ -11,7 +11,7 @@
 # interpreter (default: python3). Run it on a quiet machine: the load average is printed.
 set -euo pipefail
 
-repo="$(cd "${1:-$(dirname "$0")/..}" && pwd)"
+repo="$(cd "${1:-$(dirname "$0")/../..}" && pwd)"
 python="${PYTHON:-python3}"
 work="$(mktemp -d -t uvms-install.XXXXXX)"
 trap 'rm -rf "$work"' EXIT

@@ -13,7 +13,7 @@ entry where it occurred.
 This is the one module of :mod:`uvms_pin.kane` that uses the Pinocchio path (it
 compares both); it imports it, and the Kane system, inside :func:`run_check`, so
 that importing the package stays free of Pinocchio and registering the command
-(:func:`add_check_command`) costs next to nothing. The package's ``__init__`` does
+(:mod:`uvms_pin.cli.check`) costs next to nothing. The package's ``__init__`` does
 not import this module.
 """
 

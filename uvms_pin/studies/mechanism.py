@@ -318,10 +318,10 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
     from uvms_pin.errors import UVMSError
     from uvms_pin.studies.volume_ratio import (
         StudyConfig,
-        _evaluate,
         build_case_model,
         search_critical_ratio,
     )
+    from uvms_pin.studies.volume_ratio.cases import evaluate_ratios
     from uvms_pin.sweep import InlineExecutor
 
     rows = []
@@ -329,14 +329,14 @@ def capsize_table(bgs: tuple[float, ...] = (0.0, 0.0005, 0.001, 0.002),
         where = Path(folder) if folder is not None else Path(tmp)
         for bg in bgs:
             cfg = StudyConfig(**{**config, "bg": bg})
-            known = _evaluate(cfg, [cfg.nominal_ratio], where, InlineExecutor(), False, "bg")
+            known = evaluate_ratios(cfg, [cfg.nominal_ratio], where, InlineExecutor(), False, "bg")
             search = search_critical_ratio(cfg, known, where, InlineExecutor(),
                                            progress=False)
             if search.upper is None:
                 raise UVMSError(f"BG = {bg:g} m: no capsize up to a ratio of "
                                 f"{cfg.max_ratio:g}")
             ends = [search.upper] + ([] if search.lower is None else [search.lower])
-            summary = _evaluate(cfg, ends, where, InlineExecutor(), False, "bg")
+            summary = evaluate_ratios(cfg, ends, where, InlineExecutor(), False, "bg")
             capsize_time = summary[search.upper].get("capsize_time")
             below = (None if search.lower is None
                      else summary[search.lower].get("max_tilt_deg"))
@@ -392,7 +392,8 @@ def tilt_scan(bg: float, ratios: tuple[float, ...] = SCAN_RATIOS,
         One row per ratio: ``ratio`` [fraction], ``capsized``, ``capsize_time`` [s] (None
         if upright), ``max_tilt_deg`` [deg].
     """
-    from uvms_pin.studies.volume_ratio import StudyConfig, run_case
+    from uvms_pin.studies.volume_ratio import StudyConfig
+    from uvms_pin.studies.volume_ratio.cases import run_case
 
     cfg = StudyConfig(**{**config, "bg": bg})
     rows = []

@@ -250,7 +250,7 @@ def write_sensitivity_outputs(result: SensitivityResult, out: Path,
     """
     from uvms_pin.studies.mechanism import moment_budget
     from uvms_pin.studies.sensitivity.plots import plot_all
-    from uvms_pin.studies.volume_ratio import _evaluate
+    from uvms_pin.studies.volume_ratio.cases import evaluate_ratios
 
     out = Path(out)
     files = {p.stem: p.name for p in write_sensitivity_csv(result, out)}
@@ -259,7 +259,7 @@ def write_sensitivity_outputs(result: SensitivityResult, out: Path,
     if small:
         point = small[0]
         config = PARAMETERS["bg"].apply(result.nominal, point.value)
-        summary = _evaluate(config, [point.upper], out / "cases", executor, False, "bg")
+        summary = evaluate_ratios(config, [point.upper], out / "cases", executor, False, "bg")
         budget = moment_budget(out / "cases" / f"{config.case(point.upper).key}.npz",
                                bg=point.value, ratio=point.upper,
                                capsize_time=summary[point.upper].get("capsize_time"))

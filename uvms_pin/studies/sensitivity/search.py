@@ -113,10 +113,10 @@ def critical_bracket(config: StudyConfig, parameter: str, value: float, folder: 
         The point; a search that cannot run (e.g. an arm too heavy to trim) gives an
         open bracket with the one-line reason in ``note``.
     """
-    from uvms_pin.studies.volume_ratio import _evaluate
+    from uvms_pin.studies.volume_ratio.cases import evaluate_ratios
 
     try:
-        known = _evaluate(config, list(start) or [config.nominal_ratio], folder, executor,
+        known = evaluate_ratios(config, list(start) or [config.nominal_ratio], folder, executor,
                           False, parameter)
         search = search_critical_ratio(config, known, folder, executor, progress=False)
     except UVMSError as exc:
