@@ -72,7 +72,8 @@ def test_profile_script_prints_the_top_entries(tmp_path):
     env = dict(os.environ, UVMS_PROFILE_DIR=str(tmp_path), PYTHON=sys.executable,
                UVMS_PROFILE_RATE="50", UVMS_PROFILE_WORKLOADS="simulate",
                PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    done = subprocess.run(["bash", str(ROOT / "uvms_pin" / "benchmarks" / "profile.sh"), "0.3"], env=env,
+    script = ROOT / "uvms_pin" / "benchmarks" / "profile.sh"
+    done = subprocess.run(["bash", str(script), "0.3"], env=env,
                           capture_output=True, text=True, timeout=300, cwd=tmp_path)
     if done.returncode != 0 and "ptrace" in done.stderr.lower():
         pytest.skip(f"py-spy may not trace here: {done.stderr.strip()[-200:]}")
