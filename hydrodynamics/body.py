@@ -197,6 +197,71 @@ class HydroOverride:
         )
 
 
+
+
+def _volume_and_center(shapes: tuple[PlacedShape, ...], override: HydroOverride
+                       ) -> tuple[float, NDArray[np.float64]]:
+    """The displaced volume [m^3] and center of buoyancy in L [m] of a link.
+
+    The override's values, else the shapes' sum and volume-weighted centroid; then the
+    volumes of the lumped loads add at their points.
+    """
+    volumes = np.array([s.shape.volume for s in shapes])
+    shape_volume = float(volumes.sum())
+    volume = override.volume if override.volume is not None else shape_volume
+    if override.center_of_buoyancy is not None:
+        cob = np.array(override.center_of_buoyancy, dtype=np.float64)
+    elif shapes:
+        centroids = np.array([s.center_of_buoyancy_L for s in shapes])
+        cob = volumes @ centroids / shape_volume
+    else:
+        cob = np.zeros(3)
+    return _add_lumped_volumes(volume, cob, override.lumped)
+
+
+def _drag_parts(shapes: tuple[PlacedShape, ...], override: HydroOverride, rho: float,
+                drag_order: int, cuboid_method: str, exact_lines: bool
+                ) -> tuple[tuple[float, ...], StripSet, SegmentSet]:
+    """``(C_D per strip shape, strips, closed-form segments)`` of a link's shapes.
+
+    A link whose override gives a damping law gets no strips unless the override also
+    gives a drag coefficient; boxes of the two-axis scheme get closed-form lines
+    (eq. 40.5-40.7) when ``exact_lines``, the other shapes Gauss-Legendre strips.
+    """
+    strip_shapes = shapes
+    if override.has_damping_law and override.drag_coefficient is None:
+        strip_shapes = ()
+    cds = tuple(
+        override.drag_coefficient
+        if override.drag_coefficient is not None
+        else s.shape.default_drag_coefficient
+        for s in strip_shapes
+    )
+    exact = [exact_lines and cuboid_method == "two_axis" and isinstance(s.shape, Cuboid)
+             for s in strip_shapes]
+    strips = StripSet.concatenate(
+        [
+            shape_strips(
+                s.shape,
+                s.R_LS,
+                s.p_LS,
+                rho=rho,
+                drag_coefficient=cd,
+                order=drag_order,
+                cuboid_method=cuboid_method,
+            )
+            for s, cd, closed in zip(strip_shapes, cds, exact) if not closed
+        ]
+    )
+    segments = SegmentSet.concatenate(
+        [
+            cuboid_segments(s.shape, 0.5 * rho * cd, s.R_LS, s.p_LS)
+            for s, cd, closed in zip(strip_shapes, cds, exact) if closed
+        ]
+    )
+    return cds, strips, segments
+
+
 @dataclass(frozen=True)
 class HydroBody:
     """Hydrodynamic description of one link, everything in its link frame L.
@@ -309,52 +374,13 @@ class HydroBody:
                     "<hydrodynamics> element with <volume>"
                 )
             shapes = tuple(shapes)
-            volumes = np.array([s.shape.volume for s in shapes])
-            shape_volume = float(volumes.sum())
-            volume = override.volume if override.volume is not None else shape_volume
-            if override.center_of_buoyancy is not None:
-                cob = np.array(override.center_of_buoyancy, dtype=np.float64)
-            elif shapes:
-                centroids = np.array([s.center_of_buoyancy_L for s in shapes])
-                cob = volumes @ centroids / shape_volume
-            else:
-                cob = np.zeros(3)
-            volume, cob = _add_lumped_volumes(volume, cob, override.lumped)
+            volume, cob = _volume_and_center(shapes, override)
             if override.added_mass is not None:
                 added = np.array(override.added_mass, dtype=np.float64)
             else:
                 added = sum((s.added_mass_L(rho) for s in shapes), np.zeros((6, 6)))
-            strip_shapes = shapes
-            if override.has_damping_law and override.drag_coefficient is None:
-                strip_shapes = ()
-            cds = tuple(
-                override.drag_coefficient
-                if override.drag_coefficient is not None
-                else s.shape.default_drag_coefficient
-                for s in strip_shapes
-            )
-            exact = [exact_lines and cuboid_method == "two_axis" and isinstance(s.shape, Cuboid)
-                     for s in strip_shapes]
-            strips = StripSet.concatenate(
-                [
-                    shape_strips(
-                        s.shape,
-                        s.R_LS,
-                        s.p_LS,
-                        rho=rho,
-                        drag_coefficient=cd,
-                        order=drag_order,
-                        cuboid_method=cuboid_method,
-                    )
-                    for s, cd, closed in zip(strip_shapes, cds, exact) if not closed
-                ]
-            )
-            segments = SegmentSet.concatenate(
-                [
-                    cuboid_segments(s.shape, 0.5 * rho * cd, s.R_LS, s.p_LS)
-                    for s, cd, closed in zip(strip_shapes, cds, exact) if closed
-                ]
-            )
+            cds, strips, segments = _drag_parts(shapes, override, rho, drag_order,
+                                                cuboid_method, exact_lines)
         except HydrodynamicsError as exc:
             raise HydrodynamicsError(where + str(exc)) from exc
         cob.setflags(write=False)

@@ -248,6 +248,15 @@ def _compare_state(pin_uvms: UVMS, kane: KaneUVMS, state: CheckState,
     return out
 
 
+def _check_arguments(n_states: object, tolerance: object) -> None:
+    """Refuse a state count below 1 and a negative or non-finite tolerance (CheckError)."""
+    if isinstance(n_states, bool) or not isinstance(n_states, int) or n_states < 1:
+        raise CheckError(f"the number of states must be an integer >= 1, got {n_states!r}")
+    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance)
+            and tolerance >= 0.0):
+        raise CheckError(f"the tolerance must be a finite number >= 0, got {tolerance!r}")
+
+
 def run_check(
     path: str | Path | None = None,
     n_states: int = 50,
@@ -295,11 +304,7 @@ def run_check(
     from uvms_pin.kane.system import KaneUVMS
     from uvms_pin.system import UVMS  # the Pinocchio path, imported only here
 
-    if isinstance(n_states, bool) or not isinstance(n_states, int) or n_states < 1:
-        raise CheckError(f"the number of states must be an integer >= 1, got {n_states!r}")
-    if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance)
-            and tolerance >= 0.0):
-        raise CheckError(f"the tolerance must be a finite number >= 0, got {tolerance!r}")
+    _check_arguments(n_states, tolerance)
     hydro = HydroOptions() if hydro is None else hydro
     locked = () if keep_claw else None
     files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
