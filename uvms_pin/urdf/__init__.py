@@ -1,14 +1,12 @@
 """Reading URDF files safely and validating them (no Pinocchio here)."""
 
 from uvms_pin.urdf.description import (
-    DEFAULT_LOCKED_JOINTS,
     SUPPORTED_JOINT_TYPES,
     CollisionSpec,
     JointSpec,
     LinkSpec,
     URDFDescription,
     parse_description,
-    resolve_locked_joints,
     rpy_to_matrix,
 )
 from uvms_pin.urdf.hydro_element import parse_hydro_override
@@ -18,6 +16,7 @@ from uvms_pin.urdf.hydro_sources import (
     LinkHydroParameters,
     read_hydro_parameters,
 )
+from uvms_pin.urdf.locking import DEFAULT_LOCKED_JOINTS, resolve_locked_joints
 from uvms_pin.urdf.meshes import (
     MESH_VOLUME_METHODS,
     installed_package_roots,

@@ -1,0 +1,98 @@
+"""Which joints are locked, and where: :func:`resolve_locked_joints`.
+
+A locked joint becomes fixed at its lock position (Pinocchio's reduced model on the
+Pinocchio path, a fixed joint on the Kane path): the claw of the bundled model by
+default (:data:`DEFAULT_LOCKED_JOINTS`), every ``<mimic>`` joint with its leader (the
+dynamics cannot keep the coupling), and whatever the user names.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+from uvms_pin.errors import URDFStructureError
+from uvms_pin.urdf.description import URDFDescription
+
+__all__ = ["DEFAULT_LOCKED_JOINTS", "resolve_locked_joints"]
+
+DEFAULT_LOCKED_JOINTS: tuple[str, ...] = ("claw",)
+"""Joints locked when ``locked_joints`` is None and the URDF has them: the bundled
+model's claw (the paper's dynamics has 10 DOF, eq. 40.1)."""
+
+
+def resolve_locked_joints(
+    description: URDFDescription,
+    locked_joints: Sequence[str] | None,
+    lock_positions: Mapping[str, float] | None,
+) -> dict[str, float]:
+    """The joints to lock and their positions, checked.
+
+    Args:
+        description: The validated URDF.
+        locked_joints: Joint names; None locks :data:`DEFAULT_LOCKED_JOINTS` where the
+            URDF has them and every ``<mimic>`` joint with its leader (the leader at 0
+            clipped into its limits, the mimic joint where the coupling puts it);
+            ``()`` keeps every joint (and refuses mimic joints).
+        lock_positions: Position of each locked joint [rad or m]; default 0 clipped
+            into the joint's limits.
+
+    Returns:
+        Joint name -> lock position, in the order given.
+
+    Raises:
+        URDFStructureError: for an unknown or fixed joint, a position outside the
+            limits, or a position given for a joint that is not locked.
+    """
+    label = description.source.label
+    mimics = {n: j.mimic for n, j in description.joints.items() if j.mimic is not None}
+    for name, (leader, _, _) in mimics.items():
+        if leader not in description.joints or description.joints[leader].type == "fixed":
+            raise URDFStructureError(f"<mimic joint='{leader}'>: no movable joint of that name",
+                                     path=label, element=f"joint '{name}'")
+    default = locked_joints is None
+    if locked_joints is None:
+        locked_joints = tuple(j for j in DEFAULT_LOCKED_JOINTS if j in description.joints)
+        # mimic joints and their leaders: the coupling is kept by holding both
+        for name, (leader, _, _) in mimics.items():
+            locked_joints += tuple(j for j in (leader, name) if j not in locked_joints)
+    positions = dict(lock_positions or {})
+    unknown = set(positions) - set(locked_joints)
+    if unknown:
+        raise URDFStructureError(
+            f"lock positions given for joints not locked: {sorted(unknown)}", path=label
+        )
+    locked: dict[str, float] = {}
+    for name in locked_joints:
+        spec = description.joints.get(name)
+        if spec is None or spec.type == "fixed":
+            raise URDFStructureError(
+                "cannot lock it: no movable joint of that name in the model",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        value = float(positions.get(name, min(max(0.0, spec.lower), spec.upper)))
+        if not (math.isfinite(value) and spec.lower <= value <= spec.upper):
+            raise URDFStructureError(
+                f"lock position {value!r} is outside the limits [{spec.lower}, {spec.upper}]",
+                path=label,
+                element=f"joint '{name}'",
+            )
+        locked[name] = value
+    for name, (leader, multiplier, offset) in mimics.items():
+        if name not in locked or leader not in locked:
+            raise URDFStructureError(
+                f"it mimics joint '{leader}' (<mimic>), a coupling the dynamics cannot keep: "
+                f"lock both ({'the default' if default else 'add them to locked_joints'}; "
+                "locked_joints=None locks every mimic joint with its leader)",
+                path=label, element=f"joint '{name}'")
+        if default and name not in positions:
+            value = multiplier * locked[leader] + offset
+            spec = description.joints[name]
+            if not spec.lower <= value <= spec.upper:
+                raise URDFStructureError(
+                    f"its mimic position {value!r} (from '{leader}' at {locked[leader]!r}) is "
+                    f"outside the limits [{spec.lower}, {spec.upper}]; give lock_positions",
+                    path=label, element=f"joint '{name}'")
+            locked[name] = value
+    return locked
