@@ -6,8 +6,9 @@ import pytest
 from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
 from uvms_pin.sim import QuinticWaypoints, simulate
 from uvms_pin.sim import simulate as simulate_module
+from uvms_pin.sim.drive import Drive
 
-SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
+COMPILED = __import__("importlib").import_module("uvms_pin.sim.loops.compiled")
 V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
 THRUST = np.array([40.0, -10.0, 25.0, 3.0, -2.0, 1.0])
 MOTION = QuinticWaypoints.back_and_forth([0.6, 0.5, -0.4, 0.8], start=0.05, move_time=0.25)
@@ -19,7 +20,7 @@ def uvms():
 
 
 def _python_loop(monkeypatch):
-    monkeypatch.setattr(SIM._Run, "compiled_plan", lambda self: None)
+    monkeypatch.setattr(Drive, "compiled_plan", lambda self: None)
 
 
 @pytest.mark.parametrize("drive", [
@@ -41,8 +42,8 @@ def test_compiled_and_python_loops_agree(uvms, monkeypatch, drive):
 
 def test_which_runs_are_compiled(uvms):
     def run(**kwargs):
-        return SIM._Run(uvms, kwargs.get("controller"), kwargs.get("thrust"),
-                        kwargs.get("motion"), 1e3)
+        return Drive(uvms, kwargs.get("controller"), kwargs.get("thrust"),
+                     kwargs.get("motion"), 1e3)
 
     assert run().compiled_plan() is not None
     assert run(thrust=THRUST).compiled_plan() is not None
@@ -75,9 +76,9 @@ def test_divergence_in_the_compiled_loop_reports_like_the_python_loop(monkeypatc
 
 
 def test_long_runs_return_to_python_in_chunks(uvms, monkeypatch):
-    monkeypatch.setattr(SIM, "_CHUNK", 7)
+    monkeypatch.setattr(COMPILED, "CHUNK", 7)
     chunked = simulate(uvms, uvms.neutral(), V0, 0.3, dt=0.005, output_dt=0.3, thrust=THRUST)
-    monkeypatch.setattr(SIM, "_CHUNK", 2000)
+    monkeypatch.setattr(COMPILED, "CHUNK", 2000)
     whole = simulate(uvms, uvms.neutral(), V0, 0.3, dt=0.005, output_dt=0.3, thrust=THRUST)
     np.testing.assert_array_equal(chunked.q, whole.q)
     assert simulate_module is simulate

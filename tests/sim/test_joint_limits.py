@@ -5,6 +5,7 @@ import pytest
 
 from uvms_pin import UVMS, HydroOptions, native
 from uvms_pin.sim import JointLimitError, Simulator, Trajectory, simulate
+from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.joint_limits import limit_arrays, stop_at_limits
 from uvms_pin.sim.simulate import trajectory_meta
 
@@ -96,8 +97,7 @@ def test_compiled_loop_and_python_steps_agree_through_stops(monkeypatch):
     v0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
     kwargs = {"dt": 0.004, "output_dt": 0.04, "joint_limits": "stop"}
     compiled_run = simulate(uvms, uvms.neutral(), v0, 1.2, **kwargs)
-    sim_module = __import__("importlib").import_module("uvms_pin.sim.simulate")
-    monkeypatch.setattr(sim_module._Run, "compiled_plan", lambda self: None)
+    monkeypatch.setattr(Drive, "compiled_plan", lambda self: None)
     python_run = simulate(uvms, uvms.neutral(), v0, 1.2, **kwargs)
     assert compiled_run.joint_limit_events  # the run did hit limits
     assert compiled_run.joint_limit_events == python_run.joint_limit_events

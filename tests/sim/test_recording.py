@@ -1,8 +1,8 @@
 """The array recording of simulate equals the per-sample record it replaced, field by field.
 
 The old way (kept here as the specification): the compiled loop stopped at every sample
-instant and ``_Run.sample`` (``record``) computed the sample by single calls
-(``forward_dynamics`` / ``prescribed_joint_dynamics``, ``hydro_generalized_forces``,
+instant and ``Drive.sample`` (``record``, ``uvms_pin/sim/drive.py``) computed the sample by
+single calls (``forward_dynamics`` / ``prescribed_joint_dynamics``, ``hydro_generalized_forces``,
 ``kinetic_energy``, ``potential_energy``). The new way keeps the states of the sample
 instants in the compiled loop and computes their quantities in one compiled batch
 (``uvms_pin/sim/recording.py``, ``native/src/record.hpp``).
@@ -18,11 +18,12 @@ from uvms_pin.description.bundled import resolve_model
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import StateError
 from uvms_pin.sim import QuinticWaypoints, SampledJointMotion, Trajectory, simulate
+from uvms_pin.sim.drive import Drive
+from uvms_pin.sim.loops.limits import StepLimits
 from uvms_pin.sim.recording import SampleRecorder
 
 from helpers import random_state
 
-SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
 CURRENT = Fluid(current=(0.4, -0.2, 0.1))
 RELATIVE = 1e-12
 
@@ -52,11 +53,11 @@ def _v0(uvms):
 def _old_way(uvms, q0, v0, duration, *, dt, output_dt, thrust=None, motion=None,
              joint_torques=None, joint_limits="ignore", max_speed=1e3):
     """simulate's compiled path before the array recording: one record per sample."""
-    run = SIM._Run(uvms, None, thrust, motion, max_speed, joint_torques)
+    run = Drive(uvms, None, thrust, motion, max_speed, joint_torques)
     every = max(1, round(output_dt / dt))
     n_steps = max(1, math.ceil(duration / dt - 1e-9))
     h = duration / n_steps
-    limits = SIM._Limits(uvms, joint_limits, h)
+    limits = StepLimits(uvms, joint_limits, h)
     plan = run.compiled_plan()
     assert plan is not None
     q = uvms.check_configuration(q0)
@@ -167,10 +168,10 @@ def test_a_joint_limit_error_keeps_the_samples_before_it(uvms):
 
 
 def test_the_compiled_path_makes_no_single_call_record(uvms, monkeypatch):
-    """The samples of a compiled run come from the batch, not from _Run.sample."""
+    """The samples of a compiled run come from the batch, not from Drive.sample."""
     calls = []
-    sample = SIM._Run.sample
-    monkeypatch.setattr(SIM._Run, "sample", lambda self, t, q, v: calls.append(t) or
+    sample = Drive.sample
+    monkeypatch.setattr(Drive, "sample", lambda self, t, q, v: calls.append(t) or
                         sample(self, t, q, v))
     simulate(uvms, uvms.neutral(), _v0(uvms), 0.2, dt=0.005, motion=_motion(uvms))
     assert calls == []
@@ -232,7 +233,7 @@ def test_refused_rows_go_through_the_single_calls(uvms):
     q_off[3:7] *= 1.0 + 1e-10
     Q = np.array([q, q_off])
     V = np.array([v, v])
-    run = SIM._Run(uvms, None, None, None, 1e3)
+    run = Drive(uvms, None, None, None, 1e3)
     used = []
     recorder = SampleRecorder(uvms, lambda t, q, v, tau: used.append(t) or run.sample(t, q, v))
     recorder.add(np.array([0.0, 0.5]), Q, V, np.zeros((2, uvms.nv)))
@@ -249,7 +250,7 @@ def test_a_failing_row_raises_and_keeps_the_rows_before_it(uvms):
     Q = np.array([random_state(uvms, rng)[0] for _ in range(3)])
     V = np.zeros((3, uvms.nv))
     V[2, 0] = 1e200  # drag of this speed overflows
-    run = SIM._Run(uvms, None, None, None, math.inf)
+    run = Drive(uvms, None, None, None, math.inf)
     recorder = SampleRecorder(uvms, lambda t, q, v, tau: run.sample(t, q, v))
     with pytest.raises(StateError, match="too large"):
         recorder.add(np.array([0.0, 0.1, 0.2]), Q, V, np.zeros((3, uvms.nv)))

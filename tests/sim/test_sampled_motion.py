@@ -5,9 +5,8 @@ import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.sim import MotionError, SampledJointMotion, simulate
+from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.sampled_motion import smoothing_parameter
-
-SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
 
 
 def _samples(rng, n=400, rate=54.0, noise=0.0):
@@ -97,13 +96,13 @@ def test_compiled_loop_runs_a_sampled_motion_like_the_python_loop(monkeypatch, r
     t, y = _samples(rng, n=60, noise=0.002)
     motion = SampledJointMotion(t - t[0] + 0.02, y)
     plan_used = []
-    original = SIM._Run.compiled_plan
-    monkeypatch.setattr(SIM._Run, "compiled_plan",
+    original = Drive.compiled_plan
+    monkeypatch.setattr(Drive, "compiled_plan",
                         lambda self: plan_used.append(original(self)) or plan_used[-1])
     q0 = uvms.neutral()
     compiled = simulate(uvms, q0, None, 0.8, motion=motion, dt=0.004, output_dt=0.02)
     assert plan_used[0] is not None  # the sampled motion did not force the Python loop
-    monkeypatch.setattr(SIM._Run, "compiled_plan", lambda self: None)
+    monkeypatch.setattr(Drive, "compiled_plan", lambda self: None)
     python = simulate(uvms, q0, None, 0.8, motion=motion, dt=0.004, output_dt=0.02)
     np.testing.assert_allclose(compiled.q, python.q, rtol=0, atol=1e-12)
     np.testing.assert_allclose(compiled.v, python.v, rtol=0, atol=1e-11)

@@ -6,6 +6,7 @@ import pytest
 from uvms_pin import UVMS, SimulationError, StateError
 from uvms_pin.control import allocate
 from uvms_pin.sim import SensorReading, Simulator, simulate
+from uvms_pin.sim.drive import Drive
 from uvms_pin.urdf import bundled_urdf_path
 
 
@@ -111,15 +112,14 @@ def test_simulators_and_allocation_in_threads_match_sequential_runs():
 
 def test_constant_joint_torques_stay_compiled_and_match_the_python_loop(uvms, monkeypatch):
     """A constant joint torque used to force the Python path (only thrust= was compiled)."""
-    sim_module = __import__("importlib").import_module("uvms_pin.sim.simulate")
     torques = np.array([0.5, -1.0, 0.3, 0.2])
-    run = sim_module._Run(uvms, None, None, None, 1e3, torques)
+    run = Drive(uvms, None, None, None, 1e3, torques)
     plan = run.compiled_plan()
     assert plan is not None
     np.testing.assert_array_equal(plan[0][6:], torques)
     compiled_run = simulate(uvms, uvms.neutral(), None, 0.4, dt=0.004, joint_torques=torques)
     np.testing.assert_array_equal(compiled_run.tau[:, 6:], np.tile(torques, (101, 1)))
-    monkeypatch.setattr(sim_module._Run, "compiled_plan", lambda self: None)
+    monkeypatch.setattr(Drive, "compiled_plan", lambda self: None)
     python_run = simulate(uvms, uvms.neutral(), None, 0.4, dt=0.004, joint_torques=torques)
     np.testing.assert_allclose(compiled_run.q, python_run.q, rtol=0, atol=1e-12)
     with pytest.raises(StateError, match="joint_torques"):

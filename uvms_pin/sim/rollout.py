@@ -29,8 +29,8 @@ from uvms_pin._threads import check_threads
 from uvms_pin.dynamics.batch import check_rows, check_states
 from uvms_pin.errors import SimulationArgumentError, SimulationError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
+from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.integrators import rkmk4_step
-from uvms_pin.sim.simulate import _Run
 from uvms_pin.system import UVMS
 
 __all__ = ["rollout", "MAX_SPEED"]
@@ -70,7 +70,7 @@ def _run_row(uvms: UVMS, row: int, tau: FloatArray, h: float, Q: FloatArray,
     fast = uvms.core
     thrust = np.zeros(6)
     times, points = np.zeros(0), np.zeros((0, uvms.nv - 6))
-    run: _Run | None = None
+    run: Drive | None = None
     for k in range(start, Q.shape[0] - 1):
         q, v = Q[k + 1], V[k + 1]  # contiguous rows: the compiled step works in place
         q[:] = Q[k]
@@ -81,7 +81,7 @@ def _run_row(uvms: UVMS, row: int, tau: FloatArray, h: float, Q: FloatArray,
         # simulate's Python step for a step the compiled loop refused: it normalizes
         # a drifting quaternion, or raises simulate's error for a diverging run
         if run is None:
-            run = _Run(uvms, lambda t, q, v: tau, None, None, MAX_SPEED)
+            run = Drive(uvms, lambda t, q, v: tau, None, None, MAX_SPEED)
         try:
             q1, v1 = rkmk4_step(uvms.model, run.f, k * h, Q[k], V[k], h)
             run.check((k + 1) * h, q1, v1)
