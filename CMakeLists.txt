@@ -46,7 +46,7 @@ install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)
 
 # The bundled URDFs (data, not a Python package: pyproject.toml, [tool.scikit-build]):
 # source folder -> folder in the wheel, beside the package that reads them
-# (uvms_pin.urdf.safe_xml.bundled_urdf_path).
+# (uvms_pin.readers.safe_xml.bundled_urdf_path).
 foreach(pair "urdf:uvms_pin/bundled_urdf")
   string(REPLACE ":" ";" parts "${pair}")
   list(GET parts 0 source)

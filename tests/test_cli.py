@@ -6,7 +6,7 @@ import sys
 import pytest
 
 from uvms_pin.cli import main
-from uvms_pin.description import PAPER_PRESET, preset_to_urdf
+from uvms_pin.presets import PAPER_PRESET, preset_to_urdf
 
 
 def test_info_bundled(capsys):

@@ -108,7 +108,7 @@ def test_paper_fluid_options_reach_the_study_config():
     import argparse
 
     from uvms_pin.cli.paper import add_arguments, config_from_args
-    from uvms_pin.description import PAPER_PRESET
+    from uvms_pin.presets import PAPER_PRESET
     from uvms_pin.studies.volume_ratio import StudyConfig
 
     parser = argparse.ArgumentParser()

@@ -91,7 +91,7 @@ def test_help_renders(name, capsys):
 
 
 def test_urdf_preset_lists_the_presets(capsys):
-    from uvms_pin.description import PRESETS
+    from uvms_pin.presets import PRESETS
 
     assert main(["urdf", "--help"]) == 0
     out = capsys.readouterr().out

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from uvms_pin.cli import main
-from uvms_pin.description import PAPER_PRESET, preset_to_urdf
+from uvms_pin.presets import PAPER_PRESET, preset_to_urdf
 
 
 def _net_buoyancy_kg(out: str) -> float:

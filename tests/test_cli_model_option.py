@@ -11,9 +11,9 @@ import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, build_parser, main
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.model_names import CATALOG, canonical_model_name
-from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.model_names import CATALOG, canonical_model_name
+from uvms_pin.readers.safe_xml import BUNDLED_MODELS
 
 HINSDALE = Path(__file__).resolve().parent / "data" / "hinsdale"
 ROV = "bluerov2_heavy_alpha5"

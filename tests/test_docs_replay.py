@@ -61,7 +61,7 @@ def test_the_map_example_is_the_file_the_docs_run_and_reads_as_the_builtin_forma
     for key in ("joints", "imu", "mocap"):
         assert getattr(mapping, key) == getattr(HINSDALE_2023, key)
     assert mapping.metadata == HINSDALE_2023.metadata
-    from uvms_pin.description.bluerov2_alpha5 import HINSDALE_JOINT_MAP
+    from uvms_pin.presets.bluerov2_alpha5 import HINSDALE_JOINT_MAP
 
     assert mapping.joint_map == HINSDALE_JOINT_MAP
     a = read_trial(EXAMPLE_MAP.parent / "traj_alt_002-0", mapping)

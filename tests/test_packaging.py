@@ -42,7 +42,7 @@ def test_every_data_folder_is_installed():
 
 def test_bundled_urdf_path_finds_the_installed_copy_first(tmp_path, monkeypatch):
     """From a clone the path is urdf/ beside uvms_pin; installed, uvms_pin/bundled_urdf/."""
-    from uvms_pin.urdf import safe_xml
+    from uvms_pin.readers import safe_xml
 
     clone = safe_xml.bundled_urdf_path()
     assert clone == ROOT / "urdf" / clone.name and clone.is_file()

@@ -17,13 +17,13 @@ import pinocchio as pin
 import pytest
 
 from uvms_pin import UVMS, StateError
-from uvms_pin.description.thruster_layouts import paper_four_thrusters
 from uvms_pin.dynamics.batch import check_configurations, check_rows, check_states
 from uvms_pin.dynamics.fast import FastDynamics
 from uvms_pin.dynamics.reference import ReferenceDynamics
 from uvms_pin.model.thruster_geometry import ThrusterGeometry, tau_from_resultant
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.thrusters import thruster_xml
+from uvms_pin.presets.thruster_layouts import paper_four_thrusters
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.thrusters import thruster_xml
 
 ROOT = Path(__file__).resolve().parents[1]
 

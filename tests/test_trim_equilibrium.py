@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from uvms_pin.description.bundled import resolve_model
+from uvms_pin.presets.bundled import resolve_model
 from uvms_pin.system import UVMS
 from uvms_pin.trim import TrimError, _attitude_quaternion, equilibrium
 

@@ -46,7 +46,7 @@ def test_a_pivot_cylinder_length_is_retracted_length_plus_stroke():
 
 
 def test_preset_field_names_are_its_fields():
-    from uvms_pin.description import PAPER_PRESET, UVMSPreset
+    from uvms_pin.presets import PAPER_PRESET, UVMSPreset
 
     names = UVMSPreset.field_names()
     assert {"vehicle_mass", "mount_point", "fluid_density"} <= set(names)

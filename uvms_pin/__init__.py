@@ -37,11 +37,11 @@ _LAZY = {
     "HybridSolution": "uvms_pin.system",
     "HydroOptions": "uvms_pin.dynamics.options",
     "TERMS": "uvms_pin.dynamics.options",
-    "UVMSPreset": "uvms_pin.description",
-    "PAPER_PRESET": "uvms_pin.description",
-    "preset_to_urdf": "uvms_pin.description",
-    "write_urdf": "uvms_pin.description",
-    "bundled_urdf_path": "uvms_pin.urdf",
+    "UVMSPreset": "uvms_pin.presets",
+    "PAPER_PRESET": "uvms_pin.presets",
+    "preset_to_urdf": "uvms_pin.presets",
+    "write_urdf": "uvms_pin.presets",
+    "bundled_urdf_path": "uvms_pin.readers",
 }
 
 __all__ = [
@@ -73,10 +73,10 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:  # pragma: no cover
-    from uvms_pin.description import PAPER_PRESET, UVMSPreset, preset_to_urdf, write_urdf
     from uvms_pin.dynamics.options import TERMS, HydroOptions
+    from uvms_pin.presets import PAPER_PRESET, UVMSPreset, preset_to_urdf, write_urdf
+    from uvms_pin.readers import bundled_urdf_path
     from uvms_pin.system import UVMS, HybridSolution
-    from uvms_pin.urdf import bundled_urdf_path
 
 
 def __getattr__(name: str) -> Any:

@@ -6,7 +6,7 @@ Order of precedence, per value (density, gravity, current): what the user gives
 ``--g``/``--current`` on the command line), then what the URDF's simulator plugin
 blocks give (UUV Simulator's ``<fluid_density>``, gz-sim's
 ``<uniform_fluid_density>``/``<water_density>`` and ``<default_current>``,
-:mod:`uvms_pin.urdf.hydro_sources`), then this project's defaults
+:mod:`uvms_pin.readers.hydro_sources`), then this project's defaults
 (:class:`hydrodynamics.Fluid`: seawater 1025 kg/m^3 and g = 9.8 m/s^2 from the
 paper's Table 40.2, no current). Both the Pinocchio path and the Kane path use
 it, so they simulate the same fluid.
@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from hydrodynamics import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid, HydrodynamicsError
 from uvms_pin.errors import UVMSError
-from uvms_pin.urdf.hydro_sources import FileFluid
+from uvms_pin.readers.hydro_sources import FileFluid
 
 __all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid", "fluid_over_file",
            "require_given"]

@@ -117,12 +117,12 @@ MAX_MESH_BYTES = Limit("the size of a mesh file", "bytes", 64 * 2**20, "UVMS_MAX
                        "max_mesh_bytes")
 """One mesh file embedded in an HTML export or read as a hydrodynamic shape; for a
 compressed mesh (``.stl.bz2``, ``.zip``, ``.tar.gz``...) its decompressed size too,
-counted while it is decompressed (:mod:`uvms_pin.urdf.compressed_meshes`)."""
+counted while it is decompressed (:mod:`uvms_pin.readers.compressed_meshes`)."""
 
 MAX_XML_DEPTH = Limit("the nesting depth of XML elements", "levels", 100, "UVMS_MAX_XML_DEPTH",
                       "max_xml_depth")
 """How deeply the elements of one XML document (URDF, xacro, COLLADA) nest, counted
-before any parser builds a tree (:mod:`uvms_pin.urdf.xml_text`); a URDF nests about
+before any parser builds a tree (:mod:`uvms_pin.readers.xml_text`); a URDF nests about
 6 deep, and 200,000 levels crash the parsers' recursive code."""
 
 MAX_LINKS = Limit("the links (or joints) of one URDF", "elements", 10_000,

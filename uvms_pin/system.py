@@ -39,7 +39,7 @@ from uvms_pin.errors import UVMSError
 from uvms_pin.model import BodyTable, PinocchioBuild
 from uvms_pin.model.assembly import SystemParts, parts_from_source, parts_with_options
 from uvms_pin.model.thruster_geometry import ThrusterMethods
-from uvms_pin.urdf import DEFAULT_LOCKED_JOINTS, URDFDescription, parse_urdf_text, read_urdf
+from uvms_pin.readers import DEFAULT_LOCKED_JOINTS, URDFDescription, parse_urdf_text, read_urdf
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 
@@ -144,7 +144,7 @@ class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
                 (urdfdom refuses it; ``--continuous-unlimited``).
             allow_massless: Accept a body with a shape in the water and no mass (a
                 link without ``<inertial>``): it gets buoyancy and added mass and no
-                weight (:mod:`uvms_pin.urdf.massless`; ``--allow-massless``).
+                weight (:mod:`uvms_pin.readers.massless`; ``--allow-massless``).
             trust_xacro: Evaluate a ``.xacro`` file's expressions with the xacro
                 package's Python ``eval`` (any code) instead of the safe evaluator
                 (``--trust-xacro``; docs/urdf.md): only for a file you trust.

@@ -18,9 +18,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics import Fluid
-from uvms_pin.description import UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import UVMSError
+from uvms_pin.presets import UVMSPreset, preset_to_urdf
 from uvms_pin.system import UVMS
 
 __all__ = [

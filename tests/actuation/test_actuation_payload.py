@@ -13,7 +13,7 @@ from uvms_pin.actuation import (
     requirements_for_static_load,
     static_payload_torques,
 )
-from uvms_pin.description import PAPER_PRESET, preset_to_urdf
+from uvms_pin.presets import PAPER_PRESET, preset_to_urdf
 
 RHO, G = 1025.0, 9.8
 

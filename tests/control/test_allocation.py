@@ -8,9 +8,9 @@ import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.control import AllocationError, allocate
-from uvms_pin.description.thruster_layouts import paper_four_thrusters
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.thrusters import thruster_xml
+from uvms_pin.presets.thruster_layouts import paper_four_thrusters
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.thrusters import thruster_xml
 
 
 @pytest.fixture(scope="module")

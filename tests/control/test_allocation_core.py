@@ -4,7 +4,7 @@ Its bounded least squares ends at the optimum of the box QP (the KKT conditions 
 round-off, scipy's bounded least squares), by block principal pivoting, by the
 active-set method alone (no pivoting pass) and by the two in turn (pivoting cut
 short after one pass); the commands are the inverse thrust curves of
-:class:`~uvms_pin.urdf.thrusters.ThrusterBank` (numpy.interp), bit for bit; only
+:class:`~uvms_pin.readers.thrusters.ThrusterBank` (numpy.interp), bit for bit; only
 arrays of the right type, layout and shape are read.
 """
 
@@ -17,8 +17,8 @@ from scipy.optimize import lsq_linear
 from uvms_pin import UVMS, native
 from uvms_pin.control import allocate
 from uvms_pin.control.allocation import REGULARIZATION, _packed_curves
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterBank, ThrusterSpec
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.thrusters import ThrustCurve, ThrusterBank, ThrusterSpec
 
 _CURVE = ThrustCurve((-1.0, -0.1, 0.1, 1.0), (-30.0, -0.5, 0.5, 40.0), "test table")
 

@@ -21,7 +21,7 @@ import pytest
 
 from hydrodynamics import Fluid
 from uvms_pin import UVMS
-from uvms_pin.urdf import bundled_urdf_path
+from uvms_pin.readers import bundled_urdf_path
 
 crocoddyl = pytest.importorskip("crocoddyl")
 

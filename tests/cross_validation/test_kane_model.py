@@ -12,8 +12,8 @@ from uvms_pin import StateError, URDFStructureError, UVMSError
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.kane import KaneUVMS
 from uvms_pin.kane.rotations import euler_zyx_to_quaternion, quaternion_to_matrix
+from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import rpy_to_matrix
 
 from conftest import TEST_URDFS
 from helpers import box, cylinder, joint, link, random_quaternion, random_state, robot, sphere

@@ -16,6 +16,8 @@ from derivative_support import assert_derivative, relative_error
 from uvms_pin import UVMS, Fluid, HydroOptions
 from uvms_pin.errors import SimulationError, StateError
 from uvms_pin.kane import KaneUVMS
+from uvms_pin.readers.safe_xml import bundled_urdf_path
+from uvms_pin.readers.thrusters import ThrustCurve, ThrusterSpec
 from uvms_pin.sim import Simulator, control_period_derivatives, rkmk4_step_derivatives
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.step_derivatives import (
@@ -25,8 +27,6 @@ from uvms_pin.sim.step_derivatives import (
     tangent_derivatives,
     thrust_slopes,
 )
-from uvms_pin.urdf.safe_xml import bundled_urdf_path
-from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterSpec
 
 from conftest import TEST_URDFS
 from helpers import FD_STEP, random_state

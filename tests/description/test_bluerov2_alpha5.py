@@ -7,14 +7,14 @@ import pytest
 
 from uvms_pin import UVMS, bundled_urdf_path
 from uvms_pin.cli import main
-from uvms_pin.description import PresetError, get_preset, preset_to_urdf
-from uvms_pin.description.bluerov2_alpha5 import (
+from uvms_pin.errors import URDFFileNotFoundError
+from uvms_pin.presets import PresetError, get_preset, preset_to_urdf
+from uvms_pin.presets.bluerov2_alpha5 import (
     BLUEROV2_HEAVY_ALPHA5,
     HINSDALE_JOINT_MAP,
     PointLoad,
 )
-from uvms_pin.description.bundled import resolve_model
-from uvms_pin.errors import URDFFileNotFoundError
+from uvms_pin.presets.bundled import resolve_model
 
 REPO_URDF = Path(__file__).resolve().parents[2] / "urdf" / "bluerov2_heavy_alpha5.urdf"
 

@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from uvms_pin.description import PAPER_PRESET, JointRange, PresetError, UVMSPreset, get_preset
+from uvms_pin.presets import PAPER_PRESET, JointRange, PresetError, UVMSPreset, get_preset
 
 
 def test_paper_preset_holds_table_40_2():

@@ -14,10 +14,10 @@ import pytest
 import trimesh
 
 from uvms_pin.cli import main
-from uvms_pin.description import mount
 from uvms_pin.kane.check import run_check
+from uvms_pin.presets import mount
+from uvms_pin.readers import installed_package_roots
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import installed_package_roots
 
 ROOTS = installed_package_roots()
 pytestmark = pytest.mark.skipif("example-robot-data" not in ROOTS,

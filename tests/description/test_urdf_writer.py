@@ -2,9 +2,9 @@ from pathlib import Path
 
 import pytest
 
-from uvms_pin.description import PAPER_PRESET, preset_to_urdf, write_urdf
 from uvms_pin.errors import ExportError
-from uvms_pin.urdf import bundled_urdf_path, parse_urdf_text
+from uvms_pin.presets import PAPER_PRESET, preset_to_urdf, write_urdf
+from uvms_pin.readers import bundled_urdf_path, parse_urdf_text
 
 REPO_URDF = Path(__file__).resolve().parents[2] / "urdf" / "uvms_five_function.urdf"
 

@@ -8,7 +8,7 @@ import pytest
 import yourdfpy
 
 from uvms_pin import UVMS
-from uvms_pin.urdf import bundled_urdf_path
+from uvms_pin.readers import bundled_urdf_path
 
 ARM_JOINTS = ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate")
 

@@ -34,8 +34,8 @@ import pytest
 
 from hydrodynamics.damping import damping_wrench_jacobian
 from uvms_pin import UVMS, Fluid, HydroOptions
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.safe_xml import BUNDLED_MODELS
 
 from conftest import DATA
 from helpers import (

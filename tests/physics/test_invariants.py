@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from uvms_pin import UVMS, Fluid, HydroOptions
+from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.sim import simulate
-from uvms_pin.urdf import bundled_urdf_path
 
 from helpers import box, cylinder, joint, link, robot, single_body_urdf, sphere
 

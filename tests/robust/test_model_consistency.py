@@ -41,7 +41,7 @@ _GRAMMAR_CORNERS = [
 
 @pytest.mark.parametrize("text", _GRAMMAR_CORNERS)
 def test_reader_accepts_exactly_the_numbers_urdfdom_accepts(text):
-    from uvms_pin.urdf import parse_description, parse_urdf_text
+    from uvms_pin.readers import parse_description, parse_urdf_text
 
     escaped = text.replace("\t", "&#9;")
     try:
@@ -55,7 +55,7 @@ def test_reader_accepts_exactly_the_numbers_urdfdom_accepts(text):
 
 @pytest.mark.parametrize("text", _GRAMMAR_CORNERS)
 def test_vector_pieces_follow_the_same_grammar(text):
-    from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_vector
+    from uvms_pin.readers.numbers import NumberSyntaxError, parse_double, parse_vector
 
     try:
         expected = parse_double(text)
@@ -69,7 +69,7 @@ def test_vector_pieces_follow_the_same_grammar(text):
 
 
 def test_vector_is_split_at_spaces_only():
-    from uvms_pin.urdf.numbers import NumberSyntaxError, parse_vector
+    from uvms_pin.readers.numbers import NumberSyntaxError, parse_vector
 
     np.testing.assert_array_equal(parse_vector("\t1  2 3", 3), [1.0, 2.0, 3.0])
     with pytest.raises(NumberSyntaxError):

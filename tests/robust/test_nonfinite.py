@@ -151,7 +151,7 @@ def test_simulate_from_a_huge_speed_is_a_clear_error(bundled):
 
 # ---------------------------------------------------------------- at load time
 def _urdf_text(**replace: str) -> str:
-    from uvms_pin.urdf import read_urdf
+    from uvms_pin.readers import read_urdf
 
     text = read_urdf(None).text
     for old, new in replace.items():
@@ -161,7 +161,7 @@ def _urdf_text(**replace: str) -> str:
 
 
 def _vehicle_mass() -> str:
-    from uvms_pin.urdf import read_urdf
+    from uvms_pin.readers import read_urdf
 
     return re.search(r'<mass value="[^"]+"\s*/>', read_urdf(None).text).group(0)
 
@@ -174,7 +174,7 @@ def test_a_vehicle_mass_of_1e308_is_refused_at_load():
 
 
 def test_a_joint_origin_of_1e300_is_refused_at_load():
-    from uvms_pin.urdf import read_urdf
+    from uvms_pin.readers import read_urdf
 
     text = read_urdf(None).text
     joint = re.search(r'<joint name="[^"]+" type="revolute">.*?<origin xyz="([^"]+)"', text,

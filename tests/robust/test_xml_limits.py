@@ -20,7 +20,7 @@ from uvms_pin import UVMS
 from uvms_pin.cli import EXIT_ERROR
 from uvms_pin.errors import URDFError, URDFStructureError
 from uvms_pin.kane import KaneUVMS
-from uvms_pin.urdf.xml_text import XMLDepthError, check_nesting_depth
+from uvms_pin.readers.xml_text import XMLDepthError, check_nesting_depth
 
 from helpers import box, joint, link, robot
 
@@ -112,7 +112,7 @@ def test_the_link_limit_counts_joints_too_and_is_overridable(monkeypatch):
     monkeypatch.setenv("UVMS_MAX_LINKS", "3")
     with pytest.raises(URDFStructureError, match=r"<link>: 4 elements exceed the limit of 3 "):
         UVMS.from_urdf_text(text)
-    from uvms_pin.urdf import parse_urdf_text
+    from uvms_pin.readers import parse_urdf_text
 
     assert len(parse_urdf_text(text, max_links=4).root.findall("link")) == 4
     with pytest.raises(URDFStructureError, match=r"<joint>: 3 elements exceed the limit of 2"):

@@ -19,7 +19,7 @@ import numpy as np
 
 from uvms_pin.errors import UVMSError
 from uvms_pin.kane.tolerance import DEFAULT_RTOL, acceleration_scale, relative_differences
-from uvms_pin.urdf import bundled_urdf_path
+from uvms_pin.readers import bundled_urdf_path
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 SOURCES = (*(DATA / f"{n}.urdf" for n in ("arm6", "branched", "shapes")), bundled_urdf_path())

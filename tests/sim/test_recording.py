@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 
 from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
-from uvms_pin.description.bundled import resolve_model
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import StateError
+from uvms_pin.presets.bundled import resolve_model
 from uvms_pin.sim import QuinticWaypoints, SampledJointMotion, Trajectory, simulate
 from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.loops.limits import StepLimits

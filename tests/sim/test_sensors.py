@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from uvms_pin import UVMS, Fluid
+from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.sim import Noise, SensorConfig, Sensors, Simulator
 from uvms_pin.sim.sensors import ATMOSPHERE, SensorError
-from uvms_pin.urdf import rpy_to_matrix
 
 
 @pytest.fixture(scope="module")

@@ -5,9 +5,9 @@ import pytest
 
 from uvms_pin import UVMS, SimulationError, StateError
 from uvms_pin.control import allocate
+from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.sim import SensorReading, Simulator, simulate
 from uvms_pin.sim.drive import Drive
-from uvms_pin.urdf import bundled_urdf_path
 
 
 @pytest.fixture(scope="module")

@@ -76,7 +76,7 @@ def test_vehicle_rotational_inertia_is_scaled(models):
 
 def test_bad_factors_are_refused():
     config = study.StudyConfig(bg=0.0005)
-    from uvms_pin.description import preset_to_urdf
+    from uvms_pin.presets import preset_to_urdf
 
     text = preset_to_urdf(config.base_preset)
     assert scale_rigid_inertia(text, fluid_density=1025.0) is text

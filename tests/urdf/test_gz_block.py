@@ -18,8 +18,8 @@ from hydrodynamics import Fluid
 from uvms_pin import UVMS
 from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.kane import KaneUVMS
-from uvms_pin.urdf import read_hydro_parameters, read_urdf
-from uvms_pin.urdf.gz_block import SNAME_FORCES, SNAME_VELOCITIES, gz_added_mass, gz_damping
+from uvms_pin.readers import read_hydro_parameters, read_urdf
+from uvms_pin.readers.gz_block import SNAME_FORCES, SNAME_VELOCITIES, gz_added_mass, gz_damping
 
 from helpers import box, link, robot
 

@@ -1,4 +1,4 @@
-"""A body in the water without mass is refused (uvms_pin.urdf.massless), unless allowed."""
+"""A body in the water without mass is refused (uvms_pin.readers.massless), unless allowed."""
 
 import pytest
 

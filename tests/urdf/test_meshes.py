@@ -6,8 +6,8 @@ import pytest
 import trimesh
 
 from hydrodynamics import Cuboid
-from uvms_pin.description import mount
 from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.presets import mount
 from uvms_pin.system import UVMS
 
 INERTIAL = ('<inertial><mass value="{m}"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" '

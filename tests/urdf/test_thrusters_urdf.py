@@ -5,8 +5,8 @@ import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterError, ThrusterSpec
+from uvms_pin.readers import bundled_urdf_path
+from uvms_pin.readers.thrusters import ThrustCurve, ThrusterError, ThrusterSpec
 
 BASE = bundled_urdf_path().read_text()
 
@@ -75,7 +75,7 @@ def test_spec_checks_itself():
 
 
 def test_bundled_bluerov2_has_the_eight_t200s():
-    from uvms_pin.description.thruster_layouts import KGF, T200_16V
+    from uvms_pin.presets.thruster_layouts import KGF, T200_16V
 
     uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
     assert [t.name for t in uvms.thrusters] == [f"thruster{k}" for k in range(1, 9)]

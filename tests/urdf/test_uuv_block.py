@@ -18,8 +18,8 @@ import pytest
 from uvms_pin import UVMS
 from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.kane import KaneUVMS
-from uvms_pin.urdf import parse_urdf_text, read_hydro_parameters, read_urdf
-from uvms_pin.urdf.uuv_block import T_FLU_FRD, uuv_added_mass, uuv_damping, uuv_volume
+from uvms_pin.readers import parse_urdf_text, read_hydro_parameters, read_urdf
+from uvms_pin.readers.uuv_block import T_FLU_FRD, uuv_added_mass, uuv_damping, uuv_volume
 
 from helpers import box, cylinder, joint, link, robot
 

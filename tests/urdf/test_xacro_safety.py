@@ -13,10 +13,10 @@ import pytest
 
 from uvms_pin.cli import EXIT_ERROR, main
 from uvms_pin.errors import URDFError
+from uvms_pin.readers.safe_xml import read_urdf
+from uvms_pin.readers.xacro_eval import MAX_DEPTH, XacroRefusal, evaluate
+from uvms_pin.readers.xacro_source import expand_xacro
 from uvms_pin.system import UVMS
-from uvms_pin.urdf.safe_xml import read_urdf
-from uvms_pin.urdf.xacro_eval import MAX_DEPTH, XacroRefusal, evaluate
-from uvms_pin.urdf.xacro_source import expand_xacro
 
 pytest.importorskip("xacro")
 

@@ -24,7 +24,7 @@ from viz_support import (
 )
 
 from uvms_pin import UVMS
-from uvms_pin.urdf import rpy_to_matrix
+from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.viz import export_html
 from uvms_pin.viz.page import viewer_script
 

@@ -12,7 +12,7 @@ the design arm is given by the paper; this keeps its only data.
 from __future__ import annotations
 
 from uvms_pin.actuation.errors import ActuationError
-from uvms_pin.description.preset import PAPER_PRESET, CylinderLink, UVMSPreset
+from uvms_pin.presets.preset import PAPER_PRESET, CylinderLink, UVMSPreset
 
 __all__ = ["design_arm_preset"]
 

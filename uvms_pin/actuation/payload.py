@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.actuation import _checks
 from uvms_pin.actuation.errors import ActuationError
-from uvms_pin.description.preset import PAPER_PRESET
+from uvms_pin.presets.preset import PAPER_PRESET
 from uvms_pin.system import UVMS
 
 __all__ = ["PayloadSpec", "StaticLoad", "full_reach_configuration", "static_payload_torques"]

@@ -23,7 +23,7 @@ from uvms_pin.actuation.errors import ActuationError
 from uvms_pin.actuation.groove_cam import GrooveCamDrive, lead_for_range
 from uvms_pin.actuation.pivot import PivotCylinderDrive
 from uvms_pin.actuation.rack import RackPinionDrive
-from uvms_pin.description.preset import PAPER_PRESET, JointRange
+from uvms_pin.presets.preset import PAPER_PRESET, JointRange
 
 __all__ = [
     "ActuationPreset",

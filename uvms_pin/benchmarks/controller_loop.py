@@ -19,9 +19,9 @@ import numpy as np
 import pinocchio as pin
 
 from uvms_pin.control import allocate
+from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.sim import Simulator
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import bundled_urdf_path
 
 from .timing import time_call
 

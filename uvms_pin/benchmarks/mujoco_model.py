@@ -17,8 +17,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import rpy_to_matrix
 
 __all__ = ["to_mjcf", "load_mujoco"]
 

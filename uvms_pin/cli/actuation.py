@@ -21,8 +21,8 @@ from uvms_pin.cli.args import (
     positive_float,
     trajectory_file,
 )
-from uvms_pin.description.preset import PAPER_PRESET
 from uvms_pin.errors import ExportError
+from uvms_pin.presets.preset import PAPER_PRESET
 
 __all__ = ["ARMS", "TASKS", "add_command", "run_actuation"]
 
@@ -36,7 +36,7 @@ def _hold_payload(args: argparse.Namespace) -> tuple[Any, str, str]:
     from uvms_pin.actuation.design_arm import design_arm_preset
     from uvms_pin.actuation.payload import PayloadSpec, static_payload_torques
     from uvms_pin.actuation.requirements import requirements_for_static_load
-    from uvms_pin.description.urdf_writer import preset_to_urdf
+    from uvms_pin.presets.urdf_writer import preset_to_urdf
     from uvms_pin.system import UVMS
 
     if args.arm == "design":

@@ -286,11 +286,11 @@ def urdf_file(text: str) -> Path | str:
     """An existing, readable URDF (or ``.xacro``) file, or the name of a bundled model.
 
     The type of every model argument (``--model NAME|PATH`` and the positional URDF):
-    a name of :mod:`uvms_pin.urdf.model_names` in either spelling
+    a name of :mod:`uvms_pin.readers.model_names` in either spelling
     (``bluerov2-heavy-alpha5`` or ``bluerov2_heavy_alpha5``, ``paper``) is returned in
     its canonical form when no file of that name exists; ``read_urdf`` resolves it.
     """
-    from uvms_pin.urdf.model_names import canonical_model_name
+    from uvms_pin.readers.model_names import canonical_model_name
 
     name = canonical_model_name(text)
     if name is not None and not Path(text).exists():
@@ -300,7 +300,7 @@ def urdf_file(text: str) -> Path | str:
     except argparse.ArgumentTypeError as exc:
         if "/" in text or "." in text:  # a path, not a misspelt name
             raise
-        from uvms_pin.urdf.model_names import spellings
+        from uvms_pin.readers.model_names import spellings
 
         raise argparse.ArgumentTypeError(f"{exc}, and no bundled model of that name "
                                          f"(bundled: {spellings()}; uvms info --list)") from None

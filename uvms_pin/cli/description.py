@@ -10,7 +10,7 @@ through :func:`model_source`, one code path; giving both is a usage error.
 convex hull of collision meshes that are not closed; ``--arg name:=value`` sets an
 argument of a ``.xacro`` input and ``--trust-xacro`` lets its expressions run as Python
 (docs/urdf.md); ``--allow-massless`` accepts a body in the water without mass
-(:mod:`uvms_pin.urdf.massless`).
+(:mod:`uvms_pin.readers.massless`).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import argparse
 from pathlib import Path
 
 from uvms_pin.cli.args import UsageError, urdf_file
-from uvms_pin.urdf.meshes import MESH_VOLUME_METHODS
+from uvms_pin.readers.meshes import MESH_VOLUME_METHODS
 
 __all__ = ["add_description_arguments", "add_model_source_arguments", "description_kwargs",
            "model_source", "parse_package_path", "parse_xacro_arg"]
@@ -91,7 +91,7 @@ def model_source(args: argparse.Namespace) -> str | Path | None:
     Raises:
         UsageError: when both the positional URDF and ``--model`` are given.
     """
-    from uvms_pin.urdf.model_names import DEFAULT_MODEL
+    from uvms_pin.readers.model_names import DEFAULT_MODEL
 
     positional, option = getattr(args, "urdf", None), getattr(args, "model", None)
     if positional is not None and option is not None:

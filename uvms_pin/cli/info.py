@@ -99,7 +99,7 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 def _print_model_list() -> int:
     """``uvms info --list``: one line per bundled model and preset."""
-    from uvms_pin.urdf.model_names import CATALOG
+    from uvms_pin.readers.model_names import CATALOG
 
     print("bundled models and presets (--model NAME, uvms urdf --preset NAME; '-' and '_' "
           "are alike)")

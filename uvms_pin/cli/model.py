@@ -73,7 +73,7 @@ def model_from_arguments(args: argparse.Namespace, fluid: Fluid | None) -> Model
     """
     if not getattr(args, "trim", False):
         if args.urdf is not None:
-            from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
+            from uvms_pin.readers.safe_xml import BUNDLED_MODELS
 
             kind = "the bundled model" if str(args.urdf) in BUNDLED_MODELS else "the URDF file"
             return ModelChoice(args.urdf, None, f"{kind} {args.urdf}")
@@ -82,7 +82,7 @@ def model_from_arguments(args: argparse.Namespace, fluid: Fluid | None) -> Model
     if args.urdf is not None:
         raise TrimUsageError(f"argument --trim: only the bundled model can be trimmed (it is "
                              f"a preset), not the URDF file '{args.urdf}'")
-    from uvms_pin.description import PAPER_PRESET, preset_to_urdf
+    from uvms_pin.presets import PAPER_PRESET, preset_to_urdf
     from uvms_pin.trim import DEFAULT_BG, trim_preset
 
     preset_fluid = Fluid(rho=PAPER_PRESET.fluid_density, g=PAPER_PRESET.gravity)

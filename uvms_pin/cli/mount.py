@@ -15,7 +15,7 @@ __all__ = ["add_command", "cmd_mount"]
 def cmd_mount(args: argparse.Namespace) -> int:
     """Write the URDF of an arm mounted on a vehicle."""
     from uvms_pin._files import atomic_write_text
-    from uvms_pin.description import mount
+    from uvms_pin.presets import mount
 
     out = None if args.output in (None, "-") else Path(args.output)
     text = mount(args.arm, on=args.on, at=args.at,
@@ -42,7 +42,7 @@ def _pose(text: str) -> tuple[float, ...]:
 
 def _vehicle(text: str) -> Path | str:
     """``--on``: ``paper`` (the bundled vehicle, either case), else as ``--model``."""
-    from uvms_pin.description import BUNDLED_VEHICLES
+    from uvms_pin.presets import BUNDLED_VEHICLES
 
     if text.strip().lower() in BUNDLED_VEHICLES and not Path(text).exists():
         return text.strip().lower()

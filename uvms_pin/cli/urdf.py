@@ -13,8 +13,8 @@ __all__ = ["add_command", "cmd_urdf"]
 
 def cmd_urdf(args: argparse.Namespace) -> int:
     """Write a URDF from a preset."""
-    from uvms_pin.description import PresetError, get_preset, preset_to_urdf, write_urdf
-    from uvms_pin.urdf.model_names import canonical_model_name
+    from uvms_pin.presets import PresetError, get_preset, preset_to_urdf, write_urdf
+    from uvms_pin.readers.model_names import canonical_model_name
 
     try:
         preset = get_preset(args.preset)
@@ -23,7 +23,7 @@ def cmd_urdf(args: argparse.Namespace) -> int:
     shown = canonical_model_name(args.preset) or preset.name  # printed in one spelling
     if args.thrusters is not None:
         from uvms_pin._files import atomic_write_text
-        from uvms_pin.description.thruster_layouts import add_thrusters, thruster_layout
+        from uvms_pin.presets.thruster_layouts import add_thrusters, thruster_layout
 
         text = add_thrusters(preset_to_urdf(preset), thruster_layout(args.thrusters))
         if args.output in (None, "-"):
@@ -47,7 +47,7 @@ def _output_file_or_stdout(text: str) -> Path | str:
 
 def add_command(sub: argparse._SubParsersAction) -> None:
     """Register ``uvms urdf``."""
-    from uvms_pin.urdf.model_names import spellings
+    from uvms_pin.readers.model_names import spellings
 
     p = sub.add_parser(
         "urdf", help="write the URDF of a preset",

@@ -6,7 +6,7 @@
 
 with ``T(q)`` the thrust configuration matrix (:meth:`uvms_pin.UVMS.thruster_matrix`,
 6 x n, vehicle frame {0}), ``w = [R_C0; T_C0]`` the wanted wrench (eq. 40.11) and
-the per-thruster force limits of the model (:class:`~uvms_pin.urdf.thrusters.ThrusterSpec`).
+the per-thruster force limits of the model (:class:`~uvms_pin.readers.thrusters.ThrusterSpec`).
 ``eps = 1e-9 * trace(T^T T) / n`` makes the problem strictly convex (with 8 thrusters
 for 6 directions, or 4 for 4, the exact solutions form a set; eps picks the one of
 least force, as the pseudo-inverse does, to a relative wrench error of ~1e-9).
@@ -41,8 +41,8 @@ from numpy.typing import ArrayLike, NDArray
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
 from uvms_pin.errors import UVMSError
+from uvms_pin.readers.thrusters import ThrusterBank, ThrusterSpec
 from uvms_pin.system import UVMS
-from uvms_pin.urdf.thrusters import ThrusterBank, ThrusterSpec
 
 __all__ = ["Allocation", "Allocator", "AllocationError", "allocate"]
 

@@ -96,8 +96,8 @@ except ImportError as exc:  # pragma: no cover - the test extra installs crocodd
         "uvms_pin.control.crocoddyl needs the crocoddyl package: pip install "
         f"'uvms-pin[mpc]' (import crocoddyl failed: {exc})") from exc
 
+from uvms_pin.readers.thrusters import ThrusterBank  # noqa: E402
 from uvms_pin.system import UVMS  # noqa: E402  (after the optional import it needs)
-from uvms_pin.urdf.thrusters import ThrusterBank  # noqa: E402
 
 VEHICLE_JOINT = 1
 """Index of the free-flyer joint in a UVMS Pinocchio model (joint 0 is the universe)."""

@@ -6,7 +6,7 @@ attitude streams the quaternion columns, their order (``xyzw`` or ``wxyz``) and 
 frames (``enu-flu``: z-up world and x-forward/y-port/z-up body, this project's; or
 ``ned-frd``: Fossen's). The joint columns carry a unit (``rad`` or ``deg``); the
 column-to-joint map and the joint offsets belong to the model
-(:data:`uvms_pin.description.bluerov2_alpha5.HINSDALE_JOINT_MAP`) and can be given in
+(:data:`uvms_pin.presets.bluerov2_alpha5.HINSDALE_JOINT_MAP`) and can be given in
 the mapping file too. The built-in ``hinsdale-2023`` mapping reads Kolano et al.'s
 pool trials; any other log is described by a TOML file::
 

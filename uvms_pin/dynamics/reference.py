@@ -49,7 +49,7 @@ from uvms_pin.dynamics.kinematics import BodyKinematics, body_kinematics
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import StateError
 from uvms_pin.model import BodyTable
-from uvms_pin.urdf import URDFDescription
+from uvms_pin.readers import URDFDescription
 
 __all__ = ["ReferenceDynamics", "ReferenceMethods"]
 

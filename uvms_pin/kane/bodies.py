@@ -19,7 +19,7 @@ from hydrodynamics import Fluid, HydroBody, HydrodynamicsError
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import HydroModelError
 from uvms_pin.kane.tree import KinematicTree
-from uvms_pin.urdf.hydro_sources import override_at_density
+from uvms_pin.readers.hydro_sources import override_at_density
 
 __all__ = ["WaterBody", "water_bodies"]
 

@@ -3,7 +3,7 @@
 The Kane path reads the file with its own parser (yourdfpy) so that it shares no
 kinematics with the Pinocchio path; the price is a second reading that could
 differ from the first. Each link and joint yourdfpy returns is compared here with
-the validated description (:mod:`uvms_pin.urdf`) — mass, center of mass,
+the validated description (:mod:`uvms_pin.readers`) — mass, center of mass,
 rotational inertia, collision shapes and their placements, joint origins and axes —
 and any difference beyond round-off (:data:`RTOL` times the size of the value) is
 a :class:`uvms_pin.errors.URDFStructureError` naming the link or joint and both
@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from hydrodynamics import PlacedShape
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf import JointSpec, LinkSpec, rpy_to_matrix
+from uvms_pin.readers import JointSpec, LinkSpec, rpy_to_matrix
 
 __all__ = ["RTOL", "check_link", "check_joint"]
 

@@ -44,8 +44,8 @@ from uvms_pin.kane.inertia_forces import (
 )
 from uvms_pin.kane.partials import LinkMotion, link_motions
 from uvms_pin.kane.tree import KinematicTree, build_tree
-from uvms_pin.urdf import URDFSource, parse_description, read_urdf, resolve_locked_joints
-from uvms_pin.urdf.massless import check_massless_bodies
+from uvms_pin.readers import URDFSource, parse_description, read_urdf, resolve_locked_joints
+from uvms_pin.readers.massless import check_massless_bodies
 
 __all__ = ["KaneUVMS", "KaneForces"]
 
@@ -149,7 +149,7 @@ class KaneUVMS:
             continuous_unlimited: Read a revolute joint without ``<limit>`` as continuous
                 (urdfdom refuses it; ``--continuous-unlimited``).
             allow_massless: Accept a body with a shape in the water and no mass
-                (:mod:`uvms_pin.urdf.massless`).
+                (:mod:`uvms_pin.readers.massless`).
             trust_xacro: Evaluate a ``.xacro`` file's expressions with Python (any
                 code) instead of the safe evaluator (``--trust-xacro``).
 

@@ -1,6 +1,6 @@
 """The Kane path's own kinematic tree, read from the URDF with yourdfpy.
 
-The file is first read safely and validated by :mod:`uvms_pin.urdf` (which gives
+The file is first read safely and validated by :mod:`uvms_pin.readers` (which gives
 the clear error messages); the tree itself — joint origins, axes, types, parents
 and children, link inertials and collision geometry — is then taken from
 yourdfpy's parse of the same checked text, so that no kinematic data of the
@@ -41,7 +41,7 @@ from hydrodynamics import (
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.kane.consistency import check_joint, check_link
 from uvms_pin.kane.rotations import axis_angle_matrix
-from uvms_pin.urdf import (
+from uvms_pin.readers import (
     DEFAULT_LOCKED_JOINTS,
     LinkSpec,
     URDFDescription,
@@ -50,7 +50,7 @@ from uvms_pin.urdf import (
     resolve_locked_joints,
     resolve_mesh_path,
 )
-from uvms_pin.urdf.hydro_sources import HydroParameters, read_hydro_parameters
+from uvms_pin.readers.hydro_sources import HydroParameters, read_hydro_parameters
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -105,7 +105,7 @@ class TreeLink:
         shapes: Primitive collision shapes (box, cylinder, sphere) placed in L.
         has_mesh: The link also has mesh collision geometry.
         override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
-            simulator's plugin block, :func:`uvms_pin.urdf.read_hydro_parameters`),
+            simulator's plugin block, :func:`uvms_pin.readers.read_hydro_parameters`),
             or None.
         neutrally_buoyant: Its volume is ``mass / rho`` at the density used.
     """
@@ -125,7 +125,7 @@ class TreeLink:
     def in_water(self) -> bool:
         """True when the link is a body in the water: it has mass, geometry or overrides.
 
-        The same rule as :attr:`uvms_pin.urdf.LinkSpec.needs_hydrodynamics`.
+        The same rule as :attr:`uvms_pin.readers.LinkSpec.needs_hydrodynamics`.
         """
         return self.mass > 0.0 or bool(self.shapes) or self.has_mesh or (
             self.override is not None
@@ -183,7 +183,7 @@ def _transform(origin: FloatArray | None) -> tuple[FloatArray, FloatArray]:
 def _load(source: URDFSource) -> yourdfpy.URDF:
     try:
         # bytes: lxml refuses a text stream whose document declares an encoding, and
-        # the checked text is the decoded one (uvms_pin.urdf.xml_text), handed on as UTF-8
+        # the checked text is the decoded one (uvms_pin.readers.xml_text), handed on as UTF-8
         return yourdfpy.URDF.load(
             io.BytesIO(source.text.encode("utf-8")),
             build_scene_graph=False,
@@ -269,8 +269,8 @@ def build_tree(
     """Build the tree of a checked, validated URDF.
 
     Args:
-        source: The checked document (:func:`uvms_pin.urdf.read_urdf`).
-        description: Its validation (:func:`uvms_pin.urdf.parse_description`); only
+        source: The checked document (:func:`uvms_pin.readers.read_urdf`).
+        description: Its validation (:func:`uvms_pin.readers.parse_description`); only
             its joint types and limits are used.
         locked_joints: Joints to lock; None locks :data:`DEFAULT_LOCKED_JOINTS`
             where the URDF has them; ``()`` keeps every joint.

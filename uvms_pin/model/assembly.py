@@ -1,7 +1,7 @@
 """A system's parts from its URDF: the fluid chosen, joints locked, model and body table built.
 
-The data flow of loading (docs/design.md): a read URDF (:func:`uvms_pin.urdf.read_urdf`)
--> the checked description (:func:`uvms_pin.urdf.parse_description`) -> the fluid
+The data flow of loading (docs/design.md): a read URDF (:func:`uvms_pin.readers.read_urdf`)
+-> the checked description (:func:`uvms_pin.readers.parse_description`) -> the fluid
 (the values given over the description's plugin blocks, :mod:`uvms_pin.fluid_choice`)
 and the options (:func:`~uvms_pin.dynamics.options.resolve_environment`) -> the
 locked joints -> the Pinocchio model (gravity ``(0, 0, -g)`` when gravity is on,
@@ -19,13 +19,13 @@ from uvms_pin.dynamics.options import HydroOptions, resolve_environment
 from uvms_pin.fluid_choice import fluid_over_file, require_given
 from uvms_pin.model.body_table import BodyTable, build_body_table
 from uvms_pin.model.pinocchio_model import PinocchioBuild, build_pinocchio_model
-from uvms_pin.urdf import (
+from uvms_pin.readers import (
     URDFDescription,
     URDFSource,
     parse_description,
     resolve_locked_joints,
 )
-from uvms_pin.urdf.massless import check_massless_bodies
+from uvms_pin.readers.massless import check_massless_bodies
 
 __all__ = ["SystemParts", "parts_from_source", "parts_with_options"]
 

@@ -17,8 +17,8 @@ from numpy.typing import NDArray
 
 from hydrodynamics import Fluid, HydroBody, HydrodynamicsError, PlacedShape
 from uvms_pin.errors import HydroModelError
-from uvms_pin.urdf import URDFDescription
-from uvms_pin.urdf.hydro_sources import override_at_density
+from uvms_pin.readers import URDFDescription
+from uvms_pin.readers.hydro_sources import override_at_density
 
 __all__ = ["BodyRow", "BodyTable", "build_body_table"]
 

@@ -2,7 +2,7 @@
 
 urdfdom (Pinocchio's parser) does not always fail on what it cannot read: it logs
 to stderr and drops the element, so a link can reach Pinocchio with mass 0 while
-:mod:`uvms_pin.urdf`, ``uvms info``, the hydrodynamics and the Kane path use the
+:mod:`uvms_pin.readers`, ``uvms info``, the hydrodynamics and the Kane path use the
 file's values. After the model is built, :func:`check_pinocchio_model` recomputes
 from the description what Pinocchio must hold and refuses any difference beyond
 round-off with a :class:`uvms_pin.errors.URDFStructureError` naming the joint or
@@ -39,7 +39,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf import URDFDescription, rpy_to_matrix
+from uvms_pin.readers import URDFDescription, rpy_to_matrix
 
 __all__ = ["RTOL", "ExpectedBody", "ExpectedJoint", "expected_bodies", "check_pinocchio_model"]
 

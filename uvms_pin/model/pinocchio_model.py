@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.model.consistency import UNBOUNDED, check_pinocchio_model
-from uvms_pin.urdf import URDFDescription
+from uvms_pin.readers import URDFDescription
 
 __all__ = ["ROOT_JOINT_NAME", "PinocchioBuild", "build_pinocchio_model"]
 
@@ -49,7 +49,7 @@ def _write_lumped_inertials(root: ET.Element, desc: URDFDescription) -> None:
 
     The merged mass, center of mass and inertia (link plus its lumped point
     masses, :func:`hydrodynamics.merge_lumped_inertia`) are those of
-    :class:`uvms_pin.urdf.LinkSpec`, so Pinocchio sees the lumped masses.
+    :class:`uvms_pin.readers.LinkSpec`, so Pinocchio sees the lumped masses.
     """
     for elem in root.findall("link"):
         spec = desc.links.get(elem.get("name", ""))
@@ -98,7 +98,7 @@ def build_pinocchio_model(
         desc: The validated URDF.
         gravity: Gravity magnitude [m/s^2]; the model's gravity is (0, 0, -g) in W.
         locked_joints: Joints to lock and their positions [rad or m], as returned by
-            :func:`uvms_pin.urdf.resolve_locked_joints`.
+            :func:`uvms_pin.readers.resolve_locked_joints`.
 
     Raises:
         URDFStructureError: when Pinocchio refuses the file, or when the model it

@@ -1,6 +1,6 @@
 """Thruster geometry on the Pinocchio model: where each thruster pushes, as generalized forces.
 
-A thruster k (:class:`uvms_pin.urdf.thrusters.ThrusterSpec`) pushes its link L
+A thruster k (:class:`uvms_pin.readers.thrusters.ThrusterSpec`) pushes its link L
 with a force ``f_k`` [N] along the unit direction ``d_k`` at the point ``p_k``, both
 fixed in L. As a wrench about L's origin in L that is ``f_k w_k`` with the unit
 wrench ``w_k = [d_k; p_k x d_k]``; projected through L's LOCAL Jacobian (the
@@ -14,7 +14,7 @@ whose first six rows are the thrust configuration matrix ``T(q)`` of Fossen 2011
 resultant ``[R_C0; T_C0] = T f`` in the vehicle frame {0}). When every thruster is
 on the vehicle (root) link, B does not depend on q and is computed once.
 
-Data flow: the URDF's ``<thruster>`` elements (``uvms_pin.urdf.thrusters``) and the
+Data flow: the URDF's ``<thruster>`` elements (``uvms_pin.readers.thrusters``) and the
 Pinocchio model (``uvms_pin.model.pinocchio_model``) -> :class:`ThrusterGeometry`
 -> :class:`uvms_pin.UVMS` (:class:`ThrusterMethods`), the simulator, the step
 derivatives and the allocation.
@@ -33,10 +33,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin.errors import StateError, UVMSError
-from uvms_pin.urdf.thrusters import ThrusterSpec
+from uvms_pin.readers.thrusters import ThrusterSpec
 
 if TYPE_CHECKING:
-    from uvms_pin.urdf import URDFDescription
+    from uvms_pin.readers import URDFDescription
 
 __all__ = ["ThrusterColumn", "ThrusterGeometry", "ThrusterMethods", "tau_from_resultant"]
 

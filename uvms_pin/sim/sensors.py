@@ -36,9 +36,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_vector
 from uvms_pin.errors import UVMSError
+from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.sim.trajectory import quaternion_to_rotation
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import rpy_to_matrix
 
 __all__ = ["ATMOSPHERE", "Noise", "SensorConfig", "SensorReading", "Sensors", "SensorError"]
 

@@ -46,6 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
 from uvms_pin.errors import SimulationArgumentError, SimulationError
+from uvms_pin.readers.thrusters import ThrusterBank
 from uvms_pin.sim import defaults
 from uvms_pin.sim.divergence import explain_divergence
 from uvms_pin.sim.integrators import rkmk4_step
@@ -67,7 +68,6 @@ from uvms_pin.sim.step_derivatives import (
 )
 from uvms_pin.sim.trajectory import Trajectory, trajectory_meta
 from uvms_pin.system import UVMS
-from uvms_pin.urdf.thrusters import ThrusterBank
 
 __all__ = ["Simulator", "ACTUATIONS", "INTEGRATORS"]
 

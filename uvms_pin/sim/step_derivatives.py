@@ -46,8 +46,8 @@ from numpy.typing import NDArray
 
 from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin.errors import SimulationArgumentError, SimulationError
+from uvms_pin.readers.thrusters import ThrusterSpec
 from uvms_pin.system import UVMS
-from uvms_pin.urdf.thrusters import ThrusterSpec
 
 __all__ = [
     "StepDerivatives",

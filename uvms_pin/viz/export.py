@@ -26,9 +26,9 @@ import numpy as np
 
 from uvms_pin._files import atomic_write_text
 from uvms_pin.errors import ExportError
+from uvms_pin.readers import mesh_roots
 from uvms_pin.sim.trajectory import Trajectory, quaternion_to_rotation
 from uvms_pin.system import UVMS
-from uvms_pin.urdf import mesh_roots
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz.animation import TransformAnimation
 from uvms_pin.viz.overlay import OverlayTable, overlay_table

@@ -36,7 +36,7 @@ from defusedxml import DefusedXmlException
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import URDFError
-from uvms_pin.urdf.xml_text import check_nesting_depth, decode_xml
+from uvms_pin.readers.xml_text import check_nesting_depth, decode_xml
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz._meshcat import geometry as mg
 from uvms_pin.viz.errors import VisualizationError
@@ -163,7 +163,7 @@ def collada_without_images(raw: bytes, where: str) -> str:
 
     Texture images would be fetched by the viewer at view time: they are dropped (the
     URDF's color is used; OBJ material libraries are never loaded). The file is
-    decoded and checked as every XML document (:mod:`uvms_pin.urdf.xml_text`) and a
+    decoded and checked as every XML document (:mod:`uvms_pin.readers.xml_text`) and a
     DTD is refused, so that no entity can hide an image from the stripping (the
     browser's parser would expand it); the stripped text is parsed again and must
     hold no ``<library_images>``.

@@ -44,8 +44,8 @@ from numpy.typing import NDArray
 
 from uvms_pin._files import resolve_inside
 from uvms_pin.limits import MAX_MESH_BYTES
-from uvms_pin.urdf import URDFDescription, rpy_to_matrix
-from uvms_pin.urdf.numbers import NumberSyntaxError, parse_vector
+from uvms_pin.readers import URDFDescription, rpy_to_matrix
+from uvms_pin.readers.numbers import NumberSyntaxError, parse_vector
 from uvms_pin.viz.errors import VisualizationError
 
 __all__ = [

@@ -29,7 +29,7 @@ __all__ = ["load_model", "simulate_trial", "attitude_errors", "run_case", "run_r
 def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
                xacro_args: tuple[tuple[str, str], ...] = (), trust_xacro: bool = False) -> Any:
     """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
-    from uvms_pin.description.bundled import resolve_model
+    from uvms_pin.presets.bundled import resolve_model
     from uvms_pin.system import UVMS
 
     return UVMS.from_urdf(resolve_model(model), package_paths=dict(package_paths),
@@ -37,7 +37,7 @@ def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
 
 
 def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
-    from uvms_pin.description.bluerov2_alpha5 import HINSDALE_JOINT_MAP
+    from uvms_pin.presets.bluerov2_alpha5 import HINSDALE_JOINT_MAP
 
     if mapping.joint_map is not None:
         return dict(mapping.joint_map)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
-from uvms_pin.description import PAPER_PRESET
+from uvms_pin.presets import PAPER_PRESET
 from uvms_pin.studies.volume_ratio import StudyConfig
 
 __all__ = ["PAPER_TOLERANCE", "SweepParameter", "PARAMETERS", "PAIR_PARTNERS"]

@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 
 from hydrodynamics import Fluid
-from uvms_pin.description import UVMSPreset, preset_to_urdf
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import SimulationError
+from uvms_pin.presets import UVMSPreset, preset_to_urdf
 from uvms_pin.sim import QuinticWaypoints, Trajectory, euler_zyx, simulate
 from uvms_pin.studies.inertia_scaling import scale_rigid_inertia
 from uvms_pin.studies.volume_ratio.config import SUMMARY_KEYS, StudyConfig

@@ -8,8 +8,8 @@ import math
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
-from uvms_pin.description import PAPER_PRESET, UVMSPreset
 from uvms_pin.errors import UVMSError
+from uvms_pin.presets import PAPER_PRESET, UVMSPreset
 from uvms_pin.sweep import Case
 from uvms_pin.trim import DEFAULT_BG
 

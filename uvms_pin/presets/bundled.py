@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from uvms_pin.urdf.safe_xml import BUNDLED_MODELS, bundled_urdf_path
+from uvms_pin.readers.safe_xml import BUNDLED_MODELS, bundled_urdf_path
 
 __all__ = ["resolve_model"]
 
@@ -13,7 +13,7 @@ def resolve_model(model: str | Path | None) -> Path | None:
     """The URDF path of a bundled model name, or ``model`` itself as a path.
 
     Args:
-        model: A name of :data:`uvms_pin.urdf.safe_xml.BUNDLED_MODELS`, a URDF path, or
+        model: A name of :data:`uvms_pin.readers.safe_xml.BUNDLED_MODELS`, a URDF path, or
             None (the default bundled model: None is returned, as the loaders expect).
 
     The water a bundled model was identified in travels in its URDF (the BlueROV2's

@@ -11,9 +11,9 @@ only when they lie inside an allowed root. The real path (symlinks resolved) mus
 lie inside a root (:func:`uvms_pin._files.resolve_inside`, the project's one file
 rule), and a file larger than :data:`uvms_pin.limits.MAX_MESH_BYTES` is refused
 before it is read; so is a compressed one (``.stl.bz2``, ``.zip``...) whose content is,
-counted while it is decompressed (:mod:`uvms_pin.urdf.compressed_meshes`). A COLLADA
+counted while it is decompressed (:mod:`uvms_pin.readers.compressed_meshes`). A COLLADA
 file passes the checks of every XML document the project reads (its encoding, nesting
-depth, no DTD or entities: :mod:`uvms_pin.urdf.xml_text`) before trimesh parses it.
+depth, no DTD or entities: :mod:`uvms_pin.readers.xml_text`) before trimesh parses it.
 
 :func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
 it, repairs what can be repaired (merged duplicate vertices, degenerate and
@@ -38,7 +38,7 @@ from hydrodynamics import HydrodynamicsError, MeshShape
 from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, HydroModelError
 from uvms_pin.limits import MAX_MESH_BYTES
-from uvms_pin.urdf.compressed_meshes import check_decompressed_size
+from uvms_pin.readers.compressed_meshes import check_decompressed_size
 
 __all__ = [
     "MESH_VOLUME_METHODS",
@@ -178,7 +178,7 @@ def _check_collada(path: Path) -> None:
     from defusedxml import DefusedXmlException
 
     from uvms_pin.errors import URDFError
-    from uvms_pin.urdf.xml_text import read_xml_file
+    from uvms_pin.readers.xml_text import read_xml_file
 
     try:
         SafeET.fromstring(read_xml_file(path), forbid_dtd=True, forbid_entities=True,

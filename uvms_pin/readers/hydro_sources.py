@@ -4,8 +4,8 @@ A parameter of a link can come from (docs/urdf.md, "Precedence"):
 
 * ``<hydrodynamics>`` inside the link (this project's element);
 * a simulator's ``<gazebo><plugin>`` block: UUV Simulator's underwater-object
-  plugin (:mod:`uvms_pin.urdf.uuv_block`) or gz-sim's Hydrodynamics system
-  (:mod:`uvms_pin.urdf.gz_block`);
+  plugin (:mod:`uvms_pin.readers.uuv_block`) or gz-sim's Hydrodynamics system
+  (:mod:`uvms_pin.readers.gz_block`);
 * otherwise the link's collision shapes ("shape"), or a default.
 
 Explicit values replace what the shapes imply: a given added mass replaces the
@@ -17,7 +17,7 @@ but is not one of the blocks read here, unless it is a UUV Simulator plugin that
 holds no hydrodynamic element (thrusters, sensors).
 
 :func:`read_hydro_parameters` is the one function both the Pinocchio path
-(:func:`uvms_pin.urdf.parse_description`) and the Kane path
+(:func:`uvms_pin.readers.parse_description`) and the Kane path
 (:func:`uvms_pin.kane.tree.build_tree`) use.
 """
 
@@ -34,17 +34,17 @@ from numpy.typing import NDArray
 
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
-from uvms_pin.urdf._plugin_xml import plugin_label
-from uvms_pin.urdf.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
-from uvms_pin.urdf.gz_block import (
+from uvms_pin.readers._plugin_xml import plugin_label
+from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
     read_gz_buoyancy_block,
     read_gz_hydrodynamics_block,
 )
-from uvms_pin.urdf.hydro_element import parse_hydro_override
-from uvms_pin.urdf.safe_xml import URDFSource
-from uvms_pin.urdf.uuv_block import is_uuv_block, read_uuv_block
+from uvms_pin.readers.hydro_element import parse_hydro_override
+from uvms_pin.readers.safe_xml import URDFSource
+from uvms_pin.readers.uuv_block import is_uuv_block, read_uuv_block
 
 __all__ = [
     "HYDRODYNAMIC_PLUGIN_PATTERN",

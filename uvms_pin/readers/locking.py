@@ -12,7 +12,7 @@ import math
 from collections.abc import Mapping, Sequence
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf.description import URDFDescription
+from uvms_pin.readers.description import URDFDescription
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "resolve_locked_joints"]
 

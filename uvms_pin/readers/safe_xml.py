@@ -1,6 +1,6 @@
 """Read a URDF file safely: no entity expansion, no external references, bounded sizes.
 
-The file's bytes are decoded once (:func:`uvms_pin.urdf.xml_text.decode_xml`: byte
+The file's bytes are decoded once (:func:`uvms_pin.readers.xml_text.decode_xml`: byte
 order mark, then the declared encoding, else UTF-8; the mark and declaration removed)
 and the nesting depth is bounded before any parser runs
 (:data:`uvms_pin.limits.MAX_XML_DEPTH`). The text is then parsed once with
@@ -22,8 +22,8 @@ from defusedxml import DefusedXmlException
 
 from uvms_pin.errors import UnsafeXMLError, URDFError, URDFFileNotFoundError, URDFStructureError
 from uvms_pin.limits import MAX_LINKS
-from uvms_pin.urdf.model_names import canonical_model_name
-from uvms_pin.urdf.xml_text import check_nesting_depth, decode_xml, strip_declaration
+from uvms_pin.readers.model_names import canonical_model_name
+from uvms_pin.readers.xml_text import check_nesting_depth, decode_xml, strip_declaration
 
 __all__ = ["BUNDLED_MODELS", "URDFSource", "bundled_urdf_path", "read_urdf", "parse_urdf_text"]
 
@@ -146,7 +146,7 @@ def read_urdf(
 
     Args:
         path: The file; a name ending in ``.xacro`` is expanded first
-            (:func:`uvms_pin.urdf.xacro_source.expand_xacro`).
+            (:func:`uvms_pin.readers.xacro_source.expand_xacro`).
         xacro_args: Arguments of a xacro file, name -> value.
         package_paths: Package roots for a xacro's ``$(find NAME)``, name -> folder.
         trust_xacro: Let the xacro package evaluate the file's expressions with Python
@@ -167,7 +167,7 @@ def read_urdf(
         file = Path(path)
     if not file.is_file():
         raise URDFFileNotFoundError("no such URDF file", path=str(file))
-    from uvms_pin.urdf.xacro_source import expand_xacro, is_xacro
+    from uvms_pin.readers.xacro_source import expand_xacro, is_xacro
 
     if is_xacro(file):
         text = expand_xacro(file, xacro_args=xacro_args, package_paths=package_paths,

@@ -1,6 +1,6 @@
 """Reading URDF files safely and validating them (no Pinocchio here)."""
 
-from uvms_pin.urdf.description import (
+from uvms_pin.readers.description import (
     SUPPORTED_JOINT_TYPES,
     CollisionSpec,
     JointSpec,
@@ -9,23 +9,28 @@ from uvms_pin.urdf.description import (
     parse_description,
     rpy_to_matrix,
 )
-from uvms_pin.urdf.hydro_element import parse_hydro_override
-from uvms_pin.urdf.hydro_sources import (
+from uvms_pin.readers.hydro_element import parse_hydro_override
+from uvms_pin.readers.hydro_sources import (
     FileFluid,
     HydroParameters,
     LinkHydroParameters,
     read_hydro_parameters,
 )
-from uvms_pin.urdf.locking import DEFAULT_LOCKED_JOINTS, resolve_locked_joints
-from uvms_pin.urdf.meshes import (
+from uvms_pin.readers.locking import DEFAULT_LOCKED_JOINTS, resolve_locked_joints
+from uvms_pin.readers.meshes import (
     MESH_VOLUME_METHODS,
     installed_package_roots,
     load_mesh_shape,
     mesh_roots,
     resolve_mesh_path,
 )
-from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
-from uvms_pin.urdf.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
+from uvms_pin.readers.numbers import (
+    NumberSyntaxError,
+    parse_double,
+    parse_number_list,
+    parse_vector,
+)
+from uvms_pin.readers.safe_xml import URDFSource, bundled_urdf_path, parse_urdf_text, read_urdf
 
 __all__ = [
     "DEFAULT_LOCKED_JOINTS",

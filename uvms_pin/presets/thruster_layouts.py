@@ -30,8 +30,8 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
-from uvms_pin.description.preset import PresetError
-from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterSpec, thruster_xml
+from uvms_pin.presets.preset import PresetError
+from uvms_pin.readers.thrusters import ThrustCurve, ThrusterSpec, thruster_xml
 
 __all__ = [
     "KGF",

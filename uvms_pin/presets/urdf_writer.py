@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from uvms_pin._files import atomic_write_text
-from uvms_pin.description.preset import CylinderLink, JointRange, UVMSPreset
+from uvms_pin.presets.preset import CylinderLink, JointRange, UVMSPreset
 
 __all__ = ["preset_to_urdf", "write_urdf"]
 

@@ -55,7 +55,7 @@ UUV Simulator applies the hydrodynamic force with Gazebo's ``AddRelativeForce``
 ``gazebo/physics/ode/ODELink.cc``: ``dBodyAddRelForce``); the coefficients are read
 here as about the link origin, where the velocity is measured. The two agree when
 the center of mass is at the origin (as for the RexROV); otherwise
-:func:`uvms_pin.urdf.read_hydro_parameters` warns.
+:func:`uvms_pin.readers.read_hydro_parameters` warns.
 """
 
 from __future__ import annotations
@@ -68,8 +68,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.errors import HydroModelWarning
-from uvms_pin.urdf._plugin_xml import BlockContext, plugin_label
-from uvms_pin.urdf.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
+from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
 
 __all__ = [
     "UUV_FILENAME_PATTERN",

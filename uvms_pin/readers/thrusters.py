@@ -35,7 +35,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import URDFStructureError, UVMSError
-from uvms_pin.urdf.numbers import NumberSyntaxError, parse_double, parse_number_list, parse_vector
+from uvms_pin.readers.numbers import (
+    NumberSyntaxError,
+    parse_double,
+    parse_number_list,
+    parse_vector,
+)
 
 __all__ = [
     "ThrusterError",

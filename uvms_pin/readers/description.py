@@ -4,11 +4,11 @@
 naming the file, the link or joint and the value, everything the dynamics cannot
 use: unknown joint types, non-positive dimensions or masses, broken trees,
 malformed ``<hydrodynamics>`` elements (docs/urdf.md). Every number is read in
-urdfdom's grammar (:mod:`uvms_pin.urdf.numbers`), and what urdfdom would drop or
+urdfdom's grammar (:mod:`uvms_pin.readers.numbers`), and what urdfdom would drop or
 ignore (a missing inertia entry, a repeated element) is refused, as are values
 beyond the load limits (docs/robustness.md). The Pinocchio path takes
 each link's collision shapes from here; the Kane path reads the same file with
-yourdfpy and uses only :func:`~uvms_pin.urdf.hydro_element.parse_hydro_override`
+yourdfpy and uses only :func:`~uvms_pin.readers.hydro_element.parse_hydro_override`
 (re-exported here).
 """
 
@@ -33,16 +33,16 @@ from hydrodynamics import (
     merge_lumped_inertia,
 )
 from uvms_pin.errors import HydroModelError, URDFStructureError
-from uvms_pin.urdf.hydro_element import parse_hydro_override
-from uvms_pin.urdf.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
-from uvms_pin.urdf.meshes import load_mesh_shape, resolve_mesh_path
-from uvms_pin.urdf.numbers import (
+from uvms_pin.readers.hydro_element import parse_hydro_override
+from uvms_pin.readers.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
+from uvms_pin.readers.meshes import load_mesh_shape, resolve_mesh_path
+from uvms_pin.readers.numbers import (
     NumberSyntaxError,
     parse_double,
     parse_vector,
 )
-from uvms_pin.urdf.safe_xml import URDFSource
-from uvms_pin.urdf.thrusters import ThrusterSpec, parse_thrusters
+from uvms_pin.readers.safe_xml import URDFSource
+from uvms_pin.readers.thrusters import ThrusterSpec, parse_thrusters
 
 __all__ = [
     "INERTIA_KEYS",
@@ -133,9 +133,9 @@ class LinkSpec:
             [kg m^2], shape (3, 3) (lumped point masses included).
         collisions: Its collision geometries.
         override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
-            simulator's plugin block, :mod:`uvms_pin.urdf.hydro_sources`), or None.
+            simulator's plugin block, :mod:`uvms_pin.readers.hydro_sources`), or None.
         neutrally_buoyant: Its volume is ``mass / rho`` at the density used
-            (:func:`uvms_pin.urdf.hydro_sources.override_at_density`).
+            (:func:`uvms_pin.readers.hydro_sources.override_at_density`).
         massless_inertial: It has an ``<inertial>`` of mass 0 (a frame).
     """
 
@@ -200,7 +200,7 @@ class URDFDescription:
         mesh_volume: How mesh volumes were taken (``"mesh"`` or ``"hull"``).
         mesh_dirs: Folders given by the user for relative mesh paths.
         continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
-        thrusters: The ``<thruster>`` elements (:mod:`uvms_pin.urdf.thrusters`), in
+        thrusters: The ``<thruster>`` elements (:mod:`uvms_pin.readers.thrusters`), in
             document order.
     """
 
@@ -238,7 +238,7 @@ class _Context:
 
 
 def _vector(ctx: _Context, where: str, what: str, text: str | None) -> FloatArray:
-    """A 3-vector attribute in urdfdom's grammar (:func:`uvms_pin.urdf.numbers.parse_vector`)."""
+    """A 3-vector attribute in urdfdom's grammar (:func:`uvms_pin.readers.numbers.parse_vector`)."""
     if text is None:
         raise ctx.error(where, f"{what} is missing")
     try:
@@ -249,7 +249,7 @@ def _vector(ctx: _Context, where: str, what: str, text: str | None) -> FloatArra
 
 
 def _double(ctx: _Context, where: str, what: str, text: str | None) -> float:
-    """A scalar attribute in urdfdom's grammar (:func:`uvms_pin.urdf.numbers.parse_double`)."""
+    """A scalar attribute in urdfdom's grammar (:func:`uvms_pin.readers.numbers.parse_double`)."""
     if text is None:
         raise ctx.error(where, f"{what} is missing")
     try:
@@ -573,7 +573,7 @@ def parse_description(
     Args:
         source: The checked document.
         package_paths: Package roots for ``package://`` mesh files, name -> folder
-            (:func:`uvms_pin.urdf.meshes.resolve_mesh_path`).
+            (:func:`uvms_pin.readers.meshes.resolve_mesh_path`).
         mesh_volume: ``"mesh"`` (closed meshes only) or ``"hull"`` (convex hulls).
         continuous_unlimited: Read a revolute joint without ``<limit>`` as a
             continuous joint (urdfdom refuses it; docs/urdf.md).

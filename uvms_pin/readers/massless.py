@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Collection
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf.description import URDFDescription
+from uvms_pin.readers.description import URDFDescription
 
 __all__ = ["check_massless_bodies"]
 

@@ -6,7 +6,7 @@
 * the arguments given (``--arg name:=value``, ``xacro_args={"name": "value"}``); one
   that no ``<xacro:arg>`` of the file or its includes declares is refused (xacro
   itself would ignore it);
-* ``$(find NAME)`` resolved to the package roots of :func:`uvms_pin.urdf.meshes.mesh_roots`
+* ``$(find NAME)`` resolved to the package roots of :func:`uvms_pin.readers.meshes.mesh_roots`
   (``--package-path NAME=DIR``, an installed ``example-robot-data``), never ROS's index;
 * the file rule of every file named inside another file: each ``xacro:include`` and
   ``load_yaml`` must lie (real path) inside the xacro file's folder or a package root,
@@ -14,7 +14,7 @@
   xacro parses it.
 
 * the expressions ``${...}`` and ``$(eval ...)`` computed by the safe evaluator of
-  :mod:`uvms_pin.urdf.xacro_eval` (arithmetic, math functions, properties, arguments,
+  :mod:`uvms_pin.readers.xacro_eval` (arithmetic, math functions, properties, arguments,
   comparisons, conditions, strings, ``load_yaml`` data), and ``$(env)``/``$(optenv)``
   refused: a xacro file is a program, and with the xacro package's own ``eval`` it could
   run any Python code. ``trust_xacro=True`` (``--trust-xacro``) lets the xacro package
@@ -41,9 +41,9 @@ from defusedxml import DefusedXmlException
 
 from uvms_pin._files import resolve_inside
 from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError
-from uvms_pin.urdf.meshes import mesh_roots
-from uvms_pin.urdf.xacro_eval import ALLOWED_FUNCTIONS, XacroRefusal, evaluate
-from uvms_pin.urdf.xml_text import read_xml_file
+from uvms_pin.readers.meshes import mesh_roots
+from uvms_pin.readers.xacro_eval import ALLOWED_FUNCTIONS, XacroRefusal, evaluate
+from uvms_pin.readers.xml_text import read_xml_file
 
 __all__ = ["XACRO_SUFFIX", "expand_xacro", "is_xacro"]
 
@@ -74,7 +74,7 @@ def expand_xacro(
         package_paths: Package roots for ``$(find NAME)`` and ``package://``, name -> folder.
         trust_xacro: Evaluate ``${...}`` and ``$(eval ...)`` with the xacro package's
             Python ``eval`` (any code; ``$(env)`` allowed) instead of the safe evaluator
-            of :mod:`uvms_pin.urdf.xacro_eval`: only for a file you trust.
+            of :mod:`uvms_pin.readers.xacro_eval`: only for a file you trust.
 
     Returns:
         The expanded document.

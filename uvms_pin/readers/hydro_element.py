@@ -5,8 +5,8 @@
 buoyancy in the link frame [m], a 6x6 added mass about the link origin (link axes,
 linear first), the damping law's matrices (:mod:`hydrodynamics.damping`) and lumped
 loads. Both readers of the hydrodynamic parameters use it: the description
-(:mod:`uvms_pin.urdf.description`) and the merge with the simulators' plugin blocks
-(:mod:`uvms_pin.urdf.hydro_sources`), and through them the Kane path.
+(:mod:`uvms_pin.readers.description`) and the merge with the simulators' plugin blocks
+(:mod:`uvms_pin.readers.hydro_sources`), and through them the Kane path.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import numpy as np
 
 from hydrodynamics import HydrodynamicsError, HydroOverride, LumpedLoad
 from uvms_pin.errors import HydroModelError
-from uvms_pin.urdf.numbers import NumberSyntaxError, parse_number_list
-from uvms_pin.urdf.text_form import attribute_or_text
+from uvms_pin.readers.numbers import NumberSyntaxError, parse_number_list
+from uvms_pin.readers.text_form import attribute_or_text
 
 __all__ = ["parse_hydro_override"]
 

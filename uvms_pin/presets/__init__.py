@@ -1,8 +1,8 @@
 """The UVMS description: parameter presets and the URDF generator."""
 
-from uvms_pin.description.catalog import get_preset
-from uvms_pin.description.mount import BUNDLED_VEHICLES, mount, vehicle_source
-from uvms_pin.description.preset import (
+from uvms_pin.presets.catalog import get_preset
+from uvms_pin.presets.mount import BUNDLED_VEHICLES, mount, vehicle_source
+from uvms_pin.presets.preset import (
     PAPER_PRESET,
     PRESETS,
     CylinderLink,
@@ -10,7 +10,7 @@ from uvms_pin.description.preset import (
     PresetError,
     UVMSPreset,
 )
-from uvms_pin.description.urdf_writer import preset_to_urdf, write_urdf
+from uvms_pin.presets.urdf_writer import preset_to_urdf, write_urdf
 
 __all__ = [
     "BUNDLED_VEHICLES",

@@ -62,8 +62,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.errors import HydroModelWarning
-from uvms_pin.urdf._plugin_xml import BlockContext, plugin_label
-from uvms_pin.urdf.block_parameters import SOURCE_GZ, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
+from uvms_pin.readers.block_parameters import SOURCE_GZ, BlockFluid, BlockLink, PluginBlock
 
 __all__ = [
     "GZ_HYDRODYNAMICS_PATTERN",

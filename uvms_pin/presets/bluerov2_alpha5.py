@@ -26,9 +26,9 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from uvms_pin.description.preset import JointRange, PresetError
-from uvms_pin.description.thruster_layouts import bluerov2_heavy_thrusters
-from uvms_pin.urdf.thrusters import ThrusterSpec, thruster_xml
+from uvms_pin.presets.preset import JointRange, PresetError
+from uvms_pin.presets.thruster_layouts import bluerov2_heavy_thrusters
+from uvms_pin.readers.thrusters import ThrusterSpec, thruster_xml
 
 __all__ = [
     "ArmLinkSpec",
@@ -233,7 +233,7 @@ class BlueROV2Alpha5Preset:
         joint_velocity: URDF velocity limit [rad/s] (Reach Alpha 5 URDF: 0.5, raised
             to 1.0 as the wrist's).
         thrusters: The 8 T200s at 16 V (4 vectored horizontal, 4 vertical) on the
-            vehicle link (:func:`~uvms_pin.description.thruster_layouts.bluerov2_heavy_thrusters`:
+            vehicle link (:func:`~uvms_pin.presets.thruster_layouts.bluerov2_heavy_thrusters`:
             the gz-sim bluerov2_heavy model's poses, an approximate T200 curve).
         fluid_density: Fresh water [kg/m^3].
         gravity: [m/s^2].
@@ -408,7 +408,7 @@ def bluerov2_alpha5_to_urdf(preset: BlueROV2Alpha5Preset = BLUEROV2_HEAVY_ALPHA5
         ET.SubElement(joint, "axis", xyz="0 0 1")
         ET.SubElement(joint, "limit", lower=_f(limits.lower), upper=_f(limits.upper),
                       effort=_f(p.joint_effort), velocity=_f(p.joint_velocity))
-    for spec in p.thrusters:  # the <thruster> extension (uvms_pin/urdf/thrusters.py)
+    for spec in p.thrusters:  # the <thruster> extension (uvms_pin/readers/thrusters.py)
         robot.append(thruster_xml(spec))
     ET.indent(robot, space="  ")
     return '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"

@@ -1,7 +1,7 @@
 """Names of the bundled models and presets: one canonical spelling, every spelling read.
 
 A bundled model is a URDF shipped with the package (``urdf/<name>.urdf``); each is the
-output of a preset (:mod:`uvms_pin.description`), so a model name and its preset name
+output of a preset (:mod:`uvms_pin.presets`), so a model name and its preset name
 are the same model. A name is read with ``-`` and ``_`` as the same character and
 without regard to case: ``bluerov2-heavy-alpha5``, ``BlueROV2_Heavy_Alpha5`` and
 ``bluerov2_heavy_alpha5`` are one model. It is printed in its canonical form, the

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.urdf import (
+from uvms_pin.readers import (
     URDFSource,
     bundled_urdf_path,
     parse_description,

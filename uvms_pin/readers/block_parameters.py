@@ -1,10 +1,10 @@
 """What a simulator's ``<gazebo><plugin>`` block says about one link and the fluid.
 
-The readers of the UUV Simulator block (:mod:`uvms_pin.urdf.uuv_block`) and of
-gz-sim's Hydrodynamics and Buoyancy systems (:mod:`uvms_pin.urdf.gz_block`) turn
+The readers of the UUV Simulator block (:mod:`uvms_pin.readers.uuv_block`) and of
+gz-sim's Hydrodynamics and Buoyancy systems (:mod:`uvms_pin.readers.gz_block`) turn
 their dialects into these records, already converted into this project's
 convention (link frame, about the link origin, linear first, positive added mass,
-positive = dissipative damping, docs/urdf.md). :mod:`uvms_pin.urdf.hydro_sources`
+positive = dissipative damping, docs/urdf.md). :mod:`uvms_pin.readers.hydro_sources`
 merges them with the link's ``<hydrodynamics>`` element and its shapes.
 """
 

@@ -1,17 +1,17 @@
 """The named presets, looked up by name.
 
-``paper`` (:data:`~uvms_pin.description.preset.PAPER_PRESET`) and
-``bluerov2_heavy_alpha5`` (either spelling; :mod:`uvms_pin.description.bluerov2_alpha5`).
+``paper`` (:data:`~uvms_pin.presets.preset.PAPER_PRESET`) and
+``bluerov2_heavy_alpha5`` (either spelling; :mod:`uvms_pin.presets.bluerov2_alpha5`).
 This module sits above the presets it names (each preset module imports only
-:mod:`uvms_pin.description.preset`), so the lookup makes no import circle.
+:mod:`uvms_pin.presets.preset`), so the lookup makes no import circle.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from uvms_pin.description.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
-from uvms_pin.description.preset import PRESETS, PresetError
+from uvms_pin.presets.bluerov2_alpha5 import BLUEROV2_HEAVY_ALPHA5, BLUEROV2_PRESET_NAME
+from uvms_pin.presets.preset import PRESETS, PresetError
 
 __all__ = ["get_preset"]
 
@@ -22,7 +22,7 @@ def get_preset(name: str) -> Any:
     Raises:
         PresetError: for an unknown name, listing the known ones.
     """
-    from uvms_pin.urdf.model_names import model_entry, spellings
+    from uvms_pin.readers.model_names import model_entry, spellings
 
     known: dict[str, Any] = {**PRESETS, BLUEROV2_PRESET_NAME: BLUEROV2_HEAVY_ALPHA5}
     entry = model_entry(name)  # either spelling, or the name of its bundled model
