@@ -2,7 +2,7 @@
 
 Run after ``coverage run -m pytest`` from the repository root (docs/testing.md)::
 
-    python tests/coverage_report.py            # markdown on stdout
+    python .ci/coverage_report.py            # markdown on stdout
 
 A function counts as public when its name and its class's name (for a method) have no
 leading underscore and its module is not private (``_name.py``); it is "not run" when

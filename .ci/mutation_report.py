@@ -2,7 +2,7 @@
 
 Run after ``mutmut run`` from the repository root (docs/testing.md)::
 
-    python tests/mutation_report.py            # markdown on stdout
+    python .ci/mutation_report.py            # markdown on stdout
 
 It reads ``mutmut results --all true`` and the mutated sources under ``mutants/`` and puts
 each surviving mutant in one class, from its one-line change:
@@ -129,7 +129,7 @@ ARGUED = {
 
 
 def results() -> dict[str, str]:
-    """mutant name -> status (killed, survived, no tests, timeout, ...)."""
+    """Mutant name -> status (killed, survived, no tests, timeout, ...)."""
     text = subprocess.run([sys.executable, "-m", "mutmut", "results", "--all", "true"],
                           cwd=ROOT, check=True, capture_output=True, text=True).stdout
     out = {}

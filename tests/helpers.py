@@ -98,7 +98,7 @@ def switching_at_half_mm():
 
     Nominal, added mass off, links neutrally buoyant, arm rigid inertia x2 and the motion
     2x slower, each bracketed by the study's search to its default 2 % (about 50 cases of
-    20 s, about 15 s); shared by tests/sims/test_switching.py and tests/test_docs_numbers.py.
+    20 s, about 15 s); shared by tests/studies/test_switching.py and tests/test_docs_numbers.py.
     """
     return _switching_at_half_mm()
 

@@ -1,5 +1,6 @@
 """Sweeps: every finished case saved atomically, resume after interruption, Dask route."""
 
+
 import numpy as np
 import pytest
 
@@ -106,3 +107,12 @@ def test_dask_route_with_a_local_cluster(tmp_path):
                         executor=client.get_executor(pure=False), progress=False)
     assert [s["square"] for s in out.values()] == [0, 1, 4, 9]
     assert len(list(tmp_path.glob("d*.npz"))) == 4
+
+
+def test_dask_executor_names_an_unreachable_scheduler():
+    from uvms_pin.errors import UVMSError
+    from uvms_pin.sweep import dask_executor
+
+    with pytest.raises(UVMSError, match="127.0.0.1:9"):
+        with dask_executor("tcp://127.0.0.1:9"):
+            pass

@@ -9,21 +9,13 @@ from __future__ import annotations
 
 import ast
 import re
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
-import pytest
 
-from uvms_pin import UVMS, StateError
-from uvms_pin.description.thruster_layouts import paper_four_thrusters
-from uvms_pin.dynamics.batch import check_configurations, check_rows, check_states
+from uvms_pin import UVMS
 from uvms_pin.dynamics.fast import FastDynamics
 from uvms_pin.dynamics.reference import ReferenceDynamics
-from uvms_pin.model.thruster_geometry import ThrusterGeometry, tau_from_resultant
-from uvms_pin.urdf import bundled_urdf_path
-from uvms_pin.urdf.thrusters import thruster_xml
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -52,56 +44,6 @@ def test_the_public_parts_are_the_ones_the_methods_use(bundled):
                                   bundled.potential_energy(q))
     # and agrees with the compiled core
     np.testing.assert_allclose(h, bundled.nonlinear_effects(q, v), rtol=1e-9, atol=1e-9)
-
-
-def test_a_thruster_on_an_arm_link_makes_b_depend_on_q_and_its_fext_give_b_f():
-    text = bundled_urdf_path().read_text()
-    specs = [paper_four_thrusters()[0].with_link("elbow_link"), paper_four_thrusters()[1]]
-    xml = "\n".join(ET.tostring(thruster_xml(s), encoding="unicode") for s in specs)
-    uvms = UVMS.from_urdf_text(text.replace("</robot>", xml + "\n</robot>"))
-    geometry = uvms.thruster_geometry
-    assert geometry is uvms.thruster_geometry  # built once
-    assert geometry.depends_on_configuration and geometry.constant_matrix is None
-    q, _, _ = _state(uvms)
-    f = np.array([12.0, -7.0])
-    B = geometry.generalized_matrix(uvms.model.createData(), q)
-    np.testing.assert_array_equal(B, uvms.thruster_generalized_matrix(q))
-    # rnea(q, 0, 0, fext) = g(q) - B(q) f (the principle of virtual work)
-    model = uvms.model
-    data = model.createData()
-    zeros = np.zeros(uvms.nv)
-    rnea = pin.rnea(model, data, q, zeros, zeros, geometry.external_forces(f))
-    gravity = pin.computeGeneralizedGravity(model, data, q)
-    np.testing.assert_allclose(gravity - rnea, B @ f, rtol=1e-12, atol=1e-12)
-
-
-def test_vehicle_thrusters_give_a_constant_matrix():
-    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
-    geometry = ThrusterGeometry(uvms.model, uvms.thrusters)
-    assert not geometry.depends_on_configuration
-    q, _, _ = _state(uvms)
-    np.testing.assert_array_equal(geometry.generalized_matrix(uvms.model.createData(), q),
-                                  geometry.constant_matrix)
-    assert not ThrusterGeometry(uvms.model, ()).depends_on_configuration
-
-
-def test_tau_from_resultant_names_the_joint_count():
-    tau = tau_from_resultant([1, 2, 3], [4, 5, 6], [7.0, 8.0], ("a", "b"))
-    np.testing.assert_array_equal(tau, np.arange(1.0, 9.0))
-    with pytest.raises(StateError, match=r"this model has 2 joints \(a, b\), got 3"):
-        tau_from_resultant([1, 2, 3], [4, 5, 6], [7.0, 8.0, 9.0], ("a", "b"))
-
-
-def test_the_batch_checks_name_the_argument_and_normalize_like_a_single_call(bundled):
-    q = bundled.neutral()
-    Q = np.tile(q, (3, 1))
-    Q[1, 3:7] *= 1.0 + 1e-9  # nearly unit: normalized as check_configuration does
-    checked = check_configurations(Q, bundled.nq)
-    np.testing.assert_array_equal(checked[1], bundled.check_configuration(Q[1]))
-    with pytest.raises(StateError, match="X must have shape"):
-        check_rows("X", np.zeros((3, 2)), 4)
-    with pytest.raises(StateError, match="Q0 has 3 rows but V0 has 2"):
-        check_states(Q, np.zeros((2, bundled.nv)), bundled.nq, bundled.nv, "V0", "Q0")
 
 
 def test_rollout_is_a_function_of_the_simulation_not_a_method_of_the_model():

@@ -250,3 +250,13 @@ def test_drive_types():
     assert isinstance(P.elbow, PivotCylinderDrive)
     assert isinstance(P.wrist, GrooveCamDrive)
     assert isinstance(P.claw, ClawDrive)
+
+
+def test_a_pivot_cylinder_length_is_retracted_length_plus_stroke():
+    from uvms_pin.actuation.preset import paper_lift_drive
+
+    drive = paper_lift_drive()
+    lo, hi = drive.usable_range()
+    theta = np.linspace(lo, hi, 5)
+    np.testing.assert_allclose(drive.cylinder_length(theta),
+                               drive.cylinder.retracted_length + drive.stroke(theta))

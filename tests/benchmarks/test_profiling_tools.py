@@ -11,7 +11,7 @@ import pytest
 
 from uvms_pin.benchmarks.profiling import main, read_stacks, run_workload, top_entries
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 RAW = """\
 <module> (x.py:1);import_it (y.py:3) 50

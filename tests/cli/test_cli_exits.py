@@ -23,7 +23,7 @@ from uvms_pin.errors import HydroModelWarning, SimulationError
 
 from helpers import box, joint, link, robot
 
-HINSDALE = Path(__file__).resolve().parent / "data" / "hinsdale"
+HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
 
 # a UUV Simulator block on a link whose center of mass is off its origin: one
 # HydroModelWarning per reading of the file

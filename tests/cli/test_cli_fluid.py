@@ -8,7 +8,7 @@ import pytest
 
 from uvms_pin.cli import main
 
-DATA = Path(__file__).parent / "data"
+DATA = Path(__file__).resolve().parents[1] / "data"
 REXROV = DATA / "rexrov_uuv.urdf"
 TETHYS = DATA / "tethys_gz.urdf"
 

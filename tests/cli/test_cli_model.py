@@ -15,7 +15,7 @@ from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.model_names import CATALOG, canonical_model_name
 from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
 
-HINSDALE = Path(__file__).resolve().parent / "data" / "hinsdale"
+HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
 ROV = "bluerov2_heavy_alpha5"
 MODEL_COMMANDS = ("info", "simulate", "check", "plan", "replay")
 """The commands that read a model (export-html and actuation read the trajectory's)."""
@@ -125,7 +125,7 @@ def test_replay_model(spelling, rov_file, tmp_path):
 
 
 def test_mount_on_a_model_name_or_file(rov_file, tmp_path):
-    arm = Path(__file__).resolve().parent / "data" / "arm6.urdf"
+    arm = Path(__file__).resolve().parents[1] / "data" / "arm6.urdf"
     by_name, by_file = tmp_path / "a.urdf", tmp_path / "b.urdf"
     assert main(["mount", str(arm), "--on", "bluerov2-heavy-alpha5", "-o", str(by_name)]) == 0
     assert main(["mount", str(arm), "--on", str(rov_file), "-o", str(by_file)]) == 0

@@ -23,7 +23,7 @@ from helpers import random_state
 
 MODELS = [None, *sorted(TEST_URDFS)]
 CURRENT = (0.7, -0.5, 0.3)  # [m/s] in W
-OPTIONS = {  # the option sets of tests/dynamics/test_kernel.py
+OPTIONS = {  # the option sets of tests/dynamics/test_compiled_vs_reference.py
     "all": HydroOptions(),
     "face_integral": HydroOptions(cuboid_drag="face_integral", drag_order=5),
     "gauss_lines": HydroOptions(exact_line_drag=False, drag_order=3),

@@ -52,3 +52,11 @@ def test_joint_range_and_lookup_errors():
         JointRange(1.0, 0.5)
     with pytest.raises(PresetError, match="unknown preset 'nope'"):
         get_preset("nope")
+
+
+def test_preset_field_names_are_its_fields():
+    from uvms_pin.description import PAPER_PRESET, UVMSPreset
+
+    names = UVMSPreset.field_names()
+    assert {"vehicle_mass", "mount_point", "fluid_density"} <= set(names)
+    assert all(hasattr(PAPER_PRESET, name) for name in names)

@@ -1,5 +1,6 @@
 """Forward and inverse dynamics agree with each other and with M, h."""
 
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -72,3 +73,13 @@ def test_tau_from_thrust_on_the_class_says_it_is_a_method():
 
     with pytest.raises(StateError, match=r"tau_from_thrust is a method of a model now"):
         UVMS.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+
+
+def test_hybrid_solution_splits_vehicle_and_joints(bundled):
+    q, v = bundled.neutral(), np.zeros(bundled.nv)
+    solution = bundled.prescribed_joint_dynamics(q, v, np.ones(bundled.nv - 6))
+    np.testing.assert_array_equal(solution.vehicle_acceleration, solution.a[:6])
+    np.testing.assert_array_equal(solution.joint_torques, solution.tau[6:])
+    # the joints' torques are what inverse dynamics needs for the full acceleration
+    np.testing.assert_allclose(bundled.inverse_dynamics(q, v, solution.a)[6:],
+                               solution.joint_torques, atol=1e-9)

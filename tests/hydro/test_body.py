@@ -188,3 +188,15 @@ def test_lumped_loads_without_volume_leave_a_zero_volume_body_finite():
     body = HydroBody.from_shapes("s", [], rho=RHO, override=HydroOverride(lumped=(load,)))
     assert body.volume == 0.0
     np.testing.assert_array_equal(body.center_of_buoyancy_L, np.zeros(3))
+
+
+def test_a_massless_link_with_a_float_keeps_its_inertia():
+    """A link of mass 0 whose only load is a volume: nothing to average (no division by a
+    zero total mass)."""
+    from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
+
+    foam = LumpedLoad("foam", mass=0.0, volume=0.01, position_L=(0, 0, 1))
+    m, c, inertia = merge_lumped_inertia(0.0, [0.1, 0, 0], np.zeros((3, 3)), [foam])
+    assert m == 0.0
+    np.testing.assert_array_equal(c, [0.1, 0.0, 0.0])
+    np.testing.assert_array_equal(inertia, 0.0)

@@ -11,12 +11,9 @@ the skew matrix broadcast over stacks.
 
 from __future__ import annotations
 
-import re
-
 import numpy as np
 import pytest
 
-from hydrodynamics import Fluid
 from hydrodynamics._checks import (
     bounded_positive,
     damping_matrix,
@@ -24,12 +21,9 @@ from hydrodynamics._checks import (
     positive,
     quadratic_damping_matrix,
     rotation_matrix,
+    symmetric_psd,
 )
-from hydrodynamics.drag import StripSet, shape_strips
 from hydrodynamics.errors import HydrodynamicsError
-from hydrodynamics.line_drag import SegmentSet
-from hydrodynamics.shapes import Cuboid
-from hydrodynamics.spatial import cross, skew
 
 
 def _message(fn, *args, **kwargs) -> str:
@@ -149,92 +143,33 @@ def test_quadratic_damping_bound_tolerance_scales_with_the_matrix():
             quadratic_damping_matrix("Q", _bounded_by(3.0, 3.0, 3.0 - 1e-6) * scale)
 
 
-# --------------------------------------------------------------------- Fluid
-def test_fluid_stores_converted_values_and_names_its_fields():
-    fluid = Fluid(rho=1000, g=9, current=[1, 0, 0])
-    assert type(fluid.rho) is float and type(fluid.g) is float
-    assert isinstance(fluid.current, np.ndarray) and fluid.current.dtype == np.float64
-    assert _message(Fluid, rho=-1.0) == "Fluid: rho (fluid density) must be finite and > 0, " \
-                                        "got -1.0"
-    assert _message(Fluid, g=-1.0) == "Fluid: g (gravity) must be finite and >= 0, got -1.0"
-    assert _message(Fluid, current=(0.0, np.nan, 0.0)) == (
-        "Fluid: current (v_c_W) must be finite, got [0.0, nan, 0.0]")
+def test_symmetric_psd_checks_the_smallest_eigenvalue_and_returns_read_only():
+    with pytest.raises(HydrodynamicsError, match="^M_A must be positive semi-definite"):
+        symmetric_psd("M_A", np.diag([-1.0, 1, 1, 1, 1, 1]))
+    with pytest.raises(HydrodynamicsError, match=r"^link 'a': M_A must be a 6x6 matrix"):
+        symmetric_psd("M_A", np.eye(3), where="link 'a': ")
+    with pytest.raises(HydrodynamicsError, match="^M_A must be finite"):
+        symmetric_psd("M_A", np.full((6, 6), np.nan))
+    with pytest.raises(HydrodynamicsError, match="symmetric"):
+        symmetric_psd("M_A", np.eye(6) + np.triu(np.ones((6, 6)), 1) * 1e-8)
+    out = symmetric_psd("M_A", np.eye(6))
+    assert not out.flags.writeable
+    assert not damping_matrix("D_L", np.ones(6), dissipative=True).flags.writeable
+    assert not quadratic_damping_matrix("Q", np.ones(6)).flags.writeable
 
 
-def test_with_current_keeps_the_density_and_gravity():
-    fluid = Fluid(rho=1000.0, g=9.81).with_current((0.2, -0.1, 0.0))
-    assert (fluid.rho, fluid.g) == (1000.0, 9.81)
-    np.testing.assert_array_equal(fluid.current, [0.2, -0.1, 0.0])
+def test_psd_tolerances_are_relative_to_the_largest_entry():
+    """1e-9 times the largest entry, for small and for large matrices alike."""
+    small = 1e-6 * (np.eye(6) + 1e-6 * np.triu(np.ones((6, 6)), 1))  # asymmetric by 1e-6
+    with pytest.raises(HydrodynamicsError, match="must be symmetric"):
+        symmetric_psd("M_A", small)
+    large = 1e4 * np.eye(6)
+    large[0, 1] += 1e-8  # 1e-12 relative: round-off, accepted
+    symmetric_psd("M_A", large)
+    near_singular = 1e4 * np.diag([1.0, 1, 1, 1, 1, 0]) - 1e-8 * np.diag([0, 0, 0, 0, 0, 1.0])
+    np.testing.assert_allclose(symmetric_psd("M_A", near_singular), near_singular)
 
 
-def test_fluid_hash_follows_its_value():
-    assert hash(Fluid(current=(0.1, 0.0, 0.0))) == hash(Fluid(current=[0.1, 0, 0]))
-    assert len({hash(Fluid()), hash(Fluid(rho=1000.0)), hash(Fluid(g=9.81)),
-                hash(Fluid(current=(0.1, 0.0, 0.0)))}) == 4
-
-
-# -------------------------------------------------------------- strip sets
-def _strip_set(n: int = 2, **override) -> dict:
-    fields = dict(r_L=np.zeros((n, 3)), e_L=np.tile([1.0, 0.0, 0.0], (n, 1)),
-                  alpha=np.ones(n), beta=np.zeros(n), coef=np.ones(n), force_scale=np.ones(n))
-    fields.update(override)
-    return fields
-
-
-def test_strip_set_vectors_need_their_shape():
-    # the number of strips is r_L's: e_L must match it, and both must be (n, 3)
-    assert _message(StripSet, **_strip_set(e_L=np.zeros((3, 3)))) == (
-        "StripSet.e_L must have shape (2, 3)")
-    assert _message(StripSet, **_strip_set(r_L=np.zeros((2, 2)))) == (
-        "StripSet.r_L must have shape (2, 3)")
-
-
-@pytest.mark.parametrize("name", ["alpha", "beta", "coef", "force_scale"])
-def test_strip_set_scalars_need_their_shape(name):
-    assert _message(StripSet, **_strip_set(**{name: np.ones(3)})) == (
-        f"StripSet.{name} must have shape (2,)")
-
-
-def test_strip_and_segment_sets_are_read_only():
-    strips = StripSet(**_strip_set())
-    for name in ("r_L", "e_L", "alpha", "beta", "coef", "force_scale"):
-        assert not getattr(strips, name).flags.writeable, name
-    segments = SegmentSet(c_L=np.zeros((1, 3)), a_L=np.array([[1.0, 0, 0]]),
-                          n_L=np.array([[0, 0, 1.0]]), half_length=np.ones(1), coef=np.ones(1),
-                          force_scale=np.ones(1))
-    for name in ("c_L", "a_L", "n_L", "half_length", "coef", "force_scale"):
-        assert not getattr(segments, name).flags.writeable, name
-
-
-def test_segment_set_with_a_scalar_center_is_refused():
-    message = _message(SegmentSet, c_L=np.float64(0.0), a_L=np.zeros((1, 3)),
-                       n_L=np.zeros((1, 3)), half_length=np.ones(1), coef=np.ones(1),
-                       force_scale=np.ones(1))
-    assert message == "SegmentSet.c_L must have shape (N, 3)"
-
-
-def test_shape_strips_default_method_is_two_axis_and_names_its_arguments():
-    box = Cuboid((0.3, 0.2, 0.1))
-    default = shape_strips(box, np.eye(3), np.zeros(3), rho=1025.0, drag_coefficient=1.0,
-                           order=2)
-    explicit = shape_strips(box, np.eye(3), np.zeros(3), rho=1025.0, drag_coefficient=1.0,
-                            order=2, cuboid_method="two_axis")
-    np.testing.assert_array_equal(default.r_L, explicit.r_L)
-    np.testing.assert_array_equal(default.coef, explicit.coef)
-    for kwargs, word in (({"rho": -1.0, "drag_coefficient": 1.0}, "rho"),
-                         ({"rho": 1025.0, "drag_coefficient": 0.0}, "drag coefficient")):
-        message = _message(shape_strips, box, np.eye(3), np.zeros(3), order=2, **kwargs)
-        assert re.match(rf"{word} must be finite and > 0", message), message
-    assert _message(shape_strips, "box", np.eye(3), np.zeros(3), rho=1025.0,
-                    drag_coefficient=1.0, order=2) == "no drag model for shape 'box'"
-
-
-# ------------------------------------------------------------------ spatial
-def test_cross_and_skew_broadcast_over_stacks():
-    rng = np.random.default_rng(3)
-    a, b = rng.normal(size=(4, 3)), rng.normal(size=3)
-    np.testing.assert_allclose(cross(a, b), np.cross(a, b), rtol=1e-15)
-    np.testing.assert_allclose(cross(b, a), np.cross(b, a), rtol=1e-15)
-    W = skew(a)
-    assert W.shape == (4, 3, 3)
-    np.testing.assert_allclose(W @ b, np.cross(a, b), rtol=1e-15)
+def test_quadratic_damping_shape_errors_keep_the_prefix():
+    assert _message(quadratic_damping_matrix, "Q", np.ones(5), "link 'a': ").startswith(
+        "link 'a': Q must be 6")

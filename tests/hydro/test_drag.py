@@ -1,5 +1,7 @@
 """Strip-theory drag (eqs. 40.3-40.8): analytic values, dissipation, quadrature convergence."""
 
+import re
+
 import numpy as np
 import pytest
 from scipy import integrate
@@ -12,6 +14,8 @@ from hydrodynamics import (
     drag_wrench,
     shape_strips,
 )
+from hydrodynamics.drag import StripSet
+from hydrodynamics.line_drag import SegmentSet
 
 RHO = 1025.0
 EYE = np.eye(3)
@@ -197,3 +201,58 @@ def test_cuboid_quadrature_converges_to_scipy(method):
     ref = cuboid_reference(box, NU, 1.1, method)
     errors = relative_errors(box, ref, method, [2, 4, 8, 16, 32, 64])
     assert_converges(errors, 1e-5)
+
+
+def _message(fn, *args, **kwargs) -> str:
+    with pytest.raises(HydrodynamicsError) as err:
+        fn(*args, **kwargs)
+    return str(err.value)
+
+
+# -------------------------------------------------------------- strip sets
+def _strip_set(n: int = 2, **override) -> dict:
+    fields = dict(r_L=np.zeros((n, 3)), e_L=np.tile([1.0, 0.0, 0.0], (n, 1)),
+                  alpha=np.ones(n), beta=np.zeros(n), coef=np.ones(n), force_scale=np.ones(n))
+    fields.update(override)
+    return fields
+
+
+def test_strip_set_vectors_need_their_shape():
+    # the number of strips is r_L's: e_L must match it, and both must be (n, 3)
+    assert _message(StripSet, **_strip_set(e_L=np.zeros((3, 3)))) == (
+        "StripSet.e_L must have shape (2, 3)")
+    assert _message(StripSet, **_strip_set(r_L=np.zeros((2, 2)))) == (
+        "StripSet.r_L must have shape (2, 3)")
+
+
+@pytest.mark.parametrize("name", ["alpha", "beta", "coef", "force_scale"])
+def test_strip_set_scalars_need_their_shape(name):
+    assert _message(StripSet, **_strip_set(**{name: np.ones(3)})) == (
+        f"StripSet.{name} must have shape (2,)")
+
+
+def test_strip_and_segment_sets_are_read_only():
+    strips = StripSet(**_strip_set())
+    for name in ("r_L", "e_L", "alpha", "beta", "coef", "force_scale"):
+        assert not getattr(strips, name).flags.writeable, name
+    segments = SegmentSet(c_L=np.zeros((1, 3)), a_L=np.array([[1.0, 0, 0]]),
+                          n_L=np.array([[0, 0, 1.0]]), half_length=np.ones(1), coef=np.ones(1),
+                          force_scale=np.ones(1))
+    for name in ("c_L", "a_L", "n_L", "half_length", "coef", "force_scale"):
+        assert not getattr(segments, name).flags.writeable, name
+
+
+def test_shape_strips_default_method_is_two_axis_and_names_its_arguments():
+    box = Cuboid((0.3, 0.2, 0.1))
+    default = shape_strips(box, np.eye(3), np.zeros(3), rho=1025.0, drag_coefficient=1.0,
+                           order=2)
+    explicit = shape_strips(box, np.eye(3), np.zeros(3), rho=1025.0, drag_coefficient=1.0,
+                            order=2, cuboid_method="two_axis")
+    np.testing.assert_array_equal(default.r_L, explicit.r_L)
+    np.testing.assert_array_equal(default.coef, explicit.coef)
+    for kwargs, word in (({"rho": -1.0, "drag_coefficient": 1.0}, "rho"),
+                         ({"rho": 1025.0, "drag_coefficient": 0.0}, "drag coefficient")):
+        message = _message(shape_strips, box, np.eye(3), np.zeros(3), order=2, **kwargs)
+        assert re.match(rf"{word} must be finite and > 0", message), message
+    assert _message(shape_strips, "box", np.eye(3), np.zeros(3), rho=1025.0,
+                    drag_coefficient=1.0, order=2) == "no drag model for shape 'box'"

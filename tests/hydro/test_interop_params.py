@@ -74,3 +74,39 @@ def test_lumped_load_validation_and_inertia():
     for bad in (load, "dvl", 3):
         with pytest.raises(HydrodynamicsError, match="tuple of LumpedLoad"):
             HydroOverride(lumped=bad)
+
+
+def test_lumped_load_normalizes_and_names_its_fields():
+    from hydrodynamics.lumped import LumpedLoad, merge_lumped_inertia
+
+    load = LumpedLoad("dvl", mass=2, volume="0.001", position_L=[1, 0, 0])
+    assert type(load.mass) is float and type(load.volume) is float
+    assert load.volume == 0.001
+    assert isinstance(load.position_L, np.ndarray) and not load.position_L.flags.writeable
+    for kwargs, message in (
+        ({"mass": -1.0, "volume": 0.0}, r"^lumped load 'dvl': mass must be finite and >= 0"),
+        ({"mass": 1.0, "volume": -1.0}, r"^lumped load 'dvl': volume must be finite and >= 0"),
+        ({"mass": 1.0, "volume": "big"}, r"^lumped load 'dvl': volume must be a number"),
+        ({"mass": 1.0, "volume": 0.0, "position_L": (1, 2)},
+         r"^lumped load 'dvl': xyz must have 3 entries"),
+        ({"mass": 1.0, "volume": 0.0, "position_L": ("a", 0, 0)},
+         r"^lumped load 'dvl': xyz must be 3 numbers"),
+        ({"mass": 0.0, "volume": 0.0}, "mass and volume are both 0"),
+    ):
+        with pytest.raises(HydrodynamicsError, match=message):
+            LumpedLoad("dvl", **kwargs)
+    for name in ("", "  ", 3):
+        with pytest.raises(HydrodynamicsError,
+                           match=r"^lumped load name must be a non-empty string, got "):
+            LumpedLoad(name, mass=1.0, volume=0.0)
+    # only loads with mass move the center of mass; a volume-only load leaves it as it was
+    float_only = LumpedLoad("foam", mass=0.0, volume=0.01, position_L=(0, 0, 1))
+    m, c, inertia = merge_lumped_inertia(3, [0, 0, 0], np.eye(3), [float_only])
+    assert type(m) is float and m == 3.0
+    np.testing.assert_array_equal(c, 0.0)
+    m, c, inertia = merge_lumped_inertia(3.0, [0, 0, 0], np.eye(3), [load, float_only])
+    assert m == 5.0
+    np.testing.assert_allclose(c, [0.4, 0.0, 0.0])
+    # about the new center: 3 kg at -0.4 m and 2 kg at +0.6 m along x
+    expected = np.eye(3) + (3 * 0.4**2 + 2 * 0.6**2) * np.diag([0.0, 1.0, 1.0])
+    np.testing.assert_allclose(inertia, expected, atol=1e-15)

@@ -153,3 +153,76 @@ def test_override_validation():
         HydroOverride(volume=-1.0)
     with pytest.raises(HydrodynamicsError, match="link 'x'.*no collision geometry"):
         HydroBody.from_shapes("x", [], rho=1000.0)
+
+
+def integer_and_float(*arrays):
+    """The same numbers as integer arrays and as float64 arrays."""
+    ints = [np.asarray(a).astype(int) for a in arrays]
+    floats = [np.asarray(a, dtype=np.float64) for a in arrays]
+    return ints, floats
+
+
+def test_the_laws_accept_integer_input():
+    """A law called with integers (a twist of [1, 0, 0, 0, 0, 2], a mass of 3) gives the
+    float answer: each converts its inputs to float64 first (an integer array would make
+    in-place updates truncate or fail)."""
+    from hydrodynamics.added_mass import added_mass_velocity_wrench, added_mass_wrench
+    from hydrodynamics.buoyancy import buoyancy_wrench, gravity_wrench
+    from hydrodynamics.coriolis import coriolis_matrix, rigid_body_inertia
+    from hydrodynamics.current import relative_twist, relative_twist_rate_offset
+    from hydrodynamics.damping import damping_wrench, damping_wrench_jacobian, damping_wrenches
+    from hydrodynamics.spatial import force_cross, motion_cross, wrench_transform
+
+    R = np.array([[0, -1, 0], [1, 0, 0], [0, 0, 1]])  # a quarter turn: integer entries
+    nu = np.array([1, 0, -2, 0, 1, 2])
+    M = np.diag([3, 4, 5, 1, 2, 3]) + np.eye(6, k=1) + np.eye(6, k=-1)
+    v_c = np.array([1, 2, 0])
+    cases = [
+        (relative_twist, (nu, R, v_c)),
+        (relative_twist_rate_offset, (nu, R, v_c)),
+        (gravity_wrench, (R, 3, np.array([0, 1, -1]), 10)),
+        (buoyancy_wrench, (R, 2, np.array([1, 0, 1]), 1000, 10)),
+        (coriolis_matrix, (M, nu)),
+        (rigid_body_inertia, (3, np.array([0, 1, 0]), np.diag([1, 2, 3]))),
+        (added_mass_velocity_wrench, (M, nu)),
+        (added_mass_wrench, (M, nu, nu[::-1])),
+        (motion_cross, (nu, nu[::-1])),
+        (force_cross, (nu, nu[::-1])),
+        (wrench_transform, (R, v_c)),
+    ]
+    Mf = M.astype(np.float64)  # the damping law's matrices are float arrays by contract
+    damping = [(damping_wrench, (nu,)), (damping_wrench_jacobian, (nu,)),
+               (damping_wrenches, (nu[None],))]
+    for function, (x,) in damping:
+        n = Mf if x.ndim == 1 else Mf[None]
+        np.testing.assert_allclose(function(n, n, n, x.astype(int)),
+                                   function(n, n, n, x.astype(np.float64)), rtol=1e-15)
+    for function, args in cases:
+        arrays = [a for a in args if isinstance(a, np.ndarray)]
+        ints, floats = integer_and_float(*arrays)
+        it_i, it_f = iter(ints), iter(floats)
+        as_int = [next(it_i) if isinstance(a, np.ndarray) else a for a in args]
+        as_float = [next(it_f) if isinstance(a, np.ndarray) else float(a) for a in args]
+        expected = np.asarray(function(*as_float))
+        got = np.asarray(function(*as_int))
+        assert got.dtype == np.float64, function.__name__
+        np.testing.assert_allclose(got, expected, rtol=1e-15, atol=0, err_msg=function.__name__)
+
+
+def test_coriolis_matrix_blocks_of_a_body():
+    """``C(nu) = [[0, -S(M11 v + M12 w)], [-S(M11 v + M12 w), -S(M21 v + M22 w)]]``
+    (Fossen 2011 eq. 6.43), checked entry by entry on a full M."""
+    from hydrodynamics.coriolis import coriolis_matrix
+    from hydrodynamics.spatial import skew
+
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 6))
+    M = A @ A.T + 6 * np.eye(6)
+    nu = rng.normal(size=6)
+    p = M @ nu
+    C = coriolis_matrix(M, nu)
+    np.testing.assert_allclose(C[:3, :3], 0.0)
+    np.testing.assert_allclose(C[:3, 3:], -skew(p[:3]))
+    np.testing.assert_allclose(C[3:, :3], -skew(p[:3]))
+    np.testing.assert_allclose(C[3:, 3:], -skew(p[3:]))
+    np.testing.assert_allclose(nu @ C @ nu, 0.0, atol=1e-12)  # it does no work

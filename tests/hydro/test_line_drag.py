@@ -152,3 +152,32 @@ def test_bodies_carry_closed_form_lines_for_two_axis_boxes_only():
     np.testing.assert_allclose(
         segment_wrenches(exact.segments, owner, nu[None])[0],
         exact_wrench(Cuboid((0.7, 0.5, 0.4)), np.eye(3), np.zeros(3), nu) * 1.05 / CD)
+
+
+def _message(fn, *args, **kwargs) -> str:
+    with pytest.raises(HydrodynamicsError) as err:
+        fn(*args, **kwargs)
+    return str(err.value)
+
+
+def test_segment_set_with_a_scalar_center_is_refused():
+    message = _message(SegmentSet, c_L=np.float64(0.0), a_L=np.zeros((1, 3)),
+                       n_L=np.zeros((1, 3)), half_length=np.ones(1), coef=np.ones(1),
+                       force_scale=np.ones(1))
+    assert message == "SegmentSet.c_L must have shape (N, 3)"
+
+
+def test_a_single_line_has_drag():
+    """One two-axis line of a box (the smallest SegmentSet) moving across: not zero."""
+    from hydrodynamics import Cuboid
+    from hydrodynamics.line_drag import SegmentSet, cuboid_segments, segment_wrenches
+
+    six = cuboid_segments(Cuboid((0.7, 0.5, 0.5)), 0.5 * 1025.0 * 1.05, np.eye(3), np.zeros(3))
+    one = SegmentSet(**{name: getattr(six, name)[:1] for name in
+                        ("c_L", "a_L", "n_L", "half_length", "coef", "force_scale")})
+    assert len(one) == 1
+    nu = np.array([[0.3, 0.4, 0.5, 0.1, -0.2, 0.3]])
+    wrench = segment_wrenches(one, np.zeros(1, dtype=np.intp), nu)
+    assert np.abs(wrench).max() > 1e-3
+    empty = SegmentSet.empty()
+    np.testing.assert_array_equal(segment_wrenches(empty, np.zeros(0, dtype=np.intp), nu), 0.0)

@@ -82,3 +82,39 @@ def test_projected_areas():
 def test_invalid_shapes(make, match):
     with pytest.raises(HydrodynamicsError, match=match):
         make()
+
+
+def _message(fn, *args, **kwargs) -> str:
+    with pytest.raises(HydrodynamicsError) as err:
+        fn(*args, **kwargs)
+    return str(err.value)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: Cuboid((1.0, -1.0, 1.0)), "Cuboid: ly must be finite and > 0, got -1.0"),
+    (lambda: Cuboid((0.0, 1.0, 1.0)), "Cuboid: lx must be finite and > 0, got 0.0"),
+    (lambda: Cuboid((1.0, 1.0, 2e6)), "Cuboid: lz must lie in [1e-06, 1e+06] m, got 2000000.0"),
+    (lambda: Cuboid((1.0, 1.0)), "Cuboid: size must have 3 entries, got 2"),
+    (lambda: Cylinder(-1.0, 1.0), "Cylinder: radius must be finite and > 0, got -1.0"),
+    (lambda: Cylinder(1.0, 1e7), "Cylinder: length must lie in [1e-06, 1e+06] m, got 10000000.0"),
+    (lambda: Sphere(1e-7), "Sphere: radius must lie in [1e-06, 1e+06] m, got 1e-07"),
+    (lambda: Cuboid((1.0, 1.0, 1.0)).added_mass(-1.0),
+     "Cuboid: rho must be finite and > 0, got -1.0"),
+    (lambda: Cylinder(1.0, 1.0).added_mass(0.0), "Cylinder: rho must be finite and > 0, got 0.0"),
+    (lambda: Sphere(1.0).added_mass(-1.0), "Sphere: rho must be finite and > 0, got -1.0"),
+    (lambda: lamb_integrals(-1.0, 2.0, 1.0), "ellipsoid: a must be finite and > 0, got -1.0"),
+    (lambda: lamb_integrals(1.0, -2.0, 1.0), "ellipsoid: b must be finite and > 0, got -2.0"),
+    (lambda: lamb_integrals(1.0, 2.0, 0.0), "ellipsoid: c must be finite and > 0, got 0.0"),
+    (lambda: ellipsoid_added_mass(1.0, 2.0, 3.0, -1.0),
+     "ellipsoid: rho must be finite and > 0, got -1.0"),
+])
+def test_shape_errors_say_the_class_the_field_and_the_unit(make, message):
+    assert _message(make) == message
+
+
+def test_shape_sizes_are_stored_as_floats():
+    box = Cuboid([1, 2, 3])
+    assert box.size == (1.0, 2.0, 3.0) and all(type(x) is float for x in box.size)
+    cylinder, sphere = Cylinder(1, 2), Sphere(1)
+    assert type(cylinder.radius) is float and type(cylinder.length) is float
+    assert type(sphere.radius) is float

@@ -97,3 +97,10 @@ def test_zero_configuration_geometry(bundled):
     np.testing.assert_allclose(kin.p_WL[names.index("shoulder_link")], d)
     np.testing.assert_allclose(kin.p_WL[names.index("upper_arm_link")], d + [0.05, 0, 0])
     np.testing.assert_allclose(kin.p_WL[names.index("wrist_link")], d + [0.10, 0, 0])
+
+
+def test_displaced_mass_and_total_mass_of_the_bundled_model(bundled):
+    vehicle = bundled.bodies["vehicle"]
+    assert vehicle.hydro.displaced_mass(1000.0) == pytest.approx(1000.0 * vehicle.volume)
+    assert bundled.bodies.total_mass == pytest.approx(sum(row.mass for row in bundled.bodies))
+    assert bundled.bodies.total_mass == pytest.approx(bundled.total_mass)

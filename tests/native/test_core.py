@@ -5,7 +5,7 @@
   (the core carries gravity as a per-joint wrench, Pinocchio as ``a_0 = -g``), and
   on a hand-built model with every supported joint type;
 * with the fluid on, ``M a + h = tau`` with the reference path's ``M`` and ``h``
-  (tests/dynamics/test_kernel.py compares the terms one by one);
+  (tests/dynamics/test_compiled_vs_reference.py compares the terms one by one);
 * the hybrid algorithm equals the block solution of ``M a + h = tau`` (vehicle
   rows free, joint rows prescribed) with the reference ``M`` and ``h``;
 * ``integrate`` equals Pinocchio's; unsupported joints are refused by name;

@@ -7,13 +7,14 @@ paths, symbolic links, '..'), also from the URDF text inside a trajectory file.
 from __future__ import annotations
 
 import pytest
-from robust_support import MESH_URDF, SECRET, still_trajectory, write_stl
 
 from uvms_pin import UVMS
 from uvms_pin.errors import ExportError
 from uvms_pin.sim import Trajectory, model_for_trajectory
 from uvms_pin.viz import VisualizationError, export_html
 from uvms_pin.viz.visuals import link_visuals
+
+from hostile_files import MESH_URDF, SECRET, still_trajectory, write_stl
 
 
 @pytest.fixture

@@ -12,12 +12,13 @@ import re
 
 import numpy as np
 import pytest
-from robust_support import MESH_URDF, SECRET, still_trajectory
 
 from uvms_pin import UVMS
 from uvms_pin.errors import ExportError, HydroModelError
 from uvms_pin.viz import export_html
 from uvms_pin.viz.visuals import link_visuals
+
+from hostile_files import MESH_URDF, SECRET, still_trajectory
 
 COLLISION_URDF = MESH_URDF.replace('<collision><geometry><box size="0.4 0.4 0.4"/>',
                                    '<collision><geometry><mesh filename="{mesh}"/>', 1)

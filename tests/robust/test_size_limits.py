@@ -10,13 +10,14 @@ import time
 
 import numpy as np
 import pytest
-from robust_support import still_trajectory
 
 from uvms_pin import UVMS
 from uvms_pin.errors import SimulationError, UVMSError
 from uvms_pin.sim import simulate
 from uvms_pin.viz import VisualizationError, export_html
 from uvms_pin.viz.sampling import frame_times
+
+from hostile_files import still_trajectory
 
 
 @pytest.fixture(scope="module")

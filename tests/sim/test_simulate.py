@@ -1,5 +1,6 @@
 """The simulation engine: integrators, prescribed motion, trajectories, failures."""
 
+
 import numpy as np
 import pytest
 
@@ -174,3 +175,16 @@ def test_quintic_waypoints_are_smooth_and_rest_to_rest():
                                    m.velocities(t), rtol=1e-6, atol=1e-7)
         np.testing.assert_allclose((m.velocities(t + eps) - m.velocities(t - eps)) / (2 * eps),
                                    m.accelerations(t), rtol=1e-5, atol=1e-5)
+
+
+def test_quintic_waypoints_duration_and_trajectory_accessors(bundled):
+    from uvms_pin.sim import QuinticWaypoints, simulate
+
+    amplitude = 0.1 * np.ones(bundled.nv - 6)
+    motion = QuinticWaypoints.back_and_forth(amplitude, center=np.zeros(bundled.nv - 6),
+                                             start=0.2, move_time=0.3, repeats=1)
+    assert motion.duration == pytest.approx(0.2 + 3 * 0.3)
+    np.testing.assert_allclose(motion.positions(motion.duration), 0.0, atol=1e-12)
+    tr = simulate(bundled, bundled.neutral(), None, 0.2, dt=0.01, output_dt=0.1)
+    np.testing.assert_array_equal(tr.position_W, tr.q[:, :3])
+    np.testing.assert_array_equal(tr.joint_velocities, tr.v[:, 6:])

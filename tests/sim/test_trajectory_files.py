@@ -14,10 +14,11 @@ import zipfile
 
 import numpy as np
 import pytest
-from robust_support import still_trajectory
 
 from uvms_pin import UVMS
 from uvms_pin.sim import Trajectory, TrajectoryFileError
+
+from hostile_files import still_trajectory
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,6 @@
 """Per-body split of the gravity + buoyancy moment on the vehicle (issue 20, item 3)."""
 
+
 import numpy as np
 import pytest
 
@@ -161,3 +162,16 @@ def test_command_line_errors_are_one_line(argv, message, capsys):
     assert err[-1].startswith("python sims/mechanism.py: error: ")
     assert message in err[-1]
     assert "Traceback" not in "\n".join(err)
+
+
+def test_capsize_table_lines_formats_each_row():
+    from uvms_pin.studies.mechanism import capsize_table_lines
+
+    row = {"bg": 0.0005, "lower": 0.0287, "upper": 0.0294, "capsize_time": 6.05,
+           "system restoring": 0.1, "arm posture": 0.05, "arm reaction": 0.06,
+           "added mass": 0.037, "drag": 0.032, "posture_share": 0.3,
+           "static_excess": 0.5, "lower_max_tilt_deg": 60.0}
+    lines = capsize_table_lines([row, {**row, "lower": None, "lower_max_tilt_deg": None}])
+    assert len(lines) == 4 and lines[0].startswith("| BG [mm] |")
+    assert lines[2].startswith("| 0.5 | 2.87 - 2.94 | 6.05 |") and lines[2].endswith("| 60 |")
+    assert "| open - 2.94 |" in lines[3]

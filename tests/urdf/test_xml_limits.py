@@ -14,7 +14,6 @@ import sys
 import time
 
 import pytest
-from robust_support import still_trajectory
 
 from uvms_pin import UVMS
 from uvms_pin.cli import EXIT_ERROR
@@ -23,6 +22,7 @@ from uvms_pin.kane import KaneUVMS
 from uvms_pin.urdf.xml_text import XMLDepthError, check_nesting_depth
 
 from helpers import box, joint, link, robot
+from hostile_files import still_trajectory
 
 SMALL = robot(link("base", box()), link("arm", box("0.1 0.1 0.1")), joint("j", "base", "arm"))
 

@@ -277,3 +277,13 @@ def test_play_options(tmp_path):
     (anim,) = commands_by_type(decode_commands(path.read_text()), "set_animation")
     assert anim["options"] == {"play": False, "repetitions": math.inf}
     assert len(animation_tracks(anim)[link_node("vehicle")]["times"]) == 11
+
+
+def test_animation_duration_and_recorder_size():
+    from uvms_pin.viz.animation import TransformAnimation
+    from uvms_pin.viz.recorder import CommandRecorder
+
+    assert TransformAnimation(np.array([0.0, 15.0, 60.0]), fps=30.0).duration == 2.0
+    recorder = CommandRecorder()
+    recorder.packets += [b"abc", b"de"]
+    assert recorder.size == 5 and len(recorder) == 2
