@@ -1,4 +1,4 @@
-"""Shared fixtures."""
+"""Shared fixtures; the shared test models are in tests/models.py."""
 
 from __future__ import annotations
 
@@ -7,8 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-DATA = Path(__file__).parent / "data"
-TEST_URDFS = {name: DATA / f"{name}.urdf" for name in ("arm6", "branched", "shapes", "damped")}
+import models
+
+DATA = models.DATA
+#: The models of tests/data the cross-checks run on, by name (tests/models.py builds them).
+TEST_URDFS = {name: models.TEST_URDFS[name] for name in models.CHECKED_TEST_MODELS}
 
 
 @pytest.fixture
@@ -18,9 +21,8 @@ def rng() -> np.random.Generator:
 
 @pytest.fixture(scope="session")
 def bundled():
-    from uvms_pin import UVMS
-
-    return UVMS.from_urdf()
+    """The default bundled model, built once per session (tests/models.py)."""
+    return models.uvms()
 
 
 @pytest.fixture

@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from uvms_pin.description.bundled import resolve_model
-from uvms_pin.system import UVMS
 from uvms_pin.trim import TrimError, _attitude_quaternion, equilibrium
+
+import models
 
 
 @pytest.fixture(scope="module")
 def rov():
-    return UVMS.from_urdf(resolve_model("bluerov2_heavy_alpha5"))
+    return models.uvms("bluerov2_heavy_alpha5")
 
 
 def _moment_about_cog(uvms, q, c_G):

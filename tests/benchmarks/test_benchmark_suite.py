@@ -18,6 +18,8 @@ from uvms_pin.benchmarks.suite import CHAIN_LINKS
 from uvms_pin.benchmarks.targets import TARGETS, judge
 from uvms_pin.cli import main
 
+import models
+
 HAVE_MUJOCO = importlib.util.find_spec("mujoco") is not None
 
 
@@ -163,10 +165,9 @@ def test_the_targets_judge_both_senses():
 
 def test_mujoco_equivalent_model_has_the_same_mass_and_dofs():
     # the test extra installs mujoco (the 'bench' extra for users)
-    from uvms_pin import UVMS
     from uvms_pin.benchmarks.mujoco_model import load_mujoco
 
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     model, _ = load_mujoco(uvms)
     assert model.nv == uvms.nv
     assert abs(model.body_mass.sum() - uvms.total_mass) < 1e-5

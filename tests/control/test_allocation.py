@@ -12,10 +12,12 @@ from uvms_pin.description.thruster_layouts import paper_four_thrusters
 from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.thrusters import thruster_xml
 
+import models
+
 
 @pytest.fixture(scope="module")
 def bluerov():
-    return UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    return models.uvms("bluerov2_heavy_alpha5")
 
 
 def _paper_with(specs):
@@ -125,7 +127,7 @@ def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
     uvms = UVMS.from_urdf(out)
     assert [t.name for t in uvms.thrusters] == ["stern_port", "stern_starboard",
                                                 "vertical_port", "vertical_starboard"]
-    assert UVMS.from_urdf().thrusters == ()  # the bundled paper model has none
+    assert models.uvms().thrusters == ()  # the bundled paper model has none
 
 
 def test_a_disabled_thruster_takes_no_force_and_the_others_the_optimum(bluerov):

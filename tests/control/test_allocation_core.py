@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 from scipy.optimize import lsq_linear
 
-from uvms_pin import UVMS, native
+from uvms_pin import native
 from uvms_pin.control import allocate
 from uvms_pin.control.allocation import REGULARIZATION, _packed_curves
-from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterBank, ThrusterSpec
+
+import models
 
 _CURVE = ThrustCurve((-1.0, -0.1, 0.1, 1.0), (-30.0, -0.5, 0.5, 40.0), "test table")
 
@@ -121,7 +122,7 @@ def test_the_commands_are_the_inverse_thrust_curves_bit_for_bit():
         status, out = _call(T, rng.normal(size=6) * scale, specs, 24)
         assert status == native.OK
         np.testing.assert_array_equal(out["commands"], bank.commands(out["forces"]))
-    rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    rov = models.uvms("bluerov2_heavy_alpha5")
     rov_bank = ThrusterBank(rov.thrusters)
     for wrench in ([20.0, -10.0, 15.0, 1.0, -0.5, 2.0], [400.0, 200.0, -300.0, 20.0, 10.0, 30.0]):
         sol = allocate(rov, wrench)

@@ -35,19 +35,20 @@ from uvms_pin.control.crocoddyl import (  # noqa: E402
     UVMSActuation,
 )
 
+import models  # noqa: E402
+
 CURRENT = (0.3, -0.1, 0.05)
 TIP = {"tip": ("alpha_wrist_link", (0.0, 0.0, -0.19))}
 
 
 @pytest.fixture(scope="module")
 def rov():
-    return UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"),
-                          fluid=Fluid(rho=997.0, current=CURRENT))
+    return models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(rho=997.0, current=CURRENT))
 
 
 @pytest.fixture(scope="module")
 def paper():
-    return UVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    return models.uvms(fluid=Fluid(current=CURRENT))
 
 
 def _random_state(uvms: UVMS, rng: np.random.Generator) -> np.ndarray:

@@ -9,10 +9,10 @@ import uvms_pin.kane.system as kane_system
 from uvms_pin import UVMSError
 from uvms_pin.cli.check import add_command as add_check_command
 from uvms_pin.dynamics.options import TERMS
-from uvms_pin.kane import KaneUVMS
 from uvms_pin.kane.check import CheckError, run_check
 from uvms_pin.kane.generalized import GeneralizedForce
 
+import models
 from conftest import TEST_URDFS
 
 
@@ -88,7 +88,7 @@ def test_states_cover_the_hard_cases():
         pitches.append(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1)))
         assert np.linalg.norm(state.current_W) <= 2.0
     assert sum(abs(abs(p) - np.pi / 2) < 2e-3 for p in pitches) >= 3
-    kane = KaneUVMS.from_urdf(TEST_URDFS["branched"])
+    kane = models.kane("branched")
     joints = np.array([s.q[7:] for s in report.states])
     outside = (joints < kane.joint_lower_limits) | (joints > kane.joint_upper_limits)
     assert outside.any() and (~outside).any()

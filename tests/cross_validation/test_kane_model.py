@@ -15,6 +15,7 @@ from uvms_pin.kane.rotations import euler_zyx_to_quaternion, quaternion_to_matri
 from uvms_pin.system import UVMS
 from uvms_pin.urdf import rpy_to_matrix
 
+import models
 from conftest import TEST_URDFS
 from helpers import box, cylinder, joint, link, random_quaternion, random_state, robot, sphere
 
@@ -74,8 +75,8 @@ def test_unsorted_model_dynamics_agree(write_urdf, rng):
 
 @pytest.mark.parametrize("name", MODELS)
 def test_link_placements_match_pinocchio_frames(name, rng):
-    pin_uvms = UVMS.from_urdf(path_of(name), locked_joints=())
-    kane = KaneUVMS.from_urdf(path_of(name), locked_joints=())
+    pin_uvms = models.uvms(name, locked_joints=())
+    kane = models.kane(name, locked_joints=())
     model, data = pin_uvms.model, pin_uvms.model.createData()
     for _ in range(5):
         q, _, _ = random_state(kane, rng)
@@ -103,7 +104,7 @@ def test_quaternion_and_euler_conventions(rng):
 @pytest.mark.parametrize("name", MODELS)
 def test_control_forces_reproduce_tau(name, rng):
     """Thrust in {0} and joint torques on child and parent give back tau (eqs. 40.11-40.13)."""
-    kane = KaneUVMS.from_urdf(path_of(name), locked_joints=())
+    kane = models.kane(name, locked_joints=())
     for _ in range(10):
         q, _, _ = random_state(kane, rng)
         tau = rng.normal(scale=20.0, size=kane.nv)
@@ -113,7 +114,7 @@ def test_control_forces_reproduce_tau(name, rng):
 @pytest.mark.parametrize("name", MODELS)
 def test_kane_equations_are_affine_in_acceleration(name, rng):
     """F*(a) = -M a + F*(0): tau(a) = M a + h, and forward dynamics inverts it."""
-    kane = KaneUVMS.from_urdf(path_of(name), fluid=CURRENT)
+    kane = models.kane(name, fluid=CURRENT)
     for _ in range(5):
         q, v, a = random_state(kane, rng, speed=2.0)
         M = kane.mass_matrix(q)
@@ -131,7 +132,7 @@ def test_kane_equations_are_affine_in_acceleration(name, rng):
 
 @pytest.mark.parametrize("name", MODELS)
 def test_mass_matrix_symmetric_positive_definite(name, rng):
-    kane = KaneUVMS.from_urdf(path_of(name))
+    kane = models.kane(name)
     for _ in range(5):
         q, _, _ = random_state(kane, rng)
         M = kane.mass_matrix(q)
@@ -142,7 +143,7 @@ def test_mass_matrix_symmetric_positive_definite(name, rng):
 
 @pytest.mark.parametrize("name", MODELS)
 def test_scales_bound_the_values(name, rng):
-    kane = KaneUVMS.from_urdf(path_of(name), fluid=CURRENT)
+    kane = models.kane(name, fluid=CURRENT)
     for _ in range(5):
         q, v, a = random_state(kane, rng, speed=3.0)
         forces = kane.kane_forces(q, v, a)
@@ -153,7 +154,7 @@ def test_scales_bound_the_values(name, rng):
 
 
 def test_options_switch_terms_off(rng):
-    kane = KaneUVMS.from_urdf(fluid=CURRENT)
+    kane = models.kane(fluid=CURRENT)
     q, v, a = random_state(kane, rng, speed=2.0)
     full = kane.generalized_forces(q, v, a)
     for term in TERMS:
@@ -174,7 +175,7 @@ def test_options_switch_terms_off(rng):
 
 def test_drifts_with_the_current_when_neutral(rng):
     """A body moving with the current feels no drag and no added-mass force."""
-    kane = KaneUVMS.from_urdf(fluid=CURRENT, hydro=HydroOptions(buoyancy=False, gravity=False))
+    kane = models.kane(fluid=CURRENT, hydro=HydroOptions(buoyancy=False, gravity=False))
     q = kane.neutral()
     q[3:7] = random_quaternion(rng)
     v = np.zeros(kane.nv)
@@ -207,7 +208,7 @@ def test_errors_mirror_uvms(write_urdf):
 
 
 def test_state_errors_mirror_uvms():
-    pin_uvms, kane = UVMS.from_urdf(), KaneUVMS.from_urdf()
+    pin_uvms, kane = models.uvms(), models.kane()
     q, v = kane.neutral(), np.zeros(kane.nv)
     bad_q = q.copy()
     bad_q[3:7] = [0.0, 0.0, 0.0, 2.0]
@@ -224,7 +225,7 @@ def test_state_errors_mirror_uvms():
 def test_locked_joint_moves_the_child(rng):
     """Locking at 0.5 rad is the same as the free joint held at 0.5 rad."""
     locked = KaneUVMS.from_urdf(locked_joints=("claw",), lock_positions={"claw": 0.5})
-    free = KaneUVMS.from_urdf(locked_joints=())
+    free = models.kane(locked_joints=())
     q, _, _ = random_state(locked, rng)
     q_free = np.append(q, 0.5)
     a = locked.link_placements(q)["jaw_moving"]
@@ -238,8 +239,8 @@ def test_locked_joint_moves_the_child(rng):
 def test_bodies_match_the_pinocchio_body_table():
     """The same HydroBody construction: volumes, centers of buoyancy, added mass."""
     for name in MODELS:
-        pin_uvms = UVMS.from_urdf(path_of(name), locked_joints=())
-        kane = KaneUVMS.from_urdf(path_of(name), locked_joints=())
+        pin_uvms = models.uvms(name, locked_joints=())
+        kane = models.kane(name, locked_joints=())
         kane_bodies = {b.name: b.hydro for b in kane.bodies}
         assert set(kane_bodies) == set(pin_uvms.bodies.names)
         for row in pin_uvms.bodies:
@@ -255,7 +256,7 @@ def test_bodies_match_the_pinocchio_body_table():
 
 def test_perturbed_tree_is_a_new_model():
     """KaneUVMS can be built from a modified tree (used by the tolerance-rule tests)."""
-    kane = KaneUVMS.from_urdf()
+    kane = models.kane()
     links = list(kane.tree.links)
     links[-1] = dataclasses.replace(links[-1], mass=2 * links[-1].mass)
     other = KaneUVMS(kane.source, dataclasses.replace(kane.tree, links=tuple(links)),

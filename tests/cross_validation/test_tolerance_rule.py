@@ -18,8 +18,8 @@ from uvms_pin.kane.tolerance import (
     relative_difference,
     relative_differences,
 )
-from uvms_pin.system import UVMS
 
+import models
 from helpers import random_state
 
 CURRENT = Fluid(current=(0.4, 0.9, -0.2))
@@ -35,7 +35,7 @@ def perturbed(kane: KaneUVMS, link_name: str, **changes) -> KaneUVMS:
 
 @pytest.fixture(scope="module")
 def pair():
-    return UVMS.from_urdf(fluid=CURRENT), KaneUVMS.from_urdf(fluid=CURRENT)
+    return models.uvms(fluid=CURRENT), models.kane(fluid=CURRENT)
 
 
 def worst_entry(rel, names):

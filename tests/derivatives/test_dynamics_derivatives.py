@@ -15,9 +15,9 @@ from derivative_support import (
     relative_error,
 )
 
-from uvms_pin import UVMS, Fluid, HydroOptions
-from uvms_pin.kane import KaneUVMS
+from uvms_pin import Fluid, HydroOptions
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_state
 
@@ -40,10 +40,9 @@ def _name(name):
 
 
 def _load(name, hydro, current=CURRENT):
-    path = None if name is None else TEST_URDFS[name]
     fluid = Fluid(current=current)
-    return (UVMS.from_urdf(path, fluid=fluid, hydro=hydro),
-            KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro))
+    return (models.uvms(name, fluid=fluid, hydro=hydro),
+            models.kane(name, fluid=fluid, hydro=hydro))
 
 
 def _state(uvms, seed, speed=2.0):
@@ -108,10 +107,9 @@ def test_derivatives_on_the_cross_validation_variants(variant):
     """Locked joints, the face-integral cuboid and Gauss-Legendre lines, against both
     paths, at the spinning state with the current on."""
     name, kwargs, hydro = VARIANTS[variant]
-    path = None if name is None else TEST_URDFS[name]
     fluid = Fluid(current=CURRENT)
-    uvms = UVMS.from_urdf(path, fluid=fluid, hydro=hydro, **kwargs)
-    kane = KaneUVMS.from_urdf(path, fluid=fluid, hydro=hydro, **kwargs)
+    uvms = models.uvms(name, fluid=fluid, hydro=hydro, **kwargs)
+    kane = models.kane(name, fluid=fluid, hydro=hydro, **kwargs)
     q, v, a, tau = _spinning_state(uvms, 23)
     check_all(uvms, reference_differences(uvms, q, v, a, tau), q, v, a, tau, variant)
     check_all(uvms, kane_differences(kane, uvms.model, q, v, a, tau), q, v, a, tau,
@@ -132,8 +130,7 @@ def test_derivatives_at_an_exact_kink_are_finite_and_one_sided(name):
     derivative by each vehicle speed equals both one-sided differences of step h to their
     own error ``10 h S_k`` (S_k: the size of the drag's second derivative along e_k, the
     largest entry of column k of dQ/dv at 1 m/s or 1 rad/s along e_k)."""
-    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
-                          hydro=HydroOptions(current=False))
+    uvms = models.uvms(name, hydro=HydroOptions(current=False))
     rng = np.random.default_rng(5)
     q, _, a = random_state(uvms, rng)
     step = 1e-7

@@ -15,7 +15,6 @@ from derivative_support import assert_derivative, relative_error
 
 from uvms_pin import UVMS, Fluid, HydroOptions
 from uvms_pin.errors import SimulationError, StateError
-from uvms_pin.kane import KaneUVMS
 from uvms_pin.sim import Simulator, control_period_derivatives, rkmk4_step_derivatives
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.step_derivatives import (
@@ -28,6 +27,7 @@ from uvms_pin.sim.step_derivatives import (
 from uvms_pin.urdf.safe_xml import bundled_urdf_path
 from uvms_pin.urdf.thrusters import ThrustCurve, ThrusterSpec
 
+import models
 from conftest import TEST_URDFS
 from helpers import FD_STEP, random_state
 
@@ -111,8 +111,7 @@ def _check(label, got, A, B, sizes):
 
 @pytest.mark.parametrize("name", [None, "branched"], ids=lambda n: n or "bundled")
 def test_step_derivatives_match_the_reference_path(name):
-    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
-                          fluid=Fluid(current=CURRENT))
+    uvms = models.uvms(name, fluid=Fluid(current=CURRENT))
     rng = np.random.default_rng(7)
     q, v, _ = random_state(uvms, rng, speed=1.5)
     tau = 20.0 * rng.normal(size=uvms.nv)
@@ -132,8 +131,8 @@ def test_step_derivatives_match_the_reference_path(name):
 
 
 def test_step_derivatives_match_the_kane_path():
-    uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
-    kane = KaneUVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    uvms = models.uvms(fluid=Fluid(current=CURRENT))
+    kane = models.kane(fluid=Fluid(current=CURRENT))
     rng = np.random.default_rng(8)
     q, v, _ = random_state(uvms, rng, speed=1.5)
     tau = 20.0 * rng.normal(size=uvms.nv)
@@ -163,7 +162,7 @@ def _simulator_differences(sim, u):
 
 def test_control_period_derivatives_match_the_compiled_simulator():
     """Four steps of 5 ms held (zero-order hold), generalized forces, current on."""
-    uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    uvms = models.uvms(fluid=Fluid(current=CURRENT))
     rng = np.random.default_rng(9)
     q, v, _ = random_state(uvms, rng, speed=1.0)
     sim = Simulator(uvms, dt=0.005, control_dt=0.02, q0=q, v0=v, joint_limits="ignore")
@@ -206,7 +205,7 @@ def test_thruster_period_derivatives_match_the_compiled_simulator(link):
 
 
 def test_a_clipped_thruster_command_has_no_effect():
-    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    uvms = models.uvms("bluerov2_heavy_alpha5")
     sim = Simulator(uvms, dt=0.01, joint_limits="ignore", actuation="thrusters")
     u = np.zeros(sim.n_controls)
     u[2] = 1.5  # above max_thrust_cmd 1
@@ -231,7 +230,7 @@ def test_thrust_slopes_are_one_sided_at_knots_and_limits():
 def test_a_joint_stop_is_named_and_ignored():
     """A joint driven into its limit within the period: the stop acts on the nominal
     state, ``stopped`` names the joint, and A, B are those of the free steps."""
-    uvms = UVMS.from_urdf(TEST_URDFS["arm6"], hydro=HydroOptions.rigid())
+    uvms = models.uvms("arm6", hydro=HydroOptions.rigid())
     q = uvms.neutral()
     j = 0
     q[7 + j] = uvms.joint_upper_limits[j] - 1e-4
@@ -247,7 +246,7 @@ def test_a_joint_stop_is_named_and_ignored():
 
 
 def test_bad_arguments_name_themselves():
-    uvms = UVMS.from_urdf(TEST_URDFS["arm6"])
+    uvms = models.uvms("arm6")
     q, v, tau = uvms.neutral(), np.zeros(uvms.nv), np.zeros(uvms.nv)
     with pytest.raises(StateError, match="v"):
         rkmk4_step_derivatives(uvms, q, v[:-1], tau, 0.01)
@@ -270,7 +269,7 @@ def test_bad_arguments_name_themselves():
 def test_calls_from_several_threads_give_the_serial_results():
     from concurrent.futures import ThreadPoolExecutor
 
-    uvms = UVMS.from_urdf(fluid=Fluid(current=CURRENT))
+    uvms = models.uvms(fluid=Fluid(current=CURRENT))
     rng = np.random.default_rng(11)
     cases = [(*random_state(uvms, rng)[:2], rng.normal(size=uvms.nv)) for _ in range(6)]
     serial = [rkmk4_step_derivatives(uvms, q, v, tau, 0.01) for q, v, tau in cases]
@@ -285,8 +284,7 @@ def test_calls_from_several_threads_give_the_serial_results():
 def test_the_compiled_step_derivatives_equal_their_specification(name):
     # every test model with every term and a current, fast states, small and large steps:
     # the compiled chain rule (step_derivatives.hpp) is the Python one's arithmetic
-    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
-                          fluid=Fluid(current=CURRENT))
+    uvms = models.uvms(name, fluid=Fluid(current=CURRENT))
     rng = np.random.default_rng(21)
     for dt in (0.001, 0.02):
         for _ in range(2):
@@ -301,7 +299,7 @@ def test_the_compiled_step_derivatives_equal_their_specification(name):
 
 
 def test_the_compiled_step_refuses_a_stage_turning_too_far_with_the_angle():
-    uvms = UVMS.from_urdf(TEST_URDFS["arm6"])
+    uvms = models.uvms("arm6")
     q, tau = uvms.neutral(), np.zeros(uvms.nv)
     v = np.zeros(uvms.nv)
     v[5] = 150.0  # [rad/s]: at dt = 0.02 the stages turn the vehicle by more than 2 rad

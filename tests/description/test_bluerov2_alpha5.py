@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, bundled_urdf_path
+from uvms_pin import bundled_urdf_path
 from uvms_pin.cli import main
 from uvms_pin.description import PresetError, get_preset, preset_to_urdf
 from uvms_pin.description.bluerov2_alpha5 import (
@@ -13,15 +13,16 @@ from uvms_pin.description.bluerov2_alpha5 import (
     HINSDALE_JOINT_MAP,
     PointLoad,
 )
-from uvms_pin.description.bundled import resolve_model
 from uvms_pin.errors import URDFFileNotFoundError
+
+import models
 
 REPO_URDF = Path(__file__).resolve().parents[2] / "urdf" / "bluerov2_heavy_alpha5.urdf"
 
 
 @pytest.fixture(scope="module")
 def rov():
-    return UVMS.from_urdf(resolve_model("bluerov2_heavy_alpha5"))
+    return models.uvms("bluerov2_heavy_alpha5")
 
 
 def test_committed_urdf_is_the_generator_output():
@@ -111,8 +112,7 @@ def test_compiled_kernel_equals_numpy_reference(rng):
 
     from helpers import random_state
 
-    rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"),
-                         fluid=Fluid(rho=997.0, current=(0.2, -0.1, 0.05)))
+    rov = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(rho=997.0, current=(0.2, -0.1, 0.05)))
     for _ in range(4):
         q, v, a = random_state(rov, rng, speed=1.0)
         M_ref, h_ref, forces_ref = rov.reference_terms(q, v, a)

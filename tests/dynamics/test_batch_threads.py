@@ -10,16 +10,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin._threads import max_threads
 from uvms_pin.errors import StateError
+
+import models
 
 SEED = 1331
 
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 @pytest.fixture(scope="module")

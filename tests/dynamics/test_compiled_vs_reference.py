@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid, HydroOptions, StateError
+from uvms_pin import Fluid, HydroOptions, StateError
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_state
 
@@ -24,8 +25,7 @@ OPTIONS = [
 @pytest.mark.parametrize("name", MODELS)
 @pytest.mark.parametrize("hydro", OPTIONS, ids=lambda o: "-".join(o.enabled_terms) or "rigid")
 def test_kernel_matches_reference(name, hydro, rng):
-    uvms = UVMS.from_urdf(None if name is None else TEST_URDFS[name],
-                          fluid=Fluid(current=(0.7, -0.5, 0.3)), hydro=hydro)
+    uvms = models.uvms(name, fluid=Fluid(current=(0.7, -0.5, 0.3)), hydro=hydro)
     for _ in range(3):
         q, v, a = random_state(uvms, rng, speed=2.0)
         M_ref, h_ref, forces_ref = uvms.reference_terms(q, v, a)
@@ -72,7 +72,7 @@ def test_outputs_are_fresh_arrays(bundled):
 
 
 def test_batch_api_equals_single_calls(rng):
-    uvms = UVMS.from_urdf(TEST_URDFS["branched"], fluid=Fluid(current=(0.2, 0.1, 0.0)))
+    uvms = models.uvms("branched", fluid=Fluid(current=(0.2, 0.1, 0.0)))
     states = [random_state(uvms, rng) for _ in range(7)]
     Q = np.array([s[0] for s in states])
     V = np.array([s[1] for s in states])

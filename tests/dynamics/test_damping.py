@@ -10,6 +10,7 @@ from uvms_pin import UVMS, Fluid, HydroOptions
 from uvms_pin.errors import HydroModelError
 from uvms_pin.kane import KaneUVMS
 
+import models
 from conftest import TEST_URDFS
 from helpers import box, cylinder, joint, link, random_state, robot, single_body_urdf
 
@@ -197,7 +198,7 @@ def test_lumped_loads_have_no_drag_and_no_added_mass_and_show_in_the_table():
 
 def test_damped_test_model_sees_its_fixed_lumped_link():
     """damped.urdf's 'dvl' link (fixed, lumped load only) adds 0.3 kg and 0.4 l."""
-    uvms = UVMS.from_urdf(TEST_URDFS["damped"])
+    uvms = models.uvms("damped")
     assert uvms.bodies["dvl"].mass == 0.3 and uvms.bodies["dvl"].volume == 0.0004
     assert uvms.total_mass == pytest.approx(11.5 + 0.85 + 0.9 + 0.6 + 0.4 + 0.3, rel=1e-14)
     data = uvms.model.createData()

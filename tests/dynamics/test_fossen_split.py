@@ -9,6 +9,7 @@ import pytest
 from hydrodynamics import coriolis_matrix, rigid_body_inertia
 from uvms_pin import UVMS, Fluid, HydroOptions, StateError
 
+import models
 from conftest import TEST_URDFS
 from helpers import box, random_state, single_body_urdf
 
@@ -17,7 +18,7 @@ CURRENT = Fluid(current=(0.6, -0.4, 0.25))
 
 
 def load(name, **kwargs):
-    return UVMS.from_urdf(None if name is None else TEST_URDFS[name], **kwargs)
+    return models.uvms(name, **kwargs)
 
 
 @pytest.mark.parametrize("name", MODELS)

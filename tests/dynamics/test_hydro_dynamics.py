@@ -8,6 +8,7 @@ import pytest
 
 from uvms_pin import UVMS, Fluid, HydroOptions
 
+import models
 from conftest import TEST_URDFS
 from helpers import box, cylinder, random_state, single_body_urdf, sphere
 
@@ -17,7 +18,7 @@ IDEAL = HydroOptions(drag=False, buoyancy=False, gravity=False, current=False)
 
 
 def load(name, **kwargs):
-    return UVMS.from_urdf(None if name is None else TEST_URDFS[name], **kwargs)
+    return models.uvms(name, **kwargs)
 
 
 @pytest.mark.parametrize("name", MODELS)

@@ -7,6 +7,7 @@ import pytest
 
 from uvms_pin import UVMS, Fluid, HydroOptions
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_state
 
@@ -14,7 +15,7 @@ MODELS = [None, *sorted(TEST_URDFS)]
 
 
 def load(name, **kwargs):
-    return UVMS.from_urdf(None if name is None else TEST_URDFS[name], **kwargs)
+    return models.uvms(name, **kwargs)
 
 
 @pytest.mark.parametrize("name", MODELS)
@@ -55,7 +56,7 @@ def test_gravity_matches_pinocchio_generalized_gravity(rng):
 
 
 def test_tau_from_thrust_layout():
-    tau = UVMS.from_urdf().tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+    tau = models.uvms().tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
     np.testing.assert_array_equal(tau, np.arange(1, 11))
 
 
@@ -63,7 +64,7 @@ def test_tau_from_thrust_checks_the_joint_count():
     """Issue 18: 3 torques for the 4 joints gave a 9-vector without error."""
     from uvms_pin.errors import StateError
 
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     with pytest.raises(StateError, match=r"joint_torques: this model has 4 joints .* got 3"):
         uvms.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9])
 

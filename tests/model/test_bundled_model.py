@@ -7,8 +7,9 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from uvms_pin import UVMS
 from uvms_pin.urdf import bundled_urdf_path
+
+import models
 
 ARM_JOINTS = ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate")
 
@@ -30,13 +31,13 @@ def test_sizes_follow_eq_40_1(bundled):
 
 
 def test_claw_can_be_kept():
-    uvms = UVMS.from_urdf(locked_joints=())
+    uvms = models.uvms(locked_joints=())
     assert uvms.nv == 11
     assert uvms.joint_names == (*ARM_JOINTS, "claw")
 
 
 def test_pinocchio_and_yourdfpy_agree(urdfpy_model):
-    full = UVMS.from_urdf(locked_joints=()).model
+    full = models.uvms(locked_joints=()).model
     for name in (*ARM_JOINTS, "claw"):
         yj = urdfpy_model.joint_map[name]
         jid = full.getJointId(name)

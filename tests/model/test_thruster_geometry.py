@@ -18,6 +18,8 @@ from uvms_pin.model.thruster_geometry import ThrusterGeometry, tau_from_resultan
 from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.thrusters import thruster_xml
 
+import models
+
 
 def _state(uvms: UVMS, seed: int = 3):
     rng = np.random.default_rng(seed)
@@ -48,7 +50,7 @@ def test_a_thruster_on_an_arm_link_makes_b_depend_on_q_and_its_fext_give_b_f():
 
 
 def test_vehicle_thrusters_give_a_constant_matrix():
-    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    uvms = models.uvms("bluerov2_heavy_alpha5")
     geometry = ThrusterGeometry(uvms.model, uvms.thrusters)
     assert not geometry.depends_on_configuration
     q, _, _ = _state(uvms)

@@ -33,6 +33,7 @@ from uvms_pin.errors import URDFStructureError, UVMSError
 from uvms_pin.native import JOINT_CODES, NativeCore
 from uvms_pin.native.packing import pack_fluid
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_quaternion, random_state
 
@@ -45,10 +46,10 @@ GRAVITY_ONLY = HydroOptions(added_mass=False, drag=False, buoyancy=False, gravit
 def system(name: str, hydro: HydroOptions | None = None) -> UVMS:
     hydro = HydroOptions() if hydro is None else hydro
     if name == "bundled":
-        return UVMS.from_urdf(fluid=FLUID, hydro=hydro)
+        return models.uvms(fluid=FLUID, hydro=hydro)
     if name == "bundled_all_joints":
-        return UVMS.from_urdf(fluid=FLUID, hydro=hydro, locked_joints=())
-    return UVMS.from_urdf(TEST_URDFS[name], fluid=FLUID, hydro=hydro)
+        return models.uvms(fluid=FLUID, hydro=hydro, locked_joints=())
+    return models.uvms(name, fluid=FLUID, hydro=hydro)
 
 
 def assert_close(actual, expected, rtol: float = 1e-12, err_msg: str = "") -> None:

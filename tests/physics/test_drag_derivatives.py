@@ -37,6 +37,7 @@ from uvms_pin import UVMS, Fluid, HydroOptions
 from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
 
+import models
 from conftest import DATA
 from helpers import (
     FD_STEP,
@@ -52,7 +53,7 @@ CURRENT_W = (0.4, -0.2, 0.1)
 
 
 def load(name: str, current=(0.0, 0.0, 0.0)) -> UVMS:
-    return UVMS.from_urdf(MODELS[name], fluid=Fluid(current=current))
+    return models.uvms(name.removeprefix("bundled:"), fluid=Fluid(current=current))
 
 
 def drag(uvms: UVMS):

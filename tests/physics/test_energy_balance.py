@@ -21,6 +21,7 @@ from scipy.integrate import cumulative_simpson
 from uvms_pin import UVMS, Fluid
 from uvms_pin.sim import simulate
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_state
 
@@ -78,8 +79,7 @@ def balance_residual(uvms: UVMS, dt: float) -> tuple[float, float]:
 def test_energy_change_is_the_work_of_thrust_torques_and_drag(name):
     """The residual is the integration error: it is small against the energy exchanged
     and falls by 2^4 (RK4 and Simpson's rule are both fourth order) when dt is halved."""
-    path = None if name == "bundled" else TEST_URDFS[name]
-    uvms = UVMS.from_urdf(path, fluid=Fluid(current=(0.0, 0.0, 0.0)))
+    uvms = models.uvms(None if name == "bundled" else name, fluid=Fluid(current=(0.0, 0.0, 0.0)))
     coarse, exchanged = balance_residual(uvms, 0.02)
     fine, _ = balance_residual(uvms, 0.01)
     assert exchanged > 1.0  # joules: thrust, torques, drag and buoyancy all did work
@@ -90,7 +90,7 @@ def test_energy_change_is_the_work_of_thrust_torques_and_drag(name):
 def test_a_missing_power_term_breaks_the_balance():
     """Leaving the drag's power out of the bookkeeping leaves a residual of the order of
     the energy exchanged: the balance above measures something."""
-    uvms = UVMS.from_urdf(fluid=Fluid(current=(0.0, 0.0, 0.0)))
+    uvms = models.uvms(fluid=Fluid(current=(0.0, 0.0, 0.0)))
     q0 = uvms.neutral()
     v0 = np.zeros(uvms.nv)
     v0[:6] = [0.3, -0.2, 0.1, 0.2, -0.1, 0.3]
@@ -107,7 +107,8 @@ MODELS = {"bundled": None, **TEST_URDFS}
 
 @pytest.fixture(scope="module")
 def still_water_models():
-    return {name: UVMS.from_urdf(path, fluid=Fluid(current=(0.0, 0.0, 0.0)))
+    return {name: models.uvms(None if path is None else name,
+                              fluid=Fluid(current=(0.0, 0.0, 0.0)))
             for name, path in MODELS.items()}
 
 

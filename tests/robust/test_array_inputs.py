@@ -23,8 +23,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from uvms_pin import StateError
-from uvms_pin.kane import KaneUVMS
 from uvms_pin.sim import simulate
+
+import models
 
 # ------------------------------------------------------------------ the inputs
 SEED = 20261216
@@ -163,7 +164,7 @@ UVMS_METHODS = [
 
 @pytest.fixture(scope="module")
 def kane():
-    return KaneUVMS.from_urdf()
+    return models.kane()
 
 
 def _kane_calls(kane, rng):

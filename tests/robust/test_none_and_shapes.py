@@ -12,7 +12,8 @@ import pytest
 from test_array_inputs import KANE_METHODS, SEED, UVMS_METHODS, _kane_calls, _uvms_calls
 
 from uvms_pin.errors import StateError
-from uvms_pin.kane import KaneUVMS
+
+import models
 
 NONE_MEANS_DEFAULT = {("prescribed_joint_dynamics", 3), ("body_wrenches", 2),
                       ("joint_external_forces", 2), ("generalized_forces", 2),
@@ -27,7 +28,7 @@ _BATCH = ("forward_dynamics_batch", "inverse_dynamics_batch", "mass_matrix_batch
 
 @pytest.fixture(scope="module")
 def kane():
-    return KaneUVMS.from_urdf()
+    return models.kane()
 
 
 def _forms(x: np.ndarray) -> dict[str, object]:

@@ -15,6 +15,8 @@ import pytest
 
 from uvms_pin import UVMS, HydroModelError, StateError, URDFStructureError
 
+import models
+
 TOO_LARGE = "has entries too large for finite dynamics"
 
 
@@ -202,9 +204,8 @@ def test_hydrodynamic_values_that_overflow_are_refused_at_load(bundled):
 # ------------------------------------------------------------------- the Kane path
 @pytest.fixture(scope="module")
 def kane():
-    from uvms_pin.kane import KaneUVMS
 
-    return KaneUVMS.from_urdf()
+    return models.kane()
 
 
 @pytest.mark.parametrize("name", ["forward_dynamics", "inverse_dynamics", "nonlinear_effects",

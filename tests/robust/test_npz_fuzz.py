@@ -26,12 +26,13 @@ from uvms_pin.errors import UVMSError
 from uvms_pin.sim import Trajectory, model_for_trajectory, simulate
 from uvms_pin.viz import export_html
 
+import models
+
 
 @functools.cache
 def base_arrays() -> dict[str, np.ndarray]:
-    from uvms_pin import UVMS
 
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     q0 = uvms.neutral()
     q0[7:] = [0.1, 0.2, -0.1, 0.3][: uvms.nq - 7]
     trajectory = simulate(uvms, q0, None, 0.2, dt=0.01, output_dt=0.05)

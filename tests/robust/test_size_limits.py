@@ -11,18 +11,18 @@ import time
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin.errors import SimulationError, UVMSError
 from uvms_pin.sim import simulate
 from uvms_pin.viz import VisualizationError, export_html
 from uvms_pin.viz.sampling import frame_times
 
+import models
 from hostile_files import still_trajectory
 
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 @pytest.mark.parametrize(("duration", "fps"), [(1.0, 1e7), (1e9, 30.0), (1.0, 1e300)])

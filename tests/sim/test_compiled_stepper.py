@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
+from uvms_pin import Fluid, HydroOptions, SimulationError
 from uvms_pin.sim import QuinticWaypoints, simulate
 from uvms_pin.sim import simulate as simulate_module
+
+import models
 
 SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
 V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
@@ -15,7 +17,7 @@ MOTION = QuinticWaypoints.back_and_forth([0.6, 0.5, -0.4, 0.8], start=0.05, move
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf(fluid=Fluid(current=(0.4, -0.2, 0.1)))
+    return models.uvms(fluid=Fluid(current=(0.4, -0.2, 0.1)))
 
 
 def _python_loop(monkeypatch):
@@ -60,7 +62,7 @@ def test_which_runs_are_compiled(uvms):
 
 
 def test_divergence_in_the_compiled_loop_reports_like_the_python_loop(monkeypatch):
-    uvms = UVMS.from_urdf(hydro=HydroOptions(drag=False, buoyancy=False, gravity=False))
+    uvms = models.uvms(hydro=HydroOptions(drag=False, buoyancy=False, gravity=False))
     arm_at_rest = QuinticWaypoints([0.0, 1.0], np.zeros((2, 4)))
     kwargs = dict(motion=arm_at_rest, thrust=np.array([0.0, 0.0, 0.0, 0.0, 0.0, 50.0]), dt=0.01,
                   output_dt=0.05, max_speed=5.0)

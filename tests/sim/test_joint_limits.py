@@ -3,17 +3,19 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, HydroOptions, native
+from uvms_pin import HydroOptions, native
 from uvms_pin.sim import JointLimitError, Simulator, Trajectory, simulate
 from uvms_pin.sim.joint_limits import limit_arrays, stop_at_limits
 from uvms_pin.sim.simulate import trajectory_meta
+
+import models
 
 IDEAL = HydroOptions(drag=False, buoyancy=False, gravity=False, current=False)
 
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 def _beyond(uvms, rng):
@@ -74,7 +76,7 @@ def test_compiled_stop_equals_the_python_specification(uvms, seed):
 
 def test_uncompensated_shoulder_stays_within_its_limit():
     """The issue's case: from 0.3 rad the shoulder fell to -1.5 rad (limit -1.047)."""
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     q0 = uvms.neutral()
     q0[7] = 0.3
     v0 = np.zeros(uvms.nv)
@@ -92,7 +94,7 @@ def test_uncompensated_shoulder_stays_within_its_limit():
 
 def test_compiled_loop_and_python_steps_agree_through_stops(monkeypatch):
     """The Python step (refused compiled steps) applies the same stop."""
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     v0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
     kwargs = {"dt": 0.004, "output_dt": 0.04, "joint_limits": "stop"}
     compiled_run = simulate(uvms, uvms.neutral(), v0, 1.2, **kwargs)
@@ -106,7 +108,7 @@ def test_compiled_loop_and_python_steps_agree_through_stops(monkeypatch):
 
 
 def test_error_mode_names_joint_value_limit_and_time():
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     v0 = np.zeros(uvms.nv)
     v0[8] = 4.0
     sim = Simulator(uvms, dt=0.002, control_dt=0.01, v0=v0, joint_limits="error")
@@ -144,7 +146,7 @@ def test_bad_modes_are_refused(uvms):
 
 def test_simulator_python_steps_equal_its_compiled_steps(monkeypatch):
     """Steps the compiled loop refuses run in Python with the same stop and events."""
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     v0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
 
     def run():

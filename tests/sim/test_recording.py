@@ -13,13 +13,13 @@ import math
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
-from uvms_pin.description.bundled import resolve_model
+from uvms_pin import Fluid, HydroOptions, SimulationError
 from uvms_pin.dynamics.options import TERMS
 from uvms_pin.errors import StateError
 from uvms_pin.sim import QuinticWaypoints, SampledJointMotion, Trajectory, simulate
 from uvms_pin.sim.recording import SampleRecorder
 
+import models
 from helpers import random_state
 
 SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
@@ -29,7 +29,7 @@ RELATIVE = 1e-12
 
 @pytest.fixture(scope="module", params=["uvms_five_function", "bluerov2_heavy_alpha5"])
 def uvms(request):
-    return UVMS.from_urdf(resolve_model(request.param), fluid=CURRENT)
+    return models.uvms(request.param, fluid=CURRENT)
 
 
 def _motion(uvms, sampled=False):

@@ -11,10 +11,11 @@ import threading
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin._threads import max_threads
 from uvms_pin.errors import SimulationError, StateError
 from uvms_pin.sim import rollout, simulate
+
+import models
 
 DT = 1.0 / 256
 N_STEPS = 12
@@ -23,7 +24,7 @@ SEED = 1313
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 def _starts(uvms, n: int, seed: int = SEED):

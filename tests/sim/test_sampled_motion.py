@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin.sim import MotionError, SampledJointMotion, simulate
 from uvms_pin.sim.sampled_motion import smoothing_parameter
+
+import models
 
 SIM = __import__("importlib").import_module("uvms_pin.sim.simulate")
 
@@ -93,7 +94,7 @@ def test_bad_input_is_refused(times, positions, kwargs, match):
 
 
 def test_compiled_loop_runs_a_sampled_motion_like_the_python_loop(monkeypatch, rng):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t, y = _samples(rng, n=60, noise=0.002)
     motion = SampledJointMotion(t - t[0] + 0.02, y)
     plan_used = []

@@ -3,15 +3,17 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid
+from uvms_pin import Fluid
 from uvms_pin.sim import Noise, SensorConfig, Sensors, Simulator
 from uvms_pin.sim.sensors import ATMOSPHERE, SensorError
 from uvms_pin.urdf import rpy_to_matrix
 
+import models
+
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf(fluid=Fluid(rho=1025.0, g=9.81))
+    return models.uvms(fluid=Fluid(rho=1025.0, g=9.81))
 
 
 def _q(uvms, rpy=(0.0, 0.0, 0.0), z=0.0):

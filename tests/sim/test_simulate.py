@@ -4,9 +4,11 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
+from uvms_pin import Fluid, HydroOptions, SimulationError
 from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, Trajectory, simulate
 from uvms_pin.sim.replay import model_for_trajectory
+
+import models
 
 IDEAL = HydroOptions(drag=False, buoyancy=False, gravity=False, current=False)
 V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
@@ -14,7 +16,7 @@ V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
 
 @pytest.fixture(scope="module")
 def ideal():
-    return UVMS.from_urdf(hydro=IDEAL)
+    return models.uvms(hydro=IDEAL)
 
 
 def test_rk4_is_fourth_order(ideal):
@@ -51,7 +53,7 @@ def test_adaptive_recenters_its_chart_for_large_rotations(ideal):
 
 
 def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
-    uvms = UVMS.from_urdf(fluid=Fluid(current=(0.2, 0.0, 0.0)))
+    uvms = models.uvms(fluid=Fluid(current=(0.2, 0.0, 0.0)))
     motion = QuinticWaypoints.back_and_forth([0.5, 0.8, 0.6, 1.2], start=0.2, move_time=0.8)
     q0 = uvms.neutral()
     prescribed = simulate(uvms, q0, None, 2.0, motion=motion, dt=0.002, output_dt=0.1)
@@ -79,7 +81,7 @@ def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
 
 
 def test_trajectory_contents_and_file_round_trip(tmp_path):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     motion = QuinticWaypoints.back_and_forth([0.3, 0.3, 0.3, 0.3], start=0.0, move_time=0.3)
     tr = simulate(uvms, uvms.neutral(), None, 0.5, motion=motion, dt=0.01, output_dt=0.05)
     assert len(tr) == 11
@@ -112,7 +114,7 @@ def test_loading_a_non_trajectory_is_a_clear_error(tmp_path):
 
 
 def test_diverging_run_stops_with_time_state_and_partial_trajectory():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     arm_at_rest = QuinticWaypoints([0.0, 1.0], np.zeros((2, 4)))
 
     def runaway(t, q, v):
@@ -129,7 +131,7 @@ def test_diverging_run_stops_with_time_state_and_partial_trajectory():
 
 
 def test_nan_from_a_controller_is_caught():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
 
     def broken(t, q, v):
         return np.full(uvms.nv, np.nan if t > 0.05 else 0.0)
@@ -139,7 +141,7 @@ def test_nan_from_a_controller_is_caught():
 
 
 def test_interrupt_keeps_what_was_computed():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
 
     def interrupt(t, q, v):
         if t > 0.3:
@@ -152,7 +154,7 @@ def test_interrupt_keeps_what_was_computed():
 
 
 def test_bad_arguments():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     with pytest.raises(SimulationError, match="duration"):
         simulate(uvms, uvms.neutral(), None, -1.0)
     with pytest.raises(SimulationError, match="method"):

@@ -3,15 +3,16 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, SimulationError, StateError
+from uvms_pin import SimulationError, StateError
 from uvms_pin.control import allocate
 from uvms_pin.sim import SensorReading, Simulator, simulate
-from uvms_pin.urdf import bundled_urdf_path
+
+import models
 
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 def test_controller_is_called_once_per_control_period_at_its_start(uvms):
@@ -62,7 +63,7 @@ def test_step_holds_u_over_the_period_like_the_compiled_loop(uvms):
 
 
 def test_thruster_commands_drive_the_bundled_bluerov2():
-    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    uvms = models.uvms("bluerov2_heavy_alpha5")
     assert Simulator(uvms).actuation == "generalized"  # the default, whatever the model
     sim = Simulator(uvms, dt=0.002, control_dt=0.02, actuation="thrusters")
     assert sim.n_controls == 8 + 4
@@ -92,7 +93,7 @@ def test_bad_arguments(uvms):
 def test_simulators_and_allocation_in_threads_match_sequential_runs():
     from concurrent.futures import ThreadPoolExecutor
 
-    uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    uvms = models.uvms("bluerov2_heavy_alpha5")
     wrenches = [np.array([10.0 * k, -5.0, 3.0, 0.2, 0.1, -0.3 * k]) for k in range(8)]
 
     def drive(wrench):

@@ -15,15 +15,15 @@ import zipfile
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin.sim import Trajectory, TrajectoryFileError
 
+import models
 from hostile_files import still_trajectory
 
 
 @pytest.fixture(scope="module")
 def good_bytes():
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     trajectory = still_trajectory(uvms, n=5, meta={"urdf_text": uvms.description.source.text})
     trajectory.q[:, 7:] = np.linspace(0.0, 0.3, 5)[:, None]
     return trajectory.to_bytes()

@@ -11,10 +11,12 @@ from uvms_pin import UVMS
 from uvms_pin.errors import ExportError, ModelMismatchError, StateError, UVMSError
 from uvms_pin.viz import VisualizationError, export_html
 
+import models
+
 
 @pytest.fixture(scope="module")
 def bundled():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +31,7 @@ def leftovers(folder):
 
 
 def test_nq_mismatch(trajectory, tmp_path):
-    with_claw = UVMS.from_urdf(locked_joints=())  # nq = 12, the trajectory has 11
+    with_claw = models.uvms(locked_joints=())  # nq = 12, the trajectory has 11
     out = tmp_path / "x.html"
     with pytest.raises(ModelMismatchError, match="nq=11"):
         export_html(with_claw, trajectory, out)
@@ -74,7 +76,7 @@ def test_failed_write_leaves_no_partial_file(bundled, trajectory, tmp_path, monk
 
 def test_failed_scene_leaves_the_old_file(tmp_path, trajectory):
     urdf = (tmp_path / "m.urdf")
-    text = UVMS.from_urdf().description.source.text.replace(
+    text = models.uvms().description.source.text.replace(
         '<box size="0.7 0.5 0.5" />', '<mesh filename="hull.stl" />', 1)
     urdf.write_text(text)
     uvms = UVMS.from_urdf(urdf)

@@ -20,10 +20,12 @@ from uvms_pin.viz.poses import link_poses
 from uvms_pin.viz.sampling import check_samples, frame_times, sample_configurations
 from uvms_pin.viz.visuals import DEFAULT_RGBA, link_visuals
 
+import models
+
 
 @pytest.fixture(scope="module")
 def bundled():
-    return UVMS.from_urdf()
+    return models.uvms()
 
 
 def test_frame_times_cover_the_trajectory_exactly():

@@ -8,12 +8,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from uvms_pin.system import UVMS
 from uvms_pin.viz.overlay import overlay_table
+
+import models
 
 
 def test_overlay_rows_are_the_frames_attitude_depth_and_joints():
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     q = np.tile(uvms.neutral(), (3, 1))
     roll_deg = np.array([0.0, 30.0, 200.0])  # 200 deg is shown as -160 deg
     for k, r in enumerate(np.radians(roll_deg)):

@@ -23,10 +23,11 @@ from viz_support import (
     transforms,
 )
 
-from uvms_pin import UVMS
 from uvms_pin.urdf import rpy_to_matrix
 from uvms_pin.viz import export_html
 from uvms_pin.viz.page import viewer_script
+
+import models
 
 WORLD = "/meshcat/world"
 
@@ -173,7 +174,7 @@ def test_locked_claw_rides_on_the_wrist_and_jaws_differ(page):
 
 
 def test_moving_claw_opens_in_the_animation(tmp_path):
-    uvms = UVMS.from_urdf(locked_joints=())
+    uvms = models.uvms(locked_joints=())
     assert "claw" in uvms.joint_names
     t = np.linspace(0.0, 2.0, 21)
     joints = np.zeros((len(t), 5))
@@ -223,7 +224,7 @@ def test_current_arrow_and_path_line(page, tmp_path):
     direction = np.array([0.3, 0.2, 0.0]) / math.hypot(0.3, 0.2)
     np.testing.assert_allclose(T[:3, 1], direction, atol=1e-12)  # the arrow's axis
     # no current: no arrow
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t = np.linspace(0, 1, 11)
     path = export_html(uvms, kinematic_trajectory(uvms, t, np.zeros((11, 4))),
                        tmp_path / "still.html", show_path=False)
@@ -270,7 +271,7 @@ def test_background_is_dark_blue_without_grid(page):
 
 
 def test_play_options(tmp_path):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t = np.linspace(0, 1, 11)
     traj = kinematic_trajectory(uvms, t, np.outer(t, [0.2, 0.2, 0.2, 0.2]))
     path = export_html(uvms, traj, tmp_path / "loop.html", autoplay=False, loop=True, fps=10)

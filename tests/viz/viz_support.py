@@ -14,6 +14,8 @@ import umsgpack
 
 from hydrodynamics import Fluid
 
+import models
+
 COMMANDS_ID = "uvms-commands"
 ARM_AMPLITUDE = [0.8, 1.2, 0.9, 1.5]
 
@@ -21,9 +23,8 @@ ARM_AMPLITUDE = [0.8, 1.2, 0.9, 1.5]
 @functools.cache
 def bundled_with_current():
     """The bundled UVMS in a 0.3 m/s current along x and y (W)."""
-    from uvms_pin import UVMS
 
-    return UVMS.from_urdf(fluid=Fluid(current=(0.3, 0.2, 0.0)))
+    return models.uvms(fluid=Fluid(current=(0.3, 0.2, 0.0)))
 
 
 @functools.cache
