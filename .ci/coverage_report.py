@@ -36,6 +36,7 @@ def is_stub(node) -> bool:
 
 
 def is_compiled(node) -> bool:
+    """A function compiled by numba (coverage cannot see it run)."""
     return any("njit" in ast.unparse(d) or "jit(" in ast.unparse(d)
                for d in node.decorator_list)
 
@@ -62,6 +63,7 @@ def public_functions(path: Path):
 
 
 def main() -> int:
+    """Print the public functions no test ran, as markdown, from ``.coverage``."""
     data = coverage.Coverage(data_file=str(ROOT / ".coverage"))
     data.load()
     measured = data.get_data()

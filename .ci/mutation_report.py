@@ -144,6 +144,7 @@ _SOURCES: dict[Path, dict[str, str]] = {}
 
 
 def functions(path: Path) -> dict[str, str]:
+    """The source of each function of a mutated module, by function name (cached)."""
     if path not in _SOURCES:
         source = path.read_text(encoding="utf-8")
         lines = source.splitlines()
@@ -167,6 +168,7 @@ def change(name: str) -> tuple[str, str]:
 
 
 def classify(name: str, original: str, mutated: str) -> str:
+    """The class of a surviving mutant, from its one-line change (see the module doc)."""
     if name in ARGUED:
         return "argued"
     if "einsum" in original and original.lower() == mutated.lower():
@@ -182,6 +184,7 @@ def classify(name: str, original: str, mutated: str) -> str:
 
 
 def main() -> int:
+    """Print the score and every survivor by class, as markdown."""
     status = results()
     survivors = defaultdict(list)
     for name, state in sorted(status.items()):
