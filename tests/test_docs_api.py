@@ -6,6 +6,8 @@ import pytest
 
 from uvms_pin.docs_api import MODULES, APIReferenceError, build_api_reference, main
 
+pytestmark = pytest.mark.docs
+
 
 def test_api_reference_builds_without_warnings(tmp_path):
     files = build_api_reference(tmp_path / "api")

@@ -9,6 +9,8 @@ import pytest
 
 from uvms_pin.cli import main
 
+pytestmark = pytest.mark.docs
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE_MAP = ROOT / "tests" / "data" / "hinsdale" / "hinsdale-2023.toml"
 

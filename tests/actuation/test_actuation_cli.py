@@ -54,6 +54,7 @@ def test_requirements_along_a_trajectory_conserve_power(trajectory):
     np.testing.assert_allclose(gripped.force, PAPER_ACTUATION.claw.grip_cylinder_force(200.0, 0))
 
 
+@pytest.mark.cli
 def test_cli_on_a_trajectory_prints_the_table_and_writes_csv_and_png(
         uvms_main, trajectory, trajectory_file, tmp_path, capsys):
     out = tmp_path / "results"
@@ -79,6 +80,7 @@ def test_cli_on_a_trajectory_prints_the_table_and_writes_csv_and_png(
     assert not list(out.glob(".*.tmp"))
 
 
+@pytest.mark.cli
 def test_cli_hold_payload_task(uvms_main, tmp_path, capsys):
     out = tmp_path / "hold"
     assert uvms_main(["actuation", "--task", "hold-payload", "-o", str(out)]) == 0
@@ -99,6 +101,7 @@ def _one_line_error(capsys):
     return err
 
 
+@pytest.mark.cli
 def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, capsys):
     assert uvms_main(["actuation", str(tmp_path / "missing.npz")]) == 2
     assert "missing.npz" in _one_line_error(capsys)

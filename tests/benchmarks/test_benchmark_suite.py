@@ -36,6 +36,7 @@ def positive(x) -> bool:
     return isinstance(x, (int, float)) and math.isfinite(x) and x > 0
 
 
+@pytest.mark.cli
 def test_no_row_missing_and_none_unregistered(bench_results):
     names = [r["name"] for r in bench_results["rows"]]
     assert len(names) == len(set(names)), "a row name twice"
@@ -51,6 +52,7 @@ def test_mujoco_is_installed_for_the_tests():
     assert HAVE_MUJOCO
 
 
+@pytest.mark.cli
 def test_every_row_has_its_baseline_measured_in_the_same_run(bench_results):
     registry = {row.name: row for row in EXPECTED_ROWS}
     for row in bench_results["rows"]:
@@ -77,6 +79,7 @@ def test_every_row_has_its_baseline_measured_in_the_same_run(bench_results):
                                                  rel=1e-9)
 
 
+@pytest.mark.cli
 def test_machine_and_versions_are_recorded(bench_results):
     machine = bench_results["machine"]
     for key in ("platform", "python", "processor", "pinocchio", "numpy", "uvms_pin"):
@@ -96,6 +99,7 @@ def test_machine_and_versions_are_recorded(bench_results):
     assert bench_results["settings"]["repeat"] == 1 and bench_results["settings"]["quick"]
 
 
+@pytest.mark.cli
 def test_scaling_tables_have_their_baselines(bench_results):
     links = bench_results["scaling_links"]
     assert [s["links"] for s in links] == [4, 8]
@@ -106,6 +110,7 @@ def test_scaling_tables_have_their_baselines(bench_results):
         assert positive(s["forward_dynamics_us"]) and positive(s["ratio_to_aba"])
 
 
+@pytest.mark.cli
 def test_table_prints_every_row(bench_results):
     from uvms_pin.benchmarks.suite import format_table
 
@@ -114,6 +119,7 @@ def test_table_prints_every_row(bench_results):
         assert row["name"] in table
 
 
+@pytest.mark.cli
 def test_the_target_rows_of_issue_13(bench_results):
     """A row per line of issue 13's target table, each with its peer, target and verdict."""
     from uvms_pin.benchmarks.suite import format_table

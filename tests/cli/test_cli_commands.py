@@ -8,6 +8,8 @@ import pytest
 from uvms_pin.cli import main
 from uvms_pin.description import PAPER_PRESET, preset_to_urdf
 
+pytestmark = pytest.mark.cli
+
 
 def test_info_bundled(capsys):
     assert main(["info"]) == 0

@@ -20,6 +20,8 @@ from uvms_pin import cli
 from uvms_pin.cli import info as cli_info
 from uvms_pin.cli import main
 
+pytestmark = pytest.mark.cli
+
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 

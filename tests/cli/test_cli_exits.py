@@ -23,6 +23,8 @@ from uvms_pin.errors import HydroModelWarning, SimulationError
 
 from helpers import box, joint, link, robot
 
+pytestmark = pytest.mark.cli
+
 HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
 
 # a UUV Simulator block on a link whose center of mass is off its origin: one

@@ -8,6 +8,8 @@ import pytest
 
 from uvms_pin.cli import main
 
+pytestmark = pytest.mark.cli
+
 DATA = Path(__file__).resolve().parents[1] / "data"
 REXROV = DATA / "rexrov_uuv.urdf"
 TETHYS = DATA / "tethys_gz.urdf"

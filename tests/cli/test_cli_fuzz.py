@@ -27,6 +27,8 @@ from hypothesis import strategies as st
 
 from uvms_pin import cli
 
+pytestmark = pytest.mark.cli
+
 DATA = Path(__file__).resolve().parents[1] / "data"
 
 NUMBERS = ("0", "1", "2", "-1", "-3", "0.5", "2.5", "1e308", "-1e308", "1e-300", "nan",

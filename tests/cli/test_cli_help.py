@@ -19,6 +19,8 @@ import pytest
 
 from uvms_pin.cli import build_parser, main
 
+pytestmark = pytest.mark.cli
+
 
 def _commands() -> dict[str, argparse.ArgumentParser]:
     parser = build_parser()

@@ -24,6 +24,8 @@ from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
 
 from helpers import box, joint, link, robot
 
+pytestmark = pytest.mark.cli
+
 DATA = Path(__file__).resolve().parents[1] / "data"
 HINSDALE = DATA / "hinsdale"
 GOOD_LINK = link("base", box(), mass=10.0)

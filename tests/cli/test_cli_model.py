@@ -15,6 +15,8 @@ from uvms_pin.urdf import bundled_urdf_path
 from uvms_pin.urdf.model_names import CATALOG, canonical_model_name
 from uvms_pin.urdf.safe_xml import BUNDLED_MODELS
 
+pytestmark = pytest.mark.cli
+
 HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
 ROV = "bluerov2_heavy_alpha5"
 MODEL_COMMANDS = ("info", "simulate", "check", "plan", "replay")

@@ -10,6 +10,8 @@ import pytest
 from uvms_pin.cli import main
 from uvms_pin.description import PAPER_PRESET, preset_to_urdf
 
+pytestmark = pytest.mark.cli
+
 
 def _net_buoyancy_kg(out: str) -> float:
     return float(re.search(r"net buoyancy ([+-][\d.e+-]+) kg", out).group(1))

@@ -119,6 +119,7 @@ def test_allocation_errors(bluerov):
         allocate(bluerov, [1.0, 2.0])
 
 
+@pytest.mark.cli
 def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
     from uvms_pin.cli import main
 

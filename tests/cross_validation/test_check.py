@@ -43,6 +43,7 @@ def test_check_passes_on_a_test_urdf():
     assert "PASS" in table and "FAIL" not in table and "shapes.urdf" in table
 
 
+@pytest.mark.cli
 def test_check_command_exit_status(capsys):
     assert run_cli(["check", str(TEST_URDFS["arm6"]), "--states", "3", "--seed", "1"]) == 0
     out = capsys.readouterr().out
@@ -52,6 +53,7 @@ def test_check_command_exit_status(capsys):
     assert "FAIL" in out
 
 
+@pytest.mark.cli
 def test_wrong_term_is_flagged(monkeypatch, capsys):
     original = kane_system.drag_force
 

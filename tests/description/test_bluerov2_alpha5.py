@@ -82,6 +82,7 @@ def test_equilibrium_is_near_the_measured_rest(rov):
     assert abs(eq.net_force) < 3.0        # near neutral (Kolano's trim)
 
 
+@pytest.mark.cli
 def test_pinocchio_path_equals_kane_path():
     # by name: a bundled model name works wherever a URDF path does
     assert main(["check", "bluerov2_heavy_alpha5", "--states", "10"]) == 0
@@ -98,6 +99,7 @@ def test_preset_validation():
         pytest.approx(1e-3)
 
 
+@pytest.mark.cli
 def test_cli_urdf_and_info(capsys, tmp_path):
     assert main(["urdf", "--preset", "bluerov2-heavy-alpha5", "-o",
                  str(tmp_path / "b.urdf")]) == 0

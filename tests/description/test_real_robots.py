@@ -73,6 +73,7 @@ def test_mesh_volumes_equal_trimesh(mounted):
     assert checked >= 7
 
 
+@pytest.mark.cli
 def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
     name, path = mounted
     traj = tmp_path / "t.npz"
@@ -109,6 +110,7 @@ def test_docs_urdf_example_runs(tmp_path, monkeypatch, capsys):
     assert out[:3] == ["12", "mesh", "upperarm.stl"] and out[-1] == "True"
 
 
+@pytest.mark.cli
 def test_cli_mount_and_info_sources(tmp_path, capsys):
     out = tmp_path / "panda_on_paper.urdf"
     assert main(["mount", str(_arm_path("panda")), "--on", "paper", "--at",

@@ -239,6 +239,7 @@ def test_generalized_damping_jacobian_against_finite_differences(rng):
         np.testing.assert_allclose(fd, analytic, rtol=0, atol=1e-7 * (1 + np.abs(analytic).max()))
 
 
+@pytest.mark.cli
 def test_uvms_info_shows_the_lumped_masses(capsys):
     from uvms_pin.cli import main
 

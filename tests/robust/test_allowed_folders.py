@@ -121,6 +121,7 @@ def test_resolve_inside_is_the_one_rule(tmp_path):
         resolve_inside(inside, [], what="x")
 
 
+@pytest.mark.cli
 def test_export_html_command_refuses_in_one_line(tmp_path, secret, capsys):
     from uvms_pin.cli import EXIT_ERROR, main
 

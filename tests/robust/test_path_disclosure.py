@@ -91,6 +91,7 @@ def test_a_symbolic_links_target_is_not_named(tmp_path, outside):
     assert "hull.stl" in message and "elsewhere" not in message and "shadow" not in message
 
 
+@pytest.mark.cli
 def test_a_trajectory_file_stores_no_folder(tmp_path):
     from uvms_pin.cli import main
     from uvms_pin.sim import Trajectory

@@ -199,6 +199,7 @@ def test_member_names_must_be_plain_arrays(tmp_path, good_bytes):
         Trajectory.load(path)
 
 
+@pytest.mark.cli
 def test_actuation_command_refuses_nan_samples_and_reversed_time(tmp_path, good_bytes, capsys):
     from uvms_pin.cli import EXIT_ERROR, main
 

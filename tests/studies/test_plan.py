@@ -27,6 +27,7 @@ def quick_run(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
+@pytest.mark.cli
 def test_quick_run_writes_every_file(quick_run):
     out, summary = quick_run
     for name in ("plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz",
@@ -40,6 +41,7 @@ def test_quick_run_writes_every_file(quick_run):
     assert Trajectory.load(out / "mpc_still.npz").meta["fluid"]["current"] == [0.0, 0.0, 0.0]
 
 
+@pytest.mark.cli
 def test_the_plan_reaches_the_target_on_station(quick_run):
     _, summary = quick_run
     plan = summary["plan"]
@@ -51,12 +53,14 @@ def test_the_plan_reaches_the_target_on_station(quick_run):
     np.testing.assert_allclose(offset, [0.2, 0.0, -0.2], atol=1e-12)
 
 
+@pytest.mark.cli
 def test_the_open_loop_replay_follows_the_plan(quick_run):
     _, summary = quick_run
     assert summary["replay"]["tip_error_max_m"] <= 0.01
     assert summary["replay"]["knot_step_tip_error_max_m"] <= 0.01
 
 
+@pytest.mark.cli
 def test_both_mpc_runs_are_reported(quick_run):
     _, summary = quick_run
     for key in ("mpc_current", "mpc_still"):
@@ -65,6 +69,7 @@ def test_both_mpc_runs_are_reported(quick_run):
         assert 0.0 <= m["tip_error_rms_m"] <= m["tip_error_max_m"] < 0.2
 
 
+@pytest.mark.cli
 def test_the_report_is_built_from_the_summary(quick_run):
     out, summary = quick_run
     report = (out / "report.md").read_text()
@@ -74,6 +79,7 @@ def test_the_report_is_built_from_the_summary(quick_run):
     assert f"{1e3 * summary['mpc_current']['tip_error_rms_m']:.3g} mm" in report
 
 
+@pytest.mark.cli
 def test_bad_options_are_one_line_errors(capsys):
     assert main(["plan", "--knots", "0"]) == 2
     err = capsys.readouterr().err.strip()

@@ -29,6 +29,7 @@ def replayed(tmp_path_factory):
     return out
 
 
+@pytest.mark.cli
 def test_writes_plots_csv_summary_and_report(replayed):
     for name in ("traj_alt_002-0", "baseline1"):
         assert (replayed / f"{name}.png").stat().st_size > 10_000
@@ -44,6 +45,7 @@ def test_writes_plots_csv_summary_and_report(replayed):
     assert "| traj_alt_002-0 |" in report and "2.44 deg" in report
 
 
+@pytest.mark.cli
 def test_the_bundled_model_follows_the_measured_attitude(replayed):
     trials = json.loads((replayed / "summary.json").read_text())["trials"]
     moving = trials["traj_alt_002-0"]
@@ -59,6 +61,7 @@ def test_the_bundled_model_follows_the_measured_attitude(replayed):
         assert abs(s["rest_roll_deg"] - s["equilibrium_roll_deg"]) < 1.0
 
 
+@pytest.mark.cli
 def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     def fail(case):
         raise AssertionError(f"recomputed {case.key}")
@@ -69,6 +72,7 @@ def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     assert "traj_alt_002-0" in capsys.readouterr().out
 
 
+@pytest.mark.cli
 def test_window_and_auto_time_shift(tmp_path):
     assert main(["replay", str(HINSDALE / "traj_alt_002-0"), "--out", str(tmp_path),
                  "--workers", "1", "--quiet", "--window", "5", "15", "--time-shift",
@@ -79,6 +83,7 @@ def test_window_and_auto_time_shift(tmp_path):
     assert s["samples"] == pytest.approx(10 * 20, abs=3)  # 20 Hz IMU over 10 s
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("args, message, code", [
     (["nowhere/traj_x"], "the folder '", EXIT_ERROR),  # found when the trial is read
     (["traj_alt_002-0", "--time-shift", "soon"], "--time-shift must be 'auto' or a number", 2),
@@ -92,6 +97,7 @@ def test_bad_input_is_one_line(tmp_path, capsys, args, message, code):
     assert err.startswith("uvms replay: error:") and message in err and "\n" not in err
 
 
+@pytest.mark.cli
 def test_another_log_through_a_toml_mapping_gives_the_same_replay(replayed, tmp_path):
     """The vendored trial rewritten as another logger would (ms, degrees, wxyz, NED/FRD)."""
     from uvms_pin.data import read_trial
@@ -129,6 +135,7 @@ def _run(capsys, *args):
     return status, out, err.strip()
 
 
+@pytest.mark.cli
 def test_the_sample_trial_replays_with_no_other_argument(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     status, out, err = _run(capsys, "--sample")
@@ -168,6 +175,7 @@ def test_the_sample_files_are_package_data_that_the_wheel_ships():
     assert ignored.returncode == 1 and not ignored.stdout, ignored.stdout
 
 
+@pytest.mark.cli
 def test_no_trial_says_how_to_name_one_or_use_the_sample(tmp_path, capsys):
     status, _, err = _run(capsys, "--out", str(tmp_path))
     assert status == EXIT_USAGE and "\n" not in err
@@ -179,11 +187,13 @@ def test_no_trial_says_how_to_name_one_or_use_the_sample(tmp_path, capsys):
         "sample trial installed with the package")
 
 
+@pytest.mark.cli
 def test_the_sample_goes_alone(tmp_path, capsys):
     status, _, err = _run(capsys, "--sample", "traj_alt_002-0", "--out", str(tmp_path))
     assert status == EXIT_USAGE and "give either --sample or TRIAL..." in err
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("args, message", [
     (["traj_alt_02-0"], "no trial 'traj_alt_02-0' in the folder '{data}' (no file "
                         "'traj_alt_02-0_joint_states.csv'); the trials there (files "
@@ -211,6 +221,7 @@ def _trial_copy(folder):
     return folder
 
 
+@pytest.mark.cli
 def test_shuffled_imu_rows_replay_as_the_ordered_ones_with_one_warning(replayed, tmp_path,
                                                                       capsys):
     """The audit's case: 392 of 401 IMU rows were dropped, pitch RMSE 0.41 instead of 1.19."""
@@ -229,6 +240,7 @@ def test_shuffled_imu_rows_replay_as_the_ordered_ones_with_one_warning(replayed,
     assert got["samples"] == want["samples"]
 
 
+@pytest.mark.cli
 def test_an_outlier_time_stamp_is_refused_before_any_simulation(tmp_path, capsys):
     """The audit's case: one 30,000 s time stamp made a replay run 97 s and write 322 MB."""
     data = _trial_copy(tmp_path / "data")
@@ -244,6 +256,7 @@ def test_an_outlier_time_stamp_is_refused_before_any_simulation(tmp_path, capsys
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("text, message", [
     ('suffix = "/../x.csv"', "must be a plain file-name part"),  # was an internal error
     ("a = " + "[" * 3000 + "]" * 3000, "nested too deeply"),       # was an internal error

@@ -137,6 +137,7 @@ def test_moment_terms_balance_the_vehicle_inertia():
     np.testing.assert_allclose(total, series["inertia"], atol=1e-6 * scale)
 
 
+@pytest.mark.cli
 def test_paper_command_writes_the_sensitivity_outputs(tmp_path):
     from uvms_pin.cli import main
 

@@ -80,6 +80,7 @@ def test_critical_search_reports_no_capsize(tmp_path, monkeypatch):
     assert max(search.evaluated) == pytest.approx(0.02)
 
 
+@pytest.mark.cli
 def test_paper_command_end_to_end_and_rerun_resumes(tmp_path, capsys):
     out = tmp_path / "paper"
     argv = ["paper", "--out", str(out), "--duration", "3", "--dt", "0.02", "--move-time", "0.8",

@@ -30,6 +30,7 @@ def path(tmp_path):
     return p
 
 
+@pytest.mark.cli
 def test_refused_with_the_way_out(path, capsys):
     with pytest.raises(URDFStructureError, match=r"joint 'shoulder'.*needs a <limit>.*"
                                                  r"--continuous-unlimited"):
@@ -39,6 +40,7 @@ def test_refused_with_the_way_out(path, capsys):
     assert err.count("\n") == 1 and "--continuous-unlimited" in err
 
 
+@pytest.mark.cli
 def test_read_as_continuous_in_both_paths(path, capsys):
     uvms = UVMS.from_urdf(path, continuous_unlimited=True)
     kane = KaneUVMS.from_urdf(path, continuous_unlimited=True)

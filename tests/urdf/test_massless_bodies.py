@@ -85,6 +85,7 @@ def test_a_locked_joint_lumps_its_massless_child_into_the_parent(write_urdf):
     assert uvms.nv == 6
 
 
+@pytest.mark.cli
 def test_the_cli_refuses_it_in_one_line_and_allow_massless_reads_it(write_urdf, capsys):
     path = write_urdf(NO_INERTIAL)
     assert main(["info", str(path)]) == EXIT_ERROR

@@ -128,6 +128,7 @@ def test_mount_renames_clashes_drops_world_and_keeps_meshes(tmp_path, box_stl):
         mount(arm_path, on="paper", at=(0, 0, 0))
 
 
+@pytest.mark.cli
 def test_trajectory_of_a_mesh_model_replays_with_the_mesh_folder(tmp_path, box_stl):
     from uvms_pin.cli import EXIT_ERROR, main
 

@@ -180,6 +180,7 @@ def test_kane_reading_that_differs_from_the_description_is_refused():
         check_link("arm6.urdf", spec, 0.0, spec.com_L, spec.inertia_L, (), False)
 
 
+@pytest.mark.cli
 def test_info_prints_the_simulated_bodies(capsys):
     from uvms_pin.cli import main
 

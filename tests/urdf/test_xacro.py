@@ -81,6 +81,7 @@ def test_dtd_in_an_include_is_refused(tmp_path):
         UVMS.from_urdf(path)
 
 
+@pytest.mark.cli
 def test_cli_arg(tmp_path, capsys):
     path = _files(tmp_path)
     assert main(["info", str(path), "--arg", "mass:=95"]) == 0

@@ -129,6 +129,7 @@ def test_the_eval_attack_is_real_and_trust_runs_it(tmp_path):
     assert (tmp_path / "PWNED").exists()
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("command", [["info"], ["simulate", "--duration", "0.01"]])
 def test_cli_refuses_in_one_line_and_the_payload_does_not_run(tmp_path, capsys, command):
     p = _payload(tmp_path)
@@ -155,6 +156,7 @@ def test_trust_runs_a_benign_expression_api(tmp_path):
                           xacro_args={"mass": "90"}).total_mass == pytest.approx(90.0)
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("command", [["info"], ["check", "--states", "1"]])
 def test_trust_xacro_flag(tmp_path, capsys, command):
     path = tmp_path / "robot.urdf.xacro"

@@ -21,6 +21,8 @@ from viz_support import bundled_with_current, simulated_trajectory
 
 from uvms_pin.viz import export_html
 
+pytestmark = pytest.mark.browser
+
 browser_or_skip(module=True)  # one skip line for the whole module without Chromium
 
 WIDTH, HEIGHT = 800, 600

@@ -34,6 +34,7 @@ def trajectory_file(tmp_path_factory):
     return path
 
 
+@pytest.mark.cli
 def test_parser_registration(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "t.npz").write_bytes(b"")  # the parser checks that the input file exists
@@ -46,6 +47,7 @@ def test_parser_registration(tmp_path, monkeypatch):
         parser.parse_args(["export-html", "t.npz"])  # -o is required
 
 
+@pytest.mark.cli
 def test_export_html_command(uvms_main, trajectory_file, tmp_path, capsys):
     out = tmp_path / "run.html"
     assert uvms_main(["export-html", str(trajectory_file), "-o", str(out), "--fps", "20"]) == 0
@@ -66,6 +68,7 @@ def one_line_error(capsys):
     return lines[0]
 
 
+@pytest.mark.cli
 def test_trajectory_of_another_model(uvms_main, trajectory_file, tmp_path, capsys):
     traj = Trajectory.load(trajectory_file)
     traj.meta["locked_joints"] = {}  # the rebuilt model keeps the claw: nq = 12, q has 11
@@ -77,6 +80,7 @@ def test_trajectory_of_another_model(uvms_main, trajectory_file, tmp_path, capsy
     assert not out.exists()
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("target, code", [("missing/dir/out.html", uvms_pin.cli.EXIT_ERROR),
                                           (".", 2)])  # found when writing / when parsed
 def test_unwritable_output(uvms_main, trajectory_file, tmp_path, capsys, target, code):
@@ -86,6 +90,7 @@ def test_unwritable_output(uvms_main, trajectory_file, tmp_path, capsys, target,
     assert sorted(p.name for p in tmp_path.iterdir()) == []
 
 
+@pytest.mark.cli
 @pytest.mark.parametrize("argv, words", [
     (["--fps", "0"], "fps"),
     (["--fps", "nan"], "fps"),
@@ -97,6 +102,7 @@ def test_bad_options(uvms_main, trajectory_file, tmp_path, capsys, argv, words):
     assert not out.exists()
 
 
+@pytest.mark.cli
 def test_not_a_trajectory(uvms_main, tmp_path, capsys):
     fake = tmp_path / "fake.npz"
     np.savez(fake, meta=np.array(json.dumps({"format": "something else"})))

@@ -67,6 +67,7 @@ def urdf_visuals(uvms):
     return out
 
 
+@pytest.mark.cli
 def test_every_visual_is_drawn_with_its_shape_pose_and_color(page):
     objects = set_objects(page["commands"])
     static = transforms(page["commands"])
@@ -124,6 +125,7 @@ def _world_poses(uvms, q, link):
     return data.oMf[fid]
 
 
+@pytest.mark.cli
 def test_every_body_track_moves_with_the_model(page):
     uvms, traj = page["uvms"], page["traj"]
     tracks = animation_tracks(commands_by_type(page["commands"], "set_animation")[0])
@@ -156,6 +158,7 @@ def test_every_body_track_moves_with_the_model(page):
             assert abs(float(track["quaternion"][frame] @ quat)) == pytest.approx(1.0, abs=1e-6)
 
 
+@pytest.mark.cli
 def test_initial_transforms_put_links_where_the_model_does(page):
     uvms, traj = page["uvms"], page["traj"]
     static = transforms(page["commands"])
@@ -232,6 +235,7 @@ def test_current_arrow_and_path_line(page, tmp_path):
     assert not [p for p in objects if "current" in p or p.startswith(f"{WORLD}/path")]
 
 
+@pytest.mark.cli
 def test_animation_is_compact_and_the_export_reproducible(page, tmp_path):
     anim = commands_by_type(page["commands"], "set_animation")[0]
     tracks = animation_tracks(anim)
@@ -245,6 +249,7 @@ def test_animation_is_compact_and_the_export_reproducible(page, tmp_path):
     assert again.read_bytes() == page["path"].read_bytes()
 
 
+@pytest.mark.cli
 def test_follow_and_fixed_camera(page, tmp_path):
     # the simulated vehicle rises far more than its size: auto follows it, W moves
     tracks = animation_tracks(commands_by_type(page["commands"], "set_animation")[0])
