@@ -9,9 +9,11 @@ status 0 or 2 (``check``: 1 too, a difference above the tolerance), and a failur
 is one line ``uvms <command>: error: ...``.
 
 Work is bounded through the arguments (a tiny ``--duration`` and ``--states 1``
-appended last: argparse still checks the fuzzed value first); only ``paper`` and
-``bench``, which run for minutes whatever their arguments, have their work
-replaced after parsing by a stub that records the checked arguments.
+appended last: argparse still checks the fuzzed value first); only ``paper``, ``bench``
+and ``plan``, which run for minutes whatever their arguments, have their work replaced
+after parsing by a stub that records the checked arguments (``plan``'s stub still builds
+its configuration, whose checks refuse options that do not fit together; its run is
+tested end to end by tests/studies/test_plan.py).
 """
 
 from __future__ import annotations
@@ -141,13 +143,16 @@ def invocations(draw: st.DrawFn, command: str) -> list[str]:
 
 @pytest.fixture
 def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
-    """Replace the minutes-long work of ``paper`` and ``bench`` after their parsing."""
+    """Replace the minutes-long work of ``paper``, ``bench`` and ``plan`` after parsing."""
     import uvms_pin.cli.bench as bench
     import uvms_pin.cli.paper as paper
+    import uvms_pin.cli.plan as plan
 
-    calls: dict[str, list] = {"paper": [], "bench": []}
+    calls: dict[str, list] = {"paper": [], "bench": [], "plan": []}
     monkeypatch.setattr(paper, "run_from_args", lambda args: calls["paper"].append(args) or 0)
     monkeypatch.setattr(bench, "run_from_args", lambda args: calls["bench"].append(args) or 0)
+    monkeypatch.setattr(plan, "run_from_args",
+                        lambda args: calls["plan"].append(plan.config_from_args(args)) or 0)
     monkeypatch.chdir(tmp_path)  # default outputs (trajectory.npz, uvms-results/) go here
     return calls
 
