@@ -9,6 +9,7 @@ from uvms_pin.docs_api import MODULES, APIReferenceError, build_api_reference, m
 pytestmark = pytest.mark.docs
 
 
+@pytest.mark.slow
 def test_api_reference_builds_without_warnings(tmp_path):
     files = build_api_reference(tmp_path / "api")
     names = {path.relative_to(tmp_path / "api").as_posix() for path in files}
@@ -21,6 +22,7 @@ def test_api_reference_builds_without_warnings(tmp_path):
     assert "forward_dynamics" in page
 
 
+@pytest.mark.slow
 def test_a_pdoc_warning_fails_the_build(tmp_path, monkeypatch):
     (tmp_path / "p1_bad_module.py").write_text(
         '"""A module whose __all__ names what it lacks."""\n\n__all__ = ["missing"]\n',
@@ -31,6 +33,7 @@ def test_a_pdoc_warning_fails_the_build(tmp_path, monkeypatch):
     sys.modules.pop("p1_bad_module", None)
 
 
+@pytest.mark.slow
 def test_command_line_writes_the_reference(tmp_path, capsys):
     assert main(["-o", str(tmp_path / "api")]) == 0
     assert "HTML files" in capsys.readouterr().out

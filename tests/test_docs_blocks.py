@@ -153,6 +153,7 @@ def test_pages_are_collected():
     assert {"README.md", "docs/kane.md", "docs/actuation.md", "docs/urdf.md"} <= names
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("page", PAGES, ids=lambda p: p.relative_to(ROOT).as_posix())
 def test_page_blocks_run(page, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)

@@ -195,7 +195,18 @@ def half_unit(number: str) -> float:
     return 0.5 * 10.0 ** Decimal(number).as_tuple().exponent
 
 
-@pytest.mark.parametrize(("page", "pattern", "compute"), QUOTES,
+#: The computations that run the study (term-switching searches, 20 s cases): slow tier.
+STUDY_RUNS = {"switching_percent", "peak_tilt_deg", "rocking_period"}
+
+
+def _quote_params(quotes: list) -> list:
+    """QUOTES as parameters, those that run the study marked ``slow``."""
+    return [pytest.param(*quote, marks=pytest.mark.slow)
+            if STUDY_RUNS & set(getattr(getattr(quote[2], "__code__", None), "co_names", ()))
+            else quote for quote in quotes]
+
+
+@pytest.mark.parametrize(("page", "pattern", "compute"), _quote_params(QUOTES),
                          ids=[f"{p}:{pat[:30]}" for p, pat, _ in QUOTES])
 def test_quoted_number_is_computed(page, pattern, compute):
     number = quoted(page, pattern)

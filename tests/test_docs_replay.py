@@ -38,6 +38,7 @@ def _replay_commands():
     return commands
 
 
+@pytest.mark.slow
 def test_replay_commands_on_the_vendored_subset_and_the_sample_run(monkeypatch, tmp_path):
     monkeypatch.chdir(ROOT)
     commands = _replay_commands()
@@ -50,6 +51,7 @@ def test_replay_commands_on_the_vendored_subset_and_the_sample_run(monkeypatch, 
         assert Path(args[out], "summary.json").is_file()
 
 
+@pytest.mark.slow
 def test_the_map_example_is_the_file_the_docs_run_and_reads_as_the_builtin_format():
     """The TOML block of docs/replay.md is tests/data/hinsdale/hinsdale-2023.toml, which
     the page's --map command replays; it reads the trial exactly as the built-in format."""

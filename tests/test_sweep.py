@@ -98,6 +98,7 @@ def test_process_pool_route(tmp_path):
     assert [s["square"] for s in out.values()] == [0, 1, 4, 9]
 
 
+@pytest.mark.slow
 def test_dask_route_with_a_local_cluster(tmp_path):
     import distributed  # the test extra installs it: this route must be exercised
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -109,6 +110,7 @@ def test_dask_route_with_a_local_cluster(tmp_path):
     assert len(list(tmp_path.glob("d*.npz"))) == 4
 
 
+@pytest.mark.slow
 def test_dask_executor_names_an_unreachable_scheduler():
     from uvms_pin.errors import UVMSError
     from uvms_pin.sweep import dask_executor

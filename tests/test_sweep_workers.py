@@ -53,6 +53,7 @@ def alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 @pytest.mark.parametrize("mode", ["prctl-and-watchdog", "watchdog-only"])
 def test_workers_end_when_the_parent_is_killed(tmp_path, mode):

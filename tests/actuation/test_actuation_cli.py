@@ -54,6 +54,7 @@ def test_requirements_along_a_trajectory_conserve_power(trajectory):
     np.testing.assert_allclose(gripped.force, PAPER_ACTUATION.claw.grip_cylinder_force(200.0, 0))
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_cli_on_a_trajectory_prints_the_table_and_writes_csv_and_png(
         uvms_main, trajectory, trajectory_file, tmp_path, capsys):
@@ -80,6 +81,7 @@ def test_cli_on_a_trajectory_prints_the_table_and_writes_csv_and_png(
     assert not list(out.glob(".*.tmp"))
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_cli_hold_payload_task(uvms_main, tmp_path, capsys):
     out = tmp_path / "hold"
@@ -140,6 +142,7 @@ def test_cli_bad_input_gives_one_line_errors(uvms_main, trajectory, tmp_path, ca
     assert "joint 'wrist_rotate'" in err and "+100.00 deg at t = 1.2 s" in err
 
 
+@pytest.mark.slow
 def test_figures_read(trajectory):
     """Issue 18: every figure has labelled ticks on each axis, labels and a legend."""
     from uvms_pin.actuation.report import requirements_figure

@@ -20,6 +20,8 @@ from uvms_pin.cli import main
 
 import models
 
+pytestmark = pytest.mark.slow
+
 HAVE_MUJOCO = importlib.util.find_spec("mujoco") is not None
 
 
@@ -36,6 +38,7 @@ def positive(x) -> bool:
     return isinstance(x, (int, float)) and math.isfinite(x) and x > 0
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_no_row_missing_and_none_unregistered(bench_results):
     names = [r["name"] for r in bench_results["rows"]]

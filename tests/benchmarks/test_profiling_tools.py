@@ -65,6 +65,7 @@ def test_workloads_run(workload):
     assert run_workload(workload, 0.05) >= 1
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("py-spy") is None and not (Path(sys.executable).parent
                                                              / "py-spy").exists(),
                     reason="py-spy not installed (the bench and test extras install it)")

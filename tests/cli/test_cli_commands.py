@@ -39,6 +39,7 @@ def test_urdf_to_stdout_and_file(capsys, tmp_path):
     assert out.read_text() == preset_to_urdf(PAPER_PRESET)
 
 
+@pytest.mark.slow
 def test_errors_are_one_line_without_traceback(tmp_path):
     result = subprocess.run([sys.executable, "-m", "uvms_pin.cli", "info",
                              str(tmp_path / "missing.urdf")], capture_output=True, text=True)

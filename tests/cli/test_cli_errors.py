@@ -218,6 +218,7 @@ def test_check_on_a_degenerate_model_is_one_line(name, tmp_path, capsys):
     assert expected in one_line_error(capsys, "check")
 
 
+@pytest.mark.slow
 def test_overflow_warnings_do_not_add_lines(tmp_path):
     """In a real process numpy's RuntimeWarnings printed extra lines around the error."""
     source, old, new, expected = DEGENERATE["huge_mass"]
@@ -230,6 +231,7 @@ def test_overflow_warnings_do_not_add_lines(tmp_path):
     assert expected in lines[0]
 
 
+@pytest.mark.slow
 def test_check_samples_joints_with_huge_limits(tmp_path, capsys):
     """Limits of +-1e308 overflowed the widened sampling range (an OverflowError)."""
     path = _mutated(tmp_path, "huge_limits", "arm6.urdf",

@@ -67,6 +67,7 @@ def test_bad_fluid_options(argv, message, capsys):
     assert message in err and len(err.strip().splitlines()) == 1
 
 
+@pytest.mark.slow
 def test_check_in_the_files_fluid_and_in_fresh_water(capsys):
     assert main(["check", str(TETHYS), "--states", "2"]) == 0
     assert main(["check", str(TETHYS), "--states", "2", "--fresh-water"]) == 0

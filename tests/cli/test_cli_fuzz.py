@@ -157,6 +157,7 @@ def stubbed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> dict[str, list]:
     return calls
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", sorted(COMMANDS))
 def test_every_option_of_every_command(command, places, stubbed, capsys):
     before = {p: p.read_bytes() for p in DATA.rglob('*') if p.is_file()}

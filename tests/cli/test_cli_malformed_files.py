@@ -81,6 +81,7 @@ def _command_lines(path: Path, out: Path) -> dict[str, list[str]]:
 COMMANDS = list(_command_lines(Path("x"), Path("y")))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", COMMANDS)
 @pytest.mark.parametrize("case", DESCRIPTIONS)
 def test_a_malformed_description_is_one_line_on_every_command(case, command, tmp_path,
@@ -180,6 +181,7 @@ def test_a_malformed_trial_is_one_line(case, tmp_path, capsys):
     one_line_error(capsys, "replay")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", ["entity bomb", "deep nesting", "xacro payload",
                                   "massless moving link"])
 def test_a_real_process_answers_in_one_line(case, tmp_path):

@@ -95,6 +95,7 @@ def test_simulate_model(spelling, rov_file, tmp_path):
                                       "alpha_axis_b")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spelling", ["bluerov2-heavy-alpha5", "PATH"])
 def test_check_model(spelling, rov_file, capsys):
     model = str(rov_file) if spelling == "PATH" else spelling
@@ -102,6 +103,7 @@ def test_check_model(spelling, rov_file, capsys):
     assert "alpha_axis" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_plan_model_path_and_name(rov_file, tmp_path, capsys):
     pytest.importorskip("crocoddyl")
     out = tmp_path / "plan"
@@ -116,6 +118,7 @@ def test_plan_model_path_and_name(rov_file, tmp_path, capsys):
                           "'alpha_wrist_link'") and "\n" not in err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spelling", ["bluerov2-heavy-alpha5", "PATH"])
 def test_replay_model(spelling, rov_file, tmp_path):
     model = str(rov_file) if spelling == "PATH" else spelling

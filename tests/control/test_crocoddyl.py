@@ -132,6 +132,7 @@ def test_terminal_calc_diff_has_the_costs_only(rov):
     _assert_close(data.Lx, nd.Lx, "terminal Lx")
 
 
+@pytest.mark.slow
 def test_rk4_integrated_model_agrees_with_numdiff(rov):
     """The state's Jintegrate and JintegrateTransport, through Crocoddyl's RK4."""
     dam, x, u = _case(rov, "thrusters", "tip", TIP, seed=7)
@@ -333,6 +334,7 @@ def test_a_thruster_on_an_arm_link_is_refused():
     assert np.abs(uvms.thruster_generalized_matrix(q) - B0).max() > 1e-3  # why it is refused
 
 
+@pytest.mark.slow
 def test_importing_uvms_pin_does_not_import_crocoddyl():
     code = ("import sys, uvms_pin, uvms_pin.control, uvms_pin.sim; "
             "assert 'crocoddyl' not in sys.modules, 'crocoddyl imported'")
@@ -348,6 +350,7 @@ def test_the_control_package_gives_the_crocoddyl_names_on_first_use():
         _ = control.Solver
 
 
+@pytest.mark.slow
 def test_without_crocoddyl_the_module_says_how_to_install_it():
     code = ("import sys; sys.modules['crocoddyl'] = None\n"
             "try:\n    import uvms_pin.control.crocoddyl\n"

@@ -27,6 +27,7 @@ def run_cli(argv):
     return args.handler(args)
 
 
+@pytest.mark.slow
 def test_check_passes_on_a_test_urdf():
     report = run_check(TEST_URDFS["shapes"], n_states=4, seed=3)
     assert report.passed
@@ -43,6 +44,7 @@ def test_check_passes_on_a_test_urdf():
     assert "PASS" in table and "FAIL" not in table and "shapes.urdf" in table
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_check_command_exit_status(capsys):
     assert run_cli(["check", str(TEST_URDFS["arm6"]), "--states", "3", "--seed", "1"]) == 0
@@ -53,6 +55,7 @@ def test_check_command_exit_status(capsys):
     assert "FAIL" in out
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_wrong_term_is_flagged(monkeypatch, capsys):
     original = kane_system.drag_force
@@ -71,6 +74,7 @@ def test_wrong_term_is_flagged(monkeypatch, capsys):
     assert "FAIL" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_keep_claw_and_reproducibility():
     a = run_check(None, n_states=2, seed=7, keep_claw=True)
     b = run_check(None, n_states=2, seed=7, keep_claw=True)
@@ -82,6 +86,7 @@ def test_keep_claw_and_reproducibility():
     assert "claw" not in run_check(None, n_states=1).speed_names
 
 
+@pytest.mark.slow
 def test_states_cover_the_hard_cases():
     report = run_check(TEST_URDFS["branched"], n_states=9, seed=0)
     pitches = []
@@ -105,6 +110,7 @@ def test_bad_arguments(kwargs):
     assert isinstance(error.value, UVMSError)
 
 
+@pytest.mark.slow
 def test_through_the_uvms_entry_point(monkeypatch, capsys):
     """Wired into uvms_pin.cli (registered in uvms_pin.cli.app.COMMANDS)."""
     import uvms_pin.cli as cli

@@ -111,6 +111,7 @@ def test_control_forces_reproduce_tau(name, rng):
         np.testing.assert_allclose(kane.control_forces(q, tau), tau, rtol=1e-13, atol=1e-13)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MODELS)
 def test_kane_equations_are_affine_in_acceleration(name, rng):
     """F*(a) = -M a + F*(0): tau(a) = M a + h, and forward dynamics inverts it."""

@@ -8,6 +8,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from hydrodynamics import Fluid
 from uvms_pin.kane import KaneUVMS
@@ -50,6 +51,7 @@ SCRIPT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_kane_runs_without_pinocchio():
     paths = ["-", str(TEST_URDFS["branched"])]
     result = subprocess.run([sys.executable, "-c", SCRIPT, *paths], capture_output=True,

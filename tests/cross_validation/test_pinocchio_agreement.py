@@ -49,6 +49,7 @@ def _settings(options: str):
                     suppress_health_check=[HealthCheck.too_slow])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("variant", "options"), CASES,
                          ids=[f"{v.id}-{o}" for v, o in CASES])
 def test_paths_agree(variant, options):

@@ -64,6 +64,7 @@ def _spinning_state(uvms, seed):
     return q, v, a, tau
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("option", sorted(OPTIONS))
 @pytest.mark.parametrize("name", MODELS, ids=_name)
 def test_derivatives_match_the_reference_path(name, option):
@@ -79,6 +80,7 @@ KANE_CASES = [(name, "all") for name in MODELS] + [
                                   "rigid")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "option"), KANE_CASES,
                          ids=[f"{_name(n)}-{o}" for n, o in KANE_CASES])
 def test_derivatives_match_the_kane_path(name, option):
@@ -102,6 +104,7 @@ VARIANTS = {  # the other models of the cross-validation suite (tests/cross_vali
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", sorted(VARIANTS))
 def test_derivatives_on_the_cross_validation_variants(variant):
     """Locked joints, the face-integral cuboid and Gauss-Legendre lines, against both

@@ -109,6 +109,7 @@ def _check(label, got, A, B, sizes):
     assert_derivative(f"{label} B", got.B, B, sizes)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [None, "branched"], ids=lambda n: n or "bundled")
 def test_step_derivatives_match_the_reference_path(name):
     uvms = models.uvms(name, fluid=Fluid(current=CURRENT))
@@ -130,6 +131,7 @@ def test_step_derivatives_match_the_reference_path(name):
     _check(f"reference step {name}", got, *_step_differences(uvms.model, step, q, v, tau))
 
 
+@pytest.mark.slow
 def test_step_derivatives_match_the_kane_path():
     uvms = models.uvms(fluid=Fluid(current=CURRENT))
     kane = models.kane(fluid=Fluid(current=CURRENT))

@@ -82,6 +82,7 @@ def test_equilibrium_is_near_the_measured_rest(rov):
     assert abs(eq.net_force) < 3.0        # near neutral (Kolano's trim)
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_pinocchio_path_equals_kane_path():
     # by name: a bundled model name works wherever a URDF path does

@@ -47,6 +47,7 @@ def test_arm_alone_loads_without_edits():
     assert "ee_link" in uvms.bodies.names  # the massless frame on a fixed joint keeps its box
 
 
+@pytest.mark.slow
 def test_mounted_arm_loads_and_the_two_paths_agree(mounted):
     name, path = mounted
     uvms = UVMS.from_urdf(path)
@@ -73,6 +74,7 @@ def test_mesh_volumes_equal_trimesh(mounted):
     assert checked >= 7
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
     name, path = mounted
@@ -96,6 +98,7 @@ def test_mounted_arm_simulates_and_exports_html(mounted, tmp_path):
     assert len(page) > sum(m.stat().st_size for m in meshes)
 
 
+@pytest.mark.slow
 def test_docs_urdf_example_runs(tmp_path, monkeypatch, capsys):
     import re
 

@@ -132,6 +132,7 @@ def test_lumped_volumes_add_to_buoyancy_at_their_points():
     np.testing.assert_array_equal(only.added_mass_L, np.zeros((6, 6)))
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(
     nu=st.lists(st.floats(-20.0, 20.0), min_size=6, max_size=6),

@@ -86,6 +86,7 @@ def test_drag_on_current_equals_drag_on_motion():
     np.testing.assert_allclose(drag_wrench(s, nu), -drag_wrench(s, -nu), rtol=1e-14)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "shape, method",
     [
@@ -195,6 +196,7 @@ def test_cylinder_quadrature_converges_to_scipy_quad():
     assert_converges(errors, 1e-5)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["two_axis", "face_integral"])
 def test_cuboid_quadrature_converges_to_scipy(method):
     box = Cuboid((0.7, 0.5, 0.5))

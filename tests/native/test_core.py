@@ -544,6 +544,7 @@ def test_not_positive_definite_status():
         fast.hybrid_unguarded(q, v, np.zeros(uvms.nv - 6), np.zeros(6))
 
 
+@pytest.mark.slow
 def test_a_source_tree_without_the_module_finds_the_installed_one(tmp_path):
     # `pip install .` then a script run from the repository imports uvms_pin from the
     # source tree, which has no compiled module: the installed one is used

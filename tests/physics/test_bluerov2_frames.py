@@ -6,6 +6,7 @@ written by hand in this project's ENU/FLU frames, move the same way for 2 s."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 from hydrodynamics import conventions as cv
@@ -121,6 +122,7 @@ def simulate_project(uvms, q0, v0, tau, times):
                      method="DOP853", rtol=1e-11, atol=1e-12).y.T
 
 
+@pytest.mark.slow
 def test_bluerov2_moves_the_same_in_ned_frd_and_in_enu_flu():
     times = np.linspace(0.0, 2.0, 21)
     p0_NED = np.array([1.0, 2.0, 5.0])

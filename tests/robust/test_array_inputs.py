@@ -352,6 +352,7 @@ def _lay_out(x: np.ndarray, layout) -> np.ndarray:
     return view[::-1] if backwards else view
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(layout_q=_layouts(), layout_v=_layouts(), layout_tau=_layouts(),
@@ -408,6 +409,7 @@ def _core_from(arrays, constants):
     return _core.Core(**as_arguments(arrays), **as_arguments(constants))
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(order=st.sampled_from(["C", "F"]), step=st.integers(1, 3), backwards=st.booleans(),

@@ -148,6 +148,7 @@ def workdir(tmp_path_factory):
     return folder
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(ops=mutations())

@@ -103,11 +103,13 @@ CALLS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CALLS))
 def test_single_calls_from_threads_equal_the_serial_ones(uvms, name):
     _compare_with_serial(CALLS[name](uvms), _states(uvms, N_CALLS))
 
 
+@pytest.mark.slow
 def test_pinocchio_data_paths_from_threads(uvms):
     # kinematics, the reference terms, wrenches, fext, energies use the Pinocchio data
     def call(q, v, a):
@@ -126,6 +128,7 @@ def test_data_is_per_thread(uvms):
     assert len(set(ids)) == N_THREADS
 
 
+@pytest.mark.slow
 def test_batches_from_threads_equal_the_serial_ones(uvms):
     # 4 threads x 50 batches of 20 states (1,000 states each), all four batch methods
     states = _states(uvms, N_CALLS)
@@ -151,6 +154,7 @@ def test_compiled_simulations_from_threads_equal_the_serial_ones(uvms):
     _compare_with_serial(call, states)
 
 
+@pytest.mark.slow
 def test_kane_forward_dynamics_from_threads():
     # the Kane path is numpy only (no shared buffers); 40 calls per thread: it is slow
     kane = KaneUVMS.from_urdf()

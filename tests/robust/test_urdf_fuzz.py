@@ -22,11 +22,13 @@ from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import pytest
 from urdf_mutants import mutate, verdict  # noqa: E402
 
 _INDEX = st.integers(min_value=0, max_value=10_000)
 
 
+@pytest.mark.slow
 @settings(derandomize=True, deadline=None, database=None, max_examples=150,
           suppress_health_check=[HealthCheck.too_slow])
 @given(source=_INDEX, kind=_INDEX, target=_INDEX, crafted=_INDEX, piece=_INDEX)

@@ -58,6 +58,7 @@ def test_depth_from_pressure_uses_the_fluid(uvms):
     assert reading.pressure == pytest.approx(ATMOSPHERE + 1025.0 * 9.81 * 12.2, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_encoders_and_seeded_noise_and_bias(uvms):
     q = _q(uvms)
     q[7:] = [0.1, -0.2, 0.3, 0.4]

@@ -52,6 +52,7 @@ def test_adaptive_recenters_its_chart_for_large_rotations(ideal):
     assert np.abs(ideal.difference(tr.q[-1], rk4.q[-1])).max() < 1e-6
 
 
+@pytest.mark.slow
 def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
     uvms = models.uvms(fluid=Fluid(current=(0.2, 0.0, 0.0)))
     motion = QuinticWaypoints.back_and_forth([0.5, 0.8, 0.6, 1.2], start=0.2, move_time=0.8)

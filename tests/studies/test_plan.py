@@ -19,6 +19,8 @@ from uvms_pin.cli import main  # noqa: E402
 from uvms_pin.sim import Trajectory  # noqa: E402
 from uvms_pin.studies.plan import PlanConfig, PlanError  # noqa: E402
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def quick_run(tmp_path_factory):
@@ -27,6 +29,7 @@ def quick_run(tmp_path_factory):
     return out, json.loads((out / "summary.json").read_text())
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_quick_run_writes_every_file(quick_run):
     out, summary = quick_run

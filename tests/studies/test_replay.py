@@ -15,6 +15,8 @@ import tomllib
 
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
 
+pytestmark = pytest.mark.slow
+
 REPLAY = __import__("importlib").import_module("uvms_pin.studies.replay")
 ROOT = Path(__file__).resolve().parents[2]
 HINSDALE = ROOT / "tests" / "data" / "hinsdale"
@@ -29,6 +31,7 @@ def replayed(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_writes_plots_csv_summary_and_report(replayed):
     for name in ("traj_alt_002-0", "baseline1"):
@@ -61,6 +64,7 @@ def test_the_bundled_model_follows_the_measured_attitude(replayed):
         assert abs(s["rest_roll_deg"] - s["equilibrium_roll_deg"]) < 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     def fail(case):
@@ -72,6 +76,7 @@ def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     assert "traj_alt_002-0" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_window_and_auto_time_shift(tmp_path):
     assert main(["replay", str(HINSDALE / "traj_alt_002-0"), "--out", str(tmp_path),
@@ -97,6 +102,7 @@ def test_bad_input_is_one_line(tmp_path, capsys, args, message, code):
     assert err.startswith("uvms replay: error:") and message in err and "\n" not in err
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_another_log_through_a_toml_mapping_gives_the_same_replay(replayed, tmp_path):
     """The vendored trial rewritten as another logger would (ms, degrees, wxyz, NED/FRD)."""
@@ -135,6 +141,7 @@ def _run(capsys, *args):
     return status, out, err.strip()
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_the_sample_trial_replays_with_no_other_argument(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
@@ -221,6 +228,7 @@ def _trial_copy(folder):
     return folder
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_shuffled_imu_rows_replay_as_the_ordered_ones_with_one_warning(replayed, tmp_path,
                                                                       capsys):

@@ -27,6 +27,7 @@ BG_REGRESSION = {
 }
 
 
+@pytest.mark.slow
 def test_bg_sweep_critical_ratios_regression(tmp_path):
     config = study.StudyConfig(**SHORT)
     mids = []
@@ -137,6 +138,7 @@ def test_moment_terms_balance_the_vehicle_inertia():
     np.testing.assert_allclose(total, series["inertia"], atol=1e-6 * scale)
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_paper_command_writes_the_sensitivity_outputs(tmp_path):
     from uvms_pin.cli import main

@@ -15,12 +15,15 @@ from uvms_pin.studies.switching import EXPERIMENTS, Experiment, switching_lines
 
 from helpers import switching_at_half_mm
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def rows():
     return switching_at_half_mm()
 
 
+@pytest.mark.slow
 def test_nominal_is_the_sensitivity_studys_bracket(rows):
     nominal = rows["nominal"]
     assert nominal.lower < nominal.upper <= 1.02 * nominal.lower * (1 + 1e-12)

@@ -80,6 +80,7 @@ def test_critical_search_reports_no_capsize(tmp_path, monkeypatch):
     assert max(search.evaluated) == pytest.approx(0.02)
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 def test_paper_command_end_to_end_and_rerun_resumes(tmp_path, capsys):
     out = tmp_path / "paper"
@@ -135,6 +136,7 @@ def test_attitude_peaks_stay_in_their_ranges():
     assert 0.0 <= peaks["max_abs_theta_deg"] <= 90.0
 
 
+@pytest.mark.slow
 def test_search_figure_reads(tmp_path, monkeypatch):
     """Both panels have more than one labelled tick on each axis, and no angle > 180 deg."""
     monkeypatch.setattr(study.cases, "run_case", rolling_over)
@@ -150,6 +152,7 @@ def test_search_figure_reads(tmp_path, monkeypatch):
                 assert np.all((y >= 0) & (y <= 180)), line.get_label()
 
 
+@pytest.mark.slow
 def test_fig40_6_figure_reads(tmp_path, monkeypatch):
     monkeypatch.setattr(study.cases, "run_case", rolling_over)
     config = study.StudyConfig(ratio_changes=(-0.2, 0.0, 3.0))  # the last one rolls over

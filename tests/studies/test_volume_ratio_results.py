@@ -40,6 +40,8 @@ from test_docs_numbers import ROOT, half_unit, quoted
 import uvms_pin.studies.volume_ratio as study
 from uvms_pin.sweep import InlineExecutor
 
+pytestmark = pytest.mark.slow
+
 #: variant -> (lower, upper) bracket of the critical volume ratio [-], and the time the
 #: upper end's vehicle passes 90 deg [s].
 CRITICAL = {
@@ -82,6 +84,7 @@ def paper_run(tmp_path_factory):
     return (json.loads(summary.read_text()), (out / "report.md").read_text())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("variant", study.VARIANTS)
 def test_critical_ratio_and_bracket(paper_run, variant):
     """Trimmed: 44.06 % stays upright, 44.44 % passes 90 deg at t = 10.35 s (the restoring

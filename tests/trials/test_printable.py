@@ -21,6 +21,7 @@ def test_printable_escapes_control_and_format_characters(text, shown):
     assert printable(text) == shown
 
 
+@pytest.mark.slow
 def test_no_code_point_comes_out_unescaped_unless_printable():
     for code in range(sys.maxunicode + 1):
         out = printable(chr(code))

@@ -128,6 +128,7 @@ def _write_other_log(tmp_path, trial):
     return tmp_path / "run7", mapping
 
 
+@pytest.mark.slow
 def test_toml_mapping_reads_another_log_to_the_same_arrays(tmp_path):
     trial = read_trial(HINSDALE / "traj_alt_002-0")
     prefix, mapping_file = _write_other_log(tmp_path, trial)

@@ -63,6 +63,7 @@ def test_metadata_start_time_is_strict(tmp_path):
         read_trial(prefix)
 
 
+@pytest.mark.slow
 def test_rows_out_of_time_order_are_sorted_with_one_warning(tmp_path):
     """The audit's case: the IMU rows shuffled were dropped (392 of 401), silently."""
     prefix = _copy(tmp_path)

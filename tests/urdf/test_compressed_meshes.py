@@ -105,6 +105,7 @@ def _zeros_tar_bz2(size: int) -> bytes:
     return out.getvalue()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("name", "bomb"), [
     ("bomb.stl.bz2", _zeros_bz2), ("bomb.zip", _zeros_zip),
     ("bomb.tar.bz2", _zeros_tar_bz2),

@@ -127,6 +127,7 @@ _PLAIN: dict[str, object] = {}
 """The commands' results on the plain file, computed by the first test that needs them."""
 
 
+@pytest.mark.slow
 @pytest.mark.cli
 @pytest.mark.parametrize("form", sorted(set(FORMS) - {"plain"}))
 def test_every_model_command_reads_each_form(files, form, tmp_path, capsys):

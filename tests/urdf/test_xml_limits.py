@@ -45,6 +45,7 @@ def _one_line(result: subprocess.CompletedProcess, *parts: str) -> None:
         assert part in result.stderr
 
 
+@pytest.mark.slow
 def test_deep_urdf_file_is_refused_by_info_not_crashed(tmp_path):
     path = tmp_path / "deep.urdf"
     path.write_text(_deep(200_000))
@@ -54,6 +55,7 @@ def test_deep_urdf_file_is_refused_by_info_not_crashed(tmp_path):
     assert time.perf_counter() - start < 60.0
 
 
+@pytest.mark.slow
 def test_deep_urdf_inside_a_trajectory_is_refused_by_export_html(tmp_path):
     uvms = UVMS.from_urdf_text(SMALL)
     npz = tmp_path / "deep.npz"
@@ -97,6 +99,7 @@ def _many_links(n: int) -> str:
     return robot(links, joints)
 
 
+@pytest.mark.slow
 def test_the_link_count_is_bounded_before_the_model_is_built(tmp_path):
     path = tmp_path / "many.urdf"
     path.write_text(_many_links(10_001))

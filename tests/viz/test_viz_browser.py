@@ -21,7 +21,7 @@ from viz_support import bundled_with_current, simulated_trajectory
 
 from uvms_pin.viz import export_html
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]
 
 browser_or_skip(module=True)  # one skip line for the whole module without Chromium
 
@@ -81,6 +81,7 @@ def shots(tmp_path_factory):
     return {t: screenshot(browser, f"{url}#t={t}", folder / f"t{t}.png") for t in (0.2, 1.4)}
 
 
+@pytest.mark.slow
 def test_background_is_dark_blue(shots):
     for pixels in shots.values():
         corner = pixels[HEIGHT // 2, :12].mean(axis=0)
@@ -115,6 +116,7 @@ def rendered_dom(browser: str, url: str) -> str:
     return result.stdout
 
 
+@pytest.mark.slow
 def test_overlay_prints_time_attitude_depth_and_joints(tmp_path):
     """Issue 18: the page prints the numbers of the frame it shows (a 1 deg change is
     invisible on the 700 mm vehicle)."""
@@ -134,6 +136,7 @@ def test_overlay_prints_time_attitude_depth_and_joints(tmp_path):
         assert re.search(rf"{name} [+-]\d+\.\d deg", text), (name, text)
 
 
+@pytest.mark.slow
 def test_a_page_with_hostile_names_still_draws(tmp_path):
     """A joint named ``<!--<script>`` blanked the page (tests/viz/test_viz_escaping.py)."""
     import html
