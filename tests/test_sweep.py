@@ -110,11 +110,22 @@ def test_dask_route_with_a_local_cluster(tmp_path):
     assert len(list(tmp_path.glob("d*.npz"))) == 4
 
 
-@pytest.mark.slow
-def test_dask_executor_names_an_unreachable_scheduler():
+def test_dask_executor_names_an_unreachable_scheduler(monkeypatch):
+    import distributed
+
     from uvms_pin.errors import UVMSError
     from uvms_pin.sweep import dask_executor
 
+    client = distributed.Client
+    timeouts = []
+
+    def quick_client(address, timeout):
+        """The library's Client, with 0.5 s to connect instead of the library's 10 s."""
+        timeouts.append(timeout)
+        return client(address, timeout=0.5)
+
+    monkeypatch.setattr(distributed, "Client", quick_client)
     with pytest.raises(UVMSError, match="127.0.0.1:9"):
         with dask_executor("tcp://127.0.0.1:9"):
             pass
+    assert timeouts == [10]  # what the library gives a remote scheduler
