@@ -200,8 +200,9 @@ STUDY_RUNS = {"switching_percent", "peak_tilt_deg", "rocking_period"}
 
 
 def _quote_params(quotes: list) -> list:
-    """QUOTES as parameters, those that run the study marked ``slow``."""
-    return [pytest.param(*quote, marks=pytest.mark.slow)
+    """QUOTES as parameters, those that run the study marked ``slow`` and run in the
+    worker of tests/studies/test_switching.py (helpers.switching_at_half_mm is cached there)."""
+    return [pytest.param(*quote, marks=[pytest.mark.slow, pytest.mark.xdist_group("switching")])
             if STUDY_RUNS & set(getattr(getattr(quote[2], "__code__", None), "co_names", ()))
             else quote for quote in quotes]
 

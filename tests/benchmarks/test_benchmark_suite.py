@@ -20,7 +20,7 @@ from uvms_pin.cli import main
 
 import models
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("bench")]
 
 HAVE_MUJOCO = importlib.util.find_spec("mujoco") is not None
 

@@ -19,7 +19,7 @@ from uvms_pin.cli import main  # noqa: E402
 from uvms_pin.sim import Trajectory  # noqa: E402
 from uvms_pin.studies.plan import PlanConfig, PlanError  # noqa: E402
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("plan")]
 
 
 @pytest.fixture(scope="module")

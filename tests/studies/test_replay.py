@@ -15,7 +15,7 @@ import tomllib
 
 from uvms_pin.cli import EXIT_ERROR, EXIT_USAGE, main
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("replay")]
 
 REPLAY = __import__("importlib").import_module("uvms_pin.studies.replay")
 ROOT = Path(__file__).resolve().parents[2]

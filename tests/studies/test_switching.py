@@ -15,7 +15,7 @@ from uvms_pin.studies.switching import EXPERIMENTS, Experiment, switching_lines
 
 from helpers import switching_at_half_mm
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("switching")]
 
 
 @pytest.fixture(scope="module")

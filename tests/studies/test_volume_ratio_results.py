@@ -40,7 +40,7 @@ from test_docs_numbers import ROOT, half_unit, quoted
 import uvms_pin.studies.volume_ratio as study
 from uvms_pin.sweep import InlineExecutor
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("paper_run")]
 
 #: variant -> (lower, upper) bracket of the critical volume ratio [-], and the time the
 #: upper end's vehicle passes 90 deg [s].

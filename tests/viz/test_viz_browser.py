@@ -21,7 +21,7 @@ from viz_support import bundled_with_current, simulated_trajectory
 
 from uvms_pin.viz import export_html
 
-pytestmark = [pytest.mark.browser, pytest.mark.slow]
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.xdist_group("browser")]
 
 browser_or_skip(module=True)  # one skip line for the whole module without Chromium
 
