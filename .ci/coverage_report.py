@@ -1,6 +1,6 @@
 """Public functions of the library that no test runs, from a coverage data file.
 
-Run after ``coverage run -m pytest`` from the repository root (docs/testing.md)::
+Run after ``coverage run -m pytest -n 0`` (one process) from the repository root (docs/testing.md)::
 
     python .ci/coverage_report.py            # markdown on stdout
 

@@ -11,7 +11,7 @@ each surviving mutant in one class, from its one-line change:
   ``"IJ,IJ->I"``): the same contraction, an equivalent mutant;
 * ``float-conversion``: ``dtype=np.float64`` removed or set to None in an input conversion
   whose value then enters only float arithmetic (integer input is tested, see
-  tests/hydro/test_errors_name_their_argument.py): equivalent for every numeric input;
+  tests/hydro/test_laws.py): equivalent for every numeric input;
 * ``tolerance-boundary``: ``>`` to ``>=`` (or ``<`` to ``<=``) against a tolerance or a
   scale (a product with a small constant): differs only when the two sides are exactly
   equal, equivalent in floating point practice;
