@@ -1,5 +1,6 @@
 """Sweeps: every finished case saved atomically, resume after interruption, Dask route."""
 
+
 import numpy as np
 import pytest
 
@@ -97,6 +98,7 @@ def test_process_pool_route(tmp_path):
     assert [s["square"] for s in out.values()] == [0, 1, 4, 9]
 
 
+@pytest.mark.slow
 def test_dask_route_with_a_local_cluster(tmp_path):
     import distributed  # the test extra installs it: this route must be exercised
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
@@ -106,3 +108,24 @@ def test_dask_route_with_a_local_cluster(tmp_path):
                         executor=client.get_executor(pure=False), progress=False)
     assert [s["square"] for s in out.values()] == [0, 1, 4, 9]
     assert len(list(tmp_path.glob("d*.npz"))) == 4
+
+
+def test_dask_executor_names_an_unreachable_scheduler(monkeypatch):
+    import distributed
+
+    from uvms_pin.errors import UVMSError
+    from uvms_pin.sweep import dask_executor
+
+    client = distributed.Client
+    timeouts = []
+
+    def quick_client(address, timeout):
+        """The library's Client, with 0.5 s to connect instead of the library's 10 s."""
+        timeouts.append(timeout)
+        return client(address, timeout=0.5)
+
+    monkeypatch.setattr(distributed, "Client", quick_client)
+    with pytest.raises(UVMSError, match="127.0.0.1:9"):
+        with dask_executor("tcp://127.0.0.1:9"):
+            pass
+    assert timeouts == [10]  # what the library gives a remote scheduler

@@ -12,10 +12,12 @@ from uvms_pin.presets.thruster_layouts import paper_four_thrusters
 from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.readers.thrusters import thruster_xml
 
+import models
+
 
 @pytest.fixture(scope="module")
 def bluerov():
-    return UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"))
+    return models.uvms("bluerov2_heavy_alpha5")
 
 
 def _paper_with(specs):
@@ -117,6 +119,7 @@ def test_allocation_errors(bluerov):
         allocate(bluerov, [1.0, 2.0])
 
 
+@pytest.mark.cli
 def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
     from uvms_pin.cli import main
 
@@ -125,7 +128,7 @@ def test_cli_adds_the_paper_four_thruster_layout(tmp_path):
     uvms = UVMS.from_urdf(out)
     assert [t.name for t in uvms.thrusters] == ["stern_port", "stern_starboard",
                                                 "vertical_port", "vertical_starboard"]
-    assert UVMS.from_urdf().thrusters == ()  # the bundled paper model has none
+    assert models.uvms().thrusters == ()  # the bundled paper model has none
 
 
 def test_a_disabled_thruster_takes_no_force_and_the_others_the_optimum(bluerov):

@@ -9,10 +9,10 @@ import uvms_pin.kane.system as kane_system
 from uvms_pin import UVMSError
 from uvms_pin.cli.check import add_command as add_check_command
 from uvms_pin.dynamics.options import TERMS
-from uvms_pin.kane import KaneUVMS
 from uvms_pin.kane.check import CheckError, run_check
 from uvms_pin.kane.generalized import GeneralizedForce
 
+import models
 from conftest import TEST_URDFS
 
 
@@ -27,6 +27,7 @@ def run_cli(argv):
     return args.handler(args)
 
 
+@pytest.mark.slow
 def test_check_passes_on_a_test_urdf():
     report = run_check(TEST_URDFS["shapes"], n_states=4, seed=3)
     assert report.passed
@@ -43,6 +44,8 @@ def test_check_passes_on_a_test_urdf():
     assert "PASS" in table and "FAIL" not in table and "shapes.urdf" in table
 
 
+@pytest.mark.slow
+@pytest.mark.cli
 def test_check_command_exit_status(capsys):
     assert run_cli(["check", str(TEST_URDFS["arm6"]), "--states", "3", "--seed", "1"]) == 0
     out = capsys.readouterr().out
@@ -52,6 +55,8 @@ def test_check_command_exit_status(capsys):
     assert "FAIL" in out
 
 
+@pytest.mark.slow
+@pytest.mark.cli
 def test_wrong_term_is_flagged(monkeypatch, capsys):
     original = kane_system.drag_force
 
@@ -69,6 +74,7 @@ def test_wrong_term_is_flagged(monkeypatch, capsys):
     assert "FAIL" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_keep_claw_and_reproducibility():
     a = run_check(None, n_states=2, seed=7, keep_claw=True)
     b = run_check(None, n_states=2, seed=7, keep_claw=True)
@@ -80,6 +86,7 @@ def test_keep_claw_and_reproducibility():
     assert "claw" not in run_check(None, n_states=1).speed_names
 
 
+@pytest.mark.slow
 def test_states_cover_the_hard_cases():
     report = run_check(TEST_URDFS["branched"], n_states=9, seed=0)
     pitches = []
@@ -88,7 +95,7 @@ def test_states_cover_the_hard_cases():
         pitches.append(np.arcsin(np.clip(2 * (w * y - z * x), -1, 1)))
         assert np.linalg.norm(state.current_W) <= 2.0
     assert sum(abs(abs(p) - np.pi / 2) < 2e-3 for p in pitches) >= 3
-    kane = KaneUVMS.from_urdf(TEST_URDFS["branched"])
+    kane = models.kane("branched")
     joints = np.array([s.q[7:] for s in report.states])
     outside = (joints < kane.joint_lower_limits) | (joints > kane.joint_upper_limits)
     assert outside.any() and (~outside).any()
@@ -103,6 +110,7 @@ def test_bad_arguments(kwargs):
     assert isinstance(error.value, UVMSError)
 
 
+@pytest.mark.slow
 def test_through_the_uvms_entry_point(monkeypatch, capsys):
     """Wired into uvms_pin.cli (registered in uvms_pin.cli.app.COMMANDS)."""
     import uvms_pin.cli as cli

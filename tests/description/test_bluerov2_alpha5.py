@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, bundled_urdf_path
+from uvms_pin import bundled_urdf_path
 from uvms_pin.cli import main
 from uvms_pin.errors import URDFFileNotFoundError
 from uvms_pin.presets import PresetError, get_preset, preset_to_urdf
@@ -14,14 +14,15 @@ from uvms_pin.presets.bluerov2_alpha5 import (
     HINSDALE_JOINT_MAP,
     PointLoad,
 )
-from uvms_pin.presets.bundled import resolve_model
+
+import models
 
 REPO_URDF = Path(__file__).resolve().parents[2] / "urdf" / "bluerov2_heavy_alpha5.urdf"
 
 
 @pytest.fixture(scope="module")
 def rov():
-    return UVMS.from_urdf(resolve_model("bluerov2_heavy_alpha5"))
+    return models.uvms("bluerov2_heavy_alpha5")
 
 
 def test_committed_urdf_is_the_generator_output():
@@ -81,6 +82,8 @@ def test_equilibrium_is_near_the_measured_rest(rov):
     assert abs(eq.net_force) < 3.0        # near neutral (Kolano's trim)
 
 
+@pytest.mark.slow
+@pytest.mark.cli
 def test_pinocchio_path_equals_kane_path():
     # by name: a bundled model name works wherever a URDF path does
     assert main(["check", "bluerov2_heavy_alpha5", "--states", "10"]) == 0
@@ -97,6 +100,7 @@ def test_preset_validation():
         pytest.approx(1e-3)
 
 
+@pytest.mark.cli
 def test_cli_urdf_and_info(capsys, tmp_path):
     assert main(["urdf", "--preset", "bluerov2-heavy-alpha5", "-o",
                  str(tmp_path / "b.urdf")]) == 0
@@ -111,8 +115,7 @@ def test_compiled_kernel_equals_numpy_reference(rng):
 
     from helpers import random_state
 
-    rov = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"),
-                         fluid=Fluid(rho=997.0, current=(0.2, -0.1, 0.05)))
+    rov = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(rho=997.0, current=(0.2, -0.1, 0.05)))
     for _ in range(4):
         q, v, a = random_state(rov, rng, speed=1.0)
         M_ref, h_ref, forces_ref = rov.reference_terms(q, v, a)

@@ -1,11 +1,13 @@
 """Forward and inverse dynamics agree with each other and with M, h."""
 
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from uvms_pin import UVMS, Fluid, HydroOptions
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_state
 
@@ -13,7 +15,7 @@ MODELS = [None, *sorted(TEST_URDFS)]
 
 
 def load(name, **kwargs):
-    return UVMS.from_urdf(None if name is None else TEST_URDFS[name], **kwargs)
+    return models.uvms(name, **kwargs)
 
 
 @pytest.mark.parametrize("name", MODELS)
@@ -54,7 +56,7 @@ def test_gravity_matches_pinocchio_generalized_gravity(rng):
 
 
 def test_tau_from_thrust_layout():
-    tau = UVMS.from_urdf().tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+    tau = models.uvms().tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
     np.testing.assert_array_equal(tau, np.arange(1, 11))
 
 
@@ -62,7 +64,7 @@ def test_tau_from_thrust_checks_the_joint_count():
     """Issue 18: 3 torques for the 4 joints gave a 9-vector without error."""
     from uvms_pin.errors import StateError
 
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     with pytest.raises(StateError, match=r"joint_torques: this model has 4 joints .* got 3"):
         uvms.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9])
 
@@ -72,3 +74,13 @@ def test_tau_from_thrust_on_the_class_says_it_is_a_method():
 
     with pytest.raises(StateError, match=r"tau_from_thrust is a method of a model now"):
         UVMS.tau_from_thrust([1, 2, 3], [4, 5, 6], [7, 8, 9, 10])
+
+
+def test_hybrid_solution_splits_vehicle_and_joints(bundled):
+    q, v = bundled.neutral(), np.zeros(bundled.nv)
+    solution = bundled.prescribed_joint_dynamics(q, v, np.ones(bundled.nv - 6))
+    np.testing.assert_array_equal(solution.vehicle_acceleration, solution.a[:6])
+    np.testing.assert_array_equal(solution.joint_torques, solution.tau[6:])
+    # the joints' torques are what inverse dynamics needs for the full acceleration
+    np.testing.assert_allclose(bundled.inverse_dynamics(q, v, solution.a)[6:],
+                               solution.joint_torques, atol=1e-9)

@@ -7,8 +7,9 @@ import pinocchio as pin
 import pytest
 import yourdfpy
 
-from uvms_pin import UVMS
 from uvms_pin.readers import bundled_urdf_path
+
+import models
 
 ARM_JOINTS = ("shoulder_rotate", "upper_arm_lift", "elbow_rotate", "wrist_rotate")
 
@@ -30,13 +31,13 @@ def test_sizes_follow_eq_40_1(bundled):
 
 
 def test_claw_can_be_kept():
-    uvms = UVMS.from_urdf(locked_joints=())
+    uvms = models.uvms(locked_joints=())
     assert uvms.nv == 11
     assert uvms.joint_names == (*ARM_JOINTS, "claw")
 
 
 def test_pinocchio_and_yourdfpy_agree(urdfpy_model):
-    full = UVMS.from_urdf(locked_joints=()).model
+    full = models.uvms(locked_joints=()).model
     for name in (*ARM_JOINTS, "claw"):
         yj = urdfpy_model.joint_map[name]
         jid = full.getJointId(name)
@@ -97,3 +98,10 @@ def test_zero_configuration_geometry(bundled):
     np.testing.assert_allclose(kin.p_WL[names.index("shoulder_link")], d)
     np.testing.assert_allclose(kin.p_WL[names.index("upper_arm_link")], d + [0.05, 0, 0])
     np.testing.assert_allclose(kin.p_WL[names.index("wrist_link")], d + [0.10, 0, 0])
+
+
+def test_displaced_mass_and_total_mass_of_the_bundled_model(bundled):
+    vehicle = bundled.bodies["vehicle"]
+    assert vehicle.hydro.displaced_mass(1000.0) == pytest.approx(1000.0 * vehicle.volume)
+    assert bundled.bodies.total_mass == pytest.approx(sum(row.mass for row in bundled.bodies))
+    assert bundled.bodies.total_mass == pytest.approx(bundled.total_mass)

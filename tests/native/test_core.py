@@ -5,7 +5,7 @@
   (the core carries gravity as a per-joint wrench, Pinocchio as ``a_0 = -g``), and
   on a hand-built model with every supported joint type;
 * with the fluid on, ``M a + h = tau`` with the reference path's ``M`` and ``h``
-  (tests/dynamics/test_kernel.py compares the terms one by one);
+  (tests/dynamics/test_compiled_vs_reference.py compares the terms one by one);
 * the hybrid algorithm equals the block solution of ``M a + h = tau`` (vehicle
   rows free, joint rows prescribed) with the reference ``M`` and ``h``;
 * ``integrate`` equals Pinocchio's; unsupported joints are refused by name;
@@ -33,6 +33,7 @@ from uvms_pin.errors import URDFStructureError, UVMSError
 from uvms_pin.native import JOINT_CODES, NativeCore
 from uvms_pin.native.packing import pack_fluid
 
+import models
 from conftest import TEST_URDFS
 from helpers import random_quaternion, random_state
 
@@ -45,10 +46,10 @@ GRAVITY_ONLY = HydroOptions(added_mass=False, drag=False, buoyancy=False, gravit
 def system(name: str, hydro: HydroOptions | None = None) -> UVMS:
     hydro = HydroOptions() if hydro is None else hydro
     if name == "bundled":
-        return UVMS.from_urdf(fluid=FLUID, hydro=hydro)
+        return models.uvms(fluid=FLUID, hydro=hydro)
     if name == "bundled_all_joints":
-        return UVMS.from_urdf(fluid=FLUID, hydro=hydro, locked_joints=())
-    return UVMS.from_urdf(TEST_URDFS[name], fluid=FLUID, hydro=hydro)
+        return models.uvms(fluid=FLUID, hydro=hydro, locked_joints=())
+    return models.uvms(name, fluid=FLUID, hydro=hydro)
 
 
 def assert_close(actual, expected, rtol: float = 1e-12, err_msg: str = "") -> None:
@@ -543,6 +544,7 @@ def test_not_positive_definite_status():
         fast.hybrid_unguarded(q, v, np.zeros(uvms.nv - 6), np.zeros(6))
 
 
+@pytest.mark.slow
 def test_a_source_tree_without_the_module_finds_the_installed_one(tmp_path):
     # `pip install .` then a script run from the repository imports uvms_pin from the
     # source tree, which has no compiled module: the installed one is used

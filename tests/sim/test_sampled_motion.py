@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS
 from uvms_pin.sim import MotionError, SampledJointMotion, simulate
 from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.sampled_motion import smoothing_parameter
+
+import models
 
 
 def _samples(rng, n=400, rate=54.0, noise=0.0):
@@ -92,7 +93,7 @@ def test_bad_input_is_refused(times, positions, kwargs, match):
 
 
 def test_compiled_loop_runs_a_sampled_motion_like_the_python_loop(monkeypatch, rng):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t, y = _samples(rng, n=60, noise=0.002)
     motion = SampledJointMotion(t - t[0] + 0.02, y)
     plan_used = []

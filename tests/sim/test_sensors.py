@@ -3,15 +3,17 @@
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid
+from uvms_pin import Fluid
 from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.sim import Noise, SensorConfig, Sensors, Simulator
 from uvms_pin.sim.sensors import ATMOSPHERE, SensorError
 
+import models
+
 
 @pytest.fixture(scope="module")
 def uvms():
-    return UVMS.from_urdf(fluid=Fluid(rho=1025.0, g=9.81))
+    return models.uvms(fluid=Fluid(rho=1025.0, g=9.81))
 
 
 def _q(uvms, rpy=(0.0, 0.0, 0.0), z=0.0):
@@ -56,6 +58,7 @@ def test_depth_from_pressure_uses_the_fluid(uvms):
     assert reading.pressure == pytest.approx(ATMOSPHERE + 1025.0 * 9.81 * 12.2, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_encoders_and_seeded_noise_and_bias(uvms):
     q = _q(uvms)
     q[7:] = [0.1, -0.2, 0.3, 0.4]

@@ -1,11 +1,14 @@
 """The simulation engine: integrators, prescribed motion, trajectories, failures."""
 
+
 import numpy as np
 import pytest
 
-from uvms_pin import UVMS, Fluid, HydroOptions, SimulationError
+from uvms_pin import Fluid, HydroOptions, SimulationError
 from uvms_pin.sim import QuinticWaypoints, SimulationInterrupted, Trajectory, simulate
 from uvms_pin.sim.replay import model_for_trajectory
+
+import models
 
 IDEAL = HydroOptions(drag=False, buoyancy=False, gravity=False, current=False)
 V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
@@ -13,7 +16,7 @@ V0 = np.array([0.3, 0.1, -0.2, 0.5, -0.3, 0.4, 1.0, -0.5, 0.7, 2.0])
 
 @pytest.fixture(scope="module")
 def ideal():
-    return UVMS.from_urdf(hydro=IDEAL)
+    return models.uvms(hydro=IDEAL)
 
 
 def test_rk4_is_fourth_order(ideal):
@@ -49,8 +52,9 @@ def test_adaptive_recenters_its_chart_for_large_rotations(ideal):
     assert np.abs(ideal.difference(tr.q[-1], rk4.q[-1])).max() < 1e-6
 
 
+@pytest.mark.slow
 def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
-    uvms = UVMS.from_urdf(fluid=Fluid(current=(0.2, 0.0, 0.0)))
+    uvms = models.uvms(fluid=Fluid(current=(0.2, 0.0, 0.0)))
     motion = QuinticWaypoints.back_and_forth([0.5, 0.8, 0.6, 1.2], start=0.2, move_time=0.8)
     q0 = uvms.neutral()
     prescribed = simulate(uvms, q0, None, 2.0, motion=motion, dt=0.002, output_dt=0.1)
@@ -78,7 +82,7 @@ def test_prescribed_motion_is_followed_exactly_and_matches_torque_driven_run():
 
 
 def test_trajectory_contents_and_file_round_trip(tmp_path):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     motion = QuinticWaypoints.back_and_forth([0.3, 0.3, 0.3, 0.3], start=0.0, move_time=0.3)
     tr = simulate(uvms, uvms.neutral(), None, 0.5, motion=motion, dt=0.01, output_dt=0.05)
     assert len(tr) == 11
@@ -111,7 +115,7 @@ def test_loading_a_non_trajectory_is_a_clear_error(tmp_path):
 
 
 def test_diverging_run_stops_with_time_state_and_partial_trajectory():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     arm_at_rest = QuinticWaypoints([0.0, 1.0], np.zeros((2, 4)))
 
     def runaway(t, q, v):
@@ -128,7 +132,7 @@ def test_diverging_run_stops_with_time_state_and_partial_trajectory():
 
 
 def test_nan_from_a_controller_is_caught():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
 
     def broken(t, q, v):
         return np.full(uvms.nv, np.nan if t > 0.05 else 0.0)
@@ -138,7 +142,7 @@ def test_nan_from_a_controller_is_caught():
 
 
 def test_interrupt_keeps_what_was_computed():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
 
     def interrupt(t, q, v):
         if t > 0.3:
@@ -151,7 +155,7 @@ def test_interrupt_keeps_what_was_computed():
 
 
 def test_bad_arguments():
-    uvms = UVMS.from_urdf(hydro=IDEAL)
+    uvms = models.uvms(hydro=IDEAL)
     with pytest.raises(SimulationError, match="duration"):
         simulate(uvms, uvms.neutral(), None, -1.0)
     with pytest.raises(SimulationError, match="method"):
@@ -174,3 +178,16 @@ def test_quintic_waypoints_are_smooth_and_rest_to_rest():
                                    m.velocities(t), rtol=1e-6, atol=1e-7)
         np.testing.assert_allclose((m.velocities(t + eps) - m.velocities(t - eps)) / (2 * eps),
                                    m.accelerations(t), rtol=1e-5, atol=1e-5)
+
+
+def test_quintic_waypoints_duration_and_trajectory_accessors(bundled):
+    from uvms_pin.sim import QuinticWaypoints, simulate
+
+    amplitude = 0.1 * np.ones(bundled.nv - 6)
+    motion = QuinticWaypoints.back_and_forth(amplitude, center=np.zeros(bundled.nv - 6),
+                                             start=0.2, move_time=0.3, repeats=1)
+    assert motion.duration == pytest.approx(0.2 + 3 * 0.3)
+    np.testing.assert_allclose(motion.positions(motion.duration), 0.0, atol=1e-12)
+    tr = simulate(bundled, bundled.neutral(), None, 0.2, dt=0.01, output_dt=0.1)
+    np.testing.assert_array_equal(tr.position_W, tr.q[:, :3])
+    np.testing.assert_array_equal(tr.joint_velocities, tr.v[:, 6:])

@@ -23,10 +23,11 @@ from viz_support import (
     transforms,
 )
 
-from uvms_pin import UVMS
 from uvms_pin.readers import rpy_to_matrix
 from uvms_pin.viz import export_html
 from uvms_pin.viz.page import viewer_script
+
+import models
 
 WORLD = "/meshcat/world"
 
@@ -66,6 +67,7 @@ def urdf_visuals(uvms):
     return out
 
 
+@pytest.mark.cli
 def test_every_visual_is_drawn_with_its_shape_pose_and_color(page):
     objects = set_objects(page["commands"])
     static = transforms(page["commands"])
@@ -123,6 +125,7 @@ def _world_poses(uvms, q, link):
     return data.oMf[fid]
 
 
+@pytest.mark.cli
 def test_every_body_track_moves_with_the_model(page):
     uvms, traj = page["uvms"], page["traj"]
     tracks = animation_tracks(commands_by_type(page["commands"], "set_animation")[0])
@@ -155,6 +158,7 @@ def test_every_body_track_moves_with_the_model(page):
             assert abs(float(track["quaternion"][frame] @ quat)) == pytest.approx(1.0, abs=1e-6)
 
 
+@pytest.mark.cli
 def test_initial_transforms_put_links_where_the_model_does(page):
     uvms, traj = page["uvms"], page["traj"]
     static = transforms(page["commands"])
@@ -173,7 +177,7 @@ def test_locked_claw_rides_on_the_wrist_and_jaws_differ(page):
 
 
 def test_moving_claw_opens_in_the_animation(tmp_path):
-    uvms = UVMS.from_urdf(locked_joints=())
+    uvms = models.uvms(locked_joints=())
     assert "claw" in uvms.joint_names
     t = np.linspace(0.0, 2.0, 21)
     joints = np.zeros((len(t), 5))
@@ -223,7 +227,7 @@ def test_current_arrow_and_path_line(page, tmp_path):
     direction = np.array([0.3, 0.2, 0.0]) / math.hypot(0.3, 0.2)
     np.testing.assert_allclose(T[:3, 1], direction, atol=1e-12)  # the arrow's axis
     # no current: no arrow
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t = np.linspace(0, 1, 11)
     path = export_html(uvms, kinematic_trajectory(uvms, t, np.zeros((11, 4))),
                        tmp_path / "still.html", show_path=False)
@@ -231,6 +235,7 @@ def test_current_arrow_and_path_line(page, tmp_path):
     assert not [p for p in objects if "current" in p or p.startswith(f"{WORLD}/path")]
 
 
+@pytest.mark.cli
 def test_animation_is_compact_and_the_export_reproducible(page, tmp_path):
     anim = commands_by_type(page["commands"], "set_animation")[0]
     tracks = animation_tracks(anim)
@@ -244,6 +249,7 @@ def test_animation_is_compact_and_the_export_reproducible(page, tmp_path):
     assert again.read_bytes() == page["path"].read_bytes()
 
 
+@pytest.mark.cli
 def test_follow_and_fixed_camera(page, tmp_path):
     # the simulated vehicle rises far more than its size: auto follows it, W moves
     tracks = animation_tracks(commands_by_type(page["commands"], "set_animation")[0])
@@ -270,10 +276,20 @@ def test_background_is_dark_blue_without_grid(page):
 
 
 def test_play_options(tmp_path):
-    uvms = UVMS.from_urdf()
+    uvms = models.uvms()
     t = np.linspace(0, 1, 11)
     traj = kinematic_trajectory(uvms, t, np.outer(t, [0.2, 0.2, 0.2, 0.2]))
     path = export_html(uvms, traj, tmp_path / "loop.html", autoplay=False, loop=True, fps=10)
     (anim,) = commands_by_type(decode_commands(path.read_text()), "set_animation")
     assert anim["options"] == {"play": False, "repetitions": math.inf}
     assert len(animation_tracks(anim)[link_node("vehicle")]["times"]) == 11
+
+
+def test_animation_duration_and_recorder_size():
+    from uvms_pin.viz.animation import TransformAnimation
+    from uvms_pin.viz.recorder import CommandRecorder
+
+    assert TransformAnimation(np.array([0.0, 15.0, 60.0]), fps=30.0).duration == 2.0
+    recorder = CommandRecorder()
+    recorder.packets += [b"abc", b"de"]
+    assert recorder.size == 5 and len(recorder) == 2
