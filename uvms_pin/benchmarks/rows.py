@@ -1,6 +1,6 @@
 """The registry of benchmark rows: every row ``run_suite`` reports, and its baseline.
 
-One place that says which rows a run must have (tests/test_benchmarks.py checks a run
+One place that says which rows a run must have (tests/benchmarks/test_benchmark_suite.py checks a run
 against it: no row missing, none unregistered, each with its baseline measured in the same
 run). A new row of :mod:`uvms_pin.benchmarks.suite` is added here with its baseline.
 """

@@ -34,7 +34,7 @@ model:
 
 ``(R, p)`` is the link frame's placement in its joint frame (the Pinocchio
 frame's ``placement``). The core is checked against the numpy reference term by
-term (``tests/dynamics/test_kernel.py``), which is where a folding error shows.
+term (``tests/dynamics/test_compiled_vs_reference.py``), which is where a folding error shows.
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ Vectors (``xyz``, ``rpy``, ``size``, ``scale``; ``urdf::Vector3::init``) are spl
 at single spaces only, empty pieces are skipped and each piece goes through the
 same conversion, so ``"0  0 1"`` is three numbers but a tab between two numbers
 makes one invalid piece. (Behaviour checked through ``pinocchio.buildModelFromXML``
-with Pinocchio 4.1 / urdfdom 6.0; tests/robust/test_model_consistency.py.)
+with Pinocchio 4.1 / urdfdom 6.0; tests/readers/test_model_matches_file.py.)
 
 urdfdom does not stop at a bad number: it logs to stderr and drops the element
 (a link's inertial becomes mass 0 or inertia 0, a collision disappears). The
