@@ -1,8 +1,8 @@
 """The registry of benchmark rows: every row ``run_suite`` reports, and its baseline.
 
-One place that says which rows a run must have (tests/benchmarks/test_benchmark_suite.py checks a run
-against it: no row missing, none unregistered, each with its baseline measured in the same
-run). A new row of :mod:`uvms_pin.benchmarks.suite` is added here with its baseline.
+One place that says which rows a run must have (tests/benchmarks/test_benchmark_suite.py
+checks a run against it: no row missing, none unregistered, each with its baseline measured
+in the same run). A new row of :mod:`uvms_pin.benchmarks.suite` is added here with its baseline.
 """
 
 from __future__ import annotations
