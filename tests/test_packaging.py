@@ -41,17 +41,28 @@ def test_every_data_folder_is_installed():
 
 
 def test_bundled_urdf_path_finds_the_installed_copy_first(tmp_path, monkeypatch):
-    """From a clone the path is urdf/ beside uvms_pin; installed, uvms_pin/bundled_urdf/."""
+    """Installed, the path is uvms_pin/bundled_urdf/; from a clone, urdf/ beside uvms_pin.
+
+    Both layouts are laid out in tmp_path (the suite itself may run on either: a clone
+    in development, the installed package in CI).
+    """
     from uvms_pin.readers import safe_xml
 
-    clone = safe_xml.bundled_urdf_path()
-    assert clone == ROOT / "urdf" / clone.name and clone.is_file()
+    real = safe_xml.bundled_urdf_path()
+    assert real.is_file() and real.name == "uvms_five_function.urdf"
+    text = real.read_text()
+    clone = tmp_path / "clone"
+    (clone / "uvms_pin" / "readers").mkdir(parents=True)
+    (clone / "urdf").mkdir()
+    (clone / "urdf" / real.name).write_text(text)
+    monkeypatch.setattr(safe_xml, "__file__", str(clone / "uvms_pin" / "readers" / "safe_xml.py"))
+    assert safe_xml.bundled_urdf_path() == clone / "urdf" / real.name
     package = tmp_path / "site-packages" / "uvms_pin"
-    (package / "urdf").mkdir(parents=True)
+    (package / "readers").mkdir(parents=True)
     (package / "bundled_urdf").mkdir()
-    (package / "bundled_urdf" / clone.name).write_text(clone.read_text())
-    monkeypatch.setattr(safe_xml, "__file__", str(package / "urdf" / "safe_xml.py"))
-    assert safe_xml.bundled_urdf_path() == package / "bundled_urdf" / clone.name
+    (package / "bundled_urdf" / real.name).write_text(text)
+    monkeypatch.setattr(safe_xml, "__file__", str(package / "readers" / "safe_xml.py"))
+    assert safe_xml.bundled_urdf_path() == package / "bundled_urdf" / real.name
 
 
 def test_sims_are_scripts_over_the_package():
@@ -60,6 +71,8 @@ def test_sims_are_scripts_over_the_package():
     for path in (ROOT / "sims").glob("*.py"):
         text = path.read_text()
         assert "uvms_sims" not in text and 'if __name__ == "__main__":' in text, path
+
+
 def test_no_numba():
     """numba left with the compiled core of issue 13: nothing imports it."""
     for folder in ("uvms_pin", "hydrodynamics", "sims"):
