@@ -80,7 +80,8 @@ class Fluid:
             base: Where the values not given here come from (e.g. a description's).
 
         Returns:
-            A fluid whose :attr:`given` is the union of both.
+            A fluid whose :attr:`given` is the union of both (a value given by
+            neither is the default, which is then also ``base``'s).
         """
         values = {name: getattr(self if name in self.given else base, name)
                   for name in FIELDS if name in self.given | base.given}

@@ -63,9 +63,6 @@ def choose_fluid(
     rho: float | None = None,
     g: float | None = None,
     current_W: ArrayLike | None = None,
-    rho_source: str = SOURCE_USER,
-    g_source: str = SOURCE_USER,
-    current_source: str = SOURCE_USER,
 ) -> FluidChoice:
     """The fluid from the user's values, else the file's, else the defaults.
 
@@ -74,9 +71,6 @@ def choose_fluid(
         rho: Density given by the user [kg/m^3], or None.
         g: Gravity given by the user [m/s^2], or None.
         current_W: Current given by the user, world frame [m/s], shape (3,), or None.
-        rho_source: How the user gave the density (e.g. ``"--fresh-water"``).
-        g_source: How the user gave gravity.
-        current_source: How the user gave the current.
 
     Returns:
         The fluid and where each value came from.
@@ -86,6 +80,7 @@ def choose_fluid(
             a current that is not 3 finite numbers.
     """
     file_fluid = file_fluid or FileFluid()
+    rho_source = g_source = current_source = SOURCE_USER
     if rho is None:
         if file_fluid.rho is not None:
             rho, rho_source = file_fluid.rho, str(file_fluid.rho_source)

@@ -183,8 +183,7 @@ class KaneUVMS:
         (``Fluid()`` is refused, as by :meth:`uvms_pin.system.UVMS.with_options`).
         """
         if isinstance(fluid, Fluid):
-            fluid = require_given(fluid).over(Fluid(rho=self._fluid.rho, g=self._fluid.g,
-                                                    current=self._fluid.current))
+            fluid = require_given(fluid).over(self._fluid)
         fluid, hydro = resolve_environment(
             self._fluid if fluid is None else fluid, self._hydro if hydro is None else hydro
         )

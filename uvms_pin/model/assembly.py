@@ -109,7 +109,7 @@ def parts_with_options(parts: SystemParts, fluid: Fluid | None, hydro: HydroOpti
     if fluid is not None:
         require_given(fluid)
         sources.update(dict.fromkeys(fluid.given, "given"))
-        fluid = fluid.over(Fluid(rho=old.rho, g=old.g, current=old.current))
+        fluid = fluid.over(old)
     fluid, hydro = resolve_environment(
         old if fluid is None else fluid, parts.hydro if hydro is None else hydro
     )

@@ -17,14 +17,14 @@ from __future__ import annotations
 from collections.abc import Collection
 
 from uvms_pin.errors import URDFStructureError
-from uvms_pin.readers.description import URDFDescription
+from uvms_pin.readers.description import JointSpec, URDFDescription
 
 __all__ = ["check_massless_bodies"]
 
 
-def _body_heads(description: URDFDescription, locked: Collection[str]) -> dict[str, str]:
+def _body_heads(description: URDFDescription, locked: Collection[str],
+                parent_joint: dict[str, JointSpec]) -> dict[str, str]:
     """Link name -> the link that heads its body (fixed and locked joints lumped)."""
-    parent_joint = {j.child: j for j in description.joints.values()}
 
     def head(link: str) -> str:
         while link in parent_joint:
@@ -53,7 +53,8 @@ def check_massless_bodies(description: URDFDescription, locked: Collection[str] 
     """
     if allow_massless:
         return
-    heads = _body_heads(description, locked)
+    parent_joint = {j.child: j for j in description.joints.values()}
+    heads = _body_heads(description, locked, parent_joint)
     mass: dict[str, float] = {}
     wet: dict[str, list[str]] = {}
     for name, link in description.links.items():
@@ -61,11 +62,10 @@ def check_massless_bodies(description: URDFDescription, locked: Collection[str] 
         # a <neutrally_buoyant> link without mass has its own, more precise error
         if (link.collisions or link.override is not None) and not link.neutrally_buoyant:
             wet.setdefault(heads[name], []).append(name)
-    parent_joint = {j.child: j.name for j in description.joints.values()}
     for head, links in wet.items():
         if mass[head] > 0.0:
             continue
-        joint = parent_joint.get(head)
+        joint = parent_joint[head].name if head in parent_joint else None
         body = (f"the root body '{head}'" if joint is None
                 else f"the body of joint '{joint}'")
         shaped = ", ".join(f"'{n}'" for n in links)
