@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>caldus_description</name>
+  <version>3.1.1</version>
+  <description>The caldus_description package</description>
+  <author email="bbingham@nps.edu">Brian Bingham</author>
+  <maintainer email="dtdavi1@nps.edu">dtd</maintainer>
+  <license>Apache2</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <export>
+    <!-- Other tools can request additional information be placed here -->
+  </export>
+</package>
