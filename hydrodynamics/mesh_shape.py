@@ -1,8 +1,10 @@
 r"""A closed triangle mesh as a hydrodynamic shape (numpy only; no file reading here).
 
 Real robot descriptions give their collision geometry as meshes. A
-:class:`MeshShape` holds the vertices and faces of one closed, outward-oriented
-surface in its shape frame S (the mesh file's frame, scaled to metres) and infers
+:class:`MeshShape` holds the vertices and faces of a closed surface in its shape frame
+S (the mesh file's frame, scaled to metres): one or more shells (connected components),
+each oriented outward, none inside another (:func:`hydrodynamics.mesh_shells.orient_shells`
+makes a mesh so; a shell facing inward is refused here, never subtracted). It infers
 every hydrodynamic number from it, each with its source (:attr:`MeshShape.sources`):
 
 * **Volume and center of buoyancy** (exact for the polyhedron): by the divergence
@@ -63,6 +65,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hydrodynamics.ellipsoid import ellipsoid_added_mass
 from hydrodynamics.errors import HydrodynamicsError
+from hydrodynamics.mesh_shells import shell_labels, shell_volumes
 from hydrodynamics.quadrature import gauss_legendre
 from hydrodynamics.shapes import Cylinder, Shape
 from hydrodynamics.spatial import transform_inertia_to
@@ -127,6 +130,21 @@ class MeshSection:
     centers_S: FloatArray
 
 
+def _check_shells(vertices: FloatArray, faces: NDArray[np.intp], where: str) -> None:
+    """Refuse a mesh one of whose shells faces inward (its volume would be subtracted)."""
+    count, labels = shell_labels(faces)
+    if count == 1:
+        return
+    volumes, _ = shell_volumes(vertices, faces, labels, count)
+    inward = np.flatnonzero(volumes <= 0.0)
+    if len(inward):
+        k = int(inward[0])
+        raise HydrodynamicsError(
+            f"{where}shell {k + 1} of {count} ({int(np.sum(labels == k))} triangles): volume "
+            f"{volumes[k]:.6g} m^3: its faces point inward (it would be subtracted); orient "
+            "each shell outward (hydrodynamics.mesh_shells.orient_shells)")
+
+
 @dataclass(frozen=True, eq=False)
 class MeshShape(Shape):
     """A closed triangle mesh in its shape frame S (see the module docstring).
@@ -137,12 +155,15 @@ class MeshShape(Shape):
         label: Where the mesh came from (a file name), for messages and sources.
         volume_method: How the closed surface was obtained: ``"mesh"`` (the file's
             own surface) or ``"hull"`` (its convex hull, on request).
+        notes: ``(quantity, how)`` pairs of what the reader did to the file's surface
+            (its unit, its shells), appended to :attr:`sources`.
     """
 
     vertices: FloatArray
     faces: NDArray[np.intp]
     label: str = "<mesh>"
     volume_method: str = "mesh"
+    notes: tuple[tuple[str, str], ...] = ()
     kind: ClassVar[str] = "mesh"
     _props: dict = field(default_factory=dict, init=False, repr=False)
 
@@ -167,12 +188,18 @@ class MeshShape(Shape):
         if not math.isfinite(volume) or volume <= 1e-12 * extent**3:
             detail = "its faces point inward" if volume < 0 else "it encloses no volume"
             raise HydrodynamicsError(f"{where}volume {volume:.6g} m^3: {detail}")
+        _check_shells(vertices, faces, where)
         for arr in (vertices, faces):
             arr.setflags(write=False)
         object.__setattr__(self, "vertices", vertices)
         object.__setattr__(self, "faces", faces)
+        object.__setattr__(self, "notes", tuple((str(q), str(t)) for q, t in self.notes))
         moments, axes = np.linalg.eigh(second)
-        moments = np.maximum(moments, 0.0)
+        if not moments[0] > 0.0:  # round-off of a sheet-like volume: no inertia ellipsoid
+            raise HydrodynamicsError(
+                f"{where}its second moments of volume are not positive (smallest "
+                f"{moments[0]:.3g} m^5 of {moments[-1]:.3g}): it is too thin for its "
+                "added mass and drag axes to be inferred; give them in <hydrodynamics>")
         props = self._props
         props.update(volume=volume, centroid=centroid, moments=moments, axes=axes)
         self._classify(props)
@@ -215,7 +242,9 @@ class MeshShape(Shape):
             object.__setattr__(self, "default_drag_coefficient", _CYLINDER_CD)
         else:
             spread = np.sqrt(5.0 * moments[order] / volume)
-            k = (3.0 * volume / (4.0 * math.pi * float(np.prod(spread)))) ** (1.0 / 3.0)
+            # k^3 = 3 V / (4 pi prod(spread)), in logarithms: no underflow of the product
+            k = math.exp((math.log(3.0 * volume / (4.0 * math.pi))
+                          - float(np.sum(np.log(spread)))) / 3.0)
             props["equivalent"] = None
             props["semi_axes"] = tuple(float(x) for x in k * spread)
             object.__setattr__(self, "default_drag_coefficient", _BLUFF_CD)
@@ -330,7 +359,7 @@ class MeshShape(Shape):
                         + " ".join(f"{x:.4g}" for x in a) + " m: Lamb's coefficients (Imlay 1961)"))
         out.append(("drag", f"strips along the principal axis e_1 with the sections' projected "
                             f"widths; default C_D {self.default_drag_coefficient:g}"))
-        return tuple(out)
+        return tuple(out) + self.notes
 
     @staticmethod
     def from_arrays(vertices: ArrayLike, faces: ArrayLike, label: str = "<mesh>",

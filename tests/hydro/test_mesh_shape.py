@@ -456,3 +456,38 @@ def test_mesh_sections_read_every_edge_slot_of_the_faces():
     scale = 1.0 - np.abs(section.s) / L
     np.testing.assert_allclose(section.widths, np.column_stack([2 * a * scale, 2 * b * scale]),
                                rtol=1e-12, atol=1e-12)
+
+
+# ------------------------------------------------- shells (mesh_shells.py, issue 33)
+def _trimesh_box(size, center=(0.0, 0.0, 0.0), inward=False):
+    box = trimesh.creation.box(extents=size)
+    box.apply_translation(center)
+    if inward:
+        box.invert()
+    return box
+
+
+def test_winding_numbers_are_one_inside_and_zero_outside():
+    from hydrodynamics.mesh_shells import winding_numbers
+
+    box = _trimesh_box((2, 2, 2))
+    tri = np.asarray(box.triangles)
+    w = winding_numbers(np.array([[0.0, 0, 0], [0.9, -0.9, 0.5], [1.5, 0, 0], [0, 0, 5]]), tri)
+    np.testing.assert_allclose(w, [1, 1, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(winding_numbers(np.array([[0.0, 0, 0]]), tri[:, ::-1]), -1,
+                               atol=1e-12)
+
+
+def test_orient_shells_refuses_an_open_surface_and_meshshape_an_inward_shell():
+    from hydrodynamics.mesh_shells import orient_shells
+
+    box = _trimesh_box((1, 1, 1))
+    with pytest.raises(HydrodynamicsError, match="not a closed, consistently wound surface"):
+        orient_shells(np.asarray(box.vertices), np.asarray(box.faces)[1:])
+    both = trimesh.util.concatenate([box, _trimesh_box((0.5, 0.5, 0.5), (3, 0, 0), inward=True)])
+    with pytest.raises(HydrodynamicsError, match=r"^mesh 'two': shell 2 of 2 \(12 triangles\): "
+                                                 r"volume -0.125 m\^3: its faces point inward"):
+        MeshShape(np.asarray(both.vertices), np.asarray(both.faces), "two")
+    shells = orient_shells(np.asarray(both.vertices), np.asarray(both.faces))
+    assert shells.turned == (2,) and shells.count == 2
+    assert MeshShape(shells.vertices, shells.faces, "two").volume == pytest.approx(1.125)
