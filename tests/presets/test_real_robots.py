@@ -65,8 +65,12 @@ def test_mesh_volumes_equal_trimesh(mounted):
         for c in link.collisions:
             if c.kind != "mesh":
                 continue
-            reference = trimesh.load(c.mesh_path, force="mesh")
-            assert c.shape.volume == pytest.approx(reference.volume, rel=1e-9), c.mesh_path
+            # trimesh subtracts the shells that face inward; those of these meshes are sealed
+            # cavities inside solid parts, which the water does not reach (issue 33: a
+            # nested shell is not counted): the volume is the outward shells' sum
+            parts = trimesh.load(c.mesh_path, force="mesh").split(only_watertight=False)
+            outer = sum(p.volume for p in parts if p.volume > 0.0)
+            assert c.shape.volume == pytest.approx(outer, rel=1e-9), c.mesh_path
             checked += 1
         if any(c.kind == "mesh" for c in link.collisions):
             row = uvms.bodies[link.name]

@@ -9,7 +9,9 @@ passes the limit; nothing is kept. Only then does trimesh read it, within the li
 
 An archive inside an archive (a ``.zip`` inside a ``.tar.gz``, which trimesh would open
 in turn) and zip members compressed with bzip2 or LZMA (whose decompressor Python's
-zipfile cannot bound per chunk) are refused.
+zipfile cannot bound per chunk) are refused, and so is compressed COLLADA (``.zae``, a
+``.dae`` inside an archive, ``.dae.gz``): the checks of its XML and its ``<unit>``
+(:mod:`uvms_pin.readers.meshes`) are made on a plain ``.dae``, the only form Gazebo reads.
 """
 
 from __future__ import annotations
@@ -72,17 +74,21 @@ class _CountingReader:
         return data
 
 
-def _refuse_nested(member: str) -> None:
+def _refuse_member(member: str) -> None:
     if archive_kind(member) is not None:
         raise HydrodynamicsError(f"it holds the compressed file '{member}' (an archive "
                                  "inside an archive is not read)")
+    if member.lower().endswith(".dae"):
+        raise HydrodynamicsError(
+            f"it holds the COLLADA file '{member}': compressed COLLADA is not read (its XML "
+            "and <unit> are checked on a plain .dae, as Gazebo reads it); decompress it")
 
 
 def _tar(stream: IO[bytes], counter: _Counter) -> None:
     with tarfile.open(fileobj=_CountingReader(stream, counter), mode="r|") as archive:
         for member in archive:
             if member.isfile():
-                _refuse_nested(member.name)
+                _refuse_member(member.name)
                 data = archive.extractfile(member)
                 if data is not None:
                     while data.read(_CHUNK):
@@ -94,7 +100,7 @@ def _zip(path: Path, counter: _Counter) -> None:
         for info in archive.infolist():
             if info.is_dir():
                 continue
-            _refuse_nested(info.filename)
+            _refuse_member(info.filename)
             if info.compress_type not in _ZIP_METHODS:
                 raise HydrodynamicsError(
                     f"its member '{info.filename}' is compressed with method "
@@ -117,15 +123,17 @@ def check_decompressed_size(path: Path, limit: int | None = None) -> int:
 
     Raises:
         HydrodynamicsError: when the content exceeds the limit (counted while
-            decompressing, stopped at the limit), the archive nests another one, or
-            it cannot be decompressed.
+            decompressing, stopped at the limit), the archive nests another one or
+            holds COLLADA, or it cannot be decompressed.
     """
     kind = archive_kind(path.name)
     if kind is None:
         return 0
+    if kind == "zae":
+        _refuse_member(path.name[:-len(kind)] + "dae")
     counter = _Counter(MAX_MESH_BYTES.value(limit))
     if kind in ("bz2", "gz"):  # trimesh reads the content by the name without the ending
-        _refuse_nested(path.name[:-len(kind) - 1])
+        _refuse_member(path.name[:-len(kind) - 1])
     try:
         if kind in ("zip", "3mf", "zae", "3dxml"):
             _zip(path, counter)

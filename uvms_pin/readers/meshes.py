@@ -15,30 +15,40 @@ counted while it is decompressed (:mod:`uvms_pin.readers.compressed_meshes`). A 
 file passes the checks of every XML document the project reads (its encoding, nesting
 depth, no DTD or entities: :mod:`uvms_pin.readers.xml_text`) before trimesh parses it.
 
-:func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales
-it, repairs what can be repaired (merged duplicate vertices, degenerate and
-duplicate faces removed, normals made consistent and outward, small holes filled)
-and returns a :class:`hydrodynamics.MeshShape`; a mesh that stays open is refused
-with its file and how many edges are open, unless ``mesh_volume="hull"`` asks for
-its convex hull. Loaded shapes are cached by file, modification time, scale and
-method, so the Pinocchio path and the Kane path read each file once.
+:func:`load_mesh_shape` reads the file with trimesh (STL, OBJ, DAE...), scales it (a
+COLLADA file first by its ``<asset><unit meter>``, as Gazebo does; its ``<up_axis>`` is
+not applied, as in Gazebo), repairs what can be repaired (merged duplicate vertices,
+degenerate and duplicate faces removed, small holes filled, faces wound consistently),
+turns each shell outward on its own and sets apart shells nested inside others
+(:func:`hydrodynamics.mesh_shells.orient_shells`), and returns a
+:class:`hydrodynamics.MeshShape`. A mesh that stays open is refused with its file and
+how many edges are open, unless ``mesh_volume="hull"`` asks for its convex hull.
+Loaded shapes are cached by file, modification time, scale and method, so
+the Pinocchio path and the Kane path read each file once.
 """
 
 from __future__ import annotations
 
 import functools
+import math
 import sys
 import urllib.parse
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hydrodynamics import HydrodynamicsError, MeshShape
+from hydrodynamics.mesh_shells import orient_shells
 from uvms_pin._files import resolve_inside
-from uvms_pin.errors import ExportError, HydroModelError
+from uvms_pin.errors import ExportError, HydroModelError, HydroModelWarning
 from uvms_pin.limits import MAX_MESH_BYTES
 from uvms_pin.readers.compressed_meshes import check_decompressed_size
+
+if TYPE_CHECKING:
+    import trimesh
 
 __all__ = [
     "MESH_VOLUME_METHODS",
@@ -172,8 +182,29 @@ def resolve_mesh_path(
     return real
 
 
-def _check_collada(path: Path) -> None:
-    """A COLLADA file's XML passes the project's checks (encoding, depth, no DTD)."""
+class _OpenMesh(HydrodynamicsError):
+    """A mesh that stays open after repair; ``detail`` counts its open edges."""
+
+    def __init__(self, detail: str):
+        super().__init__(
+            f"it is not a closed surface after repair ({detail}), so it has no volume; "
+            "use --mesh-volume hull (mesh_volume='hull') for its convex hull, or give "
+            "<volume> and <added_mass> in <hydrodynamics>")
+        self.detail = detail
+
+
+def _collada_asset(path: Path) -> tuple[float, list[tuple[str, str]]]:
+    """Check a COLLADA file's XML; its ``<asset><unit meter>`` and what is noted of it.
+
+    Gazebo scales a COLLADA mesh by its unit (gazebo-classic ``ColladaLoader::Load``:
+    ``<asset><unit meter>``, then ``mesh->Scale(meter)``); trimesh keeps it as metadata
+    only, so it is applied here. Gazebo does not apply ``<up_axis>`` (gazebo-classic
+    issue #1305; RViz undoes it too), nor does trimesh: the coordinates are read as
+    written, and an up axis other than Z_UP is noted.
+
+    Returns:
+        ``(metres per file unit, notes)``.
+    """
     import defusedxml.ElementTree as SafeET
     from defusedxml import DefusedXmlException
 
@@ -181,8 +212,8 @@ def _check_collada(path: Path) -> None:
     from uvms_pin.readers.xml_text import read_xml_file
 
     try:
-        SafeET.fromstring(read_xml_file(path), forbid_dtd=True, forbid_entities=True,
-                          forbid_external=True)
+        root = SafeET.fromstring(read_xml_file(path), forbid_dtd=True, forbid_entities=True,
+                                 forbid_external=True)
     except URDFError as exc:
         raise HydrodynamicsError(str(exc)) from None
     except DefusedXmlException:
@@ -190,28 +221,44 @@ def _check_collada(path: Path) -> None:
                                  "which are refused (not expanded) for safety") from None
     except SafeET.ParseError as exc:
         raise HydrodynamicsError(f"malformed XML: {exc}") from None
+    ns = root.tag[:root.tag.index("}") + 1] if root.tag.startswith("{") else ""
+    unit = root.find(f"{ns}asset/{ns}unit")
+    up_axis = root.find(f"{ns}asset/{ns}up_axis")
+    notes = []
+    meter = 1.0
+    text = unit.get("meter") if unit is not None else None
+    if text is not None:
+        try:
+            meter = float(text)
+        except ValueError:
+            meter = math.nan
+        if not (math.isfinite(meter) and meter > 0.0):
+            raise HydrodynamicsError(f"its <asset><unit meter=\"{text}\"> must be a positive "
+                                     "number of metres")
+        if meter != 1.0:
+            notes.append(("unit", f"COLLADA <unit meter=\"{text}\">: coordinates times "
+                                  f"{meter:g} to metres, then the URDF scale (as Gazebo's "
+                                  "ColladaLoader)"))
+    axis = (up_axis.text or "").strip() if up_axis is not None else "Z_UP"
+    if axis != "Z_UP":
+        notes.append(("up axis", f"COLLADA <up_axis>{axis}</up_axis> not applied, as in Gazebo "
+                                 "(gazebo-classic issue #1305) and RViz: coordinates as written"))
+    return meter, notes
 
 
-@functools.lru_cache(maxsize=256)
-def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
-                 method: str, max_bytes: int) -> MeshShape:
+def _open_detail(mesh: trimesh.Trimesh) -> str:
+    edges = mesh.edges_sorted
+    _, counts = np.unique(edges, axis=0, return_counts=True)
+    open_edges = int(np.sum(counts == 1))
+    other = int(np.sum(counts > 2))
+    return f"{open_edges} open edges" + (f", {other} edges shared by more than two faces"
+                                         if other else "")
+
+
+def _repaired(mesh: trimesh.Trimesh, method: str) -> trimesh.Trimesh:
+    """The repaired closed surface (or its hull), consistently wound."""
     import trimesh
 
-    check_decompressed_size(Path(real), max_bytes)
-    if real.lower().endswith(".dae"):
-        _check_collada(Path(real))
-    try:
-        loaded = trimesh.load(real, force="mesh", process=True)
-    except Exception as exc:  # trimesh raises assorted types on unreadable files
-        raise HydrodynamicsError(f"trimesh cannot read it: {type(exc).__name__}: {exc}") from exc
-    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-        raise HydrodynamicsError("it holds no triangles")
-    mesh = loaded.copy()
-    if not np.all(np.isfinite(mesh.vertices)):
-        raise HydrodynamicsError("it has non-finite vertex coordinates")
-    mesh.apply_scale(np.asarray(scale, dtype=np.float64))
-    if np.prod(scale) < 0.0:  # a mirroring scale turns the faces inside out
-        mesh.invert()
     mesh.merge_vertices()
     mesh.update_faces(mesh.nondegenerate_faces())
     mesh.update_faces(mesh.unique_faces())
@@ -221,21 +268,44 @@ def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
     if method == "hull":
         mesh = mesh.convex_hull
     elif not mesh.is_watertight:
-        edges = mesh.edges_sorted
-        unique, counts = np.unique(edges, axis=0, return_counts=True)
-        open_edges = int(np.sum(counts == 1))
-        other = int(np.sum(counts > 2))
-        detail = f"{open_edges} open edges" + (f", {other} edges shared by more than two "
-                                                 "faces" if other else "")
-        raise HydrodynamicsError(
-            f"it is not a closed surface after repair ({detail}), so it has no volume; "
-            "use --mesh-volume hull (mesh_volume='hull') for its convex hull, or give "
-            "<volume> and <added_mass> in <hydrodynamics>")
-    trimesh.repair.fix_normals(mesh)
-    if mesh.volume < 0.0:
-        mesh.invert()
-    return MeshShape(np.asarray(mesh.vertices, dtype=np.float64),
-                     np.asarray(mesh.faces, dtype=np.intp), Path(real).name, method)
+        raise _OpenMesh(_open_detail(mesh))
+    trimesh.repair.fix_winding(mesh)  # each shell's faces one way round; orient_shells
+    return mesh  # turns each shell outward on its own
+
+
+@functools.lru_cache(maxsize=256)
+def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
+                 method: str, max_bytes: int) -> tuple[MeshShape, tuple[str, ...]]:
+    """The shape of a mesh file and the warnings its reading gives (emitted per load)."""
+    import trimesh
+
+    check_decompressed_size(Path(real), max_bytes)
+    meter, notes = _collada_asset(Path(real)) if real.lower().endswith(".dae") else (1.0, [])
+    try:
+        loaded = trimesh.load(real, force="mesh", process=True)
+    except Exception as exc:  # trimesh raises assorted types on unreadable files
+        raise HydrodynamicsError(f"trimesh cannot read it: {type(exc).__name__}: {exc}") from exc
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise HydrodynamicsError("it holds no triangles")
+    mesh = loaded.copy()
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise HydrodynamicsError("it has non-finite vertex coordinates")
+    # a mirroring scale turns the faces inside out: orient_shells turns each shell back
+    mesh.apply_scale(meter * np.asarray(scale, dtype=np.float64))
+    try:
+        mesh = _repaired(mesh, method)
+    except HydrodynamicsError:
+        raise
+    except Exception as exc:  # trimesh's repair on a pathological surface
+        raise HydrodynamicsError(f"trimesh cannot repair it: {type(exc).__name__}: "
+                                 f"{exc}") from exc
+    shells = orient_shells(np.asarray(mesh.vertices, dtype=np.float64),
+                           np.asarray(mesh.faces, dtype=np.intp))
+    if shells.summary is not None:
+        notes.append(("shells", shells.summary))
+    warned = (shells.overlap_text,) if shells.overlap_matters else ()
+    return MeshShape(shells.vertices, shells.faces, Path(real).name, method,
+                     tuple(notes)), warned
 
 
 def load_mesh_shape(
@@ -250,13 +320,19 @@ def load_mesh_shape(
 
     Args:
         path: The mesh file, already resolved (:func:`resolve_mesh_path`).
-        scale: The URDF ``<mesh scale>`` (dimensionless, each != 0).
+        scale: The URDF ``<mesh scale>`` (dimensionless, each != 0), applied after a
+            COLLADA file's ``<unit meter>``.
         mesh_volume: One of :data:`MESH_VOLUME_METHODS`.
         label: The URDF file, for messages.
         where: The link, for messages.
 
     Raises:
         HydroModelError: naming the URDF, the link and the mesh file.
+
+    Warns:
+        HydroModelWarning: when its shells overlap by more than
+            :data:`hydrodynamics.mesh_shells.OVERLAP_WARNING` of its volume (the
+            common part is counted twice).
     """
     if mesh_volume not in MESH_VOLUME_METHODS:
         raise HydroModelError(f"mesh_volume must be one of {MESH_VOLUME_METHODS}, "
@@ -267,8 +343,14 @@ def load_mesh_shape(
             raise HydrodynamicsError(f"mesh scale must be 3 finite non-zero numbers, "
                                      f"got {scale_t}")
         st = path.stat()
-        return _load_cached(str(path), st.st_mtime_ns, scale_t,  # type: ignore[arg-type]
-                            mesh_volume, MAX_MESH_BYTES.value())
+        shape, warned = _load_cached(str(path), st.st_mtime_ns,
+                                     scale_t,  # type: ignore[arg-type]
+                                     mesh_volume, MAX_MESH_BYTES.value())
     except (HydrodynamicsError, OSError) as exc:
         raise HydroModelError(f"mesh '{path}': {exc}", path=label,
                               element=where or None) from exc
+    for text in warned:
+        place = ", ".join(x for x in (f"file '{label}'" if label else "", where) if x)
+        warnings.warn(f"{place}: mesh '{path.name}': {text}; give <volume> in <hydrodynamics>",
+                      HydroModelWarning, stacklevel=2)
+    return shape
