@@ -139,3 +139,78 @@ def test_trajectory_of_a_mesh_model_replays_with_the_mesh_folder(tmp_path, box_s
     assert main(["export-html", str(traj), "-o", str(html)]) == EXIT_ERROR
     assert main(["export-html", str(traj), "-o", str(html), "--mesh-dir", str(tmp_path)]) == 0
     assert html.stat().st_size > 0
+
+
+# ------------------------------------------------ open meshes whose values are given
+DIAGONAL_36 = " ".join(" ".join(str(v) if i == j else "0" for j in range(6))
+                       for i, v in enumerate((10, 20, 30, 1, 2, 3)))
+GIVEN = {
+    "volume": '<volume value="0.05"/>',
+    "center of buoyancy": '<center_of_buoyancy xyz="0 0 0.1"/>',
+    "added mass": f"<added_mass>{DIAGONAL_36}</added_mass>",
+    "damping": '<linear_damping value="1 2 3 0.1 0.2 0.3"/>',
+}
+
+
+@pytest.fixture
+def cup_stl(tmp_path):
+    cup = trimesh.creation.cylinder(radius=0.5, height=1.0, sections=32)
+    cup.update_faces(~(cup.triangles_center[:, 2] > 0.49))  # no lid: 32 open edges
+    cup.export(tmp_path / "cup.stl")
+    return "cup.stl"
+
+
+def _hydro(*names: str, extra: str = "") -> str:
+    return "<hydrodynamics>" + "".join(GIVEN[n] for n in names) + extra + "</hydrodynamics>"
+
+
+def test_an_open_mesh_is_accepted_where_its_link_is_given_every_value(tmp_path, cup_stl):
+    from uvms_pin.kane import KaneUVMS
+
+    text = _urdf(cup_stl).replace("</link>", _hydro(*GIVEN) + "</link>")
+    path = _write(tmp_path, "r.urdf", text)
+    uvms = UVMS.from_urdf(path)  # refused before, though nothing is taken from the mesh
+    row = uvms.bodies["body"]
+    assert row.volume == 0.05 and row.hydro.shapes == () and len(row.hydro.strips.r_L) == 0
+    np.testing.assert_array_equal(row.hydro.center_of_buoyancy_L, [0, 0, 0.1])
+    np.testing.assert_array_equal(np.diag(row.added_mass_L), [10, 20, 30, 1, 2, 3])
+    (collision,) = uvms.description.links["body"].collisions
+    assert collision.kind == "mesh" and collision.shape is None
+    assert collision.unused == "32 open edges"
+    kane = KaneUVMS.from_urdf(path)  # the Kane path reads it alike (its check passes)
+    assert kane.tree.links[0].has_mesh and kane.tree.links[0].shapes == ()
+
+
+def test_an_open_mesh_is_accepted_where_a_uuv_block_gives_every_value(tmp_path, cup_stl):
+    fossen = (f"<hydrodynamic_model><type>fossen</type><added_mass>{DIAGONAL_36}</added_mass>"
+              "<linear_damping>-1 -2 -3 -1 -1 -1</linear_damping></hydrodynamic_model>")
+    block = ('<gazebo><plugin name="uuv" filename="libuuv_underwater_object_ros_plugin.so">'
+             '<link name="body"><neutrally_buoyant>1</neutrally_buoyant>'
+             f"<center_of_buoyancy>0 0 0.2</center_of_buoyancy>{fossen}</link></plugin>"
+             "</gazebo>")
+    uvms = UVMS.from_urdf(_write(tmp_path, "r.urdf", _urdf(cup_stl, block)))
+    row = uvms.bodies["body"]
+    assert rho_volume(uvms, row) == pytest.approx(50.0, rel=1e-12)  # neutrally buoyant
+    np.testing.assert_array_equal(row.hydro.center_of_buoyancy_L, [0, 0, 0.2])
+
+
+def rho_volume(uvms, row) -> float:
+    return uvms.fluid.rho * row.volume
+
+
+@pytest.mark.parametrize(("given", "extra", "missing"), [
+    ((), "", "volume, center of buoyancy, added mass or damping"),
+    (("volume", "added mass"), "", "center of buoyancy or damping"),
+    (("volume", "center of buoyancy", "added mass"), "", "damping"),
+    # a drag coefficient beside the damping law brings the shapes' strips back
+    (tuple(GIVEN), '<drag coefficient="1.1"/>', "damping"),
+])
+def test_an_open_mesh_whose_values_are_needed_is_refused_naming_them(tmp_path, cup_stl,
+                                                                    given, extra, missing):
+    text = _urdf(cup_stl).replace("</link>", _hydro(*given, extra=extra) + "</link>")
+    with pytest.raises(HydroModelError) as info:
+        UVMS.from_urdf(_write(tmp_path, "r.urdf", text))
+    message = str(info.value)
+    assert "\n" not in message and "link 'body'" in message and "cup.stl" in message
+    assert (f"not a closed surface after repair (32 open edges), so it gives no {missing}, "
+            "which the link is given nowhere else") in message

@@ -46,11 +46,15 @@ from uvms_pin.readers import (
     LinkSpec,
     URDFDescription,
     URDFSource,
-    load_mesh_shape,
+    load_collision_mesh,
     resolve_locked_joints,
     resolve_mesh_path,
 )
-from uvms_pin.readers.hydro_sources import HydroParameters, read_hydro_parameters
+from uvms_pin.readers.hydro_sources import (
+    SHAPE_VALUES,
+    HydroParameters,
+    read_hydro_parameters,
+)
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -196,9 +200,9 @@ def _load(source: URDFSource) -> yourdfpy.URDF:
                                  path=source.label) from exc
 
 
-def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
-                mesh: yourdfpy.Mesh) -> MeshShape:
-    """The hydrodynamic shape of a mesh collision.
+def _mesh_shape(source: URDFSource, description: URDFDescription, hydro: HydroParameters,
+                name: str, mesh: yourdfpy.Mesh) -> MeshShape | None:
+    """The hydrodynamic shape of a mesh collision (None: open, its values given elsewhere).
 
     The same file rule and law as the Pinocchio path's description: the mesh is a
     constitutive input, like a box's size; kinematics stay this path's own.
@@ -212,8 +216,12 @@ def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
     real = resolve_mesh_path(mesh.filename, urdf_path=source.path,
                              package_paths=description.package_paths, where=where,
                              mesh_dirs=description.mesh_dirs)
-    return load_mesh_shape(real, tuple(float(x) for x in scale),
-                           mesh_volume=description.mesh_volume, label=source.label, where=where)
+    entry = hydro.links.get(name)
+    shape, _ = load_collision_mesh(
+        real, tuple(float(x) for x in scale),
+        needed=entry.shape_values_needed() if entry is not None else SHAPE_VALUES,
+        mesh_volume=description.mesh_volume, label=source.label, where=where)
+    return shape
 
 
 def _link(
@@ -240,7 +248,11 @@ def _link(
         elif geo.sphere is not None:
             shape = Sphere(float(geo.sphere.radius))
         elif geo.mesh is not None:
-            shape = _mesh_shape(source, description, name, geo.mesh)
+            mesh_shape = _mesh_shape(source, description, hydro, name, geo.mesh)
+            if mesh_shape is None:  # open, for contact only: as a mesh without a shape
+                has_mesh = True
+                continue
+            shape = mesh_shape
         else:
             has_mesh = True
             continue

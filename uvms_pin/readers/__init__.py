@@ -20,6 +20,7 @@ from uvms_pin.readers.locking import DEFAULT_LOCKED_JOINTS, resolve_locked_joint
 from uvms_pin.readers.meshes import (
     MESH_VOLUME_METHODS,
     installed_package_roots,
+    load_collision_mesh,
     load_mesh_shape,
     mesh_roots,
     resolve_mesh_path,
@@ -43,6 +44,7 @@ __all__ = [
     "JointSpec",
     "LinkSpec",
     "installed_package_roots",
+    "load_collision_mesh",
     "load_mesh_shape",
     "mesh_roots",
     "NumberSyntaxError",

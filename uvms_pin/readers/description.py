@@ -34,8 +34,13 @@ from hydrodynamics import (
 )
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.readers.hydro_element import parse_hydro_override
-from uvms_pin.readers.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
-from uvms_pin.readers.meshes import load_mesh_shape, resolve_mesh_path
+from uvms_pin.readers.hydro_sources import (
+    SHAPE_VALUES,
+    FileFluid,
+    HydroParameters,
+    read_hydro_parameters,
+)
+from uvms_pin.readers.meshes import load_collision_mesh, resolve_mesh_path
 from uvms_pin.readers.numbers import (
     NumberSyntaxError,
     parse_double,
@@ -106,10 +111,12 @@ class CollisionSpec:
     Attributes:
         kind: 'box', 'cylinder', 'sphere' or 'mesh'.
         shape: The hydrodynamic shape (a :class:`hydrodynamics.MeshShape` inferred
-            from the file for a mesh).
+            from the file for a mesh); None for an open mesh whose values the link is
+            given elsewhere (contact and visuals only).
         R_LS: Orientation of the geometry in the link frame, shape (3, 3).
         p_LS: Origin of the geometry in the link frame [m], shape (3,).
         mesh_path: The mesh file read (real path), or None for a primitive.
+        unused: Why a mesh gives no hydrodynamic shape (its open edges), or "".
     """
 
     kind: str
@@ -117,6 +124,7 @@ class CollisionSpec:
     R_LS: FloatArray
     p_LS: FloatArray
     mesh_path: str | None = None
+    unused: str = ""
 
 
 @dataclass(frozen=True)
@@ -296,8 +304,13 @@ def _origin(ctx: _Context, where: str, elem: ET.Element | None) -> tuple[FloatAr
     return xyz, rpy
 
 
-def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str) -> CollisionSpec:
-    """A ``<collision>`` or ``<visual>``: origin and geometry, numbers checked."""
+def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str,
+              needed: tuple[str, ...] = SHAPE_VALUES) -> CollisionSpec:
+    """A ``<collision>`` or ``<visual>``: origin and geometry, numbers checked.
+
+    ``needed``: the values the link takes from its shapes (an open collision mesh is
+    accepted only when it is empty).
+    """
     xyz, rpy = _origin(ctx, where, _single(ctx, where, elem, "origin"))
     geometry = _single(ctx, where, elem, "geometry")
     if geometry is None or len(geometry) == 0:
@@ -332,9 +345,11 @@ def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str) -> Collisio
                 real = resolve_mesh_path(filename, urdf_path=ctx.path,
                                          package_paths=ctx.package_paths, where=where,
                                          mesh_dirs=ctx.mesh_dirs)
-                shape = load_mesh_shape(real, tuple(scale), mesh_volume=ctx.mesh_volume,
-                                        label=ctx.label, where=where)
-                return CollisionSpec("mesh", shape, rpy_to_matrix(rpy), xyz, str(real))
+                shape, unused = load_collision_mesh(
+                    real, tuple(scale), needed=needed, mesh_volume=ctx.mesh_volume,
+                    label=ctx.label, where=where)
+                return CollisionSpec("mesh", shape, rpy_to_matrix(rpy), xyz, str(real),
+                                     unused)
         else:
             raise ctx.error(where, f"unknown geometry <{geo.tag}>")
     except HydrodynamicsError as exc:
@@ -435,7 +450,10 @@ def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
     inertial = _single(ctx, where, elem, "inertial")
     if inertial is not None:
         mass, com, inertia_L = _inertial(ctx, where, inertial)
-    collisions = tuple(_geometry(ctx, where, c, "collision") for c in elem.findall("collision"))
+    entry = hydro.links.get(name)
+    needed = entry.shape_values_needed() if entry is not None else SHAPE_VALUES
+    collisions = tuple(_geometry(ctx, where, c, "collision", needed)
+                       for c in elem.findall("collision"))
     for visual in elem.findall("visual"):
         _visual_numbers(ctx, where + " <visual>", visual)
     _single(ctx, where, elem, "hydrodynamics")  # a repeated element is refused

@@ -52,6 +52,7 @@ __all__ = [
     "SOURCE_SHAPE",
     "SOURCE_DEFAULT",
     "PARAMETERS",
+    "SHAPE_VALUES",
     "LinkHydroParameters",
     "FileFluid",
     "HydroParameters",
@@ -75,6 +76,9 @@ SOURCE_DEFAULT = "default"
 
 PARAMETERS = ("volume", "center_of_buoyancy", "added_mass", "damping", "drag_coefficient")
 """The parameters whose source ``uvms info`` reports, in that order."""
+
+SHAPE_VALUES = ("volume", "center of buoyancy", "added mass", "damping")
+"""What a link's collision shapes give it unless given explicitly (damping: strip drag)."""
 
 _DAMPING_FIELDS = ("linear_damping", "quadratic_damping", "linear_damping_forward_speed")
 _UUV_FORCE_KEYS = {"added_mass", *_DAMPING_FIELDS}
@@ -101,6 +105,24 @@ class LinkHydroParameters:
     sources: dict[str, str] = field(default_factory=dict)
     neutrally_buoyant: bool = False
     hints: dict[str, str] = field(default_factory=dict)
+
+    def shape_values_needed(self) -> tuple[str, ...]:
+        """The values this link takes from its collision shapes, given nowhere else.
+
+        Each of :data:`SHAPE_VALUES` not given explicitly: the volume (a value or
+        ``<neutrally_buoyant>``), the center of buoyancy, the added mass, and the
+        damping (a damping law without a drag coefficient, which would bring the
+        shapes' strips back). An open collision mesh is accepted only where this is
+        empty (:func:`uvms_pin.readers.meshes.load_collision_mesh`).
+        """
+        o = self.override
+        given = {
+            "volume": self.neutrally_buoyant or (o is not None and o.volume is not None),
+            "center of buoyancy": o is not None and o.center_of_buoyancy is not None,
+            "added mass": o is not None and o.added_mass is not None,
+            "damping": o is not None and o.has_damping_law and o.drag_coefficient is None,
+        }
+        return tuple(name for name in SHAPE_VALUES if not given[name])
 
     def parameter_sources(self, has_shapes: bool) -> dict[str, str]:
         """Source of each of :data:`PARAMETERS`, for reports.

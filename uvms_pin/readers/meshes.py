@@ -22,8 +22,9 @@ degenerate and duplicate faces removed, small holes filled, faces wound consiste
 turns each shell outward on its own and sets apart shells nested inside others
 (:func:`hydrodynamics.mesh_shells.orient_shells`), and returns a
 :class:`hydrodynamics.MeshShape`. A mesh that stays open is refused with its file and
-how many edges are open, unless ``mesh_volume="hull"`` asks for its convex hull.
-Loaded shapes are cached by file, modification time, scale and method, so
+how many edges are open, unless ``mesh_volume="hull"`` asks for its convex hull;
+:func:`load_collision_mesh` accepts it where the link is given every value the mesh
+would give. Loaded shapes are cached by file, modification time, scale and method, so
 the Pinocchio path and the Kane path read each file once.
 """
 
@@ -55,6 +56,7 @@ __all__ = [
     "installed_package_roots",
     "mesh_roots",
     "resolve_mesh_path",
+    "load_collision_mesh",
     "load_mesh_shape",
 ]
 
@@ -308,6 +310,11 @@ def _load_cached(real: str, mtime_ns: int, scale: tuple[float, float, float],
                      tuple(notes)), warned
 
 
+def _either(names: Sequence[str]) -> str:
+    """'a', 'a or b', 'a, b or c'."""
+    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} or {names[-1]}"
+
+
 def load_mesh_shape(
     path: Path,
     scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
@@ -354,3 +361,53 @@ def load_mesh_shape(
         warnings.warn(f"{place}: mesh '{path.name}': {text}; give <volume> in <hydrodynamics>",
                       HydroModelWarning, stacklevel=2)
     return shape
+
+
+def load_collision_mesh(
+    path: Path,
+    scale: tuple[float, float, float] = (1.0, 1.0, 1.0),
+    *,
+    needed: Sequence[str],
+    mesh_volume: str = "mesh",
+    label: str | None = None,
+    where: str = "",
+) -> tuple[MeshShape | None, str]:
+    """A link's collision mesh: its shape, or None for an open mesh that is not needed.
+
+    An open mesh (after repair) gives no volume, center of buoyancy, added mass or
+    strip drag. It is accepted when the link is given each of these elsewhere
+    (``<hydrodynamics>``, a plugin block: ``needed`` is empty); the mesh then serves
+    for contact and visuals only. Otherwise it is refused, naming what is missing.
+
+    Args:
+        path: The mesh file, already resolved (:func:`resolve_mesh_path`).
+        scale: The URDF ``<mesh scale>``.
+        needed: The values the link gets from nowhere but its collision shapes
+            (:meth:`uvms_pin.readers.hydro_sources.LinkHydroParameters.shape_values_needed`).
+        mesh_volume: One of :data:`MESH_VOLUME_METHODS`.
+        label: The URDF file, for messages.
+        where: The link, for messages.
+
+    Returns:
+        ``(shape, "")`` for a closed mesh; ``(None, detail)`` for an accepted open one,
+        ``detail`` counting its open edges.
+
+    Raises:
+        HydroModelError: as :func:`load_mesh_shape`, and for an open mesh whose
+            values are needed.
+    """
+    try:
+        return load_mesh_shape(path, scale, mesh_volume=mesh_volume, label=label,
+                               where=where), ""
+    except HydroModelError as exc:
+        cause = exc.__cause__
+        if not isinstance(cause, _OpenMesh):
+            raise
+        if not needed:
+            return None, cause.detail
+        raise HydroModelError(
+            f"mesh '{path}': it is not a closed surface after repair ({cause.detail}), so it "
+            f"gives no {_either(needed)}, which the link is given nowhere else; give "
+            f"{'them' if len(needed) > 1 else 'it'} in <hydrodynamics> (docs/urdf.md), or "
+            "use --mesh-volume hull (mesh_volume='hull') for its convex hull",
+            path=label, element=where or None) from exc
