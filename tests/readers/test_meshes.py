@@ -214,3 +214,26 @@ def test_an_open_mesh_whose_values_are_needed_is_refused_naming_them(tmp_path, c
     assert "\n" not in message and "link 'body'" in message and "cup.stl" in message
     assert (f"not a closed surface after repair (32 open edges), so it gives no {missing}, "
             "which the link is given nowhere else") in message
+
+
+def test_a_mesh_link_given_a_volume_gets_the_mesh_added_mass_without_a_warning(tmp_path,
+                                                                               box_stl):
+    import warnings
+
+    text = _urdf("meshes/box.stl").replace("</link>", _hydro("volume") + "</link>")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # warned "gets no added mass" before
+        row = UVMS.from_urdf(_write(tmp_path, "r.urdf", text)).bodies["body"]
+    assert row.volume == 0.05
+    np.testing.assert_allclose(row.added_mass_L, Cuboid((0.7, 0.5, 0.4)).added_mass(1025.0),
+                               rtol=1e-5, atol=1e-5 * 1025)
+
+
+def test_a_visual_shape_gives_no_added_mass_and_is_warned_about(tmp_path):
+    from uvms_pin.errors import HydroModelWarning
+
+    text = (f'<robot name="r"><link name="body">{INERTIAL.format(m=5)}<visual><geometry>'
+            f'<box size="1 1 1"/></geometry></visual>{_hydro("volume")}</link></robot>')
+    with pytest.warns(HydroModelWarning, match=r"link 'body'.*gets no added mass"):
+        row = UVMS.from_urdf(_write(tmp_path, "r.urdf", text)).bodies["body"]
+    assert not np.any(row.added_mass_L)  # not warned before: the visual box was counted

@@ -316,8 +316,10 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
         element = parse_hydro_override(elem.find("hydrodynamics"), name, label)
         merged = _merge(name, element, given.get(name, []), label)
         override = merged.override
-        shapes = [g for g in elem.iter("geometry") if len(g) and g[0].tag != "mesh"]
-        if (_link_mass(elem) > 0.0 and not shapes and override is not None
+        # a collision mesh gives added mass as a primitive does (an open one is accepted
+        # only where the added mass is given); visuals give none
+        collisions = elem.findall("collision")
+        if (_link_mass(elem) > 0.0 and not collisions and override is not None
                 and (override.volume is not None or merged.neutrally_buoyant)
                 and override.added_mass is None):
             warnings.warn(
