@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from uvms_pin._text import printable
@@ -85,6 +86,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     if inferred:
         print("\ninferred from collision meshes (docs/urdf.md)")
         print_table(None, inferred)
+    _print_unused_meshes(uvms)
     total_v = uvms.total_volume
     net = rho * total_v - uvms.total_mass
     print(f"\ntotal      mass {uvms.total_mass:.4g} kg, volume {total_v:.4e} m^3, "
@@ -127,6 +129,17 @@ def _print_parameter_sources(uvms: UVMS) -> None:
         print("  " + "".join(f"{cell:<{w}}" for cell, w in zip(r, widths)).rstrip())
         for hint in hints.get(r[0], {}).values():
             print(f"  {'':<{widths[0]}}read, no effect: {printable(hint)}")
+
+
+def _print_unused_meshes(uvms: UVMS) -> None:
+    """The open collision meshes accepted because their link is given every value."""
+    rows = [(name, Path(c.mesh_path or "").name, f"open surface ({c.unused}): contact and "
+             "visuals only; the link is given every value it would give (sources above)")
+            for name, link in uvms.description.links.items() for c in link.collisions
+            if c.kind == "mesh" and c.shape is None]
+    if rows:
+        print("\ncollision meshes not used for hydrodynamics (docs/urdf.md)")
+        print_table(("link", "mesh", "why"), rows)
 
 
 def _print_equilibrium(uvms: object) -> None:
