@@ -238,17 +238,14 @@ BAD_BLOCKS = {
                            r"<link name='body'>: unknown element <mass>"),
     "unknown model child": (uuv_plugin(fossen("<drag>1</drag>")),
                             r"<hydrodynamic_model>: unknown element <drag>"),
-    "model type": (uuv_plugin("<hydrodynamic_model><type>sphere</type></hydrodynamic_model>"),
-                   r"<type> 'sphere' is not supported"),
+    "model type": (uuv_plugin("<hydrodynamic_model><type>sphereoid</type>"
+                              "</hydrodynamic_model>"),
+                   r"<type> 'sphereoid' is not one of UUV Simulator's models \['fossen', "
+                   r"'sphere', 'cylinder', 'spheroid', 'box'\]"),
     "no type": (uuv_plugin("<hydrodynamic_model><added_mass>1</added_mass>"
                            "</hydrodynamic_model>"), r"<type> is missing"),
     "surface vessel": (uuv_plugin("<volume>0.1</volume><metacentric_width>0.1"
                                   "</metacentric_width>"), r"surface vessel"),
-    "off-diagonal quadratic": (
-        uuv_plugin(fossen("<quadratic_damping>" + " ".join(
-            ["-1" if i in (0, 7, 14, 21, 28, 35) else ("-0.5" if i == 1 else "0")
-             for i in range(36)]) + "</quadratic_damping>")),
-        r"off-diagonal entries \(e\.g\. row 0, column 1: -0\.5\).*diagonal only"),
     "added mass count": (uuv_plugin(fossen("<added_mass>1 2 3</added_mass>")),
                          r"<added_mass> needs 36 numbers, got 3"),
     "damping count": (uuv_plugin(fossen("<linear_damping>1 2 3</linear_damping>")),

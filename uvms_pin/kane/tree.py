@@ -50,7 +50,11 @@ from uvms_pin.readers import (
     resolve_locked_joints,
     resolve_mesh_path,
 )
-from uvms_pin.readers.hydro_sources import HydroParameters, read_hydro_parameters
+from uvms_pin.readers.hydro_sources import (
+    HydroParameters,
+    WeightBuoyancy,
+    read_hydro_parameters,
+)
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -107,7 +111,8 @@ class TreeLink:
         override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
             simulator's plugin block, :func:`uvms_pin.readers.read_hydro_parameters`),
             or None.
-        neutrally_buoyant: Its volume is ``mass / rho`` at the density used.
+        weight_buoyancy: Its buoyancy as a multiple of its weight (the volume resolved
+            at the fluid used), or None.
     """
 
     name: str
@@ -119,7 +124,7 @@ class TreeLink:
     shapes: tuple[PlacedShape, ...]
     has_mesh: bool
     override: HydroOverride | None
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
 
     @property
     def in_water(self) -> bool:
@@ -250,7 +255,7 @@ def _link(
         mass, com, inertia = merge_lumped_inertia(mass, com, inertia, override.lumped)
     check_link(source.label, spec, mass, com, inertia, tuple(shapes), has_mesh)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
-                    tuple(shapes), has_mesh, override, hydro.neutrally_buoyant(name))
+                    tuple(shapes), has_mesh, override, hydro.weight_buoyancy(name))
 
 
 def _unit(axis: FloatArray | None) -> FloatArray:

@@ -1,7 +1,8 @@
 """What a simulator's ``<gazebo><plugin>`` block says about one link and the fluid.
 
-The readers of the UUV Simulator block (:mod:`uvms_pin.readers.uuv_block`) and of
-gz-sim's Hydrodynamics and Buoyancy systems (:mod:`uvms_pin.readers.gz_block`) turn
+The readers of the UUV Simulator block (:mod:`uvms_pin.readers.uuv_block`), of
+gz-sim's Hydrodynamics and Buoyancy systems (:mod:`uvms_pin.readers.gz_block`) and of
+freefloating_gazebo's link elements (:mod:`uvms_pin.readers.freefloating_block`) turn
 their dialects into these records, already converted into this project's
 convention (link frame, about the link origin, linear first, positive added mass,
 positive = dissipative damping, docs/urdf.md). :mod:`uvms_pin.readers.hydro_sources`
@@ -15,7 +16,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["SOURCE_UUV", "SOURCE_GZ", "BlockLink", "BlockFluid", "PluginBlock"]
+__all__ = ["SOURCE_UUV", "SOURCE_GZ", "SOURCE_FFG", "WeightBuoyancy", "BlockLink", "BlockFluid",
+           "PluginBlock"]
 
 FloatArray = NDArray[np.float64]
 
@@ -25,6 +27,43 @@ SOURCE_UUV = "UUV block"
 SOURCE_GZ = "gz block"
 """Source label of values read from gz-sim's Hydrodynamics or Buoyancy system."""
 
+SOURCE_FFG = "freefloating block"
+"""Source label of values read from freefloating_gazebo's ``<buoyancy>``/``<fluid>``."""
+
+
+@dataclass(frozen=True)
+class WeightBuoyancy:
+    """A buoyant force given as a multiple of the link's weight, not as a volume.
+
+    The force is ``ratio m g_b`` [N] up, with ``g_b = gravity`` when the simulator
+    fixes it and the fluid's g otherwise; this project's buoyancy is ``rho V g``, so
+    the volume is resolved when the fluid is known (:meth:`volume`). UUV Simulator's
+    ``<neutrally_buoyant>`` is ``ratio = 1`` at the world's g (BuoyantObject.cc:66-79,
+    113-118); freefloating_gazebo's ``<compensation>`` is ``ratio = compensation
+    density`` at a fixed 9.81 m/s^2 (hydro_model_parser.cpp:317).
+
+    Attributes:
+        ratio: Buoyancy over weight (dimensionless), > 0.
+        gravity: The g the simulator multiplies with [m/s^2], or None for the fluid's.
+        source: Where it came from, for messages.
+    """
+
+    ratio: float = 1.0
+    gravity: float | None = None
+    source: str = "UUV block <neutrally_buoyant>"
+
+    def volume(self, mass: float, rho: float, g: float) -> float:
+        """The volume [m^3] whose ``rho V g`` is the force, for a link of ``mass`` [kg].
+
+        Args:
+            mass: Rigid mass of the link [kg], > 0.
+            rho: Fluid density [kg/m^3].
+            g: The fluid's gravity [m/s^2]; with g = 0 there is no buoyancy whatever
+                the volume, which is then ``ratio m / rho``.
+        """
+        factor = 1.0 if self.gravity is None or g == 0.0 else self.gravity / g
+        return self.ratio * factor * mass / rho
+
 
 @dataclass(frozen=True)
 class BlockLink:
@@ -32,14 +71,15 @@ class BlockLink:
 
     Attributes:
         link: Link name.
-        source: :data:`SOURCE_UUV` or :data:`SOURCE_GZ`.
+        source: :data:`SOURCE_UUV`, :data:`SOURCE_GZ` or :data:`SOURCE_FFG`.
         plugin: The block, for messages (``<gazebo><plugin filename=... name=...>``).
         values: :class:`hydrodynamics.HydroOverride` keyword arguments (``volume``
             [m^3], ``center_of_buoyancy`` [m] (3,), ``added_mass`` (6, 6),
             ``linear_damping``, ``quadratic_damping``,
             ``linear_damping_forward_speed`` (6, 6)), in the project's convention.
-        neutrally_buoyant: The volume is ``mass / rho`` at the density used, so
-            that buoyancy equals weight (UUV Simulator's ``<neutrally_buoyant>``).
+        weight_buoyancy: The buoyancy is a multiple of the weight, its volume
+            resolved at the fluid used (UUV Simulator's ``<neutrally_buoyant>``,
+            freefloating_gazebo's ``<compensation>``), or None.
         hints: Values read that do not change the dynamics here, by name, with
             what they are (e.g. UUV's ``<box>`` bounding box), for ``uvms info``.
     """
@@ -48,7 +88,7 @@ class BlockLink:
     source: str
     plugin: str
     values: dict[str, object] = field(default_factory=dict)
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
     hints: dict[str, str] = field(default_factory=dict)
 
 

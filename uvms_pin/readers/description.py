@@ -34,7 +34,12 @@ from hydrodynamics import (
 )
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.readers.hydro_element import parse_hydro_override
-from uvms_pin.readers.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
+from uvms_pin.readers.hydro_sources import (
+    FileFluid,
+    HydroParameters,
+    WeightBuoyancy,
+    read_hydro_parameters,
+)
 from uvms_pin.readers.meshes import load_mesh_shape, resolve_mesh_path
 from uvms_pin.readers.numbers import (
     NumberSyntaxError,
@@ -134,8 +139,9 @@ class LinkSpec:
         collisions: Its collision geometries.
         override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
             simulator's plugin block, :mod:`uvms_pin.readers.hydro_sources`), or None.
-        neutrally_buoyant: Its volume is ``mass / rho`` at the density used
-            (:func:`uvms_pin.readers.hydro_sources.override_at_density`).
+        weight_buoyancy: Its buoyancy as a multiple of its weight, the volume resolved
+            at the fluid used (:func:`uvms_pin.readers.hydro_sources.override_at_density`),
+            or None.
         massless_inertial: It has an ``<inertial>`` of mass 0 (a frame).
     """
 
@@ -145,7 +151,7 @@ class LinkSpec:
     inertia_L: FloatArray
     collisions: tuple[CollisionSpec, ...]
     override: HydroOverride | None
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
     massless_inertial: bool = False
 
     @property
@@ -444,7 +450,7 @@ def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
     if override is not None and override.lumped:  # point masses join the rigid inertia
         mass, com, inertia_L = merge_lumped_inertia(mass, com, inertia_L, override.lumped)
     return LinkSpec(name, mass, com, inertia_L, collisions, override,
-                    hydro.neutrally_buoyant(name), massless_inertial=massless and mass == 0.0)
+                    hydro.weight_buoyancy(name), massless_inertial=massless and mass == 0.0)
 
 
 _OPTIONAL_JOINT_NUMBERS = {

@@ -35,7 +35,13 @@ from numpy.typing import NDArray
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.readers._plugin_xml import plugin_label
-from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers.block_parameters import (
+    SOURCE_UUV,
+    BlockFluid,
+    BlockLink,
+    PluginBlock,
+    WeightBuoyancy,
+)
 from uvms_pin.readers.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
@@ -55,6 +61,7 @@ __all__ = [
     "LinkHydroParameters",
     "FileFluid",
     "HydroParameters",
+    "WeightBuoyancy",
     "read_hydro_parameters",
     "override_at_density",
 ]
@@ -91,16 +98,21 @@ class LinkHydroParameters:
         override: The merged values, or None when nothing is explicit.
         sources: Source of each explicit field of ``override`` (field name ->
             :data:`SOURCE_ELEMENT`, ``"UUV block"`` or ``"gz block"``).
-        neutrally_buoyant: The volume is ``mass / rho`` at the density used
-            (:func:`override_at_density`).
+        weight_buoyancy: The buoyancy is a multiple of the weight, its volume
+            resolved at the fluid used (:func:`override_at_density`), or None.
         hints: Values read that do not change the dynamics, with what they are.
     """
 
     link: str
     override: HydroOverride | None
     sources: dict[str, str] = field(default_factory=dict)
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
     hints: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def neutrally_buoyant(self) -> bool:
+        """True when the volume is resolved from the weight (:attr:`weight_buoyancy`)."""
+        return self.weight_buoyancy is not None
 
     def parameter_sources(self, has_shapes: bool) -> dict[str, str]:
         """Source of each of :data:`PARAMETERS`, for reports.
@@ -148,10 +160,13 @@ class HydroParameters:
         entry = self.links.get(link)
         return None if entry is None else entry.override
 
-    def neutrally_buoyant(self, link: str) -> bool:
-        """True when the link's volume is ``mass / rho`` (UUV's ``<neutrally_buoyant>``)."""
+    def weight_buoyancy(self, link: str) -> WeightBuoyancy | None:
+        """The link's buoyancy as a multiple of its weight, or None.
+
+        UUV Simulator's ``<neutrally_buoyant>``, freefloating_gazebo's ``<compensation>``.
+        """
         entry = self.links.get(link)
-        return entry is not None and entry.neutrally_buoyant
+        return None if entry is None else entry.weight_buoyancy
 
 
 def _looks_hydrodynamic(plugin: ET.Element) -> bool:
@@ -168,11 +183,12 @@ def _uuv_without_hydrodynamics(plugin: ET.Element) -> bool:
 
 def _blocks(source: URDFSource) -> list[PluginBlock]:
     label = source.label
+    masses = {e.get("name", ""): _link_mass(e) for e in source.root.findall("link")}
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
             if is_uuv_block(plugin):
-                blocks.append(read_uuv_block(plugin, label))
+                blocks.append(read_uuv_block(plugin, label, masses))
             elif is_gz_hydrodynamics_block(plugin):
                 blocks.append(read_gz_hydrodynamics_block(plugin, label))
             elif is_gz_buoyancy_block(plugin):
@@ -231,9 +247,9 @@ def _merge(
     except HydrodynamicsError as exc:
         raise HydroModelError(f"{block.plugin}: {exc}", path=label, element=where) from exc
     sources = {key: block.source for key in block.values}
-    if block.neutrally_buoyant:
-        sources["volume"] = f"{block.source} <neutrally_buoyant>"
-    return LinkHydroParameters(name, override, sources, block.neutrally_buoyant, block.hints)
+    if block.weight_buoyancy is not None:
+        sources["volume"] = block.weight_buoyancy.source
+    return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints)
 
 
 def _link_mass(elem: ET.Element) -> float:
@@ -319,33 +335,40 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
 
 def override_at_density(
     override: HydroOverride | None,
-    neutrally_buoyant: bool,
+    weight_buoyancy: WeightBuoyancy | bool | None,
     mass: float,
     rho: float,
     *,
+    g: float,
     link: str,
     label: str | None = None,
 ) -> HydroOverride | None:
-    """The override with a neutrally buoyant link's volume set to ``mass / rho``.
+    """The override with the volume of a buoyancy given from the weight resolved.
 
     UUV Simulator's ``<neutrally_buoyant>`` makes buoyancy equal weight
-    (``BuoyantObject.cc``:66-79, 113-118): ``rho V g = m g`` at whatever density is
-    used, so the volume is resolved only when the fluid is known.
+    (``BuoyantObject.cc``:66-79, 113-118), freefloating_gazebo's ``<compensation>`` a
+    multiple of it (``hydro_model_parser.cpp``:317): ``rho V g`` equals that force at
+    whatever fluid is used, so the volume is resolved only when the fluid is known
+    (:meth:`~uvms_pin.readers.block_parameters.WeightBuoyancy.volume`).
 
     Args:
         override: The link's merged override.
-        neutrally_buoyant: Whether the link is neutrally buoyant.
+        weight_buoyancy: The link's buoyancy from its weight (True: neutrally
+            buoyant), or None/False.
         mass: Its rigid mass [kg].
         rho: The fluid density [kg/m^3].
+        g: The fluid's gravity [m/s^2].
         link: Link name, for messages.
         label: File name, for messages.
 
     Raises:
-        HydroModelError: when a neutrally buoyant link has no mass.
+        HydroModelError: when such a link has no mass.
     """
-    if not neutrally_buoyant:
+    if not weight_buoyancy:
         return override
+    weight = WeightBuoyancy() if weight_buoyancy is True else weight_buoyancy
     if not mass > 0.0:
-        raise HydroModelError("<neutrally_buoyant> needs a link with mass (volume = mass / "
-                              "rho)", path=label, element=f"link '{link}'")
-    return dataclasses.replace(override or HydroOverride(), volume=mass / rho)
+        raise HydroModelError(f"{weight.source} needs a link with mass (buoyancy from the "
+                              "weight)", path=label, element=f"link '{link}'")
+    return dataclasses.replace(override or HydroOverride(),
+                               volume=weight.volume(mass, rho, g))

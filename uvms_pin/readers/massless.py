@@ -60,7 +60,7 @@ def check_massless_bodies(description: URDFDescription, locked: Collection[str] 
     for name, link in description.links.items():
         mass[heads[name]] = mass.get(heads[name], 0.0) + link.mass
         # a <neutrally_buoyant> link without mass has its own, more precise error
-        if (link.collisions or link.override is not None) and not link.neutrally_buoyant:
+        if (link.collisions or link.override is not None) and link.weight_buoyancy is None:
             wet.setdefault(heads[name], []).append(name)
     for head, links in wet.items():
         if mass[head] > 0.0:

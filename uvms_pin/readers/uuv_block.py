@@ -38,7 +38,11 @@ commit bfb40cb1 (files under ``uuv_gazebo_plugins/uuv_gazebo_plugins/src/``;
   (HM:406). The block's coefficients are Fossen's hydrodynamic derivatives
   (X_u < 0 dissipates), so this project's positive matrices are their negatives.
   Only the **diagonal** of a 36-number ``<quadratic_damping>`` is used
-  (HM:479-485): off-diagonal entries are refused here rather than dropped.
+  (HM:479-485), although all 36 are read (HM:337-338): so here too, and the
+  off-diagonal entries are reported (a warning naming the largest, and ``uvms info``).
+* **Model types.** ``<type>`` ``sphere``, ``cylinder``, ``spheroid`` and ``box`` are
+  ``fossen`` models whose constructors overwrite entries with closed forms
+  (:mod:`uvms_pin.readers.uuv_models`).
 * **Volume and buoyancy.** Buoyancy ``rho V g`` acts up at ``<center_of_buoyancy>``
   given in the Gazebo link frame (``AddForceAtRelativePosition``, BO:186: no FRD
   conversion) with ``V = max(0, scaling_volume (volume + offset_volume))``
@@ -63,19 +67,29 @@ from __future__ import annotations
 import re
 import warnings
 import xml.etree.ElementTree as ET
+from collections.abc import Mapping
 
 import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.errors import HydroModelWarning
 from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
-from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers.block_parameters import (
+    SOURCE_UUV,
+    BlockFluid,
+    BlockLink,
+    PluginBlock,
+    WeightBuoyancy,
+)
+from uvms_pin.readers.uuv_models import TYPE_CHILDREN, UUV_MODEL_TYPES, read_model_type
 
 __all__ = [
     "UUV_FILENAME_PATTERN",
+    "UUV_ACTUATOR_PLUGINS",
     "UUV_DEFAULT_FLUID_DENSITY",
     "T_FLU_FRD",
     "is_uuv_block",
+    "is_uuv_actuator_plugin",
     "read_uuv_block",
     "uuv_added_mass",
     "uuv_damping",
@@ -86,6 +100,13 @@ FloatArray = NDArray[np.float64]
 
 UUV_FILENAME_PATTERN = re.compile(r"^(lib)?uuv_underwater_object(_ros)?_plugin(\.so)?$")
 """Plugin filenames of UUV Simulator's underwater-object plugin (ROS or not)."""
+
+UUV_ACTUATOR_PLUGINS = ("libuuv_fin_ros_plugin.so", "libuuv_fin_plugin.so",
+                        "libuuv_thruster_ros_plugin.so", "libuuv_thruster_plugin.so")
+"""UUV Simulator's fin and thruster plugins: actuators, read with the vehicle's thrusters
+and fins, not here. A fin's ``<liftdrag><fluid_density>`` is its lift and drag model's
+(``LiftDragModel.cc``:175-184), not the vehicle's fluid, so it takes no part in the file's density
+(:func:`is_uuv_actuator_plugin`)."""
 
 UUV_DEFAULT_FLUID_DENSITY = 1028.0
 """UUV Simulator's fluid density without ``<fluid_density>`` [kg/m^3] (UOP:81)."""
@@ -111,6 +132,17 @@ _HINTS = {"box": ("width", "length", "height"), "cylinder": ("radius", "length")
 def is_uuv_block(plugin: ET.Element) -> bool:
     """True when a ``<plugin>`` is UUV Simulator's underwater-object plugin."""
     return bool(UUV_FILENAME_PATTERN.match(plugin.get("filename", "").strip()))
+
+
+def is_uuv_actuator_plugin(plugin: ET.Element) -> bool:
+    """True for a UUV fin or thruster plugin (:data:`UUV_ACTUATOR_PLUGINS`).
+
+    The filename is compared with and without Gazebo's ``lib`` prefix and ``.so``
+    suffix (``uuv_fin_ros_plugin`` names the same library).
+    """
+    name = plugin.get("filename", "").strip()
+    bare = {n.removeprefix("lib").removesuffix(".so") for n in UUV_ACTUATOR_PLUGINS}
+    return name.removeprefix("lib").removesuffix(".so") in bare
 
 
 def uuv_added_mass(
@@ -187,18 +219,27 @@ def _matrix(ctx: BlockContext, elem: ET.Element, diagonal_ok: bool) -> FloatArra
     return np.diag(values) if values.size == 6 else values.reshape(6, 6)
 
 
-def _model(ctx: BlockContext, model: ET.Element, values: dict[str, object]) -> None:
-    """Read ``<hydrodynamic_model>`` into ``values`` (converted)."""
-    ctx.check_children(model, _MODEL_CHILDREN)
-    kind = ctx.single(model, "type")
-    if kind is None:
-        raise ctx.error("<type> is missing (UUV Simulator refuses a model without one, "
-                        "HM:167-171)")
-    name = ctx.text(kind)
-    if name != "fossen":
-        raise ctx.error(f"<type> {name!r} is not supported: only 'fossen' is read (UUV "
-                        "Simulator's sphere/cylinder/spheroid/box models compute their own "
-                        "coefficients; give the link collision geometry instead)")
+def _quadratic_diagonal(ctx: BlockContext, quad: FloatArray, hints: dict[str, str]
+                        ) -> list[str]:
+    """Warn about (and record) the off-diagonal entries UUV Simulator reads and drops."""
+    off = quad - np.diag(np.diag(quad))
+    if not np.any(off != 0.0):
+        return []
+    i, j = np.unravel_index(int(np.argmax(np.abs(off))), off.shape)
+    count = int(np.count_nonzero(off))
+    hints["quadratic_damping off-diagonal"] = (
+        f"{count} off-diagonal <quadratic_damping> entries (largest row {i}, column {j}: "
+        f"{quad[i, j]:g}; UUV Simulator reads them and applies the diagonal only, "
+        "HydrodynamicModel.cc:337-338, 479-485)")
+    return [f"<quadratic_damping> has {count} non-zero off-diagonal entries (the largest, row "
+            f"{i}, column {j}: {quad[i, j]:g}) that UUV Simulator reads and never applies (it "
+            "uses the diagonal only, HydrodynamicModel.cc:479-485): only the diagonal is used, "
+            "as there; to apply the full matrix, give all of the link's parameters in its "
+            "<hydrodynamics> instead, with <quadratic_damping value=\"36 numbers\"/> (FLU, "
+            "positive = dissipative, law Q[i, j] |nu_j| nu_j; docs/urdf.md)"]
+
+
+def _scalars(ctx: BlockContext, model: ET.Element) -> dict[str, float]:
     scalars = {}
     for tag in _SCALARS:
         elem = ctx.single(model, tag)
@@ -207,35 +248,53 @@ def _model(ctx: BlockContext, model: ET.Element, values: dict[str, object]) -> N
     for tag in ("scaling_added_mass", "scaling_damping", "scaling_volume"):
         if scalars.get(tag, 1.0) < 0.0:  # UUV's SetParam refuses negative scalings
             raise ctx.error(f"<{tag}> must be >= 0, got {scalars[tag]:g}")
-    if (added := ctx.single(model, "added_mass")) is not None:
-        Ma = _matrix(ctx, added, diagonal_ok=False)
+    return scalars
+
+
+def _model(
+    ctx: BlockContext, model: ET.Element, values: dict[str, object], *,
+    bbox: tuple[float, float, float] | None, mass: float, block_rho: float,
+) -> tuple[dict[str, str], list[str]]:
+    """Read ``<hydrodynamic_model>`` into ``values`` (converted); its hints and warnings."""
+    kind_elem = ctx.single(model, "type")
+    if kind_elem is None:
+        raise ctx.error("<type> is missing (UUV Simulator refuses a model without one, "
+                        "HM:167-171)")
+    kind = ctx.text(kind_elem)
+    if kind not in UUV_MODEL_TYPES:
+        raise ctx.error(f"<type> {kind!r} is not one of UUV Simulator's models "
+                        f"{list(UUV_MODEL_TYPES)} (its factory refuses it, Hydrodynamic"
+                        "Model.cc:175-180)")
+    ctx.check_children(model, _MODEL_CHILDREN + TYPE_CHILDREN[kind])
+    scalars = _scalars(ctx, model)
+    terms = read_model_type(ctx.inside(f"<type>{kind}</type>"), model, kind, bbox=bbox,
+                            mass=mass, block_rho=block_rho)
+    hints, notes = dict(terms.hints), list(terms.warnings)
+    added = ctx.single(model, "added_mass")
+    if added is not None or terms.added_mass:
+        Ma = np.zeros((6, 6)) if added is None else _matrix(ctx, added, diagonal_ok=False)
+        for (i, j), value in terms.added_mass.items():
+            Ma[i, j] = value
         M_A = uuv_added_mass(Ma, scaling=scalars.get("scaling_added_mass", 1.0),
                              offset=scalars.get("offset_added_mass", 0.0))
         asym = float(np.max(np.abs(M_A - M_A.T)))
         if asym > 1e-9 * max(float(np.max(np.abs(M_A))), 1e-300):
-            warnings.warn(
-                f"file '{ctx.label}', {ctx.where} <added_mass>: not symmetric (largest "
-                f"|M - M^T| entry {asym:.3g}); its symmetric part (M + M^T)/2 is used, "
-                "the only part that enters the kinetic energy",
-                HydroModelWarning, stacklevel=4)
+            notes.append(f"<added_mass>: not symmetric (largest |M - M^T| entry {asym:.3g}); "
+                         "its symmetric part (M + M^T)/2 is used, the only part that enters "
+                         "the kinetic energy")
             M_A = 0.5 * (M_A + M_A.T)
         values["added_mass"] = M_A
     damping = {tag: ctx.single(model, tag) for tag in
                ("linear_damping", "quadratic_damping", "linear_damping_forward_speed")}
-    if any(elem is not None for elem in damping.values()):
+    if any(elem is not None for elem in damping.values()) or terms.quadratic:
         zeros = np.zeros((6, 6))
         lin = damping["linear_damping"]
         fwd = damping["linear_damping_forward_speed"]
         quad_elem = damping["quadratic_damping"]
-        quad = zeros if quad_elem is None else _matrix(ctx, quad_elem, diagonal_ok=True)
-        off = quad - np.diag(np.diag(quad))
-        if np.any(off != 0.0):
-            i, j = np.argwhere(off != 0.0)[0]
-            raise ctx.error(
-                "<quadratic_damping> has non-zero off-diagonal entries (e.g. row "
-                f"{i}, column {j}: {quad[i, j]:g}), which UUV Simulator ignores (it uses "
-                "the diagonal only, HydrodynamicModel.cc:479-485); give 6 numbers, or "
-                "give the full matrix in <hydrodynamics><quadratic_damping>")
+        quad = zeros.copy() if quad_elem is None else _matrix(ctx, quad_elem, diagonal_ok=True)
+        for i, value in terms.quadratic.items():
+            quad[i, i] = value
+        notes += _quadratic_diagonal(ctx, quad, hints)
         D_L, Q, D_LFS = uuv_damping(
             zeros if lin is None else _matrix(ctx, lin, diagonal_ok=True),
             np.diag(quad),
@@ -250,9 +309,39 @@ def _model(ctx: BlockContext, model: ET.Element, values: dict[str, object]) -> N
         values["linear_damping_forward_speed"] = D_LFS
     values["_volume_scaling"] = (scalars.get("scaling_volume", 1.0),
                                  scalars.get("offset_volume", 0.0))
+    return hints, notes
 
 
-def _link(ctx: BlockContext, elem: ET.Element, plugin: str) -> BlockLink:
+def _bounding_box(ctx: BlockContext, elem: ET.Element, hints: dict[str, str]
+                  ) -> tuple[float, float, float] | None:
+    """The link's ``<box>`` as (x, y, z) sides [m] (HM:69-84), and the link hints."""
+    bbox = None
+    for tag, dims in _HINTS.items():
+        if (hint := ctx.single(elem, tag)) is None:
+            continue
+        hctx = ctx.inside(f"<{tag}>")
+        hctx.check_children(hint, dims)
+        sizes = {}
+        for dim in dims:
+            part = hctx.single(hint, dim)
+            if part is None:
+                raise hctx.error(f"<{dim}> is missing")
+            sizes[dim] = hctx.inside(f"<{dim}>").positive(part)
+        text = ", ".join(f"{dim} {size:g}" for dim, size in sizes.items())
+        if tag == "box":  # width along x, length along y, height along z (HM:78-80)
+            bbox = (sizes["width"], sizes["length"], sizes["height"])
+            hints[tag] = (f"box {text} m (UUV Simulator: the bounding box for the free "
+                          "surface, HydrodynamicModel.cc:69-84, and the sizes a sphere/"
+                          "cylinder/spheroid "
+                          "model lacks; no effect on a submerged body otherwise)")
+        else:
+            hints[tag] = (f"{tag} {text} m (UUV Simulator does not read it; only <box> is, "
+                          "HydrodynamicModel.cc:69-84)")
+    return bbox
+
+
+def _link(ctx: BlockContext, elem: ET.Element, plugin: str, mass: float, block_rho: float
+          ) -> tuple[BlockLink, list[str]]:
     name = elem.get("name")
     if not name:
         raise ctx.error("a <link> has no name attribute")
@@ -265,27 +354,18 @@ def _link(ctx: BlockContext, elem: ET.Element, plugin: str) -> BlockLink:
                         "models fully submerged bodies")
     values: dict[str, object] = {}
     hints: dict[str, str] = {}
+    notes: list[str] = []
     neutral = False
     if (flag := ctx.single(elem, "neutrally_buoyant")) is not None:
         neutral = ctx.inside("<neutrally_buoyant>").boolean(flag)
     if (cob := ctx.single(elem, "center_of_buoyancy")) is not None:
         values["center_of_buoyancy"] = ctx.inside("<center_of_buoyancy>").numbers(cob, (3,))
-    for tag, dims in _HINTS.items():
-        if (hint := ctx.single(elem, tag)) is None:
-            continue
-        hctx = ctx.inside(f"<{tag}>")
-        hctx.check_children(hint, dims)
-        sizes = []
-        for dim in dims:
-            part = hctx.single(hint, dim)
-            if part is None:
-                raise hctx.error(f"<{dim}> is missing")
-            sizes.append(f"{dim} {hctx.inside(f'<{dim}>').positive(part):g}")
-        hints[tag] = (f"{tag} " + ", ".join(sizes) + " m (UUV Simulator: bounding box for "
-                      "the free surface only; no effect on a submerged body)")
+    bbox = _bounding_box(ctx, elem, hints)
     model = ctx.single(elem, "hydrodynamic_model")
     if model is not None:
-        _model(ctx.inside("<hydrodynamic_model>"), model, values)
+        model_hints, notes = _model(ctx.inside("<hydrodynamic_model>"), model, values,
+                                    bbox=bbox, mass=mass, block_rho=block_rho)
+        hints.update(model_hints)
     scaling, offset = values.pop("_volume_scaling", (1.0, 0.0))  # type: ignore[misc]
     if (volume := ctx.single(elem, "volume")) is not None:
         raw = ctx.inside("<volume>").number(volume)
@@ -300,36 +380,56 @@ def _link(ctx: BlockContext, elem: ET.Element, plugin: str) -> BlockLink:
                                "(<neutrally_buoyant>, BuoyantObject.cc:66-79)")
     if not values and not neutral and not hints:
         raise ctx.error("the <link> gives no hydrodynamic parameter")
-    return BlockLink(name, SOURCE_UUV, plugin, values, neutral, hints)
+    weight = WeightBuoyancy() if neutral else None
+    return BlockLink(name, SOURCE_UUV, plugin, values, weight, hints), notes
 
 
-def read_uuv_block(plugin: ET.Element, label: str) -> PluginBlock:
+def read_uuv_block(
+    plugin: ET.Element, label: str, link_masses: Mapping[str, float] | None = None
+) -> PluginBlock:
     """Read one UUV Simulator underwater-object ``<plugin>`` block.
 
     Args:
         plugin: The ``<plugin>`` element (:func:`is_uuv_block`).
         label: File name, for messages.
+        link_masses: Rigid mass [kg] of each link of the file (the spheroid model's
+            formulas use it; a link not named weighs 0).
 
     Returns:
         Its per-link parameters and its fluid density, converted.
 
     Raises:
         HydroModelError: naming the file, the block, the link and the element, for an
-            unknown element, a malformed value, an unsupported model type, a surface
-            vessel, or off-diagonal quadratic damping.
+            unknown element, a malformed value, a model type whose parameters cannot be
+            had (:func:`uvms_pin.readers.uuv_models.read_model_type`) or a surface vessel.
+
+    Warns:
+        HydroModelWarning: once per message, naming the links, for what UUV Simulator
+            reads and does not apply (off-diagonal quadratic damping), a model type it
+            flags as in development, an asymmetric added mass symmetrized.
     """
     where = plugin_label(plugin)
     ctx = BlockContext(label, where)
     ctx.check_children(plugin, _PLUGIN_CHILDREN)
-    links = tuple(_link(ctx, elem, where) for elem in plugin.findall("link"))
-    names = [b.link for b in links]
-    twice = sorted({n for n in names if names.count(n) > 1})
-    if twice:
-        raise ctx.error(f"links {twice} are given more than once")
     if (density := ctx.single(plugin, "fluid_density")) is not None:
         rho = ctx.inside("<fluid_density>").positive(density)
         fluid = BlockFluid(rho, f"{SOURCE_UUV} <fluid_density>")
     else:
         fluid = BlockFluid(UUV_DEFAULT_FLUID_DENSITY,
                            f"{SOURCE_UUV} default (UnderwaterObjectPlugin.cc:81)")
-    return PluginBlock(where, links, fluid)
+    masses = link_masses or {}
+    links, notes = [], {}
+    for elem in plugin.findall("link"):
+        entry, link_notes = _link(ctx, elem, where, masses.get(elem.get("name") or "", 0.0),
+                                  float(fluid.rho))  # type: ignore[arg-type]
+        links.append(entry)
+        for note in link_notes:
+            notes.setdefault(note, []).append(entry.link)
+    names = [b.link for b in links]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ctx.error(f"links {twice} are given more than once")
+    for note, named in notes.items():
+        warnings.warn(f"file '{label}', {where}, link(s) {named}: {note}", HydroModelWarning,
+                      stacklevel=3)
+    return PluginBlock(where, tuple(links), fluid)
