@@ -6,15 +6,17 @@ A parameter of a link can come from (docs/urdf.md, "Precedence"):
 * a simulator's ``<gazebo><plugin>`` block: UUV Simulator's underwater-object
   plugin (:mod:`uvms_pin.readers.uuv_block`) or gz-sim's Hydrodynamics system
   (:mod:`uvms_pin.readers.gz_block`);
+* freefloating_gazebo's ``<buoyancy>`` or ``<fluid>`` inside the link
+  (:mod:`uvms_pin.readers.freefloating_block`);
 * otherwise the link's collision shapes ("shape"), or a default.
 
 Explicit values replace what the shapes imply: a given added mass replaces the
 shapes', a given damping replaces the strip drag, a given volume the shapes'
 volume. A link given parameters in two places (``<hydrodynamics>`` and a block, or
 two blocks) is refused, and so is every ``<gazebo><plugin>`` that looks
-hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy or underwater)
-but is not one of the blocks read here, unless it is a UUV Simulator plugin that
-holds no hydrodynamic element (thrusters, sensors).
+hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy, underwater or
+freefloating_gazebo's fluid) but is not one of the blocks read here, unless it is a
+UUV Simulator plugin that holds no hydrodynamic element (thrusters, sensors).
 
 :func:`read_hydro_parameters` is the one function both the Pinocchio path
 (:func:`uvms_pin.readers.parse_description`) and the Kane path
@@ -42,6 +44,7 @@ from uvms_pin.readers.block_parameters import (
     PluginBlock,
     WeightBuoyancy,
 )
+from uvms_pin.readers.freefloating_block import read_freefloating_links
 from uvms_pin.readers.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
@@ -68,8 +71,12 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-HYDRODYNAMIC_PLUGIN_PATTERN = re.compile(r"uuv|hydrodynamic|buoyan|underwater", re.IGNORECASE)
+HYDRODYNAMIC_PLUGIN_PATTERN = re.compile(r"uuv|hydrodynamic|buoyan|underwater|freefloating_"
+                                         r"gazebo_fluid", re.IGNORECASE)
 """A ``<plugin filename>`` matching this holds (or may hold) hydrodynamic parameters."""
+
+FFG_FLUID_PATTERN = re.compile(r"freefloating_gazebo_fluid", re.IGNORECASE)
+"""freefloating_gazebo's fluid plugin: a world plugin (freefloating_gazebo_fluid.cpp:39)."""
 
 SOURCE_ELEMENT = "<hydrodynamics>"
 """Source label of values from the link's own ``<hydrodynamics>`` element."""
@@ -187,6 +194,13 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
+            if FFG_FLUID_PATTERN.search(plugin.get("filename", "")):
+                raise HydroModelError(
+                    "freefloating_gazebo's fluid plugin is a world plugin: it belongs in the "
+                    ".world file, from where it reads each link's <buoyancy> or <fluid> "
+                    "(freefloating_gazebo_fluid.cpp:39-89, 253-292); remove it from the URDF "
+                    "(the links' elements are read here)", path=label,
+                    element=plugin_label(plugin))
             if is_uuv_block(plugin):
                 blocks.append(read_uuv_block(plugin, label, masses))
             elif is_gz_hydrodynamics_block(plugin):
@@ -200,6 +214,11 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "hydrodynamics and buoyancy systems); remove it or give its values in "
                     "<hydrodynamics> (docs/urdf.md)",
                     path=label, element=plugin_label(plugin))
+    fixed = {child.get("link", "") for j in source.root.findall("joint")
+             if j.get("type") == "fixed" for child in j.findall("child")}
+    ffg = read_freefloating_links(source.root, label, masses, fixed)
+    if ffg is not None:
+        blocks.append(ffg)
     return blocks
 
 
