@@ -29,4 +29,5 @@ def test_urdf_fluid_example_says_where_the_density_came_from(capsys, monkeypatch
     argv = command.split()
     assert argv[:2] == ["uvms", "info"]
     assert main(argv[1:]) == 0
-    assert "(--fresh-water)" in capsys.readouterr().out
+    assert ("(--fresh-water, overriding the file's 1000 kg/m^3 (gz block "
+            "<uniform_fluid_density>))") in capsys.readouterr().out

@@ -10,6 +10,10 @@ blocks give (UUV Simulator's ``<fluid_density>``, gz-sim's
 (:class:`hydrodynamics.Fluid`: seawater 1025 kg/m^3 and g = 9.8 m/s^2 from the
 paper's Table 40.2, no current). Both the Pinocchio path and the Kane path use
 it, so they simulate the same fluid.
+
+A density the user gives overrides every density of the file, and its source says
+which (:func:`given_over_file`); without one, blocks whose densities disagree
+(:attr:`~uvms_pin.readers.hydro_sources.FileFluid.conflict`) are refused, naming them.
 """
 
 from __future__ import annotations
@@ -20,11 +24,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from hydrodynamics import SEAWATER_DENSITY, STANDARD_GRAVITY_PAPER, Fluid, HydrodynamicsError
-from uvms_pin.errors import UVMSError
+from uvms_pin.errors import HydroModelError, UVMSError
 from uvms_pin.readers.hydro_sources import FileFluid
 
 __all__ = ["FRESH_WATER_DENSITY", "FluidError", "FluidChoice", "choose_fluid", "fluid_over_file",
-           "require_given"]
+           "given_over_file", "require_given"]
 
 FRESH_WATER_DENSITY = 997.0
 """Density of fresh water at 25 degC [kg/m^3] (997.05, CRC Handbook of Chemistry and
@@ -78,14 +82,22 @@ def choose_fluid(
     Raises:
         FluidError: for a non-positive or non-finite density, a negative gravity or
             a current that is not 3 finite numbers.
+        HydroModelError: naming the file, when its blocks' densities disagree and
+            no density is given.
     """
     file_fluid = file_fluid or FileFluid()
     rho_source = g_source = current_source = SOURCE_USER
     if rho is None:
         if file_fluid.rho is not None:
             rho, rho_source = file_fluid.rho, str(file_fluid.rho_source)
+        elif file_fluid.conflict is not None:
+            raise HydroModelError(f"{file_fluid.conflict}; give the density (--rho KG_M3, "
+                                  "or fluid=Fluid(rho=...)), which overrides them",
+                                  path=file_fluid.label)
         else:
             rho, rho_source = SEAWATER_DENSITY, SOURCE_DEFAULT_RHO
+    else:
+        rho_source = given_over_file(rho, file_fluid)
     if g is None:
         g, g_source = STANDARD_GRAVITY_PAPER, SOURCE_DEFAULT_G
     if current_W is None:
@@ -98,6 +110,25 @@ def choose_fluid(
     except HydrodynamicsError as exc:
         raise FluidError(str(exc)) from exc
     return FluidChoice(fluid, rho_source, g_source, current_source)
+
+
+def given_over_file(rho: float, file_fluid: FileFluid) -> str:
+    """The source of a density the user gives: ``given``, with what it overrides.
+
+    Args:
+        rho: The user's density [kg/m^3].
+        file_fluid: What the URDF's plugin blocks give.
+
+    Returns:
+        ``"given"``, or ``"given, overriding the file's 1028 kg/m^3 (UUV block
+        <fluid_density>)"`` when a block gives another density (the one note saying
+        what was overridden).
+    """
+    others = sorted({(r, src) for r, src in file_fluid.densities if r != rho})
+    if not others:
+        return SOURCE_USER
+    return (f"{SOURCE_USER}, overriding the file's "
+            + ", ".join(f"{r:g} kg/m^3 ({src})" for r, src in others))
 
 
 def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidChoice:

@@ -30,9 +30,13 @@ def test_info_uses_the_block_density_and_says_so(capsys):
 def test_info_user_density_wins(capsys):
     assert main(["info", str(TETHYS), "--rho", "1030", "--g", "9.81"]) == 0
     line = fluid_line(capsys)
-    assert "rho = 1030 kg/m^3 (--rho)" in line and "g = 9.81 m/s^2 (--g)" in line
+    overridden = "overriding the file's 1000 kg/m^3 (gz block <uniform_fluid_density>))"
+    assert f"rho = 1030 kg/m^3 (--rho, {overridden}" in line
+    assert "g = 9.81 m/s^2 (--g)" in line
     assert main(["info", str(TETHYS), "--fresh-water"]) == 0
-    assert "rho = 997 kg/m^3 (--fresh-water)" in fluid_line(capsys)
+    assert f"rho = 997 kg/m^3 (--fresh-water, {overridden}" in fluid_line(capsys)
+    assert main(["info", str(TETHYS), "--rho", "1000"]) == 0  # the file's: nothing overridden
+    assert "rho = 1000 kg/m^3 (--rho), g" in fluid_line(capsys)
     assert main(["info", str(TETHYS)]) == 0
     assert "rho = 1000 kg/m^3 (gz block <uniform_fluid_density>)" in fluid_line(capsys)
 
@@ -125,3 +129,31 @@ def test_paper_fluid_options_reach_the_study_config():
     assert fresh.fingerprint != config_from_args(parser.parse_args([]), "literal").fingerprint
     rho = config_from_args(parser.parse_args(["--rho", "1030"]), "trimmed")
     assert rho.base_preset.fluid_density == 1030.0
+
+
+CONFLICTING_DENSITIES = (
+    '<robot name="two"><link name="body"><inertial><mass value="20"/><inertia ixx="1" ixy="0" '
+    'ixz="0" iyy="1" iyz="0" izz="1"/></inertial><collision><geometry><box size="0.4 0.3 0.2"/>'
+    "</geometry></collision></link>"
+    '<gazebo><plugin name="uuv_plugin" filename="libuuv_underwater_object_ros_plugin.so">'
+    '<fluid_density>1028</fluid_density><link name="body"><volume>0.02</volume></link>'
+    "</plugin></gazebo>"
+    '<gazebo><plugin filename="gz-sim-buoyancy-system" name="gz::sim::systems::Buoyancy">'
+    "<uniform_fluid_density>1000</uniform_fluid_density></plugin></gazebo></robot>")
+
+
+def test_rho_overrides_disagreeing_file_densities_with_one_note(write_urdf, capsys):
+    urdf = write_urdf(CONFLICTING_DENSITIES)
+    assert main(["info", str(urdf)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("uvms info: error: ")
+    assert "fluid densities disagree: 1028 kg/m^3 (UUV block <fluid_density>" in err
+    assert "give the density (--rho KG_M3" in err
+    assert main(["info", str(urdf), "--rho", "1010"]) == 0
+    captured = capsys.readouterr()
+    line = next(x for x in captured.out.splitlines() if x.startswith("fluid"))
+    assert ("rho = 1010 kg/m^3 (--rho, overriding the file's 1000 kg/m^3 (gz block "
+            "<uniform_fluid_density>), 1028 kg/m^3 (UUV block <fluid_density>))") in line
+    assert captured.out.count("overriding") == 1  # one note
+    assert main(["info", str(urdf), "--fresh-water"]) == 0
+    assert "rho = 997 kg/m^3 (--fresh-water, overriding the file's" in fluid_line(capsys)

@@ -44,7 +44,11 @@ def test_a_current_alone_keeps_the_bundled_models_fresh_water():
 
 def test_a_given_density_replaces_the_files():
     uvms = UVMS.from_urdf(BLUEROV, fluid=Fluid(rho=SEAWATER_DENSITY))
-    assert uvms.fluid.rho == SEAWATER_DENSITY and uvms.fluid_sources["rho"] == "given"
+    assert uvms.fluid.rho == SEAWATER_DENSITY
+    assert uvms.fluid_sources["rho"] == ("given, overriding the file's 997 kg/m^3 "
+                                         "(UUV block <fluid_density>)")
+    same = UVMS.from_urdf(BLUEROV, fluid=Fluid(rho=997.0))
+    assert same.fluid_sources["rho"] == "given"  # nothing of the file's overridden
 
 
 def test_an_empty_fluid_is_refused_as_ambiguous():

@@ -168,9 +168,6 @@ BAD = {
     "graded": (buoyancy_plugin("<graded_buoyancy><default_density>1000</default_density>"
                                "</graded_buoyancy>"), r"<graded_buoyancy>.*not supported"),
     "enable": (buoyancy_plugin("<enable>tethys</enable>"), r"<enable>.*not supported"),
-    "densities disagree": (buoyancy_plugin("<uniform_fluid_density>1000</uniform_fluid_density>")
-                           + gz_plugin("<xU>-1</xU><water_density>1025</water_density>"),
-                           r"fluid densities disagree: 1000 .* and 1025"),
     "two blocks one link": (gz_plugin("<xU>-1</xU>") + gz_plugin("<yV>-1</yV>"),
                             r"link 'body'.*given in 2 places"),
     "buoyancy engine": ('<gazebo><plugin filename="gz-sim-buoyancy-engine-system" name="b"/>'

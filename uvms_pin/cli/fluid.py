@@ -52,9 +52,11 @@ class CommandFluid:
         """A model's :attr:`~uvms_pin.system.UVMS.fluid_sources`, with ``given`` named.
 
         Args:
-            fluid_sources: Value name -> source, ``"given"`` for what this gave.
+            fluid_sources: Value name -> source, ``"given"`` (or ``"given, overriding
+                ..."``) for what this gave.
         """
-        return {name: self.options.get(name, source) if source == "given" else source
+        return {name: self.options.get(name, "given") + source[len("given"):]
+                if source.split(",")[0] == "given" else source
                 for name, source in fluid_sources.items()}
 
 

@@ -100,12 +100,16 @@ class BlockFluid:
         rho: Fluid density [kg/m^3], > 0.
         rho_source: Where it came from (block and element, or the simulator's
             documented default).
+        rho_has_effect: The home simulator uses ``rho`` for forces; False for a
+            density it reads and never uses (gz-sim's ``<water_density>``), which
+            decides the model's density only when no other block gives one.
         current_W: Constant current in the world frame (z up) [m/s], shape (3,).
         current_source: Where it came from.
     """
 
     rho: float | None = None
     rho_source: str | None = None
+    rho_has_effect: bool = True
     current_W: FloatArray | None = None
     current_source: str | None = None
 

@@ -40,7 +40,9 @@ What gz-sim does with each value, read from gazebosim/gz-sim at commit 93bbf3ed
 * **Current.** ``<default_current>``, world frame (H:445-448, subtracted in world
   axes at H:532-533); gz-sim worlds are z up like this project's W.
 * **Density.** ``<water_density>`` was read by old versions and never used (removed
-  as dead code in gz-sim 57e28a00); the Buoyancy system's
+  as dead code in gz-sim 57e28a00): it is read here as a density without effect
+  (:attr:`BlockFluid.rho_has_effect` False), the model's density only when no other
+  block gives one, and reported when it disagrees with one; the Buoyancy system's
   ``<uniform_fluid_density>`` (B:487-490), default 1000 kg/m^3 (B:540-546), sets
   ``rho V g`` on each link's collision volume at its center of volume (B:597-613):
   the same volume and center as this project's shapes.
@@ -237,13 +239,18 @@ def read_gz_hydrodynamics_block(plugin: ET.Element, label: str) -> PluginBlock:
     if (elem := ctx.single(plugin, "default_current")) is not None:
         current = ctx.inside("<default_current>").numbers(elem, (3,))
         current_source = f"{SOURCE_GZ} <default_current>"
+    hints = {}
     if (elem := ctx.single(plugin, "water_density")) is not None:
         rho = ctx.inside("<water_density>").positive(elem)
         rho_source = f"{SOURCE_GZ} <water_density>"
+        hints["water_density"] = (f"water_density {rho:g} kg/m^3 (gz-sim never uses it for a "
+                                  "force: Hydrodynamics.cc at 57e28a00^:296 read it into a "
+                                  "variable nothing used, 57e28a00 removed it)")
     if not values:
         raise ctx.error("the block gives no hydrodynamic coefficient")
-    return PluginBlock(where, (BlockLink(link, SOURCE_GZ, where, values),),
-                       BlockFluid(rho, rho_source, current, current_source))
+    return PluginBlock(where, (BlockLink(link, SOURCE_GZ, where, values, hints=hints),),
+                       BlockFluid(rho, rho_source, rho_has_effect=False, current_W=current,
+                                  current_source=current_source))
 
 
 def read_gz_buoyancy_block(plugin: ET.Element, label: str) -> PluginBlock:

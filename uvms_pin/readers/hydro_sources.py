@@ -16,7 +16,14 @@ volume. A link given parameters in two places (``<hydrodynamics>`` and a block, 
 two blocks) is refused, and so is every ``<gazebo><plugin>`` that looks
 hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy, underwater or
 freefloating_gazebo's fluid) but is not one of the blocks read here, unless it is a
-UUV Simulator plugin that holds no hydrodynamic element (thrusters, sensors).
+UUV Simulator fin or thruster plugin (:data:`~uvms_pin.readers.uuv_block.
+UUV_ACTUATOR_PLUGINS`, read with the actuators) or another UUV Simulator plugin that
+holds no hydrodynamic element (sensors).
+
+The file's density (:func:`_file_fluid`) is the one the blocks agree on; a density the
+home simulator never uses (gz-sim's ``<water_density>``) is reported, not refused, when
+it disagrees; disagreeing densities that have an effect are refused when the model is
+built, unless the user gives the density (:func:`uvms_pin.fluid_choice.choose_fluid`).
 
 :func:`read_hydro_parameters` is the one function both the Pinocchio path
 (:func:`uvms_pin.readers.parse_description`) and the Kane path
@@ -39,7 +46,6 @@ from uvms_pin.errors import HydroModelError, HydroModelWarning
 from uvms_pin.readers._plugin_xml import plugin_label
 from uvms_pin.readers.block_parameters import (
     SOURCE_UUV,
-    BlockFluid,
     BlockLink,
     PluginBlock,
     WeightBuoyancy,
@@ -53,7 +59,7 @@ from uvms_pin.readers.gz_block import (
 )
 from uvms_pin.readers.hydro_element import parse_hydro_override
 from uvms_pin.readers.safe_xml import URDFSource
-from uvms_pin.readers.uuv_block import is_uuv_block, read_uuv_block
+from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin, is_uuv_block, read_uuv_block
 
 __all__ = [
     "HYDRODYNAMIC_PLUGIN_PATTERN",
@@ -143,9 +149,30 @@ class LinkHydroParameters:
         return out
 
 
-FileFluid = BlockFluid
-"""The fluid the file's plugin blocks give, merged over the blocks (None where they give
-none): the same fields as one block's :class:`BlockFluid`."""
+@dataclass(frozen=True)
+class FileFluid:
+    """The fluid the file's plugin blocks give, merged over the blocks (None where none).
+
+    Attributes:
+        rho: The density the blocks agree on [kg/m^3] (a density without effect only
+            when no other is given), or None (none given, or they disagree).
+        rho_source: Where it came from.
+        current_W: Constant current in the world frame (z up) [m/s], shape (3,).
+        current_source: Where it came from.
+        densities: Every density read, ``(rho [kg/m^3], source)``, with an effect or
+            not: what a density the user gives overrides.
+        conflict: Why the densities with an effect disagree (one line), or None; the
+            model then needs the user's density.
+        label: The file, for messages.
+    """
+
+    rho: float | None = None
+    rho_source: str | None = None
+    current_W: FloatArray | None = None
+    current_source: str | None = None
+    densities: tuple[tuple[float, str], ...] = ()
+    conflict: str | None = None
+    label: str | None = None
 
 
 @dataclass(frozen=True)
@@ -194,6 +221,8 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
+            if is_uuv_actuator_plugin(plugin):
+                continue  # a fin or thruster: read with the actuators, not a fluid block
             if FFG_FLUID_PATTERN.search(plugin.get("filename", "")):
                 raise HydroModelError(
                     "freefloating_gazebo's fluid plugin is a world plugin: it belongs in the "
@@ -223,24 +252,47 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
 
 
 def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
-    rho = current = None
-    rho_source = current_source = None
+    """The file's fluid: the density and current the blocks agree on.
+
+    Densities with an effect (UUV ``<fluid_density>`` or its default, gz Buoyancy's)
+    decide; gz ``<water_density>``, which gz-sim never uses, decides only without them,
+    and is reported (warning and ``uvms info`` hint) when it disagrees with the density
+    decided. Disagreeing densities with an effect leave ``rho`` None with a
+    :attr:`FileFluid.conflict`: the user's density settles it, else the model is refused
+    (:func:`uvms_pin.fluid_choice.choose_fluid`).
+
+    Raises:
+        HydroModelError: for disagreeing currents.
+    """
+    read = [(b.fluid.rho, str(b.fluid.rho_source), b.plugin, b.fluid.rho_has_effect)
+            for b in blocks if b.fluid.rho is not None]
+    effective = [entry for entry in read if entry[3]]
+    tier = effective or read
+    rho = rho_source = conflict = None
+    if tier and all(entry[0] == tier[0][0] for entry in tier):
+        rho, rho_source = tier[0][0], tier[0][1]
+    elif tier:
+        conflict = "fluid densities disagree: " + "; ".join(
+            f"{r:g} kg/m^3 ({src} of {plugin})" for r, src, plugin, _ in tier)
+    if rho is not None:
+        for r, src, plugin, effect in read:
+            if not effect and r != rho:
+                warnings.warn(
+                    f"file '{label}', {plugin}: {src} {r:g} kg/m^3 disagrees with the "
+                    f"model's density {rho:g} kg/m^3 ({rho_source}); read, no effect: gz-sim "
+                    "never uses <water_density> for a force (Hydrodynamics.cc at "
+                    "57e28a00^:296)", HydroModelWarning, stacklevel=3)
+    current = current_source = None
     for block in blocks:
         f = block.fluid
-        if f.rho is not None:
-            if rho is not None and f.rho != rho:
-                raise HydroModelError(
-                    f"fluid densities disagree: {rho:g} kg/m^3 ({rho_source}) and "
-                    f"{f.rho:g} kg/m^3 ({f.rho_source} of {block.plugin})", path=label)
-            if rho is None:
-                rho, rho_source = f.rho, f.rho_source
         if f.current_W is not None:
             if current is not None and not np.array_equal(current, f.current_W):
                 raise HydroModelError(
                     f"currents disagree: {current.tolist()} m/s ({current_source}) and "
                     f"{f.current_W.tolist()} m/s ({block.plugin})", path=label)
             current, current_source = f.current_W, f.current_source
-    return FileFluid(rho, rho_source, current, current_source)
+    return FileFluid(rho, rho_source, current, current_source,
+                     tuple((r, src) for r, src, _, _ in read), conflict, label)
 
 
 def _merge(
