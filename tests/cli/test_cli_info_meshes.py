@@ -64,3 +64,17 @@ def test_the_mesh_tables_fit_long_link_names(urdf, capsys):
     assert unused[1].startswith(f"  {OPEN}  cup.stl  open surface (16 open edges): contact "
                                 "and visuals only")
     assert unused[0].index("mesh") == unused[1].index("cup.stl") == 2 + len(OPEN) + 2
+
+
+def test_values_the_file_gives_are_not_listed_as_inferred_from_the_mesh(tmp_path, capsys):
+    """A mesh link whose volume and added mass the file gives lists only the rest."""
+    trimesh.creation.box(extents=(0.3, 0.2, 0.1)).export(tmp_path / "box.stl")
+    given = ('<hydrodynamics><volume value="0.004"/><added_mass>'
+             + " ".join(" ".join("1" if i == j else "0" for j in range(6)) for i in range(6))
+             + "</added_mass></hydrodynamics>")
+    path = tmp_path / "r.urdf"
+    path.write_text('<robot name="r">' + _link("b", "box.stl", given) + "</robot>")
+    assert main(["info", str(path)]) == 0
+    rows = _section(capsys.readouterr().out, "inferred from collision meshes")
+    quantities = {row.split("  ")[2] for row in rows}
+    assert quantities == {"center of buoyancy", "drag"}

@@ -80,9 +80,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     for block in desc.hydro_parameters.blocks:
         print(f"  plugin block read: {block}")
     _print_parameter_sources(uvms)
-    inferred = [(row.name, quantity, source) for row in uvms.bodies
-                for placed in row.hydro.shapes if placed.shape.kind == "mesh"
-                for quantity, source in placed.shape.sources]  # type: ignore[attr-defined]
+    inferred = _mesh_values_used(uvms)
     if inferred:
         print("\ninferred from collision meshes (docs/urdf.md)")
         print_table(None, inferred)
@@ -108,6 +106,32 @@ def _print_model_list() -> int:
     print_table(("name", "what"), [(e.name + "".join(f", {a}" for a in e.aliases), e.summary)
                                     for e in CATALOG])
     return EXIT_OK
+
+
+_MESH_QUANTITY_PARAMETER = {"volume": "volume", "center of buoyancy": "center_of_buoyancy",
+                            "added mass": "added_mass", "drag": "damping"}
+"""The parameter of :meth:`LinkHydroParameters.parameter_sources` each mesh value is."""
+
+
+def _mesh_values_used(uvms: UVMS) -> list[tuple[str, str, str]]:
+    """``(link, quantity, how)`` of every value a collision mesh gives that the body uses.
+
+    A value the file gives explicitly (a UUV block's volume, say) replaces the mesh's,
+    so it is not listed as inferred.
+    """
+    params = uvms.description.hydro_parameters
+    rows = []
+    for row in uvms.bodies:
+        entry = params.links.get(row.name)
+        used = (entry.parameter_sources(has_shapes=True) if entry is not None else None)
+        for placed in row.hydro.shapes:
+            if placed.shape.kind != "mesh":
+                continue
+            for quantity, source in placed.shape.sources:  # type: ignore[attr-defined]
+                parameter = _MESH_QUANTITY_PARAMETER.get(quantity)
+                if used is None or parameter is None or used[parameter].startswith("shape"):
+                    rows.append((row.name, quantity, source))
+    return rows
 
 
 def _print_parameter_sources(uvms: UVMS) -> None:
