@@ -22,6 +22,12 @@ URDF form (a child of ``<robot>``; every attribute is checked, nothing ignored):
 
 ``axis`` is normalized on reading (|axis| > 0 required); ``xyz`` and ``axis`` are in
 the link frame [m]; the link must exist.
+
+A thruster read from a UUV Simulator thruster plugin
+(:mod:`uvms_pin.readers.uuv_thrusters`) may be **unbounded**: its force limits are ±inf
+when the plugin clamps neither its input nor its thrust. Such a spec carries the
+plugin's model as :attr:`ThrusterSpec.provenance`; the ``<thruster>`` element itself
+has finite limits only (urdfdom's number grammar has no infinity).
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,6 +48,9 @@ from uvms_pin.readers.numbers import (
     parse_number_list,
     parse_vector,
 )
+
+if TYPE_CHECKING:
+    from uvms_pin.readers.uuv_thruster_model import UUVThrusterModel
 
 __all__ = [
     "ThrusterError",
@@ -106,9 +116,13 @@ class ThrusterSpec:
         link: Link it is fixed to.
         xyz: Point of application in the link frame [m], (3,).
         axis: Direction of positive thrust in the link frame, (3,), normalized.
-        min_thrust_cmd: Lowest command (the force [N] without a curve).
-        max_thrust_cmd: Highest command, >= min_thrust_cmd.
+        min_thrust_cmd: Lowest command (the force [N] without a curve); -inf for
+            an unbounded thruster (without a curve only).
+        max_thrust_cmd: Highest command, >= min_thrust_cmd; +inf for an unbounded one.
         curve: Command -> force table, or None (command = force [N]).
+        provenance: The simulator model it was read from (a UUV Simulator thruster
+            plugin's :class:`~uvms_pin.readers.uuv_thruster_model.UUVThrusterModel`),
+            or None for a ``<thruster>`` element.
     """
 
     name: str
@@ -118,6 +132,7 @@ class ThrusterSpec:
     min_thrust_cmd: float
     max_thrust_cmd: float
     curve: ThrustCurve | None = None
+    provenance: UUVThrusterModel | None = None
 
     def __post_init__(self) -> None:
         owner = f"thruster '{self.name}'"
@@ -140,10 +155,12 @@ class ThrusterSpec:
                     raise ThrusterError(f"{owner}: axis {vec.tolist()} has zero length")
                 vec = vec / norm
             object.__setattr__(self, attr, tuple(float(x) for x in vec))
-        for attr in ("min_thrust_cmd", "max_thrust_cmd"):
+        for attr, wrong in (("min_thrust_cmd", math.inf), ("max_thrust_cmd", -math.inf)):
             x = getattr(self, attr)
-            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-                raise ThrusterError(f"{owner}: {attr} must be a finite number, got {x!r}")
+            if (isinstance(x, bool) or not isinstance(x, (int, float)) or math.isnan(x)
+                    or x == wrong):
+                raise ThrusterError(f"{owner}: {attr} must be a number (or {-wrong:g} for "
+                                    f"no limit), got {x!r}")
             object.__setattr__(self, attr, float(x))
         if self.min_thrust_cmd > self.max_thrust_cmd:
             raise ThrusterError(f"{owner}: min_thrust_cmd {self.min_thrust_cmd:g} > "
@@ -178,7 +195,12 @@ class ThrusterSpec:
     def with_link(self, link: str) -> ThrusterSpec:
         """A copy on another link (same numbers)."""
         return ThrusterSpec(self.name, link, self.xyz, self.axis, self.min_thrust_cmd,
-                            self.max_thrust_cmd, self.curve)
+                            self.max_thrust_cmd, self.curve, self.provenance)
+
+    @property
+    def bounded(self) -> bool:
+        """True when both force limits are finite."""
+        return math.isfinite(self.min_thrust_cmd) and math.isfinite(self.max_thrust_cmd)
 
 
 class ThrusterBank:
@@ -231,7 +253,14 @@ def _fmt(x: float) -> str:
 
 
 def thruster_xml(spec: ThrusterSpec) -> ET.Element:
-    """The ``<thruster>`` element of a spec (what :func:`parse_thrusters` reads back)."""
+    """The ``<thruster>`` element of a spec (what :func:`parse_thrusters` reads back).
+
+    Raises:
+        ThrusterError: for an unbounded spec (the element has no infinite limits).
+    """
+    if not spec.bounded:
+        raise ThrusterError(f"thruster '{spec.name}' is unbounded; a <thruster> element "
+                            "needs finite min_thrust_cmd and max_thrust_cmd")
     elem = ET.Element("thruster", name=spec.name, link=spec.link,
                       xyz=" ".join(map(_fmt, spec.xyz)), axis=" ".join(map(_fmt, spec.axis)),
                       min_thrust_cmd=_fmt(spec.min_thrust_cmd),
