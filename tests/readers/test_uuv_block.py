@@ -224,9 +224,12 @@ def test_text_forms_inside_hydrodynamics():
 
 def test_other_uuv_plugins_are_not_hydrodynamic():
     thruster = ('<gazebo><plugin name="thruster" filename="libuuv_thruster_ros_plugin.so">'
-                "<linkName>body</linkName><dynamics><type>ZeroOrder</type></dynamics>"
+                "<linkName>rotor</linkName><jointName>spin</jointName><thrusterID>0</thrusterID>"
+                "<dynamics><type>ZeroOrder</type></dynamics>"
+                "<conversion><type>Basic</type><rotorConstant>1</rotorConstant></conversion>"
                 "</plugin></gazebo>")
-    uvms = load(robot(link("body", box()), thruster))
+    uvms = load(robot(link("body", box()), link("rotor", cylinder(0.01, 0.01), mass=0.001),
+                      joint("spin", "body", "rotor", "continuous"), thruster))
     assert uvms.bodies["body"].volume == pytest.approx(0.4 * 0.3 * 0.2)
 
 

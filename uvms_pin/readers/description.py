@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -43,6 +43,8 @@ from uvms_pin.readers.numbers import (
 )
 from uvms_pin.readers.safe_xml import URDFSource
 from uvms_pin.readers.thrusters import ThrusterSpec, parse_thrusters
+from uvms_pin.readers.uuv_actuators import read_uuv_actuators
+from uvms_pin.readers.uuv_fins import FinSpec
 
 __all__ = [
     "INERTIA_KEYS",
@@ -201,7 +203,13 @@ class URDFDescription:
         mesh_dirs: Folders given by the user for relative mesh paths.
         continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
         thrusters: The ``<thruster>`` elements (:mod:`uvms_pin.readers.thrusters`), in
-            document order.
+            document order, then UUV Simulator's thruster plugins in ``thrusterID``
+            order (:mod:`uvms_pin.readers.uuv_thrusters`).
+        fins: UUV Simulator's fin plugins in ``fin_id`` order (:mod:`uvms_pin.readers.uuv_fins`).
+        implied_locks: Joints the file's plugins drive, locked whatever the caller
+            asks: joint name -> (lock position [rad or m], reason)
+            (:mod:`uvms_pin.readers.uuv_actuators`, honoured by
+            :func:`uvms_pin.readers.resolve_locked_joints`).
     """
 
     source: URDFSource
@@ -215,6 +223,8 @@ class URDFDescription:
     mesh_dirs: tuple[str, ...] = ()
     continuous_unlimited: bool = False
     thrusters: tuple[ThrusterSpec, ...] = ()
+    fins: tuple[FinSpec, ...] = ()
+    implied_locks: Mapping[str, tuple[float, str]] = field(default_factory=dict)
 
 
 class _Context:
@@ -640,5 +650,9 @@ def parse_description(
     if seen != set(links):
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
     thrusters = parse_thrusters(root, list(links), ctx.label)
+    plugins = read_uuv_actuators(root, ctx.label, links, joints,
+                                 {n: rpy_to_matrix(j.rpy) for n, j in joints.items()},
+                                 tuple(t.name for t in thrusters))
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
-                           paths, mesh_volume, dirs, continuous_unlimited, thrusters)
+                           paths, mesh_volume, dirs, continuous_unlimited,
+                           thrusters + plugins.thrusters, plugins.fins, plugins.implied_locks)

@@ -14,7 +14,9 @@ volume. A link given parameters in two places (``<hydrodynamics>`` and a block, 
 two blocks) is refused, and so is every ``<gazebo><plugin>`` that looks
 hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy or underwater)
 but is not one of the blocks read here, unless it is a UUV Simulator plugin that
-holds no hydrodynamic element (thrusters, sensors).
+holds no hydrodynamic element (sensors) or UUV Simulator's thruster or fin plugin
+(read by :mod:`uvms_pin.readers.uuv_actuators`; a fin's own ``<fluid_density>`` is
+its lift coefficient's, not the fluid's).
 
 :func:`read_hydro_parameters` is the one function both the Pinocchio path
 (:func:`uvms_pin.readers.parse_description`) and the Kane path
@@ -34,6 +36,7 @@ from numpy.typing import NDArray
 
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
+from uvms_pin.readers._actuator_xml import is_uuv_actuator_plugin
 from uvms_pin.readers._plugin_xml import plugin_label
 from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
 from uvms_pin.readers.gz_block import (
@@ -177,6 +180,8 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                 blocks.append(read_gz_hydrodynamics_block(plugin, label))
             elif is_gz_buoyancy_block(plugin):
                 blocks.append(read_gz_buoyancy_block(plugin, label))
+            elif is_uuv_actuator_plugin(plugin):
+                continue  # a thruster or fin: uvms_pin.readers.uuv_actuators reads it
             elif _looks_hydrodynamic(plugin) and not _uuv_without_hydrodynamics(plugin):
                 raise HydroModelError(
                     "this plugin looks hydrodynamic but is not one this project reads "

@@ -3,7 +3,10 @@
 A locked joint becomes fixed at its lock position (Pinocchio's reduced model on the
 Pinocchio path, a fixed joint on the Kane path): the claw of the bundled model by
 default (:data:`DEFAULT_LOCKED_JOINTS`), every ``<mimic>`` joint with its leader (the
-dynamics cannot keep the coupling), and whatever the user names.
+dynamics cannot keep the coupling), whatever the user names, and always the joints
+the file's plugins drive (:attr:`URDFDescription.implied_locks`: UUV Simulator's
+rotor and fin joints, :mod:`uvms_pin.readers.uuv_actuators`), whatever
+``locked_joints`` says.
 """
 
 from __future__ import annotations
@@ -33,12 +36,13 @@ def resolve_locked_joints(
         locked_joints: Joint names; None locks :data:`DEFAULT_LOCKED_JOINTS` where the
             URDF has them and every ``<mimic>`` joint with its leader (the leader at 0
             clipped into its limits, the mimic joint where the coupling puts it);
-            ``()`` keeps every joint (and refuses mimic joints).
+            ``()`` keeps every joint (and refuses mimic joints) but the implied locks.
         lock_positions: Position of each locked joint [rad or m]; default 0 clipped
-            into the joint's limits.
+            into the joint's limits (an implied lock: its own position).
 
     Returns:
-        Joint name -> lock position, in the order given.
+        Joint name -> lock position, in the order given, then the implied locks
+        (:attr:`URDFDescription.implied_locks`) not given.
 
     Raises:
         URDFStructureError: for an unknown or fixed joint, a position outside the
@@ -56,7 +60,9 @@ def resolve_locked_joints(
         # mimic joints and their leaders: the coupling is kept by holding both
         for name, (leader, _, _) in mimics.items():
             locked_joints += tuple(j for j in (leader, name) if j not in locked_joints)
-    positions = dict(lock_positions or {})
+    implied = description.implied_locks
+    locked_joints = tuple(locked_joints) + tuple(j for j in implied if j not in locked_joints)
+    positions = {**{j: p for j, (p, _) in implied.items()}, **(lock_positions or {})}
     unknown = set(positions) - set(locked_joints)
     if unknown:
         raise URDFStructureError(

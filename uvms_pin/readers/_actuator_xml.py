@@ -1,0 +1,115 @@
+"""Reading UUV Simulator's thruster and fin plugin blocks (private helpers).
+
+The two plugins are recognized by their file names (ROS or not):
+``libuuv_thruster_ros_plugin.so`` / ``libuuv_thruster_plugin.so`` and
+``libuuv_fin_ros_plugin.so`` / ``libuuv_fin_plugin.so``. Their values are SDF
+element texts, read with :class:`uvms_pin.readers._plugin_xml.BlockContext`'s
+helpers; an error here is a :class:`uvms_pin.errors.URDFStructureError` naming the
+file, the plugin, the element and the value (they are actuators, not hydrodynamic
+parameters).
+"""
+
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+from collections.abc import Collection
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uvms_pin.errors import URDFStructureError
+from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
+
+__all__ = [
+    "FIN_FILENAME_PATTERN",
+    "THRUSTER_FILENAME_PATTERN",
+    "ActuatorContext",
+    "is_uuv_actuator_plugin",
+    "is_uuv_fin_plugin",
+    "is_uuv_thruster_plugin",
+    "uuv_plugins",
+]
+
+THRUSTER_FILENAME_PATTERN = re.compile(r"^(lib)?uuv_thruster(_ros)?_plugin(\.so)?$")
+"""Plugin filenames of UUV Simulator's thruster plugin (``ThrusterPlugin.cc``)."""
+
+FIN_FILENAME_PATTERN = re.compile(r"^(lib)?uuv_fin(_ros)?_plugin(\.so)?$")
+"""Plugin filenames of UUV Simulator's fin plugin (``FinPlugin.cc``)."""
+
+FloatArray = NDArray[np.float64]
+
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+
+
+def is_uuv_thruster_plugin(plugin: ET.Element) -> bool:
+    """True when a ``<plugin>`` is UUV Simulator's thruster plugin (ROS or not)."""
+    return bool(THRUSTER_FILENAME_PATTERN.match(plugin.get("filename", "").strip()))
+
+
+def is_uuv_fin_plugin(plugin: ET.Element) -> bool:
+    """True when a ``<plugin>`` is UUV Simulator's fin plugin (ROS or not)."""
+    return bool(FIN_FILENAME_PATTERN.match(plugin.get("filename", "").strip()))
+
+
+def is_uuv_actuator_plugin(plugin: ET.Element) -> bool:
+    """True for a thruster or fin plugin (read by the actuator readers).
+
+    The hydrodynamic block readers (:mod:`uvms_pin.readers.hydro_sources`) skip them.
+    """
+    return is_uuv_thruster_plugin(plugin) or is_uuv_fin_plugin(plugin)
+
+
+def uuv_plugins(root: ET.Element, fin: bool) -> list[ET.Element]:
+    """The thruster (``fin=False``) or fin plugins of ``<gazebo>`` blocks, in document order."""
+    test = is_uuv_fin_plugin if fin else is_uuv_thruster_plugin
+    return [p for gazebo in root.iter("gazebo") for p in gazebo.findall("plugin") if test(p)]
+
+
+@dataclass(frozen=True)
+class ActuatorContext(BlockContext):
+    """Where in the file an actuator plugin's element is; errors are structural."""
+
+    @classmethod
+    def of(cls, plugin: ET.Element, label: str) -> ActuatorContext:
+        """The context of a plugin block."""
+        return cls(label, plugin_label(plugin))
+
+    def inside(self, element: str) -> ActuatorContext:
+        """The context of a child element."""
+        return ActuatorContext(self.label, f"{self.where} {element}")
+
+    def error(self, message: str) -> URDFStructureError:  # type: ignore[override]
+        """A :class:`URDFStructureError` naming the file and the element."""
+        return URDFStructureError(message, path=self.label, element=self.where)
+
+    def children(self, elem: ET.Element, known: Collection[str]) -> dict[str, ET.Element]:
+        """The child elements by tag: unknown tags and repeated ones are refused."""
+        self.check_children(elem, known)
+        found: dict[str, ET.Element] = {}
+        for child in elem:
+            if not isinstance(child.tag, str):  # comments
+                continue
+            if child.tag in found:
+                raise self.error(f"<{child.tag}> is given twice")
+            found[child.tag] = child
+        return found
+
+    def required(self, found: dict[str, ET.Element], tag: str, why: str) -> ET.Element:
+        """``found[tag]``, or an error saying the plugin needs it and why."""
+        if tag not in found:
+            raise self.error(f"<{tag}> is missing; {why}")
+        return found[tag]
+
+    def number_list(self, elem: ET.Element) -> FloatArray:
+        """The finite numbers of an element's text, one or more."""
+        count = len((elem.text or "").split())
+        return self.numbers(elem, (max(count, 1),))
+
+    def integer(self, elem: ET.Element) -> int:
+        """An SDF integer (``Get<int>``): optional sign and decimal digits."""
+        text = (elem.text or "").strip()
+        if not _INTEGER.fullmatch(text):
+            raise self.error(f"<{elem.tag}> must be an integer, got {text!r}")
+        return int(text)
