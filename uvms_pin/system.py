@@ -32,6 +32,7 @@ from uvms_pin._finite import check_finite
 from uvms_pin.dynamics.batch import BatchMethods
 from uvms_pin.dynamics.body_arrays import BodyArrays
 from uvms_pin.dynamics.fast import FastDynamics
+from uvms_pin.dynamics.fins import FinMethods
 from uvms_pin.dynamics.hybrid import VEHICLE_DOF, HybridSolution
 from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.dynamics.reference import ReferenceDynamics, ReferenceMethods
@@ -39,6 +40,7 @@ from uvms_pin.errors import UVMSError
 from uvms_pin.model import BodyTable, PinocchioBuild
 from uvms_pin.model.assembly import SystemParts, parts_from_source, parts_with_options
 from uvms_pin.model.thruster_geometry import ThrusterMethods
+from uvms_pin.model.undriven_joints import check_joint_inertias
 from uvms_pin.readers import DEFAULT_LOCKED_JOINTS, URDFDescription, parse_urdf_text, read_urdf
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
@@ -46,7 +48,7 @@ __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 FloatArray = NDArray[np.float64]
 
 
-class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
+class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
     """Underwater vehicle-manipulator system: Pinocchio dynamics plus hydrodynamics.
 
     Build it with :meth:`from_urdf`. All methods take and return SI arrays laid
@@ -56,12 +58,13 @@ class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
     float64 copy); a result that would not be finite raises StateError naming
     the input that is too large.
 
-    The facade over three parts with public interfaces: the compiled core
+    The facade over four parts with public interfaces: the compiled core
     (:attr:`core`, :class:`~uvms_pin.dynamics.fast.FastDynamics`), the numpy reference
-    path (:attr:`reference`, :class:`~uvms_pin.dynamics.reference.ReferenceDynamics`)
-    and the thrusters (:attr:`thruster_geometry`); batches are checked by
-    :mod:`uvms_pin.dynamics.batch`. Simulation lives above it, in :mod:`uvms_pin.sim`
-    (:func:`uvms_pin.sim.simulate`, :func:`uvms_pin.sim.rollout`, ...).
+    path (:attr:`reference`, :class:`~uvms_pin.dynamics.reference.ReferenceDynamics`),
+    the thrusters (:attr:`thruster_geometry`) and the fins (:attr:`fin_forces`);
+    batches are checked by :mod:`uvms_pin.dynamics.batch`. Simulation lives above
+    it, in :mod:`uvms_pin.sim` (:func:`uvms_pin.sim.simulate`,
+    :func:`uvms_pin.sim.rollout`, ...).
 
     Thread safety: one ``UVMS`` may be shared by several threads; every method,
     the batch methods, :func:`uvms_pin.sim.rollout` and :func:`uvms_pin.sim.simulate`
@@ -100,6 +103,10 @@ class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
         self._zero_thrust = np.zeros(VEHICLE_DOF)
         if self._model.joints[1].nv != VEHICLE_DOF:
             raise UVMSError("internal: the first joint is not the free flyer")
+        if self._nv > VEHICLE_DOF:  # a free joint with no inertia: refused at load
+            check_joint_inertias(self._checked_result(
+                self._fast.mass_matrix_unguarded(self.neutral())), self.joint_names,
+                description)
 
     # ------------------------------------------------------------------ building
     @classmethod
