@@ -2,7 +2,9 @@
 
 A :class:`Drive` holds a run's inputs: a controller ``u(t, q, v)``, a thrust law
 or constant thrust ``[R_C0; T_C0]`` in {0} (eq. 40.11), constant joint torques, or a
-prescribed joint motion (:mod:`uvms_pin.sim.motion`), and gives what every loop
+prescribed joint motion (:mod:`uvms_pin.sim.motion`), and the fins' forces at their
+commanded angles (:mod:`uvms_pin.sim.fin_drive`, for a model with fins), and gives
+what every loop
 of :func:`~uvms_pin.sim.simulate.simulate` needs of them:
 
 * :meth:`Drive.evaluate`: ``(a, tau)`` at a state, from ``M a + h = tau``
@@ -33,6 +35,7 @@ from uvms_pin._arrays import as_float_array, as_vector
 from uvms_pin._threads import max_threads
 from uvms_pin.errors import SimulationArgumentError, SimulationError, StateError, UVMSError
 from uvms_pin.sim.divergence import explain_divergence
+from uvms_pin.sim.fin_drive import FinAngles, fin_force_law
 from uvms_pin.sim.motion import JointMotion, QuinticWaypoints
 from uvms_pin.sim.recording import SampleRecorder, single_sample
 from uvms_pin.sim.sampled_motion import SampledJointMotion
@@ -58,6 +61,9 @@ class Drive:
         motion: Prescribed joint motion, or None (not with a controller).
         max_speed: Largest accepted |v| entry [m/s or rad/s] (:meth:`check`).
         joint_torques: Constant joint torques (nv - 6,) [N m] (not with a motion).
+        fin_angles: Commanded fin angles [rad] of a model with fins: a law
+            ``(t, q, v) -> (n_fins,)``, a constant, or None (all 0); their generalized
+            force is added to tau at every evaluation (:mod:`uvms_pin.sim.fin_drive`).
     """
 
     def __init__(
@@ -68,6 +74,7 @@ class Drive:
         motion: JointMotion | None,
         max_speed: float,
         joint_torques: ArrayLike | None = None,
+        fin_angles: FinAngles = None,
     ):
         self.uvms = uvms
         self.controller = controller
@@ -96,6 +103,7 @@ class Drive:
                     "joint_torques= drives free joints; with a prescribed motion the joints "
                     "follow it (give one of the two)")
             self.joint_torques = as_vector("joint_torques", joint_torques, self.nv - 6).copy()
+        self.fin_force = fin_force_law(uvms, fin_angles)
         self.samples: list[dict[str, Any]] = []
         self._zero_tau = np.zeros(self.nv)
 
@@ -121,11 +129,13 @@ class Drive:
     def evaluate(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray]:
         """(a, tau) at a state already consistent with the prescription."""
         uvms = self.uvms
-        if self.motion is not None:
-            sol = uvms.prescribed_joint_dynamics(q, v, self.motion.accelerations(t),
-                                                 self.thrust_at(t, q, v))
+        fins = None if self.fin_force is None else self.fin_force(t, q, v)
+        if self.motion is not None:  # the fins' vehicle rows join the thrust
+            thrust = self.thrust_at(t, q, v) + (0.0 if fins is None else fins[:6])
+            sol = uvms.prescribed_joint_dynamics(q, v, self.motion.accelerations(t), thrust)
             return sol.a, sol.tau
-        if self.controller is None and self.thrust is None and self.joint_torques is None:
+        if (self.controller is None and self.thrust is None and self.joint_torques is None
+                and fins is None):
             return uvms.forward_dynamics(q, v, self._zero_tau), self._zero_tau
         tau = np.zeros(self.nv)
         if self.controller is not None:
@@ -137,6 +147,8 @@ class Drive:
         tau[:6] += self.thrust_at(t, q, v)
         if self.joint_torques is not None:
             tau[6:] += self.joint_torques
+        if fins is not None:
+            tau += fins
         return uvms.forward_dynamics(q, v, tau), tau
 
     def f(self, t: float, q: FloatArray, v: FloatArray) -> tuple[FloatArray, FloatArray,
@@ -165,11 +177,11 @@ class Drive:
         The compiled RKMK4 loop (:meth:`uvms_pin.dynamics.fast.FastDynamics.rk4_run`) covers
         free dynamics under a constant force and the prescribed quintic-waypoint
         motion or a :class:`SampledJointMotion` (its breaks and packed cubic
-        coefficients) with a constant thrust; a controller, a thrust law or another
-        motion type runs the Python loop.
+        coefficients) with a constant thrust; a controller, a thrust law, fins (their
+        force depends on the state) or another motion type runs the Python loop.
         """
-        if self.controller is not None or (self.thrust is not None
-                                           and self.constant_thrust is None):
+        if self.controller is not None or self.fin_force is not None or (
+                self.thrust is not None and self.constant_thrust is None):
             return None
         if self.motion is not None and not (isinstance(self.motion, (QuinticWaypoints,
                                                                      SampledJointMotion))

@@ -54,6 +54,7 @@ from uvms_pin._arrays import as_vector
 from uvms_pin.sim import defaults
 from uvms_pin.sim.drive import Drive, TorqueLaw
 from uvms_pin.sim.failures import SimulationInterrupted
+from uvms_pin.sim.fin_drive import FinAngles
 from uvms_pin.sim.loops import (
     adaptive_loop,
     compiled_fixed_step_loop,
@@ -92,6 +93,7 @@ def simulate(
     actuation: str = defaults.ACTUATION,
     sensors: SensorConfig | None = None,
     joint_torques: ArrayLike | None = None,
+    fin_angles: FinAngles = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -135,6 +137,12 @@ def simulate(
             gets (default: at the vehicle origin, no noise).
         joint_torques: Constant joint torques (nv - 6,) [N m, N for prismatic joints],
             added to tau; with a constant thrust (or none) the run stays compiled.
+        fin_angles: Commanded fin angles [rad] of a model with fins (UUV Simulator fin
+            plugins): a law ``(t, q, v) -> (n_fins,)``, a constant (n_fins,), or None
+            (all 0). The fins' lift and drag at these angles
+            (:meth:`uvms_pin.UVMS.fin_generalized_force`) join tau at every evaluation
+            (with a controller: held over each control period); a model with fins
+            always runs the Python loop (:mod:`uvms_pin.sim.fin_drive`).
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -152,7 +160,7 @@ def simulate(
         controlled=controller is not None, prescribed=motion is not None)
     q = uvms.check_configuration(q0)
     v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
-    drive = Drive(uvms, controller, thrust, motion, max_speed, joint_torques)
+    drive = Drive(uvms, controller, thrust, motion, max_speed, joint_torques, fin_angles)
     if controller is not None:
         return controlled_loop(uvms, drive, options, q, v)
     if options.method == "adaptive":

@@ -234,8 +234,14 @@ class Simulator:
         return tau
 
     # ------------------------------------------------------------------ step
-    def step(self, u: ArrayLike | None = None) -> tuple[FloatArray, FloatArray]:
+    def step(self, u: ArrayLike | None = None, *, extra_tau: ArrayLike | None = None
+             ) -> tuple[FloatArray, FloatArray]:
         """Advance one control period with u held (module docstring); the new (q, v).
+
+        Args:
+            u: The control (None: zero tau).
+            extra_tau: A generalized force (nv,) [N, N m] added to u's tau and held with
+                it (simulate's fin forces with a controller), or None.
 
         Raises:
             StateError: for a u of the wrong size or not finite.
@@ -246,6 +252,8 @@ class Simulator:
         """
         with self._lock:
             tau = self.generalized_force(u)
+            if extra_tau is not None:
+                tau = tau + as_vector("extra_tau", extra_tau, self.uvms.nv)
             self._tau = tau
             if self.record_every and self._periods % self.record_every == 0:
                 self._records.append((self.t, self._q.copy(), self._v.copy(), tau))

@@ -121,6 +121,7 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
                 u[:6] += drive.thrust_at(t, q, v)
                 if drive.joint_torques is not None:
                     u[6:] += drive.joint_torques
-            sim.step(u)
+            # the fins' force at the period's start, held with u (any actuation)
+            sim.step(u, extra_tau=None if drive.fin_force is None else drive.fin_force(t, q, v))
             bar.update(sim.t - bar.n)
         return sim.trajectory()
