@@ -7,6 +7,7 @@ import math
 from typing import TYPE_CHECKING
 
 from uvms_pin._text import printable
+from uvms_pin.cli.actuators_info import print_actuators
 from uvms_pin.cli.args import urdf_file
 from uvms_pin.cli.description import add_description_arguments, description_kwargs, model_source
 from uvms_pin.cli.exits import EXIT_OK
@@ -59,6 +60,7 @@ def cmd_info(args: argparse.Namespace) -> int:
                                                           desc.joints[n].upper,
                                                           desc.joints[n].type))
                   for n in uvms.joint_names])
+    print_actuators(uvms)
     print("\nbodies")
     rows = []
     for row in uvms.bodies:

@@ -97,7 +97,9 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     try:
         trajectory = simulate(uvms, q0, None, args.duration, motion=motion,
                               thrust=np.array(args.thrust), method=args.method, dt=args.dt,
-                              output_dt=args.output_dt, progress=not args.quiet)
+                              output_dt=args.output_dt, progress=not args.quiet,
+                              fin_angles=(None if args.fin_angles is None
+                                          else np.array(args.fin_angles)))
     except SimulationInterrupted as exc:
         print(f"uvms simulate: interrupted at t = {exc.time:.3g} s; "
               f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
@@ -154,6 +156,10 @@ def add_command(sub: argparse._SubParsersAction) -> None:
                    metavar=("FX", "FY", "FZ", "MX", "MY", "MZ"),
                    help="constant thruster resultant in the vehicle frame [N, N m] "
                         f"(default: {' '.join(map(str, no_thrust))})")
+    p.add_argument("--fin-angles", type=finite_float, nargs="+", default=None, metavar="RAD",
+                   help="constant fin angles [rad], one per fin in fin_id order, of a model "
+                        "with UUV Simulator fin plugins (uvms info lists them); their lift and "
+                        "drag act at every step (default: 0 for every fin)")
     p.add_argument("--method", choices=("rk4", "adaptive"), default="rk4",
                    help="integrator: rk4 (fixed step --dt) or adaptive (error-controlled, "
                         "steps up to --dt) (default: %(default)s)")
