@@ -74,9 +74,12 @@ def check_joint_inertias(M: FloatArray, joint_names: Sequence[str],
             continue
         unit, what = ("kg", "mass") if prismatic else ("kg m^2", "inertia about its axis")
         links = ", ".join(f"'{n}'" for n in _moved_links(description, name))
+        spec = description.joints[name]
+        still = (f" (its limits [{spec.lower:g}, {spec.upper:g}] let it not move)"
+                 if spec.lower == spec.upper else "")
         raise URDFStructureError(
             f"it moves link(s) {links} of {what} {inertia:.3g} {unit} (the vehicle's: "
             f"{reference:.3g} {unit}) and no plugin drives it: the dynamics is singular "
-            f"(ratio below {INERTIA_RATIO:g}); lock it (locked_joints=[..., '{name}']) or "
-            "give its link(s) inertia", path=description.source.label,
+            f"(ratio below {INERTIA_RATIO:g}); lock it{still} (locked_joints=[..., "
+            f"'{name}']) or give its link(s) inertia", path=description.source.label,
             element=f"joint '{name}'")
