@@ -95,7 +95,10 @@ def test_massless_frames(tmp_path, box_stl):
     frame = ('<link name="tool">' + INERTIAL.format(m=0).replace('"1"', '"0"') + "</link>"
              '<joint name="j" type="revolute"><parent link="body"/><child link="tool"/>'
              '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>')
-    UVMS.from_urdf(_write(tmp_path, "r.urdf", _urdf("meshes/box.stl", frame)))  # a frame
+    path = _write(tmp_path, "r.urdf", _urdf("meshes/box.stl", frame))
+    UVMS.from_urdf(path, locked_joints=["j"])  # a frame, locked
+    with pytest.raises(URDFStructureError, match=r"joint 'j'.*the dynamics is singular"):
+        UVMS.from_urdf(path)  # free, it moves nothing (uvms_pin.model.undriven_joints)
     shaped = frame.replace("</link>", '<collision><geometry><box size="0.1 0.1 0.1"/>'
                                       "</geometry></collision></link>", 1)
     with pytest.raises(URDFStructureError, match=r"link 'tool'.*mass must be > 0, got 0"):
