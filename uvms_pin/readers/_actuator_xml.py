@@ -1,12 +1,12 @@
 """Reading UUV Simulator's thruster and fin plugin blocks (private helpers).
 
-The two plugins are recognized by their file names (ROS or not):
-``libuuv_thruster_ros_plugin.so`` / ``libuuv_thruster_plugin.so`` and
-``libuuv_fin_ros_plugin.so`` / ``libuuv_fin_plugin.so``. Their values are SDF
-element texts, read with :class:`uvms_pin.readers._plugin_xml.BlockContext`'s
-helpers; an error here is a :class:`uvms_pin.errors.URDFStructureError` naming the
-file, the plugin, the element and the value (they are actuators, not hydrodynamic
-parameters).
+The two plugins are recognized by their file names (ROS or not), the one list
+:data:`uvms_pin.readers.uuv_block.UUV_ACTUATOR_PLUGINS` (``libuuv_thruster_ros_plugin.so``
+/ ``libuuv_thruster_plugin.so`` and ``libuuv_fin_ros_plugin.so`` / ``libuuv_fin_plugin.so``),
+which the hydrodynamic block readers skip. Their values are SDF element texts, read
+with :class:`uvms_pin.readers._plugin_xml.BlockContext`'s helpers; an error here is a
+:class:`uvms_pin.errors.URDFStructureError` naming the file, the plugin, the element and
+the value (they are actuators, not hydrodynamic parameters).
 """
 
 from __future__ import annotations
@@ -21,22 +21,14 @@ from numpy.typing import NDArray
 
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
+from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin
 
 __all__ = [
-    "FIN_FILENAME_PATTERN",
-    "THRUSTER_FILENAME_PATTERN",
     "ActuatorContext",
-    "is_uuv_actuator_plugin",
     "is_uuv_fin_plugin",
     "is_uuv_thruster_plugin",
     "uuv_plugins",
 ]
-
-THRUSTER_FILENAME_PATTERN = re.compile(r"^(lib)?uuv_thruster(_ros)?_plugin(\.so)?$")
-"""Plugin filenames of UUV Simulator's thruster plugin (``ThrusterPlugin.cc``)."""
-
-FIN_FILENAME_PATTERN = re.compile(r"^(lib)?uuv_fin(_ros)?_plugin(\.so)?$")
-"""Plugin filenames of UUV Simulator's fin plugin (``FinPlugin.cc``)."""
 
 FloatArray = NDArray[np.float64]
 
@@ -45,20 +37,12 @@ _INTEGER = re.compile(r"[+-]?[0-9]+")
 
 def is_uuv_thruster_plugin(plugin: ET.Element) -> bool:
     """True when a ``<plugin>`` is UUV Simulator's thruster plugin (ROS or not)."""
-    return bool(THRUSTER_FILENAME_PATTERN.match(plugin.get("filename", "").strip()))
+    return is_uuv_actuator_plugin(plugin) and "thruster" in plugin.get("filename", "")
 
 
 def is_uuv_fin_plugin(plugin: ET.Element) -> bool:
     """True when a ``<plugin>`` is UUV Simulator's fin plugin (ROS or not)."""
-    return bool(FIN_FILENAME_PATTERN.match(plugin.get("filename", "").strip()))
-
-
-def is_uuv_actuator_plugin(plugin: ET.Element) -> bool:
-    """True for a thruster or fin plugin (read by the actuator readers).
-
-    The hydrodynamic block readers (:mod:`uvms_pin.readers.hydro_sources`) skip them.
-    """
-    return is_uuv_thruster_plugin(plugin) or is_uuv_fin_plugin(plugin)
+    return is_uuv_actuator_plugin(plugin) and "_fin_" in plugin.get("filename", "")
 
 
 def uuv_plugins(root: ET.Element, fin: bool) -> list[ET.Element]:

@@ -6,17 +6,24 @@ A parameter of a link can come from (docs/urdf.md, "Precedence"):
 * a simulator's ``<gazebo><plugin>`` block: UUV Simulator's underwater-object
   plugin (:mod:`uvms_pin.readers.uuv_block`) or gz-sim's Hydrodynamics system
   (:mod:`uvms_pin.readers.gz_block`);
+* freefloating_gazebo's ``<buoyancy>`` or ``<fluid>`` inside the link
+  (:mod:`uvms_pin.readers.freefloating_block`);
 * otherwise the link's collision shapes ("shape"), or a default.
 
 Explicit values replace what the shapes imply: a given added mass replaces the
 shapes', a given damping replaces the strip drag, a given volume the shapes'
 volume. A link given parameters in two places (``<hydrodynamics>`` and a block, or
 two blocks) is refused, and so is every ``<gazebo><plugin>`` that looks
-hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy or underwater)
-but is not one of the blocks read here, unless it is a UUV Simulator plugin that
-holds no hydrodynamic element (sensors) or UUV Simulator's thruster or fin plugin
-(read by :mod:`uvms_pin.readers.uuv_actuators`; a fin's own ``<fluid_density>`` is
-its lift coefficient's, not the fluid's).
+hydrodynamic (its filename mentions uuv, hydrodynamics, buoyancy, underwater or
+freefloating_gazebo's fluid) but is not one of the blocks read here, unless it is a
+UUV Simulator fin or thruster plugin (:data:`~uvms_pin.readers.uuv_block.
+UUV_ACTUATOR_PLUGINS`, read with the actuators) or another UUV Simulator plugin that
+holds no hydrodynamic element (sensors).
+
+The file's density (:func:`_file_fluid`) is the one the blocks agree on; a density the
+home simulator never uses (gz-sim's ``<water_density>``) is reported, not refused, when
+it disagrees; disagreeing densities that have an effect are refused when the model is
+built, unless the user gives the density (:func:`uvms_pin.fluid_choice.choose_fluid`).
 
 :func:`read_hydro_parameters` is the one function both the Pinocchio path
 (:func:`uvms_pin.readers.parse_description`) and the Kane path
@@ -36,9 +43,14 @@ from numpy.typing import NDArray
 
 from hydrodynamics import HydrodynamicsError, HydroOverride
 from uvms_pin.errors import HydroModelError, HydroModelWarning
-from uvms_pin.readers._actuator_xml import is_uuv_actuator_plugin
 from uvms_pin.readers._plugin_xml import plugin_label
-from uvms_pin.readers.block_parameters import SOURCE_UUV, BlockFluid, BlockLink, PluginBlock
+from uvms_pin.readers.block_parameters import (
+    SOURCE_UUV,
+    BlockLink,
+    PluginBlock,
+    WeightBuoyancy,
+)
+from uvms_pin.readers.freefloating_block import read_freefloating_links
 from uvms_pin.readers.gz_block import (
     is_gz_buoyancy_block,
     is_gz_hydrodynamics_block,
@@ -47,7 +59,7 @@ from uvms_pin.readers.gz_block import (
 )
 from uvms_pin.readers.hydro_element import parse_hydro_override
 from uvms_pin.readers.safe_xml import URDFSource
-from uvms_pin.readers.uuv_block import is_uuv_block, read_uuv_block
+from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin, is_uuv_block, read_uuv_block
 
 __all__ = [
     "HYDRODYNAMIC_PLUGIN_PATTERN",
@@ -55,17 +67,23 @@ __all__ = [
     "SOURCE_SHAPE",
     "SOURCE_DEFAULT",
     "PARAMETERS",
+    "SHAPE_VALUES",
     "LinkHydroParameters",
     "FileFluid",
     "HydroParameters",
+    "WeightBuoyancy",
     "read_hydro_parameters",
     "override_at_density",
 ]
 
 FloatArray = NDArray[np.float64]
 
-HYDRODYNAMIC_PLUGIN_PATTERN = re.compile(r"uuv|hydrodynamic|buoyan|underwater", re.IGNORECASE)
+HYDRODYNAMIC_PLUGIN_PATTERN = re.compile(r"uuv|hydrodynamic|buoyan|underwater|freefloating_"
+                                         r"gazebo_fluid", re.IGNORECASE)
 """A ``<plugin filename>`` matching this holds (or may hold) hydrodynamic parameters."""
+
+FFG_FLUID_PATTERN = re.compile(r"freefloating_gazebo_fluid", re.IGNORECASE)
+"""freefloating_gazebo's fluid plugin: a world plugin (freefloating_gazebo_fluid.cpp:39)."""
 
 SOURCE_ELEMENT = "<hydrodynamics>"
 """Source label of values from the link's own ``<hydrodynamics>`` element."""
@@ -78,6 +96,9 @@ SOURCE_DEFAULT = "default"
 
 PARAMETERS = ("volume", "center_of_buoyancy", "added_mass", "damping", "drag_coefficient")
 """The parameters whose source ``uvms info`` reports, in that order."""
+
+SHAPE_VALUES = ("volume", "center of buoyancy", "added mass", "damping")
+"""What a link's collision shapes give it unless given explicitly (damping: strip drag)."""
 
 _DAMPING_FIELDS = ("linear_damping", "quadratic_damping", "linear_damping_forward_speed")
 _UUV_FORCE_KEYS = {"added_mass", *_DAMPING_FIELDS}
@@ -94,16 +115,39 @@ class LinkHydroParameters:
         override: The merged values, or None when nothing is explicit.
         sources: Source of each explicit field of ``override`` (field name ->
             :data:`SOURCE_ELEMENT`, ``"UUV block"`` or ``"gz block"``).
-        neutrally_buoyant: The volume is ``mass / rho`` at the density used
-            (:func:`override_at_density`).
+        weight_buoyancy: The buoyancy is a multiple of the weight, its volume
+            resolved at the fluid used (:func:`override_at_density`), or None.
         hints: Values read that do not change the dynamics, with what they are.
     """
 
     link: str
     override: HydroOverride | None
     sources: dict[str, str] = field(default_factory=dict)
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
     hints: dict[str, str] = field(default_factory=dict)
+
+    @property
+    def neutrally_buoyant(self) -> bool:
+        """True when the volume is resolved from the weight (:attr:`weight_buoyancy`)."""
+        return self.weight_buoyancy is not None
+
+    def shape_values_needed(self) -> tuple[str, ...]:
+        """The values this link takes from its collision shapes, given nowhere else.
+
+        Each of :data:`SHAPE_VALUES` not given explicitly: the volume (a value or
+        ``<neutrally_buoyant>``), the center of buoyancy, the added mass, and the
+        damping (a damping law without a drag coefficient, which would bring the
+        shapes' strips back). An open collision mesh is accepted only where this is
+        empty (:func:`uvms_pin.readers.meshes.load_collision_mesh`).
+        """
+        o = self.override
+        given = {
+            "volume": self.neutrally_buoyant or (o is not None and o.volume is not None),
+            "center of buoyancy": o is not None and o.center_of_buoyancy is not None,
+            "added mass": o is not None and o.added_mass is not None,
+            "damping": o is not None and o.has_damping_law and o.drag_coefficient is None,
+        }
+        return tuple(name for name in SHAPE_VALUES if not given[name])
 
     def parameter_sources(self, has_shapes: bool) -> dict[str, str]:
         """Source of each of :data:`PARAMETERS`, for reports.
@@ -127,9 +171,30 @@ class LinkHydroParameters:
         return out
 
 
-FileFluid = BlockFluid
-"""The fluid the file's plugin blocks give, merged over the blocks (None where they give
-none): the same fields as one block's :class:`BlockFluid`."""
+@dataclass(frozen=True)
+class FileFluid:
+    """The fluid the file's plugin blocks give, merged over the blocks (None where none).
+
+    Attributes:
+        rho: The density the blocks agree on [kg/m^3] (a density without effect only
+            when no other is given), or None (none given, or they disagree).
+        rho_source: Where it came from.
+        current_W: Constant current in the world frame (z up) [m/s], shape (3,).
+        current_source: Where it came from.
+        densities: Every density read, ``(rho [kg/m^3], source)``, with an effect or
+            not: what a density the user gives overrides.
+        conflict: Why the densities with an effect disagree (one line), or None; the
+            model then needs the user's density.
+        label: The file, for messages.
+    """
+
+    rho: float | None = None
+    rho_source: str | None = None
+    current_W: FloatArray | None = None
+    current_source: str | None = None
+    densities: tuple[tuple[float, str], ...] = ()
+    conflict: str | None = None
+    label: str | None = None
 
 
 @dataclass(frozen=True)
@@ -151,10 +216,13 @@ class HydroParameters:
         entry = self.links.get(link)
         return None if entry is None else entry.override
 
-    def neutrally_buoyant(self, link: str) -> bool:
-        """True when the link's volume is ``mass / rho`` (UUV's ``<neutrally_buoyant>``)."""
+    def weight_buoyancy(self, link: str) -> WeightBuoyancy | None:
+        """The link's buoyancy as a multiple of its weight, or None.
+
+        UUV Simulator's ``<neutrally_buoyant>``, freefloating_gazebo's ``<compensation>``.
+        """
         entry = self.links.get(link)
-        return entry is not None and entry.neutrally_buoyant
+        return None if entry is None else entry.weight_buoyancy
 
 
 def _looks_hydrodynamic(plugin: ET.Element) -> bool:
@@ -171,17 +239,25 @@ def _uuv_without_hydrodynamics(plugin: ET.Element) -> bool:
 
 def _blocks(source: URDFSource) -> list[PluginBlock]:
     label = source.label
+    masses = {e.get("name", ""): _link_mass(e) for e in source.root.findall("link")}
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
+            if is_uuv_actuator_plugin(plugin):
+                continue  # a fin or thruster: read with the actuators, not a fluid block
+            if FFG_FLUID_PATTERN.search(plugin.get("filename", "")):
+                raise HydroModelError(
+                    "freefloating_gazebo's fluid plugin is a world plugin: it belongs in the "
+                    ".world file, from where it reads each link's <buoyancy> or <fluid> "
+                    "(freefloating_gazebo_fluid.cpp:39-89, 253-292); remove it from the URDF "
+                    "(the links' elements are read here)", path=label,
+                    element=plugin_label(plugin))
             if is_uuv_block(plugin):
-                blocks.append(read_uuv_block(plugin, label))
+                blocks.append(read_uuv_block(plugin, label, masses))
             elif is_gz_hydrodynamics_block(plugin):
                 blocks.append(read_gz_hydrodynamics_block(plugin, label))
             elif is_gz_buoyancy_block(plugin):
                 blocks.append(read_gz_buoyancy_block(plugin, label))
-            elif is_uuv_actuator_plugin(plugin):
-                continue  # a thruster or fin: uvms_pin.readers.uuv_actuators reads it
             elif _looks_hydrodynamic(plugin) and not _uuv_without_hydrodynamics(plugin):
                 raise HydroModelError(
                     "this plugin looks hydrodynamic but is not one this project reads "
@@ -189,28 +265,56 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "hydrodynamics and buoyancy systems); remove it or give its values in "
                     "<hydrodynamics> (docs/urdf.md)",
                     path=label, element=plugin_label(plugin))
+    fixed = {child.get("link", "") for j in source.root.findall("joint")
+             if j.get("type") == "fixed" for child in j.findall("child")}
+    ffg = read_freefloating_links(source.root, label, masses, fixed)
+    if ffg is not None:
+        blocks.append(ffg)
     return blocks
 
 
 def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
-    rho = current = None
-    rho_source = current_source = None
+    """The file's fluid: the density and current the blocks agree on.
+
+    Densities with an effect (UUV ``<fluid_density>`` or its default, gz Buoyancy's)
+    decide; gz ``<water_density>``, which gz-sim never uses, decides only without them,
+    and is reported (warning and ``uvms info`` hint) when it disagrees with the density
+    decided. Disagreeing densities with an effect leave ``rho`` None with a
+    :attr:`FileFluid.conflict`: the user's density settles it, else the model is refused
+    (:func:`uvms_pin.fluid_choice.choose_fluid`).
+
+    Raises:
+        HydroModelError: for disagreeing currents.
+    """
+    read = [(b.fluid.rho, str(b.fluid.rho_source), b.plugin, b.fluid.rho_has_effect)
+            for b in blocks if b.fluid.rho is not None]
+    effective = [entry for entry in read if entry[3]]
+    tier = effective or read
+    rho = rho_source = conflict = None
+    if tier and all(entry[0] == tier[0][0] for entry in tier):
+        rho, rho_source = tier[0][0], tier[0][1]
+    elif tier:
+        conflict = "fluid densities disagree: " + "; ".join(
+            f"{r:g} kg/m^3 ({src} of {plugin})" for r, src, plugin, _ in tier)
+    if rho is not None:
+        for r, src, plugin, effect in read:
+            if not effect and r != rho:
+                warnings.warn(
+                    f"file '{label}', {plugin}: {src} {r:g} kg/m^3 disagrees with the "
+                    f"model's density {rho:g} kg/m^3 ({rho_source}); read, no effect: gz-sim "
+                    "never uses <water_density> for a force (Hydrodynamics.cc at "
+                    "57e28a00^:296)", HydroModelWarning, stacklevel=3)
+    current = current_source = None
     for block in blocks:
         f = block.fluid
-        if f.rho is not None:
-            if rho is not None and f.rho != rho:
-                raise HydroModelError(
-                    f"fluid densities disagree: {rho:g} kg/m^3 ({rho_source}) and "
-                    f"{f.rho:g} kg/m^3 ({f.rho_source} of {block.plugin})", path=label)
-            if rho is None:
-                rho, rho_source = f.rho, f.rho_source
         if f.current_W is not None:
             if current is not None and not np.array_equal(current, f.current_W):
                 raise HydroModelError(
                     f"currents disagree: {current.tolist()} m/s ({current_source}) and "
                     f"{f.current_W.tolist()} m/s ({block.plugin})", path=label)
             current, current_source = f.current_W, f.current_source
-    return FileFluid(rho, rho_source, current, current_source)
+    return FileFluid(rho, rho_source, current, current_source,
+                     tuple((r, src) for r, src, _, _ in read), conflict, label)
 
 
 def _merge(
@@ -236,9 +340,9 @@ def _merge(
     except HydrodynamicsError as exc:
         raise HydroModelError(f"{block.plugin}: {exc}", path=label, element=where) from exc
     sources = {key: block.source for key in block.values}
-    if block.neutrally_buoyant:
-        sources["volume"] = f"{block.source} <neutrally_buoyant>"
-    return LinkHydroParameters(name, override, sources, block.neutrally_buoyant, block.hints)
+    if block.weight_buoyancy is not None:
+        sources["volume"] = block.weight_buoyancy.source
+    return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints)
 
 
 def _link_mass(elem: ET.Element) -> float:
@@ -299,8 +403,10 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
         element = parse_hydro_override(elem.find("hydrodynamics"), name, label)
         merged = _merge(name, element, given.get(name, []), label)
         override = merged.override
-        shapes = [g for g in elem.iter("geometry") if len(g) and g[0].tag != "mesh"]
-        if (_link_mass(elem) > 0.0 and not shapes and override is not None
+        # a collision mesh gives added mass as a primitive does (an open one is accepted
+        # only where the added mass is given); visuals give none
+        collisions = elem.findall("collision")
+        if (_link_mass(elem) > 0.0 and not collisions and override is not None
                 and (override.volume is not None or merged.neutrally_buoyant)
                 and override.added_mass is None):
             warnings.warn(
@@ -324,33 +430,40 @@ def read_hydro_parameters(source: URDFSource) -> HydroParameters:
 
 def override_at_density(
     override: HydroOverride | None,
-    neutrally_buoyant: bool,
+    weight_buoyancy: WeightBuoyancy | bool | None,
     mass: float,
     rho: float,
     *,
+    g: float,
     link: str,
     label: str | None = None,
 ) -> HydroOverride | None:
-    """The override with a neutrally buoyant link's volume set to ``mass / rho``.
+    """The override with the volume of a buoyancy given from the weight resolved.
 
     UUV Simulator's ``<neutrally_buoyant>`` makes buoyancy equal weight
-    (``BuoyantObject.cc``:66-79, 113-118): ``rho V g = m g`` at whatever density is
-    used, so the volume is resolved only when the fluid is known.
+    (``BuoyantObject.cc``:66-79, 113-118), freefloating_gazebo's ``<compensation>`` a
+    multiple of it (``hydro_model_parser.cpp``:317): ``rho V g`` equals that force at
+    whatever fluid is used, so the volume is resolved only when the fluid is known
+    (:meth:`~uvms_pin.readers.block_parameters.WeightBuoyancy.volume`).
 
     Args:
         override: The link's merged override.
-        neutrally_buoyant: Whether the link is neutrally buoyant.
+        weight_buoyancy: The link's buoyancy from its weight (True: neutrally
+            buoyant), or None/False.
         mass: Its rigid mass [kg].
         rho: The fluid density [kg/m^3].
+        g: The fluid's gravity [m/s^2].
         link: Link name, for messages.
         label: File name, for messages.
 
     Raises:
-        HydroModelError: when a neutrally buoyant link has no mass.
+        HydroModelError: when such a link has no mass.
     """
-    if not neutrally_buoyant:
+    if not weight_buoyancy:
         return override
+    weight = WeightBuoyancy() if weight_buoyancy is True else weight_buoyancy
     if not mass > 0.0:
-        raise HydroModelError("<neutrally_buoyant> needs a link with mass (volume = mass / "
-                              "rho)", path=label, element=f"link '{link}'")
-    return dataclasses.replace(override or HydroOverride(), volume=mass / rho)
+        raise HydroModelError(f"{weight.source} needs a link with mass (buoyancy from the "
+                              "weight)", path=label, element=f"link '{link}'")
+    return dataclasses.replace(override or HydroOverride(),
+                               volume=weight.volume(mass, rho, g))
