@@ -58,8 +58,10 @@ def test_external_entity_is_refused(write_urdf, tmp_path):
         load(write_urdf(xxe))
 
 
-def test_link_with_mass_but_no_geometry(write_urdf):
-    text = single_body_urdf("", mass=2.0)
+def test_link_with_explicit_values_but_no_geometry_or_volume(write_urdf):
+    # without explicit values it is a link with mass only (tests/readers/test_gazebo_semantics.py)
+    text = single_body_urdf("", mass=2.0,
+                            hydro='<hydrodynamics><drag coefficient="1.0"/></hydrodynamics>')
     with pytest.raises(HydroModelError, match=r"link 'body'.*no collision geometry"):
         load(write_urdf(text))
 

@@ -36,7 +36,10 @@ class FossenMatrices:
         nu_r: Twist relative to the current [m/s, rad/s], shape (6,).
         nu_r_rate_offset: ``nu_r_dot - nu_dot = [w x R^T v_c; 0]`` [m/s^2], shape (6,).
         M_RB: Rigid-body inertia of the link alone (its ``<inertial>`` and lumped
-            loads), Fossen eq. 3.44, shape (6, 6) [kg, kg m, kg m^2].
+            loads), or of the body Gazebo merges when the link's plugin block
+            describes the links fixed to it (:mod:`uvms_pin.readers.merged_bodies`;
+            ``damping`` and ``g`` then are that body's too), Fossen eq. 3.44, shape
+            (6, 6) [kg, kg m, kg m^2].
         M_A: Added mass, positive ``M_A = -[X_udot ...]`` (Fossen eq. 6.x), (6, 6).
         C_RB: Rigid-body Coriolis-centripetal matrix C_RB(nu), Fossen eq. 3.46, (6, 6).
         C_A: Added-mass Coriolis-centripetal matrix C_A(nu_r), Fossen eq. 6.43, (6, 6).

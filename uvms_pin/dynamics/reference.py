@@ -40,6 +40,7 @@ from hydrodynamics import (
     relative_twist_rate_offset,
     rigid_body_inertia,
 )
+from hydrodynamics.spatial import skew
 from uvms_pin._arrays import as_vector
 from uvms_pin._finite import check_finite
 from uvms_pin.dynamics.body_arrays import BodyArrays
@@ -50,6 +51,7 @@ from uvms_pin.dynamics.options import TERMS, HydroOptions
 from uvms_pin.errors import StateError
 from uvms_pin.model import BodyTable
 from uvms_pin.readers import URDFDescription
+from uvms_pin.readers.merged_bodies import ROLE_MERGED
 
 __all__ = ["ReferenceDynamics", "ReferenceMethods"]
 
@@ -164,7 +166,10 @@ class ReferenceDynamics:
         eqs. 3.44, 3.46, 6.43, 6.57-6.62, 4.6): ``nu_r = nu - [R^T v_c; 0]``,
         ``C(nu) = [[0, -S(M11 nu_1 + M12 nu_2)], [-S(..), -S(M21 nu_1 + M22 nu_2)]]``
         (:func:`hydrodynamics.coriolis_matrix`), ``D(nu_r) = D_L + u_r D_LFS +
-        Q diag(|nu_r|)`` (the damping law, :mod:`hydrodynamics.damping`).
+        Q diag(|nu_r|)`` (the damping law, :mod:`hydrodynamics.damping`). For a link
+        whose plugin block describes the links fixed to it (Gazebo's merged body,
+        :mod:`uvms_pin.readers.merged_bodies`), M_RB, C_RB, the damping force and g
+        are those of the whole merged body (:func:`_merged_terms`).
 
         Raises:
             StateError: for an unknown body name.
@@ -176,11 +181,10 @@ class ReferenceDynamics:
         i = names.index(name)
         kin, wrenches = self.environment(data, q, v, None)
         arr, hydro = self.arrays, self.hydro
-        link = self.description.links[name]
         v_c = (np.asarray(self.fluid.current) if hydro.current else np.zeros(3))
         nu = kin.nu_L[i].copy()
         nu_r = relative_twist(nu, kin.R_WL[i], v_c)
-        M_RB = rigid_body_inertia(link.mass, link.com_L, link.inertia_L)
+        M_RB, drag, restoring = _merged_terms(self.description, self.bodies, kin, wrenches, i)
         M_A = arr.added_mass_L[i].copy() if hydro.added_mass else np.zeros((6, 6))
         D = np.zeros((6, 6))
         if hydro.drag:
@@ -196,8 +200,8 @@ class ReferenceDynamics:
             C_RB=coriolis_matrix(M_RB, nu),
             C_A=coriolis_matrix(M_A, nu_r),
             D=D,
-            damping=-wrenches["drag"][i],
-            g=-(wrenches["gravity"][i] + wrenches["buoyancy"][i]),
+            damping=-drag,
+            g=-restoring,
         )
 
     # ------------------------------------------------------------------ energy
@@ -219,6 +223,40 @@ class ReferenceDynamics:
             energy -= g * self.fluid.rho * float(arr.volume @ z_B)
         check_finite((np.array(energy),), q=q)
         return energy
+
+
+def _merged_terms(description: URDFDescription, bodies: BodyTable, kin: BodyKinematics,
+                  wrenches: dict[str, FloatArray], i: int
+                  ) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """M_RB, drag and restoring wrench of body ``i`` with the links merged into it.
+
+    Each merged link j is fixed to i: with ``R``, ``p`` its orientation and origin in
+    i's frame, its twist is ``X nu_i`` (``X = [[R^T, -R^T S(p)], [0, R^T]]``), so its
+    inertia adds as ``X^T M_RB,j X`` and its wrenches as ``X^T F_j`` (about i's origin,
+    in i's axes).
+
+    Returns:
+        M_RB (6, 6) [kg, kg m, kg m^2], drag and gravity + buoyancy wrenches (6,) [N, N m].
+    """
+    name = bodies.rows[i].name
+    roles = description.hydro_roles
+    link = description.links[name]
+    M_RB = rigid_body_inertia(link.mass, link.com_L, link.inertia_L)
+    drag = wrenches["drag"][i].copy()
+    restoring = wrenches["gravity"][i] + wrenches["buoyancy"][i]
+    for j, row in enumerate(bodies.rows):
+        if j == i or roles[row.name].kind != ROLE_MERGED or roles[row.name].body != name:
+            continue
+        R = kin.R_WL[i].T @ kin.R_WL[j]
+        p = kin.R_WL[i].T @ (kin.p_WL[j] - kin.p_WL[i])
+        X = np.zeros((6, 6))
+        X[:3, :3] = X[3:, 3:] = R.T
+        X[:3, 3:] = -R.T @ skew(p)
+        other = description.links[row.name]
+        M_RB = M_RB + X.T @ rigid_body_inertia(other.mass, other.com_L, other.inertia_L) @ X
+        drag = drag + X.T @ wrenches["drag"][j]
+        restoring = restoring + X.T @ (wrenches["gravity"][j] + wrenches["buoyancy"][j])
+    return M_RB, drag, restoring
 
 
 class ReferenceMethods:

@@ -1,11 +1,13 @@
 """The bodies in the water of the Kane tree, each with its :class:`hydrodynamics.HydroBody`.
 
-A link is a body in the water when it has mass, collision geometry or a
-``<hydrodynamics>`` element (:attr:`uvms_pin.kane.tree.TreeLink.in_water`, the rule
-of the Pinocchio path's body table). Its hydrodynamic description — volume,
+A link is a body in the water unless its role (:attr:`KinematicTree.hydro_roles`,
+the rule of the Pinocchio path's body table, :mod:`uvms_pin.readers.merged_bodies`)
+is ``"dry"``. A link with mass only, or merged into a body a plugin block describes,
+has its weight and no hydrodynamics; for the others the description — volume,
 center of buoyancy, added mass about the link origin, drag strips, all in the
 link frame L — is built by :meth:`hydrodynamics.HydroBody.from_shapes` from the
-shapes that yourdfpy read (the one construction both paths share).
+shapes that yourdfpy read (the one construction both paths share), a described
+link's ``<neutrally_buoyant>`` with the mass of the whole body.
 """
 
 from __future__ import annotations
@@ -18,8 +20,9 @@ from numpy.typing import NDArray
 from hydrodynamics import Fluid, HydroBody, HydrodynamicsError
 from uvms_pin.dynamics.options import HydroOptions
 from uvms_pin.errors import HydroModelError
-from uvms_pin.kane.tree import KinematicTree
+from uvms_pin.kane.tree import KinematicTree, TreeLink
 from uvms_pin.readers.hydro_sources import override_at_density
+from uvms_pin.readers.merged_bodies import ROLE_DRY, inert_body
 
 __all__ = ["WaterBody", "water_bodies"]
 
@@ -61,22 +64,11 @@ def water_bodies(
     """
     bodies = []
     for index, link in enumerate(tree.links):
-        if not link.in_water:
+        role = tree.hydro_roles[link.name]
+        if role.kind == ROLE_DRY:
             continue
-        try:
-            hydro = HydroBody.from_shapes(
-                link.name,
-                link.shapes,
-                rho=fluid.rho,
-                override=override_at_density(link.override, link.neutrally_buoyant, link.mass,
-                                             fluid.rho, link=link.name, label=tree.label),
-                drag_order=options.drag_order,
-                cuboid_method=options.cuboid_drag,
-                exact_lines=options.exact_line_drag,
-                has_unsupported_geometry=link.has_mesh,
-            )
-        except HydrodynamicsError as exc:
-            raise HydroModelError(str(exc), path=tree.label) from exc
+        hydro = _hydro(tree, link, role.body_mass, fluid, options) if (
+            role.has_hydrodynamics) else inert_body(link.name)
         M_A = hydro.added_mass_L
         if not np.all(np.isfinite(M_A)):
             raise HydroModelError("the added mass of the link's shapes is not finite (it "
@@ -86,3 +78,22 @@ def water_bodies(
                           for i in (0, 3)])
         bodies.append(WaterBody(index, link.name, hydro, sizes))
     return tuple(bodies)
+
+
+def _hydro(tree: KinematicTree, link: TreeLink, body_mass: float, fluid: Fluid,
+           options: HydroOptions) -> HydroBody:
+    """The link's own description (``body_mass`` [kg]: its ``<neutrally_buoyant>``'s)."""
+    try:
+        return HydroBody.from_shapes(
+            link.name,
+            link.shapes,
+            rho=fluid.rho,
+            override=override_at_density(link.override, link.neutrally_buoyant, body_mass,
+                                         fluid.rho, link=link.name, label=tree.label),
+            drag_order=options.drag_order,
+            cuboid_method=options.cuboid_drag,
+            exact_lines=options.exact_line_drag,
+            has_unsupported_geometry=link.has_mesh,
+        )
+    except HydrodynamicsError as exc:
+        raise HydroModelError(str(exc), path=tree.label) from exc

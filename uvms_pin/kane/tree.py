@@ -51,6 +51,7 @@ from uvms_pin.readers import (
     resolve_mesh_path,
 )
 from uvms_pin.readers.hydro_sources import HydroParameters, read_hydro_parameters
+from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -121,16 +122,6 @@ class TreeLink:
     override: HydroOverride | None
     neutrally_buoyant: bool = False
 
-    @property
-    def in_water(self) -> bool:
-        """True when the link is a body in the water: it has mass, geometry or overrides.
-
-        The same rule as :attr:`uvms_pin.readers.LinkSpec.needs_hydrodynamics`.
-        """
-        return self.mass > 0.0 or bool(self.shapes) or self.has_mesh or (
-            self.override is not None
-        )
-
 
 @dataclass(frozen=True)
 class KinematicTree:
@@ -145,6 +136,8 @@ class KinematicTree:
         lower_limits: Lower limits of q[7:] [rad or m] (-inf when unbounded).
         upper_limits: Upper limits of q[7:] [rad or m] (+inf when unbounded).
         locked_joints: Locked joints and their positions [rad or m].
+        hydro_roles: What Gazebo makes of each link in the water, by link name, from
+            this tree's own links and fixed joints (:mod:`uvms_pin.readers.merged_bodies`).
     """
 
     label: str
@@ -155,6 +148,7 @@ class KinematicTree:
     lower_limits: FloatArray
     upper_limits: FloatArray
     locked_joints: dict[str, float]
+    hydro_roles: dict[str, HydroRole]
 
     @property
     def n_joints(self) -> int:
@@ -354,6 +348,17 @@ def build_tree(
         lower_limits=np.array(lower, dtype=np.float64),
         upper_limits=np.array(upper, dtype=np.float64),
         locked_joints=locked,
+        hydro_roles=_roles(label, hydro, links, joints),
     )
+
+
+def _roles(label: str, hydro: HydroParameters, links: list[TreeLink],
+           joints: list[TreeJoint]) -> dict[str, HydroRole]:
+    """The role of each link, from this tree's masses, geometry and ``fixed`` joints."""
+    facts = [LinkFacts(link.name, link.mass, bool(link.shapes) or link.has_mesh,
+                       hydro.links[link.name]) for link in links]
+    fixed = {links[j.child].name: links[j.parent].name for j in joints
+             if j.urdf_type == "fixed"}
+    return hydro_roles(facts, fixed, label=label)
 
 

@@ -1,9 +1,13 @@
-"""The body table: one row per link that is a body in the water.
+"""The body table: one row per link that is a body in the water, or has weight.
 
 Each row ties a URDF link to its Pinocchio frame (and that frame's parent joint,
 after fixed joints are lumped and locked joints removed) and holds its rigid
 mass and center of gravity (from the URDF) and its :class:`hydrodynamics.HydroBody`
 (shapes, volume, center of buoyancy, added mass at the link origin, drag strips).
+What each link gets is its role (:mod:`uvms_pin.readers.merged_bodies`): a link with
+mass only, or merged into a body a plugin block describes, has a row with its weight
+and no hydrodynamics; a described link's ``<neutrally_buoyant>`` takes the mass of
+the whole body.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ from hydrodynamics import Fluid, HydroBody, HydrodynamicsError, PlacedShape
 from uvms_pin.errors import HydroModelError
 from uvms_pin.readers import URDFDescription
 from uvms_pin.readers.hydro_sources import override_at_density
+from uvms_pin.readers.merged_bodies import ROLE_DRY, inert_body
 
 __all__ = ["BodyRow", "BodyTable", "build_body_table"]
 
@@ -76,6 +81,8 @@ class BodyRow:
                 parts.append(f"mesh {s.label}")  # type: ignore[attr-defined]
             else:
                 parts.append(f"sphere r{s.radius:g}")  # type: ignore[attr-defined]
+        if not parts and self.volume == 0.0 and not np.any(self.added_mass_L):
+            return "(mass only)"
         return " + ".join(parts) if parts else "(override only)"
 
 
@@ -135,27 +142,29 @@ def build_body_table(
     """
     rows = []
     for link in desc.links.values():
-        if not link.needs_hydrodynamics:
+        role = desc.hydro_roles[link.name]
+        if role.kind == ROLE_DRY:
             continue
-        shapes = [
-            PlacedShape(c.shape, c.R_LS, c.p_LS) for c in link.collisions if c.shape is not None
-        ]
-        has_mesh = any(c.shape is None for c in link.collisions)
-        try:
-            hydro = HydroBody.from_shapes(
-                link.name,
-                shapes,
-                rho=fluid.rho,
-                override=override_at_density(link.override, link.neutrally_buoyant, link.mass,
-                                             fluid.rho, link=link.name,
-                                             label=desc.source.label),
-                drag_order=drag_order,
-                cuboid_method=cuboid_method,
-                exact_lines=exact_lines,
-                has_unsupported_geometry=has_mesh,
-            )
-        except HydrodynamicsError as exc:
-            raise HydroModelError(str(exc), path=desc.source.label) from exc
+        if not role.has_hydrodynamics:
+            hydro = inert_body(link.name)
+        else:
+            shapes = [PlacedShape(c.shape, c.R_LS, c.p_LS) for c in link.collisions
+                      if c.shape is not None]
+            try:
+                hydro = HydroBody.from_shapes(
+                    link.name,
+                    shapes,
+                    rho=fluid.rho,
+                    override=override_at_density(link.override, link.neutrally_buoyant,
+                                                 role.body_mass, fluid.rho, link=link.name,
+                                                 label=desc.source.label),
+                    drag_order=drag_order,
+                    cuboid_method=cuboid_method,
+                    exact_lines=exact_lines,
+                    has_unsupported_geometry=any(c.shape is None for c in link.collisions),
+                )
+            except HydrodynamicsError as exc:
+                raise HydroModelError(str(exc), path=desc.source.label) from exc
         frame_id = model.getFrameId(link.name, pin.FrameType.BODY)
         if frame_id >= model.nframes:
             raise HydroModelError(

@@ -6,14 +6,17 @@ use: unknown joint types, non-positive dimensions or masses, broken trees,
 malformed ``<hydrodynamics>`` elements (docs/urdf.md). Every number is read in
 urdfdom's grammar (:mod:`uvms_pin.readers.numbers`), and what urdfdom would drop or
 ignore (a missing inertia entry, a repeated element) is refused, as are values
-beyond the load limits (docs/robustness.md). The Pinocchio path takes
-each link's collision shapes from here; the Kane path reads the same file with
-yourdfpy and uses only :func:`~uvms_pin.readers.hydro_element.parse_hydro_override`
-(re-exported here).
+beyond the load limits (docs/robustness.md); a joint's second ``<origin>``, which
+urdfdom ignores, is read as urdfdom reads it and reported
+(:attr:`URDFDescription.ignored`, with everything else the model does not use). The
+Pinocchio path takes each link's collision shapes from here; the Kane path reads the
+same file with yourdfpy and uses only
+:func:`~uvms_pin.readers.hydro_element.parse_hydro_override` (re-exported here).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
@@ -35,6 +38,9 @@ from hydrodynamics import (
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.readers.hydro_element import parse_hydro_override
 from uvms_pin.readers.hydro_sources import FileFluid, HydroParameters, read_hydro_parameters
+from uvms_pin.readers.ignored import IgnoredElement, later_origins, report_ignored
+from uvms_pin.readers.implied_locks import limit_locks
+from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 from uvms_pin.readers.meshes import load_mesh_shape, resolve_mesh_path
 from uvms_pin.readers.numbers import (
     NumberSyntaxError,
@@ -148,11 +154,6 @@ class LinkSpec:
     neutrally_buoyant: bool = False
     massless_inertial: bool = False
 
-    @property
-    def needs_hydrodynamics(self) -> bool:
-        """True when the link is a body in the water (has mass, geometry or overrides)."""
-        return self.mass > 0.0 or bool(self.collisions) or self.override is not None
-
 
 @dataclass(frozen=True)
 class JointSpec:
@@ -202,6 +203,13 @@ class URDFDescription:
         continuous_unlimited: Revolute joints without ``<limit>`` were read as continuous.
         thrusters: The ``<thruster>`` elements (:mod:`uvms_pin.readers.thrusters`), in
             document order.
+        implied_locks: Joints the file itself locks, name -> (position [rad or m],
+            why), which :func:`~uvms_pin.readers.resolve_locked_joints` always locks
+            (:mod:`uvms_pin.readers.implied_locks`).
+        hydro_roles: What Gazebo makes of each link in the water, by link name
+            (:mod:`uvms_pin.readers.merged_bodies`).
+        ignored: What the file holds that the model does not use, each with why
+            (:mod:`uvms_pin.readers.ignored`).
     """
 
     source: URDFSource
@@ -215,6 +223,9 @@ class URDFDescription:
     mesh_dirs: tuple[str, ...] = ()
     continuous_unlimited: bool = False
     thrusters: tuple[ThrusterSpec, ...] = ()
+    implied_locks: Mapping[str, tuple[float, str]] = dataclasses.field(default_factory=dict)
+    hydro_roles: Mapping[str, HydroRole] = dataclasses.field(default_factory=dict)
+    ignored: tuple[IgnoredElement, ...] = ()
 
 
 class _Context:
@@ -229,6 +240,7 @@ class _Context:
         self.path = source.path
         self.package_paths = package_paths
         self.mesh_volume = mesh_volume
+        self.ignored: list[IgnoredElement] = []
 
     def error(self, element: str, message: str) -> URDFStructureError:
         return URDFStructureError(message, path=self.label, element=element)
@@ -505,7 +517,9 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         if link not in links:
             raise ctx.error(where, f"{tag} link '{link}' is not defined")
         ends[tag] = link
-    xyz, rpy = _origin(ctx, where, _single(ctx, where, elem, "origin"))
+    origins = elem.findall("origin")  # urdfdom reads the first; later ones are reported
+    ctx.ignored.extend(later_origins(origins, where, ctx.label))
+    xyz, rpy = _origin(ctx, where, origins[0] if origins else None)
     axis_elem = _single(ctx, where, elem, "axis")
     axis = _vector(ctx, where, "axis", axis_elem.get("xyz")) if axis_elem is not None else (
         np.array([1.0, 0.0, 0.0]))
@@ -641,4 +655,15 @@ def parse_description(
         raise ctx.error("<robot>", f"links not connected to the root: {sorted(set(links) - seen)}")
     thrusters = parse_thrusters(root, list(links), ctx.label)
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
-                           paths, mesh_volume, dirs, continuous_unlimited, thrusters)
+                           paths, mesh_volume, dirs, continuous_unlimited, thrusters,
+                           limit_locks(joints), _roles(ctx, links, joints, hydro),
+                           report_ignored(ctx.ignored, root, ctx.label))
+
+
+def _roles(ctx: _Context, links: dict[str, LinkSpec], joints: dict[str, JointSpec],
+           hydro: HydroParameters) -> dict[str, HydroRole]:
+    """The role of each link in the water (:mod:`uvms_pin.readers.merged_bodies`)."""
+    facts = [LinkFacts(name, link.mass, bool(link.collisions), hydro.links[name])
+             for name, link in links.items()]
+    fixed = {j.child: j.parent for j in joints.values() if j.type == "fixed"}
+    return hydro_roles(facts, fixed, label=ctx.label)

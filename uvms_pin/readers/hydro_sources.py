@@ -94,6 +94,9 @@ class LinkHydroParameters:
         neutrally_buoyant: The volume is ``mass / rho`` at the density used
             (:func:`override_at_density`).
         hints: Values read that do not change the dynamics, with what they are.
+        plugin: The plugin block that gives them (``<gazebo><plugin ...>``), None
+            for ``<hydrodynamics>`` or nothing: a block describes the whole body
+            Gazebo makes of the link (:mod:`uvms_pin.readers.merged_bodies`).
     """
 
     link: str
@@ -101,6 +104,7 @@ class LinkHydroParameters:
     sources: dict[str, str] = field(default_factory=dict)
     neutrally_buoyant: bool = False
     hints: dict[str, str] = field(default_factory=dict)
+    plugin: str | None = None
 
     def parameter_sources(self, has_shapes: bool) -> dict[str, str]:
         """Source of each of :data:`PARAMETERS`, for reports.
@@ -233,7 +237,8 @@ def _merge(
     sources = {key: block.source for key in block.values}
     if block.neutrally_buoyant:
         sources["volume"] = f"{block.source} <neutrally_buoyant>"
-    return LinkHydroParameters(name, override, sources, block.neutrally_buoyant, block.hints)
+    return LinkHydroParameters(name, override, sources, block.neutrally_buoyant, block.hints,
+                               block.plugin)
 
 
 def _link_mass(elem: ET.Element) -> float:
@@ -335,7 +340,9 @@ def override_at_density(
     Args:
         override: The link's merged override.
         neutrally_buoyant: Whether the link is neutrally buoyant.
-        mass: Its rigid mass [kg].
+        mass: The rigid mass of the body the block describes [kg]: the link's and
+            those of the links fixed to it, which Gazebo merges into it
+            (:mod:`uvms_pin.readers.merged_bodies`).
         rho: The fluid density [kg/m^3].
         link: Link name, for messages.
         label: File name, for messages.
@@ -346,6 +353,7 @@ def override_at_density(
     if not neutrally_buoyant:
         return override
     if not mass > 0.0:
-        raise HydroModelError("<neutrally_buoyant> needs a link with mass (volume = mass / "
-                              "rho)", path=label, element=f"link '{link}'")
+        raise HydroModelError("<neutrally_buoyant> needs a link with mass, or links with mass "
+                              "fixed to it (volume = mass / rho of the body Gazebo merges)",
+                              path=label, element=f"link '{link}'")
     return dataclasses.replace(override or HydroOverride(), volume=mass / rho)
