@@ -20,7 +20,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
     urdf = model_source(args)
     report = run_check(
-        urdf, args.states, args.seed, args.tolerance, keep_claw=args.keep_claw,
+        urdf, args.states, args.seed, args.tolerance,
         fluid=fluid_from_arguments(args).fluid,
         **description_kwargs(args),
     )
@@ -32,7 +32,7 @@ def add_command(subparsers: argparse._SubParsersAction) -> None:
     """Register the ``check`` subcommand on the ``uvms`` parser.
 
     ``uvms check [URDF | --model NAME|PATH] [--states N] [--seed S] [--tolerance T]
-    [--keep-claw]`` prints the table of
+    [--keep-claw] [--lock JOINT]...`` prints the table of
     :meth:`uvms_pin.kane.check.CheckReport.format_table` and exits with status 1
     when a difference exceeds the tolerance, 0 otherwise (the CLI's error handling: 1
     for a project error while it runs, 2 for a usage error).

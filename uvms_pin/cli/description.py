@@ -10,7 +10,10 @@ through :func:`model_source`, one code path; giving both is a usage error.
 convex hull of collision meshes that are not closed; ``--arg name:=value`` sets an
 argument of a ``.xacro`` input and ``--trust-xacro`` lets its expressions run as Python
 (docs/urdf.md); ``--allow-massless`` accepts a body in the water without mass
-(:mod:`uvms_pin.readers.massless`).
+(:mod:`uvms_pin.readers.massless`); ``--lock JOINT`` (repeatable) locks a joint at 0
+clipped into its limits, on top of the joints the file itself locks (``lower == upper``),
+and instead of the bundled model's default claw lock (:func:`locked_joints_argument`;
+:mod:`uvms_pin.readers.locking`).
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from uvms_pin.cli.args import UsageError, urdf_file
 from uvms_pin.readers.meshes import MESH_VOLUME_METHODS
 
 __all__ = ["add_description_arguments", "add_model_source_arguments", "description_kwargs",
-           "model_source", "parse_package_path", "parse_xacro_arg"]
+           "locked_joints_argument", "model_source", "parse_package_path", "parse_xacro_arg"]
 
 
 def parse_xacro_arg(text: str) -> tuple[str, str]:
@@ -113,11 +116,31 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--allow-massless", action="store_true",
                         help="accept a body with a shape in the water and no mass (a link "
                              "without <inertial>): it gets buoyancy and added mass, no weight")
+    parser.add_argument("--lock", action="append", default=[], metavar="JOINT",
+                        help="lock JOINT at 0 clipped into its limits (repeatable); the "
+                             "joints the file locks (<limit> lower == upper) are locked "
+                             "anyway; giving --lock replaces the default claw lock (add "
+                             "--lock claw to keep it)")
+
+
+def locked_joints_argument(args: argparse.Namespace) -> tuple[str, ...] | None:
+    """``locked_joints`` of ``from_urdf`` from ``--lock`` and ``--keep-claw``.
+
+    The ``--lock`` joints, else ``()`` for ``--keep-claw``, else None (the defaults:
+    the claw, mimic joints).
+
+    The file's own locks are added by :func:`uvms_pin.readers.resolve_locked_joints`
+    in every case.
+    """
+    if args.lock:
+        return tuple(args.lock)
+    return () if getattr(args, "keep_claw", False) else None
 
 
 def description_kwargs(args: argparse.Namespace) -> dict[str, object]:
-    """The description keywords of ``from_urdf`` (package paths, meshes, xacro, limits)."""
+    """The description keywords of ``from_urdf`` (package paths, meshes, xacro, limits, locks)."""
     return {"package_paths": dict(args.package_path), "mesh_volume": args.mesh_volume,
             "xacro_args": dict(args.xacro_arg), "trust_xacro": args.trust_xacro,
             "continuous_unlimited": args.continuous_unlimited,
-            "allow_massless": args.allow_massless}
+            "allow_massless": args.allow_massless,
+            "locked_joints": locked_joints_argument(args)}

@@ -36,9 +36,8 @@ def cmd_info(args: argparse.Namespace) -> int:
     args.urdf = model_source(args)
     command_fluid = fluid_from_arguments(args)
     model = model_from_arguments(args, command_fluid.fluid)
-    uvms = load_model(model, fluid=command_fluid.fluid,
-                       locked_joints=() if args.keep_claw else None,
-                       **description_kwargs(args))
+    kwargs = description_kwargs(args)
+    uvms = load_model(model, fluid=command_fluid.fluid, **kwargs)
     rho = uvms.fluid.rho
     desc = uvms.description
     print(printable(f"model      {desc.robot_name}  "
@@ -46,9 +45,7 @@ def cmd_info(args: argparse.Namespace) -> int:
     print(f"which      {model.label}")
     print(f"nq = {uvms.nq}, nv = {uvms.nv}   (q = [p_W(3), quat xyzw(4), joints]; "
           f"v = [u v w p q r, joint rates])")
-    if uvms.locked_joints:
-        locked = ", ".join(f"{k} at {v:g}" for k, v in uvms.locked_joints.items())
-        print(f"locked     {locked}")
+    _print_locks(uvms, kwargs["locked_joints"])  # type: ignore[arg-type]
     source = command_fluid.sources(uvms.fluid_sources)
     print(f"fluid      rho = {rho:g} kg/m^3 ({source['rho']}), g = {uvms.fluid.g:g} m/s^2 "
           f"({source['g']}), current = {uvms.fluid.current.tolist()} m/s "
@@ -68,6 +65,7 @@ def cmd_info(args: argparse.Namespace) -> int:
                      "/".join(f"{c:g}" for c in cds) if cds else "-"))
     print_table(("link", "joint", "shape", "mass kg", "volume m^3", "displaced kg", "C_D"),
                  rows, right=(False, False, False, True, True, True, True))
+    _print_roles(uvms)
     print("\nrigid bodies as simulated (Pinocchio, fixed and locked links lumped; checked "
           "against the file)")
     inertias = [(uvms.model.names[jid], uvms.model.inertias[jid])
@@ -94,6 +92,7 @@ def cmd_info(args: argparse.Namespace) -> int:
         ratio = (total_v - root.volume) / root.volume
         print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
     _print_equilibrium(uvms)
+    _print_ignored(uvms)
     return 0
 
 
@@ -108,6 +107,49 @@ def _print_model_list() -> int:
     return EXIT_OK
 
 
+def _print_locks(uvms: UVMS, asked: tuple[str, ...] | None) -> None:
+    """The locked joints, one line per reason (:func:`uvms_pin.readers.locking.lock_reasons`)."""
+    from uvms_pin.readers.locking import lock_reasons
+
+    reasons = lock_reasons(uvms.description, uvms.locked_joints, asked)
+    groups: dict[str, list[str]] = {}
+    for name, value in uvms.locked_joints.items():
+        groups.setdefault(reasons[name], []).append(f"{name} at {value:g}")
+    for reason, joints in groups.items():
+        print(printable(f"locked     {reason}: {', '.join(joints)}"))
+
+
+def _print_roles(uvms: UVMS) -> None:
+    """The links with mass and no hydrodynamics, one line each kind (Gazebo's semantics)."""
+    from uvms_pin.readers.merged_bodies import ROLE_MASS_ONLY, ROLE_MERGED
+
+    roles = uvms.description.hydro_roles
+    mass_only = [n for n in uvms.bodies.names if roles[n].kind == ROLE_MASS_ONLY]
+    if mass_only:
+        print(printable("mass only, no buoyancy or added mass (no collision geometry, as in "
+                        f"Gazebo): {', '.join(mass_only)}"))
+    merged: dict[str, list[str]] = {}
+    for name in uvms.bodies.names:
+        if roles[name].kind == ROLE_MERGED:
+            merged.setdefault(roles[name].body, []).append(name)
+    for body, links in merged.items():
+        print(printable(f"merged into the body the plugin block of '{body}' describes (fixed "
+                        f"joints, as Gazebo merges links; mass and inertia only): "
+                        f"{', '.join(links)}"))
+
+
+def _print_ignored(uvms: UVMS) -> None:
+    """What the file holds that the model does not use, grouped by reason."""
+    from uvms_pin.readers.ignored import summarize_ignored
+
+    groups = summarize_ignored(uvms.description.ignored)
+    if not groups:
+        return
+    print("\nignored (read, no effect on this model; docs/urdf.md)")
+    for reason, count, names in groups:
+        print(printable(f"  {count} x {reason}: {names}"))
+
+
 def _print_parameter_sources(uvms: UVMS) -> None:
     """The table of where each body's hydrodynamic parameters came from."""
     params = uvms.description.hydro_parameters
@@ -115,7 +157,7 @@ def _print_parameter_sources(uvms: UVMS) -> None:
     rows, hints = [], {}
     for row in uvms.bodies:
         entry = params.links.get(row.name)
-        if entry is None:
+        if entry is None or not uvms.description.hydro_roles[row.name].has_hydrodynamics:
             continue
         src = entry.parameter_sources(has_shapes=bool(row.hydro.shapes))
         rows.append(tuple(map(printable, (row.name, src["volume"], src["center_of_buoyancy"],

@@ -20,7 +20,7 @@ not import this module.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -264,6 +264,7 @@ def run_check(
     tolerance: float = DEFAULT_RTOL,
     *,
     keep_claw: bool = False,
+    locked_joints: Sequence[str] | None = None,
     fluid: Fluid | None = None,
     hydro: HydroOptions | None = None,
     package_paths: Mapping[str, str | Path] | None = None,
@@ -281,7 +282,10 @@ def run_check(
         seed: Seed of the random generator (the states are reproducible).
         tolerance: Largest accepted relative difference (>= 0), rule of
             :mod:`uvms_pin.kane.tolerance`.
-        keep_claw: Do not lock the default locked joints (the claw).
+        keep_claw: Do not lock the default locked joints (the claw): the same as
+            ``locked_joints=()``.
+        locked_joints: Joints to lock (``UVMS.from_urdf``'s; the file's own locks
+            always apply); None: the defaults, unless ``keep_claw``.
         fluid: Density and gravity (its current is replaced by each state's);
             default: the URDF's plugin blocks' density, else ``Fluid()``
             (:mod:`uvms_pin.fluid_choice`).
@@ -306,7 +310,7 @@ def run_check(
 
     _check_arguments(n_states, tolerance)
     hydro = HydroOptions() if hydro is None else hydro
-    locked = () if keep_claw else None
+    locked = () if keep_claw and locked_joints is None else locked_joints
     files = {"package_paths": package_paths, "mesh_volume": mesh_volume,
              "xacro_args": xacro_args, "continuous_unlimited": continuous_unlimited,
              "allow_massless": allow_massless, "trust_xacro": trust_xacro}
