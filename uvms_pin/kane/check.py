@@ -282,10 +282,8 @@ def run_check(
         seed: Seed of the random generator (the states are reproducible).
         tolerance: Largest accepted relative difference (>= 0), rule of
             :mod:`uvms_pin.kane.tolerance`.
-        keep_claw: Do not lock the default locked joints (the claw): the same as
-            ``locked_joints=()``.
-        locked_joints: Joints to lock (``UVMS.from_urdf``'s; the file's own locks
-            always apply); None: the defaults, unless ``keep_claw``.
+        keep_claw: Do not lock the default locked joints (the claw): ``locked_joints=()``.
+        locked_joints: Joints to lock, as ``UVMS.from_urdf``'s (None: the defaults).
         fluid: Density and gravity (its current is replaced by each state's);
             default: the URDF's plugin blocks' density, else ``Fluid()``
             (:mod:`uvms_pin.fluid_choice`).
