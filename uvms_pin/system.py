@@ -130,9 +130,12 @@ class UVMS(ThrusterMethods, ReferenceMethods, BatchMethods):
                 1025 kg/m^3, g 9.8 m/s^2, no current). :attr:`fluid_sources` says
                 where each value came from.
             hydro: Environment terms; default all on.
-            locked_joints: Joints to lock (Pinocchio reduced model). None locks
-                :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them (the claw of
-                the bundled model); pass ``()`` to keep every joint.
+            locked_joints: Joints to lock (Pinocchio reduced model), besides those the
+                file locks (``<limit>`` with ``lower == upper``), which are always
+                locked. None locks :data:`DEFAULT_LOCKED_JOINTS` where the URDF has
+                them (the claw of the bundled model) and mimic joints; pass ``()`` to
+                keep every joint the file does not lock
+                (:mod:`uvms_pin.readers.locking`).
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
             package_paths: Package roots for ``package://`` mesh files, name -> folder;

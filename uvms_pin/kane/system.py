@@ -139,8 +139,9 @@ class KaneUVMS:
                 it has them (:mod:`uvms_pin.fluid_choice`), else ``Fluid()``'s defaults
                 (rho 1025 kg/m^3, g 9.8 m/s^2, no current).
             hydro: Environment terms; default all on.
-            locked_joints: Joints to lock (made fixed at their lock position). None
-                locks ``("claw",)`` where the URDF has it; ``()`` keeps every joint.
+            locked_joints: Joints to lock (made fixed at their lock position), besides
+                those the file locks (``lower == upper``). None locks ``("claw",)``
+                where the URDF has it; ``()`` keeps every joint the file does not lock.
             lock_positions: Positions of locked joints [rad or m]; default 0 clipped
                 into the limits.
             package_paths: Package roots for ``package://`` mesh files, name -> folder.

@@ -266,8 +266,9 @@ def build_tree(
         source: The checked document (:func:`uvms_pin.readers.read_urdf`).
         description: Its validation (:func:`uvms_pin.readers.parse_description`); only
             its joint types and limits are used.
-        locked_joints: Joints to lock; None locks :data:`DEFAULT_LOCKED_JOINTS`
-            where the URDF has them; ``()`` keeps every joint.
+        locked_joints: Joints to lock besides those the file locks; None locks
+            :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them; ``()`` keeps every
+            joint the file does not lock (:func:`uvms_pin.readers.resolve_locked_joints`).
         lock_positions: Position of each locked joint [rad or m]; default 0 clipped
             into the joint's limits.
 
