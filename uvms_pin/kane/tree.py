@@ -46,11 +46,16 @@ from uvms_pin.readers import (
     LinkSpec,
     URDFDescription,
     URDFSource,
-    load_mesh_shape,
+    load_collision_mesh,
     resolve_locked_joints,
     resolve_mesh_path,
 )
-from uvms_pin.readers.hydro_sources import HydroParameters, read_hydro_parameters
+from uvms_pin.readers.hydro_sources import (
+    SHAPE_VALUES,
+    HydroParameters,
+    WeightBuoyancy,
+    read_hydro_parameters,
+)
 from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
@@ -108,7 +113,8 @@ class TreeLink:
         override: Its explicit hydrodynamic values (``<hydrodynamics>`` or a
             simulator's plugin block, :func:`uvms_pin.readers.read_hydro_parameters`),
             or None.
-        neutrally_buoyant: Its volume is ``mass / rho`` at the density used.
+        weight_buoyancy: Its buoyancy as a multiple of its weight (the volume resolved
+            at the fluid used), or None.
     """
 
     name: str
@@ -120,7 +126,7 @@ class TreeLink:
     shapes: tuple[PlacedShape, ...]
     has_mesh: bool
     override: HydroOverride | None
-    neutrally_buoyant: bool = False
+    weight_buoyancy: WeightBuoyancy | None = None
 
 
 @dataclass(frozen=True)
@@ -190,9 +196,9 @@ def _load(source: URDFSource) -> yourdfpy.URDF:
                                  path=source.label) from exc
 
 
-def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
-                mesh: yourdfpy.Mesh) -> MeshShape:
-    """The hydrodynamic shape of a mesh collision.
+def _mesh_shape(source: URDFSource, description: URDFDescription, hydro: HydroParameters,
+                name: str, mesh: yourdfpy.Mesh) -> MeshShape | None:
+    """The hydrodynamic shape of a mesh collision (None: open, its values given elsewhere).
 
     The same file rule and law as the Pinocchio path's description: the mesh is a
     constitutive input, like a box's size; kinematics stay this path's own.
@@ -206,8 +212,12 @@ def _mesh_shape(source: URDFSource, description: URDFDescription, name: str,
     real = resolve_mesh_path(mesh.filename, urdf_path=source.path,
                              package_paths=description.package_paths, where=where,
                              mesh_dirs=description.mesh_dirs)
-    return load_mesh_shape(real, tuple(float(x) for x in scale),
-                           mesh_volume=description.mesh_volume, label=source.label, where=where)
+    entry = hydro.links.get(name)
+    shape, _ = load_collision_mesh(
+        real, tuple(float(x) for x in scale),
+        needed=entry.shape_values_needed() if entry is not None else SHAPE_VALUES,
+        mesh_volume=description.mesh_volume, label=source.label, where=where)
+    return shape
 
 
 def _link(
@@ -234,7 +244,11 @@ def _link(
         elif geo.sphere is not None:
             shape = Sphere(float(geo.sphere.radius))
         elif geo.mesh is not None:
-            shape = _mesh_shape(source, description, name, geo.mesh)
+            mesh_shape = _mesh_shape(source, description, hydro, name, geo.mesh)
+            if mesh_shape is None:  # open, for contact only: as a mesh without a shape
+                has_mesh = True
+                continue
+            shape = mesh_shape
         else:
             has_mesh = True
             continue
@@ -244,7 +258,7 @@ def _link(
         mass, com, inertia = merge_lumped_inertia(mass, com, inertia, override.lumped)
     check_link(source.label, spec, mass, com, inertia, tuple(shapes), has_mesh)
     return TreeLink(name, parent_joint, mass, com, inertia, float(np.linalg.norm(inertia, 2)),
-                    tuple(shapes), has_mesh, override, hydro.neutrally_buoyant(name))
+                    tuple(shapes), has_mesh, override, hydro.weight_buoyancy(name))
 
 
 def _unit(axis: FloatArray | None) -> FloatArray:
