@@ -297,6 +297,7 @@ EVERYTHING = robot(
     link("vehicle", box() + "<foo/>", mass=20.0),
     _uuv_block(_uuv_link("vehicle", "<volume>0.03</volume>")),
     _plugin("libuuv_thruster_ros_plugin.so", "thruster", "<linkName>vehicle</linkName>"),
+    _plugin("uuv_fin_plugin", "fin"),
     _plugin("libgazebo_ros_camera.so", "cam1"), _plugin("libgazebo_ros_camera.so", "cam2"),
     _plugin("libuuv_gazebo_ros_imu_plugin.so", "imu"),
     _plugin("libuuv_joint_state_publisher.so", "jsp"),
@@ -369,6 +370,13 @@ def test_info_prints_the_ignored_elements_grouped_by_reason(write_urdf, capsys):
 def test_a_file_without_ignored_elements_prints_no_section(write_urdf, capsys):
     assert main(["info", str(write_urdf(robot(link("vehicle", box(), mass=20.0))))]) == 0
     assert "\nignored" not in capsys.readouterr().out
+
+
+def test_freefloating_link_elements_are_read_not_reported():
+    text = robot(link("vehicle", box() + "<buoyancy><compensation>1.0</compensation>"
+                                          "</buoyancy>", mass=20.0))
+    desc = parse_description(parse_urdf_text(text))
+    assert desc.hydro_parameters.links["vehicle"].neutrally_buoyant and desc.ignored == ()
 
 
 @pytest.mark.parametrize("name", ["tethys_gz", "rexrov_uuv"])

@@ -19,8 +19,9 @@ grouped by reason), or refused. Reported:
 What may act on the vehicle in Gazebo (:attr:`IgnoredElement.may_act`) is also
 warned about once per file by :func:`uvms_pin.readers.parse_description`.
 
-The plugins other readers handle are not reported: the hydrodynamic blocks
-(:mod:`uvms_pin.readers.hydro_sources`) and :data:`PLUGINS_READ_ELSEWHERE`.
+The elements other readers handle are not reported: the hydrodynamic blocks
+(:mod:`uvms_pin.readers.hydro_sources`), freefloating_gazebo's link elements
+(:mod:`uvms_pin.readers.freefloating_block`) and :data:`PLUGINS_READ_ELSEWHERE`.
 """
 
 from __future__ import annotations
@@ -34,17 +35,16 @@ from dataclasses import dataclass
 
 from uvms_pin.errors import UVMSWarning
 from uvms_pin.readers._plugin_xml import plugin_label
+from uvms_pin.readers.freefloating_block import FFG_ELEMENTS
 from uvms_pin.readers.gz_block import is_gz_buoyancy_block, is_gz_hydrodynamics_block
-from uvms_pin.readers.uuv_block import is_uuv_block
+from uvms_pin.readers.uuv_block import UUV_ACTUATOR_PLUGINS, is_uuv_actuator_plugin, is_uuv_block
 
 __all__ = ["PLUGINS_READ_ELSEWHERE", "IgnoredElement", "ignored_elements", "later_origins",
            "report_ignored", "summarize_ignored"]
 
-PLUGINS_READ_ELSEWHERE: frozenset[str] = frozenset({
-    "libuuv_thruster_ros_plugin.so",
-    "libuuv_fin_ros_plugin.so",
-})
-"""Plugin filenames read by the actuator readers (thrusters, fins), never reported here."""
+PLUGINS_READ_ELSEWHERE: frozenset[str] = frozenset(UUV_ACTUATOR_PLUGINS)
+"""Plugin filenames read by the actuator readers (UUV Simulator's thrusters and fins,
+:data:`uvms_pin.readers.uuv_block.UUV_ACTUATOR_PLUGINS`), never reported here."""
 
 _PLUGIN_KINDS = (
     (re.compile(r"imu|gps|dvl|camera|range|laser|gpu_ray|ray_sensor|sonar|pressure|"
@@ -82,7 +82,7 @@ _UNKNOWN_GAZEBO = ("Gazebo element this project does not know: ignored (if it ac
 
 _URDF_CHILDREN = {
     "robot": ("link", "joint", "material", "gazebo", "thruster"),
-    "link": ("inertial", "visual", "collision", "hydrodynamics"),
+    "link": ("inertial", "visual", "collision", "hydrodynamics", *FFG_ELEMENTS),
     "joint": ("origin", "parent", "child", "axis", "limit", "dynamics", "safety_controller",
               "calibration", "mimic"),
     "inertial": ("origin", "mass", "inertia"),
@@ -115,8 +115,9 @@ class IgnoredElement:
 
 def _plugin(plugin: ET.Element, where: str) -> IgnoredElement | None:
     filename = plugin.get("filename", "").strip()
-    if (filename in PLUGINS_READ_ELSEWHERE or is_uuv_block(plugin)
-            or is_gz_hydrodynamics_block(plugin) or is_gz_buoyancy_block(plugin)):
+    if (filename in PLUGINS_READ_ELSEWHERE or is_uuv_actuator_plugin(plugin)
+            or is_uuv_block(plugin) or is_gz_hydrodynamics_block(plugin)
+            or is_gz_buoyancy_block(plugin)):
         return None
     label = plugin_label(plugin).replace("<gazebo>", where, 1)
     for pattern, reason in _PLUGIN_KINDS:
