@@ -56,6 +56,7 @@ from uvms_pin.readers.hydro_sources import (
     WeightBuoyancy,
     read_hydro_parameters,
 )
+from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 
 __all__ = ["DEFAULT_LOCKED_JOINTS", "TreeJoint", "TreeLink", "KinematicTree", "build_tree"]
 
@@ -127,16 +128,6 @@ class TreeLink:
     override: HydroOverride | None
     weight_buoyancy: WeightBuoyancy | None = None
 
-    @property
-    def in_water(self) -> bool:
-        """True when the link is a body in the water: it has mass, geometry or overrides.
-
-        The same rule as :attr:`uvms_pin.readers.LinkSpec.needs_hydrodynamics`.
-        """
-        return self.mass > 0.0 or bool(self.shapes) or self.has_mesh or (
-            self.override is not None
-        )
-
 
 @dataclass(frozen=True)
 class KinematicTree:
@@ -151,6 +142,8 @@ class KinematicTree:
         lower_limits: Lower limits of q[7:] [rad or m] (-inf when unbounded).
         upper_limits: Upper limits of q[7:] [rad or m] (+inf when unbounded).
         locked_joints: Locked joints and their positions [rad or m].
+        hydro_roles: What Gazebo makes of each link in the water, by link name, from
+            this tree's own links and fixed joints (:mod:`uvms_pin.readers.merged_bodies`).
     """
 
     label: str
@@ -161,6 +154,7 @@ class KinematicTree:
     lower_limits: FloatArray
     upper_limits: FloatArray
     locked_joints: dict[str, float]
+    hydro_roles: dict[str, HydroRole]
 
     @property
     def n_joints(self) -> int:
@@ -286,8 +280,9 @@ def build_tree(
         source: The checked document (:func:`uvms_pin.readers.read_urdf`).
         description: Its validation (:func:`uvms_pin.readers.parse_description`); only
             its joint types and limits are used.
-        locked_joints: Joints to lock; None locks :data:`DEFAULT_LOCKED_JOINTS`
-            where the URDF has them; ``()`` keeps every joint.
+        locked_joints: Joints to lock besides those the file locks; None locks
+            :data:`DEFAULT_LOCKED_JOINTS` where the URDF has them; ``()`` keeps every
+            joint the file does not lock (:func:`uvms_pin.readers.resolve_locked_joints`).
         lock_positions: Position of each locked joint [rad or m]; default 0 clipped
             into the joint's limits.
 
@@ -368,6 +363,17 @@ def build_tree(
         lower_limits=np.array(lower, dtype=np.float64),
         upper_limits=np.array(upper, dtype=np.float64),
         locked_joints=locked,
+        hydro_roles=_roles(label, hydro, links, joints),
     )
+
+
+def _roles(label: str, hydro: HydroParameters, links: list[TreeLink],
+           joints: list[TreeJoint]) -> dict[str, HydroRole]:
+    """The role of each link, from this tree's masses, geometry and ``fixed`` joints."""
+    facts = [LinkFacts(link.name, link.mass, bool(link.shapes) or link.has_mesh,
+                       hydro.links[link.name]) for link in links]
+    fixed = {links[j.child].name: links[j.parent].name for j in joints
+             if j.urdf_type == "fixed"}
+    return hydro_roles(facts, fixed, label=label)
 
 

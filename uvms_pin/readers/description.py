@@ -6,18 +6,21 @@ use: unknown joint types, non-positive dimensions or masses, broken trees,
 malformed ``<hydrodynamics>`` elements (docs/urdf.md). Every number is read in
 urdfdom's grammar (:mod:`uvms_pin.readers.numbers`), and what urdfdom would drop or
 ignore (a missing inertia entry, a repeated element) is refused, as are values
-beyond the load limits (docs/robustness.md). The Pinocchio path takes
-each link's collision shapes from here; the Kane path reads the same file with
-yourdfpy and uses only :func:`~uvms_pin.readers.hydro_element.parse_hydro_override`
-(re-exported here).
+beyond the load limits (docs/robustness.md); a joint's second ``<origin>``, which
+urdfdom ignores, is read as urdfdom reads it and reported
+(:attr:`URDFDescription.ignored`, with everything else the model does not use). The
+Pinocchio path takes each link's collision shapes from here; the Kane path reads the
+same file with yourdfpy and uses only
+:func:`~uvms_pin.readers.hydro_element.parse_hydro_override` (re-exported here).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +44,9 @@ from uvms_pin.readers.hydro_sources import (
     WeightBuoyancy,
     read_hydro_parameters,
 )
+from uvms_pin.readers.ignored import IgnoredElement, later_origins, report_ignored
+from uvms_pin.readers.implied_locks import limit_locks
+from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 from uvms_pin.readers.meshes import load_collision_mesh, resolve_mesh_path
 from uvms_pin.readers.numbers import (
     NumberSyntaxError,
@@ -160,11 +166,6 @@ class LinkSpec:
     weight_buoyancy: WeightBuoyancy | None = None
     massless_inertial: bool = False
 
-    @property
-    def needs_hydrodynamics(self) -> bool:
-        """True when the link is a body in the water (has mass, geometry or overrides)."""
-        return self.mass > 0.0 or bool(self.collisions) or self.override is not None
-
 
 @dataclass(frozen=True)
 class JointSpec:
@@ -216,10 +217,15 @@ class URDFDescription:
             document order, then UUV Simulator's thruster plugins in ``thrusterID``
             order (:mod:`uvms_pin.readers.uuv_thrusters`).
         fins: UUV Simulator's fin plugins in ``fin_id`` order (:mod:`uvms_pin.readers.uuv_fins`).
-        implied_locks: Joints the file's plugins drive, locked whatever the caller
-            asks: joint name -> (lock position [rad or m], reason)
-            (:mod:`uvms_pin.readers.uuv_actuators`, honoured by
-            :func:`uvms_pin.readers.resolve_locked_joints`).
+        implied_locks: Joints the file itself locks, name -> (position [rad or m],
+            why), which :func:`~uvms_pin.readers.resolve_locked_joints` always locks:
+            a ``<limit>`` with ``lower == upper`` (:mod:`uvms_pin.readers.implied_locks`)
+            and the joints UUV Simulator's rotor and fin plugins drive
+            (:mod:`uvms_pin.readers.uuv_actuators`).
+        hydro_roles: What Gazebo makes of each link in the water, by link name
+            (:mod:`uvms_pin.readers.merged_bodies`).
+        ignored: What the file holds that the model does not use, each with why
+            (:mod:`uvms_pin.readers.ignored`).
     """
 
     source: URDFSource
@@ -234,7 +240,9 @@ class URDFDescription:
     continuous_unlimited: bool = False
     thrusters: tuple[ThrusterSpec, ...] = ()
     fins: tuple[FinSpec, ...] = ()
-    implied_locks: Mapping[str, tuple[float, str]] = field(default_factory=dict)
+    implied_locks: Mapping[str, tuple[float, str]] = dataclasses.field(default_factory=dict)
+    hydro_roles: Mapping[str, HydroRole] = dataclasses.field(default_factory=dict)
+    ignored: tuple[IgnoredElement, ...] = ()
 
 
 class _Context:
@@ -249,6 +257,7 @@ class _Context:
         self.path = source.path
         self.package_paths = package_paths
         self.mesh_volume = mesh_volume
+        self.ignored: list[IgnoredElement] = []
 
     def error(self, element: str, message: str) -> URDFStructureError:
         return URDFStructureError(message, path=self.label, element=element)
@@ -535,7 +544,9 @@ def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> Joint
         if link not in links:
             raise ctx.error(where, f"{tag} link '{link}' is not defined")
         ends[tag] = link
-    xyz, rpy = _origin(ctx, where, _single(ctx, where, elem, "origin"))
+    origins = elem.findall("origin")  # urdfdom reads the first; later ones are reported
+    ctx.ignored.extend(later_origins(origins, where, ctx.label))
+    xyz, rpy = _origin(ctx, where, origins[0] if origins else None)
     axis_elem = _single(ctx, where, elem, "axis")
     axis = _vector(ctx, where, "axis", axis_elem.get("xyz")) if axis_elem is not None else (
         np.array([1.0, 0.0, 0.0]))
@@ -675,4 +686,16 @@ def parse_description(
                                  tuple(t.name for t in thrusters))
     return URDFDescription(source, root.get("name", ""), links, joints, roots[0], hydro,
                            paths, mesh_volume, dirs, continuous_unlimited,
-                           thrusters + plugins.thrusters, plugins.fins, plugins.implied_locks)
+                           thrusters + plugins.thrusters, plugins.fins,
+                           {**limit_locks(joints), **plugins.implied_locks},
+                           _roles(ctx, links, joints, hydro),
+                           report_ignored(ctx.ignored, root, ctx.label))
+
+
+def _roles(ctx: _Context, links: dict[str, LinkSpec], joints: dict[str, JointSpec],
+           hydro: HydroParameters) -> dict[str, HydroRole]:
+    """The role of each link in the water (:mod:`uvms_pin.readers.merged_bodies`)."""
+    facts = [LinkFacts(name, link.mass, bool(link.collisions), hydro.links[name])
+             for name, link in links.items()]
+    fixed = {j.child: j.parent for j in joints.values() if j.type == "fixed"}
+    return hydro_roles(facts, fixed, label=ctx.label)

@@ -118,6 +118,9 @@ class LinkHydroParameters:
         weight_buoyancy: The buoyancy is a multiple of the weight, its volume
             resolved at the fluid used (:func:`override_at_density`), or None.
         hints: Values read that do not change the dynamics, with what they are.
+        plugin: The plugin block that gives them (``<gazebo><plugin ...>``), None
+            for ``<hydrodynamics>`` or nothing: a block describes the whole body
+            Gazebo makes of the link (:mod:`uvms_pin.readers.merged_bodies`).
     """
 
     link: str
@@ -125,6 +128,7 @@ class LinkHydroParameters:
     sources: dict[str, str] = field(default_factory=dict)
     weight_buoyancy: WeightBuoyancy | None = None
     hints: dict[str, str] = field(default_factory=dict)
+    plugin: str | None = None
 
     @property
     def neutrally_buoyant(self) -> bool:
@@ -342,7 +346,8 @@ def _merge(
     sources = {key: block.source for key in block.values}
     if block.weight_buoyancy is not None:
         sources["volume"] = block.weight_buoyancy.source
-    return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints)
+    return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints,
+                               block.plugin)
 
 
 def _link_mass(elem: ET.Element) -> float:
@@ -450,7 +455,9 @@ def override_at_density(
         override: The link's merged override.
         weight_buoyancy: The link's buoyancy from its weight (True: neutrally
             buoyant), or None/False.
-        mass: Its rigid mass [kg].
+        mass: The rigid mass of the body the block describes [kg]: the link's and
+            those of the links fixed to it, which Gazebo merges into it
+            (:mod:`uvms_pin.readers.merged_bodies`).
         rho: The fluid density [kg/m^3].
         g: The fluid's gravity [m/s^2].
         link: Link name, for messages.
@@ -463,7 +470,8 @@ def override_at_density(
         return override
     weight = WeightBuoyancy() if weight_buoyancy is True else weight_buoyancy
     if not mass > 0.0:
-        raise HydroModelError(f"{weight.source} needs a link with mass (buoyancy from the "
-                              "weight)", path=label, element=f"link '{link}'")
+        raise HydroModelError(f"{weight.source} needs a link with mass, or links with mass "
+                              "fixed to it (buoyancy from the weight of the body Gazebo "
+                              "merges)", path=label, element=f"link '{link}'")
     return dataclasses.replace(override or HydroOverride(),
                                volume=weight.volume(mass, rho, g))
