@@ -29,6 +29,7 @@ from uvms_pin.readers import parse_description, parse_urdf_text
 from uvms_pin.readers.ignored import summarize_ignored
 
 from helpers import box, joint, link, random_state, robot
+from uuv_plugin_files import fin_link, fin_plugin, rotor, thruster_plugin
 
 G = 9.8
 
@@ -296,8 +297,8 @@ def _plugin(filename: str, name: str = "p", body: str = "") -> str:
 EVERYTHING = robot(
     link("vehicle", box() + "<foo/>", mass=20.0),
     _uuv_block(_uuv_link("vehicle", "<volume>0.03</volume>")),
-    _plugin("libuuv_thruster_ros_plugin.so", "thruster", "<linkName>vehicle</linkName>"),
-    _plugin("uuv_fin_plugin", "fin"),
+    rotor("rotor", parent="vehicle"), thruster_plugin("rotor", 0),
+    fin_link("fin", parent="vehicle"), fin_plugin("fin", 0),
     _plugin("libgazebo_ros_camera.so", "cam1"), _plugin("libgazebo_ros_camera.so", "cam2"),
     _plugin("libuuv_gazebo_ros_imu_plugin.so", "imu"),
     _plugin("libuuv_joint_state_publisher.so", "jsp"),
