@@ -41,8 +41,22 @@ def test_info_lists_thrusters_fins_their_sources_and_locks(auv, capsys):
     assert "fin0  0       base         [-1.4, 1.4] rad  TwoLines (area 0.04155" in fins
     assert "<cda_stall> is empty: read as 0" in fins
     assert "its fluid_density 1027 kg/m^3 differs from the model's fluid, rho = 1028" in fins
-    assert "locked by its plugin: t0_joint at 0: rotor of the thruster plugin" in fins
-    assert "locked by its plugin: fin0_joint at 0: fin of the fin plugin" in fins
+    locks = [line for line in out.splitlines() if line.startswith("locked ")]
+    assert any(line.startswith("locked     rotor driven by a UUV thruster plugin")
+               and "t0_joint at 0" in line for line in locks)
+    assert any(line.startswith("locked     fin driven by a UUV fin plugin")
+               and "fin0_joint at 0" in line for line in locks)
+    assert "locked by its plugin" not in out  # once, in the locked lines
+
+
+def test_info_says_the_notes_of_equal_thrusters_once(tmp_path, capsys):
+    path = tmp_path / "two.urdf"
+    path.write_text(vehicle(rotor("a", xyz="-0.5 0.2 0"), thruster_plugin("a", 0),
+                            rotor("b", xyz="-0.5 -0.2 0"), thruster_plugin("b", 1)))
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.count("rotor dynamics FirstOrder (timeConstant 0.05 s): not simulated") == 1
+    assert "  a, b: <gazebo><plugin filename='libuuv_thruster_ros_plugin.so'>; gain 1" in out
 
 
 def test_simulate_takes_fin_angles(auv, tmp_path, capsys):

@@ -89,3 +89,23 @@ def test_cli_arg(tmp_path, capsys):
     assert main(["info", str(path), "--arg", "nomass:=1"]) == EXIT_ERROR  # the expansion
     assert main(["info", str(path), "--arg", "mass=1"]) == 2  # argparse: one line
     assert "expected name:=value" in capsys.readouterr().err
+
+
+def test_xacro_warnings_are_one_line_project_warnings(tmp_path, capsys):
+    """xacro prints a warning and then its macro and file stack on stderr; it is one
+    UVMSWarning naming the innermost macro and file, and stderr stays quiet."""
+    from uvms_pin.errors import UVMSWarning
+    from uvms_pin.readers.xacro_source import expand_xacro
+
+    path = tmp_path / "r.urdf.xacro"
+    path.write_text('<robot name="r" xmlns:xacro="http://www.ros.org/wiki/xacro">'
+                    '<xacro:macro name="m"><xacro:property name="range" value="1" scope="global"/>'
+                    '<link name="a"/></xacro:macro><xacro:m/><xacro:m/></robot>')
+    with pytest.warns(UVMSWarning) as record:
+        text = expand_xacro(path)
+    assert '<link name="a"/>' in text
+    notes = [str(w.message) for w in record if "xacro:" in str(w.message)]
+    assert len(notes) == 1  # the same warning twice is said once
+    assert "xacro: redefining global symbol: range (in macro m, file " in notes[0]
+    assert "\n" not in notes[0]
+    assert capsys.readouterr().err == ""

@@ -49,17 +49,19 @@ def print_actuators(uvms: UVMS) -> None:
                       "<thruster>" if s.provenance is None else
                       f"UUV plugin, thrusterID {s.provenance.thruster_id}")
                      for s in uvms.thrusters])
+        groups: dict[tuple[str, ...], list[str]] = {}
         for s in uvms.thrusters:
             model = s.provenance
             if model is None:
                 continue
             conversion = type(model.conversion).__name__.removesuffix("Conversion")
-            print(printable(f"  {s.name}: {model.plugin}; gain {model.gain:g}, "
-                            f"thrust_efficiency {model.thrust_efficiency:g}, "
-                            f"propeller_efficiency {model.propeller_efficiency:g}, "
-                            f"conversion {conversion} ({_parameters(model.conversion)})"))
-            for note in model.notes:
-                print(printable(f"    {note}"))
+            lines = (f"{model.plugin.split(' name=')[0]}>; gain {model.gain:g}, "
+                     f"thrust_efficiency {model.thrust_efficiency:g}, "
+                     f"propeller_efficiency {model.propeller_efficiency:g}, "
+                     f"conversion {conversion} ({_parameters(model.conversion)})",
+                     *model.notes)
+            groups.setdefault(lines, []).append(s.name)
+        _print_groups(groups)
     if uvms.fins:
         print("\nfins (UUV fin plugins; the angle [rad] is an input, simulate(fin_angles=...))")
         print_table(("name", "fin_id", "lumped into", "angle range", "lift/drag model"),
@@ -69,13 +71,20 @@ def print_actuators(uvms: UVMS) -> None:
                       f"({_parameters(f.lift_drag)})")
                      for f in uvms.fins])
         rho = uvms.fluid.rho
+        fin_groups: dict[tuple[str, ...], list[str]] = {}
         for f in uvms.fins:
-            print(printable(f"  {f.name}: {f.plugin}"))
-            for note in f.notes:
-                print(printable(f"    {note}"))
+            lines = (f"{f.plugin.split(' name=')[0]}>", *f.notes)
             density = getattr(f.lift_drag, "fluid_density", None)
             if density is not None and density != rho:
-                print(f"    its fluid_density {density:g} kg/m^3 differs from the model's "
-                      f"fluid, rho = {rho:g} kg/m^3; the fin's lift and drag use its own")
-    for joint, (position, reason) in desc.implied_locks.items():
-        print(printable(f"locked by its plugin: {joint} at {position:g}: {reason}"))
+                lines += (f"its fluid_density {density:g} kg/m^3 differs from the model's "
+                          f"fluid, rho = {rho:g} kg/m^3; the fin's lift and drag use its own",)
+            fin_groups.setdefault(lines, []).append(f.name)
+        _print_groups(fin_groups)
+
+
+def _print_groups(groups: dict[tuple[str, ...], list[str]]) -> None:
+    """Each set of notes once, after the names of the actuators it is about."""
+    for (first, *rest), names in groups.items():
+        print(printable(f"  {', '.join(names)}: {first}"))
+        for note in rest:
+            print(printable(f"    {note}"))

@@ -91,18 +91,18 @@ def read_uuv_actuators(root: ET.Element, label: str, links: Mapping[str, LinkSpe
         if spec.name in taken_names:
             raise ActuatorContext.of(plugin, label).error(
                 f"thruster name '{spec.name}' is also a <thruster> element's")
-        locks[model.joint_name] = (0.0, f"rotor of the thruster plugin {model.plugin}: "
-                                        "its rotor speed is not simulated (steady-state "
-                                        f"thrust), link lumped into '{spec.link}'")
+        locks[model.joint_name] = (0.0, "rotor driven by a UUV thruster plugin (its speed "
+                                        "is not simulated: steady-state thrust; its link "
+                                        f"lumped into '{spec.link}')")
         thrusters.append((model.thruster_id, model.plugin, spec))
     fins = []
     for plugin in uuv_plugins(root, fin=True):
         fin = read_uuv_fin(plugin, label, links, joints)
         claim(plugin, "link", fin.link)
         claim(plugin, "joint", fin.joint)
-        locks[fin.joint] = (0.0, f"fin of the fin plugin {fin.plugin}: its angle is an "
-                                 f"input (uvms_pin.dynamics.fins), link lumped into "
-                                 f"'{fin.parent}'")
+        locks[fin.joint] = (0.0, "fin driven by a UUV fin plugin (its angle is an input, "
+                                 "uvms_pin.dynamics.fins; its link lumped into "
+                                 f"'{fin.parent}')")
         fins.append(fin)
     _unique_ids(label, [(number, plugin) for number, plugin, _ in thrusters], "thrusterID")
     _unique_ids(label, [(f.fin_id, f.plugin) for f in fins], "fin_id")

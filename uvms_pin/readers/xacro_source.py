@@ -32,6 +32,7 @@ import builtins
 import contextlib
 import re
 import threading
+import warnings
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -40,7 +41,7 @@ import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
 from uvms_pin._files import resolve_inside
-from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError
+from uvms_pin.errors import ExportError, UnsafeXMLError, URDFError, UVMSWarning
 from uvms_pin.readers.meshes import mesh_roots
 from uvms_pin.readers.xacro_eval import ALLOWED_FUNCTIONS, XacroRefusal, evaluate
 from uvms_pin.readers.xml_text import read_xml_file
@@ -123,9 +124,10 @@ def expand_xacro(
             return original_parse(text)
         return original_parse(inp, filename)
 
+    notes: list[str] = []
     patches: dict[tuple[Any, str], object] = {
         (xacro, "abs_filename_spec"): checked_abs, (xacro, "parse"): checked_parse,
-        (subst, "_eval_find"): find}
+        (subst, "_eval_find"): find, **_warnings_collected(xacro, notes)}
     if not trust_xacro:
         patches.update(_safe_evaluators(xacro, subst))
     with _LOCK, _yaml_tags_restored():
@@ -139,7 +141,7 @@ def expand_xacro(
                 raise URDFError(f"arguments {unused} are declared by no <xacro:arg> of the "
                                 f"file or its includes (declared: {sorted(declared)})",
                                 path=label)
-            return doc.toprettyxml(indent="  ")
+            text = doc.toprettyxml(indent="  ")
         except URDFError:
             raise
         except Exception as exc:  # xacro raises assorted types (XacroException, NameError...)
@@ -147,6 +149,37 @@ def expand_xacro(
         finally:
             for (module, name), value in saved.items():
                 setattr(module, name, value)
+    for note in dict.fromkeys(notes):  # each once, in order
+        warnings.warn(f"file '{label}': xacro: {note}", UVMSWarning, stacklevel=2)
+    return text
+
+
+def _warnings_collected(xacro: Any, notes: list[str]) -> dict[tuple[Any, str], object]:
+    """Patches that turn xacro's warnings into ``notes`` instead of lines on stderr.
+
+    xacro prints a warning (``redefining global symbol: range``) and then the stack of
+    macros and files it was in, one line each (``xacro.print_location``); here each
+    becomes one line naming the innermost macro and file, given to the caller as a
+    :class:`~uvms_pin.errors.UVMSWarning`.
+    """
+
+    def warning(*args: object, **_kwargs: object) -> None:
+        notes.append(" ".join(str(a) for a in args))
+
+    def print_location() -> None:
+        if not notes:
+            return
+        where = []
+        if xacro.macrostack:
+            macro = xacro.macrostack[-1]
+            where.append(f"in macro {macro.body.getAttribute('name')}")
+        files = [f for f in (xacro.filestack or []) if f]
+        if files:
+            where.append(f"file {files[-1]}")
+        if where:
+            notes[-1] += f" ({', '.join(where)})"
+
+    return {(xacro, "warning"): warning, (xacro, "print_location"): print_location}
 
 
 @contextlib.contextmanager
