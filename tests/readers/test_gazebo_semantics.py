@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 import pytest
+from uuv_plugin_files import fin_link, fin_plugin, rotor, thruster_plugin
 
 from hydrodynamics import Fluid
 from uvms_pin import UVMS
@@ -29,7 +30,6 @@ from uvms_pin.readers import parse_description, parse_urdf_text
 from uvms_pin.readers.ignored import summarize_ignored
 
 from helpers import box, joint, link, random_state, robot
-from uuv_plugin_files import fin_link, fin_plugin, rotor, thruster_plugin
 
 G = 9.8
 

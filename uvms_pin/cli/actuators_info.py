@@ -39,7 +39,6 @@ def _parameters(obj: object) -> str:
 
 def print_actuators(uvms: UVMS) -> None:
     """Print the thrusters and fins of a model (nothing when it has none)."""
-    desc = uvms.description
     if uvms.thrusters:
         print("\nthrusters (command = force [N], positive along the direction; point and "
               "direction in the link's frame)")

@@ -17,7 +17,6 @@ same file with yourdfpy and uses only
 from __future__ import annotations
 
 import dataclasses
-import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -35,7 +34,14 @@ from hydrodynamics import (
     Sphere,
     merge_lumped_inertia,
 )
-from uvms_pin.errors import HydroModelError, URDFStructureError
+from uvms_pin.readers._urdf_elements import MAX_LENGTH, rpy_to_matrix
+from uvms_pin.readers._urdf_elements import Context as _Context
+from uvms_pin.readers._urdf_elements import bounded as _bounded
+from uvms_pin.readers._urdf_elements import double as _double
+from uvms_pin.readers._urdf_elements import origin as _origin
+from uvms_pin.readers._urdf_elements import positive as _positive
+from uvms_pin.readers._urdf_elements import single as _single
+from uvms_pin.readers._urdf_elements import vector as _vector
 from uvms_pin.readers.hydro_element import parse_hydro_override
 from uvms_pin.readers.hydro_sources import (
     SHAPE_VALUES,
@@ -44,15 +50,11 @@ from uvms_pin.readers.hydro_sources import (
     WeightBuoyancy,
     read_hydro_parameters,
 )
-from uvms_pin.readers.ignored import IgnoredElement, later_origins, report_ignored
+from uvms_pin.readers.ignored import IgnoredElement, report_ignored
 from uvms_pin.readers.implied_locks import limit_locks
+from uvms_pin.readers.joints import MAX_AXIS_NORM, SUPPORTED_JOINT_TYPES, JointSpec, read_joint
 from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 from uvms_pin.readers.meshes import load_collision_mesh, resolve_mesh_path
-from uvms_pin.readers.numbers import (
-    NumberSyntaxError,
-    parse_double,
-    parse_vector,
-)
 from uvms_pin.readers.safe_xml import URDFSource
 from uvms_pin.readers.thrusters import ThrusterSpec, parse_thrusters
 from uvms_pin.readers.uuv_actuators import read_uuv_actuators
@@ -77,17 +79,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-SUPPORTED_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
-
-MAX_LENGTH = 1.0e6
-"""Largest coordinate of an origin or center of mass accepted at load [m] (1000 km;
-the shapes' own dimension limit is :data:`hydrodynamics.MAX_DIMENSION`)."""
-
 MAX_MASS = 1.0e12
 """Largest link mass accepted at load [kg]."""
-
-MAX_AXIS_NORM = 1.0e6
-"""Longest joint axis vector accepted before normalization (longer ones overflow)."""
 
 MIN_MASS = 1.0e-9
 """Smallest link mass accepted at load [kg]: Pinocchio's inertia sum divides by
@@ -96,21 +89,6 @@ MIN_MASS = 1.0e-9
 MAX_INERTIA = MAX_MASS * MAX_LENGTH**2
 """Largest inertia entry accepted at load [kg m^2]."""
 
-
-
-def rpy_to_matrix(rpy: FloatArray | tuple[float, float, float]) -> FloatArray:
-    """URDF roll-pitch-yaw to a rotation matrix, ``Rz(yaw) Ry(pitch) Rx(roll)``."""
-    r, p, y = (float(x) for x in rpy)
-    cr, sr = math.cos(r), math.sin(r)
-    cp, sp = math.cos(p), math.sin(p)
-    cy, sy = math.cos(y), math.sin(y)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
 
 
 @dataclass(frozen=True)
@@ -168,36 +146,6 @@ class LinkSpec:
 
 
 @dataclass(frozen=True)
-class JointSpec:
-    """One ``<joint>``.
-
-    Attributes:
-        name: Joint name.
-        type: One of :data:`SUPPORTED_JOINT_TYPES`.
-        parent: Parent link name.
-        child: Child link name.
-        xyz: Origin translation in the parent link frame [m], shape (3,).
-        rpy: Origin roll-pitch-yaw [rad], shape (3,).
-        axis: Unit joint axis in the joint frame, shape (3,).
-        lower: Lower limit [rad or m] (-inf when none).
-        upper: Upper limit [rad or m] (+inf when none).
-        mimic: ``(leader joint, multiplier, offset)`` of a ``<mimic>`` joint
-            (``q = multiplier q_leader + offset``), or None.
-    """
-
-    name: str
-    type: str
-    parent: str
-    child: str
-    xyz: FloatArray
-    rpy: FloatArray
-    axis: FloatArray
-    lower: float
-    upper: float
-    mimic: tuple[str, float, float] | None = None
-
-
-@dataclass(frozen=True)
 class URDFDescription:
     """Links and joints of a checked URDF.
 
@@ -243,86 +191,6 @@ class URDFDescription:
     implied_locks: Mapping[str, tuple[float, str]] = dataclasses.field(default_factory=dict)
     hydro_roles: Mapping[str, HydroRole] = dataclasses.field(default_factory=dict)
     ignored: tuple[IgnoredElement, ...] = ()
-
-
-class _Context:
-    """Error factory that knows the file (and how to find its meshes)."""
-
-    def __init__(self, source: URDFSource, package_paths: Mapping[str, str] | None = None,
-                 mesh_volume: str = "mesh", continuous_unlimited: bool = False,
-                 mesh_dirs: Sequence[str] = ()):
-        self.label = source.label
-        self.continuous_unlimited = continuous_unlimited
-        self.mesh_dirs = tuple(mesh_dirs)
-        self.path = source.path
-        self.package_paths = package_paths
-        self.mesh_volume = mesh_volume
-        self.ignored: list[IgnoredElement] = []
-
-    def error(self, element: str, message: str) -> URDFStructureError:
-        return URDFStructureError(message, path=self.label, element=element)
-
-    def hydro_error(self, element: str, message: str) -> HydroModelError:
-        return HydroModelError(message, path=self.label, element=element)
-
-
-def _vector(ctx: _Context, where: str, what: str, text: str | None) -> FloatArray:
-    """A 3-vector attribute in urdfdom's grammar (:func:`uvms_pin.readers.numbers.parse_vector`)."""
-    if text is None:
-        raise ctx.error(where, f"{what} is missing")
-    try:
-        values = parse_vector(text, 3)
-    except NumberSyntaxError as exc:
-        raise ctx.error(where, f"{what} must be 3 numbers, got {text!r}: {exc.reason}") from None
-    return values
-
-
-def _double(ctx: _Context, where: str, what: str, text: str | None) -> float:
-    """A scalar attribute in urdfdom's grammar (:func:`uvms_pin.readers.numbers.parse_double`)."""
-    if text is None:
-        raise ctx.error(where, f"{what} is missing")
-    try:
-        return parse_double(text)
-    except NumberSyntaxError as exc:
-        raise ctx.error(where, f"{what} must be a number, got {text!r}: {exc.reason}") from None
-
-
-def _bounded(ctx: _Context, where: str, what: str, value: float | FloatArray, limit: float,
-             unit: str) -> None:
-    """Refuse a value whose size exceeds the load limit (docs/robustness.md)."""
-    size = float(np.max(np.abs(value)))
-    if size > limit:
-        raise ctx.error(where, f"{what} {np.asarray(value).tolist()} exceeds the limit of "
-                               f"{limit:g} {unit} (docs/robustness.md)")
-
-
-def _positive(ctx: _Context, where: str, what: str, text: str | None) -> float:
-    value = _double(ctx, where, what, text)
-    if value <= 0.0:
-        raise ctx.error(where, f"{what} must be > 0, got {value:g}")
-    return value
-
-
-def _single(ctx: _Context, where: str, elem: ET.Element, tag: str) -> ET.Element | None:
-    """The one ``<tag>`` child of ``elem``, or None; two or more are refused.
-
-    urdfdom reads only the first of a repeated element and ignores the others;
-    nothing from a file is silently ignored here.
-    """
-    found = elem.findall(tag)
-    if len(found) > 1:
-        raise ctx.error(where, f"<{elem.tag}> has {len(found)} <{tag}> elements; "
-                               "urdfdom reads only the first, so only one is accepted")
-    return found[0] if found else None
-
-
-def _origin(ctx: _Context, where: str, elem: ET.Element | None) -> tuple[FloatArray, FloatArray]:
-    if elem is None:
-        return np.zeros(3), np.zeros(3)
-    xyz = _vector(ctx, where, "origin xyz", elem.get("xyz", "0 0 0"))
-    rpy = _vector(ctx, where, "origin rpy", elem.get("rpy", "0 0 0"))
-    _bounded(ctx, where, "origin xyz", xyz, MAX_LENGTH, "m")
-    return xyz, rpy
 
 
 def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str,
@@ -486,108 +354,6 @@ def _link(ctx: _Context, elem: ET.Element, hydro: HydroParameters) -> LinkSpec:
                     hydro.weight_buoyancy(name), massless_inertial=massless and mass == 0.0)
 
 
-_OPTIONAL_JOINT_NUMBERS = {
-    "dynamics": ("damping", "friction"),
-    "safety_controller": ("soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"),
-    "calibration": ("rising", "falling"),
-}
-"""Joint children whose numbers urdfdom converts (a bad one fails the whole file)."""
-
-
-def _mimic(ctx: _Context, where: str, elem: ET.Element) -> tuple[str, float, float] | None:
-    """``(leader, multiplier, offset)`` of a ``<mimic>`` child, or None.
-
-    The dynamics cannot keep the coupling, so a mimic joint is accepted only locked
-    with its leader (:func:`resolve_locked_joints` locks both by default).
-    """
-    mimic = _single(ctx, where, elem, "mimic")
-    if mimic is None:
-        return None
-    leader = mimic.get("joint")
-    if not leader:
-        raise ctx.error(where, "<mimic> has no joint")
-    return (leader, _double(ctx, where, "mimic multiplier", mimic.get("multiplier", "1")),
-            _double(ctx, where, "mimic offset", mimic.get("offset", "0")))
-
-
-def _joint_extras(ctx: _Context, where: str, elem: ET.Element) -> None:
-    """Check the joint children the dynamics does not use, as urdfdom does."""
-    for tag, keys in _OPTIONAL_JOINT_NUMBERS.items():
-        child = _single(ctx, where, elem, tag)
-        if child is None:
-            continue
-        for key in keys:
-            if child.get(key) is not None:
-                _double(ctx, where, f"{tag} {key}", child.get(key))
-        if tag == "dynamics" and child.get("damping") is None and child.get("friction") is None:
-            raise ctx.error(where, "<dynamics> has neither damping nor friction")
-        if tag == "safety_controller" and child.get("k_velocity") is None:
-            raise ctx.error(where, "<safety_controller> has no k_velocity")
-
-
-def _joint(ctx: _Context, elem: ET.Element, links: dict[str, LinkSpec]) -> JointSpec:
-    name = elem.get("name")
-    if not name:
-        raise ctx.error("<joint>", "a joint has no name")
-    where = f"joint '{name}'"
-    kind = elem.get("type")
-    if kind not in SUPPORTED_JOINT_TYPES:
-        raise ctx.error(
-            where, f"unknown or unsupported joint type {kind!r}; supported: {SUPPORTED_JOINT_TYPES}"
-        )
-    ends = {}
-    for tag in ("parent", "child"):
-        e = _single(ctx, where, elem, tag)
-        link = e.get("link") if e is not None else None
-        if link is None:
-            raise ctx.error(where, f"<{tag} link=...> is missing")
-        if link not in links:
-            raise ctx.error(where, f"{tag} link '{link}' is not defined")
-        ends[tag] = link
-    origins = elem.findall("origin")  # urdfdom reads the first; later ones are reported
-    ctx.ignored.extend(later_origins(origins, where, ctx.label))
-    xyz, rpy = _origin(ctx, where, origins[0] if origins else None)
-    axis_elem = _single(ctx, where, elem, "axis")
-    axis = _vector(ctx, where, "axis", axis_elem.get("xyz")) if axis_elem is not None else (
-        np.array([1.0, 0.0, 0.0]))
-    lower, upper = -math.inf, math.inf
-    if kind != "fixed":
-        largest = float(np.max(np.abs(axis)))
-        norm = largest * float(np.linalg.norm(axis / largest)) if largest > 0.0 else 0.0
-        if not norm >= 1e-9:
-            raise ctx.error(where, f"axis must be non-zero, got {axis.tolist()}")
-        if not norm <= MAX_AXIS_NORM:  # its normalization would overflow in Pinocchio
-            raise ctx.error(where, f"axis {axis.tolist()} is longer than the limit of "
-                                   f"{MAX_AXIS_NORM:g}")
-        axis = axis / norm
-    limit = _single(ctx, where, elem, "limit")
-    if limit is None and kind == "revolute" and ctx.continuous_unlimited:
-        _joint_extras(ctx, where, elem)
-        return JointSpec(name, "continuous", ends["parent"], ends["child"], xyz, rpy, axis,
-                         -math.inf, math.inf, _mimic(ctx, where, elem))
-    if limit is None and kind in ("revolute", "prismatic"):
-        hint = ("; pass --continuous-unlimited (continuous_unlimited=True) to read a "
-                "revolute joint without <limit> as continuous" if kind == "revolute" else "")
-        raise ctx.error(where, f"a {kind} joint needs a <limit> (urdfdom, Pinocchio's "
-                               f"parser, refuses it without){hint}")
-    if limit is not None:
-        # urdfdom reads lower and upper (default 0) and requires effort and velocity
-        # on every joint that has a <limit>, whatever its type
-        limits = {key: _double(ctx, where, f"limit {key}", limit.get(key, default))
-                  for key, default in (("lower", "0"), ("upper", "0"), ("effort", None),
-                                       ("velocity", None))}
-        for key in ("effort", "velocity"):
-            if limits[key] < 0.0:  # Pinocchio refuses a negative bound
-                raise ctx.error(where, f"limit {key} must be >= 0, got {limits[key]:g}")
-        if kind in ("revolute", "prismatic"):
-            lower, upper = limits["lower"], limits["upper"]
-            if lower > upper:
-                raise ctx.error(where, f"limit lower {lower:g} > upper {upper:g}")
-    _joint_extras(ctx, where, elem)
-    return JointSpec(name, kind, ends["parent"], ends["child"], xyz, rpy, axis, lower, upper,
-                     _mimic(ctx, where, elem))
-
-
 def _materials(ctx: _Context, root: ET.Element) -> set[str]:
     """Names of the top-level ``<material>`` elements, each named once (as urdfdom asks)."""
     names: set[str] = set()
@@ -656,7 +422,7 @@ def parse_description(
     joints: dict[str, JointSpec] = {}
     parent_of: dict[str, str] = {}
     for elem in root.findall("joint"):
-        joint = _joint(ctx, elem, links)
+        joint = read_joint(ctx, elem, links)
         if joint.name in joints:
             raise ctx.error(f"joint '{joint.name}'", "is defined twice")
         if joint.child in parent_of:
