@@ -99,6 +99,35 @@ def peak_tilt_deg(bg: float, ratio: float) -> float:
     return study.run_case(config.case(ratio)).summary["max_tilt_deg"]
 
 
+@functools.cache
+def fleet_vehicle(name: str):
+    """A vehicle of tests/data/fleet, loaded as docs/vehicles.md loads it."""
+    import warnings
+
+    from fleet_files import load
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return load(name)
+
+
+def rexrov_heave(what: str) -> float:
+    """The RexROV's net buoyancy [kg], terminal heave speed or 1-DOF heave after 2 s [m/s]."""
+    from scipy.integrate import solve_ivp
+
+    uvms = fleet_vehicle("rexrov")
+    m, g = uvms.total_mass, uvms.fluid.g
+    net = uvms.fluid.rho * uvms.total_volume - m
+    if what == "net":
+        return net
+    linear, quadratic, added = 728.4, 1821.01, 3659.9  # the UUV block's heave entries
+    if what == "terminal":
+        return (-linear + np.sqrt(linear**2 + 4 * quadratic * net * g)) / (2 * quadratic)
+    run = solve_ivp(lambda _t, w: [(net * g - linear * w[0] - quadratic * w[0] * abs(w[0]))
+                                   / (m + added)], (0.0, 2.0), [0.0], rtol=1e-10, atol=1e-12)
+    return float(run.y[0, -1])
+
+
 def _switch_row(experiment: str, end: str) -> tuple:
     name = re.escape(experiment)
     pattern = (rf"\| 0\.5 \| {name} \| [^|]+ \| ([\d.]+) - [\d.]+ \|" if end == "lower"
@@ -108,6 +137,12 @@ def _switch_row(experiment: str, end: str) -> tuple:
 
 #: (page, pattern with one group: the quoted number, expression that computes it)
 QUOTES = [
+    ("docs/vehicles.md", r"UUV block makes it ([\d.]+) kg\s+buoyant", lambda: rexrov_heave("net")),
+    ("docs/vehicles.md", r"its depth\s+drift\s+\(\+([\d.]+) m/s\)",
+     lambda: rexrov_heave("terminal")),
+    ("docs/vehicles.md", r"1821\.01 w \|w\|`, gives ([\d.]+) m/s", lambda: rexrov_heave("2 s")),
+    ("docs/vehicles.md", r"volume ([\d.]+) / 1028 m\^3",
+     lambda: fleet_vehicle("caldus").total_mass),
     ("docs/model.md", r"rises at about ([\d.]+) m/s\^2 initially", rise_acceleration_at_rest),
     ("docs/study.md", r"accelerates upwards at about ([\d.]+) m/s\^2", rise_acceleration_at_rest),
     ("docs/model.md", r"The vehicle displaces ([\d.]+) kg of seawater",

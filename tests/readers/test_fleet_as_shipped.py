@@ -14,57 +14,17 @@ from __future__ import annotations
 
 import math
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
+from fleet_files import FINS, FLEET, THRUSTERS, VEHICLES, load, package_arguments
 from scipy.integrate import solve_ivp
 
-from uvms_pin import UVMS
 from uvms_pin.cli import main
 from uvms_pin.errors import UVMSWarning
 from uvms_pin.sim import Trajectory
 
 pytestmark = [pytest.mark.cli, pytest.mark.slow]  # 1.5-4 s each: xacro, meshes, runs
-
-FLEET = Path(__file__).resolve().parents[1] / "data" / "fleet"
-
-PACKAGES = {
-    "uuv_descriptions": "uuv_simulator/uuv_descriptions",
-    "uuv_gazebo_ros_plugins": "uuv_simulator/uuv_gazebo_plugins/uuv_gazebo_ros_plugins",
-    "uuv_sensor_ros_plugins": "uuv_simulator/uuv_sensor_plugins/uuv_sensor_ros_plugins",
-    "eca_a9_description": "eca_a9/eca_a9_description",
-    "lauv_description": "lauv_gazebo/lauv_description",
-    "dave_snippets": "dave/urdf/dave_snippets",
-    "smilodon_description": "dave/urdf/robots/smilodon_description",
-    "caldus_description": "dave/urdf/robots/caldus_description",
-}
-
-VEHICLES = {
-    "rexrov": "uuv_simulator/uuv_descriptions/robots/rexrov_default.xacro",
-    "eca_a9": "eca_a9/eca_a9_description/robots/eca_a9_default.urdf.xacro",
-    "lauv": "lauv_gazebo/lauv_description/robots/default.xacro",
-    "smilodon": "dave/urdf/robots/smilodon_description/urdf/smilodon.xacro",
-    "caldus": "dave/urdf/robots/caldus_description/urdf/caldus.xacro",
-}
-
-THRUSTERS = {"rexrov": 8, "eca_a9": 1, "lauv": 1, "smilodon": 6, "caldus": 7}
-FINS = {"rexrov": 0, "eca_a9": 4, "lauv": 4, "smilodon": 0, "caldus": 0}
-
-
-def package_arguments() -> list[str]:
-    args = []
-    for name, folder in PACKAGES.items():
-        args += ["--package-path", f"{name}={FLEET / folder}"]
-    return args
-
-
-def load(vehicle: str) -> UVMS:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UVMSWarning)
-        return UVMS.from_urdf(FLEET / VEHICLES[vehicle],
-                              package_paths={k: FLEET / v for k, v in PACKAGES.items()})
-
 
 @pytest.mark.parametrize("vehicle", VEHICLES)
 def test_the_vehicle_loads_with_its_package_paths_only(vehicle, capsys):

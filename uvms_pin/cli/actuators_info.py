@@ -16,7 +16,8 @@ __all__ = ["print_actuators"]
 
 
 def _vector(values: tuple[float, ...]) -> str:
-    return " ".join(f"{x:+.4g}" for x in values)
+    """Components to 4 digits; round-off of a rotation (|x| < 1e-12) printed as 0."""
+    return " ".join(f"{(x if abs(x) >= 1e-12 else 0.0):+.4g}" for x in values)
 
 
 def _range(lo: float, hi: float, unit: str) -> str:
