@@ -52,6 +52,9 @@ def test_find_uses_the_package_roots(tmp_path):
     with pytest.raises(URDFError, match=r"robot.urdf.xacro.*find mypkg.*unknown package.*"
                                         r"--package-path mypkg=DIR"):
         UVMS.from_urdf(path)
+    with pytest.raises(URDFError) as refused:
+        UVMS.from_urdf(path)
+    assert "<class" not in str(refused.value)  # xacro's exception names its class: not shown
     uvms = UVMS.from_urdf(path, package_paths={"mypkg": pkg})
     assert uvms.total_mass == pytest.approx(80.0)
 

@@ -50,6 +50,7 @@ __all__ = ["XACRO_SUFFIX", "expand_xacro", "is_xacro"]
 
 XACRO_SUFFIX = ".xacro"
 _LOCK = threading.Lock()
+_CLASS_PREFIX = re.compile(r"^<class '[\w.]+'>:\s*")
 _ARG_DECLARATION = re.compile(r"<xacro:arg\s[^>]*?name\s*=\s*[\"']([^\"']+)[\"']")
 _TRUST_HINT = ("a xacro file is a program: pass trust_xacro=True / --trust-xacro to run it "
                "if you trust the file")
@@ -293,6 +294,7 @@ def _expansion_error(exc: Exception, xacro: Any, subst: Any, label: str) -> URDF
         return URDFError(f"xacro expression '{refusal.shown}'{where}{chain}: "
                          f"{refusal.construct} is not allowed; {_TRUST_HINT}", path=label)
     message = " ".join(str(exc).split()) or type(exc).__name__  # xacro adds line breaks
+    message = _CLASS_PREFIX.sub("", message)  # XacroException's str names its own class
     if isinstance(exc, subst.ArgException):
         message = f"undefined argument {exc}; give it with --arg {exc}:=VALUE"
     return URDFError(f"xacro expansion failed{where}{chain}: {message}", path=label)
