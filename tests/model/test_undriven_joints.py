@@ -30,7 +30,9 @@ def test_a_zero_inertia_joint_nothing_drives_is_refused_with_the_fix():
     assert "\n" not in message
     assert message.startswith("file '<string>', joint 'spin': it moves link(s) 'wheel' of "
                               "inertia about its axis 0 kg m^2")
-    assert "the dynamics is singular" in message and "locked_joints=[..., 'spin']" in message
+    assert "the dynamics is singular" in message
+    assert ("lock it (--lock spin on the command line, locked_joints=[..., 'spin'] in the "
+            "API) or give its link(s) inertia") in message
     assert UVMS.from_urdf_text(spinner("0"), locked_joints=["spin"]).nv == 6
 
 

@@ -22,6 +22,7 @@ Light but real links stay clear of it: a 1e-7 kg m^2 wrist encoder on a vehicle 
 
 from __future__ import annotations
 
+import shlex
 from collections.abc import Sequence
 
 import numpy as np
@@ -62,7 +63,8 @@ def check_joint_inertias(M: FloatArray, joint_names: Sequence[str],
 
     Raises:
         URDFStructureError: naming the first such joint, its inertia, the links it
-            moves and how to fix it.
+            moves and both fixes: lock it (``--lock JOINT`` on the command line,
+            ``locked_joints=[...]`` in the API) or give its links inertia.
     """
     diagonal = np.diag(M)
     rotational, translational = float(diagonal[3:6].max()), float(diagonal[:3].max())
@@ -80,6 +82,8 @@ def check_joint_inertias(M: FloatArray, joint_names: Sequence[str],
         raise URDFStructureError(
             f"it moves link(s) {links} of {what} {inertia:.3g} {unit} (the vehicle's: "
             f"{reference:.3g} {unit}) and no plugin drives it: the dynamics is singular "
-            f"(ratio below {INERTIA_RATIO:g}); lock it{still} (locked_joints=[..., "
-            f"'{name}']) or give its link(s) inertia", path=description.source.label,
+            f"(ratio below {INERTIA_RATIO:g}); lock it{still} (--lock {shlex.quote(name)} on "
+            f"the command line, locked_joints=[..., '{name}'] in the API) or give its link(s) "
+            "inertia",
+            path=description.source.label,
             element=f"joint '{name}'")
