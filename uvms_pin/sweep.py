@@ -249,6 +249,17 @@ def case_checksum(trajectory: Trajectory, case: Case) -> str:
     return digest.hexdigest()
 
 
+def _changed(saved: Any, now: Any, name: str = "") -> list[str]:
+    """``"key: old then, new now"`` for each parameter that differs (nested keys dotted)."""
+    if isinstance(saved, dict) and isinstance(now, dict):
+        return [line for key in sorted(set(saved) | set(now), key=str)
+                for line in _changed(saved.get(key), now.get(key),
+                                     f"{name}.{key}" if name else str(key))]
+    if saved == now:
+        return []
+    return [f"{name or 'params'}: {json.dumps(saved)[:60]} then, {json.dumps(now)[:60]} now"]
+
+
 def check_case(folder: Path, case: Case,
                summary_keys: Collection[str] = ()) -> tuple[dict[str, Any] | None, str]:
     """The saved summary of ``case`` and "", or None and why it must be computed.
@@ -273,7 +284,9 @@ def check_case(folder: Path, case: Case,
     if not isinstance(sweep, dict):
         return None, "not a case file (no meta['sweep'])"
     if sweep.get("fingerprint") != case.fingerprint:
-        return None, "made with other parameters"
+        changed = _changed(sweep.get("params"), json.loads(case.fingerprint))
+        return None, "made with other parameters" + (f" ({'; '.join(changed[:3])})"
+                                                     if changed else "")
     if sweep.get("sha256") != case_checksum(trajectory, case):
         return None, "its sha256 does not match its content (edited or damaged)"
     summary = sweep.get("summary")
