@@ -11,9 +11,10 @@ convex hull of collision meshes that are not closed; ``--arg name:=value`` sets 
 argument of a ``.xacro`` input and ``--trust-xacro`` lets its expressions run as Python
 (docs/urdf.md); ``--allow-massless`` accepts a body in the water without mass
 (:mod:`uvms_pin.readers.massless`); ``--lock JOINT`` (repeatable) locks a joint at 0
-clipped into its limits, on top of the joints the file itself locks (``lower == upper``),
-and instead of the bundled model's default claw lock (:func:`locked_joints_argument`;
-:mod:`uvms_pin.readers.locking`).
+clipped into its limits, on top of the joints the file itself locks (``lower == upper``,
+joints a thruster or fin plugin drives), and instead of the bundled model's default claw
+lock (:func:`locked_joints_argument`; :mod:`uvms_pin.readers.locking`); ``uvms plan`` and
+``uvms replay`` take it alone (:func:`add_lock_argument`), next to the model options.
 """
 
 from __future__ import annotations
@@ -24,8 +25,9 @@ from pathlib import Path
 from uvms_pin.cli.args import UsageError, urdf_file
 from uvms_pin.readers.meshes import MESH_VOLUME_METHODS
 
-__all__ = ["add_description_arguments", "add_model_source_arguments", "description_kwargs",
-           "locked_joints_argument", "model_source", "parse_package_path", "parse_xacro_arg"]
+__all__ = ["add_description_arguments", "add_lock_argument", "add_model_source_arguments",
+           "description_kwargs", "locked_joints_argument", "model_source", "parse_package_path",
+           "parse_xacro_arg"]
 
 
 def parse_xacro_arg(text: str) -> tuple[str, str]:
@@ -116,11 +118,26 @@ def add_description_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--allow-massless", action="store_true",
                         help="accept a body with a shape in the water and no mass (a link "
                              "without <inertial>): it gets buoyancy and added mass, no weight")
+    add_lock_argument(parser)
+
+
+def add_lock_argument(parser: argparse.ArgumentParser, note: str = "") -> None:
+    """Add ``--lock JOINT`` (repeatable; read by :func:`locked_joints_argument`).
+
+    Every command that builds a model from a user's description has it: ``info``,
+    ``check``, ``simulate`` (through :func:`add_description_arguments`), ``plan`` and
+    ``replay`` (next to their :func:`add_model_source_arguments`).
+
+    Args:
+        parser: The command's parser.
+        note: What a lock means for this command besides, appended to the help.
+    """
     parser.add_argument("--lock", action="append", default=[], metavar="JOINT",
                         help="lock JOINT at 0 clipped into its limits (repeatable); the "
-                             "joints the file locks (<limit> lower == upper) are locked "
-                             "anyway; giving --lock replaces the default claw lock (add "
-                             "--lock claw to keep it)")
+                             "joints the file locks (<limit> lower == upper, joints a "
+                             "thruster or fin plugin drives) are locked anyway; giving "
+                             "--lock replaces the default claw lock (add --lock claw to "
+                             f"keep it){note}")
 
 
 def locked_joints_argument(args: argparse.Namespace) -> tuple[str, ...] | None:

@@ -6,6 +6,7 @@ import argparse
 from typing import Any
 
 import uvms_pin.studies.plan as study
+from uvms_pin._text import printable
 from uvms_pin.cli.args import (
     UsageError,
     count,
@@ -15,7 +16,11 @@ from uvms_pin.cli.args import (
     output_folder,
     positive_float,
 )
-from uvms_pin.cli.description import add_model_source_arguments
+from uvms_pin.cli.description import (
+    add_lock_argument,
+    add_model_source_arguments,
+    locked_joints_argument,
+)
 from uvms_pin.studies.plan.config import INTEGRATORS, MODEL, QUICK, PlanConfig, PlanError
 
 __all__ = ["add_arguments", "add_command", "config_from_args", "run_from_args"]
@@ -27,6 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", type=output_folder(), default="uvms-results/plan",
                         help="results folder (default: %(default)s)")
     add_model_source_arguments(parser, default=MODEL)
+    add_lock_argument(parser, note="; a locked joint drops out of the start pose and the "
+                                   "plan (summary.json records the locks)")
     parser.add_argument("--current", type=current_component, nargs=3, default=list(d.current),
                         metavar=("X", "Y", "Z"),
                         help="current in the world frame [m/s] (default: "
@@ -74,6 +81,7 @@ def config_from_args(args: argparse.Namespace) -> PlanConfig:
         "model": str(args.model), "xacro_args": tuple(args.xacro_arg),
         "trust_xacro": args.trust_xacro,
         "package_paths": tuple((k, str(v)) for k, v in args.package_path),
+        "locked_joints": locked_joints_argument(args),
     }
     if args.quick:
         values.update(QUICK)
@@ -98,6 +106,9 @@ def run_from_args(args: argparse.Namespace) -> int:
           f"final tip error {1e3 * plan['final_tip_error_m']:.2f} mm, vehicle within "
           f"{1e3 * plan['max_station_error_m']:.1f} mm; open-loop replay tip error "
           f"{1e3 * summary['replay']['tip_error_max_m']:.2f} mm")
+    if summary["locked_joints"]:
+        print("  locked joints: " + ", ".join(f"{printable(name)} at {value:g}"
+                                              for name, value in summary["locked_joints"].items()))
     return 0
 
 

@@ -19,7 +19,11 @@ from uvms_pin.cli.args import (
     positive_float,
     scheduler_address,
 )
-from uvms_pin.cli.description import add_model_source_arguments
+from uvms_pin.cli.description import (
+    add_lock_argument,
+    add_model_source_arguments,
+    locked_joints_argument,
+)
 from uvms_pin.data.packaged import SAMPLE_NAME
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig, ReplayError
 
@@ -45,6 +49,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"replay the sample trial installed with the package "
                              f"({SAMPLE_NAME}: 5.5 s of Kolano et al.'s traj_alt_002-0)")
     add_model_source_arguments(parser, default="bluerov2_heavy_alpha5")
+    add_lock_argument(parser, note="; a locked joint does not follow its measured column; "
+                                   "a saved trial made with other locks is computed again")
     fmt = parser.add_mutually_exclusive_group()
     fmt.add_argument("--format", type=_trial_format, default="hinsdale-2023",
                      help="built-in trial format (default: %(default)s)")
@@ -110,7 +116,8 @@ def run_from_args(args: argparse.Namespace) -> int:
                               window=tuple(args.window) if args.window else None,
                               time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
                               package_paths=tuple((k, str(v)) for k, v in args.package_path),
-                              xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro)
+                              xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro,
+                              locked_joints=locked_joints_argument(args))
     except ReplayError as exc:  # an option's value (--window, --time-shift)
         raise UsageError(str(exc)) from exc
     prefixes = _prefixes(args, get_mapping(config.mapping))
@@ -128,6 +135,9 @@ def run_from_args(args: argparse.Namespace) -> int:
         print(f"{printable(name):<20}{s['pitch_rmse_deg']:>12.2f}{s['roll_rmse_deg']:>12.2f}")
     print(f"{'mean':<20}{doc['mean_pitch_rmse_deg']:>12.2f}{doc['mean_roll_rmse_deg']:>12.2f}"
           f"   (published mean pitch: {PUBLISHED_PITCH_RMSE_DEG:.2f})")
+    if doc["locked_joints"]:
+        print("locked joints: " + ", ".join(f"{printable(name)} at {value:g}"
+                                            for name, value in doc["locked_joints"].items()))
     print(f"wrote {args.out / 'summary.json'}, {args.out / 'report.md'} and per-trial "
           "plots and CSV files")
     return 0

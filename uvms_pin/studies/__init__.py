@@ -11,7 +11,9 @@
 * :mod:`~uvms_pin.studies.replay`: recorded pool trials replayed on a model
   (``uvms replay``);
 * :mod:`~uvms_pin.studies.mesh_primitives`: mesh volumes against the primitives'
-  (``python sims/mesh_primitives.py``).
+  (``python sims/mesh_primitives.py``);
+* :mod:`~uvms_pin.studies.locks_text`: the line of a report that names the locked joints
+  (``plan``, ``replay``).
 
 No study has physics of its own, and none imports :mod:`uvms_pin.cli`: the commands
 (:mod:`uvms_pin.cli.paper`, :mod:`~uvms_pin.cli.plan`, :mod:`~uvms_pin.cli.replay`) parse

@@ -43,6 +43,17 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
+def _joint_names(value: Any) -> tuple[str, ...] | None:
+    """``locked_joints``: None, or a sequence of joint names as a tuple."""
+    if value is None:
+        return None
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or not all(
+            isinstance(name, str) for name in value):
+        raise PlanError(f"locked_joints must be None or a sequence of joint names, got "
+                        f"{value!r}")
+    return tuple(value)
+
+
 @dataclass(frozen=True)
 class PlanConfig:
     """Every choice of the study (SI units; defaults are the issue's task).
@@ -78,6 +89,10 @@ class PlanConfig:
         xacro_args: ``(name, value)`` arguments of a ``.xacro`` model (``--arg``).
         trust_xacro: Evaluate a ``.xacro`` model's expressions with Python
             (``--trust-xacro``; default: the safe evaluator).
+        locked_joints: Joints to lock (``--lock``), held at 0 clipped into their limits,
+            besides the file's own locks; None (default) for the default locks
+            (:func:`uvms_pin.readers.resolve_locked_joints`). ``start_joints`` lists the
+            joints the default locks leave free; a joint locked here drops out of it.
     """
 
     current: tuple[float, float, float] = (-0.3, 0.0, 0.0)
@@ -106,12 +121,14 @@ class PlanConfig:
     package_paths: tuple[tuple[str, str], ...] = ()
     xacro_args: tuple[tuple[str, str], ...] = ()
     trust_xacro: bool = False
+    locked_joints: tuple[str, ...] | None = None
     notes: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for name in ("package_paths", "xacro_args"):
             object.__setattr__(self, name, tuple((str(k), str(v))
                                                  for k, v in getattr(self, name)))
+        object.__setattr__(self, "locked_joints", _joint_names(self.locked_joints))
         if self.integrator not in INTEGRATORS:
             raise PlanError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         for name in ("current", "target_offset", "tip_xyz"):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -14,7 +15,8 @@ from hydrodynamics import Fluid
 from uvms_pin.studies.plan.config import MODEL, TIP_NAME, PlanConfig, PlanError
 from uvms_pin.system import UVMS
 
-__all__ = ["build_plant", "ReachProblem", "PlanSolution", "initial_guess", "solve_plan"]
+__all__ = ["build_plant", "ReachProblem", "PlanSolution", "initial_guess", "solve_plan",
+           "start_joint_angles", "start_state", "tip_positions"]
 
 
 FloatArray = NDArray[np.float64]
@@ -28,30 +30,71 @@ def import_crocoddyl() -> Any:
     return croc_model
 
 
+@lru_cache(maxsize=4)
+def _default_joint_names(model: str, package_paths: tuple[tuple[str, str], ...],
+                         xacro_args: tuple[tuple[str, str], ...],
+                         trust_xacro: bool) -> tuple[str, ...]:
+    """The joints a model leaves free with its default locks (``locked_joints=None``)."""
+    return UVMS.from_urdf(model, package_paths=dict(package_paths),
+                          xacro_args=dict(xacro_args), trust_xacro=trust_xacro).joint_names
+
+
 def build_plant(config: PlanConfig, *, with_current: bool = True) -> UVMS:
     """The model (default the bundled BlueROV2 Heavy + Alpha 5) in the study's water.
 
+    Its joints are locked as ``config.locked_joints`` says (the file's own locks always).
+
     Raises:
-        PlanError: for a model without ``config.tip_link`` or without as many joints
-            as ``config.start_joints``.
+        PlanError: for a model without ``config.tip_link`` or whose free joints do not
+            match ``config.start_joints`` (:func:`start_joint_angles`).
+        URDFError: for a model that cannot be read or a joint that cannot be locked.
     """
     current = config.current if with_current else (0.0, 0.0, 0.0)
     uvms = UVMS.from_urdf(config.model, fluid=Fluid(rho=config.fluid_density, current=current),
                           package_paths=dict(config.package_paths),
-                          xacro_args=dict(config.xacro_args), trust_xacro=config.trust_xacro)
+                          xacro_args=dict(config.xacro_args), trust_xacro=config.trust_xacro,
+                          locked_joints=config.locked_joints)
     if config.tip_link not in uvms.description.links:
         raise PlanError(f"model '{config.model}': no link '{config.tip_link}' for the jaw tip "
                         f"(the plan is set up for {MODEL})")
-    if uvms.nq - 7 != len(config.start_joints):
-        raise PlanError(f"model '{config.model}': {uvms.nq - 7} joints, the plan's start "
-                        f"pose has {len(config.start_joints)} (it is set up for {MODEL})")
+    start_joint_angles(uvms, config)
     return uvms
 
 
+def start_joint_angles(uvms: UVMS, config: PlanConfig) -> FloatArray:
+    """The start angle of each joint of ``uvms`` (its q[7:]) [rad or m].
+
+    ``config.start_joints`` lists the joints the model's default locks leave free, in
+    their order (the Alpha 5's axes e, d, c, b); with ``config.locked_joints`` given,
+    each of ``uvms``'s joints takes the angle listed for it by name.
+
+    Raises:
+        PlanError: when the count does not match, or when a joint of ``uvms`` has no
+            start angle (one the default locks hold, freed by ``locked_joints``).
+    """
+    start = np.array(config.start_joints)
+    names = (uvms.joint_names if config.locked_joints is None else _default_joint_names(
+        config.model, config.package_paths, config.xacro_args, config.trust_xacro))
+    if len(names) != len(start):
+        raise PlanError(f"model '{config.model}': {len(names)} joints, the plan's start "
+                        f"pose has {len(start)} (it is set up for {MODEL})")
+    listed = dict(zip(names, start, strict=True))
+    missing = [name for name in uvms.joint_names if name not in listed]
+    if missing:
+        raise PlanError(f"model '{config.model}': joint(s) {missing} have no start angle "
+                        f"(the plan's start pose lists {list(names)}): the default locks "
+                        "hold them, and locked_joints (--lock) replaces the default locks; "
+                        "lock them too")
+    return np.array([listed[name] for name in uvms.joint_names])
+
+
 def start_state(uvms: UVMS, config: PlanConfig) -> FloatArray:
-    """x0: the vehicle at the origin, level, at rest; the arm at ``start_joints``."""
+    """x0: the vehicle at the origin, level, at rest; the arm at its start angles.
+
+    The start angles: :func:`start_joint_angles` (a locked joint stays at its lock).
+    """
     q0 = uvms.neutral()
-    q0[7:] = config.start_joints
+    q0[7:] = start_joint_angles(uvms, config)
     return np.concatenate([q0, np.zeros(uvms.nv)])
 
 

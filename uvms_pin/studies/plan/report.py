@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin.studies.locks_text import locks_text
 
 __all__ = ["plot_plan", "plot_mpc", "write_report"]
 
@@ -101,6 +102,9 @@ def write_report(out: Path) -> Path:
         "FDDP. Jaw tip start "
         f"{np.round(p['tip_start_m'], 4).tolist()} m, target "
         f"{np.round(p['target_m'], 4).tolist()} m (offset {c['target_offset']} m).",
+        "",
+        f"Joints {', '.join(s['joint_names'])}; locked: "
+        f"{locks_text(s['locked_joints'], c['locked_joints'])}.",
         "",
         "## Plan",
         "",

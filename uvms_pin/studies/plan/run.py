@@ -21,7 +21,7 @@ __all__ = ["run_plan"]
 
 
 # ------------------------------------------------------------------ the run
-def _plan_summary(config: PlanConfig, plan: PlanSolution) -> dict[str, Any]:
+def _plan_summary(config: PlanConfig, plan: PlanSolution, nq: int) -> dict[str, Any]:
     n = len(plan.force_limits[0])
     forces, torques = plan.us[:, :n], plan.us[:, n:]
     station = np.linalg.norm(plan.xs[:, :3] - plan.xs[0, :3], axis=1)
@@ -42,7 +42,7 @@ def _plan_summary(config: PlanConfig, plan: PlanSolution) -> dict[str, Any]:
         "force_limits_n": [float(lower.min()), float(upper.max())],
         "max_abs_joint_torque_nm": float(np.abs(torques).max()),
         "thrust_impulse_ns": float(np.abs(forces).sum() * config.dt),
-        "final_joints_rad": plan.xs[-1, 7:7 + len(config.start_joints)].tolist(),
+        "final_joints_rad": plan.xs[-1, 7:nq].tolist(),
     }
 
 
@@ -76,7 +76,10 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
     Files: ``plan.npz`` (t, xs, us, tip, target), ``plan_replay.npz`` (the replay in
     the project's Trajectory format), ``mpc_current.npz`` and ``mpc_still.npz`` (the
     MPC runs, Trajectory format), ``plan.png``, ``mpc.png``, ``plan.html`` (offline
-    animation of the replay), ``summary.json``, ``report.md``.
+    animation of the replay), ``summary.json``, ``report.md``. ``summary.json`` records
+    the configuration (``locked_joints`` as asked), the model's free joints
+    (``joint_names``) and its locked joints with their positions (``locked_joints``, the
+    file's own included).
     """
     def say(text: str) -> None:
         if progress:
@@ -97,8 +100,10 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
         "config": {k: v for k, v in asdict(config).items() if k != "notes"},
         "quick": quick,
         "model": config.model,
+        "joint_names": list(plant.joint_names),
+        "locked_joints": plant.locked_joints,
         "dt_s": config.dt,
-        "plan": _plan_summary(config, plan),
+        "plan": _plan_summary(config, plan, plant.nq),
         "replay": {
             "sim_dt_s": config.sim_dt,
             "tip_error_max_m": float(replay_error.max()),

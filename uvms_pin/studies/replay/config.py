@@ -1,8 +1,9 @@
-"""A replay's assumptions: :class:`ReplayConfig` (model, format, window, clock, step)."""
+"""A replay's assumptions: :class:`ReplayConfig` (model, locks, format, window, clock, step)."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from uvms_pin.errors import UVMSError
@@ -39,6 +40,9 @@ class ReplayConfig:
         xacro_args: ``(name, value)`` arguments of a ``.xacro`` model (``--arg``).
         trust_xacro: Evaluate a ``.xacro`` model's expressions with Python
             (``--trust-xacro``; default: the safe evaluator).
+        locked_joints: Joints to lock (``--lock``), held at 0 clipped into their limits
+            whatever the trial's joint columns say, besides the file's own locks; None
+            (default) for the default locks (:func:`uvms_pin.readers.resolve_locked_joints`).
     """
 
     model: str = "bluerov2_heavy_alpha5"
@@ -52,11 +56,19 @@ class ReplayConfig:
     package_paths: tuple[tuple[str, str], ...] = ()
     xacro_args: tuple[tuple[str, str], ...] = ()
     trust_xacro: bool = False
+    locked_joints: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
         for name in ("package_paths", "xacro_args"):  # lists when read back from JSON
             object.__setattr__(self, name, tuple((str(k), str(v))
                                                  for k, v in getattr(self, name)))
+        locked = self.locked_joints
+        if locked is not None:
+            if isinstance(locked, (str, bytes)) or not isinstance(locked, Sequence) or not all(
+                    isinstance(name, str) for name in locked):
+                raise ReplayError(f"locked_joints must be None or a sequence of joint names, "
+                                  f"got {locked!r}")
+            object.__setattr__(self, "locked_joints", tuple(locked))
         if self.window is not None:
             lo, hi = (float(x) for x in self.window)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from collections.abc import Mapping
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -12,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin.studies.locks_text import locks_text
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig
 
 __all__ = ["write_report"]
@@ -84,10 +86,16 @@ def _mean(trials: dict[str, dict[str, Any]], key: str) -> float | None:
 
 
 def write_summary(trials: dict[str, dict[str, Any]], config: ReplayConfig, out: Path,
-                  wall_time: float) -> Path:
-    """``summary.json``: per trial results and the means."""
+                  wall_time: float, *, locked_joints: Mapping[str, float] | None = None
+                  ) -> Path:
+    """``summary.json``: per trial results and the means.
+
+    ``locked_joints``: the model's locked joints and positions [rad or m] (what
+    ``config.locked_joints`` and the file's own locks gave), recorded as ``locked_joints``.
+    """
     doc = {
         "config": asdict(config),
+        "locked_joints": dict(locked_joints or {}),
         "trials": trials,
         "mean_pitch_rmse_deg": _mean(trials, "pitch_rmse_deg"),
         "mean_roll_rmse_deg": _mean(trials, "roll_rmse_deg"),
@@ -115,6 +123,9 @@ def write_report(summary_path: Path) -> Path:
         f"Model `{doc['config']['model']}`, format `{doc['config']['mapping']}`, joint "
         f"smoothing cutoff {doc['config']['cutoff_hz']:g} Hz, RK4 step "
         f"{doc['config']['dt']:g} s; time shift {doc['config']['time_shift']}.",
+        "",
+        "Locked joints: "
+        f"{locks_text(doc.get('locked_joints', {}), doc['config'].get('locked_joints'))}.",
         "",
         "| trial | pitch RMSE IMU [deg] | roll RMSE IMU [deg] | pitch RMSE mocap [deg] | "
         "roll RMSE mocap [deg] | rest roll/pitch [deg] | equilibrium roll/pitch [deg] | "

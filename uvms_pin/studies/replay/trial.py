@@ -27,13 +27,24 @@ __all__ = ["load_model", "simulate_trial", "attitude_errors", "run_case", "run_r
 
 @lru_cache(maxsize=4)
 def load_model(model: str, package_paths: tuple[tuple[str, str], ...] = (),
-               xacro_args: tuple[tuple[str, str], ...] = (), trust_xacro: bool = False) -> Any:
-    """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file)."""
+               xacro_args: tuple[tuple[str, str], ...] = (), trust_xacro: bool = False,
+               locked_joints: tuple[str, ...] | None = None) -> Any:
+    """The UVMS of ``model``: a bundled name or a URDF path (its fluid from the file).
+
+    ``locked_joints`` as for :meth:`uvms_pin.system.UVMS.from_urdf` (None: the defaults).
+    """
     from uvms_pin.presets.bundled import resolve_model
     from uvms_pin.system import UVMS
 
     return UVMS.from_urdf(resolve_model(model), package_paths=dict(package_paths),
-                          xacro_args=dict(xacro_args), trust_xacro=trust_xacro)
+                          xacro_args=dict(xacro_args), trust_xacro=trust_xacro,
+                          locked_joints=locked_joints)
+
+
+def _config_model(config: ReplayConfig) -> Any:
+    """The UVMS of a replay's configuration (:func:`load_model`, cached)."""
+    return load_model(config.model, config.package_paths, config.xacro_args,
+                      config.trust_xacro, config.locked_joints)
 
 
 def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
@@ -62,8 +73,7 @@ def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
     """
     from uvms_pin.sim import SampledJointMotion, simulate
 
-    uvms = load_model(config.model, config.package_paths, config.xacro_args,
-                      config.trust_xacro)
+    uvms = _config_model(config)
     from uvms_pin.data import get_mapping
 
     mapping = get_mapping(config.mapping)
@@ -172,8 +182,7 @@ def run_case(case: Case) -> CaseResult:
                               window, shift)
         summary.update({"mocap_roll_rmse_deg": err["roll_rmse_deg"],
                         "mocap_pitch_rmse_deg": err["pitch_rmse_deg"]})
-    uvms = load_model(config.model, config.package_paths, config.xacro_args,
-                      config.trust_xacro)
+    uvms = _config_model(config)
     eq = equilibrium(uvms, trajectory.q[0, 7:])
     rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
     summary.update({
@@ -194,19 +203,26 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
                progress: bool = True) -> dict[str, dict[str, Any]]:
     """Replay every trial (resuming from ``out/cases``), write the files; return summaries.
 
-    Every trial is read here first (its warnings shown once, a bad file refused before
-    any simulation starts), then simulated in the workers.
+    Every trial and the model are read here first (the trials' warnings shown once, a
+    bad file or lock refused before any simulation starts), then simulated in the
+    workers. A saved trial is reused only when it was made with the same configuration
+    (:attr:`uvms_pin.sweep.Case.fingerprint`), the locked joints included: one made with
+    other locks is computed again.
 
     Raises:
         TrialDataError: for a trial that cannot be read (the file, row and column named).
+        URDFError: for a model that cannot be read or a joint that cannot be locked.
     """
     from uvms_pin.data import read_trial
     from uvms_pin.sweep import load_case
 
     read = [read_trial(prefix, config.mapping) for prefix in prefixes]
+    locked = _config_model(config).locked_joints
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     params_config = asdict(config)
+    if config.locked_joints is None:  # the default locks: the cases saved before the option
+        del params_config["locked_joints"]
     cases = [Case(_case_key(p), {"prefix": str(Path(p).resolve()), "config": params_config})
              for p in prefixes]
     context = dask_executor(dask) if dask else nullcontext(default_executor(workers))
@@ -227,6 +243,6 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
         write_trial_csv(trial, trajectory, summary, out / f"{trial.name}.csv")
         trials[trial.name] = summary
         assert load_case(out / "cases", case) is not None
-    write_summary(trials, config, out, time.perf_counter() - start)
+    write_summary(trials, config, out, time.perf_counter() - start, locked_joints=locked)
     write_report(out / "summary.json")
     return trials
