@@ -118,7 +118,9 @@ def add_command(subparsers: Any) -> None:
             "pressure, flow, power): of a trajectory written by 'uvms simulate', or of a task "
             "(--task hold-payload: the 10 kg payload of Table 40.1 at full reach in water). "
             "Prints the peak table and writes <name>.csv, <name>_peaks.csv and <name>.png into "
-            "OUT_DIR. See docs/actuation.md."),
+            "OUT_DIR. No --lock: a trajectory's model keeps the locks the trajectory "
+            "records (uvms simulate --lock); a task uses the bundled model (its claw locked) "
+            "or the design arm. See docs/actuation.md."),
         epilog="example: uvms actuation --task hold-payload --arm design",
     )
     parser.add_argument("trajectory", nargs="?", type=trajectory_file, default=None,

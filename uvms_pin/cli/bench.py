@@ -45,7 +45,8 @@ def add_command(subparsers: Any) -> None:
         "bench", help="run the benchmarks (ratios to Pinocchio, MuJoCo, Kane)",
         description="Time the dynamics (forward and inverse dynamics, mass matrix, batch "
                     "rollouts) against plain Pinocchio, MuJoCo and the Kane path, print the "
-                    "table of ratios and write it as JSON. Timings depend on the machine.",
+                    "table of ratios and write it as JSON. Timings depend on the machine. "
+                    "No --lock: it times the bundled models, with their default locks.",
         epilog="example: uvms bench --quick --no-paper -o bench.json")
     add_arguments(parser)
     parser.set_defaults(handler=run_from_args)

@@ -73,7 +73,8 @@ def add_command(subparsers: argparse._SubParsersAction) -> argparse.ArgumentPars
         description="Write one HTML file that plays the trajectory in a browser, with no "
                     "Python, server or network (meshcat's viewer is inlined). The model is "
                     "the one stored in the trajectory file (the literal or the --trim "
-                    "model, as simulated).",
+                    "model, as simulated). No --lock: the joints the trajectory records as "
+                    "locked (uvms simulate --lock, the file's own locks) stay locked.",
         epilog="example: uvms export-html trajectory.npz -o run.html --camera arm",
     )
     p.add_argument("trajectory", type=trajectory_file, metavar="TRAJECTORY_FILE",

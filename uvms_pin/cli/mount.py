@@ -55,7 +55,9 @@ def add_command(sub: argparse._SubParsersAction) -> None:
         "mount", help="write the URDF of an arm mounted on a vehicle",
         description="Write one URDF of an arm mounted on a vehicle with a fixed joint: clashing "
                     "names are renamed, a 'world' root is dropped, mesh paths are rewritten "
-                    "for the output's folder (docs/urdf.md).",
+                    "for the output's folder (docs/urdf.md). No --lock: it writes a URDF "
+                    "and builds no model; lock joints where the URDF is read (--lock on "
+                    "info, check, simulate, plan, replay).",
         epilog='example: uvms mount ur5.urdf --on paper --at "0.3 0 -0.25 0 0 0" -o uvms.urdf')
     p.add_argument("arm", type=urdf_file, help="the arm's URDF file")
     p.add_argument("--on", type=_vehicle, default="paper", metavar="paper|NAME|PATH",

@@ -22,6 +22,9 @@ from uvms_pin.studies.volume_ratio.config import VARIANTS, StudyConfig
 
 __all__ = ["add_arguments", "add_command", "config_from_args", "run_from_args"]
 
+NO_LOCK = (" No --lock: the study builds its models from the paper's presets, with the "
+           "default locks (the claw: the paper's 10 DOF).")
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The study's options (each assumption, with the paper's value where it has one)."""
@@ -131,7 +134,7 @@ def add_command(subparsers: Any) -> None:
     """Register ``uvms paper`` on the ``uvms`` command line."""
     parser = subparsers.add_parser(
         "paper", help="run the paper's volume-ratio study (Fig. 40.6, critical ratio)",
-        description=study.__doc__.split("\n\n")[0] if study.__doc__ else None,
+        description=(study.__doc__.split("\n\n")[0] if study.__doc__ else "") + NO_LOCK,
         epilog="example: uvms paper --variants trimmed --duration 10 --out results",
     )
     add_arguments(parser)

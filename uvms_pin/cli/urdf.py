@@ -52,7 +52,9 @@ def add_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "urdf", help="write the URDF of a preset",
         description="Write the URDF of a preset (a parametric UVMS description) to a file or "
-                    "to stdout. The bundled urdf/uvms_five_function.urdf is the paper preset.",
+                    "to stdout. The bundled urdf/uvms_five_function.urdf is the paper preset. "
+                    "No --lock: it writes a URDF and builds no model; lock joints where the "
+                    "URDF is read (--lock on info, check, simulate, plan, replay).",
         epilog="example: uvms urdf --preset paper -o my_uvms.urdf")
     p.add_argument("--preset", default="paper",  # checked by get_preset (names the presets)
                    help=f"preset name, one of: {spellings()} ('-' and '_' alike; "
