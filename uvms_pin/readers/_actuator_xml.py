@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
-from collections.abc import Collection
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,6 +79,27 @@ class ActuatorContext(BlockContext):
                 raise self.error(f"<{child.tag}> is given twice")
             found[child.tag] = child
         return found
+
+    def typed(self, elem: ET.Element, table: Mapping[str, tuple[str, ...]], what: str,
+              known_at: str, source: str) -> tuple[str, dict[str, ET.Element]]:
+        """The ``<type>`` of one of UUV Simulator's factory elements and its parameters.
+
+        A ``<dynamics>``, ``<conversion>`` or ``<liftdrag>`` names its kind in ``<type>``
+        (a key of ``table``) and gives every parameter ``table[kind]`` lists, nothing
+        else; ``what`` names the element in messages ("dynamics"), ``known_at`` cites
+        where the factory lists the kinds and ``source`` the file that reads them.
+        """
+        type_elem = elem.find("type")
+        if type_elem is None:
+            raise self.error(f"<type> is missing; one of {sorted(table)} ({known_at})")
+        kind = self.text(type_elem)
+        if kind not in table:
+            raise self.error(f"unknown <type> {kind!r}; UUV Simulator knows {sorted(table)} "
+                             f"({known_at})")
+        found = self.children(elem, ("type", *table[kind]))
+        for name in table[kind]:
+            self.required(found, name, f"the {kind} {what} needs it ({source})")
+        return kind, found
 
     def required(self, found: dict[str, ET.Element], tag: str, why: str) -> ET.Element:
         """``found[tag]``, or an error saying the plugin needs it and why."""

@@ -112,20 +112,9 @@ def read_uuv_dynamics(elem: ET.Element, ctx: ActuatorContext) -> UUVDynamics:
             negative ``Kv1``/``Kv2`` or both 0, ``Kt = 0``, ``Rm = 0``): UUV Simulator
             would return no dynamics (a crash) or an unstable one.
     """
-    type_elem = elem.find("type")
-    if type_elem is None:
-        raise ctx.error(f"<type> is missing; one of {sorted(DYNAMICS_PARAMETERS)} "
-                        "(Dynamics.cc:33-37)")
-    kind = ctx.text(type_elem)
-    if kind not in DYNAMICS_PARAMETERS:
-        raise ctx.error(f"unknown <type> {kind!r}; UUV Simulator knows "
-                        f"{sorted(DYNAMICS_PARAMETERS)} (Dynamics.cc:41-46)")
-    names = DYNAMICS_PARAMETERS[kind]
-    found = ctx.children(elem, ("type", *names))
-    values = {}
-    for name in names:
-        child = ctx.required(found, name, f"the {kind} dynamics needs it (Dynamics.cc)")
-        values[name] = ctx.number(child)
+    kind, found = ctx.typed(elem, DYNAMICS_PARAMETERS, "dynamics", "Dynamics.cc:33-46",
+                            "Dynamics.cc")
+    values = {name: ctx.number(found[name]) for name in DYNAMICS_PARAMETERS[kind]}
     _check_steady_state(kind, values, ctx)
     return UUVDynamics(kind, tuple(values.items()))
 

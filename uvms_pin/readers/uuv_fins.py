@@ -167,18 +167,12 @@ class FinSpec:
 
 def _lift_drag(elem: ET.Element, ctx: ActuatorContext, notes: list[str]) -> LiftDragModel:
     """A ``<liftdrag>`` (``LiftDragFactory::CreateLiftDrag``, LD:37-56)."""
-    type_elem = elem.find("type")
-    if type_elem is None:
-        raise ctx.error(f"<type> is missing; one of {sorted(LIFT_DRAG_PARAMETERS)}")
-    kind = ctx.text(type_elem)
-    if kind not in LIFT_DRAG_PARAMETERS:
-        raise ctx.error(f"unknown <type> {kind!r}; UUV Simulator knows "
-                        f"{sorted(LIFT_DRAG_PARAMETERS)} (LiftDragModel.cc:46-53)")
+    kind, found = ctx.typed(elem, LIFT_DRAG_PARAMETERS, "model", "LiftDragModel.cc:37-56",
+                            "LiftDragModel.cc")
     names = LIFT_DRAG_PARAMETERS[kind]
-    found = ctx.children(elem, ("type", *names))
     values = []
     for name in names:
-        child = ctx.required(found, name, f"the {kind} model needs it (LiftDragModel.cc)")
+        child = found[name]
         if not (child.text or "").strip():
             notes.append(f"<liftdrag><{name}> is empty: read as 0, as sdformat's Get<double> "
                          "leaves an unconvertible value at double() = 0")

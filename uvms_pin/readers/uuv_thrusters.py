@@ -83,17 +83,9 @@ ROTOR_JOINT_TYPES = ("continuous", "revolute")
 
 def _conversion(elem: ET.Element, ctx: ActuatorContext) -> UUVConversion:
     """A ``<conversion>`` (``ConversionFunctionFactory``, ThrusterConversionFcn.cc:23-42)."""
-    type_elem = elem.find("type")
-    if type_elem is None:
-        raise ctx.error(f"<type> is missing; one of {sorted(CONVERSION_PARAMETERS)}")
-    kind = ctx.text(type_elem)
-    if kind not in CONVERSION_PARAMETERS:
-        raise ctx.error(f"unknown <type> {kind!r}; UUV Simulator knows "
-                        f"{sorted(CONVERSION_PARAMETERS)} (ThrusterConversionFcn.cc:32-39)")
+    kind, found = ctx.typed(elem, CONVERSION_PARAMETERS, "conversion",
+                            "ThrusterConversionFcn.cc:23-42", "ThrusterConversionFcn.cc")
     names = CONVERSION_PARAMETERS[kind]
-    found = ctx.children(elem, ("type", *names))
-    for name in names:
-        ctx.required(found, name, f"the {kind} conversion needs it (ThrusterConversionFcn.cc)")
     if kind == "Basic":
         return BasicConversion(ctx.number(found["rotorConstant"]))
     if kind == "Bessa":
