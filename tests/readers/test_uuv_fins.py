@@ -105,7 +105,7 @@ REFUSED = {
     "unknown link": (fin_plugin("fin0", 0).replace("<link_name>fin0<", "<link_name>nope<"),
                      r"<link_name> 'nope' is not a link"),
     "other link's joint": (fin_plugin("fin0", 0).replace("fin0_joint<", "fin1_joint<"),
-                           r"moves link 'fin1', not the fin link 'fin0'"),
+                           r"moves link 'fin1', not the link 'fin0' of <link_name>"),
     "same id": (fin_plugin("fin0", 0) + fin_plugin("fin1", 0), r"<fin_id> 0 is also"),
 }
 

@@ -162,7 +162,7 @@ REFUSED = {
     "no jointName": (thruster_plugin("t0", 0, joint=""), r"<jointName> is missing"),
     "unknown joint": (thruster_plugin("t0", 0, joint="nope"), r"'nope' is not a joint"),
     "other link's joint": (thruster_plugin("t0", 0, joint="t9_joint"),
-                           r"moves link 't9', not the thruster link 't0'"),
+                           r"moves link 't9', not the link 't0' of <linkName>"),
     "no thrusterID": (thruster_plugin("t0", 0).replace("<thrusterID>0</thrusterID>", ""),
                       r"<thrusterID> is missing"),
     "bad thrusterID": (thruster_plugin("t0", 0).replace(">0</thrusterID>", ">1.5</thrusterID>"),

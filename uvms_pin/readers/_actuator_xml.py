@@ -15,6 +15,7 @@ import re
 import xml.etree.ElementTree as ET
 from collections.abc import Collection, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +23,9 @@ from numpy.typing import NDArray
 from uvms_pin.errors import URDFStructureError
 from uvms_pin.readers._plugin_xml import BlockContext, plugin_label
 from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin
+
+if TYPE_CHECKING:
+    from uvms_pin.readers.joints import JointSpec
 
 __all__ = [
     "ActuatorContext",
@@ -100,6 +104,36 @@ class ActuatorContext(BlockContext):
         for name in table[kind]:
             self.required(found, name, f"the {kind} {what} needs it ({source})")
         return kind, found
+
+    def driven_joint(self, found: dict[str, ET.Element], tags: tuple[str, str], link: str,
+                     why: str, model: tuple[Collection[str], Mapping[str, JointSpec]],
+                     kinds: tuple[str, ...], role: str) -> JointSpec:
+        """The joint a plugin drives, checked against the link it names.
+
+        Args:
+            found: The plugin's children by tag.
+            tags: The plugin's link and joint elements (``linkName``, ``jointName``).
+            link: The link it names.
+            why: Why the joint is required (the home simulator's source).
+            model: The model's link names and its joints by name.
+            kinds: The joint types the part turns on.
+            role: The part ("rotor", "fin"), for messages.
+        """
+        links, joints = model
+        if link not in links:
+            raise self.error(f"<{tags[0]}> '{link}' is not a link of the model")
+        name = self.text(self.required(found, tags[1], why))
+        joint = joints.get(name)
+        if joint is None:
+            raise self.error(f"<{tags[1]}> '{name}' is not a joint of the model")
+        if joint.type not in kinds:
+            raise self.error(f"{role} joint '{name}' is {joint.type}; a {role} turns on a "
+                             f"{' or '.join(kinds)} joint")
+        if joint.child != link:
+            raise self.error(f"{role} joint '{name}' moves link '{joint.child}', not the link "
+                             f"'{link}' of <{tags[0]}>: UUV Simulator would apply the "
+                             "joint's motion to another link")
+        return joint
 
     def required(self, found: dict[str, ET.Element], tag: str, why: str) -> ET.Element:
         """``found[tag]``, or an error saying the plugin needs it and why."""

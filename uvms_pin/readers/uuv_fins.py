@@ -193,20 +193,9 @@ def _lift_drag(elem: ET.Element, ctx: ActuatorContext, notes: list[str]) -> Lift
 def _fin_joint(found: dict[str, ET.Element], ctx: ActuatorContext, link: str,
                links: Mapping[str, LinkSpec], joints: Mapping[str, JointSpec]) -> JointSpec:
     """The fin joint, checked against the fin link."""
-    if link not in links:
-        raise ctx.error(f"<link_name> '{link}' is not a link of the model")
-    name = ctx.text(
-        ctx.required(found, "joint_name", "UUV Simulator asserts it (FP:85-88)"))
-    joint = joints.get(name)
-    if joint is None:
-        raise ctx.error(f"<joint_name> '{name}' is not a joint of the model")
-    if joint.type not in FIN_JOINT_TYPES:
-        raise ctx.error(f"fin joint '{name}' is {joint.type}; a fin turns on a "
-                        f"{' or '.join(FIN_JOINT_TYPES)} joint")
-    if joint.child != link:
-        raise ctx.error(f"fin joint '{name}' moves link '{joint.child}', not the fin link "
-                        f"'{link}'")
-    return joint
+    return ctx.driven_joint(found, ("link_name", "joint_name"), link,
+                            "UUV Simulator asserts it (FP:85-88)", (links, joints),
+                            FIN_JOINT_TYPES, "fin")
 
 
 def read_uuv_fin(plugin: ET.Element, label: str, links: Mapping[str, LinkSpec],

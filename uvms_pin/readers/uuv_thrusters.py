@@ -134,22 +134,10 @@ def _efficiency(found: dict[str, ET.Element], ctx: ActuatorContext, tag: str,
 def _rotor_joint(found: dict[str, ET.Element], ctx: ActuatorContext, link: str,
                  links: Mapping[str, LinkSpec], joints: Mapping[str, JointSpec]) -> JointSpec:
     """The rotor joint, checked against the rotor link."""
-    if link not in links:
-        raise ctx.error(f"<linkName> '{link}' is not a link of the model")
-    joint_elem = ctx.required(found, "jointName", "UUV Simulator takes the thrust direction "
-                              "from the rotor joint's axis (ThrusterPlugin.cc:185-188)")
-    name = ctx.text(joint_elem)
-    joint = joints.get(name)
-    if joint is None:
-        raise ctx.error(f"<jointName> '{name}' is not a joint of the model")
-    if joint.type not in ROTOR_JOINT_TYPES:
-        raise ctx.error(f"rotor joint '{name}' is {joint.type}; a rotor turns on a "
-                        f"{' or '.join(ROTOR_JOINT_TYPES)} joint")
-    if joint.child != link:
-        raise ctx.error(f"rotor joint '{name}' moves link '{joint.child}', not the thruster "
-                        f"link '{link}': UUV Simulator would apply the joint-frame axis in "
-                        "another link's frame")
-    return joint
+    return ctx.driven_joint(found, ("linkName", "jointName"), link,
+                            "UUV Simulator takes the thrust direction from the rotor joint's "
+                            "axis (ThrusterPlugin.cc:185-188)", (links, joints),
+                            ROTOR_JOINT_TYPES, "rotor")
 
 
 def read_uuv_thruster(plugin: ET.Element, label: str, links: Mapping[str, LinkSpec],
