@@ -82,8 +82,8 @@ def choose_fluid(
     Raises:
         FluidError: for a non-positive or non-finite density, a negative gravity or
             a current that is not 3 finite numbers.
-        HydroModelError: naming the file, when its blocks' densities disagree and
-            no density is given.
+        HydroModelError: naming the file, when its blocks' densities (currents)
+            disagree and no density (current) is given.
     """
     file_fluid = file_fluid or FileFluid()
     rho_source = g_source = current_source = SOURCE_USER
@@ -103,8 +103,14 @@ def choose_fluid(
     if current_W is None:
         if file_fluid.current_W is not None:
             current_W, current_source = file_fluid.current_W, str(file_fluid.current_source)
+        elif file_fluid.current_conflict is not None:
+            raise HydroModelError(f"{file_fluid.current_conflict}; give the current (--current "
+                                  "X Y Z, or fluid=Fluid(current=...)), which overrides them",
+                                  path=file_fluid.label)
         else:
             current_W, current_source = np.zeros(3), SOURCE_DEFAULT_CURRENT
+    else:
+        current_source = _current_over_file(current_W, file_fluid)
     try:
         fluid = Fluid(rho=rho, g=g, current=current_W)
     except HydrodynamicsError as exc:
@@ -129,6 +135,19 @@ def given_over_file(rho: float, file_fluid: FileFluid) -> str:
         return SOURCE_USER
     return (f"{SOURCE_USER}, overriding the file's "
             + ", ".join(f"{r:g} kg/m^3 ({src})" for r, src in others))
+
+
+def _current_over_file(current_W: ArrayLike, file_fluid: FileFluid) -> str:
+    """The source of a current the user gives: ``given``, with the file's it overrides."""
+    try:
+        given = tuple(float(x) for x in np.asarray(current_W, dtype=np.float64).ravel())
+    except (TypeError, ValueError):
+        return SOURCE_USER  # Fluid refuses it below, naming the value
+    others = [(c, src) for c, src in file_fluid.currents if c != given]
+    if not others:
+        return SOURCE_USER
+    return (f"{SOURCE_USER}, overriding the file's "
+            + ", ".join(f"{list(c)} m/s ({src})" for c, src in others))
 
 
 def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidChoice:

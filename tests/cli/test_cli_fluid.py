@@ -8,6 +8,8 @@ import pytest
 
 from uvms_pin.cli import main
 
+from helpers import box, joint, link, robot
+
 pytestmark = pytest.mark.cli
 
 DATA = Path(__file__).resolve().parents[1] / "data"
@@ -157,3 +159,24 @@ def test_rho_overrides_disagreeing_file_densities_with_one_note(write_urdf, caps
     assert captured.out.count("overriding") == 1  # one note
     assert main(["info", str(urdf), "--fresh-water"]) == 0
     assert "rho = 997 kg/m^3 (--fresh-water, overriding the file's" in fluid_line(capsys)
+
+
+def _gz_current(link_name: str, current: str) -> str:
+    return ('<gazebo><plugin filename="gz-sim-hydrodynamics-system" '
+            f'name="gz::sim::systems::Hydrodynamics"><link_name>{link_name}</link_name>'
+            f"<xU>-1</xU><default_current>{current}</default_current></plugin></gazebo>")
+
+
+CONFLICTING_CURRENTS = robot(link("a", box()), link("b", box()), joint("j", "a", "b"),
+                             _gz_current("a", "0.1 0 0"), _gz_current("b", "0 0.2 0"))
+
+
+def test_current_overrides_disagreeing_file_currents(write_urdf, tmp_path, capsys):
+    urdf = write_urdf(CONFLICTING_CURRENTS)
+    run = ["simulate", str(urdf), "--motion", "none", "--duration", "0.01", "--quiet",
+           "-o", str(tmp_path / "run.npz")]
+    assert main(run) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "currents disagree: [0.1, 0.0, 0.0] m/s" in err
+    assert "give the current (--current X Y Z" in err
+    assert main([*run, "--current", "0", "0", "0.1"]) == 0

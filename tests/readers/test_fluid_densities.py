@@ -107,3 +107,37 @@ def test_two_water_densities_alone_that_disagree_need_the_users():
     with pytest.raises(HydroModelError, match=r"fluid densities disagree: 1000 .*; 1025"):
         UVMS.from_urdf_text(text)
     assert UVMS.from_urdf_text(text, fluid=Fluid(rho=1025.0)).fluid.rho == 1025.0
+
+
+def gz_hydro_current(link_name: str, current: str) -> str:
+    return ('<gazebo><plugin filename="gz-sim-hydrodynamics-system" '
+            f'name="gz::sim::systems::Hydrodynamics"><link_name>{link_name}</link_name>'
+            f"<xU>-1</xU><default_current>{current}</default_current></plugin></gazebo>")
+
+
+def test_currents_that_disagree_need_the_users_which_overrides_them_with_a_note(write_urdf):
+    text = robot(link("a", box()), link("b", box()), joint("j", "a", "b"),
+                 gz_hydro_current("a", "0.1 0 0"), gz_hydro_current("b", "0 0.2 0"))
+    path = write_urdf(text)
+    for loader in (UVMS.from_urdf, KaneUVMS.from_urdf):
+        with pytest.raises(HydroModelError) as info:
+            loader(path)
+        message = str(info.value)
+        assert re.search(r"currents disagree: \[0\.1, 0\.0, 0\.0\] m/s \(.*\); "
+                         r"\[0\.0, 0\.2, 0\.0\] m/s \(.*\); give the current \(--current X Y Z, "
+                         r"or fluid=Fluid\(current=\.\.\.\)\)", message), message
+        assert "\n" not in message
+    uvms = UVMS.from_urdf_text(text, fluid=Fluid(current=(0.1, 0.0, 0.0)))
+    assert uvms.fluid.current.tolist() == [0.1, 0.0, 0.0]
+    assert uvms.fluid_sources["current"].startswith("given, overriding the file's "
+                                                    "[0.0, 0.2, 0.0] m/s (")
+    kane = KaneUVMS.from_urdf(path, fluid=Fluid(current=(0.0, 0.0, 0.3)))
+    assert kane.fluid.current.tolist() == [0.0, 0.0, 0.3]
+
+
+def test_currents_that_agree_are_the_files():
+    text = robot(link("a", box()), link("b", box()), joint("j", "a", "b"),
+                 gz_hydro_current("a", "0.1 0 0"), gz_hydro_current("b", "0.1 0 0"))
+    uvms = UVMS.from_urdf_text(text)
+    assert uvms.fluid.current.tolist() == [0.1, 0.0, 0.0]
+    assert "given" not in uvms.fluid_sources["current"]

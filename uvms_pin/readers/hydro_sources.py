@@ -190,6 +190,10 @@ class FileFluid:
         conflict: Why the densities with an effect disagree (one line), or None; the
             model then needs the user's density.
         label: The file, for messages.
+        currents: Every current read, ``(current_W [m/s] as 3 floats, source)``: what a
+            current the user gives overrides.
+        current_conflict: Why the blocks' currents disagree (one line), or None; the
+            model then needs the user's current.
     """
 
     rho: float | None = None
@@ -199,6 +203,8 @@ class FileFluid:
     densities: tuple[tuple[float, str], ...] = ()
     conflict: str | None = None
     label: str | None = None
+    currents: tuple[tuple[tuple[float, float, float], str], ...] = ()
+    current_conflict: str | None = None
 
 
 @dataclass(frozen=True)
@@ -287,8 +293,8 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
     :attr:`FileFluid.conflict`: the user's density settles it, else the model is refused
     (:func:`uvms_pin.fluid_choice.choose_fluid`).
 
-    Raises:
-        HydroModelError: for disagreeing currents.
+    Currents are decided the same way: disagreeing ones leave ``current_W`` None with a
+    :attr:`FileFluid.current_conflict`, which the user's current settles.
     """
     read = [(b.fluid.rho, str(b.fluid.rho_source), b.plugin, b.fluid.rho_has_effect)
             for b in blocks if b.fluid.rho is not None]
@@ -308,17 +314,17 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
                     f"model's density {rho:g} kg/m^3 ({rho_source}); read, no effect: gz-sim "
                     "never uses <water_density> for a force (Hydrodynamics.cc at "
                     "57e28a00^:296)", HydroModelWarning, stacklevel=3)
-    current = current_source = None
-    for block in blocks:
-        f = block.fluid
-        if f.current_W is not None:
-            if current is not None and not np.array_equal(current, f.current_W):
-                raise HydroModelError(
-                    f"currents disagree: {current.tolist()} m/s ({current_source}) and "
-                    f"{f.current_W.tolist()} m/s ({block.plugin})", path=label)
-            current, current_source = f.current_W, f.current_source
+    currents = [(tuple(float(x) for x in b.fluid.current_W), str(b.fluid.current_source),
+                 b.plugin) for b in blocks if b.fluid.current_W is not None]
+    current = current_source = current_conflict = None
+    if currents and all(c == currents[0][0] for c, _, _ in currents):
+        current, current_source = np.array(currents[0][0]), currents[0][1]
+    elif currents:
+        current_conflict = "currents disagree: " + "; ".join(
+            f"{list(c)} m/s ({src} of {plugin})" for c, src, plugin in currents)
     return FileFluid(rho, rho_source, current, current_source,
-                     tuple((r, src) for r, src, _, _ in read), conflict, label)
+                     tuple((r, src) for r, src, _, _ in read), conflict, label,
+                     tuple((c, src) for c, src, _ in currents), current_conflict)
 
 
 def _merge(
