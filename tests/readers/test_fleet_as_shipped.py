@@ -17,7 +17,7 @@ import warnings
 
 import numpy as np
 import pytest
-from fleet_files import FINS, FLEET, THRUSTERS, VEHICLES, load, package_arguments
+from fleet_files import FINS, FLEET, PACKAGES, THRUSTERS, VEHICLES, load, package_arguments
 from scipy.integrate import solve_ivp
 
 from uvms_pin.cli import main
@@ -93,3 +93,23 @@ def test_rexrov_rises_toward_its_terminal_heave_speed(tmp_path):
     # the 1-DOF model leaves out the block's couplings (M_A,31, M_A,35): within 2 %
     assert w[-1] == pytest.approx(expected, rel=0.02)
     assert run.q[-1, 2] - run.q[0, 2] > 0.0  # z up: it rose
+
+
+TOP_FILES = [*VEHICLES.values(),
+             "uuv_simulator/uuv_descriptions/robots/rexrov_default_noisy_pose.xacro",
+             "uuv_simulator/uuv_descriptions/robots/rexrov_sonar.xacro",
+             "dave/urdf/robots/smilodon_description/urdf/smilodon_gazebo_transient_current.xacro"]
+
+
+@pytest.mark.parametrize("top", TOP_FILES)
+def test_the_safe_evaluator_expands_the_fleet_as_xacro_does(top):
+    """Every expression of the real files is one the safe evaluator allows, with xacro's
+    own value: the expansion is the text xacro's eval gives (``trust_xacro=True``)."""
+    from uvms_pin.readers.xacro_source import expand_xacro
+
+    packages = {k: FLEET / v for k, v in PACKAGES.items()}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UVMSWarning)
+        safe = expand_xacro(FLEET / top, package_paths=packages)
+        assert safe == expand_xacro(FLEET / top, package_paths=packages, trust_xacro=True)
+    assert safe.count("<link ") > 5

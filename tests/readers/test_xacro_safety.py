@@ -69,7 +69,7 @@ def _attacks(p: str) -> dict[str, tuple[str, str]]:
         "dunder name": (_text("${__builtins__}"), "name '__builtins__'"),
         "getattr": (_text("${getattr(1, 'real')}"), "call of 'getattr'"),
         "python.type": (_text("${python.type(1)}"), "call of 'python.type'"),
-        "str method": (_text("${'%s'.format(1)}"), "attribute 'format' of a str"),
+        "str method": (_text("${'%s'.encode()}"), "attribute 'encode' of a str"),
         "lambda": (_text("${(lambda: 1)()}"), "lambda"),
         "comprehension": (_text("${[x for x in [1, 2]]}"), "a list comprehension"),
         "walrus": (_text("${(y := 1)}"), "':=' (assignment)"),
@@ -209,6 +209,10 @@ ALLOWED = {  # expression -> value printed by plain xacro
     "${props.angle == pi / 2}": "True",
     "${xacro.load_yaml('props.yaml')['mass']}": "12.5",
     "${inf > 1e308 and nan != nan}": "True",
+    "${'rexrov/base_link'.split('/')[0]}": "rexrov",
+    "${inertial_reference_frame.upper() + inertial_reference_frame.replace('w', 'W')}":
+        "WORLDWorld",
+    "${'/'.join(['a', inertial_reference_frame]).startswith('a/')}": "True",
 }
 
 SETUP = """<xacro:arg name="side" default="left"/>
@@ -277,6 +281,12 @@ def _lookup(table):
     ("{**s}", "'**' unpacking"),
     ("1 @ 2", "operator '@'"),
     ("s._x", "attribute '_x'"),
+    ("'{0.__class__}'.format(s)", "a format field that reads an attribute or an item"),
+    ("'{0[0]}'.format(s)", "a format field that reads an attribute or an item"),
+    ("'{:{w}}'.format(1, w=5)", "a format field that reads an attribute or an item"),
+    ("'{:2000000}'.format(1)", "a format of more than"),
+    ("s.replace('a', 'bb')", "a string of more than"),
+    ("s.encode()", "attribute 'encode' of a str"),
 ])
 def test_evaluator_bounds_and_refusals(expression, construct):
     with pytest.raises(XacroRefusal, match=r"is not allowed") as caught:

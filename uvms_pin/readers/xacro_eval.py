@@ -21,7 +21,9 @@ itself, allowing only
   does not start with ``_``;
 * calls of the functions of :data:`ALLOWED_FUNCTIONS` (and those the caller adds, such as
   ``load_yaml``), whatever name they are reached by, with positional and keyword
-  arguments.
+  arguments;
+* calls of the string methods of :data:`STRING_METHODS` (``name.split('/')[0]``,
+  ``'{}_link'.format(name)``, ``ns.replace('/', '')``), pure functions of strings.
 
 Everything else is refused by name with :class:`XacroRefusal` (a call of another
 function, any other attribute, lambdas, comprehensions, f-strings, ``:=``, ``*args``).
@@ -37,11 +39,12 @@ import builtins
 import math
 import operator
 import re
+import string
 from collections.abc import Callable, Collection
 from typing import Any
 
-__all__ = ["ALLOWED_FUNCTIONS", "MAX_DEPTH", "MAX_INT_BITS", "MAX_ITEMS", "XacroRefusal",
-           "evaluate"]
+__all__ = ["ALLOWED_FUNCTIONS", "MAX_DEPTH", "MAX_INT_BITS", "MAX_ITEMS", "STRING_METHODS",
+           "XacroRefusal", "evaluate"]
 
 MAX_ITEMS = 1_000_000
 """Largest length of a repeated string or list, and largest ``%`` field width."""
@@ -60,6 +63,13 @@ ALLOWED_FUNCTIONS: dict[Callable[..., Any], str] = {
 }
 """The functions an expression may call (object -> name): pure math on numbers and the
 conversions; the allowed built-ins are also found by name in ``$(eval ...)``."""
+
+STRING_METHODS = frozenset((
+    "capitalize", "count", "endswith", "find", "format", "join", "lower", "lstrip",
+    "replace", "rsplit", "rstrip", "split", "startswith", "strip", "title", "upper"))
+"""Methods of a string an expression may call: each returns a value built from its
+inputs (a result's size is checked: a ``replace`` or a ``format`` width cannot exceed
+:data:`MAX_ITEMS`)."""
 
 _BINARY: dict[type[ast.operator], Callable[[Any, Any], Any]] = {
     ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
@@ -190,6 +200,8 @@ class _Evaluator:
         if node.attr.startswith("_"):
             raise self.refuse(f"attribute '{node.attr}' (in '{where}')")
         owner = self.visit(node.value)
+        if isinstance(owner, str) and node.attr in STRING_METHODS:
+            return getattr(owner, node.attr)
         if not isinstance(owner, self.dotted):
             raise self.refuse(f"attribute '{node.attr}' of a {type(owner).__name__} "
                               f"(in '{where}')")
@@ -225,6 +237,8 @@ class _Evaluator:
             allowed = function in ALLOWED_FUNCTIONS or function in self.functions
         except TypeError:  # unhashable
             allowed = False
+        method = _string_method(function)
+        allowed = allowed or method is not None
         if not allowed:
             raise self.refuse(f"call of '{name}'")
         args = [self.visit(a) for a in node.args]
@@ -235,7 +249,27 @@ class _Evaluator:
             kwargs[keyword.arg] = self.visit(keyword.value)
         if any(callable(a) for a in (*args, *kwargs.values())):
             raise self.refuse(f"a function as an argument of '{name}'")
+        if method is not None:
+            self._check_method_size(method, function.__self__, args, kwargs)
         return function(*args, **kwargs)
+
+    def _check_method_size(self, method: str, owner: str, args: list[Any],
+                           kwargs: dict[str, Any]) -> None:
+        """Refuse a string method whose result would be too large to build."""
+        values = [*args, *kwargs.values()]
+        if method == "replace" and len(args) >= 2 and isinstance(args[0], str):
+            new = args[1] if isinstance(args[1], str) else ""
+            grows = (owner.count(args[0]) if args[0] else len(owner) + 1) * len(new)
+            if len(owner) + grows > MAX_ITEMS:
+                raise self.refuse(f"a string of more than {MAX_ITEMS} characters")
+        elif method == "format":
+            fields = _format_fields(owner)
+            if any("." in name or "[" in name for name, _ in fields):
+                raise self.refuse("a format field that reads an attribute or an item")
+            widths = [int(w) for _, spec in fields for w in re.findall(r"\d+", spec)]
+            if (any(w > MAX_ITEMS for w in widths)
+                    or len(owner) + sum(_weight(v) for v in values) > MAX_ITEMS):
+                raise self.refuse(f"a format of more than {MAX_ITEMS} characters")
 
     def visit_BinOp(self, node: ast.BinOp) -> Any:
         function = _BINARY.get(type(node.op))
@@ -308,6 +342,28 @@ class _Evaluator:
         if any(k is None for k in node.keys):
             raise self.refuse("'**' unpacking")
         return {self.visit(k): self.visit(v) for k, v in zip(node.keys, node.values)}  # type: ignore[arg-type]
+
+
+def _format_fields(text: str) -> list[tuple[str, str]]:
+    """``(field name, format spec)`` of every replacement field of a format string.
+
+    A field nested in a spec (``'{:{w}}'``, whose width an argument sets) is returned
+    with the name ``"[nested]"``, refused as a field that reads an item.
+    """
+    out = []
+    for _, name, spec, _ in string.Formatter().parse(text):
+        if name is not None:
+            out.append(("[nested]" if "{" in (spec or "") else name, spec or ""))
+    return out
+
+
+def _string_method(function: Any) -> str | None:
+    """The name of an allowed method of a string bound to it, or None."""
+    owner = getattr(function, "__self__", None)
+    name = getattr(function, "__name__", None)
+    if isinstance(owner, str) and name in STRING_METHODS:
+        return name
+    return None
 
 
 def _both_ints(left: Any, right: Any) -> bool:
