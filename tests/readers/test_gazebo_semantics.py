@@ -390,3 +390,18 @@ def test_the_hydrodynamic_blocks_read_are_not_reported_ignored(name):
         warnings.simplefilter("ignore", HydroModelWarning)  # the RexROV's added mass
         desc = parse_description(read_urdf(model_path(name)))
     assert desc.hydro_parameters.blocks and desc.ignored == ()
+
+
+def test_joint_damping_and_friction_are_reported_as_acting():
+    """Gazebo applies a joint's <dynamics damping friction>; this model has neither."""
+    arm = robot(link("vehicle", box(), mass=20.0), link("arm", box(), mass=1.0),
+                '<joint name="j" type="revolute"><parent link="vehicle"/><child link="arm"/>'
+                '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
+                '<dynamics damping="0.5" friction="0"/></joint>',
+                '<joint name="k" type="fixed"><parent link="arm"/><child link="tip"/>'
+                '<dynamics damping="0" friction="0"/></joint>', link("tip", box(), mass=0.1))
+    with pytest.warns(UVMSWarning, match=r"may act on the vehicle in Gazebo .*: joint 'j' "
+                                         r"<dynamics damping='0.5'>"):
+        desc = parse_description(parse_urdf_text(arm))
+    found = [(item.element, item.may_act) for item in desc.ignored]
+    assert found == [("joint 'j' <dynamics damping='0.5'>", True)]  # zeros say nothing

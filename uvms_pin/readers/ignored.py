@@ -90,6 +90,8 @@ _URDF_CHILDREN = {
     "collision": ("origin", "geometry"),
 }
 """The children urdfdom (and this project) reads, per element."""
+_JOINT_DYNAMICS = ("joint damping or friction: Gazebo applies them, this model has "
+                   "neither (give the joint torque -d qdot as an input to model them)")
 _TRANSMISSION = ("ros_control transmission: joint torques are this model's inputs")
 _NOT_URDF = "not an element urdfdom reads: ignored, as urdfdom ignores it"
 _LATER_ORIGIN = "a joint's later <origin>: urdfdom (Pinocchio's parser) reads the first"
@@ -167,11 +169,30 @@ def _urdf(elem: ET.Element, where: str) -> list[IgnoredElement]:
             found.append(IgnoredElement(f"{where} <{child.tag}>".strip(), f"<{child.tag}>",
                                         reason))
             continue
+        if elem.tag == "joint" and child.tag == "dynamics":
+            found.extend(_joint_dynamics(child, where))
         name = child.get("name")
         inner = f"{child.tag} '{name}'" if elem.tag == "robot" and name else (
             f"{where} <{child.tag}>".strip())
         found.extend(_urdf(child, inner))
     return found
+
+
+def _joint_dynamics(dynamics: ET.Element, where: str) -> list[IgnoredElement]:
+    """A joint's ``<dynamics>`` with damping or friction, which Gazebo applies.
+
+    sdformat turns ``damping`` and ``friction`` into the joint's ``<dynamics>`` (viscous
+    damping [N m s/rad] and Coulomb friction [N m]), which Gazebo's physics applies; the
+    dynamics here has neither (a joint's torque is an input), so the element may act.
+    Its numbers are checked by :mod:`uvms_pin.readers.joints`.
+    """
+    acting = {k: dynamics.get(k) for k in ("damping", "friction")
+              if dynamics.get(k) is not None and float(dynamics.get(k, "0")) != 0.0}
+    if not acting:
+        return []
+    text = "".join(f" {k}='{v}'" for k, v in acting.items())
+    return [IgnoredElement(f"{where} <dynamics{text}>".strip(), "<dynamics> of a joint",
+                           _JOINT_DYNAMICS, may_act=True)]
 
 
 def ignored_elements(root: ET.Element) -> tuple[IgnoredElement, ...]:
