@@ -185,3 +185,47 @@ def test_simulate_adds_the_fin_force_at_every_sample_and_holds_it_with_a_control
     for q, v, tau in zip(held.q[:-1], held.v[:-1], held.tau[:-1]):
         np.testing.assert_allclose(tau, 0.5 + uvms.fin_generalized_force(q, v, [0.4]),
                                    rtol=1e-12, atol=1e-12)
+
+
+def test_a_large_zero_lift_angle_folds_in_one_step():
+    """LD:220-226 folds alpha by pi while |alpha| > pi/2; done at once, as the loop would."""
+    from uvms_pin.dynamics.fins import lift_drag_magnitudes
+
+    for a0, expected in ((0.05, 0.35), (7.0, 7.3 - 2 * math.pi), (-7.0, -6.7 + 2 * math.pi)):
+        model = TwoLinesLiftDrag(area=0.5, fluid_density=1000.0, a0=a0, alpha_stall=2.0,
+                                 cla=4.0, cla_stall=0.0, cda=1.0, cda_stall=0.0)
+        lift, _ = lift_drag_magnitudes(model, 0.3, 2.0)
+        assert lift == pytest.approx(4.0 * expected * 0.5 * 1000.0 * 4.0 * 0.5, rel=1e-12)
+    huge = TwoLinesLiftDrag(area=0.5, fluid_density=1000.0, a0=1e20, alpha_stall=0.2,
+                            cla=4.0, cla_stall=0.0, cda=1.0, cda_stall=0.0)
+    assert all(math.isfinite(x) for x in lift_drag_magnitudes(huge, 0.3, 2.0))  # no hang
+
+
+def test_the_fins_see_still_water_when_the_current_is_off():
+    from uvms_pin.dynamics.options import HydroOptions
+
+    uvms = fin_arm()  # in a current (0.3, -0.2, 0.1) m/s
+    at_rest = uvms.fin_generalized_force(uvms.neutral(), np.zeros(uvms.nv), [0.2])
+    assert np.abs(at_rest).max() > 1e-3  # the current pushes a fin at rest
+    still = uvms.with_options(hydro=HydroOptions(current=False))
+    np.testing.assert_array_equal(
+        still.fin_generalized_force(still.neutral(), np.zeros(still.nv), [0.2]), 0.0)
+
+
+def test_the_simulator_at_the_control_rate_has_the_fins_force_at_every_step():
+    """Simulator.step holds u over its period but the fins' force only over each dt."""
+    from uvms_pin.sim import Simulator
+
+    uvms = fin_arm()
+    v0 = np.zeros(uvms.nv)
+    v0[0], v0[2] = 1.5, 0.4
+    free = simulate(uvms, uvms.neutral(), v0, 0.2, dt=0.005, fin_angles=[0.3])
+    sim = Simulator(uvms, dt=0.005, control_dt=0.05, q0=uvms.neutral(), v0=v0,
+                    fin_angles=[0.3])
+    for _ in range(4):
+        sim.step(np.zeros(uvms.nv))
+    change = np.abs(free.v[-1] - v0).max()
+    # the force held over each 5 ms step instead of each RK stage: within 1 % of the change
+    np.testing.assert_allclose(sim.v, free.v[-1], rtol=0, atol=0.01 * change)
+    with pytest.raises(SimulationArgumentError, match="has no fins"):
+        Simulator(UVMS.from_urdf(), fin_angles=[0.1])

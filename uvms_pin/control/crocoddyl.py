@@ -61,6 +61,7 @@ import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin.errors import StateError, UVMSError
+from uvms_pin.sim.fin_drive import warn_without_fins
 
 __all__ = [
     "ACTUATIONS",
@@ -579,6 +580,7 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
                     f"costs['{name}']: residual {type(residual).__name__} is not supported; "
                     "use ResidualState, crocoddyl.ResidualModelControl, "
                     "ResidualFrameTranslation or ResidualFramePlacement")
+        warn_without_fins(uvms, "DifferentialActionModelUVMS")
         crocoddyl.DifferentialActionModelAbstract.__init__(self, state, actuation.nu, costs.nr)
         self.uvms = uvms
         self.costs = costs

@@ -112,6 +112,22 @@ def folded_angle_of_attack(v_L: FloatArray) -> float:
     return angle
 
 
+def _fold(alpha: float) -> float:
+    """LD:220-226's ``while |alpha| > pi/2: alpha -= sign(alpha) pi``, in one step.
+
+    The loop subtracts pi ``k = ceil((|alpha| - pi/2) / pi)`` times; done at once, a
+    large ``a0`` (``1e20``, where ``alpha - pi == alpha``) cannot make it run forever.
+    """
+    size = abs(alpha)
+    if not size > 0.5 * math.pi:
+        return alpha
+    k = math.ceil((size - 0.5 * math.pi) / math.pi)
+    folded = size - k * math.pi
+    if folded > 0.5 * math.pi:  # round-off of the division: one more, as the loop would
+        folded -= math.pi
+    return folded if alpha > 0.0 else -folded
+
+
 def lift_drag_magnitudes(model: LiftDragModel, angle: float, u: float) -> tuple[float, float]:
     """``(lift, drag)`` [N] at the folded angle of attack and speed u (module docstring, 4).
 
@@ -123,9 +139,7 @@ def lift_drag_magnitudes(model: LiftDragModel, angle: float, u: float) -> tuple[
     if isinstance(model, QuadraticLiftDrag):  # LD:127-132
         du2 = angle * u * u
         return du2 * model.lift_constant, angle * du2 * model.drag_constant
-    alpha = angle + model.a0  # LD:220-226
-    while abs(alpha) > 0.5 * math.pi:
-        alpha = alpha - math.pi if alpha > 0 else alpha + math.pi
+    alpha = _fold(angle + model.a0)  # LD:220-226
     q = 0.5 * model.fluid_density * u * u  # LD:231
     stall = model.alpha_stall
     if alpha > stall:  # LD:235-243
@@ -289,8 +303,9 @@ class FinMethods:
         v = as_vector("v", v, self.nv)
         forces = self.fin_forces
         angles = forces.angles(fin_angles)
-        tau = forces.generalized_force(self.data, q, v, angles,
-                                       np.asarray(self.fluid.current, dtype=np.float64))
+        current = (np.asarray(self.fluid.current, dtype=np.float64) if self.hydro.current
+                   else np.zeros(3))  # HydroOptions(current=False): still water, as the hull
+        tau = forces.generalized_force(self.data, q, v, angles, current)
         if not np.all(np.isfinite(tau)):
             raise StateError(f"the fin forces at v = {v.tolist()} are not finite (too fast)")
         return tau

@@ -103,6 +103,7 @@ class Drive:
                     "joint_torques= drives free joints; with a prescribed motion the joints "
                     "follow it (give one of the two)")
             self.joint_torques = as_vector("joint_torques", joint_torques, self.nv - 6).copy()
+        self.fin_angles = fin_angles
         self.fin_force = fin_force_law(uvms, fin_angles)
         self.samples: list[dict[str, Any]] = []
         self._zero_tau = np.zeros(self.nv)

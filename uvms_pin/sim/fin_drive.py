@@ -6,22 +6,24 @@ their lift and drag whenever it moves through the water, whatever the fin angles
 at the commanded angles to tau at every evaluation of the dynamics (each Runge-Kutta
 stage, each adaptive step), so the passive forces at zero angle act too. The angles
 (``fin_angles``) are a constant (n_fins,) [rad], a law ``(t, q, v) -> (n_fins,)``, or
-None (all 0). With a controller, the fin force is evaluated at the start of each
-control period and held with the controller's output, as a thrust law is there.
+None (all 0). With a controller (the :class:`~uvms_pin.sim.simulator.Simulator` at the
+control rate) the fin force is evaluated at the start of every ``dt`` step and held
+over it, the controller's output over the whole period.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_float_array, as_vector
-from uvms_pin.errors import SimulationArgumentError, StateError
+from uvms_pin.errors import SimulationArgumentError, StateError, UVMSWarning
 from uvms_pin.system import UVMS
 
-__all__ = ["FinAngles", "fin_force_law"]
+__all__ = ["FinAngles", "fin_force_law", "warn_without_fins"]
 
 FloatArray = NDArray[np.float64]
 FinAngles = Callable[[float, FloatArray, FloatArray], ArrayLike] | ArrayLike | None
@@ -60,3 +62,15 @@ def fin_force_law(uvms: UVMS, fin_angles: FinAngles
         return uvms.fin_generalized_force(q, v, angles)
 
     return force
+
+
+def warn_without_fins(uvms: UVMS, what: str) -> None:
+    """Warn that ``what`` (a batch rollout, an optimal-control model) leaves the fins out.
+
+    Their force depends on the state and the angles, which these compiled paths do not
+    take; ``simulate`` and the :class:`~uvms_pin.sim.simulator.Simulator` include them.
+    """
+    if uvms.fins:
+        warnings.warn(f"{what} leaves out the lift and drag of the {len(uvms.fins)} fin(s) of "
+                      f"model '{uvms.description.robot_name}' (simulate and Simulator include "
+                      "them)", UVMSWarning, stacklevel=3)

@@ -30,6 +30,7 @@ from uvms_pin.dynamics.batch import check_rows, check_states
 from uvms_pin.errors import SimulationArgumentError, SimulationError, UVMSError
 from uvms_pin.limits import MAX_SAMPLES
 from uvms_pin.sim.drive import Drive
+from uvms_pin.sim.fin_drive import warn_without_fins
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.system import UVMS
 
@@ -120,6 +121,7 @@ def rollout(uvms: UVMS, Q0: ArrayLike, V0: ArrayLike, TAU: ArrayLike, dt: float,
     """
     Q0, V0 = check_states(Q0, V0, uvms.nq, uvms.nv, "V0", "Q0")
     TAU = check_rows("TAU", TAU, uvms.nv, rows=Q0.shape[0], rows_of="Q0").copy()  # writeable
+    warn_without_fins(uvms, "rollout")
     h = _check_step(dt)
     n = _check_count(n_steps)
     workers = check_threads(threads)

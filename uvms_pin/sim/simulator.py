@@ -14,6 +14,11 @@ hold) over ``control_dt / dt`` RKMK4 steps of ``dt`` run in compiled code
   ``B`` :meth:`uvms_pin.UVMS.thruster_generalized_matrix` at the period's start.
   The held quantity is this tau (for thrusters on the vehicle link B is constant,
   so this is exactly a hold of the forces).
+* a model with fins (UUV Simulator fin plugins) feels their lift and drag at the
+  commanded ``fin_angles`` (default all 0, :mod:`uvms_pin.sim.fin_drive`): the fins'
+  generalized force is evaluated at the start of every ``dt`` step and held over it,
+  added to u's tau (it depends on the velocity, so it is not held over a whole control
+  period; Gazebo evaluates it every physics step).
 * joint limits (:mod:`uvms_pin.sim.joint_limits`): ``"stop"`` (default, an
   inelastic stop after every integrator step), ``"ignore"`` or ``"error"``; each
   contact onset is a :class:`~uvms_pin.sim.joint_limits.JointLimitEvent` in
@@ -49,6 +54,7 @@ from uvms_pin.errors import SimulationArgumentError, SimulationError
 from uvms_pin.readers.thrusters import ThrusterBank
 from uvms_pin.sim import defaults
 from uvms_pin.sim.divergence import explain_divergence
+from uvms_pin.sim.fin_drive import FinAngles, fin_force_law
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.joint_limits import (
     JOINT_LIMIT_MODES,
@@ -129,6 +135,7 @@ class Simulator:
         max_speed: float = 1.0e3,
         record_every: int = 1,
         notes: dict[str, Any] | None = None,
+        fin_angles: FinAngles = None,
     ):
         if integrator not in INTEGRATORS:
             raise SimulationArgumentError(f"integrator must be one of {INTEGRATORS}, got "
@@ -172,6 +179,7 @@ class Simulator:
         self._zero6 = np.zeros(6)
         self._no_times = np.zeros(0)
         self._no_points = np.zeros((0, nd))
+        self._fin_force = fin_force_law(uvms, fin_angles)
         self._lock = threading.RLock()
         self.reset(q0, v0)
 
@@ -234,14 +242,11 @@ class Simulator:
         return tau
 
     # ------------------------------------------------------------------ step
-    def step(self, u: ArrayLike | None = None, *, extra_tau: ArrayLike | None = None
-             ) -> tuple[FloatArray, FloatArray]:
+    def step(self, u: ArrayLike | None = None) -> tuple[FloatArray, FloatArray]:
         """Advance one control period with u held (module docstring); the new (q, v).
 
         Args:
             u: The control (None: zero tau).
-            extra_tau: A generalized force (nv,) [N, N m] added to u's tau and held with
-                it (simulate's fin forces with a controller), or None.
 
         Raises:
             StateError: for a u of the wrong size or not finite.
@@ -252,14 +257,23 @@ class Simulator:
         """
         with self._lock:
             tau = self.generalized_force(u)
-            if extra_tau is not None:
-                tau = tau + as_vector("extra_tau", extra_tau, self.uvms.nv)
-            self._tau = tau
+            fins = self._fins_now()
+            self._tau = tau if fins is None else tau + fins
             if self.record_every and self._periods % self.record_every == 0:
-                self._records.append((self.t, self._q.copy(), self._v.copy(), tau))
+                self._records.append((self.t, self._q.copy(), self._v.copy(), self._tau))
             self._periods += 1
-            self._advance(tau, self.substeps)
+            if fins is None:
+                self._advance(tau, self.substeps)
+            else:  # the fins' force anew at every dt step (module docstring)
+                for k in range(self.substeps):
+                    self._advance(tau + (fins if k == 0 else self._fins_now()), 1)
             return self._q.copy(), self._v.copy()
+
+    def _fins_now(self) -> FloatArray | None:
+        """The fins' generalized force at the current state, or None without fins."""
+        if self._fin_force is None:
+            return None
+        return self._fin_force(self.t, self._q, self._v)
 
     def step_derivatives(self, u: ArrayLike | None = None) -> StepDerivatives:
         """Derivatives of :meth:`step` at the current state, without stepping.

@@ -101,7 +101,7 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
     sim = Simulator(uvms, dt=period / substeps, control_dt=period, q0=q, v0=v,
                     joint_limits=options.joint_limits, actuation=options.actuation,
                     sensors=options.sensors, max_speed=options.max_speed, record_every=every,
-                    notes=options.notes)
+                    notes=options.notes, fin_angles=drive.fin_angles)
     four = takes_sensors(controller)
     n_u = sim.n_controls
     name = "controller(t, q, v, sensors)" if four else "controller(t, q, v)"
@@ -121,7 +121,6 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
                 u[:6] += drive.thrust_at(t, q, v)
                 if drive.joint_torques is not None:
                     u[6:] += drive.joint_torques
-            # the fins' force at the period's start, held with u (any actuation)
-            sim.step(u, extra_tau=None if drive.fin_force is None else drive.fin_force(t, q, v))
+            sim.step(u)  # the fins' force (drive.fin_angles) anew at every dt step
             bar.update(sim.t - bar.n)
         return sim.trajectory()
