@@ -287,6 +287,8 @@ def _lookup(table):
     ("'{:2000000}'.format(1)", "a format of more than"),
     ("s.replace('a', 'bb')", "a string of more than"),
     ("s.encode()", "attribute 'encode' of a str"),
+    ("('x' * 1000).join('y' * 10000)", "a string of more than"),
+    ("('{0}' * 1000).format('a' * 10000)", "a format of more than"),
 ])
 def test_evaluator_bounds_and_refusals(expression, construct):
     with pytest.raises(XacroRefusal, match=r"is not allowed") as caught:

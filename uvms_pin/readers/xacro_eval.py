@@ -262,13 +262,18 @@ class _Evaluator:
             grows = (owner.count(args[0]) if args[0] else len(owner) + 1) * len(new)
             if len(owner) + grows > MAX_ITEMS:
                 raise self.refuse(f"a string of more than {MAX_ITEMS} characters")
+        elif method == "join" and args and isinstance(args[0], (str, list, tuple)):
+            items = args[0]  # the separator between each two items, and the items
+            if len(owner) * max(len(items) - 1, 0) + _weight(items) > MAX_ITEMS:
+                raise self.refuse(f"a string of more than {MAX_ITEMS} characters")
         elif method == "format":
             fields = _format_fields(owner)
             if any("." in name or "[" in name for name, _ in fields):
                 raise self.refuse("a format field that reads an attribute or an item")
             widths = [int(w) for _, spec in fields for w in re.findall(r"\d+", spec)]
-            if (any(w > MAX_ITEMS for w in widths)
-                    or len(owner) + sum(_weight(v) for v in values) > MAX_ITEMS):
+            # each field, however often it repeats, is at most the largest value or width
+            largest = max([*(_weight(v) for v in values), *widths, 0])
+            if len(owner) + len(fields) * largest > MAX_ITEMS:
                 raise self.refuse(f"a format of more than {MAX_ITEMS} characters")
 
     def visit_BinOp(self, node: ast.BinOp) -> Any:
