@@ -233,6 +233,10 @@ BAD = {
     "box no height": (model("box", "<length>1</length><width>1</width>"),
                       r"<height> of the box is missing"),
     "negative radius": (model("sphere", "<radius>-1</radius>"), r"<radius> must be >= 0"),
+    "huge sphere": (model("sphere", "<radius>1e120</radius>"),
+                    r"<radius> 1e\+120 m exceeds the limit of 1e\+06 m"),
+    "huge cylinder": (model("cylinder", "<radius>1e200</radius><length>1e200</length>"
+                                        "<axis>i</axis>"), r"<radius> 1e\+200 m exceeds"),
 }
 
 

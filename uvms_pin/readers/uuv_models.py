@@ -51,6 +51,7 @@ import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
+from hydrodynamics import MAX_DIMENSION
 from uvms_pin.readers._plugin_xml import BlockContext
 
 __all__ = [
@@ -195,6 +196,9 @@ def _size(ctx: BlockContext, model: ET.Element, tag: str, bbox: tuple[float, flo
         value = ctx.inside(f"<{tag}>").number(elem)
         if value < 0.0 or (value == 0.0 and not zero_ok):
             raise ctx.error(f"<{tag}> must be {'>= 0' if zero_ok else '> 0'}, got {value:g}")
+        if value > MAX_DIMENSION:  # its powers (r^3, L^3) would overflow
+            raise ctx.error(f"<{tag}> {value:g} m exceeds the limit of {MAX_DIMENSION:g} m "
+                            "(docs/robustness.md)")
         return value, f"<{tag}>"
     if bbox is None:
         raise ctx.error(f"<{tag}> is missing and the link has no <box>: UUV Simulator would "
@@ -202,6 +206,9 @@ def _size(ctx: BlockContext, model: ET.Element, tag: str, bbox: tuple[float, flo
                         "710-714, 802-819; BuoyantObject.cc:46-52, flagged there as not "
                         f"working), which cannot be reproduced; give <{tag}>")
     value = min(bbox) if pick == "min" else max(bbox)
+    if max(bbox) > MAX_DIMENSION:
+        raise ctx.error(f"the <box> side {max(bbox):g} m exceeds the limit of "
+                        f"{MAX_DIMENSION:g} m (docs/robustness.md)")
     return value, f"the {'smallest' if pick == 'min' else 'largest'} side of <box>"
 
 
