@@ -88,6 +88,21 @@ def test_the_input_to_thrust_chain_and_back_by_hand():
     assert model.force_limits() == (-5.0, 6.0)
 
 
+def test_a_chain_that_cannot_be_inverted_is_one_error_not_inf():
+    dyn = UUVDynamics("ZeroOrder")
+    for kwargs, name in (({"thrust_efficiency": 0.0}, "thrust_efficiency is 0"),
+                         ({"gain": 0.0}, "gain is 0"),
+                         ({"propeller_efficiency": 0.0}, "propeller_efficiency is 0")):
+        held = UUVThrusterModel("<plugin t>", 0, "t", "j", dyn, BasicConversion(1.0), **kwargs)
+        with pytest.raises(UVMSError, match=name):
+            held.input_for_thrust(10.0)
+    dead = UUVThrusterModel("<plugin t>", 0, "t", "j", dyn, BessaConversion(0.0, 2.0, -1.0, 1.0))
+    # a positive thrust is reachable: x|x| = f / kR + deltaR = 2 / 2 + 1
+    np.testing.assert_allclose(dead.speed_for_thrust(2.0), math.sqrt(2.0), rtol=1e-15)
+    with pytest.raises(UVMSError, match=r"no finite rotor speed gives the thrust \[-3.0\] N"):
+        dead.speed_for_thrust(-3.0)  # rotorConstantL 0: no negative thrust
+
+
 def test_force_limits_of_a_held_thruster_are_zero():
     dyn = UUVDynamics("ZeroOrder")
     assert UUVThrusterModel("p", 0, "t", "j", dyn, BasicConversion(1.0),

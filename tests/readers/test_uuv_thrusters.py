@@ -201,3 +201,12 @@ def test_bad_thruster_plugins_are_refused_in_one_line(name):
         describe(text)
     assert "\n" not in str(info.value)
     assert "libuuv_thruster_ros_plugin.so" in str(info.value)
+
+
+def test_a_rotor_link_and_its_joint_may_share_a_name():
+    """URDF names links and joints apart: a rotor link 'thr' on a joint 'thr' is one rotor."""
+    text = vehicle(rotor("thr", xyz="-0.5 0 0").replace('name="thr_joint"', 'name="thr"'),
+                   thruster_plugin("thr", 0, joint="thr"))
+    desc = describe(text)
+    assert [t.name for t in desc.thrusters] == ["thr"]
+    assert set(desc.implied_locks) == {"thr"}

@@ -73,15 +73,15 @@ def read_uuv_actuators(root: ET.Element, label: str, links: Mapping[str, LinkSpe
             :func:`~uvms_pin.readers.uuv_fins.read_uuv_fin`) or a conflict (module
             docstring).
     """
-    drivers: dict[str, str] = {}  # joint or link -> the plugin that drives it
+    drivers: dict[tuple[str, str], str] = {}  # (link or joint, name) -> its plugin
     locks: dict[str, tuple[float, str]] = {}
 
     def claim(plugin: ET.Element, kind: str, name: str) -> None:
         ctx = ActuatorContext.of(plugin, label)
-        if name in drivers:
-            raise ctx.error(f"{kind} '{name}' is driven by {drivers[name]} too; one plugin "
-                            "per joint and link")
-        drivers[name] = ctx.where
+        if (kind, name) in drivers:  # a link and a joint may share a name in a URDF
+            raise ctx.error(f"{kind} '{name}' is driven by {drivers[kind, name]} too; one "
+                            "plugin per joint and link")
+        drivers[kind, name] = ctx.where
 
     thrusters = []
     for plugin in uuv_plugins(root, fin=False):

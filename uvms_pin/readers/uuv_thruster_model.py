@@ -226,18 +226,46 @@ class UUVThrusterModel:
         return self.thrust_of_speed(self.rotor_speed(u))
 
     def speed_for_thrust(self, f: ArrayLike) -> FloatArray:
-        """A rotor speed giving thrust f [N] (within the thrust limits; needs eff_t > 0)."""
+        """A rotor speed giving thrust f [N] (within the thrust limits; needs eff_t > 0).
+
+        Raises:
+            UVMSError: when no speed gives a thrust other than 0 (thrust efficiency 0,
+                or a conversion of constant 0), or the result is not finite.
+        """
+        if self.thrust_efficiency == 0.0:
+            raise UVMSError(f"{self.plugin}: thrust_efficiency is 0, so every rotor speed "
+                            "gives 0 N; no speed gives another thrust")
         f = np.clip(np.asarray(f, dtype=np.float64), self.thrust_min, self.thrust_max)
-        return self.conversion.speed(f / self.thrust_efficiency)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = self.conversion.speed(f / self.thrust_efficiency)
+        return self._finite("rotor speed", x, f)
 
     def input_for_thrust(self, f: ArrayLike) -> FloatArray:
         """A UUV input giving the steady-state thrust f [N] (needs gain, eff_p, eff_t != 0).
 
         The inverse of :meth:`thrust` where it is one-to-one; the result is clipped to
         the input clamp.
+
+        Raises:
+            UVMSError: when the chain cannot be inverted (a gain or an efficiency of 0,
+                a conversion of constant 0) or the result is not finite.
         """
+        for name in ("gain", "propeller_efficiency"):
+            if getattr(self, name) == 0.0:
+                raise UVMSError(f"{self.plugin}: {name} is 0, so every input gives the "
+                                "same rotor speed; no input gives another thrust")
         x = self.speed_for_thrust(f) / self.propeller_efficiency
-        return np.clip(self.dynamics.input_for(x) / self.gain, self.clamp_min, self.clamp_max)
+        u = np.clip(self.dynamics.input_for(x) / self.gain, self.clamp_min, self.clamp_max)
+        return self._finite("input", u, f)
+
+    def _finite(self, what: str, value: FloatArray, f: FloatArray) -> FloatArray:
+        """``value``, or a UVMSError naming the thrusts it is not finite for."""
+        bad = ~np.isfinite(value)
+        if np.any(bad):
+            raise UVMSError(f"{self.plugin}: no finite {what} gives the thrust "
+                            f"{np.atleast_1d(f)[np.atleast_1d(bad)].tolist()} N (the "
+                            "conversion cannot reach it)")
+        return value
 
     def force_limits(self) -> tuple[float, float]:
         """The least and greatest steady-state thrust [N] over all inputs (±inf: none).
