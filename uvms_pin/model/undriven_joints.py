@@ -76,13 +76,10 @@ def check_joint_inertias(M: FloatArray, joint_names: Sequence[str],
             continue
         unit, what = ("kg", "mass") if prismatic else ("kg m^2", "inertia about its axis")
         links = ", ".join(f"'{n}'" for n in _moved_links(description, name))
-        spec = description.joints[name]
-        still = (f" (its limits [{spec.lower:g}, {spec.upper:g}] let it not move)"
-                 if spec.lower == spec.upper else "")
         raise URDFStructureError(
             f"it moves link(s) {links} of {what} {inertia:.3g} {unit} (the vehicle's: "
             f"{reference:.3g} {unit}) and no plugin drives it: the dynamics is singular "
-            f"(ratio below {INERTIA_RATIO:g}); lock it{still} (--lock {shlex.quote(name)} on "
+            f"(ratio below {INERTIA_RATIO:g}); lock it (--lock {shlex.quote(name)} on "
             f"the command line, locked_joints=[..., '{name}'] in the API) or give its link(s) "
             "inertia",
             path=description.source.label,

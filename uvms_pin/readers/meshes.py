@@ -249,6 +249,8 @@ def _collada_asset(path: Path) -> tuple[float, list[tuple[str, str]]]:
 
 
 def _open_detail(mesh: trimesh.Trimesh) -> str:
+    if len(mesh.faces) == 0:
+        return "no faces"
     edges = mesh.edges_sorted
     _, counts = np.unique(edges, axis=0, return_counts=True)
     open_edges = int(np.sum(counts == 1))

@@ -23,8 +23,8 @@ The closed forms, as UUV Simulator computes them (``rho`` below is 1028 kg/m^3, 
   along the axis ``Ma = rho pi r^2`` (HM:871, kg/m: a per-length value taken as a mass)
   and ``DNonLin = -1/2 cd_circ pi r^2 rho``; across it ``Ma = rho pi r^2 L`` and
   ``DNonLin = -1/2 cd_length r L rho`` (HM:867-868, 883-884); about the two transverse
-  axes ``Ma = rho pi r^2 L^3 / 12`` (Schjolberg 1994, HM:873-877); about the axis 0
-  (HM:886-924).
+  axes ``Ma = rho pi r^2 L^3 / 12`` (Schjolberg 1994, HM:873-877); the entry about the
+  axis is not written, so the ``<added_mass>`` (Fossen) value stays there (HM:886-924).
 * ``spheroid`` (``<radius>`` b, ``<length>`` a, the link's mass m, HM:961-1033, marked
   "STILL IN DEVELOPMENT, DON'T USE IT" at HM:947): ``e = sqrt(1 - (b/a)^2)``,
   ``l = ln((1 + e)/(1 - e))``, ``alpha = 2 (1 - e^2)/e^3 (l/2 - e)``,
