@@ -63,3 +63,21 @@ def test_the_replay_model_is_built_with_the_locks(with_claw):
     uvms = load_model(with_claw, locked_joints=("alpha_axis_b",))
     assert uvms.locked_joints == {"alpha_axis_b": 0.0}
     assert "claw" in uvms.joint_names
+
+
+GZ_BUOYANCY_1000 = ('<gazebo><plugin filename="gz-sim-buoyancy-system" '
+                    'name="gz::sim::systems::Buoyancy"><uniform_fluid_density>1000'
+                    '</uniform_fluid_density></plugin></gazebo>')
+"""A density that disagrees with the bundled model's UUV block (997 kg/m^3)."""
+
+
+def test_the_plan_locks_a_joint_of_a_file_whose_densities_disagree(tmp_path):
+    text = bundled_urdf_path("bluerov2_heavy_alpha5").read_text()
+    path = tmp_path / "rov_two_densities.urdf"
+    path.write_text(text.replace("</robot>", GZ_BUOYANCY_1000 + "</robot>"))
+    config = PlanConfig(model=str(path), locked_joints=("alpha_axis_d",))
+    plant = build_plant(config)  # the plan's density serves the default joints' look-up too
+    assert plant.fluid.rho == 997.0
+    start = PlanConfig().start_joints
+    np.testing.assert_array_equal(start_joint_angles(plant, config),
+                                  [start[0], start[2], start[3]])

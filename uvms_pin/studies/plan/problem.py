@@ -33,9 +33,14 @@ def import_crocoddyl() -> Any:
 @lru_cache(maxsize=4)
 def _default_joint_names(model: str, package_paths: tuple[tuple[str, str], ...],
                          xacro_args: tuple[tuple[str, str], ...],
-                         trust_xacro: bool) -> tuple[str, ...]:
-    """The joints a model leaves free with its default locks (``locked_joints=None``)."""
-    return UVMS.from_urdf(model, package_paths=dict(package_paths),
+                         trust_xacro: bool, fluid_density: float) -> tuple[str, ...]:
+    """The joints a model leaves free with its default locks (``locked_joints=None``).
+
+    Read in the plan's water, as :func:`build_plant` reads it (a file whose plugin
+    blocks disagree on the density loads only with the density given).
+    """
+    fluid = Fluid(rho=fluid_density, current=(0.0, 0.0, 0.0))
+    return UVMS.from_urdf(model, fluid=fluid, package_paths=dict(package_paths),
                           xacro_args=dict(xacro_args), trust_xacro=trust_xacro).joint_names
 
 
@@ -74,7 +79,8 @@ def start_joint_angles(uvms: UVMS, config: PlanConfig) -> FloatArray:
     """
     start = np.array(config.start_joints)
     names = (uvms.joint_names if config.locked_joints is None else _default_joint_names(
-        config.model, config.package_paths, config.xacro_args, config.trust_xacro))
+        config.model, config.package_paths, config.xacro_args, config.trust_xacro,
+        config.fluid_density))
     if len(names) != len(start):
         raise PlanError(f"model '{config.model}': {len(names)} joints, the plan's start "
                         f"pose has {len(start)} (it is set up for {MODEL})")
