@@ -66,5 +66,17 @@ def test_simulate_takes_fin_angles(auv, tmp_path, capsys):
     trajectory = Trajectory.load(out)
     assert np.all(np.isfinite(trajectory.v))
     assert main(["simulate", str(auv), "--motion", "none", "--duration", "0.04",
-                 "--fin-angles", "0.2", "0.1", "--quiet", "-o", str(out)]) == 1
-    assert "fin_angles must have shape (1,), got (2,)" in capsys.readouterr().err
+                 "--fin-angles", "0.2", "0.1", "--quiet", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == ("uvms simulate: error: argument --fin-angles: model 'auv' has 1 fin, "
+                   "got 2 angles")
+
+
+def test_simulate_refuses_fin_angles_without_fins(tmp_path, capsys):
+    path = tmp_path / "rov.urdf"
+    path.write_text(vehicle(rotor("a", xyz="-0.5 0 0"), thruster_plugin("a", 0), name="rov"))
+    assert main(["simulate", str(path), "--motion", "none", "--duration", "0.04",
+                 "--fin-angles", "0.2", "--quiet", "-o", str(tmp_path / "run.npz")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "uvms simulate: error: argument --fin-angles: model 'rov' has no fins"
+    assert not (tmp_path / "run.npz").exists()

@@ -6,6 +6,7 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from uvms_pin.cli.args import (
     UsageError,
@@ -23,6 +24,11 @@ from uvms_pin.cli.exits import EXIT_ERROR, EXIT_INTERRUPTED, one_line, print_tra
 from uvms_pin.cli.fluid import add_fluid_arguments, fluid_from_arguments
 from uvms_pin.cli.model import add_model_arguments, load_model, model_from_arguments
 from uvms_pin.errors import UVMSError
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
+
+    from uvms_pin.system import UVMS
 
 __all__ = ["MAX_DRAG_ORDER", "MAX_REPEATS", "MAX_SAMPLES", "MAX_STEPS", "SIMULATE_DT",
            "add_command", "cmd_simulate"]
@@ -83,6 +89,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     fluid = fluid_from_arguments(args).fluid
     uvms = load_model(model_from_arguments(args, fluid), fluid=fluid, hydro=hydro,
                        **description_kwargs(args))
+    fin_angles = _fin_angles(args.fin_angles, uvms)
     q0 = uvms.neutral()
     motion = None
     if args.motion == "sweep":
@@ -98,8 +105,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         trajectory = simulate(uvms, q0, None, args.duration, motion=motion,
                               thrust=np.array(args.thrust), method=args.method, dt=args.dt,
                               output_dt=args.output_dt, progress=not args.quiet,
-                              fin_angles=(None if args.fin_angles is None
-                                          else np.array(args.fin_angles)))
+                              fin_angles=fin_angles)
     except SimulationInterrupted as exc:
         print(f"uvms simulate: interrupted at t = {exc.time:.3g} s; "
               f"{_save_partial(exc.trajectory, args.output)}", file=sys.stderr)
@@ -117,6 +123,27 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         html = export_html(uvms, trajectory, args.html)
         print(f"wrote {html}")
     return 0
+
+
+def _fin_angles(angles: list[float] | None, uvms: UVMS) -> NDArray[Any] | None:
+    """``--fin-angles`` as an array, checked against the model's fins before the run.
+
+    Raises:
+        UsageError: for angles given to a model without fins, or a count that is not
+            the model's number of fins.
+    """
+    import numpy as np
+
+    if angles is None:
+        return None
+    name, n = uvms.description.robot_name, len(uvms.fins)
+    if n == 0:
+        raise UsageError(f"argument --fin-angles: model '{name}' has no fins")
+    if len(angles) != n:
+        raise UsageError(f"argument --fin-angles: model '{name}' has {n} fin"
+                         f"{'s' if n != 1 else ''}, got {len(angles)} angle"
+                         f"{'s' if len(angles) != 1 else ''}")
+    return np.array(angles)
 
 
 def add_command(sub: argparse._SubParsersAction) -> None:
