@@ -1,6 +1,8 @@
-"""File handling rules: atomic writing, and where a file named in another file may be read.
+"""File handling rules: atomic writing, strict JSON, where a file named in another may be read.
 
 * Atomic writing: a reader never sees a half-written file.
+* :func:`json_text`: the JSON the studies and ``uvms bench`` write is strict JSON (no
+  ``NaN`` or ``Infinity``); a non-finite number is refused by its key, not written.
 * :func:`resolve_inside`: a file named inside another file (a mesh in a URDF, a
   URDF named in a trajectory's metadata) is read only when its resolved real path
   (symbolic links followed) lies inside one of the folders the user gave: the
@@ -11,20 +13,57 @@
 from __future__ import annotations
 
 import contextlib
+import json
+import math
 import os
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from uvms_pin.errors import ExportError
 
-__all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_writer", "resolve_inside",
-           "INSIDE_RULE"]
+__all__ = ["atomic_write_text", "atomic_write_bytes", "atomic_writer", "json_text",
+           "resolve_inside", "INSIDE_RULE"]
 
 INSIDE_RULE = ("a file named inside another file is read only from inside the URDF's own "
                "folder or a package root / mesh folder passed explicitly")
 """The rule :func:`resolve_inside` enforces, as error messages state it."""
+
+
+def _non_finite(value: Any, key: str) -> tuple[str, float] | None:
+    """The first key (``a.b[2]``) of ``value`` holding a non-finite float, and the float."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return key, value
+    if isinstance(value, dict):
+        items = ((f"{key}.{k}" if key else str(k), v) for k, v in value.items())
+    elif isinstance(value, (list, tuple)):
+        items = ((f"{key}[{i}]", v) for i, v in enumerate(value))
+    else:
+        return None
+    for sub_key, sub in items:
+        found = _non_finite(sub, sub_key)
+        if found is not None:
+            return found
+    return None
+
+
+def json_text(doc: Any, *, what: str, sort_keys: bool = False) -> str:
+    """``doc`` as strict JSON text (indented, one final newline).
+
+    Args:
+        doc: The document (dicts, lists, str, int, finite floats, bool, None).
+        what: The file, for the message (``"summary.json"``).
+        sort_keys: Sort the keys of each object.
+
+    Raises:
+        ExportError: for a NaN or infinite number, naming its key (JSON has none).
+    """
+    found = _non_finite(doc, "")
+    if found is not None:
+        raise ExportError(f"{what}: '{found[0]}' is {found[1]}, which JSON cannot hold; "
+                          "not written")
+    return json.dumps(doc, indent=2, sort_keys=sort_keys, allow_nan=False) + "\n"
 
 
 @contextlib.contextmanager

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 from uvms_pin.cli.args import count, float_range, output_file
@@ -28,13 +27,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run_from_args(args: argparse.Namespace) -> int:
     """Run the suite, print the table, write the JSON."""
-    from uvms_pin._files import atomic_write_text
+    from uvms_pin._files import atomic_write_text, json_text
     from uvms_pin.benchmarks.suite import format_table, run_suite
 
     results = run_suite(repeat=args.repeat, target=args.target, batch=args.batch,
                         quick=args.quick, paper=not args.no_paper)
     print(format_table(results))
-    atomic_write_text(args.output, json.dumps(results, indent=2) + "\n")
+    atomic_write_text(args.output, json_text(results, what=str(args.output)))
     print(f"\nwrote {args.output}")
     return 0
 

@@ -82,6 +82,11 @@ def plot_mpc(runs: list[Any], config: Any, path: Path) -> Path:
     return _save(fig, path)
 
 
+def _bound(limit: float | None, unbounded: str) -> str:
+    """A force limit of the summary [N]; ``null`` (an unbounded thruster) as ``unbounded``."""
+    return unbounded if limit is None else f"{limit:.3g}"
+
+
 def _mm(x: float) -> str:
     return f"{1e3 * x:.3g} mm"
 
@@ -117,7 +122,8 @@ def write_report(out: Path) -> Path:
         f"(tolerance {_mm(c['station_tolerance'])}: "
         f"{'met' if p['station_within_tolerance'] else 'NOT met'}) |",
         f"| largest thruster force | {p['max_abs_thrust_n']:.3g} N (limits "
-        f"{p['force_limits_n'][0]:.3g} .. {p['force_limits_n'][1]:.3g} N: "
+        f"{_bound(p['force_limits_n'][0], '-inf')} .. {_bound(p['force_limits_n'][1], 'inf')}"
+        " N: "
         f"{'within' if p['thrust_within_limits'] else 'NOT within'}) |",
         f"| thrust impulse, sum over thrusters | {p['thrust_impulse_ns']:.3g} N s |",
         f"| largest joint torque | {p['max_abs_joint_torque_nm']:.3g} N m |",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import sys
 import time
 from dataclasses import asdict
@@ -11,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin._files import atomic_write_bytes, atomic_write_text, json_text
 from uvms_pin.studies.plan import report as plan_report
 from uvms_pin.studies.plan.closed_loop import MPCRun, replay_open_loop, run_mpc
 from uvms_pin.studies.plan.config import FloatArray, PlanConfig
@@ -21,6 +20,11 @@ __all__ = ["run_plan"]
 
 
 # ------------------------------------------------------------------ the run
+def _bound(limit: float) -> float | None:
+    """A force limit for JSON: None (``null``) for an unbounded thruster's infinite one."""
+    return float(limit) if np.isfinite(limit) else None
+
+
 def _plan_summary(config: PlanConfig, plan: PlanSolution, nq: int) -> dict[str, Any]:
     n = len(plan.force_limits[0])
     forces, torques = plan.us[:, :n], plan.us[:, n:]
@@ -39,7 +43,7 @@ def _plan_summary(config: PlanConfig, plan: PlanSolution, nq: int) -> dict[str, 
         "station_within_tolerance": bool(station.max() <= config.station_tolerance),
         "max_abs_thrust_n": float(np.abs(forces).max()),
         "thrust_within_limits": bool(np.all(forces >= lower) and np.all(forces <= upper)),
-        "force_limits_n": [float(lower.min()), float(upper.max())],
+        "force_limits_n": [_bound(lower.min()), _bound(upper.max())],
         "max_abs_joint_torque_nm": float(np.abs(torques).max()),
         "thrust_impulse_ns": float(np.abs(forces).sum() * config.dt),
         "final_joints_rad": plan.xs[-1, 7:nq].tolist(),
@@ -132,6 +136,6 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
                                     title="uvms plan: planned reach (open-loop replay)").name
     summary["wall_s"] = time.perf_counter() - wall
     summary["files"] = {**files, "summary": "summary.json", "report": "report.md"}
-    atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    atomic_write_text(out / "summary.json", json_text(summary, what="summary.json"))
     plan_report.write_report(out)
     return summary

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from uvms_pin._files import atomic_write_bytes, atomic_write_text
+from uvms_pin._files import atomic_write_bytes, atomic_write_text, json_text
 from uvms_pin.studies.locks_text import locks_text
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig
 
@@ -105,7 +105,7 @@ def write_summary(trials: dict[str, dict[str, Any]], config: ReplayConfig, out: 
         "wall_time_s": wall_time,
     }
     path = out / "summary.json"
-    atomic_write_text(path, json.dumps(doc, indent=2, sort_keys=True) + "\n")
+    atomic_write_text(path, json_text(doc, what=str(path), sort_keys=True))
     return path
 
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import csv
-import json
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from uvms_pin._files import atomic_write_text
+from uvms_pin._files import atomic_write_text, json_text
 from uvms_pin.studies.volume_ratio.config import PAPER_CRITICAL_RATIO, StudyConfig
 from uvms_pin.studies.volume_ratio.run import StudyResult, case_trajectory
 
@@ -212,4 +211,4 @@ def write_summary(results: Sequence[StudyResult], out: Path, wall_time: float) -
                 "evaluated": [search.evaluated[r] for r in sorted(search.evaluated)],
             },
         }
-    return atomic_write_text(out / "summary.json", json.dumps(doc, indent=2) + "\n")
+    return atomic_write_text(out / "summary.json", json_text(doc, what="summary.json"))
