@@ -81,3 +81,15 @@ def test_the_plan_locks_a_joint_of_a_file_whose_densities_disagree(tmp_path):
     start = PlanConfig().start_joints
     np.testing.assert_array_equal(start_joint_angles(plant, config),
                                   [start[0], start[2], start[3]])
+
+
+def test_one_helper_names_the_locks_of_the_reports_and_the_commands():
+    from uvms_pin._text import printable
+    from uvms_pin.studies.locks import locked_list, locks_text
+
+    locked = {"alpha_axis_b": 0.0, "claw\x1b": 0.25}
+    assert locked_list({}) == ""
+    assert locked_list(locked) == "alpha_axis_b at 0, claw\x1b at 0.25"
+    assert printable("claw\x1b") == "claw\\x1b"
+    assert locked_list(locked, printable) == "alpha_axis_b at 0, claw\\x1b at 0.25"
+    assert locks_text({}, None) == "none (the default locks)"

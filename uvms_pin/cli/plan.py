@@ -21,6 +21,7 @@ from uvms_pin.cli.description import (
     add_model_source_arguments,
     locked_joints_argument,
 )
+from uvms_pin.studies.locks import locked_list
 from uvms_pin.studies.plan.config import INTEGRATORS, MODEL, QUICK, PlanConfig, PlanError
 
 __all__ = ["add_arguments", "add_command", "config_from_args", "run_from_args"]
@@ -107,8 +108,7 @@ def run_from_args(args: argparse.Namespace) -> int:
           f"{1e3 * plan['max_station_error_m']:.1f} mm; open-loop replay tip error "
           f"{1e3 * summary['replay']['tip_error_max_m']:.2f} mm")
     if summary["locked_joints"]:
-        print("  locked joints: " + ", ".join(f"{printable(name)} at {value:g}"
-                                              for name, value in summary["locked_joints"].items()))
+        print("  locked joints: " + locked_list(summary["locked_joints"], printable))
     return 0
 
 

@@ -25,6 +25,7 @@ from uvms_pin.cli.description import (
     locked_joints_argument,
 )
 from uvms_pin.data.packaged import SAMPLE_NAME
+from uvms_pin.studies.locks import locked_list
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig, ReplayError
 
 __all__ = ["add_arguments", "add_command", "run_from_args"]
@@ -136,8 +137,7 @@ def run_from_args(args: argparse.Namespace) -> int:
     print(f"{'mean':<20}{doc['mean_pitch_rmse_deg']:>12.2f}{doc['mean_roll_rmse_deg']:>12.2f}"
           f"   (published mean pitch: {PUBLISHED_PITCH_RMSE_DEG:.2f})")
     if doc["locked_joints"]:
-        print("locked joints: " + ", ".join(f"{printable(name)} at {value:g}"
-                                            for name, value in doc["locked_joints"].items()))
+        print("locked joints: " + locked_list(doc["locked_joints"], printable))
     print(f"wrote {args.out / 'summary.json'}, {args.out / 'report.md'} and per-trial "
           "plots and CSV files")
     return 0

@@ -12,8 +12,8 @@
   (``uvms replay``);
 * :mod:`~uvms_pin.studies.mesh_primitives`: mesh volumes against the primitives'
   (``python sims/mesh_primitives.py``);
-* :mod:`~uvms_pin.studies.locks_text`: the line of a report that names the locked joints
-  (``plan``, ``replay``).
+* :mod:`~uvms_pin.studies.locks`: the ``locked_joints`` option checked, and the line
+  that names the locked joints (``plan``, ``replay``).
 
 No study has physics of its own, and none imports :mod:`uvms_pin.cli`: the commands
 (:mod:`uvms_pin.cli.paper`, :mod:`~uvms_pin.cli.plan`, :mod:`~uvms_pin.cli.replay`) parse

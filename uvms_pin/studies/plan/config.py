@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.errors import UVMSError
+from uvms_pin.studies.locks import locked_joint_names
 
 __all__ = ["PlanError", "PlanConfig"]
 
@@ -41,17 +42,6 @@ def _positive(name: str, value: float) -> float:
     if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
         raise PlanError(f"{name} must be a positive finite number, got {value!r}")
     return float(value)
-
-
-def _joint_names(value: Any) -> tuple[str, ...] | None:
-    """``locked_joints``: None, or a sequence of joint names as a tuple."""
-    if value is None:
-        return None
-    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or not all(
-            isinstance(name, str) for name in value):
-        raise PlanError(f"locked_joints must be None or a sequence of joint names, got "
-                        f"{value!r}")
-    return tuple(value)
 
 
 @dataclass(frozen=True)
@@ -128,7 +118,7 @@ class PlanConfig:
         for name in ("package_paths", "xacro_args"):
             object.__setattr__(self, name, tuple((str(k), str(v))
                                                  for k, v in getattr(self, name)))
-        object.__setattr__(self, "locked_joints", _joint_names(self.locked_joints))
+        object.__setattr__(self, "locked_joints", locked_joint_names(self.locked_joints, PlanError))
         if self.integrator not in INTEGRATORS:
             raise PlanError(f"integrator must be one of {INTEGRATORS}, got {self.integrator!r}")
         for name in ("current", "target_offset", "tip_xyz"):

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text
-from uvms_pin.studies.locks_text import locks_text
+from uvms_pin.studies.locks import locks_text
 
 __all__ = ["plot_plan", "plot_mpc", "write_report"]
 

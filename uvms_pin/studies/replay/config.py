@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 from uvms_pin.errors import UVMSError
+from uvms_pin.studies.locks import locked_joint_names
 
 __all__ = ["PUBLISHED_PITCH_RMSE_DEG", "ReplayError", "ReplayConfig"]
 
@@ -62,13 +62,8 @@ class ReplayConfig:
         for name in ("package_paths", "xacro_args"):  # lists when read back from JSON
             object.__setattr__(self, name, tuple((str(k), str(v))
                                                  for k, v in getattr(self, name)))
-        locked = self.locked_joints
-        if locked is not None:
-            if isinstance(locked, (str, bytes)) or not isinstance(locked, Sequence) or not all(
-                    isinstance(name, str) for name in locked):
-                raise ReplayError(f"locked_joints must be None or a sequence of joint names, "
-                                  f"got {locked!r}")
-            object.__setattr__(self, "locked_joints", tuple(locked))
+        object.__setattr__(self, "locked_joints",
+                           locked_joint_names(self.locked_joints, ReplayError))
         if self.window is not None:
             lo, hi = (float(x) for x in self.window)
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from uvms_pin._files import atomic_write_bytes, atomic_write_text, json_text
-from uvms_pin.studies.locks_text import locks_text
+from uvms_pin.studies.locks import locks_text
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig
 
 __all__ = ["write_report"]
