@@ -11,6 +11,7 @@ from uuv_plugin_files import rotor, thruster_plugin, vehicle
 
 from uvms_pin import UVMS
 from uvms_pin.control import allocate
+from uvms_pin.errors import StateError
 from uvms_pin.readers.thrusters import ThrusterBank, ThrusterError, ThrusterSpec, thruster_xml
 from uvms_pin.sim import Simulator
 from uvms_pin.sim.step_derivatives import thrust_slopes
@@ -72,3 +73,12 @@ def test_the_thruster_actuated_simulator_takes_unbounded_commands():
     u[:2] = 5e4  # a surge far above any clamp
     tau = sim.generalized_force(u)
     np.testing.assert_allclose(tau[:6], uvms.thruster_matrix(uvms.neutral()) @ u)
+
+
+def test_a_wrench_too_large_for_the_forces_is_a_state_error():
+    uvms = rov()
+    assert np.all(np.isfinite(allocate(uvms, [1e307] * 6).forces))
+    with pytest.raises(StateError, match=r"^wrench \[1e\+308, .*\] is too large: the thruster "
+                                         r"forces that give it overflow \(largest component "
+                                         r"1e\+308;"):
+        allocate(uvms, [1e308] * 6)

@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
-from uvms_pin.errors import UVMSError
+from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.readers.thrusters import ThrusterBank, ThrusterSpec
 from uvms_pin.system import UVMS
 
@@ -130,6 +130,10 @@ class Allocator:
         status = native.allocate(T, w, self.lower, self.upper, REGULARIZATION,
                                  self._pivot_passes, *self._curves, *self._command_limits,
                                  forces, commands, achieved, at_limit)
+        if status == native.NOT_FINITE:  # w and T are finite: the forces overflowed
+            raise StateError(f"wrench {w.tolist()} is too large: the thruster forces that "
+                             f"give it overflow (largest component {np.abs(w).max():.3g}; "
+                             "unbounded thrusters follow any wrench up to that)")
         if status != native.OK:
             raise UVMSError(f"internal: the compiled allocation returned status "
                             f"{native.STATUS[status]} for the wrench {w.tolist()}")
@@ -177,7 +181,8 @@ def allocate(uvms: UVMS, wrench: ArrayLike, q: ArrayLike | None = None) -> Alloc
 
     Raises:
         AllocationError: for a model without thrusters.
-        StateError: for a wrench that is not 6 finite numbers.
+        StateError: for a wrench that is not 6 finite numbers, or one so large that the
+            forces giving it overflow (unbounded thrusters).
     """
     allocator = _ALLOCATORS.get(uvms)
     if allocator is None:
