@@ -240,6 +240,30 @@ def test_two_descriptions_of_one_merged_body_are_refused_naming_both(write_urdf,
         assert "fixed joints join them into one body ('base')" in message
 
 
+_GZ_HULL = ('<gazebo><plugin filename="gz-sim-hydrodynamics-system" '
+            'name="gz::sim::systems::Hydrodynamics"><link_name>hull</link_name>'
+            '<xDotU>-5</xDotU></plugin></gazebo>')
+
+
+@pytest.mark.parametrize("text, block", [
+    (robot('<link name="base"/>', link("hull", box(), mass=40.0),
+           joint("hull_joint", "base", "hull", kind="fixed"),
+           _uuv_block(_uuv_link("hull", "<neutrally_buoyant>1</neutrally_buoyant>"))),
+     "uuv_plugin"),
+    (robot('<link name="base"/>', link("hull", box(), mass=40.0),
+           joint("hull_joint", "base", "hull", kind="fixed"), _GZ_HULL), "Hydrodynamics"),
+])
+def test_a_block_on_a_link_gazebo_merges_away_is_refused(write_urdf, text, block):
+    """Gazebo has no link 'hull' after merging it into 'base': UUV skips the block."""
+    path = write_urdf(text)
+    for loader in (UVMS.from_urdf, KaneUVMS.from_urdf):
+        with pytest.raises(HydroModelError) as err:
+            loader(path)
+        message = str(err.value)
+        assert "\n" not in message and block in message and "link 'hull'" in message
+        assert "merges it into link 'base'" in message and "Specified link not found" in message
+
+
 def test_hydrodynamics_elements_on_fixed_links_stay_per_link():
     """This project's own element describes its link only (the bundled BlueROV2 + arm)."""
     volume = '<hydrodynamics><volume value="{}"/></hydrodynamics>'

@@ -22,9 +22,10 @@ module gives each link its *role*, the one rule both paths apply
 * ``"dry"``: no mass, no collision geometry, no explicit values (a frame).
 
 Two plugin blocks in one merged body, or a block and a ``<hydrodynamics>`` element,
-are refused, naming both links. Joints locked by the model (``lower == upper``,
-``locked_joints``) are not merged here: Gazebo keeps them as joints
-(:mod:`uvms_pin.readers.implied_locks`).
+are refused, naming both links; so is a block that names a link merged away (not the
+top of its chain of fixed joints), which Gazebo skips. Joints locked by the model
+(``lower == upper``, ``locked_joints``) are not merged here: Gazebo keeps them as
+joints (:mod:`uvms_pin.readers.implied_locks`).
 """
 
 from __future__ import annotations
@@ -123,6 +124,13 @@ def _describer(group: list[LinkFacts], head: str, label: str | None) -> LinkFact
             f"but fixed joints join them into one body ('{head}'), which Gazebo merges into "
             "one link: a plugin block describes that whole body, so give its values once",
             path=label, element=f"link '{blocks[0].name}'")
+    if blocks[0].name != head:
+        raise HydroModelError(
+            f"{blocks[0].hydro.plugin} names this link, but a fixed joint merges it into "
+            f"link '{head}' and Gazebo then has no such link (UUV Simulator warns 'Specified "
+            "link not found' and skips the block, UnderwaterObjectPlugin.cc:123-128): the "
+            f"body would lose these hydrodynamics; name '{head}' in the block",
+            path=label, element=f"link '{blocks[0].name}'")
     return blocks[0]
 
 
@@ -147,7 +155,8 @@ def hydro_roles(links: Sequence[LinkFacts], fixed_parent: Mapping[str, str], *,
 
     Raises:
         HydroModelError: when two links of one merged body hold a plugin block, or a
-            block and a ``<hydrodynamics>`` element, naming both.
+            block and a ``<hydrodynamics>`` element, naming both; when a block names a
+            link merged into another.
     """
     heads = _heads([f.name for f in links], fixed_parent)
     groups: dict[str, list[LinkFacts]] = {}
