@@ -120,6 +120,17 @@ def test_an_element_on_a_fixed_joint_is_dropped_as_freefloating_drops_it():
     assert params.links["foam"].override is None
 
 
+def test_compensation_takes_the_link_own_mass_not_the_merged_body(write_urdf):
+    """hydro_model_parser.cpp:317 ``inertial->mass``: a battery fixed to it adds no buoyancy."""
+    path = write_urdf(robot(
+        link("base", box() + "<buoyancy><compensation>1</compensation></buoyancy>", mass=10.0),
+        link("battery", mass=5.0), joint("fix", "base", "battery", kind="fixed")))
+    for system in (UVMS.from_urdf(path), KaneUVMS.from_urdf(path)):
+        (base,) = [b.hydro for b in system.bodies if b.name == "base"]
+        buoyancy = system.fluid.rho * base.volume * system.fluid.g
+        assert buoyancy == pytest.approx(9.81 * 10.0, rel=1e-14)  # not 9.81 * 15
+
+
 # ---------------------------------------------------------------- refused
 BAD = {
     "added mass off the origin": (

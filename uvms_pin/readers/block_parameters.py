@@ -42,27 +42,40 @@ class WeightBuoyancy:
     113-118); freefloating_gazebo's ``<compensation>`` is ``ratio = compensation
     density`` at a fixed 9.81 m/s^2 (hydro_model_parser.cpp:317).
 
+    Which mass ``m`` is differs: UUV Simulator takes the mass of the link Gazebo made,
+    the merged body (:mod:`uvms_pin.readers.merged_bodies`); freefloating_gazebo reads
+    the URDF itself and takes the link's own ``<inertial>`` mass (``inertial->mass``,
+    hydro_model_parser.cpp:317), which :attr:`link_mass` then carries.
+
     Attributes:
         ratio: Buoyancy over weight (dimensionless), > 0.
         gravity: The g the simulator multiplies with [m/s^2], or None for the fluid's.
         source: Where it came from, for messages.
+        link_mass: The link's own mass [kg] when the simulator uses it
+            (freefloating_gazebo), or None when it uses the merged body's.
     """
 
     ratio: float = 1.0
     gravity: float | None = None
     source: str = "UUV block <neutrally_buoyant>"
+    link_mass: float | None = None
 
-    def volume(self, mass: float, rho: float, g: float) -> float:
-        """The volume [m^3] whose ``rho V g`` is the force, for a link of ``mass`` [kg].
+    def mass(self, body_mass: float) -> float:
+        """The mass [kg] the simulator multiplies with: :attr:`link_mass`, else ``body_mass``."""
+        return body_mass if self.link_mass is None else self.link_mass
+
+    def volume(self, body_mass: float, rho: float, g: float) -> float:
+        """The volume [m^3] whose ``rho V g`` is the force.
 
         Args:
-            mass: Rigid mass of the link [kg], > 0.
+            body_mass: Rigid mass of the body Gazebo merges from the link [kg]; used
+                unless :attr:`link_mass` is given (:meth:`mass`), > 0.
             rho: Fluid density [kg/m^3].
             g: The fluid's gravity [m/s^2]; with g = 0 there is no buoyancy whatever
                 the volume, which is then ``ratio m / rho``.
         """
         factor = 1.0 if self.gravity is None or g == 0.0 else self.gravity / g
-        return self.ratio * factor * mass / rho
+        return self.ratio * factor * self.mass(body_mass) / rho
 
 
 @dataclass(frozen=True)

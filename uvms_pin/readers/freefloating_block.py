@@ -55,7 +55,8 @@ What freefloating_gazebo does with each value:
   non-symmetric added mass, refused.
 * **Fixed joints.** A link on a fixed joint is merged into its parent for mass and
   inertia only; its ``<buoyancy>``/``<fluid>`` is dropped (P:187-194, 287 "TODO"): so
-  here, with a warning.
+  here, with a warning. The parent's ``<compensation>`` still takes the parent's own
+  mass (P:317 ``inertial->mass``), not the merged body's (:attr:`WeightBuoyancy.link_mass`).
 * **Not reproduced**, as discrete-time devices of that simulator: the Butterworth filter
   of the velocity when there is added mass (L:33-35) and the finite-difference
   acceleration (L:46).
@@ -231,7 +232,7 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
                             "a link without <inertial> no buoyancy (hydro_model_parser.cpp:"
                             "311-312, 317)")
         weight = WeightBuoyancy(compensation * density, FFG_GRAVITY,
-                                f"{SOURCE_FFG} <compensation>")
+                                f"{SOURCE_FFG} <compensation>", link_mass=mass)
         values["center_of_buoyancy"] = origin  # link origin if none (hydro_link.h:26)
     if (added := tags["added_mass"]) is not None:
         if np.any(origin != 0.0):

@@ -463,7 +463,8 @@ def override_at_density(
             buoyant), or None/False.
         mass: The rigid mass of the body the block describes [kg]: the link's and
             those of the links fixed to it, which Gazebo merges into it
-            (:mod:`uvms_pin.readers.merged_bodies`).
+            (:mod:`uvms_pin.readers.merged_bodies`); a buoyancy from the link's own
+            mass (freefloating_gazebo, :attr:`WeightBuoyancy.link_mass`) uses that.
         rho: The fluid density [kg/m^3].
         g: The fluid's gravity [m/s^2].
         link: Link name, for messages.
@@ -475,7 +476,7 @@ def override_at_density(
     if not weight_buoyancy:
         return override
     weight = WeightBuoyancy() if weight_buoyancy is True else weight_buoyancy
-    if not mass > 0.0:
+    if not weight.mass(mass) > 0.0:
         raise HydroModelError(f"{weight.source} needs a link with mass, or links with mass "
                               "fixed to it (buoyancy from the weight of the body Gazebo "
                               "merges)", path=label, element=f"link '{link}'")
