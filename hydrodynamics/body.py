@@ -90,7 +90,9 @@ class HydroOverride:
     Attributes:
         drag_coefficient: C_D for all of the link's shapes (dimensionless, > 0).
         volume: Displaced volume [m^3], in [MIN_DIMENSION^3, MAX_DIMENSION^3]
-            (1e-18 to 1e18 m^3, :mod:`hydrodynamics.shapes`).
+            (1e-18 to 1e18 m^3, :mod:`hydrodynamics.shapes`), or exactly 0: no
+            buoyancy whatever the shapes (a simulator told to give none, e.g.
+            freefloating_gazebo's ``<compensation>0</compensation>``).
         center_of_buoyancy: Center of buoyancy in the link frame [m], shape (3,),
             entries at most MAX_DIMENSION.
         added_mass: 6x6 added mass about the link origin in link axes, linear first,
@@ -129,7 +131,8 @@ class HydroOverride:
             object.__setattr__(
                 self, "drag_coefficient", positive("drag coefficient", self.drag_coefficient)
             )
-        if self.volume is not None:
+        if self.volume is not None and not (isinstance(self.volume, (int, float))
+                                            and self.volume == 0.0):
             object.__setattr__(self, "volume", bounded_positive(
                 "volume", self.volume, MIN_DIMENSION**3, MAX_DIMENSION**3, unit="m^3"))
         if self.center_of_buoyancy is not None:

@@ -131,6 +131,18 @@ def test_compensation_takes_the_link_own_mass_not_the_merged_body(write_urdf):
         assert buoyancy == pytest.approx(9.81 * 10.0, rel=1e-14)  # not 9.81 * 15
 
 
+@pytest.mark.parametrize("element", ["<buoyancy><compensation>0</compensation></buoyancy>",
+                                     "<fluid><buoyancy><compensation>0</compensation>"
+                                     "</buoyancy></fluid>"])
+def test_an_explicit_compensation_of_zero_gives_no_buoyancy(write_urdf, element):
+    """Given, 0 is 9.81 m 0 density = 0 N (P:317), not the collision shapes' buoyancy."""
+    path = write_urdf(robot(link("body", box() + element, mass=10.0)))
+    for system in (UVMS.from_urdf(path), KaneUVMS.from_urdf(path)):
+        (body,) = [b.hydro for b in system.bodies]
+        assert body.volume == 0.0
+        assert np.any(body.added_mass_L)  # the shapes' added mass and drag stay
+
+
 # ---------------------------------------------------------------- refused
 BAD = {
     "added mass off the origin": (

@@ -34,8 +34,9 @@ What freefloating_gazebo does with each value:
   ``<origin xyz>`` in the link frame, the link origin without one (F:152-153, 185;
   ``cob.setZero()``, include/freefloating_gazebo/hydro_link.h:26): a multiple of the
   weight, whose volume is resolved at the fluid used (:class:`WeightBuoyancy`, gravity
-  fixed at 9.81). Without ``<compensation>`` freefloating_gazebo applies none; here, as
-  for a UUV block without ``<volume>``, the collision shapes' buoyancy applies
+  fixed at 9.81). ``<compensation>0</compensation>`` gives no buoyancy (volume 0,
+  whatever the collision shapes). Without ``<compensation>`` freefloating_gazebo applies
+  none; here, as for a UUV block without ``<volume>``, the collision shapes' buoyancy applies
   (docs/urdf.md, "Precedence"). The world plugin applies buoyancy only when its
   ``<surface>`` is given (F:157-165) and scales it down within ``<limit radius>`` of the
   surface (L:15-27): this project's bodies are fully submerged, so the limit has no
@@ -226,6 +227,8 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
         compensation = ctx.inside("<compensation>").number(comp)
         if compensation < 0.0:
             raise ctx.error(f"<compensation> must be >= 0, got {compensation:g}")
+        if compensation == 0.0:  # given: no buoyancy, whatever the collision shapes
+            values["volume"] = 0.0
     if compensation > 0.0:
         if not mass > 0.0:
             raise ctx.error("<compensation> needs a link with mass: freefloating_gazebo gives "

@@ -72,6 +72,8 @@ def parse_hydro_override(
     if (volume := elem.find("volume")) is not None:
         what, text = attribute_or_text(volume, "value", fail)
         kwargs["volume"] = numbers(what, text, 1)[0]
+        if not kwargs["volume"] > 0.0:  # HydroOverride takes 0 as "no buoyancy"
+            raise fail(f"volume must be > 0, got {kwargs['volume']:g} ({what})")
     if (cob := elem.find("center_of_buoyancy")) is not None:
         what, text = attribute_or_text(cob, "xyz", fail)
         kwargs["center_of_buoyancy"] = numbers(what, text, 3)
