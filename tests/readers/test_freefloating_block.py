@@ -158,7 +158,17 @@ BAD = {
     "damping type": ('<buoyancy><damping type="lin" xyz="1 1 1"/></buoyancy>',
                      r"type 'lin' must be 'linear' or 'quadratic'"),
     "damping count": ('<buoyancy><damping xyz="1 1"/></buoyancy>',
-                      r"<damping xyz> must be 3 finite numbers, got '1 1'"),
+                      r"<damping xyz> must be 3 numbers: '1 1' has 2 numbers, 3 expected"),
+    "underscore in a number": ("<buoyancy><compensation>1_0</compensation></buoyancy>",
+                               r"<compensation> must be 1 number\(s\): '1_0' is not a number "
+                               r"in urdfdom's grammar"),
+    "underscore in xyz": ('<buoyancy><origin xyz="0 0 1_0"/></buoyancy>',
+                          r"<origin xyz> must be 3 numbers: '1_0' is not a number"),
+    "underscore in density": ("<fluid><density>1_0</density></fluid>",
+                              r"<density> must be 1 number\(s\): '1_0'"),
+    "underscore in added mass": ("<buoyancy><added_mass>1_0" + " 0" * 35
+                                 + "</added_mass></buoyancy>",
+                                 r"<added_mass> must be 36 number\(s\): '1_0'"),
     "damping attribute": ('<buoyancy><damping xyz="1 1 1" frame="x"/></buoyancy>',
                           r"<damping> has unknown attribute\(s\) \['frame'\]"),
     "damping twice": ('<buoyancy><damping xyz="1 1 1"/><drag xyz="2 2 2"/></buoyancy>',

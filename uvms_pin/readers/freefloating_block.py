@@ -82,6 +82,7 @@ from uvms_pin.readers.block_parameters import (
     PluginBlock,
     WeightBuoyancy,
 )
+from uvms_pin.readers.numbers import NumberSyntaxError, parse_number_list, parse_vector
 
 __all__ = ["FFG_GRAVITY", "FFG_ELEMENTS", "FFG_BLOCK", "ffg_damping", "read_freefloating_links"]
 
@@ -124,12 +125,24 @@ def _attribute_numbers(ctx: BlockContext, elem: ET.Element, name: str) -> FloatA
     if text is None:
         return None
     try:
-        values = np.array([float(x) for x in text.split()], dtype=np.float64)
-    except ValueError:
-        raise ctx.error(f"<{elem.tag} {name}> must be 3 numbers, got {text!r}") from None
-    if values.shape != (3,) or not np.all(np.isfinite(values)):
-        raise ctx.error(f"<{elem.tag} {name}> must be 3 finite numbers, got {text!r}")
-    return values
+        return parse_vector(text, 3)
+    except NumberSyntaxError as exc:
+        raise ctx.error(f"<{elem.tag} {name}> must be 3 numbers: {exc}") from None
+
+
+def _text_numbers(ctx: BlockContext, elem: ET.Element, count: int) -> FloatArray:
+    """The ``count`` numbers of an element's text, in urdfdom's grammar (:mod:`numbers`)."""
+    try:
+        return parse_number_list(elem.text or "", count)
+    except NumberSyntaxError as exc:
+        raise ctx.error(f"<{elem.tag}> must be {count} number(s): {exc}") from None
+
+
+def _text_number(ctx: BlockContext, elem: ET.Element, *, positive: bool = False) -> float:
+    value = float(_text_numbers(ctx, elem, 1)[0])
+    if positive and not value > 0.0:
+        raise ctx.error(f"<{elem.tag}> must be > 0, got {value:g}")
+    return value
 
 
 def _check_attributes(ctx: BlockContext, elem: ET.Element, known: Collection[str]) -> None:
@@ -201,7 +214,7 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
     hints: dict[str, str] = {}
     density = 1.0
     if tags["density"] is not None:
-        density = ctx.inside("<density>").positive(tags["density"])
+        density = _text_number(ctx.inside("<density>"), tags["density"], positive=True)
         hints["density"] = (f"density {density:g}: freefloating_gazebo's factor on the "
                             "compensation, added mass and damping (hydro_model_parser.cpp:"
                             "317, 381-387), applied to them; not the fluid's density")
@@ -224,7 +237,7 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
     weight = None
     compensation = 0.0
     if (comp := tags["compensation"]) is not None:
-        compensation = ctx.inside("<compensation>").number(comp)
+        compensation = _text_number(ctx.inside("<compensation>"), comp)
         if compensation < 0.0:
             raise ctx.error(f"<compensation> must be >= 0, got {compensation:g}")
         if compensation == 0.0:  # given: no buoyancy, whatever the collision shapes
@@ -245,8 +258,8 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
                             "(freefloating_gazebo_fluid.cpp:173-189), a non-symmetric added "
                             "mass; give it about the link origin in "
                             "<hydrodynamics><added_mass> instead")
-        values["added_mass"] = ctx.inside("<added_mass>").numbers(added, (36,)).reshape(6, 6) \
-            * density
+        values["added_mass"] = _text_numbers(ctx.inside("<added_mass>"), added,
+                                             36).reshape(6, 6) * density
         hints["velocity filter"] = ("freefloating_gazebo filters the velocity of a link with "
                                     "added mass (Butterworth, hydro_link.cpp:33-35): a "
                                     "discrete-time device, not reproduced")
