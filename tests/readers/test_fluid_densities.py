@@ -101,12 +101,22 @@ def test_densities_with_an_effect_that_disagree_need_the_users(write_urdf):
     assert uvms.fluid.rho * uvms.bodies["body"].volume == pytest.approx(20.2)
 
 
-def test_two_water_densities_alone_that_disagree_need_the_users():
-    text = robot(link("a", box()), link("b", box()), joint("j", "a", "b"),
-                 gz_hydro("a", 1000.0), gz_hydro("b", 1025.0))
-    with pytest.raises(HydroModelError, match=r"fluid densities disagree: 1000 .*; 1025"):
-        UVMS.from_urdf_text(text)
-    assert UVMS.from_urdf_text(text, fluid=Fluid(rho=1025.0)).fluid.rho == 1025.0
+def test_two_water_densities_alone_that_disagree_give_the_first_and_a_warning(write_urdf):
+    """gz-sim never uses <water_density>: densities without effect have nothing to settle."""
+    path = write_urdf(robot(link("a", box()), link("b", box()), joint("j", "a", "b"),
+                            gz_hydro("a", 1000.0), gz_hydro("b", 1025.0)))
+    for loader in (UVMS.from_urdf, KaneUVMS.from_urdf):
+        with pytest.warns(HydroModelWarning) as record:
+            system = loader(path)
+        assert system.fluid.rho == 1000.0
+        (message,) = {str(w.message) for w in record if "disagrees" in str(w.message)}
+        assert re.search(r"gz block <water_density> 1025 kg/m\^3 disagrees with the model's "
+                         r"density 1000 kg/m\^3 \(gz block <water_density>, the first of the "
+                         r"file's disagreeing densities, none of which gz-sim uses\); read, no "
+                         r"effect", message), message
+        assert "\n" not in message
+    with pytest.warns(HydroModelWarning, match="read, no effect"):
+        assert UVMS.from_urdf(path, fluid=Fluid(rho=1025.0)).fluid.rho == 1025.0
 
 
 def gz_hydro_current(link_name: str, current: str) -> str:

@@ -289,7 +289,8 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
     Densities with an effect (UUV ``<fluid_density>`` or its default, gz Buoyancy's)
     decide; gz ``<water_density>``, which gz-sim never uses, decides only without them,
     and is reported (warning and ``uvms info`` hint) when it disagrees with the density
-    decided. Disagreeing densities with an effect leave ``rho`` None with a
+    decided; when only such densities exist and they disagree, the first decides and
+    each other is reported. Disagreeing densities with an effect leave ``rho`` None with a
     :attr:`FileFluid.conflict`: the user's density settles it, else the model is refused
     (:func:`uvms_pin.fluid_choice.choose_fluid`).
 
@@ -303,6 +304,9 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
     rho = rho_source = conflict = None
     if tier and all(entry[0] == tier[0][0] for entry in tier):
         rho, rho_source = tier[0][0], tier[0][1]
+    elif tier and not effective:  # none has an effect in gz-sim: nothing to settle
+        rho, rho_source = tier[0][0], (f"{tier[0][1]}, the first of the file's disagreeing "
+                                       "densities, none of which gz-sim uses")
     elif tier:
         conflict = "fluid densities disagree: " + "; ".join(
             f"{r:g} kg/m^3 ({src} of {plugin})" for r, src, plugin, _ in tier)
