@@ -190,6 +190,27 @@ def test_spheroid_by_hand():
     np.testing.assert_allclose(entry.override.added_mass, np.diag(expected), rtol=1e-14)
 
 
+def test_spheroid_takes_the_mass_of_the_merged_link():
+    """GetInertial()->Mass() is the mass of the link Gazebo makes: a fixed battery adds to it."""
+    spheroid = model("spheroid", "<radius>0.3</radius><length>0.4</length>")
+    alone = robot(link("body", box(), mass=15.0), block(spheroid))
+    merged = robot(link("body", box(), mass=10.0), link("battery", mass=5.0),
+                   joint("fix", "body", "battery", kind="fixed"), block(spheroid))
+    with pytest.warns(HydroModelWarning, match="STILL IN DEVELOPMENT"):
+        expected = read_hydro_parameters(parse_urdf_text(alone)).links["body"]
+        entry = read_hydro_parameters(parse_urdf_text(merged)).links["body"]
+    np.testing.assert_array_equal(entry.override.added_mass, expected.override.added_mass)
+
+
+def test_spheroid_without_mass_is_refused():
+    text = robot('<link name="body"/>', block(model(
+        "spheroid", "<radius>0.3</radius><length>0.4</length>")))
+    with pytest.raises(HydroModelError, match=r"<link name='body'>.*the spheroid model needs "
+                                              r"the body's mass .*got 0 kg") as info:
+        read_hydro_parameters(parse_urdf_text(text))
+    assert "\n" not in str(info.value)
+
+
 def test_spheroid_formulas_giving_a_negative_added_mass_are_refused():
     text = robot(link("body", box(), mass=10.0), block(model(
         "spheroid", "<radius>0.45</radius><length>0.5</length>")))

@@ -250,6 +250,10 @@ def _uuv_without_hydrodynamics(plugin: ET.Element) -> bool:
 def _blocks(source: URDFSource) -> list[PluginBlock]:
     label = source.label
     masses = {e.get("name", ""): _link_mass(e) for e in source.root.findall("link")}
+    fixed_parent = {child.get("link", ""): parent.get("link", "")
+                    for j in source.root.findall("joint") if j.get("type") == "fixed"
+                    for child in j.findall("child") for parent in j.findall("parent")}
+    merged = _merged_masses(masses, fixed_parent)
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
@@ -263,7 +267,7 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "(the links' elements are read here)", path=label,
                     element=plugin_label(plugin))
             if is_uuv_block(plugin):
-                blocks.append(read_uuv_block(plugin, label, masses))
+                blocks.append(read_uuv_block(plugin, label, merged))
             elif is_gz_hydrodynamics_block(plugin):
                 blocks.append(read_gz_hydrodynamics_block(plugin, label))
             elif is_gz_buoyancy_block(plugin):
@@ -275,9 +279,7 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "hydrodynamics and buoyancy systems); remove it or give its values in "
                     "<hydrodynamics> (docs/urdf.md)",
                     path=label, element=plugin_label(plugin))
-    fixed = {child.get("link", "") for j in source.root.findall("joint")
-             if j.get("type") == "fixed" for child in j.findall("child")}
-    ffg = read_freefloating_links(source.root, label, masses, fixed)
+    ffg = read_freefloating_links(source.root, label, masses, set(fixed_parent))
     if ffg is not None:
         blocks.append(ffg)
     return blocks
@@ -358,6 +360,24 @@ def _merge(
         sources["volume"] = block.weight_buoyancy.source
     return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints,
                                block.plugin)
+
+
+def _merged_masses(masses: dict[str, float], fixed_parent: dict[str, str]) -> dict[str, float]:
+    """Link -> mass [kg] of the link Gazebo makes of it: its own and every link fixed to it.
+
+    A link merged away keeps its own (a block naming it is refused,
+    :mod:`uvms_pin.readers.merged_bodies`). A cycle of fixed joints, refused elsewhere,
+    stops the walk.
+    """
+    merged = dict(masses)
+    for name, mass in masses.items():
+        head, seen = name, {name}
+        while head in fixed_parent and fixed_parent[head] not in seen:
+            head = fixed_parent[head]
+            seen.add(head)
+        if head != name and head in merged:
+            merged[head] += mass
+    return merged
 
 
 def _link_mass(elem: ET.Element) -> float:

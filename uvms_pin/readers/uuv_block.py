@@ -392,8 +392,9 @@ def read_uuv_block(
     Args:
         plugin: The ``<plugin>`` element (:func:`is_uuv_block`).
         label: File name, for messages.
-        link_masses: Rigid mass [kg] of each link of the file (the spheroid model's
-            formulas use it; a link not named weighs 0).
+        link_masses: Rigid mass [kg] of the link Gazebo makes of each link of the
+            file, with the links fixed to it (the spheroid model's formulas use
+            ``GetInertial()->Mass()`` of that merged link; a link not named weighs 0).
 
     Returns:
         Its per-link parameters and its fluid density, converted.

@@ -25,7 +25,8 @@ The closed forms, as UUV Simulator computes them (``rho`` below is 1028 kg/m^3, 
   ``DNonLin = -1/2 cd_length r L rho`` (HM:867-868, 883-884); about the two transverse
   axes ``Ma = rho pi r^2 L^3 / 12`` (Schjolberg 1994, HM:873-877); about the axis 0
   (HM:886-924).
-* ``spheroid`` (``<radius>`` b, ``<length>`` a, the link's mass m, HM:961-1033, marked
+* ``spheroid`` (``<radius>`` b, ``<length>`` a, the mass m of the link Gazebo makes,
+  with the links fixed to it (> 0), HM:961-1033, marked
   "STILL IN DEVELOPMENT, DON'T USE IT" at HM:947): ``e = sqrt(1 - (b/a)^2)``,
   ``l = ln((1 + e)/(1 - e))``, ``alpha = 2 (1 - e^2)/e^3 (l/2 - e)``,
   ``beta = 1/e^2 - (1 - e^2/(2 e^3)) l``; ``Ma(x) = m alpha/(2 - alpha)``,
@@ -248,7 +249,9 @@ def read_model_type(
         model: The ``<hydrodynamic_model>`` element (children already checked).
         kind: One of :data:`UUV_MODEL_TYPES`.
         bbox: The link's ``<box>`` as ``(x, y, z)`` side lengths [m], or None.
-        mass: The link's rigid mass [kg] (the spheroid's formulas use it).
+        mass: The rigid mass [kg] of the link Gazebo makes, with the links fixed to
+            it (the spheroid's formulas use ``GetInertial()->Mass()``), > 0 for a
+            spheroid.
         block_rho: The block's ``<fluid_density>`` [kg/m^3], for a warning when it is
             not the density the closed forms use.
 
@@ -292,6 +295,10 @@ def read_model_type(
         if not radius < length:
             raise ctx.error(f"the spheroid's radius {radius:g} m must be below its length "
                             f"{length:g} m (its eccentricity, HydrodynamicModel.cc:999-1000)")
+        if not mass > 0.0:
+            raise ctx.error(f"the spheroid model needs the body's mass (its formulas "
+                            f"multiply it, HydrodynamicModel.cc:998-1032), got {mass:g} kg: "
+                            "give the link (or the links fixed to it) an <inertial> mass")
         added = uuv_spheroid(radius, length, mass)
         bad = {i: v for i, v in added.items() if not (math.isfinite(v) and v >= 0.0)}
         if bad:
