@@ -120,6 +120,29 @@ def test_an_element_on_a_fixed_joint_is_dropped_as_freefloating_drops_it():
     assert params.links["foam"].override is None
 
 
+def test_compensation_takes_the_link_own_mass_not_the_merged_body(write_urdf):
+    """hydro_model_parser.cpp:317 ``inertial->mass``: a battery fixed to it adds no buoyancy."""
+    path = write_urdf(robot(
+        link("base", box() + "<buoyancy><compensation>1</compensation></buoyancy>", mass=10.0),
+        link("battery", mass=5.0), joint("fix", "base", "battery", kind="fixed")))
+    for system in (UVMS.from_urdf(path), KaneUVMS.from_urdf(path)):
+        (base,) = [b.hydro for b in system.bodies if b.name == "base"]
+        buoyancy = system.fluid.rho * base.volume * system.fluid.g
+        assert buoyancy == pytest.approx(9.81 * 10.0, rel=1e-14)  # not 9.81 * 15
+
+
+@pytest.mark.parametrize("element", ["<buoyancy><compensation>0</compensation></buoyancy>",
+                                     "<fluid><buoyancy><compensation>0</compensation>"
+                                     "</buoyancy></fluid>"])
+def test_an_explicit_compensation_of_zero_gives_no_buoyancy(write_urdf, element):
+    """Given, 0 is 9.81 m 0 density = 0 N (P:317), not the collision shapes' buoyancy."""
+    path = write_urdf(robot(link("body", box() + element, mass=10.0)))
+    for system in (UVMS.from_urdf(path), KaneUVMS.from_urdf(path)):
+        (body,) = [b.hydro for b in system.bodies]
+        assert body.volume == 0.0
+        assert np.any(body.added_mass_L)  # the shapes' added mass and drag stay
+
+
 # ---------------------------------------------------------------- refused
 BAD = {
     "added mass off the origin": (
@@ -135,7 +158,17 @@ BAD = {
     "damping type": ('<buoyancy><damping type="lin" xyz="1 1 1"/></buoyancy>',
                      r"type 'lin' must be 'linear' or 'quadratic'"),
     "damping count": ('<buoyancy><damping xyz="1 1"/></buoyancy>',
-                      r"<damping xyz> must be 3 finite numbers, got '1 1'"),
+                      r"<damping xyz> must be 3 numbers: '1 1' has 2 numbers, 3 expected"),
+    "underscore in a number": ("<buoyancy><compensation>1_0</compensation></buoyancy>",
+                               r"<compensation> must be 1 number\(s\): '1_0' is not a number "
+                               r"in urdfdom's grammar"),
+    "underscore in xyz": ('<buoyancy><origin xyz="0 0 1_0"/></buoyancy>',
+                          r"<origin xyz> must be 3 numbers: '1_0' is not a number"),
+    "underscore in density": ("<fluid><density>1_0</density></fluid>",
+                              r"<density> must be 1 number\(s\): '1_0'"),
+    "underscore in added mass": ("<buoyancy><added_mass>1_0" + " 0" * 35
+                                 + "</added_mass></buoyancy>",
+                                 r"<added_mass> must be 36 number\(s\): '1_0'"),
     "damping attribute": ('<buoyancy><damping xyz="1 1 1" frame="x"/></buoyancy>',
                           r"<damping> has unknown attribute\(s\) \['frame'\]"),
     "damping twice": ('<buoyancy><damping xyz="1 1 1"/><drag xyz="2 2 2"/></buoyancy>',

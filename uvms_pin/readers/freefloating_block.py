@@ -34,8 +34,9 @@ What freefloating_gazebo does with each value:
   ``<origin xyz>`` in the link frame, the link origin without one (F:152-153, 185;
   ``cob.setZero()``, include/freefloating_gazebo/hydro_link.h:26): a multiple of the
   weight, whose volume is resolved at the fluid used (:class:`WeightBuoyancy`, gravity
-  fixed at 9.81). Without ``<compensation>`` freefloating_gazebo applies none; here, as
-  for a UUV block without ``<volume>``, the collision shapes' buoyancy applies
+  fixed at 9.81). ``<compensation>0</compensation>`` gives no buoyancy (volume 0,
+  whatever the collision shapes). Without ``<compensation>`` freefloating_gazebo applies
+  none; here, as for a UUV block without ``<volume>``, the collision shapes' buoyancy applies
   (docs/urdf.md, "Precedence"). The world plugin applies buoyancy only when its
   ``<surface>`` is given (F:157-165) and scales it down within ``<limit radius>`` of the
   surface (L:15-27): this project's bodies are fully submerged, so the limit has no
@@ -55,7 +56,8 @@ What freefloating_gazebo does with each value:
   non-symmetric added mass, refused.
 * **Fixed joints.** A link on a fixed joint is merged into its parent for mass and
   inertia only; its ``<buoyancy>``/``<fluid>`` is dropped (P:187-194, 287 "TODO"): so
-  here, with a warning.
+  here, with a warning. The parent's ``<compensation>`` still takes the parent's own
+  mass (P:317 ``inertial->mass``), not the merged body's (:attr:`WeightBuoyancy.link_mass`).
 * **Not reproduced**, as discrete-time devices of that simulator: the Butterworth filter
   of the velocity when there is added mass (L:33-35) and the finite-difference
   acceleration (L:46).
@@ -80,6 +82,7 @@ from uvms_pin.readers.block_parameters import (
     PluginBlock,
     WeightBuoyancy,
 )
+from uvms_pin.readers.numbers import NumberSyntaxError, parse_number_list, parse_vector
 
 __all__ = ["FFG_GRAVITY", "FFG_ELEMENTS", "FFG_BLOCK", "ffg_damping", "read_freefloating_links"]
 
@@ -122,12 +125,24 @@ def _attribute_numbers(ctx: BlockContext, elem: ET.Element, name: str) -> FloatA
     if text is None:
         return None
     try:
-        values = np.array([float(x) for x in text.split()], dtype=np.float64)
-    except ValueError:
-        raise ctx.error(f"<{elem.tag} {name}> must be 3 numbers, got {text!r}") from None
-    if values.shape != (3,) or not np.all(np.isfinite(values)):
-        raise ctx.error(f"<{elem.tag} {name}> must be 3 finite numbers, got {text!r}")
-    return values
+        return parse_vector(text, 3)
+    except NumberSyntaxError as exc:
+        raise ctx.error(f"<{elem.tag} {name}> must be 3 numbers: {exc}") from None
+
+
+def _text_numbers(ctx: BlockContext, elem: ET.Element, count: int) -> FloatArray:
+    """The ``count`` numbers of an element's text, in urdfdom's grammar (:mod:`numbers`)."""
+    try:
+        return parse_number_list(elem.text or "", count)
+    except NumberSyntaxError as exc:
+        raise ctx.error(f"<{elem.tag}> must be {count} number(s): {exc}") from None
+
+
+def _text_number(ctx: BlockContext, elem: ET.Element, *, positive: bool = False) -> float:
+    value = float(_text_numbers(ctx, elem, 1)[0])
+    if positive and not value > 0.0:
+        raise ctx.error(f"<{elem.tag}> must be > 0, got {value:g}")
+    return value
 
 
 def _check_attributes(ctx: BlockContext, elem: ET.Element, known: Collection[str]) -> None:
@@ -199,7 +214,7 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
     hints: dict[str, str] = {}
     density = 1.0
     if tags["density"] is not None:
-        density = ctx.inside("<density>").positive(tags["density"])
+        density = _text_number(ctx.inside("<density>"), tags["density"], positive=True)
         hints["density"] = (f"density {density:g}: freefloating_gazebo's factor on the "
                             "compensation, added mass and damping (hydro_model_parser.cpp:"
                             "317, 381-387), applied to them; not the fluid's density")
@@ -222,16 +237,18 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
     weight = None
     compensation = 0.0
     if (comp := tags["compensation"]) is not None:
-        compensation = ctx.inside("<compensation>").number(comp)
+        compensation = _text_number(ctx.inside("<compensation>"), comp)
         if compensation < 0.0:
             raise ctx.error(f"<compensation> must be >= 0, got {compensation:g}")
+        if compensation == 0.0:  # given: no buoyancy, whatever the collision shapes
+            values["volume"] = 0.0
     if compensation > 0.0:
         if not mass > 0.0:
             raise ctx.error("<compensation> needs a link with mass: freefloating_gazebo gives "
                             "a link without <inertial> no buoyancy (hydro_model_parser.cpp:"
                             "311-312, 317)")
         weight = WeightBuoyancy(compensation * density, FFG_GRAVITY,
-                                f"{SOURCE_FFG} <compensation>")
+                                f"{SOURCE_FFG} <compensation>", link_mass=mass)
         values["center_of_buoyancy"] = origin  # link origin if none (hydro_link.h:26)
     if (added := tags["added_mass"]) is not None:
         if np.any(origin != 0.0):
@@ -241,8 +258,8 @@ def _link(ctx: BlockContext, link: ET.Element, elem: ET.Element, mass: float) ->
                             "(freefloating_gazebo_fluid.cpp:173-189), a non-symmetric added "
                             "mass; give it about the link origin in "
                             "<hydrodynamics><added_mass> instead")
-        values["added_mass"] = ctx.inside("<added_mass>").numbers(added, (36,)).reshape(6, 6) \
-            * density
+        values["added_mass"] = _text_numbers(ctx.inside("<added_mass>"), added,
+                                             36).reshape(6, 6) * density
         hints["velocity filter"] = ("freefloating_gazebo filters the velocity of a link with "
                                     "added mass (Butterworth, hydro_link.cpp:33-35): a "
                                     "discrete-time device, not reproduced")

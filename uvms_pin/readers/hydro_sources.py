@@ -250,6 +250,10 @@ def _uuv_without_hydrodynamics(plugin: ET.Element) -> bool:
 def _blocks(source: URDFSource) -> list[PluginBlock]:
     label = source.label
     masses = {e.get("name", ""): _link_mass(e) for e in source.root.findall("link")}
+    fixed_parent = {child.get("link", ""): parent.get("link", "")
+                    for j in source.root.findall("joint") if j.get("type") == "fixed"
+                    for child in j.findall("child") for parent in j.findall("parent")}
+    merged = _merged_masses(masses, fixed_parent)
     blocks = []
     for gazebo in source.root.iter("gazebo"):
         for plugin in gazebo.findall("plugin"):
@@ -263,7 +267,7 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "(the links' elements are read here)", path=label,
                     element=plugin_label(plugin))
             if is_uuv_block(plugin):
-                blocks.append(read_uuv_block(plugin, label, masses))
+                blocks.append(read_uuv_block(plugin, label, merged))
             elif is_gz_hydrodynamics_block(plugin):
                 blocks.append(read_gz_hydrodynamics_block(plugin, label))
             elif is_gz_buoyancy_block(plugin):
@@ -275,9 +279,7 @@ def _blocks(source: URDFSource) -> list[PluginBlock]:
                     "hydrodynamics and buoyancy systems); remove it or give its values in "
                     "<hydrodynamics> (docs/urdf.md)",
                     path=label, element=plugin_label(plugin))
-    fixed = {child.get("link", "") for j in source.root.findall("joint")
-             if j.get("type") == "fixed" for child in j.findall("child")}
-    ffg = read_freefloating_links(source.root, label, masses, fixed)
+    ffg = read_freefloating_links(source.root, label, masses, set(fixed_parent))
     if ffg is not None:
         blocks.append(ffg)
     return blocks
@@ -289,7 +291,8 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
     Densities with an effect (UUV ``<fluid_density>`` or its default, gz Buoyancy's)
     decide; gz ``<water_density>``, which gz-sim never uses, decides only without them,
     and is reported (warning and ``uvms info`` hint) when it disagrees with the density
-    decided. Disagreeing densities with an effect leave ``rho`` None with a
+    decided; when only such densities exist and they disagree, the first decides and
+    each other is reported. Disagreeing densities with an effect leave ``rho`` None with a
     :attr:`FileFluid.conflict`: the user's density settles it, else the model is refused
     (:func:`uvms_pin.fluid_choice.choose_fluid`).
 
@@ -303,6 +306,9 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
     rho = rho_source = conflict = None
     if tier and all(entry[0] == tier[0][0] for entry in tier):
         rho, rho_source = tier[0][0], tier[0][1]
+    elif tier and not effective:  # none has an effect in gz-sim: nothing to settle
+        rho, rho_source = tier[0][0], (f"{tier[0][1]}, the first of the file's disagreeing "
+                                       "densities, none of which gz-sim uses")
     elif tier:
         conflict = "fluid densities disagree: " + "; ".join(
             f"{r:g} kg/m^3 ({src} of {plugin})" for r, src, plugin, _ in tier)
@@ -354,6 +360,24 @@ def _merge(
         sources["volume"] = block.weight_buoyancy.source
     return LinkHydroParameters(name, override, sources, block.weight_buoyancy, block.hints,
                                block.plugin)
+
+
+def _merged_masses(masses: dict[str, float], fixed_parent: dict[str, str]) -> dict[str, float]:
+    """Link -> mass [kg] of the link Gazebo makes of it: its own and every link fixed to it.
+
+    A link merged away keeps its own (a block naming it is refused,
+    :mod:`uvms_pin.readers.merged_bodies`). A cycle of fixed joints, refused elsewhere,
+    stops the walk.
+    """
+    merged = dict(masses)
+    for name, mass in masses.items():
+        head, seen = name, {name}
+        while head in fixed_parent and fixed_parent[head] not in seen:
+            head = fixed_parent[head]
+            seen.add(head)
+        if head != name and head in merged:
+            merged[head] += mass
+    return merged
 
 
 def _link_mass(elem: ET.Element) -> float:
@@ -463,7 +487,8 @@ def override_at_density(
             buoyant), or None/False.
         mass: The rigid mass of the body the block describes [kg]: the link's and
             those of the links fixed to it, which Gazebo merges into it
-            (:mod:`uvms_pin.readers.merged_bodies`).
+            (:mod:`uvms_pin.readers.merged_bodies`); a buoyancy from the link's own
+            mass (freefloating_gazebo, :attr:`WeightBuoyancy.link_mass`) uses that.
         rho: The fluid density [kg/m^3].
         g: The fluid's gravity [m/s^2].
         link: Link name, for messages.
@@ -475,7 +500,7 @@ def override_at_density(
     if not weight_buoyancy:
         return override
     weight = WeightBuoyancy() if weight_buoyancy is True else weight_buoyancy
-    if not mass > 0.0:
+    if not weight.mass(mass) > 0.0:
         raise HydroModelError(f"{weight.source} needs a link with mass, or links with mass "
                               "fixed to it (buoyancy from the weight of the body Gazebo "
                               "merges)", path=label, element=f"link '{link}'")
