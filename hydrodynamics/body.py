@@ -132,6 +132,7 @@ class HydroOverride:
                 self, "drag_coefficient", positive("drag coefficient", self.drag_coefficient)
             )
         if self.volume is not None and not (isinstance(self.volume, (int, float))
+                                            and not isinstance(self.volume, bool)
                                             and self.volume == 0.0):
             object.__setattr__(self, "volume", bounded_positive(
                 "volume", self.volume, MIN_DIMENSION**3, MAX_DIMENSION**3, unit="m^3"))
