@@ -235,6 +235,9 @@ def test_other_uuv_plugins_are_not_hydrodynamic():
 
 # ---------------------------------------------------------------- refused
 BAD_BLOCKS = {
+    "number outside urdfdom's grammar": (uuv_plugin("<volume>1_0</volume>"),
+                                         r"<volume> must be numbers, got '1_0': is not a "
+                                         r"number in urdfdom's grammar"),
     "unknown plugin child": (uuv_plugin("<volume>0.1</volume>", extra="<wave>1</wave>"),
                              r"unknown element <wave>"),
     "unknown link child": (uuv_plugin("<volume>0.1</volume><mass>3</mass>"),

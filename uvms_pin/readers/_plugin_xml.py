@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uvms_pin.errors import HydroModelError
+from uvms_pin.readers.numbers import NumberSyntaxError, parse_number_list
 
 __all__ = ["BlockContext", "plugin_label"]
 
@@ -73,10 +74,11 @@ class BlockContext:
         what = f"<{elem.tag}>"
         if not text.split():
             raise self.error(f"{what} is empty")
-        try:
-            values = np.array([float(x) for x in text.split()], dtype=np.float64)
-        except ValueError:
-            raise self.error(f"{what} must be numbers, got {text.strip()!r}") from None
+        try:  # urdfdom's grammar, as every number of the file ("1_0" is not 10)
+            values = parse_number_list(text)
+        except NumberSyntaxError as exc:
+            raise self.error(f"{what} must be numbers, got {text.strip()!r}: "
+                             f"{exc.reason}") from None
         if values.size not in counts:
             wanted = " or ".join(str(c) for c in sorted(counts))
             raise self.error(f"{what} needs {wanted} numbers, got {values.size}")
