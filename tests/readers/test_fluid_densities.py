@@ -61,7 +61,7 @@ def test_other_uuv_plugins_with_a_density_still_look_hydrodynamic():
 def test_water_density_that_disagrees_is_reported_not_refused():
     text = robot(link("body", box()), GZ_BUOYANCY_1000, gz_hydro("body", 1025.0))
     with pytest.warns(HydroModelWarning, match=r"gz block <water_density> 1025 kg/m\^3 disagrees "
-                                               r"with the model's density 1000 kg/m\^3 \(gz "
+                                               r"with the file's density 1000 kg/m\^3 \(gz "
                                                r"block <uniform_fluid_density>\); read, no "
                                                r"effect"):
         uvms = UVMS.from_urdf_text(text)
@@ -110,7 +110,7 @@ def test_two_water_densities_alone_that_disagree_give_the_first_and_a_warning(wr
             system = loader(path)
         assert system.fluid.rho == 1000.0
         (message,) = {str(w.message) for w in record if "disagrees" in str(w.message)}
-        assert re.search(r"gz block <water_density> 1025 kg/m\^3 disagrees with the model's "
+        assert re.search(r"gz block <water_density> 1025 kg/m\^3 disagrees with the file's "
                          r"density 1000 kg/m\^3 \(gz block <water_density>, the first of the "
                          r"file's disagreeing densities, none of which gz-sim uses\); read, no "
                          r"effect", message), message

@@ -317,7 +317,7 @@ def _file_fluid(blocks: list[PluginBlock], label: str) -> FileFluid:
             if not effect and r != rho:
                 warnings.warn(
                     f"file '{label}', {plugin}: {src} {r:g} kg/m^3 disagrees with the "
-                    f"model's density {rho:g} kg/m^3 ({rho_source}); read, no effect: gz-sim "
+                    f"file's density {rho:g} kg/m^3 ({rho_source}); read, no effect: gz-sim "
                     "never uses <water_density> for a force (Hydrodynamics.cc at "
                     "57e28a00^:296)", HydroModelWarning, stacklevel=3)
     currents = [(tuple(float(x) for x in b.fluid.current_W), str(b.fluid.current_source),
