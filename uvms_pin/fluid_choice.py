@@ -131,10 +131,7 @@ def given_over_file(rho: float, file_fluid: FileFluid) -> str:
         what was overridden).
     """
     others = sorted({(r, src) for r, src in file_fluid.densities if r != rho})
-    if not others:
-        return SOURCE_USER
-    return (f"{SOURCE_USER}, overriding the file's "
-            + ", ".join(f"{r:g} kg/m^3 ({src})" for r, src in others))
+    return _overriding([f"{r:g} kg/m^3 ({src})" for r, src in others])
 
 
 def _current_over_file(current_W: ArrayLike, file_fluid: FileFluid) -> str:
@@ -143,11 +140,15 @@ def _current_over_file(current_W: ArrayLike, file_fluid: FileFluid) -> str:
         given = tuple(float(x) for x in np.asarray(current_W, dtype=np.float64).ravel())
     except (TypeError, ValueError):
         return SOURCE_USER  # Fluid refuses it below, naming the value
-    others = [(c, src) for c, src in file_fluid.currents if c != given]
+    return _overriding([f"{list(c)} m/s ({src})" for c, src in file_fluid.currents
+                        if c != given])
+
+
+def _overriding(others: list[str]) -> str:
+    """``given``, with the file's values it overrides when there are some (one note)."""
     if not others:
         return SOURCE_USER
-    return (f"{SOURCE_USER}, overriding the file's "
-            + ", ".join(f"{list(c)} m/s ({src})" for c, src in others))
+    return f"{SOURCE_USER}, overriding the file's " + ", ".join(others)
 
 
 def fluid_over_file(fluid: Fluid | None, file_fluid: FileFluid | None) -> FluidChoice:
