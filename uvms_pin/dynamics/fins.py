@@ -245,9 +245,8 @@ class FinForces:
         tau = np.zeros(model.nv)
         if not self.fins:
             return tau
-        wrenches = self.wrenches_L0(data, q, v, angles, current_W)
+        wrenches = self.wrenches_L0(data, q, v, angles, current_W)  # frames placed at q
         pin.computeJointJacobians(model, data, q)
-        pin.updateFramePlacements(model, data)
         for fid, w in zip(self.frame_ids, wrenches):
             tau += pin.getFrameJacobian(model, data, fid, pin.LOCAL).T @ w
         return tau
