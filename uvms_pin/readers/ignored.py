@@ -21,7 +21,8 @@ warned about once per file by :func:`uvms_pin.readers.parse_description`.
 
 The elements other readers handle are not reported: the hydrodynamic blocks
 (:mod:`uvms_pin.readers.hydro_sources`), freefloating_gazebo's link elements
-(:mod:`uvms_pin.readers.freefloating_block`) and :data:`PLUGINS_READ_ELSEWHERE`.
+(:mod:`uvms_pin.readers.freefloating_block`) and UUV Simulator's thruster and fin plugins
+(:func:`uvms_pin.readers.uuv_block.is_uuv_actuator_plugin`).
 """
 
 from __future__ import annotations
@@ -37,14 +38,10 @@ from uvms_pin.errors import UVMSWarning
 from uvms_pin.readers._plugin_xml import plugin_label
 from uvms_pin.readers.freefloating_block import FFG_ELEMENTS
 from uvms_pin.readers.gz_block import is_gz_buoyancy_block, is_gz_hydrodynamics_block
-from uvms_pin.readers.uuv_block import UUV_ACTUATOR_PLUGINS, is_uuv_actuator_plugin, is_uuv_block
+from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin, is_uuv_block
 
-__all__ = ["PLUGINS_READ_ELSEWHERE", "IgnoredElement", "ignored_elements", "later_origins",
+__all__ = ["IgnoredElement", "ignored_elements", "later_origins",
            "report_ignored", "summarize_ignored"]
-
-PLUGINS_READ_ELSEWHERE: frozenset[str] = frozenset(UUV_ACTUATOR_PLUGINS)
-"""Plugin filenames read by the actuator readers (UUV Simulator's thrusters and fins,
-:data:`uvms_pin.readers.uuv_block.UUV_ACTUATOR_PLUGINS`), never reported here."""
 
 _PLUGIN_KINDS = (
     (re.compile(r"imu|gps|dvl|camera|range|laser|gpu_ray|ray_sensor|sonar|pressure|"
@@ -117,8 +114,8 @@ class IgnoredElement:
 
 def _plugin(plugin: ET.Element, where: str) -> IgnoredElement | None:
     filename = plugin.get("filename", "").strip()
-    if (filename in PLUGINS_READ_ELSEWHERE or is_uuv_actuator_plugin(plugin)
-            or is_uuv_block(plugin) or is_gz_hydrodynamics_block(plugin)
+    if (is_uuv_actuator_plugin(plugin) or is_uuv_block(plugin)
+            or is_gz_hydrodynamics_block(plugin)
             or is_gz_buoyancy_block(plugin)):
         return None
     label = plugin_label(plugin).replace("<gazebo>", where, 1)
