@@ -28,6 +28,7 @@ if TYPE_CHECKING:
     from uvms_pin.readers.joints import JointSpec
 
 __all__ = [
+    "TURNING_JOINT_TYPES",
     "ActuatorContext",
     "is_uuv_fin_plugin",
     "is_uuv_thruster_plugin",
@@ -35,6 +36,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+TURNING_JOINT_TYPES = ("continuous", "revolute")
+"""Joint types a rotor or a fin turns on."""
 
 _INTEGER = re.compile(r"[+-]?[0-9]+")
 

@@ -49,7 +49,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from uvms_pin.readers._actuator_xml import ActuatorContext
+from uvms_pin.readers._actuator_xml import TURNING_JOINT_TYPES, ActuatorContext
 from uvms_pin.readers.uuv_dynamics import UUVDynamics, read_uuv_dynamics
 
 if TYPE_CHECKING:
@@ -73,8 +73,6 @@ LIFT_DRAG_PARAMETERS: dict[str, tuple[str, ...]] = {
 }
 """The ``<type>`` of a ``<liftdrag>`` element -> the elements it reads (LD)."""
 
-FIN_JOINT_TYPES = ("revolute", "continuous")
-"""Joint types a fin may turn on."""
 
 
 @dataclass(frozen=True)
@@ -195,7 +193,7 @@ def _fin_joint(found: dict[str, ET.Element], ctx: ActuatorContext, link: str,
     """The fin joint, checked against the fin link."""
     return ctx.driven_joint(found, ("link_name", "joint_name"), link,
                             "UUV Simulator asserts it (FP:85-88)", (links, joints),
-                            FIN_JOINT_TYPES, "fin")
+                            TURNING_JOINT_TYPES, "fin")
 
 
 def read_uuv_fin(plugin: ET.Element, label: str, links: Mapping[str, LinkSpec],

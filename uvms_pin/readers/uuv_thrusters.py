@@ -53,7 +53,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from uvms_pin.readers._actuator_xml import ActuatorContext
+from uvms_pin.readers._actuator_xml import TURNING_JOINT_TYPES, ActuatorContext
 from uvms_pin.readers.thrusters import ThrusterSpec
 from uvms_pin.readers.uuv_dynamics import read_uuv_dynamics
 from uvms_pin.readers.uuv_thruster_model import (
@@ -77,8 +77,6 @@ THRUSTER_CHILDREN = ("linkName", "jointName", "thrusterID", "gain", "clampMin", 
                      "dynamics", "conversion")
 """Every element ``ThrusterPlugin::Load`` reads (TP:84-163)."""
 
-ROTOR_JOINT_TYPES = ("continuous", "revolute")
-"""Joint types a rotor may turn on."""
 
 
 def _conversion(elem: ET.Element, ctx: ActuatorContext) -> UUVConversion:
@@ -137,7 +135,7 @@ def _rotor_joint(found: dict[str, ET.Element], ctx: ActuatorContext, link: str,
     return ctx.driven_joint(found, ("linkName", "jointName"), link,
                             "UUV Simulator takes the thrust direction from the rotor joint's "
                             "axis (ThrusterPlugin.cc:185-188)", (links, joints),
-                            ROTOR_JOINT_TYPES, "rotor")
+                            TURNING_JOINT_TYPES, "rotor")
 
 
 def read_uuv_thruster(plugin: ET.Element, label: str, links: Mapping[str, LinkSpec],
