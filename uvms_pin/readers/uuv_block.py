@@ -219,8 +219,7 @@ def _matrix(ctx: BlockContext, elem: ET.Element, diagonal_ok: bool) -> FloatArra
     return np.diag(values) if values.size == 6 else values.reshape(6, 6)
 
 
-def _quadratic_diagonal(ctx: BlockContext, quad: FloatArray, hints: dict[str, str]
-                        ) -> list[str]:
+def _quadratic_diagonal(quad: FloatArray, hints: dict[str, str]) -> list[str]:
     """Warn about (and record) the off-diagonal entries UUV Simulator reads and drops."""
     off = quad - np.diag(np.diag(quad))
     if not np.any(off != 0.0):
@@ -294,7 +293,7 @@ def _model(
         quad = zeros.copy() if quad_elem is None else _matrix(ctx, quad_elem, diagonal_ok=True)
         for i, value in terms.quadratic.items():
             quad[i, i] = value
-        notes += _quadratic_diagonal(ctx, quad, hints)
+        notes += _quadratic_diagonal(quad, hints)
         D_L, Q, D_LFS = uuv_damping(
             zeros if lin is None else _matrix(ctx, lin, diagonal_ok=True),
             np.diag(quad),
