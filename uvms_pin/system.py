@@ -42,6 +42,7 @@ from uvms_pin.model.assembly import SystemParts, parts_from_source, parts_with_o
 from uvms_pin.model.thruster_geometry import ThrusterMethods
 from uvms_pin.model.undriven_joints import check_joint_inertias
 from uvms_pin.readers import DEFAULT_LOCKED_JOINTS, URDFDescription, parse_urdf_text, read_urdf
+from uvms_pin.readers.measurement import MeasurementSpec
 
 __all__ = ["UVMS", "HybridSolution", "DEFAULT_LOCKED_JOINTS"]
 
@@ -293,6 +294,14 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
     def description(self) -> URDFDescription:
         """The validated URDF."""
         return self._description
+
+    @property
+    def measurement(self) -> MeasurementSpec:
+        """How the trial logs were measured: the file's ``<measurement>`` (docs/urdf.md).
+
+        The IMU's link and rotation and the logs' clock shift, each None when not given.
+        """
+        return self._description.measurement
 
     @property
     def path(self) -> Path | None:

@@ -9,7 +9,6 @@ file, the element and the value. :mod:`uvms_pin.readers.description` (links) and
 
 from __future__ import annotations
 
-import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 
@@ -19,6 +18,7 @@ from numpy.typing import NDArray
 from uvms_pin.errors import HydroModelError, URDFStructureError
 from uvms_pin.readers.ignored import IgnoredElement
 from uvms_pin.readers.numbers import NumberSyntaxError, parse_double, parse_vector
+from uvms_pin.readers.rpy import rpy_to_matrix
 from uvms_pin.readers.safe_xml import URDFSource
 
 __all__ = ["MAX_LENGTH", "Context", "bounded", "double", "origin", "positive", "rpy_to_matrix",
@@ -29,21 +29,6 @@ FloatArray = NDArray[np.float64]
 MAX_LENGTH = 1.0e6
 """Largest coordinate of an origin or center of mass accepted at load [m] (1000 km;
 the shapes' own dimension limit is :data:`hydrodynamics.MAX_DIMENSION`)."""
-
-def rpy_to_matrix(rpy: FloatArray | tuple[float, float, float]) -> FloatArray:
-    """URDF roll-pitch-yaw to a rotation matrix, ``Rz(yaw) Ry(pitch) Rx(roll)``."""
-    r, p, y = (float(x) for x in rpy)
-    cr, sr = math.cos(r), math.sin(r)
-    cp, sp = math.cos(p), math.sin(p)
-    cy, sy = math.cos(y), math.sin(y)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
-
 
 class Context:
     """Error factory that knows the file (and how to find its meshes)."""

@@ -53,6 +53,7 @@ from uvms_pin.readers.hydro_sources import (
 from uvms_pin.readers.ignored import IgnoredElement, report_ignored
 from uvms_pin.readers.implied_locks import limit_locks
 from uvms_pin.readers.joints import MAX_AXIS_NORM, SUPPORTED_JOINT_TYPES, JointSpec, read_joint
+from uvms_pin.readers.measurement import MeasurementSpec, parse_measurement
 from uvms_pin.readers.merged_bodies import HydroRole, LinkFacts, hydro_roles
 from uvms_pin.readers.meshes import load_collision_mesh, resolve_mesh_path
 from uvms_pin.readers.safe_xml import URDFSource
@@ -174,6 +175,8 @@ class URDFDescription:
             (:mod:`uvms_pin.readers.merged_bodies`).
         ignored: What the file holds that the model does not use, each with why
             (:mod:`uvms_pin.readers.ignored`).
+        measurement: The ``<measurement>`` element: the IMU's link and rotation and the
+            logs' clock shift, each None when absent (:mod:`uvms_pin.readers.measurement`).
     """
 
     source: URDFSource
@@ -191,6 +194,7 @@ class URDFDescription:
     implied_locks: Mapping[str, tuple[float, str]] = dataclasses.field(default_factory=dict)
     hydro_roles: Mapping[str, HydroRole] = dataclasses.field(default_factory=dict)
     ignored: tuple[IgnoredElement, ...] = ()
+    measurement: MeasurementSpec = MeasurementSpec()
 
 
 def _geometry(ctx: _Context, where: str, elem: ET.Element, tag: str,
@@ -455,7 +459,8 @@ def parse_description(
                            thrusters + plugins.thrusters, plugins.fins,
                            {**limit_locks(joints), **plugins.implied_locks},
                            _roles(ctx, links, joints, hydro),
-                           report_ignored(ctx.ignored, root, ctx.label))
+                           report_ignored(ctx.ignored, root, ctx.label),
+                           parse_measurement(root, links, ctx.label))
 
 
 def _roles(ctx: _Context, links: dict[str, LinkSpec], joints: dict[str, JointSpec],

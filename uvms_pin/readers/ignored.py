@@ -38,6 +38,7 @@ from uvms_pin.errors import UVMSWarning
 from uvms_pin.readers._plugin_xml import plugin_label
 from uvms_pin.readers.freefloating_block import FFG_ELEMENTS
 from uvms_pin.readers.gz_block import is_gz_buoyancy_block, is_gz_hydrodynamics_block
+from uvms_pin.readers.measurement import MEASUREMENT_TAG
 from uvms_pin.readers.uuv_block import is_uuv_actuator_plugin, is_uuv_block
 
 __all__ = ["IgnoredElement", "ignored_elements", "later_origins",
@@ -78,7 +79,7 @@ _UNKNOWN_GAZEBO = ("Gazebo element this project does not know: ignored (if it ac
                    "the vehicle in Gazebo, this model lacks that)")
 
 _URDF_CHILDREN = {
-    "robot": ("link", "joint", "material", "gazebo", "thruster"),
+    "robot": ("link", "joint", "material", "gazebo", "thruster", MEASUREMENT_TAG),
     "link": ("inertial", "visual", "collision", "hydrodynamics", *FFG_ELEMENTS),
     "joint": ("origin", "parent", "child", "axis", "limit", "dynamics", "safety_controller",
               "calibration", "mimic"),
