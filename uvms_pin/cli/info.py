@@ -94,8 +94,24 @@ def cmd_info(args: argparse.Namespace) -> int:
         ratio = (total_v - root.volume) / root.volume
         print(f"volume ratio V_manipulator / V_vehicle = {100 * ratio:.3f} %")
     _print_equilibrium(uvms)
+    _print_measurement(uvms)
     _print_ignored(uvms)
     return 0
+
+
+def _print_measurement(uvms: UVMS) -> None:
+    """The file's ``<measurement>`` (what ``uvms replay`` applies), when it has one."""
+    m = uvms.measurement
+    if m.empty:
+        return
+    parts = []
+    if m.imu_link is not None:
+        rpy = " ".join(f"{x:g}" for x in m.imu_rpy)  # type: ignore[union-attr]
+        parts.append(f"IMU on link '{m.imu_link}', rpy {rpy} rad")
+    if m.clock_shift is not None:
+        parts.append(f"IMU/mocap clock {m.clock_shift:g} s behind the joint log")
+    print(printable(f"measurement  {'; '.join(parts)} (<measurement>: applied by uvms "
+                    "replay)"))
 
 
 def _print_model_list() -> int:

@@ -64,9 +64,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="output folder (default: %(default)s)")
     parser.add_argument("--window", type=finite_float, nargs=2, metavar=("START", "END"),
                         default=None, help="comparison window on the trial clock [s]")
-    parser.add_argument("--time-shift", default="0", metavar="auto|S",
-                        help="IMU/mocap clock delay behind the joints [s], or auto "
-                             "(default: %(default)s)")
+    parser.add_argument("--time-shift", default=None, metavar="auto|S",
+                        help="IMU/mocap clock delay behind the joints [s], or auto (default: "
+                             "the model's <measurement><clock_shift>, else 0)")
     parser.add_argument("--cutoff", type=positive_float, default=2.0,
                         help="joint smoothing cutoff [Hz] (default: %(default)s)")
     parser.add_argument("--dt", type=positive_float, default=0.01,

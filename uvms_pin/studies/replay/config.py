@@ -30,7 +30,9 @@ class ReplayConfig:
         window: (start, end) of the comparison [s] on the trial clock, or None for
             the start of the simulation to the end of the joint data.
         time_shift: Delay of the IMU/mocap clock behind the joint clock [s], or
-            ``"auto"``: the shift in [-1, 1] s that minimizes the pitch RMSE.
+            ``"auto"``: the shift in [-1, 1] s that minimizes the pitch RMSE; None
+            (default, no ``--time-shift``): the model's ``<measurement><clock_shift>``,
+            else 0 (:func:`uvms_pin.studies.replay.setup.replay_setup`).
         cutoff_hz: Smoothing cutoff of the measured joint positions [Hz].
         rest_window: Duration averaged for the initial attitude [s].
         dt: RK4 step [s].
@@ -48,7 +50,7 @@ class ReplayConfig:
     model: str = "bluerov2_heavy_alpha5"
     mapping: str = "hinsdale-2023"
     window: tuple[float, float] | None = None
-    time_shift: float | str = 0.0
+    time_shift: float | str | None = None
     cutoff_hz: float = 2.0
     rest_window: float = 0.5
     dt: float = 0.01
@@ -76,7 +78,8 @@ class ReplayConfig:
                 except ValueError:
                     raise ReplayError("--time-shift must be 'auto' or a number of seconds, "
                                       f"got {self.time_shift!r}") from None
-        if not isinstance(self.time_shift, str) and not math.isfinite(self.time_shift):
+        if (self.time_shift is not None and not isinstance(self.time_shift, str)
+                and not math.isfinite(self.time_shift)):
             raise ReplayError(f"--time-shift must be finite, got {self.time_shift!r}")
         for name in ("cutoff_hz", "rest_window", "dt", "output_dt"):
             x = float(getattr(self, name))

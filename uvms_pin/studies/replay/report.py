@@ -15,8 +15,14 @@ import numpy as np
 from uvms_pin._files import atomic_write_bytes, atomic_write_text, json_text
 from uvms_pin.studies.locks import locks_text
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig
+from uvms_pin.studies.replay.setup import imu_roll_pitch_deg
 
 __all__ = ["write_report"]
+
+
+def _simulated_imu_deg(trajectory: Any, summary: dict[str, Any]) -> tuple[Any, Any]:
+    """The simulated roll and pitch [deg] the IMU reads (``summary["imu_rotation_B"]``)."""
+    return imu_roll_pitch_deg(trajectory.q, summary.get("imu_rotation_B"))
 
 
 def plot_trial(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path) -> Path:
@@ -27,7 +33,9 @@ def plot_trial(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path)
 
     t0 = float(trajectory.meta["notes"]["t0"])
     t_sim = trajectory.t + t0
-    euler = np.degrees(trajectory.euler_zyx)
+    simulated = _simulated_imu_deg(trajectory, summary)
+    mounted = summary.get("imu_rotation_B") is not None
+    body = imu_roll_pitch_deg(trajectory.q) if mounted else simulated
     shift = summary["time_shift"]
     roll, pitch = trial.imu_roll_pitch_deg
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
@@ -37,7 +45,11 @@ def plot_trial(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path)
         if mocap is not None:
             ax.plot(trial.mocap_times - shift, mocap[k], color="tab:green", lw=0.8,
                     alpha=0.7, label="mocap")
-        ax.plot(t_sim, euler[:, k], color="tab:red", lw=1.2, label="simulated")
+        ax.plot(t_sim, simulated[k], color="tab:red", lw=1.2,
+                label="simulated (IMU frame)" if mounted else "simulated")
+        if mounted and mocap is not None:  # the mocap is compared with the body's attitude
+            ax.plot(t_sim, body[k], color="tab:red", lw=0.8, ls="--",
+                    label="simulated (body frame)")
         ax.set_ylabel(f"{label} [deg]")
         ax.grid(True, alpha=0.3)
         ax.axvspan(*summary["window"], color="tab:blue", alpha=0.04)
@@ -62,7 +74,7 @@ def plot_trial(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path)
 def write_trial_csv(trial: Any, trajectory: Any, summary: dict[str, Any], path: Path) -> Path:
     t0 = float(trajectory.meta["notes"]["t0"])
     t_sim = trajectory.t + t0
-    euler = np.degrees(trajectory.euler_zyx)
+    sim_roll, sim_pitch = _simulated_imu_deg(trajectory, summary)
     roll, pitch = trial.imu_roll_pitch_deg
     t = trial.imu_times - summary["time_shift"]
     inside = (t >= t_sim[0]) & (t <= t_sim[-1])
@@ -73,7 +85,7 @@ def write_trial_csv(trial: Any, trajectory: Any, summary: dict[str, Any], path: 
     writer.writerow(["t_s", "imu_roll_deg", "imu_pitch_deg", "sim_roll_deg", "sim_pitch_deg",
                      *[f"{n}_rad" for n in names]])
     for ti, r, p in zip(t[inside], roll[inside], pitch[inside]):
-        row = [ti, r, p, np.interp(ti, t_sim, euler[:, 0]), np.interp(ti, t_sim, euler[:, 1])]
+        row = [ti, r, p, np.interp(ti, t_sim, sim_roll), np.interp(ti, t_sim, sim_pitch)]
         row += [np.interp(ti, t_sim, joints[:, j]) for j in range(len(names))]
         writer.writerow([f"{x:.6g}" for x in row])
     atomic_write_text(path, out.getvalue())
@@ -113,6 +125,15 @@ def _fmt(x: Any, digits: int = 2) -> str:
     return "-" if x is None else f"{x:.{digits}f}"
 
 
+def _shift_text(doc: dict[str, Any]) -> str:
+    """The time shift asked, and where the trials' shifts came from."""
+    asked = doc["config"].get("time_shift")
+    sources = sorted({s.get("time_shift_source", "given") for s in doc["trials"].values()})
+    if asked is None:
+        return "not given: " + "; ".join(sources)
+    return f"{asked} ({'; '.join(sources)})"
+
+
 def write_report(summary_path: Path) -> Path:
     """``report.md`` next to ``summary.json``, built from it (no numbers typed in)."""
     doc = json.loads(summary_path.read_text(encoding="utf-8"))
@@ -122,7 +143,7 @@ def write_report(summary_path: Path) -> Path:
         "",
         f"Model `{doc['config']['model']}`, format `{doc['config']['mapping']}`, joint "
         f"smoothing cutoff {doc['config']['cutoff_hz']:g} Hz, RK4 step "
-        f"{doc['config']['dt']:g} s; time shift {doc['config']['time_shift']}.",
+        f"{doc['config']['dt']:g} s; time shift {_shift_text(doc)}.",
         "",
         "Locked joints: "
         f"{locks_text(doc.get('locked_joints', {}), doc['config'].get('locked_joints'))}.",

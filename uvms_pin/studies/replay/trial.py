@@ -1,7 +1,8 @@
 """One trial replayed (joints prescribed, vehicle floating), and every trial of a run.
 
-:func:`simulate_trial` and :func:`attitude_errors` for one trial; :func:`run_replay`
-runs every trial through :func:`uvms_pin.sweep.run_sweep`.
+:func:`simulate_trial` and :func:`attitude_errors` for one trial, set up by
+:func:`uvms_pin.studies.replay.setup.replay_setup`; :func:`run_replay` runs every trial
+through :func:`uvms_pin.sweep.run_sweep`.
 """
 
 from __future__ import annotations
@@ -20,6 +21,12 @@ import numpy as np
 from uvms_pin.data.mapping import TrialDataWarning
 from uvms_pin.studies.replay.config import ReplayConfig, ReplayError
 from uvms_pin.studies.replay.report import plot_trial, write_report, write_summary, write_trial_csv
+from uvms_pin.studies.replay.setup import (
+    ReplaySetup,
+    equilibrium_roll_pitch_deg,
+    imu_roll_pitch_deg,
+    replay_setup,
+)
 from uvms_pin.sweep import Case, CaseResult, dask_executor, default_executor, run_sweep
 
 __all__ = ["load_model", "simulate_trial", "attitude_errors", "run_case", "run_replay"]
@@ -47,58 +54,29 @@ def _config_model(config: ReplayConfig) -> Any:
                       config.trust_xacro, config.locked_joints)
 
 
-def _joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
-    from uvms_pin.presets.bluerov2_alpha5 import HINSDALE_JOINT_MAP
-
-    if mapping.joint_map is not None:
-        return dict(mapping.joint_map)
-    if set(uvms.joint_names) <= set(HINSDALE_JOINT_MAP):
-        return HINSDALE_JOINT_MAP
-    raise ReplayError(f"no column-to-joint map for the joints {list(uvms.joint_names)}: give "
-                      "one in the TOML mapping file ([joints.map])")
-
-
-def _mean_quaternion(quat: np.ndarray) -> np.ndarray:
-    """Average of nearby unit quaternions (x, y, z, w): sign-aligned mean, normalized."""
-    signs = np.sign(quat @ quat[0])
-    mean = (quat * signs[:, None]).mean(axis=0)
-    return mean / np.linalg.norm(mean)
-
-
-def simulate_trial(trial: Any, config: ReplayConfig) -> tuple[Any, Any]:
+def simulate_trial(trial: Any, config: ReplayConfig, setup: ReplaySetup | None = None
+                   ) -> tuple[Any, Any]:
     """Simulate ``trial`` on ``config.model``; return (trajectory, motion).
+
+    Args:
+        trial: The recorded trial.
+        config: The replay's options.
+        setup: The trial's setup on the model (:func:`replay_setup`); made here when None.
 
     Raises:
         ReplayError: when the IMU does not cover the start of the joint data.
     """
-    from uvms_pin.sim import SampledJointMotion, simulate
+    from uvms_pin.sim import simulate
 
     uvms = _config_model(config)
-    from uvms_pin.data import get_mapping
-
-    mapping = get_mapping(config.mapping)
-    motion = SampledJointMotion.from_columns(
-        trial.joint_times, trial.joint_columns, _joint_map(uvms, mapping), uvms.joint_names,
-        cutoff_hz=config.cutoff_hz)
-    t0 = max(motion.start, float(trial.imu_times[0]))
-    rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
-    if not rest.any():
-        raise ReplayError(f"trial {trial.name}: no IMU sample in the rest window "
-                          f"[{t0:.3g}, {t0 + config.rest_window:.3g}] s")
-    q0 = uvms.neutral()
-    q0[3:7] = _mean_quaternion(trial.imu_quat_xyzw[rest])
-    # the motion's clock starts at t0: shift its breaks so that simulation time 0 = t0
-    motion = SampledJointMotion.from_columns(
-        trial.joint_times - t0, trial.joint_columns, _joint_map(uvms, mapping),
-        uvms.joint_names, cutoff_hz=config.cutoff_hz)
-    q0[7:] = motion.positions(0.0)
-    duration = motion.end
+    if setup is None:
+        setup = replay_setup(trial, config, uvms)
     start = time.perf_counter()
-    trajectory = simulate(uvms, q0, None, duration, motion=motion, dt=config.dt,
-                          output_dt=config.output_dt,
-                          notes={"trial": trial.name, "t0": t0})
+    trajectory = simulate(uvms, setup.q0, None, setup.duration, motion=setup.motion,
+                          dt=config.dt, output_dt=config.output_dt,
+                          notes={"trial": trial.name, "t0": setup.t0})
     trajectory.meta["notes"]["simulate_wall_s"] = time.perf_counter() - start
-    return trajectory, motion
+    return trajectory, setup.motion
 
 
 def _rmse(a: np.ndarray, b: np.ndarray) -> float:
@@ -160,34 +138,40 @@ def run_case(case: Case) -> CaseResult:
     with warnings.catch_warnings():  # run_replay read the trial first and showed them
         warnings.simplefilter("ignore", TrialDataWarning)
         trial = read_trial(params["prefix"], config.mapping)
-    trajectory, motion = simulate_trial(trial, config)
+    uvms = _config_model(config)
+    setup = replay_setup(trial, config, uvms)
+    trajectory, _ = simulate_trial(trial, config, setup)
     wall = time.perf_counter() - start
-    t0 = float(trajectory.meta["notes"]["t0"])
-    t_sim = trajectory.t + t0
-    euler = np.degrees(trajectory.euler_zyx)
-    window = config.window or (t0, t0 + motion.end)
-    shift = (_best_shift(t_sim, euler[:, 0], euler[:, 1], trial, window)
-             if config.time_shift == "auto" else float(config.time_shift))
+    t_sim = trajectory.t + setup.t0
+    R_BI = setup.R_BI if setup.has_imu_rotation else None
+    sim_imu = imu_roll_pitch_deg(trajectory.q, R_BI)
+    window = setup.window
+    shift = (_best_shift(t_sim, *sim_imu, trial, window)
+             if setup.time_shift == "auto" else float(setup.time_shift))
     roll, pitch = trial.imu_roll_pitch_deg
     summary: dict[str, Any] = {"trial": trial.name, "window": list(window),
-                               "time_shift": shift, "case_wall_s": wall,
+                               "time_shift": shift,
+                               "time_shift_source": setup.time_shift_source,
+                               "imu_link": setup.imu_link,
+                               "imu_rotation_B": None if R_BI is None else R_BI.tolist(),
+                               "case_wall_s": wall,
                                "wall_time_s": trajectory.meta["notes"]["simulate_wall_s"],
                                "simulated_s": float(trajectory.duration),
                                "dropped": trial.dropped}
-    summary.update(attitude_errors(t_sim, euler[:, 0], euler[:, 1], trial.imu_times, roll,
-                                   pitch, window, shift))
+    summary.update(attitude_errors(t_sim, *sim_imu, trial.imu_times, roll, pitch, window,
+                                   shift))
     mocap = trial.mocap_roll_pitch_deg
-    if mocap is not None:
-        err = attitude_errors(t_sim, euler[:, 0], euler[:, 1], trial.mocap_times, *mocap,
-                              window, shift)
+    if mocap is not None:  # the mocap tracks the body: compared with the body's attitude
+        body = imu_roll_pitch_deg(trajectory.q)
+        err = attitude_errors(t_sim, *body, trial.mocap_times, *mocap, window, shift)
         summary.update({"mocap_roll_rmse_deg": err["roll_rmse_deg"],
                         "mocap_pitch_rmse_deg": err["pitch_rmse_deg"]})
-    uvms = _config_model(config)
     eq = equilibrium(uvms, trajectory.q[0, 7:])
-    rest = (trial.imu_times >= t0) & (trial.imu_times <= t0 + config.rest_window)
+    eq_roll, eq_pitch = equilibrium_roll_pitch_deg(eq.roll, eq.pitch, R_BI)
     summary.update({
-        "rest_roll_deg": float(np.mean(roll[rest])), "rest_pitch_deg": float(np.mean(pitch[rest])),
-        "equilibrium_roll_deg": eq.roll_deg, "equilibrium_pitch_deg": eq.pitch_deg,
+        "rest_roll_deg": float(np.mean(roll[setup.rest])),
+        "rest_pitch_deg": float(np.mean(pitch[setup.rest])),
+        "equilibrium_roll_deg": eq_roll, "equilibrium_pitch_deg": eq_pitch,
         "net_force_N": eq.net_force, "depth_drift_m_s": eq.depth_drift,
     })
     return CaseResult(summary=summary, trajectory=trajectory)
@@ -223,6 +207,8 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
     params_config = asdict(config)
     if config.locked_joints is None:  # the default locks: the cases saved before the option
         del params_config["locked_joints"]
+    if config.time_shift is None:  # not given: the model's clock shift, else 0
+        del params_config["time_shift"]
     cases = [Case(_case_key(p), {"prefix": str(Path(p).resolve()), "config": params_config})
              for p in prefixes]
     context = dask_executor(dask) if dask else nullcontext(default_executor(workers))
