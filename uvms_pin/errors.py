@@ -20,6 +20,7 @@ __all__ = [
     "UnsafeXMLError",
     "URDFStructureError",
     "HydroModelError",
+    "WriteBackError",
     "StateError",
     "ModelMismatchError",
     "SimulationError",
@@ -68,6 +69,14 @@ class URDFStructureError(URDFError):
 
 class HydroModelError(URDFError):
     """A link's hydrodynamic description is missing or invalid."""
+
+
+class WriteBackError(URDFError):
+    """Values cannot be written back into a URDF (:mod:`uvms_pin.readers.write_back`).
+
+    An unknown link or quantity, a value of the wrong shape or not finite, or a value
+    the file has no unambiguous place for (the message says why and what to do).
+    """
 
 
 class StateError(UVMSError, ValueError):

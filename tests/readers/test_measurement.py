@@ -106,3 +106,17 @@ def test_a_spec_refuses_what_is_not_a_rotation(value, message):
         MeasurementSpec("vehicle")
     with pytest.raises(ValueError, match="clock_shift must be finite"):
         MeasurementSpec(clock_shift=float("nan"))
+
+
+def test_uvms_info_prints_the_element(tmp_path, capsys):
+    from uvms_pin.cli import main
+
+    path = tmp_path / "measured.urdf"
+    path.write_text(_with('<measurement><imu link="vehicle" rpy="0 0.02 0"/>'
+                          '<clock_shift value="0.12"/></measurement>'))
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert ("measurement  IMU on link 'vehicle', rpy 0 0.02 0 rad; IMU/mocap clock 0.12 s "
+            "behind the joint log (<measurement>: applied by uvms replay)") in out
+    assert main(["info", str(bundled_urdf_path())]) == 0
+    assert "measurement" not in capsys.readouterr().out
