@@ -131,7 +131,9 @@ def _shift_text(doc: dict[str, Any]) -> str:
     sources = sorted({s.get("time_shift_source", "given") for s in doc["trials"].values()})
     if asked is None:
         return "not given: " + "; ".join(sources)
-    return f"{asked} ({'; '.join(sources)})"
+    if asked == "auto":
+        return "; ".join(sources)
+    return f"{asked:g} s ({'; '.join(sources)})"
 
 
 def write_report(summary_path: Path) -> Path:
