@@ -317,6 +317,20 @@ def test_the_imu_rotation_and_the_clock_shift_are_created_then_replaced(path):
     np.testing.assert_allclose(rpy.imu_rpy, [0.0, 0.02, 0.0], **TOL)
 
 
+def test_an_imu_rotation_without_a_link_is_the_vehicle_frames():
+    """R_BI (the IMU in the vehicle frame, what a fit identifies) replaces an <imu> given on
+    another link: the element then names the root link, and the replay's R_BI is the value."""
+    from uvms_pin.studies.replay.setup import imu_rotation_in_body
+
+    on_base = write_back(BLUEROV, [ModelEdit("imu_rotation", (0.1, 0.0, 0.0),
+                                             "alpha_base_link")])
+    assert _load(on_base).measurement.imu_link == "alpha_base_link"
+    R_BI = rpy_to_matrix((0.0, 0.02, -0.01))
+    uvms = _load(write_back(on_base, [ModelEdit("imu_rotation", R_BI)]))
+    assert uvms.measurement.imu_link == "vehicle"
+    np.testing.assert_allclose(imu_rotation_in_body(uvms, uvms.measurement), R_BI, **TOL)
+
+
 # ----------------------------------------------------------------------------- bad input
 @pytest.mark.parametrize(("edit", "message"), [
     (dict(quantity="mass", value=1.0, link="vehicle"), "edit 'mass' of link 'vehicle': "

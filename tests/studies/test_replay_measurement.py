@@ -76,10 +76,14 @@ def test_the_initial_body_attitude_is_the_imus_rest_attitude_turned_back(tmp_pat
     assert body_roll[0] == pytest.approx(0.0, abs=1e-12)
     imu = imu_roll_pitch_deg(setup.q0[None], setup.R_BI)
     assert imu[1][0] == pytest.approx(body_pitch[0] + np.degrees(PITCH), abs=1e-12)
-    # without the element: the rest quaternion itself, exactly as before
+    # without the element: the rest quaternion itself, exactly as before; and so with a
+    # mounting that is exactly the identity
     plain = replay_setup(level, ReplayConfig(), load_model("bluerov2_heavy_alpha5"))
     assert not plain.has_imu_rotation and np.array_equal(plain.R_BI, np.eye(3))
     assert plain.time_shift == 0.0 and plain.time_shift_source.startswith("default")
+    level_imu = UVMS.from_urdf(_model(tmp_path, '<measurement><imu link="vehicle"/>'
+                                                '</measurement>'))
+    assert np.array_equal(replay_setup(level, ReplayConfig(), level_imu).q0, plain.q0)
 
 
 def test_an_imu_on_a_link_fixed_to_the_vehicle_composes_its_placement(tmp_path):

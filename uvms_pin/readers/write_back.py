@@ -24,7 +24,8 @@ mass, positive = dissipative damping):
 * ``quadratic_damping`` (6,), the diagonal of Q: the same places (gz-sim: ``<xUabsU>``);
 * ``drag_coefficient``: ``<hydrodynamics><drag coefficient>`` (the strips' C_D);
 
-and, for the robot, ``imu_rotation`` (R_LI, (3, 3) or rpy [rad], with the IMU's link) and
+and, for the robot, ``imu_rotation`` (R_LI, (3, 3) or rpy [rad], in the frame of the
+given link, by default the root link: R_BI) and
 ``clock_shift`` [s] in ``<measurement>`` (:mod:`uvms_pin.readers.measurement`), created
 when absent.
 
@@ -106,8 +107,10 @@ class ModelEdit:
         quantity: One of :data:`QUANTITIES`.
         value: SI, the link frame (module docstring); ``imu_rotation`` a (3, 3) rotation
             matrix or (3,) rpy [rad]; after validation a float or an array.
-        link: The link (every link quantity); for ``imu_rotation`` the IMU's link (None:
-            the file's ``<imu link>``, else the root link); None for ``clock_shift``.
+        link: The link (every link quantity); for ``imu_rotation`` the link the rotation
+            is given in, which becomes the ``<imu link>`` (None: the vehicle's root link,
+            so the value is R_BI, the IMU's axes in the vehicle frame); None for
+            ``clock_shift``.
 
     Raises:
         WriteBackError: for an unknown quantity, a missing link, a value of the wrong
@@ -264,7 +267,7 @@ def _robot_edit(editor: TreeEditor, desc: URDFDescription, edit: ModelEdit) -> s
     if edit.quantity == "clock_shift":
         where = write_measurement(editor, "clock_shift", edit.value, None)  # type: ignore[arg-type]
         return f"robot clock_shift [s]: {before} -> {_value_text(edit.value)} ({where})"
-    imu = edit.link or desc.measurement.imu_link or desc.root_link
+    imu = edit.link or desc.root_link
     if imu not in desc.links:
         raise editor.error(f"<measurement> <imu link='{imu}'>",
                            f"link {imu!r} is not a link of the model")

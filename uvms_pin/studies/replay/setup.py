@@ -19,7 +19,8 @@ The model's ``<measurement>`` element (:mod:`uvms_pin.readers.measurement`) is a
   wins. :attr:`ReplaySetup.time_shift_source` says which.
 
 A model without the element is replayed as before: the initial attitude is the rest
-quaternion itself and the compared angles the body's.
+quaternion itself (also with a mounting that is exactly the identity) and the compared
+angles the body's.
 """
 
 from __future__ import annotations
@@ -224,7 +225,7 @@ def replay_setup(trial: Any, config: ReplayConfig, uvms: Any, *,
     R_BI = imu_rotation_in_body(uvms, spec)
     q0 = uvms.neutral()
     q_WI_rest = _mean_quaternion(trial.imu_quat_xyzw[rest])
-    if spec.imu_link is None:  # no mounting given: the IMU is the body (as before)
+    if np.array_equal(R_BI, np.eye(3)):  # no mounting (or none to apply): as before
         q0[3:7] = q_WI_rest
     else:
         R_WB0 = quaternion_to_rotation(q_WI_rest) @ R_BI.T
