@@ -32,6 +32,14 @@ def _listing(names: list[str]) -> str:
     return shown + (f", ... ({len(names)} in all)" if len(names) > _LISTED else "")
 
 
+def _is_file(path: Path) -> bool:
+    """``path.is_file()``, False for a name the system cannot look up (too long...)."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
 def trial_file(prefix: Path, file_name: str, what: str) -> Path:
     """The real path of ``file_name`` in the trial's folder, refused if it leads outside.
 
@@ -95,7 +103,7 @@ def check_trial_files(prefix: Path, mapping: LogMapping) -> None:
         raise TrialDataError(f"{where}: cannot list it: {printable(exc.strerror)}") from None
     streams = [(mapping.joints.suffix, "joint-state"), (mapping.imu.suffix, "IMU")]
     for suffix, what in streams:
-        if trial_file(prefix, name + suffix, f"the {what} file").is_file():
+        if _is_file(trial_file(prefix, name + suffix, f"the {what} file")):
             continue
         file = printable(name + suffix)
         if related:
