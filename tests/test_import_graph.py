@@ -147,7 +147,9 @@ def _importers_of(prefix: str) -> set[str]:
 
 @pytest.mark.parametrize("layer, allowed", [
     ("uvms_pin.cli", ("uvms_pin.cli", "uvms_pin.benchmarks.__main__")),
-    ("uvms_pin.studies", ("uvms_pin.studies", "uvms_pin.cli", "uvms_pin.benchmarks")),
+    ("uvms_pin.studies", ("uvms_pin.studies", "uvms_pin.identify", "uvms_pin.cli",
+                          "uvms_pin.benchmarks")),
+    ("uvms_pin.identify", ("uvms_pin.identify", "uvms_pin.cli", "uvms_pin.benchmarks")),
     ("uvms_pin.benchmarks", ("uvms_pin.benchmarks", "uvms_pin.cli")),
 ])
 def test_the_top_layers_are_imported_only_from_above(layer, allowed):

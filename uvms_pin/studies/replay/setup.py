@@ -38,7 +38,7 @@ from uvms_pin.sim.trajectory import euler_zyx, quaternion_to_rotation
 from uvms_pin.studies.replay.config import ReplayConfig, ReplayError
 
 __all__ = ["ReplaySetup", "equilibrium_roll_pitch_deg", "imu_roll_pitch_deg",
-           "imu_rotation_in_body", "joint_map", "replay_setup"]
+           "imu_rotation_in_body", "joint_map", "mean_quaternion", "replay_setup"]
 
 FloatArray = NDArray[np.float64]
 
@@ -109,7 +109,7 @@ def joint_map(uvms: Any, mapping: Any) -> dict[str, tuple[str, float]]:
                       "one in the TOML mapping file ([joints.map])")
 
 
-def _mean_quaternion(quat: FloatArray) -> FloatArray:
+def mean_quaternion(quat: FloatArray) -> FloatArray:
     """Average of nearby unit quaternions (x, y, z, w): sign-aligned mean, normalized."""
     signs = np.sign(quat @ quat[0])
     mean = (quat * signs[:, None]).mean(axis=0)
@@ -224,7 +224,7 @@ def replay_setup(trial: Any, config: ReplayConfig, uvms: Any, *,
                           f"[{t0:.3g}, {t0 + config.rest_window:.3g}] s")
     R_BI = imu_rotation_in_body(uvms, spec)
     q0 = uvms.neutral()
-    q_WI_rest = _mean_quaternion(trial.imu_quat_xyzw[rest])
+    q_WI_rest = mean_quaternion(trial.imu_quat_xyzw[rest])
     if np.array_equal(R_BI, np.eye(3)):  # no mounting (or none to apply): as before
         q0[3:7] = q_WI_rest
     else:

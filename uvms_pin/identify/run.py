@@ -1,0 +1,224 @@
+"""One identification, end to end: read, choose, fit, cross-validate, write.
+
+:func:`run_identify` reads the trials as ``uvms replay`` does, builds the parameter
+catalog of the model, picks the fitted set (``--params``, or the default chosen by the
+identifiability analysis at the prior, :func:`uvms_pin.identify.fit.choose_determined`),
+fits on the training trials, analyses the solution (undetermined parameters are held
+at their prior and the fit is repeated without them), optionally cross-validates over
+K folds of the training trials (each fold fitted on the others, with the same set of
+parameters) and evaluates validation trials; then writes ``identified.urdf``,
+``summary.json``, ``report.md`` and the plots (:mod:`uvms_pin.identify.report`).
+
+Every fit is saved in ``DIR/fits/`` under a fingerprint of what it depends on (the
+configuration, the trials, the parameters), so an interrupted run resumes where it
+stopped. Nothing is written in DIR before every input has been read and checked.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uvms_pin.identify.fit import choose_determined, fit, identifiability
+from uvms_pin.identify.model_at import ParametrizedModel, own_center_of_mass
+from uvms_pin.identify.parameters import (
+    IdentifyError,
+    ParameterSpec,
+    parameter_catalog,
+    select,
+    with_bounds,
+)
+from uvms_pin.identify.problem import Problem, stacked_residuals
+from uvms_pin.identify.trials import TrialSetup, prepare_trial
+
+__all__ = ["IdentifyConfig", "run_identify", "fold_split"]
+
+
+@dataclass(frozen=True)
+class IdentifyConfig:
+    """The options of an identification (the replay's, and the fit's).
+
+    Attributes:
+        replay: How the trials are read and simulated (:class:`ReplayConfig`).
+        params: Parameter names to fit, or None for the default determined set.
+        bounds: ``(name, lower, upper)`` replacing the default bounds (physical units).
+        prior_weight: Weight of the regularization toward the priors (0: none).
+        sigma_deg: The IMU's noise [deg] (the residuals' scale).
+        max_evaluations: Largest number of residual evaluations per fit.
+        folds: K of the K-fold cross-validation over the training trials (None: none).
+        keep_undetermined: Keep a fitted parameter the data do not determine at its
+            fitted value (default: it is held at its prior and the fit repeated).
+    """
+
+    replay: Any
+    params: tuple[str, ...] | None = None
+    bounds: tuple[tuple[str, float, float], ...] = ()
+    prior_weight: float = 0.0
+    sigma_deg: float = 1.0
+    max_evaluations: int = 40
+    folds: int | None = None
+    keep_undetermined: bool = False
+
+
+def fold_split(names: Sequence[str], k: int) -> list[list[str]]:
+    """K folds of the trials (sorted by name, dealt round-robin)."""
+    if not 2 <= k <= len(names):
+        raise IdentifyError(f"--folds {k}: need 2 <= K <= the number of training trials "
+                            f"({len(names)})")
+    order = sorted(names)
+    return [order[i::k] for i in range(k)]
+
+
+def _fingerprint(*parts: Any) -> str:
+    text = json.dumps(parts, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+class Session:
+    """The model, catalog and trials of one run (read once, shared by every fit)."""
+
+    def __init__(self, config: IdentifyConfig, train: Sequence[str], validate: Sequence[str],
+                 workers: int | None):
+        from uvms_pin.data import read_trial
+        from uvms_pin.studies.replay.trial import load_model
+
+        self.config = config
+        replay = config.replay
+        self.uvms = load_model(replay.model, replay.package_paths, replay.xacro_args,
+                               replay.trust_xacro, replay.locked_joints)
+        read = {p: read_trial(p, replay.mapping) for p in [*train, *validate]}
+        self.setups: dict[str, TrialSetup] = {}
+        for prefix, trial in read.items():
+            self.setups[prefix] = prepare_trial(trial, replay, self.uvms)
+        self.train = [self.setups[p] for p in train]
+        self.validate = [self.setups[p] for p in validate]
+        rpy, shift = _measurement_priors(self.uvms, replay)
+        vehicle = self.uvms.description.root_link
+        catalog = parameter_catalog(
+            self.uvms, own_center_of_mass(self.uvms.description.source.text, vehicle),
+            clock_shift=shift, imu_rpy=rpy)
+        writer = ParametrizedModel(self.uvms, list(catalog.values()))
+        catalog = {n: s for n, s in catalog.items() if writer.writable(s)}
+        self.catalog = with_bounds(catalog, {n: (lo, hi) for n, lo, hi in config.bounds})
+        self.workers = workers
+
+    def problem(self, specs: Sequence[ParameterSpec], setups: Sequence[TrialSetup]) -> Problem:
+        model = ParametrizedModel(self.uvms, list(self.catalog.values()))
+        return Problem(model, self.catalog, specs, setups, dt=self.config.replay.dt,
+                       output_dt=self.config.replay.output_dt, sigma_deg=self.config.sigma_deg,
+                       workers=self.workers)
+
+
+def _measurement_priors(uvms: Any, replay: Any) -> tuple[tuple[float, ...], float]:
+    """The IMU mounting (rpy [rad], vehicle frame) and clock shift [s] the replay would use."""
+    from uvms_pin.readers.rpy import matrix_to_rpy
+    from uvms_pin.studies.replay.setup import imu_rotation_in_body
+
+    spec = uvms.measurement
+    rpy = tuple(float(a) for a in matrix_to_rpy(imu_rotation_in_body(uvms, spec)))
+    if replay.time_shift == "auto":
+        raise IdentifyError("time_shift 'auto' is a replay's search; an identification fits "
+                            "the clock shift (parameter clock_shift) or takes a number")
+    if replay.time_shift is not None:
+        shift = float(replay.time_shift)
+    else:
+        shift = float(spec.clock_shift) if spec.clock_shift is not None else 0.0
+    return rpy, shift
+
+
+def _fit_saved(session: Session, specs: Sequence[ParameterSpec],
+               setups: Sequence[TrialSetup], folder: Path,
+               progress: Callable[[str], None]) -> dict[str, Any]:
+    """A fit of ``specs`` on ``setups``: loaded from ``folder`` when saved, else computed."""
+    from uvms_pin._files import atomic_write_text
+
+    key = _fingerprint(asdict(session.config.replay), [s.name for s in setups],
+                       [asdict(s) for s in specs], session.config.prior_weight,
+                       session.config.sigma_deg, session.config.max_evaluations)
+    path = folder / f"{key}.json"
+    if path.exists():
+        return json.loads(path.read_text(encoding="utf-8"))  # type: ignore[no-any-return]
+    problem = session.problem(specs, setups)
+    result = fit(specs, lambda x: stacked_residuals(problem, x), problem.evaluate,
+                 prior_weight=session.config.prior_weight,
+                 max_evaluations=session.config.max_evaluations,
+                 callback=lambda k, c: progress(f"evaluation {k}: cost {c:.6g}"))
+    ident = identifiability(specs, result.r, result.J)
+    doc = {"names": [s.name for s in specs], "x": result.x.tolist(), "cost": result.cost,
+           "iterations": result.iterations, "evaluations": result.evaluations,
+           "wall_s": result.wall_s, "status": result.status,
+           "jacobian_evaluations": problem.counters.jacobians,
+           "mean_jacobian_s": float(np.mean(problem.counters.per_call))
+           if problem.counters.per_call else None,
+           "std": ident.std.tolist(), "determined": list(ident.determined),
+           "singular_values": ident.singular_values.tolist(),
+           "correlation": ident.correlation.tolist(), "sigma": ident.sigma,
+           "residuals": int(result.r.size)}
+    folder.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, json.dumps(doc, allow_nan=False))
+    return doc
+
+
+def _default_set(session: Session, progress: Callable[[str], None]) -> list[ParameterSpec]:
+    specs = list(session.catalog.values())
+    problem = session.problem(specs, session.train)
+    progress(f"identifiability at the prior over {len(specs)} parameters")
+    r, J = problem.evaluate(np.zeros(len(specs)))
+    return choose_determined(specs, r, J)
+
+
+def run_identify(train: Sequence[str], config: IdentifyConfig, out: Path, *,
+                 validate: Sequence[str] = (), workers: int | None = None,
+                 progress: bool = True) -> dict[str, Any]:
+    """Identify on ``train`` (trial prefixes), write the files in ``out``; return the summary.
+
+    Raises:
+        IdentifyError: for a parameter unknown, bounds excluding the prior, a trial too
+            short or with non-finite logs, bad folds.
+        TrialDataError, URDFError: for a trial or model that cannot be read.
+    """
+    from uvms_pin.identify.report import write_outputs
+
+    def say(text: str) -> None:
+        if progress:
+            print(f"uvms identify: {text}", flush=True)
+
+    start = time.perf_counter()
+    session = Session(config, train, validate, workers)
+    if config.params == ("all",):
+        specs = list(session.catalog.values())
+    elif config.params is not None:
+        specs = select(session.catalog, config.params)
+    folds = fold_split([s.name for s in session.train], config.folds) if config.folds else []
+    out.mkdir(parents=True, exist_ok=True)
+    fits = out / "fits"
+    if config.params is None:
+        specs = _default_set(session, say)
+        say(f"the data determine {len(specs)} parameters: {', '.join(s.name for s in specs)}")
+    say(f"fitting {len(specs)} parameters on {len(session.train)} trials")
+    doc = _fit_saved(session, specs, session.train, fits, say)
+    if not config.keep_undetermined and not all(doc["determined"]):
+        dropped = [n for n, ok in zip(doc["names"], doc["determined"]) if not ok]
+        say(f"undetermined at the solution, held at the prior: {', '.join(dropped)}")
+        specs = [s for s in specs if s.name not in dropped]
+        doc = {**_fit_saved(session, specs, session.train, fits, say), "undetermined": dropped}
+    fold_docs = []
+    by_name = {s.name: s for s in session.train}
+    for k, held in enumerate(folds):
+        say(f"fold {k + 1}/{len(folds)}: fitting without {', '.join(held)}")
+        rest = [s for s in session.train if s.name not in held]
+        fold_doc = _fit_saved(session, specs, rest, fits, say)
+        problem = session.problem(specs, [by_name[n] for n in held])
+        fold_docs.append({"held_out": held, "fit": fold_doc,
+                          "prior": problem.rmse(np.zeros(len(specs))),
+                          "identified": problem.rmse(np.array(fold_doc["x"]))})
+    summary = write_outputs(session, specs, doc, fold_docs, out, time.perf_counter() - start)
+    say(f"wrote {out / 'identified.urdf'}, {out / 'summary.json'}, {out / 'report.md'}")
+    return summary
