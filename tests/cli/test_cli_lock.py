@@ -1,6 +1,6 @@
 """``--lock JOINT`` on every command that builds a model from a description (issue 33).
 
-``info``, ``check``, ``simulate``, ``plan`` and ``replay`` take it
+``info``, ``check``, ``simulate``, ``plan``, ``replay`` and ``identify`` take it
 (``uvms_pin.cli.description``); ``export-html`` rebuilds the model of a trajectory file with
 the locks it records, and every other command says in its help why it has no ``--lock``.
 The file's own locks (``lower == upper``) apply in every case; ``info`` says why each joint
@@ -35,7 +35,7 @@ TEXT = robot(
     joint("claw", "arm", "jaw", xyz="0 0 0.3", axis="1 0 0", limits="-0.5 0.5"))
 """A sensor the file locks (lower == upper) with mass and no collision, an arm, a claw."""
 
-COMMANDS = ("info", "check", "simulate", "plan", "replay")
+COMMANDS = ("info", "check", "simulate", "plan", "replay", "identify")
 """The commands that build a model from a user's description."""
 
 HINSDALE = Path(__file__).resolve().parents[1] / "data" / "hinsdale"
@@ -104,7 +104,9 @@ def test_an_unknown_joint_is_a_one_line_error_naming_it(path, capsys, tmp_path, 
              "plan": ["--model", str(path), "--quick", "--no-mpc", "--no-html", "--quiet",
                       "--out", str(tmp_path / "plan")],
              "replay": ["baseline1", "--data", str(HINSDALE), "--model", str(path),
-                        "--workers", "1", "--quiet", "--out", str(tmp_path / "replay")]}
+                        "--workers", "1", "--quiet", "--out", str(tmp_path / "replay")],
+             "identify": ["baseline1", "--data", str(HINSDALE), "--model", str(path),
+                          "--quiet", "--out", str(tmp_path / "identify")]}
     code = main([command, *extra.get(command, [str(path)]), "--lock", "nope"])
     err = capsys.readouterr().err.strip()
     assert code == EXIT_ERROR
