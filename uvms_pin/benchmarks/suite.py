@@ -19,6 +19,9 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
   peer, and the thrust allocation per call;
 * the derivatives (``uvms_pin/benchmarks/derivative_rows.py``) against Pinocchio's rigid ABA and
   RNEA derivatives and MuJoCo's ``mjd_transitionFD``;
+* the identification (``uvms_pin/benchmarks/identify_rows.py``): one residual + Jacobian
+  evaluation against the plain replay of the same trials, and the compiled sensitivity
+  run per step against the compiled replay;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -54,6 +57,7 @@ from uvms_pin.system import UVMS
 from .chains import chain_urdf
 from .controller_loop import controller_loop_rows
 from .derivative_rows import derivative_rows
+from .identify_rows import identify_rows
 from .inputs import CURRENT, import_mujoco, random_states
 from .ocp import ocp_rows
 from .table import format_table
@@ -365,6 +369,7 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     rows.extend(derivative_rows(uvms, mujoco, q, v, a, tau, repeat=repeat, target=target))
     say("optimal control (FDDP on the reach of uvms plan)")
     rows.extend(ocp_rows(quick=quick))
+    rows.extend(identify_rows(quick=quick))
 
     say("scaling with the number of links")
     scaling, chain_row = _chain_scaling(quick, repeat, target)
