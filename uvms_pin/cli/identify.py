@@ -30,6 +30,17 @@ def _bounds(text: str) -> tuple[str, float, float]:
     return name, values[0], values[1]
 
 
+def _weight(text: str) -> float:
+    """``--prior-weight``: a finite number >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"need a number >= 0, got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0.0):
+        raise argparse.ArgumentTypeError(f"need a finite number >= 0, got {text!r}")
+    return value
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``uvms identify``: the replay's, and the fit's."""
     add_replay_arguments(parser)
@@ -43,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="trials to evaluate, not fitted on")
     parser.add_argument("--folds", type=count(2, 1000), default=None, metavar="K",
                         help="K-fold cross-validation over the training trials")
-    parser.add_argument("--prior-weight", type=float, default=0.0, metavar="W",
+    parser.add_argument("--prior-weight", type=_weight, default=0.0, metavar="W",
                         help="weight of the regularization toward the priors [-] (default: "
                              "%(default)s: none)")
     parser.add_argument("--sigma", type=positive_float, default=1.0, metavar="DEG",

@@ -45,9 +45,9 @@ PIVOT_RATIO = 1e-3
 """Pivots of the default selection's QR below this fraction of the first are dropped."""
 
 FTOL = 1e-3
-"""The fit stops when a step lowers the cost by less than this fraction: the residuals'
-model error, not their round-off, limits the fit (on the 13 pool trials, evaluations 4 to
-40 of a fit run with 1e-6 lowered the cost by 0.6 % in all, the RMSE by 0.3 %)."""
+"""The fit stops when a step lowers the cost by less than this fraction: the model's own
+error, not the residuals' round-off, limits the fit (on the pool trials a fit run to 1e-6
+crawls for tens of evaluations after the first few, for a fraction of a percent)."""
 
 XTOL = 1e-4
 """... or moves the scaled parameters by less than this fraction of their norm."""

@@ -17,7 +17,7 @@ values):
 
     d c / d p = (c(p + h) - c(p)) / h,
 
-and ``tests/identify/test_model_at.py`` checks that the second differences vanish.
+and ``tests/identify/test_derivatives.py`` checks that the second differences vanish.
 Only the fields the strip, line and damping laws are linear in move (the
 coefficients, the matrices); their geometry stays the model's, which is checked.
 The centre of mass also moves the vehicle's rigid inertia, quadratically (the
@@ -121,9 +121,13 @@ class ParametrizedModel:
 
     def __init__(self, uvms: Any, specs: Sequence[ParameterSpec],
                  load: Mapping[str, Any] | None = None):
+        from uvms_pin.readers.rpy import matrix_to_rpy
+        from uvms_pin.studies.replay.setup import imu_rotation_in_body
+
         self.base = uvms
         self.specs = tuple(specs)
-        self.text = uvms.description.source.text
+        self.source = uvms.description.source
+        self.text = self.source.text
         path = uvms.description.source.path
         self._load = {"hydro": uvms.hydro, "locked_joints": tuple(uvms.locked_joints),
                       "lock_positions": dict(uvms.locked_joints),
@@ -131,6 +135,11 @@ class ParametrizedModel:
                       **dict(load or {})}
         self._lock = threading.Lock()
         self._cache: dict[tuple[float, ...], Any] = {}
+        self._cache_size = len(self.specs) + 4  # the nominal and each direction's model
+        measurement = uvms.measurement  # what a replay of the model uses today
+        self._base_shift = float(measurement.clock_shift or 0.0)
+        self._base_rpy = np.asarray(matrix_to_rpy(imu_rotation_in_body(uvms, measurement)),
+                                    dtype=np.float64)
         desc = uvms.description
         self._arm = arm_links(uvms)
         self._arm_volumes = {link: desc.links[link].override.volume for link in self._arm
@@ -153,7 +162,6 @@ class ParametrizedModel:
         """The description edits that give the model at ``values`` (physical units)."""
         by_key: dict[tuple[str | None, str], Any] = {}
         measured: dict[str, Any] = {}
-        moved: set[str] = set()
         for spec in self.specs:
             if spec.name not in values:
                 continue
@@ -162,13 +170,12 @@ class ParametrizedModel:
                 for link, v0 in self._arm_volumes.items():
                     by_key[(link, "volume")] = v0 * x
                 continue
-            if t.measurement:  # written only when it moved from the model's value
+            if t.measurement:  # written when it differs from what the model says today
                 if t.quantity == "imu_rotation":
-                    rpy = measured.setdefault("imu_rotation", np.zeros(3))
+                    rpy = measured.setdefault("imu_rotation", self._base_rpy.copy())
                     rpy[t.index] = x
                 else:
                     measured["clock_shift"] = x
-                moved |= {t.quantity} if x != spec.prior else set()
                 continue
             key = (t.link, t.quantity)
             if key not in by_key:
@@ -184,22 +191,35 @@ class ParametrizedModel:
                 current[t.index] = x
         from uvms_pin.readers.write_back import ModelEdit
 
-        by_key.update({(None, q): v for q, v in measured.items() if q in moved})
-        return [ModelEdit(q, v, link) for (link, q), v in by_key.items()]
+        if "imu_rotation" in measured and np.any(measured["imu_rotation"] != self._base_rpy):
+            by_key[(None, "imu_rotation")] = measured["imu_rotation"]
+        if "clock_shift" in measured and measured["clock_shift"] != self._base_shift:
+            by_key[(None, "clock_shift")] = measured["clock_shift"]
+        changed = {key: value for key, value in by_key.items()
+                   if key[0] is None or not _same(value, self._base_value(*key))}
+        return [ModelEdit(q, v, link) for (link, q), v in changed.items()]
 
     def writable(self, spec: ParameterSpec) -> bool:
         """Whether the description has a place for the parameter's value.
 
         A gz-sim link takes its volume and centre of buoyancy from its shapes: no place.
         """
-        from uvms_pin.errors import WriteBackError
-        from uvms_pin.readers.write_back import write_back
-
         if spec.target.measurement:
             return True
+        if spec.target.quantity == "arm_volume_scale":
+            return bool(self._arm_volumes) and all(
+                self._writable(link, "volume") for link in self._arm_volumes)
+        return self._writable(spec.target.link, spec.target.quantity)  # type: ignore[arg-type]
+
+    def _writable(self, link: str, quantity: str) -> bool:
+        """The link's ``quantity``, written back unchanged, reads back (write_back's check)."""
+        from uvms_pin.errors import WriteBackError
+        from uvms_pin.readers.write_back import ModelEdit, write_back
+
         try:
-            write_back(self.text, self.edits({spec.name: spec.prior}),
-                       mesh_dirs=self._load["mesh_dirs"],
+            edit = ModelEdit(quantity, _as_edit_value(quantity, self._base_value(link, quantity)),
+                             link)
+            write_back(self.source, [edit], mesh_dirs=self._load["mesh_dirs"],
                        package_paths=self._load.get("package_paths"))
         except (WriteBackError, IdentifyError):
             return False
@@ -209,8 +229,19 @@ class ParametrizedModel:
         """The description text at ``values`` (the identified file's text)."""
         from uvms_pin.readers.write_back import write_back
 
-        return write_back(self.text, self.edits(values), mesh_dirs=self._load["mesh_dirs"],
+        return write_back(self.source, self.edits(values), mesh_dirs=self._load["mesh_dirs"],
                           package_paths=self._load.get("package_paths"))
+
+    def write(self, path: Path, values: Mapping[str, float]) -> Path:
+        """Write the description at ``values`` to ``path`` (``identified.urdf``), atomically.
+
+        Its relative mesh paths are rewritten for its folder (``write_back_file``).
+        """
+        from uvms_pin.readers.write_back import write_back_file
+
+        return write_back_file(path, self.source, self.edits(values),
+                               mesh_dirs=self._load["mesh_dirs"],
+                               package_paths=self._load.get("package_paths"))
 
     def model_at(self, values: Mapping[str, float]) -> Any:
         """The UVMS at ``values`` (cached: the last few sets)."""
@@ -224,7 +255,7 @@ class ParametrizedModel:
                 return self._cache[key]
         model = UVMS.from_urdf_text(self.text_at(dynamic), fluid=self.base.fluid, **self._load)
         with self._lock:
-            if len(self._cache) > 8:
+            if len(self._cache) >= self._cache_size:
                 self._cache.pop(next(iter(self._cache)))
             self._cache[key] = model
         return model
@@ -244,7 +275,7 @@ class ParametrizedModel:
             if spec.target.measurement or spec.name not in x:
                 continue
             v = float(values[spec.name])
-            h = 0.25 * abs(v) if v != 0.0 else spec.typical
+            h = max(0.25 * abs(v), spec.typical)
             moved = self.model_at({**values, spec.name: v + h})
             slope = spec.slope(float(x[spec.name]))
             d = constants_direction(model.core.constants, moved.core.constants, h / slope,
@@ -268,6 +299,21 @@ class ParametrizedModel:
         frame = model.model.frames[model.model.getFrameId(link, pin.FrameType.BODY)]
         X = frame.placement.inverse().action  # motion: joint coordinates -> link coordinates
         return X.T @ dI_L @ X
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Two values of a description quantity are equal (arrays entry by entry)."""
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    if a.shape != b.shape:  # a damping matrix against its diagonal
+        b = np.diag(b) if b.ndim == 2 and a.ndim == 1 else b
+    return a.shape == b.shape and bool(np.all(a == b))
+
+
+def _as_edit_value(quantity: str, value: Any) -> Any:
+    """A base value as an edit takes it (a damping matrix's diagonal)."""
+    if quantity in ("linear_damping", "quadratic_damping") and np.ndim(value) == 2:
+        return np.diag(value).copy()
+    return value
 
 
 def _link_inertial(text: str, link: str) -> Any:

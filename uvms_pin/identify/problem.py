@@ -64,7 +64,7 @@ class Problem:
         setups: The trials.
         dt: RK4 step [s]; output_dt: the simulation's sampling [s] (as the replay).
         sigma_deg: The IMU's noise [deg]: residuals are divided by it.
-        workers: Threads over trials (None: one per trial, at most the CPU count).
+        workers: Threads over trials (None: Python's default thread pool; 1: inline).
     """
 
     def __init__(self, model: ParametrizedModel, catalog: Mapping[str, ParameterSpec],

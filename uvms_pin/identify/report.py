@@ -7,8 +7,9 @@ buoyancy), ``train`` and ``validation`` (per trial ``pitch_rmse_deg`` and
 ``roll_rmse_deg`` of the identified model and ``prior_*`` of the model as given, and
 their means), ``cross_validation`` (per fold and the held-out means) and ``fit``
 (iterations, cost, wall time, evaluations, singular values, correlations).
-``held_at_prior`` marks a parameter the fit tried that the data did not determine: it is
-held at its prior and the fit repeated without it. ``report.md`` is written from
+``held_at_prior`` marks a parameter the data do not determine, held at its prior: one
+the default selection left out at the prior, or one the fit tried and found undetermined
+(the fit is then repeated without it). ``report.md`` is written from
 ``summary.json`` alone.
 """
 
@@ -44,7 +45,7 @@ def trial_table(prior: Mapping[str, Any], identified: Mapping[str, Any]) -> dict
 def _parameters(session: Any, specs: Sequence[ParameterSpec], doc: Mapping[str, Any]
                 ) -> dict[str, Any]:
     fitted = dict(zip(doc["names"], range(len(doc["names"]))))
-    undetermined = set(doc.get("undetermined", ()))
+    undetermined = set(doc.get("undetermined", ())) | set(doc.get("not_chosen", ()))
     out = {}
     for name, spec in session.catalog.items():
         entry: dict[str, Any] = {"value": spec.prior, "std": None, "unit": spec.unit,
@@ -69,7 +70,6 @@ def write_outputs(session: Any, specs: Sequence[ParameterSpec], doc: Mapping[str
     train_problem = session.problem(specs, session.train)
     values = train_problem.values(x)
     model = train_problem.model
-    atomic_write_text(out / "identified.urdf", model.text_at(values))
     identified = model.model_at(values)
     zero = np.zeros(len(specs))
     summary: dict[str, Any] = {
@@ -98,8 +98,11 @@ def write_outputs(session: Any, specs: Sequence[ParameterSpec], doc: Mapping[str
                                                       f["prior"][n].items() if k != "samples"}}
                          for n in f["held_out"]})
         summary["cross_validation"] = {
-            "folds": [{"held_out": f["held_out"], "x": f["fit"]["x"]} for f in folds],
+            "folds": [{"held_out": f["held_out"], "names": f["fit"]["names"],
+                       "x": f["fit"]["x"]} for f in folds],
             "trials": held, **_means(held), **_means(held, "prior_")}
+    # every number computed: the files are written last (a failure above writes nothing)
+    model.write(out / "identified.urdf", values)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False))
     from uvms_pin.identify.plots import plot_parameters, plot_trials
 
@@ -129,7 +132,8 @@ def write_report(summary_path: Path) -> Path:
              f"{s['fit']['evaluations']} simulations of the training trials, "
              f"{s['fit']['jacobian_evaluations']} with exact sensitivities, "
              f"{s['wall_time_s']:.1f} s in all; residual standard deviation "
-             f"{s['fit']['sigma']:.3g} (in units of the IMU noise).", "",
+             + (f"{s['fit']['sigma']:.3g}" if s["fit"]["sigma"] is not None else "-")
+             + " (the residuals divided by --sigma).", "",
              "## Parameters", "",
              "| name | value | std | prior | unit | determined |", "|---|---|---|---|---|---|"]
     for name, p in s["parameters"].items():

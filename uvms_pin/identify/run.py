@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from uvms_pin.data.trial import trial_name
 from uvms_pin.identify.fit import choose_determined, fit, identifiability
 from uvms_pin.identify.model_at import ParametrizedModel, own_center_of_mass
 from uvms_pin.identify.parameters import (
@@ -36,7 +37,7 @@ from uvms_pin.identify.parameters import (
     with_bounds,
 )
 from uvms_pin.identify.problem import Problem, stacked_residuals
-from uvms_pin.identify.trials import TrialSetup, prepare_trial
+from uvms_pin.identify.trials import MIN_SAMPLES, TrialSetup, prepare_trial
 
 __all__ = ["IdentifyConfig", "run_identify", "fold_split"]
 
@@ -91,6 +92,14 @@ class Session:
 
         self.config = config
         replay = config.replay
+        names = [trial_name(p) for p in [*train, *validate]]
+        twice = sorted({n for n in names if names.count(n) > 1})
+        if twice:
+            raise IdentifyError(f"trial {twice[0]!r} is given twice (a trial is either "
+                                "trained on or validated on, once)")
+        if "parameters" in names:
+            raise IdentifyError("a trial named 'parameters' would overwrite the parameters' "
+                                "plot (parameters.png); rename its files")
         self.uvms = load_model(replay.model, replay.package_paths, replay.xacro_args,
                                replay.trust_xacro, replay.locked_joints)
         read = {p: read_trial(p, replay.mapping) for p in [*train, *validate]}
@@ -105,9 +114,55 @@ class Session:
             self.uvms, own_center_of_mass(self.uvms.description.source.text, vehicle),
             clock_shift=shift, imu_rpy=rpy)
         writer = ParametrizedModel(self.uvms, list(catalog.values()))
-        catalog = {n: s for n, s in catalog.items() if writer.writable(s)}
+        self.unwritable = tuple(n for n, s in catalog.items() if not writer.writable(s))
+        catalog = {n: s for n, s in catalog.items() if n not in self.unwritable}
         self.catalog = with_bounds(catalog, {n: (lo, hi) for n, lo, hi in config.bounds})
         self.workers = workers
+        self._check_shift_range()
+        self.data_key = _fingerprint(
+            self.uvms.description.source.text, asdict(self.uvms.fluid),
+            sorted(self.uvms.locked_joints.items()),
+            [[s.name, s.t0, s.duration, list(s.window), hashlib.sha256(
+                s.imu_t.tobytes() + s.imu_deg.tobytes() + s.rest_quat_xyzw.tobytes()
+                + np.asarray(s.motion.positions(s.imu_t[s.imu_t <= s.t0 + s.duration]
+                                                - s.t0)).tobytes()).hexdigest()]
+             for s in [*self.train, *self.validate]])
+
+    def _check_shift_range(self) -> None:
+        """Each trial keeps samples at every clock shift of the bounds (trial_residuals)."""
+        spec = self.catalog.get("clock_shift")
+        if spec is None:
+            return
+        for setup in [*self.train, *self.validate]:
+            lo = max(setup.window[0], setup.t0) + spec.upper
+            hi = min(setup.window[1], setup.t0 + setup.duration) + spec.lower
+            inside = int(((setup.imu_t >= lo) & (setup.imu_t <= hi)).sum())
+            if inside < MIN_SAMPLES:
+                raise IdentifyError(
+                    f"trial {setup.name}: {inside} IMU samples stay in its window at every "
+                    f"clock shift of [{spec.lower:g}, {spec.upper:g}] s (at least "
+                    f"{MIN_SAMPLES} needed); narrow it with --bounds clock_shift=LOW:HIGH")
+
+    def chosen(self, names: Sequence[str] | None) -> list[ParameterSpec] | None:
+        """The parameters ``--params`` names (None: the default set, chosen later).
+
+        Raises:
+            IdentifyError: for an empty list, or a name the model does not offer (one the
+                description has no place for is said so).
+        """
+        if names is None:
+            return None
+        if names == ("all",):
+            return list(self.catalog.values())
+        if not names:
+            raise IdentifyError("--params: name at least one parameter (or leave it out: "
+                                "the data choose)")
+        for name in names:
+            if name in self.unwritable:
+                raise IdentifyError(f"parameter {name!r}: the model's description has no "
+                                    "place for its value (a gz-sim link takes its volume and "
+                                    "centre of buoyancy from its shapes)")
+        return select(self.catalog, names)
 
     def problem(self, specs: Sequence[ParameterSpec], setups: Sequence[TrialSetup]) -> Problem:
         model = ParametrizedModel(self.uvms, list(self.catalog.values()))
@@ -134,22 +189,28 @@ def _measurement_priors(uvms: Any, replay: Any) -> tuple[tuple[float, ...], floa
 
 
 def _fit_saved(session: Session, specs: Sequence[ParameterSpec],
-               setups: Sequence[TrialSetup], folder: Path,
-               progress: Callable[[str], None]) -> dict[str, Any]:
+               setups: Sequence[TrialSetup], folder: Path, bar: bool) -> dict[str, Any]:
     """A fit of ``specs`` on ``setups``: loaded from ``folder`` when saved, else computed."""
     from uvms_pin._files import atomic_write_text
 
-    key = _fingerprint(asdict(session.config.replay), [s.name for s in setups],
+    key = _fingerprint(session.data_key, asdict(session.config.replay), [s.name for s in setups],
                        [asdict(s) for s in specs], session.config.prior_weight,
                        session.config.sigma_deg, session.config.max_evaluations)
     path = folder / f"{key}.json"
     if path.exists():
         return json.loads(path.read_text(encoding="utf-8"))  # type: ignore[no-any-return]
+    from tqdm import tqdm
+
     problem = session.problem(specs, setups)
-    result = fit(specs, lambda x: stacked_residuals(problem, x), problem.evaluate,
-                 prior_weight=session.config.prior_weight,
-                 max_evaluations=session.config.max_evaluations,
-                 callback=lambda k, c: progress(f"evaluation {k}: cost {c:.6g}"))
+    with tqdm(total=session.config.max_evaluations, desc=f"fit on {len(setups)} trials",
+              unit="sim", disable=not bar, leave=False) as shown:
+        def advance(k: int, cost: float) -> None:
+            shown.update(1)
+            shown.set_postfix(cost=f"{cost:.6g}")
+
+        result = fit(specs, lambda x: stacked_residuals(problem, x), problem.evaluate,
+                     prior_weight=session.config.prior_weight,
+                     max_evaluations=session.config.max_evaluations, callback=advance)
     ident = identifiability(specs, result.r, result.J)
     doc = {"names": [s.name for s in specs], "x": result.x.tolist(), "cost": result.cost,
            "iterations": result.iterations, "evaluations": result.evaluations,
@@ -166,12 +227,47 @@ def _fit_saved(session: Session, specs: Sequence[ParameterSpec],
     return doc
 
 
-def _default_set(session: Session, progress: Callable[[str], None]) -> list[ParameterSpec]:
+def _default_set(session: Session, setups: Sequence[TrialSetup]) -> list[ParameterSpec]:
+    """The parameters the trials determine at the prior (fit.choose_determined)."""
     specs = list(session.catalog.values())
-    problem = session.problem(specs, session.train)
-    progress(f"identifiability at the prior over {len(specs)} parameters")
+    problem = session.problem(specs, setups)
     r, J = problem.evaluate(np.zeros(len(specs)))
     return choose_determined(specs, r, J)
+
+
+def _no_fit(dropped: Sequence[str]) -> dict[str, Any]:
+    """The record of a fit of no parameter (none is determined)."""
+    return {"names": [], "x": [], "cost": None, "iterations": 0, "evaluations": 0,
+            "wall_s": 0.0, "status": "no parameter to fit", "jacobian_evaluations": 0,
+            "mean_jacobian_s": None, "std": [], "determined": [], "singular_values": [],
+            "correlation": [], "sigma": None, "residuals": 0, "undetermined": list(dropped)}
+
+
+def identify_on(session: Session, setups: Sequence[TrialSetup], folder: Path,
+                say: Callable[[str], None], bar: bool) -> tuple[list[ParameterSpec],
+                                                                 dict[str, Any]]:
+    """Choose (``--params`` or the default set), fit, and refit without the undetermined.
+
+    Returns the fitted parameters and the fit's record (``undetermined``: tried and held
+    at the prior; ``not_chosen``: left out by the default selection at the prior).
+    """
+    config = session.config
+    specs = session.chosen(config.params)
+    not_chosen: list[str] = []
+    if specs is None:
+        say(f"identifiability at the prior over {len(session.catalog)} parameters")
+        specs = _default_set(session, setups)
+        not_chosen = [n for n in session.catalog if n not in {s.name for s in specs}]
+        say(f"the data determine {len(specs)} parameters: {', '.join(s.name for s in specs)}")
+    say(f"fitting {len(specs)} parameters on {len(setups)} trials")
+    doc = _fit_saved(session, specs, setups, folder, bar) if specs else _no_fit([])
+    if not config.keep_undetermined and not all(doc["determined"]):
+        dropped = [n for n, ok in zip(doc["names"], doc["determined"]) if not ok]
+        say(f"undetermined at the solution, held at the prior: {', '.join(dropped)}")
+        specs = [s for s in specs if s.name not in dropped]
+        doc = ({**_fit_saved(session, specs, setups, folder, bar), "undetermined": dropped}
+               if specs else _no_fit(dropped))
+    return specs, {**doc, "not_chosen": not_chosen}
 
 
 def run_identify(train: Sequence[str], config: IdentifyConfig, out: Path, *,
@@ -192,32 +288,23 @@ def run_identify(train: Sequence[str], config: IdentifyConfig, out: Path, *,
 
     start = time.perf_counter()
     session = Session(config, train, validate, workers)
-    if config.params == ("all",):
-        specs = list(session.catalog.values())
-    elif config.params is not None:
-        specs = select(session.catalog, config.params)
+    session.chosen(config.params)  # an unknown name is refused before anything is written
     folds = fold_split([s.name for s in session.train], config.folds) if config.folds else []
     out.mkdir(parents=True, exist_ok=True)
     fits = out / "fits"
-    if config.params is None:
-        specs = _default_set(session, say)
-        say(f"the data determine {len(specs)} parameters: {', '.join(s.name for s in specs)}")
-    say(f"fitting {len(specs)} parameters on {len(session.train)} trials")
-    doc = _fit_saved(session, specs, session.train, fits, say)
-    if not config.keep_undetermined and not all(doc["determined"]):
-        dropped = [n for n, ok in zip(doc["names"], doc["determined"]) if not ok]
-        say(f"undetermined at the solution, held at the prior: {', '.join(dropped)}")
-        specs = [s for s in specs if s.name not in dropped]
-        doc = {**_fit_saved(session, specs, session.train, fits, say), "undetermined": dropped}
+    specs, doc = identify_on(session, session.train, fits, say, progress)
     fold_docs = []
     by_name = {s.name: s for s in session.train}
-    for k, held in enumerate(folds):
-        say(f"fold {k + 1}/{len(folds)}: fitting without {', '.join(held)}")
+    def quiet(text: str) -> None:  # the folds' own choices are in their records
+        del text
+
+    for k, held in enumerate(folds):  # each fold chooses and fits without its trials
+        say(f"fold {k + 1}/{len(folds)}: choosing and fitting without {', '.join(held)}")
         rest = [s for s in session.train if s.name not in held]
-        fold_doc = _fit_saved(session, specs, rest, fits, say)
-        problem = session.problem(specs, [by_name[n] for n in held])
+        fold_specs, fold_doc = identify_on(session, rest, fits, quiet, progress)
+        problem = session.problem(fold_specs, [by_name[n] for n in held])
         fold_docs.append({"held_out": held, "fit": fold_doc,
-                          "prior": problem.rmse(np.zeros(len(specs))),
+                          "prior": problem.rmse(np.zeros(len(fold_specs))),
                           "identified": problem.rmse(np.array(fold_doc["x"]))})
     summary = write_outputs(session, specs, doc, fold_docs, out, time.perf_counter() - start)
     say(f"wrote {out / 'identified.urdf'}, {out / 'summary.json'}, {out / 'report.md'}")

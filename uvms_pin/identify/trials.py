@@ -182,7 +182,7 @@ def trial_residuals(setup: TrialSetup, t_sim: FloatArray, q: FloatArray, rpy: Fl
     def along(y: FloatArray) -> FloatArray:  # (N, 2, ...) -> (2 M, ...), roll rows first
         wk = w.reshape((-1,) + (1,) * (y.ndim - 1))
         z = ((1 - wk) * y[k] + wk * y[k + 1]) * deg
-        return np.swapaxes(z, 0, 1).reshape((-1,) + y.shape[2:])
+        return np.swapaxes(z, 0, 1).reshape((2 * k.size,) + y.shape[2:])
 
     r = along(angles) - setup.imu_deg[inside].T.reshape(-1)
     slope = (angles[k + 1] - angles[k]) / (t_trial[k + 1] - t_trial[k])[:, None] * deg
