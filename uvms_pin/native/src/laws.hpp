@@ -185,32 +185,97 @@ inline void add_strip_drag(const Strips<Scalar>& s, int begin, int end,
 
 // Adds dF/dnu_r of the strips [begin, end) to J: with o = P U (P = alpha I + beta e e^T)
 // and H = coef (|o| I + o o^T / |o|) P, the force rows sc H dU/dnu and the moment rows
-// [m]_x H dU/dnu, dU/dnu = [-I, [r]_x].
+// [m]_x H dU/dnu, dU/dnu = [-I, [r]_x]. Expanded, H = a0 I + a1 o o^T + a2 e e^T
+// + a3 o e^T (a0 = alpha coef |o|, a1 = alpha coef / |o|, a2 = beta coef |o|, a3 = beta
+// coef (o . e) / |o|; all 0 at o = 0, where d(|o| o)/do = 0), and with (u v^T) [r]_x =
+// u (v x r)^T, [m]_x (u v^T) = (m x u) v^T the four 3 x 3 blocks are sums of outer
+// products. As add_strip_drag, in chunks: each strip's 36 entries first, in a loop
+// without dependences between strips that the compiler vectorizes, then the sums.
 template <typename Scalar>
 inline void add_strip_jacobian(const Strips<Scalar>& s, int begin, int end,
                                const typename Types<Scalar>::Vec6& nu_r,
                                typename Types<Scalar>::Mat6& J) {
-  using T = Types<Scalar>;
   using std::sqrt;
-  for (int k = begin; k < end; ++k) {
-    const StripFlow<Scalar> f =
-        strip_flow(s, k, nu_r[0], nu_r[1], nu_r[2], nu_r[3], nu_r[4], nu_r[5]);
-    const typename T::Vec3 o(f.ox, f.oy, f.oz);
-    const Scalar no = sqrt(o.squaredNorm());
-    if (!(no > Scalar(0))) continue;  // d(|o| o)/do = 0 at o = 0
-    const typename T::Vec3 r(s.rx[k], s.ry[k], s.rz[k]), e(s.ex[k], s.ey[k], s.ez[k]),
-        m(s.mx[k], s.my[k], s.mz[k]);
-    const typename T::Mat3 P = s.alpha[k] * T::Mat3::Identity() + s.beta[k] * e * e.transpose();
-    const typename T::Mat3 H =
-        s.coef[k] * (no * T::Mat3::Identity() + (o * o.transpose()) / no) * P;
-    const typename T::Mat3 Hr = H * pinocchio::skew(r);
-    const typename T::Mat3 mx = pinocchio::skew(m);
-    const Scalar sc = s.scale[k];
-    J.template block<3, 3>(0, 0) -= sc * H;
-    J.template block<3, 3>(0, 3) += sc * Hr;
-    J.template block<3, 3>(3, 0) -= mx * H;
-    J.template block<3, 3>(3, 3) += mx * Hr;
+  constexpr int kChunk = 16;
+  // per strip, row-major: sc H, sc H [r]_x, [m]_x H, [m]_x H [r]_x
+  Scalar B[36][kChunk];
+  Scalar sum[36] = {};
+  for (int k0 = begin; k0 < end; k0 += kChunk) {
+    const int n = std::min(kChunk, end - k0);
+    for (int k = 0; k < n; ++k) {
+      const int i = k0 + k;
+      const StripFlow<Scalar> f =
+          strip_flow(s, i, nu_r[0], nu_r[1], nu_r[2], nu_r[3], nu_r[4], nu_r[5]);
+      const Scalar ox = f.ox, oy = f.oy, oz = f.oz;
+      const Scalar ex = s.ex[i], ey = s.ey[i], ez = s.ez[i];
+      const Scalar rx = s.rx[i], ry = s.ry[i], rz = s.rz[i];
+      const Scalar mx = s.mx[i], my = s.my[i], mz = s.mz[i];
+      const Scalar no = sqrt(ox * ox + oy * oy + oz * oz);
+      const Scalar flow = no > Scalar(0) ? Scalar(1) : Scalar(0);  // a select, no branch
+      const Scalar inv = flow / (no + (Scalar(1) - flow));         // 1 / |o|, or 0 at o = 0
+      const Scalar cn = s.coef[i] * no, ci = s.coef[i] * inv;
+      const Scalar a0 = s.alpha[i] * cn, a1 = s.alpha[i] * ci, a2 = s.beta[i] * cn,
+                   a3 = s.beta[i] * ci * (ox * ex + oy * ey + oz * ez);
+      // H's rows (u = a1 o + a3 o... per outer product): H = a0 I + o (a1 o + a3 e)^T
+      // + a2 e e^T, so H = a0 I + o p^T + e q^T with p = a1 o + a3 e, q = a2 e
+      const Scalar px = a1 * ox + a3 * ex, py = a1 * oy + a3 * ey, pz = a1 * oz + a3 * ez;
+      const Scalar qx = a2 * ex, qy = a2 * ey, qz = a2 * ez;
+      // p x r, q x r (H [r]_x = a0 [r]_x + o (p x r)^T + e (q x r)^T)
+      const Scalar prx = py * rz - pz * ry, pry = pz * rx - px * rz, prz = px * ry - py * rx;
+      const Scalar qrx = qy * rz - qz * ry, qry = qz * rx - qx * rz, qrz = qx * ry - qy * rx;
+      // m x o, m x e ([m]_x H = a0 [m]_x + (m x o) p^T + (m x e) q^T)
+      const Scalar mox = my * oz - mz * oy, moy = mz * ox - mx * oz, moz = mx * oy - my * ox;
+      const Scalar mex = my * ez - mz * ey, mey = mz * ex - mx * ez, mez = mx * ey - my * ex;
+      const Scalar sc = s.scale[i], mr = mx * rx + my * ry + mz * rz;
+      // row-major entries (a, b), written out so that the loop vectorizes; R0, M0 the
+      // entries of [r]_x, [m]_x
+      B[0][k] = sc * (a0 + ox * px + ex * qx);
+      B[9][k] = sc * (ox * prx + ex * qrx);
+      B[18][k] = mox * px + mex * qx;
+      B[27][k] = a0 * (rx * mx - mr) + mox * prx + mex * qrx;
+      B[1][k] = sc * (ox * py + ex * qy);
+      B[10][k] = sc * (a0 * (-rz) + ox * pry + ex * qry);
+      B[19][k] = a0 * (-mz) + mox * py + mex * qy;
+      B[28][k] = a0 * (rx * my) + mox * pry + mex * qry;
+      B[2][k] = sc * (ox * pz + ex * qz);
+      B[11][k] = sc * (a0 * (ry) + ox * prz + ex * qrz);
+      B[20][k] = a0 * (my) + mox * pz + mex * qz;
+      B[29][k] = a0 * (rx * mz) + mox * prz + mex * qrz;
+      B[3][k] = sc * (oy * px + ey * qx);
+      B[12][k] = sc * (a0 * (rz) + oy * prx + ey * qrx);
+      B[21][k] = a0 * (mz) + moy * px + mey * qx;
+      B[30][k] = a0 * (ry * mx) + moy * prx + mey * qrx;
+      B[4][k] = sc * (a0 + oy * py + ey * qy);
+      B[13][k] = sc * (oy * pry + ey * qry);
+      B[22][k] = moy * py + mey * qy;
+      B[31][k] = a0 * (ry * my - mr) + moy * pry + mey * qry;
+      B[5][k] = sc * (oy * pz + ey * qz);
+      B[14][k] = sc * (a0 * (-rx) + oy * prz + ey * qrz);
+      B[23][k] = a0 * (-mx) + moy * pz + mey * qz;
+      B[32][k] = a0 * (ry * mz) + moy * prz + mey * qrz;
+      B[6][k] = sc * (oz * px + ez * qx);
+      B[15][k] = sc * (a0 * (-ry) + oz * prx + ez * qrx);
+      B[24][k] = a0 * (-my) + moz * px + mez * qx;
+      B[33][k] = a0 * (rz * mx) + moz * prx + mez * qrx;
+      B[7][k] = sc * (oz * py + ez * qy);
+      B[16][k] = sc * (a0 * (rx) + oz * pry + ez * qry);
+      B[25][k] = a0 * (mx) + moz * py + mez * qy;
+      B[34][k] = a0 * (rz * my) + moz * pry + mez * qry;
+      B[8][k] = sc * (a0 + oz * pz + ez * qz);
+      B[17][k] = sc * (oz * prz + ez * qrz);
+      B[26][k] = moz * pz + mez * qz;
+      B[35][k] = a0 * (rz * mz - mr) + moz * prz + mez * qrz;
+    }
+    for (int c = 0; c < 36; ++c)
+      for (int k = 0; k < n; ++k) sum[c] += B[c][k];
   }
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      J(a, b) -= sum[3 * a + b];
+      J(a, 3 + b) += sum[9 + 3 * a + b];
+      J(3 + a, b) -= sum[18 + 3 * a + b];
+      J(3 + a, 3 + b) += sum[27 + 3 * a + b];
+    }
 }
 
 // ------------------------------------- closed-form lines (hydrodynamics/line_drag.py)
