@@ -40,7 +40,7 @@ __all__ = [
     "allocate",
 ]
 
-ABI_VERSION = 4
+ABI_VERSION = 5
 """Version of the ``_core`` interface this module is written for."""
 
 if _core.ABI_VERSION != ABI_VERSION:  # pragma: no cover - a stale build

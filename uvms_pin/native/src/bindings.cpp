@@ -8,6 +8,7 @@
 
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
+#include <nanobind/stl/vector.h>  // the direction cores of replay_sensitivities
 
 #define UVMS_IMPORT_NUMPY  // the one translation unit that imports NumPy's C API table
 #include "allocation.hpp"
@@ -113,7 +114,7 @@ NB_MODULE(_core, m) {
   // cores cached by their users (functools.cache, module globals) live until the
   // interpreter exits, after nanobind has started to tear down: not leaks
   nb::set_leak_warnings(false);
-  m.attr("ABI_VERSION") = 4;
+  m.attr("ABI_VERSION") = 5;
   bind_codes(m);
   m.attr("LAYOUT") = layout_dict();
 
@@ -138,6 +139,8 @@ NB_MODULE(_core, m) {
   def_method(core, "terms_derivatives", &Core::terms_derivatives, "d/dq, d/dv per term.");
   def_method(core, "forward_derivatives", &Core::forward_derivatives, "a, da/dq, da/dv, M^-1.");
   def_method(core, "step_derivatives", &Core::step_derivatives, "One RKMK4 step and [A | B].");
+  def_method(core, "replay_sensitivities", &Core::replay_sensitivities,
+             "A replay with its parameter sensitivities: (status, steps done, rows kept).");
   def_method(core, "forward_batch", &Core::forward_batch, "Forward (or inverse) of rows.");
   def_method(core, "terms_batch", &Core::terms_batch, "M and h of rows.");
   def_method(core, "rk4_run", &Core::rk4_run, "RKMK4 steps in place: (status, steps done).");

@@ -117,6 +117,18 @@ class Core {
   int forward_derivatives(In q, In v, In tau, Out a, Out da_dq, Out da_dv, Out da_dtau);
   int step_derivatives(In q, In v, In tau, double h, In coefficients, Out q_next, Out v_next,
                        Out D);
+  // A replay (the joints following the motion (times, points), the vehicle under the
+  // constant thrust) of n_steps RKMK4 steps of h from (q, v) at t = 0, in place, with
+  // the sensitivities S (12, P) of the vehicle's tangent (dq_b; dv_b) to P parameters:
+  // the direction cores' constants (columns core_columns) and the root inertia changes
+  // (P_r, 6, 6) (columns root_columns); the states and sensitivities after each step
+  // ending at a multiple of `every` or at n_steps into Qs, Vs, DQ, DV (R, 6, P)
+  // (sensitivities.hpp, core_sensitivities.cpp). (status, steps done, rows kept).
+  Recording replay_sensitivities(Out q, Out v, Out S, double h, long n_steps, In thrust,
+                                 In times, In points, double max_speed, In coefficients,
+                                 std::vector<Core*> cores, InInts core_columns,
+                                 In root_inertias, InInts root_columns, long every, Out Qs,
+                                 Out Vs, Out DQ, Out DV);
 
   // -------------------------------------------------------------------- batches
   // Forward (or inverse) dynamics of the rows of Q (n, nq), V, X (n, nv) into out,
