@@ -1,10 +1,16 @@
-"""Simulation: integrators on the manifold, prescribed motions, runs, rollouts, trajectories."""
+"""Simulation: integrators, prescribed motions, runs, rollouts, trajectories, derivatives."""
 
 from uvms_pin.sim.joint_limits import JOINT_LIMIT_MODES, JointLimitError, JointLimitEvent
 from uvms_pin.sim.motion import JointMotion, MotionError, QuinticWaypoints
 from uvms_pin.sim.replay import model_for_trajectory
 from uvms_pin.sim.rollout import rollout
 from uvms_pin.sim.sampled_motion import SampledJointMotion
+from uvms_pin.sim.sensitivities import (
+    ParameterDirection,
+    SensitivityRun,
+    replay_sensitivities,
+    replay_sensitivities_reference,
+)
 from uvms_pin.sim.sensors import Noise, SensorConfig, SensorReading, Sensors
 from uvms_pin.sim.simulate import METHODS, SimulationInterrupted, simulate
 from uvms_pin.sim.simulator import Simulator
@@ -26,6 +32,8 @@ __all__ = [
     "JointLimitError",
     "JointLimitEvent",
     "Noise",
+    "ParameterDirection",
+    "SensitivityRun",
     "SensorConfig",
     "SensorReading",
     "Sensors",
@@ -44,6 +52,8 @@ __all__ = [
     "euler_zyx",
     "model_for_trajectory",
     "quaternion_to_rotation",
+    "replay_sensitivities",
+    "replay_sensitivities_reference",
     "rollout",
     "simulate",
     "tilt_angle",
