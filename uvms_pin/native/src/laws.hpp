@@ -70,12 +70,20 @@ inline typename Types<Scalar>::Mat6 force_cross_matrix(const typename Types<Scal
   return pinocchio::MotionTpl<Scalar, 0>(m).toDualActionMatrix();
 }
 
-// d/dnu (nu x* (I nu)) = [nu x*] I + (I nu) bar-x*, for any 6x6 I.
+// d/dnu (nu x* (I nu)) = [nu x*] I + (I nu) bar-x*, for any 6x6 I; [nu x*] I column by
+// column (nu x* f = (w x f_l, v x f_l + w x f_a) for nu = (v, w)), not as a 6 x 6 product.
 template <typename Scalar>
 inline typename Types<Scalar>::Mat6 gyroscopic_jacobian(const typename Types<Scalar>::Mat6& I,
                                                         const typename Types<Scalar>::Vec6& nu) {
-  return force_cross_matrix<Scalar>(nu) * I +
-         force_cross_matrix_of_motion<Scalar>((I * nu).eval());
+  using Vec3 = typename Types<Scalar>::Vec3;
+  typename Types<Scalar>::Mat6 out = force_cross_matrix_of_motion<Scalar>((I * nu).eval());
+  const Vec3 v = nu.template head<3>(), w = nu.template tail<3>();
+  for (int c = 0; c < 6; ++c) {
+    const Vec3 f = I.col(c).template head<3>(), n = I.col(c).template tail<3>();
+    out.col(c).template head<3>() += w.cross(f);
+    out.col(c).template tail<3>() += v.cross(f) + w.cross(n);
+  }
+  return out;
 }
 
 // ------------------------------------------------------- added mass, eq. 40.2
