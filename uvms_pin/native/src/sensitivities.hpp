@@ -9,9 +9,9 @@
 // acceleration moves by
 //     da_b = -M_bb^-1 (dtau_b/dq_b dq_b + dtau_b/dv_b dv_b + C_b),
 // with
-//  * M_bb the hybrid pass's own articulated inertia of the root (the prescribed
-//    joints pass their inertias whole, so it is the composite inertia, the CRBA's
-//    vehicle block) plus the root's armature;
+//  * M_bb^-1 the hybrid pass's own D^-1 of the free flyer, the inverse of its
+//    articulated inertia (the prescribed joints pass their inertias whole, so it is the
+//    composite inertia, the CRBA's vehicle block) plus the root's armature;
 //  * dtau_b/dq_b, dtau_b/dv_b (6 x 6) the tangent recursion of derivatives.hpp along
 //    the root's 12 directions only, with only the root's rows: the kinematics it needs
 //    (twists, accelerations, placements) are those the hybrid pass left, the same as
@@ -161,14 +161,16 @@ struct ReplaySensitivities {
       using Pass = StoreSubspaceStep<double>;
       Pass::run(model.joints[i], data.joints[i], Pass::ArgsType(ts));
       const int p = static_cast<int>(model.parents[i]);
+      root_M[i] = root_M[p] * data.liMi[i];  // root_M[1] = I
       to_child[i] = data.liMi[i].toActionMatrixInverse();
       to_parent[i] = data.liMi[i].toDualActionMatrix();
-      d_nu[i].noalias() = to_child[i] * d_nu[p];
+      d_nu[i] = root_M[i].toActionMatrixInverse();  // X_i ... X_2: the root's twist in i
       if (p > 1)
         d_acc[i].noalias() = to_child[i] * d_acc[p];
       else
         d_acc[i].setZero();  // d a_1 = 0
-      d_acc[i].noalias() -= motion_cross_matrix<double>(ts.nu_J[i].toVector()) * d_nu[i];
+      for (int k = 0; k < 6; ++k)  // - nu_J x d_nu, column by column
+        d_acc[i].col(k) -= ts.nu_J[i].cross(Motion(d_nu[i].col(k))).toVector();
       xi[i].noalias() = data.liMi[i].rotation().transpose() * xi[p];
     }
     for (int i = 1; i < model.njoints; ++i) {
@@ -209,7 +211,8 @@ struct ReplaySensitivities {
     return f - F;
   }
 
-  // C_b (6 x P) added into out: the parameters' forces at the hybrid pass's state.
+  // C_b (6 x P) added into out: the parameters' forces at the hybrid pass's state
+  // (after root_tangent, which placed the joint frames in the root's: root_M).
   void add_parameter_forces(const VectorX& w, const VectorX& a, Cols& out) {
     const DataT<double>& data = ws.data;
     if (!directions.empty()) {
@@ -223,7 +226,6 @@ struct ReplaySensitivities {
         }
         z_J[i] = R.row(2).transpose();
         acc[i] = data.a_gf[i].toVector();
-        if (i > 1) root_M[i] = root_M[model.parents[i]] * data.liMi[i];  // root_M[1] = I
       }
       for (const DirectionConstants& d : directions) {
         Vec6 f_root = Vec6::Zero();
@@ -244,11 +246,12 @@ struct ReplaySensitivities {
   // da (6 x P) of a stage whose hybrid pass just ran at (q_s, w) with acceleration a,
   // the stage's configuration and velocity moving by dq, dw (6 x P).
   int stage(const VectorX& w, const VectorX& a, const Cols& dq, const Cols& dw_, Cols& da) {
-    Mat6 M = ws.data.Yaba[1];  // the composite inertia (rigid and added) at the root
-    M.diagonal() += model.armature.head<6>();
-    const Eigen::LLT<Mat6> llt(M);
-    if (llt.info() != Eigen::Success) return kNOT_POSITIVE_DEFINITE;
-    const Mat6 Minv = llt.solve(Mat6::Identity());
+    // M_bb^-1: the free flyer's D^-1 of the hybrid pass, (Yaba_1 + armature)^-1 with
+    // Yaba_1 the composite inertia (rigid and added) at the root (its joints prescribed)
+    using FreeFlyerData = JointCollectionTpl<double, 0>::JointDataFreeFlyer;
+    const FreeFlyerData* root = boost::get<FreeFlyerData>(&ws.data.joints[1].toVariant());
+    if (root == nullptr) return kBAD_STATE;  // not a free flyer: refused at the core's build
+    const Mat6& Minv = root->Dinv;
     Mat6 Dq, Dv;
     root_tangent(Dq, Dv);
     rhs.noalias() = Dq.rightCols<3>().lazyProduct(dq.bottomRows<3>());  // its left half is 0
