@@ -447,3 +447,22 @@ def test_a_diverging_run_raises_with_its_time(case):
     with pytest.raises(SimulationError, match="diverged") as info:  # 500 N on ~30 kg
         _call(case, max_speed=2.0, duration=1.0, thrust=[500.0, 0, 0, 0, 0, 0])
     assert info.value.time is not None and 0.03 < info.value.time < 0.3
+
+
+def test_concurrent_runs_on_one_model_give_the_serial_results(case):
+    """The compiled run releases the GIL and leases its own workspace: two threads on one
+    model (and the same direction cores) give the serial run's arrays bit for bit."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def run(thrust):
+        return replay_sensitivities(case.uvms, case.q0, case.motion, 0.5, case.directions,
+                                    dt=DT, output_dt=0.1, thrust=thrust)
+
+    thrusts = [np.zeros(6), np.array([3.0, 0, 0, 0, 0, 0.1])]
+    serial = [run(f) for f in thrusts]
+    with ThreadPoolExecutor(2) as pool:
+        threaded = list(pool.map(run, thrusts))
+    for a, b in zip(serial, threaded):
+        np.testing.assert_array_equal(a.q, b.q)
+        np.testing.assert_array_equal(a.dq, b.dq)
+        np.testing.assert_array_equal(a.dv, b.dv)
