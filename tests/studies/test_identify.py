@@ -116,7 +116,7 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(tmp_path, capsys, extra
     err = capsys.readouterr().err.strip()
     assert status == EXIT_USAGE, err
     assert message in err and len(err.splitlines()) == 1, err
-    assert not out.exists() or not any(out.iterdir())
+    assert not out.exists()
 
 
 def test_a_parameter_the_model_does_not_have_is_one_line_exit_2(tmp_path, capsys):
@@ -130,7 +130,7 @@ def test_a_parameter_the_model_does_not_have_is_one_line_exit_2(tmp_path, capsys
     err = capsys.readouterr().err.strip()
     assert status == EXIT_USAGE, err
     assert message in err and len(err.splitlines()) == 1, err
-    assert not out.exists() or not any(out.iterdir())
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("make, message", [(_short_trial, "too short"),
@@ -143,4 +143,65 @@ def test_bad_trials_are_one_line_exit_2(tmp_path, capsys, make, message):
     err = capsys.readouterr().err.strip()
     assert status == EXIT_USAGE, err
     assert message in err and len(err.splitlines()) == 1, err
-    assert not out.exists() or not any(out.iterdir())
+    assert not out.exists()
+
+
+DEMO = ROOT / "tests" / "data" / "identify"
+
+
+def _demo(out: Path, *extra: str) -> int:
+    return main(["identify", "rov2_demo-0", "--data", str(DEMO), "--model",
+                 str(DEMO / "rov2.urdf"), "--map", str(DEMO / "rov2_logs.toml"),
+                 "--out", str(out), "--quiet", *extra])
+
+
+def _replayed_pitch(out: Path, tmp_path: Path, *extra: str) -> float:
+    replay = tmp_path / "replay"
+    assert main(["replay", "rov2_demo-0", "--data", str(DEMO), "--model",
+                 str(out / "identified.urdf"), "--map", str(DEMO / "rov2_logs.toml"),
+                 "--out", str(replay), "--workers", "1", "--quiet", *extra]) == 0
+    doc = json.loads((replay / "summary.json").read_text())
+    return doc["trials"]["rov2_demo-0"]["pitch_rmse_deg"]
+
+
+def test_a_given_time_shift_is_written_and_replayed(tmp_path):
+    out = tmp_path / "out"
+    assert _demo(out, "--params", "cob_z", "--time-shift", "0.1") == 0
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["parameters"]["clock_shift"]["value"] == 0.1
+    assert UVMS.from_urdf(out / "identified.urdf").measurement.clock_shift == 0.1
+    pitch = doc["train"]["trials"]["rov2_demo-0"]["pitch_rmse_deg"]
+    assert _replayed_pitch(out, tmp_path) == pytest.approx(pitch, abs=1e-9)
+
+
+def test_measurement_parameters_alone_are_fitted(tmp_path):
+    out = tmp_path / "out"
+    assert _demo(out, "--params", "clock_shift,imu_roll") == 0
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["parameters"]["clock_shift"]["fitted"]
+    pitch = doc["train"]["trials"]["rov2_demo-0"]["pitch_rmse_deg"]
+    assert _replayed_pitch(out, tmp_path) == pytest.approx(pitch, abs=1e-9)
+
+
+def test_a_parameter_the_trials_do_not_determine_is_held_at_its_prior(tmp_path):
+    out = tmp_path / "out"
+    assert _demo(out, "--params", "added_inertia_yaw") == 0  # the arm swings in pitch only
+    p = json.loads((out / "summary.json").read_text())["parameters"]["added_inertia_yaw"]
+    assert p["held_at_prior"] and not p["determined"] and p["value"] == p["prior"]
+    assert p["std"] is None
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--params", ""], "name at least one parameter"),
+    (["--prior-weight", "-5"], "need a finite number >= 0"),
+    (["--prior-weight", "inf"], "need a finite number >= 0"),
+    (["--validate", "rov2_demo-0"], "given twice"),
+    (["--bounds", "clock_shift=-40:40"], "narrow it with --bounds clock_shift"),
+])
+def test_bad_options_are_one_line_exit_2(tmp_path, capsys, extra, message):
+    out = tmp_path / "out"
+    status = _demo(out, *extra)
+    err = capsys.readouterr().err.strip()
+    assert status == EXIT_USAGE, err
+    assert message in err and len(err.splitlines()) == 1, err
+    assert not out.exists()

@@ -22,7 +22,7 @@ import numpy as np
 
 from .timing import median_of_runs
 
-__all__ = ["identify_rows", "DEFAULT_PARAMETERS", "EVALUATION_ROW", "STEP_ROW"]
+__all__ = ["identify_rows", "DEFAULT_PARAMETERS", "EVALUATION_ROW", "STEP_ROW", "main"]
 
 EVALUATION_ROW = "identify: residuals + Jacobian, 2 trials, 13 parameters"
 STEP_ROW = "replay sensitivities per step, 12 parameters"
@@ -94,3 +94,27 @@ def identify_rows(*, quick: bool) -> list[dict[str, Any]]:
                  "baseline_us": p.us / steps, "ratio": s.median / p.median,
                  "target": f"{len(directions)} directions"})
     return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m uvms_pin.benchmarks.identify_rows``: print the two rows."""
+    import argparse
+
+    from .table import table_line, verdict
+
+    parser = argparse.ArgumentParser(prog="python -m uvms_pin.benchmarks.identify_rows",
+                                     description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="3 timing runs instead of 7")
+    args = parser.parse_args(argv)
+    rows = identify_rows(quick=args.quick)
+    if not rows:
+        print("no vendored trials (tests/data/hinsdale): run from a checkout")
+        return 1
+    print(f"{'measurement':<42}{'ours':>12}{'baseline':>12}{'ratio':>9}  baseline / target")
+    for row in rows:
+        print(table_line(row) + verdict(row))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

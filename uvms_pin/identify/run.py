@@ -122,10 +122,7 @@ class Session:
         self.data_key = _fingerprint(
             self.uvms.description.source.text, asdict(self.uvms.fluid),
             sorted(self.uvms.locked_joints.items()),
-            [[s.name, s.t0, s.duration, list(s.window), hashlib.sha256(
-                s.imu_t.tobytes() + s.imu_deg.tobytes() + s.rest_quat_xyzw.tobytes()
-                + np.asarray(s.motion.positions(s.imu_t[s.imu_t <= s.t0 + s.duration]
-                                                - s.t0)).tobytes()).hexdigest()]
+            [[s.name, s.t0, s.duration, list(s.window), _trial_digest(s)]
              for s in [*self.train, *self.validate]])
 
     def _check_shift_range(self) -> None:
@@ -169,6 +166,14 @@ class Session:
         return Problem(model, self.catalog, specs, setups, dt=self.config.replay.dt,
                        output_dt=self.config.replay.output_dt, sigma_deg=self.config.sigma_deg,
                        workers=self.workers)
+
+
+def _trial_digest(setup: TrialSetup) -> str:
+    """A digest of a trial's data: its IMU samples and its joint motion (200 instants)."""
+    times = np.linspace(0.0, setup.duration, 200)
+    joints = np.array([setup.motion.positions(t) for t in times])
+    return hashlib.sha256(setup.imu_t.tobytes() + setup.imu_deg.tobytes()
+                          + setup.rest_quat_xyzw.tobytes() + joints.tobytes()).hexdigest()
 
 
 def _measurement_priors(uvms: Any, replay: Any) -> tuple[tuple[float, ...], float]:
