@@ -17,7 +17,7 @@ values):
 
     d c / d p = (c(p + h) - c(p)) / h,
 
-and ``tests/identify/test_derivatives.py`` checks that the second differences vanish.
+and ``tests/identify/test_identify_derivatives.py`` checks that the second differences vanish.
 Only the fields the strip, line and damping laws are linear in move (the
 coefficients, the matrices); their geometry stays the model's, which is checked.
 The centre of mass also moves the vehicle's rigid inertia, quadratically (the
