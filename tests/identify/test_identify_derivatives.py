@@ -13,6 +13,8 @@ from uvms_pin.identify.model_at import ParametrizedModel
 from uvms_pin.presets.bundled import resolve_model
 from uvms_pin.sim.sensitivities import root_inertia_force
 
+pytestmark = pytest.mark.slow  # cross-checks by differences: many models, many simulations
+
 CURRENT = Fluid(current=(0.3, -0.1, 0.05))
 
 
@@ -92,3 +94,30 @@ def test_residual_jacobian_equals_differences_of_whole_simulations() -> None:
         fd = (r_plus - r_minus) / (2 * h) / problem.sigma
         size = max(np.abs(fd).max(), floor)
         np.testing.assert_allclose(J[:, j], fd, rtol=0, atol=1e-5 * size, err_msg=name)
+
+
+def test_jacobian_with_the_mocap_rows_equals_differences_of_whole_simulations() -> None:
+    """A vendored pool trial with mocap: the IMU's rows then the mocap's (weight 0.5)."""
+    from pathlib import Path
+
+    from uvms_pin.identify.run import IdentifyConfig, Session
+    from uvms_pin.studies.replay.config import ReplayConfig
+
+    trial = Path(__file__).resolve().parents[1] / "data" / "hinsdale" / "traj_alt_002-0"
+    config = IdentifyConfig(replay=ReplayConfig(), mocap_weight=0.5)
+    session = Session(config, [str(trial)], [], workers=1)
+    assert session.train[0].mocap_t is not None
+    names = ["cob_z", "quadratic_damping_pitch", "imu_pitch", "clock_shift"]
+    problem = session.problem([session.catalog[n] for n in names], session.train)
+    x = np.array([0.4, 0.2, 0.3, -0.2])
+    r, J = problem.evaluate(x)
+    imu_rows = 2 * problem.simulate(x)[0].samples
+    assert r.size > imu_rows  # the mocap's rows follow the IMU's
+    h = 1e-5
+    for j, name in enumerate(names):
+        e = np.zeros(len(x))
+        e[j] = h
+        fd = (np.concatenate([q.r for q in problem.simulate(x + e)])
+              - np.concatenate([q.r for q in problem.simulate(x - e)])) / (2 * h) / problem.sigma
+        np.testing.assert_allclose(J[:, j], fd, rtol=0, atol=1e-5 * np.abs(fd).max(),
+                                   err_msg=name)

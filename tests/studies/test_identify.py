@@ -67,6 +67,19 @@ def test_identified_urdf_loads_and_replays_the_fits_numbers(identified, tmp_path
         assert replayed[name]["roll_rmse_deg"] == pytest.approx(t["roll_rmse_deg"], abs=1e-9)
 
 
+def test_the_mocap_rows_join_the_fit(tmp_path):
+    out = tmp_path / "out"
+    assert main(["identify", "traj_alt_002-0", "--data", str(HINSDALE), "--params", "cob_z",
+                 "--mocap-weight", "1", "--out", str(out), "--quiet"]) == 0
+    alone = tmp_path / "alone"
+    assert main(["identify", "traj_alt_002-0", "--data", str(HINSDALE), "--params", "cob_z",
+                 "--out", str(alone), "--quiet"]) == 0
+    with_mocap = json.loads((out / "summary.json").read_text())
+    imu_only = json.loads((alone / "summary.json").read_text())
+    assert with_mocap["fit"]["residuals"] > imu_only["fit"]["residuals"]
+    assert with_mocap["parameters"]["cob_z"]["value"] != imu_only["parameters"]["cob_z"]["value"]
+
+
 def test_resumes_without_fitting_again(identified, monkeypatch, capsys):
     import uvms_pin.identify.run as run
 
@@ -205,3 +218,14 @@ def test_bad_options_are_one_line_exit_2(tmp_path, capsys, extra, message):
     assert status == EXIT_USAGE, err
     assert message in err and len(err.splitlines()) == 1, err
     assert not out.exists()
+
+
+def test_the_folds_run_on_a_dask_cluster_as_in_this_process(tmp_path):
+    args = ["identify", "rov2_demo-0", "rov2_demo-1", "--data", str(DEMO), "--model",
+            str(DEMO / "rov2.urdf"), "--map", str(DEMO / "rov2_logs.toml"), "--params",
+            "cob_z,added_inertia_pitch", "--folds", "2", "--quiet"]
+    assert main([*args, "--out", str(tmp_path / "here")]) == 0
+    assert main([*args, "--out", str(tmp_path / "dask"), "--dask", "local"]) == 0
+    here = json.loads((tmp_path / "here" / "summary.json").read_text())["cross_validation"]
+    there = json.loads((tmp_path / "dask" / "summary.json").read_text())["cross_validation"]
+    assert here["folds"] == there["folds"] and here["trials"] == there["trials"]

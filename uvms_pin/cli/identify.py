@@ -45,6 +45,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``uvms identify``: the replay's, and the fit's."""
     add_replay_arguments(parser)
     parser.set_defaults(out=Path("identify_results"))
+    actions = parser._option_string_actions  # the replay's options, said for identify
+    actions["--workers"].help = ("threads over the trials of an evaluation (default: Python's "
+                                 "thread pool; 1 runs inline)")
+    actions["--dask"].help = ("run the cross-validation's folds on a Dask cluster ('local' "
+                              "for this machine), one fold per worker")
     parser.add_argument("--params", default=None, metavar="LIST",
                         help="comma-separated parameters to fit (default: those the data "
                              "determine, chosen at the prior; 'all' for every parameter)")
@@ -57,6 +62,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--prior-weight", type=_weight, default=0.0, metavar="W",
                         help="weight of the regularization toward the priors [-] (default: "
                              "%(default)s: none)")
+    parser.add_argument("--mocap-weight", type=_weight, default=0.0, metavar="W",
+                        help="weight of the mocap's roll and pitch, where a trial has mocap, "
+                             "against the IMU's [-] (default: %(default)s: the IMU alone)")
     parser.add_argument("--sigma", type=positive_float, default=1.0, metavar="DEG",
                         help="IMU noise [deg], the residuals' scale (default: %(default)s)")
     parser.add_argument("--keep-undetermined", action="store_true",
@@ -71,9 +79,6 @@ def run_from_args(args: argparse.Namespace) -> int:
     from uvms_pin.data import TrialDataError, get_mapping
     from uvms_pin.identify import IdentifyConfig, IdentifyError, run_identify
 
-    if args.dask:
-        raise UsageError("argument --dask: the identification's trials run in threads of one "
-                         "process (--workers); a Dask cluster is not used")
     try:
         replay = ReplayConfig(model=str(args.model),
                               mapping=str(args.map) if args.map else args.format,
@@ -96,10 +101,11 @@ def run_from_args(args: argparse.Namespace) -> int:
     config = IdentifyConfig(replay=replay, params=params, bounds=tuple(args.bounds),
                             prior_weight=args.prior_weight, sigma_deg=args.sigma,
                             max_evaluations=args.max_evaluations, folds=args.folds,
-                            keep_undetermined=args.keep_undetermined)
+                            keep_undetermined=args.keep_undetermined,
+                            mocap_weight=args.mocap_weight)
     try:
         summary = run_identify(prefixes, config, args.out, validate=validate,
-                               workers=args.workers, progress=not args.quiet)
+                               workers=args.workers, progress=not args.quiet, dask=args.dask)
     except (IdentifyError, TrialDataError, ReplayError) as exc:
         raise UsageError(str(exc)) from exc
     except KeyboardInterrupt:

@@ -64,17 +64,20 @@ class Problem:
         setups: The trials.
         dt: RK4 step [s]; output_dt: the simulation's sampling [s] (as the replay).
         sigma_deg: The IMU's noise [deg]: residuals are divided by it.
+        mocap_weight: Weight of the mocap's attitude rows (0: the IMU alone).
         workers: Threads over trials (None: Python's default thread pool; 1: inline).
     """
 
     def __init__(self, model: ParametrizedModel, catalog: Mapping[str, ParameterSpec],
                  fitted: Sequence[ParameterSpec], setups: Sequence[TrialSetup], *, dt: float,
-                 output_dt: float, sigma_deg: float = 1.0, workers: int | None = None):
+                 output_dt: float, sigma_deg: float = 1.0, mocap_weight: float = 0.0,
+                 workers: int | None = None):
         self.model = model
         self.catalog = dict(catalog)
         self.fitted = list(fitted)
         self.setups = list(setups)
         self.dt, self.output_dt, self.sigma = dt, output_dt, sigma_deg
+        self.mocap_weight = float(mocap_weight)
         self.workers = workers
         self.counters = Counters()
 
@@ -121,7 +124,8 @@ class Problem:
             trajectory = simulate(uvms, q0, None, setup.duration, motion=setup.motion,
                                   dt=self.dt, output_dt=self.output_dt, progress=False)
             return trial_residuals(setup, trajectory.t, trajectory.q, rpy, shift,
-                                   shift_range=self.shift_range if fixed else None)
+                                   shift_range=self.shift_range if fixed else None,
+                                   mocap_weight=self.mocap_weight)
 
         out = self._map(one, self.setups)
         self.counters.residuals += 1
@@ -152,7 +156,8 @@ class Problem:
             run = replay_sensitivities(uvms, q0, setup.motion, setup.duration, directions,
                                        dt=self.dt, output_dt=self.output_dt, S0=S0)
             res = trial_residuals(setup, run.t, run.q, rpy, shift, run.dq,
-                                  shift_range=self.shift_range)
+                                  shift_range=self.shift_range,
+                                  mocap_weight=self.mocap_weight)
             J = np.zeros((res.r.size, len(self.fitted)))
             column = {s.name: j for j, s in enumerate(state_params)}
             for j, s in enumerate(self.fitted):

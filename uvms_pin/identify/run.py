@@ -54,6 +54,9 @@ class IdentifyConfig:
         sigma_deg: The IMU's noise [deg] (the residuals' scale).
         max_evaluations: Largest number of residual evaluations per fit.
         folds: K of the K-fold cross-validation over the training trials (None: none).
+        mocap_weight: Weight of the mocap's roll and pitch rows, where a trial has mocap,
+            against the IMU's (0: the IMU alone; the mocap's rigid body need not be
+            aligned with the vehicle's axes).
         keep_undetermined: Keep a fitted parameter the data do not determine at its
             fitted value (default: it is held at its prior and the fit repeated).
     """
@@ -66,6 +69,7 @@ class IdentifyConfig:
     max_evaluations: int = 40
     folds: int | None = None
     keep_undetermined: bool = False
+    mocap_weight: float = 0.0
 
 
 def fold_split(names: Sequence[str], k: int) -> list[list[str]]:
@@ -165,7 +169,7 @@ class Session:
         model = ParametrizedModel(self.uvms, list(self.catalog.values()))
         return Problem(model, self.catalog, specs, setups, dt=self.config.replay.dt,
                        output_dt=self.config.replay.output_dt, sigma_deg=self.config.sigma_deg,
-                       workers=self.workers)
+                       mocap_weight=self.config.mocap_weight, workers=self.workers)
 
 
 def _trial_digest(setup: TrialSetup) -> str:
@@ -200,6 +204,7 @@ def _fit_saved(session: Session, specs: Sequence[ParameterSpec],
 
     key = _fingerprint(session.data_key, asdict(session.config.replay), [s.name for s in setups],
                        [asdict(s) for s in specs], session.config.prior_weight,
+                       session.config.mocap_weight,
                        session.config.sigma_deg, session.config.max_evaluations)
     path = folder / f"{key}.json"
     if path.exists():
@@ -275,10 +280,58 @@ def identify_on(session: Session, setups: Sequence[TrialSetup], folder: Path,
     return specs, {**doc, "not_chosen": not_chosen}
 
 
+def _quiet(text: str) -> None:
+    """A fold's own choices are in its record, not on the terminal."""
+    del text
+
+
+def fold_case(config: IdentifyConfig, train: Sequence[str], held: Sequence[str],
+              folder: str, workers: int | None) -> dict[str, Any]:
+    """One fold of the cross-validation: choose and fit without ``held``, predict ``held``.
+
+    Module level, its arguments plain data, so that it runs in a Dask worker as in this
+    process (the trials are read again there).
+    """
+    session = Session(config, train, [], workers)
+    return _fold(session, list(held), Path(folder), False)
+
+
+def _fold(session: Session, held: list[str], fits: Path, bar: bool) -> dict[str, Any]:
+    by_name = {s.name: s for s in session.train}
+    rest = [s for s in session.train if s.name not in held]
+    specs, doc = identify_on(session, rest, fits, _quiet, bar)
+    problem = session.problem(specs, [by_name[n] for n in held])
+    return {"held_out": held, "fit": doc, "prior": problem.rmse(np.zeros(len(specs))),
+            "identified": problem.rmse(np.array(doc["x"]))}
+
+
+def _run_folds(session: Session, train: list[str], folds: list[list[str]], fits: Path,
+               say: Callable[[str], None], bar: bool, dask: str | None) -> list[dict[str, Any]]:
+    """The folds, in this process or each on a Dask worker (``dask``: its address)."""
+    if not folds:
+        return []
+    if dask is None:
+        out = []
+        for k, held in enumerate(folds):
+            say(f"fold {k + 1}/{len(folds)}: choosing and fitting without {', '.join(held)}")
+            out.append(_fold(session, held, fits, bar))
+        return out
+    from uvms_pin.sweep import dask_executor
+
+    say(f"{len(folds)} folds on the Dask cluster {dask}")
+    with dask_executor(dask) as executor:
+        futures = [executor.submit(fold_case, session.config, train, held, str(fits),
+                                   session.workers) for held in folds]
+        return [f.result() for f in futures]
+
+
 def run_identify(train: Sequence[str], config: IdentifyConfig, out: Path, *,
                  validate: Sequence[str] = (), workers: int | None = None,
-                 progress: bool = True) -> dict[str, Any]:
+                 progress: bool = True, dask: str | None = None) -> dict[str, Any]:
     """Identify on ``train`` (trial prefixes), write the files in ``out``; return the summary.
+
+    ``workers``: threads over the trials of an evaluation; ``dask``: a Dask scheduler's
+    address (or ``"local"``) on which the cross-validation's folds run, one per worker.
 
     Raises:
         IdentifyError: for a parameter unknown, bounds excluding the prior, a trial too
@@ -298,19 +351,7 @@ def run_identify(train: Sequence[str], config: IdentifyConfig, out: Path, *,
     out.mkdir(parents=True, exist_ok=True)
     fits = out / "fits"
     specs, doc = identify_on(session, session.train, fits, say, progress)
-    fold_docs = []
-    by_name = {s.name: s for s in session.train}
-    def quiet(text: str) -> None:  # the folds' own choices are in their records
-        del text
-
-    for k, held in enumerate(folds):  # each fold chooses and fits without its trials
-        say(f"fold {k + 1}/{len(folds)}: choosing and fitting without {', '.join(held)}")
-        rest = [s for s in session.train if s.name not in held]
-        fold_specs, fold_doc = identify_on(session, rest, fits, quiet, progress)
-        problem = session.problem(fold_specs, [by_name[n] for n in held])
-        fold_docs.append({"held_out": held, "fit": fold_doc,
-                          "prior": problem.rmse(np.zeros(len(fold_specs))),
-                          "identified": problem.rmse(np.array(fold_doc["x"]))})
+    fold_docs = _run_folds(session, list(train), folds, fits, say, progress, dask)
     summary = write_outputs(session, specs, doc, fold_docs, out, time.perf_counter() - start)
     say(f"wrote {out / 'identified.urdf'}, {out / 'summary.json'}, {out / 'report.md'}")
     return summary

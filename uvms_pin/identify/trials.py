@@ -15,7 +15,7 @@ slope, exact for the piecewise-linear interpolation).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -51,6 +51,8 @@ class TrialSetup:
         window: (start, end) of the comparison on the trial clock [s].
         imu_t: IMU sample times [s] on the trial clock.
         imu_deg: IMU (roll, pitch) [deg], shape (N, 2).
+        mocap_t: Mocap sample times [s] on the trial clock, or None (no mocap).
+        mocap_deg: Mocap (roll, pitch) [deg] of the vehicle body, (Nm, 2), or None.
     """
 
     name: str
@@ -61,6 +63,8 @@ class TrialSetup:
     window: tuple[float, float]
     imu_t: FloatArray
     imu_deg: FloatArray
+    mocap_t: FloatArray | None = None
+    mocap_deg: FloatArray | None = None
 
 
 def prepare_trial(trial: Any, config: Any, uvms: Any) -> TrialSetup:
@@ -85,9 +89,12 @@ def prepare_trial(trial: Any, config: Any, uvms: Any) -> TrialSetup:
                             f"in its window {window[0]:.3g}-{window[1]:.3g} s, over "
                             f"{setup.duration:.3g} s of joint motion (an identification needs "
                             f">= {MIN_SAMPLES} samples and {10 * config.output_dt:g} s)")
+    mocap = trial.mocap_roll_pitch_deg
     return TrialSetup(trial.name, setup.motion, float(setup.t0), float(setup.duration),
                       np.asarray(rest_quat, dtype=np.float64), tuple(window),
-                      np.asarray(trial.imu_times, dtype=np.float64), imu)
+                      np.asarray(trial.imu_times, dtype=np.float64), imu,
+                      None if mocap is None else np.asarray(trial.mocap_times, dtype=np.float64),
+                      None if mocap is None else np.stack(mocap, axis=1))
 
 
 def initial_state(setup: TrialSetup, uvms: Any, rpy: FloatArray
@@ -144,38 +151,21 @@ class Residuals:
     measured: FloatArray
 
 
-def trial_residuals(setup: TrialSetup, t_sim: FloatArray, q: FloatArray, rpy: FloatArray,
-                    shift: float, dq: FloatArray | None = None,
-                    shift_range: tuple[float, float] | None = None) -> Residuals:
-    """The trial's residuals against the IMU, and their derivatives.
-
-    Args:
-        setup: The trial.
-        t_sim: The simulation's sample times [s] (simulation clock).
-        q: Its configurations (N, nq).
-        rpy: The IMU mounting angles [rad].
-        shift: The IMU's clock delay [s].
-        dq: The run's vehicle-tangent sensitivities (N, 6, P) (None: no Jacobian).
-        shift_range: (lowest, highest) clock shift a fit may try [s]: the samples
-            compared are then those inside the window at every shift of the range, the
-            same at every evaluation (a least-squares problem has a fixed number of
-            residuals). None: the samples inside at ``shift`` (the replay's RMSE).
-
-    Raises:
-        IdentifyError: when fewer than 2 IMU samples fall in the window.
-    """
-    t_trial = t_sim + setup.t0
-    angles, d_delta, d_rpy = roll_pitch_derivatives(_rotations(q), rpy)
-    angles[:, 0] = np.unwrap(angles[:, 0])
-    t = setup.imu_t - shift
-    lo, hi = max(setup.window[0], t_trial[0]), min(setup.window[1], t_trial[-1])
+def _compare(t_trial: FloatArray, angles: FloatArray, d_delta: FloatArray, d_rpy: FloatArray,
+             t_meas: FloatArray, measured: FloatArray, window: tuple[float, float],
+             shift: float, shift_range: tuple[float, float] | None, dq: FloatArray | None,
+             what: str) -> tuple[FloatArray, FloatArray | None, FloatArray, FloatArray,
+                                 NDArray[np.bool_]]:
+    """(r, d_state, d_mounting, d_shift, inside) of one sensor against the simulation."""
+    t = t_meas - shift
+    lo, hi = max(window[0], t_trial[0]), min(window[1], t_trial[-1])
     if shift_range is None:
         inside = (t >= lo) & (t <= hi)
     else:
-        inside = (setup.imu_t >= lo + shift_range[1]) & (setup.imu_t <= hi + shift_range[0])
+        inside = (t_meas >= lo + shift_range[1]) & (t_meas <= hi + shift_range[0])
     if inside.sum() < 2:
-        raise IdentifyError(f"trial {setup.name}: fewer than 2 IMU samples in the window at "
-                            f"the clock shift {shift:.3g} s")
+        raise IdentifyError(f"fewer than 2 {what} samples in the window at the clock shift "
+                            f"{shift:.3g} s")
     k, w = interpolation(t_trial, t[inside])
     deg = 180.0 / math.pi
 
@@ -184,10 +174,61 @@ def trial_residuals(setup: TrialSetup, t_sim: FloatArray, q: FloatArray, rpy: Fl
         z = ((1 - wk) * y[k] + wk * y[k + 1]) * deg
         return np.swapaxes(z, 0, 1).reshape((2 * k.size,) + y.shape[2:])
 
-    r = along(angles) - setup.imu_deg[inside].T.reshape(-1)
+    r = along(angles) - measured[inside].T.reshape(-1)
     slope = (angles[k + 1] - angles[k]) / (t_trial[k + 1] - t_trial[k])[:, None] * deg
-    d_shift = -slope.T.reshape(-1)
     d_state = (None if dq is None
                else along(np.einsum("nac,ncp->nap", d_delta, dq[:, 3:6, :])))
-    return Residuals(r, d_state, along(d_rpy), d_shift, int(inside.sum()), setup.imu_t[inside],
-                     setup.imu_deg[inside])
+    return r, d_state, along(d_rpy), -slope.T.reshape(-1), inside
+
+
+def trial_residuals(setup: TrialSetup, t_sim: FloatArray, q: FloatArray, rpy: FloatArray,
+                    shift: float, dq: FloatArray | None = None,
+                    shift_range: tuple[float, float] | None = None,
+                    mocap_weight: float = 0.0) -> Residuals:
+    """The trial's residuals against the IMU (and the mocap), and their derivatives.
+
+    Args:
+        setup: The trial.
+        t_sim: The simulation's sample times [s] (simulation clock).
+        q: Its configurations (N, nq).
+        rpy: The IMU mounting angles [rad].
+        shift: The IMU's (and mocap's) clock delay [s].
+        dq: The run's vehicle-tangent sensitivities (N, 6, P) (None: no Jacobian).
+        shift_range: (lowest, highest) clock shift a fit may try [s]: the samples
+            compared are then those inside the window at every shift of the range, the
+            same at every evaluation (a least-squares problem has a fixed number of
+            residuals). None: the samples inside at ``shift`` (the replay's RMSE).
+        mocap_weight: Weight of the mocap's roll and pitch (of the vehicle body, as the
+            replay compares them) against the IMU's; 0 (default) or no mocap: none. Its
+            rows follow the IMU's.
+
+    Raises:
+        IdentifyError: when fewer than 2 IMU samples fall in the window.
+    """
+    t_trial = t_sim + setup.t0
+    R_WB = _rotations(q)
+    angles, d_delta, d_rpy = roll_pitch_derivatives(R_WB, rpy)
+    angles[:, 0] = np.unwrap(angles[:, 0])
+    try:
+        r, d_state, d_mount, d_shift, inside = _compare(
+            t_trial, angles, d_delta, d_rpy, setup.imu_t, setup.imu_deg, setup.window, shift,
+            shift_range, dq, "IMU")
+    except IdentifyError as exc:
+        raise IdentifyError(f"trial {setup.name}: {exc}") from None
+    out = Residuals(r, d_state, d_mount, d_shift, int(inside.sum()), setup.imu_t[inside],
+                    setup.imu_deg[inside])
+    if mocap_weight <= 0.0 or setup.mocap_t is None or setup.mocap_deg is None:
+        return out
+    body, b_delta, b_rpy = roll_pitch_derivatives(R_WB, np.zeros(3))
+    body[:, 0] = np.unwrap(body[:, 0])
+    try:
+        m_r, m_state, _, m_shift, _ = _compare(
+            t_trial, body, b_delta, b_rpy, setup.mocap_t, setup.mocap_deg, setup.window,
+            shift, shift_range, dq, "mocap")
+    except IdentifyError as exc:
+        raise IdentifyError(f"trial {setup.name}: {exc}") from None
+    state = (None if d_state is None or m_state is None
+             else np.vstack([d_state, mocap_weight * m_state]))
+    return replace(out, r=np.concatenate([r, mocap_weight * m_r]), d_state=state,
+                   d_mounting=np.vstack([d_mount, np.zeros((m_r.size, 3))]),
+                   d_shift=np.concatenate([d_shift, mocap_weight * m_shift]))
