@@ -78,7 +78,7 @@ def test_a_model_offers_only_what_it_has_and_what_can_be_written() -> None:
     model = ParametrizedModel(tethys, list(cat.values()))
     # gz-sim takes a link's volume and centre of buoyancy from its shapes: not writable,
     # so the identification does not offer them (identify.run.Session)
-    assert "volume" not in cat and not model.writable(cat["cob_z"])
+    assert not model.writable(cat["volume"]) and not model.writable(cat["cob_z"])
     assert model.writable(cat["added_inertia_pitch"]) and model.writable(cat["clock_shift"])
 
 
@@ -108,3 +108,17 @@ def test_the_model_at_values_is_the_written_description_read_again() -> None:
     assert again.bodies["upper"].volume == pytest.approx(0.00055 * 1.2)
     assert again.measurement.clock_shift == pytest.approx(0.1)
     assert not np.allclose(at.nonlinear_effects(q, v), uvms.nonlinear_effects(q, v))
+
+
+def test_a_volume_from_the_shapes_is_offered_and_written() -> None:
+    """arm6's links have shapes and no <volume>: the identified volume is written in
+    <hydrodynamics> and read back."""
+    uvms = UVMS.from_urdf(ROV2.parents[1] / "arm6.urdf")
+    cat = catalog(uvms)
+    assert cat["volume"].prior == pytest.approx(uvms.bodies["base"].volume)
+    model = ParametrizedModel(uvms, list(cat.values()))
+    values = {n: s.prior for n, s in cat.items()}
+    at = model.model_at({**values, "volume": 1.1 * cat["volume"].prior,
+                         "arm_volume_scale": 1.5})
+    assert at.bodies["base"].volume == pytest.approx(1.1 * uvms.bodies["base"].volume)
+    assert at.bodies["l2"].volume == pytest.approx(1.5 * uvms.bodies["l2"].volume)

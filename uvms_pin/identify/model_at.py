@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from uvms_pin.identify.parameters import IdentifyError, ParameterSpec, arm_links
+from uvms_pin.identify.parameters import IdentifyError, ParameterSpec, arm_links, own_volume
 from uvms_pin.native.packing import LAYOUT, FluidArrays
 
 __all__ = ["ParametrizedModel", "com_inertia_direction", "constants_direction"]
@@ -140,11 +140,9 @@ class ParametrizedModel:
         self._base_shift = float(measurement.clock_shift or 0.0)
         self._base_rpy = np.asarray(matrix_to_rpy(imu_rotation_in_body(uvms, measurement)),
                                     dtype=np.float64)
-        desc = uvms.description
         self._arm = arm_links(uvms)
-        self._arm_volumes = {link: desc.links[link].override.volume for link in self._arm
-                             if desc.links[link].override is not None
-                             and desc.links[link].override.volume is not None}
+        self._arm_volumes = {link: own_volume(uvms, link) for link in self._arm
+                             if own_volume(uvms, link) > 0.0}
 
     # ----------------------------------------------------------------- edits
     def _base_value(self, link: str, quantity: str) -> Any:
@@ -154,6 +152,8 @@ class ParametrizedModel:
         value = getattr(override, quantity, None) if override is not None else None
         if value is None and quantity == "center_of_buoyancy":  # from the shapes (catalog)
             value = self.base.bodies[link].center_of_buoyancy_L
+        if value is None and quantity == "volume":
+            value = own_volume(self.base, link) or None
         if value is None:
             raise IdentifyError(f"the model has no {quantity} on the link {link!r}")
         return np.array(value, dtype=np.float64) if not np.isscalar(value) else float(value)

@@ -28,7 +28,7 @@ import numpy as np
 from uvms_pin.errors import UVMSError
 
 __all__ = ["IdentifyError", "Target", "ParameterSpec", "parameter_catalog", "select",
-           "with_bounds", "AXES"]
+           "with_bounds", "AXES", "arm_links", "own_volume"]
 
 AXES = ("x", "y", "z")
 _ROTATIONS = ("roll", "pitch", "yaw")
@@ -149,7 +149,7 @@ def _vehicle_parameters(uvms: Any, own_com: np.ndarray) -> list[ParameterSpec | 
         out.append(_offset(f"com_{axis}", "m", f"vehicle link's centre of mass "
                            f"(<inertial><origin>), {axis} in the vehicle frame", own_com[i],
                            0.05, 0.001, Target("center_of_mass", vehicle, i)))
-    volume = override.volume if override is not None and override.volume is not None else None
+    volume = own_volume(uvms, vehicle)
     out.append(_positive("volume", "m^3", "vehicle link's displaced volume (sets the net "
                          "buoyancy)", volume if volume is not None else 0.0,
                          Target("volume", vehicle), factor=1.5))
@@ -174,6 +174,17 @@ def _vehicle_parameters(uvms: Any, own_com: np.ndarray) -> list[ParameterSpec | 
     return out
 
 
+def own_volume(uvms: Any, link: str) -> float:
+    """A link's own displaced volume [m^3]: its ``<volume>`` (or plugin block's), else its shapes'.
+
+    A link with lumped loads always has the element (the loads are its children).
+    """
+    override = uvms.description.links[link].override
+    if override is not None and override.volume is not None:
+        return float(override.volume)
+    return float(uvms.bodies[link].volume) if link in uvms.bodies.names else 0.0
+
+
 def arm_links(uvms: Any) -> tuple[str, ...]:
     """The links other than the vehicle that are bodies in the water (drag or volume)."""
     vehicle = uvms.description.root_link
@@ -194,8 +205,7 @@ def _arm_parameters(uvms: Any) -> list[ParameterSpec | None]:
         out.append(_positive(f"drag_{link}", "1", f"drag coefficient C_D of the arm link "
                              f"{link}'s strips", cd if cd is not None else 0.0,
                              Target("drag_coefficient", link)))
-    if any(desc.links[link].override is not None and desc.links[link].override.volume
-           for link in arm):
+    if any(own_volume(uvms, link) for link in arm):
         out.append(_positive("arm_volume_scale", "1", "the arm links' volumes (their "
                              "buoyancy, e.g. foam) times this factor", 1.0,
                              Target("arm_volume_scale"), factor=3.0))
