@@ -1,9 +1,10 @@
 """Benchmark rows of the identification (issue [identify]; docs/identification.md).
 
 * ``identify: residuals + Jacobian`` — one evaluation of the residuals and their exact
-  Jacobian (:meth:`uvms_pin.identify.problem.Problem.evaluate`) over the vendored pool
-  trials (``tests/data/hinsdale``: traj_alt_002-0, traj_alt_009-0) with the 13
-  parameters the default identification chooses on the development trials, against the
+  Jacobian (:meth:`uvms_pin.identify.problem.Problem.evaluate`) over the sample trial
+  installed with the package (:func:`uvms_pin.data.sample_trial`, 5.5 s of
+  traj_alt_002-0) with the 13 parameters the default identification chooses on the
+  development trials, against the
   plain replay of the same trials (:meth:`~uvms_pin.identify.problem.Problem.simulate`:
   the compiled simulations and the residuals), in the same run. The issue's target:
   <= 4x.
@@ -15,7 +16,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,7 +24,7 @@ from .timing import median_of_runs
 
 __all__ = ["identify_rows", "DEFAULT_PARAMETERS", "EVALUATION_ROW", "STEP_ROW", "main"]
 
-EVALUATION_ROW = "identify: residuals + Jacobian, 2 trials, 13 parameters"
+EVALUATION_ROW = "identify: residuals + Jacobian, sample trial, 13 parameters"
 STEP_ROW = "replay sensitivities per step, 12 parameters"
 
 DEFAULT_PARAMETERS = ("com_x", "com_y", "com_z", "volume", "quadratic_damping_roll",
@@ -32,27 +32,17 @@ DEFAULT_PARAMETERS = ("com_x", "com_y", "com_z", "volume", "quadratic_damping_ro
                       "arm_volume_scale", "imu_roll", "imu_pitch", "imu_yaw", "clock_shift")
 """The set the default identification chose on the 13 development trials."""
 
-_TRIALS = ("traj_alt_002-0", "traj_alt_009-0")
-
-
-def _data_folder() -> Path | None:
-    folder = Path(__file__).resolve().parents[2] / "tests" / "data" / "hinsdale"
-    return folder if (folder / f"{_TRIALS[0]}_imu.csv").exists() else None
-
-
 def identify_rows(*, quick: bool) -> list[dict[str, Any]]:
-    """The two rows (module docstring); empty outside a checkout (no vendored trials)."""
-    folder = _data_folder()
-    if folder is None:
-        return []
+    """The two rows (module docstring)."""
+    from uvms_pin.data import sample_trial
     from uvms_pin.identify import IdentifyConfig
     from uvms_pin.identify.run import Session
     from uvms_pin.sim import simulate
     from uvms_pin.sim.sensitivities import replay_sensitivities
     from uvms_pin.studies.replay.config import ReplayConfig
 
-    session = Session(IdentifyConfig(replay=ReplayConfig()), [str(folder / t) for t in _TRIALS],
-                      [], workers=1)
+    session = Session(IdentifyConfig(replay=ReplayConfig()), [str(sample_trial())], [],
+                      workers=1)
     specs = [session.catalog[n] for n in DEFAULT_PARAMETERS]
     problem = session.problem(specs, session.train)
     x = np.full(len(specs), 0.01)
@@ -63,7 +53,8 @@ def identify_rows(*, quick: bool) -> list[dict[str, Any]]:
     rows: list[dict[str, Any]] = [{
         "name": EVALUATION_ROW, "us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6],
         "baseline": "the replay of the same trials (simulations and residuals, no Jacobian)",
-        "baseline_us": base.us, "ratio": ours.median / base.median, "target": "<= 4x"}]
+        "baseline_us": base.us, "ratio": ours.median / base.median,
+        "target": "<= 4x over 13 trials (a 5.5 s trial adds the fixed cost per evaluation)"}]
 
     values = problem.values(x)
     uvms = problem.model.model_at(values)
@@ -107,9 +98,6 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--quick", action="store_true", help="3 timing runs instead of 7")
     args = parser.parse_args(argv)
     rows = identify_rows(quick=args.quick)
-    if not rows:
-        print("no vendored trials (tests/data/hinsdale): run from a checkout")
-        return 1
     print(f"{'measurement':<42}{'ours':>12}{'baseline':>12}{'ratio':>9}  baseline / target")
     for row in rows:
         print(table_line(row) + verdict(row))
