@@ -22,16 +22,14 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
+from uvms_pin.sim.trajectory import euler_zyx
+
 __all__ = ["rotation_rpy", "rotation_rpy_derivatives", "roll_pitch", "roll_pitch_derivatives",
            "initial_attitude_derivative", "interpolation"]
 
 FloatArray = NDArray[np.float64]
 
 _E = np.eye(3)
-
-
-def _hat(w: FloatArray) -> FloatArray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
 def rotation_rpy(rpy: FloatArray) -> FloatArray:
@@ -48,17 +46,15 @@ def rotation_rpy_derivatives(rpy: FloatArray) -> FloatArray:
     Ry = np.asarray(pin.rpy.rpyToMatrix(0.0, p, 0.0))
     Rz = np.asarray(pin.rpy.rpyToMatrix(0.0, 0.0, y))
     out = np.empty((3, 3, 3))
-    out[:, :, 0] = Rz @ Ry @ Rx @ _hat(_E[0])
-    out[:, :, 1] = Rz @ Ry @ _hat(_E[1]) @ Rx
-    out[:, :, 2] = _hat(_E[2]) @ Rz @ Ry @ Rx
+    out[:, :, 0] = Rz @ Ry @ Rx @ pin.skew(_E[0])
+    out[:, :, 1] = Rz @ Ry @ pin.skew(_E[1]) @ Rx
+    out[:, :, 2] = pin.skew(_E[2]) @ Rz @ Ry @ Rx
     return out
 
 
 def roll_pitch(R_WB: FloatArray, R_BI: FloatArray) -> FloatArray:
     """Roll and pitch [rad] of ``R_WB R_BI`` for rotations (N, 3, 3): shape (N, 2)."""
-    R = np.einsum("nij,jk->nik", R_WB, R_BI)
-    return np.stack([np.arctan2(R[:, 2, 1], R[:, 2, 2]),
-                     -np.arcsin(np.clip(R[:, 2, 0], -1.0, 1.0))], axis=1)
+    return euler_zyx(np.einsum("nij,jk->nik", R_WB, R_BI))[:, :2]
 
 
 def _angle_rows(R: FloatArray, dR: FloatArray) -> FloatArray:
@@ -74,12 +70,10 @@ def roll_pitch_derivatives(R_WB: FloatArray, rpy: FloatArray
     """(angles (N, 2), d/d delta (N, 2, 3), d/d rpy (N, 2, 3)) of the IMU's roll, pitch."""
     R_BI = rotation_rpy(rpy)
     R = np.einsum("nij,jk->nik", R_WB, R_BI)
-    hats = np.stack([_hat(_E[i]) for i in range(3)], axis=-1)  # (3, 3, 3)
+    hats = np.stack([pin.skew(_E[i]) for i in range(3)], axis=-1)  # (3, 3, 3)
     d_delta = np.einsum("nij,jkc,kl->nilc", R_WB, hats, R_BI)
     d_rpy = np.einsum("nij,jkc->nikc", R_WB, rotation_rpy_derivatives(rpy))
-    angles = np.stack([np.arctan2(R[:, 2, 1], R[:, 2, 2]),
-                       -np.arcsin(np.clip(R[:, 2, 0], -1.0, 1.0))], axis=1)
-    return angles, _angle_rows(R, d_delta), _angle_rows(R, d_rpy)
+    return euler_zyx(R)[:, :2], _angle_rows(R, d_delta), _angle_rows(R, d_rpy)
 
 
 def initial_attitude_derivative(rpy: FloatArray) -> FloatArray:

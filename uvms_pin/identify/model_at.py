@@ -44,10 +44,6 @@ __all__ = ["ParametrizedModel", "com_inertia_direction", "constants_direction"]
 FloatArray = np.ndarray
 
 
-def _hat(w: FloatArray) -> FloatArray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
-
-
 def com_inertia_direction(mass: float, com: FloatArray, axis: int) -> FloatArray:
     """``dI/dc_axis`` of a body's spatial inertia about its frame origin, linear first.
 
@@ -57,7 +53,7 @@ def com_inertia_direction(mass: float, com: FloatArray, axis: int) -> FloatArray
     """
     dc = np.zeros(3)
     dc[axis] = 1.0
-    C, D = _hat(np.asarray(com, dtype=np.float64)), _hat(dc)
+    C, D = pin.skew(np.asarray(com, dtype=np.float64)), pin.skew(dc)
     out = np.zeros((6, 6))
     out[:3, 3:] = -mass * D
     out[3:, :3] = mass * D

@@ -28,6 +28,7 @@ from uvms_pin.identify.measurement import (
     rotation_rpy,
 )
 from uvms_pin.identify.parameters import IdentifyError
+from uvms_pin.sim.trajectory import quaternion_to_rotation
 
 __all__ = ["TrialSetup", "prepare_trial", "initial_state", "trial_residuals", "Residuals",
            "MIN_SAMPLES"]
@@ -105,7 +106,6 @@ def initial_state(setup: TrialSetup, uvms: Any, rpy: FloatArray
     at the motion's start (as :func:`uvms_pin.studies.replay.setup.replay_setup`).
     """
     from hydrodynamics.conventions import matrix_to_quaternion
-    from uvms_pin.sim.trajectory import quaternion_to_rotation
 
     q0 = uvms.neutral()
     if np.any(rpy != 0.0):  # as replay_setup: R_WB0 = R_WI,rest R_BI^T
@@ -115,16 +115,6 @@ def initial_state(setup: TrialSetup, uvms: Any, rpy: FloatArray
         q0[3:7] = setup.rest_quat_xyzw
     q0[7:] = setup.motion.positions(0.0)
     return q0, initial_attitude_derivative(rpy)
-
-
-def _rotations(q: FloatArray) -> FloatArray:
-    quat = q[:, 3:7]
-    x, y, z, w = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-    ], axis=1)
 
 
 @dataclass(frozen=True)
@@ -206,7 +196,7 @@ def trial_residuals(setup: TrialSetup, t_sim: FloatArray, q: FloatArray, rpy: Fl
         IdentifyError: when fewer than 2 IMU samples fall in the window.
     """
     t_trial = t_sim + setup.t0
-    R_WB = _rotations(q)
+    R_WB = quaternion_to_rotation(q[:, 3:7])
     angles, d_delta, d_rpy = roll_pitch_derivatives(R_WB, rpy)
     angles[:, 0] = np.unwrap(angles[:, 0])
     try:
