@@ -10,9 +10,9 @@ from typing import Any
 
 from uvms_pin._text import printable
 from uvms_pin.cli.args import UsageError, count, positive_float
-from uvms_pin.cli.description import locked_joints_argument
 from uvms_pin.cli.replay import add_arguments as add_replay_arguments
-from uvms_pin.studies.replay.config import ReplayConfig, ReplayError
+from uvms_pin.cli.replay import replay_config
+from uvms_pin.studies.replay.config import ReplayError
 
 __all__ = ["add_command", "run_from_args"]
 
@@ -79,16 +79,7 @@ def run_from_args(args: argparse.Namespace) -> int:
     from uvms_pin.data import TrialDataError, get_mapping
     from uvms_pin.identify import IdentifyConfig, IdentifyError, run_identify
 
-    try:
-        replay = ReplayConfig(model=str(args.model),
-                              mapping=str(args.map) if args.map else args.format,
-                              window=tuple(args.window) if args.window else None,
-                              time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
-                              package_paths=tuple((k, str(v)) for k, v in args.package_path),
-                              xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro,
-                              locked_joints=locked_joints_argument(args))
-    except ReplayError as exc:
-        raise UsageError(str(exc)) from exc
+    replay = replay_config(args)
     if replay.time_shift == "auto":
         raise UsageError("argument --time-shift: 'auto' is a replay's search; identify fits "
                          "the clock shift (--params clock_shift) or takes a number")

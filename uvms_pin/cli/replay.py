@@ -28,7 +28,7 @@ from uvms_pin.data.packaged import SAMPLE_NAME
 from uvms_pin.studies.locks import locked_list
 from uvms_pin.studies.replay.config import PUBLISHED_PITCH_RMSE_DEG, ReplayConfig, ReplayError
 
-__all__ = ["add_arguments", "add_command", "run_from_args"]
+__all__ = ["add_arguments", "add_command", "replay_config", "run_from_args"]
 
 
 def _trial_format(text: str) -> str:
@@ -106,21 +106,30 @@ def _prefixes(args: argparse.Namespace, mapping: Any) -> list[str]:
     return [str(args.data / t) if args.data else t for t in args.trials]
 
 
+def replay_config(args: argparse.Namespace) -> ReplayConfig:
+    """The :class:`ReplayConfig` of the options :func:`add_arguments` added.
+
+    Raises:
+        UsageError: for an option's value the configuration refuses (--window, --time-shift).
+    """
+    try:
+        return ReplayConfig(model=str(args.model),
+                            mapping=str(args.map) if args.map else args.format,
+                            window=tuple(args.window) if args.window else None,
+                            time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
+                            package_paths=tuple((k, str(v)) for k, v in args.package_path),
+                            xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro,
+                            locked_joints=locked_joints_argument(args))
+    except ReplayError as exc:
+        raise UsageError(str(exc)) from exc
+
+
 def run_from_args(args: argparse.Namespace) -> int:
     """Run ``uvms replay`` as the command line asked."""
     from uvms_pin.data import get_mapping
     from uvms_pin.studies.replay.trial import run_replay
 
-    try:
-        config = ReplayConfig(model=str(args.model),
-                              mapping=str(args.map) if args.map else args.format,
-                              window=tuple(args.window) if args.window else None,
-                              time_shift=args.time_shift, cutoff_hz=args.cutoff, dt=args.dt,
-                              package_paths=tuple((k, str(v)) for k, v in args.package_path),
-                              xacro_args=tuple(args.xacro_arg), trust_xacro=args.trust_xacro,
-                              locked_joints=locked_joints_argument(args))
-    except ReplayError as exc:  # an option's value (--window, --time-shift)
-        raise UsageError(str(exc)) from exc
+    config = replay_config(args)
     prefixes = _prefixes(args, get_mapping(config.mapping))
     try:
         trials = run_replay(prefixes, config, args.out, workers=args.workers,
