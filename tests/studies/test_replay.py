@@ -76,6 +76,27 @@ def test_resumes_without_recomputing(replayed, monkeypatch, capsys):
     assert "traj_alt_002-0" in capsys.readouterr().out
 
 
+@pytest.mark.cli
+def test_a_saved_trial_is_computed_again_when_its_files_change(tmp_path, capsys):
+    data = tmp_path / "data"
+    data.mkdir()
+    for f in HINSDALE.glob("baseline1*"):
+        shutil.copy(f, data)
+    out = tmp_path / "out"
+    args = ["replay", "baseline1", "--data", str(data), "--out", str(out), "--workers", "1",
+            "--quiet"]
+    assert main(args) == 0
+    before = json.loads((out / "summary.json").read_text())["trials"]["baseline1"]
+    imu = data / "baseline1_imu.csv"
+    lines = imu.read_text().splitlines()
+    imu.write_text("\n".join(lines[:-40]) + "\n")  # the log's last 40 samples gone
+    capsys.readouterr()
+    assert main(args) == 0
+    assert "computing it again" in capsys.readouterr().err
+    after = json.loads((out / "summary.json").read_text())["trials"]["baseline1"]
+    assert after["samples"] < before["samples"]
+
+
 @pytest.mark.slow
 @pytest.mark.cli
 def test_window_and_auto_time_shift(tmp_path):

@@ -7,6 +7,7 @@ through :func:`uvms_pin.sweep.run_sweep`.
 
 from __future__ import annotations
 
+import hashlib
 import time
 import warnings
 from collections.abc import Sequence
@@ -177,6 +178,14 @@ def run_case(case: Case) -> CaseResult:
     return CaseResult(summary=summary, trajectory=trajectory)
 
 
+def _data_digest(trial: Any) -> str:
+    """A digest of the files a trial was read from: a saved case is reused only for them."""
+    digest = hashlib.sha256()
+    for name in trial.files:
+        digest.update(Path(name).read_bytes())
+    return digest.hexdigest()
+
+
 def _case_key(prefix: str) -> str:
     return "".join(c if c.isascii() and (c.isalnum() or c in "_.+-") else "_"
                    for c in Path(prefix).name)
@@ -190,8 +199,9 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
     Every trial and the model are read here first (the trials' warnings shown once, a
     bad file or lock refused before any simulation starts), then simulated in the
     workers. A saved trial is reused only when it was made with the same configuration
-    (:attr:`uvms_pin.sweep.Case.fingerprint`), the locked joints included: one made with
-    other locks is computed again.
+    (:attr:`uvms_pin.sweep.Case.fingerprint`), the locked joints included, from the same
+    files (a digest of the trial's files and of the model's text): one made with other
+    locks, or before a file changed, is computed again.
 
     Raises:
         TrialDataError: for a trial that cannot be read (the file, row and column named).
@@ -209,8 +219,11 @@ def run_replay(prefixes: Sequence[str], config: ReplayConfig, out: Path, *,
         del params_config["locked_joints"]
     if config.time_shift is None:  # not given: the model's clock shift, else 0
         del params_config["time_shift"]
-    cases = [Case(_case_key(p), {"prefix": str(Path(p).resolve()), "config": params_config})
-             for p in prefixes]
+    model_digest = hashlib.sha256(
+        _config_model(config).description.source.text.encode()).hexdigest()
+    cases = [Case(_case_key(p), {"prefix": str(Path(p).resolve()), "config": params_config,
+                                 "data": _data_digest(trial), "model": model_digest})
+             for p, trial in zip(prefixes, read)]
     context = dask_executor(dask) if dask else nullcontext(default_executor(workers))
     with context as executor:
         try:
