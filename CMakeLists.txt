@@ -45,6 +45,27 @@ target_compile_options(_core PRIVATE -O3 -g0 -fno-math-errno)
 
 install(TARGETS _core LIBRARY DESTINATION uvms_pin/native)
 
+# The Crocoddyl models of a UVMS (uvms_pin/native/src/crocoddyl): a boost::python module,
+# as Crocoddyl's own bindings, built against libcrocoddyl, boost::python (cmeel-boost) and
+# the same libpinocchio as the wheels the project runs with (pyproject.toml pins the set);
+# its core is the same header-only core as _core's. At run time the libraries are those
+# of the cmeel prefix beside the package (site-packages/cmeel.prefix/lib).
+find_package(crocoddyl CONFIG REQUIRED)
+find_package(eigenpy CONFIG REQUIRED)
+set(UVMS_BOOST_PYTHON python${Python_VERSION_MAJOR}${Python_VERSION_MINOR})
+set(Boost_USE_DEBUG_RUNTIME OFF)  # the wheels hold release variants only
+find_package(Boost CONFIG REQUIRED COMPONENTS ${UVMS_BOOST_PYTHON})
+Python_add_library(_crocoddyl MODULE WITH_SOABI uvms_pin/native/src/crocoddyl/module.cpp
+                   uvms_pin/native/src/core_derivatives.cpp)
+target_link_libraries(_crocoddyl PRIVATE crocoddyl::crocoddyl eigenpy::eigenpy
+                      Boost::${UVMS_BOOST_PYTHON})
+target_link_options(_crocoddyl PRIVATE -Wl,--as-needed)
+target_compile_definitions(_crocoddyl PRIVATE NDEBUG)
+target_compile_options(_crocoddyl PRIVATE -O3 -g0 -fno-math-errno)
+set_target_properties(_crocoddyl PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib")
+install(TARGETS _crocoddyl LIBRARY DESTINATION uvms_pin/native)
+
 # The bundled URDFs (data, not a Python package: pyproject.toml, [tool.scikit-build]):
 # source folder -> folder in the wheel, beside the package that reads them
 # (uvms_pin.readers.safe_xml.bundled_urdf_path).
