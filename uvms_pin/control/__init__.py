@@ -2,8 +2,9 @@
 
 :mod:`uvms_pin.control.crocoddyl` (the optional extra ``[mpc]``) holds the Crocoddyl model
 of the UVMS (``DifferentialActionModelUVMS``, ``StateUVMS``, ``UVMSActuation`` and the
-residuals); it is imported on first use of one of its names here, so importing this
-package does not need crocoddyl.
+residuals), :mod:`uvms_pin.control.mpc` (``MPC``, ``MPCStats``) and
+:mod:`uvms_pin.control.observer` (``DisturbanceObserver``); they are imported on first use
+of one of their names here, so importing this package does not need crocoddyl.
 """
 
 from typing import Any
@@ -15,12 +16,14 @@ __all__ = ["Allocation", "AllocationError", "Allocator", "allocate"]
 _CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "StateUVMS", "UVMSActuation",
                     "ResidualState", "ResidualFrameTranslation", "ResidualFramePlacement",
                     "OptimalControlError")
+_LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "MPC": "mpc", "MPCStats": "mpc",
+         "DisturbanceObserver": "observer"}
 
 
 def __getattr__(name: str) -> Any:
-    """The names of :mod:`uvms_pin.control.crocoddyl`, imported when first asked for."""
-    if name in _CROCODDYL_NAMES:
-        from uvms_pin.control import crocoddyl
+    """The names of the Crocoddyl modules (docstring), imported when first asked for."""
+    if name in _LAZY:
+        import importlib
 
-        return getattr(crocoddyl, name)
+        return getattr(importlib.import_module(f"uvms_pin.control.{_LAZY[name]}"), name)
     raise AttributeError(f"module 'uvms_pin.control' has no attribute {name!r}")

@@ -11,13 +11,16 @@ integrator (``IntegratedActionModelEuler``, ``IntegratedActionModelRK``) and sol
   ``crocoddyl.StateMultibody``'s manifold computed in Python Pinocchio: Crocoddyl's
   compiled multibody code must not be handed this Pinocchio's objects (see
   :class:`StateUVMS`);
-* dynamics ``xout = a = M(q)^-1 (S u - h(q, v))`` (:meth:`uvms_pin.UVMS.forward_dynamics`:
+* dynamics ``xout = a = M(q)^-1 (S u + d - h(q, v))`` (:meth:`uvms_pin.UVMS.forward_dynamics`:
   the articulated-body algorithm with added mass, drag, buoyancy, gravity and the
-  current of ``uvms.fluid`` inside);
+  current of ``uvms.fluid`` inside); ``d`` is the settable generalized disturbance
+  :attr:`DifferentialActionModelUVMS.disturbance` (nv,), default 0 (a disturbance
+  observer's estimate, :class:`uvms_pin.control.DisturbanceObserver`);
 * derivatives ``Fx = [da/dq, da/dv]`` and ``Fu = (da/dtau) S = M^-1 S``
   (:meth:`uvms_pin.UVMS.forward_dynamics_derivatives`, exact, da/dq in the tangent
   space of q: the derivative along ``integrate(q, dq)``, Pinocchio's and Crocoddyl's
-  convention); the actuation matrix S is constant, so it adds no term to Fx;
+  convention), evaluated at ``tau = S u + d``; the actuation matrix S and the
+  disturbance d are constant, so they add no term of their own to Fx or Fu;
 * costs: a ``crocoddyl.CostModelSum`` (with Crocoddyl's activations and weights) of
   residuals: Crocoddyl's own ``ResidualModelControl``, and :class:`ResidualState`,
   :class:`ResidualFrameTranslation` and :class:`ResidualFramePlacement` (Crocoddyl's
@@ -594,6 +597,24 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
         self._S = np.ascontiguousarray(actuation.matrix)
         self._identity = actuation.kind == "generalized"
         self._nq = uvms.nq
+        self._disturbance = np.zeros(uvms.nv)
+
+    @property
+    def disturbance(self) -> FloatArray:
+        """The disturbance d (nv,): a force added to ``S u`` [N, N m] (a copy; default 0).
+
+        In the coordinates of tau: the vehicle wrench in {0} (eq. 40.11), then the joint
+        torques. Constant for the solver: ``a = M^-1 (S u + d - h)``, Fu unchanged.
+        """
+        return self._disturbance.copy()
+
+    @disturbance.setter
+    def disturbance(self, value: ArrayLike) -> None:
+        d = np.asarray(value, dtype=np.float64)
+        if d.shape != (self.uvms.nv,) or not np.all(np.isfinite(d)):
+            raise OptimalControlError(f"disturbance must be {self.uvms.nv} finite numbers "
+                                      f"[N, N m], got {value!r}")
+        self._disturbance = d.copy()
 
     def calc(self, data: DifferentialActionDataUVMS, x: FloatArray,
              u: FloatArray | None = None) -> None:
@@ -607,7 +628,7 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
         q, v = x[: self._nq], x[self._nq:]
         if u is not None:
             tau = u if self._identity else self._S @ u
-            data.tau = np.array(tau, dtype=np.float64)
+            data.tau = np.array(tau, dtype=np.float64) + self._disturbance
             try:
                 data.xout = self.uvms.forward_dynamics(q, v, data.tau)
             except StateError as exc:
@@ -644,13 +665,14 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
 
     def quasiStatic(self, data: DifferentialActionDataUVMS, x: FloatArray,  # noqa: N802
                     maxiter: int = 100, tol: float = 1e-9) -> FloatArray:
-        """The least-norm u that holds the state still (a = 0): ``S u = h(q, v)``.
+        """The least-norm u that holds the state still (a = 0): ``S u = h(q, v) - d``.
 
         With v = 0 and a current this is the control that holds station against it.
         ``maxiter`` and ``tol`` are Crocoddyl's signature; the answer is exact.
         """
         q, v = x[: self._nq], x[self._nq:]
-        return self.actuation.control_of(self.uvms.nonlinear_effects(q, v))
+        return self.actuation.control_of(self.uvms.nonlinear_effects(q, v)
+                                         - self._disturbance)
 
     def createData(self) -> DifferentialActionDataUVMS:  # noqa: N802
         """A new data object (its own Pinocchio data and cost data)."""
@@ -669,7 +691,8 @@ class DifferentialActionDataUVMS(crocoddyl.DifferentialActionDataAbstract):  # t
         pinocchio: Pinocchio data of the state's model (the costs read its kinematics).
         multibody: ``crocoddyl.DataCollectorMultibody`` over it.
         costs: The cost data (sharing ``Lx``, ``Lu``, ... with this data).
-        tau: The generalized force of the last ``calc`` with a control (nv,) [N, N m].
+        tau: The generalized force of the last ``calc`` with a control, ``S u + d``
+            (nv,) [N, N m].
     """
 
     def __init__(self, model: DifferentialActionModelUVMS):
