@@ -12,10 +12,9 @@ integrator (``IntegratedActionModelEuler``, ``IntegratedActionModelRK``) and sol
   compiled multibody code must not be handed this Pinocchio's objects (see
   :class:`StateUVMS`);
 * dynamics ``xout = a = M(q)^-1 (S u + d - h(q, v))`` (:meth:`uvms_pin.UVMS.forward_dynamics`:
-  the articulated-body algorithm with added mass, drag, buoyancy, gravity and the
-  current of ``uvms.fluid`` inside); ``d`` is the settable generalized disturbance
-  :attr:`DifferentialActionModelUVMS.disturbance` (nv,), default 0 (a disturbance
-  observer's estimate, :class:`uvms_pin.control.DisturbanceObserver`);
+  the articulated-body algorithm with the fluid and ``uvms.fluid``'s current inside); d
+  is the settable ``disturbance`` (nv,), default 0, in tau's coordinates (an observer's
+  estimate: :class:`uvms_pin.control.DisturbanceObserver`);
 * derivatives ``Fx = [da/dq, da/dv]`` and ``Fu = (da/dtau) S = M^-1 S``
   (:meth:`uvms_pin.UVMS.forward_dynamics_derivatives`, exact, da/dq in the tangent
   space of q: the derivative along ``integrate(q, dq)``, Pinocchio's and Crocoddyl's
@@ -601,11 +600,7 @@ class DifferentialActionModelUVMS(crocoddyl.DifferentialActionModelAbstract):  #
 
     @property
     def disturbance(self) -> FloatArray:
-        """The disturbance d (nv,): a force added to ``S u`` [N, N m] (a copy; default 0).
-
-        In the coordinates of tau: the vehicle wrench in {0} (eq. 40.11), then the joint
-        torques. Constant for the solver: ``a = M^-1 (S u + d - h)``, Fu unchanged.
-        """
+        """The disturbance d (nv,) [N, N m] added to ``S u`` (module docstring); a copy."""
         return self._disturbance.copy()
 
     @disturbance.setter
