@@ -34,11 +34,11 @@ def quick_run(tmp_path_factory):
 def test_quick_run_writes_every_file(quick_run):
     out, summary = quick_run
     for name in ("plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz",
-                 "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"):
+                 "mpc_switch.npz", "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"):
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
     assert set(summary["files"].values()) == {
-        "plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz", "plan.png",
-        "mpc.png", "plan.html", "summary.json", "report.md"}
+        "plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz", "mpc_switch.npz",
+        "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"}
     replay = Trajectory.load(out / "plan_replay.npz")
     assert replay.meta["fluid"]["current"] == [-0.3, 0.0, 0.0]
     assert Trajectory.load(out / "mpc_still.npz").meta["fluid"]["current"] == [0.0, 0.0, 0.0]
@@ -70,6 +70,29 @@ def test_both_mpc_runs_are_reported(quick_run):
         m = summary[key]
         assert m["steps"] == 75 and m["control_period_ms"] == pytest.approx(20.0)
         assert 0.0 <= m["tip_error_rms_m"] <= m["tip_error_max_m"] < 0.2
+
+
+@pytest.mark.cli
+def test_the_solve_times_and_the_switched_current_are_reported(quick_run):
+    out, summary = quick_run
+    switch = summary["mpc_switch"]
+    assert switch["current_switch_time_s"] == 0.75 and switch["switch_settle_s"] == 2.0
+    assert switch["steps"] == 162 and switch["observer"]
+    assert summary["current_switch_tip_error_after_settle_m"] == (
+        switch["current_switch_tip_error_after_settle_m"])
+    assert 0.0 < switch["current_switch_tip_error_after_settle_m"] < 0.05
+    times = np.concatenate([np.load(out / "mpc_switch.npz")["solve_s"]])
+    assert summary["mpc_solves"] == 75 + 75 + 162 and summary["control_period_s"] == 0.02
+    assert 0 < summary["mpc_solve_p50_s"] <= summary["mpc_solve_p95_s"] <= (
+        summary["mpc_solve_max_s"])
+    assert summary["mpc_solve_max_s"] >= times.max()
+    for key in ("mpc_current", "mpc_still", "mpc_switch"):
+        m = summary[key]
+        assert m["mpc_solve_p50_s"] <= m["mpc_solve_p95_s"] <= m["mpc_solve_max_s"]
+        assert m["mpc_solve_max_s"] == pytest.approx(1e-3 * m["solve_ms_max"])
+    report = (out / "report.md").read_text()
+    assert f"p95 {1e3 * summary['mpc_solve_p95_s']:.3g} ms" in report
+    assert f"{1e3 * switch['current_switch_tip_error_at_settle_m']:.3g} mm" in report
 
 
 @pytest.mark.cli

@@ -61,6 +61,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--integrator", choices=INTEGRATORS, default=d.integrator,
                         help="Crocoddyl integrator of the knots: rk4, or euler (a quarter "
                              "of the evaluations; for comparison) (default: %(default)s)")
+    parser.add_argument("--no-observer", action="store_true",
+                        help="MPC without the disturbance observer of the unknown current "
+                             "(default: with it)")
     parser.add_argument("--no-mpc", action="store_true",
                         help="plan and replay only (no closed-loop runs; default: run them)")
     parser.add_argument("--no-html", action="store_true",
@@ -79,6 +82,7 @@ def config_from_args(args: argparse.Namespace) -> PlanConfig:
         "target_offset": tuple(args.target_offset), "max_iterations": args.max_iterations,
         "sim_dt": args.sim_dt, "mpc_rate": args.mpc_rate, "mpc_horizon": args.mpc_horizon,
         "mpc_iterations": args.mpc_iterations, "integrator": args.integrator,
+        "mpc_observer": not args.no_observer,
         "model": str(args.model), "xacro_args": tuple(args.xacro_arg),
         "trust_xacro": args.trust_xacro,
         "package_paths": tuple((k, str(v)) for k, v in args.package_path),

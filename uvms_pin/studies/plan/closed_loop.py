@@ -1,8 +1,7 @@
-"""The plan followed in the simulator: its open-loop replay and the MPC runs."""
+"""The plan followed in the simulator: its open-loop replay and the MPC runs (control.MPC)."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -20,7 +19,7 @@ from uvms_pin.studies.plan.problem import (
 )
 from uvms_pin.system import UVMS
 
-__all__ = ["replay_open_loop", "run_mpc"]
+__all__ = ["replay_open_loop", "run_mpc", "build_mpc", "MPCRun"]
 
 
 FloatArray = NDArray[np.float64]
@@ -69,13 +68,17 @@ class MPCRun:
     """One closed-loop run.
 
     Attributes:
-        label: What the plant had (``"current"`` or ``"still water"``).
+        label: What the plant had (``"current"``, ``"still water"``, or the switch).
         t: Control instants [s] (steps + 1,).
         tip_error: Tip distance from the planned path at each instant [m].
         station_error: Vehicle distance from its start at each instant [m].
         solve_s: Wall time of each MPC solve [s] (steps,).
         saturated_steps: Steps with a thruster force beyond its limits (clipped).
-        trajectory: The Simulator's trajectory.
+        trajectory: The Simulator's trajectory (after the switch, for a switched run).
+        stats: The MPC's solve-time statistics.
+        disturbance: The observer's estimate at each solve (steps, nv) [N, N m] (zeros
+            without an observer).
+        switch_time: When the current was switched on [s] (None: no switch).
     """
 
     label: str
@@ -85,52 +88,92 @@ class MPCRun:
     solve_s: FloatArray
     saturated_steps: int
     trajectory: Any
+    stats: Any = None
+    disturbance: FloatArray | None = None
+    switch_time: float | None = None
+
+    def error_after(self, delay: float) -> float:
+        """The largest tip error from ``switch_time + delay`` to the end [m]."""
+        if self.switch_time is None:
+            raise PlanError("error_after: the run has no current switch")
+        after = self.t >= self.switch_time + delay - 1e-9
+        return float(self.tip_error[after].max())
 
 
-def run_mpc(config: PlanConfig, plan: PlanSolution, *, plant_current: bool) -> MPCRun:
-    """MPC on a model without the current, the plant with or without it (module doc)."""
+def build_mpc(config: PlanConfig, plan: PlanSolution, controller: UVMS, x0: FloatArray
+              ) -> tuple[Any, ReachProblem]:
+    """The MPC of the reach: the tip path and station on ``controller`` (no current)."""
+    from uvms_pin.control import MPC, DisturbanceObserver
+
+    n, h = config.mpc_knots, config.control_dt
+    refs = _reference_path(plan, h * np.arange(n + 1))
+    reach = ReachProblem(controller, config, x0, n, h, plan.target, x0, tip_references=refs)
+
+    def references(t: float, x: FloatArray) -> None:
+        reach.set_tip_references(_reference_path(plan, t + h * np.arange(n + 1)))
+
+    observer = (DisturbanceObserver(controller, reach.running[0], config.observer_time_constant)
+                if config.mpc_observer else None)
+    mpc = MPC(reach.problem, h, iterations=config.mpc_iterations,
+              stop_threshold=config.stop_threshold, before_solve=references, observer=observer)
+    return mpc, reach
+
+
+def run_mpc(config: PlanConfig, plan: PlanSolution, *, plant_current: bool,
+            switch_time: float | None = None, duration: float | None = None) -> MPCRun:
+    """MPC on a model without the current, the plant with or without it (module doc).
+
+    With ``switch_time`` the plant is in still water until then and has the current
+    after (``plant_current`` is ignored), and the run lasts until ``switch_time +
+    config.switch_settle + 0.5 s`` (or the horizon); ``duration`` [s] overrides the
+    length of the run (the benchmark's short runs). The Simulator's current is fixed
+    (the UVMS's fluid): at the switch the state is handed over to a second Simulator
+    on the plant with the current.
+    """
     from uvms_pin.sim import Simulator
 
-    plant = build_plant(config, with_current=plant_current)
+    with_current = plant_current if switch_time is None else False
+    plant = build_plant(config, with_current=with_current)
     controller = build_plant(config, with_current=False)
     nq = plant.nq
     x0 = plan.xs[0].copy()
-    n, h = config.mpc_knots, config.control_dt
-    steps = round(config.horizon / h)
-    refs = _reference_path(plan, h * np.arange(n + 1))
-    reach = ReachProblem(controller, config, x0, n, h, plan.target, x0, tip_references=refs)
-    actuation = reach.actuation
+    h = config.control_dt
+    if duration is None:
+        duration = config.horizon if switch_time is None else max(
+            config.horizon, switch_time + config.switch_settle + 0.5)
+    steps = round(duration / h)
+    switch_step = None if switch_time is None else round(switch_time / h)
+    mpc, reach = build_mpc(config, plan, controller, x0)
     n_thr = len(plant.thrusters)
     lower, upper = plan.force_limits
-    xs = [x0.copy() for _ in range(n + 1)]
-    us = list(reach.problem.quasiStatic(xs[:-1]))
-    label = "current" if plant_current else "still water"
-    sim = Simulator(plant, dt=config.sim_dt, control_dt=h, q0=x0[:nq], v0=x0[nq:],
-                    actuation="thrusters",
-                    notes={"study": "uvms plan", "run": f"MPC, plant in {label}"})
-    model, tip_id = tip_model(plant, config)
-    solve_s = np.empty(steps)
+    label = ("current" if plant_current else "still water") if switch_time is None else (
+        f"current switched on at {switch_time:g} s")
+
+    def simulator(uvms: UVMS, x: FloatArray, t0: float) -> Any:
+        return Simulator(uvms, dt=config.sim_dt, control_dt=h, q0=x[:nq], v0=x[nq:],
+                         actuation="thrusters",
+                         notes={"study": "uvms plan", "run": f"MPC, plant: {label}",
+                                "start_time_s": t0})
+
+    sim = simulator(plant, x0, 0.0)
     saturated = 0
-    Q = [sim.q]
+    Q, D = [sim.q], []
     for i in range(steps):
-        x = np.concatenate([sim.q, sim.v])
-        reach.problem.x0 = x
-        reach.set_tip_references(_reference_path(plan, i * h + h * np.arange(n + 1)))
-        xs[0] = x
-        start = time.perf_counter()
-        reach.solver.solve(xs, us, config.mpc_iterations, False)
-        solve_s[i] = time.perf_counter() - start
-        u = np.array(reach.solver.us[0])
+        if i == switch_step:
+            sim = simulator(build_plant(config, with_current=True),
+                            np.concatenate([sim.q, sim.v]), i * h)
+        u = mpc.solve(np.concatenate([sim.q, sim.v]), i * h)
+        D.append(mpc.observer.estimate if mpc.observer is not None else np.zeros(plant.nv))
         saturated += int(np.any(u[:n_thr] < lower) or np.any(u[:n_thr] > upper))
-        q, _ = sim.step(actuation.simulator_controls(u))
+        q, _ = sim.step(reach.actuation.simulator_controls(u))
         Q.append(q)
-        # warm start: the solution shifted by one period, its last knot repeated
-        xs = [*list(reach.solver.xs)[1:], reach.solver.xs[-1]]
-        us = [*list(reach.solver.us)[1:], reach.solver.us[-1]]
     Q = np.array(Q)
     t = h * np.arange(steps + 1)
+    model, tip_id = tip_model(plant, config)
     tip = tip_positions(model, tip_id, Q)
-    return MPCRun(label=label, t=t, tip_error=np.linalg.norm(tip - _reference_path(plan, t),
-                                                             axis=1),
-                  station_error=np.linalg.norm(Q[:, :3] - x0[:3], axis=1), solve_s=solve_s,
-                  saturated_steps=saturated, trajectory=sim.trajectory())
+    return MPCRun(label=label, t=t,
+                  tip_error=np.linalg.norm(tip - _reference_path(plan, t), axis=1),
+                  station_error=np.linalg.norm(Q[:, :3] - x0[:3], axis=1),
+                  solve_s=mpc.solve_times, saturated_steps=saturated,
+                  trajectory=sim.trajectory(), stats=mpc.stats(), disturbance=np.array(D),
+                  switch_time=switch_time)

@@ -70,6 +70,13 @@ class PlanConfig:
         mpc_horizon: MPC horizon [s].
         mpc_iterations: FDDP iterations per MPC step.
         w_track: MPC weight of the tip's distance from the planned path per second.
+        mpc_observer: The MPC estimates the unknown current's generalized force with a
+            :class:`uvms_pin.control.DisturbanceObserver` (default on).
+        observer_time_constant: The observer's low-pass time constant T [s].
+        current_switch_time: When the switched-current run turns the current on [s]
+            (default mid-reach, half the horizon).
+        switch_settle: After the switch, the time within which the tip error must be
+            below 5 mm (issue 30) [s]; the run goes on 0.5 s past it.
         integrator: Crocoddyl's integrator of the knots, ``"rk4"`` (default: its replay in
             the simulator follows the plan) or ``"euler"`` (Crocoddyl's semi-implicit
             Euler: a quarter of the model evaluations, for comparison).
@@ -106,6 +113,10 @@ class PlanConfig:
     mpc_horizon: float = 0.6
     mpc_iterations: int = 2
     w_track: float = 1e4
+    mpc_observer: bool = True
+    observer_time_constant: float = 0.1
+    current_switch_time: float = 1.5
+    switch_settle: float = 2.0
     integrator: str = "rk4"
     model: str = MODEL
     package_paths: tuple[tuple[str, str], ...] = ()
@@ -126,12 +137,18 @@ class PlanConfig:
         object.__setattr__(self, "start_joints", _vector("start_joints", self.start_joints, 4))
         for name in ("fluid_density", "horizon", "station_tolerance", "w_tip", "w_station",
                      "w_velocity", "w_effort", "w_final_velocity", "stop_threshold", "sim_dt",
-                     "mpc_rate", "mpc_horizon", "w_track"):
+                     "mpc_rate", "mpc_horizon", "w_track", "observer_time_constant",
+                     "current_switch_time", "switch_settle"):
             _positive(name, getattr(self, name))
         for name in ("knots", "max_iterations", "mpc_iterations"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
                 raise PlanError(f"{name} must be a positive integer, got {value!r}")
+        if not isinstance(self.mpc_observer, bool):
+            raise PlanError(f"mpc_observer must be True or False, got {self.mpc_observer!r}")
+        if self.current_switch_time >= self.horizon:
+            raise PlanError(f"current_switch_time {self.current_switch_time:g} s must be within "
+                            f"the horizon {self.horizon:g} s (mid-reach)")
         if self.mpc_horizon < self.control_dt:
             raise PlanError(f"mpc_horizon {self.mpc_horizon:g} s is shorter than one control "
                             f"period {self.control_dt:g} s")
@@ -162,5 +179,5 @@ class PlanConfig:
 
 
 QUICK = {"horizon": 1.5, "knots": 30, "mpc_horizon": 0.2, "mpc_iterations": 1,
-         "target_offset": (0.2, 0.0, -0.2)}
+         "target_offset": (0.2, 0.0, -0.2), "current_switch_time": 0.75}
 """What ``--quick`` changes (a smoke run in seconds; the report says it is one)."""

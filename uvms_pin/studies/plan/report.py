@@ -91,6 +91,30 @@ def _mm(x: float) -> str:
     return f"{1e3 * x:.3g} mm"
 
 
+def _switch_lines(s: dict[str, Any]) -> list[str]:
+    """The switched-current run and the solve times against the period."""
+    lines = []
+    if "mpc_switch" in s:
+        w = s["mpc_switch"]
+        lines += [
+            f"Current switched on at {w['current_switch_time_s']:g} s (mid-reach; the plant "
+            "is handed over to a Simulator with the current): largest tip error after it "
+            f"{_mm(w['current_switch_tip_error_max_m'])}, "
+            f"{w['switch_settle_s']:g} s after it {_mm(w['current_switch_tip_error_at_settle_m'])}"
+            f", largest from then on {_mm(w['current_switch_tip_error_after_settle_m'])} "
+            f"(issue 30: below 5 mm: "
+            f"{'met' if w['current_switch_tip_error_after_settle_m'] < 5e-3 else 'NOT met'}).",
+            ""]
+    if "mpc_solve_p95_s" in s:
+        lines += [
+            f"MPC solve times, all {s['mpc_solves']} solves: p50 "
+            f"{1e3 * s['mpc_solve_p50_s']:.3g} ms, p95 {1e3 * s['mpc_solve_p95_s']:.3g} ms, "
+            f"max {1e3 * s['mpc_solve_max_s']:.3g} ms against the period "
+            f"{1e3 * s['control_period_s']:.3g} ms ({s['mpc_solves_over_period']} over it; "
+            "the simulation waits for the solve, so this is not a real-time run).", ""]
+    return lines
+
+
 def write_report(out: Path) -> Path:
     """``report.md`` from ``out/summary.json``."""
     s = json.loads((out / "summary.json").read_text(encoding="utf-8"))
@@ -144,14 +168,18 @@ def write_report(out: Path) -> Path:
             f"## MPC at {c['mpc_rate']} Hz, the current unknown to the controller",
             "",
             f"Horizon {c['mpc_horizon']} s, {c['mpc_iterations']} FDDP iteration(s) per step, "
-            "warm started; the controller's model has no current.",
+            "warm started (`uvms_pin.control.MPC`); the controller's model has no current"
+            + (f"; a disturbance observer (time constant {c['observer_time_constant']} s) "
+               "estimates its generalized force." if c.get("mpc_observer") else "."),
             "",
             "| plant | tip error RMS | tip error max | at the end | vehicle max | "
             "solve median / max | saturated steps |",
             "|---|---|---|---|---|---|---|",
         ]
         for key, label in (("mpc_current", "with the current"),
-                           ("mpc_still", "still water")):
+                           ("mpc_still", "still water"), ("mpc_switch", "current switched on")):
+            if key not in s:
+                continue
             m = s[key]
             lines.append(
                 f"| {label} | {_mm(m['tip_error_rms_m'])} | {_mm(m['tip_error_max_m'])} | "
@@ -160,6 +188,7 @@ def write_report(out: Path) -> Path:
                 f"{m['control_period_ms']:.3g} ms) | {m['saturated_steps']} of "
                 f"{m['steps']} |")
         lines.append("")
+        lines += _switch_lines(s)
     lines += ["## Files", ""]
     lines += [f"* `{name}`" for name in sorted(set(s["files"].values()))]
     lines += ["", f"Wall time of the run: {s['wall_s']:.1f} s.", ""]

@@ -13,7 +13,7 @@ import numpy as np
 from uvms_pin._files import atomic_write_bytes, atomic_write_text, json_text
 from uvms_pin.studies.plan import report as plan_report
 from uvms_pin.studies.plan.closed_loop import MPCRun, replay_open_loop, run_mpc
-from uvms_pin.studies.plan.config import FloatArray, PlanConfig
+from uvms_pin.studies.plan.config import FloatArray, PlanConfig, PlanError
 from uvms_pin.studies.plan.problem import PlanSolution, build_plant, solve_plan
 
 __all__ = ["run_plan"]
@@ -60,9 +60,41 @@ def _mpc_summary(run: MPCRun, config: PlanConfig) -> dict[str, Any]:
         "solve_ms_median": float(1e3 * np.median(run.solve_s)),
         "solve_ms_max": float(1e3 * run.solve_s.max()),
         "control_period_ms": 1e3 * config.control_dt,
+        "mpc_solve_p50_s": run.stats.p50_s,
+        "mpc_solve_p95_s": run.stats.p95_s,
+        "mpc_solve_max_s": run.stats.max_s,
         "steps": len(run.solve_s),
         "saturated_steps": run.saturated_steps,
+        "observer": config.mpc_observer,
+        "final_disturbance_estimate": run.disturbance[-1].tolist(),
     }
+
+
+def _switch_summary(run: MPCRun, config: PlanConfig) -> dict[str, Any]:
+    """The switched-current run: its MPC numbers and the tip error after the settle time."""
+    if run.switch_time is None:
+        raise PlanError("internal: _switch_summary of a run without a switch")
+    after = run.t >= run.switch_time + config.switch_settle - 1e-9
+    return {
+        **_mpc_summary(run, config),
+        "current_switch_time_s": run.switch_time,
+        "switch_settle_s": config.switch_settle,
+        "current_switch_tip_error_after_settle_m": run.error_after(config.switch_settle),
+        "current_switch_tip_error_at_settle_m": float(run.tip_error[after][0]),
+        "current_switch_tip_error_max_m": float(
+            run.tip_error[run.t >= run.switch_time - 1e-9].max()),
+        "duration_s": float(run.t[-1]),
+    }
+
+
+def _solve_summary(runs: list[MPCRun], config: PlanConfig) -> dict[str, Any]:
+    """p50 / p95 / max of every MPC solve of the run (all closed-loop runs pooled)."""
+    times = np.concatenate([run.solve_s for run in runs])
+    return {"mpc_solve_p50_s": float(np.percentile(times, 50)),
+            "mpc_solve_p95_s": float(np.percentile(times, 95)),
+            "mpc_solve_max_s": float(times.max()), "control_period_s": config.control_dt,
+            "mpc_solves": int(times.size),
+            "mpc_solves_over_period": int(np.sum(times > config.control_dt))}
 
 
 def _save_arrays(path: Path, **arrays: FloatArray) -> Path:
@@ -79,7 +111,9 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
 
     Files: ``plan.npz`` (t, xs, us, tip, target), ``plan_replay.npz`` (the replay in
     the project's Trajectory format), ``mpc_current.npz`` and ``mpc_still.npz`` (the
-    MPC runs, Trajectory format), ``plan.png``, ``mpc.png``, ``plan.html`` (offline
+    MPC runs, Trajectory format), ``mpc_switch.npz`` (the run with the current switched
+    on mid-reach: t, tip_error, station_error, solve_s, disturbance; its plant is two
+    Simulators, so it is not one Trajectory), ``plan.png``, ``mpc.png``, ``plan.html`` (offline
     animation of the replay), ``summary.json``, ``report.md``. ``summary.json`` records
     the configuration (``locked_joints`` as asked), the model's free joints
     (``joint_names``) and its locked joints with their positions (``locked_joints``, the
@@ -125,6 +159,17 @@ def run_plan(config: PlanConfig, out: Path, *, mpc: bool = True, html: bool = Tr
             key = "mpc_current" if plant_current else "mpc_still"
             files[key] = run.trajectory.save(out / f"{key}.npz").name
             summary[key] = _mpc_summary(run, config)
+        say(f"MPC, the current switched on at {config.current_switch_time:g} s")
+        run = run_mpc(config, plan, plant_current=True, switch_time=config.current_switch_time)
+        runs.append(run)
+        files["mpc_switch"] = _save_arrays(
+            out / "mpc_switch.npz", t=run.t, tip_error=run.tip_error,
+            station_error=run.station_error, solve_s=run.solve_s,
+            disturbance=run.disturbance).name
+        summary["mpc_switch"] = _switch_summary(run, config)
+        summary.update(_solve_summary(runs, config))
+        summary["current_switch_tip_error_after_settle_m"] = summary["mpc_switch"][
+            "current_switch_tip_error_after_settle_m"]
     files["plan_plot"] = plan_report.plot_plan(plan, replay_error, config,
                                                out / "plan.png").name
     if runs:
