@@ -71,6 +71,7 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("step derivatives vs MuJoCo", "mujoco.mjd_transitionFD", needs_mujoco=True),
     ExpectedRow("FDDP iteration, reach 3 s / 100 knots", "4 x 100 pin.computeABADerivatives"),
     ExpectedRow("FDDP iterations to converge, reach", "", ratio_only=True),
+    ExpectedRow("MPC solve at 50 Hz, reach", "", ratio_only=True),
     ExpectedRow("identify: residuals + Jacobian, sample trial, 13 parameters",
                 "the replay of the same trials"),
     ExpectedRow("replay sensitivities per step, 12 parameters", "simulate's compiled replay"),

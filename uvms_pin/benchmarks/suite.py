@@ -22,6 +22,8 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
 * the identification (``uvms_pin/benchmarks/identify_rows.py``): one residual + Jacobian
   evaluation against the plain replay of the same trials, and the compiled sensitivity
   run per step against the compiled replay;
+* the MPC (``uvms_pin/benchmarks/mpc_row.py``): its solve p50 / p95 / max at 50 Hz on the
+  reach, against the 20 ms period;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -59,6 +61,7 @@ from .controller_loop import controller_loop_rows
 from .derivative_rows import derivative_rows
 from .identify_rows import identify_rows
 from .inputs import CURRENT, import_mujoco, random_states
+from .mpc_row import mpc_rows
 from .ocp import ocp_rows
 from .table import format_table
 from .targets import judge
@@ -369,6 +372,7 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     rows.extend(derivative_rows(uvms, mujoco, q, v, a, tau, repeat=repeat, target=target))
     say("optimal control (FDDP on the reach of uvms plan)")
     rows.extend(ocp_rows(quick=quick))
+    rows.extend(mpc_rows(quick=quick))
     rows.extend(identify_rows(quick=quick))
 
     say("scaling with the number of links")
