@@ -42,7 +42,6 @@ def mpc_rows(*, quick: bool) -> list[dict[str, Any]]:
         "observer": config.mpc_observer, "tip_error_max_m": float(run.tip_error.max()),
         "ratio": stats.p95_s / stats.period_s,
         "ratio_is": "MPC solve p95 / the control period (20 ms)",
-        "target": "p95 <= the 20 ms period on this 2-core machine (issue 30)",
         "met_absolute": bool(stats.p95_s <= stats.period_s),
     }]
 

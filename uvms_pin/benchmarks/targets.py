@@ -1,4 +1,4 @@
-"""The targets of issues 13 ([core]) and 17 ([mpc]) per benchmark row, and their verdicts.
+"""The targets of issues 13 ([core]), 17 ([mpc]) and 30 ([realtime]) per row, and verdicts.
 
 Each target compares the row's ``ratio`` (its definition is the row's ``ratio_is``) with
 a bound: ``"<="`` for a cost ratio (ours over the peer's time), ``">="`` for a rate or an
@@ -68,6 +68,9 @@ TARGETS: dict[str, Target] = {
     "FDDP iterations to converge, reach": Target(
         "<=", 1.0, None, "issue 17: the reach problem converges in <= 50 FDDP iterations "
                          "(iterations / 50)"),
+    "MPC solve at 50 Hz, reach": Target(
+        "<=", 1.0, None, "issue 30: MPC at 50 Hz on the reach, solve p95 within the 20 ms "
+                         "period (p95 / period)"),
     "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
     "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
 }
