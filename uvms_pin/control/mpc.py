@@ -5,7 +5,8 @@
 
 1. with a :class:`~uvms_pin.control.DisturbanceObserver`, its estimate from the
    previous state, the control returned then and the measured x, set as the
-   ``disturbance`` of every running and the terminal differential model;
+   ``disturbance`` of every running and the terminal differential model (what the plant
+   did not apply of that control, its thrust limits, is estimated with the rest);
 2. the user's ``before_solve(t, x)`` (new references: a tip path, a station);
 3. ``problem.x0 = x``; the initial guess: the previous solution shifted by ``shift``
    knots (default one: knots of one period), its last knot repeated, and ``xs[0] = x``
