@@ -118,3 +118,9 @@ def test_bad_options_are_one_line_errors(capsys):
         PlanConfig(target_offset=(0.4, np.nan, 0.0))
     with pytest.raises(PlanError, match="mpc_horizon 0.01 s is shorter than one control period"):
         PlanConfig(mpc_horizon=0.01)
+    with pytest.raises(PlanError, match="current_switch_time 3 s must be within the horizon 3 s"):
+        PlanConfig(current_switch_time=3.0)
+    with pytest.raises(PlanError, match="mpc_observer must be True or False, got 1"):
+        PlanConfig(mpc_observer=1)
+    with pytest.raises(PlanError, match="observer_time_constant must be a positive finite"):
+        PlanConfig(observer_time_constant=0.0)
