@@ -34,11 +34,11 @@ def quick_run(tmp_path_factory):
 def test_quick_run_writes_every_file(quick_run):
     out, summary = quick_run
     for name in ("plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz",
-                 "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"):
+                 "mpc_switch.npz", "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"):
         assert (out / name).is_file() and (out / name).stat().st_size > 0, name
     assert set(summary["files"].values()) == {
-        "plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz", "plan.png",
-        "mpc.png", "plan.html", "summary.json", "report.md"}
+        "plan.npz", "plan_replay.npz", "mpc_current.npz", "mpc_still.npz", "mpc_switch.npz",
+        "plan.png", "mpc.png", "plan.html", "summary.json", "report.md"}
     replay = Trajectory.load(out / "plan_replay.npz")
     assert replay.meta["fluid"]["current"] == [-0.3, 0.0, 0.0]
     assert Trajectory.load(out / "mpc_still.npz").meta["fluid"]["current"] == [0.0, 0.0, 0.0]
@@ -73,6 +73,29 @@ def test_both_mpc_runs_are_reported(quick_run):
 
 
 @pytest.mark.cli
+def test_the_solve_times_and_the_switched_current_are_reported(quick_run):
+    out, summary = quick_run
+    switch = summary["mpc_switch"]
+    assert switch["current_switch_time_s"] == 0.75 and switch["switch_settle_s"] == 2.0
+    assert switch["steps"] == 162 and switch["observer"]
+    assert summary["current_switch_tip_error_after_settle_m"] == (
+        switch["current_switch_tip_error_after_settle_m"])
+    assert 0.0 < switch["current_switch_tip_error_after_settle_m"] < 0.05
+    times = np.concatenate([np.load(out / "mpc_switch.npz")["solve_s"]])
+    assert summary["mpc_solves"] == 75 + 75 + 162 and summary["control_period_s"] == 0.02
+    assert 0 < summary["mpc_solve_p50_s"] <= summary["mpc_solve_p95_s"] <= (
+        summary["mpc_solve_max_s"])
+    assert summary["mpc_solve_max_s"] >= times.max()
+    for key in ("mpc_current", "mpc_still", "mpc_switch"):
+        m = summary[key]
+        assert m["mpc_solve_p50_s"] <= m["mpc_solve_p95_s"] <= m["mpc_solve_max_s"]
+        assert m["mpc_solve_max_s"] == pytest.approx(1e-3 * m["solve_ms_max"])
+    report = (out / "report.md").read_text()
+    assert f"p95 {1e3 * summary['mpc_solve_p95_s']:.3g} ms" in report
+    assert f"{1e3 * switch['current_switch_tip_error_at_settle_m']:.3g} mm" in report
+
+
+@pytest.mark.cli
 def test_the_report_is_built_from_the_summary(quick_run):
     out, summary = quick_run
     report = (out / "report.md").read_text()
@@ -95,3 +118,9 @@ def test_bad_options_are_one_line_errors(capsys):
         PlanConfig(target_offset=(0.4, np.nan, 0.0))
     with pytest.raises(PlanError, match="mpc_horizon 0.01 s is shorter than one control period"):
         PlanConfig(mpc_horizon=0.01)
+    with pytest.raises(PlanError, match="current_switch_time 3 s must be within the horizon 3 s"):
+        PlanConfig(current_switch_time=3.0)
+    with pytest.raises(PlanError, match="mpc_observer must be True or False, got 1"):
+        PlanConfig(mpc_observer=1)
+    with pytest.raises(PlanError, match="observer_time_constant must be a positive finite"):
+        PlanConfig(observer_time_constant=0.0)
