@@ -21,8 +21,7 @@ from uvms_pin.control import MPC, DisturbanceObserver, MPCStats  # noqa: E402
 from uvms_pin.control.crocoddyl import (  # noqa: E402
     DifferentialActionModelUVMS,
     OptimalControlError,
-    ResidualState,
-    StateUVMS,
+    multibody_state,
 )
 
 import models  # noqa: E402
@@ -43,10 +42,10 @@ def _start(uvms) -> np.ndarray:
 
 
 def _dam(uvms, x_ref: np.ndarray) -> DifferentialActionModelUVMS:
-    state = StateUVMS(uvms)
+    state = multibody_state(uvms)
     costs = crocoddyl.CostModelSum(state, uvms.nv)
     costs.addCost("state", crocoddyl.CostModelResidual(
-        state, ResidualState(state, x_ref, uvms.nv)), 10.0)
+        state, crocoddyl.ResidualModelState(state, x_ref, uvms.nv)), 10.0)
     costs.addCost("control", crocoddyl.CostModelResidual(
         state, crocoddyl.ResidualModelControl(state, uvms.nv)), 1e-3)
     return DifferentialActionModelUVMS(uvms, costs, "generalized")
@@ -126,7 +125,7 @@ def test_the_iteration_budget_and_the_solve_times(paper):
     x = _start(paper)
     for _ in range(4):
         u = mpc.solve(x)
-        x = np.array(mpc.solver.xs[1])
+        x = np.array(mpc.solver.xs)[1]  # copies while the list lives
     assert u.shape == (paper.nv,)
     np.testing.assert_array_equal(mpc.solve_iterations, [3, 3, 3, 3])
     np.testing.assert_allclose(seen, H * np.arange(4), rtol=0, atol=1e-15)
@@ -234,7 +233,7 @@ def test_observer_arguments_and_the_mpc_sets_its_estimate(paper):
     mpc = MPC(problem, H, observer=observer)
     x = _start(paper)
     mpc.solve(x)
-    x = np.array(mpc.solver.xs[1])
+    x = np.array(mpc.solver.xs)[1]  # copies while the list lives
     x[paper.nq:] += 1e-3  # off the prediction: an estimate
     mpc.solve(x)
     assert np.linalg.norm(observer.estimate) > 0

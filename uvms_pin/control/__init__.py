@@ -1,8 +1,8 @@
 """Control on top of the model: thrust allocation and optimal control (docs/control.md).
 
-:mod:`uvms_pin.control.crocoddyl` (the optional extra ``[mpc]``) holds the Crocoddyl model
-of the UVMS (``DifferentialActionModelUVMS``, ``StateUVMS``, ``UVMSActuation`` and the
-residuals), :mod:`uvms_pin.control.mpc` (``MPC``, ``MPCStats``) and
+:mod:`uvms_pin.control.crocoddyl` holds the compiled Crocoddyl model of the UVMS
+(``DifferentialActionModelUVMS``, ``UVMSActuation``, ``multibody_state``),
+:mod:`uvms_pin.control.mpc` (``MPC``, ``MPCStats``) and
 :mod:`uvms_pin.control.observer` (``DisturbanceObserver``); they are imported on first use
 of one of their names here, so importing this package does not need crocoddyl.
 """
@@ -13,9 +13,8 @@ from uvms_pin.control.allocation import Allocation, AllocationError, Allocator, 
 
 __all__ = ["Allocation", "AllocationError", "Allocator", "allocate"]
 
-_CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "StateUVMS", "UVMSActuation",
-                    "ResidualState", "ResidualFrameTranslation", "ResidualFramePlacement",
-                    "OptimalControlError")
+_CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "UVMSActuation", "multibody_state",
+                    "OptimalControlError", "DependencyError")
 _LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "MPC": "mpc", "MPCStats": "mpc",
          "DisturbanceObserver": "observer"}
 

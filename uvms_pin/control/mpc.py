@@ -182,7 +182,9 @@ class MPC:
     def _initial_guess(self, x: FloatArray) -> tuple[list[FloatArray], list[FloatArray]]:
         if self._xs is None or self._us is None:
             xs = [x.copy() for _ in range(self.problem.T + 1)]
-            us = [np.asarray(u) for u in self.problem.quasiStatic(xs[:-1])]
+            # copies (np.array) while the list lives: the arrays Crocoddyl returns view
+            # memory that goes with the list
+            us = [np.array(u) for u in self.problem.quasiStatic(xs[:-1])]
         else:
             s = self.shift
             xs = [*self._xs[s:], *([self._xs[-1]] * s)]

@@ -135,7 +135,8 @@ class ReachProblem:
         import crocoddyl
 
         croc = import_crocoddyl()
-        self.state = croc.StateUVMS(uvms, {TIP_NAME: (config.tip_link, config.tip_xyz)})
+        self.state = croc.multibody_state(uvms, {TIP_NAME: (config.tip_link, config.tip_xyz)})
+        tip_id = self.state.pinocchio.getFrameId(TIP_NAME)
         self.actuation = croc.UVMSActuation(uvms, "thrusters")
         nu, nv = self.actuation.nu, uvms.nv
         pose = np.r_[np.ones(6), np.zeros(2 * nv - 6)]
@@ -149,10 +150,10 @@ class ReachProblem:
             weights = config.w_station * pose + w_velocity * velocity
             c.addCost("station_and_velocity", crocoddyl.CostModelResidual(
                 self.state, crocoddyl.ActivationModelWeightedQuad(weights),
-                croc.ResidualState(self.state, station, nu)), 1.0)
+                crocoddyl.ResidualModelState(self.state, station, nu)), 1.0)
             if terminal or reference is not None:
-                residual = croc.ResidualFrameTranslation(
-                    self.state, TIP_NAME, target if reference is None else reference, nu)
+                residual = crocoddyl.ResidualModelFrameTranslation(
+                    self.state, tip_id, target if reference is None else reference, nu)
                 self.tip_residuals.append(residual)
                 c.addCost("tip", crocoddyl.CostModelResidual(self.state, residual),
                           config.w_tip if terminal else config.w_track)
@@ -273,7 +274,9 @@ def initial_guess(uvms: UVMS, config: PlanConfig, reach: ReachProblem, model: pi
         x[7:nq] = x0[7:nq] + blend * (joints - x0[7:nq])
         x[nq + 6:] = rate * (joints - x0[7:nq])
         xs.append(x)
-    return xs, list(reach.problem.quasiStatic(xs[:-1]))
+    # copies while the list lives: Crocoddyl's returned arrays view memory that goes
+    # with the list it returns
+    return xs, [np.array(u) for u in reach.problem.quasiStatic(xs[:-1])]
 
 
 def solve_plan(config: PlanConfig, plant: UVMS | None = None) -> PlanSolution:
@@ -304,6 +307,6 @@ def solve_plan(config: PlanConfig, plant: UVMS | None = None) -> PlanSolution:
 
 
 def tip_model(uvms: UVMS, config: PlanConfig) -> tuple[pin.Model, int]:
-    model = import_crocoddyl().StateUVMS(uvms, {TIP_NAME: (config.tip_link, config.tip_xyz)}
-                                   ).pinocchio
+    model = import_crocoddyl().multibody_state(
+        uvms, {TIP_NAME: (config.tip_link, config.tip_xyz)}).pinocchio
     return model, int(model.getFrameId(TIP_NAME))

@@ -22,6 +22,7 @@
 // (the core leases a workspace per call; each data owns its pinocchio::Data and buffers).
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -111,6 +112,12 @@ class DifferentialActionModelUVMS : public DAMAbstract {
   void calcDiff(const std::shared_ptr<DADAbstract>& data,
                 const Eigen::Ref<const VectorXs>& x) override;
   std::shared_ptr<DADAbstract> createData() override;
+  // The control that holds the state still (a = 0), exactly: tau = h(q, v) - d (the
+  // core's RNEA at zero acceleration), u = the actuation's commands(tau) (u = tau for
+  // ActuationModelFull, the least-norm forces and joint torques for the thrusters).
+  void quasiStatic(const std::shared_ptr<DADAbstract>& data, Eigen::Ref<VectorXs> u,
+                   const Eigen::Ref<const VectorXs>& x, const std::size_t maxiter = 100,
+                   const Scalar tol = Scalar(1e-9)) override;
   bool checkData(const std::shared_ptr<DADAbstract>& data) override;
 
   std::shared_ptr<crocoddyl::DifferentialActionModelBase> cloneAsDouble() const override {
@@ -154,6 +161,7 @@ struct DifferentialActionDataUVMS : public DADAbstract {
 
   explicit DifferentialActionDataUVMS(DifferentialActionModelUVMS* const model)
       : Base(model),
+        owner(model),
         pinocchio(pinocchio::DataTpl<double>(model->get_pinocchio())),
         multibody(&pinocchio, model->get_actuation()->createData(),
                   std::make_shared<JointDataAbstract>(model->get_state(),
@@ -173,6 +181,7 @@ struct DifferentialActionDataUVMS : public DADAbstract {
   }
   virtual ~DifferentialActionDataUVMS() = default;
 
+  const DifferentialActionModelUVMS* owner;  // the model whose createData made it
   pinocchio::DataTpl<double> pinocchio;
   crocoddyl::DataCollectorJointActMultibodyTpl<double> multibody;
   std::shared_ptr<crocoddyl::CostDataSumTpl<double>> costs;
@@ -195,10 +204,17 @@ inline void DifferentialActionModelUVMS::calc(const std::shared_ptr<DADAbstract>
   const VectorXs q = x.head(nq), v = x.tail(nv);
   actuation_->calc(d->multibody.actuation, x, u);
   d->tau = d->multibody.actuation->tau + disturbance_;
-  check_status(core_->forward(as_view(q.data(), nq), as_view(v.data(), nv),
-                              as_view<const double>(d->tau.data(), nv),
-                              as_view(d->xout.data(), nv)),
-               "calc");
+  const int status = core_->forward(as_view(q.data(), nq), as_view(v.data(), nv),
+                                    as_view<const double>(d->tau.data(), nv),
+                                    as_view(d->xout.data(), nv));
+  if (status == uvms::kNOT_FINITE) {
+    // finite x and u whose dynamics overflow float64 (a line-search trial far out): an
+    // infinite cost, which Crocoddyl's solvers reject, as the Python model did
+    d->xout.setZero();
+    d->cost = std::numeric_limits<double>::infinity();
+    return;
+  }
+  check_status(status, "calc");
   pinocchio::forwardKinematics(*pinocchio_, d->pinocchio, q, v, d->xout);
   pinocchio::updateGlobalPlacements(*pinocchio_, d->pinocchio);
   d->multibody.joint->a = d->xout;
@@ -268,8 +284,30 @@ inline std::shared_ptr<DADAbstract> DifferentialActionModelUVMS::createData() {
   return std::allocate_shared<Data>(Eigen::aligned_allocator<Data>(), this);
 }
 
+inline void DifferentialActionModelUVMS::quasiStatic(const std::shared_ptr<DADAbstract>& data,
+                                                     Eigen::Ref<VectorXs> u,
+                                                     const Eigen::Ref<const VectorXs>& x,
+                                                     const std::size_t, const Scalar) {
+  if (static_cast<std::size_t>(x.size()) != state_->get_nx())
+    throw std::invalid_argument("x has size " + std::to_string(x.size()) + ", nx = " +
+                                std::to_string(state_->get_nx()));
+  if (static_cast<std::size_t>(u.size()) != nu_)
+    throw std::invalid_argument("u has size " + std::to_string(u.size()) + ", nu = " +
+                                std::to_string(nu_));
+  Data* d = static_cast<Data*>(data.get());
+  const long nq = static_cast<long>(state_->get_nq()), nv = static_cast<long>(state_->get_nv());
+  const VectorXs q = x.head(nq), v = x.tail(nv);
+  check_status(core_->bias(as_view(q.data(), nq), as_view(v.data(), nv),
+                           as_view(d->tau.data(), nv)),
+               "quasiStatic");
+  d->tau -= disturbance_;
+  actuation_->commands(d->multibody.actuation, x, d->tau);
+  u = d->multibody.actuation->u;
+}
+
 inline bool DifferentialActionModelUVMS::checkData(const std::shared_ptr<DADAbstract>& data) {
-  return std::dynamic_pointer_cast<Data>(data) != nullptr;
+  const auto d = std::dynamic_pointer_cast<Data>(data);
+  return d != nullptr && d->owner == this;  // another model's data has other cost data
 }
 
 }  // namespace uvms_croc

@@ -89,6 +89,14 @@ void act_commands(ActuationModelThrustersUVMS& m,
   m.commands(d, x, tau);
 }
 
+Eigen::VectorXd quasi_static(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d,
+                             const Ref& x, std::size_t maxiter, double tol) {
+  check_data(m, d);
+  Eigen::VectorXd u(static_cast<long>(m.get_nu()));
+  m.quasiStatic(d, u, x, maxiter, tol);
+  return u;
+}
+
 Eigen::VectorXd disturbance(const DifferentialActionModelUVMS& m) { return m.get_disturbance(); }
 Eigen::MatrixXd thruster_matrix(const ActuationDataThrustersUVMS& d) { return d.B; }
 Eigen::VectorXd data_tau(const DifferentialActionDataUVMS& d) { return d.tau; }
@@ -115,6 +123,10 @@ BOOST_PYTHON_MODULE(_crocoddyl) {
       .def("calcDiff", &calc_diff, (bp::arg("self"), bp::arg("data"), bp::arg("x"), bp::arg("u")))
       .def("calcDiff", &calc_diff_x, (bp::arg("self"), bp::arg("data"), bp::arg("x")))
       .def("createData", &DifferentialActionModelUVMS::createData, bp::arg("self"))
+      .def("quasiStatic", &quasi_static,
+           (bp::arg("self"), bp::arg("data"), bp::arg("x"), bp::arg("maxiter") = 100,
+            bp::arg("tol") = 1e-9),
+           "The control that holds x still (a = 0), exactly: S u = h(q, v) - d.")
       .def("checkData", &DifferentialActionModelUVMS::checkData, (bp::arg("self"), bp::arg("data")))
       .add_property("actuation", bp::make_function(&DifferentialActionModelUVMS::get_actuation,
                                                    bp::return_value_policy<bp::return_by_value>()))
