@@ -65,6 +65,9 @@ TARGETS: dict[str, Target] = {
     "forward_dynamics_derivatives vs MuJoCo": Target(
         "<=", 1.0, None, "`forward_dynamics_derivatives` faster than `mjd_transitionFD` "
                          "(centered; issue 17)"),
+    "FDDP iteration, reach 3 s / 100 knots": Target(
+        "<=", 2.0, 1.5, "issue 30: one FDDP iteration of the reach with the fluid <= 2.0x "
+                        "Crocoddyl's compiled rigid FreeFwdDynamics (the target 1.5x)"),
     "FDDP iterations to converge, reach": Target(
         "<=", 1.0, None, "issue 17: the reach problem converges in <= 50 FDDP iterations "
                          "(iterations / 50)"),

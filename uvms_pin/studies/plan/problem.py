@@ -127,11 +127,14 @@ class ReachProblem:
             a tip-tracking cost of weight ``w_track`` when given (MPC); without, only
             the terminal knot has the tip cost (the plan).
         station: The vehicle pose to hold, a state whose base pose is used.
+        rigid_peer: Build the same problem (state, costs, actuation, knots) on Crocoddyl's
+            compiled rigid ``DifferentialActionModelFreeFwdDynamics`` instead (no fluid):
+            the benchmark's peer (uvms_pin/benchmarks/ocp.py).
     """
 
     def __init__(self, uvms: UVMS, config: PlanConfig, x0: FloatArray, knots: int, dt: float,
                  target: FloatArray, station: FloatArray,
-                 tip_references: FloatArray | None = None):
+                 tip_references: FloatArray | None = None, rigid_peer: bool = False):
         import crocoddyl
 
         croc = import_crocoddyl()
@@ -164,8 +167,12 @@ class ReachProblem:
             return c
 
         def integrated(terminal: bool, reference: FloatArray | None) -> Any:
-            dam = croc.DifferentialActionModelUVMS(uvms, costs(terminal, reference),
-                                                   self.actuation)
+            if rigid_peer:  # the benchmark's peer: Crocoddyl's rigid model, no fluid
+                dam = crocoddyl.DifferentialActionModelFreeFwdDynamics(
+                    self.state, self.actuation.model(self.state), costs(terminal, reference))
+            else:
+                dam = croc.DifferentialActionModelUVMS(uvms, costs(terminal, reference),
+                                                       self.actuation)
             step = 0.0 if terminal else dt
             if config.integrator == "euler":
                 return crocoddyl.IntegratedActionModelEuler(dam, step)
