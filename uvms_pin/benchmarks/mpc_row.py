@@ -9,7 +9,7 @@ its ``ratio`` is p95 / the 20 ms period (issue 30: p95 within the period, <= 1).
 simulation waits for each solve, so the times are the controller's, on a machine whose
 other core may be busy. ``quick``: the first 0.4 s (20 solves) instead of the 3 s reach.
 
-Without crocoddyl (``pip install 'uvms-pin[mpc]'``) the row is absent.
+Crocoddyl is a dependency of the package (pyproject.toml pins the set).
 """
 
 from __future__ import annotations

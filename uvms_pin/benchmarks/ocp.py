@@ -87,6 +87,7 @@ def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
         "name": DERIVATIVES_ROW, "us": ours_d.us,
         "spread_us": [ours_d.low * 1e6, ours_d.high * 1e6],
         "baseline": peer_name, "baseline_us": base_d.us, "ratio": ours_d.median / base_d.median,
+        "target": "none (the iteration's row carries issue 30's target)",
     }]
     start = time.perf_counter()
     converged = bool(solver.solve(xs, us, config.max_iterations, False))
