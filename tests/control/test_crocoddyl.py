@@ -231,3 +231,33 @@ def test_overflowing_dynamics_cost_infinity_and_nan_input_is_refused(rov):
     other, *_ = case(rov, "generalized")
     with pytest.raises(OptimalControlError, match="calc: data was not made by this model"):
         dam.calc(other.createData(), x, u)
+
+
+def test_placement_costs_take_the_short_kinematics_with_the_same_numbers(rov):
+    """Costs of placements only: Jacobians alone, the numbers of the full kinematics."""
+    rng = np.random.default_rng(21)
+    state = multibody_state(rov, TIP)
+    frame_id = state.pinocchio.getFrameId("tip")
+    actuation = UVMSActuation(rov, "thrusters")
+    costs = crocoddyl.CostModelSum(state, actuation.nu)
+    costs.addCost("tip", crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelFramePlacement(
+        state, frame_id, pin.SE3(pin.exp3(rng.normal(size=3)), rng.normal(size=3)),
+        actuation.nu)), 1.0)
+    costs.addCost("x", crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelState(
+        state, random_state(rov, rng), actuation.nu)), 1.0)
+    dam = DifferentialActionModelUVMS(rov, costs, actuation)
+    assert dam.placements_only
+    x, u = random_state(rov, rng), rng.normal(size=actuation.nu)
+    out = []
+    for short in (True, False):
+        dam.placements_only = short
+        data = dam.createData()
+        dam.calcDiff(data, x, u)
+        out.append([np.array(getattr(data, k)) for k in ("Lx", "Lu", "Lxx", "Fx", "Fu")]
+                   + [data.cost])
+    for a, b in zip(*out, strict=True):
+        np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-13)
+    velocity = crocoddyl.CostModelSum(state, actuation.nu)
+    velocity.addCost("v", crocoddyl.CostModelResidual(state, crocoddyl.ResidualModelFrameVelocity(
+        state, frame_id, pin.Motion.Zero(), pin.LOCAL, actuation.nu)), 1.0)
+    assert not DifferentialActionModelUVMS(rov, velocity, actuation).placements_only

@@ -128,3 +128,30 @@ def test_vehicle_thrusters_give_a_constant_b_and_no_state_derivative():
     model.calcDiff(data, x, u)
     np.testing.assert_array_equal(data.B, uvms.thruster_generalized_matrix(uvms.neutral()))
     np.testing.assert_array_equal(data.dtau_dx, 0.0)
+
+
+def test_the_action_models_fx_and_fu_equal_central_differences(arm_thrusters):
+    """Tighter than NumDiff's forward differences: central, per entry, 1e-6 of the scale."""
+    uvms = arm_thrusters
+    state = multibody_state(uvms)
+    actuation = UVMSActuation(uvms, "thrusters")
+    dam = DifferentialActionModelUVMS(uvms, crocoddyl.CostModelSum(state, actuation.nu),
+                                      actuation)
+    x = _x(uvms, 11)
+    u = np.random.default_rng(12).normal(size=actuation.nu) * 20.0
+    data = dam.createData()
+    dam.calcDiff(data, x, u)  # the Python entry runs calc first
+    Fx, Fu = np.array(data.Fx), np.array(data.Fu)
+
+    def a(x_, u_):
+        dam.calc(data, x_, u_)
+        return np.array(data.xout)
+
+    eps, nv = 1e-6, uvms.nv
+    Fx_c = np.column_stack([(a(state.integrate(x, e), u) - a(state.integrate(x, -e), u))
+                            / (2 * eps) for e in eps * np.eye(2 * nv)])
+    Fu_c = np.column_stack([(a(x, u + e) - a(x, u - e)) / (2 * eps)
+                            for e in eps * np.eye(actuation.nu)])
+    for ours, central, what in ((Fx, Fx_c, "Fx"), (Fu, Fu_c, "Fu")):
+        scale = max(1.0, np.abs(ours).max())
+        assert np.abs(ours - central).max() <= 1e-6 * scale, what

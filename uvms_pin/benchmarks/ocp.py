@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from .timing import median_of_runs
+from .timing import median_of_interleaved_runs
 
 __all__ = ["ocp_rows", "ITERATION_ROW", "ITERATIONS_ROW", "DERIVATIVES_ROW"]
 
@@ -46,7 +46,7 @@ def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
 
     config = PlanConfig()
     uvms = study.build_plant(config)
-    runs = 3 if quick else 7
+    runs = 3 if quick else 11
 
     # the plan's problem and initial guess, built the way solve_plan builds them
     x0 = study.start_state(uvms, config)
@@ -72,10 +72,9 @@ def ocp_rows(*, quick: bool) -> list[dict[str, Any]]:
             problem.calcDiff(xs, us)
         return run
 
-    ours = median_of_runs(one_iteration, runs)
-    base = median_of_runs(peer_iteration, runs)
-    ours_d = median_of_runs(derivatives(reach.problem), runs)
-    base_d = median_of_runs(derivatives(peer.problem), runs)
+    ours, base = median_of_interleaved_runs([one_iteration, peer_iteration], runs)
+    ours_d, base_d = median_of_interleaved_runs(
+        [derivatives(reach.problem), derivatives(peer.problem)], runs)
     peer_name = "crocoddyl.DifferentialActionModelFreeFwdDynamics (compiled, rigid, same problem)"
     rows: list[dict[str, Any]] = [{
         "name": ITERATION_ROW, "us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6],

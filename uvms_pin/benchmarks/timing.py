@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 __all__ = ["Timing", "time_call"]
@@ -79,3 +79,20 @@ def median_of_runs(fn: Callable[[], object], runs: int) -> Timing:
         fn()
         times.append(time.perf_counter() - start)
     return Timing(statistics.median(times), min(times), max(times), 1, runs)
+
+
+def median_of_interleaved_runs(fns: Sequence[Callable[[], object]], runs: int) -> list[Timing]:
+    """Each of ``fns`` timed once per run, alternating within each run, after one warm-up.
+
+    For a ratio of two long calls on a shared machine: a change of the machine's load
+    during the measurement then falls on both alike.
+    """
+    for fn in fns:
+        fn()
+    times: list[list[float]] = [[] for _ in fns]
+    for _ in range(runs):
+        for fn, kept in zip(fns, times, strict=True):
+            start = time.perf_counter()
+            fn()
+            kept.append(time.perf_counter() - start)
+    return [Timing(statistics.median(t), min(t), max(t), 1, runs) for t in times]

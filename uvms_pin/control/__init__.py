@@ -14,8 +14,8 @@ from uvms_pin.control.allocation import Allocation, AllocationError, Allocator, 
 __all__ = ["Allocation", "AllocationError", "Allocator", "allocate"]
 
 _CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "UVMSActuation", "multibody_state",
-                    "OptimalControlError", "DependencyError")
-_LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "MPC": "mpc", "MPCStats": "mpc",
+                    "OptimalControlError")
+_LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "DependencyError": "versions", "MPC": "mpc", "MPCStats": "mpc",
          "DisturbanceObserver": "observer"}
 
 

@@ -19,11 +19,13 @@ Box-FDDP, mim-solvers' CSQP) runs it in C++, with no Python call per knot:
 * derivatives ``Fx = [da/dq, da/dv] + M^-1 dtau/dx`` and ``Fu = M^-1 dtau/du`` (the
   core's exact forward-dynamics derivatives, da/dq in the tangent of q as Pinocchio's
   and Crocoddyl's); d is constant, so it adds no term of its own;
-* costs: any ``crocoddyl.CostModelSum`` on that state, with any of Crocoddyl's own
-  residuals (state, control, frame placement, translation, rotation, velocity, ...):
-  ``calc`` leaves Pinocchio's forward kinematics at (q, v, a) in the data's Pinocchio
-  data and ``calcDiff`` its kinematic derivatives, as Crocoddyl's
-  ``DifferentialActionModelFreeFwdDynamics`` does.
+* costs: a ``crocoddyl.CostModelSum`` on that state of Crocoddyl's own residuals of a
+  free (contactless) model: state, control, joint effort and acceleration, frame
+  placement, translation, rotation, velocity, acceleration, centre of mass: ``calc``
+  leaves Pinocchio's forward kinematics at (q, v, a) in the data's Pinocchio data (and the
+  centre of mass when a cost reads it) and ``calcDiff`` their derivatives, as Crocoddyl's
+  ``DifferentialActionModelFreeFwdDynamics`` does; ``ResidualModelControlGrav`` is refused
+  (its gravity is the rigid model's, without buoyancy).
 
 Actuation (:class:`UVMSActuation`, or any ``crocoddyl.ActuationModelAbstract``):
 
@@ -42,7 +44,15 @@ FDDP ignores them, ``crocoddyl.SolverBoxFDDP`` enforces them.
 
 Thread safety: ``calc`` and ``calcDiff`` on distinct data objects may run in several
 threads at once (the core takes a workspace per call; each data holds its own Pinocchio
-data); one data object is not to be shared between threads (as in Crocoddyl).
+data), as ``crocoddyl.ShootingProblem(...).nthreads`` does; one data object is not to be
+shared between threads (as in Crocoddyl), and ``disturbance`` is not to be set while a
+solve runs (the MPC sets it between solves).
+
+A call the compiled core refuses (a non-unit quaternion, a non-finite state or tau) keeps
+its status in the data and gives an infinite cost (Crocoddyl's solvers reject the step;
+nothing is thrown inside Crocoddyl's OpenMP loops); the Python entries raise it as
+:class:`OptimalControlError`. A quaternion unit to 1e-6 (a measured state in float32) is
+normalized first.
 
 The import refuses a pin / crocoddyl pair other than the one the compiled models are
 built for (:mod:`uvms_pin.control.versions`).
@@ -285,10 +295,41 @@ class UVMSActuation:
 
 
 def _same_structure(model: pin.Model, other: pin.Model) -> bool:
-    """The two models have the same joints (the state may add frames to the uvms's)."""
-    return (model.nq, model.nv, model.njoints) == (other.nq, other.nv, other.njoints) and all(
+    """The two models have the same joints, placements and inertias (the state may add
+    frames to the uvms's model).
+    """
+    if (model.nq, model.nv, model.njoints) != (other.nq, other.nv, other.njoints):
+        return False
+    return all(
         model.names[j] == other.names[j] and model.parents[j] == other.parents[j]
+        and model.joints[j].shortname() == other.joints[j].shortname()
+        and np.array_equal(model.jointPlacements[j].homogeneous,
+                           other.jointPlacements[j].homogeneous)
+        and np.array_equal(model.inertias[j].matrix(), other.inertias[j].matrix())
         for j in range(model.njoints))
+
+
+_REFUSED_RESIDUALS = {
+    "ResidualModelControlGrav": "its gravity is the rigid model's, without buoyancy or the "
+                                "fluid (use ResidualModelControl)",
+}
+"""Crocoddyl's residuals that do not mean what they say on a UVMS, and why."""
+
+_CENTER_OF_MASS_RESIDUALS = ("ResidualModelCoMPosition",)
+"""Residuals that read the centre of mass and its Jacobian (computed for them only)."""
+
+_PLACEMENT_RESIDUALS = ("ResidualModelState", "ResidualModelControl", "ResidualModelJointEffort",
+                        "ResidualModelJointAcceleration", "ResidualModelFrameTranslation",
+                        "ResidualModelFramePlacement", "ResidualModelFrameRotation",
+                        "ResidualModelCoMPosition")
+"""Residuals that read no velocity or acceleration kinematics: with only these, the model
+computes the placements and joint Jacobians alone (``placements_only``); any other
+residual gets the full kinematics and their derivatives."""
+
+
+def _residual_names(costs: Any) -> list[tuple[str, str]]:
+    return [(name, type(item.cost.residual).__name__)
+            for name, item in costs.costs.todict().items()]
 
 
 def _core_arrays(uvms: UVMS) -> dict[str, Any]:
@@ -342,9 +383,14 @@ class DifferentialActionModelUVMS(_crocoddyl.DifferentialActionModelUVMS):  # ty
             raise OptimalControlError("actuation must be 'generalized', 'thrusters', a "
                                       "UVMSActuation or a crocoddyl.ActuationModelAbstract, "
                                       f"got {type(actuation).__name__}")
-        if actuation.state.nx != state.nx:
-            raise OptimalControlError(f"actuation: its state has nx = {actuation.state.nx}, "
-                                      f"the costs' {state.nx}")
+        if not (isinstance(actuation.state, crocoddyl.StateMultibody)
+                and _same_structure(actuation.state.pinocchio, uvms.model)):
+            raise OptimalControlError("actuation: its state must be a crocoddyl.StateMultibody "
+                                      f"of the model of '{uvms.description.robot_name}'")
+        for name, kind in _residual_names(costs):
+            if kind in _REFUSED_RESIDUALS:
+                raise OptimalControlError(f"costs['{name}']: {kind} is refused: "
+                                          f"{_REFUSED_RESIDUALS[kind]}")
         if costs.nu != actuation.nu:
             raise OptimalControlError(f"costs: built with nu = {costs.nu}, the actuation has "
                                       f"nu = {actuation.nu}")
@@ -353,6 +399,9 @@ class DifferentialActionModelUVMS(_crocoddyl.DifferentialActionModelUVMS):  # ty
             super().__init__(_core_arrays(uvms), state, actuation, costs)
         except (ValueError, RuntimeError) as exc:  # pragma: no cover - checked above
             raise OptimalControlError(f"the compiled action model refused: {exc}") from None
+        kinds = [kind for _, kind in _residual_names(costs)]
+        self.center_of_mass = any(kind in _CENTER_OF_MASS_RESIDUALS for kind in kinds)
+        self.placements_only = all(kind in _PLACEMENT_RESIDUALS for kind in kinds)
         self.uvms = uvms
         self.uvms_actuation = uvms_actuation
         if uvms_actuation is not None:
@@ -385,6 +434,19 @@ class DifferentialActionModelUVMS(_crocoddyl.DifferentialActionModelUVMS):  # ty
                 super().calcDiff(data, x, u)
         except (ValueError, RuntimeError, TypeError) as exc:
             raise OptimalControlError(f"calcDiff: {_first_line(exc)}") from None
+
+    def quasiStatic(self, data: Any, x: ArrayLike, maxiter: int = 100,  # noqa: N802
+                    tol: float = 1e-9) -> FloatArray:
+        """The u that holds x's configuration still at zero velocity (a = 0), as Crocoddyl's.
+
+        ``tau = h(q, 0) - d``, then the actuation's ``commands(tau)``: exact for a full
+        rank S (u = tau generalized, the least-norm forces and torques of the thrusters);
+        for an underactuated Crocoddyl actuation, its own commands.
+        """
+        try:
+            return np.array(super().quasiStatic(data, x, maxiter, tol))
+        except (ValueError, RuntimeError, TypeError) as exc:
+            raise OptimalControlError(f"quasiStatic: {_first_line(exc)}") from None
 
     @property
     def disturbance(self) -> FloatArray:

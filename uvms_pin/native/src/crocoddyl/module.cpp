@@ -37,36 +37,45 @@ std::shared_ptr<DifferentialActionModelUVMS> make_model(
 std::shared_ptr<ActuationModelThrustersUVMS> make_thrusters(
     std::shared_ptr<StateMultibody> state, const bp::list& joints, const Eigen::MatrixXd& wrenches,
     const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+  if (!state) throw std::invalid_argument("thruster actuation: state must be a StateMultibody");
   std::vector<int> js;
   for (long k = 0; k < bp::len(joints); ++k) js.push_back(bp::extract<int>(joints[k]));
   return std::allocate_shared<ActuationModelThrustersUVMS>(
       Eigen::aligned_allocator<ActuationModelThrustersUVMS>(), state, js, wrenches, lower, upper);
 }
 
-// The Python entries check the data's type (the C++ entries, called by Crocoddyl with the
-// data it made, do not).
-template <typename Model, typename DataPtr>
-void check_data(Model& model, const DataPtr& data) {
-  if (!model.checkData(data))
-    throw std::invalid_argument("data was not made by this model's createData()");
+// The Python entries: the model's methods check the sizes and the data's owner (throwing
+// std::invalid_argument: a ValueError here) and keep the core's status in the data;
+// these raise it (a finite x and u whose dynamics overflow keep calc's infinite cost,
+// as a solver sees it). calcDiff runs calc first, so that it never reads another call's
+// tau.
+DifferentialActionDataUVMS* checked(DifferentialActionModelUVMS& m,
+                                    const std::shared_ptr<DADAbstract>& d) {
+  if (!m.checkData(d)) throw std::invalid_argument("data was not made by this model's createData()");
+  return static_cast<DifferentialActionDataUVMS*>(d.get());
 }
 void calc(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d, const Ref& x,
           const Ref& u) {
-  check_data(m, d);
+  DifferentialActionDataUVMS* data = checked(m, d);
   m.calc(d, x, u);
+  if (data->status != uvms::kNOT_FINITE) check_status(data->status, "calc");
 }
 void calc_x(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d, const Ref& x) {
-  check_data(m, d);
+  checked(m, d);
   m.calc(d, x);
 }
 void calc_diff(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d,
                const Ref& x, const Ref& u) {
-  check_data(m, d);
+  DifferentialActionDataUVMS* data = checked(m, d);
+  m.calc(d, x, u);
+  check_status(data->status, "calcDiff");
   m.calcDiff(d, x, u);
+  check_status(data->status, "calcDiff");
 }
 void calc_diff_x(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d,
                  const Ref& x) {
-  check_data(m, d);
+  checked(m, d);
+  m.calc(d, x);
   m.calcDiff(d, x);
 }
 
@@ -76,24 +85,28 @@ bool thruster_data_ok(const std::shared_ptr<ActuationDataAbstract>& d) {
 void act_calc(ActuationModelThrustersUVMS& m, const std::shared_ptr<ActuationDataAbstract>& d,
               const Ref& x, const Ref& u) {
   if (!thruster_data_ok(d)) throw std::invalid_argument("data was not made by this actuation");
+  if (!x.allFinite() || !u.allFinite()) throw std::invalid_argument("x and u must be finite");
   m.calc(d, x, u);
 }
+// calc first: calcDiff reads calc's B(q)
 void act_calc_diff(ActuationModelThrustersUVMS& m,
                    const std::shared_ptr<ActuationDataAbstract>& d, const Ref& x, const Ref& u) {
-  if (!thruster_data_ok(d)) throw std::invalid_argument("data was not made by this actuation");
+  act_calc(m, d, x, u);
   m.calcDiff(d, x, u);
 }
 void act_commands(ActuationModelThrustersUVMS& m,
                   const std::shared_ptr<ActuationDataAbstract>& d, const Ref& x, const Ref& tau) {
   if (!thruster_data_ok(d)) throw std::invalid_argument("data was not made by this actuation");
+  if (!x.allFinite() || !tau.allFinite()) throw std::invalid_argument("x and tau must be finite");
   m.commands(d, x, tau);
 }
 
 Eigen::VectorXd quasi_static(DifferentialActionModelUVMS& m, const std::shared_ptr<DADAbstract>& d,
                              const Ref& x, std::size_t maxiter, double tol) {
-  check_data(m, d);
+  DifferentialActionDataUVMS* data = checked(m, d);
   Eigen::VectorXd u(static_cast<long>(m.get_nu()));
   m.quasiStatic(d, u, x, maxiter, tol);
+  check_status(data->status, "quasiStatic");
   return u;
 }
 
@@ -135,7 +148,13 @@ BOOST_PYTHON_MODULE(_crocoddyl) {
       .add_property("pinocchio", bp::make_function(&DifferentialActionModelUVMS::get_pinocchio,
                                                    bp::return_internal_reference<>()))
       .add_property("disturbance", &disturbance, &DifferentialActionModelUVMS::set_disturbance,
-                    "A constant generalized force d (nv,) added to the actuation's [N, N m].");
+                    "A constant generalized force d (nv,) added to the actuation's [N, N m].")
+      .add_property("center_of_mass", &DifferentialActionModelUVMS::get_center_of_mass,
+                    &DifferentialActionModelUVMS::set_center_of_mass,
+                    "Whether calc / calcDiff compute the centre of mass and its Jacobian.")
+      .add_property("placements_only", &DifferentialActionModelUVMS::get_placements_only,
+                    &DifferentialActionModelUVMS::set_placements_only,
+                    "Whether the costs read only placements and Jacobians (faster kinematics).");
 
   bp::class_<DifferentialActionDataUVMS, bp::bases<DADAbstract>,
              std::shared_ptr<DifferentialActionDataUVMS>, boost::noncopyable>(
@@ -147,6 +166,8 @@ BOOST_PYTHON_MODULE(_crocoddyl) {
       .add_property("costs", bp::make_getter(&DifferentialActionDataUVMS::costs,
                                              bp::return_value_policy<bp::return_by_value>()))
       .add_property("tau", &data_tau, "The generalized force of the last calc (with d).")
+      .add_property("status", bp::make_getter(&DifferentialActionDataUVMS::status),
+                    "The compiled core's status of the last call (0: OK; codes.hpp).")
       .add_property("Minv", &data_minv, "M(q)^-1 of the last calcDiff.");
 
   bp::class_<ActuationModelThrustersUVMS, bp::bases<ActuationModel>,

@@ -17,6 +17,7 @@
 // there), in the tangent of q as Crocoddyl's dtau_dx; dtau/dv = 0.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -45,31 +46,53 @@ class ActuationModelThrustersUVMS : public crocoddyl::ActuationModelAbstractTpl<
   ActuationModelThrustersUVMS(std::shared_ptr<StateMultibody> state,
                               const std::vector<int>& joints, const Eigen::MatrixXd& wrenches,
                               const Eigen::VectorXd& lower, const Eigen::VectorXd& upper)
-      : Base(state, joints.size() + state->get_nv() - 6),
+      : Base(state, checked_nu(state, joints, wrenches, lower, upper)),
         joints_(joints),
         wrenches_(wrenches),
         free_model_(*state->get_pinocchio()) {
     const auto& model = *state->get_pinocchio();
     const long nv = model.nv, n = static_cast<long>(joints.size());
-    if (nv < 6 || model.njoints < 2 || model.joints[1].nv() != 6)
-      throw std::invalid_argument("thruster actuation: the model's root is not a free flyer");
-    if (wrenches.rows() != 6 || wrenches.cols() != n)
-      throw std::invalid_argument("thruster actuation: wrenches must be (6, n_thrusters)");
-    if (lower.size() != static_cast<long>(nu_) || upper.size() != static_cast<long>(nu_))
-      throw std::invalid_argument("thruster actuation: bounds must have nu entries");
     constant_ = true;
-    for (int j : joints) {
-      if (j < 1 || j >= model.njoints)
-        throw std::invalid_argument("thruster actuation: joint " + std::to_string(j) +
-                                    " is not a joint of the model");
+    for (int j : joints)
       if (j != 1) constant_ = false;
-    }
     free_model_.gravity.setZero();
     B_constant_ = Eigen::MatrixXd::Zero(nv, n);
     for (long k = 0; k < n; ++k)
       if (joints_[k] == 1) B_constant_.block(0, k, 6, 1) = wrenches_.col(k);
     Base::u_lb_ = lower;
     Base::u_ub_ = upper;
+  }
+
+  // nu = n_thrusters + nv - 6 of valid arguments (checked before the base is built).
+  static std::size_t checked_nu(const std::shared_ptr<StateMultibody>& state,
+                                const std::vector<int>& joints, const Eigen::MatrixXd& wrenches,
+                                const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
+    if (!state || !state->get_pinocchio())
+      throw std::invalid_argument("thruster actuation: state must be a StateMultibody");
+    const auto& model = *state->get_pinocchio();
+    if (model.nv < 6 || model.njoints < 2 || model.joints[1].nv() != 6)
+      throw std::invalid_argument("thruster actuation: the model's root is not a free flyer");
+    const long n = static_cast<long>(joints.size());
+    const long nu = n + model.nv - 6;
+    if (wrenches.rows() != 6 || wrenches.cols() != n)
+      throw std::invalid_argument("thruster actuation: wrenches must be (6, " +
+                                  std::to_string(n) + "), got (" +
+                                  std::to_string(wrenches.rows()) + ", " +
+                                  std::to_string(wrenches.cols()) + ")");
+    if (!wrenches.allFinite())
+      throw std::invalid_argument("thruster actuation: wrenches must be finite");
+    if (lower.size() != nu || upper.size() != nu)
+      throw std::invalid_argument("thruster actuation: lower and upper must have nu = " +
+                                  std::to_string(nu) + " entries");
+    for (long k = 0; k < nu; ++k)
+      if (std::isnan(lower[k]) || std::isnan(upper[k]) || lower[k] > upper[k])
+        throw std::invalid_argument("thruster actuation: bounds of u[" + std::to_string(k) +
+                                    "] are not an interval (lower <= upper)");
+    for (int j : joints)
+      if (j < 1 || j >= model.njoints)
+        throw std::invalid_argument("thruster actuation: joint " + std::to_string(j) +
+                                    " is not a joint of the model");
+    return static_cast<std::size_t>(nu);
   }
   virtual ~ActuationModelThrustersUVMS() = default;
 
@@ -132,6 +155,14 @@ class ActuationModelThrustersUVMS : public crocoddyl::ActuationModelAbstractTpl<
   bool constant_ = true;
 
   friend struct ActuationDataThrustersUVMS;
+  void check_sizes(const Eigen::Ref<const Eigen::VectorXd>& x, long nu) const {
+    if (static_cast<std::size_t>(x.size()) != state_->get_nx())
+      throw std::invalid_argument("x has size " + std::to_string(x.size()) + ", nx = " +
+                                  std::to_string(state_->get_nx()));
+    if (static_cast<std::size_t>(nu) != nu_)
+      throw std::invalid_argument("u has size " + std::to_string(nu) + ", nu = " +
+                                  std::to_string(nu_));
+  }
   void thrust_derivative(Data* d, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& f) const;
 };
@@ -164,9 +195,7 @@ struct ActuationDataThrustersUVMS : public ActuationDataAbstract {
 inline void ActuationModelThrustersUVMS::calc(const std::shared_ptr<ActuationDataAbstract>& data,
                                               const Eigen::Ref<const Eigen::VectorXd>& x,
                                               const Eigen::Ref<const Eigen::VectorXd>& u) {
-  if (static_cast<std::size_t>(u.size()) != nu_)
-    throw std::invalid_argument("u has size " + std::to_string(u.size()) + ", nu = " +
-                                std::to_string(nu_));
+  check_sizes(x, u.size());
   Data* d = static_cast<Data*>(data.get());
   const long n = static_cast<long>(joints_.size()), nv = get_pinocchio().nv;
   matrix(d->pinocchio, x.head(get_pinocchio().nq), d->B, d->J);
@@ -188,6 +217,7 @@ inline void ActuationModelThrustersUVMS::thrust_derivative(
 inline void ActuationModelThrustersUVMS::calcDiff(
     const std::shared_ptr<ActuationDataAbstract>& data,
     const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u) {
+  check_sizes(x, u.size());
   Data* d = static_cast<Data*>(data.get());
   const long n = static_cast<long>(joints_.size()), nv = get_pinocchio().nv;
   // d->B is calc's B(q) (Crocoddyl calls calcDiff after calc at the same x, u)
@@ -202,6 +232,9 @@ inline void ActuationModelThrustersUVMS::calcDiff(
 inline void ActuationModelThrustersUVMS::commands(
     const std::shared_ptr<ActuationDataAbstract>& data, const Eigen::Ref<const Eigen::VectorXd>& x,
     const Eigen::Ref<const Eigen::VectorXd>& tau) {
+  if (tau.size() != get_pinocchio().nv)
+    throw std::invalid_argument("tau has size " + std::to_string(tau.size()) + ", nv = " +
+                                std::to_string(get_pinocchio().nv));
   torqueTransform(data, x, tau);
   data->u.noalias() = data->Mtau * tau;
 }
@@ -209,6 +242,7 @@ inline void ActuationModelThrustersUVMS::commands(
 inline void ActuationModelThrustersUVMS::torqueTransform(
     const std::shared_ptr<ActuationDataAbstract>& data, const Eigen::Ref<const Eigen::VectorXd>& x,
     const Eigen::Ref<const Eigen::VectorXd>&) {
+  check_sizes(x, static_cast<long>(nu_));
   Data* d = static_cast<Data*>(data.get());
   const long n = static_cast<long>(joints_.size()), nv = get_pinocchio().nv;
   matrix(d->pinocchio, x.head(get_pinocchio().nq), d->B, d->J);
