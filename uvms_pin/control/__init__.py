@@ -15,8 +15,8 @@ __all__ = ["Allocation", "AllocationError", "Allocator", "allocate"]
 
 _CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "UVMSActuation", "multibody_state",
                     "OptimalControlError")
-_LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "DependencyError": "versions", "MPC": "mpc", "MPCStats": "mpc",
-         "DisturbanceObserver": "observer"}
+_LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "DependencyError": "versions",
+         "MPC": "mpc", "MPCStats": "mpc", "DisturbanceObserver": "observer"}
 
 
 def __getattr__(name: str) -> Any:

@@ -295,8 +295,9 @@ class UVMSActuation:
 
 
 def _same_structure(model: pin.Model, other: pin.Model) -> bool:
-    """The two models have the same joints, placements and inertias (the state may add
-    frames to the uvms's model).
+    """The two models have the same joints, placements and inertias.
+
+    (The state's model may add frames to the uvms's.)
     """
     if (model.nq, model.nv, model.njoints) != (other.nq, other.nv, other.njoints):
         return False
