@@ -70,6 +70,7 @@ print("cost", cost, "solver", solver.cost)
 """
 
 
+@pytest.mark.slow  # a subprocess each: about 3 s
 @pytest.mark.parametrize(("off", "finite"), [(5e-11, True), (5e-8, True), (0.1, False)])
 def test_an_off_unit_quaternion_inside_crocoddyl_does_not_abort(off, finite):
     """Unit to 1e-6: normalized, solved; 0.1 off: the core refuses, an infinite cost."""

@@ -71,6 +71,7 @@ def test_a_mismatched_pair_is_refused_by_name():
         check_build("4.0.0", "3.2.1", "4.1.0", "3.2.1")
 
 
+@pytest.mark.slow  # a subprocess: about 3 s
 def test_the_import_refuses_a_mismatched_pin_in_one_line():
     code = ("import pinocchio\npinocchio.__version__ = '4.1.0'\n"
             "try:\n    import uvms_pin.control.crocoddyl\n"
