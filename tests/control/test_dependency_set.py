@@ -19,7 +19,13 @@ import pytest
 import tomllib
 
 from uvms_pin import UVMS
-from uvms_pin.control.versions import REQUIRED, DependencyError, check_build, check_versions
+from uvms_pin.control.versions import (
+    REQUIRED,
+    DependencyError,
+    check_build,
+    check_versions,
+    library_versions,
+)
 from uvms_pin.native import _crocoddyl
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -57,6 +63,7 @@ def test_the_installed_set_is_the_one_pyproject_pins():
     assert pins["libcrocoddyl"] == pins["crocoddyl"]
     assert pin.__version__ == pins["pin"] and crocoddyl.__version__ == pins["crocoddyl"]
     check_versions(pin.__version__, crocoddyl.__version__)
+    assert library_versions() == (pins["libpinocchio"], pins["libcrocoddyl"])
     check_build(_crocoddyl.PINOCCHIO_VERSION, _crocoddyl.CROCODDYL_VERSION, pin.__version__,
                 crocoddyl.__version__)
 

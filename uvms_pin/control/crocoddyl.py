@@ -67,7 +67,12 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from uvms_pin.control.versions import DependencyError, check_build, check_versions
+from uvms_pin.control.versions import (
+    DependencyError,
+    check_build,
+    check_versions,
+    library_versions,
+)
 from uvms_pin.errors import UVMSError
 from uvms_pin.sim.fin_drive import warn_without_fins
 
@@ -103,6 +108,8 @@ except ImportError as exc:  # pragma: no cover - a dependency of the package
         f"'crocoddyl==3.2.1' (import crocoddyl failed: {exc})") from exc
 
 check_versions(pin.__version__, crocoddyl.__version__)
+if (_libraries := library_versions()) is not None:
+    check_versions(*_libraries)  # the C++ libraries loaded, not only the Python modules
 from uvms_pin.native import _crocoddyl  # noqa: E402  (after the check: compiled against them)
 
 check_build(_crocoddyl.PINOCCHIO_VERSION, _crocoddyl.CROCODDYL_VERSION, pin.__version__,

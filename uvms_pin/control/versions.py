@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from uvms_pin.errors import UVMSError
 
-__all__ = ["DependencyError", "REQUIRED", "check_versions", "check_build"]
+__all__ = ["DependencyError", "REQUIRED", "check_versions", "check_build", "library_versions"]
 
 REQUIRED = {"pin": "4.0", "crocoddyl": "3.2"}
 """The major.minor of each package that work together (pyproject.toml pins the patch)."""
@@ -55,3 +55,17 @@ def check_build(built_pinocchio: str, built_crocoddyl: str, pin_version: str,
             f"uvms_pin.native._crocoddyl was built against pinocchio {built_pinocchio} and "
             f"crocoddyl {built_crocoddyl}, but pin {pin_version} and crocoddyl "
             f"{crocoddyl_version} are installed: reinstall uvms-pin (pip install .)")
+
+
+def library_versions() -> tuple[str, str] | None:
+    """The installed libpinocchio and libcrocoddyl wheels' versions, or None.
+
+    They are the C++ libraries the Python modules load; None where they are not installed
+    as wheels (a conda or source install names no such distributions).
+    """
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("libpinocchio"), version("libcrocoddyl")
+    except PackageNotFoundError:
+        return None
