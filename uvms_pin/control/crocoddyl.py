@@ -425,23 +425,14 @@ class DifferentialActionModelUVMS(_crocoddyl.DifferentialActionModelUVMS):  # ty
         data raises :class:`OptimalControlError`. (Crocoddyl's solvers call the compiled
         calc directly, not this Python entry.)
         """
-        try:
-            if u is None:
-                super().calc(data, x)
-            else:
-                super().calc(data, x, u)
-        except (ValueError, RuntimeError, TypeError) as exc:
-            raise OptimalControlError(f"calc: {_first_line(exc)}") from None
+        _compiled("calc", super().calc, data, x, u)
 
     def calcDiff(self, data: Any, x: ArrayLike, u: ArrayLike | None = None) -> None:  # noqa: N802
-        """``Fx``, ``Fu`` (exact) and the cost derivatives at (x, u); call calc first."""
-        try:
-            if u is None:
-                super().calcDiff(data, x)
-            else:
-                super().calcDiff(data, x, u)
-        except (ValueError, RuntimeError, TypeError) as exc:
-            raise OptimalControlError(f"calcDiff: {_first_line(exc)}") from None
+        """``Fx``, ``Fu`` (exact) and the cost derivatives at (x, u).
+
+        This entry runs calc at (x, u) first, so that it never reads another call's tau.
+        """
+        _compiled("calcDiff", super().calcDiff, data, x, u)
 
     def quasiStatic(self, data: Any, x: ArrayLike, maxiter: int = 100,  # noqa: N802
                     tol: float = 1e-9) -> FloatArray:
@@ -451,10 +442,7 @@ class DifferentialActionModelUVMS(_crocoddyl.DifferentialActionModelUVMS):  # ty
         rank S (u = tau generalized, the least-norm forces and torques of the thrusters);
         for an underactuated Crocoddyl actuation, its own commands.
         """
-        try:
-            return np.array(super().quasiStatic(data, x, maxiter, tol))
-        except (ValueError, RuntimeError, TypeError) as exc:
-            raise OptimalControlError(f"quasiStatic: {_first_line(exc)}") from None
+        return np.array(_compiled("quasiStatic", super().quasiStatic, data, x, maxiter, tol))
 
     @property
     def disturbance(self) -> FloatArray:
@@ -476,6 +464,18 @@ def _is_numeric(value: object) -> bool:
     except (TypeError, ValueError):
         return False
     return True
+
+
+def _compiled(name: str, method: Any, data: Any, x: ArrayLike, *rest: Any) -> Any:
+    """A compiled entry, its errors as one-line :class:`OptimalControlError`.
+
+    A None control (the terminal knot's) is left out of the call.
+    """
+    args = [a for a in rest if a is not None] if name != "quasiStatic" else list(rest)
+    try:
+        return method(data, x, *args)
+    except (ValueError, RuntimeError, TypeError) as exc:
+        raise OptimalControlError(f"{name}: {_first_line(exc)}") from None
 
 
 def _first_line(exc: BaseException) -> str:
