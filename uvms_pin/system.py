@@ -640,6 +640,17 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
         return HybridSolution(a=a, tau=tau)
 
     # ------------------------------------------------------------------ energy
+    def constrained_forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike,
+                                     constraints: Sequence[Any]) -> tuple[FloatArray, Any]:
+        """``(a, forces)`` under welds, anchors and contacts (docs/contact.md).
+
+        Delegates to :func:`uvms_pin.contact.constrained_forward_dynamics` (its
+        arguments, return value and errors).
+        """
+        from uvms_pin.contact import constrained_forward_dynamics  # lazily: no import cycle
+
+        return constrained_forward_dynamics(self, q, v, tau, constraints)
+
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
         """``1/2 v^T M(q) v`` [J], with added mass when it is on (relative to W)."""
         v = self._v(v)

@@ -1,0 +1,32 @@
+"""Constraints on a UVMS: welds, anchored points and unilateral Coulomb contacts.
+
+>>> from uvms_pin.contact import Weld, PointAnchor, PlaneContact
+>>> weld = Weld("vehicle")          # the vehicle held where it is
+
+:func:`constrained_forward_dynamics` (also ``UVMS.constrained_forward_dynamics``)
+gives the accelerations and the constraint forces with the fluid inside the mass
+matrix and the bias, on Pinocchio's constraint models, Delassus operator and ADMM
+solver (docs/contact.md).
+"""
+
+from __future__ import annotations
+
+from uvms_pin.contact.binding import bind_constraints
+from uvms_pin.contact.dynamics import constrained_forward_dynamics
+from uvms_pin.contact.errors import ContactError
+from uvms_pin.contact.forces import ConstraintForces
+from uvms_pin.contact.settings import DEFAULT_SETTINGS, ContactSettings
+from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
+
+__all__ = [
+    "Weld",
+    "PointAnchor",
+    "PlaneContact",
+    "Constraint",
+    "ContactSettings",
+    "DEFAULT_SETTINGS",
+    "ConstraintForces",
+    "ContactError",
+    "bind_constraints",
+    "constrained_forward_dynamics",
+]
