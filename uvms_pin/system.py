@@ -639,7 +639,7 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
         a, tau = self._checked_result(self._fast.hybrid_unguarded(q, v, a_j, f_b))
         return HybridSolution(a=a, tau=tau)
 
-    # ------------------------------------------------------------------ energy
+    # ------------------------------------------------------------------ constraints
     def constrained_forward_dynamics(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike,
                                      constraints: Sequence[Any]) -> tuple[FloatArray, Any]:
         """``(a, forces)`` under welds, anchors and contacts (docs/contact.md).
@@ -651,6 +651,7 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
 
         return constrained_forward_dynamics(self, q, v, tau, constraints)
 
+    # ------------------------------------------------------------------ energy
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
         """``1/2 v^T M(q) v`` [J], with added mass when it is on (relative to W)."""
         v = self._v(v)
