@@ -21,9 +21,9 @@ from uvms_pin.control.crocoddyl import (
     DifferentialActionModelUVMS,
     OptimalControlError,
     UVMSActuation,
+    _crocoddyl,  # the compiled module it loaded
     multibody_state,
 )
-from uvms_pin.native import _crocoddyl
 
 import models
 

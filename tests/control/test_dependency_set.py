@@ -19,6 +19,7 @@ import pytest
 import tomllib
 
 from uvms_pin import UVMS
+from uvms_pin.control.crocoddyl import _crocoddyl  # the compiled module it loaded
 from uvms_pin.control.versions import (
     REQUIRED,
     DependencyError,
@@ -26,7 +27,6 @@ from uvms_pin.control.versions import (
     check_versions,
     library_versions,
 )
-from uvms_pin.native import _crocoddyl
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -110,7 +110,9 @@ except ImportError as exc:  # pragma: no cover - a dependency of the package
 check_versions(pin.__version__, crocoddyl.__version__)
 if (_libraries := library_versions()) is not None:
     check_versions(*_libraries)  # the C++ libraries loaded, not only the Python modules
-from uvms_pin.native import _crocoddyl  # noqa: E402  (after the check: compiled against them)
+from uvms_pin.native._compiled import compiled_module  # noqa: E402
+
+_crocoddyl = compiled_module("_crocoddyl")  # after the check: compiled against them
 
 check_build(_crocoddyl.PINOCCHIO_VERSION, _crocoddyl.CROCODDYL_VERSION, pin.__version__,
             crocoddyl.__version__)
