@@ -1,5 +1,7 @@
-"""The compiled modules ``_core`` and ``_crocoddyl``: the source tree's, or an installed
-uvms-pin's.
+"""The compiled modules ``_core`` and ``_crocoddyl``: the source tree's, or installed.
+
+A source tree without them (a clone after ``pip install .``) takes the installed
+distribution's.
 """
 
 from __future__ import annotations
