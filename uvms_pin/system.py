@@ -651,6 +651,21 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
 
         return constrained_forward_dynamics(self, q, v, tau, constraints)
 
+    def constrained_forward_dynamics_derivatives(
+        self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, constraints: Sequence[Any]
+    ) -> tuple[FloatArray, ...]:
+        """Exact derivatives of :meth:`constrained_forward_dynamics` (welds, anchors).
+
+        Delegates to
+        :func:`uvms_pin.contact.derivatives.constrained_forward_dynamics_derivatives`:
+        ``(da_dq, da_dv, da_dtau, dlambda_dq, dlambda_dv, dlambda_dtau)``.
+        """
+        from uvms_pin.contact.derivatives import (  # lazily: no import cycle
+            constrained_forward_dynamics_derivatives,
+        )
+
+        return constrained_forward_dynamics_derivatives(self, q, v, tau, constraints)
+
     # ------------------------------------------------------------------ energy
     def kinetic_energy(self, q: ArrayLike, v: ArrayLike) -> float:
         """``1/2 v^T M(q) v`` [J], with added mass when it is on (relative to W)."""
