@@ -36,6 +36,7 @@ from uvms_pin.contact import (
     constrained_forward_dynamics,
 )
 from uvms_pin.contact.derivatives import constrained_forward_dynamics_derivatives
+from uvms_pin.errors import StateError
 
 import models
 from helpers import FD_STEP, central_difference_tolerance
@@ -57,7 +58,8 @@ def _state(uvms, rng):
 
 def _constraints(uvms, q, case):
     """A weld of the wrist 1 cm and 0.02 rad off its target, an anchor of a wrist point
-    5 mm off, a weld of the forearm with an anchor of the vehicle (targets where they are)."""
+    5 mm off, a weld of the forearm with an anchor of the vehicle, a weld of the vehicle
+    (targets where they are)."""
     data = uvms.model.createData()
     pin.framesForwardKinematics(uvms.model, data, q)
     wrist = data.oMf[uvms.model.getFrameId("alpha_wrist_link")]
@@ -67,7 +69,8 @@ def _constraints(uvms, q, case):
     return {"weld": [Weld("alpha_wrist_link", wrist * off)],
             "anchor": [PointAnchor("alpha_wrist_link", point, wrist.act(point) + 0.005)],
             "weld+anchor": [Weld("alpha_forearm_link"),
-                            PointAnchor("vehicle", (0.1, 0.0, 0.0))]}[case]
+                            PointAnchor("vehicle", (0.1, 0.0, 0.0))],
+            "vehicle weld": [Weld("vehicle")]}[case]
 
 
 def _differences(uvms, q, v, tau, bound, settings):
@@ -126,23 +129,24 @@ def _check(uvms, q, v, tau, constraints, settings):
     return got, errors
 
 
-@pytest.mark.parametrize("case", ["weld", "anchor", "weld+anchor"])
+@pytest.mark.parametrize("case", ["weld", "anchor", "weld+anchor", "vehicle weld"])
 def test_derivatives_equal_central_differences_with_the_current(case, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
     for settings in (ContactSettings(), ContactSettings(kp=400.0, kd=40.0)):
         q, v, tau = _state(uvms, rng)
         got, _ = _check(uvms, q, v, tau, _constraints(uvms, q, case), settings)
-        # the fluid is in: in still water the derivatives differ
+        # the current is in: in still water the force's derivatives differ
         still = models.uvms("bluerov2_heavy_alpha5")
         bound = bind_constraints(uvms, _constraints(uvms, q, case), q)
         other = constrained_forward_dynamics_derivatives(still, q, v, tau, bound, settings)
-        assert np.abs(other[3] - got[3]).max() > 1e-3 * np.abs(got[3]).max()
+        assert max(np.abs(other[k] - got[k]).max() / np.abs(got[k]).max()
+                   for k in (3, 4)) > 1e-2
 
 
 def test_the_method_delegates_and_no_constraint_is_the_free_dynamics(rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
     q, v, tau = _state(uvms, rng)
-    constraints = _constraints(uvms, q, "anchor")
+    constraints = _constraints(uvms, q, "weld+anchor")  # targets None: bound at q
     got = uvms.constrained_forward_dynamics_derivatives(q, v, tau, constraints)
     bound = bind_constraints(uvms, constraints, q)
     for mine, theirs in zip(got, constrained_forward_dynamics_derivatives(uvms, q, v, tau,
@@ -164,3 +168,12 @@ def test_a_plane_contact_is_refused_in_one_line():
                                                                        contact])
     message = str(caught.value)
     assert "PlaneContact on frame 'vehicle' is unilateral" in message and "\n" not in message
+
+
+def test_a_bad_state_is_a_one_line_error_not_a_nan():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    q, zero = uvms.neutral(), np.zeros(uvms.nv)
+    with pytest.raises(StateError) as caught:
+        uvms.constrained_forward_dynamics_derivatives(q, np.full(uvms.nv, np.nan), zero,
+                                                      [Weld("alpha_wrist_link")])
+    assert "\n" not in str(caught.value)
