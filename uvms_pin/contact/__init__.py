@@ -13,10 +13,12 @@ from __future__ import annotations
 
 from uvms_pin.contact.binding import bind_constraints
 from uvms_pin.contact.dynamics import constrained_forward_dynamics
+from uvms_pin.contact.environment import Grasp, Valve, augmented_model
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.forces import ConstraintForces
 from uvms_pin.contact.settings import DEFAULT_SETTINGS, ContactSettings
 from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
+from uvms_pin.contact.valve_dynamics import EnvironmentForces, environment_forward_dynamics
 
 __all__ = [
     "Weld",
@@ -29,4 +31,9 @@ __all__ = [
     "ContactError",
     "bind_constraints",
     "constrained_forward_dynamics",
+    "Valve",
+    "Grasp",
+    "augmented_model",
+    "EnvironmentForces",
+    "environment_forward_dynamics",
 ]

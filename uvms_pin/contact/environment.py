@@ -1,0 +1,153 @@
+"""Environment bodies with their own joint: a valve, turned by a gripper welded to it.
+
+A :class:`Valve` is a one-DOF body of the world (a revolute joint about a fixed axis,
+with Coulomb friction and a breakaway torque); a :class:`Grasp` welds a robot frame to
+its handle, closing a kinematic loop. :func:`augmented_model` appends the valves'
+joints to a copy of the robot's Pinocchio model, children of the universe, after the
+robot's joints (``q_aug = [q; theta]``, ``v_aug = [v; theta_dot]``), so that Pinocchio's
+``FrameAnchorConstraintModel`` joins a handle and a robot frame and its
+``JointFrictionConstraintModel`` boxes a valve's friction torque. The valve is rigid and
+dry: no fluid acts on it (its ``inertia`` includes whatever it entrains), no gravity
+torque (its centre of mass is on its axis).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from uvms_pin.contact.errors import ContactError
+from uvms_pin.contact.specs import Weld
+
+__all__ = ["Valve", "Grasp", "augmented_model"]
+
+FloatArray = NDArray[np.float64]
+
+
+def _placement(value: object, owner: str, name: str) -> pin.SE3:
+    """``value`` (a pin.SE3, a (4, 4) matrix or None: identity) checked rigid."""
+    if value is None:
+        return pin.SE3.Identity()
+    try:
+        return Weld(owner, value).placement
+    except ContactError as error:
+        reason = str(error).split(": ", 1)[-1].replace("placement", name)
+        raise ContactError(f"'{owner}': {reason}") from None
+
+
+def _number(value: object, owner: str, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
+            or not math.isfinite(value):
+        raise ContactError(f"valve '{owner}': {name} must be a finite number, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True, eq=False)
+class Valve:
+    """A valve of the world: a revolute joint about a fixed axis, with dry friction.
+
+    Args:
+        name: Its name (also the name of its joint and frame in the augmented model).
+        placement: The world placement of the valve's joint frame (pin.SE3 or (4, 4)).
+        axis: Its rotation axis in that frame, (3,), not zero (normalized here).
+        inertia: Its moment of inertia about the axis [kg m^2], > 0.
+        handle: The handle's placement in the valve's (turning) frame.
+        friction: The kinetic Coulomb friction torque [N m], >= 0.
+        breakaway: The static friction torque that holds it still [N m], >= friction.
+        still_speed: Below this speed [rad/s] the valve is still (static friction).
+    """
+
+    name: str
+    placement: pin.SE3 | None = None
+    axis: FloatArray = (0.0, 0.0, 1.0)  # type: ignore[assignment]
+    inertia: float = 0.01
+    handle: pin.SE3 | None = None
+    friction: float = 0.0
+    breakaway: float = 0.0
+    still_speed: float = 1e-3
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ContactError(f"valve name must be a non-empty string, got {self.name!r}")
+        set_ = object.__setattr__
+        set_(self, "placement", _placement(self.placement, self.name, "placement"))
+        set_(self, "handle", _placement(self.handle, self.name, "handle"))
+        try:
+            axis = np.array(self.axis, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise ContactError(f"valve '{self.name}': axis is not numeric: "
+                               f"{self.axis!r}") from None
+        if axis.shape != (3,) or not np.all(np.isfinite(axis)) or np.linalg.norm(axis) < 1e-12:
+            raise ContactError(f"valve '{self.name}': axis must be a finite non-zero (3,) "
+                               f"vector, got {axis.tolist()}")
+        set_(self, "axis", axis / np.linalg.norm(axis))
+        for name in ("inertia", "friction", "breakaway", "still_speed"):
+            set_(self, name, _number(getattr(self, name), self.name, name))
+        if self.inertia <= 0:
+            raise ContactError(f"valve '{self.name}': inertia must be > 0, got {self.inertia}")
+        if self.friction < 0 or self.still_speed <= 0:
+            raise ContactError(f"valve '{self.name}': friction must be >= 0 and still_speed "
+                               f"> 0, got {self.friction} and {self.still_speed}")
+        if self.breakaway < self.friction:
+            raise ContactError(f"valve '{self.name}': breakaway torque {self.breakaway} is "
+                               f"below the kinetic friction {self.friction}")
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A robot frame welded to a valve's handle (6D, a closed kinematic loop).
+
+    Args:
+        frame: The robot frame's name (e.g. the gripper's link).
+        valve: The valve's name.
+        offset: The frame's placement in the handle's frame; None: where it is in the
+            state the grasp is bound at (the loop closed as it stands).
+    """
+
+    frame: str
+    valve: str
+    offset: pin.SE3 | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.frame, str) or not self.frame:
+            raise ContactError(f"grasp frame must be a non-empty frame name, got {self.frame!r}")
+        if not isinstance(self.valve, str) or not self.valve:
+            raise ContactError(f"grasp of frame '{self.frame}': valve must be a valve's name, "
+                               f"got {self.valve!r}")
+        if self.offset is not None:
+            object.__setattr__(self, "offset", _placement(self.offset, self.frame, "offset"))
+
+    @property
+    def dim(self) -> int:
+        """Number of constraint rows (6)."""
+        return 6
+
+
+def augmented_model(model: pin.Model, environment: Sequence[Valve]) -> pin.Model:
+    """A copy of ``model`` with each valve's revolute joint appended to the universe.
+
+    The valves' joints come after the robot's, in order (joint ``model.njoints + i``,
+    velocity index ``model.nv + i``), each with a body of the valve's inertia about its
+    axis and a frame of its name; the robot's joints and frames keep their indices.
+    """
+    if isinstance(environment, Valve) or not isinstance(environment, Sequence) \
+            or not all(isinstance(body, Valve) for body in environment):
+        raise ContactError("environment must be a sequence of Valve")
+    names = [body.name for body in environment]
+    for name in names:
+        if names.count(name) > 1 or model.existFrame(name) or model.existJointName(name):
+            raise ContactError(f"valve name '{name}' is not unique among the valves and "
+                               f"the model's frames")
+    augmented = model.copy()
+    for body in environment:
+        joint = augmented.addJoint(0, pin.JointModelRevoluteUnaligned(body.axis),
+                                   body.placement, body.name)
+        inertia = pin.Inertia(0.0, np.zeros(3), body.inertia * np.outer(body.axis, body.axis))
+        augmented.appendBodyToJoint(joint, inertia, pin.SE3.Identity())
+        augmented.addBodyFrame(body.name, joint, pin.SE3.Identity(), 0)
+    return augmented
