@@ -103,6 +103,17 @@ def test_the_closed_loop_equals_the_kkt_solve_with_the_fluid(rng):
         np.testing.assert_allclose(forces.constraints.multipliers, lam, rtol=1e-9,
                                    atol=1e-9 * np.abs(lam).max())
         assert forces.constraints.solver == "exact" and forces.friction[0] == 0.0
+        # the wrench (on the robot at its frame, LOCAL) gives the loop's generalized forces
+        data = uvms.model.createData()
+        pin.computeJointJacobians(uvms.model, data, q)
+        pin.updateFramePlacements(uvms.model, data)
+        J_f = pin.getFrameJacobian(uvms.model, data, uvms.model.getFrameId(GRIPPER), pin.LOCAL)
+        generalized = rows[0].T @ lam
+        np.testing.assert_allclose(J_f.T @ forces[0], generalized[:-1], rtol=1e-9,
+                                   atol=1e-9 * np.abs(generalized).max())
+        on_valve = _torque_of_the_arm_on_the_valve(valve, forces[0],
+                                                   data.oMf[uvms.model.getFrameId(GRIPPER)])
+        assert on_valve == pytest.approx(generalized[-1], rel=1e-9)
         # the fluid is in: without the current the loop's forces differ
         still = models.uvms("bluerov2_heavy_alpha5")
         _, _, without = environment_forward_dynamics(
@@ -134,17 +145,19 @@ def test_below_the_breakaway_torque_the_valve_stays_still():
     q = uvms.neutral()
     *_, locked = _turning(uvms, q, 2.0, friction=1e5, breakaway=1e6)
     demand = float(locked.friction[0])
-    assert abs(demand) > 0.5
+    # the wrist link, welded to the still valve coaxial with its joint, does not move: its
+    # inertial and fluid forces are those h holds, so the valve feels the extra 2 N m
+    assert demand == pytest.approx(-2.0, rel=1e-9)
     valve, v, tau, a, th_dd, forces = _turning(uvms, q, 2.0, friction=0.5 * abs(demand),
                                                breakaway=1.5 * abs(demand))
     assert forces.sticking[0] and forces.constraints.solver == "admm"
     assert abs(th_dd[0]) < 1e-8
     np.testing.assert_allclose(forces.friction[0], demand, rtol=1e-8)
     arm = _torque_of_the_arm_on_the_valve(valve, forces[0], _wrist(uvms, q) * pin.SE3.Identity())
-    np.testing.assert_allclose(forces.friction[0] + arm, 0.0, atol=1e-7 * abs(demand))
+    np.testing.assert_allclose(forces.friction[0] + arm, 0.0, atol=1e-9 * abs(demand))
     rows = _loop_rows(uvms, valve, pin.SE3.Identity(), q, v, 0.0, 0.0)
     a_kkt, _ = _kkt(uvms, valve, q, v, tau, rows, 0.0, lock=True)
-    np.testing.assert_allclose(a, a_kkt[:-1], rtol=1e-7, atol=1e-7 * np.abs(a_kkt).max())
+    np.testing.assert_allclose(a, a_kkt[:-1], rtol=1e-9, atol=1e-9 * np.abs(a_kkt).max())
 
 
 def test_above_the_breakaway_torque_the_valve_turns_against_the_kinetic_friction():
@@ -173,6 +186,22 @@ def test_a_turning_valve_feels_the_kinetic_friction_against_its_speed():
         _, _, forces = environment_forward_dynamics(uvms, q, v, tau, [Grasp(GRIPPER, "valve")],
                                                     [valve], ([0.0], [speed]))
         assert forces.friction[0] == -np.sign(speed) * 0.8 and not forces.sticking[0]
+
+
+def test_valves_not_grasped_keep_still_or_slow_down_by_their_own_friction():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
+    q = uvms.neutral()
+    held = _valve(uvms, q, friction=0.5, breakaway=1.0)
+    free = [Valve("still", inertia=0.2, friction=0.3, breakaway=0.6),
+            Valve("spinning", inertia=0.2, friction=0.3, breakaway=0.6)]
+    tau = uvms.nonlinear_effects(q, np.zeros(uvms.nv))
+    tau[9] += 0.4
+    a, th_dd, forces = environment_forward_dynamics(
+        uvms, q, np.zeros(uvms.nv), tau, [Grasp(GRIPPER, "valve")], [free[0], held, free[1]],
+        ([0.0, 0.0, 1.0], [0.0, 0.0, 2.0]))
+    assert forces.sticking.tolist() == [True, True, False]
+    np.testing.assert_allclose(th_dd, [0.0, 0.0, -0.3 / 0.2], atol=1e-9)
+    np.testing.assert_allclose(forces.friction, [0.0, -0.4, -0.3], atol=1e-9)
 
 
 @pytest.mark.parametrize("make, message", [
