@@ -17,7 +17,9 @@ from hydrodynamics import Fluid
 from uvms_pin.contact import (
     DEFAULT_SETTINGS,
     ContactError,
+    ContactSettings,
     Grasp,
+    PlaneContact,
     Valve,
     Weld,
     environment_forward_dynamics,
@@ -171,6 +173,11 @@ def test_above_the_breakaway_torque_the_valve_turns_against_the_kinetic_friction
     assert not forces.sticking[0]
     assert abs(th_dd[0]) > 1.0 and np.sign(th_dd[0]) == -np.sign(demand)
     assert forces.friction[0] == pytest.approx(-np.sign(th_dd[0]) * kinetic, rel=1e-12)
+    # closed form: the wrist link turns with the valve about their common fixed axis, so
+    # (I_valve + M_99) theta_ddot = 2 N m - the kinetic friction
+    wrist_inertia = uvms.mass_matrix(q)[9, 9]
+    assert th_dd[0] == pytest.approx((2.0 + forces.friction[0]) / (0.05 + wrist_inertia),
+                                     rel=1e-9)
     rows = _loop_rows(uvms, valve, pin.SE3.Identity(), q, v, 0.0, 0.0)
     a_kkt, _ = _kkt(uvms, valve, q, v, tau, rows, forces.friction[0])
     np.testing.assert_allclose(np.append(a, th_dd), a_kkt, rtol=1e-9,
@@ -202,6 +209,32 @@ def test_valves_not_grasped_keep_still_or_slow_down_by_their_own_friction():
     assert forces.sticking.tolist() == [True, True, False]
     np.testing.assert_allclose(th_dd, [0.0, 0.0, -0.3 / 0.2], atol=1e-9)
     np.testing.assert_allclose(forces.friction, [0.0, -0.4, -0.3], atol=1e-9)
+
+
+def test_a_valve_turned_from_the_seabed_mixes_contacts_and_friction_rows():
+    """The vehicle on three skids, the wrist on the valve: ADMM on the (redundant) rows."""
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(rho=500.0))
+    q, v = uvms.neutral(), np.zeros(uvms.nv)
+    tau = uvms.nonlinear_effects(q, v)
+    tau[:6] = 0.0
+    tau[9] += 2.0
+    skids = np.array([(0.25, 0.0, -0.15), (-0.1, 0.2, -0.15), (-0.15, -0.1, -0.15)])
+    constraints = [PlaneContact("vehicle", skids, offset=q[2] - 0.15, mu=0.5),
+                   Grasp(GRIPPER, "valve")]
+    settings = ContactSettings(tolerance=1e-8, max_iterations=50000)
+    wrist_inertia = uvms.mass_matrix(q)[9, 9]
+    for breakaway, still in ((3.0, True), (1.5, False)):
+        valve = _valve(uvms, q, friction=1.0, breakaway=breakaway)
+        a, th_dd, forces = environment_forward_dynamics(uvms, q, v, tau, constraints, [valve],
+                                                        (0.0, 0.0), settings)
+        assert forces.constraints.solver == "admm" and forces.sticking[0] == still
+        assert np.all(forces[0][:, 2] > 1.0)  # the skids bear
+        if still:
+            assert forces.friction[0] == pytest.approx(-2.0, rel=1e-6)
+            assert abs(th_dd[0]) < 1e-6 and np.abs(a).max() < 1e-5
+        else:
+            assert forces.friction[0] == -1.0
+            assert th_dd[0] == pytest.approx(1.0 / (0.05 + wrist_inertia), rel=1e-6)
 
 
 @pytest.mark.parametrize("make, message", [
