@@ -22,6 +22,7 @@ from uvms_pin.contact import (
     PlaneContact,
     Valve,
     Weld,
+    augmented_model,
     environment_forward_dynamics,
 )
 
@@ -235,6 +236,25 @@ def test_a_valve_turned_from_the_seabed_mixes_contacts_and_friction_rows():
         else:
             assert forces.friction[0] == -1.0
             assert th_dd[0] == pytest.approx(1.0 / (0.05 + wrist_inertia), rel=1e-6)
+
+
+def test_the_augmented_model_appends_the_valves_after_the_robot():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    valves = [Valve("a", inertia=0.07, axis=(1.0, 1.0, 0.0)), Valve("b", inertia=0.2)]
+    model = augmented_model(uvms.model, valves)
+    assert (model.nq, model.nv, model.njoints) == (uvms.nq + 2, uvms.nv + 2, uvms.model.njoints + 2)
+    for frame in uvms.model.frames:
+        assert model.getFrameId(frame.name) == uvms.model.getFrameId(frame.name)
+    q_aug = np.append(uvms.neutral(), [0.4, -1.0])
+    M = pin.crba(model, model.createData(), q_aug)
+    rigid = pin.crba(uvms.model, uvms.model.createData(), uvms.neutral())
+    np.testing.assert_allclose(M[:uvms.nv, :uvms.nv], rigid, atol=1e-12)
+    np.testing.assert_allclose(M[uvms.nv:, uvms.nv:], np.diag([0.07, 0.2]), atol=1e-12)
+    assert np.abs(M[:uvms.nv, uvms.nv:]).max() == 0.0
+    with pytest.raises(ContactError, match="valve name 'a' is not unique"):
+        augmented_model(uvms.model, [valves[0], valves[0]])
+    with pytest.raises(ContactError, match="valve name 'vehicle' is not unique"):
+        augmented_model(uvms.model, [Valve("vehicle")])
 
 
 @pytest.mark.parametrize("make, message", [

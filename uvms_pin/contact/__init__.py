@@ -6,7 +6,9 @@
 :func:`constrained_forward_dynamics` (also ``UVMS.constrained_forward_dynamics``)
 gives the accelerations and the constraint forces with the fluid inside the mass
 matrix and the bias, on Pinocchio's constraint models, Delassus operator and ADMM
-solver (docs/contact.md).
+solver (docs/contact.md). :func:`environment_forward_dynamics` adds environment bodies
+(a :class:`Valve` on its own joint, with dry friction) that a :class:`Grasp` welds to a
+robot frame, a closed kinematic loop.
 """
 
 from __future__ import annotations

@@ -53,10 +53,11 @@ class Valve:
 
     Args:
         name: Its name (also the name of its joint and frame in the augmented model).
-        placement: The world placement of the valve's joint frame (pin.SE3 or (4, 4)).
+        placement: The world placement of the valve's joint frame (pin.SE3 or (4, 4));
+            None: the world frame.
         axis: Its rotation axis in that frame, (3,), not zero (normalized here).
         inertia: Its moment of inertia about the axis [kg m^2], > 0.
-        handle: The handle's placement in the valve's (turning) frame.
+        handle: The handle's placement in the valve's (turning) frame; None: its origin.
         friction: The kinetic Coulomb friction torque [N m], >= 0.
         breakaway: The static friction torque that holds it still [N m], >= friction.
         still_speed: Below this speed [rad/s] the valve is still (static friction).
