@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import math
 import threading
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -50,9 +51,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
+from uvms_pin.contact.forces import ConstraintForces
+from uvms_pin.contact.settings import ContactSettings
+from uvms_pin.contact.specs import Constraint
 from uvms_pin.errors import SimulationArgumentError, SimulationError
 from uvms_pin.readers.thrusters import ThrusterBank
 from uvms_pin.sim import defaults
+from uvms_pin.sim.constrained import STEP_SETTINGS, ConstrainedStepper, constraint_records
 from uvms_pin.sim.divergence import explain_divergence
 from uvms_pin.sim.fin_drive import FinAngles, fin_force_law
 from uvms_pin.sim.integrators import rkmk4_step
@@ -118,6 +123,13 @@ class Simulator:
         record_every: Record a trajectory sample every this many control periods
             (0: record nothing).
         notes: Extra JSON-serializable metadata for the trajectory.
+        contacts: Weld, PointAnchor and PlaneContact constraints (a sequence), bound at
+            ``q0`` (at every :meth:`reset`); each step is then the constrained step of
+            :mod:`uvms_pin.sim.constrained` in Python (semi-implicit, impulses at the
+            velocity level) instead of the compiled RKMK4, and the trajectory records
+            the constraint forces (docs/contact.md, "Stepping with constraints").
+        contact_settings: The constrained step's settings (default
+            :data:`uvms_pin.sim.constrained.STEP_SETTINGS`).
     """
 
     def __init__(
@@ -136,6 +148,8 @@ class Simulator:
         record_every: int = 1,
         notes: dict[str, Any] | None = None,
         fin_angles: FinAngles = None,
+        contacts: Sequence[Constraint] | None = None,
+        contact_settings: ContactSettings | None = None,
     ):
         if integrator not in INTEGRATORS:
             raise SimulationArgumentError(f"integrator must be one of {INTEGRATORS}, got "
@@ -181,6 +195,10 @@ class Simulator:
         self._no_points = np.zeros((0, nd))
         self._fin_force = fin_force_law(uvms, fin_angles)
         self._lock = threading.RLock()
+        self._contacts = contacts
+        self._contact_settings = STEP_SETTINGS if contact_settings is None \
+            else contact_settings
+        self._stepper: ConstrainedStepper | None = None
         self.reset(q0, v0)
 
     # ------------------------------------------------------------------ state
@@ -197,6 +215,9 @@ class Simulator:
             self._tau = np.zeros(uvms.nv)
             self._records: list[tuple[float, FloatArray, FloatArray, FloatArray]] = []
             self._tracker = ContactTracker(uvms.joint_names, self.dt)
+            if self._contacts is not None:  # bound once, at the initial state
+                self._stepper = ConstrainedStepper(uvms, self._contacts, self._q,
+                                                   self._contact_settings)
 
     @property
     def t(self) -> float:
@@ -300,6 +321,9 @@ class Simulator:
         """
         uvms = self.uvms
         nv = uvms.nv
+        if self._stepper is not None:
+            raise SimulationArgumentError("step_derivatives: not available with contacts "
+                                          "(the constrained step has no derivatives yet)")
         with self._lock:
             q, v = self._q.copy(), self._v.copy()
             tau = self.generalized_force(u, q)
@@ -324,6 +348,10 @@ class Simulator:
         return StepDerivatives(A=A, B=out.B @ dtau_du, q=out.q, v=out.v, stopped=out.stopped)
 
     def _advance(self, tau: FloatArray, n: int) -> None:
+        if self._stepper is not None:  # constrained: the Python step only
+            for _ in range(n):
+                self._python_step(tau)
+            return
         fast = self.uvms.core
         q, v = self._q, self._v
         events = self._events_buffer
@@ -354,7 +382,10 @@ class Simulator:
             return q, v, uvms.forward_dynamics(q, v, tau)
 
         t0, q0, v0 = self.t, self._q.copy(), self._v.copy()
-        q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
+        if self._stepper is not None:
+            q, v, _, _ = self._stepper.step(self._q, self._v, tau, self.dt)
+        else:
+            q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
         self._k += 1
         total = float(np.sum(q) + np.sum(v))
         if not math.isfinite(total) or float(np.abs(v).max()) > self.max_speed:
@@ -390,7 +421,9 @@ class Simulator:
     def sensors(self) -> SensorReading:
         """Sensor reading at the current state (the acceleration under the last held tau)."""
         with self._lock:
-            a = self.uvms.forward_dynamics(self._q, self._v, self._tau)
+            a = self.uvms.forward_dynamics(self._q, self._v, self._tau) \
+                if self._stepper is None else self._constrained_sample(self._q, self._v,
+                                                                        self._tau)[0]
             return self._sensors.read(self.t, self._q, self._v, a)
 
     def trajectory(self, include_current: bool = True) -> Trajectory:
@@ -408,13 +441,31 @@ class Simulator:
             # the sample quantities of all records in one compiled batch
             # (uvms_pin.sim.recording), the single calls of _sample for a refused state
             recorder = SampleRecorder(uvms, _sample(uvms), len(records))
-            recorder.add(np.array([r[0] for r in records]), np.array([r[1] for r in records]),
-                         np.array([r[2] for r in records]), np.array([r[3] for r in records]))
+            Q, V, TAU = (np.array([r[i] for r in records]) for i in (1, 2, 3))
+            A, known, extra = None, None, {}
+            if self._stepper is not None:  # the constrained steps from the records
+                samples = [self._constrained_sample(*r[1:]) for r in records]
+                A, known = np.array([s[0] for s in samples]), np.ones(len(records), np.int8)
+                extra = constraint_records(self._stepper.bound, [s[1] for s in samples])
+            recorder.add(np.array([r[0] for r in records]), Q, V, TAU, A, known)
             meta = trajectory_meta(
-                uvms, method="rk4", dt=self.dt, notes=self.notes, control_dt=self.control_dt,
+                uvms, method="rk4" if self._stepper is None else "constrained-euler",
+                dt=self.dt, **({"constraints": extra["meta"]} if extra else {}),
+                notes=self.notes, control_dt=self.control_dt,
                 joint_limits=self.joint_limits,
                 joint_limit_events=[e.to_json() for e in self.events])
-            return recorder.trajectory(meta)
+            out = recorder.trajectory(meta)
+            out.constraint_forces = extra.get("arrays", {})
+            return out
+
+    def _constrained_sample(self, q: FloatArray, v: FloatArray,
+                            tau: FloatArray) -> tuple[FloatArray, ConstraintForces]:
+        """The acceleration and constraint forces of the constrained step from (q, v)."""
+        assert self._stepper is not None
+        impacts = self._stepper.impacts
+        _, _, a, forces = self._stepper.step(q, v, tau, self.dt)
+        self._stepper.impacts = impacts  # a sample, not a step
+        return a, forces
 
 
 def _sample(uvms: UVMS) -> SampleFallback:

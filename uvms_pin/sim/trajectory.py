@@ -2,7 +2,10 @@
 
 File format: NumPy ``.npz`` (``numpy.savez_compressed``), written atomically. It
 holds the arrays ``t, q, v, a, tau, kinetic_energy, potential_energy`` and one
-``force_<term>`` array per environment term, plus ``meta``: a JSON document with
+``force_<term>`` array per environment term, one ``constraint_<i>`` array per
+constraint of a run with contacts (its forces, (N, ...) as
+:class:`~uvms_pin.contact.ConstraintForces` gives them; files without them, of
+before, load with none), plus ``meta``: a JSON document with
 the format name and version, the model's joint names, nq, nv, the URDF text the
 trajectory was computed with (so that a trajectory file is self-contained, e.g.
 for ``uvms export-html``), the fluid, the hydrodynamic options, the locked joints
@@ -52,13 +55,14 @@ TRAJECTORY_FORMAT = "uvms-pin-trajectory"
 TRAJECTORY_VERSION = 1
 _ARRAYS = ("t", "q", "v", "a", "tau", "kinetic_energy", "potential_energy")
 _FORCE = re.compile(r"^force_[A-Za-z0-9_]+$")
+_CONSTRAINT = re.compile(r"^constraint_[0-9]+$")
 _META_TYPES: dict[str, tuple[type, ...]] = {
     "format": (str,), "version": (int,), "model": (str, type(None)),
     "urdf_path": (str, type(None)), "urdf_sha256": (str,), "urdf_text": (str,),
     "joint_names": (list,), "locked_joints": (dict,), "nq": (int,), "nv": (int,),
     "fluid": (dict,), "hydro": (dict,), "notes": (dict,), "method": (str,),
     "dt": (int, float), "sweep": (dict,), "control_dt": (int, float), "joint_limits": (str,),
-    "joint_limit_events": (list,),
+    "joint_limit_events": (list,), "constraints": (list,),
 }
 """Types of the metadata entries the library reads (others are kept as they are)."""
 
@@ -182,7 +186,11 @@ class Trajectory:
             term -> (N, nv); keys as :meth:`uvms_pin.UVMS.hydro_generalized_forces`.
         kinetic_energy: ``1/2 v^T M v`` [J], shape (N,).
         potential_energy: Gravity minus buoyancy potential [J], shape (N,).
-        meta: JSON-serializable description (joint names, URDF text, fluid, options...).
+        meta: JSON-serializable description (joint names, URDF text, fluid, options...;
+            with contacts ``constraints``: per constraint its index, kind and frame).
+        constraint_forces: With contacts, per constraint index ``"0", "1", ...`` its
+            forces (N, ...) (a weld's wrench (N, 6), an anchor's force (N, 3), a plane
+            contact's point forces (N, n, 3); docs/contact.md).
     """
 
     t: FloatArray
@@ -194,9 +202,14 @@ class Trajectory:
     kinetic_energy: FloatArray = field(default_factory=lambda: np.zeros(0))
     potential_energy: FloatArray = field(default_factory=lambda: np.zeros(0))
     meta: dict[str, Any] = field(default_factory=dict)
+    constraint_forces: dict[str, FloatArray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n = len(self.t)
+        for key, arr in self.constraint_forces.items():
+            if not (key.isdigit() and arr.ndim >= 2 and arr.shape[0] == n):
+                raise TrajectoryFileError(f"trajectory constraint force '{key}' must have "
+                                          f"{n} rows and a numeric key, got {arr.shape}")
         for name in ("q", "v", "a", "tau"):
             arr = getattr(self, name)
             if arr.ndim != 2 or arr.shape[0] != n:
@@ -305,6 +318,8 @@ class Trajectory:
         arrays = {name: np.asarray(getattr(self, name), dtype=np.float64) for name in _ARRAYS}
         arrays.update({f"force_{term}": np.asarray(arr, dtype=np.float64)
                        for term, arr in self.forces.items()})
+        arrays.update({f"constraint_{key}": np.asarray(arr, dtype=np.float64)
+                       for key, arr in self.constraint_forces.items()})
         arrays["meta"] = np.array(json.dumps(self.stored_meta()))
         np.savez_compressed(buffer, **arrays)
         return buffer.getvalue()
@@ -346,7 +361,8 @@ class Trajectory:
         if "meta" not in data:
             raise TrajectoryFileError(f"'{path}' has no trajectory metadata (no member 'meta')")
         meta = _parse_meta(path, data.pop("meta"))
-        unknown = sorted(k for k in data if k not in _ARRAYS and not _FORCE.match(k))
+        unknown = sorted(k for k in data if k not in _ARRAYS and not _FORCE.match(k)
+                         and not _CONSTRAINT.match(k))
         if unknown:
             raise TrajectoryFileError(f"'{path}', member '{unknown[0]}': not an array of the "
                                       f"{TRAJECTORY_FORMAT} format")
@@ -371,6 +387,11 @@ class Trajectory:
         expected = {"q": (n, nq), "v": (n, nv), "a": (n, nv), "tau": (n, nv),
                     "kinetic_energy": (n,), "potential_energy": (n,)}
         expected.update({k: (n, nv) for k in data if _FORCE.match(k)})
+        expected.update({k: (n, *data[k].shape[1:]) for k in data if _CONSTRAINT.match(k)
+                         and data[k].ndim >= 2})
+        for name in data:
+            if _CONSTRAINT.match(name) and name not in expected:
+                expected[name] = (n, 1)  # a constraint array of one dimension: refused
         for name, shape in expected.items():
             if data[name].shape != shape:
                 raise TrajectoryFileError(f"'{path}', member '{name}': shape "
@@ -388,7 +409,10 @@ class Trajectory:
                                       f"but t[{k + 1}] = {t[k + 1]:g} s follows t[{k}] = "
                                       f"{t[k]:g} s")
         forces = {k[len("force_"):]: v for k, v in data.items() if _FORCE.match(k)}
-        return cls(**{name: data[name] for name in _ARRAYS}, forces=forces, meta=meta)
+        constraints = {k[len("constraint_"):]: v for k, v in data.items()
+                       if _CONSTRAINT.match(k)}
+        return cls(**{name: data[name] for name in _ARRAYS}, forces=forces, meta=meta,
+                   constraint_forces=constraints)
 
     # ------------------------------------------------------------- building
     @staticmethod

@@ -1,0 +1,156 @@
+"""Stepping with constraints: a drop onto skids, a weld in a current, a light vehicle."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hydrodynamics import Fluid
+from uvms_pin import UVMS
+from uvms_pin.contact import ContactError, PlaneContact, Weld
+from uvms_pin.errors import SimulationArgumentError
+from uvms_pin.sim.simulator import Simulator
+from uvms_pin.sim.trajectory import Trajectory
+
+import models
+from helpers import box, single_body_urdf
+
+#: A fluid lighter than the bundled vehicle (neutrally buoyant in water), so it sinks.
+LIGHT = Fluid(rho=500.0)
+ARM = ("alpha_axis_e", "alpha_axis_d", "alpha_axis_c", "alpha_axis_b")
+SKIDS = np.array([(0.2, 0.15, -0.15), (0.2, -0.15, -0.15), (-0.2, 0.15, -0.15),
+                  (-0.2, -0.15, -0.15)])
+
+
+def _skid_heights(uvms, q):
+    """The world heights of the four skids at q."""
+    R = pin.Quaternion(np.array(q[3:7])).toRotationMatrix()
+    return q[2] + SKIDS @ R[2]
+
+
+def test_a_vehicle_dropped_on_four_skids_comes_to_rest_carrying_its_weight_in_water():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    q0[2] = -4.0
+    plane = q0[2] - 0.15 - 0.02  # the skids 2 cm above the plane
+    sim = Simulator(uvms, dt=0.005, q0=q0, record_every=20,
+                    contacts=[PlaneContact("vehicle", SKIDS, offset=plane, mu=0.5)])
+    for _ in range(400):  # 2 s: the fall (about 0.3 s) and the settling
+        sim.step()
+    q_settled = sim.q
+    assert sim._stepper.impacts >= 1
+    for _ in range(1600):  # 8 s more at rest
+        sim.step()
+    traj = sim.trajectory()
+    weight_in_water = (uvms.total_mass - LIGHT.rho * uvms.total_volume) * LIGHT.g
+    assert weight_in_water > 50.0
+    normal = traj.constraint_forces["0"][:, :, 2].sum(axis=1)
+    assert normal[0] == 0.0  # in the water, not yet on the plane
+    np.testing.assert_allclose(normal[-50:], weight_in_water, rtol=1e-5)
+    np.testing.assert_allclose(sim.v, 0.0, atol=1e-6)  # at rest
+    gaps = _skid_heights(uvms, sim.q) - plane
+    assert np.abs(gaps).max() < 1e-6  # on the plane, no sinking in
+    drift = np.abs(uvms.difference(q_settled, sim.q)).max()
+    print(f"drift over the 8 s at rest {drift:.3g}, gaps {np.abs(gaps).max():.3g} m")
+    # the sticking is solved to the ADMM's 1e-6 N s: a creep of about 3e-7 m/s
+    assert drift < 1e-5
+
+
+def test_a_welded_vehicle_in_a_current_stays_put_and_the_weld_carries_the_fluid_wrench():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(current=(0.3, 0.0, 0.0)))
+    q0 = uvms.neutral()
+    sim = Simulator(uvms, dt=0.01, q0=q0, record_every=500, contacts=[Weld("vehicle")])
+    for _ in range(6000):  # 60 s, the arm held by its rest torques
+        tau = uvms.nonlinear_effects(sim.q, np.zeros(uvms.nv))
+        tau[:6] = 0.0
+        sim.step(tau)
+    drift = np.abs(uvms.difference(q0, sim.q)[:6]).max()
+    print(f"weld drift over 60 s {drift:.3g}")
+    assert drift < 1e-9
+    traj = sim.trajectory()
+    h = uvms.nonlinear_effects(sim.q, sim.v)
+    wrench = traj.constraint_forces["0"]
+    assert wrench.shape == (len(traj), 6)
+    np.testing.assert_allclose(wrench[-1], h[:6], rtol=1e-9, atol=1e-9)
+    assert wrench[-1][0] < -1.0  # the drag pushes along +x: the weld pulls back
+
+
+def _light_vehicle():
+    """A 2 kg box whose added mass is 20 times its rigid mass and inertia."""
+    added = np.diag([40.0, 40.0, 40.0, 0.2, 0.2, 0.2])
+    hydro = ("<hydrodynamics><volume value=\"0.001\"/><added_mass>"
+             + " ".join(map(repr, added.ravel().tolist()))
+             + "</added_mass><linear_damping value=\"2 2 2 0.05 0.05 0.05\"/>"
+             "</hydrodynamics>")
+    return UVMS.from_urdf_text(single_body_urdf(box("0.3 0.2 0.1"), mass=2.0, hydro=hydro),
+                               fluid=Fluid(rho=1025.0, g=9.8, current=(0, 0, 0)))
+
+
+def test_a_light_vehicle_with_twenty_times_its_mass_added_pushed_on_a_plane_stays_stable():
+    uvms = _light_vehicle()
+    M = uvms.mass_matrix(uvms.neutral())
+    assert M[0, 0] == pytest.approx(42.0)
+    corners = np.array([(x, y, -0.05) for x in (-0.15, 0.15) for y in (-0.1, 0.1)])
+    q0 = uvms.neutral()
+    sim = Simulator(uvms, dt=0.01, q0=q0, record_every=10,
+                    contacts=[PlaneContact("body", corners, offset=-0.05, mu=0.3)])
+    weight = (2.0 - 1025.0 * 0.001) * 9.8
+    push = np.zeros(6)
+    push[1] = 2.0 * 0.3 * weight  # above the friction bound: it slides
+    energies = []
+    for k in range(1000):  # 10 s: pushed for 3 s, then let go
+        sim.step(push if k < 300 else None)
+        energies.append(0.5 * sim.v @ uvms.mass_matrix(sim.q) @ sim.v)
+    traj = sim.trajectory()
+    assert np.all(np.isfinite(traj.q)) and np.all(np.isfinite(traj.v))
+    assert sim.q[1] > 0.05  # it slid along the push
+    assert max(energies[300:]) <= energies[300] + 1e-12  # no energy growth once let go
+    assert energies[-1] < 1e-8  # friction and drag stop it
+    np.testing.assert_allclose(sim.q[2], q0[2], atol=1e-5)  # still on the plane
+    print(f"slid {sim.q[1]:.3f} m, largest |v| {np.abs(traj.v).max():.3f}, final energy "
+          f"{energies[-1]:.3g} J")
+
+
+def test_constraint_forces_are_saved_and_loaded_with_the_trajectory(tmp_path):
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    sim = Simulator(uvms, dt=0.01, q0=q0, contacts=[
+        PlaneContact("vehicle", SKIDS, offset=q0[2] - 0.15), Weld("vehicle")])
+    for _ in range(3):
+        sim.step()
+    traj = sim.trajectory()
+    loaded = Trajectory.load(traj.save(tmp_path / "run.npz"))
+    assert loaded.meta["method"] == "constrained-euler"
+    assert [c["kind"] for c in loaded.meta["constraints"]] == ["PlaneContact", "Weld"]
+    assert loaded.constraint_forces["0"].shape == (4, 4, 3)
+    for key in ("0", "1"):
+        np.testing.assert_array_equal(loaded.constraint_forces[key],
+                                      traj.constraint_forces[key])
+
+
+def test_a_trajectory_without_contacts_has_no_constraint_arrays(tmp_path):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    sim = Simulator(uvms, dt=0.01)
+    sim.step()
+    loaded = Trajectory.load(sim.trajectory().save(tmp_path / "free.npz"))
+    assert loaded.constraint_forces == {} and "constraints" not in loaded.meta
+
+
+@pytest.mark.parametrize("contacts, message", [
+    (Weld("vehicle"), "must be a sequence of constraints"),
+    (["vehicle"], "must be Weld, PointAnchor or PlaneContact"),
+    ([Weld("no_such_link")], "constraint frame 'no_such_link' is not a frame"),
+], ids=["not-a-sequence", "not-a-constraint", "unknown-frame"])
+def test_bad_contacts_are_refused_in_one_line(contacts, message):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    with pytest.raises(ContactError, match=message) as info:
+        Simulator(uvms, contacts=contacts)
+    assert "\n" not in str(info.value)
+
+
+def test_step_derivatives_are_refused_with_contacts():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    sim = Simulator(uvms, contacts=[Weld("vehicle")])
+    with pytest.raises(SimulationArgumentError, match="not available with contacts"):
+        sim.step_derivatives()
