@@ -10,6 +10,7 @@ from hydrodynamics import Fluid
 from uvms_pin import UVMS
 from uvms_pin.contact import ContactError, PlaneContact, Weld
 from uvms_pin.errors import SimulationArgumentError
+from uvms_pin.sim.simulate import simulate
 from uvms_pin.sim.simulator import Simulator
 from uvms_pin.sim.trajectory import Trajectory
 
@@ -154,3 +155,59 @@ def test_step_derivatives_are_refused_with_contacts():
     sim = Simulator(uvms, contacts=[Weld("vehicle")])
     with pytest.raises(SimulationArgumentError, match="not available with contacts"):
         sim.step_derivatives()
+
+
+def test_an_impact_stops_the_skids_in_one_step_without_a_bounce():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    plane = q0[2] - 0.15 - 0.001
+    v0 = np.zeros(6)
+    v0[2] = -0.5  # falling at 0.5 m/s, 1 mm above the plane
+    sim = Simulator(uvms, dt=0.005, q0=q0, v0=v0,
+                    contacts=[PlaneContact("vehicle", SKIDS, offset=plane, mu=0.5)])
+    heights, speeds = [], []
+    for _ in range(200):  # 1 s
+        sim.step()
+        heights.append(_skid_heights(uvms, sim.q).min() - plane)
+        speeds.append(sim.v[2])
+    heights = np.array(heights)
+    # the touch-down is seen at the step's start: the skids sink in by at most the last
+    # step's fall (2.55 mm from 1 mm above), then the impulse stops them (restitution 0)
+    assert -2.6e-3 < heights[0] < -1e-3
+    assert sim._stepper.impacts == 1  # one impact, then resting contact
+    # after it the vertical velocity is the penetration's correction, sqrt(kp) e (up),
+    # not a bounce (0.5 m/s for restitution 1): the skids rise back monotonically
+    assert 0.0 < speeds[1] < 10.0 * 1.6e-3 * 1.01
+    assert np.all(np.diff(heights[1:]) > 0.0)
+    assert abs(heights[-1]) < 1e-6
+
+
+def test_a_weld_with_a_velocity_error_is_stopped_by_one_impulse():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    v0 = np.zeros(uvms.nv)
+    v0[:6] = [0.3, -0.2, 0.1, 0.05, 0.0, -0.1]
+    sim = Simulator(uvms, dt=0.01, v0=v0, contacts=[Weld("vehicle")])
+    sim.step()
+    assert sim._stepper.impacts == 1
+    # the step ends with the weld's velocity zero (the impulse and the step's force)
+    np.testing.assert_allclose(sim.v[:6], 0.0, atol=1e-12)
+    assert np.abs(sim.v[6:]).max() > 1e-3  # the arm is thrown by the stop
+
+
+def test_simulate_with_contacts_steps_the_constrained_dynamics():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(current=(0.3, 0.0, 0.0)))
+    q0 = uvms.neutral()
+    tau = uvms.nonlinear_effects(q0, np.zeros(uvms.nv))[6:]
+    traj = simulate(uvms, q0, None, 2.0, dt=0.01, output_dt=0.5, joint_torques=tau,
+                    contacts=[Weld("vehicle")])
+    assert traj.meta["method"] == "constrained-euler" and len(traj) == 5
+    np.testing.assert_allclose(traj.q[:, :7], np.tile(q0[:7], (5, 1)), atol=1e-12)
+    assert np.all(traj.constraint_forces["0"][:, 0] < -1.0)  # holding against the current
+
+
+@pytest.mark.parametrize("options", [{"method": "adaptive"},
+                                     {"motion": "a motion"}], ids=["adaptive", "motion"])
+def test_simulate_refuses_options_the_contacts_cannot_take(options):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    with pytest.raises(SimulationArgumentError, match="use method='rk4' and no prescribed"):
+        simulate(uvms, uvms.neutral(), None, 1.0, contacts=[Weld("vehicle")], **options)

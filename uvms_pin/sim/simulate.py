@@ -45,12 +45,14 @@ carries the trajectory computed so far (``error.trajectory``). Ctrl-C raises
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from uvms_pin._arrays import as_vector
+from uvms_pin.contact.specs import Constraint
 from uvms_pin.sim import defaults
 from uvms_pin.sim.drive import Drive, TorqueLaw
 from uvms_pin.sim.failures import SimulationInterrupted
@@ -63,7 +65,7 @@ from uvms_pin.sim.loops import (
 )
 from uvms_pin.sim.motion import JointMotion
 from uvms_pin.sim.sensors import SensorConfig
-from uvms_pin.sim.simulate_options import METHODS, SimulateOptions
+from uvms_pin.sim.simulate_options import METHODS, SimulateOptions, check_contacts
 from uvms_pin.sim.trajectory import Trajectory, trajectory_meta
 from uvms_pin.system import UVMS
 
@@ -94,6 +96,7 @@ def simulate(
     sensors: SensorConfig | None = None,
     joint_torques: ArrayLike | None = None,
     fin_angles: FinAngles = None,
+    contacts: Sequence[Constraint] | None = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -143,6 +146,9 @@ def simulate(
             (:meth:`uvms_pin.UVMS.fin_generalized_force`) join tau at every evaluation
             (with a controller: held over each control period); a model with fins
             always runs the Python loop (:mod:`uvms_pin.sim.fin_drive`).
+        contacts: Constraints (Weld, PointAnchor, PlaneContact), bound at ``q0``: the
+            Simulator's loop steps the constrained dynamics (:mod:`uvms_pin.sim.constrained`)
+            and records their forces (docs/contact.md); needs ``"rk4"`` and no motion.
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -153,16 +159,24 @@ def simulate(
         SimulationInterrupted: on Ctrl-C (with ``.trajectory``).
         StateError: for bad initial states or controller outputs.
     """
+    check_contacts(contacts, method, motion)
     options = SimulateOptions(
         duration, method=method, dt=dt, output_dt=output_dt, rtol=rtol, atol=atol,
         max_speed=max_speed, progress=progress, notes=notes, max_samples=max_samples,
         control_dt=control_dt, joint_limits=joint_limits, actuation=actuation, sensors=sensors,
-        controlled=controller is not None, prescribed=motion is not None)
+        controlled=controller is not None or contacts is not None,
+        prescribed=motion is not None)
     q = uvms.check_configuration(q0)
     v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
     drive = Drive(uvms, controller, thrust, motion, max_speed, joint_torques, fin_angles)
-    if controller is not None:
-        return controlled_loop(uvms, drive, options, q, v)
+    return _run(uvms, drive, options, q, v, contacts)
+
+
+def _run(uvms: UVMS, drive: Drive, options: SimulateOptions, q: np.ndarray, v: np.ndarray,
+         contacts: Sequence[Constraint] | None) -> Trajectory:
+    """The loop of the run: controlled (or constrained), adaptive, Python or compiled."""
+    if drive.controller is not None or contacts is not None:
+        return controlled_loop(uvms, drive, options, q, v, contacts)
     if options.method == "adaptive":
         return adaptive_loop(uvms, drive, options, q, v)
     plan = drive.compiled_plan()

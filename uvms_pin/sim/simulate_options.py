@@ -35,7 +35,7 @@ from uvms_pin.sim import defaults
 from uvms_pin.sim.joint_limits import JOINT_LIMIT_MODES
 from uvms_pin.sim.sensors import SensorConfig
 
-__all__ = ["METHODS", "SimulateOptions", "check_positive"]
+__all__ = ["METHODS", "SimulateOptions", "check_contacts", "check_positive"]
 
 METHODS = ("rk4", "adaptive")
 """Integrators of simulate: fixed-step RKMK4 and scipy's DOP853 on the chart."""
@@ -155,3 +155,10 @@ class SimulateOptions:
         every = max(1, round(self.output_dt / self.dt))  # type: ignore[operator]
         n_steps = max(1, math.ceil(self.duration / self.dt - 1e-9))
         return n_steps, self.duration / n_steps, every
+
+
+def check_contacts(contacts: object, method: str, motion: object) -> None:
+    """Refuse a run with contacts that the constrained loop cannot take (one line)."""
+    if contacts is not None and (method != "rk4" or motion is not None):
+        raise SimulationArgumentError("contacts are stepped by the fixed-step constrained "
+                                      "loop: use method='rk4' and no prescribed motion")

@@ -8,6 +8,11 @@ whole number of periods makes the duration, and dt with it so that a whole numbe
 of steps makes a period. With ``actuation="generalized"`` a thrust and constant
 joint torques are added to the controller's tau at the period's start.
 
+A run with contacts (``simulate(..., contacts=...)``) is this loop too: the Simulator
+steps the constrained dynamics (:mod:`uvms_pin.sim.constrained`); without a
+controller, the control is zero tau plus the thrust and joint torques, sampled at
+the period's start.
+
 The Simulator's errors already say why a run diverged
 (:func:`uvms_pin.sim.divergence.explain_divergence`): the error wrapper
 (:func:`uvms_pin.sim.failures.run_failures`) only adds the partial trajectory.
@@ -17,12 +22,13 @@ from __future__ import annotations
 
 import inspect
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_float_array
+from uvms_pin.contact.specs import Constraint
 from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.sim.drive import Drive
 from uvms_pin.sim.failures import run_failures
@@ -76,7 +82,7 @@ class SimulatorWatch:
 
 
 def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: FloatArray,
-                    v: FloatArray) -> Trajectory:
+                    v: FloatArray, contacts: Sequence[Constraint] | None = None) -> Trajectory:
     """The run of simulate with a controller (module docstring), from (q, v).
 
     Args:
@@ -85,12 +91,19 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
         options: The checked options (``control_dt`` resolved).
         q: Initial configuration (nq,), checked.
         v: Initial velocity (nv,) [m/s, rad/s].
+        contacts: The constraints of a constrained run (module docstring), or None.
 
     Returns:
         The Simulator's trajectory: a sample at the start of every ``every``-th
         period (``output_dt`` rounded to a multiple of the period) and at the end.
     """
     controller = drive.controller
+    actuation = options.actuation
+    if controller is None and contacts is not None:  # zero tau (module docstring)
+        actuation = "generalized"
+
+        def controller(t: float, q: FloatArray, v: FloatArray) -> FloatArray:
+            return np.zeros(uvms.nv)
     if controller is None:  # pragma: no cover - simulate dispatches on it
         raise UVMSError("internal: a controlled run without a controller")
     dt, period = options.dt, float(options.control_dt)  # type: ignore[arg-type]
@@ -99,13 +112,13 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
     period = options.duration / n_periods
     every = max(1, round(options.output_dt / period))  # type: ignore[operator]
     sim = Simulator(uvms, dt=period / substeps, control_dt=period, q0=q, v0=v,
-                    joint_limits=options.joint_limits, actuation=options.actuation,
+                    joint_limits=options.joint_limits, actuation=actuation,
                     sensors=options.sensors, max_speed=options.max_speed, record_every=every,
-                    notes=options.notes, fin_angles=drive.fin_angles)
+                    notes=options.notes, fin_angles=drive.fin_angles, contacts=contacts)
     four = takes_sensors(controller)
     n_u = sim.n_controls
     name = "controller(t, q, v, sensors)" if four else "controller(t, q, v)"
-    adds = options.actuation == "generalized" and (drive.thrust is not None
+    adds = actuation == "generalized" and (drive.thrust is not None
                                                    or drive.joint_torques is not None)
     watch = SimulatorWatch(sim)
     with progress_bar(options.duration, options.progress) as bar, run_failures(watch):
