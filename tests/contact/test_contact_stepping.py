@@ -40,7 +40,7 @@ def test_a_vehicle_dropped_on_four_skids_comes_to_rest_carrying_its_weight_in_wa
     for _ in range(400):  # 2 s: the fall (about 0.3 s) and the settling
         sim.step()
     q_settled = sim.q
-    assert sim._stepper.impacts >= 1
+    assert sim.impacts >= 1
     for _ in range(1600):  # 8 s more at rest
         sim.step()
     traj = sim.trajectory()
@@ -136,6 +136,7 @@ def test_a_trajectory_without_contacts_has_no_constraint_arrays(tmp_path):
     sim.step()
     loaded = Trajectory.load(sim.trajectory().save(tmp_path / "free.npz"))
     assert loaded.constraint_forces == {} and "constraints" not in loaded.meta
+    assert sim.impacts == 0
 
 
 @pytest.mark.parametrize("contacts, message", [
@@ -174,7 +175,7 @@ def test_an_impact_stops_the_skids_in_one_step_without_a_bounce():
     # the touch-down is seen at the step's start: the skids sink in by at most the last
     # step's fall (2.55 mm from 1 mm above), then the impulse stops them (restitution 0)
     assert -2.6e-3 < heights[0] < -1e-3
-    assert sim._stepper.impacts == 1  # one impact, then resting contact
+    assert sim.impacts == 1  # one impact, then resting contact
     # after it the vertical velocity is the penetration's correction, sqrt(kp) e (up),
     # not a bounce (0.5 m/s for restitution 1): the skids rise back monotonically
     assert 0.0 < speeds[1] < 10.0 * 1.6e-3 * 1.01
@@ -188,7 +189,7 @@ def test_a_weld_with_a_velocity_error_is_stopped_by_one_impulse():
     v0[:6] = [0.3, -0.2, 0.1, 0.05, 0.0, -0.1]
     sim = Simulator(uvms, dt=0.01, v0=v0, contacts=[Weld("vehicle")])
     sim.step()
-    assert sim._stepper.impacts == 1
+    assert sim.impacts == 1
     # the step ends with the weld's velocity zero (the impulse and the step's force)
     np.testing.assert_allclose(sim.v[:6], 0.0, atol=1e-12)
     assert np.abs(sim.v[6:]).max() > 1e-3  # the arm is thrown by the stop

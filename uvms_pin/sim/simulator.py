@@ -240,6 +240,11 @@ class Simulator:
         return list(self._tracker.events)
 
     @property
+    def impacts(self) -> int:
+        """The impacts (impulses) of the constrained steps so far (0 without contacts)."""
+        return 0 if self._stepper is None else self._stepper.impacts
+
+    @property
     def tau(self) -> FloatArray:
         """The generalized force held over the last period [N, N m] (a copy)."""
         return self._tau.copy()
