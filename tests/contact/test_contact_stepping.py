@@ -12,7 +12,7 @@ from uvms_pin.contact import ContactError, PlaneContact, Weld
 from uvms_pin.errors import SimulationArgumentError
 from uvms_pin.sim.simulate import simulate
 from uvms_pin.sim.simulator import Simulator
-from uvms_pin.sim.trajectory import Trajectory
+from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
 
 import models
 from helpers import box, single_body_urdf
@@ -212,3 +212,22 @@ def test_simulate_refuses_options_the_contacts_cannot_take(options):
     uvms = models.uvms("bluerov2_heavy_alpha5")
     with pytest.raises(SimulationArgumentError, match="use method='rk4' and no prescribed"):
         simulate(uvms, uvms.neutral(), None, 1.0, contacts=[Weld("vehicle")], **options)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (np.zeros((3, 6)), r"member 'constraint_0': shape \(3, 6\), expected \(2, 6\)"),
+    (np.zeros(2), r"member 'constraint_0': shape \(2,\), expected \(2, 1\)"),
+    (np.array([[0.0] * 6, [np.nan] * 6]), "member 'constraint_0': not finite at sample 1"),
+], ids=["rows", "one-dimensional", "nan"])
+def test_a_damaged_constraint_array_is_refused_when_loaded(tmp_path, bad, message):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    sim = Simulator(uvms, dt=0.01, contacts=[Weld("vehicle")])
+    sim.step()
+    traj = sim.trajectory()
+    assert len(traj) == 2
+    path = traj.save(tmp_path / "run.npz")
+    members = dict(np.load(path))
+    members["constraint_0"] = bad
+    np.savez_compressed(path, **members)
+    with pytest.raises(TrajectoryFileError, match=message):
+        Trajectory.load(path)
