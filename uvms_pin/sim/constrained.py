@@ -40,7 +40,7 @@ from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.forces import ConstraintForces, constraint_forces
 from uvms_pin.contact.problem import ConstraintProblem, build_problem
 from uvms_pin.contact.settings import ContactSettings
-from uvms_pin.contact.specs import Constraint, PlaneContact
+from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor
 
 __all__ = ["ConstrainedStepper", "IMPACT_TOLERANCE", "STEP_SETTINGS", "constraint_records"]
 
@@ -141,5 +141,15 @@ def constraint_records(bound: Sequence[Constraint],
     arrays = {str(i): np.array([forces[i] for forces in samples], dtype=np.float64)
               for i in range(len(bound))}
     meta = [{"index": i, "kind": type(spec).__name__, "frame": spec.frame,
-             "shape": list(arrays[str(i)].shape[1:])} for i, spec in enumerate(bound)]
+             "shape": list(arrays[str(i)].shape[1:]), **_points(spec)}
+            for i, spec in enumerate(bound)]
     return {"arrays": arrays, "meta": meta}
+
+
+def _points(spec: Constraint) -> dict[str, Any]:
+    """Where a constraint's forces act, in its frame [m] (for the HTML export's arrows)."""
+    if isinstance(spec, PlaneContact):
+        return {"points": spec.points.tolist()}
+    if isinstance(spec, PointAnchor):
+        return {"point": spec.point.tolist()}
+    return {}

@@ -54,14 +54,17 @@ class TransformAnimation:
         self.fps = float(fps)
         self.name = name
         self.tracks: dict[str, tuple[FloatArray, FloatArray]] = {}
+        self.scales: dict[str, FloatArray] = {}
 
-    def set_track(self, path: str, position: FloatArray, quaternion_xyzw: FloatArray) -> None:
+    def set_track(self, path: str, position: FloatArray, quaternion_xyzw: FloatArray,
+                  scale: FloatArray | None = None) -> None:
         """Animate the node at ``path`` (a meshcat path such as ``/meshcat/world/x``).
 
         Args:
             path: Scene path of the node.
             position: Node origin in its parent frame [m], (F, 3).
             quaternion_xyzw: Node orientation in its parent frame, (F, 4) (x, y, z, w).
+            scale: Node scale along its axes, (F, 3) (a ``.scale`` track), or None.
         """
         position = np.asarray(position, dtype=np.float64)
         quaternion_xyzw = np.asarray(quaternion_xyzw, dtype=np.float64)
@@ -71,6 +74,12 @@ class TransformAnimation:
                 f"track '{path}' needs positions ({count}, 3) and quaternions ({count}, 4), "
                 f"got {position.shape} and {quaternion_xyzw.shape}")
         self.tracks[path] = (position, quaternion_xyzw)
+        if scale is not None:
+            scale = np.asarray(scale, dtype=np.float64)
+            if scale.shape != (count, 3):
+                raise VisualizationError(f"track '{path}' needs scales ({count}, 3), got "
+                                         f"{scale.shape}")
+            self.scales[path] = scale
 
     @property
     def duration(self) -> float:
@@ -87,6 +96,10 @@ class TransformAnimation:
                 {"name": ".quaternion", "type": "quaternion",
                  "times": float32_ext(self.frames), "values": float32_ext(quaternion)},
             ]
+            if path in self.scales:
+                tracks.append({"name": ".scale", "type": "vector3",
+                               "times": float32_ext(self.frames),
+                               "values": float32_ext(self.scales[path])})
             out.append({"path": path,
                         "clip": {"fps": self.fps, "name": self.name, "tracks": tracks}})
         return out

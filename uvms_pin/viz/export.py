@@ -31,6 +31,7 @@ from uvms_pin.sim.trajectory import Trajectory, quaternion_to_rotation
 from uvms_pin.system import UVMS
 from uvms_pin.viz._meshcat import Visualizer
 from uvms_pin.viz.animation import TransformAnimation
+from uvms_pin.viz.forces import add_constraint_arrows, constraint_arrows
 from uvms_pin.viz.overlay import OverlayTable, overlay_table
 from uvms_pin.viz.page import build_page
 from uvms_pin.viz.poses import link_poses
@@ -100,6 +101,7 @@ def record_animation(
     collision_fallback: bool = True,
     max_frames: int | None = None,
     max_mesh_bytes: int | None = None,
+    show_forces: bool = True,
 ) -> RecordedAnimation:
     """Record the meshcat scene and animation of ``trajectory`` (no server, no file).
 
@@ -148,6 +150,9 @@ def record_animation(
     animation = TransformAnimation((times - times[0]) * fps, fps)
     for j in drawn:
         animation.set_track(link_path(links[j]), poses.p_WL[:, j], poses.quat_WL[:, j])
+    largest = add_constraint_arrows(
+        vis, animation, constraint_arrows(uvms.model, trajectory, times, q_frames),
+        0.4 * view.radius) if show_forces else 0.0
     if view.mode in ("follow", "arm"):
         animation.set_track(WORLD_PATH, *world_track(view))
     vis.set_animation(animation, play=autoplay, repetitions=math.inf if loop else 1)
@@ -160,6 +165,8 @@ def record_animation(
         caption += "; camera follows the arm"
     if current_drawn:
         caption += f"; current {speed:.3g} m/s (arrow)"
+    if largest > 0.0:
+        caption += f"; constraint forces (arrows, the longest {largest:.3g} N)"
     return RecordedAnimation(recorder=recorder, links=tuple(links[j] for j in drawn),
                              frame_times=times, duration=duration, caption=caption,
                              overlay=overlay_table(uvms, times, q_frames))
@@ -185,6 +192,7 @@ def export_html(
     title: str | None = None,
     max_frames: int | None = None,
     max_mesh_bytes: int | None = None,
+    show_forces: bool = True,
 ) -> Path:
     """Write an HTML file that plays ``trajectory`` in a browser, offline.
 
@@ -230,6 +238,7 @@ def export_html(
             (``UVMS_MAX_FRAMES``), checked before the frames are computed.
         max_mesh_bytes: Largest mesh file embedded [bytes]; default
             :data:`uvms_pin.limits.MAX_MESH_BYTES` (``UVMS_MAX_MESH_BYTES``).
+        show_forces: Draw a run's constraint forces as arrows (:mod:`uvms_pin.viz.forces`).
 
     Returns:
         The path written.
@@ -248,7 +257,7 @@ def export_html(
         uvms, trajectory, fps=fps, autoplay=autoplay, loop=loop, show_path=show_path,
         show_current=show_current, show_axes=show_axes, camera=camera, mesh_dirs=mesh_dirs,
         package_paths=package_paths, collision_fallback=collision_fallback,
-        max_frames=max_frames, max_mesh_bytes=max_mesh_bytes,
+        max_frames=max_frames, max_mesh_bytes=max_mesh_bytes, show_forces=show_forces,
     )
     name = uvms.description.robot_name or "uvms"
     page = build_page(
