@@ -231,3 +231,17 @@ def test_a_damaged_constraint_array_is_refused_when_loaded(tmp_path, bad, messag
     np.savez_compressed(path, **members)
     with pytest.raises(TrajectoryFileError, match=message):
         Trajectory.load(path)
+
+
+def test_the_imu_of_a_vehicle_resting_on_its_skids_feels_the_floor():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    floor = PlaneContact("vehicle", SKIDS, offset=q0[2] - 0.15, mu=0.5)
+    sim = Simulator(uvms, dt=0.01, q0=q0, contacts=[floor])
+    free = Simulator(uvms, dt=0.01, q0=q0)
+    for _ in range(20):
+        sim.step()
+        free.step()
+    # on the floor the IMU reads -g (up, 9.8 m/s^2); sinking freely it reads less
+    np.testing.assert_allclose(sim.sensors().specific_force, [0.0, 0.0, LIGHT.g], atol=1e-4)
+    assert free.sensors().specific_force[2] < LIGHT.g - 1.0
