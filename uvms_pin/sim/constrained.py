@@ -98,15 +98,15 @@ class ConstrainedStepper:
         model, data = uvms.model, uvms.data  # type: ignore[attr-defined]
         M = uvms.mass_matrix(q)  # type: ignore[attr-defined]
         h = uvms.nonlinear_effects(q, v)  # type: ignore[attr-defined]
-        chol = scipy.linalg.cho_factor(M)
-        v_free = v + dt * scipy.linalg.cho_solve(chol, tau - h)
+        chol = scipy.linalg.cho_factor(M, check_finite=False)
+        v_free = v + dt * scipy.linalg.cho_solve(chol, tau - h, check_finite=False)
         problem = build_problem(model, data, self.bound, q, v)
         impulse = np.zeros(problem.J.shape[0])
         stats: tuple[str, int, float] = ("exact", 0, 0.0)
         if impulse.size:
             rate = math.sqrt(self.settings.kp)
             g = problem.J @ v_free + rate * problem.position_error
-            G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T)
+            G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T, check_finite=False)
             if problem.unilateral:
                 impulse, stats = _solve_admm(G, g, problem, self.settings)
             else:
@@ -114,7 +114,7 @@ class ConstrainedStepper:
                 impulse, stats = _solve_exact(G, g)
             if self._is_impact(problem, v):
                 self.impacts += 1
-        v1 = v_free + scipy.linalg.cho_solve(chol, problem.J.T @ impulse)
+        v1 = v_free + scipy.linalg.cho_solve(chol, problem.J.T @ impulse, check_finite=False)
         q1 = uvms.integrate(q, dt * v1)  # type: ignore[attr-defined]
         if not (np.all(np.isfinite(v1)) and np.all(np.isfinite(q1))):
             raise ContactError("constrained step not finite: the constraints are infeasible "
