@@ -245,3 +245,18 @@ def test_the_imu_of_a_vehicle_resting_on_its_skids_feels_the_floor():
     # on the floor the IMU reads -g (up, 9.8 m/s^2); sinking freely it reads less
     np.testing.assert_allclose(sim.sensors().specific_force, [0.0, 0.0, LIGHT.g], atol=1e-4)
     assert free.sensors().specific_force[2] < LIGHT.g - 1.0
+
+
+def test_joint_limits_stop_a_joint_of_a_welded_vehicle():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    q0 = uvms.neutral()
+    sim = Simulator(uvms, dt=0.01, q0=q0, contacts=[Weld("vehicle")])
+    tau = np.zeros(uvms.nv)
+    tau[6:] = uvms.nonlinear_effects(q0, np.zeros(uvms.nv))[6:]
+    tau[9] += 0.5  # the last joint driven to its upper limit
+    for _ in range(300):
+        sim.step(tau)
+    upper = uvms.joint_upper_limits[3]
+    assert [(e.joint, e.side) for e in sim.events][:1] == [("alpha_axis_b", "upper")]
+    assert sim.q[10] <= upper + 1e-12
+    assert np.abs(uvms.difference(q0, sim.q)[:6]).max() < 1e-9  # the weld still holds
