@@ -260,3 +260,22 @@ def test_joint_limits_stop_a_joint_of_a_welded_vehicle():
     assert [(e.joint, e.side) for e in sim.events][:1] == [("alpha_axis_b", "upper")]
     assert sim.q[10] <= upper + 1e-12
     assert np.abs(uvms.difference(q0, sim.q)[:6]).max() < 1e-9  # the weld still holds
+
+
+def test_the_recorded_forces_are_those_of_the_step_from_each_sample():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    floor = [PlaneContact("vehicle", SKIDS, offset=q0[2] - 0.15 - 0.005, mu=0.5)]
+    sim = Simulator(uvms, dt=0.005, q0=q0, record_every=4, contacts=floor)
+    for _ in range(40):
+        sim.step()
+    traj = sim.trajectory()
+    touched = np.flatnonzero(traj.constraint_forces["0"][:, :, 2].sum(axis=1) > 0)
+    assert touched.size > 3 and touched[0] > 0
+    for k in (touched[0], touched[-1], len(traj) - 1):  # the impact, at rest, the end
+        again = Simulator(uvms, dt=0.005, q0=traj.q[k], v0=traj.v[k], contacts=floor)
+        again.step()
+        first = again.trajectory()
+        np.testing.assert_allclose(first.constraint_forces["0"][0],
+                                   traj.constraint_forces["0"][k], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(first.a[0], traj.a[k], rtol=1e-9, atol=1e-9)

@@ -214,6 +214,10 @@ class Simulator:
             self._periods = 0
             self._tau = np.zeros(uvms.nv)
             self._records: list[tuple[float, FloatArray, FloatArray, FloatArray]] = []
+            # with contacts: per record, the (a, forces) of the step from it, kept when
+            # stepped (_pending: the record whose first step is next)
+            self._samples: dict[int, tuple[FloatArray, ConstraintForces]] = {}
+            self._pending: int | None = None
             self._tracker = ContactTracker(uvms.joint_names, self.dt)
             if self._contacts is not None:  # bound once, at the initial state
                 self._stepper = ConstrainedStepper(uvms, self._contacts, self._q,
@@ -287,6 +291,7 @@ class Simulator:
             self._tau = tau if fins is None else tau + fins
             if self.record_every and self._periods % self.record_every == 0:
                 self._records.append((self.t, self._q.copy(), self._v.copy(), self._tau))
+                self._pending = len(self._records) - 1
             self._periods += 1
             if fins is None:
                 self._advance(tau, self.substeps)
@@ -388,7 +393,10 @@ class Simulator:
 
         t0, q0, v0 = self.t, self._q.copy(), self._v.copy()
         if self._stepper is not None:
-            q, v, _, _ = self._stepper.step(self._q, self._v, tau, self.dt)
+            q, v, a, forces = self._stepper.step(self._q, self._v, tau, self.dt)
+            if self._pending is not None:
+                self._samples[self._pending] = (a, forces)
+                self._pending = None
         else:
             q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
         self._k += 1
@@ -449,7 +457,8 @@ class Simulator:
             Q, V, TAU = (np.array([r[i] for r in records]) for i in (1, 2, 3))
             A, known, extra = None, None, {}
             if self._stepper is not None:  # the constrained steps from the records
-                samples = [self._constrained_sample(*r[1:]) for r in records]
+                samples = [self._samples[i] if i in self._samples
+                           else self._constrained_sample(*r[1:]) for i, r in enumerate(records)]
                 A, known = np.array([s[0] for s in samples]), np.ones(len(records), np.int8)
                 extra = constraint_records(self._stepper.bound, [s[1] for s in samples])
             recorder.add(np.array([r[0] for r in records]), Q, V, TAU, A, known)
