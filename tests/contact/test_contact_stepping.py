@@ -279,3 +279,16 @@ def test_the_recorded_forces_are_those_of_the_step_from_each_sample():
         np.testing.assert_allclose(first.constraint_forces["0"][0],
                                    traj.constraint_forces["0"][k], rtol=1e-9, atol=1e-9)
         np.testing.assert_allclose(first.a[0], traj.a[k], rtol=1e-9, atol=1e-9)
+
+
+def test_reset_binds_the_constraints_at_the_new_initial_state():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(current=(0.3, 0.0, 0.0)))
+    sim = Simulator(uvms, dt=0.01, contacts=[Weld("vehicle")])
+    q1 = uvms.neutral()
+    q1[:3] = [1.0, -2.0, -3.0]
+    sim.reset(q0=q1)
+    hold = np.r_[np.zeros(6), uvms.nonlinear_effects(q1, np.zeros(uvms.nv))[6:]]
+    for _ in range(50):
+        sim.step(hold)
+    # held where it was reset to, not pulled back to where it was built
+    np.testing.assert_allclose(sim.q[:3], q1[:3], atol=1e-12)
