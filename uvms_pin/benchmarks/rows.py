@@ -78,6 +78,8 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("identify: residuals + Jacobian, sample trial, 13 parameters",
                 "the replay of the same trials"),
     ExpectedRow("replay sensitivities per step, 12 parameters", "simulate's compiled replay"),
+    ExpectedRow("Simulator.step, four contacts", "Simulator.step without contacts"),
+    ExpectedRow("Simulator.step, four contacts vs MuJoCo", "mujoco.mj_step", needs_mujoco=True),
 )
 
 

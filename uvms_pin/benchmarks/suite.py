@@ -24,6 +24,8 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
   run per step against the compiled replay;
 * the MPC (``uvms_pin/benchmarks/mpc_row.py``): its solve p50 / p95 / max at 50 Hz on the
   reach, against the 20 ms period;
+* the constrained step (``uvms_pin/benchmarks/contact_rows.py``): four contacts against
+  the unconstrained step and MuJoCo's ``mj_step`` on the same contacts;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -57,6 +59,7 @@ from uvms_pin.sim import rollout, simulate
 from uvms_pin.system import UVMS
 
 from .chains import chain_urdf
+from .contact_rows import contact_rows
 from .controller_loop import controller_loop_rows
 from .derivative_rows import derivative_rows
 from .identify_rows import identify_rows
@@ -374,6 +377,8 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     rows.extend(ocp_rows(quick=quick))
     rows.extend(mpc_rows(quick=quick))
     rows.extend(identify_rows(quick=quick))
+    say("constrained step (four contacts, mj_step on the same contacts)")
+    rows.extend(contact_rows(quick=quick))
 
     say("scaling with the number of links")
     scaling, chain_row = _chain_scaling(quick, repeat, target)

@@ -1,4 +1,4 @@
-"""The targets of issues 13 ([core]), 17 ([mpc]) and 30 ([realtime]) per row, and verdicts.
+"""The targets of issues 13 ([core]), 17 ([mpc]), 30 ([realtime]) and 31 ([contact]) per row.
 
 Each target compares the row's ``ratio`` (its definition is the row's ``ratio_is``) with
 a bound: ``"<="`` for a cost ratio (ours over the peer's time), ``">="`` for a rate or an
@@ -74,6 +74,9 @@ TARGETS: dict[str, Target] = {
     "MPC solve at 50 Hz, reach": Target(
         "<=", 1.0, None, "issue 30: MPC at 50 Hz on the reach, solve p95 within the 20 ms "
                          "period (p95 / period)"),
+    "Simulator.step, four contacts": Target(
+        "<=", 3.0, None, "issue 31: one constrained step with four contacts <= 3x an "
+                         "unconstrained step on the bundled model"),
     "pip install": Target("<=", 180.0, None, "`pip install .` on a fresh machine [s]"),
     "first uvms paper": Target("<=", 15.0, None, "first `uvms paper` after install [s]"),
 }
