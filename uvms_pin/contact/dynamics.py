@@ -74,6 +74,31 @@ def _solve_admm(G: FloatArray, g: FloatArray, problem: ConstraintProblem,
     return lam, ("admm", int(result.iterations), float(residual))
 
 
+def solve_accelerations(M: FloatArray, rhs: FloatArray, problem: ConstraintProblem,
+                        v: FloatArray, settings: ContactSettings,
+                        specs: Sequence[object]) -> tuple[FloatArray, FloatArray,
+                                                          tuple[str, int, float]]:
+    """``(a, lambda, stats)`` of ``M a = rhs + J^T lambda`` under the problem's rows.
+
+    ``rhs = tau - h``; the rows ask ``J a + drift + kd J v + kp e = 0`` (bilateral: exact,
+    rank-checked) or Pinocchio's conic problem (contacts: ADMM). The robot's and the
+    environment's dynamics (:mod:`uvms_pin.contact.valve_dynamics`) share it.
+    """
+    chol = scipy.linalg.cho_factor(M)
+    a_free = scipy.linalg.cho_solve(chol, rhs)
+    if problem.J.shape[0] == 0:
+        return a_free, np.zeros(0), ("exact", 0, 0.0)
+    g = (problem.J @ a_free + problem.drift + settings.kd * (problem.J @ v)
+         + settings.kp * problem.position_error)
+    G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T)
+    if problem.unilateral:
+        lam, stats = _solve_admm(G, g, problem, settings)
+    else:
+        _check_rank(problem, settings, specs)  # type: ignore[arg-type]
+        lam, stats = _solve_exact(G, g)
+    return a_free + scipy.linalg.cho_solve(chol, problem.J.T @ lam), lam, stats
+
+
 def constrained_forward_dynamics(
     uvms: object,
     q: ArrayLike,
@@ -110,20 +135,7 @@ def constrained_forward_dynamics(
     bound = bind_constraints(uvms, constraints, q)
     model, data = uvms.model, uvms.data  # type: ignore[attr-defined]
     problem = build_problem(model, data, bound, q, v)
-    chol = scipy.linalg.cho_factor(M)
-    a_free = scipy.linalg.cho_solve(chol, tau - h)
-    if problem.J.shape[0] == 0:
-        return a_free, constraint_forces(model, data, bound, problem, np.zeros(0),
-                                         ("exact", 0, 0.0))
-    g = (problem.J @ a_free + problem.drift + settings.kd * (problem.J @ v)
-         + settings.kp * problem.position_error)
-    G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T)
-    if problem.unilateral:
-        lam, stats = _solve_admm(G, g, problem, settings)
-    else:
-        _check_rank(problem, settings, bound)
-        lam, stats = _solve_exact(G, g)
-    a = a_free + scipy.linalg.cho_solve(chol, problem.J.T @ lam)
+    a, lam, stats = solve_accelerations(M, tau - h, problem, v, settings, bound)
     if not np.all(np.isfinite(a)):
         raise ContactError("constrained dynamics not finite: the constraints are "
                            "infeasible at this state")

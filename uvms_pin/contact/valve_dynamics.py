@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_vector
 from uvms_pin.contact.binding import bind_constraints, frame_id
-from uvms_pin.contact.dynamics import _check_rank, _solve_admm, _solve_exact
+from uvms_pin.contact.dynamics import solve_accelerations
 from uvms_pin.contact.environment import Grasp, Valve, augmented_model
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.forces import ConstraintForces, constraint_forces
@@ -153,22 +153,6 @@ def _problem(model, data, robot: ConstraintProblem, grasps, valves, held) -> Con
                              robot.unilateral or bool(held), robot.slices, robot.active)
 
 
-def _solve(M, rhs, problem, v_aug, settings, specs):
-    chol = scipy.linalg.cho_factor(M)
-    a_free = scipy.linalg.cho_solve(chol, rhs)
-    if problem.J.shape[0] == 0:
-        return a_free, np.zeros(0), ("exact", 0, 0.0)
-    g = (problem.J @ a_free + problem.drift + settings.kd * (problem.J @ v_aug)
-         + settings.kp * problem.position_error)
-    G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T)
-    if problem.unilateral:
-        lam, stats = _solve_admm(G, g, problem, settings)
-    else:
-        _check_rank(problem, settings, specs)
-        lam, stats = _solve_exact(G, g)
-    return a_free + scipy.linalg.cho_solve(chol, problem.J.T @ lam), lam, stats
-
-
 def environment_forward_dynamics(
     uvms: object, q: ArrayLike, v: ArrayLike, tau: ArrayLike, constraints: Sequence[object],
     environment: Sequence[Valve], env_state: tuple[ArrayLike, ArrayLike],
@@ -220,7 +204,7 @@ def environment_forward_dynamics(
     while True:
         problem = _problem(model, data, robot, grasps, environment, held)
         rhs = np.concatenate([tau - h, friction])
-        a, lam, stats = _solve(M_aug, rhs, problem, v_aug, settings, specs)
+        a, lam, stats = solve_accelerations(M_aug, rhs, problem, v_aug, settings, specs)
         lam_held = lam[lam.size - len(held):] if held else np.zeros(0)
         slack = 10 * settings.tolerance + 1e-9 * np.array([environment[i].breakaway for i in held])
         loose = [i for i, f, s in zip(held, lam_held, slack, strict=True)
