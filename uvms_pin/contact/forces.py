@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from uvms_pin.contact.problem import ConstraintProblem, normal_frame
+from uvms_pin.contact.problem import ConstraintProblem
 from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
 
 __all__ = ["ConstraintForces", "constraint_forces"]
@@ -63,7 +63,7 @@ def _value(spec: Constraint, lam: FloatArray, active: FloatArray, oMf: pin.SE3) 
         return np.array(lam)
     assert isinstance(spec, PlaneContact)
     out = np.zeros((len(spec.points), 3))
-    out[active] = lam.reshape(-1, 3) @ normal_frame(spec.normal).T
+    out[active] = lam.reshape(-1, 3) @ spec.rotation.T
     return out
 
 

@@ -21,17 +21,9 @@ from numpy.typing import NDArray
 
 from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
 
-__all__ = ["ConstraintProblem", "build_problem", "normal_frame"]
+__all__ = ["ConstraintProblem", "build_problem"]
 
 FloatArray = NDArray[np.float64]
-
-
-def normal_frame(normal: FloatArray) -> FloatArray:
-    """A rotation (3, 3) whose z axis is the unit ``normal`` (world frame)."""
-    helper = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    t1 = np.cross(helper, normal)
-    t1 /= np.linalg.norm(t1)
-    return np.column_stack([t1, np.cross(normal, t1), normal])
 
 
 @dataclass
@@ -79,7 +71,7 @@ def _anchor(model: pin.Model, spec: PointAnchor) -> tuple[list, FloatArray]:
 def _contact(model: pin.Model, data: pin.Data, spec: PlaneContact) -> tuple[list, FloatArray]:
     frame = model.frames[model.getFrameId(spec.frame)]
     oMf = data.oMf[model.getFrameId(spec.frame)]
-    rotation = normal_frame(spec.normal)
+    rotation = spec.rotation
     built, gaps = [], []
     for point in spec.points:
         p_W = oMf.act(point)

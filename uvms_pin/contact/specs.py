@@ -110,6 +110,14 @@ class PointAnchor:
         return 3
 
 
+def normal_frame(normal: FloatArray) -> FloatArray:
+    """A rotation (3, 3) whose z axis is the unit ``normal`` (world frame)."""
+    helper = np.array([1.0, 0.0, 0.0]) if abs(normal[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    t1 = np.cross(helper, normal)
+    t1 /= np.linalg.norm(t1)
+    return np.column_stack([t1, np.cross(normal, t1), normal])
+
+
 @dataclass(frozen=True, eq=False)
 class PlaneContact:
     """Points of a robot frame in unilateral Coulomb contact with a world plane.
@@ -133,6 +141,8 @@ class PlaneContact:
     offset: float = 0.0
     mu: float = 0.5
     margin: float = 1e-6
+    rotation: FloatArray = field(init=False, repr=False)
+    """The contact frame of the plane (3, 3): its z axis the normal (set from it, once)."""
 
     def __post_init__(self) -> None:
         _frame_name(self.frame)
@@ -143,6 +153,7 @@ class PlaneContact:
             raise ContactError(f"plane contact on frame '{self.frame}': normal is zero: "
                                f"{normal.tolist()}")
         object.__setattr__(self, "normal", normal / norm)
+        object.__setattr__(self, "rotation", normal_frame(self.normal))
         for name in ("offset", "mu", "margin"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
