@@ -74,6 +74,21 @@ def _solve_admm(G: FloatArray, g: FloatArray, problem: ConstraintProblem,
     return lam, ("admm", int(result.iterations), float(residual))
 
 
+def solve_rows(G: FloatArray, g: FloatArray, problem: ConstraintProblem,
+               settings: ContactSettings, specs: Sequence[object]
+               ) -> tuple[FloatArray, tuple[str, int, float]]:
+    """The rows' multipliers of ``G lambda + g`` (its complementarity problem) and stats.
+
+    Bilateral rows only: ``G lambda = -g`` exactly, after the rank check of ``J``; with a
+    contact: Pinocchio's ADMM with the Coulomb cones. The accelerations' solve here and the
+    impulses of the constrained step (:mod:`uvms_pin.sim.constrained`) share it.
+    """
+    if problem.unilateral:
+        return _solve_admm(G, g, problem, settings)
+    _check_rank(problem, settings, specs)  # type: ignore[arg-type]
+    return _solve_exact(G, g)
+
+
 def solve_accelerations(M: FloatArray, rhs: FloatArray, problem: ConstraintProblem,
                         v: FloatArray, settings: ContactSettings,
                         specs: Sequence[object]) -> tuple[FloatArray, FloatArray,
@@ -91,11 +106,7 @@ def solve_accelerations(M: FloatArray, rhs: FloatArray, problem: ConstraintProbl
     g = (problem.J @ a_free + problem.drift + settings.kd * (problem.J @ v)
          + settings.kp * problem.position_error)
     G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T)
-    if problem.unilateral:
-        lam, stats = _solve_admm(G, g, problem, settings)
-    else:
-        _check_rank(problem, settings, specs)  # type: ignore[arg-type]
-        lam, stats = _solve_exact(G, g)
+    lam, stats = solve_rows(G, g, problem, settings, specs)
     return a_free + scipy.linalg.cho_solve(chol, problem.J.T @ lam), lam, stats
 
 

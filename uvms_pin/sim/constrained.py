@@ -35,7 +35,7 @@ import scipy.linalg
 from numpy.typing import NDArray
 
 from uvms_pin.contact.binding import bind_constraints
-from uvms_pin.contact.dynamics import _check_rank, _solve_admm, _solve_exact
+from uvms_pin.contact.dynamics import solve_rows
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.forces import ConstraintForces, constraint_forces
 from uvms_pin.contact.problem import ConstraintProblem, build_problem
@@ -107,11 +107,7 @@ class ConstrainedStepper:
             rate = math.sqrt(self.settings.kp)
             g = problem.J @ v_free + rate * problem.position_error
             G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T, check_finite=False)
-            if problem.unilateral:
-                impulse, stats = _solve_admm(G, g, problem, self.settings)
-            else:
-                _check_rank(problem, self.settings, self.bound)
-                impulse, stats = _solve_exact(G, g)
+            impulse, stats = solve_rows(G, g, problem, self.settings, self.bound)
             if self._is_impact(problem, v):
                 self.impacts += 1
         v1 = v_free + scipy.linalg.cho_solve(chol, problem.J.T @ impulse, check_finite=False)
