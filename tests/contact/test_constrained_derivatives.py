@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from contact_states import random_state
 
 from hydrodynamics import Fluid
 from uvms_pin.contact import (
@@ -45,15 +46,6 @@ CURRENT = Fluid(current=(0.3, 0.0, 0.0))
 RTOL = 1e-6
 TAU_STEP = 1e-3
 NAMES = ("da_dq", "da_dv", "da_dtau", "dlambda_dq", "dlambda_dv", "dlambda_dtau")
-
-
-def _state(uvms, rng):
-    q = uvms.neutral()
-    q[:3] = [0.3, -0.2, -4.0]
-    quat = rng.normal(size=4)
-    q[3:7] = quat / np.linalg.norm(quat)
-    q[7:] += rng.uniform(-0.4, 0.4, size=uvms.nq - 7)
-    return q, rng.normal(scale=0.3, size=uvms.nv), rng.normal(scale=5.0, size=uvms.nv)
 
 
 def _constraints(uvms, q, case):
@@ -133,7 +125,7 @@ def _check(uvms, q, v, tau, constraints, settings):
 def test_derivatives_equal_central_differences_with_the_current(case, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
     for settings in (ContactSettings(), ContactSettings(kp=400.0, kd=40.0)):
-        q, v, tau = _state(uvms, rng)
+        q, v, tau = random_state(uvms, rng)
         got, _ = _check(uvms, q, v, tau, _constraints(uvms, q, case), settings)
         # the current is in: in still water the force's derivatives differ
         still = models.uvms("bluerov2_heavy_alpha5")
@@ -145,7 +137,7 @@ def test_derivatives_equal_central_differences_with_the_current(case, rng):
 
 def test_the_method_delegates_and_no_constraint_is_the_free_dynamics(rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
-    q, v, tau = _state(uvms, rng)
+    q, v, tau = random_state(uvms, rng)
     constraints = _constraints(uvms, q, "weld+anchor")  # targets None: bound at q
     got = uvms.constrained_forward_dynamics_derivatives(q, v, tau, constraints)
     bound = bind_constraints(uvms, constraints, q)

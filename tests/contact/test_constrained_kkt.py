@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from contact_states import random_state
 
 from hydrodynamics import Fluid
 from uvms_pin.contact import DEFAULT_SETTINGS, PointAnchor, Weld, bind_constraints
@@ -18,15 +19,6 @@ import models
 
 CURRENT = Fluid(current=(0.3, 0.0, 0.0))
 KP, KD = DEFAULT_SETTINGS.kp, DEFAULT_SETTINGS.kd
-
-
-def _state(uvms, rng):
-    q = uvms.neutral()
-    q[:3] = [0.3, -0.2, -4.0]
-    quat = rng.normal(size=4)
-    q[3:7] = quat / np.linalg.norm(quat)
-    q[7:] += rng.uniform(-0.4, 0.4, size=uvms.nq - 7)
-    return q, rng.normal(scale=0.3, size=uvms.nv), rng.normal(scale=5.0, size=uvms.nv)
 
 
 def _frame_rows(uvms, q, v, spec):
@@ -75,7 +67,7 @@ def _constraints(uvms, q):
 def test_accelerations_equal_the_kkt_solve_with_the_fluid(case, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
     for _ in range(3):
-        q, v, tau = _state(uvms, rng)
+        q, v, tau = random_state(uvms, rng)
         bound = bind_constraints(uvms, _constraints(uvms, q)[case], q)
         a, forces = uvms.constrained_forward_dynamics(q, v, tau, bound)
         rows = [_frame_rows(uvms, q, v, spec) for spec in bound]
@@ -94,7 +86,7 @@ def test_accelerations_equal_the_kkt_solve_with_the_fluid(case, rng):
 def test_accelerations_equal_the_kkt_solve_with_the_kane_path(case, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=CURRENT)
     kane = models.kane("bluerov2_heavy_alpha5", fluid=CURRENT)
-    q, v, tau = _state(uvms, rng)
+    q, v, tau = random_state(uvms, rng)
     bound = bind_constraints(uvms, _constraints(uvms, q)[case], q)
     a, _ = uvms.constrained_forward_dynamics(q, v, tau, bound)
     rows = [_frame_rows(uvms, q, v, spec) for spec in bound]
