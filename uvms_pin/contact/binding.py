@@ -36,6 +36,9 @@ def frame_id(model: pin.Model, name: str) -> int:
 
 
 def _checked_spec(model: pin.Model, spec: object) -> Constraint:
+    if type(spec).__name__ == "Grasp":
+        raise ContactError(f"a Grasp (of frame '{spec.frame}') holds an environment body: "
+                           f"give its valve in environment=[...]")
     if not isinstance(spec, (Weld, PointAnchor, PlaneContact)):
         raise ContactError(f"constraints must be Weld, PointAnchor or PlaneContact, "
                            f"got {type(spec).__name__}")

@@ -1,14 +1,16 @@
-"""Environment bodies with their own joint: a valve, turned by a gripper welded to it.
+"""Environment bodies with their own joint: a valve or a hatch, turned by a gripper welded to it.
 
 A :class:`Valve` is a one-DOF body of the world (a revolute joint about a fixed axis,
-with Coulomb friction and a breakaway torque); a :class:`Grasp` welds a robot frame to
-its handle, closing a kinematic loop. :func:`augmented_model` appends the valves'
+with Coulomb friction and a breakaway torque); a :class:`Hatch` is a valve with its own
+weight (a mass, a centre of mass off the axis, a volume). A :class:`Grasp` welds a robot
+frame to its handle, closing a kinematic loop. :func:`augmented_model` appends the bodies'
 joints to a copy of the robot's Pinocchio model, children of the universe, after the
 robot's joints (``q_aug = [q; theta]``, ``v_aug = [v; theta_dot]``), so that Pinocchio's
 ``FrameAnchorConstraintModel`` joins a handle and a robot frame and its
-``JointFrictionConstraintModel`` boxes a valve's friction torque. The valve is rigid and
-dry: no fluid acts on it (its ``inertia`` includes whatever it entrains), no gravity
-torque (its centre of mass is on its axis).
+``JointFrictionConstraintModel`` boxes a valve's friction torque. The body is rigid: no
+drag and no added mass act on it (its ``inertia`` includes whatever it entrains); its
+weight in water ``(m - rho V) g``, at its centre of mass (the centre of buoyancy taken
+there too), gives the torque of :func:`weight_torques` about its axis.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from numpy.typing import NDArray
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.specs import Weld
 
-__all__ = ["Valve", "Grasp", "augmented_model"]
+__all__ = ["Valve", "Hatch", "Grasp", "augmented_model", "weight_torques"]
 
 FloatArray = NDArray[np.float64]
 
@@ -61,6 +63,9 @@ class Valve:
         friction: The kinetic Coulomb friction torque [N m], >= 0.
         breakaway: The static friction torque that holds it still [N m], >= friction.
         still_speed: Below this speed [rad/s] the valve is still (static friction).
+        mass: Its mass [kg], >= 0 (0: weightless, the default of a valve).
+        com: Its centre of mass (and of buoyancy) in the turning frame (3,) [m].
+        volume: Its displaced volume [m^3], >= 0 (its buoyancy ``rho V g``).
     """
 
     name: str
@@ -71,6 +76,9 @@ class Valve:
     friction: float = 0.0
     breakaway: float = 0.0
     still_speed: float = 1e-3
+    mass: float = 0.0
+    com: FloatArray = (0.0, 0.0, 0.0)  # type: ignore[assignment]
+    volume: float = 0.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -87,7 +95,7 @@ class Valve:
             raise ContactError(f"valve '{self.name}': axis must be a finite non-zero (3,) "
                                f"vector, got {axis.tolist()}")
         set_(self, "axis", axis / np.linalg.norm(axis))
-        for name in ("inertia", "friction", "breakaway", "still_speed"):
+        for name in ("inertia", "friction", "breakaway", "still_speed", "mass", "volume"):
             set_(self, name, _number(getattr(self, name), self.name, name))
         if self.inertia <= 0:
             raise ContactError(f"valve '{self.name}': inertia must be > 0, got {self.inertia}")
@@ -97,6 +105,45 @@ class Valve:
         if self.breakaway < self.friction:
             raise ContactError(f"valve '{self.name}': breakaway torque {self.breakaway} is "
                                f"below the kinetic friction {self.friction}")
+        self._check_weight()
+
+    def _check_weight(self) -> None:
+        """Mass and volume >= 0, the centre finite, the inertia >= m d^2 (parallel axes)."""
+        if self.mass < 0 or self.volume < 0:
+            raise ContactError(f"valve '{self.name}': mass and volume must be >= 0, got "
+                               f"{self.mass} and {self.volume}")
+        try:
+            com = np.array(self.com, dtype=np.float64)
+        except (TypeError, ValueError):
+            com = np.full(1, np.nan)
+        if com.shape != (3,) or not np.all(np.isfinite(com)):
+            raise ContactError(f"valve '{self.name}': com must be a finite (3,) point, "
+                               f"got {self.com!r}")
+        object.__setattr__(self, "com", com)
+        if self.inertia < self.mass * self.lever**2 * (1 - 1e-12):
+            raise ContactError(f"valve '{self.name}': inertia {self.inertia} about the axis "
+                               f"is below m d^2 = {self.mass * self.lever**2:.6g} (d = "
+                               f"{self.lever:.6g} m, the centre's distance from the axis)")
+
+    @property
+    def lever(self) -> float:
+        """The centre of mass's distance from the axis [m]."""
+        return float(np.linalg.norm(self.com - (self.com @ self.axis) * self.axis))
+
+
+@dataclass(frozen=True, eq=False)
+class Hatch(Valve):
+    """A hinged body with its own weight (a :class:`Valve` whose ``mass`` is > 0).
+
+    Its weight in water ``(m - rho V) g`` at ``com`` gives a torque about the hinge
+    (:func:`weight_torques`); the same arguments as :class:`Valve`'s (``axis`` the hinge,
+    ``inertia`` about it, usually ``friction = breakaway = 0``).
+    """
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.mass <= 0:
+            raise ContactError(f"hatch '{self.name}': mass must be > 0, got {self.mass}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,7 +195,28 @@ def augmented_model(model: pin.Model, environment: Sequence[Valve]) -> pin.Model
     for body in environment:
         joint = augmented.addJoint(0, pin.JointModelRevoluteUnaligned(body.axis),
                                    body.placement, body.name)
-        inertia = pin.Inertia(0.0, np.zeros(3), body.inertia * np.outer(body.axis, body.axis))
+        about_com = body.inertia - body.mass * body.lever**2  # about the parallel axis
+        inertia = pin.Inertia(body.mass, body.com, about_com * np.outer(body.axis, body.axis))
         augmented.appendBodyToJoint(joint, inertia, pin.SE3.Identity())
         augmented.addBodyFrame(body.name, joint, pin.SE3.Identity(), 0)
     return augmented
+
+
+def weight_torques(uvms: object, model: pin.Model, data: pin.Data,
+                   environment: Sequence[Valve]) -> FloatArray:
+    """Each body's weight-in-water torque about its axis (n,) [N m] (on the body).
+
+    ``tau_i = a_W . (r_W x f_W)``, ``a_W = R_i axis`` the axis and ``r_W = R_i com`` the
+    centre from the joint's origin in the world, ``f_W = -(m - rho V) g e_z`` (the fluid's
+    ``rho`` and ``g``; the mass term with ``uvms.hydro.gravity``, the volume's with
+    ``uvms.hydro.buoyancy``); ``data.oMi`` at the state of the augmented ``model``.
+    """
+    fluid, hydro = uvms.fluid, uvms.hydro  # type: ignore[attr-defined]
+    out = np.zeros(len(environment))
+    for i, body in enumerate(environment):
+        weight = (body.mass * hydro.gravity - fluid.rho * body.volume * hydro.buoyancy) * fluid.g
+        if weight == 0.0:
+            continue
+        R = data.oMi[model.getJointId(body.name)].rotation
+        out[i] = float((R @ body.axis) @ np.cross(R @ body.com, [0.0, 0.0, -weight]))
+    return out

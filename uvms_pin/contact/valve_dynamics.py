@@ -3,9 +3,11 @@
 The state is the robot's ``(q, v)`` and the valves' ``(theta, theta_dot)``; the
 augmented system (:func:`~uvms_pin.contact.environment.augmented_model`) has
 
-    M_aug = blockdiag(M(q), I_valves),   h_aug = [h(q, v); 0]
+    M_aug = blockdiag(M(q), I_valves),   h_aug = [h(q, v); -tau_weight]
 
-(``M`` and ``h`` the project's, every fluid term in; the valves rigid and dry). A
+(``M`` and ``h`` the project's, every fluid term in; the valves rigid and dry, a
+hatch's weight in water ``(m - rho V) g`` its only load,
+:func:`~uvms_pin.contact.environment.weight_torques`, 0 for a weightless valve). A
 :class:`~uvms_pin.contact.environment.Grasp` is a ``pin.FrameAnchorConstraintModel``
 between the valve's joint (the handle, ``c1``) and the robot's frame (``c2``), its rows
 asked ``J a + J_dot v + kd J v + kp e = 0`` as a weld's. A valve's friction:
@@ -35,7 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from uvms_pin._arrays import as_vector
 from uvms_pin.contact.binding import bind_constraints, frame_id
 from uvms_pin.contact.dynamics import solve_accelerations
-from uvms_pin.contact.environment import Grasp, Valve, augmented_model
+from uvms_pin.contact.environment import Grasp, Valve, augmented_model, weight_torques
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.forces import ConstraintForces, constraint_forces
 from uvms_pin.contact.problem import ConstraintProblem, build_problem
@@ -119,22 +121,29 @@ def _grasp_model(model: pin.Model, grasp: Grasp, valves: Sequence[Valve]):
                                           frame.placement)
 
 
-def _friction_model(model: pin.Model, valve: Valve):
+def _friction_model(model: pin.Model, valve: Valve, bound: float | None = None):
+    """The valve's friction row, its torque boxed in ``[-bound, bound]`` (the breakaway's)."""
     joints = pin.StdVec_Index()
     joints.append(model.getJointId(valve.name))
-    bound = np.full(model.nv, valve.breakaway)  # per dof of the model; the valve's is used
+    # per dof of the model; the valve's is used
+    bound = np.full(model.nv, valve.breakaway if bound is None else bound)
     return pin.JointFrictionConstraintModel(model, joints, -bound, bound)
 
 
-def _problem(model, data, robot: ConstraintProblem, grasps, valves, held) -> ConstraintProblem:
-    """The robot's rows, then the grasps', then a friction row per valve in ``held``."""
+def _problem(model, data, robot: ConstraintProblem, grasps, valves, held,
+             bounds=None) -> ConstraintProblem:
+    """The robot's rows, then the grasps', then a friction row per valve in ``held``.
+
+    ``bounds``: each held row's box (default the valve's breakaway torque).
+    """
     models, datas = pin.StdVec_ConstraintModel(), pin.StdVec_ConstraintData()
     for cmodel, cdata in zip(robot.models, robot.datas, strict=True):
         models.append(cmodel)
         datas.append(cdata)
     drifts, errors = [robot.drift], [robot.position_error]
     extra = [_grasp_model(model, g, valves) for g in grasps]
-    extra += [_friction_model(model, valves[i]) for i in held]
+    extra += [_friction_model(model, valves[i], None if bounds is None else bounds[k])
+              for k, i in enumerate(held)]
     for constraint in extra:
         cdata = constraint.createData()
         constraint.calc(model, data, cdata)
@@ -201,9 +210,10 @@ def environment_forward_dynamics(
     friction = np.where(moving, -np.sign(theta_dot) * [b.friction for b in environment], 0.0)
     held = [i for i, b in enumerate(environment) if not moving[i] and b.breakaway > 0]
     specs = (*robot_specs, *grasps)
+    weight = weight_torques(uvms, model, data, environment)  # h_aug's valve rows: -weight
     while True:
         problem = _problem(model, data, robot, grasps, environment, held)
-        rhs = np.concatenate([tau - h, friction])
+        rhs = np.concatenate([tau - h, friction + weight])
         a, lam, stats = solve_accelerations(M_aug, rhs, problem, v_aug, settings, specs)
         lam_held = lam[lam.size - len(held):] if held else np.zeros(0)
         slack = 10 * settings.tolerance + 1e-9 * np.array([environment[i].breakaway for i in held])

@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from uvms_pin._arrays import as_vector
+from uvms_pin.contact.environment import Valve
 from uvms_pin.contact.specs import Constraint
 from uvms_pin.sim import defaults
 from uvms_pin.sim.drive import Drive, TorqueLaw
@@ -97,6 +98,7 @@ def simulate(
     joint_torques: ArrayLike | None = None,
     fin_angles: FinAngles = None,
     contacts: Sequence[Constraint] | None = None,
+    environment: Sequence[Valve] | None = None,
 ) -> Trajectory:
     """Integrate the UVMS dynamics from (q0, v0) for ``duration`` seconds.
 
@@ -149,6 +151,10 @@ def simulate(
         contacts: Constraints (Weld, PointAnchor, PlaneContact), bound at ``q0``: the
             Simulator's loop steps the constrained dynamics (:mod:`uvms_pin.sim.constrained`)
             and records their forces (docs/contact.md); needs ``"rk4"`` and no motion.
+            A :class:`~uvms_pin.contact.Grasp` among them holds an environment body.
+        environment: Environment bodies (Valve, Hatch) stepped with the robot, at rest
+            at 0 at the start (:mod:`uvms_pin.sim.environment_step`); their angles,
+            speeds and friction torques recorded; needs ``"rk4"`` and no motion.
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -159,24 +165,25 @@ def simulate(
         SimulationInterrupted: on Ctrl-C (with ``.trajectory``).
         StateError: for bad initial states or controller outputs.
     """
-    check_contacts(contacts, method, motion)
+    check_contacts(contacts, method, motion, environment)
     options = SimulateOptions(
         duration, method=method, dt=dt, output_dt=output_dt, rtol=rtol, atol=atol,
         max_speed=max_speed, progress=progress, notes=notes, max_samples=max_samples,
         control_dt=control_dt, joint_limits=joint_limits, actuation=actuation, sensors=sensors,
-        controlled=controller is not None or contacts is not None,
+        controlled=controller is not None or contacts is not None or environment is not None,
         prescribed=motion is not None)
     q = uvms.check_configuration(q0)
     v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
     drive = Drive(uvms, controller, thrust, motion, max_speed, joint_torques, fin_angles)
-    return _run(uvms, drive, options, q, v, contacts)
+    return _run(uvms, drive, options, q, v, contacts, environment)
 
 
 def _run(uvms: UVMS, drive: Drive, options: SimulateOptions, q: np.ndarray, v: np.ndarray,
-         contacts: Sequence[Constraint] | None) -> Trajectory:
+         contacts: Sequence[Constraint] | None,
+         environment: Sequence[Valve] | None = None) -> Trajectory:
     """The loop of the run: controlled (or constrained), adaptive, Python or compiled."""
-    if drive.controller is not None or contacts is not None:
-        return controlled_loop(uvms, drive, options, q, v, contacts)
+    if drive.controller is not None or contacts is not None or environment is not None:
+        return controlled_loop(uvms, drive, options, q, v, contacts, environment)
     if options.method == "adaptive":
         return adaptive_loop(uvms, drive, options, q, v)
     plan = drive.compiled_plan()

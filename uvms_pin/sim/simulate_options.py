@@ -157,8 +157,13 @@ class SimulateOptions:
         return n_steps, self.duration / n_steps, every
 
 
-def check_contacts(contacts: object, method: str, motion: object) -> None:
+def check_contacts(contacts: object, method: str, motion: object,
+                   environment: object = None) -> None:
     """Refuse a run with contacts that the constrained loop cannot take (one line)."""
     if contacts is not None and (method != "rk4" or motion is not None):
         raise SimulationArgumentError("contacts are stepped by the fixed-step constrained "
                                       "loop: use method='rk4' and no prescribed motion")
+    if environment is not None and (method != "rk4" or motion is not None):
+        raise SimulationArgumentError("environment bodies are stepped by the fixed-step "
+                                      "constrained loop: use method='rk4' and no prescribed "
+                                      "motion")

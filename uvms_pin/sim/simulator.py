@@ -51,6 +51,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin import native
 from uvms_pin._arrays import as_vector
+from uvms_pin.contact.environment import Valve
 from uvms_pin.contact.forces import ConstraintForces
 from uvms_pin.contact.settings import ContactSettings
 from uvms_pin.contact.specs import Constraint
@@ -59,6 +60,7 @@ from uvms_pin.readers.thrusters import ThrusterBank
 from uvms_pin.sim import defaults
 from uvms_pin.sim.constrained import STEP_SETTINGS, ConstrainedStepper, constraint_records
 from uvms_pin.sim.divergence import explain_divergence
+from uvms_pin.sim.environment_step import EnvironmentStepper, environment_records
 from uvms_pin.sim.fin_drive import FinAngles, fin_force_law
 from uvms_pin.sim.integrators import rkmk4_step
 from uvms_pin.sim.joint_limits import (
@@ -130,6 +132,12 @@ class Simulator:
             the constraint forces (docs/contact.md, "Stepping with constraints").
         contact_settings: The constrained step's settings (default
             :data:`uvms_pin.sim.constrained.STEP_SETTINGS`).
+        environment: Environment bodies (Valve, Hatch; a sequence), stepped with the
+            robot in the same constrained step (:mod:`uvms_pin.sim.environment_step`);
+            the grasps that hold them are given among the ``contacts``. The trajectory
+            records each body's angle, speed and friction torque.
+        environment_state: The bodies' initial ``(theta, theta_dot)`` [rad, rad/s]
+            (default rest at 0), also at every :meth:`reset`.
     """
 
     def __init__(
@@ -150,6 +158,8 @@ class Simulator:
         fin_angles: FinAngles = None,
         contacts: Sequence[Constraint] | None = None,
         contact_settings: ContactSettings | None = None,
+        environment: Sequence[Valve] | None = None,
+        environment_state: tuple[ArrayLike, ArrayLike] | None = None,
     ):
         if integrator not in INTEGRATORS:
             raise SimulationArgumentError(f"integrator must be one of {INTEGRATORS}, got "
@@ -199,6 +209,8 @@ class Simulator:
         self._contact_settings = STEP_SETTINGS if contact_settings is None \
             else contact_settings
         self._stepper: ConstrainedStepper | None = None
+        self._environment = environment
+        self._environment_state = environment_state
         self.reset(q0, v0)
 
     # ------------------------------------------------------------------ state
@@ -219,7 +231,13 @@ class Simulator:
             self._samples: dict[int, tuple[FloatArray, ConstraintForces]] = {}
             self._pending: int | None = None
             self._tracker = ContactTracker(uvms.joint_names, self.dt)
-            if self._contacts is not None:  # bound once, at the initial state
+            self._env_records: list[tuple[FloatArray, FloatArray]] = []
+            if self._environment is not None:  # the bodies' state with the robot's
+                self._stepper = EnvironmentStepper(
+                    uvms, [] if self._contacts is None else self._contacts,
+                    self._environment, self._q, self._environment_state,
+                    self._contact_settings)
+            elif self._contacts is not None:  # bound once, at the initial state
                 self._stepper = ConstrainedStepper(uvms, self._contacts, self._q,
                                                    self._contact_settings)
 
@@ -247,6 +265,13 @@ class Simulator:
     def impacts(self) -> int:
         """The impacts (impulses) of the constrained steps so far (0 without contacts)."""
         return 0 if self._stepper is None else self._stepper.impacts
+
+    @property
+    def environment_state(self) -> tuple[FloatArray, FloatArray] | None:
+        """The environment bodies' ``(theta, theta_dot)`` [rad, rad/s] (copies), or None."""
+        if not isinstance(self._stepper, EnvironmentStepper):
+            return None
+        return self._stepper.state[0].copy(), self._stepper.state[1].copy()
 
     @property
     def tau(self) -> FloatArray:
@@ -292,6 +317,8 @@ class Simulator:
             if self.record_every and self._periods % self.record_every == 0:
                 self._records.append((self.t, self._q.copy(), self._v.copy(), self._tau))
                 self._pending = len(self._records) - 1
+                if isinstance(self._stepper, EnvironmentStepper):
+                    self._env_records.append(self.environment_state)  # type: ignore[arg-type]
             self._periods += 1
             if fins is None:
                 self._advance(tau, self.substeps)
@@ -455,30 +482,39 @@ class Simulator:
             # (uvms_pin.sim.recording), the single calls of _sample for a refused state
             recorder = SampleRecorder(uvms, _sample(uvms), len(records))
             Q, V, TAU = (np.array([r[i] for r in records]) for i in (1, 2, 3))
-            A, known, extra = None, None, {}
+            A, known, extra, env = None, None, {}, {}
             if self._stepper is not None:  # the constrained steps from the records
                 samples = [self._samples[i] if i in self._samples
                            else self._constrained_sample(*r[1:]) for i, r in enumerate(records)]
                 A, known = np.array([s[0] for s in samples]), np.ones(len(records), np.int8)
                 extra = constraint_records(self._stepper.bound, [s[1] for s in samples])
+            if isinstance(self._stepper, EnvironmentStepper):
+                states = self._env_records[:len(records)]
+                states += [self.environment_state] * (len(records) - len(states))
+                env = environment_records(self._stepper.environment, states,
+                                          [s[1] for s in samples])
             recorder.add(np.array([r[0] for r in records]), Q, V, TAU, A, known)
             meta = trajectory_meta(
                 uvms, method="rk4" if self._stepper is None else "constrained-euler",
                 dt=self.dt, **({"constraints": extra["meta"]} if extra else {}),
+                **({"environment": env["meta"]} if env else {}),
                 notes=self.notes, control_dt=self.control_dt,
                 joint_limits=self.joint_limits,
                 joint_limit_events=[e.to_json() for e in self.events])
             out = recorder.trajectory(meta)
             out.constraint_forces = extra.get("arrays", {})
+            out.environment = env.get("arrays", {})
             return out
 
     def _constrained_sample(self, q: FloatArray, v: FloatArray,
                             tau: FloatArray) -> tuple[FloatArray, ConstraintForces]:
         """The acceleration and constraint forces of the constrained step from (q, v)."""
         assert self._stepper is not None
-        impacts = self._stepper.impacts
+        impacts, state = self._stepper.impacts, getattr(self._stepper, "state", None)
         _, _, a, forces = self._stepper.step(q, v, tau, self.dt)
         self._stepper.impacts = impacts  # a sample, not a step
+        if state is not None:
+            self._stepper.state = state  # type: ignore[attr-defined]
         return a, forces
 
 

@@ -5,7 +5,8 @@ holds the arrays ``t, q, v, a, tau, kinetic_energy, potential_energy`` and one
 ``force_<term>`` array per environment term, one ``constraint_<i>`` array per
 constraint of a run with contacts (its forces, (N, ...) as
 :class:`~uvms_pin.contact.ConstraintForces` gives them; files without them, of
-before, load with none), plus ``meta``: a JSON document with
+before, load with none), with environment bodies ``environment_theta``,
+``environment_theta_dot`` and ``environment_friction`` (N, n), plus ``meta``: a JSON document with
 the format name and version, the model's joint names, nq, nv, the URDF text the
 trajectory was computed with (so that a trajectory file is self-contained, e.g.
 for ``uvms export-html``), the fluid, the hydrodynamic options, the locked joints
@@ -56,13 +57,14 @@ TRAJECTORY_VERSION = 1
 _ARRAYS = ("t", "q", "v", "a", "tau", "kinetic_energy", "potential_energy")
 _FORCE = re.compile(r"^force_[A-Za-z0-9_]+$")
 _CONSTRAINT = re.compile(r"^constraint_[0-9]+$")
+_ENVIRONMENT = ("theta", "theta_dot", "friction")
 _META_TYPES: dict[str, tuple[type, ...]] = {
     "format": (str,), "version": (int,), "model": (str, type(None)),
     "urdf_path": (str, type(None)), "urdf_sha256": (str,), "urdf_text": (str,),
     "joint_names": (list,), "locked_joints": (dict,), "nq": (int,), "nv": (int,),
     "fluid": (dict,), "hydro": (dict,), "notes": (dict,), "method": (str,),
     "dt": (int, float), "sweep": (dict,), "control_dt": (int, float), "joint_limits": (str,),
-    "joint_limit_events": (list,), "constraints": (list,),
+    "joint_limit_events": (list,), "constraints": (list,), "environment": (list,),
 }
 """Types of the metadata entries the library reads (others are kept as they are)."""
 
@@ -191,6 +193,9 @@ class Trajectory:
         constraint_forces: With contacts, per constraint index ``"0", "1", ...`` its
             forces (N, ...) (a weld's wrench (N, 6), an anchor's force (N, 3), a plane
             contact's point forces (N, n, 3); docs/contact.md).
+        environment: With environment bodies (n, ``meta["environment"]`` names them),
+            ``"theta"`` their angles [rad], ``"theta_dot"`` their speeds [rad/s] and
+            ``"friction"`` the friction torque on each [N m], each (N, n).
     """
 
     t: FloatArray
@@ -203,9 +208,14 @@ class Trajectory:
     potential_energy: FloatArray = field(default_factory=lambda: np.zeros(0))
     meta: dict[str, Any] = field(default_factory=dict)
     constraint_forces: dict[str, FloatArray] = field(default_factory=dict)
+    environment: dict[str, FloatArray] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n = len(self.t)
+        for key, arr in self.environment.items():
+            if key not in _ENVIRONMENT or arr.ndim != 2 or arr.shape[0] != n:
+                raise TrajectoryFileError(f"trajectory environment array '{key}' must be one "
+                                          f"of {_ENVIRONMENT} with {n} rows, got {arr.shape}")
         for key, arr in self.constraint_forces.items():
             if not (key.isdigit() and arr.ndim >= 2 and arr.shape[0] == n):
                 raise TrajectoryFileError(f"trajectory constraint force '{key}' must have "
@@ -320,6 +330,8 @@ class Trajectory:
                        for term, arr in self.forces.items()})
         arrays.update({f"constraint_{key}": np.asarray(arr, dtype=np.float64)
                        for key, arr in self.constraint_forces.items()})
+        arrays.update({f"environment_{key}": np.asarray(arr, dtype=np.float64)
+                       for key, arr in self.environment.items()})
         arrays["meta"] = np.array(json.dumps(self.stored_meta()))
         np.savez_compressed(buffer, **arrays)
         return buffer.getvalue()
@@ -361,8 +373,9 @@ class Trajectory:
         if "meta" not in data:
             raise TrajectoryFileError(f"'{path}' has no trajectory metadata (no member 'meta')")
         meta = _parse_meta(path, data.pop("meta"))
+        env_names = {f"environment_{key}" for key in _ENVIRONMENT}
         unknown = sorted(k for k in data if k not in _ARRAYS and not _FORCE.match(k)
-                         and not _CONSTRAINT.match(k))
+                         and not _CONSTRAINT.match(k) and k not in env_names)
         if unknown:
             raise TrajectoryFileError(f"'{path}', member '{unknown[0]}': not an array of the "
                                       f"{TRAJECTORY_FORMAT} format")
@@ -389,6 +402,8 @@ class Trajectory:
         expected.update({k: (n, nv) for k in data if _FORCE.match(k)})
         expected.update({k: (n, *data[k].shape[1:]) for k in data if _CONSTRAINT.match(k)
                          and data[k].ndim >= 2})
+        n_env = len(meta.get("environment", []))
+        expected.update({k: (n, n_env) for k in data if k in env_names})
         for name in data:
             if _CONSTRAINT.match(name) and name not in expected:
                 expected[name] = (n, 1)  # a constraint array of one dimension: refused
@@ -411,8 +426,9 @@ class Trajectory:
         forces = {k[len("force_"):]: v for k, v in data.items() if _FORCE.match(k)}
         constraints = {k[len("constraint_"):]: v for k, v in data.items()
                        if _CONSTRAINT.match(k)}
+        environment = {k[len("environment_"):]: v for k, v in data.items() if k in env_names}
         return cls(**{name: data[name] for name in _ARRAYS}, forces=forces, meta=meta,
-                   constraint_forces=constraints)
+                   constraint_forces=constraints, environment=environment)
 
     # ------------------------------------------------------------- building
     @staticmethod

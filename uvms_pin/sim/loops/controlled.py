@@ -8,7 +8,8 @@ whole number of periods makes the duration, and dt with it so that a whole numbe
 of steps makes a period. With ``actuation="generalized"`` a thrust and constant
 joint torques are added to the controller's tau at the period's start.
 
-A run with contacts (``simulate(..., contacts=...)``) is this loop too: the Simulator
+A run with contacts or environment bodies (``simulate(..., contacts=...,
+environment=...)``) is this loop too: the Simulator
 steps the constrained dynamics (:mod:`uvms_pin.sim.constrained`); without a
 controller, the control is zero tau plus the thrust and joint torques, sampled at
 the period's start.
@@ -28,6 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uvms_pin._arrays import as_float_array
+from uvms_pin.contact.environment import Valve
 from uvms_pin.contact.specs import Constraint
 from uvms_pin.errors import StateError, UVMSError
 from uvms_pin.sim.drive import Drive
@@ -82,7 +84,8 @@ class SimulatorWatch:
 
 
 def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: FloatArray,
-                    v: FloatArray, contacts: Sequence[Constraint] | None = None) -> Trajectory:
+                    v: FloatArray, contacts: Sequence[Constraint] | None = None,
+                    environment: Sequence[Valve] | None = None) -> Trajectory:
     """The run of simulate with a controller (module docstring), from (q, v).
 
     Args:
@@ -92,6 +95,7 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
         q: Initial configuration (nq,), checked.
         v: Initial velocity (nv,) [m/s, rad/s].
         contacts: The constraints of a constrained run (module docstring), or None.
+        environment: The environment bodies of a constrained run, or None.
 
     Returns:
         The Simulator's trajectory: a sample at the start of every ``every``-th
@@ -99,7 +103,7 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
     """
     controller = drive.controller
     actuation = options.actuation
-    if controller is None and contacts is not None:  # zero tau (module docstring)
+    if controller is None and (contacts is not None or environment is not None):  # zero tau
         actuation = "generalized"
 
         def controller(t: float, q: FloatArray, v: FloatArray) -> FloatArray:
@@ -114,7 +118,8 @@ def controlled_loop(uvms: UVMS, drive: Drive, options: SimulateOptions, q: Float
     sim = Simulator(uvms, dt=period / substeps, control_dt=period, q0=q, v0=v,
                     joint_limits=options.joint_limits, actuation=actuation,
                     sensors=options.sensors, max_speed=options.max_speed, record_every=every,
-                    notes=options.notes, fin_angles=drive.fin_angles, contacts=contacts)
+                    notes=options.notes, fin_angles=drive.fin_angles, contacts=contacts,
+                    environment=environment)
     four = takes_sensors(controller)
     n_u = sim.n_controls
     name = "controller(t, q, v, sensors)" if four else "controller(t, q, v)"
