@@ -185,7 +185,10 @@ def augmented_model(model: pin.Model, environment: Sequence[Valve]) -> pin.Model
     """
     if isinstance(environment, Valve) or not isinstance(environment, Sequence) \
             or not all(isinstance(body, Valve) for body in environment):
-        raise ContactError("environment must be a sequence of Valve")
+        bad = next((b for b in environment if not isinstance(b, Valve)), environment) \
+            if isinstance(environment, Sequence) else environment
+        raise ContactError(f"environment must be a sequence of Valve or Hatch, got "
+                           f"{type(bad).__name__} {bad!r:.60}")
     names = [body.name for body in environment]
     for name in names:
         if names.count(name) > 1 or model.existFrame(name) or model.existJointName(name):
