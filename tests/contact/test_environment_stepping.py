@@ -18,6 +18,7 @@ from uvms_pin.errors import SimulationArgumentError
 from uvms_pin.sim.simulate import simulate
 from uvms_pin.sim.simulator import Simulator
 from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
+from uvms_pin.viz.forces import constraint_arrows
 
 import models
 
@@ -166,3 +167,17 @@ def test_simulate_refuses_options_the_environment_cannot_take(options):
     sim = Simulator(uvms, environment=[Valve("valve")])
     with pytest.raises(SimulationArgumentError, match="not available with contacts"):
         sim.step_derivatives()
+
+
+def test_a_grasp_is_drawn_as_its_wrench_force_at_the_gripper_in_the_world():
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    _, traj = _turn(uvms, 2.0, breakaway=1.5, steps=5)
+    arrows = constraint_arrows(uvms.model, traj, traj.t, traj.q)
+    assert len(arrows) == 1
+    data = uvms.model.createData()
+    for k, q in enumerate(traj.q):
+        pin.framesForwardKinematics(uvms.model, data, q)
+        oMf = data.oMf[uvms.model.getFrameId(GRIPPER)]
+        np.testing.assert_allclose(arrows[0].points[k], oMf.translation, atol=1e-12)
+        np.testing.assert_allclose(arrows[0].forces[k],
+                                   oMf.rotation @ traj.constraint_forces["0"][k, :3], atol=1e-9)

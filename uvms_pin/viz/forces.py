@@ -34,7 +34,8 @@ FORCES_PATH = f"{WORLD_PATH}/constraint_forces"
 """Scene node of the constraint force arrows."""
 
 FORCE_COLOR = 0xFF8C3F
-_KINDS = ("Weld", "PointAnchor", "PlaneContact")
+_KINDS = ("Weld", "Grasp", "PointAnchor", "PlaneContact")
+_WRENCHES = ("Weld", "Grasp")  # a LOCAL wrench at the frame (a grasp: the handle's)
 
 
 @dataclass(frozen=True)
@@ -51,7 +52,7 @@ def _entry(entry: Any, k: int) -> tuple[str, str, FloatArray]:
     ok = isinstance(entry, dict) and entry.get("kind") in _KINDS \
         and isinstance(entry.get("frame"), str) and entry.get("index") == k
     points = np.zeros((1, 3))
-    if ok and entry["kind"] != "Weld":
+    if ok and entry["kind"] not in _WRENCHES:
         try:
             points = np.array(entry["points"] if entry["kind"] == "PlaneContact"
                               else [entry["point"]], dtype=np.float64)
@@ -80,7 +81,7 @@ def constraint_arrows(model: pin.Model, trajectory: Trajectory, times: FloatArra
         kind, frame, points = _entry(entry, k)
         values = trajectory.constraint_forces.get(str(k))
         n = len(points)
-        want = {"Weld": (6,), "PointAnchor": (3,), "PlaneContact": (n, 3)}[kind]
+        want = {"Weld": (6,), "Grasp": (6,), "PointAnchor": (3,), "PlaneContact": (n, 3)}[kind]
         if values is None or values.shape[1:] != want or not model.existFrame(frame):
             raise VisualizationError(f"trajectory constraint {k} ({kind} on '{frame}') does "
                                      f"not fit the model or its description")
@@ -94,7 +95,7 @@ def constraint_arrows(model: pin.Model, trajectory: Trajectory, times: FloatArra
             pin.framesForwardKinematics(model, data, q)
             oMf = data.oMf[fid]
             p[i] = points @ oMf.rotation.T + oMf.translation
-            if kind == "Weld":  # LOCAL wrench: its force in the world
+            if kind in _WRENCHES:  # LOCAL wrench: its force in the world
                 f[i, 0] = oMf.rotation @ f[i, 0]
         arrows += [ForceArrow(f"{k}_{j}", p[:, j], f[:, j]) for j in range(n)]
     return arrows
