@@ -151,10 +151,7 @@ def simulate(
         contacts: Constraints (Weld, PointAnchor, PlaneContact), bound at ``q0``: the
             Simulator's loop steps the constrained dynamics (:mod:`uvms_pin.sim.constrained`)
             and records their forces (docs/contact.md); needs ``"rk4"`` and no motion.
-            A :class:`~uvms_pin.contact.Grasp` among them holds an environment body.
-        environment: Environment bodies (Valve, Hatch) stepped with the robot, at rest
-            at 0 at the start (:mod:`uvms_pin.sim.environment_step`); their angles,
-            speeds and friction torques recorded; needs ``"rk4"`` and no motion.
+        environment: Valves, hatches stepped with the robot (:mod:`~uvms_pin.sim.environment_step`).
 
     Returns:
         The trajectory, sampled at ``t = 0, output_dt, ..., duration``.
@@ -170,7 +167,7 @@ def simulate(
         duration, method=method, dt=dt, output_dt=output_dt, rtol=rtol, atol=atol,
         max_speed=max_speed, progress=progress, notes=notes, max_samples=max_samples,
         control_dt=control_dt, joint_limits=joint_limits, actuation=actuation, sensors=sensors,
-        controlled=controller is not None or contacts is not None or environment is not None,
+        controlled=any(x is not None for x in (controller, contacts, environment)),
         prescribed=motion is not None)
     q = uvms.check_configuration(q0)
     v = np.zeros(uvms.nv) if v0 is None else as_vector("v0", v0, uvms.nv).copy()
