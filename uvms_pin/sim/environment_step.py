@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -78,7 +79,6 @@ class EnvironmentStepper(ConstrainedStepper):
 
     Attributes:
         state: The bodies' current ``(theta, theta_dot)`` (advanced by :meth:`step`).
-        friction: Each body's friction torque of the last step [N m] (n,).
     """
 
     def __init__(self, uvms: object, constraints: Sequence[object],
@@ -100,7 +100,6 @@ class EnvironmentStepper(ConstrainedStepper):
         self.data = self.model.createData()
         n = len(self.environment)
         self.state = _env_state((np.zeros(n), np.zeros(n)) if state0 is None else state0, n)
-        self.friction = np.zeros(n)
         self.inertia = np.array([body.inertia for body in self.environment])
         build_problem(self.model, self.data, (), np.concatenate([q0, self.state[0]]),
                       np.zeros(self.model.nv))
@@ -186,11 +185,9 @@ class EnvironmentStepper(ConstrainedStepper):
         grasp_rows = problem.J[m:m + 6 * len(self.grasps)] @ v_aug
         if float(np.abs(grasp_rows).max(initial=0.0)) > self.impact_tolerance:
             return True
-        bound, self.bound = self.bound, self._robot_bound  # the robot's rows alone
-        try:
-            return self._is_impact(robot, v_aug)
-        finally:
-            self.bound = bound
+        robot_only = SimpleNamespace(bound=self._robot_bound,
+                                     impact_tolerance=self.impact_tolerance)
+        return ConstrainedStepper._is_impact(robot_only, robot, v_aug)  # type: ignore[arg-type]
 
     def _finish(self, q, v, v1, dt, problem, impulse, stats, friction, held, robot):
         uvms, nv = self.uvms, self.uvms.nv  # type: ignore[attr-defined]
@@ -205,7 +202,6 @@ class EnvironmentStepper(ConstrainedStepper):
                          self.grasps, robot, impulse / dt, stats, friction / dt,
                          list(held), self.environment)
         self.state = (theta1, v1[nv:].copy())
-        self.friction = friction / dt
         return q1, v1[:nv], (v1[:nv] - v) / dt, forces
 
 
