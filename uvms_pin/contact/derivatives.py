@@ -46,24 +46,24 @@ __all__ = ["constrained_forward_dynamics_derivatives"]
 FloatArray = NDArray[np.float64]
 
 
-def _skew(x: FloatArray) -> FloatArray:
+def skew(x: FloatArray) -> FloatArray:
     return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
 
 
-def _force_turning(f: FloatArray) -> FloatArray:
+def force_turning(f: FloatArray) -> FloatArray:
     """``D`` (6, 6) with ``D delta = ad(delta)^T f``, linear first.
 
     How a wrench ``f`` fixed in the world is seen from a frame moved by the body twist
     ``delta``: ``Ad(exp(delta))^T f = f + D delta`` to first order.
     """
     D = np.zeros((6, 6))
-    D[:3, 3:] = _skew(f[:3])
-    D[3:, :3] = _skew(f[:3])
-    D[3:, 3:] = _skew(f[3:])
+    D[:3, 3:] = skew(f[:3])
+    D[3:, :3] = skew(f[:3])
+    D[3:, 3:] = skew(f[3:])
     return D
 
 
-def _static_torque_derivative(model: pin.Model, data: pin.Data, q: FloatArray,
+def static_torque_derivative(model: pin.Model, data: pin.Data, q: FloatArray,
                               joint: int, placement: pin.SE3, f_local: FloatArray,
                               ) -> FloatArray:
     """``d(J^T f)/dq`` (nv, nv), the wrench ``f_local`` held in a frame of the robot.
@@ -81,7 +81,7 @@ def _static_torque_derivative(model: pin.Model, data: pin.Data, q: FloatArray,
     return gravity - with_force
 
 
-def _weld_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: Weld,
+def weld_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: Weld,
                 lam: FloatArray, settings: ContactSettings) -> tuple[FloatArray, ...]:
     """``(dr/dq, dr/dv, d(J^T lambda)/dq)`` of a weld.
 
@@ -99,13 +99,13 @@ def _weld_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: Weld,
              + settings.kp * pin.Jlog6(c1Mc2) @ J_local)
     dr_dv = c1_inv @ (np.array(da_dv) + settings.kd * np.array(dv_dv))
     f_local = c1Mc2.action.T @ lam  # the weld's wrench on the robot, LOCAL
-    dforce_dq = (_static_torque_derivative(model, data, q, frame.parentJoint,
+    dforce_dq = (static_torque_derivative(model, data, q, frame.parentJoint,
                                            frame.placement, f_local)
-                 + J_local.T @ _force_turning(f_local) @ J_local)
+                 + J_local.T @ force_turning(f_local) @ J_local)
     return dr_dq, dr_dv, dforce_dq
 
 
-def _anchor_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: PointAnchor,
+def anchor_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: PointAnchor,
                   lam: FloatArray, settings: ContactSettings) -> tuple[FloatArray, ...]:
     """``(dr/dq, dr/dv, d(J^T lambda)/dq)`` of an anchor.
 
@@ -124,9 +124,9 @@ def _anchor_terms(model: pin.Model, data: pin.Data, q: FloatArray, spec: PointAn
     dr_dq = np.array(da_dq) + settings.kd * np.array(dv_dq) + settings.kp * J_world
     dr_dv = np.array(da_dv) + settings.kd * np.array(dv_dv)
     f_local = rotation.T @ lam  # the world force on the robot, in the point's frame
-    dforce_dq = (_static_torque_derivative(model, data, q, joint, placement,
+    dforce_dq = (static_torque_derivative(model, data, q, joint, placement,
                                            np.concatenate([f_local, np.zeros(3)]))
-                 + J_local[:3].T @ _skew(f_local) @ J_local[3:])
+                 + J_local[:3].T @ skew(f_local) @ J_local[3:])
     return dr_dq, dr_dv, dforce_dq
 
 
@@ -188,31 +188,44 @@ def constrained_forward_dynamics_derivatives(
     pin.updateFramePlacements(model, data)
     rows_q, rows_v, force_q, jacobians = [], [], np.zeros((nv, nv)), []
     lam = forces.multipliers
-    for spec, rows in zip(bound, _row_slices(bound), strict=True):
-        terms = _weld_terms if isinstance(spec, Weld) else _anchor_terms
+    for spec, rows in zip(bound, row_slices(bound), strict=True):
+        terms = weld_terms if isinstance(spec, Weld) else anchor_terms
         dr_dq, dr_dv, dforce_dq = terms(model, data, q, spec, lam[rows], settings)
         rows_q.append(dr_dq)
         rows_v.append(dr_dv)
         force_q += dforce_dq
-        jacobians.append(_rows_jacobian(model, data, spec))
+        jacobians.append(rows_jacobian(model, data, spec))
     J = np.vstack(jacobians)
-    # [M -J^T; J 0] [da; dlam] = -[b1; b2], by the Schur complement G = J M^-1 J^T
-    Minv_JT = scipy.linalg.cho_solve(chol, J.T)
-    G = scipy.linalg.cho_factor(J @ Minv_JT)
-    out = []
-    for b1, b2 in ((dtau_dq - force_q, np.vstack(rows_q)), (dtau_dv, np.vstack(rows_v)),
-                   (-np.eye(nv), np.zeros((J.shape[0], nv)))):
-        Minv_b1 = scipy.linalg.cho_solve(chol, b1)
-        dlam = scipy.linalg.cho_solve(G, J @ Minv_b1 - b2)
-        out.append((Minv_JT @ dlam - Minv_b1, dlam))
-    (da_dq, dl_dq), (da_dv, dl_dv), (da_dtau, dl_dtau) = out
+    (da_dq, dl_dq), (da_dv, dl_dv), (da_dtau, dl_dtau) = solve_kkt_derivatives(
+        chol, J, ((dtau_dq - force_q, np.vstack(rows_q)), (dtau_dv, np.vstack(rows_v)),
+                  (-np.eye(nv), np.zeros((J.shape[0], nv)))))
     result = (da_dq, da_dv, da_dtau, dl_dq, dl_dv, dl_dtau)
     if not all(np.all(np.isfinite(x)) for x in result):
         raise ContactError("constrained dynamics derivatives not finite at this state")
     return result
 
 
-def _row_slices(bound: tuple[Constraint, ...]) -> list[slice]:
+def solve_kkt_derivatives(chol: tuple, J: FloatArray,
+                          blocks: Sequence[tuple[FloatArray, FloatArray]],
+                          ) -> list[tuple[FloatArray, FloatArray]]:
+    """``(da/dx, dlambda/dx)`` of ``[M, -J^T; J, 0] [da; dlambda] = -[b1; b2]`` per block.
+
+    ``chol`` the Cholesky factors of ``M`` (``scipy.linalg.cho_factor``), ``J`` (m, nv)
+    the rows' Jacobian, each block ``(b1, b2)`` of shapes (nv, k) and (m, k): solved by the
+    Schur complement ``G = J M^-1 J^T``. The robot's constraints and the closed loop
+    (:mod:`uvms_pin.contact.loop_derivatives`) share it.
+    """
+    Minv_JT = scipy.linalg.cho_solve(chol, J.T)
+    G = scipy.linalg.cho_factor(J @ Minv_JT)
+    out = []
+    for b1, b2 in blocks:
+        Minv_b1 = scipy.linalg.cho_solve(chol, b1)
+        dlam = scipy.linalg.cho_solve(G, J @ Minv_b1 - b2)
+        out.append((Minv_JT @ dlam - Minv_b1, dlam))
+    return out
+
+
+def row_slices(bound: tuple[Constraint, ...]) -> list[slice]:
     """The slice of each bilateral constraint's rows in ``lambda`` (6 a weld, 3 an anchor)."""
     slices, start = [], 0
     for spec in bound:
@@ -221,7 +234,7 @@ def _row_slices(bound: tuple[Constraint, ...]) -> list[slice]:
     return slices
 
 
-def _rows_jacobian(model: pin.Model, data: pin.Data, spec: Constraint) -> FloatArray:
+def rows_jacobian(model: pin.Model, data: pin.Data, spec: Constraint) -> FloatArray:
     """The rows' Jacobian of one bilateral constraint, as problem.py's models give it."""
     fid = model.getFrameId(spec.frame)
     if isinstance(spec, Weld):

@@ -40,6 +40,8 @@ FloatArray = NDArray[np.float64]
 def _check_rank(problem: ConstraintProblem, settings: ContactSettings,
                 bound: tuple[Constraint, ...]) -> None:
     singular = np.linalg.svd(problem.J, compute_uv=False)
+    if problem.J.shape[0] > problem.J.shape[1]:  # more rows than degrees of freedom
+        singular = np.append(singular, 0.0)
     if singular.size and singular[-1] <= settings.rank_tolerance * max(singular[0], 1e-300):
         frames = ", ".join(f"'{spec.frame}'" for spec in bound)
         raise ContactError(f"redundant constraints on frames {frames}: their Jacobian has "
