@@ -88,7 +88,20 @@ def _env_state(env_state: object, n: int) -> tuple[FloatArray, FloatArray]:
     return out[0], out[1]
 
 
-def _bind_grasps(model: pin.Model, data: pin.Data, grasps: list[Grasp],
+def _valve_torque(value: object, n: int) -> FloatArray:
+    if value is None:
+        return np.zeros(n)
+    try:
+        torque = np.atleast_1d(np.array(value, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ContactError(f"valve_torque must be {n} numbers [N m], got {value!r}") from None
+    if torque.shape != (n,) or not np.all(np.isfinite(torque)):
+        raise ContactError(f"valve_torque must be finite of shape ({n},) [N m], got "
+                           f"{torque.tolist()}")
+    return torque
+
+
+def bind_grasps(model: pin.Model, data: pin.Data, grasps: list[Grasp],
                  valves: Sequence[Valve]) -> list[Grasp]:
     """The grasps checked (frame, valve, one per valve) with their offsets fixed."""
     names = [valve.name for valve in valves]
@@ -156,7 +169,7 @@ def _problem(model, data, robot: ConstraintProblem, grasps, valves, held) -> Con
 def environment_forward_dynamics(
     uvms: object, q: ArrayLike, v: ArrayLike, tau: ArrayLike, constraints: Sequence[object],
     environment: Sequence[Valve], env_state: tuple[ArrayLike, ArrayLike],
-    settings: ContactSettings = DEFAULT_SETTINGS,
+    settings: ContactSettings = DEFAULT_SETTINGS, valve_torque: ArrayLike | None = None,
 ) -> tuple[FloatArray, FloatArray, EnvironmentForces]:
     """The accelerations of ``uvms`` and of the valves, and the forces, in closed loops.
 
@@ -170,6 +183,9 @@ def environment_forward_dynamics(
         environment: The valves (n).
         env_state: ``(theta, theta_dot)``, the valves' angles [rad] and speeds [rad/s] (n,).
         settings: Baumgarte gains and the solver's tolerance.
+        valve_torque: A torque applied to each valve about its axis [N m] (n,), added to
+            its friction (a motor, or a planner's smoothed friction on a frictionless
+            valve: :mod:`uvms_pin.control.grasp_planning`); None: zero.
 
     Returns:
         ``(a, theta_ddot, forces)``: the robot's acceleration (nv,), the valves' (n,) and
@@ -186,6 +202,7 @@ def environment_forward_dynamics(
     v, tau = as_vector("v", v, nv), as_vector("tau", tau, nv)
     model = augmented_model(uvms.model, environment)  # type: ignore[attr-defined]
     theta, theta_dot = _env_state(env_state, len(environment))
+    applied = _valve_torque(valve_torque, len(environment))
     if isinstance(constraints, (str, Grasp)) or not isinstance(constraints, Sequence):
         raise ContactError(f"constraints must be a sequence of constraints, got "
                            f"{type(constraints).__name__}")
@@ -193,7 +210,7 @@ def environment_forward_dynamics(
     data = model.createData()
     q_aug, v_aug = np.concatenate([q, theta]), np.concatenate([v, theta_dot])
     robot = build_problem(model, data, robot_specs, q_aug, v_aug)
-    grasps = _bind_grasps(model, data, [c for c in constraints if isinstance(c, Grasp)],
+    grasps = bind_grasps(model, data, [c for c in constraints if isinstance(c, Grasp)],
                           environment)
     inertia = np.array([valve.inertia for valve in environment])
     M_aug = scipy.linalg.block_diag(M, np.diag(inertia))
@@ -203,7 +220,7 @@ def environment_forward_dynamics(
     specs = (*robot_specs, *grasps)
     while True:
         problem = _problem(model, data, robot, grasps, environment, held)
-        rhs = np.concatenate([tau - h, friction])
+        rhs = np.concatenate([tau - h, friction + applied])
         a, lam, stats = solve_accelerations(M_aug, rhs, problem, v_aug, settings, specs)
         lam_held = lam[lam.size - len(held):] if held else np.zeros(0)
         slack = 10 * settings.tolerance + 1e-9 * np.array([environment[i].breakaway for i in held])
