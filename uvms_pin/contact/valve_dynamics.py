@@ -185,7 +185,7 @@ def environment_forward_dynamics(
         settings: Baumgarte gains and the solver's tolerance.
         valve_torque: A torque applied to each valve about its axis [N m] (n,), added to
             its friction (a motor, or a planner's smoothed friction on a frictionless
-            valve: :mod:`uvms_pin.control.grasp_planning`); None: zero.
+            valve: :mod:`uvms_pin.control.grasp_action`); None: zero.
 
     Returns:
         ``(a, theta_ddot, forces)``: the robot's acceleration (nv,), the valves' (n,) and

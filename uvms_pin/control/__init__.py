@@ -2,6 +2,8 @@
 
 :mod:`uvms_pin.control.crocoddyl` holds the compiled Crocoddyl model of the UVMS
 (``DifferentialActionModelUVMS``, ``UVMSActuation``, ``multibody_state``),
+:mod:`uvms_pin.control.grasp_action` (``DifferentialActionModelGrasp``, ``loop_state``: the
+UVMS in closed loops with valves),
 :mod:`uvms_pin.control.mpc` (``MPC``, ``MPCStats``) and
 :mod:`uvms_pin.control.observer` (``DisturbanceObserver``); they are imported on first use
 of one of their names here, so importing this package does not need crocoddyl.
@@ -16,6 +18,7 @@ __all__ = ["Allocation", "AllocationError", "Allocator", "allocate"]
 _CROCODDYL_NAMES = ("DifferentialActionModelUVMS", "UVMSActuation", "multibody_state",
                     "OptimalControlError")
 _LAZY = {**dict.fromkeys(_CROCODDYL_NAMES, "crocoddyl"), "DependencyError": "versions",
+         "DifferentialActionModelGrasp": "grasp_action", "loop_state": "grasp_action",
          "MPC": "mpc", "MPCStats": "mpc", "DisturbanceObserver": "observer"}
 
 
