@@ -124,6 +124,18 @@ def test_xout_is_environment_forward_dynamics(friction, rng):
     np.testing.assert_allclose(data.xout, expected, rtol=0, atol=1e-11 * np.abs(expected).max())
 
 
+def test_a_state_the_loop_cannot_hold_costs_infinity():
+    """A diverging line-search trial (the vehicle 1e12 m away: the grasp's rows numerically
+    rank deficient) is rejected by an infinite cost, not raised inside the solver."""
+    uvms, _, _, x0, model = _setup()
+    x = x0.copy()
+    x[:3] = 1e12
+    data = model.createData()
+    model.calc(data, x, np.zeros(model.nu))
+    assert data.cost == np.inf and not np.any(data.xout)
+    assert data.error.startswith("redundant constraints on frames 'alpha_wrist_link'")
+
+
 def test_bad_input_is_a_one_line_error():
     uvms, valve, state, x0, model = _setup()
     costs = model.costs
