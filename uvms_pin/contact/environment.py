@@ -223,3 +223,22 @@ def weight_torques(uvms: object, model: pin.Model, data: pin.Data,
         R = data.oMi[model.getJointId(body.name)].rotation
         out[i] = float((R @ body.axis) @ np.cross(R @ body.com, [0.0, 0.0, -weight]))
     return out
+
+
+def weight_torque_derivatives(uvms: object, model: pin.Model, data: pin.Data,
+                              environment: Sequence[Valve]) -> FloatArray:
+    """``d tau_i / d theta_i`` of :func:`weight_torques` (n,) [N m/rad].
+
+    Turning about its axis, a body's axis ``a_W`` is fixed and its centre moves as
+    ``d r_W / d theta = a_W x r_W``, so ``d tau / d theta = a_W . ((a_W x r_W) x f_W)``.
+    """
+    fluid, hydro = uvms.fluid, uvms.hydro  # type: ignore[attr-defined]
+    out = np.zeros(len(environment))
+    for i, body in enumerate(environment):
+        weight = (body.mass * hydro.gravity - fluid.rho * body.volume * hydro.buoyancy) * fluid.g
+        if weight == 0.0:
+            continue
+        R = data.oMi[model.getJointId(body.name)].rotation
+        a_W, r_W = R @ body.axis, R @ body.com
+        out[i] = float(a_W @ np.cross(np.cross(a_W, r_W), [0.0, 0.0, -weight]))
+    return out

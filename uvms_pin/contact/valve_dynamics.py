@@ -74,7 +74,7 @@ class EnvironmentForces:
         return iter(self.constraints)
 
 
-def _env_state(env_state: object, n: int) -> tuple[FloatArray, FloatArray]:
+def environment_state(env_state: object, n: int) -> tuple[FloatArray, FloatArray]:
     try:
         theta, theta_dot = env_state  # type: ignore[misc]
     except (TypeError, ValueError):
@@ -90,7 +90,20 @@ def _env_state(env_state: object, n: int) -> tuple[FloatArray, FloatArray]:
     return out[0], out[1]
 
 
-def _bind_grasps(model: pin.Model, data: pin.Data, grasps: list[Grasp],
+def _valve_torque(value: object, n: int) -> FloatArray:
+    if value is None:
+        return np.zeros(n)
+    try:
+        torque = np.atleast_1d(np.array(value, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ContactError(f"valve_torque must be {n} numbers [N m], got {value!r}") from None
+    if torque.shape != (n,) or not np.all(np.isfinite(torque)):
+        raise ContactError(f"valve_torque must be finite of shape ({n},) [N m], got "
+                           f"{torque.tolist()}")
+    return torque
+
+
+def bind_grasps(model: pin.Model, data: pin.Data, grasps: list[Grasp],
                  valves: Sequence[Valve]) -> list[Grasp]:
     """The grasps checked (frame, valve, one per valve) with their offsets fixed."""
     names = [valve.name for valve in valves]
@@ -130,7 +143,7 @@ def _friction_model(model: pin.Model, valve: Valve, bound: float | None = None):
     return pin.JointFrictionConstraintModel(model, joints, -bound, bound)
 
 
-def _problem(model, data, robot: ConstraintProblem, grasps, valves, held,
+def loop_problem(model, data, robot: ConstraintProblem, grasps, valves, held,
              bounds=None) -> ConstraintProblem:
     """The robot's rows, then the grasps', then a friction row per valve in ``held``.
 
@@ -165,7 +178,7 @@ def _problem(model, data, robot: ConstraintProblem, grasps, valves, held,
 def environment_forward_dynamics(
     uvms: object, q: ArrayLike, v: ArrayLike, tau: ArrayLike, constraints: Sequence[object],
     environment: Sequence[Valve], env_state: tuple[ArrayLike, ArrayLike],
-    settings: ContactSettings = DEFAULT_SETTINGS,
+    settings: ContactSettings = DEFAULT_SETTINGS, valve_torque: ArrayLike | None = None,
 ) -> tuple[FloatArray, FloatArray, EnvironmentForces]:
     """The accelerations of ``uvms`` and of the valves, and the forces, in closed loops.
 
@@ -179,6 +192,9 @@ def environment_forward_dynamics(
         environment: The valves (n).
         env_state: ``(theta, theta_dot)``, the valves' angles [rad] and speeds [rad/s] (n,).
         settings: Baumgarte gains and the solver's tolerance.
+        valve_torque: A torque applied to each valve about its axis [N m] (n,), added to
+            its friction (a motor, or a planner's smoothed friction on a frictionless
+            valve: :mod:`uvms_pin.control.grasp_action`); None: zero.
 
     Returns:
         ``(a, theta_ddot, forces)``: the robot's acceleration (nv,), the valves' (n,) and
@@ -194,7 +210,8 @@ def environment_forward_dynamics(
     nv = uvms.nv  # type: ignore[attr-defined]
     v, tau = as_vector("v", v, nv), as_vector("tau", tau, nv)
     model = augmented_model(uvms.model, environment)  # type: ignore[attr-defined]
-    theta, theta_dot = _env_state(env_state, len(environment))
+    theta, theta_dot = environment_state(env_state, len(environment))
+    applied = _valve_torque(valve_torque, len(environment))
     if isinstance(constraints, (str, Grasp)) or not isinstance(constraints, Sequence):
         raise ContactError(f"constraints must be a sequence of constraints, got "
                            f"{type(constraints).__name__}")
@@ -202,7 +219,7 @@ def environment_forward_dynamics(
     data = model.createData()
     q_aug, v_aug = np.concatenate([q, theta]), np.concatenate([v, theta_dot])
     robot = build_problem(model, data, robot_specs, q_aug, v_aug)
-    grasps = _bind_grasps(model, data, [c for c in constraints if isinstance(c, Grasp)],
+    grasps = bind_grasps(model, data, [c for c in constraints if isinstance(c, Grasp)],
                           environment)
     inertia = np.array([valve.inertia for valve in environment])
     M_aug = scipy.linalg.block_diag(M, np.diag(inertia))
@@ -212,8 +229,8 @@ def environment_forward_dynamics(
     specs = (*robot_specs, *grasps)
     weight = weight_torques(uvms, model, data, environment)  # h_aug's valve rows: -weight
     while True:
-        problem = _problem(model, data, robot, grasps, environment, held)
-        rhs = np.concatenate([tau - h, friction + weight])
+        problem = loop_problem(model, data, robot, grasps, environment, held)
+        rhs = np.concatenate([tau - h, friction + applied + weight])
         a, lam, stats = solve_accelerations(M_aug, rhs, problem, v_aug, settings, specs)
         lam_held = lam[lam.size - len(held):] if held else np.zeros(0)
         slack = 10 * settings.tolerance + 1e-9 * np.array([environment[i].breakaway for i in held])
@@ -228,11 +245,11 @@ def environment_forward_dynamics(
         raise ContactError("constrained dynamics not finite: the constraints are "
                            "infeasible at this state")
     friction[held] = lam_held
-    return a[:nv], a[nv:], _forces(model, data, constraints, robot_specs, grasps, robot,
-                                   lam, stats, friction, held, environment)
+    return a[:nv], a[nv:], environment_forces(model, data, constraints, robot_specs, grasps,
+                                              robot, lam, stats, friction, held, environment)
 
 
-def _forces(model, data, constraints, robot_specs, grasps, robot, lam, stats,
+def environment_forces(model, data, constraints, robot_specs, grasps, robot, lam, stats,
             friction, held, valves) -> EnvironmentForces:
     m_robot = robot.J.shape[0]
     robot_forces = constraint_forces(model, data, robot_specs, robot, lam[:m_robot], stats)

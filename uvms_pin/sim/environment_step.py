@@ -51,10 +51,10 @@ from uvms_pin.contact.problem import build_problem
 from uvms_pin.contact.settings import ContactSettings
 from uvms_pin.contact.valve_dynamics import (
     EnvironmentForces,
-    _bind_grasps,
-    _env_state,
-    _forces,
-    _problem,
+    bind_grasps,
+    environment_forces,
+    environment_state,
+    loop_problem,
 )
 from uvms_pin.sim.constrained import IMPACT_TOLERANCE, STEP_SETTINGS, ConstrainedStepper
 
@@ -99,11 +99,11 @@ class EnvironmentStepper(ConstrainedStepper):
         self.model = augmented_model(uvms.model, self.environment)  # type: ignore[attr-defined]
         self.data = self.model.createData()
         n = len(self.environment)
-        self.state = _env_state((np.zeros(n), np.zeros(n)) if state0 is None else state0, n)
+        self.state = environment_state((np.zeros(n), np.zeros(n)) if state0 is None else state0, n)
         self.inertia = np.array([body.inertia for body in self.environment])
         build_problem(self.model, self.data, (), np.concatenate([q0, self.state[0]]),
                       np.zeros(self.model.nv))
-        self.grasps = _bind_grasps(self.model, self.data,
+        self.grasps = bind_grasps(self.model, self.data,
                                    [c for c in constraints if isinstance(c, Grasp)],
                                    self.environment)
         self._robot_bound = self.bound
@@ -135,7 +135,7 @@ class EnvironmentStepper(ConstrainedStepper):
         v_free = v_aug + dt * scipy.linalg.cho_solve(
             chol, np.concatenate([tau - h, weight]), check_finite=False)
         for _ in range(2 * len(bodies) + 1):  # each body changes its row at most twice
-            problem = _problem(model, data, robot, self.grasps, bodies, list(held),
+            problem = loop_problem(model, data, robot, self.grasps, bodies, list(held),
                                list(held.values()))
             impulse, stats = self._impulse(problem, chol, v_free + np.r_[np.zeros(nv),
                                                                          applied / self.inertia])
@@ -198,7 +198,7 @@ class EnvironmentStepper(ConstrainedStepper):
                                "at this state")
         if self._is_loop_impact(robot, problem, np.concatenate([v, self.state[1]])):
             self.impacts += 1
-        forces = _forces(self.model, self.data, self.constraints, self._robot_bound,
+        forces = environment_forces(self.model, self.data, self.constraints, self._robot_bound,
                          self.grasps, robot, impulse / dt, stats, friction / dt,
                          list(held), self.environment)
         self.state = (theta1, v1[nv:].copy())
