@@ -64,7 +64,7 @@ def _turn_valve(station_keeping: bool):
                     contacts=[Grasp(GRIPPER, "valve")], environment=[valve])
     allocator = Allocator(uvms)
     inertia = np.diag(uvms.mass_matrix(q0))[6:] + valve.inertia
-    forces = []
+    forces, wrist_error = [], 0.0
     for _ in range(300):
         t, q, v = sim.t, sim.q, sim.v
         R = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
@@ -76,6 +76,8 @@ def _turn_valve(station_keeping: bool):
         target = q0[7:] + [0.0, 0.0, 0.0, np.pi / 2 * (10 * s**3 - 15 * s**4 + 6 * s**5)]
         joints = g[6:] + inertia * (400.0 * (target - q[7:]) - 40.0 * v[6:])
         joints[3] += valve.friction if t < 2.0 else 0.0
+        wrist_error += (target[3] - q[10]) * sim.control_dt
+        joints[3] += inertia[3] * 4000.0 * wrist_error
         commands = sol.commands if station_keeping else np.zeros_like(sol.commands)
         forces.append(sol.forces if station_keeping else np.zeros_like(sol.forces))
         sim.step(np.concatenate([commands, joints]))
@@ -100,7 +102,7 @@ def test_the_wrist_turns_a_valve_a_quarter_turn_while_the_vehicle_keeps_station(
     assert turning.sum() > 150  # about 1.9 s of turning
     np.testing.assert_array_equal(friction[:-1][turning], -valve.friction)
     assert np.all(np.diff(theta) >= -1e-9)  # one way, no reversal
-    assert theta[-1] == pytest.approx(np.pi / 2, abs=0.05) and traj.t[last + 1] < 2.1
+    assert theta[-1] == pytest.approx(np.pi / 2, abs=0.01) and traj.t[last + 1] < 2.1
     assert np.abs(speed[last + 1:]).max() < valve.still_speed  # held still after the turn
     excursion, rotation = _excursions(traj, q0)
     assert excursion < 0.01 and rotation < np.radians(0.5)
