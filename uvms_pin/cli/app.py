@@ -14,6 +14,7 @@ from uvms_pin.cli import (
     bench,
     check,
     export_html,
+    export_model,
     identify,
     info,
     mount,
@@ -46,7 +47,7 @@ Handler = Callable[[argparse.Namespace], int]
 _NUMPY_FLOAT_WARNINGS = r"(overflow|invalid value|divide by zero|underflow) encountered"
 
 COMMANDS = (info, urdf, simulate, mount, paper, check, export_html, actuation, bench, replay,
-            identify, plan)
+            identify, plan, export_model)
 """The commands' modules, in the order ``uvms --help`` lists them: the one place a command
 is registered. Each module's ``add_command(sub)`` adds its sub-parser; its handler imports
 the code it runs when it runs."""

@@ -1,0 +1,1 @@
+"""Export a model to the simulators people run: UUV Simulator URDF, MuJoCo MJCF (docs/export.md)."""

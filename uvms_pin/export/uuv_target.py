@@ -1,0 +1,76 @@
+"""The ``uuv-urdf`` target: the text, its read-back check and its report document."""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uvms_pin.export.fit import FitRange
+from uvms_pin.export.plan import plan_bodies
+from uvms_pin.export.reference import generalized_damping, reference_state, still_water
+from uvms_pin.export.report import body_entries, fit_range_entry
+from uvms_pin.export.uuv_urdf import uuv_urdf_text
+from uvms_pin.readers.write_back import _meshes_for
+from uvms_pin.system import UVMS
+
+__all__ = ["export_uuv_urdf"]
+
+WHERE = {"volume": "<link><volume>", "center_of_buoyancy": "<link><center_of_buoyancy>",
+         "added_mass": "<hydrodynamic_model><added_mass> = T M_A T (FRD)",
+         "linear_damping": "<linear_damping> = -T (D_L + diag(d)) T (FRD, Fossen sign)",
+         "quadratic_damping": "<quadratic_damping> = -(q + q_fit) (Fossen sign)",
+         "forward_speed": "<linear_damping_forward_speed> = -T D_LFS T (when non-zero)"}
+
+LOST = [
+    "the current (UUV Simulator reads the flow from a ROS topic): not written",
+    "gravity g: Gazebo's world gravity, not the model's",
+    "drag couplings a diagonal cannot hold (per body, 'couplings dropped' above)",
+    "UUV Simulator applies the block's force at the link's centre of mass "
+    "(AddRelativeForce), this project at the link origin: the moment differs by r_G x f",
+    "thrusters: this project's <thruster> elements are kept (Gazebo ignores them); no "
+    "libuuv_thruster_ros_plugin blocks are written (issue 32, left)",
+]
+
+
+def export_uuv_urdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
+                    ) -> tuple[str, dict[str, Any]]:
+    """The URDF text for ``path`` and the report document (without file and model)."""
+    bodies = plan_bodies(uvms, fit_range)
+    text = uuv_urdf_text(uvms, bodies, header)
+    source = uvms.description.source.path
+    text = _meshes_for(text, source.resolve().parent if source else None, path.parent)
+    folder = str(path.parent.resolve())
+    with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
+        warnings.simplefilter("ignore")
+        back = UVMS.from_urdf_text(text, fluid=uvms.fluid, mesh_dirs=(folder,),
+                                   package_paths=uvms.description.package_paths,
+                                   allow_massless=True)
+    q, v = reference_state(uvms)
+    D_project = still_water(uvms).damping_forces(q, v)
+    D_out = generalized_damping(uvms, q, v, [(b.body.frame_id, b.wrench) for b in bodies])
+    D_back = back.damping_forces(q, v)
+    M, g = uvms.mass_matrix(q), uvms.restoring_forces(q)
+    reference = {
+        "q_ref": "neutral", "v_ref": [float(x) for x in v],
+        "max |M_back - M| / max |M| (read back)": float(
+            np.max(np.abs(back.mass_matrix(q) - M)) / np.max(np.abs(M))),
+        "max |g_back - g| [N, N m] (read back)": float(
+            np.max(np.abs(back.restoring_forces(q) - g))),
+        "max |D_back - D_exported| [N, N m] (read back)": float(np.max(np.abs(D_back - D_out))),
+        "D v of the project [N, N m]": [float(x) for x in D_project],
+        "D v exported [N, N m]": [float(x) for x in D_out],
+    }
+    diff = float(np.linalg.norm(D_out - D_project))
+    reference["|D_exported - D_project| [N, N m]"] = diff
+    reference["|D_exported - D_project| / |D_project|"] = diff / max(
+        float(np.linalg.norm(D_project)), 1e-300)
+    doc = {"target": "uuv-urdf", "fit_range": fit_range_entry(fit_range),
+           "bodies": body_entries(bodies, WHERE),
+           "model_terms": {"fluid density [kg/m^3]": f"{uvms.fluid.rho:g} -> <fluid_density>",
+                           "rigid inertials": "<inertial> of each link (lumped masses merged)",
+                           "links, joints, visuals, collisions, meshes": "kept from the source"},
+           "lost": LOST, "reference_motion": reference}
+    return text, doc

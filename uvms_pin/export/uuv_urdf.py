@@ -1,0 +1,126 @@
+"""UUV Simulator URDF: the model with one ``libuuv_underwater_object_ros_plugin`` block.
+
+The source URDF is kept (links, joints, visuals, collisions with their meshes, materials,
+actuator plugins, this project's ``<thruster>`` elements); this project's
+``<hydrodynamics>`` elements and every fluid plugin block are replaced by one block in
+``<gazebo>`` with a ``<link>`` per merged body (:mod:`uvms_pin.export.bodies`), written as
+:mod:`uvms_pin.readers.uuv_block` reads it (its exact inverse, T = diag(1, -1, -1, 1, -1,
+-1) between FLU and FRD):
+
+* ``<added_mass>`` = ``T M_A T`` (36 numbers, FRD, positive);
+* ``<linear_damping>`` = ``-T D_L T`` (36 numbers, Fossen sign), D_L held exactly plus
+  the fitted diagonal;
+* ``<quadratic_damping>`` = ``-q`` (6 numbers, the diagonal: all UUV Simulator applies);
+* ``<linear_damping_forward_speed>`` = ``-T D_LFS T`` when non-zero;
+* ``<volume>``, ``<center_of_buoyancy>`` (link frame, no FRD change), ``<fluid_density>``.
+
+A link's lumped masses (a ``<hydrodynamics>`` child) go into its ``<inertial>``.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+
+import numpy as np
+
+from uvms_pin.export.errors import ExportModelError
+from uvms_pin.export.plan import ExportedBody
+from uvms_pin.readers.hydro_sources import HYDRODYNAMIC_PLUGIN_PATTERN
+from uvms_pin.readers.uuv_block import T_FLU_FRD, is_uuv_actuator_plugin
+from uvms_pin.readers.write_back import _parse_tree
+from uvms_pin.system import UVMS
+
+__all__ = ["UUV_PLUGIN_FILENAME", "uuv_urdf_text"]
+
+UUV_PLUGIN_FILENAME = "libuuv_underwater_object_ros_plugin.so"
+
+
+def _num(x: float) -> str:
+    return "0" if x == 0.0 else repr(float(x))
+
+
+def _nums(values: object) -> str:
+    return " ".join(_num(x) for x in np.ravel(values))
+
+
+def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
+    elem = ET.SubElement(parent, tag, attrib)
+    elem.text = text
+    return elem
+
+
+def _strip_fluid(root: ET.Element) -> None:
+    """Remove ``<hydrodynamics>`` and the fluid plugin blocks (actuator plugins stay)."""
+    for link in root.findall("link"):
+        for hydro in link.findall("hydrodynamics"):
+            link.remove(hydro)
+    for gazebo in root.findall("gazebo"):
+        for plugin in gazebo.findall("plugin"):
+            if (HYDRODYNAMIC_PLUGIN_PATTERN.search(plugin.get("filename", ""))
+                    and not is_uuv_actuator_plugin(plugin)):
+                gazebo.remove(plugin)
+        if len(gazebo) == 0:
+            root.remove(gazebo)
+
+
+def _lumped_inertials(root: ET.Element, uvms: UVMS) -> None:
+    """A link whose ``<hydrodynamics>`` held lumped masses gets the merged ``<inertial>``."""
+    for elem in root.findall("link"):
+        spec = uvms.description.links[elem.get("name", "")]
+        if spec.override is None or not any(load.mass for load in spec.override.lumped):
+            continue
+        for old in elem.findall("inertial"):
+            elem.remove(old)
+        inertial = ET.Element("inertial")
+        elem.insert(0, inertial)
+        _sub(inertial, "origin", xyz=_nums(spec.com_L), rpy="0 0 0")
+        _sub(inertial, "mass", value=_num(spec.mass))
+        I = spec.inertia_L  # noqa: E741 - about the centre of mass, link axes
+        _sub(inertial, "inertia", ixx=_num(I[0, 0]), ixy=_num(I[0, 1]), ixz=_num(I[0, 2]),
+             iyy=_num(I[1, 1]), iyz=_num(I[1, 2]), izz=_num(I[2, 2]))
+
+
+def _block_link(plugin: ET.Element, item: ExportedBody) -> None:
+    b, T = item.body, T_FLU_FRD
+    if b.volume <= 0.0:
+        raise ExportModelError(
+            f"link '{b.link}': a buoyant volume of 0 (no buoyancy) with added mass or drag "
+            "cannot be written: UUV Simulator's <volume> must be > 0, gz-sim's Buoyancy and "
+            "MuJoCo take the volume of the collision shapes; not written")
+    link = _sub(plugin, "link", name=b.link)
+    _sub(link, "volume", _num(b.volume))
+    _sub(link, "center_of_buoyancy", _nums(b.center_of_buoyancy_L))
+    model = _sub(link, "hydrodynamic_model")
+    _sub(model, "type", "fossen")
+    _sub(model, "added_mass", _nums(T @ b.added_mass_L @ T))
+    _sub(model, "linear_damping", _nums(-(T @ item.linear_damping_L @ T)))
+    _sub(model, "quadratic_damping", _nums(-item.quadratic_diagonal_L))
+    if np.any(b.forward_speed_L):
+        _sub(model, "linear_damping_forward_speed", _nums(-(T @ b.forward_speed_L @ T)))
+
+
+def uuv_urdf_text(uvms: UVMS, bodies: Sequence[ExportedBody], header: str) -> str:
+    """The URDF text of ``uvms`` for UUV Simulator (see the module docstring).
+
+    Args:
+        uvms: The model (its source document is the starting point).
+        bodies: The exported bodies (:func:`uvms_pin.export.plan.plan_bodies`).
+        header: A comment put first (what was exported, from where).
+
+    Raises:
+        ExportModelError: for a body UUV Simulator cannot describe.
+    """
+    before, root = _parse_tree(uvms.description.source)
+    _strip_fluid(root)
+    _lumped_inertials(root, uvms)
+    gazebo = ET.SubElement(root, "gazebo")
+    plugin = _sub(gazebo, "plugin", name="uuv_plugin", filename=UUV_PLUGIN_FILENAME)
+    _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
+    for item in bodies:
+        _block_link(plugin, item)
+    ET.indent(gazebo, space="  ", level=1)
+    gazebo.tail = "\n"
+    comment = "<!--" + header.replace("--", "- -") + "-->"
+    return "\n".join(['<?xml version="1.0"?>', comment, *before,
+                      ET.tostring(root, encoding="unicode")]) + "\n"
