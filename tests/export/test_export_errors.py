@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import models
 import pytest
 
 from uvms_pin import UVMS
 from uvms_pin.cli import main
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.targets import export_model
+
+import models
 
 
 def test_unknown_target_is_refused(tmp_path):

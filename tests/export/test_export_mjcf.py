@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import models
 from uvms_pin.export.mjcf_target import mujoco_dof_order
 from uvms_pin.export.targets import export_model
+
+import models
 
 mujoco = pytest.importorskip("mujoco")
 

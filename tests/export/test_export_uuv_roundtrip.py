@@ -8,11 +8,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
 from uvms_pin import UVMS
 from uvms_pin.export.fit import FitRange
 from uvms_pin.export.plan import plan_bodies
 from uvms_pin.export.targets import export_model
+
+import models
 
 MODELS = ("bluerov2_heavy_alpha5", None, "rexrov_uuv")  # bundled, the paper's, a UUV block
 
