@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from uvms_pin.cli.args import UsageError, positive_float
+from uvms_pin.cli.args import UsageError, output_file, positive_float, urdf_file
 
 __all__ = ["add_command", "run_from_args"]
 
@@ -42,12 +42,17 @@ def add_command(subparsers: Any) -> None:
         "export-model", help="export a model to UUV Simulator (URDF) or MuJoCo (MJCF)",
         description="Write MODEL for another simulator, with a report beside it "
                     "(FILE.report.md, FILE.report.json): every term, where it went, what the "
-                    "target cannot express and by how much (docs/export.md).",
+                    "target cannot express and by how much (docs/export.md). No --lock: the "
+                    "file keeps every joint of the source, and the locks of the source (its "
+                    "lower == upper limits, the default claw lock) apply again when it is "
+                    "read.",
         epilog="example: uvms export-model urdf/bluerov2_heavy_alpha5.urdf --to uuv-urdf "
                "-o bluerov_uuv.urdf")
-    parser.add_argument("model", help="the URDF (or .xacro) to export")
+    parser.add_argument("model", type=urdf_file,
+                        help="the URDF (or .xacro) to export, or a bundled model's name")
     parser.add_argument("--to", required=True, choices=TARGETS, help="the target dialect")
-    parser.add_argument("-o", "--output", required=True, metavar="FILE", help="file to write")
+    parser.add_argument("-o", "--output", required=True, type=output_file, metavar="FILE",
+                        help="file to write (FILE.report.md and FILE.report.json beside it)")
     parser.add_argument("--force", action="store_true", help="replace existing files")
     parser.add_argument("--fit-linear", type=positive_float, default=1.0, metavar="M_S",
                         help="largest linear speed of the drag fit [m/s] (default: %(default)s)")
