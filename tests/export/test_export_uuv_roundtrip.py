@@ -77,3 +77,20 @@ def test_the_strip_drag_is_fitted_and_its_loss_reported(tmp_path):
     assert ref["max |M_back - M| / max |M| (read back)"] < 1e-12
     assert 0.0 < ref["|D_exported - D_project| / |D_project|"] < 0.5
     assert "couplings dropped" in result.report_md.read_text()
+
+
+def test_thrusters_come_back_as_uuv_plugins_with_the_same_geometry_and_curve(tmp_path, rng):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    back = _read_back(export_model(uvms, "uuv-urdf", tmp_path / "t.urdf").path)
+    assert len(back.thrusters) == len(uvms.thrusters) == 8
+    q = uvms.integrate(uvms.neutral(), rng.normal(size=uvms.nv))
+    np.testing.assert_allclose(back.thruster_matrix(q), uvms.thruster_matrix(q), rtol=0,
+                               atol=1e-12)
+    for mine, theirs in zip(uvms.thrusters, back.thrusters):
+        curve = mine.curve
+        assert theirs.name == f"{mine.name}_rotor" and theirs.link == mine.link
+        # the UUV command is the project's command: the same steady thrust at every knot
+        np.testing.assert_array_equal(theirs.provenance.thrust(np.array(curve.command)),
+                                      np.array(curve.thrust))
+        assert (theirs.min_thrust_cmd, theirs.max_thrust_cmd) == (curve.thrust[0],
+                                                                   curve.thrust[-1])

@@ -30,8 +30,8 @@ LOST = [
     "drag couplings a diagonal cannot hold (per body, 'couplings dropped' above)",
     "UUV Simulator applies the block's force at the link's centre of mass "
     "(AddRelativeForce), this project at the link origin: the moment differs by r_G x f",
-    "thrusters: this project's <thruster> elements are kept (Gazebo ignores them); no "
-    "libuuv_thruster_ros_plugin blocks are written (issue 32, left)",
+    "thrusters: the rotor dynamics (ZeroOrder: the steady state, as here); the force is "
+    "applied at the rotor's centre of mass, the thrust point",
 ]
 
 

@@ -1,7 +1,7 @@
 """UUV Simulator URDF: the model with one ``libuuv_underwater_object_ros_plugin`` block.
 
 The source URDF is kept (links, joints, visuals, collisions with their meshes, materials,
-actuator plugins, this project's ``<thruster>`` elements); this project's
+actuator plugins); this project's
 ``<hydrodynamics>`` elements and every fluid plugin block are replaced by one block in
 ``<gazebo>`` with a ``<link>`` per merged body (:mod:`uvms_pin.export.bodies`), written as
 :mod:`uvms_pin.readers.uuv_block` reads it (its exact inverse, T = diag(1, -1, -1, 1, -1,
@@ -14,7 +14,8 @@ actuator plugins, this project's ``<thruster>`` elements); this project's
 * ``<linear_damping_forward_speed>`` = ``-T D_LFS T`` when non-zero;
 * ``<volume>``, ``<center_of_buoyancy>`` (link frame, no FRD change), ``<fluid_density>``.
 
-A link's lumped masses (a ``<hydrodynamics>`` child) go into its ``<inertial>``.
+A link's lumped masses (a ``<hydrodynamics>`` child) go into its ``<inertial>``; the
+project's thrusters become UUV thruster plugins (:mod:`uvms_pin.export.uuv_thrusters`).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import numpy as np
 
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.plan import ExportedBody
+from uvms_pin.export.uuv_thrusters import rotor_inertials, write_thrusters
 from uvms_pin.readers.hydro_sources import HYDRODYNAMIC_PLUGIN_PATTERN
 from uvms_pin.readers.uuv_block import T_FLU_FRD, is_uuv_actuator_plugin
 from uvms_pin.readers.write_back import _parse_tree
@@ -64,21 +66,27 @@ def _strip_fluid(root: ET.Element) -> None:
             root.remove(gazebo)
 
 
-def _lumped_inertials(root: ET.Element, uvms: UVMS) -> None:
-    """A link whose ``<hydrodynamics>`` held lumped masses gets the merged ``<inertial>``."""
+def _write_inertial(elem: ET.Element, mass: float, com_L: object, I: np.ndarray) -> None:  # noqa: E741
+    for old in elem.findall("inertial"):
+        elem.remove(old)
+    inertial = ET.Element("inertial")
+    elem.insert(0, inertial)
+    _sub(inertial, "origin", xyz=_nums(com_L), rpy="0 0 0")
+    _sub(inertial, "mass", value=_num(mass))
+    _sub(inertial, "inertia", ixx=_num(I[0, 0]), ixy=_num(I[0, 1]), ixz=_num(I[0, 2]),
+         iyy=_num(I[1, 1]), iyz=_num(I[1, 2]), izz=_num(I[2, 2]))
+
+
+def _inertials(root: ET.Element, uvms: UVMS) -> None:
+    """Merged ``<inertial>`` of a link with lumped masses; rotor masses taken out."""
+    rotors = rotor_inertials(uvms)
     for elem in root.findall("link"):
-        spec = uvms.description.links[elem.get("name", "")]
-        if spec.override is None or not any(load.mass for load in spec.override.lumped):
-            continue
-        for old in elem.findall("inertial"):
-            elem.remove(old)
-        inertial = ET.Element("inertial")
-        elem.insert(0, inertial)
-        _sub(inertial, "origin", xyz=_nums(spec.com_L), rpy="0 0 0")
-        _sub(inertial, "mass", value=_num(spec.mass))
-        I = spec.inertia_L  # noqa: E741 - about the centre of mass, link axes
-        _sub(inertial, "inertia", ixx=_num(I[0, 0]), ixy=_num(I[0, 1]), ixz=_num(I[0, 2]),
-             iyy=_num(I[1, 1]), iyz=_num(I[1, 2]), izz=_num(I[2, 2]))
+        name = elem.get("name", "")
+        spec = uvms.description.links[name]
+        if name in rotors:
+            _write_inertial(elem, *rotors[name])
+        elif spec.override is not None and any(load.mass for load in spec.override.lumped):
+            _write_inertial(elem, spec.mass, spec.com_L, spec.inertia_L)
 
 
 def _block_link(plugin: ET.Element, item: ExportedBody) -> None:
@@ -113,7 +121,8 @@ def uuv_urdf_text(uvms: UVMS, bodies: Sequence[ExportedBody], header: str) -> st
     """
     before, root = _parse_tree(uvms.description.source)
     _strip_fluid(root)
-    _lumped_inertials(root, uvms)
+    _inertials(root, uvms)
+    write_thrusters(root, uvms)
     gazebo = ET.SubElement(root, "gazebo")
     plugin = _sub(gazebo, "plugin", name="uuv_plugin", filename=UUV_PLUGIN_FILENAME)
     _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
