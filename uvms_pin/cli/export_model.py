@@ -10,7 +10,7 @@ from uvms_pin.cli.args import UsageError, output_file, positive_float, urdf_file
 
 __all__ = ["add_command", "run_from_args"]
 
-TARGETS = ("uuv-urdf", "mjcf")  # uvms_pin.export.targets.TARGETS, without importing it
+TARGETS = ("uuv-urdf", "gz-sdf", "mjcf")  # uvms_pin.export.targets.TARGETS, without importing it
 
 
 def run_from_args(args: argparse.Namespace) -> int:
@@ -39,7 +39,8 @@ def run_from_args(args: argparse.Namespace) -> int:
 def add_command(subparsers: Any) -> None:
     """Register ``uvms export-model`` on the ``uvms`` command line."""
     parser = subparsers.add_parser(
-        "export-model", help="export a model to UUV Simulator (URDF) or MuJoCo (MJCF)",
+        "export-model",
+        help="export a model to UUV Simulator (URDF), gz-sim (SDF) or MuJoCo (MJCF)",
         description="Write MODEL for another simulator, with a report beside it "
                     "(FILE.report.md, FILE.report.json): every term, where it went, what the "
                     "target cannot express and by how much (docs/export.md). No --lock: the "

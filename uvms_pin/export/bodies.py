@@ -153,10 +153,17 @@ def _merge(uvms: UVMS, top: str, rows: list) -> ExportBody:  # noqa: ANN001 - Bo
                       0.5 * (M_A + M_A.T), D_L, q_diag, D_LFS, fitted, tuple(members))
 
 
-def export_bodies(uvms: UVMS) -> tuple[ExportBody, ...]:
-    """The merged bodies of ``uvms`` with fluid terms, in the order of its body table."""
+def export_bodies(uvms: UVMS, *, merge_fixed: bool = True) -> tuple[ExportBody, ...]:
+    """The bodies of ``uvms`` with fluid terms, in the order of its body table.
+
+    Args:
+        uvms: The model.
+        merge_fixed: Merge links on fixed joints (Gazebo classic, UUV Simulator); False
+            keeps every link its own body (gz-sim reading SDF keeps fixed links apart).
+    """
     groups: dict[str, list] = {}
     for row in uvms.bodies:
         if _has_fluid_terms(row.hydro):
-            groups.setdefault(top_link(uvms, row.name), []).append(row)
+            top = top_link(uvms, row.name) if merge_fixed else row.name
+            groups.setdefault(top, []).append(row)
     return tuple(_merge(uvms, top, rows) for top, rows in groups.items())

@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -49,10 +50,21 @@ class ExportedBody:
                               self.body.forward_speed_L, nu_r_L)
 
 
-def plan_bodies(uvms: UVMS, fit_range: FitRange) -> tuple[ExportedBody, ...]:
-    """Every merged body of ``uvms`` with its fit (none where all drag is held exactly)."""
+def plan_bodies(uvms: UVMS, fit_range: FitRange, *, holds_forward_speed: bool = True,
+                merge_fixed: bool = True) -> tuple[ExportedBody, ...]:
+    """Every merged body of ``uvms`` with its fit (none where all drag is held exactly).
+
+    Args:
+        uvms: The model.
+        fit_range: The fit's speeds.
+        holds_forward_speed: The target holds D_LFS (UUV Simulator); else it is fitted.
+        merge_fixed: As :func:`~uvms_pin.export.bodies.export_bodies`.
+    """
     out = []
-    for body in export_bodies(uvms):
+    for body in export_bodies(uvms, merge_fixed=merge_fixed):
+        if not holds_forward_speed and np.any(body.forward_speed_L):
+            body = dataclasses.replace(body, forward_speed_L=np.zeros((6, 6)),
+                                       has_fitted_drag=True)
         fit = (fit_diagonal(body.fitted_part, fit_range) if body.has_fitted_drag
                else DiagonalFit.zero())
         out.append(ExportedBody(body, fit))

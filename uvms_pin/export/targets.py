@@ -1,9 +1,10 @@
 """``export_model``: one model out to one target, with its report, written atomically.
 
-Targets: ``uuv-urdf`` (:mod:`uvms_pin.export.uuv_urdf`) and ``mjcf``
-(:mod:`uvms_pin.export.mjcf`). Beside ``FILE`` go ``FILE.report.json`` and
-``FILE.report.md`` (:mod:`uvms_pin.export.report`). Nothing is written unless every file
-can be made; an existing file is replaced only with ``force``.
+Targets: ``uuv-urdf`` (:mod:`uvms_pin.export.uuv_urdf`), ``gz-sdf``
+(:mod:`uvms_pin.export.gz_sdf`) and ``mjcf`` (:mod:`uvms_pin.export.mjcf`). Beside ``FILE``
+go ``FILE.report.json`` and ``FILE.report.md`` (:mod:`uvms_pin.export.report`). Nothing
+is written unless every file can be made; an existing file is replaced only with
+``force``.
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from uvms_pin.system import UVMS
 
 __all__ = ["TARGETS", "ExportResult", "export_model", "report_paths"]
 
-TARGETS = ("uuv-urdf", "mjcf")
-"""The export targets (gz-sdf: issue 32, not done)."""
+TARGETS = ("uuv-urdf", "gz-sdf", "mjcf")
+"""The export targets."""
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,10 @@ def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = Fal
         from uvms_pin.export.uuv_target import export_uuv_urdf
 
         text, doc = export_uuv_urdf(uvms, path, fit_range, header)
+    elif target == "gz-sdf":
+        from uvms_pin.export.gz_target import export_gz_sdf
+
+        text, doc = export_gz_sdf(uvms, path, fit_range, header)
     else:
         from uvms_pin.export.mjcf_target import export_mjcf
 

@@ -31,7 +31,7 @@ from uvms_pin.readers.rpy import matrix_to_rpy
 from uvms_pin.readers.thrusters import ThrusterSpec
 from uvms_pin.system import UVMS
 
-__all__ = ["ROTOR_MASS", "rotor_inertials", "write_thrusters"]
+__all__ = ["ROTOR_MASS", "exported", "rotor_inertials", "rpy_for", "write_thrusters"]
 
 ROTOR_MASS = 1e-3
 """Mass of each exported rotor link [kg] (taken out of its parent's inertial)."""
@@ -81,7 +81,8 @@ def rotor_inertials(uvms: UVMS) -> dict[str, tuple[float, np.ndarray, np.ndarray
     return out
 
 
-def _rpy_for(axis: np.ndarray) -> np.ndarray:
+def rpy_for(axis: np.ndarray) -> np.ndarray:
+    """URDF roll-pitch-yaw [rad] of a rotation that turns the x axis onto ``axis``."""
     R = Rotation.align_vectors([axis], [[1.0, 0.0, 0.0]])[0].as_matrix()
     return matrix_to_rpy(R)
 
@@ -120,7 +121,7 @@ def write_thrusters(root: ET.Element, uvms: UVMS) -> None:
         elem = _sub(root, "joint", name=joint, type="continuous")
         _sub(elem, "parent", link=t.link)
         _sub(elem, "child", link=rotor)
-        _sub(elem, "origin", xyz=_nums(t.xyz), rpy=_nums(_rpy_for(np.asarray(t.axis))))
+        _sub(elem, "origin", xyz=_nums(t.xyz), rpy=_nums(rpy_for(np.asarray(t.axis))))
         _sub(elem, "axis", xyz="1 0 0")
         commands, thrusts = _table(t)
         plugin = _sub(_sub(root, "gazebo"), "plugin", name=f"{t.name}_thruster_model",

@@ -142,7 +142,8 @@ def read_urdf(
     """Read and check a URDF file, or a bundled model (None: the default; or a name).
 
     A name of :data:`BUNDLED_MODELS` (e.g. ``"bluerov2_heavy_alpha5"``) that is not an
-    existing file reads that bundled model; a ``.xacro`` file is expanded.
+    existing file reads that bundled model; a ``.xacro`` file is expanded; a ``.sdf`` file
+    is read as the URDF it describes (:mod:`uvms_pin.readers.sdf_source`).
 
     Args:
         path: The file; a name ending in ``.xacro`` is expanded first
@@ -180,4 +181,8 @@ def read_urdf(
         raw = file.read_bytes()
     except OSError as exc:
         raise URDFError(f"cannot read the file: {exc.strerror or exc}", path=str(file)) from exc
+    from uvms_pin.readers.sdf_source import is_sdf_path, sdf_to_urdf_text
+
+    if is_sdf_path(file):  # an SDF model, read as the URDF it describes
+        raw = sdf_to_urdf_text(raw, str(file)).encode()
     return parse_urdf_text(raw, file, max_xml_depth=max_xml_depth, max_links=max_links)

@@ -1,0 +1,180 @@
+"""gz-sdf export read back as SDF (``UVMS.from_urdf("x.sdf")``): M, D(v), g(q) (issue 32).
+
+gz-sim's Buoyancy takes each link's collision volume at its centre, so a model with
+explicit volumes comes back with that buoyancy: checked against an independent sum of
+``buoyancy_wrench`` over the collision shapes.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hydrodynamics import buoyancy_wrench
+from uvms_pin import UVMS
+from uvms_pin.errors import URDFError
+from uvms_pin.export.fit import FitRange
+from uvms_pin.export.plan import plan_bodies
+from uvms_pin.export.targets import export_model
+
+import models
+
+MODELS = ("bluerov2_heavy_alpha5", None, "rexrov_uuv")
+SDF_1_9 = Path("/usr/share/sdformat12/1.9")  # Debian's sdformat-sdf (12.3.0+ds-2)
+
+
+def _read_back(path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return UVMS.from_urdf(path)
+
+
+def _generalized(uvms, q, wrench_of_row):
+    data = uvms.model.createData()
+    pin.computeJointJacobians(uvms.model, data, q)
+    pin.updateFramePlacements(uvms.model, data)
+    out = np.zeros(uvms.nv)
+    for row in uvms.bodies:
+        J = pin.getFrameJacobian(uvms.model, data, row.frame_id, pin.LOCAL)
+        out += J.T @ wrench_of_row(row, data.oMf[row.frame_id].rotation, J)
+    return out
+
+
+def _collision_buoyancy_change(uvms, q):
+    """sum_b J_b^T (B(V_shapes, c_shapes) - B(V, c)) [N, N m]: what gz's Buoyancy changes."""
+    rho, g = uvms.fluid.rho, uvms.fluid.g
+
+    def change(row, R, J):
+        shapes = row.hydro.shapes
+        V = sum(s.shape.volume for s in shapes)
+        c = (sum(s.shape.volume * s.center_of_buoyancy_L for s in shapes) / V if V > 0
+             else np.zeros(3))
+        return (buoyancy_wrench(R, V, c, rho, g)
+                - buoyancy_wrench(R, row.volume, row.center_of_buoyancy_L, rho, g))
+
+    return _generalized(uvms, q, change)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_sdf_round_trip_gives_m_d_and_the_collision_buoyancy(name, tmp_path, rng):
+    uvms = models.uvms(name)
+    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "m.sdf").path)
+    bodies = plan_bodies(uvms, FitRange(), holds_forward_speed=False, merge_fixed=False)
+    assert back.nv == uvms.nv and back.fluid.rho == uvms.fluid.rho
+    for _ in range(3):
+        q = uvms.integrate(uvms.neutral(), rng.normal(size=uvms.nv) * 0.4)
+        v = rng.normal(size=uvms.nv)
+        M = uvms.mass_matrix(q)
+        np.testing.assert_allclose(back.mass_matrix(q), M, rtol=0, atol=1e-12 * np.abs(M).max())
+        D = -_generalized(uvms, q, lambda row, R, J: next(
+            (b.wrench(J @ v) for b in bodies if b.body.link == row.name), np.zeros(6)))
+        np.testing.assert_allclose(back.damping_forces(q, v), D, rtol=0,
+                                   atol=1e-12 * max(np.abs(D).max(), 1.0))
+        g = uvms.restoring_forces(q) - _collision_buoyancy_change(uvms, q)
+        np.testing.assert_allclose(back.restoring_forces(q), g, rtol=0,
+                                   atol=1e-12 * max(np.abs(g).max(), 1.0))
+
+
+def test_the_papers_model_comes_back_with_its_own_restoring_forces(tmp_path, rng):
+    uvms = models.uvms()
+    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "p.sdf").path)
+    q = uvms.integrate(uvms.neutral(), rng.normal(size=uvms.nv))
+    g = uvms.restoring_forces(q)
+    np.testing.assert_allclose(back.restoring_forces(q), g, rtol=0, atol=1e-12 * np.abs(g).max())
+
+
+def test_thrusters_come_back_from_the_gz_thruster_systems(tmp_path, rng):
+    uvms = models.uvms("bluerov2_heavy_alpha5")
+    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "t.sdf").path)
+    q = uvms.integrate(uvms.neutral(), rng.normal(size=uvms.nv))
+    np.testing.assert_allclose(back.thruster_matrix(q), uvms.thruster_matrix(q), rtol=0,
+                               atol=1e-12)
+    for mine, theirs in zip(uvms.thrusters, back.thrusters):
+        assert (theirs.min_thrust_cmd, theirs.max_thrust_cmd) == (mine.curve.thrust[0],
+                                                                   mine.curve.thrust[-1])
+
+
+def test_a_link_posed_off_its_joint_is_refused(tmp_path):
+    path = export_model(models.uvms(), "gz-sdf", tmp_path / "p.sdf").path
+    text = path.read_text().replace('<pose relative_to="shoulder_rotate">0 0 0 0 0 0',
+                                    '<pose relative_to="shoulder_rotate">0.1 0 0 0 0 0', 1)
+    path.write_text(text)
+    with pytest.raises(URDFError, match="<link name='shoulder_link'>: its <pose> must be the "
+                                        "identity relative_to 'shoulder_rotate'"):
+        UVMS.from_urdf(path)
+
+
+# --------------------------------------------------------------- the SDFormat schema
+TYPES_XSD = r"""<xsd:schema xmlns:xsd='http://www.w3.org/2001/XMLSchema'>
+  <xsd:simpleType name='vector3'><xsd:restriction base='xsd:string'>
+    <xsd:pattern value='\s*(\S+\s+){2}\S+\s*'/></xsd:restriction></xsd:simpleType>
+  <xsd:simpleType name='vector2d'><xsd:restriction base='xsd:string'>
+    <xsd:pattern value='\s*\S+\s+\S+\s*'/></xsd:restriction></xsd:simpleType>
+  <xsd:simpleType name='color'><xsd:restriction base='xsd:string'>
+    <xsd:pattern value='\s*(\S+\s+){3}\S+\s*'/></xsd:restriction></xsd:simpleType>
+  <xsd:simpleType name='pose'><xsd:restriction base='xsd:string'>
+    <xsd:pattern value='\s*(\S+\s+){5}\S+\s*'/></xsd:restriction></xsd:simpleType>
+  <xsd:simpleType name='time'><xsd:restriction base='xsd:string'>
+    <xsd:pattern value='\s*\S+(\s+\S+)?\s*'/></xsd:restriction></xsd:simpleType>
+</xsd:schema>"""
+"""The five simple types Debian's schema files name but do not ship (types.xsd), written
+here: n whitespace-separated values each."""
+
+MODEL_ROOT_XSD = """<xsd:schema xmlns:xsd='http://www.w3.org/2001/XMLSchema'>
+  <xsd:include schemaLocation='model.xsd'/>
+  <xsd:element name='sdf'><xsd:complexType><xsd:sequence><xsd:element ref='model'/>
+  </xsd:sequence><xsd:attribute name='version' type='xsd:string' use='required'/>
+  </xsd:complexType></xsd:element></xsd:schema>"""
+"""An ``<sdf version>`` holding one model (the shipped root.xsd also includes world.xsd,
+whose state.xsd declares a second global ``model``, which libxml2 refuses)."""
+
+
+@pytest.fixture(scope="module")
+def sdf_schema(tmp_path_factory):
+    """Debian's SDFormat 1.9 schema, its includes made local (not copied into the repo)."""
+    etree = pytest.importorskip("lxml.etree")
+    if not (SDF_1_9 / "model.xsd").is_file():
+        pytest.skip("Debian's sdformat-sdf is not installed (apt-get install sdformat-sdf)")
+    folder = tmp_path_factory.mktemp("sdf_schema")
+    names = set()
+    for xsd in SDF_1_9.glob("*.xsd"):
+        text = xsd.read_text().replace("http://sdformat.org/schemas/", "")
+        names |= set(re.findall(r"schemaLocation='([^']+)'", text))
+        (folder / xsd.name).write_text(text)
+    (folder / "types.xsd").write_text(TYPES_XSD)
+    for name in sorted(n for n in names if not (folder / n).exists()):  # navsat.xsd
+        (folder / name).write_text("<xsd:schema xmlns:xsd='http://www.w3.org/2001/XMLSchema'>"
+                                   f"<xsd:element name='{name[:-4]}'/></xsd:schema>")
+    (folder / "root_model.xsd").write_text(MODEL_ROOT_XSD)
+    return etree, etree.XMLSchema(etree.parse(str(folder / "root_model.xsd")))
+
+
+def _validate(sdf_schema, text: str) -> list[str]:
+    """The schema's errors; the values of ``<pose>`` outside ``<inertial>`` are removed first:
+    the shipped pose.xsd declares that ``<pose>`` (value and ``relative_to``) empty, a
+    defect of its generator, so its values are checked by reading the file back instead."""
+    etree, schema = sdf_schema
+    doc = etree.fromstring(text.encode())
+    for parent in doc.iter():
+        if parent.tag != "inertial":
+            for pose in parent.findall("pose"):
+                pose.text = None
+    schema.validate(doc)
+    return [f"{e.line}: {e.message}" for e in schema.error_log]
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_the_sdf_validates_against_the_sdformat_schema(name, tmp_path, sdf_schema):
+    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf").path
+    assert _validate(sdf_schema, path.read_text()) == []
+
+
+def test_the_schema_check_can_fail(tmp_path, sdf_schema):
+    text = export_model(models.uvms(), "gz-sdf", tmp_path / "m.sdf").path.read_text()
+    assert any("masss" in e for e in _validate(sdf_schema, text.replace("mass>", "masss>")))
+    assert _validate(sdf_schema, text.replace("<size>0.7 0.5 0.5</size>", "<size>0.7</size>"))

@@ -1,0 +1,201 @@
+"""gz-sim SDF (1.9): links, joints, inertials, visuals and collisions, and the gz systems.
+
+Frames as sdformat's own URDF conversion writes them: a joint's ``<pose relative_to=P>``
+is the URDF joint origin in its parent link P; a link's ``<pose relative_to=J>`` is the
+identity in the joint J that moves it (the URDF link frame is the joint frame), the root
+link's the identity in ``__model__``; axes ``<xyz>`` in the joint frame. Inertials,
+visuals and collisions keep their URDF origins as ``<pose>`` in the link frame (the text of
+the numbers is copied, so they read back exactly); meshes become ``<uri>`` (relative paths
+rewritten relative to the written file).
+
+Per link with fluid terms (gz-sim keeps an SDF's fixed links apart: no merging,
+:func:`uvms_pin.export.bodies.export_bodies`) one ``gz-sim-hydrodynamics-system``
+(:mod:`uvms_pin.readers.gz_block`'s inverse, SNAME names and signs, FLU link frame: no
+frame change): ``<{xyzkmn}Dot{UVWPQR}>`` = -M_A (36), ``<{f}{v}>`` = -(D_L + diag(d)) (36),
+``<{f}{v}abs{v}>`` = -(q + q_fit) (6), ``<default_current>`` when the current is on; one
+``gz-sim-buoyancy-system`` with ``<uniform_fluid_density>`` (a world system in gz-sim: it
+belongs in the world file; its volumes are the links' collision volumes); per thruster
+a rotor link and continuous joint as for UUV Simulator
+(:mod:`uvms_pin.export.uuv_thrusters`) and one ``gz-sim-thruster-system`` on that joint
+with ``<max_thrust_cmd>``/``<min_thrust_cmd>`` the force limits (its command is the force).
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+
+import numpy as np
+
+from uvms_pin.export.errors import ExportModelError
+from uvms_pin.export.plan import ExportedBody
+from uvms_pin.export.uuv_thrusters import ROTOR_MASS, exported, rotor_inertials, rpy_for
+from uvms_pin.readers.gz_block import SNAME_FORCES, SNAME_VELOCITIES
+from uvms_pin.system import UVMS
+
+__all__ = ["gz_sdf_text", "GZ_HYDRODYNAMICS", "GZ_BUOYANCY", "GZ_THRUSTER"]
+
+GZ_HYDRODYNAMICS = ("gz-sim-hydrodynamics-system", "gz::sim::systems::Hydrodynamics")
+GZ_BUOYANCY = ("gz-sim-buoyancy-system", "gz::sim::systems::Buoyancy")
+GZ_THRUSTER = ("gz-sim-thruster-system", "gz::sim::systems::Thruster")
+_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
+
+
+def _num(x: float) -> str:
+    return "0" if x == 0.0 else repr(float(x))
+
+
+def _nums(values: object) -> str:
+    return " ".join(_num(x) for x in np.ravel(values))
+
+
+def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
+    elem = ET.SubElement(parent, tag, attrib)
+    elem.text = text
+    return elem
+
+
+def _pose_text(origin: ET.Element | None) -> str:
+    if origin is None:
+        return "0 0 0 0 0 0"
+    return f"{origin.get('xyz', '0 0 0')} {origin.get('rpy', '0 0 0')}"
+
+
+def _geometry(parent: ET.Element, geometry: ET.Element, where: str) -> None:
+    out = _sub(parent, "geometry")
+    shape = next(iter(geometry), None)
+    if shape is None or shape.tag not in ("box", "cylinder", "sphere", "mesh"):
+        raise ExportModelError(f"{where}: a geometry that is not a box, cylinder, sphere or "
+                               "mesh has no SDF form here")
+    elem = _sub(out, shape.tag)
+    if shape.tag == "box":
+        _sub(elem, "size", shape.get("size"))
+    elif shape.tag == "cylinder":
+        _sub(elem, "radius", shape.get("radius"))
+        _sub(elem, "length", shape.get("length"))
+    elif shape.tag == "sphere":
+        _sub(elem, "radius", shape.get("radius"))
+    else:
+        _sub(elem, "uri", shape.get("filename"))
+        if shape.get("scale"):
+            _sub(elem, "scale", shape.get("scale"))
+
+
+def _inertial(link: ET.Element, mass: float, com: object, I: np.ndarray) -> None:  # noqa: E741
+    inertial = _sub(link, "inertial")
+    _sub(inertial, "pose", f"{_nums(com)} 0 0 0")
+    _sub(inertial, "mass", _num(mass))
+    inertia = _sub(inertial, "inertia")
+    for tag, (i, j) in (("ixx", (0, 0)), ("ixy", (0, 1)), ("ixz", (0, 2)), ("iyy", (1, 1)),
+                        ("iyz", (1, 2)), ("izz", (2, 2))):
+        _sub(inertia, tag, _num(I[i, j]))
+
+
+def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
+          rotors: dict) -> None:  # noqa: ANN401
+    name = elem.get("name", "")
+    link = _sub(model, "link", name=name)
+    _sub(link, "pose", "0 0 0 0 0 0", relative_to=frame)
+    spec = uvms.description.links[name]
+    mass, com, inertia = rotors.get(name, (spec.mass, spec.com_L, spec.inertia_L))
+    if mass > 0.0:
+        _inertial(link, mass, com, inertia)
+    for kind in ("collision", "visual"):
+        for k, part in enumerate(elem.findall(kind)):
+            out = _sub(link, kind, name=f"{name}_{kind}_{k}")
+            _sub(out, "pose", _pose_text(part.find("origin")))
+            _geometry(out, part.find("geometry"), f"link '{name}' <{kind}>")
+
+
+def _joint(model: ET.Element, elem: ET.Element) -> None:
+    name, kind = elem.get("name", ""), elem.get("type", "")
+    if kind not in _JOINT_TYPES or elem.find("mimic") is not None:
+        raise ExportModelError(f"joint '{name}': a {kind} joint"
+                               f"{' with <mimic>' if elem.find('mimic') is not None else ''} "
+                               "has no SDF 1.9 form here")
+    parent = elem.find("parent").get("link")  # type: ignore[union-attr]
+    joint = _sub(model, "joint", name=name, type=kind)
+    _sub(joint, "pose", _pose_text(elem.find("origin")), relative_to=parent)
+    _sub(joint, "parent", parent)
+    _sub(joint, "child", elem.find("child").get("link"))  # type: ignore[union-attr]
+    if kind == "fixed":
+        return
+    axis = _sub(joint, "axis")
+    source_axis = elem.find("axis")
+    _sub(axis, "xyz", "1 0 0" if source_axis is None else source_axis.get("xyz", "1 0 0"))
+    limit = elem.find("limit")
+    if limit is not None:
+        out = _sub(axis, "limit")
+        for tag in ("lower", "upper", "effort", "velocity"):
+            if limit.get(tag) is not None and not (kind == "continuous"
+                                                   and tag in ("lower", "upper")):
+                _sub(out, tag, limit.get(tag))
+
+
+def _hydrodynamics(model: ET.Element, item: ExportedBody, current: np.ndarray | None) -> None:
+    plugin = _sub(model, "plugin", filename=GZ_HYDRODYNAMICS[0], name=GZ_HYDRODYNAMICS[1])
+    _sub(plugin, "link_name", item.body.link)
+    M_A, D_L, q = item.body.added_mass_L, item.linear_damping_L, item.quadratic_diagonal_L
+    for i, f in enumerate(SNAME_FORCES):
+        for j, v in enumerate(SNAME_VELOCITIES):
+            _sub(plugin, f"{f}Dot{v}", _num(-M_A[i, j]))
+    for i, f in enumerate(SNAME_FORCES):
+        for j, v in enumerate(SNAME_VELOCITIES):
+            _sub(plugin, f"{f}{v}", _num(-D_L[i, j]))
+    for i, (f, v) in enumerate(zip(SNAME_FORCES, SNAME_VELOCITIES)):
+        _sub(plugin, f"{f}{v}abs{v}", _num(-q[i]))
+    if current is not None:
+        _sub(plugin, "default_current", _nums(current))
+
+
+def _thrusters(model: ET.Element, uvms: UVMS) -> None:
+    for t in uvms.description.thrusters:
+        lo, hi = ((t.curve.thrust[0], t.curve.thrust[-1]) if t.curve is not None
+                  else (t.min_thrust_cmd, t.max_thrust_cmd))
+        if t.provenance is not None:
+            joint = t.provenance.joint_name
+        else:
+            joint = f"{t.name}_rotor_joint"
+            rotor = _sub(model, "link", name=f"{t.name}_rotor")
+            _sub(rotor, "pose", "0 0 0 0 0 0", relative_to=joint)
+            _inertial(rotor, ROTOR_MASS, np.zeros(3), np.zeros((3, 3)))
+            elem = _sub(model, "joint", name=joint, type="continuous")
+            _sub(elem, "pose", f"{_nums(t.xyz)} {_nums(rpy_for(np.asarray(t.axis)))}",
+                 relative_to=t.link)
+            _sub(elem, "parent", t.link)
+            _sub(elem, "child", f"{t.name}_rotor")
+            _sub(_sub(elem, "axis"), "xyz", "1 0 0")
+        plugin = _sub(model, "plugin", filename=GZ_THRUSTER[0], name=GZ_THRUSTER[1])
+        _sub(plugin, "joint_name", joint)
+        for tag, value in (("max_thrust_cmd", hi), ("min_thrust_cmd", lo)):
+            if np.isfinite(value):
+                _sub(plugin, tag, _num(value))
+        _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
+
+
+def gz_sdf_text(uvms: UVMS, root: ET.Element, bodies: Sequence[ExportedBody],
+                header: str) -> str:
+    """The SDF text of ``uvms`` (module docstring) from its URDF tree ``root``.
+
+    Raises:
+        ExportModelError: for a joint or geometry SDF 1.9 cannot hold here.
+    """
+    sdf = ET.Element("sdf", version="1.9")
+    model = _sub(sdf, "model", name=uvms.description.robot_name or "uvms")
+    parent_joint = {j.find("child").get("link"): j.get("name")  # type: ignore[union-attr]
+                    for j in root.findall("joint")}
+    rotors = rotor_inertials(uvms) if exported(uvms) else {}
+    for elem in root.findall("link"):
+        _link(model, uvms, elem, parent_joint.get(elem.get("name"), "__model__"), rotors)
+    for elem in root.findall("joint"):
+        _joint(model, elem)
+    current = np.asarray(uvms.fluid.current) if uvms.hydro.current else None
+    for item in bodies:
+        _hydrodynamics(model, item, current)
+    plugin = _sub(model, "plugin", filename=GZ_BUOYANCY[0], name=GZ_BUOYANCY[1])
+    _sub(plugin, "uniform_fluid_density", _num(uvms.fluid.rho))
+    _thrusters(model, uvms)
+    ET.indent(sdf, space="  ")
+    comment = "<!--" + header.replace("--", "- -") + "-->"
+    return "\n".join(['<?xml version="1.0"?>', comment,
+                      ET.tostring(sdf, encoding="unicode")]) + "\n"

@@ -1,0 +1,90 @@
+"""The ``gz-sdf`` target: the SDF text, its read-back check and its report document.
+
+gz-sim's Buoyancy system takes each link's volume from its collisions, so a model whose
+volumes or centres of buoyancy are given explicitly (``<volume>``, lumped volumes, a UUV
+block) comes back with its collisions' buoyancy: the report gives the restoring-force
+difference on the reference configuration, measured on the file read back.
+"""
+
+from __future__ import annotations
+
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uvms_pin.export.fit import FitRange
+from uvms_pin.export.gz_sdf import gz_sdf_text
+from uvms_pin.export.plan import plan_bodies
+from uvms_pin.export.reference import generalized_damping, reference_state, still_water
+from uvms_pin.export.report import body_entries, fit_range_entry
+from uvms_pin.readers import parse_urdf_text
+from uvms_pin.readers.sdf_source import sdf_to_urdf_text
+from uvms_pin.readers.write_back import _meshes_for, _parse_tree
+from uvms_pin.system import UVMS
+
+__all__ = ["export_gz_sdf"]
+
+WHERE = {"volume": "not written: gz Buoyancy uses the collision volumes",
+         "center_of_buoyancy": "not written: gz Buoyancy uses the collisions' centres",
+         "added_mass": "<{xyzkmn}Dot{UVWPQR}> = -M_A (36, SNAME sign)",
+         "linear_damping": "<{xyzkmn}{UVWPQR}> = -(D_L + diag(d)) (36)",
+         "quadratic_damping": "<{f}{v}abs{v}> = -(q + q_fit) (6)",
+         "forward_speed": "fitted into the diagonal (gz's u-products are not dissipative)"}
+
+LOST = [
+    "explicit volumes and centres of buoyancy: gz-sim's Buoyancy takes the collisions' "
+    "(difference on the reference configuration below)",
+    "the forward-speed damping D_LFS and the drag couplings a diagonal cannot hold: fitted",
+    "gz-sim builds its added-mass Coriolis from the diagonal of M_A only "
+    "(HydrodynamicsUtils.hh:35-72); this project from the full M_A",
+    "the Buoyancy system is a world system in gz-sim: move it to the world file",
+    "thrusters: the curve (gz's command is the force; its limits are the curve's ends); "
+    "thrust_coefficient and propeller_diameter are not written (gz-sim's defaults: they "
+    "turn the propeller joint, not checked here against gz-sim)",
+]
+
+
+def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
+                  ) -> tuple[str, dict[str, Any]]:
+    """The SDF text for ``path`` and the report document (without file and model)."""
+    bodies = plan_bodies(uvms, fit_range, holds_forward_speed=False, merge_fixed=False)
+    source = uvms.description.source
+    folder = source.path.resolve().parent if source.path is not None else None
+    _, root = _parse_tree(parse_urdf_text(_meshes_for(source.text, folder, path.parent)))
+    text = gz_sdf_text(uvms, root, bodies, header)
+    with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
+        warnings.simplefilter("ignore")
+        back = UVMS.from_urdf_text(sdf_to_urdf_text(text, str(path)), fluid=uvms.fluid,
+                                   mesh_dirs=(str(path.parent.resolve()),),
+                                   package_paths=uvms.description.package_paths,
+                                   allow_massless=True)
+    q, v = reference_state(uvms)
+    D_project = still_water(uvms).damping_forces(q, v)
+    D_out = generalized_damping(uvms, q, v, [(b.body.frame_id, b.wrench) for b in bodies])
+    M, g = uvms.mass_matrix(q), uvms.restoring_forces(q)
+    diff = float(np.linalg.norm(D_out - D_project))
+    reference = {
+        "q_ref": "neutral", "v_ref": [float(x) for x in v],
+        "max |M_back - M| / max |M| (read back)": float(
+            np.max(np.abs(back.mass_matrix(q) - M)) / np.max(np.abs(M))),
+        "max |g_back - g| [N, N m] (read back: collision buoyancy)": float(
+            np.max(np.abs(back.restoring_forces(q) - g))),
+        "max |D_back - D_exported| [N, N m] (read back)": float(
+            np.max(np.abs(still_water(back).damping_forces(q, v) - D_out))),
+        "D v of the project [N, N m]": [float(x) for x in D_project],
+        "D v exported [N, N m]": [float(x) for x in D_out],
+        "|D_exported - D_project| [N, N m]": diff,
+        "|D_exported - D_project| / |D_project|": diff / max(
+            float(np.linalg.norm(D_project)), 1e-300),
+    }
+    doc = {"target": "gz-sdf", "fit_range": fit_range_entry(fit_range),
+           "bodies": body_entries(bodies, WHERE),
+           "model_terms": {"fluid density [kg/m^3]":
+                           f"{uvms.fluid.rho:g} -> Buoyancy <uniform_fluid_density>",
+                           "current": "<default_current> of each Hydrodynamics system when on",
+                           "rigid inertials": "<inertial> of each link (lumped masses merged)",
+                           "links, joints, visuals, collisions, meshes": "from the source"},
+           "lost": LOST, "reference_motion": reference}
+    return text, doc
