@@ -59,3 +59,9 @@ def test_the_fitted_drag_is_closer_to_the_projects_than_mujocos_defaults(tmp_pat
     fitted = ref["|D_mujoco - D_project| [N, N m]"]
     assert fitted < np.linalg.norm(D_default - D_project)
     assert "added-mass acceleration" in result.report_md.read_text()
+
+
+def test_the_report_measures_that_mujoco_applies_no_buoyancy(tmp_path):
+    ref = export_model(models.uvms(), "mjcf", tmp_path / "b.xml").report["reference_motion"]
+    assert ref["MuJoCo's buoyancy at rest, |qfrc_fluid(q_ref, 0)| [N, N m]"] == 0.0
+    assert ref["project's buoyancy lost, |Q_buoyancy(q_ref)| [N, N m]"] > 1000.0  # 175 L box

@@ -25,9 +25,8 @@ LOST = [
     "added-mass acceleration: MuJoCo's ellipsoid model has no acceleration term (its "
     "virtual mass enters only velocity terms); the project's M_A is not in MuJoCo's M",
     "added mass as given (6x6 per link): MuJoCo derives its own from each geom's ellipsoid",
-    "buoyancy at the model's volume and centre of buoyancy: MuJoCo's buoyancy (density x "
-    "geom volume, at the geom centres) comes from the geoms; explicit volumes, lumped "
-    "volumes and mesh bodies are not held",
+    "buoyancy: MuJoCo's ellipsoid fluid model applies none (its qfrc_fluid at rest is 0, "
+    "measured below); the project's buoyancy is lost whole",
     "the damping laws (D_L, Q, D_LFS) and strip drag: replaced by the fitted ellipsoid "
     "coefficients (residual per link above)",
     "thrusters: not written (no actuators); joint limits: not written",
@@ -97,6 +96,12 @@ def export_mjcf(uvms: UVMS, fit_range: FitRange, header: str) -> tuple[str, dict
                 float(np.linalg.norm(D_project)), 1e-300),
             "MuJoCo's added-mass velocity terms, |qfrc_fluid(c = 0)| [N, N m]": float(
                 np.linalg.norm(base)),
+            "MuJoCo's buoyancy at rest, |qfrc_fluid(q_ref, 0)| [N, N m]": float(
+                np.linalg.norm(mujoco_fluid_force(uvms, text, q, 0.0 * v))),
+            "project's buoyancy lost, |Q_buoyancy(q_ref)| [N, N m]": float(np.linalg.norm(
+                uvms.hydro_generalized_forces(q, 0.0 * v, 0.0 * v)["buoyancy"])),
+            "added mass lost from M, max |M_A entry| [kg, kg m, kg m^2]": float(
+                np.max(np.abs(uvms.added_mass_matrix(q)))),
         },
     }
     return text, doc
