@@ -18,7 +18,6 @@ def test_unknown_target_is_refused(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.slow
 def test_existing_file_needs_force(tmp_path, capsys):
     out = tmp_path / "x.urdf"
     out.write_text("keep")
@@ -42,7 +41,6 @@ TIP = ('<link name="tip"><inertial><mass value="0.1"/><inertia ixx="1e-4" ixy="0
        '<parent link="elbow_link"/><child link="tip"/><origin xyz="0.1 0 0"/></joint></robot>')
 
 
-@pytest.mark.slow
 def test_a_term_the_target_cannot_hold_is_refused_and_nothing_written(tmp_path, capsys):
     """MuJoCo refuses a massless moving body; one with two children cannot be folded."""
     src = tmp_path / "massless.urdf"
