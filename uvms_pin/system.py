@@ -130,7 +130,8 @@ class UVMS(ThrusterMethods, FinMethods, ReferenceMethods, BatchMethods):
 
         Args:
             path: URDF file; None for the bundled five-function UVMS
-                (``urdf/uvms_five_function.urdf``).
+                (``urdf/uvms_five_function.urdf``). A ``.sdf`` file is read as the URDF it
+                describes (:mod:`uvms_pin.readers.sdf_source`, docs/export.md).
             fluid: Fluid; each value given (``Fluid(current=...)`` gives only the
                 current) replaces the description's; the others are the density and
                 current of the URDF's simulator plugin blocks where it has them

@@ -178,3 +178,20 @@ def test_the_schema_check_can_fail(tmp_path, sdf_schema):
     text = export_model(models.uvms(), "gz-sdf", tmp_path / "m.sdf").path.read_text()
     assert any("masss" in e for e in _validate(sdf_schema, text.replace("mass>", "masss>")))
     assert _validate(sdf_schema, text.replace("<size>0.7 0.5 0.5</size>", "<size>0.7</size>"))
+
+
+@pytest.mark.parametrize(("text", "message"), [
+    ("<sdf version='1.9'><world name='w'/></sdf>", "needs the root <sdf> with one <model>"),
+    ("<sdf version='1.9'><model name='m'><include/><link name='a'/></model></sdf>",
+     r"<model> children \['include'\] are not read"),
+    ("<sdf version='1.9'><model name='m'><link name='a'><pose>1 2</pose></link></model></sdf>",
+     "<pose> needs 6 numbers"),
+    ("<sdf version='1.9'><model name='m'><link name='a'/><plugin name='x' filename='y'/>"
+     "</model></sdf>", "is not one of the gz systems read"),
+])
+def test_sdf_this_reader_does_not_take_is_one_line_error(text, message, tmp_path):
+    path = tmp_path / "bad.sdf"
+    path.write_text(text)
+    with pytest.raises(URDFError, match=message) as info:
+        UVMS.from_urdf(path)
+    assert "\n" not in str(info.value)

@@ -152,6 +152,10 @@ def _thrusters(model: ET.Element, uvms: UVMS) -> None:
     for t in uvms.description.thrusters:
         lo, hi = ((t.curve.thrust[0], t.curve.thrust[-1]) if t.curve is not None
                   else (t.min_thrust_cmd, t.max_thrust_cmd))
+        if not (np.isfinite(lo) and np.isfinite(hi)):
+            raise ExportModelError(f"thruster '{t.name}': an unbounded force (no clamp, no "
+                                   "thrust limit) is not written: this project reads a gz "
+                                   "Thruster's <min_thrust_cmd>/<max_thrust_cmd> as its limits")
         if t.provenance is not None:
             joint = t.provenance.joint_name
         else:
@@ -167,9 +171,8 @@ def _thrusters(model: ET.Element, uvms: UVMS) -> None:
             _sub(_sub(elem, "axis"), "xyz", "1 0 0")
         plugin = _sub(model, "plugin", filename=GZ_THRUSTER[0], name=GZ_THRUSTER[1])
         _sub(plugin, "joint_name", joint)
-        for tag, value in (("max_thrust_cmd", hi), ("min_thrust_cmd", lo)):
-            if np.isfinite(value):
-                _sub(plugin, tag, _num(value))
+        _sub(plugin, "max_thrust_cmd", _num(hi))
+        _sub(plugin, "min_thrust_cmd", _num(lo))
         _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
 
 
