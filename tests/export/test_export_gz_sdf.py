@@ -7,6 +7,7 @@ explicit volumes comes back with that buoyancy: checked against an independent s
 
 from __future__ import annotations
 
+import os
 import re
 import warnings
 from pathlib import Path
@@ -139,7 +140,10 @@ def sdf_schema(tmp_path_factory):
     """Debian's SDFormat 1.9 schema, its includes made local (not copied into the repo)."""
     etree = pytest.importorskip("lxml.etree")
     if not (SDF_1_9 / "model.xsd").is_file():
-        pytest.skip("Debian's sdformat-sdf is not installed (apt-get install sdformat-sdf)")
+        reason = "Debian's sdformat-sdf is not installed (apt-get install sdformat-sdf)"
+        if os.environ.get("UVMS_REQUIRE_SDF_SCHEMA") == "1":  # .ci/run installs it
+            pytest.fail(reason)
+        pytest.skip(reason)
     folder = tmp_path_factory.mktemp("sdf_schema")
     names = set()
     for xsd in SDF_1_9.glob("*.xsd"):

@@ -21,7 +21,7 @@ from uvms_pin.export.reference import generalized_damping, reference_state, stil
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.readers import parse_urdf_text
 from uvms_pin.readers.sdf_source import sdf_to_urdf_text
-from uvms_pin.readers.write_back import _meshes_for, _parse_tree
+from uvms_pin.readers.write_back import meshes_for, parse_tree
 from uvms_pin.system import UVMS
 
 __all__ = ["export_gz_sdf"]
@@ -52,7 +52,7 @@ def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
     bodies = plan_bodies(uvms, fit_range, holds_forward_speed=False, merge_fixed=False)
     source = uvms.description.source
     folder = source.path.resolve().parent if source.path is not None else None
-    _, root = _parse_tree(parse_urdf_text(_meshes_for(source.text, folder, path.parent)))
+    _, root = parse_tree(parse_urdf_text(meshes_for(source.text, folder, path.parent)))
     text = gz_sdf_text(uvms, root, bodies, header)
     with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
         warnings.simplefilter("ignore")

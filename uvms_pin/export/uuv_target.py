@@ -13,7 +13,7 @@ from uvms_pin.export.plan import plan_bodies
 from uvms_pin.export.reference import generalized_damping, reference_state, still_water
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.export.uuv_urdf import uuv_urdf_text
-from uvms_pin.readers.write_back import _meshes_for
+from uvms_pin.readers.write_back import meshes_for
 from uvms_pin.system import UVMS
 
 __all__ = ["export_uuv_urdf"]
@@ -41,7 +41,7 @@ def export_uuv_urdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
     bodies = plan_bodies(uvms, fit_range)
     text = uuv_urdf_text(uvms, bodies, header)
     source = uvms.description.source.path
-    text = _meshes_for(text, source.resolve().parent if source else None, path.parent)
+    text = meshes_for(text, source.resolve().parent if source else None, path.parent)
     folder = str(path.parent.resolve())
     with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
         warnings.simplefilter("ignore")

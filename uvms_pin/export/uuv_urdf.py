@@ -30,7 +30,7 @@ from uvms_pin.export.plan import ExportedBody
 from uvms_pin.export.uuv_thrusters import rotor_inertials, write_thrusters
 from uvms_pin.readers.hydro_sources import HYDRODYNAMIC_PLUGIN_PATTERN
 from uvms_pin.readers.uuv_block import T_FLU_FRD, is_uuv_actuator_plugin
-from uvms_pin.readers.write_back import _parse_tree
+from uvms_pin.readers.write_back import parse_tree
 from uvms_pin.system import UVMS
 
 __all__ = ["UUV_PLUGIN_FILENAME", "uuv_urdf_text"]
@@ -119,7 +119,7 @@ def uuv_urdf_text(uvms: UVMS, bodies: Sequence[ExportedBody], header: str) -> st
     Raises:
         ExportModelError: for a body UUV Simulator cannot describe.
     """
-    before, root = _parse_tree(uvms.description.source)
+    before, root = parse_tree(uvms.description.source)
     _strip_fluid(root)
     _inertials(root, uvms)
     write_thrusters(root, uvms)

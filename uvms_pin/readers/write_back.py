@@ -175,7 +175,7 @@ def _read(model: str | Path | URDFSource, xacro_args: Mapping[str, str] | None,
                      trust_xacro=trust_xacro)
 
 
-def _parse_tree(source: URDFSource) -> tuple[list[str], ET.Element]:
+def parse_tree(source: URDFSource) -> tuple[list[str], ET.Element]:
     """Of a checked document: what comes before ``<robot>``, and the tree with its comments.
 
     Returns:
@@ -398,7 +398,7 @@ def write_back(
         desc = parse_description(source, package_paths=package_paths, mesh_dirs=mesh_dirs)
     for item in model_warnings:  # the model's own, once
         warnings.warn(item.message, stacklevel=2)
-    before, root = _parse_tree(source)
+    before, root = parse_tree(source)
     editor = TreeEditor(root, source.label)
     seen: set[tuple[str, str | None]] = set()
     for edit in edits:
@@ -426,11 +426,11 @@ def write_back(
     return text
 
 
-def _meshes_for(text: str, source_dir: Path | None, output_dir: Path) -> str:
+def meshes_for(text: str, source_dir: Path | None, output_dir: Path) -> str:
     """``text`` with relative mesh paths rewritten relative to ``output_dir``."""
     if source_dir is None or source_dir.resolve() == output_dir.resolve():
         return text
-    before, root = _parse_tree(parse_urdf_text(text))
+    before, root = parse_tree(parse_urdf_text(text))
     changed = False
     for mesh in root.iter("mesh"):
         name = mesh.get("filename", "")
@@ -468,4 +468,4 @@ def write_back_file(path: str | Path, model: str | Path | URDFSource,
                    bool(options.get("trust_xacro", False)))
     text = write_back(source, edits, **options)  # type: ignore[arg-type]
     folder = source.path.resolve().parent if source.path is not None else None
-    return atomic_write_text(path, _meshes_for(text, folder, path.parent))
+    return atomic_write_text(path, meshes_for(text, folder, path.parent))
