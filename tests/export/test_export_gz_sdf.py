@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
+import subprocess
 import warnings
 from pathlib import Path
 
@@ -170,6 +172,38 @@ def _validate(sdf_schema, text: str) -> list[str]:
                 pose.text = None
     schema.validate(doc)
     return [f"{e.line}: {e.message}" for e in schema.error_log]
+
+
+def _sdformat_check():
+    """``ign sdf -k`` (Debian's ignition-tools with libsdformat-dev's ``sdf`` command,
+    SDFormat 12.3), or a skip (a failure under UVMS_REQUIRE_SDF_SCHEMA=1)."""
+    ign = shutil.which("ign")
+    found = ign is not None and subprocess.run(
+        [ign, "sdf", "--help"], capture_output=True, text=True).returncode == 0
+    if not found:
+        reason = ("Debian's SDFormat checker is not installed "
+                  "(apt-get install ignition-tools libsdformat-dev)")
+        if os.environ.get("UVMS_REQUIRE_SDF_SCHEMA") == "1":  # .ci/run installs it
+            pytest.fail(reason)
+        pytest.skip(reason)
+    return lambda path: subprocess.run([ign, "sdf", "-k", str(path)], capture_output=True,
+                                       text=True, timeout=60)
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_gz_sdf_check_says_the_exported_sdf_is_valid(name, tmp_path):
+    check = _sdformat_check()
+    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf").path
+    result = check(path)
+    assert result.returncode == 0 and "Valid." in result.stdout, result.stdout + result.stderr
+
+
+def test_gz_sdf_check_refuses_a_damaged_sdf(tmp_path):
+    check = _sdformat_check()
+    path = export_model(models.uvms("bluerov2_heavy_alpha5"), "gz-sdf", tmp_path / "m.sdf").path
+    bad = tmp_path / "bad.sdf"
+    bad.write_text(re.sub(r"<mass>[^<]*</mass>", "<mass>heavy</mass>", path.read_text()))
+    assert check(bad).returncode != 0
 
 
 @pytest.mark.parametrize("name", MODELS)
