@@ -1,8 +1,10 @@
 """gz-sdf export read back as SDF (``UVMS.from_urdf("x.sdf")``): M, D(v), g(q) (issue 32).
 
-gz-sim's Buoyancy takes each link's collision volume at its centre, so a model with
-explicit volumes comes back with that buoyancy: checked against an independent sum of
-``buoyancy_wrench`` over the collision shapes.
+gz-sim's Buoyancy takes each link's collision volume at its centre: by default each link
+gets one non-colliding sphere of its volume at its centre of buoyancy, so g(q) comes back
+exactly; with ``collisions="source"`` a model with explicit volumes comes back with its
+collisions' buoyancy, checked against an independent sum of ``buoyancy_wrench`` over the
+collision shapes. Thrusters: gz's force mode, limits and the thrust at the curve's points.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ import subprocess
 import warnings
 from pathlib import Path
 
+import xml.etree.ElementTree as ET
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -21,7 +25,9 @@ import pytest
 from hydrodynamics import buoyancy_wrench
 from uvms_pin import UVMS
 from uvms_pin.errors import URDFError
+from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.fit import FitRange
+from uvms_pin.export.gz_thrusters import quadratic_coefficient
 from uvms_pin.export.plan import plan_bodies
 from uvms_pin.export.targets import export_model
 
@@ -63,10 +69,18 @@ def _collision_buoyancy_change(uvms, q):
     return _generalized(uvms, q, change)
 
 
+def _damping(uvms, bodies, q, v):
+    return -_generalized(uvms, q, lambda row, R, J: next(
+        (b.wrench(J @ v) for b in bodies if b.body.link == row.name), np.zeros(6)))
+
+
+@pytest.mark.parametrize("collisions", ["buoyancy", "source"])
 @pytest.mark.parametrize("name", MODELS)
-def test_sdf_round_trip_gives_m_d_and_the_collision_buoyancy(name, tmp_path, rng):
+def test_sdf_round_trip_gives_m_d_and_g(name, collisions, tmp_path, rng):
+    """buoyancy: g(q) the project's; source: the collision shapes' buoyancy instead."""
     uvms = models.uvms(name)
-    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "m.sdf").path)
+    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "m.sdf",
+                                   collisions=collisions).path)
     bodies = plan_bodies(uvms, FitRange(), holds_forward_speed=False, merge_fixed=False)
     assert back.nv == uvms.nv and back.fluid.rho == uvms.fluid.rho
     for _ in range(3):
@@ -74,13 +88,48 @@ def test_sdf_round_trip_gives_m_d_and_the_collision_buoyancy(name, tmp_path, rng
         v = rng.normal(size=uvms.nv)
         M = uvms.mass_matrix(q)
         np.testing.assert_allclose(back.mass_matrix(q), M, rtol=0, atol=1e-12 * np.abs(M).max())
-        D = -_generalized(uvms, q, lambda row, R, J: next(
-            (b.wrench(J @ v) for b in bodies if b.body.link == row.name), np.zeros(6)))
+        D = _damping(uvms, bodies, q, v)
         np.testing.assert_allclose(back.damping_forces(q, v), D, rtol=0,
                                    atol=1e-12 * max(np.abs(D).max(), 1.0))
-        g = uvms.restoring_forces(q) - _collision_buoyancy_change(uvms, q)
+        g = uvms.restoring_forces(q)
+        if collisions == "source":
+            g = g - _collision_buoyancy_change(uvms, q)
         np.testing.assert_allclose(back.restoring_forces(q), g, rtol=0,
                                    atol=1e-12 * max(np.abs(g).max(), 1.0))
+
+
+def _gz_volumes(path):
+    """Per link, gz-sim's Buoyancy volume and centre (Buoyancy.cc:316-388): the sum of the
+    collision spheres' 4/3 pi r^3 and their volume-weighted pose positions; and whether
+    every collision has collide and category bitmasks 0."""
+    out = {}
+    for link in ET.parse(path).getroot().iter("link"):
+        V, moment, inert = 0.0, np.zeros(3), True
+        for c in link.findall("collision"):
+            r = float(c.find("geometry/sphere/radius").text)
+            V_k = 4.0 / 3.0 * np.pi * r**3
+            V += V_k
+            moment += V_k * np.array(c.find("pose").text.split()[:3], dtype=float)
+            inert &= all(c.find(f"surface/contact/{m}").text == "0"
+                         for m in ("collide_bitmask", "category_bitmask"))
+        if V > 0:
+            out[link.get("name")] = (V, moment / V, inert)
+    return out
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_each_link_gets_one_sphere_of_its_volume_that_collides_with_nothing(name, tmp_path):
+    uvms = models.uvms(name)
+    path = export_model(uvms, "gz-sdf", tmp_path / "m.sdf").path
+    volumes = _gz_volumes(path)
+    expected = {row.name: row for row in uvms.bodies if row.volume > 0}
+    assert set(volumes) == set(expected)
+    for link, (V, c, inert) in volumes.items():
+        assert inert
+        assert V == pytest.approx(expected[link].volume, rel=1e-14)
+        np.testing.assert_allclose(c, expected[link].center_of_buoyancy_L, rtol=0, atol=1e-15)
+    root = ET.parse(path).getroot()
+    assert all(c.get("name", "").endswith("_buoyancy") for c in root.iter("collision"))
 
 
 def test_the_papers_model_comes_back_with_its_own_restoring_forces(tmp_path, rng):
@@ -93,13 +142,60 @@ def test_the_papers_model_comes_back_with_its_own_restoring_forces(tmp_path, rng
 
 def test_thrusters_come_back_from_the_gz_thruster_systems(tmp_path, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5")
-    back = _read_back(export_model(uvms, "gz-sdf", tmp_path / "t.sdf").path)
+    result = export_model(uvms, "gz-sdf", tmp_path / "t.sdf")
+    back = _read_back(result.path)
     q = uvms.integrate(uvms.neutral(), rng.normal(size=uvms.nv))
     np.testing.assert_allclose(back.thruster_matrix(q), uvms.thruster_matrix(q), rtol=0,
                                atol=1e-12)
-    for mine, theirs in zip(uvms.thrusters, back.thrusters):
-        assert (theirs.min_thrust_cmd, theirs.max_thrust_cmd) == (mine.curve.thrust[0],
-                                                                   mine.curve.thrust[-1])
+    plugins = [p for p in ET.parse(result.path).getroot().iter("plugin")
+               if p.get("name") == "gz::sim::systems::Thruster"]
+    assert len(plugins) == len(uvms.thrusters) == 8
+    for mine, theirs, plugin, entry in zip(uvms.thrusters, back.thrusters, plugins,
+                                           result.report["thrusters"]):
+        c, f = np.array(mine.curve.command), np.array(mine.curve.thrust)
+        assert (theirs.min_thrust_cmd, theirs.max_thrust_cmd) == (f[0], f[-1])
+        # gz's force mode: the command f gives the force f; the round trip's thrust at the
+        # curve's points is the curve's
+        np.testing.assert_allclose(theirs.force(mine.force(c)), f, rtol=0, atol=1e-12)
+        # the coefficient: K = C_T rho D^4, the least-squares f = K |c| c (independent)
+        K = np.linalg.lstsq((np.abs(c) * c)[:, None], f, rcond=None)[0][0]
+        Ct, D = (float(plugin.find(t).text) for t in ("thrust_coefficient",
+                                                       "propeller_diameter"))
+        assert Ct * float(plugin.find("fluid_density").text) * D**4 == pytest.approx(K, 1e-12)
+        assert plugin.find("use_angvel_cmd") is None  # gz's default: the force mode
+        assert plugin.find("velocity_control").text == "true"
+        diff = np.abs(K * np.abs(c) * c - f).max()  # what use_angvel_cmd would give
+        assert entry["use_angvel_cmd law K|c|c vs the curve: max |diff| [N]"] == pytest.approx(
+            diff, 1e-12)
+        assert diff > 1.0  # the T200 curve is not one odd quadratic
+
+
+def test_a_quadratic_curve_has_its_own_coefficient():
+    from uvms_pin.readers.thrusters import ThrustCurve, ThrusterSpec
+
+    c = np.linspace(-2.0, 2.0, 9)
+    spec = ThrusterSpec("t", "base", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), -2.0, 2.0,
+                        ThrustCurve(tuple(c), tuple(3.5 * np.abs(c) * c)))
+    assert quadratic_coefficient(spec) == pytest.approx(3.5, rel=1e-15)
+
+
+def test_use_angvel_cmd_is_refused_by_name(tmp_path):
+    path = export_model(models.uvms("bluerov2_heavy_alpha5"), "gz-sdf", tmp_path / "t.sdf").path
+    path.write_text(path.read_text().replace("<velocity_control>", "<use_angvel_cmd>true"
+                                             "</use_angvel_cmd><velocity_control>", 1))
+    with pytest.raises(URDFError, match="<use_angvel_cmd> true") as info:
+        UVMS.from_urdf(path)
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(("target", "collisions", "message"), [
+    ("uuv-urdf", "source", "only the gz-sdf target takes it"),
+    ("gz-sdf", "none", r"collisions 'none' is not one of \['buoyancy', 'source'\]"),
+])
+def test_a_wrong_collisions_option_is_one_line_error(target, collisions, message, tmp_path):
+    with pytest.raises(ExportModelError, match=message):
+        export_model(models.uvms(), target, tmp_path / "m.x", collisions=collisions)
+    assert not list(tmp_path.iterdir())
 
 
 def test_a_link_posed_off_its_joint_is_refused(tmp_path):
@@ -190,10 +286,12 @@ def _sdformat_check():
                                        text=True, timeout=60)
 
 
-@pytest.mark.parametrize("name", MODELS)
-def test_gz_sdf_check_says_the_exported_sdf_is_valid(name, tmp_path):
+@pytest.mark.parametrize(("name", "collisions"), [(m, "buoyancy") for m in MODELS]
+                         + [("bluerov2_heavy_alpha5", "source")])
+def test_gz_sdf_check_says_the_exported_sdf_is_valid(name, collisions, tmp_path):
     check = _sdformat_check()
-    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf").path
+    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf",
+                        collisions=collisions).path
     result = check(path)
     assert result.returncode == 0 and "Valid." in result.stdout, result.stdout + result.stderr
 
@@ -206,9 +304,12 @@ def test_gz_sdf_check_refuses_a_damaged_sdf(tmp_path):
     assert check(bad).returncode != 0
 
 
-@pytest.mark.parametrize("name", MODELS)
-def test_the_sdf_validates_against_the_sdformat_schema(name, tmp_path, sdf_schema):
-    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf").path
+@pytest.mark.parametrize(("name", "collisions"), [(m, "buoyancy") for m in MODELS]
+                         + [("bluerov2_heavy_alpha5", "source")])
+def test_the_sdf_validates_against_the_sdformat_schema(name, collisions, tmp_path,
+                                                        sdf_schema):
+    path = export_model(models.uvms(name), "gz-sdf", tmp_path / "m.sdf",
+                        collisions=collisions).path
     assert _validate(sdf_schema, path.read_text()) == []
 
 

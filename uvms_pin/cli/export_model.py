@@ -20,13 +20,16 @@ def run_from_args(args: argparse.Namespace) -> int:
     from uvms_pin.export.targets import export_model
     from uvms_pin.system import UVMS
 
+    if args.collisions is not None and args.to != "gz-sdf":
+        raise UsageError(f"argument --collisions: only for --to gz-sdf, not {args.to}")
     out = Path(args.output)
     if out.exists() and not args.force:  # before the model is read: no work for nothing
         raise UsageError(f"argument -o: {out} exists; pass --force to replace it")
     uvms = UVMS.from_urdf(args.model)
     try:
         result = export_model(uvms, args.to, out, force=args.force,
-                              fit_range=FitRange(args.fit_linear, args.fit_angular))
+                              fit_range=FitRange(args.fit_linear, args.fit_angular),
+                              collisions=args.collisions)
     except ExportModelError as exc:
         raise UsageError(str(exc)) from exc
     ref = result.report["reference_motion"]
@@ -60,4 +63,10 @@ def add_command(subparsers: Any) -> None:
     parser.add_argument("--fit-angular", type=positive_float, default=1.0, metavar="RAD_S",
                         help="largest angular speed of the drag fit [rad/s] (default: "
                              "%(default)s)")
+    parser.add_argument("--collisions", choices=("buoyancy", "source"), default=None,
+                        help="gz-sdf only: 'buoyancy' (default) writes per link one sphere "
+                             "that holds its volume and centre of buoyancy for gz's Buoyancy "
+                             "and collides with nothing, the source's collisions dropped; "
+                             "'source' keeps the source's collisions (gz's buoyancy is then "
+                             "theirs)")
     parser.set_defaults(handler=run_from_args)

@@ -3,10 +3,27 @@
 Frames as sdformat's own URDF conversion writes them: a joint's ``<pose relative_to=P>``
 is the URDF joint origin in its parent link P; a link's ``<pose relative_to=J>`` is the
 identity in the joint J that moves it (the URDF link frame is the joint frame), the root
-link's the identity in ``__model__``; axes ``<xyz>`` in the joint frame. Inertials,
-visuals and collisions keep their URDF origins as ``<pose>`` in the link frame (the text of
-the numbers is copied, so they read back exactly); meshes become ``<uri>`` (relative paths
-rewritten relative to the written file).
+link's the identity in ``__model__``; axes ``<xyz>`` in the joint frame. Inertials and
+visuals keep their URDF origins as ``<pose>`` in the link frame (the text of the numbers
+is copied, so they read back exactly); meshes become ``<uri>`` (relative paths rewritten
+relative to the written file).
+
+**Collisions.** gz-sim's Buoyancy system (gazebosim/gz-sim 93bbf3ed,
+``src/systems/buoyancy/Buoyancy.cc``, ``B``) gives each link the volume
+``V = sum_k V_k`` of *all* its ``<collision>`` shapes (box, sphere, cylinder, capsule,
+ellipsoid, cone by their formulas, a mesh by ``Mesh::Volume``; B:316-378) and the centre
+``sum_k V_k p_k / V`` of their *pose positions* p_k in the link frame (B:379-388), and
+applies ``-rho V g`` there (B:597-613). So with ``collisions="buoyancy"`` (the default)
+each link with a volume gets one collision ``<link>_buoyancy``: a sphere of radius
+``(3 V / (4 pi))^(1/3)`` (gz-math's ``Sphere::Volume`` is ``4/3 pi r^3``, as
+:class:`hydrodynamics.shapes.Sphere`) posed at the centre of buoyancy, with
+``<surface><contact><collide_bitmask>0`` and ``<category_bitmask>0`` (SDFormat 1.9:
+two collisions touch only if ``(category1 & collide2) | (category2 & collide1)`` is not
+0; gz-sim's Physics system passes the collide bitmask to the engine, ``Physics.cc``), and
+the source's collisions are dropped: gz-sim then holds the project's volume and centre of
+buoyancy exactly, and the model makes no contacts. With ``collisions="source"`` the
+source's collisions are kept (box, cylinder, sphere, mesh, their URDF origins as poses):
+contacts, and gz's buoyancy of those shapes.
 
 Per link with fluid terms (gz-sim keeps an SDF's fixed links apart: no merging,
 :func:`uvms_pin.export.bodies.export_bodies`) one ``gz-sim-hydrodynamics-system``
@@ -14,14 +31,14 @@ Per link with fluid terms (gz-sim keeps an SDF's fixed links apart: no merging,
 frame change): ``<{xyzkmn}Dot{UVWPQR}>`` = -M_A (36), ``<{f}{v}>`` = -(D_L + diag(d)) (36),
 ``<{f}{v}abs{v}>`` = -(q + q_fit) (6), ``<default_current>`` when the current is on; one
 ``gz-sim-buoyancy-system`` with ``<uniform_fluid_density>`` (a world system in gz-sim: it
-belongs in the world file; its volumes are the links' collision volumes); per thruster
-a rotor link and continuous joint as for UUV Simulator
-(:mod:`uvms_pin.export.uuv_thrusters`) and one ``gz-sim-thruster-system`` on that joint
-with ``<max_thrust_cmd>``/``<min_thrust_cmd>`` the force limits (its command is the force).
+belongs in the world file); per thruster a rotor link and continuous joint as for UUV
+Simulator (:mod:`uvms_pin.export.uuv_thrusters`) and one ``gz-sim-thruster-system`` on
+that joint (:mod:`uvms_pin.export.gz_thrusters`).
 """
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
@@ -29,15 +46,18 @@ import numpy as np
 
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.plan import ExportedBody
+from uvms_pin.export.gz_thrusters import write_gz_thrusters
 from uvms_pin.export.uuv_thrusters import ROTOR_MASS, exported, rotor_inertials, rpy_for
 from uvms_pin.readers.gz_block import SNAME_FORCES, SNAME_VELOCITIES
 from uvms_pin.system import UVMS
 
-__all__ = ["gz_sdf_text", "GZ_HYDRODYNAMICS", "GZ_BUOYANCY", "GZ_THRUSTER"]
+__all__ = ["gz_sdf_text", "COLLISIONS", "GZ_HYDRODYNAMICS", "GZ_BUOYANCY",
+           "buoyancy_radius"]
 
 GZ_HYDRODYNAMICS = ("gz-sim-hydrodynamics-system", "gz::sim::systems::Hydrodynamics")
 GZ_BUOYANCY = ("gz-sim-buoyancy-system", "gz::sim::systems::Buoyancy")
-GZ_THRUSTER = ("gz-sim-thruster-system", "gz::sim::systems::Thruster")
+COLLISIONS = ("buoyancy", "source")
+"""What a link's ``<collision>`` elements are (module docstring)."""
 _JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
 
 
@@ -91,8 +111,23 @@ def _inertial(link: ET.Element, mass: float, com: object, I: np.ndarray) -> None
         _sub(inertia, tag, _num(I[i, j]))
 
 
+def buoyancy_radius(volume: float) -> float:
+    """Radius [m] of the sphere of ``volume`` [m^3]: ``(3 V / (4 pi))^(1/3)``."""
+    return (3.0 * volume / (4.0 * math.pi)) ** (1.0 / 3.0)
+
+
+def _buoyancy_collision(link: ET.Element, name: str, volume: float, center: object) -> None:
+    """A sphere of ``volume`` at ``center`` that collides with nothing (bitmasks 0)."""
+    out = _sub(link, "collision", name=f"{name}_buoyancy")
+    _sub(out, "pose", f"{_nums(center)} 0 0 0")
+    _sub(_sub(_sub(out, "geometry"), "sphere"), "radius", _num(buoyancy_radius(volume)))
+    contact = _sub(_sub(out, "surface"), "contact")
+    _sub(contact, "collide_bitmask", "0")
+    _sub(contact, "category_bitmask", "0")
+
+
 def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
-          rotors: dict) -> None:  # noqa: ANN401
+          rotors: dict, buoyancy: dict | None) -> None:  # noqa: ANN401
     name = elem.get("name", "")
     link = _sub(model, "link", name=name)
     _sub(link, "pose", "0 0 0 0 0 0", relative_to=frame)
@@ -100,7 +135,9 @@ def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
     mass, com, inertia = rotors.get(name, (spec.mass, spec.com_L, spec.inertia_L))
     if mass > 0.0:
         _inertial(link, mass, com, inertia)
-    for kind in ("collision", "visual"):
+    if buoyancy is not None and name in buoyancy:
+        _buoyancy_collision(link, name, *buoyancy[name])
+    for kind in ("collision", "visual") if buoyancy is None else ("visual",):
         for k, part in enumerate(elem.findall(kind)):
             out = _sub(link, kind, name=f"{name}_{kind}_{k}")
             _sub(out, "pose", _pose_text(part.find("origin")))
@@ -148,48 +185,53 @@ def _hydrodynamics(model: ET.Element, item: ExportedBody, current: np.ndarray | 
         _sub(plugin, "default_current", _nums(current))
 
 
-def _thrusters(model: ET.Element, uvms: UVMS) -> None:
+def _rotors(model: ET.Element, uvms: UVMS) -> dict[str, str]:
+    """A rotor link and continuous joint per exported thruster; the joint of every thruster."""
+    joint_of = {}
     for t in uvms.description.thrusters:
-        lo, hi = ((t.curve.thrust[0], t.curve.thrust[-1]) if t.curve is not None
-                  else (t.min_thrust_cmd, t.max_thrust_cmd))
-        if not (np.isfinite(lo) and np.isfinite(hi)):
-            raise ExportModelError(f"thruster '{t.name}': an unbounded force (no clamp, no "
-                                   "thrust limit) is not written: this project reads a gz "
-                                   "Thruster's <min_thrust_cmd>/<max_thrust_cmd> as its limits")
         if t.provenance is not None:
-            joint = t.provenance.joint_name
-        else:
-            joint = f"{t.name}_rotor_joint"
-            rotor = _sub(model, "link", name=f"{t.name}_rotor")
-            _sub(rotor, "pose", "0 0 0 0 0 0", relative_to=joint)
-            _inertial(rotor, ROTOR_MASS, np.zeros(3), np.zeros((3, 3)))
-            elem = _sub(model, "joint", name=joint, type="continuous")
-            _sub(elem, "pose", f"{_nums(t.xyz)} {_nums(rpy_for(np.asarray(t.axis)))}",
-                 relative_to=t.link)
-            _sub(elem, "parent", t.link)
-            _sub(elem, "child", f"{t.name}_rotor")
-            _sub(_sub(elem, "axis"), "xyz", "1 0 0")
-        plugin = _sub(model, "plugin", filename=GZ_THRUSTER[0], name=GZ_THRUSTER[1])
-        _sub(plugin, "joint_name", joint)
-        _sub(plugin, "max_thrust_cmd", _num(hi))
-        _sub(plugin, "min_thrust_cmd", _num(lo))
-        _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
+            joint_of[t.name] = t.provenance.joint_name
+            continue
+        joint = joint_of[t.name] = f"{t.name}_rotor_joint"
+        rotor = _sub(model, "link", name=f"{t.name}_rotor")
+        _sub(rotor, "pose", "0 0 0 0 0 0", relative_to=joint)
+        _inertial(rotor, ROTOR_MASS, np.zeros(3), np.zeros((3, 3)))
+        elem = _sub(model, "joint", name=joint, type="continuous")
+        _sub(elem, "pose", f"{_nums(t.xyz)} {_nums(rpy_for(np.asarray(t.axis)))}",
+             relative_to=t.link)
+        _sub(elem, "parent", t.link)
+        _sub(elem, "child", f"{t.name}_rotor")
+        _sub(_sub(elem, "axis"), "xyz", "1 0 0")
+    return joint_of
 
 
 def gz_sdf_text(uvms: UVMS, root: ET.Element, bodies: Sequence[ExportedBody],
-                header: str) -> str:
+                header: str, collisions: str = "buoyancy") -> str:
     """The SDF text of ``uvms`` (module docstring) from its URDF tree ``root``.
+
+    Args:
+        uvms: The model.
+        root: Its URDF tree.
+        bodies: Its exported bodies (one per link with fluid terms).
+        header: The comment at the top.
+        collisions: One of :data:`COLLISIONS`.
 
     Raises:
         ExportModelError: for a joint or geometry SDF 1.9 cannot hold here.
     """
+    if collisions not in COLLISIONS:
+        raise ExportModelError(f"collisions {collisions!r} is not one of {list(COLLISIONS)}")
+    buoyancy = None if collisions == "source" else {
+        b.body.link: (b.body.volume, b.body.center_of_buoyancy_L) for b in bodies
+        if b.body.volume > 0.0}
     sdf = ET.Element("sdf", version="1.9")
     model = _sub(sdf, "model", name=uvms.description.robot_name or "uvms")
     parent_joint = {j.find("child").get("link"): j.get("name")  # type: ignore[union-attr]
                     for j in root.findall("joint")}
     rotors = rotor_inertials(uvms) if exported(uvms) else {}
     for elem in root.findall("link"):
-        _link(model, uvms, elem, parent_joint.get(elem.get("name"), "__model__"), rotors)
+        _link(model, uvms, elem, parent_joint.get(elem.get("name"), "__model__"), rotors,
+              buoyancy)
     for elem in root.findall("joint"):
         _joint(model, elem)
     current = np.asarray(uvms.fluid.current) if uvms.hydro.current else None
@@ -197,7 +239,7 @@ def gz_sdf_text(uvms: UVMS, root: ET.Element, bodies: Sequence[ExportedBody],
         _hydrodynamics(model, item, current)
     plugin = _sub(model, "plugin", filename=GZ_BUOYANCY[0], name=GZ_BUOYANCY[1])
     _sub(plugin, "uniform_fluid_density", _num(uvms.fluid.rho))
-    _thrusters(model, uvms)
+    write_gz_thrusters(model, uvms, _rotors(model, uvms))
     ET.indent(sdf, space="  ")
     comment = "<!--" + header.replace("--", "- -") + "-->"
     return "\n".join(['<?xml version="1.0"?>', comment,

@@ -47,7 +47,8 @@ def report_paths(path: Path) -> tuple[Path, Path]:
 
 
 def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = False,
-                 fit_range: FitRange | None = None) -> ExportResult:
+                 fit_range: FitRange | None = None, collisions: str | None = None
+                 ) -> ExportResult:
     """Export ``uvms`` to ``target`` at ``path``, with its report beside it.
 
     Args:
@@ -56,14 +57,22 @@ def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = Fal
         path: The model file to write.
         force: Replace existing files.
         fit_range: The fit's velocity range (default :class:`FitRange`).
+        collisions: gz-sdf only: ``"buoyancy"`` (default: one non-colliding sphere per
+            link holding its volume and centre of buoyancy, the source's collisions
+            dropped) or ``"source"`` (the source's collisions kept, gz's buoyancy theirs);
+            :mod:`uvms_pin.export.gz_sdf`.
 
     Raises:
         ExportModelError: an unknown target, a term the target cannot hold, an existing
-            file without ``force``; nothing is written.
+            file without ``force``, ``collisions`` for another target than gz-sdf or not
+            one of the two; nothing is written.
         ExportError: a file cannot be written (the files written before are removed).
     """
     if target not in TARGETS:
         raise ExportModelError(f"target {target!r} is not one of {list(TARGETS)}")
+    if collisions is not None and target != "gz-sdf":
+        raise ExportModelError(f"collisions {collisions!r}: only the gz-sdf target takes it "
+                               f"(target {target!r})")
     path = Path(path)
     fit_range = fit_range or FitRange()
     json_path, md_path = report_paths(path)
@@ -79,7 +88,7 @@ def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = Fal
     elif target == "gz-sdf":
         from uvms_pin.export.gz_target import export_gz_sdf
 
-        text, doc = export_gz_sdf(uvms, path, fit_range, header)
+        text, doc = export_gz_sdf(uvms, path, fit_range, header, collisions or "buoyancy")
     else:
         from uvms_pin.export.mjcf_target import export_mjcf
 

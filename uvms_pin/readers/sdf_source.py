@@ -18,8 +18,16 @@ copied, so the URDF made is exact:
   :mod:`uvms_pin.readers.gz_block`;
 * gz-sim's Thruster system on a continuous rotor joint: a ``<thruster>``
   (:mod:`uvms_pin.readers.thrusters`) on the joint's parent at the joint's origin along its
-  axis, limits ``<min_thrust_cmd>``/``<max_thrust_cmd>`` (its command is the force), the
-  rotor joint locked at 0 (the rotor does not turn here, as UUV Simulator's rotors).
+  axis, limits ``<min_thrust_cmd>``/``<max_thrust_cmd>`` (in gz's force mode its command
+  is the force), the rotor joint locked at 0 (the rotor does not turn here, as UUV
+  Simulator's rotors). ``<thrust_coefficient>``, ``<propeller_diameter>``,
+  ``<fluid_density>`` and ``<velocity_control>`` only turn gz's rotor in that mode
+  (gz-sim ``src/systems/thruster/Thruster.cc``): the force is the command either way.
+  ``<use_angvel_cmd>`` true (the command a rotor speed, thrust ``C_T rho D^4 |w| w``) is
+  refused by name: this project's thrust is a table of its command.
+* collisions are read as shapes (their volume and centre give gz's buoyancy, as gz-sim's
+  Buoyancy system takes them); ``<surface>`` (e.g. the ``collide_bitmask`` 0 of an exported
+  buoyancy sphere) is not read.
 """
 
 from __future__ import annotations
@@ -167,6 +175,10 @@ def _thruster(ctx: _Context, plugin: ET.Element, joints: dict[str, ET.Element]) 
              "axis": " ".join(repr(float(x)) for x in direction)}
     for tag in ("min_thrust_cmd", "max_thrust_cmd"):
         attrs[tag] = ctx.text(plugin, tag, where)
+    if ctx.text(plugin, "use_angvel_cmd", where, "false").lower() in ("true", "1"):
+        raise ctx.error(where, "<use_angvel_cmd> true (the command a rotor speed, thrust "
+                               "C_T rho D^4 |w| w) is not read: this project's thrust is "
+                               "the force command or a table of it")
     return ET.Element("thruster", attrs)
 
 
