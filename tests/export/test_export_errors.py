@@ -50,3 +50,16 @@ def test_a_term_the_target_cannot_hold_is_refused_and_nothing_written(tmp_path, 
     assert main(["export-model", str(src), "--to", "mjcf", "-o", str(tmp_path / "o.xml")]) == 2
     assert capsys.readouterr().err.count("\n") == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["massless.urdf"]
+
+
+def test_collisions_on_the_command_line(tmp_path, capsys):
+    """--collisions is gz-sdf's only: refused with another target, nothing written."""
+    assert main(["export-model", str(models.model_path()), "--to", "mjcf", "--collisions",
+                 "source", "-o", str(tmp_path / "x.xml")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--collisions: only for --to gz-sdf, not mjcf" in err
+    assert list(tmp_path.iterdir()) == []
+    out = tmp_path / "x.sdf"
+    assert main(["export-model", str(models.model_path()), "--to", "gz-sdf", "--collisions",
+                 "source", "-o", str(out)]) == 0
+    assert "_buoyancy" not in out.read_text() and "<collision" in out.read_text()

@@ -14,9 +14,8 @@ import re
 import shutil
 import subprocess
 import warnings
-from pathlib import Path
-
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -168,6 +167,7 @@ def test_thrusters_come_back_from_the_gz_thruster_systems(tmp_path, rng):
         assert entry["use_angvel_cmd law K|c|c vs the curve: max |diff| [N]"] == pytest.approx(
             diff, 1e-12)
         assert diff > 1.0  # the T200 curve is not one odd quadratic
+    assert "## Thrusters\n\n- thruster1: mode: force command" in result.report_md.read_text()
 
 
 def test_a_quadratic_curve_has_its_own_coefficient():
@@ -334,3 +334,20 @@ def test_sdf_this_reader_does_not_take_is_one_line_error(text, message, tmp_path
     with pytest.raises(URDFError, match=message) as info:
         UVMS.from_urdf(path)
     assert "\n" not in str(info.value)
+
+
+def test_a_mesh_collision_under_gz_buoyancy_is_read_with_a_warning():
+    """gz puts a mesh's buoyancy at the collision's pose, this project at its centroid."""
+    from uvms_pin.errors import HydroModelWarning
+    from uvms_pin.readers.sdf_source import sdf_to_urdf_text
+
+    text = ("<sdf version='1.9'><model name='m'><link name='hull'><collision name='c'>"
+            "<geometry><mesh><uri>hull.stl</uri></mesh></geometry></collision></link>"
+            "<plugin filename='gz-sim-buoyancy-system' name='gz::sim::systems::Buoyancy'>"
+            "<uniform_fluid_density>1000</uniform_fluid_density></plugin></model></sdf>")
+    with pytest.warns(HydroModelWarning, match="link 'hull': a mesh collision's buoyancy acts "
+                                               "at its centroid here"):
+        sdf_to_urdf_text(text, "m.sdf")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no Buoyancy system: no warning
+        sdf_to_urdf_text(re.sub("<plugin.*</plugin>", "", text), "m.sdf")

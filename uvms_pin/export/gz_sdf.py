@@ -15,11 +15,13 @@ ellipsoid, cone by their formulas, a mesh by ``Mesh::Volume``; B:316-378) and th
 ``sum_k V_k p_k / V`` of their *pose positions* p_k in the link frame (B:379-388), and
 applies ``-rho V g`` there (B:597-613). So with ``collisions="buoyancy"`` (the default)
 each link with a volume gets one collision ``<link>_buoyancy``: a sphere of radius
-``(3 V / (4 pi))^(1/3)`` (gz-math's ``Sphere::Volume`` is ``4/3 pi r^3``, as
+``(3 V / (4 pi))^(1/3)`` (gz-math's ``Sphere::Volume`` is ``4/3 pi r^3``,
+gazebosim/gz-math 12f4a7bb ``include/gz/math/detail/Sphere.hh``:109-112, as
 :class:`hydrodynamics.shapes.Sphere`) posed at the centre of buoyancy, with
 ``<surface><contact><collide_bitmask>0`` and ``<category_bitmask>0`` (SDFormat 1.9:
 two collisions touch only if ``(category1 & collide2) | (category2 & collide1)`` is not
-0; gz-sim's Physics system passes the collide bitmask to the engine, ``Physics.cc``), and
+0; gz-sim's Physics system passes the collide bitmask to the engine,
+``src/systems/physics/Physics.cc``:1614, 1806), and
 the source's collisions are dropped: gz-sim then holds the project's volume and centre of
 buoyancy exactly, and the model makes no contacts. With ``collisions="source"`` the
 source's collisions are kept (box, cylinder, sphere, mesh, their URDF origins as poses):
@@ -45,8 +47,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from uvms_pin.export.errors import ExportModelError
-from uvms_pin.export.plan import ExportedBody
 from uvms_pin.export.gz_thrusters import write_gz_thrusters
+from uvms_pin.export.plan import ExportedBody
 from uvms_pin.export.uuv_thrusters import ROTOR_MASS, exported, rotor_inertials, rpy_for
 from uvms_pin.readers.gz_block import SNAME_FORCES, SNAME_VELOCITIES
 from uvms_pin.system import UVMS

@@ -2,11 +2,12 @@
 
 What gz-sim does, read from gazebosim/gz-sim at commit 93bbf3ed
 (``src/systems/thruster/Thruster.cc``, ``T``): the wrench ``a f`` goes on the joint's
-child link along the joint axis a (T:741-744); in its default mode (``use_angvel_cmd``
-false, T:264-269) the command *is* the force f [N], clamped to
-``[<min_thrust_cmd>, <max_thrust_cmd>]`` (T:520-521, 430-451); the propeller's angular
-velocity is derived from it, ``omega = sign(f) sqrt(|f| / (rho C_T D^4))`` (T:562-580,
-Fossen 1994 p. 246), and only turns the rotor joint. With ``use_angvel_cmd`` true the
+child link (T:334-338) along the joint axis a (T:757-760); in its default mode
+(``ForceCmd``, T:65; ``use_angvel_cmd`` false, T:264-269) the command *is* the force
+f [N], clamped to ``[<min_thrust_cmd>, <max_thrust_cmd>]`` (T:520-521, 430-451); the
+propeller's angular velocity is derived from it,
+``omega = sign(f) sqrt(|f| / (rho C_T D^4))`` (T:562-580, Fossen 1994 p. 246), and only
+turns the rotor joint. With ``use_angvel_cmd`` true the
 command is omega [rad/s] and ``f = C_T rho D^4 |omega| omega`` (T:593-598): one quadratic,
 odd in omega.
 
@@ -25,7 +26,7 @@ piecewise-linear table, :class:`uvms_pin.readers.thrusters.ThrustCurve`). Writte
   curve at its points (the quadratic cannot hold an asymmetric or non-quadratic curve);
 * ``<velocity_control>`` true: gz sets the rotor joint's speed instead of its PID pushing
   the rotor (whose inertia is zero here, :data:`~uvms_pin.export.uuv_thrusters.ROTOR_MASS`);
-  the thrust is the same either way (T:741-744).
+  the thrust is the same either way (T:726-760).
 
 Without a curve no coefficient is written (gz-sim's defaults, C_T = 1, D = 0.02 m).
 """
@@ -41,8 +42,8 @@ from uvms_pin.export.errors import ExportModelError
 from uvms_pin.readers.thrusters import ThrusterSpec
 from uvms_pin.system import UVMS
 
-__all__ = ["GZ_THRUSTER", "PROPELLER_DIAMETER", "quadratic_coefficient", "thruster_entries",
-           "write_gz_thrusters"]
+__all__ = ["GZ_THRUSTER", "PROPELLER_DIAMETER", "force_limits", "quadratic_coefficient",
+           "thruster_entries", "write_gz_thrusters"]
 
 GZ_THRUSTER = ("gz-sim-thruster-system", "gz::sim::systems::Thruster")
 PROPELLER_DIAMETER = 1.0
@@ -68,8 +69,10 @@ def force_limits(t: ThrusterSpec) -> tuple[float, float]:
 
 
 def quadratic_coefficient(t: ThrusterSpec) -> float | None:
-    """``K`` [N s^2/rad^2] of the least-squares ``f_i = K |c_i| c_i`` over the curve's
-    points (None without a curve): ``K = sum f_i s_i / sum s_i^2``, ``s_i = |c_i| c_i``."""
+    """``K`` [N s^2/rad^2]: the least-squares ``f_i = K |c_i| c_i`` over the curve's points.
+
+    ``K = sum f_i s_i / sum s_i^2``, ``s_i = |c_i| c_i``; None without a curve.
+    """
     if t.curve is None:
         return None
     c, f = np.asarray(t.curve.command), np.asarray(t.curve.thrust)

@@ -81,6 +81,10 @@ def report_markdown(doc: dict[str, Any]) -> str:
                   for name, t in body["terms"].items()]
         lines += [""] + [f"- fit {k}: {_fmt(v)}" for k, v in body["fit"].items()] + [""]
     lines += ["## Model-wide", ""] + [f"- {k}: {_fmt(v)}" for k, v in doc["model_terms"].items()]
+    if doc.get("thrusters"):
+        lines += ["", "## Thrusters", ""]
+        lines += [f"- {t['name']}: " + "; ".join(f"{k}: {_fmt(v)}" for k, v in t.items()
+                                                  if k != "name") for t in doc["thrusters"]]
     lines += ["", "## What the target cannot express", ""]
     lines += [f"- {item}" for item in doc["lost"]]
     lines += ["", "## Difference on the reference motion", ""]

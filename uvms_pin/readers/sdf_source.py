@@ -26,18 +26,22 @@ copied, so the URDF made is exact:
   ``<use_angvel_cmd>`` true (the command a rotor speed, thrust ``C_T rho D^4 |w| w``) is
   refused by name: this project's thrust is a table of its command.
 * collisions are read as shapes (their volume and centre give gz's buoyancy, as gz-sim's
-  Buoyancy system takes them); ``<surface>`` (e.g. the ``collide_bitmask`` 0 of an exported
-  buoyancy sphere) is not read.
+  Buoyancy system takes them: box, cylinder and sphere by the same formulas, centred at
+  their poses); ``<surface>`` (e.g. the ``collide_bitmask`` 0 of an exported buoyancy
+  sphere) is not read. A mesh collision under a Buoyancy system is read with a warning:
+  gz-sim puts a mesh's volume at the collision's pose position
+  (``src/systems/buoyancy/Buoyancy.cc``:379-380), this project at the mesh's centroid.
 """
 
 from __future__ import annotations
 
+import warnings
 import xml.etree.ElementTree as ET
 
 import defusedxml.ElementTree as SafeET
 from defusedxml import DefusedXmlException
 
-from uvms_pin.errors import UnsafeXMLError, URDFError
+from uvms_pin.errors import HydroModelWarning, UnsafeXMLError, URDFError
 from uvms_pin.readers.numbers import NumberSyntaxError, parse_number_list
 from uvms_pin.readers.rpy import rpy_to_matrix
 from uvms_pin.readers.xml_text import check_nesting_depth, decode_xml
@@ -182,6 +186,15 @@ def _thruster(ctx: _Context, plugin: ET.Element, joints: dict[str, ET.Element]) 
     return ET.Element("thruster", attrs)
 
 
+def _warn_mesh_centres(model: ET.Element, label: str) -> None:
+    for link in model.findall("link"):
+        if any(c.find("geometry/mesh") is not None for c in link.findall("collision")):
+            warnings.warn(f"file '{label}', link '{link.get('name')}': a mesh collision's "
+                          "buoyancy acts at its centroid here, at the collision's pose "
+                          "position in gz-sim (Buoyancy.cc:379-380)", HydroModelWarning,
+                          stacklevel=3)
+
+
 def sdf_to_urdf_text(raw: bytes | str, label: str) -> str:
     """The URDF text of an SDF file's one ``<model>`` (module docstring).
 
@@ -221,6 +234,8 @@ def sdf_to_urdf_text(raw: bytes | str, label: str) -> str:
         else:
             raise ctx.error(f"<plugin name='{plugin.get('name')}'>", "is not one of the gz "
                             f"systems read ({[*_FLUID_SYSTEMS, _THRUSTER]})")
+    if any(p.get("name") == _FLUID_SYSTEMS[1] for p in plugins):
+        _warn_mesh_centres(model, label)
     unknown = sorted({c.tag for c in model} - {"link", "joint", "plugin", "pose"})
     if unknown:
         raise URDFError(f"<model> children {unknown} are not read", path=label)
