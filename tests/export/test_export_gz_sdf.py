@@ -139,6 +139,18 @@ def test_the_papers_model_comes_back_with_its_own_restoring_forces(tmp_path, rng
     np.testing.assert_allclose(back.restoring_forces(q), g, rtol=0, atol=1e-12 * np.abs(g).max())
 
 
+def test_a_massless_link_is_reported_lost(tmp_path):
+    """The paper's elbow_link has no mass: no <inertial>, which SDFormat makes 1 kg."""
+    result = export_model(models.uvms(), "gz-sdf", tmp_path / "p.sdf")
+    elbow = next(x for x in ET.parse(result.path).getroot().iter("link")
+                 if x.get("name") == "elbow_link")
+    assert elbow.find("inertial") is None
+    assert any(item.startswith("massless links ['elbow_link']")
+               for item in result.report["lost"])
+    bluerov = export_model(models.uvms("bluerov2_heavy_alpha5"), "gz-sdf", tmp_path / "b.sdf")
+    assert not any("massless" in item for item in bluerov.report["lost"])
+
+
 def test_thrusters_come_back_from_the_gz_thruster_systems(tmp_path, rng):
     uvms = models.uvms("bluerov2_heavy_alpha5")
     result = export_model(uvms, "gz-sdf", tmp_path / "t.sdf")

@@ -67,6 +67,20 @@ LOST = [
 ]
 
 
+def _massless(uvms: UVMS) -> list[str]:
+    """The 'lost' entry of the massless links (none: empty).
+
+    They are written without ``<inertial>``, which SDFormat 1.9 defaults to 1 kg and a unit
+    inertia (``inertial.sdf``), so gz-sim's M differs there.
+    """
+    names = [name for name, spec in uvms.description.links.items() if not spec.mass > 0.0]
+    if not names:
+        return []
+    return [f"massless links {names}: written without <inertial>; SDFormat's default "
+            "inertial (1 kg, unit inertia) makes them 1 kg bodies in gz-sim (this project's "
+            "read-back keeps them massless)"]
+
+
 def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str,
                   collisions: str = "buoyancy") -> tuple[str, dict[str, Any]]:
     """The SDF text for ``path`` and the report document (without file and model).
@@ -113,5 +127,6 @@ def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str,
                            "links, joints, visuals, meshes": "from the source",
                            "collisions": COLLISIONS_TO[collisions]},
            "thrusters": thruster_entries(uvms),
-           "lost": [LOST_COLLISIONS[collisions], *LOST], "reference_motion": reference}
+           "lost": [LOST_COLLISIONS[collisions], *LOST, *_massless(uvms)],
+           "reference_motion": reference}
     return text, doc
