@@ -140,11 +140,12 @@ def test_the_papers_model_comes_back_with_its_own_restoring_forces(tmp_path, rng
 
 
 def test_a_massless_link_is_reported_lost(tmp_path):
-    """The paper's elbow_link has no mass: no <inertial>, which SDFormat makes 1 kg."""
+    """The paper's elbow_link has no mass: an explicit <inertial> of mass 0 (SDFormat
+    makes a link without one 1 kg), named in the report's lost list."""
     result = export_model(models.uvms(), "gz-sdf", tmp_path / "p.sdf")
     elbow = next(x for x in ET.parse(result.path).getroot().iter("link")
                  if x.get("name") == "elbow_link")
-    assert elbow.find("inertial") is None
+    assert float(elbow.find("inertial/mass").text) == 0.0
     assert any(item.startswith("massless links ['elbow_link']")
                for item in result.report["lost"])
     bluerov = export_model(models.uvms("bluerov2_heavy_alpha5"), "gz-sdf", tmp_path / "b.sdf")
@@ -363,3 +364,24 @@ def test_a_mesh_collision_under_gz_buoyancy_is_read_with_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no Buoyancy system: no warning
         sdf_to_urdf_text(re.sub("<plugin.*</plugin>", "", text), "m.sdf")
+
+
+def test_a_massless_link_is_written_with_mass_0_and_read_back_massless(tmp_path):
+    path = export_model(models.uvms(None), "gz-sdf", tmp_path / "m.sdf").path
+    root = ET.fromstring(path.read_text())
+    elbow = next(link for link in root.iter("link") if link.get("name") == "elbow_link")
+    assert float(elbow.find("inertial/mass").text) == 0.0  # not SDFormat's default 1 kg
+    back = UVMS.from_urdf(path)
+    assert back.description.links["elbow_link"].mass == 0.0
+
+
+def test_a_link_without_inertial_is_read_as_sdformat_defaults_it(tmp_path):
+    path = export_model(models.uvms(None), "gz-sdf", tmp_path / "m.sdf").path
+    text = path.read_text()
+    start = text.index("<link name=\"elbow_link\">")
+    end = text.index("</link>", start)
+    link = text[start:end]
+    bare = link[:link.index("<inertial>")] + link[link.index("</inertial>") + len("</inertial>"):]
+    path.write_text(text[:start] + bare + text[end:])
+    spec = UVMS.from_urdf(path).description.links["elbow_link"]
+    assert spec.mass == 1.0 and np.allclose(spec.inertia_L, np.eye(3))

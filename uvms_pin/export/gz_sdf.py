@@ -135,8 +135,7 @@ def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
     _sub(link, "pose", "0 0 0 0 0 0", relative_to=frame)
     spec = uvms.description.links[name]
     mass, com, inertia = rotors.get(name, (spec.mass, spec.com_L, spec.inertia_L))
-    if mass > 0.0:
-        _inertial(link, mass, com, inertia)
+    _inertial(link, mass, com, inertia)  # also a massless link's: SDFormat's default is 1 kg
     if buoyancy is not None and name in buoyancy:
         _buoyancy_collision(link, name, *buoyancy[name])
     for kind in ("collision", "visual") if buoyancy is None else ("visual",):

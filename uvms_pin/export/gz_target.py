@@ -70,15 +70,16 @@ LOST = [
 def _massless(uvms: UVMS) -> list[str]:
     """The 'lost' entry of the massless links (none: empty).
 
-    They are written without ``<inertial>``, which SDFormat 1.9 defaults to 1 kg and a unit
-    inertia (``inertial.sdf``), so gz-sim's M differs there.
+    They are written with an explicit ``<inertial>`` of mass 0 and zero inertia (without
+    one, SDFormat 1.9 defaults to 1 kg and a unit inertia, ``inertial.sdf``); ``ign sdf
+    -k`` accepts it, but a physics engine of gz-sim may refuse or clamp a zero mass.
     """
     names = [name for name, spec in uvms.description.links.items() if not spec.mass > 0.0]
     if not names:
         return []
-    return [f"massless links {names}: written without <inertial>; SDFormat's default "
-            "inertial (1 kg, unit inertia) makes them 1 kg bodies in gz-sim (this project's "
-            "read-back keeps them massless)"]
+    return [f"massless links {names}: written with <inertial> mass 0 and zero inertia "
+            "(SDFormat's default without one is 1 kg and a unit inertia); gz-sim's physics "
+            "engine may refuse or clamp a zero mass"]
 
 
 def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str,

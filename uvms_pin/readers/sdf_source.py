@@ -8,7 +8,8 @@ refused by name (a general SDF frame graph is not read). The text of every numbe
 copied, so the URDF made is exact:
 
 * ``<link>``: ``<inertial>`` (``<pose>`` -> ``<origin xyz rpy>``, ``<mass>``,
-  ``<inertia>``), ``<collision>``/``<visual>`` (``<pose>``, box, cylinder, sphere,
+  ``<inertia>``; absent: SDFormat's default, 1 kg and a unit inertia, as gz reads it),
+  ``<collision>``/``<visual>`` (``<pose>``, box, cylinder, sphere,
   mesh ``<uri>`` -> ``filename``, ``<scale>``);
 * ``<joint>``: type, parent, child, origin, ``<axis><xyz>``, ``<limit>``; a ``fixed`` joint
   becomes a revolute one locked at 0 (``<limit lower="0" upper="0">``, the same rigid
@@ -129,6 +130,11 @@ def _link(ctx: _Context, elem: ET.Element, moved_by: dict[str, str]) -> ET.Eleme
             raise ctx.error(f"{where} <inertial>", "<inertia> is missing")
         ET.SubElement(out, "inertia", {tag: ctx.text(inertia, tag, f"{where} <inertia>", "0")
                                        for tag in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")})
+    else:  # SDFormat 1.9's default inertial (inertial.sdf): 1 kg, a unit inertia, as gz reads it
+        out = ET.SubElement(link, "inertial")
+        ET.SubElement(out, "origin", xyz="0 0 0", rpy="0 0 0")
+        ET.SubElement(out, "mass", value="1")
+        ET.SubElement(out, "inertia", ixx="1", ixy="0", ixz="0", iyy="1", iyz="0", izz="1")
     for kind in ("collision", "visual"):
         for part in elem.findall(kind):
             out = ET.SubElement(link, kind)
