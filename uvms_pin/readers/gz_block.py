@@ -45,7 +45,8 @@ What gz-sim does with each value, read from gazebosim/gz-sim at commit 93bbf3ed
   block gives one, and reported when it disagrees with one; the Buoyancy system's
   ``<uniform_fluid_density>`` (B:487-490), default 1000 kg/m^3 (B:540-546), sets
   ``rho V g`` on each link's collision volume at its center of volume (B:597-613):
-  the same volume and center as this project's shapes.
+  the same volume and center as this project's primitive shapes (a mesh's: gz-sim takes the
+  center at the collision's pose, this project at the mesh's centroid).
 
 Refused with a message naming the element: ``xUV``-type (non-``abs``) quadratic
 terms and ``abs`` terms coupling two different velocities (``<xRabsQ>``), which
