@@ -32,6 +32,7 @@ execute_process(COMMAND "${Python_EXECUTABLE}" -c "import numpy; print(numpy.get
 nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
                     uvms_pin/native/src/core_derivatives.cpp
                     uvms_pin/native/src/core_sensitivities.cpp
+                    uvms_pin/native/src/core_constrained.cpp
                     uvms_pin/native/src/law_autodiff.cpp)
 # Pinocchio header-only: its include directories and compile definitions, no library
 # (the recursions use its joint models, spatial algebra and integrate only)

@@ -8,7 +8,12 @@ of tests/contact/test_contact_stepping.py:
   step of the same model and dt (the compiled RKMK4); issue 31's target <= 3x;
 * the same constrained step against MuJoCo's ``mj_step`` (Euler, the same dt) on the peer
   model (:mod:`uvms_pin.benchmarks.mujoco_model`) with four small spheres at the skid
-  points and a plane, at rest on the plane (four contacts). Without MuJoCo it is absent.
+  points and a plane, at rest on the plane (four contacts). Without MuJoCo it is absent;
+* for reference, the Python step (:class:`~uvms_pin.sim.constrained.ConstrainedStepper`,
+  the specification) against the compiled one
+  (:class:`~uvms_pin.sim.compiled_constrained.CompiledConstrainedStepper`), both ``step``
+  from the settled state (the Simulator steps the compiled one, without its forces when
+  no sample is kept). Without the compiled step it is absent.
 
 Both ratios are of medians of interleaved runs of :data:`STEPS` steps each
 (:func:`~uvms_pin.benchmarks.timing.median_of_interleaved_runs`).
@@ -26,6 +31,8 @@ from hydrodynamics import Fluid
 from uvms_pin.contact import PlaneContact
 from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.sim import Simulator
+from uvms_pin.sim.compiled_constrained import CompiledConstrainedStepper, compiled_step_available
+from uvms_pin.sim.constrained import ConstrainedStepper
 from uvms_pin.system import UVMS
 
 from .inputs import import_mujoco
@@ -104,6 +111,12 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
     if mujoco is not None:
         mj = _mujoco_peer(uvms, plane, q0)
         fns.append(_steps(lambda m=mj[0], d=mj[1]: mujoco.mj_step(m, d)))
+    reference = compiled_step_available()
+    if reference:  # the two steppers' step from the settled state
+        state = (constrained.q, constrained.v, np.zeros(uvms.nv), DT)
+        for cls in (ConstrainedStepper, CompiledConstrainedStepper):
+            stepper = cls(uvms, contacts, q0)
+            fns.append(_steps(lambda s=stepper: s.step(*state)))
     timings = [_per_step(t) for t in median_of_interleaved_runs(fns, runs)]
     ours, base = timings[0], timings[1]
     common = {"us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6], "dt": DT,
@@ -121,6 +134,15 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
                      "ratio_is": "constrained step / mj_step on the same contacts",
                      "target": "compared (issue 31 sets no bound)",
                      "mujoco_contacts": int(mj[1].ncon)})
+    if reference:
+        python, compiled = timings[-2], timings[-1]
+        rows.append({"name": "ConstrainedStepper.step, four contacts (Python reference)",
+                     "us": python.us, "spread_us": [python.low * 1e6, python.high * 1e6],
+                     "dt": DT, "contacts": len(SKIDS),
+                     "baseline": "CompiledConstrainedStepper.step (with its forces)",
+                     "baseline_us": compiled.us, "ratio": python.median / compiled.median,
+                     "ratio_is": "Python step / compiled step, same state",
+                     "target": "(reference)"})
     return rows
 
 

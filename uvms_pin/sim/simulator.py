@@ -57,6 +57,7 @@ from uvms_pin.contact.specs import Constraint
 from uvms_pin.errors import SimulationArgumentError, SimulationError
 from uvms_pin.readers.thrusters import ThrusterBank
 from uvms_pin.sim import defaults
+from uvms_pin.sim.compiled_constrained import CompiledConstrainedStepper, constrained_stepper
 from uvms_pin.sim.constrained import STEP_SETTINGS, ConstrainedStepper, constraint_records
 from uvms_pin.sim.divergence import explain_divergence
 from uvms_pin.sim.fin_drive import FinAngles, fin_force_law
@@ -125,8 +126,9 @@ class Simulator:
         notes: Extra JSON-serializable metadata for the trajectory.
         contacts: Weld, PointAnchor and PlaneContact constraints (a sequence), bound at
             ``q0`` (at every :meth:`reset`); each step is then the constrained step of
-            :mod:`uvms_pin.sim.constrained` in Python (semi-implicit, impulses at the
-            velocity level) instead of the compiled RKMK4, and the trajectory records
+            :mod:`uvms_pin.sim.constrained` (semi-implicit, impulses at the velocity
+            level; compiled, :mod:`uvms_pin.sim.compiled_constrained`, when the core
+            has it) instead of the compiled RKMK4, and the trajectory records
             the constraint forces (docs/contact.md, "Stepping with constraints").
         contact_settings: The constrained step's settings (default
             :data:`uvms_pin.sim.constrained.STEP_SETTINGS`).
@@ -193,6 +195,7 @@ class Simulator:
         self._zero6 = np.zeros(6)
         self._no_times = np.zeros(0)
         self._no_points = np.zeros((0, nd))
+        self._no_limit_rows = np.zeros((1, nd), dtype=np.int8)  # a step on no limit
         self._fin_force = fin_force_law(uvms, fin_angles)
         self._lock = threading.RLock()
         self._contacts = contacts
@@ -220,8 +223,9 @@ class Simulator:
             self._pending: int | None = None
             self._tracker = ContactTracker(uvms.joint_names, self.dt)
             if self._contacts is not None:  # bound once, at the initial state
-                self._stepper = ConstrainedStepper(uvms, self._contacts, self._q,
-                                                   self._contact_settings)
+                self._stepper = constrained_stepper(uvms, self._contacts, self._q,
+                                                    self._contact_settings)
+                self._q1, self._v1 = np.zeros(uvms.nq), np.zeros(uvms.nv)
 
     @property
     def t(self) -> float:
@@ -358,9 +362,9 @@ class Simulator:
         return StepDerivatives(A=A, B=out.B @ dtau_du, q=out.q, v=out.v, stopped=out.stopped)
 
     def _advance(self, tau: FloatArray, n: int) -> None:
-        if self._stepper is not None:  # constrained: the Python step only
+        if self._stepper is not None:  # constrained: compiled in place, else in Python
             for _ in range(n):
-                self._python_step(tau)
+                self._constrained_step(tau)
             return
         fast = self.uvms.core
         q, v = self._q, self._v
@@ -399,6 +403,33 @@ class Simulator:
                 self._pending = None
         else:
             q, v = rkmk4_step(uvms.model, f, self.t, self._q, self._v, self.dt)
+        self._finish_step(t0, q0, v0, tau, q, v)
+
+    def _constrained_step(self, tau: FloatArray) -> None:
+        """One constrained step, compiled, or else :meth:`_python_step`.
+
+        The compiled step without forces when no sample is to be kept and no joint ends
+        on a limit; else the Python path's checks, and its error or result.
+        """
+        stepper, q1, v1 = self._stepper, self._q1, self._v1
+        if not (self._pending is None and isinstance(stepper, CompiledConstrainedStepper)
+                and stepper.step_into(self._q, self._v, tau, self.dt, q1, v1)):
+            self._python_step(tau)
+            return
+        free = self.n_joints == 0 or self._mode == native.LIMIT_IGNORE
+        if float(np.abs(v1).max()) <= self.max_speed and (free or (
+                np.all(q1[7:] <= self._upper) and np.all(q1[7:] >= self._lower))):
+            if not free:
+                self._note_events(self._no_limit_rows, self._k)
+            self._k += 1
+            self._q[:], self._v[:] = q1, v1
+            return
+        self._finish_step(self.t, self._q.copy(), self._v.copy(), tau, q1.copy(), v1.copy())
+
+    def _finish_step(self, t0: float, q0: FloatArray, v0: FloatArray, tau: FloatArray,
+                     q: FloatArray, v: FloatArray) -> None:
+        """The step from (q0, v0) to (q, v) taken: the divergence check, then the limits."""
+        uvms = self.uvms
         self._k += 1
         total = float(np.sum(q) + np.sum(v))
         if not math.isfinite(total) or float(np.abs(v).max()) > self.max_speed:

@@ -21,6 +21,7 @@
 namespace uvms {
 int law_jacobians(const HydroModel<double>& hm, int j, In nu_r, In c_J, In z_J, Out hand,
                   Out ad);  // law_autodiff.cpp
+void bind_constrained_step(nanobind::module_& m);  // core_constrained.cpp
 }  // namespace uvms
 
 namespace nb = nanobind;
@@ -148,6 +149,7 @@ NB_MODULE(_core, m) {
   def_method(core, "record_batch", &Core::record_batch, "The sample quantities of rows.");
   def_method(core, "joint_limit_stop", &Core::joint_limit_stop, "The inelastic joint stop.");
   def_method(core, "rollout", &Core::rollout, "B RK4 runs, every step recorded.");
+  uvms::bind_constrained_step(m);
   def_function(m, "allocate", &uvms::allocation::allocate_checked,
                "Thruster forces for a wrench (allocation.hpp, allocate_checked).");
   def_function(m, "_law_jacobians", &law_jacobians,

@@ -16,7 +16,9 @@ namespace uvms {
   X(NOT_FINITE, 4, "finite inputs whose results overflow")                                \
   X(BAD_ARRAY, 5, "an argument is not a C-contiguous array of its type and size")         \
   X(JOINT_LIMIT, 6, "a simulation step ended beyond a joint limit (limit mode ERROR)")    \
-  X(STAGE_ROTATION, 7, "a stage of the step derivatives turns the vehicle by >= 2 rad")
+  X(STAGE_ROTATION, 7, "a stage of the step derivatives turns the vehicle by >= 2 rad")   \
+  X(NOT_CONVERGED, 8, "the contact solver stopped above its tolerance (constrained step)") \
+  X(REDUNDANT, 9, "bilateral constraint rows of rank-deficient Jacobian (constrained step)")
 
 // Pinocchio joint types the core rebuilds (core_build.hpp), named by their shortname().
 #define UVMS_JOINT_TYPES(X)            \

@@ -1,0 +1,178 @@
+"""The compiled constrained step: :class:`ConstrainedStepper`'s step in the core.
+
+:class:`CompiledConstrainedStepper` is a
+:class:`~uvms_pin.sim.constrained.ConstrainedStepper` (the same binding, checks and
+errors at construction) whose step runs in the compiled core
+(``uvms_pin/native/src/constrained_step.hpp``, ``_core.ConstrainedStep``): the same
+velocity-level Moreau-Euler step, on Pinocchio's own constraint models (built once, here),
+Jacobian, Delassus operator and ADMM, with no Python in the step. The Python step stays
+the specification (tests/contact/test_compiled_step.py checks the two agree to the
+solver's tolerance): a step the compiled code refuses (an argument it cannot read, a bad
+state, a solve that fails) is taken again by the Python step, which gives its result or
+its one-line error.
+
+Warm start: the ADMM can start from the last step's impulse (``warm_start=True``), but
+it is off by default. Started there, Pinocchio's ADMM accepts the last impulse whenever
+its residuals are already below the tolerance (0 iterations), so the row-velocity
+residual (up to 1e-6 m/s) keeps one sign over many steps: the skids of a vehicle at rest
+creep by the margin (1e-6 m) in a few hundred steps and lift off one by one, and the
+tangential forces of the indeterminate four-point support keep the internal stress of the
+touch-down; a cold start (the Python step's) leaves neither.
+
+:func:`constrained_stepper` picks the compiled step when the core has it and every
+constraint is a Weld, PointAnchor or PlaneContact (other bodies stay on the Python path).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uvms_pin.contact.forces import ConstraintForces
+from uvms_pin.contact.settings import ContactSettings
+from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
+from uvms_pin.native._compiled import core_module
+from uvms_pin.sim.constrained import IMPACT_TOLERANCE, STEP_SETTINGS, ConstrainedStepper
+
+__all__ = ["CompiledConstrainedStepper", "constrained_stepper", "compiled_step_available"]
+
+FloatArray = NDArray[np.float64]
+
+_KINDS = {Weld: 0, PointAnchor: 1, PlaneContact: 2}  # constrained_step.hpp, ConstraintKind
+_INFO = ("rows", "iterations", "residual", "impact", "singular", "admm")  # StepInfo
+
+
+def compiled_step_available() -> bool:
+    """Whether the compiled core has the constrained step (a build of this tree)."""
+    return hasattr(core_module, "ConstrainedStep")
+
+
+def _placement_row(M: object) -> list[float]:
+    """A placement as the core reads it: rotation row-major (9), translation (3)."""
+    return [*np.asarray(M.rotation).ravel().tolist(),  # type: ignore[attr-defined]
+            *np.asarray(M.translation).tolist()]  # type: ignore[attr-defined]
+
+
+def _packed(model: object, bound: Sequence[Constraint], settings: ContactSettings,
+            impact_tolerance: float, warm_start: bool) -> dict[str, np.ndarray]:
+    """The constructor's arrays of ``_core.ConstrainedStep`` for the bound constraints."""
+    kinds, joints, frames, targets, planes, starts, points = [], [], [], [], [], [0], []
+    identity = [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0, 0, 0, 0]
+    for spec in bound:
+        frame = model.frames[model.getFrameId(spec.frame)]  # type: ignore[attr-defined]
+        kinds.append(_KINDS[type(spec)])
+        joints.append(frame.parentJoint)
+        frames.append(_placement_row(frame.placement))
+        plane = [0.0] * 15
+        if isinstance(spec, Weld):
+            targets.append(_placement_row(spec.placement))
+        elif isinstance(spec, PointAnchor):
+            targets.append(identity[:9] + np.asarray(spec.anchor).tolist())
+            points.append(spec.point)
+        else:
+            targets.append(identity)
+            plane = [*spec.normal.tolist(), spec.offset, spec.mu, spec.margin,
+                     *spec.rotation.ravel().tolist()]
+            points.extend(spec.points)
+        planes.append(plane)
+        starts.append(len(points))
+    return {
+        "kinds": np.array(kinds, dtype=np.int64), "joints": np.array(joints, dtype=np.int64),
+        "frames": np.array(frames, dtype=np.float64).reshape(-1),
+        "targets": np.array(targets, dtype=np.float64).reshape(-1),
+        "planes": np.array(planes, dtype=np.float64).reshape(-1),
+        "point_start": np.array(starts, dtype=np.int64),
+        "points": np.array(points, dtype=np.float64).reshape(-1),
+        "settings": np.array([settings.kp, settings.tolerance, settings.max_iterations,
+                              settings.rank_tolerance, impact_tolerance, float(warm_start)],
+                             dtype=np.float64)}
+
+
+class CompiledConstrainedStepper(ConstrainedStepper):
+    """:class:`ConstrainedStepper` with its step compiled (module docstring).
+
+    The arguments and errors are :class:`ConstrainedStepper`'s, and ``warm_start``: start
+    the ADMM from the last step's impulse (default False, as the Python step; module
+    docstring, "Warm start").
+    """
+
+    def __init__(self, uvms: object, constraints: Sequence[Constraint], q0: FloatArray,
+                 settings: ContactSettings = STEP_SETTINGS,
+                 impact_tolerance: float = IMPACT_TOLERANCE, *, warm_start: bool = False):
+        super().__init__(uvms, constraints, q0, settings, impact_tolerance)
+        core = uvms.core.core  # type: ignore[attr-defined]
+        self._native = core_module.ConstrainedStep(
+            core, **_packed(uvms.model, self.bound, settings, self.impact_tolerance,  # type: ignore[attr-defined]
+                            bool(warm_start)))
+        native = self._native
+        self._q1, self._v1 = np.zeros(uvms.nq), np.zeros(uvms.nv)  # type: ignore[attr-defined]
+        self._impulse, self._forces = np.zeros(native.rows_max), np.zeros(native.force_size)
+        self._active = np.zeros(native.n_points, dtype=np.int8)
+        self._info = np.zeros(len(_INFO))
+        self._lock = threading.Lock()  # the buffers above, per stepper
+        sizes = [6 if isinstance(s, Weld) else 3 if isinstance(s, PointAnchor)
+                 else 3 * len(s.points) for s in self.bound]
+        self._splits = np.cumsum(sizes)[:-1]
+
+    def step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
+             ) -> tuple[FloatArray, FloatArray, FloatArray, ConstraintForces]:
+        """One step of ``dt`` [s]: ``(q1, v1, a, forces)``, as :meth:`ConstrainedStepper.step`."""
+        with self._lock:
+            if not self._native_step(q, v, tau, dt, self._q1, self._v1):
+                return super().step(q, v, tau, dt)
+            q1, v1 = self._q1.copy(), self._v1.copy()
+            return q1, v1, (v1 - v) / dt, self._constraint_forces(dt)
+
+    def step_into(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float,
+                  q1: FloatArray, v1: FloatArray) -> bool:
+        """The compiled step into ``q1``, ``v1`` (contiguous float64), no forces.
+
+        False when the compiled step refused it (nothing written, no impact counted):
+        then :meth:`step` takes it (the Python step's result or error).
+        """
+        with self._lock:
+            return self._native_step(q, v, tau, dt, q1, v1)
+
+    def _native_step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float,
+                     q1: FloatArray, v1: FloatArray) -> bool:
+        """The compiled step into q1, v1; False when refused (nothing written)."""
+        info = self._info
+        try:
+            status = self._native.step(q, v, tau, dt, q1, v1, self._impulse, self._forces,
+                                       self._active, info)
+        except TypeError:  # an argument nanobind cannot pass (dt None): the Python step
+            return False
+        if status != 0:
+            return False
+        if info[3]:
+            self.impacts += 1
+        return True
+
+    def _constraint_forces(self, dt: float) -> ConstraintForces:
+        info, bound = self._info, self.bound
+        rows = int(info[0])
+        values = tuple(
+            part.reshape(-1, 3) if isinstance(spec, PlaneContact) else part
+            for spec, part in zip(bound, np.split(self._forces.copy(), self._splits),
+                                  strict=True))
+        solver = "admm" if info[5] else "exact"
+        return ConstraintForces(values, bound, solver, int(info[1]), float(info[2]),
+                                self._impulse[:rows] / dt)
+
+
+def constrained_stepper(uvms: object, constraints: Sequence[Constraint], q0: FloatArray,
+                        settings: ContactSettings = STEP_SETTINGS,
+                        impact_tolerance: float = IMPACT_TOLERANCE, *,
+                        compiled: bool = True) -> ConstrainedStepper:
+    """The stepper of ``constraints``: compiled when available (module docstring).
+
+    ``compiled=False`` gives the Python :class:`ConstrainedStepper` (the specification).
+    """
+    kinds = isinstance(constraints, Sequence) and all(
+        type(spec) in _KINDS for spec in constraints)
+    if compiled and kinds and compiled_step_available():
+        return CompiledConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance)
+    return ConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance)
