@@ -96,6 +96,27 @@ def test_four_skids_dropped_and_at_rest(warm_start):
     print(f"largest |dv| {worst:.3g}")
 
 
+def test_warm_started_the_skids_stay_on_the_plane_at_rest():
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    q0[2] = -4.0
+    contacts = [PlaneContact("vehicle", SKIDS, offset=q0[2] - 0.15 - 0.02, mu=0.5)]
+    fast = CompiledConstrainedStepper(uvms, contacts, q0, warm_start=True)
+    q, v, tau = q0.copy(), np.zeros(6), np.zeros(6)
+    rows, iterations = [], []
+    for _ in range(1600):  # 8 s: the drop (about 0.3 s), then at rest
+        assert fast.step_into(q, v, tau, 0.005, q, v)
+        rows.append(fast._info[0])
+        iterations.append(fast._info[1])
+    # Pinocchio's ADMM warm-started to 1e-6 lets a skid creep off within about 300 steps
+    assert np.all(np.array(rows[200:]) == 12)  # all four skids in contact throughout
+    assert np.abs(v).max() < 1e-6
+    assert np.mean(iterations[200:]) < 5  # the cold solve takes 29
+    weight = (uvms.total_mass - LIGHT.rho * uvms.total_volume) * LIGHT.g
+    _, _, _, forces = fast.step(q, v, tau, 0.005)
+    assert forces[0][:, 2].sum() == pytest.approx(weight, rel=1e-5)
+
+
 def test_a_weld_in_a_current():
     uvms = models.uvms("bluerov2_heavy_alpha5", fluid=Fluid(current=(0.3, 0.0, 0.0)))
     q0 = uvms.neutral()

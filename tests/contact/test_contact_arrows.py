@@ -66,8 +66,12 @@ def test_each_skid_gets_an_arrow_along_its_force_from_its_point(drop):
         # at the end: standing on the plane, the arrow points up, its length |f|
         np.testing.assert_allclose(position[-1, 2], plane, atol=1e-5)
         np.testing.assert_allclose(position[-1, :2], SKIDS[j, :2], atol=1e-3)
-        np.testing.assert_allclose(quaternion[-1], [np.sqrt(0.5), 0, 0, np.sqrt(0.5)],
-                                   atol=1e-3)  # y turned onto +z
+        # y turned onto the force (xyzw), which holds the weight within its cone: the
+        # four skids' split is indeterminate, the warm-started step keeps its touch-down's
+        R = pin.Quaternion(np.array(quaternion[-1], dtype=float)).toRotationMatrix()
+        f = forces[-1, j]
+        np.testing.assert_allclose(R[:, 1], f / np.linalg.norm(f), atol=1e-3)
+        assert f[2] > 0.0 and np.hypot(f[0], f[1]) <= 0.5 * f[2] * (1 + 1e-6)
         assert np.all(scale[:, [0, 2]] == 1.0)  # only the length scales
         lengths.append(scale[-1, 1] / (np.linalg.norm(forces[-1, j]) / largest))
     # one drawn length for the largest force, whatever the skid: the lengths are the forces

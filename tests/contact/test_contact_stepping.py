@@ -276,9 +276,12 @@ def test_the_recorded_forces_are_those_of_the_step_from_each_sample():
         again = Simulator(uvms, dt=0.005, q0=traj.q[k], v0=traj.v[k], contacts=floor)
         again.step()
         first = again.trajectory()
-        np.testing.assert_allclose(first.constraint_forces["0"][0],
-                                   traj.constraint_forces["0"][k], rtol=1e-9, atol=1e-9)
-        np.testing.assert_allclose(first.a[0], traj.a[k], rtol=1e-9, atol=1e-9)
+        # the four skids' split is indeterminate (the run's step starts its solver from
+        # the last step's impulse, this one from zero): their resultant is the step's
+        ours, recorded = first.constraint_forces["0"][0], traj.constraint_forces["0"][k]
+        np.testing.assert_array_equal(ours == 0.0, recorded == 0.0)
+        np.testing.assert_allclose(ours.sum(axis=0), recorded.sum(axis=0), atol=1e-4)
+        np.testing.assert_allclose(first.a[0], traj.a[k], rtol=1e-6, atol=1e-5)
 
 
 def test_reset_binds_the_constraints_at_the_new_initial_state():

@@ -80,6 +80,8 @@ EXPECTED_ROWS: tuple[ExpectedRow, ...] = (
     ExpectedRow("replay sensitivities per step, 12 parameters", "simulate's compiled replay"),
     ExpectedRow("Simulator.step, four contacts", "Simulator.step without contacts"),
     ExpectedRow("Simulator.step, four contacts vs MuJoCo", "mujoco.mj_step", needs_mujoco=True),
+    ExpectedRow("ConstrainedStepper.step, four contacts (Python reference)",
+                "CompiledConstrainedStepper.step"),
 )
 
 

@@ -25,7 +25,8 @@ Measured on the bundled UVMS with all terms on and a 0.5 m/s current:
 * the MPC (``uvms_pin/benchmarks/mpc_row.py``): its solve p50 / p95 / max at 50 Hz on the
   reach, against the 20 ms period;
 * the constrained step (``uvms_pin/benchmarks/contact_rows.py``): four contacts against
-  the unconstrained step and MuJoCo's ``mj_step`` on the same contacts;
+  the unconstrained step and MuJoCo's ``mj_step`` on the same contacts, and the Python
+  step (the reference) against the compiled one;
 * cost against the number of links (generated chains) and the quadrature order;
 * the wall time of ``uvms paper`` with its defaults.
 
@@ -377,7 +378,7 @@ def run_suite(*, repeat: int = 15, target: float = 0.02, batch: int = 10_000,
     rows.extend(ocp_rows(quick=quick))
     rows.extend(mpc_rows(quick=quick))
     rows.extend(identify_rows(quick=quick))
-    say("constrained step (four contacts, mj_step on the same contacts)")
+    say("constrained step (four contacts, mj_step on the same contacts, the Python step)")
     rows.extend(contact_rows(quick=quick))
 
     say("scaling with the number of links")

@@ -11,13 +11,17 @@ solver's tolerance): a step the compiled code refuses (an argument it cannot rea
 state, a solve that fails) is taken again by the Python step, which gives its result or
 its one-line error.
 
-Warm start: the ADMM can start from the last step's impulse (``warm_start=True``), but
-it is off by default. Started there, Pinocchio's ADMM accepts the last impulse whenever
-its residuals are already below the tolerance (0 iterations), so the row-velocity
-residual (up to 1e-6 m/s) keeps one sign over many steps: the skids of a vehicle at rest
-creep by the margin (1e-6 m) in a few hundred steps and lift off one by one, and the
-tangential forces of the indeterminate four-point support keep the internal stress of the
-touch-down; a cold start (the Python step's) leaves neither.
+Warm start (``warm_start=True``, the Simulator's): the ADMM starts from the last step's
+impulse of the same rows and is held to 1/100 of the tolerance (1e-8 by default), else
+the step is solved cold, from zero, to the tolerance (the Python step's solve). The
+tighter bound is needed: Pinocchio's ADMM accepts its start when the residuals there are
+already below the tolerance (0 iterations), and the last impulse, step after step at
+rest, then keeps a row-velocity residual just under 1e-6 m/s of one sign: the skids of a
+vehicle at rest creep up by their margin (1e-6 m) in a few hundred steps and lift off
+one by one; held to 1e-8 they stay (tests/contact/test_compiled_step.py, a drop and
+7 s at rest on four skids). Warm, the ADMM also stays on the last step's point of an indeterminate
+support's set of solutions (four skids of one rigid body): the per-point forces keep
+the distribution of the touch-down, their resultant is the cold step's.
 
 :func:`constrained_stepper` picks the compiled step when the core has it and every
 constraint is a Weld, PointAnchor or PlaneContact (other bodies stay on the Python path).
@@ -95,8 +99,8 @@ class CompiledConstrainedStepper(ConstrainedStepper):
     """:class:`ConstrainedStepper` with its step compiled (module docstring).
 
     The arguments and errors are :class:`ConstrainedStepper`'s, and ``warm_start``: start
-    the ADMM from the last step's impulse (default False, as the Python step; module
-    docstring, "Warm start").
+    the ADMM from the last step's impulse (module docstring, "Warm start"; default
+    False: the Python step's cold solve).
     """
 
     def __init__(self, uvms: object, constraints: Sequence[Constraint], q0: FloatArray,
@@ -166,13 +170,15 @@ class CompiledConstrainedStepper(ConstrainedStepper):
 def constrained_stepper(uvms: object, constraints: Sequence[Constraint], q0: FloatArray,
                         settings: ContactSettings = STEP_SETTINGS,
                         impact_tolerance: float = IMPACT_TOLERANCE, *,
-                        compiled: bool = True) -> ConstrainedStepper:
+                        compiled: bool = True, warm_start: bool = True) -> ConstrainedStepper:
     """The stepper of ``constraints``: compiled when available (module docstring).
 
-    ``compiled=False`` gives the Python :class:`ConstrainedStepper` (the specification).
+    ``compiled=False`` gives the Python :class:`ConstrainedStepper` (the specification);
+    ``warm_start`` is the compiled one's.
     """
     kinds = isinstance(constraints, Sequence) and all(
         type(spec) in _KINDS for spec in constraints)
     if compiled and kinds and compiled_step_available():
-        return CompiledConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance)
+        return CompiledConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance,
+                                          warm_start=warm_start)
     return ConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance)

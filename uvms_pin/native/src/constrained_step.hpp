@@ -7,8 +7,7 @@
 //   v_free = v + dt M^-1 (tau - h)                 (M with the added mass, h every term)
 //   G = J M^-1 J^T,  g = J v_free + sqrt(kp) e     (J, e from Pinocchio's models at q)
 //   Lambda: G Lambda = -g (bilateral rows only, Cholesky, after the rank check of J)
-//           or pin::ADMMConstraintSolver (a contact: Lambda in the cones; on request
-//           warm-started from the last step's impulse of the same rows)
+//           or pin::ADMMConstraintSolver (a contact: Lambda in the cones)
 //   v1 = v_free + M^-1 J^T Lambda,  q1 = q (+) dt v1
 //
 // The constraint models are built once, at construction: a weld a FrameAnchor model, an
@@ -17,6 +16,15 @@
 // is <= its margin (its model's plane point is then the point's projection on the
 // plane). The active list is rebuilt only when the active set changes; the matrices are
 // resized only then (no allocation per step at a constant active set).
+//
+// Warm start (on request): the ADMM starts from the last step's impulse of the same
+// rows (zero for a point newly active) and must reach kWarmTolerance times the
+// tolerance; when it does not, the step is solved cold, from zero, to the tolerance (the
+// Python step's solve). The tighter bound matters: Pinocchio's ADMM accepts its start
+// when the residuals there are below the tolerance (0 iterations), and a start just
+// below 1e-6 m/s, step after step at rest, keeps the rows' velocity residual of one sign:
+// the skids creep up by their margin and lift off. Held to 1e-8, the rest stays
+// (uvms_pin/sim/compiled_constrained.py, "Warm start").
 //
 // Never an exception out of step(): a status code (codes.hpp); kNOT_CONVERGED,
 // kREDUNDANT and kNOT_FINITE are the solver's, with the numbers of the Python errors in
@@ -60,6 +68,9 @@ namespace uvms {
 
 // The kinds of bound constraints (uvms_pin/sim/compiled_constrained.py packs them).
 enum ConstraintKind : int { kWELD = 0, kANCHOR = 1, kCONTACT = 2 };
+
+// A warm-started ADMM solves to this fraction of the tolerance (the module comment).
+inline constexpr double kWarmTolerance = 0.01;
 
 // The fields of a step's info (kInfo doubles).
 enum StepInfo : int {
@@ -114,6 +125,7 @@ class ConstrainedStep {
   int run(const double* q, const double* v, const double* tau, double dt, double* info);
   void activate();  // the active models and their rows for this step's gaps
   void write_forces(double dt, double* forces) const;
+  bool solve_admm(bool warm);  // the ADMM into lam_: converged and finite
   bool impact() const;
 
   const Model& model_;

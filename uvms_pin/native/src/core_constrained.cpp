@@ -169,6 +169,23 @@ void ConstrainedStep::activate() {
     }
 }
 
+bool ConstrainedStep::solve_admm(bool warm) {
+  if (warm)
+    result_.setConstraintImpulseGuess(guess_);
+  else
+    result_.clearConstraintImpulseGuess();
+  const double tolerance = warm ? kWarmTolerance * tolerance_ : tolerance_;
+  admm_settings_.absolute_feasibility_tol = tolerance;
+  admm_settings_.absolute_complementarity_tol = tolerance;
+  try {
+    solver_.solve(delassus_, g_, models_, datas_, admm_settings_, result_);
+    result_.retrievePrimalSolution(lam_);
+    return result_.converged && lam_.allFinite();
+  } catch (const std::exception&) {  // Pinocchio's checks: reported, never thrown on
+    return false;
+  }
+}
+
 bool ConstrainedStep::impact() const {
   double violation = 0.0;
   int row = 0;
@@ -276,20 +293,16 @@ int ConstrainedStep::run(const double* q, const double* v, const double* tau, do
         guess_.segment(row, size) = lam_all_.segment(model_rows_[active_index_[b]], size);
         row += size;
       }
-      if (warm_start_)
-        result_.setConstraintImpulseGuess(guess_);
-      else
-        result_.clearConstraintImpulseGuess();
-      bool converged = false;
-      try {
-        solver_.solve(delassus_, g_, models_, datas_, admm_settings_, result_);
-        result_.retrievePrimalSolution(lam_);
-        converged = result_.converged;
-      } catch (const std::exception&) {  // Pinocchio's checks: reported, never thrown on
-        converged = false;
+      // warm: from the last impulse, to kWarmTolerance of the tolerance (module
+      // comment); not converged (or cold): from zero, to the tolerance (the Python step)
+      bool converged = warm_start_ && solve_admm(true);
+      double iterations = warm_start_ ? static_cast<double>(result_.iterations) : 0.0;
+      if (!converged) {
+        converged = solve_admm(false);
+        iterations += static_cast<double>(result_.iterations);
       }
       info[kINFO_ADMM] = 1.0;
-      info[kINFO_ITERATIONS] = static_cast<double>(result_.iterations);
+      info[kINFO_ITERATIONS] = iterations;
       info[kINFO_RESIDUAL] = std::max(
           {result_.primal_feasibility, result_.dual_feasibility, result_.complementarity});
       if (!converged || !lam_.allFinite()) return kNOT_CONVERGED;
