@@ -117,9 +117,11 @@ class CompiledConstrainedStepper(ConstrainedStepper):
         self._active = np.zeros(native.n_points, dtype=np.int8)
         self._info = np.zeros(len(_INFO))
         self._lock = threading.Lock()  # the buffers above, per stepper
-        sizes = [6 if isinstance(s, Weld) else 3 if isinstance(s, PointAnchor)
-                 else 3 * len(s.points) for s in self.bound]
-        self._splits = np.cumsum(sizes)[:-1]
+        shapes = [(6,) if isinstance(s, Weld) else (3,) if isinstance(s, PointAnchor)
+                  else (len(s.points), 3) for s in self.bound]
+        ends = np.cumsum([int(np.prod(shape)) for shape in shapes])
+        self._parts = [(int(end) - int(np.prod(shape)), int(end), shape)
+                       for end, shape in zip(ends, shapes, strict=True)]
 
     def step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
              ) -> tuple[FloatArray, FloatArray, FloatArray, ConstraintForces]:
@@ -156,15 +158,10 @@ class CompiledConstrainedStepper(ConstrainedStepper):
         return True
 
     def _constraint_forces(self, dt: float) -> ConstraintForces:
-        info, bound = self._info, self.bound
-        rows = int(info[0])
-        values = tuple(
-            part.reshape(-1, 3) if isinstance(spec, PlaneContact) else part
-            for spec, part in zip(bound, np.split(self._forces.copy(), self._splits),
-                                  strict=True))
-        solver = "admm" if info[5] else "exact"
-        return ConstraintForces(values, bound, solver, int(info[1]), float(info[2]),
-                                self._impulse[:rows] / dt)
+        info, forces = self._info, self._forces.copy()
+        values = tuple(forces[a:b].reshape(shape) for a, b, shape in self._parts)
+        return ConstraintForces(values, self.bound, "admm" if info[5] else "exact",
+                                int(info[1]), float(info[2]), self._impulse[:int(info[0])] / dt)
 
 
 def constrained_stepper(uvms: object, constraints: Sequence[Constraint], q0: FloatArray,
