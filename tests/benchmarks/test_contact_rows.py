@@ -51,3 +51,12 @@ def test_the_rows_are_timed_and_judged():
     assert row["target"] == "<= 3x" and isinstance(row["met"], bool)
     if "Simulator.step, four contacts vs MuJoCo" in got:
         assert got["Simulator.step, four contacts vs MuJoCo"]["mujoco_contacts"] == 4
+
+
+def test_the_step_parts_are_timed():
+    parts = rows.step_parts(runs=1)
+    assert set(parts) >= {"Simulator.step", "_core bias"}
+    assert all(us > 0.0 for us in parts.values())
+    # the compiled step and its call are a part of the Simulator's step
+    assert parts["step_into, warm (the compiled step and its Python call)"] \
+        < parts["Simulator.step"]

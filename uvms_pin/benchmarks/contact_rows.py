@@ -11,9 +11,9 @@ of tests/contact/test_contact_stepping.py:
   points and a plane, at rest on the plane (four contacts). Without MuJoCo it is absent;
 * for reference, the Python step (:class:`~uvms_pin.sim.constrained.ConstrainedStepper`,
   the specification) against the compiled one
-  (:class:`~uvms_pin.sim.compiled_constrained.CompiledConstrainedStepper`), both ``step``
-  from the settled state (the Simulator steps the compiled one, without its forces when
-  no sample is kept). Without the compiled step it is absent.
+  (:class:`~uvms_pin.sim.compiled_constrained.CompiledConstrainedStepper`, cold as the
+  Python step: the same ADMM iterations), both ``step`` with the forces from the settled
+  state. Without the compiled step it is absent.
 
 Both ratios are of medians of interleaved runs of :data:`STEPS` steps each
 (:func:`~uvms_pin.benchmarks.timing.median_of_interleaved_runs`).
@@ -38,7 +38,7 @@ from uvms_pin.system import UVMS
 from .inputs import import_mujoco
 from .timing import Timing, median_of_interleaved_runs
 
-__all__ = ["contact_rows", "SKIDS", "STEPS"]
+__all__ = ["contact_rows", "step_parts", "SKIDS", "STEPS"]
 
 DT = 0.005
 """The step of both rows [s] (the stepping tests')."""
@@ -92,9 +92,8 @@ def _mujoco_peer(uvms: UVMS, plane: float, q0: np.ndarray) -> tuple[Any, Any]:
     return model, data
 
 
-def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
-    """The rows (module docstring)."""
-    runs = 5 if quick else 15
+def _settled() -> tuple[UVMS, np.ndarray, float, list[PlaneContact], Simulator]:
+    """The model, q0, the plane's offset, the contacts and a Simulator settled on them."""
     uvms = UVMS.from_urdf(bundled_urdf_path("bluerov2_heavy_alpha5"), fluid=Fluid(rho=500.0),
                           locked_joints=ARM)
     q0 = uvms.neutral()
@@ -104,6 +103,32 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
     constrained = Simulator(uvms, dt=DT, q0=q0, record_every=0, contacts=contacts)
     for _ in range(round(1.0 / DT)):  # settled on the four skids
         constrained.step()
+    return uvms, q0, plane, contacts, constrained
+
+
+def step_parts(runs: int = 15) -> dict[str, float]:
+    """Where a constrained Simulator step goes, at rest [us per call, medians]."""
+    uvms, q0, _, contacts, sim = _settled()
+    q, v, tau = sim.q, sim.v, np.zeros(uvms.nv)
+    q1, v1, M, h = np.zeros(uvms.nq), np.zeros(uvms.nv), np.zeros((6, 6)), np.zeros(6)
+    warm = CompiledConstrainedStepper(uvms, contacts, q0, warm_start=True)
+    warm.step(q, v, tau, DT)  # its start: this state's impulse
+    core = uvms.core.core
+    parts: dict[str, Callable[[], object]] = {
+        "Simulator.step": sim.step,
+        "step_into, warm (the compiled step and its Python call)":
+            lambda: warm.step_into(q, v, tau, DT, q1, v1),
+        "step, warm, with the forces": lambda: warm.step(q, v, tau, DT),
+        "_core mass_matrix": lambda: core.mass_matrix(q, M, True, True),
+        "_core bias": lambda: core.bias(q, v, h)}
+    timings = median_of_interleaved_runs([_steps(f) for f in parts.values()], runs)
+    return {name: t.median / STEPS * 1e6 for name, t in zip(parts, timings, strict=True)}
+
+
+def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
+    """The rows (module docstring)."""
+    runs = 5 if quick else 15
+    uvms, q0, plane, contacts, constrained = _settled()
     free = Simulator(uvms, dt=DT, q0=q0, record_every=0)
     fns = [_steps(constrained.step), _steps(free.step)]
     mujoco = import_mujoco()
@@ -139,7 +164,7 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
         rows.append({"name": "ConstrainedStepper.step, four contacts (Python reference)",
                      "us": python.us, "spread_us": [python.low * 1e6, python.high * 1e6],
                      "dt": DT, "contacts": len(SKIDS),
-                     "baseline": "CompiledConstrainedStepper.step (with its forces)",
+                     "baseline": "CompiledConstrainedStepper.step (cold, with its forces)",
                      "baseline_us": compiled.us, "ratio": python.median / compiled.median,
                      "ratio_is": "Python step / compiled step, same state",
                      "target": "(reference)"})
@@ -156,7 +181,13 @@ def main(argv: list[str] | None = None) -> int:
         description="Benchmark rows of the constrained step (docs/performance.md).",
         epilog="example: python -m uvms_pin.benchmarks.contact_rows")
     parser.add_argument("--quick", action="store_true", help="fewer runs (a smoke test)")
+    parser.add_argument("--parts", action="store_true",
+                        help="where the constrained step's microseconds go, instead")
     args = parser.parse_args(argv)
+    if args.parts:
+        for name, us in step_parts(5 if args.quick else 15).items():
+            print(f"{name}: {us:.2f} us")
+        return 0
     for row in contact_rows(quick=args.quick):
         row = judge(row)
         verdict = "" if row.get("met") is None else (
