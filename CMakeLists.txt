@@ -35,7 +35,8 @@ nanobind_add_module(_core NB_STATIC uvms_pin/native/src/bindings.cpp
                     uvms_pin/native/src/core_constrained.cpp
                     uvms_pin/native/src/law_autodiff.cpp)
 # Pinocchio header-only: its include directories and compile definitions, no library
-# (the recursions use its joint models, spatial algebra and integrate only)
+# (the recursions use its joint models, spatial algebra and integrate; the constrained
+# step its constraint models, Delassus operator and ADMM, all templates)
 target_link_libraries(_core PRIVATE pinocchio::pinocchio_headers)
 target_include_directories(_core PRIVATE ${NUMPY_INCLUDE_DIR})
 target_link_options(_core PRIVATE -Wl,--as-needed)

@@ -238,3 +238,21 @@ def test_bad_input_gives_the_same_one_line_errors(case):
     assert messages[0] == messages[1]
     if case == "not-converged":
         assert messages[0][0] is ContactError
+
+
+def test_one_stepper_stepped_from_two_threads_gives_the_serial_steps():
+    from concurrent.futures import ThreadPoolExecutor
+
+    uvms = models.uvms("bluerov2_heavy_alpha5", fluid=LIGHT, locked_joints=ARM)
+    q0 = uvms.neutral()
+    contacts = [PlaneContact("vehicle", SKIDS, offset=q0[2] - 0.15, mu=0.5)]
+    fast = CompiledConstrainedStepper(uvms, contacts, q0)  # cold: each step its own
+    states = [(q0 + np.r_[0, 0, -1e-4 * k, 0, 0, 0, 0], np.r_[0, 0, -0.01 * k, 0, 0, 0])
+              for k in range(8)]
+    serial = [fast.step(q, v, np.zeros(6), 0.005)[:2] for q, v in states]
+    with ThreadPoolExecutor(2) as pool:
+        threaded = list(pool.map(lambda s: fast.step(s[0], s[1], np.zeros(6), 0.005)[:2],
+                                 states * 4))
+    for k, (q1, v1) in enumerate(threaded):
+        np.testing.assert_array_equal(q1, serial[k % 8][0])
+        np.testing.assert_array_equal(v1, serial[k % 8][1])

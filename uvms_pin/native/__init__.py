@@ -53,7 +53,9 @@ finite or the quaternion not unit to 1e-12 (the caller checks the state properly
 the mass matrix not positive-definite; a simulation diverged; finite inputs whose
 results overflow (the caller names the input); an argument compiled code cannot
 read (the caller converts it); a simulation step ended beyond a joint limit (limit
-mode ERROR); a stage of the step derivatives turned the vehicle by 2 rad or more."""
+mode ERROR); a stage of the step derivatives turned the vehicle by 2 rad or more; the
+constrained step's contact solver stopped above its tolerance, or its bilateral rows
+have a rank-deficient Jacobian (``src/constrained_step.hpp``)."""
 JointType = _core.JointType
 """Pinocchio joint types the core supports, by their ``shortname()``."""
 LimitMode = _core.LimitMode
