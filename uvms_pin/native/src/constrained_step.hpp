@@ -15,7 +15,9 @@
 // its Coulomb cone; a contact point is active in a step when its gap at the step's start
 // is <= its margin (its model's plane point is then the point's projection on the
 // plane). The active list is rebuilt only when the active set changes; the matrices are
-// resized only then (no allocation per step at a constant active set).
+// resized only then: at a constant active set this code allocates nothing per step, but
+// Pinocchio 4.0's ADMM does, a few small blocks per solve (its dual-cone projection
+// visitor, the Lanczos spectrum, DelassusOperatorDense::rebuild's block-diagonal damping).
 //
 // Warm start (on request): the ADMM starts from the last step's impulse of the same
 // rows (zero for a point newly active) and must reach kWarmTolerance times the

@@ -214,17 +214,15 @@ void ConstrainedStep::write_forces(double dt, double* forces) const {
     for (int m = 0; m < s.n_models; ++m) {
       if (s.kind == kCONTACT && !point_active_[s.first_point + m]) continue;
       const int size = models_[a].residualSize();
-      const auto lam = lam_.segment(row, size) / dt;  // the step's mean force
       if (s.kind == kWELD) {  // the wrench at the frame, LOCAL: (c1Mc2's action)^T lam
+        const Eigen::Matrix<double, 6, 1> lam = lam_.segment<6>(row) / dt;  // the mean
         const pin::SE3 c1Mc2 = s.target.actInv(data.oMi[s.joint] * s.frame);
         Eigen::Map<Eigen::Matrix<double, 6, 1>> wrench(out);
         wrench.noalias() = c1Mc2.toActionMatrix().transpose() * lam;
-      } else if (s.kind == kANCHOR) {
-        Eigen::Map<Eigen::Vector3d> force(out);
-        force = lam;
-      } else {  // the plane's contact frame to the world
-        Eigen::Map<Eigen::Vector3d> force(out + 3 * m);
-        force.noalias() = s.rotation * lam;
+      } else {  // an anchor's world force; a contact's, from the plane's contact frame
+        const Eigen::Vector3d lam = lam_.segment<3>(row) / dt;
+        Eigen::Map<Eigen::Vector3d> force(out + (s.kind == kANCHOR ? 0 : 3 * m));
+        force.noalias() = s.kind == kANCHOR ? lam : Eigen::Vector3d(s.rotation * lam);
       }
       row += size;
       ++a;
@@ -326,7 +324,8 @@ int ConstrainedStep::run(const double* q, const double* v, const double* tau, do
   } else {
     v1_ = v_free_;
   }
-  pin::integrate(model_, qm, dt * v1_, q1_);
+  x_ = dt * v1_;
+  pin::integrate(model_, qm, x_, q1_);
   q1_.segment<4>(3).normalize();  // the root quaternion, as the Python step's check
   if (!(v1_.allFinite() && q1_.allFinite())) return kNOT_FINITE;
   lam_all_.setZero();  // the warm start of the next step: this step's rows
