@@ -438,11 +438,12 @@ class Simulator:
         The compiled step without forces when no sample is to be kept and no joint ends
         on a limit; else the Python path's checks, and its error or result.
         """
-        stepper, q1, v1 = self._stepper, self._q1, self._v1
+        stepper = self._stepper
         if not (self._pending is None and isinstance(stepper, CompiledConstrainedStepper)
-                and stepper.step_into(self._q, self._v, tau, self.dt, q1, v1)):
+                and stepper.step_into(self._q, self._v, tau, self.dt, self._q1, self._v1)):
             self._python_step(tau)
             return
+        q1, v1 = self._q1, self._v1
         free = self.n_joints == 0 or self._mode == native.LIMIT_IGNORE
         if float(np.abs(v1).max()) <= self.max_speed and (free or (
                 np.all(q1[7:] <= self._upper) and np.all(q1[7:] >= self._lower))):
