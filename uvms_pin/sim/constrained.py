@@ -42,7 +42,8 @@ from uvms_pin.contact.problem import ConstraintProblem, build_problem
 from uvms_pin.contact.settings import ContactSettings
 from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor
 
-__all__ = ["ConstrainedStepper", "IMPACT_TOLERANCE", "STEP_SETTINGS", "constraint_records"]
+__all__ = ["ConstrainedStepper", "IMPACT_TOLERANCE", "STEP_SETTINGS", "constraint_records",
+           "is_impact"]
 
 FloatArray = NDArray[np.float64]
 
@@ -108,7 +109,7 @@ class ConstrainedStepper:
             g = problem.J @ v_free + rate * problem.position_error
             G = problem.J @ scipy.linalg.cho_solve(chol, problem.J.T, check_finite=False)
             impulse, stats = solve_rows(G, g, problem, self.settings, self.bound)
-            if self._is_impact(problem, v):
+            if is_impact(self.bound, problem, v, self.impact_tolerance):
                 self.impacts += 1
         v1 = v_free + scipy.linalg.cho_solve(chol, problem.J.T @ impulse, check_finite=False)
         q1 = uvms.integrate(q, dt * v1)  # type: ignore[attr-defined]
@@ -118,17 +119,23 @@ class ConstrainedStepper:
         forces = constraint_forces(model, data, self.bound, problem, impulse / dt, stats)
         return q1, v1, (v1 - v) / dt, forces
 
-    def _is_impact(self, problem: ConstraintProblem, v: FloatArray) -> bool:
-        """Whether a row's velocity error at the step's start exceeds the tolerance."""
-        u = problem.J @ v
-        violation = 0.0
-        for spec, rows in zip(self.bound, problem.slices, strict=True):
-            if isinstance(spec, PlaneContact):
-                normal = u[rows][2::3]  # the normal row is each point's last
-                violation = max(violation, float(-normal.min(initial=0.0)))
-            else:
-                violation = max(violation, float(np.abs(u[rows]).max(initial=0.0)))
-        return violation > self.impact_tolerance
+
+def is_impact(bound: Sequence[Constraint], problem: ConstraintProblem, v: FloatArray,
+              tolerance: float) -> bool:
+    """Whether a row's velocity error at the step's start exceeds ``tolerance``.
+
+    ``bound`` the constraints whose rows ``problem`` holds, in its order (a contact's
+    normal velocity into the plane, a bilateral row's velocity error).
+    """
+    u = problem.J @ v
+    violation = 0.0
+    for spec, rows in zip(bound, problem.slices, strict=True):
+        if isinstance(spec, PlaneContact):
+            normal = u[rows][2::3]  # the normal row is each point's last
+            violation = max(violation, float(-normal.min(initial=0.0)))
+        else:
+            violation = max(violation, float(np.abs(u[rows]).max(initial=0.0)))
+    return violation > tolerance
 
 
 def constraint_records(bound: Sequence[Constraint],

@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -56,7 +55,12 @@ from uvms_pin.contact.valve_dynamics import (
     environment_state,
     loop_problem,
 )
-from uvms_pin.sim.constrained import IMPACT_TOLERANCE, STEP_SETTINGS, ConstrainedStepper
+from uvms_pin.sim.constrained import (
+    IMPACT_TOLERANCE,
+    STEP_SETTINGS,
+    ConstrainedStepper,
+    is_impact,
+)
 
 __all__ = ["EnvironmentStepper", "environment_records"]
 
@@ -185,9 +189,7 @@ class EnvironmentStepper(ConstrainedStepper):
         grasp_rows = problem.J[m:m + 6 * len(self.grasps)] @ v_aug
         if float(np.abs(grasp_rows).max(initial=0.0)) > self.impact_tolerance:
             return True
-        robot_only = SimpleNamespace(bound=self._robot_bound,
-                                     impact_tolerance=self.impact_tolerance)
-        return ConstrainedStepper._is_impact(robot_only, robot, v_aug)  # type: ignore[arg-type]
+        return is_impact(self._robot_bound, robot, v_aug, self.impact_tolerance)
 
     def _finish(self, q, v, v1, dt, problem, impulse, stats, friction, held, robot):
         uvms, nv = self.uvms, self.uvms.nv  # type: ignore[attr-defined]
