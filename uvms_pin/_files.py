@@ -106,6 +106,65 @@ def atomic_write_text(path: Path, text: str) -> Path:
     return Path(path)
 
 
+def atomic_write_texts(files: Sequence[tuple[Path, str]]) -> list[Path]:
+    """Write several files together: every one of them, or none (the old ones kept).
+
+    Each text goes to a temporary file beside its path first; then the paths are
+    replaced one by one, an existing file moved aside until all are in place. If any
+    step fails, the files replaced so far are restored, the temporary files removed,
+    and nothing is changed.
+
+    Raises:
+        ExportError: a file cannot be written (a folder missing or not writable, a
+            path that is a directory), naming it.
+    """
+    temps: list[tuple[Path, Path]] = []
+    moved: list[tuple[Path, Path]] = []
+    placed: list[Path] = []
+    try:
+        for path, text in files:
+            path = Path(path)
+            if path.is_dir():
+                raise ExportError(f"cannot write '{path}': Is a directory")
+            folder = path.parent if str(path.parent) else Path()
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
+            except OSError as exc:
+                raise ExportError(f"cannot write '{path}': {exc.strerror or exc}") from exc
+            temps.append((Path(tmp), path))
+            umask = os.umask(0)
+            os.umask(umask)
+            os.fchmod(fd, 0o666 & ~umask)
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+                fh.flush()
+                os.fsync(fh.fileno())
+        for tmp, path in temps:
+            if path.exists() or path.is_symlink():
+                aside = tmp.with_name(tmp.name + ".old")
+                path.replace(aside)
+                moved.append((aside, path))
+            tmp.replace(path)
+            placed.append(path)
+    except BaseException as exc:
+        for path in placed:
+            with contextlib.suppress(OSError):
+                path.unlink()
+        for aside, path in moved:
+            with contextlib.suppress(OSError):
+                aside.replace(path)
+        for tmp, _ in temps:
+            with contextlib.suppress(OSError):
+                tmp.unlink()
+        if isinstance(exc, OSError):
+            raise ExportError(f"cannot write the files: {exc.strerror or exc}") from exc
+        raise
+    for aside, _ in moved:
+        with contextlib.suppress(OSError):
+            aside.unlink()
+    return placed
+
+
 def atomic_write_bytes(path: Path, data: bytes) -> Path:
     """Write ``data`` to ``path`` atomically and return ``path``."""
     with atomic_writer(path, "wb") as fh:

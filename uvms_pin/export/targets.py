@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from uvms_pin._files import atomic_write_text, json_text
+from uvms_pin._files import atomic_write_texts, json_text
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.fit import FitRange
 from uvms_pin.export.report import report_markdown
@@ -66,7 +66,7 @@ def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = Fal
         ExportModelError: an unknown target, a term the target cannot hold, an existing
             file without ``force``, ``collisions`` for another target than gz-sdf or not
             one of the two; nothing is written.
-        ExportError: a file cannot be written (the files written before are removed).
+        ExportError: a file cannot be written (then none is: the old files are kept).
     """
     if target not in TARGETS:
         raise ExportModelError(f"target {target!r} is not one of {list(TARGETS)}")
@@ -94,14 +94,6 @@ def export_model(uvms: UVMS, target: str, path: str | Path, *, force: bool = Fal
 
         text, doc = export_mjcf(uvms, fit_range, header)
     doc = {"model": uvms.description.robot_name, "file": path.name, **doc}
-    reports = [(json_path, json_text(doc, what=json_path.name)), (md_path, report_markdown(doc))]
-    written: list[Path] = []
-    try:
-        for out, content in reports:
-            written.append(atomic_write_text(out, content))
-        atomic_write_text(path, text)
-    except BaseException:
-        for out in written:
-            out.unlink(missing_ok=True)
-        raise
+    atomic_write_texts([(json_path, json_text(doc, what=json_path.name)),
+                        (md_path, report_markdown(doc)), (path, text)])  # all or none
     return ExportResult(path, json_path, md_path, doc)
