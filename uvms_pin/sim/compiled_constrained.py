@@ -29,7 +29,6 @@ constraint is a Weld, PointAnchor or PlaneContact (other bodies stay on the Pyth
 
 from __future__ import annotations
 
-import threading
 from collections.abc import Sequence
 
 import numpy as np
@@ -116,12 +115,31 @@ class CompiledConstrainedStepper(ConstrainedStepper):
         self._impulse, self._forces = np.zeros(native.rows_max), np.zeros(native.force_size)
         self._active = np.zeros(native.n_points, dtype=np.int8)
         self._info = np.zeros(len(_INFO))
-        self._lock = threading.Lock()  # the buffers above, per stepper
+        self._sampler: CompiledConstrainedStepper | None = None  # for samples
+        self._warm_start = bool(warm_start)
         shapes = [(6,) if isinstance(s, Weld) else (3,) if isinstance(s, PointAnchor)
                   else (len(s.points), 3) for s in self.bound]
         ends = np.cumsum([int(np.prod(shape)) for shape in shapes])
         self._parts = [(int(end) - int(np.prod(shape)), int(end), shape)
                        for end, shape in zip(ends, shapes, strict=True)]
+
+    def sample(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
+               ) -> tuple[FloatArray, ConstraintForces]:
+        """``(a, forces)`` of the step from ``(q, v)``, this stepper left as it was.
+
+        Warm-started, a step would replace the warm start (the run's next step would
+        change with the sample): the sample is a step of a second compiled stepper of the
+        same constraints (made on first use; warm-started from its own last sample, so
+        solved to the warm step's tolerance).
+        """
+        with self._lock:
+            if not self._warm_start:
+                return super().sample(q, v, tau, dt)
+            if self._sampler is None:
+                self._sampler = CompiledConstrainedStepper(
+                    self.uvms, self.bound, self.uvms.check_configuration(q),  # type: ignore[attr-defined]
+                    self.settings, self.impact_tolerance, warm_start=True)
+            return ConstrainedStepper.sample(self._sampler, q, v, tau, dt)
 
     def step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
              ) -> tuple[FloatArray, FloatArray, FloatArray, ConstraintForces]:

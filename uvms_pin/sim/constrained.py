@@ -27,13 +27,15 @@ given as :class:`~uvms_pin.contact.ConstraintForces`. The constraints are bound 
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 import scipy.linalg
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
+from uvms_pin._arrays import as_vector
 from uvms_pin.contact.binding import bind_constraints
 from uvms_pin.contact.dynamics import solve_rows
 from uvms_pin.contact.errors import ContactError
@@ -88,13 +90,50 @@ class ConstrainedStepper:
         self.impact_tolerance = tol
         self.impacts = 0
         """The number of impulses applied so far."""
+        self._lock = threading.RLock()  # the stepper's own state (impacts, a subclass's)
 
-    def step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
-             ) -> tuple[FloatArray, FloatArray, FloatArray, ConstraintForces]:
+    def step(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, dt: float
+             ) -> tuple[FloatArray, FloatArray, FloatArray, Any]:
         """One step of ``dt`` [s] (module docstring): ``(q1, v1, a, forces)``.
 
         ``a = (v1 - v) / dt`` and the constraint forces ``Lambda / dt`` (the step's mean).
+
+        Raises:
+            StateError: ``q``, ``v`` or ``tau`` of the wrong size or not finite.
+            ContactError: ``dt`` not a finite number > 0; the step not solved.
         """
+        with self._lock:
+            return self._step(*self._checked(q, v, tau, dt))
+
+    def sample(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, dt: float
+               ) -> tuple[FloatArray, Any]:
+        """``(a, forces)`` of the step from ``(q, v)``, the stepper left as it was.
+
+        A recorded sample, not a step: the impact count (and a subclass's state) kept.
+        """
+        with self._lock:
+            impacts = self.impacts
+            try:
+                _, _, a, forces = self.step(q, v, tau, dt)
+            finally:
+                self.impacts = impacts
+            return a, forces
+
+    def _checked(self, q: ArrayLike, v: ArrayLike, tau: ArrayLike, dt: float
+                 ) -> tuple[FloatArray, FloatArray, FloatArray, float]:
+        uvms = self.uvms
+        q = uvms.check_configuration(q)  # type: ignore[attr-defined]
+        v = as_vector("v", v, uvms.nv)  # type: ignore[attr-defined]
+        tau = as_vector("tau", tau, uvms.nv)  # type: ignore[attr-defined]
+        if isinstance(dt, bool) or not isinstance(dt, (int, float, np.floating)) \
+                or not math.isfinite(dt) or dt <= 0:
+            raise ContactError(f"constrained step: dt must be a finite number > 0 [s], "
+                               f"got {dt!r}")
+        return q, v, tau, float(dt)
+
+    def _step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, ConstraintForces]:
+        """The step of :meth:`step` on checked arguments (the lock held)."""
         uvms = self.uvms
         model, data = uvms.model, uvms.data  # type: ignore[attr-defined]
         M = uvms.mass_matrix(q)  # type: ignore[attr-defined]

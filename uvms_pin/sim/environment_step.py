@@ -115,11 +115,23 @@ class EnvironmentStepper(ConstrainedStepper):
         self.bound = tuple(next(grasp_iter) if isinstance(c, Grasp) else next(robot_iter)
                            for c in constraints)  # bound, in the order given
 
-    def step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
-             ) -> tuple[FloatArray, FloatArray, FloatArray, EnvironmentForces]:
+    def sample(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
+               ) -> tuple[FloatArray, EnvironmentForces]:
+        """``(a, forces)`` of the step from ``(q, v)`` and ``state``, both left as they were."""
+        with self._lock:
+            state = self.state
+            try:
+                return super().sample(q, v, tau, dt)
+            finally:
+                self.state = state
+
+    def _step(self, q: FloatArray, v: FloatArray, tau: FloatArray, dt: float
+              ) -> tuple[FloatArray, FloatArray, FloatArray, EnvironmentForces]:
         """One step of ``dt`` [s] (module docstring): ``(q1, v1, a, forces)``; ``state`` advances.
 
-        ``a = (v1 - v) / dt`` (the robot's), the forces ``Lambda / dt``.
+        ``a = (v1 - v) / dt`` (the robot's), the forces ``Lambda / dt``. Called by
+        :meth:`ConstrainedStepper.step` with the arguments checked and the lock held (the
+        bodies' state and the augmented model's data are this stepper's).
         """
         uvms, model, data, bodies = self.uvms, self.model, self.data, self.environment
         nv = uvms.nv  # type: ignore[attr-defined]

@@ -542,12 +542,7 @@ class Simulator:
                             tau: FloatArray) -> tuple[FloatArray, ConstraintForces]:
         """The acceleration and constraint forces of the constrained step from (q, v)."""
         assert self._stepper is not None
-        impacts, state = self._stepper.impacts, getattr(self._stepper, "state", None)
-        _, _, a, forces = self._stepper.step(q, v, tau, self.dt)
-        self._stepper.impacts = impacts  # a sample, not a step
-        if state is not None:
-            self._stepper.state = state  # type: ignore[attr-defined]
-        return a, forces
+        return self._stepper.sample(q, v, tau, self.dt)  # a sample, not a step
 
 
 def _sample(uvms: UVMS) -> SampleFallback:
