@@ -205,6 +205,19 @@ def augmented_model(model: pin.Model, environment: Sequence[Valve]) -> pin.Model
     return augmented
 
 
+def _weights(uvms: object, model: pin.Model, data: pin.Data, environment: Sequence[Valve]
+             ) -> list[tuple[int, FloatArray, FloatArray, FloatArray]]:
+    """Per body with a weight in water: ``(i, a_W, r_W, f_W)`` in the world (see below)."""
+    fluid, hydro = uvms.fluid, uvms.hydro  # type: ignore[attr-defined]
+    out = []
+    for i, body in enumerate(environment):
+        weight = (body.mass * hydro.gravity - fluid.rho * body.volume * hydro.buoyancy) * fluid.g
+        if weight != 0.0:
+            R = data.oMi[model.getJointId(body.name)].rotation
+            out.append((i, R @ body.axis, R @ body.com, np.array([0.0, 0.0, -weight])))
+    return out
+
+
 def weight_torques(uvms: object, model: pin.Model, data: pin.Data,
                    environment: Sequence[Valve]) -> FloatArray:
     """Each body's weight-in-water torque about its axis (n,) [N m] (on the body).
@@ -214,14 +227,9 @@ def weight_torques(uvms: object, model: pin.Model, data: pin.Data,
     ``rho`` and ``g``; the mass term with ``uvms.hydro.gravity``, the volume's with
     ``uvms.hydro.buoyancy``); ``data.oMi`` at the state of the augmented ``model``.
     """
-    fluid, hydro = uvms.fluid, uvms.hydro  # type: ignore[attr-defined]
     out = np.zeros(len(environment))
-    for i, body in enumerate(environment):
-        weight = (body.mass * hydro.gravity - fluid.rho * body.volume * hydro.buoyancy) * fluid.g
-        if weight == 0.0:
-            continue
-        R = data.oMi[model.getJointId(body.name)].rotation
-        out[i] = float((R @ body.axis) @ np.cross(R @ body.com, [0.0, 0.0, -weight]))
+    for i, a_W, r_W, f_W in _weights(uvms, model, data, environment):
+        out[i] = float(a_W @ np.cross(r_W, f_W))
     return out
 
 
@@ -232,13 +240,7 @@ def weight_torque_derivatives(uvms: object, model: pin.Model, data: pin.Data,
     Turning about its axis, a body's axis ``a_W`` is fixed and its centre moves as
     ``d r_W / d theta = a_W x r_W``, so ``d tau / d theta = a_W . ((a_W x r_W) x f_W)``.
     """
-    fluid, hydro = uvms.fluid, uvms.hydro  # type: ignore[attr-defined]
     out = np.zeros(len(environment))
-    for i, body in enumerate(environment):
-        weight = (body.mass * hydro.gravity - fluid.rho * body.volume * hydro.buoyancy) * fluid.g
-        if weight == 0.0:
-            continue
-        R = data.oMi[model.getJointId(body.name)].rotation
-        a_W, r_W = R @ body.axis, R @ body.com
-        out[i] = float(a_W @ np.cross(np.cross(a_W, r_W), [0.0, 0.0, -weight]))
+    for i, a_W, r_W, f_W in _weights(uvms, model, data, environment):
+        out[i] = float(a_W @ np.cross(np.cross(a_W, r_W), f_W))
     return out

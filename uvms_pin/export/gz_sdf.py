@@ -46,6 +46,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from uvms_pin.export.elements import num, nums, sub
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.gz_thrusters import write_gz_thrusters
 from uvms_pin.export.plan import ExportedBody
@@ -63,18 +64,7 @@ COLLISIONS = ("buoyancy", "source")
 _JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed")
 
 
-def _num(x: float) -> str:
-    return "0" if x == 0.0 else repr(float(x))
 
-
-def _nums(values: object) -> str:
-    return " ".join(_num(x) for x in np.ravel(values))
-
-
-def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
-    elem = ET.SubElement(parent, tag, attrib)
-    elem.text = text
-    return elem
 
 
 def _pose_text(origin: ET.Element | None) -> str:
@@ -84,33 +74,33 @@ def _pose_text(origin: ET.Element | None) -> str:
 
 
 def _geometry(parent: ET.Element, geometry: ET.Element, where: str) -> None:
-    out = _sub(parent, "geometry")
+    out = sub(parent, "geometry")
     shape = next(iter(geometry), None)
     if shape is None or shape.tag not in ("box", "cylinder", "sphere", "mesh"):
         raise ExportModelError(f"{where}: a geometry that is not a box, cylinder, sphere or "
                                "mesh has no SDF form here")
-    elem = _sub(out, shape.tag)
+    elem = sub(out, shape.tag)
     if shape.tag == "box":
-        _sub(elem, "size", shape.get("size"))
+        sub(elem, "size", shape.get("size"))
     elif shape.tag == "cylinder":
-        _sub(elem, "radius", shape.get("radius"))
-        _sub(elem, "length", shape.get("length"))
+        sub(elem, "radius", shape.get("radius"))
+        sub(elem, "length", shape.get("length"))
     elif shape.tag == "sphere":
-        _sub(elem, "radius", shape.get("radius"))
+        sub(elem, "radius", shape.get("radius"))
     else:
-        _sub(elem, "uri", shape.get("filename"))
+        sub(elem, "uri", shape.get("filename"))
         if shape.get("scale"):
-            _sub(elem, "scale", shape.get("scale"))
+            sub(elem, "scale", shape.get("scale"))
 
 
 def _inertial(link: ET.Element, mass: float, com: object, I: np.ndarray) -> None:  # noqa: E741
-    inertial = _sub(link, "inertial")
-    _sub(inertial, "pose", f"{_nums(com)} 0 0 0")
-    _sub(inertial, "mass", _num(mass))
-    inertia = _sub(inertial, "inertia")
+    inertial = sub(link, "inertial")
+    sub(inertial, "pose", f"{nums(com)} 0 0 0")
+    sub(inertial, "mass", num(mass))
+    inertia = sub(inertial, "inertia")
     for tag, (i, j) in (("ixx", (0, 0)), ("ixy", (0, 1)), ("ixz", (0, 2)), ("iyy", (1, 1)),
                         ("iyz", (1, 2)), ("izz", (2, 2))):
-        _sub(inertia, tag, _num(I[i, j]))
+        sub(inertia, tag, num(I[i, j]))
 
 
 def buoyancy_radius(volume: float) -> float:
@@ -120,19 +110,19 @@ def buoyancy_radius(volume: float) -> float:
 
 def _buoyancy_collision(link: ET.Element, name: str, volume: float, center: object) -> None:
     """A sphere of ``volume`` at ``center`` that collides with nothing (bitmasks 0)."""
-    out = _sub(link, "collision", name=f"{name}_buoyancy")
-    _sub(out, "pose", f"{_nums(center)} 0 0 0")
-    _sub(_sub(_sub(out, "geometry"), "sphere"), "radius", _num(buoyancy_radius(volume)))
-    contact = _sub(_sub(out, "surface"), "contact")
-    _sub(contact, "collide_bitmask", "0")
-    _sub(contact, "category_bitmask", "0")
+    out = sub(link, "collision", name=f"{name}_buoyancy")
+    sub(out, "pose", f"{nums(center)} 0 0 0")
+    sub(sub(sub(out, "geometry"), "sphere"), "radius", num(buoyancy_radius(volume)))
+    contact = sub(sub(out, "surface"), "contact")
+    sub(contact, "collide_bitmask", "0")
+    sub(contact, "category_bitmask", "0")
 
 
 def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
           rotors: dict, buoyancy: dict | None) -> None:  # noqa: ANN401
     name = elem.get("name", "")
-    link = _sub(model, "link", name=name)
-    _sub(link, "pose", "0 0 0 0 0 0", relative_to=frame)
+    link = sub(model, "link", name=name)
+    sub(link, "pose", "0 0 0 0 0 0", relative_to=frame)
     spec = uvms.description.links[name]
     mass, com, inertia = rotors.get(name, (spec.mass, spec.com_L, spec.inertia_L))
     _inertial(link, mass, com, inertia)  # also a massless link's: SDFormat's default is 1 kg
@@ -140,8 +130,8 @@ def _link(model: ET.Element, uvms: UVMS, elem: ET.Element, frame: str,
         _buoyancy_collision(link, name, *buoyancy[name])
     for kind in ("collision", "visual") if buoyancy is None else ("visual",):
         for k, part in enumerate(elem.findall(kind)):
-            out = _sub(link, kind, name=f"{name}_{kind}_{k}")
-            _sub(out, "pose", _pose_text(part.find("origin")))
+            out = sub(link, kind, name=f"{name}_{kind}_{k}")
+            sub(out, "pose", _pose_text(part.find("origin")))
             _geometry(out, part.find("geometry"), f"link '{name}' <{kind}>")
 
 
@@ -152,38 +142,38 @@ def _joint(model: ET.Element, elem: ET.Element) -> None:
                                f"{' with <mimic>' if elem.find('mimic') is not None else ''} "
                                "has no SDF 1.9 form here")
     parent = elem.find("parent").get("link")  # type: ignore[union-attr]
-    joint = _sub(model, "joint", name=name, type=kind)
-    _sub(joint, "pose", _pose_text(elem.find("origin")), relative_to=parent)
-    _sub(joint, "parent", parent)
-    _sub(joint, "child", elem.find("child").get("link"))  # type: ignore[union-attr]
+    joint = sub(model, "joint", name=name, type=kind)
+    sub(joint, "pose", _pose_text(elem.find("origin")), relative_to=parent)
+    sub(joint, "parent", parent)
+    sub(joint, "child", elem.find("child").get("link"))  # type: ignore[union-attr]
     if kind == "fixed":
         return
-    axis = _sub(joint, "axis")
+    axis = sub(joint, "axis")
     source_axis = elem.find("axis")
-    _sub(axis, "xyz", "1 0 0" if source_axis is None else source_axis.get("xyz", "1 0 0"))
+    sub(axis, "xyz", "1 0 0" if source_axis is None else source_axis.get("xyz", "1 0 0"))
     limit = elem.find("limit")
     if limit is not None:
-        out = _sub(axis, "limit")
+        out = sub(axis, "limit")
         for tag in ("lower", "upper", "effort", "velocity"):
             if limit.get(tag) is not None and not (kind == "continuous"
                                                    and tag in ("lower", "upper")):
-                _sub(out, tag, limit.get(tag))
+                sub(out, tag, limit.get(tag))
 
 
 def _hydrodynamics(model: ET.Element, item: ExportedBody, current: np.ndarray | None) -> None:
-    plugin = _sub(model, "plugin", filename=GZ_HYDRODYNAMICS[0], name=GZ_HYDRODYNAMICS[1])
-    _sub(plugin, "link_name", item.body.link)
+    plugin = sub(model, "plugin", filename=GZ_HYDRODYNAMICS[0], name=GZ_HYDRODYNAMICS[1])
+    sub(plugin, "link_name", item.body.link)
     M_A, D_L, q = item.body.added_mass_L, item.linear_damping_L, item.quadratic_diagonal_L
     for i, f in enumerate(SNAME_FORCES):
         for j, v in enumerate(SNAME_VELOCITIES):
-            _sub(plugin, f"{f}Dot{v}", _num(-M_A[i, j]))
+            sub(plugin, f"{f}Dot{v}", num(-M_A[i, j]))
     for i, f in enumerate(SNAME_FORCES):
         for j, v in enumerate(SNAME_VELOCITIES):
-            _sub(plugin, f"{f}{v}", _num(-D_L[i, j]))
+            sub(plugin, f"{f}{v}", num(-D_L[i, j]))
     for i, (f, v) in enumerate(zip(SNAME_FORCES, SNAME_VELOCITIES)):
-        _sub(plugin, f"{f}{v}abs{v}", _num(-q[i]))
+        sub(plugin, f"{f}{v}abs{v}", num(-q[i]))
     if current is not None:
-        _sub(plugin, "default_current", _nums(current))
+        sub(plugin, "default_current", nums(current))
 
 
 def _rotors(model: ET.Element, uvms: UVMS) -> dict[str, str]:
@@ -194,15 +184,15 @@ def _rotors(model: ET.Element, uvms: UVMS) -> dict[str, str]:
             joint_of[t.name] = t.provenance.joint_name
             continue
         joint = joint_of[t.name] = f"{t.name}_rotor_joint"
-        rotor = _sub(model, "link", name=f"{t.name}_rotor")
-        _sub(rotor, "pose", "0 0 0 0 0 0", relative_to=joint)
+        rotor = sub(model, "link", name=f"{t.name}_rotor")
+        sub(rotor, "pose", "0 0 0 0 0 0", relative_to=joint)
         _inertial(rotor, ROTOR_MASS, np.zeros(3), np.zeros((3, 3)))
-        elem = _sub(model, "joint", name=joint, type="continuous")
-        _sub(elem, "pose", f"{_nums(t.xyz)} {_nums(rpy_for(np.asarray(t.axis)))}",
+        elem = sub(model, "joint", name=joint, type="continuous")
+        sub(elem, "pose", f"{nums(t.xyz)} {nums(rpy_for(np.asarray(t.axis)))}",
              relative_to=t.link)
-        _sub(elem, "parent", t.link)
-        _sub(elem, "child", f"{t.name}_rotor")
-        _sub(_sub(elem, "axis"), "xyz", "1 0 0")
+        sub(elem, "parent", t.link)
+        sub(elem, "child", f"{t.name}_rotor")
+        sub(sub(elem, "axis"), "xyz", "1 0 0")
     return joint_of
 
 
@@ -226,7 +216,7 @@ def gz_sdf_text(uvms: UVMS, root: ET.Element, bodies: Sequence[ExportedBody],
         b.body.link: (b.body.volume, b.body.center_of_buoyancy_L) for b in bodies
         if b.body.volume > 0.0}
     sdf = ET.Element("sdf", version="1.9")
-    model = _sub(sdf, "model", name=uvms.description.robot_name or "uvms")
+    model = sub(sdf, "model", name=uvms.description.robot_name or "uvms")
     parent_joint = {j.find("child").get("link"): j.get("name")  # type: ignore[union-attr]
                     for j in root.findall("joint")}
     rotors = rotor_inertials(uvms) if exported(uvms) else {}
@@ -238,8 +228,8 @@ def gz_sdf_text(uvms: UVMS, root: ET.Element, bodies: Sequence[ExportedBody],
     current = np.asarray(uvms.fluid.current) if uvms.hydro.current else None
     for item in bodies:
         _hydrodynamics(model, item, current)
-    plugin = _sub(model, "plugin", filename=GZ_BUOYANCY[0], name=GZ_BUOYANCY[1])
-    _sub(plugin, "uniform_fluid_density", _num(uvms.fluid.rho))
+    plugin = sub(model, "plugin", filename=GZ_BUOYANCY[0], name=GZ_BUOYANCY[1])
+    sub(plugin, "uniform_fluid_density", num(uvms.fluid.rho))
     write_gz_thrusters(model, uvms, _rotors(model, uvms))
     ET.indent(sdf, space="  ")
     comment = "<!--" + header.replace("--", "- -") + "-->"

@@ -38,6 +38,7 @@ from typing import Any
 
 import numpy as np
 
+from uvms_pin.export.elements import num, sub
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.readers.thrusters import ThrusterSpec
 from uvms_pin.system import UVMS
@@ -50,14 +51,6 @@ PROPELLER_DIAMETER = 1.0
 """``<propeller_diameter>`` written [m]: only ``C_T D^4`` enters gz's law."""
 
 
-def _num(x: float) -> str:
-    return "0" if x == 0.0 else repr(float(x))
-
-
-def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
-    elem = ET.SubElement(parent, tag, attrib)
-    elem.text = text
-    return elem
 
 
 def force_limits(t: ThrusterSpec) -> tuple[float, float]:
@@ -89,16 +82,16 @@ def write_gz_thrusters(model: ET.Element, uvms: UVMS, joint_of: dict[str, str]) 
             raise ExportModelError(f"thruster '{t.name}': an unbounded force (no clamp, no "
                                    "thrust limit) is not written: this project reads a gz "
                                    "Thruster's <min_thrust_cmd>/<max_thrust_cmd> as its limits")
-        plugin = _sub(model, "plugin", filename=GZ_THRUSTER[0], name=GZ_THRUSTER[1])
-        _sub(plugin, "joint_name", joint_of[t.name])
-        _sub(plugin, "max_thrust_cmd", _num(hi))
-        _sub(plugin, "min_thrust_cmd", _num(lo))
-        _sub(plugin, "fluid_density", _num(rho))
+        plugin = sub(model, "plugin", filename=GZ_THRUSTER[0], name=GZ_THRUSTER[1])
+        sub(plugin, "joint_name", joint_of[t.name])
+        sub(plugin, "max_thrust_cmd", num(hi))
+        sub(plugin, "min_thrust_cmd", num(lo))
+        sub(plugin, "fluid_density", num(rho))
         K = quadratic_coefficient(t)
         if K is not None:
-            _sub(plugin, "thrust_coefficient", _num(K / (rho * PROPELLER_DIAMETER**4)))
-            _sub(plugin, "propeller_diameter", _num(PROPELLER_DIAMETER))
-        _sub(plugin, "velocity_control", "true")
+            sub(plugin, "thrust_coefficient", num(K / (rho * PROPELLER_DIAMETER**4)))
+            sub(plugin, "propeller_diameter", num(PROPELLER_DIAMETER))
+        sub(plugin, "velocity_control", "true")
 
 
 def thruster_entries(uvms: UVMS) -> list[dict[str, Any]]:

@@ -26,6 +26,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from uvms_pin.export.elements import num, nums, sub
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.readers.rpy import matrix_to_rpy
 from uvms_pin.readers.thrusters import ThrusterSpec
@@ -37,12 +38,6 @@ ROTOR_MASS = 1e-3
 """Mass of each exported rotor link [kg] (taken out of its parent's inertial)."""
 
 
-def _num(x: float) -> str:
-    return "0" if x == 0.0 else repr(float(x))
-
-
-def _nums(values: object) -> str:
-    return " ".join(_num(x) for x in np.ravel(values))
 
 
 def exported(uvms: UVMS) -> list[ThrusterSpec]:
@@ -87,11 +82,6 @@ def rpy_for(axis: np.ndarray) -> np.ndarray:
     return matrix_to_rpy(R)
 
 
-def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
-    elem = ET.SubElement(parent, tag, attrib)
-    elem.text = text
-    return elem
-
 
 def _table(t: ThrusterSpec) -> tuple[tuple[float, ...], tuple[float, ...]]:
     if t.curve is not None:
@@ -113,27 +103,27 @@ def write_thrusters(root: ET.Element, uvms: UVMS) -> None:
         if rotor in taken or joint in taken:
             raise ExportModelError(f"thruster '{t.name}': the model already has a link or "
                                    f"joint named '{rotor}' or '{joint}'")
-        link = _sub(root, "link", name=rotor)
-        inertial = _sub(link, "inertial")
-        _sub(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
-        _sub(inertial, "mass", value=_num(ROTOR_MASS))
-        _sub(inertial, "inertia", ixx="0", ixy="0", ixz="0", iyy="0", iyz="0", izz="0")
-        elem = _sub(root, "joint", name=joint, type="continuous")
-        _sub(elem, "parent", link=t.link)
-        _sub(elem, "child", link=rotor)
-        _sub(elem, "origin", xyz=_nums(t.xyz), rpy=_nums(rpy_for(np.asarray(t.axis))))
-        _sub(elem, "axis", xyz="1 0 0")
+        link = sub(root, "link", name=rotor)
+        inertial = sub(link, "inertial")
+        sub(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
+        sub(inertial, "mass", value=num(ROTOR_MASS))
+        sub(inertial, "inertia", ixx="0", ixy="0", ixz="0", iyy="0", iyz="0", izz="0")
+        elem = sub(root, "joint", name=joint, type="continuous")
+        sub(elem, "parent", link=t.link)
+        sub(elem, "child", link=rotor)
+        sub(elem, "origin", xyz=nums(t.xyz), rpy=nums(rpy_for(np.asarray(t.axis))))
+        sub(elem, "axis", xyz="1 0 0")
         commands, thrusts = _table(t)
-        plugin = _sub(_sub(root, "gazebo"), "plugin", name=f"{t.name}_thruster_model",
+        plugin = sub(sub(root, "gazebo"), "plugin", name=f"{t.name}_thruster_model",
                       filename="libuuv_thruster_ros_plugin.so")
-        _sub(plugin, "linkName", rotor)
-        _sub(plugin, "jointName", joint)
-        _sub(plugin, "thrusterID", str(k))
-        _sub(_sub(plugin, "dynamics"), "type", "ZeroOrder")
-        conversion = _sub(plugin, "conversion")
-        _sub(conversion, "type", "LinearInterp")
-        _sub(conversion, "inputValues", _nums(commands))
-        _sub(conversion, "outputValues", _nums(thrusts))
+        sub(plugin, "linkName", rotor)
+        sub(plugin, "jointName", joint)
+        sub(plugin, "thrusterID", str(k))
+        sub(sub(plugin, "dynamics"), "type", "ZeroOrder")
+        conversion = sub(plugin, "conversion")
+        sub(conversion, "type", "LinearInterp")
+        sub(conversion, "inputValues", nums(commands))
+        sub(conversion, "outputValues", nums(thrusts))
         if math.isfinite(t.min_thrust_cmd) and math.isfinite(t.max_thrust_cmd):
-            _sub(plugin, "clampMin", _num(t.min_thrust_cmd))
-            _sub(plugin, "clampMax", _num(t.max_thrust_cmd))
+            sub(plugin, "clampMin", num(t.min_thrust_cmd))
+            sub(plugin, "clampMax", num(t.max_thrust_cmd))

@@ -25,6 +25,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from uvms_pin.export.elements import num, nums, sub
 from uvms_pin.export.errors import ExportModelError
 from uvms_pin.export.plan import ExportedBody
 from uvms_pin.export.uuv_thrusters import rotor_inertials, write_thrusters
@@ -38,18 +39,7 @@ __all__ = ["UUV_PLUGIN_FILENAME", "uuv_urdf_text"]
 UUV_PLUGIN_FILENAME = "libuuv_underwater_object_ros_plugin.so"
 
 
-def _num(x: float) -> str:
-    return "0" if x == 0.0 else repr(float(x))
 
-
-def _nums(values: object) -> str:
-    return " ".join(_num(x) for x in np.ravel(values))
-
-
-def _sub(parent: ET.Element, tag: str, text: str | None = None, **attrib: str) -> ET.Element:
-    elem = ET.SubElement(parent, tag, attrib)
-    elem.text = text
-    return elem
 
 
 def _strip_fluid(root: ET.Element) -> None:
@@ -71,10 +61,10 @@ def _write_inertial(elem: ET.Element, mass: float, com_L: object, I: np.ndarray)
         elem.remove(old)
     inertial = ET.Element("inertial")
     elem.insert(0, inertial)
-    _sub(inertial, "origin", xyz=_nums(com_L), rpy="0 0 0")
-    _sub(inertial, "mass", value=_num(mass))
-    _sub(inertial, "inertia", ixx=_num(I[0, 0]), ixy=_num(I[0, 1]), ixz=_num(I[0, 2]),
-         iyy=_num(I[1, 1]), iyz=_num(I[1, 2]), izz=_num(I[2, 2]))
+    sub(inertial, "origin", xyz=nums(com_L), rpy="0 0 0")
+    sub(inertial, "mass", value=num(mass))
+    sub(inertial, "inertia", ixx=num(I[0, 0]), ixy=num(I[0, 1]), ixz=num(I[0, 2]),
+         iyy=num(I[1, 1]), iyz=num(I[1, 2]), izz=num(I[2, 2]))
 
 
 def _inertials(root: ET.Element, uvms: UVMS) -> None:
@@ -96,16 +86,16 @@ def _block_link(plugin: ET.Element, item: ExportedBody) -> None:
             f"link '{b.link}': a buoyant volume of 0 (no buoyancy) with added mass or drag "
             "cannot be written: UUV Simulator's <volume> must be > 0, gz-sim's Buoyancy and "
             "MuJoCo take the volume of the collision shapes; not written")
-    link = _sub(plugin, "link", name=b.link)
-    _sub(link, "volume", _num(b.volume))
-    _sub(link, "center_of_buoyancy", _nums(b.center_of_buoyancy_L))
-    model = _sub(link, "hydrodynamic_model")
-    _sub(model, "type", "fossen")
-    _sub(model, "added_mass", _nums(T @ b.added_mass_L @ T))
-    _sub(model, "linear_damping", _nums(-(T @ item.linear_damping_L @ T)))
-    _sub(model, "quadratic_damping", _nums(-item.quadratic_diagonal_L))
+    link = sub(plugin, "link", name=b.link)
+    sub(link, "volume", num(b.volume))
+    sub(link, "center_of_buoyancy", nums(b.center_of_buoyancy_L))
+    model = sub(link, "hydrodynamic_model")
+    sub(model, "type", "fossen")
+    sub(model, "added_mass", nums(T @ b.added_mass_L @ T))
+    sub(model, "linear_damping", nums(-(T @ item.linear_damping_L @ T)))
+    sub(model, "quadratic_damping", nums(-item.quadratic_diagonal_L))
     if np.any(b.forward_speed_L):
-        _sub(model, "linear_damping_forward_speed", _nums(-(T @ b.forward_speed_L @ T)))
+        sub(model, "linear_damping_forward_speed", nums(-(T @ b.forward_speed_L @ T)))
 
 
 def uuv_urdf_text(uvms: UVMS, bodies: Sequence[ExportedBody], header: str) -> str:
@@ -124,8 +114,8 @@ def uuv_urdf_text(uvms: UVMS, bodies: Sequence[ExportedBody], header: str) -> st
     _inertials(root, uvms)
     write_thrusters(root, uvms)
     gazebo = ET.SubElement(root, "gazebo")
-    plugin = _sub(gazebo, "plugin", name="uuv_plugin", filename=UUV_PLUGIN_FILENAME)
-    _sub(plugin, "fluid_density", _num(uvms.fluid.rho))
+    plugin = sub(gazebo, "plugin", name="uuv_plugin", filename=UUV_PLUGIN_FILENAME)
+    sub(plugin, "fluid_density", num(uvms.fluid.rho))
     for item in bodies:
         _block_link(plugin, item)
     ET.indent(gazebo, space="  ", level=1)
