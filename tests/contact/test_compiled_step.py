@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from contact_states import light_vehicle
 
 from hydrodynamics import Fluid
 from uvms_pin.contact import ContactError, PlaneContact, PointAnchor, Weld
@@ -26,7 +27,6 @@ from uvms_pin.sim.constrained import ConstrainedStepper
 from uvms_pin.sim.simulator import Simulator
 
 import models
-from helpers import box, single_body_urdf
 
 pytestmark = pytest.mark.skipif(not compiled_step_available(),
                                 reason="the compiled core has no ConstrainedStep")
@@ -140,19 +140,8 @@ def test_an_anchor():
     assert ref.impacts == 1
 
 
-def _light_vehicle():
-    added = np.diag([40.0, 40.0, 40.0, 0.2, 0.2, 0.2])
-    hydro = ("<hydrodynamics><volume value=\"0.001\"/><added_mass>"
-             + " ".join(map(repr, added.ravel().tolist()))
-             + "</added_mass><linear_damping value=\"2 2 2 0.05 0.05 0.05\"/>"
-             "</hydrodynamics>")
-    from uvms_pin import UVMS
-    return UVMS.from_urdf_text(single_body_urdf(box("0.3 0.2 0.1"), mass=2.0, hydro=hydro),
-                               fluid=Fluid(rho=1025.0, g=9.8, current=(0, 0, 0)))
-
-
 def test_a_push_that_slips():
-    uvms = _light_vehicle()
+    uvms = light_vehicle()
     corners = np.array([(x, y, -0.05) for x in (-0.15, 0.15) for y in (-0.1, 0.1)])
     weight = (2.0 - 1025.0 * 0.001) * 9.8
     push = np.zeros(6)

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from contact_states import light_vehicle
 
 from hydrodynamics import Fluid
-from uvms_pin import UVMS
 from uvms_pin.contact import ContactError, PlaneContact, Weld
 from uvms_pin.errors import SimulationArgumentError
 from uvms_pin.sim.simulate import simulate
@@ -15,7 +15,6 @@ from uvms_pin.sim.simulator import Simulator
 from uvms_pin.sim.trajectory import Trajectory, TrajectoryFileError
 
 import models
-from helpers import box, single_body_urdf
 
 #: A fluid lighter than the bundled vehicle (neutrally buoyant in water), so it sinks.
 LIGHT = Fluid(rho=500.0)
@@ -77,19 +76,8 @@ def test_a_welded_vehicle_in_a_current_stays_put_and_the_weld_carries_the_fluid_
     assert wrench[-1][0] < -1.0  # the drag pushes along +x: the weld pulls back
 
 
-def _light_vehicle():
-    """A 2 kg box whose added mass is 20 times its rigid mass and inertia."""
-    added = np.diag([40.0, 40.0, 40.0, 0.2, 0.2, 0.2])
-    hydro = ("<hydrodynamics><volume value=\"0.001\"/><added_mass>"
-             + " ".join(map(repr, added.ravel().tolist()))
-             + "</added_mass><linear_damping value=\"2 2 2 0.05 0.05 0.05\"/>"
-             "</hydrodynamics>")
-    return UVMS.from_urdf_text(single_body_urdf(box("0.3 0.2 0.1"), mass=2.0, hydro=hydro),
-                               fluid=Fluid(rho=1025.0, g=9.8, current=(0, 0, 0)))
-
-
 def test_a_light_vehicle_with_twenty_times_its_mass_added_pushed_on_a_plane_stays_stable():
-    uvms = _light_vehicle()
+    uvms = light_vehicle()
     M = uvms.mass_matrix(uvms.neutral())
     assert M[0, 0] == pytest.approx(42.0)
     corners = np.array([(x, y, -0.05) for x in (-0.15, 0.15) for y in (-0.1, 0.1)])
