@@ -335,9 +335,9 @@ def test_the_schema_check_can_fail(tmp_path, sdf_schema):
 @pytest.mark.parametrize(("text", "message"), [
     ("<sdf version='1.9'><world name='w'/></sdf>", "needs the root <sdf> with one <model>"),
     ("<sdf version='1.9'><model name='m'><include/><link name='a'/></model></sdf>",
-     r"<model> children \['include'\] are not read"),
+     "<model name='m'>: <include> is not read"),
     ("<sdf version='1.9'><model name='m'><link name='a'><pose>1 2</pose></link></model></sdf>",
-     "<pose> needs 6 numbers"),
+     "<link name='a'> <pose>: needs 6 numbers"),
     ("<sdf version='1.9'><model name='m'><link name='a'/><plugin name='x' filename='y'/>"
      "</model></sdf>", "is not one of the gz systems read"),
 ])
