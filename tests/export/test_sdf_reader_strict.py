@@ -204,6 +204,12 @@ REFUSED = {
     "thruster child": (_insert_after("<velocity_control>true</velocity_control>",
                                      "<wake_fraction>0.2</wake_fraction>"),
                        r"<plugin name='gz::sim::systems::Thruster'>: <wake_fraction> is not"),
+    "plugin attribute": (_attribute('<plugin filename="gz-sim-thruster-system" '
+                                    'name="gz::sim::systems::Thruster">', 'always_on="1"'),
+                         r"<plugin name='gz::sim::systems::Thruster'>: attributes "
+                         r"\['always_on'\]"),
+    "sdf attribute": (_attribute('<sdf version="1.9">', 'units="mm"'),
+                      r"<sdf>: attributes \['units'\] are not read"),
     "a world light": (lambda t: _edit(t, "</sdf>", "<light name='sun' type='directional'/>"
                                                    "</sdf>"),
                       "needs the root <sdf> with one <model>"),

@@ -456,6 +456,7 @@ def sdf_to_urdf_text(raw: bytes | str, label: str) -> str:
     if root.tag != "sdf" or [child.tag for child in root] != ["model"]:
         raise URDFError("an SDF file needs the root <sdf> with one <model> (and nothing "
                         "else)", path=label)
+    ctx.attributes(root, "<sdf>", ("version",))
     model = root[0]
     _model_settings(ctx, model)
     joints = {j.get("name", ""): j for j in model.findall("joint")}
@@ -470,6 +471,7 @@ def sdf_to_urdf_text(raw: bytes | str, label: str) -> str:
     for elem in joints.values():
         robot.append(_joint(ctx, elem, rotors))
     for plugin in plugins:
+        ctx.attributes(plugin, f"<plugin name='{plugin.get('name')}'>", ("name", "filename"))
         if plugin.get("name") in _FLUID_SYSTEMS:
             ET.SubElement(robot, "gazebo").append(plugin)
         elif plugin.get("name") == _THRUSTER:
