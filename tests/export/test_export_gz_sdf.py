@@ -29,6 +29,7 @@ from uvms_pin.export.fit import FitRange
 from uvms_pin.export.gz_thrusters import quadratic_coefficient
 from uvms_pin.export.plan import plan_bodies
 from uvms_pin.export.targets import export_model
+from uvms_pin.readers import bundled_urdf_path
 
 import models
 
@@ -385,3 +386,15 @@ def test_a_link_without_inertial_is_read_as_sdformat_defaults_it(tmp_path):
     path.write_text(text[:start] + bare + text[end:])
     spec = UVMS.from_urdf(path).description.links["elbow_link"]
     assert spec.mass == 1.0 and np.allclose(spec.inertia_L, np.eye(3))
+
+
+def test_a_urdf_limit_without_bounds_keeps_urdfdoms_zero_bounds(tmp_path):
+    """urdfdom reads an absent lower/upper as 0 (a revolute joint locked at 0), SDFormat
+    as -/+1e16: the export writes the 0s, so the joint comes back locked, not free."""
+    text = bundled_urdf_path().read_text()
+    line = '<limit lower="-1.0471975511965976" upper="1.0471975511965976" effort="200.0"'
+    assert text.count(line) == 1
+    source = UVMS.from_urdf_text(text.replace(line, '<limit effort="200.0"'))
+    path = export_model(source, "gz-sdf", tmp_path / "m.sdf").path
+    back = UVMS.from_urdf(path)
+    assert back.nv == source.nv and back.joint_names == source.joint_names

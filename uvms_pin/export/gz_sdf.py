@@ -155,9 +155,11 @@ def _joint(model: ET.Element, elem: ET.Element) -> None:
     if limit is not None:
         out = sub(axis, "limit")
         for tag in ("lower", "upper", "effort", "velocity"):
-            if limit.get(tag) is not None and not (kind == "continuous"
-                                                   and tag in ("lower", "upper")):
-                sub(out, tag, limit.get(tag))
+            value = limit.get(tag)
+            if value is None and tag in ("lower", "upper") and kind != "continuous":
+                value = "0"  # urdfdom's default, where SDFormat's is -/+1e16
+            if value is not None and not (kind == "continuous" and tag in ("lower", "upper")):
+                sub(out, tag, value)
 
 
 def _hydrodynamics(model: ET.Element, item: ExportedBody, current: np.ndarray | None) -> None:
