@@ -98,6 +98,22 @@ def test_derivatives_equal_crocoddyls_numdiff(actuation, theta_dot, rng):
             > 1e3 * 1e-5 * np.abs(theirs.Fx).max()
 
 
+def test_calcdiff_at_calcs_solution_equals_calcdiff_that_solves_it(rng):
+    """calcDiff reuses calc's solution of the loop; without it (no calc on this data) it
+    solves the state itself: the same Fx, Fu to the bit."""
+    uvms, _, state, x0, model = _setup()
+    x = _state(uvms, state, x0, rng, 0.7)
+    u = rng.normal(scale=2.0, size=model.nu)
+    after_calc, fresh = model.createData(), model.createData()
+    model.calc(after_calc, x, u)
+    model.calcDiff(after_calc, x, u)
+    assert after_calc.solution is not None and fresh.solution is None
+    fresh.xout = after_calc.xout  # the acceleration the costs' derivatives are taken at
+    model.calcDiff(fresh, x, u)
+    np.testing.assert_array_equal(fresh.Fx, after_calc.Fx)
+    np.testing.assert_array_equal(fresh.Fu, after_calc.Fu)
+
+
 def test_terminal_calc_and_calcdiff_cost_the_state(rng):
     uvms, _, state, x0, model = _setup()
     x = _state(uvms, state, x0, rng, 0.3)

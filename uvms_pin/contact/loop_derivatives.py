@@ -68,9 +68,13 @@ from uvms_pin.contact.environment import (
 from uvms_pin.contact.errors import ContactError
 from uvms_pin.contact.settings import DEFAULT_SETTINGS, ContactSettings
 from uvms_pin.contact.specs import PlaneContact, Weld
-from uvms_pin.contact.valve_dynamics import bind_grasps, environment_forward_dynamics
+from uvms_pin.contact.valve_dynamics import (
+    EnvironmentForces,
+    bind_grasps,
+    environment_forward_dynamics,
+)
 
-__all__ = ["environment_forward_dynamics_derivatives"]
+__all__ = ["derivatives_at_solution", "environment_forward_dynamics_derivatives"]
 
 FloatArray = NDArray[np.float64]
 
@@ -212,9 +216,26 @@ def environment_forward_dynamics_derivatives(
     """
     if isinstance(constraints, Sequence) and not isinstance(constraints, str):
         _refuse_unsmooth(constraints, [], [])
-    a, theta_ddot, forces = environment_forward_dynamics(uvms, q, v, tau, constraints,
-                                                         environment, env_state, settings,
-                                                         valve_torque)
+    solution = environment_forward_dynamics(uvms, q, v, tau, constraints, environment,
+                                            env_state, settings, valve_torque)
+    return derivatives_at_solution(uvms, q, v, constraints, environment, env_state, solution,
+                                   settings)
+
+
+def derivatives_at_solution(
+    uvms: object, q: ArrayLike, v: ArrayLike, constraints: Sequence[object],
+    environment: Sequence[Valve], env_state: tuple[ArrayLike, ArrayLike],
+    solution: tuple[FloatArray, FloatArray, EnvironmentForces],
+    settings: ContactSettings = DEFAULT_SETTINGS,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    """:func:`environment_forward_dynamics_derivatives` at a state already solved.
+
+    ``solution`` is ``environment_forward_dynamics(uvms, q, v, tau, constraints,
+    environment, env_state, settings, valve_torque)`` at this state (its ``a``,
+    ``theta_ddot`` and multipliers are what the derivatives are taken at), for a caller
+    that solved it already (a Crocoddyl model's ``calc`` before its ``calcDiff``).
+    """
+    a, theta_ddot, forces = solution
     theta, theta_dot = (np.atleast_1d(np.asarray(x, dtype=np.float64)) for x in env_state)
     _refuse_unsmooth(constraints, environment, theta_dot)
     q = uvms.check_configuration(q)  # type: ignore[attr-defined]

@@ -53,7 +53,10 @@ from uvms_pin.contact import (
     bind_constraints,
     environment_forward_dynamics,
 )
-from uvms_pin.contact.loop_derivatives import environment_forward_dynamics_derivatives
+from uvms_pin.contact.loop_derivatives import (
+    derivatives_at_solution,
+    environment_forward_dynamics_derivatives,
+)
 from uvms_pin.contact.valve_dynamics import bind_grasps
 from uvms_pin.control.crocoddyl import OptimalControlError, UVMSActuation
 from uvms_pin.errors import StateError
@@ -203,13 +206,15 @@ class DifferentialActionModelGrasp(crocoddyl.DifferentialActionModelAbstract):
             pin.updateFramePlacements(model, data.pinocchio)
             self.costs.calc(data.costs, x)
         else:
+            data.solution = None
             try:
-                a, theta_ddot, _ = environment_forward_dynamics(
+                a, theta_ddot, forces = environment_forward_dynamics(
                     self.uvms, q, v, tau, self.constraints, self.environment,
                     (theta, theta_dot), self.settings, self.valve_torque(theta_dot)[0])
             except (ContactError, StateError) as error:  # a trial the loop cannot hold
                 data.xout, data.cost, data.error = np.zeros(model.nv), np.inf, str(error)
                 return
+            data.solution = (a, theta_ddot, forces)  # calcDiff's, as data.xout is
             data.xout = np.concatenate([a, theta_ddot])
             pin.forwardKinematics(model, data.pinocchio, q_aug, v_aug, data.xout)
             pin.updateFramePlacements(model, data.pinocchio)
@@ -225,9 +230,14 @@ class DifferentialActionModelGrasp(crocoddyl.DifferentialActionModelAbstract):
             acceleration = np.zeros(model.nv)
         else:
             torque, dtorque = self.valve_torque(theta_dot)
-            da_dx, da_dv, da_dtau, *_ = environment_forward_dynamics_derivatives(
-                self.uvms, q, v, tau, self.constraints, self.environment, (theta, theta_dot),
-                self.settings, torque)
+            if data.solution is None:  # calc did not solve this state: solve it here
+                da_dx, da_dv, da_dtau, *_ = environment_forward_dynamics_derivatives(
+                    self.uvms, q, v, tau, self.constraints, self.environment,
+                    (theta, theta_dot), self.settings, torque)
+            else:  # at calc's solution (Crocoddyl calls calcDiff after calc, at its x, u)
+                da_dx, da_dv, da_dtau, *_ = derivatives_at_solution(
+                    self.uvms, q, v, self.constraints, self.environment, (theta, theta_dot),
+                    data.solution, self.settings)
             nv = self.uvms.nv
             da_dv[:, nv:] += da_dtau[:, nv:] * dtorque  # the friction's chain rule
             data.Fx = np.hstack([da_dx, da_dv])
@@ -256,3 +266,4 @@ class DifferentialActionDataGrasp(crocoddyl.DifferentialActionDataAbstract):
         self.costs = model.costs.createData(self.multibody)
         self.costs.shareMemory(self)
         self.error = ""
+        self.solution: tuple | None = None  # calc's (a, theta_ddot, forces) at its x, u
