@@ -20,16 +20,12 @@ from uvms_pin.contact import ContactError, PlaneContact, PointAnchor, Weld
 from uvms_pin.contact.settings import ContactSettings
 from uvms_pin.sim.compiled_constrained import (
     CompiledConstrainedStepper,
-    compiled_step_available,
     constrained_stepper,
 )
 from uvms_pin.sim.constrained import ConstrainedStepper
 from uvms_pin.sim.simulator import Simulator
 
 import models
-
-pytestmark = pytest.mark.skipif(not compiled_step_available(),
-                                reason="the compiled core has no ConstrainedStep")
 
 LIGHT = Fluid(rho=500.0)
 ARM = ("alpha_axis_e", "alpha_axis_d", "alpha_axis_c", "alpha_axis_b")

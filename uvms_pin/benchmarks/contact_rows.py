@@ -31,7 +31,7 @@ from hydrodynamics import Fluid
 from uvms_pin.contact import PlaneContact
 from uvms_pin.readers import bundled_urdf_path
 from uvms_pin.sim import Simulator
-from uvms_pin.sim.compiled_constrained import CompiledConstrainedStepper, compiled_step_available
+from uvms_pin.sim.compiled_constrained import CompiledConstrainedStepper
 from uvms_pin.sim.constrained import ConstrainedStepper
 from uvms_pin.system import UVMS
 
@@ -136,12 +136,10 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
     if mujoco is not None:
         mj = _mujoco_peer(uvms, plane, q0)
         fns.append(_steps(lambda m=mj[0], d=mj[1]: mujoco.mj_step(m, d)))
-    reference = compiled_step_available()
-    if reference:  # the two steppers' step from the settled state
-        state = (constrained.q, constrained.v, np.zeros(uvms.nv), DT)
-        for cls in (ConstrainedStepper, CompiledConstrainedStepper):
-            stepper = cls(uvms, contacts, q0)
-            fns.append(_steps(lambda s=stepper: s.step(*state)))
+    state = (constrained.q, constrained.v, np.zeros(uvms.nv), DT)
+    for cls in (ConstrainedStepper, CompiledConstrainedStepper):  # from the settled state
+        stepper = cls(uvms, contacts, q0)
+        fns.append(_steps(lambda s=stepper: s.step(*state)))
     timings = [_per_step(t) for t in median_of_interleaved_runs(fns, runs)]
     ours, base = timings[0], timings[1]
     common = {"us": ours.us, "spread_us": [ours.low * 1e6, ours.high * 1e6], "dt": DT,
@@ -159,15 +157,14 @@ def contact_rows(*, quick: bool) -> list[dict[str, Any]]:
                      "ratio_is": "constrained step / mj_step on the same contacts",
                      "target": "compared (issue 31 sets no bound)",
                      "mujoco_contacts": int(mj[1].ncon)})
-    if reference:
-        python, compiled = timings[-2], timings[-1]
-        rows.append({"name": "ConstrainedStepper.step, four contacts (Python reference)",
-                     "us": python.us, "spread_us": [python.low * 1e6, python.high * 1e6],
-                     "dt": DT, "contacts": len(SKIDS),
-                     "baseline": "CompiledConstrainedStepper.step (cold, with its forces)",
-                     "baseline_us": compiled.us, "ratio": python.median / compiled.median,
-                     "ratio_is": "Python step / compiled step, same state",
-                     "target": "(reference)"})
+    python, compiled = timings[-2], timings[-1]
+    rows.append({"name": "ConstrainedStepper.step, four contacts (Python reference)",
+                 "us": python.us, "spread_us": [python.low * 1e6, python.high * 1e6],
+                 "dt": DT, "contacts": len(SKIDS),
+                 "baseline": "CompiledConstrainedStepper.step (cold, with its forces)",
+                 "baseline_us": compiled.us, "ratio": python.median / compiled.median,
+                 "ratio_is": "Python step / compiled step, same state",
+                 "target": "(reference)"})
     return rows
 
 

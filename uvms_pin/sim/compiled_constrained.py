@@ -23,8 +23,8 @@ one by one; held to 1e-8 they stay (tests/contact/test_compiled_step.py, a drop 
 support's set of solutions (four skids of one rigid body): the per-point forces keep
 the distribution of the touch-down, their resultant is the cold step's.
 
-:func:`constrained_stepper` picks the compiled step when the core has it and every
-constraint is a Weld, PointAnchor or PlaneContact (other bodies stay on the Python path).
+:func:`constrained_stepper` picks the compiled step when every constraint is a Weld,
+PointAnchor or PlaneContact (other bodies stay on the Python path).
 """
 
 from __future__ import annotations
@@ -40,17 +40,12 @@ from uvms_pin.contact.specs import Constraint, PlaneContact, PointAnchor, Weld
 from uvms_pin.native._compiled import core_module
 from uvms_pin.sim.constrained import IMPACT_TOLERANCE, STEP_SETTINGS, ConstrainedStepper
 
-__all__ = ["CompiledConstrainedStepper", "constrained_stepper", "compiled_step_available"]
+__all__ = ["CompiledConstrainedStepper", "constrained_stepper"]
 
 FloatArray = NDArray[np.float64]
 
 _KINDS = {Weld: 0, PointAnchor: 1, PlaneContact: 2}  # constrained_step.hpp, ConstraintKind
 _INFO = ("rows", "iterations", "residual", "impact", "singular", "admm")  # StepInfo
-
-
-def compiled_step_available() -> bool:
-    """Whether the compiled core has the constrained step (a build of this tree)."""
-    return hasattr(core_module, "ConstrainedStep")
 
 
 def _placement_row(M: object) -> list[float]:
@@ -186,14 +181,14 @@ def constrained_stepper(uvms: object, constraints: Sequence[Constraint], q0: Flo
                         settings: ContactSettings = STEP_SETTINGS,
                         impact_tolerance: float = IMPACT_TOLERANCE, *,
                         compiled: bool = True, warm_start: bool = True) -> ConstrainedStepper:
-    """The stepper of ``constraints``: compiled when available (module docstring).
+    """The stepper of ``constraints``: compiled for the robot's own kinds (module docstring).
 
     ``compiled=False`` gives the Python :class:`ConstrainedStepper` (the specification);
     ``warm_start`` is the compiled one's.
     """
     kinds = isinstance(constraints, Sequence) and all(
         type(spec) in _KINDS for spec in constraints)
-    if compiled and kinds and compiled_step_available():
+    if compiled and kinds:
         return CompiledConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance,
                                           warm_start=warm_start)
     return ConstrainedStepper(uvms, constraints, q0, settings, impact_tolerance)

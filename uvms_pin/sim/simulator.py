@@ -129,9 +129,9 @@ class Simulator:
         contacts: Weld, PointAnchor and PlaneContact constraints (a sequence), bound at
             ``q0`` (at every :meth:`reset`); each step is then the constrained step of
             :mod:`uvms_pin.sim.constrained` (semi-implicit, impulses at the velocity
-            level; compiled, :mod:`uvms_pin.sim.compiled_constrained`, when the core
-            has it) instead of the compiled RKMK4, and the trajectory records
-            the constraint forces (docs/contact.md, "Stepping with constraints").
+            level; compiled, :mod:`uvms_pin.sim.compiled_constrained`) instead of the
+            compiled RKMK4, and the trajectory records the constraint forces
+            (docs/contact.md, "Stepping with constraints").
         contact_settings: The constrained step's settings (default
             :data:`uvms_pin.sim.constrained.STEP_SETTINGS`).
         environment: Environment bodies (Valve, Hatch; a sequence), stepped with the
