@@ -14,13 +14,11 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from uvms_pin.export.fit import FitRange
 from uvms_pin.export.gz_sdf import gz_sdf_text
 from uvms_pin.export.gz_thrusters import thruster_entries
 from uvms_pin.export.plan import plan_bodies
-from uvms_pin.export.reference import generalized_damping, reference_state, still_water
+from uvms_pin.export.reference import reference_entry
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.readers import parse_urdf_text
 from uvms_pin.readers.sdf_source import sdf_to_urdf_text
@@ -99,25 +97,7 @@ def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str,
                                    mesh_dirs=(str(path.parent.resolve()),),
                                    package_paths=uvms.description.package_paths,
                                    allow_massless=True)
-    q, v = reference_state(uvms)
-    D_project = still_water(uvms).damping_forces(q, v)
-    D_out = generalized_damping(uvms, q, v, [(b.body.frame_id, b.wrench) for b in bodies])
-    M, g = uvms.mass_matrix(q), uvms.restoring_forces(q)
-    diff = float(np.linalg.norm(D_out - D_project))
-    reference = {
-        "q_ref": "neutral", "v_ref": [float(x) for x in v],
-        "max |M_back - M| / max |M| (read back)": float(
-            np.max(np.abs(back.mass_matrix(q) - M)) / np.max(np.abs(M))),
-        "max |g_back - g| [N, N m] (read back)": float(
-            np.max(np.abs(back.restoring_forces(q) - g))),
-        "max |D_back - D_exported| [N, N m] (read back)": float(
-            np.max(np.abs(still_water(back).damping_forces(q, v) - D_out))),
-        "D v of the project [N, N m]": [float(x) for x in D_project],
-        "D v exported [N, N m]": [float(x) for x in D_out],
-        "|D_exported - D_project| [N, N m]": diff,
-        "|D_exported - D_project| / |D_project|": diff / max(
-            float(np.linalg.norm(D_project)), 1e-300),
-    }
+    reference = reference_entry(uvms, back, bodies)
     doc = {"target": "gz-sdf", "fit_range": fit_range_entry(fit_range),
            "collisions": collisions,
            "bodies": body_entries(bodies, {**WHERE, **WHERE_VOLUME[collisions]}),

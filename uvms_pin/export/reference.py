@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from uvms_pin.system import UVMS
 
 __all__ = ["REFERENCE_VEHICLE_TWIST", "REFERENCE_JOINT_RATE", "reference_state",
-           "generalized_damping", "still_water"]
+           "generalized_damping", "still_water", "reference_entry"]
 
 FloatArray = NDArray[np.float64]
 
@@ -56,3 +56,32 @@ def still_water(uvms: UVMS) -> UVMS:
     if not uvms.hydro.current:
         return uvms
     return uvms.with_options(hydro=dataclasses.replace(uvms.hydro, current=False))
+
+
+def reference_entry(uvms: UVMS, back: UVMS, bodies: Sequence[object]) -> dict[str, object]:
+    """The report's ``reference_motion`` of a target read back as ``back``.
+
+    At the reference state: the read-back's M and g against the project's, its damping
+    against the exported law's ``D_out`` (both in still water), and ``D_out`` against the
+    project's damping ``D v`` (the size of what the export changes).
+    """
+    q, v = reference_state(uvms)
+    D_project = still_water(uvms).damping_forces(q, v)
+    D_out = generalized_damping(uvms, q, v, [(b.body.frame_id, b.wrench)  # type: ignore[attr-defined]
+                                             for b in bodies])
+    M, g = uvms.mass_matrix(q), uvms.restoring_forces(q)
+    diff = float(np.linalg.norm(D_out - D_project))
+    return {
+        "q_ref": "neutral", "v_ref": [float(x) for x in v],
+        "max |M_back - M| / max |M| (read back)": float(
+            np.max(np.abs(back.mass_matrix(q) - M)) / np.max(np.abs(M))),
+        "max |g_back - g| [N, N m] (read back)": float(
+            np.max(np.abs(back.restoring_forces(q) - g))),
+        "max |D_back - D_exported| [N, N m] (read back)": float(
+            np.max(np.abs(still_water(back).damping_forces(q, v) - D_out))),
+        "D v of the project [N, N m]": [float(x) for x in D_project],
+        "D v exported [N, N m]": [float(x) for x in D_out],
+        "|D_exported - D_project| [N, N m]": diff,
+        "|D_exported - D_project| / |D_project|": diff / max(
+            float(np.linalg.norm(D_project)), 1e-300),
+    }

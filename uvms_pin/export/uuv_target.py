@@ -6,11 +6,9 @@ import warnings
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from uvms_pin.export.fit import FitRange
 from uvms_pin.export.plan import plan_bodies
-from uvms_pin.export.reference import generalized_damping, reference_state, still_water
+from uvms_pin.export.reference import reference_entry
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.export.uuv_urdf import uuv_urdf_text
 from uvms_pin.readers.write_back import meshes_for
@@ -48,25 +46,7 @@ def export_uuv_urdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
         back = UVMS.from_urdf_text(text, fluid=uvms.fluid, mesh_dirs=(folder,),
                                    package_paths=uvms.description.package_paths,
                                    allow_massless=True)
-    q, v = reference_state(uvms)
-    D_project = still_water(uvms).damping_forces(q, v)
-    D_out = generalized_damping(uvms, q, v, [(b.body.frame_id, b.wrench) for b in bodies])
-    D_back = back.damping_forces(q, v)
-    M, g = uvms.mass_matrix(q), uvms.restoring_forces(q)
-    reference = {
-        "q_ref": "neutral", "v_ref": [float(x) for x in v],
-        "max |M_back - M| / max |M| (read back)": float(
-            np.max(np.abs(back.mass_matrix(q) - M)) / np.max(np.abs(M))),
-        "max |g_back - g| [N, N m] (read back)": float(
-            np.max(np.abs(back.restoring_forces(q) - g))),
-        "max |D_back - D_exported| [N, N m] (read back)": float(np.max(np.abs(D_back - D_out))),
-        "D v of the project [N, N m]": [float(x) for x in D_project],
-        "D v exported [N, N m]": [float(x) for x in D_out],
-    }
-    diff = float(np.linalg.norm(D_out - D_project))
-    reference["|D_exported - D_project| [N, N m]"] = diff
-    reference["|D_exported - D_project| / |D_project|"] = diff / max(
-        float(np.linalg.norm(D_project)), 1e-300)
+    reference = reference_entry(uvms, back, bodies)
     doc = {"target": "uuv-urdf", "fit_range": fit_range_entry(fit_range),
            "bodies": body_entries(bodies, WHERE),
            "model_terms": {"fluid density [kg/m^3]": f"{uvms.fluid.rho:g} -> <fluid_density>",
