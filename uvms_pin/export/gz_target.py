@@ -10,7 +10,6 @@ restoring-force difference on the reference configuration, measured on the file 
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +17,7 @@ from uvms_pin.export.fit import FitRange
 from uvms_pin.export.gz_sdf import gz_sdf_text
 from uvms_pin.export.gz_thrusters import thruster_entries
 from uvms_pin.export.plan import plan_bodies
-from uvms_pin.export.reference import reference_entry
+from uvms_pin.export.reference import read_back, reference_entry
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.readers import parse_urdf_text
 from uvms_pin.readers.sdf_source import sdf_to_urdf_text
@@ -91,12 +90,7 @@ def export_gz_sdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str,
     folder = source.path.resolve().parent if source.path is not None else None
     _, root = parse_tree(parse_urdf_text(meshes_for(source.text, folder, path.parent)))
     text = gz_sdf_text(uvms, root, bodies, header, collisions)
-    with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
-        warnings.simplefilter("ignore")
-        back = UVMS.from_urdf_text(sdf_to_urdf_text(text, str(path)), fluid=uvms.fluid,
-                                   mesh_dirs=(str(path.parent.resolve()),),
-                                   package_paths=uvms.description.package_paths,
-                                   allow_massless=True)
+    back = read_back(uvms, sdf_to_urdf_text(text, str(path)), path)
     reference = reference_entry(uvms, back, bodies)
     doc = {"target": "gz-sdf", "fit_range": fit_range_entry(fit_range),
            "collisions": collisions,

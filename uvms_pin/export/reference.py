@@ -10,7 +10,9 @@ body's top link, F_b the exported wrench), in still water.
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from collections.abc import Callable, Sequence
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -19,7 +21,7 @@ from numpy.typing import NDArray
 from uvms_pin.system import UVMS
 
 __all__ = ["REFERENCE_VEHICLE_TWIST", "REFERENCE_JOINT_RATE", "reference_state",
-           "generalized_damping", "still_water", "reference_entry"]
+           "generalized_damping", "still_water", "read_back", "reference_entry"]
 
 FloatArray = NDArray[np.float64]
 
@@ -56,6 +58,21 @@ def still_water(uvms: UVMS) -> UVMS:
     if not uvms.hydro.current:
         return uvms
     return uvms.with_options(hydro=dataclasses.replace(uvms.hydro, current=False))
+
+
+def read_back(uvms: UVMS, urdf_text: str, path: Path) -> UVMS:
+    """The exported model as this project reads it back.
+
+    ``urdf_text`` (a URDF, or an SDF made one) with ``uvms``'s fluid, its meshes from
+    ``path``'s folder. The read-back's notes are silenced: what they say is in the
+    report's 'lost' list.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return UVMS.from_urdf_text(urdf_text, fluid=uvms.fluid,
+                                   mesh_dirs=(str(Path(path).parent.resolve()),),
+                                   package_paths=uvms.description.package_paths,
+                                   allow_massless=True)
 
 
 def reference_entry(uvms: UVMS, back: UVMS, bodies: Sequence[object]) -> dict[str, object]:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import Any
 
 from uvms_pin.export.fit import FitRange
 from uvms_pin.export.plan import plan_bodies
-from uvms_pin.export.reference import reference_entry
+from uvms_pin.export.reference import read_back, reference_entry
 from uvms_pin.export.report import body_entries, fit_range_entry
 from uvms_pin.export.uuv_urdf import uuv_urdf_text
 from uvms_pin.readers.write_back import meshes_for
@@ -40,13 +39,7 @@ def export_uuv_urdf(uvms: UVMS, path: Path, fit_range: FitRange, header: str
     text = uuv_urdf_text(uvms, bodies, header)
     source = uvms.description.source.path
     text = meshes_for(text, source.resolve().parent if source else None, path.parent)
-    folder = str(path.parent.resolve())
-    with warnings.catch_warnings():  # the read-back's notes are the report's 'lost' list
-        warnings.simplefilter("ignore")
-        back = UVMS.from_urdf_text(text, fluid=uvms.fluid, mesh_dirs=(folder,),
-                                   package_paths=uvms.description.package_paths,
-                                   allow_massless=True)
-    reference = reference_entry(uvms, back, bodies)
+    reference = reference_entry(uvms, read_back(uvms, text, path), bodies)
     doc = {"target": "uuv-urdf", "fit_range": fit_range_entry(fit_range),
            "bodies": body_entries(bodies, WHERE),
            "model_terms": {"fluid density [kg/m^3]": f"{uvms.fluid.rho:g} -> <fluid_density>",
